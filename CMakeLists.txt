@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(hysim VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Hybrid and non-smooth dynamical systems: simulation and observer design")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HYSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(HYSIM_BUILD_BENCHMARKS "Build the benchmark executables" ON)
+option(HYSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
+include(hysimWarnings)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(fmt 9 REQUIRED)
+find_package(SUNDIALS 6.4 REQUIRED)
+
+if(HYSIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Dependencies point into core: core <- solvers <- (models, observers) <- apps.
+add_subdirectory(core)
+add_subdirectory(solvers)
+add_subdirectory(models)
+add_subdirectory(observers)
+add_subdirectory(apps)
+
+if(HYSIM_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+if(HYSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+include(hysimPackage)

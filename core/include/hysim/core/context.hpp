@@ -1,0 +1,58 @@
+#pragma once
+// The state of one run of a HybridAutomaton: time t, jump counter j, active mode q, state x and
+// the input signal u(t). Solvers take `const HybridAutomaton&` plus a `Context&` and advance the
+// context in place, so a run can be resumed, restarted or copied to branch off.
+//
+//   Context ctx = ball.make_context("flight", Vector::Constant(2, 0.0) /* x0 */);
+//   ctx.set_input([](double t, VectorRef u) { u[0] = std::sin(t); });  // if input_dim() == 1
+#include <cstdint>
+#include <functional>
+
+#include "hysim/core/types.hpp"
+
+namespace hysim {
+
+class HybridAutomaton;
+
+/// u(t): writes the input at time t into `u` (sized input_dim()).
+using InputSignal = std::function<void(double t, VectorRef u)>;
+
+class Context {
+ public:
+  double time() const { return time_; }
+  int jump_index() const { return jump_index_; }
+  ModeId mode() const { return mode_; }
+  const Vector& state() const { return state_; }
+  const InputSignal& input() const { return input_; }
+  int input_dim() const { return input_dim_; }
+
+  /// Throws ArgumentError if `x` has the wrong size or a non-finite entry.
+  void set_state(const Vector& x);
+  void set_time(double t);
+  /// Throws ArgumentError if `mode` is out of range for the automaton that made this context.
+  void set_mode(ModeId mode);
+  void set_jump_index(int j) { jump_index_ = j; }
+  /// An empty signal means u(t) = 0.
+  void set_input(InputSignal u) { input_ = std::move(u); }
+
+  /// Evaluates u(t) into `u`, or zeros it when no signal is set.
+  void evaluate_input(double t, VectorRef u) const;
+
+  /// Which automaton made this context; solvers refuse a context from another one.
+  std::uint64_t automaton_id() const { return automaton_id_; }
+
+ private:
+  friend class HybridAutomaton;
+  Context(std::uint64_t automaton_id, std::size_t mode_count, int input_dim, ModeId mode, Vector x0, double t0);
+
+  std::uint64_t automaton_id_;
+  std::size_t mode_count_;
+  int input_dim_;
+  double time_;
+  int jump_index_ = 0;
+  ModeId mode_;
+  Vector state_;
+  InputSignal input_;
+};
+
+}  // namespace hysim

@@ -1,0 +1,80 @@
+#pragma once
+// A hybrid arc: the solution of a hybrid system on its hybrid time domain. It is a sequence of
+// samples (t, j, q, x) - t the time, j the number of jumps so far, q the mode (or phase) and x the
+// state - plus an event log with one record per jump. At a jump at time t the arc holds two
+// samples with the same t: (t, j, q-, x-) and (t, j+1, q+, x+).
+//
+// Every solver, event-driven or time-stepping, writes this same type, so results of different
+// paradigms can be compared sample by sample and event by event. For a time-stepping run the
+// "modes" are the phases (e.g. slip+, stick, slip-) and the events are the phase changes.
+//
+// Storage is flat and grows geometrically; call reserve() with the expected sizes so that a
+// solver's step loop does not allocate.
+#include <iosfwd>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "hysim/core/types.hpp"
+
+namespace hysim {
+
+struct EventRecord {
+  double time = 0.0;
+  int jump_index = 0;  ///< j before the jump; the state after it has j + 1
+  ModeId from = 0;
+  ModeId to = 0;
+  std::size_t label = 0;  ///< index into HybridArc::labels(): the guard (or phase change) name
+};
+
+class HybridArc {
+ public:
+  HybridArc() = default;
+  /// An empty arc for a system with these mode names and state dimension.
+  HybridArc(std::vector<std::string> mode_names, int state_dim);
+
+  /// Clears samples and events; keeps capacity, mode names and labels.
+  void clear();
+  void reserve(std::size_t samples, std::size_t events);
+
+  void add_sample(double t, int j, ModeId mode, ConstVectorRef x);
+  /// Records a jump and its two states. `label` is an index returned by add_label().
+  void add_event(double t, int j, ModeId from, ModeId to, std::size_t label, ConstVectorRef x_minus,
+                 ConstVectorRef x_plus);
+  /// Registers a name for events (idempotent: the same name gives the same index).
+  std::size_t add_label(std::string_view name);
+
+  int state_dim() const { return state_dim_; }
+  const std::vector<std::string>& mode_names() const { return mode_names_; }
+  const std::vector<std::string>& labels() const { return labels_; }
+
+  std::size_t size() const { return times_.size(); }
+  bool empty() const { return times_.empty(); }
+  double time(std::size_t i) const { return times_[i]; }
+  int jump_index(std::size_t i) const { return jumps_[i]; }
+  ModeId mode(std::size_t i) const { return modes_[i]; }
+  Eigen::Map<const Vector> state(std::size_t i) const;
+
+  const std::vector<EventRecord>& events() const { return events_; }
+  Eigen::Map<const Vector> state_before(std::size_t event) const;
+  Eigen::Map<const Vector> state_after(std::size_t event) const;
+  const std::string& event_label(std::size_t event) const { return labels_.at(events_.at(event).label); }
+
+  /// Samples as CSV: t,j,mode,x0,...,x{n-1}.
+  void write_csv(std::ostream& out) const;
+  /// Events as CSV: t,j,from,to,guard,x_minus_0..,x_plus_0..
+  void write_events_csv(std::ostream& out) const;
+
+ private:
+  std::vector<std::string> mode_names_;
+  std::vector<std::string> labels_;
+  int state_dim_ = 0;
+  std::vector<double> times_;
+  std::vector<int> jumps_;
+  std::vector<ModeId> modes_;
+  std::vector<double> states_;
+  std::vector<EventRecord> events_;
+  std::vector<double> event_states_;  // x-, x+ per event
+};
+
+}  // namespace hysim

@@ -1,0 +1,155 @@
+#pragma once
+// A hybrid automaton: what a hybrid system *is*. It is immutable once built; everything that
+// changes during a run (time, state, active mode, jump counter, input signal) lives in a Context.
+//
+//   HybridAutomaton::Builder b(/*state_dim=*/2);
+//   b.add_mode({.name = "flight",
+//               .flow = [](double, ConstVectorRef x, ConstVectorRef, VectorRef dx) {
+//                 dx[0] = x[1];
+//                 dx[1] = -9.81;
+//               }});
+//   b.add_transition({.name = "impact", .from = "flight", .to = "flight",
+//                     .guard = [](double, ConstVectorRef x, VectorRef g) { g[0] = x[0]; },
+//                     .direction = CrossingDirection::falling,
+//                     .reset = [](double, ConstVectorRef xm, VectorRef xp) {
+//                       xp[0] = 0.0;
+//                       xp[1] = -0.8 * xm[1];
+//                     }});
+//   const HybridAutomaton ball = b.build();  // validates; throws ModelError naming the culprit
+//
+// Semantics (shared by every solver):
+//  - In mode q the state flows by xdot = f_q(t, x, u(t)).
+//  - A transition from q is a guard g(t, x) in R^k. It fires when any component crosses zero in
+//    the transition's direction; then x+ = reset(t, x-) and the mode becomes the target.
+//  - An invariant c_q(t, x) in R^r holds while every component is >= 0; a solver stops a run whose
+//    state leaves the invariant of its mode without a transition firing.
+//  - An optional output y = h(t, x, u) (same for all modes, or per mode) is what other components
+//    see when automata are coupled.
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "hysim/core/crossing_direction.hpp"
+#include "hysim/core/mode_graph.hpp"
+#include "hysim/core/types.hpp"
+
+namespace hysim {
+
+class Context;
+
+using FlowFunction = std::function<void(double t, ConstVectorRef x, ConstVectorRef u, VectorRef xdot)>;
+using FlowJacobian = std::function<void(double t, ConstVectorRef x, ConstVectorRef u, MatrixRef dfdx)>;
+using GuardFunction = std::function<void(double t, ConstVectorRef x, VectorRef g)>;
+using ResetMap = std::function<void(double t, ConstVectorRef x_minus, VectorRef x_plus)>;
+using InvariantFunction = std::function<void(double t, ConstVectorRef x, VectorRef c)>;
+using OutputFunction = std::function<void(double t, ConstVectorRef x, ConstVectorRef u, VectorRef y)>;
+
+/// One discrete mode: its flow, and optionally the flow's Jacobian df/dx and an invariant.
+struct Mode {
+  std::string name;
+  FlowFunction flow;
+  FlowJacobian jacobian = {};      ///< empty: solvers use difference quotients
+  InvariantFunction invariant = {};  ///< empty: the whole state space
+  int invariant_dim = 0;           ///< number of components of the invariant function
+  OutputFunction output = {};      ///< empty: the automaton's common output (if any)
+};
+
+/// One edge of the mode graph.
+struct Transition {
+  std::string name;  ///< also the guard's name in event logs
+  std::string from;
+  std::string to;
+  GuardFunction guard;
+  int guard_dim = 1;
+  CrossingDirection direction = CrossingDirection::either;
+  ResetMap reset = {};  ///< empty: identity
+  /// When several guards are found crossing at the same time, the transition with the highest
+  /// priority fires; equal priorities go by declaration order (earlier first).
+  int priority = 0;
+};
+
+class HybridAutomaton {
+ public:
+  class Builder;
+
+  int state_dim() const { return state_dim_; }
+  int input_dim() const { return input_dim_; }
+  int output_dim() const { return output_dim_; }
+
+  std::size_t mode_count() const { return modes_.size(); }
+  const Mode& mode(ModeId id) const { return modes_.at(id); }
+  /// Throws ModelError listing the valid names if `name` is not a mode.
+  ModeId mode_id(std::string_view name) const;
+  std::vector<std::string> mode_names() const;
+
+  std::size_t transition_count() const { return transitions_.size(); }
+  const Transition& transition(TransitionId id) const { return transitions_.at(id); }
+  ModeId transition_source(TransitionId id) const { return sources_.at(id); }
+  ModeId transition_target(TransitionId id) const { return targets_.at(id); }
+  /// The transitions leaving `mode`, highest priority first (the order solvers resolve ties in).
+  std::span<const TransitionId> transitions_from(ModeId mode) const { return outgoing_.at(mode); }
+  /// Sum of guard_dim over transitions_from(mode): the number of root functions in that mode.
+  int guard_dim(ModeId mode) const { return guard_dims_.at(mode); }
+  int max_guard_dim() const { return max_guard_dim_; }
+
+  /// The mode graph: modes are vertices, transitions are edges (vertex/edge index = ModeId/TransitionId).
+  const ModeGraph& graph() const { return graph_; }
+  /// Graphviz DOT text of the mode graph, edges labelled with guard names and directions.
+  std::string to_dot(std::string_view graph_name = "hybrid_automaton") const;
+
+  /// Evaluates the output y = h_q(t, x, u) of `mode`; throws ModelError if the automaton has none.
+  void output(ModeId mode, double t, ConstVectorRef x, ConstVectorRef u, VectorRef y) const;
+
+  /// A context for a run starting in `mode` at (t0, x0). Throws ArgumentError on a dimension
+  /// mismatch or a non-finite x0.
+  Context make_context(std::string_view mode, const Vector& x0, double t0 = 0.0) const;
+
+  /// Identifies the automaton a Context was made by (copies of an automaton share it).
+  std::uint64_t id() const { return id_; }
+
+ private:
+  HybridAutomaton() = default;
+
+  int state_dim_ = 0;
+  int input_dim_ = 0;
+  int output_dim_ = 0;
+  std::vector<Mode> modes_;
+  std::vector<Transition> transitions_;
+  std::vector<ModeId> sources_, targets_;
+  std::vector<std::vector<TransitionId>> outgoing_;
+  std::vector<int> guard_dims_;
+  int max_guard_dim_ = 0;
+  OutputFunction common_output_;
+  ModeGraph graph_;
+  std::uint64_t id_ = 0;
+};
+
+/// Collects modes and transitions, then validates them all at once in build().
+class HybridAutomaton::Builder {
+ public:
+  explicit Builder(int state_dim, int input_dim = 0);
+
+  Builder& add_mode(Mode mode);
+  Builder& add_transition(Transition transition);
+  /// An output y = h(t, x, u) in R^output_dim shared by all modes (a mode's own output overrides it).
+  Builder& set_output(int output_dim, OutputFunction output);
+
+  /// Checks the model and returns the automaton. Throws ModelError naming the culprit for: no
+  /// modes, duplicate names, a mode without a flow, a transition with an unknown source or target
+  /// mode, without a guard, or with guard_dim < 1, a negative invariant_dim, an invariant_dim
+  /// without an invariant function, or per-mode outputs without an output dimension.
+  HybridAutomaton build() const;
+
+ private:
+  int state_dim_;
+  int input_dim_;
+  int output_dim_ = 0;
+  OutputFunction common_output_;
+  std::vector<Mode> modes_;
+  std::vector<Transition> transitions_;
+};
+
+}  // namespace hysim
