@@ -1,1 +1,14 @@
-# apps
+# The `hysim` command line tool. Each subcommand lives in its own file in apps/hysim/.
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+file(GLOB HYSIM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hysim/*.cpp)
+if(HYSIM_APP_SOURCES)
+  add_executable(hysim ${HYSIM_APP_SOURCES})
+  target_link_libraries(hysim PRIVATE hysim::core hysim::models CLI11::CLI11 nlohmann_json::nlohmann_json hysim_warnings)
+  foreach(lib event_driven time_stepping sdp observers)
+    if(TARGET hysim::${lib})
+      target_link_libraries(hysim PRIVATE hysim::${lib})
+    endif()
+  endforeach()
+  install(TARGETS hysim)
+endif()

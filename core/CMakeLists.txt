@@ -7,7 +7,12 @@ add_library(hysim_core
   src/hybrid_arc.cpp
   src/lure_system.cpp
   src/piecewise_linear_system.cpp
+  src/termination.cpp
 )
+# Further parts of core (set-valued maps, ...) list their sources in their own file.
+foreach(part set_valued lmi)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
+endforeach()
 add_library(hysim::core ALIAS hysim_core)
 set_target_properties(hysim_core PROPERTIES EXPORT_NAME core OUTPUT_NAME hysim_core)
 target_include_directories(hysim_core PUBLIC

@@ -1,1 +1,27 @@
-# tests
+# Every tests/<area>/*_test.cpp (and tests/*_test.cpp) becomes one Catch2 executable, linked with
+# every hysim library that exists; ctest sees each TEST_CASE separately.
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+add_library(hysim_catch_main OBJECT catch_main.cpp)
+target_link_libraries(hysim_catch_main PUBLIC Catch2::Catch2)
+
+set(HYSIM_TEST_LIBS hysim::core hysim::models)
+foreach(lib event_driven time_stepping sdp observers)
+  if(TARGET hysim::${lib})
+    list(APPEND HYSIM_TEST_LIBS hysim::${lib})
+  endif()
+endforeach()
+
+file(GLOB_RECURSE HYSIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(src IN LISTS HYSIM_TEST_SOURCES)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE hysim_catch_main ${HYSIM_TEST_LIBS} hysim_warnings)
+  target_compile_definitions(${name} PRIVATE HYSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             HYSIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES TIMEOUT 300)
+endforeach()
+
+# Extra, non-Catch tests (package consumer, CLI) register themselves here.
+include(${CMAKE_CURRENT_SOURCE_DIR}/extra_tests.cmake OPTIONAL)

@@ -1,0 +1,104 @@
+#pragma once
+// Event-driven simulation of a HybridAutomaton with SUNDIALS CVODE and its root-finding.
+//
+//   EventDrivenOptions opt;  opt.t_end = 5.0;  opt.rtol = 1e-10;
+//   HybridArc arc;
+//   Context ctx = ball.make_context("flight", x0);
+//   EventDrivenSummary s = simulate_event_driven(ball, ctx, opt, arc);
+//   fmt::print("{}\n", s.brief_report());
+//
+// One run, as pseudocode (x- / x+ are the state just before / after a jump):
+//
+//   validate(options); check ctx belongs to the automaton
+//   start_of_flow:                                   // at t0 and after every jump
+//     for each guard component g_i of the active mode with |g_i| <= guard_zero_band:
+//       s = sign of dg_i/dt along the flow (finite difference)
+//       if s crosses in the transition's direction: the transition is enabled now -> jump
+//       else: g_i is masked (CVODE sees exactly 0 and ignores it until it moves away from zero)
+//   loop:
+//     take one CVODE step [t_prev, t_k], or stop at a root t_r located by CVODE
+//     check every guard at `interior_guard_checks` dense-output points inside the step
+//       (CVODE sees sign changes only between step ends: two crossings in one step cancel)
+//     the earliest crossing in the transition's direction wins; it is located on the dense
+//       output to `event_time_tolerance`
+//     output samples at requested times in (t_prev, t_event or t_k] from the dense output
+//     if a crossing: jump at t_e:
+//       simultaneous crossings (within event_time_tolerance): the transition with the highest
+//       priority fires (ties: declaration order); the others are re-examined by start_of_flow in
+//       the target mode, so two guards hit at once give two jumps at the same t
+//       x+ = reset(t_e, x-), mode = target, j += 1, event logged with x-, x+
+//       Zeno check: if zeno_events jumps happened within zeno_window -> stop (zeno)
+//       CVodeReInit at (t_e, x+), root functions of the new mode; goto start_of_flow
+//     check state finite, invariant of the active mode >= -invariant_tolerance
+//   until t_end, max_jumps, or a failure
+//
+// Failures of the run (not of the call) come back in the summary with the SUNDIALS flag name
+// and the time. Misuse (bad options, a context from another automaton) throws ArgumentError.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hysim/core/context.hpp"
+#include "hysim/core/hybrid_arc.hpp"
+#include "hysim/core/hybrid_automaton.hpp"
+#include "hysim/core/termination.hpp"
+
+namespace hysim {
+
+enum class MultistepMethod { bdf, adams };
+std::string_view to_string(MultistepMethod method);
+
+struct EventDrivenOptions {
+  double t_end = 1.0;
+  MultistepMethod method = MultistepMethod::bdf;
+  double rtol = 1e-8;
+  double atol = 1e-10;
+  double max_step = 0.0;  ///< 0: no limit
+  long max_internal_steps = 100000;  ///< CVODE steps between two outputs/events before giving up
+  /// Output grid: samples every output_interval from t0 (0: only the initial, event and final
+  /// samples). Explicit output_times are used in addition.
+  double output_interval = 0.0;
+  std::vector<double> output_times = {};
+  bool record_every_step = false;  ///< also store every internal CVODE step end
+  /// Dense-output points per step at which every guard is sampled, to catch pairs of crossings
+  /// that CVODE cannot see (its check is between step ends only). 0 disables it.
+  int interior_guard_checks = 4;
+  /// |g| at or below this counts as "on the guard" at the start of a flow.
+  double guard_zero_band = 1e-12;
+  double event_time_tolerance = 0.0;  ///< 0: CVODE's own (about 100 ulp of t)
+  long max_jumps = 1000000;
+  /// Zeno / chattering: stop when zeno_events jumps happen within zeno_window time units.
+  int zeno_events = 30;
+  double zeno_window = 1e-6;
+  double invariant_tolerance = 1e-9;
+
+  /// Empty string when valid, otherwise what is wrong (all problems, one per line).
+  std::string validate() const;
+};
+
+struct EventDrivenSummary {
+  Termination termination = Termination::not_run;
+  std::string message = "simulate_event_driven was never called";
+  double t_final = 0.0;
+  long steps = 0;              ///< CVODE internal steps
+  long rhs_evaluations = 0;
+  long jacobian_evaluations = 0;
+  long root_function_calls = 0;  ///< guard evaluations by CVODE
+  long jumps = 0;
+  long interior_crossings = 0;  ///< crossings found by the in-step dense-output check, not by CVODE
+  long zeno_stops = 0;
+  MultistepMethod method_used = MultistepMethod::bdf;
+  bool jacobian_used = false;  ///< true if every visited mode had an analytic Jacobian
+  double wall_time_s = 0.0;
+
+  bool ok() const { return termination == Termination::reached_end_time; }
+  std::string brief_report() const;
+  std::string full_report() const;
+};
+
+/// Advances `ctx` to options.t_end (or until the run stops) and appends samples and events to
+/// `arc` (which is reset to this automaton's modes if it is empty or belongs to another system).
+EventDrivenSummary simulate_event_driven(const HybridAutomaton& automaton, Context& ctx,
+                                         const EventDrivenOptions& options, HybridArc& arc);
+
+}  // namespace hysim
