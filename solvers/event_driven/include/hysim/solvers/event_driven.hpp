@@ -54,7 +54,7 @@ struct EventDrivenOptions {
   double rtol = 1e-8;
   double atol = 1e-10;
   double max_step = 0.0;  ///< 0: no limit
-  long max_internal_steps = 100000;  ///< CVODE steps between two outputs/events before giving up
+  long max_steps = 50000000;  ///< CVODE steps in the whole run before it stops as a solver failure
   /// Output grid: samples every output_interval from t0 (0: only the initial, event and final
   /// samples). Explicit output_times are used in addition.
   double output_interval = 0.0;

@@ -1,0 +1,21 @@
+#pragma once
+// A point moving at constant velocity inside the box [0, w] x [0, h], reflected by the walls:
+// state x = (px, py, vx, vy), one mode "free", four transitions "right", "top", "left", "bottom".
+// Sent along the diagonal of a square it hits the corners, where two guards cross at the same
+// instant: the higher-priority wall ("right"/"left" over "top"/"bottom") fires first, then the
+// other fires at the same time from the target mode, so a corner gives two jumps at one t.
+//
+//   auto box = hysim::models::box_billiard({});
+//   auto ctx = box.make_context("free", (hysim::Vector(4) << 0.5, 0.5, 1.0, 1.0).finished());
+#include "hysim/core/hybrid_automaton.hpp"
+
+namespace hysim::models {
+
+struct BoxBilliardParameters {
+  double width = 1.0;
+  double height = 1.0;
+};
+
+HybridAutomaton box_billiard(const BoxBilliardParameters& parameters = {});
+
+}  // namespace hysim::models

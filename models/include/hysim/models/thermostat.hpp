@@ -1,0 +1,25 @@
+#pragma once
+// A thermostat with hysteresis: temperature x, modes "heating" (xdot = a (T_heater - x)) and
+// "cooling" (xdot = a (T_ambient - x)); it switches off when x rises through T_high and on when
+// x falls through T_low. The periodic orbit has the period
+//   T = (1/a) ln((T_heater - T_low)/(T_heater - T_high)) + (1/a) ln((T_high - T_ambient)/(T_low - T_ambient)).
+//
+//   auto thermostat = hysim::models::thermostat({});
+//   auto ctx = thermostat.make_context("heating", hysim::Vector::Constant(1, 18.0));
+#include "hysim/core/hybrid_automaton.hpp"
+
+namespace hysim::models {
+
+struct ThermostatParameters {
+  double rate = 0.5;          ///< a, 1/s
+  double heater = 30.0;       ///< temperature the heater drives towards
+  double ambient = 10.0;      ///< temperature the room cools towards
+  double switch_off = 22.0;   ///< T_high
+  double switch_on = 18.0;    ///< T_low
+};
+
+HybridAutomaton thermostat(const ThermostatParameters& parameters = {});
+/// The analytic period of the limit cycle.
+double thermostat_period(const ThermostatParameters& parameters);
+
+}  // namespace hysim::models

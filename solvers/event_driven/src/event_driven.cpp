@@ -1,0 +1,651 @@
+#include "hysim/solvers/event_driven.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+
+#include "cvode_integrator.hpp"
+#include "hysim/core/errors.hpp"
+
+namespace hysim {
+namespace {
+
+using detail::CvodeIntegrator;
+
+// Where one root function of a mode comes from.
+struct GuardComponent {
+  TransitionId transition;
+  int index_in_guard;  // component of that transition's guard vector
+  int offset;          // first root index of that transition in the mode
+  CrossingDirection direction;
+};
+
+// A guard component that starts a flow on (or within guard_zero_band of) zero. It is hidden from
+// CVODE (reported as exactly 0, which CVODE treats as inactive) until the flow shows on which side
+// it moves: to its firing side (the transition is enabled at the start of the flow), or away.
+struct Mask {
+  bool active = false;
+  int firing_side = 0;  // +1 / -1: fire if g moves to this side; 0: never fires from the mask
+};
+
+// A crossing found in a step, already located in time.
+struct Crossing {
+  int component = -1;
+  double time = 0.0;
+  int post_sign = 0;  // sign of g just after the crossing (for simultaneous crossings left pending)
+  bool seen_by_cvode = false;
+};
+
+// A crossing found simultaneous with the one that fired, not yet consumed by a jump.
+struct PendingCrossing {
+  TransitionId transition;
+  int index_in_guard;
+  int post_sign;
+};
+
+int sign_of(double v) { return (v > 0.0) - (v < 0.0); }
+
+bool crosses(CrossingDirection direction, double before, double after) {
+  switch (direction) {
+    case CrossingDirection::rising: return before < 0.0 && after >= 0.0;
+    case CrossingDirection::falling: return before > 0.0 && after <= 0.0;
+    case CrossingDirection::either: return (before < 0.0 && after >= 0.0) || (before > 0.0 && after <= 0.0);
+  }
+  return false;
+}
+
+int root_direction(CrossingDirection direction) {
+  switch (direction) {
+    case CrossingDirection::rising: return 1;
+    case CrossingDirection::falling: return -1;
+    case CrossingDirection::either: return 0;
+  }
+  return 0;
+}
+
+class EventDrivenRun final : public detail::CvodeProblem {
+ public:
+  EventDrivenRun(const HybridAutomaton& automaton, Context& ctx, const EventDrivenOptions& options, HybridArc& arc,
+                 EventDrivenSummary& summary)
+      : ha_(automaton), ctx_(ctx), opt_(options), arc_(arc), summary_(summary), n_(automaton.state_dim()),
+        root_count_(automaton.max_guard_dim()) {
+    layouts_.resize(ha_.mode_count());
+    directions_.assign(ha_.mode_count(), std::vector<int>(static_cast<std::size_t>(root_count_), 0));
+    for (ModeId q = 0; q < ha_.mode_count(); ++q) {
+      int offset = 0;
+      for (TransitionId id : ha_.transitions_from(q)) {
+        const Transition& tr = ha_.transition(id);
+        for (int k = 0; k < tr.guard_dim; ++k) {
+          layouts_[q].push_back({id, k, offset, tr.direction});
+          directions_[q][static_cast<std::size_t>(offset + k)] = root_direction(tr.direction);
+        }
+        offset += tr.guard_dim;
+      }
+    }
+    u_ = Vector::Zero(ha_.input_dim());
+    x_ = ctx.state();
+    x_event_ = Vector::Zero(n_);
+    x_plus_ = Vector::Zero(n_);
+    x_flow_start_ = Vector::Zero(n_);
+    g_before_ = Vector::Zero(root_count_);
+    g_sample_ = Vector::Zero(root_count_);
+    g_work_ = Vector::Zero(root_count_);
+    masks_.assign(static_cast<std::size_t>(root_count_), Mask{});
+    crossings_.reserve(static_cast<std::size_t>(root_count_));
+    simultaneous_.reserve(static_cast<std::size_t>(root_count_));
+    pending_.reserve(static_cast<std::size_t>(root_count_));
+    zeno_times_.assign(static_cast<std::size_t>(opt_.zeno_events), 0.0);
+    invariant_ = Vector::Zero(max_invariant_dim());
+  }
+
+  void run() {
+    const auto wall_start = std::chrono::steady_clock::now();
+    prepare_output_times();
+    mode_ = ctx_.mode();
+    time_ = ctx_.time();
+    jump_index_ = ctx_.jump_index();
+    arc_.add_sample(time_, jump_index_, mode_, x_);
+
+    integrator_ = std::make_unique<CvodeIntegrator>(n_, root_count_, opt_, *this, time_, x_);
+    try {
+      if (opt_.t_end > time_) {
+        begin_flow();
+        integrate();
+      } else {
+        finish(Termination::reached_end_time, "t_end equals the context's start time; nothing to do");
+      }
+    } catch (...) {
+      store_context();
+      throw;
+    }
+    if (user_exception_) std::rethrow_exception(user_exception_);
+
+    if (arc_.empty() || arc_.time(arc_.size() - 1) != time_ || arc_.mode(arc_.size() - 1) != mode_ ||
+        arc_.jump_index(arc_.size() - 1) != jump_index_)
+      arc_.add_sample(time_, jump_index_, mode_, x_);
+    store_context();
+    const detail::CvodeStats stats = integrator_->stats();
+    summary_.steps = stats.steps;
+    summary_.rhs_evaluations = stats.rhs_evaluations;
+    summary_.jacobian_evaluations = stats.jacobian_evaluations;
+    summary_.root_function_calls = stats.root_function_calls;
+    summary_.method_used = opt_.method;
+    summary_.t_final = time_;
+    summary_.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  }
+
+  // --- CVODE callbacks -------------------------------------------------------------------------
+
+  int rhs(double t, ConstVectorRef x, VectorRef xdot) override {
+    try {
+      ctx_.evaluate_input(t, u_);
+      ha_.mode(mode_).flow(t, x, u_, xdot);
+    } catch (...) {
+      user_exception_ = std::current_exception();
+      return -1;
+    }
+    for (Eigen::Index i = 0; i < n_; ++i) {
+      if (!std::isfinite(xdot[i])) {
+        callback_failure_ = fmt::format("the flow of mode '{}' returned {} in component {} at t = {:.17g}",
+                                        ha_.mode(mode_).name, xdot[i], i, t);
+        return -1;
+      }
+    }
+    return 0;
+  }
+
+  int roots(double t, ConstVectorRef x, VectorRef g) override {
+    if (!evaluate_guards(t, x, g)) return -1;
+    const auto& layout = layouts_[mode_];
+    for (std::size_t i = 0; i < layout.size(); ++i)
+      if (masks_[i].active) g[static_cast<Eigen::Index>(i)] = 0.0;
+    for (Eigen::Index i = static_cast<Eigen::Index>(layout.size()); i < g.size(); ++i) g[i] = 1.0;  // unused slots
+    return 0;
+  }
+
+  int jacobian(double t, ConstVectorRef x, MatrixRef jac) override {
+    try {
+      ctx_.evaluate_input(t, u_);
+      ha_.mode(mode_).jacobian(t, x, u_, jac);
+    } catch (...) {
+      user_exception_ = std::current_exception();
+      return -1;
+    }
+    return jac.allFinite() ? 0 : (callback_failure_ = fmt::format("the Jacobian of mode '{}' is not finite at t = {:.17g}",
+                                                                 ha_.mode(mode_).name, t),
+                                  -1);
+  }
+
+ private:
+  // --- the run ---------------------------------------------------------------------------------
+
+  void integrate() {
+    while (!finished_) {
+      if (!crossings_.empty()) {  // enabled at the start of the flow: jump without stepping
+        jump();
+        continue;
+      }
+      if (time_ >= opt_.t_end) {
+        finish(Termination::reached_end_time, fmt::format("reached t_end = {}", opt_.t_end));
+        break;
+      }
+      if (steps_ >= opt_.max_steps) {
+        finish(Termination::solver_failure,
+               fmt::format("stopped after max_steps = {} CVODE steps at t = {:.17g} (options.max_steps)",
+                           opt_.max_steps, time_));
+        break;
+      }
+      const double t_before = time_;
+      double t_after = time_;
+      const auto outcome = integrator_->step(opt_.t_end, t_after);
+      ++steps_;
+      if (outcome == CvodeIntegrator::StepOutcome::failed) {
+        report_integrator_failure();
+        break;
+      }
+      scan_step(t_before, t_after, outcome == CvodeIntegrator::StepOutcome::root_found);
+      if (finished_) break;
+      const double t_reached = crossings_.empty() ? t_after : crossings_.front().time;
+      write_outputs(t_before, t_reached, !crossings_.empty());
+      if (!crossings_.empty()) continue;
+
+      time_ = t_after;
+      x_ = integrator_->state();
+      if (!x_.allFinite()) {
+        finish(Termination::non_finite_state, fmt::format("the state became {} at t = {:.17g} in mode '{}'",
+                                                          describe_non_finite(x_), time_, ha_.mode(mode_).name));
+        break;
+      }
+      if (opt_.record_every_step) arc_.add_sample(time_, jump_index_, mode_, x_);
+      check_invariant();
+    }
+  }
+
+  // Evaluates the active mode's guards, in layout order, into g (unmasked, real values).
+  bool evaluate_guards(double t, ConstVectorRef x, VectorRef g) {
+    const auto& layout = layouts_[mode_];
+    try {
+      int offset = 0;  // same order as the layout
+      for (TransitionId id : ha_.transitions_from(mode_)) {
+        const Transition& tr = ha_.transition(id);
+        tr.guard(t, x, g.segment(offset, tr.guard_dim));
+        offset += tr.guard_dim;
+      }
+    } catch (...) {
+      user_exception_ = std::current_exception();
+      return false;
+    }
+    for (std::size_t i = 0; i < layout.size(); ++i) {
+      if (!std::isfinite(g[static_cast<Eigen::Index>(i)])) {
+        callback_failure_ = fmt::format("guard '{}' returned {} in component {} at t = {:.17g}",
+                                        ha_.transition(layout[i].transition).name, g[static_cast<Eigen::Index>(i)],
+                                        layout[i].index_in_guard, t);
+        return false;
+      }
+    }
+    return true;
+  }
+
+  // Start of a flow (t0, or right after a jump): decide for every guard component on zero
+  // whether it masks or is pending, then restart CVODE.
+  void begin_flow() {
+    flow_start_time_ = time_;
+    x_flow_start_ = x_;
+    crossings_.clear();
+    const auto& layout = layouts_[mode_];
+    if (!evaluate_guards(time_, x_, g_before_)) {
+      fail_from_callback();
+      return;
+    }
+    for (std::size_t i = 0; i < layout.size(); ++i) {
+      const double g = g_before_[static_cast<Eigen::Index>(i)];
+      masks_[i] = Mask{};
+      int pending_sign = 0;
+      for (const auto& p : pending_)
+        if (p.transition == layout[i].transition && p.index_in_guard == layout[i].index_in_guard) pending_sign = p.post_sign;
+      if (pending_sign != 0 && sign_of(g) == pending_sign && std::abs(g) > opt_.guard_zero_band) {
+        crossings_.push_back({static_cast<int>(i), time_, pending_sign, false});  // crossed together with the last jump
+      } else if (std::abs(g) <= opt_.guard_zero_band) {
+        const int side = pending_sign != 0 ? pending_sign : root_direction(layout[i].direction);
+        masks_[i] = Mask{true, side};
+      }
+    }
+    pending_.clear();
+    if (!crossings_.empty()) {
+      collect_simultaneous();
+      return;
+    }
+    integrator_->restart(time_, x_, directions_[mode_].data(), static_cast<bool>(ha_.mode(mode_).jacobian), opt_.t_end);
+    if (!ha_.mode(mode_).jacobian) summary_.jacobian_used = false;
+  }
+
+  // Checks the guards at interior dense-output points and at the end of the step [ta, tb].
+  // On return crossings_ holds the earliest crossing(s), located in time, or is empty.
+  void scan_step(double ta, double tb, bool cvode_root) {
+    crossings_.clear();
+    const auto& layout = layouts_[mode_];
+    if (layout.empty()) return;
+    const int samples = opt_.interior_guard_checks + 1;
+    double s_before = ta;
+    for (int k = 1; k <= samples; ++k) {
+      const bool last = (k == samples);
+      const double s = last ? tb : ta + (tb - ta) * static_cast<double>(k) / samples;
+      if (last) {
+        x_event_ = integrator_->state();
+      } else if (!integrator_->interpolate(s, x_event_)) {
+        continue;
+      }
+      if (!evaluate_guards(s, x_event_, g_sample_)) {
+        fail_from_callback();
+        return;
+      }
+      const std::vector<int>* cvode_roots = (last && cvode_root) ? &integrator_->roots_found() : nullptr;
+      for (std::size_t i = 0; i < layout.size(); ++i) {
+        const auto idx = static_cast<Eigen::Index>(i);
+        const double g = g_sample_[idx];
+        Mask& mask = masks_[i];
+        if (mask.active) {
+          if (mask.firing_side != 0 && sign_of(g) == mask.firing_side && std::abs(g) > opt_.guard_zero_band) {
+            crossings_.push_back({static_cast<int>(i), flow_start_time_, mask.firing_side, false});
+          } else if (g != 0.0 && sign_of(g) != mask.firing_side) {
+            mask.active = false;  // moved away from its firing side: an ordinary guard from now on
+            g_before_[idx] = g;
+          }
+          continue;
+        }
+        if (crosses(layout[i].direction, g_before_[idx], g)) {
+          const bool by_cvode = cvode_roots && (*cvode_roots)[i] != 0;
+          const double t_cross = by_cvode ? tb : locate(i, s_before, s, g_before_[idx]);
+          if (finished_) return;
+          crossings_.push_back({static_cast<int>(i), t_cross, -sign_of(g_before_[idx]), by_cvode});
+        }
+      }
+      if (!crossings_.empty()) {
+        collect_simultaneous();
+        for (const auto& c : crossings_)
+          if (!c.seen_by_cvode) ++summary_.interior_crossings;
+        return;
+      }
+      for (std::size_t i = 0; i < layout.size(); ++i)
+        if (!masks_[i].active) g_before_[static_cast<Eigen::Index>(i)] = g_sample_[static_cast<Eigen::Index>(i)];
+      s_before = s;
+    }
+  }
+
+  double time_tolerance(double t) {
+    if (opt_.event_time_tolerance > 0.0) return opt_.event_time_tolerance;
+    return 100.0 * std::numeric_limits<double>::epsilon() * (std::abs(t) + std::abs(integrator_->last_step_size()));
+  }
+
+  // Locates the crossing of component i in (a, b] on the dense output (Illinois variant of
+  // regula falsi); returns a time at which the guard is already on its post-crossing side.
+  double locate(std::size_t i, double a, double b, double g_a) {
+    const auto idx = static_cast<Eigen::Index>(i);
+    const CrossingDirection direction = layouts_[mode_][i].direction;
+    double g_b = g_sample_[idx];
+    const double tol = time_tolerance(b);
+    int kept_side = 0;
+    for (int iteration = 0; iteration < 200 && b - a > tol; ++iteration) {
+      double m = b - g_b * (b - a) / (g_b - g_a);
+      if (!(m > a && m < b) || !std::isfinite(m)) m = 0.5 * (a + b);
+      // Keep away from the ends so the bracket shrinks even when the guard is flat.
+      m = std::clamp(m, a + 0.5 * tol, b - 0.5 * tol);
+      if (!integrator_->interpolate(m, x_event_) || !evaluate_guards(m, x_event_, g_work_)) {
+        fail_from_callback();
+        return b;
+      }
+      const double g_m = g_work_[idx];
+      if (crosses(direction, g_a, g_m)) {
+        b = m;
+        g_b = g_m;
+        if (kept_side == -1) g_a *= 0.5;  // Illinois: halve the stale end to avoid one-sided convergence
+        kept_side = -1;
+      } else {
+        a = m;
+        g_a = g_m;
+        if (kept_side == 1) g_b *= 0.5;
+        kept_side = 1;
+      }
+    }
+    return b;
+  }
+
+  // Keeps only the earliest crossing and those within the time tolerance of it.
+  void collect_simultaneous() {
+    double earliest = crossings_.front().time;
+    for (const auto& c : crossings_) earliest = std::min(earliest, c.time);
+    const double tol = 2.0 * time_tolerance(earliest);
+    simultaneous_.clear();
+    for (const auto& c : crossings_)
+      if (c.time <= earliest + tol) simultaneous_.push_back(c);
+    crossings_.assign(simultaneous_.begin(), simultaneous_.end());
+    for (auto& c : crossings_) c.time = std::max(earliest, flow_start_time_);
+  }
+
+  // Fires the highest-priority transition among crossings_ (layout order is priority order).
+  void jump() {
+    const auto& layout = layouts_[mode_];
+    const Crossing* winner = &crossings_.front();
+    for (const auto& c : crossings_)
+      if (c.component < winner->component) winner = &c;
+    const GuardComponent& fired = layout[static_cast<std::size_t>(winner->component)];
+    const Transition& tr = ha_.transition(fired.transition);
+    const double t_event = winner->time;
+
+    if (t_event == flow_start_time_) {
+      x_event_ = x_flow_start_;
+    } else if (!integrator_->interpolate(t_event, x_event_)) {
+      x_event_ = integrator_->state();
+    }
+    pending_.clear();
+    for (const auto& c : crossings_) {
+      const GuardComponent& gc = layout[static_cast<std::size_t>(c.component)];
+      if (gc.transition != fired.transition) pending_.push_back({gc.transition, gc.index_in_guard, c.post_sign});
+    }
+    crossings_.clear();
+
+    try {
+      if (tr.reset) {
+        tr.reset(t_event, x_event_, x_plus_);
+      } else {
+        x_plus_ = x_event_;
+      }
+    } catch (...) {
+      user_exception_ = std::current_exception();
+      finish(Termination::solver_failure, fmt::format("the reset of transition '{}' threw at t = {:.17g}", tr.name, t_event));
+      return;
+    }
+    const ModeId target = ha_.transition_target(fired.transition);
+    arc_.add_sample(t_event, jump_index_, mode_, x_event_);
+    arc_.add_event(t_event, jump_index_, mode_, target, arc_.add_label(tr.name), x_event_, x_plus_);
+    ++summary_.jumps;
+    ++jump_index_;
+    const ModeId source = mode_;
+    mode_ = target;
+    time_ = t_event;
+    x_ = x_plus_;
+    arc_.add_sample(time_, jump_index_, mode_, x_);
+
+    if (!x_.allFinite()) {
+      finish(Termination::non_finite_state,
+             fmt::format("the reset of transition '{}' ({} -> {}) returned {} at t = {:.17g}", tr.name,
+                         ha_.mode(source).name, ha_.mode(target).name, describe_non_finite(x_), t_event));
+      return;
+    }
+    if (detect_zeno()) return;
+    if (summary_.jumps >= opt_.max_jumps) {
+      finish(Termination::jump_limit,
+             fmt::format("reached max_jumps = {} at t = {:.17g} (last transition '{}')", opt_.max_jumps, time_, tr.name));
+      return;
+    }
+    if (time_ >= opt_.t_end) {
+      finish(Termination::reached_end_time, fmt::format("reached t_end = {} with a jump at t_end", opt_.t_end));
+      return;
+    }
+    begin_flow();
+  }
+
+  // Stops when zeno_events jumps fall within zeno_window, naming the time, cycle and guards.
+  bool detect_zeno() {
+    const std::size_t capacity = zeno_times_.size();
+    zeno_times_[zeno_count_ % capacity] = time_;
+    ++zeno_count_;
+    if (zeno_count_ < capacity) return false;
+    const double oldest = zeno_times_[zeno_count_ % capacity];
+    if (time_ - oldest > opt_.zeno_window) return false;
+    ++summary_.zeno_stops;
+    finish(Termination::zeno, fmt::format("Zeno behaviour: {} jumps within {:.3g} time units (zeno_window = {:.3g}), "
+                                          "ending at t = {:.17g}; cycle {}",
+                                          capacity, time_ - oldest, opt_.zeno_window, time_, describe_cycle(capacity)));
+    return true;
+  }
+
+  // The shortest repeating pattern of the last jumps, as "a -[guard]-> b -[guard]-> a".
+  std::string describe_cycle(std::size_t window) const {
+    const auto& events = arc_.events();
+    const std::size_t count = std::min(window, events.size());
+    if (count == 0) return "(none)";
+    const std::size_t first = events.size() - count;
+    auto same = [&](std::size_t a, std::size_t b) {
+      return events[a].from == events[b].from && events[a].to == events[b].to && events[a].label == events[b].label;
+    };
+    std::size_t period = count;
+    for (std::size_t p = 1; p <= count / 2; ++p) {
+      bool repeats = true;
+      for (std::size_t k = first + p; k < events.size() && repeats; ++k) repeats = same(k, k - p);
+      if (repeats) {
+        period = p;
+        break;
+      }
+    }
+    std::string text = arc_.mode_names()[events[events.size() - period].from];
+    for (std::size_t k = events.size() - period; k < events.size(); ++k)
+      text += fmt::format(" -[{}]-> {}", arc_.labels()[events[k].label], arc_.mode_names()[events[k].to]);
+    return text;
+  }
+
+  void check_invariant() {
+    const Mode& mode = ha_.mode(mode_);
+    if (!mode.invariant) return;
+    auto c = invariant_.head(mode.invariant_dim);
+    try {
+      mode.invariant(time_, x_, c);
+    } catch (...) {
+      user_exception_ = std::current_exception();
+      finish(Termination::solver_failure, fmt::format("the invariant of mode '{}' threw at t = {:.17g}", mode.name, time_));
+      return;
+    }
+    for (int k = 0; k < mode.invariant_dim; ++k) {
+      if (!(c[k] >= -opt_.invariant_tolerance)) {
+        finish(Termination::left_invariant,
+               fmt::format("the state left the invariant of mode '{}' (component {} = {:.6g} < 0) at t = {:.17g} "
+                           "without a transition firing",
+                           mode.name, k, c[k], time_));
+        return;
+      }
+    }
+  }
+
+  void prepare_output_times() {
+    outputs_.clear();
+    const double t0 = ctx_.time();
+    if (opt_.output_interval > 0.0) {
+      const double count = std::floor((opt_.t_end - t0) / opt_.output_interval);
+      if (count > 5e7)
+        throw ArgumentError(fmt::format("simulate_event_driven: output_interval = {} gives {:.3g} samples; at most 5e7",
+                                        opt_.output_interval, count));
+      for (long k = 1; k <= static_cast<long>(count); ++k) outputs_.push_back(t0 + static_cast<double>(k) * opt_.output_interval);
+    }
+    for (double t : opt_.output_times)
+      if (t > t0 && t <= opt_.t_end) outputs_.push_back(t);
+    std::sort(outputs_.begin(), outputs_.end());
+    outputs_.erase(std::unique(outputs_.begin(), outputs_.end()), outputs_.end());
+    next_output_ = 0;
+    arc_.reserve(arc_.size() + outputs_.size() + 64, arc_.events().size() + 64);
+  }
+
+  // Output samples in (ta, tb] from the dense output; at a jump time the jump's own samples
+  // stand for the output, so `exclusive_end` skips tb itself.
+  void write_outputs(double ta, double tb, bool exclusive_end) {
+    while (next_output_ < outputs_.size()) {
+      const double t = outputs_[next_output_];
+      if (t <= ta) {
+        ++next_output_;
+        continue;
+      }
+      if (t > tb || (exclusive_end && t == tb)) break;
+      if (t == tb && !exclusive_end) {
+        x_plus_ = integrator_->state();
+      } else if (!integrator_->interpolate(t, x_plus_)) {
+        x_plus_ = integrator_->state();
+      }
+      arc_.add_sample(t, jump_index_, mode_, x_plus_);
+      ++next_output_;
+    }
+  }
+
+  int max_invariant_dim() const {
+    int dim = 0;
+    for (ModeId q = 0; q < ha_.mode_count(); ++q) dim = std::max(dim, ha_.mode(q).invariant_dim);
+    return dim;
+  }
+
+  static std::string describe_non_finite(const Vector& x) {
+    for (Eigen::Index i = 0; i < x.size(); ++i)
+      if (!std::isfinite(x[i])) return fmt::format("{} in component {}", x[i], i);
+    return "finite";
+  }
+
+  void report_integrator_failure() {
+    if (!callback_failure_.empty()) {
+      fail_from_callback();
+    } else {
+      finish(Termination::solver_failure, integrator_->failure());
+    }
+  }
+
+  void fail_from_callback() {
+    if (user_exception_) {
+      finish(Termination::solver_failure, "a model function threw an exception");
+    } else {
+      finish(Termination::non_finite_state, callback_failure_.empty() ? "a model function failed" : callback_failure_);
+    }
+  }
+
+  void finish(Termination termination, std::string message) {
+    if (finished_) return;
+    finished_ = true;
+    summary_.termination = termination;
+    summary_.message = std::move(message);
+  }
+
+  void store_context() {
+    ctx_.set_time(time_);
+    ctx_.set_mode(mode_);
+    ctx_.set_jump_index(jump_index_);
+    if (x_.allFinite()) ctx_.set_state(x_);
+  }
+
+  const HybridAutomaton& ha_;
+  Context& ctx_;
+  const EventDrivenOptions& opt_;
+  HybridArc& arc_;
+  EventDrivenSummary& summary_;
+  const int n_;
+  const int root_count_;
+
+  std::vector<std::vector<GuardComponent>> layouts_;
+  std::vector<std::vector<int>> directions_;
+  std::unique_ptr<CvodeIntegrator> integrator_;
+
+  ModeId mode_ = 0;
+  double time_ = 0.0;
+  int jump_index_ = 0;
+  long steps_ = 0;
+  bool finished_ = false;
+  double flow_start_time_ = 0.0;
+
+  Vector u_, x_, x_event_, x_plus_, x_flow_start_;
+  Vector g_before_, g_sample_, g_work_, invariant_;
+  std::vector<Mask> masks_;
+  std::vector<Crossing> crossings_, simultaneous_;
+  std::vector<PendingCrossing> pending_;
+  std::vector<double> zeno_times_;
+  std::size_t zeno_count_ = 0;
+  std::vector<double> outputs_;
+  std::size_t next_output_ = 0;
+
+  std::string callback_failure_;
+  std::exception_ptr user_exception_;
+};
+
+}  // namespace
+
+EventDrivenSummary simulate_event_driven(const HybridAutomaton& automaton, Context& ctx,
+                                         const EventDrivenOptions& options, HybridArc& arc) {
+  if (const std::string problems = options.validate(); !problems.empty())
+    throw ArgumentError("simulate_event_driven: invalid options:\n" + problems);
+  if (ctx.automaton_id() != automaton.id())
+    throw ArgumentError("simulate_event_driven: the context was made by another automaton; use automaton.make_context()");
+  if (options.t_end < ctx.time())
+    throw ArgumentError(fmt::format("simulate_event_driven: t_end = {} is before the context's time {}", options.t_end,
+                                    ctx.time()));
+  if (arc.state_dim() != automaton.state_dim() || arc.mode_names() != automaton.mode_names()) {
+    if (!arc.empty() || !arc.events().empty())
+      throw ArgumentError("simulate_event_driven: the arc already holds samples of another system; pass an empty arc");
+    arc = HybridArc(automaton.mode_names(), automaton.state_dim());
+  }
+  EventDrivenSummary summary;
+  summary.termination = Termination::not_run;
+  summary.message.clear();
+  summary.jacobian_used = true;
+  EventDrivenRun run(automaton, ctx, options, arc, summary);
+  run.run();
+  return summary;
+}
+
+}  // namespace hysim
