@@ -50,7 +50,7 @@ using OutputFunction = std::function<void(double t, ConstVectorRef x, ConstVecto
 /// One discrete mode: its flow, and optionally the flow's Jacobian df/dx and an invariant.
 struct Mode {
   std::string name;
-  FlowFunction flow;
+  FlowFunction flow = {};
   FlowJacobian jacobian = {};      ///< empty: solvers use difference quotients
   InvariantFunction invariant = {};  ///< empty: the whole state space
   int invariant_dim = 0;           ///< number of components of the invariant function
@@ -62,7 +62,7 @@ struct Transition {
   std::string name;  ///< also the guard's name in event logs
   std::string from;
   std::string to;
-  GuardFunction guard;
+  GuardFunction guard = {};
   int guard_dim = 1;
   CrossingDirection direction = CrossingDirection::either;
   ResetMap reset = {};  ///< empty: identity

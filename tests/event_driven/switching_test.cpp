@@ -1,0 +1,157 @@
+// Switching without resets (thermostat), simultaneous guards (box corner), crossings hidden
+// inside one CVODE step, invariants, outputs at requested times.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "hysim/models/box_billiard.hpp"
+#include "hysim/models/thermostat.hpp"
+#include "hysim/solvers/event_driven.hpp"
+
+using namespace hysim;
+
+TEST_CASE("thermostat: the hysteresis orbit has the analytic period") {
+  const models::ThermostatParameters params{};
+  const auto thermostat = models::thermostat(params);
+  auto ctx = thermostat.make_context("heating", Vector::Constant(1, params.switch_on));
+  EventDrivenOptions opt;
+  opt.t_end = 20.0;
+  opt.rtol = 1e-10;
+  opt.atol = 1e-12;
+  HybridArc arc;
+  const auto summary = simulate_event_driven(thermostat, ctx, opt, arc);
+  REQUIRE(summary.ok());
+  const auto& events = arc.events();
+  REQUIRE(events.size() >= 6);
+  const double period = models::thermostat_period(params);
+  for (std::size_t k = 2; k < events.size(); ++k) CHECK(events[k].time - events[k - 2].time == Approx(period).epsilon(1e-8));
+  for (std::size_t k = 0; k < events.size(); ++k) {
+    const bool off = arc.event_label(k) == "too_warm";
+    CHECK(arc.state_before(k)[0] == Approx(off ? params.switch_off : params.switch_on).epsilon(1e-9));
+    CHECK(arc.mode_names()[events[k].to] == (off ? "cooling" : "heating"));
+  }
+}
+
+TEST_CASE("box billiard: two guards crossing at the same instant give two jumps, by priority") {
+  const auto box = models::box_billiard({});
+  auto ctx = box.make_context("free", (Vector(4) << 0.5, 0.5, 1.0, 1.0).finished());
+  EventDrivenOptions opt;
+  opt.t_end = 2.0;
+  opt.rtol = 1e-10;
+  opt.atol = 1e-12;
+  HybridArc arc;
+  const auto summary = simulate_event_driven(box, ctx, opt, arc);
+  REQUIRE(summary.ok());
+  // Corner (1,1) at t = 0.5 and corner (0,0) at t = 1.5: each gives the higher-priority wall first.
+  REQUIRE(arc.events().size() == 4);
+  CHECK(arc.event_label(0) == "right");
+  CHECK(arc.event_label(1) == "top");
+  CHECK(arc.event_label(2) == "left");
+  CHECK(arc.event_label(3) == "bottom");
+  CHECK(arc.events()[0].time == Approx(0.5).epsilon(1e-12));
+  CHECK(arc.events()[1].time == arc.events()[0].time);
+  CHECK(arc.events()[2].time == Approx(1.5).epsilon(1e-12));
+  CHECK(arc.events()[3].time == arc.events()[2].time);
+  CHECK(arc.events()[1].jump_index == arc.events()[0].jump_index + 1);
+  // Back at the start with the initial velocity after one period.
+  CHECK(ctx.state()[0] == Approx(0.5).epsilon(1e-9));
+  CHECK(ctx.state()[1] == Approx(0.5).epsilon(1e-9));
+  CHECK(ctx.state()[2] == 1.0);
+  CHECK(ctx.state()[3] == 1.0);
+}
+
+namespace {
+
+// xdot = 1 with guard g = (x - 1)(x - 1.05): it dips below zero for 50 ms only, far less
+// than the steps CVODE takes on such a smooth flow, so both crossings fall inside one step.
+HybridAutomaton narrow_dip() {
+  HybridAutomaton::Builder b(1);
+  b.add_mode({.name = "a", .flow = [](double, ConstVectorRef, ConstVectorRef, VectorRef dx) { dx[0] = 1.0; }});
+  b.add_mode({.name = "b", .flow = [](double, ConstVectorRef, ConstVectorRef, VectorRef dx) { dx[0] = 1.0; }});
+  b.add_transition({.name = "dip", .from = "a", .to = "b",
+                    .guard = [](double, ConstVectorRef x, VectorRef g) { g[0] = (x[0] - 1.0) * (x[0] - 1.05); },
+                    .direction = CrossingDirection::falling});
+  return b.build();
+}
+
+}  // namespace
+
+TEST_CASE("two crossings inside one CVODE step are found by the dense-output check") {
+  const auto ha = narrow_dip();
+  EventDrivenOptions opt;
+  opt.t_end = 3.0;
+  opt.interior_guard_checks = 200;
+  {
+    auto ctx = ha.make_context("a", Vector::Zero(1));
+    HybridArc arc;
+    const auto summary = simulate_event_driven(ha, ctx, opt, arc);
+    REQUIRE(summary.ok());
+    REQUIRE(arc.events().size() == 1);
+    CHECK(arc.events()[0].time == Approx(1.0).epsilon(1e-8));
+    CHECK(summary.interior_crossings == 1);
+  }
+  {
+    // Without the check the pair cancels and the transition is missed: the reason it exists.
+    opt.interior_guard_checks = 0;
+    auto ctx = ha.make_context("a", Vector::Zero(1));
+    HybridArc arc;
+    const auto summary = simulate_event_driven(ha, ctx, opt, arc);
+    REQUIRE(summary.ok());
+    CHECK(arc.events().empty());
+  }
+}
+
+TEST_CASE("leaving the invariant without a transition stops the run and says where") {
+  HybridAutomaton::Builder b(1);
+  b.add_mode({.name = "bounded",
+              .flow = [](double, ConstVectorRef, ConstVectorRef, VectorRef dx) { dx[0] = 1.0; },
+              .invariant = [](double, ConstVectorRef x, VectorRef c) { c[0] = 1.0 - x[0]; },
+              .invariant_dim = 1});
+  const auto ha = b.build();
+  auto ctx = ha.make_context("bounded", Vector::Zero(1));
+  EventDrivenOptions opt;
+  opt.t_end = 5.0;
+  HybridArc arc;
+  const auto summary = simulate_event_driven(ha, ctx, opt, arc);
+  CHECK(summary.termination == Termination::left_invariant);
+  CHECK_THAT(summary.message, Catch::Contains("invariant of mode 'bounded'"));
+  CHECK(summary.t_final > 1.0);
+  CHECK(summary.t_final < 5.0);
+}
+
+TEST_CASE("outputs at requested times come from the dense output") {
+  const auto thermostat = models::thermostat({});
+  auto ctx = thermostat.make_context("heating", Vector::Constant(1, 18.0));
+  EventDrivenOptions opt;
+  opt.t_end = 0.5;
+  opt.rtol = 1e-10;
+  opt.atol = 1e-12;
+  opt.output_interval = 0.1;
+  HybridArc arc;
+  REQUIRE(simulate_event_driven(thermostat, ctx, opt, arc).ok());
+  REQUIRE(arc.size() == 6);  // t = 0, 0.1, ..., 0.5
+  for (std::size_t i = 0; i < arc.size(); ++i) {
+    const double t = arc.time(i);
+    CHECK(t == Approx(0.1 * static_cast<double>(i)).margin(1e-12));
+    CHECK(arc.state(i)[0] == Approx(30.0 - 12.0 * std::exp(-0.5 * t)).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("Adams and BDF agree on the thermostat switching times") {
+  const auto thermostat = models::thermostat({});
+  std::vector<double> times[2];
+  for (int m = 0; m < 2; ++m) {
+    auto ctx = thermostat.make_context("heating", Vector::Constant(1, 18.0));
+    EventDrivenOptions opt;
+    opt.t_end = 10.0;
+    opt.rtol = 1e-10;
+    opt.atol = 1e-12;
+    opt.method = m == 0 ? MultistepMethod::bdf : MultistepMethod::adams;
+    HybridArc arc;
+    const auto s = simulate_event_driven(thermostat, ctx, opt, arc);
+    REQUIRE(s.ok());
+    CHECK(s.method_used == opt.method);
+    for (const auto& e : arc.events()) times[m].push_back(e.time);
+  }
+  REQUIRE(times[0].size() == times[1].size());
+  for (std::size_t k = 0; k < times[0].size(); ++k) CHECK(times[0][k] == Approx(times[1][k]).epsilon(1e-7));
+}
