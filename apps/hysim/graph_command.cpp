@@ -1,0 +1,28 @@
+// hysim graph <model>: the mode graph in Graphviz DOT (pipe into `dot -Tpng`).
+#include <fmt/format.h>
+
+#include "command_registry.hpp"
+#include "model_registry.hpp"
+
+namespace hysim::cli {
+namespace {
+
+void add_graph_command(CLI::App& root) {
+  auto* cmd = root.add_subcommand("graph", "Print a model's mode graph in Graphviz DOT");
+  static std::string model;
+  cmd->add_option("model", model, "Model name (see `hysim list`)")->required();
+  cmd->callback([] {
+    const HybridModelEntry* entry = find_hybrid_model(model);
+    if (!entry) {
+      fmt::print(stderr, "hysim graph: unknown model '{}' (models: {})\n", model, hybrid_model_names());
+      exit_code() = exit_bad_input;
+      return;
+    }
+    fmt::print("{}", entry->build().to_dot(entry->name));
+  });
+}
+
+const CommandRegistration graph_registration{40, &add_graph_command};
+
+}  // namespace
+}  // namespace hysim::cli

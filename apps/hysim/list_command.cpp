@@ -1,0 +1,25 @@
+// hysim list: the models the other subcommands accept.
+#include <fmt/format.h>
+
+#include "command_registry.hpp"
+#include "model_registry.hpp"
+
+namespace hysim::cli {
+namespace {
+
+void add_list_command(CLI::App& root) {
+  auto* cmd = root.add_subcommand("list", "List the available models");
+  cmd->callback([] {
+    fmt::print("Hybrid automata (hysim simulate <model> --solver event):\n");
+    for (const auto& m : hybrid_models()) {
+      const auto ha = m.build();
+      fmt::print("  {:<16} {} [{} modes, {} transitions, n = {}]\n", m.name, m.description, ha.mode_count(),
+                 ha.transition_count(), ha.state_dim());
+    }
+  });
+}
+
+const CommandRegistration list_registration{10, &add_list_command};
+
+}  // namespace
+}  // namespace hysim::cli
