@@ -26,6 +26,7 @@ find_package(SUNDIALS 6.4 REQUIRED)
 if(HYSIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(HYSIM_SANITIZED)
 endif()
 
 # Dependencies point into core: core <- solvers <- (models, observers) <- apps.

@@ -1,1 +1,15 @@
-# benchmarks
+# Benchmark executables (Google Benchmark). Build Release and run e.g.
+#   build/release/benchmarks/event_driven_benchmark --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
+find_package(benchmark REQUIRED)
+file(GLOB HYSIM_BENCHMARK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cpp)
+set(HYSIM_BENCHMARK_LIBS hysim::core)
+foreach(lib models event_driven time_stepping sdp observers)
+  if(TARGET hysim::${lib})
+    list(APPEND HYSIM_BENCHMARK_LIBS hysim::${lib})
+  endif()
+endforeach()
+foreach(src IN LISTS HYSIM_BENCHMARK_SOURCES)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark ${HYSIM_BENCHMARK_LIBS} hysim_warnings)
+endforeach()

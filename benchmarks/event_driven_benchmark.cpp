@@ -1,0 +1,61 @@
+// Event-driven hot path: runs of 1000 events. Report medians over repetitions:
+//   event_driven_benchmark --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include "hysim/models/bouncing_ball.hpp"
+#include "hysim/models/thermostat.hpp"
+#include "hysim/solvers/event_driven.hpp"
+
+using namespace hysim;
+
+namespace {
+
+// Thermostat: 1000 switchings = 500 periods of 4 ln 1.5 s.
+void thermostat_1000_events(benchmark::State& state) {
+  const models::ThermostatParameters params{};
+  const auto thermostat = models::thermostat(params);
+  EventDrivenOptions opt;
+  opt.t_end = 500.0 * models::thermostat_period(params) - 0.1;
+  opt.rtol = 1e-10;
+  opt.atol = 1e-12;
+  HybridArc arc(thermostat.mode_names(), 1);
+  arc.reserve(4096, 2048);
+  long events = 0;
+  for (auto _ : state) {
+    arc.clear();
+    auto ctx = thermostat.make_context("heating", Vector::Constant(1, params.switch_on));
+    const auto summary = simulate_event_driven(thermostat, ctx, opt, arc);
+    events = summary.jumps;
+    benchmark::DoNotOptimize(summary.t_final);
+  }
+  state.counters["events"] = static_cast<double>(events);
+  state.counters["per_event_us"] =
+      benchmark::Counter(static_cast<double>(events), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(thermostat_1000_events)->Unit(benchmark::kMillisecond);
+
+// Elastic bouncing ball (e = 1): 1000 impacts, each a reset onto the guard.
+void elastic_ball_1000_impacts(benchmark::State& state) {
+  const models::BouncingBallParameters params{.restitution = 1.0};
+  const auto ball = models::bouncing_ball(params);
+  EventDrivenOptions opt;
+  opt.t_end = models::bouncing_ball_impact_time(params, 1.0, 1000) + 0.1;
+  opt.rtol = 1e-10;
+  opt.atol = 1e-12;
+  HybridArc arc(ball.mode_names(), 2);
+  arc.reserve(4096, 2048);
+  long events = 0;
+  for (auto _ : state) {
+    arc.clear();
+    auto ctx = ball.make_context("flight", (Vector(2) << 1.0, 0.0).finished());
+    const auto summary = simulate_event_driven(ball, ctx, opt, arc);
+    events = summary.jumps;
+    benchmark::DoNotOptimize(summary.t_final);
+  }
+  state.counters["events"] = static_cast<double>(events);
+}
+BENCHMARK(elastic_ball_1000_impacts)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# The main job: installs what is missing, builds Release, and runs the reproduction
+# (scripts/reproduce.sh), which writes its results and plots to out/.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+bash "$here/scripts/bootstrap.sh"
+bash "$here/scripts/build.sh" "$here/build/release" Release
+bash "$here/scripts/reproduce.sh" "$here/build/release/apps/hysim" "$here/out"

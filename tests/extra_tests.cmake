@@ -1,0 +1,17 @@
+# Tests that are not Catch2 executables.
+
+# find_package(hysim) from another project: install into a scratch prefix, build the consumer.
+add_test(NAME package_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DHYSIM_BINARY_DIR=${PROJECT_BINARY_DIR}
+    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package_consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_consumer
+    -DBUILD_TYPE=$<CONFIG>
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/package_consumer/run.cmake)
+set_tests_properties(package_consumer PROPERTIES TIMEOUT 600)
+
+# The command line: JSON shape and exit codes.
+add_test(NAME cli_simulate_json
+  COMMAND ${CMAKE_COMMAND} -DHYSIM=$<TARGET_FILE:hysim> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_json.cmake)
+add_test(NAME cli_unknown_model COMMAND $<TARGET_FILE:hysim> simulate no-such-model)
+set_tests_properties(cli_unknown_model PROPERTIES WILL_FAIL TRUE)
