@@ -8,6 +8,7 @@ add_library(hysim_core
   src/lure_system.cpp
   src/piecewise_linear_system.cpp
   src/termination.cpp
+  src/coupling.cpp
 )
 # Further parts of core (set-valued maps, ...) list their sources in their own file.
 foreach(part set_valued lmi)

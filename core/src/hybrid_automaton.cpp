@@ -54,7 +54,6 @@ HybridAutomaton::Builder& HybridAutomaton::Builder::add_transition(Transition tr
 
 HybridAutomaton::Builder& HybridAutomaton::Builder::set_output(int output_dim, OutputFunction output) {
   if (output_dim < 1) throw ModelError(fmt::format("HybridAutomaton: output_dim must be >= 1, got {}", output_dim));
-  if (!output) throw ModelError("HybridAutomaton: set_output() needs an output function");
   output_dim_ = output_dim;
   common_output_ = std::move(output);
   return *this;
@@ -90,6 +89,9 @@ HybridAutomaton HybridAutomaton::Builder::build() const {
           "HybridAutomaton: mode '{}' has an output function but the automaton has no output dimension; call "
           "set_output() first",
           m.name));
+    if (output_dim_ > 0 && !m.output && !common_output_)
+      throw ModelError(fmt::format(
+          "HybridAutomaton: mode '{}' has no output and the automaton has no common output function", m.name));
   }
 
   auto find_mode = [&](const std::string& name, const Transition& t, const char* role) -> ModeId {

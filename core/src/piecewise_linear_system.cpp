@@ -32,3 +32,31 @@ void BimodalPwlSystem::validate() const {
 }
 
 }  // namespace hysim
+
+namespace hysim {
+
+HybridAutomaton to_hybrid_automaton(const BimodalPwlSystem& s) {
+  s.validate();
+  const Matrix A1 = s.A1, A2 = s.A2, B = s.B, C = s.C;
+  const Vector H = s.H;
+  const bool has_input = B.cols() > 0;
+  HybridAutomaton::Builder b(s.state_dim(), s.input_dim());
+  b.set_output(s.output_dim(), [C](double, ConstVectorRef x, ConstVectorRef, VectorRef y) { y.noalias() = C * x; });
+  auto linear_flow = [B, has_input](const Matrix& A) {
+    return [A, B, has_input](double, ConstVectorRef x, ConstVectorRef u, VectorRef dx) {
+      dx.noalias() = A * x;
+      if (has_input) dx.noalias() += B * u;
+    };
+  };
+  auto jacobian = [](const Matrix& A) { return [A](double, ConstVectorRef, ConstVectorRef, MatrixRef J) { J = A; }; };
+  b.add_mode({.name = "mode1", .flow = linear_flow(A1), .jacobian = jacobian(A1)});
+  b.add_mode({.name = "mode2", .flow = linear_flow(A2), .jacobian = jacobian(A2)});
+  auto plane = [H](double, ConstVectorRef x, VectorRef g) { g[0] = H.dot(x); };
+  b.add_transition({.name = "enter_mode2", .from = "mode1", .to = "mode2", .guard = plane,
+                    .direction = CrossingDirection::rising});
+  b.add_transition({.name = "enter_mode1", .from = "mode2", .to = "mode1", .guard = plane,
+                    .direction = CrossingDirection::falling});
+  return b.build();
+}
+
+}  // namespace hysim

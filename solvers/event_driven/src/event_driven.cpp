@@ -40,7 +40,9 @@ struct Crossing {
   bool seen_by_cvode = false;
 };
 
-// A crossing found simultaneous with the one that fired, not yet consumed by a jump.
+// A crossing found simultaneous with the one that fired, not yet consumed by a jump. It is matched
+// in the target mode by transition name: the same guard leaving different modes is one guard (as
+// in a product of coupled automata, where a component's transition is lifted to many modes).
 struct PendingCrossing {
   TransitionId transition;
   int index_in_guard;
@@ -266,7 +268,9 @@ class EventDrivenRun final : public detail::CvodeProblem {
       masks_[i] = Mask{};
       int pending_sign = 0;
       for (const auto& p : pending_)
-        if (p.transition == layout[i].transition && p.index_in_guard == layout[i].index_in_guard) pending_sign = p.post_sign;
+        if (p.index_in_guard == layout[i].index_in_guard &&
+            ha_.transition(p.transition).name == ha_.transition(layout[i].transition).name)
+          pending_sign = p.post_sign;
       if (pending_sign != 0 && sign_of(g) == pending_sign && std::abs(g) > opt_.guard_zero_band) {
         crossings_.push_back({static_cast<int>(i), time_, pending_sign, false});  // crossed together with the last jump
       } else if (std::abs(g) <= opt_.guard_zero_band) {

@@ -135,12 +135,14 @@ class HybridAutomaton::Builder {
   Builder& add_mode(Mode mode);
   Builder& add_transition(Transition transition);
   /// An output y = h(t, x, u) in R^output_dim shared by all modes (a mode's own output overrides it).
-  Builder& set_output(int output_dim, OutputFunction output);
+  /// Without a function every mode must define its own output.
+  Builder& set_output(int output_dim, OutputFunction output = {});
 
   /// Checks the model and returns the automaton. Throws ModelError naming the culprit for: no
   /// modes, duplicate names, a mode without a flow, a transition with an unknown source or target
   /// mode, without a guard, or with guard_dim < 1, a negative invariant_dim, an invariant_dim
-  /// without an invariant function, or per-mode outputs without an output dimension.
+  /// without an invariant function, per-mode outputs without an output dimension, or an output
+  /// dimension with a mode that has no output (neither its own nor a common one).
   HybridAutomaton build() const;
 
  private:

@@ -29,3 +29,14 @@ struct BimodalPwlSystem {
 };
 
 }  // namespace hysim
+
+#include "hysim/core/hybrid_automaton.hpp"
+
+namespace hysim {
+
+/// The system as a hybrid automaton: modes "mode1" (H^T x <= 0, A1) and "mode2" (H^T x > 0, A2),
+/// transitions "enter_mode2" (H^T x rising through 0) and "enter_mode1" (falling), no resets,
+/// input u (B's columns), output y = C x. Validates the system first.
+HybridAutomaton to_hybrid_automaton(const BimodalPwlSystem& system);
+
+}  // namespace hysim

@@ -10,27 +10,38 @@
 // One run, as pseudocode (x- / x+ are the state just before / after a jump):
 //
 //   validate(options); check ctx belongs to the automaton
-//   start_of_flow:                                   // at t0 and after every jump
-//     for each guard component g_i of the active mode with |g_i| <= guard_zero_band:
-//       s = sign of dg_i/dt along the flow (finite difference)
-//       if s crosses in the transition's direction: the transition is enabled now -> jump
-//       else: g_i is masked (CVODE sees exactly 0 and ignores it until it moves away from zero)
+//   start_of_flow (at t0 and after every jump, time t_s):
+//     for each guard component g_i of the active mode:
+//       pending (crossed together with the jump just taken, same transition name):
+//         on its post-crossing side beyond guard_zero_band -> fires now, at t_s
+//       |g_i| <= guard_zero_band ("on the guard"): masked. CVODE sees exactly 0 (inactive); at
+//         the dense-output samples of the following steps hysim watches the real value:
+//           it reaches the firing side beyond the band -> the transition fires at t_s
+//             (falling: g < 0, rising: g > 0; `either` has no firing side and never fires here)
+//           it moves to the other side -> unmasked, an ordinary guard from then on
+//     CVodeReInit(t_s, x), root directions of the mode, its Jacobian (or difference quotients)
 //   loop:
-//     take one CVODE step [t_prev, t_k], or stop at a root t_r located by CVODE
-//     check every guard at `interior_guard_checks` dense-output points inside the step
-//       (CVODE sees sign changes only between step ends: two crossings in one step cancel)
-//     the earliest crossing in the transition's direction wins; it is located on the dense
-//       output to `event_time_tolerance`
-//     output samples at requested times in (t_prev, t_event or t_k] from the dense output
+//     take one CVODE step [t_a, t_b] (CV_ONE_STEP), or stop at a root t_r located by CVODE
+//     sample every guard at `interior_guard_checks` dense-output points inside the step and at
+//       its end (CVODE sees sign changes only between step ends: two crossings in one step cancel)
+//     the first sub-interval with a crossing in a transition's direction is searched: each
+//       crossing in it is located on the dense output (Illinois) to the event time tolerance
+//       (event_time_tolerance, or 100 ulp of (|t| + |h|) like CVODE); the earliest wins
+//     output samples at requested times in (t_a, t_event) or (t_a, t_b] from the dense output
 //     if a crossing: jump at t_e:
-//       simultaneous crossings (within event_time_tolerance): the transition with the highest
-//       priority fires (ties: declaration order); the others are re-examined by start_of_flow in
-//       the target mode, so two guards hit at once give two jumps at the same t
-//       x+ = reset(t_e, x-), mode = target, j += 1, event logged with x-, x+
-//       Zeno check: if zeno_events jumps happened within zeno_window -> stop (zeno)
-//       CVodeReInit at (t_e, x+), root functions of the new mode; goto start_of_flow
-//     check state finite, invariant of the active mode >= -invariant_tolerance
-//   until t_end, max_jumps, or a failure
+//       crossings within twice the tolerance of t_e are simultaneous: the transition with the
+//       highest priority fires (ties: declaration order); the others stay pending and are
+//       re-examined by start_of_flow in the target mode, so two guards hit at once give two
+//       jumps at the same t (j and j + 1)
+//       x- = x(t_e), x+ = reset(t_e, x-), mode = target, j += 1; samples (t_e, j, q-, x-) and
+//       (t_e, j+1, q+, x+) and an event record are added to the arc
+//       if zeno_events jumps fall within zeno_window -> stop (zeno)
+//       goto start_of_flow
+//     check the state is finite, and the active mode's invariant >= -invariant_tolerance
+//   until t_end, max_jumps, max_steps, or a failure
+//
+// A guard already strictly past zero at t0 (g > 0 for a rising guard) does not fire: a
+// transition needs a crossing, or a start on the guard moving into it.
 //
 // Failures of the run (not of the call) come back in the summary with the SUNDIALS flag name
 // and the time. Misuse (bad options, a context from another automaton) throws ArgumentError.
