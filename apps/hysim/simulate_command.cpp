@@ -52,6 +52,10 @@ void run_event_driven(const SimulateArguments& args, const HybridModelEntry& ent
   opt.atol = args.atol;
   opt.method = args.method == "adams" ? MultistepMethod::adams : MultistepMethod::bdf;
   opt.output_interval = args.output_interval;
+  opt.progress = [t_end = opt.t_end](double t, long jumps, long steps) {
+    fmt::print(stderr, "hysim simulate: t = {:.6g} of {:.6g} ({:.0f}%), {} jumps, {} steps\n", t, t_end,
+               100.0 * t / t_end, jumps, steps);
+  };
   HybridArc arc;
   const EventDrivenSummary summary = simulate_event_driven(automaton, ctx, opt, arc);
 

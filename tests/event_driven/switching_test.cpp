@@ -155,3 +155,28 @@ TEST_CASE("Adams and BDF agree on the thermostat switching times") {
   REQUIRE(times[0].size() == times[1].size());
   for (std::size_t k = 0; k < times[0].size(); ++k) CHECK(times[0][k] == Approx(times[1][k]).epsilon(1e-7));
 }
+
+TEST_CASE("long runs report progress; short ones stay quiet") {
+  const auto thermostat = models::thermostat({});
+  auto ctx = thermostat.make_context("heating", Vector::Constant(1, 18.0));
+  EventDrivenOptions opt;
+  opt.t_end = 2000.0;
+  opt.rtol = 1e-11;
+  opt.atol = 1e-13;
+  opt.progress_interval_s = 1e-9;  // every check: exercises the callback without a slow test
+  long reports = 0;
+  double last_t = 0.0;
+  opt.progress = [&](double t, long, long) {
+    CHECK(t >= last_t);
+    last_t = t;
+    ++reports;
+  };
+  HybridArc arc;
+  REQUIRE(simulate_event_driven(thermostat, ctx, opt, arc).ok());
+  CHECK(reports > 0);
+  opt.progress_interval_s = 3600.0;
+  reports = 0;
+  auto ctx2 = thermostat.make_context("heating", Vector::Constant(1, 18.0));
+  REQUIRE(simulate_event_driven(thermostat, ctx2, opt, arc).ok());
+  CHECK(reports == 0);
+}

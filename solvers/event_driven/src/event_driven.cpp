@@ -224,6 +224,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
       }
       if (opt_.record_every_step) arc_.add_sample(time_, jump_index_, mode_, x_);
       check_invariant();
+      if (opt_.progress && (steps_ & 255) == 0) report_progress();
     }
   }
 
@@ -514,6 +515,14 @@ class EventDrivenRun final : public detail::CvodeProblem {
     }
   }
 
+  // Reading the clock every 256 steps keeps its cost out of the step loop.
+  void report_progress() {
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_progress_).count() < opt_.progress_interval_s) return;
+    last_progress_ = now;
+    opt_.progress(time_, summary_.jumps, steps_);
+  }
+
   void prepare_output_times() {
     outputs_.clear();
     const double t0 = ctx_.time();
@@ -625,6 +634,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
 
   std::string callback_failure_;
   std::exception_ptr user_exception_;
+  std::chrono::steady_clock::time_point last_progress_ = std::chrono::steady_clock::now();
 };
 
 }  // namespace

@@ -38,6 +38,7 @@ std::string EventDrivenOptions::validate() const {
   if (zeno_events < 2) complain(fmt::format("zeno_events = {} must be >= 2", zeno_events));
   if (!(zeno_window >= 0.0)) complain(fmt::format("zeno_window = {} must be >= 0", zeno_window));
   if (!(invariant_tolerance >= 0.0)) complain(fmt::format("invariant_tolerance = {} must be >= 0", invariant_tolerance));
+  if (!(progress_interval_s > 0.0)) complain(fmt::format("progress_interval_s = {} must be > 0", progress_interval_s));
   return problems;
 }
 

@@ -45,6 +45,7 @@
 //
 // Failures of the run (not of the call) come back in the summary with the SUNDIALS flag name
 // and the time. Misuse (bad options, a context from another automaton) throws ArgumentError.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -82,6 +83,10 @@ struct EventDrivenOptions {
   int zeno_events = 30;
   double zeno_window = 1e-6;
   double invariant_tolerance = 1e-9;
+  /// Called about every progress_interval_s seconds of wall time during a long run (never for a
+  /// run shorter than that): simulated time reached, jumps so far, CVODE steps so far.
+  std::function<void(double t, long jumps, long steps)> progress = {};
+  double progress_interval_s = 2.0;
 
   /// Empty string when valid, otherwise what is wrong (all problems, one per line).
   std::string validate() const;
