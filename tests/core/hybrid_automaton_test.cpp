@@ -1,0 +1,107 @@
+// The core vocabulary, used the way the README shows: authoring, the mode graph, the arc.
+#include <catch2/catch.hpp>
+#include <boost/graph/strong_components.hpp>
+#include <sstream>
+
+#include "hysim/core/context.hpp"
+#include "hysim/core/errors.hpp"
+#include "hysim/core/hybrid_arc.hpp"
+#include "hysim/core/hybrid_automaton.hpp"
+#include "hysim/models/thermostat.hpp"
+#include "hysim/solvers/event_driven.hpp"
+
+using namespace hysim;
+using Catch::Contains;
+
+TEST_CASE("the README's authoring example runs and stops as Zeno near t = 4.0637 s") {
+  HybridAutomaton::Builder b(/*state_dim=*/2);
+  b.add_mode({.name = "flight", .flow = [](double, ConstVectorRef x, ConstVectorRef, VectorRef dx) {
+                dx[0] = x[1];
+                dx[1] = -9.81;
+              }});
+  b.add_transition({.name = "impact", .from = "flight", .to = "flight",
+                    .guard = [](double, ConstVectorRef x, VectorRef g) { g[0] = x[0]; },
+                    .direction = CrossingDirection::falling,
+                    .reset = [](double, ConstVectorRef xm, VectorRef xp) {
+                      xp[0] = 0.0;
+                      xp[1] = -0.8 * xm[1];
+                    }});
+  const HybridAutomaton ball = b.build();
+  Context ctx = ball.make_context("flight", (Vector(2) << 1.0, 0.0).finished());
+  EventDrivenOptions opt;
+  opt.t_end = 5.0;
+  opt.rtol = 1e-10;
+  HybridArc arc;
+  const EventDrivenSummary s = simulate_event_driven(ball, ctx, opt, arc);
+  CHECK(s.termination == Termination::zeno);
+  CHECK(s.t_final == Approx(4.0637).margin(1e-3));
+}
+
+TEST_CASE("the mode graph is a Boost.Graph with one vertex per mode and one edge per transition") {
+  const auto thermostat = models::thermostat({});
+  const ModeGraph& g = thermostat.graph();
+  CHECK(boost::num_vertices(g) == 2);
+  CHECK(boost::num_edges(g) == 2);
+  CHECK(g[0].name == "heating");
+  std::vector<int> component(boost::num_vertices(g));
+  CHECK(boost::strong_components(g, component.data()) == 1);  // heating <-> cooling is one cycle
+  const std::string dot = thermostat.to_dot("room");
+  CHECK_THAT(dot, Contains("digraph") && Contains("label=\"too_warm (rising)\"") && Contains("label=\"room\""));
+}
+
+TEST_CASE("transitions leave a mode in priority order, ties by declaration") {
+  HybridAutomaton::Builder b(1);
+  b.add_mode({.name = "m", .flow = [](double, ConstVectorRef, ConstVectorRef, VectorRef dx) { dx[0] = 1.0; }});
+  auto guard = [](double, ConstVectorRef x, VectorRef g) { g[0] = x[0]; };
+  b.add_transition({.name = "first", .from = "m", .to = "m", .guard = guard});
+  b.add_transition({.name = "urgent", .from = "m", .to = "m", .guard = guard, .priority = 5});
+  b.add_transition({.name = "second", .from = "m", .to = "m", .guard = guard});
+  const auto ha = b.build();
+  const auto out = ha.transitions_from(0);
+  REQUIRE(out.size() == 3);
+  CHECK(ha.transition(out[0]).name == "urgent");
+  CHECK(ha.transition(out[1]).name == "first");
+  CHECK(ha.transition(out[2]).name == "second");
+  CHECK(ha.guard_dim(0) == 3);
+}
+
+TEST_CASE("a hybrid arc keeps both states of a jump and writes them as CSV") {
+  HybridArc arc({"a", "b"}, 2);
+  const Vector x0 = (Vector(2) << 1.0, 2.0).finished();
+  const Vector x1 = (Vector(2) << 3.0, -4.5).finished();
+  arc.add_sample(0.0, 0, 0, x0);
+  const std::size_t label = arc.add_label("go");
+  CHECK(arc.add_label("go") == label);
+  arc.add_event(0.25, 0, 0, 1, label, x0, x1);
+  REQUIRE(arc.events().size() == 1);
+  CHECK(arc.state_before(0)[1] == 2.0);
+  CHECK(arc.state_after(0)[1] == -4.5);
+  std::ostringstream samples, events;
+  arc.write_csv(samples);
+  arc.write_events_csv(events);
+  CHECK(samples.str() == "t,j,mode,x0,x1\n0,0,a,1,2\n");
+  CHECK(events.str() == "t,j,from,to,guard,x_minus0,x_minus1,x_plus0,x_plus1\n0.25,0,a,b,go,1,2,3,-4.5\n");
+}
+
+TEST_CASE("an automaton with an output gives it to couplings and users") {
+  HybridAutomaton::Builder b(2, 1);
+  b.set_output(1, [](double, ConstVectorRef x, ConstVectorRef u, VectorRef y) { y[0] = x[0] + u[0]; });
+  b.add_mode({.name = "m", .flow = [](double, ConstVectorRef, ConstVectorRef, VectorRef dx) { dx.setZero(); }});
+  const auto ha = b.build();
+  Vector y(1);
+  ha.output(0, 0.0, (Vector(2) << 2.0, 0.0).finished(), Vector::Ones(1), y);
+  CHECK(y[0] == 3.0);
+
+  HybridAutomaton::Builder missing(1);
+  missing.set_output(1);
+  missing.add_mode({.name = "silent", .flow = [](double, ConstVectorRef, ConstVectorRef, VectorRef dx) { dx.setZero(); }});
+  CHECK_THROWS_WITH(missing.build(), Contains("mode 'silent' has no output"));
+}
+
+TEST_CASE("every enum has a to_string") {
+  CHECK(to_string(CrossingDirection::falling) == "falling");
+  CHECK(crossing_direction_from_string("rising") == CrossingDirection::rising);
+  CHECK(!crossing_direction_from_string("sideways").has_value());
+  CHECK(to_string(Termination::zeno) == "zeno");
+  CHECK(to_string(MultistepMethod::adams) == "adams");
+}
