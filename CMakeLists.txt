@@ -17,6 +17,7 @@ option(HYSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
 include(hysimWarnings)
+include(hysimLibrary)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
