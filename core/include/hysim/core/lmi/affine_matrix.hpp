@@ -1,0 +1,76 @@
+#pragma once
+// A matrix-valued affine function of the decision variables y of an LMI problem,
+//
+//   M(y) = M0 + sum_k y_k M_k,
+//
+// written with the matrix algebra it stands for, so that an LMI reads like the paper:
+//
+//   LmiProblem lmi;
+//   AffineMatrix P = lmi.symmetric("P", 3);
+//   AffineMatrix Y = lmi.matrix("Y", 3, 1);                       // Y = P L
+//   AffineMatrix lyap = A.transpose() * P + P * A - C.transpose() * Y.transpose() - Y * C;
+//   lmi.require_psd("decay", -lyap - nu * Matrix::Identity(3, 3));
+//
+// Only products with constant matrices exist: the result stays affine in y.
+#include <initializer_list>
+#include <map>
+
+#include "hysim/core/types.hpp"
+
+namespace hysim::lmi {
+
+/// Index of one scalar decision variable inside its LmiProblem.
+using VariableId = int;
+
+class AffineMatrix {
+ public:
+  AffineMatrix() = default;
+  /// A constant (no variable): implicit, so constants mix freely with affine terms.
+  AffineMatrix(Matrix constant);  // NOLINT(google-explicit-constructor)
+  static AffineMatrix zero(int rows, int cols);
+  /// y_id * coefficient.
+  static AffineMatrix term(VariableId id, Matrix coefficient);
+  /// Block matrix from rows of blocks; throws ArgumentError if the block sizes do not line up.
+  static AffineMatrix blocks(std::initializer_list<std::initializer_list<AffineMatrix>> rows);
+
+  int rows() const { return static_cast<int>(constant_.rows()); }
+  int cols() const { return static_cast<int>(constant_.cols()); }
+  const Matrix& constant() const { return constant_; }
+  /// Coefficient matrix of each variable that appears (exactly zero coefficients are dropped).
+  const std::map<VariableId, Matrix>& terms() const { return terms_; }
+  bool is_constant() const { return terms_.empty(); }
+
+  /// M(y); throws ArgumentError if y is too short for a variable that appears.
+  Matrix evaluate(const Vector& y) const;
+  AffineMatrix transpose() const;
+  /// (M + M^T) / 2, term by term.
+  AffineMatrix symmetric_part() const;
+  /// Largest |entry| of M - M^T over the constant and all coefficients.
+  double asymmetry() const;
+
+  AffineMatrix& operator+=(const AffineMatrix& other);
+  AffineMatrix& operator-=(const AffineMatrix& other);
+  AffineMatrix& operator*=(double factor);
+
+  friend AffineMatrix operator+(AffineMatrix a, const AffineMatrix& b) { return a += b; }
+  friend AffineMatrix operator-(AffineMatrix a, const AffineMatrix& b) { return a -= b; }
+  friend AffineMatrix operator-(AffineMatrix a) { return a *= -1.0; }
+  friend AffineMatrix operator*(double factor, AffineMatrix a) { return a *= factor; }
+  friend AffineMatrix operator*(AffineMatrix a, double factor) { return a *= factor; }
+  // Hidden friends (found only through an AffineMatrix argument), so that Matrix * Matrix never
+  // sees them. A 1x1 factor times an m x n one (m, n != 1) means scalar times matrix, as in t * I.
+  friend AffineMatrix operator*(const Matrix& left, const AffineMatrix& a) { return multiply(left, a); }
+  friend AffineMatrix operator*(const AffineMatrix& a, const Matrix& right) { return multiply(a, right); }
+  /// At least one factor must be constant, else the product would not be affine.
+  friend AffineMatrix operator*(const AffineMatrix& a, const AffineMatrix& b) { return multiply(a, b); }
+
+ private:
+  static AffineMatrix multiply(const Matrix& left, const AffineMatrix& a);
+  static AffineMatrix multiply(const AffineMatrix& a, const Matrix& right);
+  static AffineMatrix multiply(const AffineMatrix& a, const AffineMatrix& b);
+  void prune();
+  Matrix constant_ = Matrix(0, 0);
+  std::map<VariableId, Matrix> terms_;
+};
+
+}  // namespace hysim::lmi
