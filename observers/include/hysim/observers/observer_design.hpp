@@ -1,0 +1,46 @@
+#pragma once
+// Vocabulary shared by the LMI observer designs (PWL: pwl_observer_design.hpp, Lur'e:
+// lure_observer_design.hpp): what a design is asked to optimise, how it ended, and the error
+// bound its certificate gives.
+//
+//   PwlObserverDesign d = design_pwl_observer(beam, options);
+//   if (d.status == DesignStatus::certified) use(d.L);
+//   fmt::print("{}\n", d.brief_report());
+//   double bound = d.bound.squared_error(e0.squaredNorm(), t);   // e'e(t) <= this
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace hysim {
+
+/// The trade-off of Section V of the paper: fast convergence versus small gains.
+enum class DesignObjective {
+  max_decay,    ///< maximise mu (or nu) with P normalised and the gains bounded by gain_bound
+  min_gain,     ///< minimise the gain size ||P L|| for a fixed mu (or nu)
+  feasibility,  ///< any certificate for a fixed mu (or nu), as far inside the LMIs as allowed
+};
+std::string_view to_string(DesignObjective objective);
+/// "decay", "gain", "feasible" (the CLI words) or the enum names; nullopt otherwise.
+std::optional<DesignObjective> design_objective_from_string(std::string_view text);
+
+enum class DesignStatus {
+  not_run,
+  certified,             ///< gains found (or given) and the certificate passed the independent re-check
+  infeasible,            ///< the LMIs have no solution (with the given gains, or at all)
+  not_detectable,        ///< some (A_j, C) has an unobservable mode that is not stable: no gain can work
+  not_monotone,          ///< the map's slope is below the loop-transformation slope
+  solver_failed,         ///< the SDP solver did not converge (its status says why); no gains returned
+  certificate_rejected,  ///< the solver converged but the re-check in original coordinates failed
+};
+std::string_view to_string(DesignStatus status);
+
+/// e(t)'e(t) <= prefactor * e(0)'e(0) * exp(-rate * t), derived from a certificate.
+struct ExponentialBound {
+  double prefactor = 0.0;  ///< dimensionless
+  double rate = 0.0;       ///< 1/s
+  std::string formula;     ///< how prefactor and rate follow from the certificate
+
+  double squared_error(double initial_squared_error, double t) const;
+};
+
+}  // namespace hysim

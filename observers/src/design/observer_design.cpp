@@ -1,0 +1,40 @@
+#include "hysim/observers/observer_design.hpp"
+
+#include <cmath>
+
+namespace hysim {
+
+std::string_view to_string(DesignObjective objective) {
+  switch (objective) {
+    case DesignObjective::max_decay: return "max_decay";
+    case DesignObjective::min_gain: return "min_gain";
+    case DesignObjective::feasibility: return "feasibility";
+  }
+  return "unknown";
+}
+
+std::optional<DesignObjective> design_objective_from_string(std::string_view text) {
+  if (text == "decay" || text == "max_decay") return DesignObjective::max_decay;
+  if (text == "gain" || text == "min_gain") return DesignObjective::min_gain;
+  if (text == "feasible" || text == "feasibility") return DesignObjective::feasibility;
+  return std::nullopt;
+}
+
+std::string_view to_string(DesignStatus status) {
+  switch (status) {
+    case DesignStatus::not_run: return "not_run";
+    case DesignStatus::certified: return "certified";
+    case DesignStatus::infeasible: return "infeasible";
+    case DesignStatus::not_detectable: return "not_detectable";
+    case DesignStatus::not_monotone: return "not_monotone";
+    case DesignStatus::solver_failed: return "solver_failed";
+    case DesignStatus::certificate_rejected: return "certificate_rejected";
+  }
+  return "unknown";
+}
+
+double ExponentialBound::squared_error(double initial_squared_error, double t) const {
+  return prefactor * initial_squared_error * std::exp(-rate * t);
+}
+
+}  // namespace hysim

@@ -1,0 +1,141 @@
+// The PWL observer problem's data checks and the independent re-check of a certificate, from the
+// original matrices only (no balancing, no solver).
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+
+#include "hysim/core/errors.hpp"
+#include "hysim/core/lmi/eigen_checks.hpp"
+#include "hysim/observers/pwl_observer_design.hpp"
+#include "pwl_pairs.hpp"
+
+namespace hysim {
+
+PwlObserverProblem PwlObserverProblem::from(const BimodalPwlSystem& system) {
+  system.validate();
+  return PwlObserverProblem{{system.A1, system.A2}, system.C, {PwlBoundary{0, 1, system.H}}};
+}
+
+void PwlObserverProblem::validate() const {
+  if (A.size() < 2) throw ModelError(fmt::format("PwlObserverProblem: needs at least 2 modes, has {}", A.size()));
+  const auto n = A.front().rows();
+  if (n < 1) throw ModelError("PwlObserverProblem: A[0] is empty");
+  for (std::size_t j = 0; j < A.size(); ++j) {
+    if (A[j].rows() != n || A[j].cols() != n)
+      throw ModelError(fmt::format("PwlObserverProblem: A[{}] is {}x{}, expected {}x{}", j, A[j].rows(), A[j].cols(), n, n));
+    if (!A[j].allFinite()) throw ModelError(fmt::format("PwlObserverProblem: A[{}] has a NaN or infinite entry", j));
+  }
+  if (C.cols() != n || C.rows() < 1) throw ModelError(fmt::format("PwlObserverProblem: C is {}x{}, expected p x {}", C.rows(), C.cols(), n));
+  if (!C.allFinite()) throw ModelError("PwlObserverProblem: C has a NaN or infinite entry");
+  if (boundaries.empty()) throw ModelError("PwlObserverProblem: no boundary between modes");
+  const int modes = static_cast<int>(A.size());
+  for (std::size_t k = 0; k < boundaries.size(); ++k) {
+    const PwlBoundary& b = boundaries[k];
+    if (b.mode_a < 0 || b.mode_a >= modes || b.mode_b < 0 || b.mode_b >= modes || b.mode_a == b.mode_b)
+      throw ModelError(fmt::format("PwlObserverProblem: boundary {} joins modes {} and {}, need two distinct modes in 0..{}", k,
+                                   b.mode_a, b.mode_b, modes - 1));
+    if (b.H.size() != n || !b.H.allFinite() || b.H.norm() == 0.0)
+      throw ModelError(fmt::format("PwlObserverProblem: boundary {} needs a finite nonzero H with {} entries", k, n));
+    const Matrix dA = A[b.mode_a] - A[b.mode_b];
+    const Matrix residual = dA - (dA * b.H / b.H.squaredNorm()) * b.H.transpose();
+    const double scale = std::max(1.0, dA.norm());
+    if (residual.norm() > 1e-9 * scale)
+      throw ModelError(fmt::format("PwlObserverProblem: the vector field is discontinuous across boundary {} (A[{}] - A[{}] is not "
+                                   "a multiple of H^T, relative residual {:.3g})",
+                                   k, b.mode_a, b.mode_b, residual.norm() / scale));
+  }
+}
+
+PwlCertificate check_pwl_certificate(const PwlObserverProblem& problem, const std::vector<Matrix>& gains, const Matrix& P,
+                                     const std::vector<double>& lambdas, double mu, double tolerance) {
+  problem.validate();
+  const auto pairs = design_detail::ordered_pairs(problem);
+  const int n = problem.state_dim();
+  if (gains.size() != problem.A.size())
+    throw ArgumentError(fmt::format("check_pwl_certificate: {} gains for {} modes", gains.size(), problem.A.size()));
+  for (const Matrix& L : gains)
+    if (L.rows() != n || L.cols() != problem.output_dim() || !L.allFinite())
+      throw ArgumentError(fmt::format("check_pwl_certificate: a gain is {}x{}, expected finite {}x{}", L.rows(), L.cols(), n,
+                                      problem.output_dim()));
+  if (lambdas.size() != pairs.size())
+    throw ArgumentError(fmt::format("check_pwl_certificate: {} multipliers for {} ordered mode pairs", lambdas.size(), pairs.size()));
+  if (P.rows() != n || P.cols() != n || !P.allFinite()) throw ArgumentError("check_pwl_certificate: P must be a finite n x n matrix");
+
+  PwlCertificate cert;
+  cert.P = 0.5 * (P + P.transpose());
+  const Vector eigP = lmi::symmetric_eigenvalues(cert.P);
+  cert.lambda_min_P = eigP.minCoeff();
+  cert.lambda_max_P = eigP.maxCoeff();
+  for (std::size_t j = 0; j < problem.A.size(); ++j)
+    cert.closed_loop_abscissa.push_back(lmi::spectral_abscissa(problem.A[j] - gains[j] * problem.C));
+
+  const double inf = std::numeric_limits<double>::infinity();
+  double mu_limit = inf, alpha = inf;
+  std::vector<Matrix> M0(pairs.size());
+  std::vector<Matrix> offdiag(pairs.size());
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const auto& pair = pairs[k];
+    const Matrix Acl = problem.A[pair.estimate_mode] - gains[pair.estimate_mode] * problem.C;
+    const Matrix dA = problem.A[pair.plant_mode] - problem.A[pair.estimate_mode];
+    const Vector& H = pair.H;
+    const double lambda = lambdas[k];
+    M0[k] = Acl.transpose() * cert.P + cert.P * Acl;
+    offdiag[k] = cert.P * dA + 0.5 * lambda * H * H.transpose();
+    // The compression onto [e; H^T x]: exact, because the x-part of the full LMI only sees H^T x.
+    const Vector d = dA * H / H.squaredNorm();
+    const Vector b = cert.P * d + 0.5 * lambda * H;
+    double block_mu = -inf, block_alpha = -inf;
+    const double yardstick = std::max(M0[k].cwiseAbs().maxCoeff(), 1e-300);
+    if (lambda > 0.0) {
+      const Matrix S = M0[k] + b * b.transpose() / lambda;  // Schur complement of the -lambda corner
+      block_mu = -lmi::max_eigenvalue(S);
+      if (cert.lambda_min_P > 0.0) block_alpha = lmi::min_generalized_eigenvalue(-S, cert.P);
+    } else if (b.cwiseAbs().maxCoeff() <= tolerance * yardstick) {
+      block_mu = -lmi::max_eigenvalue(M0[k]);
+      if (cert.lambda_min_P > 0.0) block_alpha = lmi::min_generalized_eigenvalue(-M0[k], cert.P);
+    }
+    cert.lmis.push_back({design_detail::pair_name(problem, pair), pair.plant_mode, pair.estimate_mode, lambda, 0.0, 0.0, block_mu});
+    mu_limit = std::min(mu_limit, block_mu);
+    alpha = std::min(alpha, block_alpha);
+  }
+  cert.mu = std::isfinite(mu) ? std::min(mu, mu_limit) : mu_limit;
+  cert.alpha = alpha;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const Vector& H = pairs[k].H;
+    Matrix full(2 * n, 2 * n);
+    full << M0[k] + cert.mu * Matrix::Identity(n, n), offdiag[k], offdiag[k].transpose(), -lambdas[k] * H * H.transpose();
+    cert.lmis[k].max_eigenvalue = lmi::max_eigenvalue(full);
+    cert.lmis[k].scale = full.cwiseAbs().maxCoeff();
+  }
+
+  std::string failure;
+  auto fail = [&](const std::string& why) { failure += (failure.empty() ? "" : "; ") + why; };
+  if (!(cert.lambda_min_P > 0.0)) fail(fmt::format("P is not positive definite (lambda_min = {:.3g})", cert.lambda_min_P));
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    if (!(lambdas[k] >= 0.0)) fail(fmt::format("multiplier of {} is negative ({:.3g})", cert.lmis[k].name, lambdas[k]));
+  if (!(cert.mu > 0.0)) fail(fmt::format("mu = {:.6g} is not positive: no decrease (5) is certified", cert.mu));
+  for (const auto& block : cert.lmis)
+    if (block.max_eigenvalue > tolerance * block.scale)
+      fail(fmt::format("{} has eigenvalue {:.3g} > 0 (tolerance {:.2g})", block.name, block.max_eigenvalue, tolerance * block.scale));
+  cert.passed = failure.empty();
+  cert.failure = failure;
+  return cert;
+}
+
+ExponentialBound pwl_error_bound(const PwlCertificate& c) {
+  ExponentialBound bound;
+  if (!(c.lambda_min_P > 0.0) || !(c.alpha > 0.0)) {
+    bound.formula = "no bound: the certificate does not give a positive decay rate";
+    return bound;
+  }
+  bound.prefactor = c.lambda_max_P / c.lambda_min_P;
+  bound.rate = c.alpha;
+  bound.formula =
+      "e'e(t) <= prefactor * e'e(0) * exp(-rate * t), from V = e'Pe with Vdot <= -mu e'e (5) sharpened to Vdot <= -alpha V: "
+      "prefactor = lambda_max(P)/lambda_min(P), rate = alpha = largest a such that every LMI holds with mu I replaced by a P "
+      "(alpha >= mu/lambda_max(P))";
+  return bound;
+}
+
+}  // namespace hysim
