@@ -29,3 +29,22 @@ TEST_CASE("scratch beam", "[lmi][pwl][.scratch]") {
   for (double a : d.certificate.closed_loop_abscissa) fmt::print("  abscissa {:.4g}\n", a);
   fmt::print("scaling {} omega {}\n", fmt::join(d.state_scaling.begin(), d.state_scaling.end(), ", "), d.time_scaling);
 }
+
+#include "hysim/models/paper_rotor.hpp"
+#include "hysim/observers/lure_observer_design.hpp"
+
+TEST_CASE("scratch rotor", "[lmi][lure][.scratch]") {
+  const auto rotor = models::paper_rotor();
+  LureDesignOptions options;
+  options.loop_slope = rotor.loop_slope;
+  options.map_min_slope = rotor.loop_slope;
+  if (const char* k = std::getenv("KAPPA")) options.conditioning_bound = std::atof(k);
+  if (const char* g = std::getenv("GAIN")) options.gain_bound = std::atof(g);
+  auto v = verify_lure_gains(rotor.system(), rotor.paper_L, rotor.paper_K, options);
+  fmt::print("verify: {}\n{}\n", v.brief_report(), v.solver.brief_report());
+  fmt::print("P = {}\n", fmt::join(v.certificate.P.reshaped().begin(), v.certificate.P.reshaped().end(), ", "));
+  fmt::print("abscissa {:.4g} lminQ {:.4g}\n", v.certificate.closed_loop_abscissa, v.certificate.lambda_min_Q);
+  auto d = design_lure_observer(rotor.system(), options);
+  fmt::print("design: {}\n{}\n", d.brief_report(), d.solver.brief_report());
+  fmt::print("L = {} K = {}\n", fmt::join(d.L.reshaped().begin(), d.L.reshaped().end(), ", "), fmt::join(d.K.reshaped().begin(), d.K.reshaped().end(), ", "));
+}
