@@ -231,8 +231,14 @@ LureObserverDesign design_lure_observer(const LureSystem& system, const LureDesi
       extra_time = first.solve_time_s;
     }
   }
+  // A fixed nu gets 2% to spare, for the same reason as in the PWL design: the solver's point
+  // is feasible only to its tolerance.
+  const double requested_nu = f.nu;
+  if (!f.nu_is_variable) f.nu *= 1.02;
   LureObserverDesign design = solve_once(system, b, f, options, nullptr, nullptr);
   design.solve_time_s += extra_time;
+  if (!f.nu_is_variable && design.ok() && design.certificate.nu < requested_nu)
+    design.message += fmt::format(" (requested nu = {:.6g}; the certificate supports only {:.6g})", requested_nu, design.certificate.nu);
   if (!note.empty()) design.message += " (note: " + note + ")";
   return design;
 }

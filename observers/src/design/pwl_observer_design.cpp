@@ -257,8 +257,15 @@ PwlObserverDesign design_pwl_observer(const PwlObserverProblem& problem, const P
       extra_time = first.solve_time_s;
     }
   }
+  // A fixed mu is asked of the solver with 2% to spare: its point is feasible only to its
+  // tolerance (1e-8 of the block sizes), which the re-check in original coordinates sees as a
+  // slightly smaller mu; the spare keeps the certified mu at or above the requested one.
+  const double requested_mu = f.mu;
+  if (!f.mu_is_variable) f.mu *= 1.02;
   PwlObserverDesign design = solve_once(problem, b, f, options, nullptr);
   design.solve_time_s += extra_time;
+  if (!f.mu_is_variable && design.ok() && design.certificate.mu < requested_mu)
+    design.message += fmt::format(" (requested mu = {:.6g}; the certificate supports only {:.6g})", requested_mu, design.certificate.mu);
   if (!note.empty()) design.message += " (note: " + note + ")";
   return design;
 }

@@ -40,8 +40,9 @@ struct LureDesignOptions {
   /// The smallest slope of the map's graph, if known; must be >= loop_slope (monotonicity of the
   /// transformed map), else the design ends with DesignStatus::not_monotone.
   std::optional<double> map_min_slope = std::nullopt;
-  /// kappa in rho I <= P_s <= kappa rho I (balanced coordinates).
-  double conditioning_bound = 1e4;
+  /// kappa in rho I <= P_s <= kappa rho I (balanced coordinates). Maximising nu pushes P towards
+  /// this bound (nu grows with P's scale), so it also keeps alpha, the decay rate, from collapsing.
+  double conditioning_bound = 100.0;
   /// Bound on ||P_s L_s|| (balanced, P_s normalised so that the equality is O(1)) for max_decay and
   /// feasibility.
   double gain_bound = 100.0;
