@@ -1,0 +1,182 @@
+// LMI design and verification of the Lur'e observer (Theorem II.2, LMI (14)) for the paper's
+// rotor and for small systems whose answers are known.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "hysim/core/errors.hpp"
+#include "hysim/core/lmi/eigen_checks.hpp"
+#include "hysim/models/paper_rotor.hpp"
+#include "hysim/observers/lure_observer_design.hpp"
+#include "observer_simulation.hpp"
+
+using namespace hysim;
+
+namespace {
+
+LureDesignOptions rotor_options(const models::PaperRotor& rotor) {
+  LureDesignOptions options;
+  options.loop_slope = rotor.loop_slope;
+  options.map_min_slope = rotor.loop_slope;
+  return options;
+}
+
+// Table I turned into A_tilde, C, G, H once more, independently of the model code.
+struct RotorData {
+  Matrix A_tilde, C, G, H;
+};
+RotorData rotor_data(const models::PaperRotor& rotor) {
+  const auto& p = rotor.parameters;
+  RotorData d;
+  d.A_tilde = (Matrix(3, 3) << 0, 1, -1, -p.k_theta / p.J_u, -p.b_up / p.J_u, 0, p.k_theta / p.J_l, 0, -rotor.loop_slope / p.J_l).finished();
+  d.C = (Matrix(1, 3) << 1, 0, 0).finished();
+  d.G = (Matrix(3, 1) << 0, 0, 1 / p.J_l).finished();
+  d.H = (Matrix(1, 3) << 0, 0, 1).finished();
+  return d;
+}
+
+// Checks (14) from scratch: P > 0, Q = -((A~ - LC)'P + P(A~ - LC)) >= nu I, G'P = H - KC.
+void require_strictly_passive(const RotorData& r, const Matrix& L, const Matrix& K, const Matrix& P, double nu) {
+  const Matrix Acl = r.A_tilde - L * r.C;
+  const Matrix Q = -(Acl.transpose() * P + P * Acl);
+  CHECK(lmi::min_eigenvalue(P) > 0.0);
+  CHECK(nu > 0.0);
+  CHECK(lmi::min_eigenvalue(Q) >= nu * (1.0 - 1e-9));
+  CHECK((r.G.transpose() * P - (r.H - K * r.C)).cwiseAbs().maxCoeff() <= 1e-9);
+}
+
+// A smooth, strictly increasing stand-in for the loop-transformed friction map: Theorem II.2 holds
+// for every monotone map, and a single-valued one keeps the test's RK4 accurate.
+double monotone_map(double v) { return 0.3 * std::tanh(4.0 * v) + 0.05 * v; }
+
+}  // namespace
+
+TEST_CASE("lmi: the paper's rotor gains L, K are checked against (14) and the verdict carries its margin", "[lmi][lure][paper]") {
+  const auto rotor = models::paper_rotor();
+  const LureObserverDesign v = verify_lure_gains(rotor.system(), rotor.paper_L, rotor.paper_K, rotor_options(rotor));
+  INFO(v.brief_report());
+  REQUIRE(v.verification);
+  REQUIRE((v.status == DesignStatus::certified || v.status == DesignStatus::infeasible));
+  REQUIRE(v.solver.usable());
+  CHECK(v.certificate.nu == Approx(v.certificate.lambda_min_Q));
+  if (v.status == DesignStatus::certified) {
+    require_strictly_passive(rotor_data(rotor), rotor.paper_L, rotor.paper_K, v.certificate.P, v.certificate.nu);
+    // The equality G'P = H - KC pins the last row of P: P31 = -K/g, P32 = 0, P33 = 1/g.
+    const double g = 1.0 / rotor.parameters.J_l;
+    CHECK(v.certificate.P(2, 2) == Approx(1.0 / g).epsilon(1e-9));
+    CHECK(v.certificate.P(2, 0) == Approx(-rotor.paper_K(0, 0) / g).epsilon(1e-9));
+    CHECK(std::abs(v.certificate.P(2, 1)) < 1e-12);
+  } else {
+    CHECK(v.certificate.nu <= 0.0);
+  }
+}
+
+TEST_CASE("lmi: synthesised rotor gains are certified, Hurwitz, and make the triple strictly passive", "[lmi][lure][paper]") {
+  const auto rotor = models::paper_rotor();
+  const LureObserverDesign d = design_lure_observer(rotor.system(), rotor_options(rotor));
+  INFO(d.brief_report());
+  REQUIRE(d.status == DesignStatus::certified);
+  REQUIRE(d.solver.status == SdpStatus::solved);
+  const RotorData r = rotor_data(rotor);
+  CHECK((d.A_tilde - r.A_tilde).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK(lmi::spectral_abscissa(r.A_tilde - d.L * r.C) < 0.0);
+  require_strictly_passive(r, d.L, d.K, d.certificate.P, d.certificate.nu);
+  CHECK(d.gain_norm_L == Approx(lmi::spectral_norm(d.L)));
+  CHECK(d.bound.rate >= d.certificate.lambda_min_Q / d.certificate.lambda_max_P * (1.0 - 1e-9));
+}
+
+TEST_CASE("lmi: with synthesised rotor gains the error obeys the certificate's bound for a monotone map", "[lmi][lure][simulation]") {
+  const auto rotor = models::paper_rotor();
+  const LureSystem s = rotor.system();
+  const LureObserverDesign d = design_lure_observer(s, rotor_options(rotor));
+  REQUIRE(d.ok());
+  const Matrix At = d.A_tilde;
+  const Matrix L = d.L, K = d.K;
+  const double u = rotor.input_voltage;
+  const test::Field pair = [&](double, const Vector& z) {
+    const Vector x = z.head(3), xh = z.tail(3);
+    const double y = (s.C * x)(0, 0);
+    Vector dz(6);
+    dz.head(3) = At * x + s.B.col(0) * u - s.G.col(0) * monotone_map((s.H * x)(0, 0));
+    dz.tail(3) = (At - L * s.C) * xh - s.G.col(0) * monotone_map(((s.H - K * s.C) * xh)(0, 0) + K(0, 0) * y) + L.col(0) * y + s.B.col(0) * u;
+    return dz;
+  };
+  Vector z0(6);
+  z0 << rotor.x0, rotor.xhat0;
+  const double e0 = (rotor.x0 - rotor.xhat0).squaredNorm();
+  double V_prev = -1.0, worst_increase = 0.0, worst_ratio = 0.0, final_error = 0.0;
+  test::rk4(pair, z0, 10.0, 200000, [&](double t, const Vector& z) {
+    const Vector e = z.head(3) - z.tail(3);
+    const double V = e.dot(d.certificate.P * e);
+    if (V_prev >= 0.0) worst_increase = std::max(worst_increase, V - V_prev);
+    V_prev = V;
+    worst_ratio = std::max(worst_ratio, e.squaredNorm() / d.bound.squared_error(e0, t));
+    final_error = e.squaredNorm();
+  });
+  INFO("final e'e = " << final_error << ", bound " << d.bound.squared_error(e0, 10.0));
+  CHECK(worst_increase <= 1e-10);
+  CHECK(worst_ratio <= 1.0 + 1e-9);
+  CHECK(final_error < 1e-3 * e0);
+}
+
+TEST_CASE("lmi: the non-monotone friction map without loop transformation is refused as not monotone", "[lmi][lure][bad-input]") {
+  const auto rotor = models::paper_rotor();
+  LureDesignOptions options;
+  options.map_min_slope = rotor.loop_slope;  // slope -0.02, but no loop transformation (m = 0)
+  const LureObserverDesign d = design_lure_observer(rotor.system(), options);
+  CHECK(d.status == DesignStatus::not_monotone);
+  CHECK_THAT(d.message, Catch::Contains("-0.02") && Catch::Contains("loop transformation"));
+  CHECK(d.L.size() == 0);
+  const LureObserverDesign v = verify_lure_gains(rotor.system(), rotor.paper_L, rotor.paper_K, options);
+  CHECK(v.status == DesignStatus::not_monotone);
+}
+
+TEST_CASE("lmi: a Lur'e system with an unstable unobservable mode is not detectable", "[lmi][lure][bad-input]") {
+  LureSystem s;
+  s.A = (Matrix(2, 2) << 0.5, 0.0, 0.0, -1.0).finished();
+  s.B = Matrix::Zero(2, 1);
+  s.C = (Matrix(1, 2) << 0.0, 1.0).finished();
+  s.G = (Matrix(2, 1) << 0.0, 1.0).finished();
+  s.H = (Matrix(1, 2) << 0.0, 1.0).finished();
+  const LureObserverDesign d = design_lure_observer(s);
+  CHECK(d.status == DesignStatus::not_detectable);
+  CHECK_THAT(d.message, Catch::Contains("eigenvalue 0.5"));
+}
+
+TEST_CASE("lmi: gains that cannot satisfy (14) are reported infeasible, with the solver's verdict", "[lmi][lure][bad-input]") {
+  // L = 0, K = 0 on the loop-transformed rotor: A_tilde has a positive diagonal entry in x3 and
+  // G'P = H pins P's last row, so no P makes (14) hold.
+  const auto rotor = models::paper_rotor();
+  const LureObserverDesign v = verify_lure_gains(rotor.system(), Matrix::Zero(3, 1), Matrix::Zero(1, 1), rotor_options(rotor));
+  INFO(v.brief_report());
+  CHECK(v.status == DesignStatus::infeasible);
+  CHECK_FALSE(v.ok());
+}
+
+TEST_CASE("lmi: malformed Lur'e input is refused with the culprit named", "[lmi][lure][bad-input]") {
+  const auto rotor = models::paper_rotor();
+  const LureSystem s = rotor.system();
+  CHECK_THROWS_WITH(verify_lure_gains(s, Matrix::Ones(2, 1), rotor.paper_K), Catch::Contains("L is 2x1"));
+  CHECK_THROWS_WITH(verify_lure_gains(s, rotor.paper_L, Matrix::Ones(2, 1)), Catch::Contains("K is 2x1"));
+  LureSystem broken = s;
+  broken.H = Matrix::Ones(1, 2);
+  CHECK_THROWS_AS(design_lure_observer(broken), ModelError);
+  LureDesignOptions bad;
+  bad.gain_bound = 0.0;
+  CHECK_THAT(bad.validate(), Catch::Contains("gain_bound"));
+  CHECK(LureDesignOptions{}.validate().empty());
+}
+
+TEST_CASE("lmi: for the rotor, min_gain with a fixed nu gives smaller gains than max_decay", "[lmi][lure]") {
+  const auto rotor = models::paper_rotor();
+  const LureObserverDesign fast = design_lure_observer(rotor.system(), rotor_options(rotor));
+  REQUIRE(fast.ok());
+  LureDesignOptions small = rotor_options(rotor);
+  small.objective = DesignObjective::min_gain;
+  small.nu = 0.25 * fast.certificate.nu;
+  const LureObserverDesign slow = design_lure_observer(rotor.system(), small);
+  INFO(fast.brief_report() << "\n" << slow.brief_report());
+  REQUIRE(slow.ok());
+  CHECK(slow.certificate.nu >= small.nu);
+  CHECK(slow.gain_norm_L < fast.gain_norm_L);
+}
