@@ -1,7 +1,7 @@
 // `hysim design beam|rotor`: LMI synthesis (or, with --verify-paper, verification) of the paper's
 // observer gains, with the certificate re-checked in the model's original coordinates.
 //
-//   hysim design beam                         # maximise mu of (4), report gains and certificate
+//   hysim design beam                         # maximise the decay rate alpha, report gains and certificate
 //   hysim design rotor --objective gain --nu 0.05 --json
 //   hysim design beam --verify-paper          # do the paper's L1, L2 satisfy (4a)-(4b)?
 #include <fmt/format.h>
@@ -211,8 +211,9 @@ void add_design_command(CLI::App& root) {
            args->objective = v;
            args->objective_given = true;
          },
-         "decay (maximise mu/nu), gain (minimise the gain for a fixed mu/nu), feasible")
-      ->check(CLI::IsMember({"decay", "gain", "feasible"}));
+         "decay (maximise the coordinate-free decay rate alpha, default), mu or nu (maximise the paper's mu/nu), "
+         "gain (minimise the gain for a fixed mu/nu), feasible (any certificate for a fixed mu/nu)")
+      ->check(CLI::IsMember({"decay", "mu", "nu", "gain", "feasible"}));
   auto* mu = cmd->add_option_function<double>("--mu", [args](double v) { args->mu = v; }, "mu of (4) for gain/feasible (beam)");
   auto* nu = cmd->add_option_function<double>("--nu", [args](double v) { args->nu = v; }, "nu of (14) for gain/feasible (rotor)");
   mu->excludes(nu);
@@ -228,8 +229,9 @@ void add_design_command(CLI::App& root) {
     if (args->system == "rotor" && args->mu) throw ArgumentError("hysim design rotor: --mu belongs to the beam; the rotor's LMI (14) uses --nu");
     const bool fixed = args->mu || args->nu;
     if (fixed && !args->objective_given) args->objective = "gain";  // a given mu/nu is a constraint, so minimise the gain
-    if (fixed && args->objective == "decay")
-      throw ArgumentError("hysim design: --objective decay maximises mu/nu, so --mu/--nu cannot fix it; use --objective gain or feasible");
+    if (fixed && (args->objective == "decay" || args->objective == "mu" || args->objective == "nu"))
+      throw ArgumentError(fmt::format("hysim design: --objective {} maximises the decay, so --mu/--nu cannot fix it; use --objective gain or feasible",
+                                      args->objective));
     if (args->verify_paper && args->objective_given)
       throw ArgumentError("hysim design: --verify-paper checks the paper's gains (largest mu/nu); it takes no --objective");
     exit_code() = args->system == "beam" ? run_beam(*args) : run_rotor(*args);

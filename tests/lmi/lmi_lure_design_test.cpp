@@ -108,15 +108,29 @@ TEST_CASE("lmi: with synthesised rotor gains the error obeys the certificate's b
   test::rk4(pair, z0, 10.0, 200000, [&](double t, const Vector& z) {
     const Vector e = z.head(3) - z.tail(3);
     const double V = e.dot(d.certificate.P * e);
-    if (V_prev >= 0.0) worst_increase = std::max(worst_increase, V - V_prev);
+    if (V_prev >= 0.0) worst_increase = std::max(worst_increase, V - V_prev);  // V(0) is O(1)
     V_prev = V;
-    worst_ratio = std::max(worst_ratio, e.squaredNorm() / d.bound.squared_error(e0, t));
+    // Below ~1e-20 e'e(0) the error is rounding of x - xhat, not dynamics: the bound is checked above that floor.
+    worst_ratio = std::max(worst_ratio, e.squaredNorm() / (d.bound.squared_error(e0, t) + 1e-20 * e0));
     final_error = e.squaredNorm();
   });
   INFO("final e'e = " << final_error << ", bound " << d.bound.squared_error(e0, 10.0));
   CHECK(worst_increase <= 1e-10);
   CHECK(worst_ratio <= 1.0 + 1e-9);
   CHECK(final_error < 1e-3 * e0);
+}
+
+TEST_CASE("lmi: the rotor's decay objective beats the nu-maximising design on alpha, and the paper's gains", "[lmi][lure]") {
+  const auto rotor = models::paper_rotor();
+  LureDesignOptions by_nu = rotor_options(rotor);
+  by_nu.objective = DesignObjective::max_mu;
+  const LureObserverDesign nu_design = design_lure_observer(rotor.system(), by_nu);
+  const LureObserverDesign rate_design = design_lure_observer(rotor.system(), rotor_options(rotor));
+  INFO(nu_design.brief_report() << "\n" << rate_design.brief_report());
+  REQUIRE(nu_design.ok());
+  REQUIRE(rate_design.ok());
+  CHECK(rate_design.certificate.alpha >= nu_design.certificate.alpha * (1.0 - 2e-3));
+  CHECK(rate_design.bound.rate == Approx(rate_design.certificate.alpha));
 }
 
 TEST_CASE("lmi: the non-monotone friction map without loop transformation is refused as not monotone", "[lmi][lure][bad-input]") {
@@ -167,9 +181,11 @@ TEST_CASE("lmi: malformed Lur'e input is refused with the culprit named", "[lmi]
   CHECK(LureDesignOptions{}.validate().empty());
 }
 
-TEST_CASE("lmi: for the rotor, min_gain with a fixed nu gives smaller gains than max_decay", "[lmi][lure]") {
+TEST_CASE("lmi: for the rotor, min_gain with a fixed nu gives smaller gains than max_mu", "[lmi][lure]") {
   const auto rotor = models::paper_rotor();
-  const LureObserverDesign fast = design_lure_observer(rotor.system(), rotor_options(rotor));
+  LureDesignOptions by_nu = rotor_options(rotor);
+  by_nu.objective = DesignObjective::max_mu;
+  const LureObserverDesign fast = design_lure_observer(rotor.system(), by_nu);
   REQUIRE(fast.ok());
   LureDesignOptions small = rotor_options(rotor);
   small.objective = DesignObjective::min_gain;

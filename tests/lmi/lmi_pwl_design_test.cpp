@@ -226,10 +226,27 @@ TEST_CASE("lmi: malformed PWL input is refused with the culprit named", "[lmi][p
   CHECK(PwlDesignOptions{}.validate().empty());
 }
 
+TEST_CASE("lmi: the decay objective's rate alpha is at least that of the mu-maximising design under the same bounds", "[lmi][pwl]") {
+  const auto beam = models::paper_beam();
+  const auto s = beam.system();
+  PwlDesignOptions by_mu;
+  by_mu.objective = DesignObjective::max_mu;
+  const PwlObserverDesign mu_design = design_pwl_observer(s, by_mu);
+  const PwlObserverDesign rate_design = design_pwl_observer(s);
+  INFO(mu_design.brief_report() << "\n" << rate_design.brief_report());
+  REQUIRE(mu_design.ok());
+  REQUIRE(rate_design.ok());
+  CHECK(rate_design.objective == DesignObjective::max_decay);
+  CHECK(rate_design.certificate.alpha >= mu_design.certificate.alpha * (1.0 - 2e-3));
+  CHECK(rate_design.bound.rate == Approx(rate_design.certificate.alpha));
+}
+
 TEST_CASE("lmi: min_gain trades decay for gain size", "[lmi][pwl]") {
   const auto beam = models::paper_beam();
   const auto s = beam.system();
-  const PwlObserverDesign fast = design_pwl_observer(s);
+  PwlDesignOptions by_mu;
+  by_mu.objective = DesignObjective::max_mu;
+  const PwlObserverDesign fast = design_pwl_observer(s, by_mu);
   REQUIRE(fast.ok());
   PwlDesignOptions small;
   small.objective = DesignObjective::min_gain;

@@ -46,11 +46,15 @@ BalancedLure balance_system(const LureSystem& system, double loop_slope, bool en
 }
 
 struct LureFormulation {
-  DesignObjective objective = DesignObjective::max_decay;
+  DesignObjective objective = DesignObjective::max_mu;
   bool nu_is_variable = true;
   double nu = 0.0;
   std::optional<Matrix> fixed_L_balanced;  // verification
   std::optional<Matrix> fixed_Kbar;
+  std::optional<double> alpha_balanced;    // max_decay: the alpha tried, in balanced time
+  bool uses_margin() const {
+    return (objective == DesignObjective::feasibility || objective == DesignObjective::max_decay) && !fixed_L_balanced;
+  }
 };
 
 struct LureSdp {
@@ -69,11 +73,12 @@ LureSdp build_sdp(const BalancedLure& b, const LureFormulation& f, const LureDes
   s.Y = f.fixed_L_balanced ? s.P * *f.fixed_L_balanced : s.lmi.matrix("Y", n, p);
   s.K = f.fixed_Kbar ? AffineMatrix(*f.fixed_Kbar) : s.lmi.matrix("K", l, p);
   s.nu_bar = f.nu_is_variable ? s.lmi.scalar("nu") : constant(b.c_eq * f.nu);
-  const bool with_margin = f.objective == DesignObjective::feasibility && !f.fixed_L_balanced;
+  const bool with_margin = f.uses_margin();
   s.margin = with_margin ? s.lmi.scalar("t") : constant(0.0);
   if (with_margin) s.lmi.require_psd("t <= 1", constant(1.0) - s.margin);
   const AffineMatrix lyapunov = b.A.transpose() * s.P + s.P * b.A - b.C.transpose() * s.Y.transpose() - s.Y * b.C;
-  AffineMatrix negated = -(lyapunov + s.nu_bar * b.W);
+  // alpha P of the original coordinates is (alpha / omega) Pbar here (homogeneous in Pbar).
+  AffineMatrix negated = f.alpha_balanced ? -(lyapunov + *f.alpha_balanced * s.P) : -(lyapunov + s.nu_bar * b.W);
   if (with_margin) negated -= s.margin * eye(n);
   s.lmi.require_psd("(14)", negated);
   s.lmi.require_zero("G'P = H - KC", b.G.transpose() * s.P - AffineMatrix(Matrix(b.c_eq * b.H)) + s.K * b.C);
@@ -81,7 +86,7 @@ LureSdp build_sdp(const BalancedLure& b, const LureFormulation& f, const LureDes
     s.gamma = f.objective == DesignObjective::min_gain ? s.lmi.scalar("gamma") : constant(options.gain_bound);
     s.lmi.require_psd("|Y| <= gamma", AffineMatrix::blocks({{s.gamma * eye(p), s.Y.transpose()}, {s.Y, s.gamma * eye(n)}}));
   }
-  if (f.fixed_L_balanced || f.objective == DesignObjective::max_decay)
+  if (f.fixed_L_balanced || f.objective == DesignObjective::max_mu)
     s.lmi.maximize(s.nu_bar);
   else if (f.objective == DesignObjective::min_gain)
     s.lmi.minimize(s.gamma);
@@ -123,7 +128,7 @@ LureObserverDesign solve_once(const LureSystem& system, const BalancedLure& b, c
     K = sdp.K.evaluate(y) / (b.c_eq * b.balancing.output_scale);
   }
   const double nu = sdp.nu_bar.evaluate(y)(0, 0) / b.c_eq;
-  const double nu_claimed = f.objective == DesignObjective::feasibility && !given_L ? std::numeric_limits<double>::infinity() : nu;
+  const double nu_claimed = f.uses_margin() ? std::numeric_limits<double>::infinity() : nu;
   design.L = L;
   design.K = K;
   design.gain_norm_L = lmi::spectral_norm(L);
@@ -131,7 +136,7 @@ LureObserverDesign solve_once(const LureSystem& system, const BalancedLure& b, c
   design.certificate = check_lure_certificate(system, options.loop_slope, L, K, P, nu_claimed, options.check_tolerance);
   design.bound = lure_error_bound(design.certificate);
   const double margin = sdp.margin.evaluate(y)(0, 0);
-  const bool positive = f.objective == DesignObjective::feasibility && !given_L ? margin > 0.0 : design.certificate.nu > 0.0;
+  const bool positive = f.uses_margin() ? margin > 0.0 : design.certificate.nu > 0.0;
   auto drop_gains = [&] {
     if (!given_L) {
       design.L = Matrix();
@@ -141,7 +146,7 @@ LureObserverDesign solve_once(const LureSystem& system, const BalancedLure& b, c
   };
   if (!positive) {
     design.status = DesignStatus::infeasible;
-    design.message = f.objective == DesignObjective::feasibility && !given_L
+    design.message = f.uses_margin()
                          ? fmt::format("no strictly feasible point: the best margin is {:.6g} <= 0", margin)
                          : fmt::format("(14) holds only with nu = {:.6g} <= 0 (best margin, cond(T'PT) <= {:g})", design.certificate.nu,
                                        options.conditioning_bound);
@@ -158,6 +163,50 @@ LureObserverDesign solve_once(const LureSystem& system, const BalancedLure& b, c
   design.message = fmt::format("certified: nu = {:.6g}, alpha = {:.6g} 1/s, |L| = {:.4g}, |K| = {:.4g}", design.certificate.nu,
                                design.certificate.alpha, design.gain_norm_L, design.gain_norm_K);
   return design;
+}
+
+// Largest alpha by bisection, as in the PWL design.
+LureObserverDesign maximize_rate(const LureSystem& system, const BalancedLure& b, const LureDesignOptions& options) {
+  LureFormulation f;
+  f.objective = DesignObjective::max_decay;
+  f.nu_is_variable = false;
+  double total_time = 0.0;
+  int solves = 0;
+  auto attempt = [&](double alpha_s) {
+    f.alpha_balanced = alpha_s;
+    LureObserverDesign d = solve_once(system, b, f, options, nullptr, nullptr);
+    total_time += d.solve_time_s;
+    ++solves;
+    return d;
+  };
+  LureObserverDesign best = attempt(0.0);
+  if (!best.ok()) {
+    best.solve_time_s = total_time;
+    return best;
+  }
+  double lo = 0.0, hi = 1.0;
+  for (int k = 0; k < 40; ++k, hi *= 4.0) {
+    LureObserverDesign d = attempt(hi);
+    if (!d.ok()) break;
+    best = std::move(d);
+    lo = hi;
+  }
+  while (hi - lo > 1e-3 * hi && solves < 80) {
+    const double mid = lo > 0.0 ? std::sqrt(lo * hi) : 0.5 * hi;
+    if (lo == 0.0 && hi < 1e-12) break;
+    LureObserverDesign d = attempt(mid);
+    if (d.ok()) {
+      best = std::move(d);
+      lo = mid;
+    } else {
+      hi = mid;
+    }
+  }
+  best.objective = DesignObjective::max_decay;
+  best.solve_time_s = total_time;
+  best.message += fmt::format(" (bisection over alpha: {} SDP solves, alpha in [{:.6g}, {:.6g}] 1/s)", solves, lo * b.balancing.omega,
+                              hi * b.balancing.omega);
+  return best;
 }
 
 // The checks every design and verification starts with; a status other than not_run ends it.
@@ -218,10 +267,15 @@ LureObserverDesign design_lure_observer(const LureSystem& system, const LureDesi
   const BalancedLure b = balance_system(system, options.loop_slope, options.balance);
   std::string note;
   if (LureObserverDesign failed = precheck(system, b, options, &note); failed.status != DesignStatus::not_run) return failed;
+  if (options.objective == DesignObjective::max_decay) {
+    LureObserverDesign design = maximize_rate(system, b, options);
+    if (!note.empty()) design.message += " (note: " + note + ")";
+    return design;
+  }
   LureFormulation f;
   f.objective = options.objective;
   double extra_time = 0.0;
-  if (options.objective != DesignObjective::max_decay) {
+  if (options.objective != DesignObjective::max_mu) {
     f.nu_is_variable = false;
     f.nu = options.nu;
     if (options.objective == DesignObjective::min_gain && options.nu == 0.0) {

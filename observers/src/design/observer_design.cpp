@@ -6,15 +6,17 @@ namespace hysim {
 
 std::string_view to_string(DesignObjective objective) {
   switch (objective) {
-    case DesignObjective::max_decay: return "max_decay";
+    case DesignObjective::max_mu: return "max_mu";
     case DesignObjective::min_gain: return "min_gain";
     case DesignObjective::feasibility: return "feasibility";
+    case DesignObjective::max_decay: return "max_decay";
   }
   return "unknown";
 }
 
 std::optional<DesignObjective> design_objective_from_string(std::string_view text) {
   if (text == "decay" || text == "max_decay") return DesignObjective::max_decay;
+  if (text == "mu" || text == "nu" || text == "max_mu") return DesignObjective::max_mu;
   if (text == "gain" || text == "min_gain") return DesignObjective::min_gain;
   if (text == "feasible" || text == "feasibility") return DesignObjective::feasibility;
   return std::nullopt;

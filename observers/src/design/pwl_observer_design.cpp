@@ -24,10 +24,15 @@ AffineMatrix constant(double v) { return AffineMatrix(Matrix::Constant(1, 1, v))
 
 // What the SDP is asked: which objective, and which quantities are decision variables.
 struct PwlFormulation {
-  DesignObjective objective = DesignObjective::max_decay;
+  DesignObjective objective = DesignObjective::max_mu;
   std::optional<std::vector<Matrix>> fixed_gains_balanced;  // verification: L_s,j given
   double mu = 0.0;                                          // used when mu is not a variable
   bool mu_is_variable = true;
+  std::optional<double> alpha_balanced;                     // max_decay: the alpha tried, in balanced time
+  // feasibility and max_decay maximise a margin t (the LMIs hold with t I to spare), capped at 1.
+  bool uses_margin() const {
+    return (objective == DesignObjective::feasibility || objective == DesignObjective::max_decay) && !fixed_gains_balanced;
+  }
 };
 
 struct PwlSdp {
@@ -81,7 +86,7 @@ PwlSdp build_sdp(const BalancedPwl& b, const PwlFormulation& f, const PwlDesignO
       s.Y.push_back(s.lmi.matrix(fmt::format("Y{}", j + 1), n, p));
   }
   s.mu = f.mu_is_variable ? s.lmi.scalar("mu") : constant(f.mu);
-  s.margin = f.objective == DesignObjective::feasibility && !f.fixed_gains_balanced ? s.lmi.scalar("t") : constant(0.0);
+  s.margin = f.uses_margin() ? s.lmi.scalar("t") : constant(0.0);
   if (!s.margin.is_constant()) s.lmi.require_psd("t <= 1", constant(1.0) - s.margin);
 
   for (std::size_t k = 0; k < b.pairs.size(); ++k) {
@@ -93,7 +98,8 @@ PwlSdp build_sdp(const BalancedPwl& b, const PwlFormulation& f, const PwlDesignO
     const Vector d = dA * pair.H;  // |H_s| = 1
     const AffineMatrix& Y = s.Y[pair.estimate_mode];
     const AffineMatrix lyapunov = Ab.transpose() * s.P + s.P * Ab - b.C.transpose() * Y.transpose() - Y * b.C;
-    const AffineMatrix M = lyapunov + s.mu * b.W;
+    // alpha P of the original coordinates is (alpha / omega) P_s here, i.e. alpha_balanced P_s.
+    const AffineMatrix M = f.alpha_balanced ? lyapunov + *f.alpha_balanced * s.P : lyapunov + s.mu * b.W;
     const AffineMatrix cross = s.P * Matrix(d) + 0.5 * (s.lambda.back() * Matrix(pair.H));
     const AffineMatrix reduced = AffineMatrix::blocks({{M, cross}, {cross.transpose(), -s.lambda.back()}});
     AffineMatrix negated = -reduced;
@@ -106,7 +112,8 @@ PwlSdp build_sdp(const BalancedPwl& b, const PwlFormulation& f, const PwlDesignO
     for (const auto& pair : b.pairs) covered = covered || pair.estimate_mode == j;
     if (covered) continue;
     const AffineMatrix lyapunov = b.A[j].transpose() * s.P + s.P * b.A[j] - b.C.transpose() * s.Y[j].transpose() - s.Y[j] * b.C;
-    s.lmi.require_psd(fmt::format("mode {} alone", j + 1), -(lyapunov + s.mu * b.W));
+    s.lmi.require_psd(fmt::format("mode {} alone", j + 1),
+                      -(f.alpha_balanced ? lyapunov + *f.alpha_balanced * s.P : lyapunov + s.mu * b.W) - s.margin * eye(n));
   }
   if (!f.fixed_gains_balanced) {
     s.gamma = f.objective == DesignObjective::min_gain ? s.lmi.scalar("gamma") : constant(options.gain_bound);
@@ -114,7 +121,7 @@ PwlSdp build_sdp(const BalancedPwl& b, const PwlFormulation& f, const PwlDesignO
       s.lmi.require_psd(fmt::format("|Y{}| <= gamma", j + 1),
                         AffineMatrix::blocks({{s.gamma * eye(p), s.Y[j].transpose()}, {s.Y[j], s.gamma * eye(n)}}));
   }
-  if (f.fixed_gains_balanced || f.objective == DesignObjective::max_decay)
+  if (f.fixed_gains_balanced || f.objective == DesignObjective::max_mu)
     s.lmi.maximize(s.mu);
   else if (f.objective == DesignObjective::min_gain)
     s.lmi.minimize(s.gamma);
@@ -165,15 +172,15 @@ PwlObserverDesign solve_once(const PwlObserverProblem& problem, const BalancedPw
   design.gain_norms = norms(gains);
   // The mu the certificate is checked with: the solver's when mu was optimised, the requested one
   // for min_gain, and whatever the point supports for feasibility (its margin makes it positive).
-  const double mu_claimed = f.objective == DesignObjective::feasibility && !given_gains ? std::numeric_limits<double>::infinity() : mu;
+  const double mu_claimed = f.uses_margin() ? std::numeric_limits<double>::infinity() : mu;
   design.certificate = check_pwl_certificate(problem, gains, P, lambdas, mu_claimed, options.check_tolerance);
   design.bound = pwl_error_bound(design.certificate);
   const double margin = sdp.margin.evaluate(y)(0, 0);
 
-  const bool positive = f.objective == DesignObjective::feasibility && !given_gains ? margin > 0.0 : design.certificate.mu > 0.0;
+  const bool positive = f.uses_margin() ? margin > 0.0 : design.certificate.mu > 0.0;
   if (!positive) {
     design.status = DesignStatus::infeasible;
-    design.message = f.objective == DesignObjective::feasibility && !given_gains
+    design.message = f.uses_margin()
                          ? fmt::format("no strictly feasible point: the best margin is {:.6g} <= 0", margin)
                          : fmt::format("the LMIs hold only with mu = {:.6g} <= 0 (best margin, P normalised by I <= T'PT <= {:g} I)",
                                        design.certificate.mu, options.conditioning_bound);
@@ -211,6 +218,52 @@ PwlObserverDesign detectability_failure(const PwlObserverProblem& problem, const
   return design;
 }
 
+// Largest alpha by bisection: each step is a feasibility problem with margin; alpha is feasible
+// when the margin is positive and the point passes the re-check. Solver failures count as "not
+// feasible" (conservative); the result is the last certified design.
+PwlObserverDesign maximize_rate(const PwlObserverProblem& problem, const BalancedPwl& b, const PwlDesignOptions& options) {
+  PwlFormulation f;
+  f.objective = DesignObjective::max_decay;
+  f.mu_is_variable = false;
+  double total_time = 0.0;
+  int solves = 0;
+  auto attempt = [&](double alpha_s) {
+    f.alpha_balanced = alpha_s;
+    PwlObserverDesign d = solve_once(problem, b, f, options, nullptr);
+    total_time += d.solve_time_s;
+    ++solves;
+    return d;
+  };
+  PwlObserverDesign best = attempt(0.0);
+  if (!best.ok()) {
+    best.solve_time_s = total_time;
+    return best;
+  }
+  double lo = 0.0, hi = 1.0;
+  for (int k = 0; k < 40; ++k, hi *= 4.0) {
+    PwlObserverDesign d = attempt(hi);
+    if (!d.ok()) break;
+    best = std::move(d);
+    lo = hi;
+  }
+  while (hi - lo > 1e-3 * hi && solves < 80) {
+    const double mid = lo > 0.0 ? std::sqrt(lo * hi) : 0.5 * hi;
+    if (lo == 0.0 && hi < 1e-12) break;
+    PwlObserverDesign d = attempt(mid);
+    if (d.ok()) {
+      best = std::move(d);
+      lo = mid;
+    } else {
+      hi = mid;
+    }
+  }
+  best.objective = DesignObjective::max_decay;
+  best.solve_time_s = total_time;
+  best.message += fmt::format(" (bisection over alpha: {} SDP solves, alpha in [{:.6g}, {:.6g}] 1/s)", solves, lo * b.balancing.omega,
+                              hi * b.balancing.omega);
+  return best;
+}
+
 }  // namespace
 
 std::string PwlDesignOptions::validate() const {
@@ -242,10 +295,15 @@ PwlObserverDesign design_pwl_observer(const PwlObserverProblem& problem, const P
   std::string note;
   if (PwlObserverDesign failed = detectability_failure(problem, b, options, &note); failed.status != DesignStatus::not_run) return failed;
 
+  if (options.objective == DesignObjective::max_decay) {
+    PwlObserverDesign design = maximize_rate(problem, b, options);
+    if (!note.empty()) design.message += " (note: " + note + ")";
+    return design;
+  }
   PwlFormulation f;
   f.objective = options.objective;
   double extra_time = 0.0;
-  if (options.objective != DesignObjective::max_decay) {
+  if (options.objective != DesignObjective::max_mu) {
     f.mu_is_variable = false;
     f.mu = options.mu;
     if (options.objective == DesignObjective::min_gain && options.mu == 0.0) {
@@ -285,7 +343,7 @@ PwlObserverDesign verify_pwl_gains(const PwlObserverProblem& problem, const std:
                                       problem.state_dim(), problem.output_dim()));
   const BalancedPwl b = balance_problem(problem, options.balance);
   PwlFormulation f;
-  f.objective = DesignObjective::max_decay;
+  f.objective = DesignObjective::max_mu;
   std::vector<Matrix> balanced;
   for (const Matrix& L : gains) balanced.push_back(b.balancing.gain_to_balanced(L));
   f.fixed_gains_balanced = balanced;

@@ -33,7 +33,7 @@ namespace hysim {
 struct LureDesignOptions {
   DesignObjective objective = DesignObjective::max_decay;
   /// nu of (14) for min_gain and feasibility (original coordinates). 0 for min_gain: half of the
-  /// largest nu a max_decay solve finds.
+  /// largest nu a max_mu solve finds.
   double nu = 0.0;
   /// m: the design uses A_tilde = A - m G H (0: no loop transformation).
   double loop_slope = 0.0;
@@ -43,8 +43,8 @@ struct LureDesignOptions {
   /// kappa in rho I <= P_s <= kappa rho I (balanced coordinates). Maximising nu pushes P towards
   /// this bound (nu grows with P's scale), so it also keeps alpha, the decay rate, from collapsing.
   double conditioning_bound = 100.0;
-  /// Bound on ||P_s L_s|| (balanced, P_s normalised so that the equality is O(1)) for max_decay and
-  /// feasibility.
+  /// Bound on ||P_s L_s|| (balanced, P_s normalised so that the equality is O(1)) for max_decay, max_mu
+  /// and feasibility.
   double gain_bound = 100.0;
   bool balance = true;
   double check_tolerance = 1e-9;  ///< relative, for the LMI block and the equality residual

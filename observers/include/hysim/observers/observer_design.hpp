@@ -15,12 +15,18 @@ namespace hysim {
 
 /// The trade-off of Section V of the paper: fast convergence versus small gains.
 enum class DesignObjective {
-  max_decay,    ///< maximise mu (or nu) with P normalised and the gains bounded by gain_bound
+  /// Maximise the coordinate-free decay rate alpha: the LMIs with mu I replaced by alpha P, so
+  /// that Vdot <= -alpha V whatever the units of x. Quasi-convex (a generalised eigenvalue
+  /// problem), solved by bisection over feasibility problems, with P's conditioning and the gains
+  /// bounded. The default: maximising mu itself rewards whatever the units make large and lets
+  /// alpha collapse (for the beam, about 1e-4 1/s against 70 1/s).
+  max_decay,
+  max_mu,       ///< maximise mu (or nu) of the paper's LMIs, P normalised, gains bounded by gain_bound
   min_gain,     ///< minimise the gain size ||P L|| for a fixed mu (or nu)
   feasibility,  ///< any certificate for a fixed mu (or nu), as far inside the LMIs as allowed
 };
 std::string_view to_string(DesignObjective objective);
-/// "decay", "gain", "feasible" (the CLI words) or the enum names; nullopt otherwise.
+/// "decay", "mu" (or "nu"), "gain", "feasible" (the CLI words) or the enum names; nullopt otherwise.
 std::optional<DesignObjective> design_objective_from_string(std::string_view text);
 
 enum class DesignStatus {

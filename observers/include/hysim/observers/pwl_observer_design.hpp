@@ -14,7 +14,7 @@
 // they give (5): Vdot <= -mu e'e.
 //
 //   const auto beam = models::paper_beam();
-//   PwlDesignOptions options;                       // maximise mu, I <= P_s <= 1e4 I, ...
+//   PwlDesignOptions options;                       // maximise alpha, I <= P_s <= 1e4 I, ...
 //   PwlObserverDesign d = design_pwl_observer(beam.system(), options);
 //   PwlObserverDesign v = verify_pwl_gains(beam.system(), {beam.paper_L1, beam.paper_L2});
 //   fmt::print("{}\n{}\n", d.brief_report(), v.brief_report());
@@ -69,12 +69,12 @@ struct PwlObserverProblem {
 struct PwlDesignOptions {
   DesignObjective objective = DesignObjective::max_decay;
   /// mu of (4) for min_gain and feasibility (original coordinates, with P normalised as below).
-  /// 0 for min_gain: half of the largest mu found by a max_decay solve first.
+  /// 0 for min_gain: half of the largest mu found by a max_mu solve first.
   double mu = 0.0;
   /// kappa in I <= P_s <= kappa I (balanced coordinates): bounds the conditioning of P.
   double conditioning_bound = 1e4;
-  /// Bound on ||P_s L_s,j|| in balanced coordinates for max_decay and feasibility (without one
-  /// the decay rate's supremum is approached only as the gains grow without bound).
+  /// Bound on ||P_s L_s,j|| in balanced coordinates for max_decay, max_mu and feasibility
+  /// (without one the decay rate's supremum is approached only as the gains grow without bound).
   double gain_bound = 100.0;
   bool balance = true;  ///< false: solve in the original coordinates (for comparison only)
   /// Relative tolerance of the re-check: an LMI block counts as <= 0 if its largest eigenvalue is
