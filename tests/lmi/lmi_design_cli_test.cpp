@@ -1,0 +1,113 @@
+// `hysim design`: the JSON it prints is complete enough to re-check the certificate from it alone.
+#include <catch2/catch.hpp>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "hysim/core/lmi/eigen_checks.hpp"
+#include "hysim/core/types.hpp"
+
+using hysim::Matrix;
+using nlohmann::json;
+
+namespace {
+
+struct Run {
+  int exit_code = -1;
+  std::string out;
+};
+
+Run run_hysim(const std::string& arguments) {
+  const std::string command = std::string(HYSIM_BINARY_DIR) + "/apps/hysim " + arguments + " 2>/dev/null";
+  Run run;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  std::array<char, 4096> buffer{};
+  std::size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) run.out.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+Matrix rows(const json& j) {
+  Matrix M(static_cast<int>(j.size()), static_cast<int>(j.at(0).size()));
+  for (int i = 0; i < M.rows(); ++i)
+    for (int k = 0; k < M.cols(); ++k) M(i, k) = j.at(i).at(k).get<double>();
+  return M;
+}
+
+Matrix column(const json& j) {
+  Matrix v(static_cast<int>(j.size()), 1);
+  for (int i = 0; i < v.rows(); ++i) v(i, 0) = j.at(i).get<double>();
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("lmi: hysim design rotor --json gives gains and a certificate that re-check from the JSON alone", "[lmi][cli]") {
+  const Run run = run_hysim("design rotor --json");
+  REQUIRE(run.exit_code == 0);
+  const json d = json::parse(run.out);
+  CHECK(d.at("feasible").get<bool>());
+  const Matrix At = rows(d.at("problem").at("A_tilde")), C = rows(d.at("problem").at("C"));
+  const Matrix G = rows(d.at("problem").at("G")), H = rows(d.at("problem").at("H"));
+  const Matrix A = rows(d.at("problem").at("A"));
+  const double m = d.at("problem").at("m").get<double>();
+  CHECK((At - (A - m * G * H)).cwiseAbs().maxCoeff() < 1e-12);
+  const Matrix L = column(d.at("gains").at("L")), K = column(d.at("gains").at("K"));
+  const Matrix P = rows(d.at("certificate").at("P"));
+  const double nu = d.at("certificate").at("nu").get<double>();
+  const Matrix Acl = At - L * C;
+  const Matrix block = Acl.transpose() * P + P * Acl + nu * Matrix::Identity(3, 3);
+  CHECK(hysim::lmi::min_eigenvalue(P) > 0.0);
+  CHECK(nu > 0.0);
+  CHECK(hysim::lmi::max_eigenvalue(block) <= 1e-9 * block.cwiseAbs().maxCoeff());
+  CHECK((G.transpose() * P - (H - K * C)).cwiseAbs().maxCoeff() < 1e-9);
+  CHECK(d.at("certificate").at("lambda_min_P").get<double>() == Approx(hysim::lmi::min_eigenvalue(P)));
+  CHECK(d.at("certificate").at("max_eig_lmi").contains("(14)"));
+  CHECK(d.at("certificate").contains("equality_residual"));
+  CHECK(d.at("bound").at("rate").get<double>() > 0.0);
+  CHECK(d.at("bound").at("formula").get<std::string>().find("exp") != std::string::npos);
+  CHECK(d.at("solve_time_s").get<double>() >= 0.0);
+}
+
+TEST_CASE("lmi: hysim design beam --verify-paper --json states the verdict on the paper's gains with its margin", "[lmi][cli]") {
+  const Run run = run_hysim("design beam --verify-paper --json");
+  const json d = json::parse(run.out);
+  const bool feasible = d.at("feasible").get<bool>();
+  CHECK(run.exit_code == (feasible ? 0 : 1));
+  CHECK(d.at("mode") == "verification");
+  const Matrix A1 = rows(d.at("problem").at("A1")), A2 = rows(d.at("problem").at("A2")), C = rows(d.at("problem").at("C"));
+  const Matrix H = column(d.at("problem").at("H"));
+  const Matrix L1 = column(d.at("gains").at("L1")), L2 = column(d.at("gains").at("L2"));
+  CHECK((L1 - column(d.at("paper_gains").at("L1"))).cwiseAbs().maxCoeff() == 0.0);
+  const Matrix P = rows(d.at("certificate").at("P"));
+  const double mu = d.at("certificate").at("mu").get<double>();
+  const double lambda1 = d.at("certificate").at("lambda1").get<double>();
+  // (4a) from the JSON's own matrices: holds at the reported mu, whatever its sign.
+  const Matrix dA = A1 - A2, HH = H * H.transpose();
+  const Matrix Acl = A2 - L2 * C;
+  const Matrix off = P * dA + 0.5 * lambda1 * HH;
+  Matrix F(12, 12);
+  F << Acl.transpose() * P + P * Acl + mu * Matrix::Identity(6, 6), off, off.transpose(), -lambda1 * HH;
+  CHECK(hysim::lmi::max_eigenvalue(F) <= 1e-9 * F.cwiseAbs().maxCoeff());
+  CHECK(feasible == (mu > 0.0));
+  CHECK(d.at("certificate").at("max_eig_lmi").contains("(4a)"));
+  CHECK(d.at("certificate").at("max_eig_lmi").contains("(4b)"));
+  CHECK(d.at("certificate").contains("lambda2"));
+}
+
+TEST_CASE("lmi: hysim design refuses contradictory arguments with the bad-input exit code", "[lmi][cli]") {
+  CHECK(run_hysim("design rotor --mu 1").exit_code == 2);
+  CHECK(run_hysim("design beam --nu 1").exit_code == 2);
+  CHECK(run_hysim("design beam --objective decay --mu 1").exit_code == 2);
+  CHECK(run_hysim("design pendulum").exit_code != 0);
+  const Run gain = run_hysim("design beam --objective gain --json");
+  CHECK(gain.exit_code == 0);
+  CHECK(json::parse(gain.out).at("objective") == "min_gain");
+}
