@@ -288,9 +288,16 @@ LureObserverDesign design_lure_observer(const LureSystem& system, const LureDesi
   // A fixed nu gets 2% to spare, for the same reason as in the PWL design: the solver's point
   // is feasible only to its tolerance.
   const double requested_nu = f.nu;
-  if (!f.nu_is_variable) f.nu *= 1.02;
-  LureObserverDesign design = solve_once(system, b, f, options, nullptr, nullptr);
-  design.solve_time_s += extra_time;
+  LureObserverDesign design;
+  double spare = 1.02;
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    if (!f.nu_is_variable) f.nu = requested_nu * spare;
+    design = solve_once(system, b, f, options, nullptr, nullptr);
+    extra_time += design.solve_time_s;
+    if (f.nu_is_variable || !design.ok() || design.certificate.nu >= requested_nu || requested_nu == 0.0) break;
+    spare *= 1.5 * requested_nu / design.certificate.nu;
+  }
+  design.solve_time_s = extra_time;
   if (!f.nu_is_variable && design.ok() && design.certificate.nu < requested_nu)
     design.message += fmt::format(" (requested nu = {:.6g}; the certificate supports only {:.6g})", requested_nu, design.certificate.nu);
   if (!note.empty()) design.message += " (note: " + note + ")";

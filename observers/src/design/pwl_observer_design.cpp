@@ -317,11 +317,20 @@ PwlObserverDesign design_pwl_observer(const PwlObserverProblem& problem, const P
   }
   // A fixed mu is asked of the solver with 2% to spare: its point is feasible only to its
   // tolerance (1e-8 of the block sizes), which the re-check in original coordinates sees as a
-  // slightly smaller mu; the spare keeps the certified mu at or above the requested one.
+  // smaller mu where mu I is small against the blocks (the beam's position directions); the spare
+  // keeps the certified mu at or above the requested one.
+  // If the re-checked mu still falls short, ask again with more to spare (a few times at most).
   const double requested_mu = f.mu;
-  if (!f.mu_is_variable) f.mu *= 1.02;
-  PwlObserverDesign design = solve_once(problem, b, f, options, nullptr);
-  design.solve_time_s += extra_time;
+  PwlObserverDesign design;
+  double spare = 1.02;
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    if (!f.mu_is_variable) f.mu = requested_mu * spare;
+    design = solve_once(problem, b, f, options, nullptr);
+    extra_time += design.solve_time_s;
+    if (f.mu_is_variable || !design.ok() || design.certificate.mu >= requested_mu || requested_mu == 0.0) break;
+    spare *= 1.5 * requested_mu / design.certificate.mu;
+  }
+  design.solve_time_s = extra_time;
   if (!f.mu_is_variable && design.ok() && design.certificate.mu < requested_mu)
     design.message += fmt::format(" (requested mu = {:.6g}; the certificate supports only {:.6g})", requested_mu, design.certificate.mu);
   if (!note.empty()) design.message += " (note: " + note + ")";
