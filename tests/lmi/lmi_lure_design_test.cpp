@@ -196,3 +196,20 @@ TEST_CASE("lmi: for the rotor, min_gain with a fixed nu gives smaller gains than
   CHECK(slow.certificate.nu >= small.nu);
   CHECK(slow.gain_norm_L < fast.gain_norm_L);
 }
+
+TEST_CASE("lmi: the independent re-check rejects a Lur'e certificate that breaks G'P = H - KC", "[lmi][lure]") {
+  const auto rotor = models::paper_rotor();
+  const LureObserverDesign d = design_lure_observer(rotor.system(), rotor_options(rotor));
+  REQUIRE(d.ok());
+  const LureCertificate same = check_lure_certificate(rotor.system(), rotor.loop_slope, d.L, d.K, d.certificate.P, d.certificate.nu);
+  CHECK(same.passed);
+  Matrix P = d.certificate.P;
+  P(2, 2) *= 1.01;  // still positive definite, but G'P no longer equals H - K C
+  const LureCertificate broken = check_lure_certificate(rotor.system(), rotor.loop_slope, d.L, d.K, P, d.certificate.nu);
+  CHECK_FALSE(broken.passed);
+  CHECK(broken.equality_residual > 1e-3);
+  CHECK_THAT(broken.failure, Catch::Contains("G'P = H - KC"));
+  // The paper's L with the synthesised K: the equality pins P's last row to the K it was made for.
+  const LureCertificate mixed = check_lure_certificate(rotor.system(), rotor.loop_slope, d.L, rotor.paper_K, d.certificate.P, d.certificate.nu);
+  CHECK_FALSE(mixed.passed);
+}

@@ -258,3 +258,27 @@ TEST_CASE("lmi: min_gain trades decay for gain size", "[lmi][pwl]") {
   CHECK(*std::max_element(slow.gain_norms.begin(), slow.gain_norms.end()) <
         *std::max_element(fast.gain_norms.begin(), fast.gain_norms.end()));
 }
+
+TEST_CASE("lmi: the independent re-check rejects a PWL certificate whose gains or P were altered", "[lmi][pwl]") {
+  const auto beam = models::paper_beam();
+  const auto problem = PwlObserverProblem::from(beam.system());
+  const PwlObserverDesign d = design_pwl_observer(problem);
+  REQUIRE(d.ok());
+  std::vector<double> lambdas;
+  for (const auto& block : d.certificate.lmis) lambdas.push_back(block.lambda);
+  const PwlCertificate same = check_pwl_certificate(problem, d.L, d.certificate.P, lambdas, d.certificate.mu);
+  CHECK(same.passed);
+  // Flipping the sign of one gain destroys the decrease of V in that mode.
+  const PwlCertificate flipped = check_pwl_certificate(problem, {-d.L[0], d.L[1]}, d.certificate.P, lambdas, d.certificate.mu);
+  CHECK_FALSE(flipped.passed);
+  CHECK_THAT(flipped.failure, Catch::Contains("mu"));
+  // An indefinite P is no Lyapunov function, whatever the LMIs say.
+  Matrix indefinite = d.certificate.P;
+  indefinite(0, 0) = -indefinite(0, 0);
+  const PwlCertificate bad_P = check_pwl_certificate(problem, d.L, indefinite, lambdas, d.certificate.mu);
+  CHECK_FALSE(bad_P.passed);
+  CHECK_THAT(bad_P.failure, Catch::Contains("positive definite"));
+  // A negative S-procedure multiplier is not allowed either.
+  const PwlCertificate bad_lambda = check_pwl_certificate(problem, d.L, d.certificate.P, {-1.0, lambdas[1]}, d.certificate.mu);
+  CHECK_FALSE(bad_lambda.passed);
+}

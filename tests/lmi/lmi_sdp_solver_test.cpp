@@ -1,6 +1,7 @@
 // solve_sdp on problems whose answers are known in closed form.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -53,6 +54,12 @@ TEST_CASE("a Lyapunov LMI with an equality constraint: P fixed in one entry, fre
   CHECK(solution.summary.equality_residual < 1e-9);
   CHECK(solution.summary.variables_used == 3);  // 4 variables, one equality
   CHECK(hysim::lmi::max_eigenvalue(A.transpose() * Pv + Pv * A) < 0.0);
+  // lmi::check sees the same point from the problem's side: every constraint holds to rounding.
+  for (const auto& c : hysim::lmi::check(lmi, solution.y)) {
+    INFO(c.name);
+    CHECK(c.min_eigenvalue >= -1e-8 * std::max(1.0, c.scale));
+  }
+  CHECK(hysim::lmi::check(lmi, hysim::Vector::Zero(lmi.variable_count())).back().min_eigenvalue == -1.0);  // P00 = 1 fails at 0
 }
 
 TEST_CASE("an infeasible LMI is reported as infeasible, without a solution", "[lmi][sdp]") {

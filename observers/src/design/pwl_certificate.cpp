@@ -101,10 +101,13 @@ PwlCertificate check_pwl_certificate(const PwlObserverProblem& problem, const st
   }
   cert.mu = std::isfinite(mu) ? std::min(mu, mu_limit) : mu_limit;
   cert.alpha = alpha;
+  // A block with no admissible mu (-inf: lambda = 0 with a cross term) is still evaluated, at the
+  // claimed mu (or 0), so that its eigenvalue shows by how much it fails.
+  const double mu_evaluated = std::isfinite(cert.mu) ? cert.mu : (std::isfinite(mu) ? mu : 0.0);
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     const Vector& H = pairs[k].H;
     Matrix full(2 * n, 2 * n);
-    full << M0[k] + cert.mu * Matrix::Identity(n, n), offdiag[k], offdiag[k].transpose(), -lambdas[k] * H * H.transpose();
+    full << M0[k] + mu_evaluated * Matrix::Identity(n, n), offdiag[k], offdiag[k].transpose(), -lambdas[k] * H * H.transpose();
     cert.lmis[k].max_eigenvalue = lmi::max_eigenvalue(full);
     cert.lmis[k].scale = full.cwiseAbs().maxCoeff();
   }

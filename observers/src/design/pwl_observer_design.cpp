@@ -205,8 +205,7 @@ PwlObserverDesign solve_once(const PwlObserverProblem& problem, const BalancedPw
   return design;
 }
 
-PwlObserverDesign detectability_failure(const PwlObserverProblem& problem, const BalancedPwl& b, const PwlDesignOptions& options,
-                                        std::string* note) {
+PwlObserverDesign detectability_failure(const BalancedPwl& b, const PwlDesignOptions& options, std::string* note) {
   PwlObserverDesign design;
   design.objective = options.objective;
   const std::string bad = design_detail::undetectable_mode(b.A, b.C, b.balancing.omega, note);
@@ -214,7 +213,6 @@ PwlObserverDesign detectability_failure(const PwlObserverProblem& problem, const
     design.status = DesignStatus::not_detectable;
     design.message = bad;
   }
-  (void)problem;
   return design;
 }
 
@@ -293,7 +291,7 @@ PwlObserverDesign design_pwl_observer(const PwlObserverProblem& problem, const P
   if (const std::string bad = options.validate(); !bad.empty()) throw ArgumentError(bad);
   const BalancedPwl b = balance_problem(problem, options.balance);
   std::string note;
-  if (PwlObserverDesign failed = detectability_failure(problem, b, options, &note); failed.status != DesignStatus::not_run) return failed;
+  if (PwlObserverDesign failed = detectability_failure(b, options, &note); failed.status != DesignStatus::not_run) return failed;
 
   if (options.objective == DesignObjective::max_decay) {
     PwlObserverDesign design = maximize_rate(problem, b, options);

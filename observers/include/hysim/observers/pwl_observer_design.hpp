@@ -26,7 +26,11 @@
 // mapped back (P = T^-T P_s T^-1, L = (omega/s_C) T L_s, lambda = lambda_s omega / |T^T H|^2) and
 // re-checked in the original coordinates, from the original matrices only.
 // Normalisation: I <= P_s <= kappa I in the balanced coordinates (the LMIs are homogeneous in
-// (P, lambda, mu), so some normalisation is needed; an upper bound alone would let P go singular).
+// (P, lambda, mu), so some normalisation is needed; an upper bound alone would let P go singular),
+// and ||P_s L_s,j|| <= gain_bound, without which the best decay is approached only by gains that
+// grow without bound. The default objective maximises the coordinate-free rate alpha (mu I
+// replaced by alpha P) by bisection; maximising mu itself (max_mu) is also offered, but mu weighs
+// position and velocity errors by the units they happen to have.
 // Because the lower-right block -lambda H H^T has rank one, each 2n x 2n LMI holds exactly when its
 // (n+1) x (n+1) compression onto [e; H^T x] does: the compression is what the solver sees (it can
 // be strictly feasible; the full form never is), the full form is what the re-check evaluates.

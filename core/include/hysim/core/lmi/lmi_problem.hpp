@@ -84,7 +84,10 @@ struct ConstraintCheck {
   double scale = 0.0;           ///< largest |entry| of F(y), for relative judgements
 };
 
-/// Evaluates every constraint at y (y.size() must equal variable_count()).
+/// Evaluates every constraint at y (y.size() must equal variable_count()):
+///
+///   for (const auto& c : check(lmi, solution.y))
+///     if (c.min_eigenvalue < -1e-9 * c.scale) fmt::print("{} is violated\n", c.name);
 std::vector<ConstraintCheck> check(const LmiProblem& problem, const Vector& y);
 
 }  // namespace hysim::lmi

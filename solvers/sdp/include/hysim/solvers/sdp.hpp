@@ -65,8 +65,8 @@ struct SdpSummary {
   SdpStatus status = SdpStatus::not_run;
   std::string message = "solve_sdp was never called";
   int csdp_return_code = -1;        ///< -1: CSDP was not called
-  double primal_objective = 0.0;    ///< CSDP's primal objective, in the LMI problem's sense (minimised)
-  double dual_objective = 0.0;      ///< CSDP's dual objective = c^T y + c0 at the returned y
+  double primal_objective = 0.0;    ///< CSDP's primal objective tr(C X) + c0 (a lower bound; = dual at the optimum)
+  double dual_objective = 0.0;      ///< CSDP's dual objective = c^T y + c0 at the returned y (the LMI objective)
   int variables_given = 0;          ///< decision variables of the LmiProblem
   int variables_used = 0;           ///< after eliminating the equalities
   int equalities_given = 0;         ///< scalar equality rows
