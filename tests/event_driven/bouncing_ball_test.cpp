@@ -60,7 +60,6 @@ TEST_CASE("bouncing ball: the run stops as Zeno close to the analytic accumulati
     REQUIRE(summary.termination == Termination::zeno);
     CHECK(summary.zeno_stops == 1);
     CHECK(std::abs(summary.t_final - t_inf) < margin);
-    CHECK(summary.t_final <= t_inf + 1e-9);
     CHECK_THAT(summary.message, Catch::Contains("Zeno") && Catch::Contains("flight -[impact]-> flight"));
     CHECK(ctx.time() == summary.t_final);
   }

@@ -9,7 +9,9 @@
 #include "hysim/core/lmi/eigen_checks.hpp"
 #include "hysim/models/paper_beam.hpp"
 #include "hysim/observers/pwl_observer_design.hpp"
-#include "observer_simulation.hpp"
+#include "hysim/core/coupling.hpp"
+#include "hysim/observers/pwl_observer_automaton.hpp"
+#include "hysim/solvers/event_driven.hpp"
 
 using namespace hysim;
 
@@ -46,21 +48,18 @@ PaperLmis paper_lmis(const models::PaperBeam& beam) {
   return lmis;
 }
 
-// Plant (1) and observer (2) side by side, z = [x; xhat].
-test::Field beam_pair(const BimodalPwlSystem& s, const models::PaperBeam& beam, const std::vector<Matrix>& L) {
-  return [=](double t, const Vector& z) {
-    const int n = s.state_dim();
-    const Vector x = z.head(n), xh = z.tail(n);
-    const double u = beam.input(t);
-    const Matrix& Ax = s.H.dot(x) <= 0.0 ? s.A1 : s.A2;
-    const bool est_mode1 = s.H.dot(xh) <= 0.0;
-    const Matrix& Axh = est_mode1 ? s.A1 : s.A2;
-    const Matrix& Lj = est_mode1 ? L[0] : L[1];
-    Vector dz(2 * n);
-    dz.head(n) = Ax * x + s.B.col(0) * u;
-    dz.tail(n) = Axh * xh + s.B.col(0) * u + Lj * (s.C * x - s.C * xh);
-    return dz;
-  };
+// Plant (1) and observer (2) as coupled components, simulated by the event-driven solver: the
+// product's 4 modes are the 4 modes of the error dynamics (3).
+HybridAutomaton beam_pair(const BimodalPwlSystem& s, const std::vector<Matrix>& L) {
+  std::vector<Component> parts;
+  parts.push_back({.name = "plant", .automaton = to_hybrid_automaton(s)});
+  parts.push_back({.name = "observer",
+                   .automaton = pwl_observer_automaton(s, L[0], L[1]),
+                   .input = [](double, ConstVectorRef u, const ComponentOutputs& y, VectorRef uo) {
+                     uo[0] = u[0];
+                     uo[1] = y[0][0];
+                   }});
+  return couple(std::move(parts), s.input_dim());
 }
 
 }  // namespace
@@ -129,17 +128,33 @@ TEST_CASE("lmi: with the synthesised beam gains, V = e'Pe never increases along 
   const Matrix& P = d.certificate.P;
   Vector z0(12);
   z0 << beam.x0, beam.xhat0;
+  const HybridAutomaton pair = beam_pair(system, d.L);
+  const auto mode_of = [&](const Vector& x) { return system.H.dot(x) <= 0.0 ? "mode1" : "mode2"; };
+  Context ctx = pair.make_context(std::string(mode_of(beam.x0)) + "|" + mode_of(beam.xhat0), z0);
+  ctx.set_input([&](double t, VectorRef u) { u[0] = beam.input(t); });
+  EventDrivenOptions opt;
+  opt.t_end = 0.2;
+  opt.rtol = 1e-10;
+  opt.atol = 1e-14;
+  opt.output_interval = 5e-6;
+  HybridArc arc;
+  const auto run = simulate_event_driven(pair, ctx, opt, arc);
+  REQUIRE(run.ok());
   double V_prev = -1.0, V0 = 0.0, worst_increase = 0.0, worst_bound_ratio = 0.0;
   int switches_apart = 0;
-  test::rk4(beam_pair(system, beam, d.L), z0, 0.2, 40000, [&](double t, const Vector& z) {
+  for (std::size_t i = 0; i < arc.size(); ++i) {
+    const double t = arc.time(i);
+    if (i > 0) REQUIRE(t >= arc.time(i - 1));  // a hybrid arc never goes back in time
+    const Vector z = arc.state(i);
     const Vector e = z.head(6) - z.tail(6);
     const double V = e.dot(P * e);
     if (V_prev < 0.0) V0 = V;
     else worst_increase = std::max(worst_increase, (V - V_prev) / V0);
     V_prev = V;
-    if ((system.H.dot(z.head(6)) <= 0.0) != (system.H.dot(z.tail(6)) <= 0.0)) ++switches_apart;
+    const std::string& mode = arc.mode_names()[arc.mode(i)];
+    if (mode == "mode1|mode2" || mode == "mode2|mode1") ++switches_apart;
     worst_bound_ratio = std::max(worst_bound_ratio, e.squaredNorm() / d.bound.squared_error((z0.head(6) - z0.tail(6)).squaredNorm(), t));
-  });
+  }
   INFO("V(0) = " << V0 << ", V(T) = " << V_prev << ", samples with plant and observer in different modes: " << switches_apart);
   CHECK(switches_apart > 0);             // the run does exercise the cross terms of (4a)/(4b)
   CHECK(worst_increase <= 1e-9);         // Vdot <= -mu e'e <= 0 (5), up to integration error

@@ -205,6 +205,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
       double t_after = time_;
       const auto outcome = integrator_->step(opt_.t_end, t_after);
       ++steps_;
+      ++steps_in_flow_;
       if (outcome == CvodeIntegrator::StepOutcome::failed) {
         report_integrator_failure();
         break;
@@ -285,6 +286,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
       return;
     }
     integrator_->restart(time_, x_, directions_[mode_].data(), static_cast<bool>(ha_.mode(mode_).jacobian), opt_.t_end);
+    steps_in_flow_ = 0;
     if (!ha_.mode(mode_).jacobian) summary_.jacobian_used = false;
   }
 
@@ -315,7 +317,13 @@ class EventDrivenRun final : public detail::CvodeProblem {
         Mask& mask = masks_[i];
         if (mask.active) {
           if (mask.firing_side != 0 && sign_of(g) == mask.firing_side && std::abs(g) > opt_.guard_zero_band) {
-            crossings_.push_back({static_cast<int>(i), flow_start_time_, mask.firing_side, false});
+            // Enabled since the start of the flow. In the flow's first step nothing has been
+            // output yet and the jump is at t_s; later, time cannot go back past samples already
+            // written, so the jump is where the guard entered its firing side in this step.
+            const double t_fire =
+                steps_in_flow_ == 1 ? flow_start_time_ : locate_firing_entry(i, ta, s, mask.firing_side);
+            if (finished_) return;
+            crossings_.push_back({static_cast<int>(i), t_fire, mask.firing_side, false});
           } else if (g != 0.0 && sign_of(g) != mask.firing_side) {
             mask.active = false;  // moved away from its firing side: an ordinary guard from now on
             g_before_[idx] = g;
@@ -375,6 +383,26 @@ class EventDrivenRun final : public detail::CvodeProblem {
         if (kept_side == 1) g_b *= 0.5;
         kept_side = 1;
       }
+    }
+    return b;
+  }
+
+  // The first time in [a, b] at which masked component i is on its firing side (a if it is
+  // there already at the start of the step).
+  double locate_firing_entry(std::size_t i, double a, double b, int side) {
+    const auto idx = static_cast<Eigen::Index>(i);
+    auto on_firing_side = [&](double t) {
+      if (!integrator_->interpolate(t, x_event_) || !evaluate_guards(t, x_event_, g_work_)) {
+        fail_from_callback();
+        return true;
+      }
+      return side * g_work_[idx] > 0.0;
+    };
+    if (on_firing_side(a)) return a;
+    const double tol = time_tolerance(b);
+    while (b - a > tol && !finished_) {
+      const double m = 0.5 * (a + b);
+      (on_firing_side(m) ? b : a) = m;
     }
     return b;
   }
@@ -619,6 +647,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
   double time_ = 0.0;
   int jump_index_ = 0;
   long steps_ = 0;
+  long steps_in_flow_ = 0;  // CVODE steps since the last restart
   bool finished_ = false;
   double flow_start_time_ = 0.0;
 

@@ -16,8 +16,10 @@
 //         on its post-crossing side beyond guard_zero_band -> fires now, at t_s
 //       |g_i| <= guard_zero_band ("on the guard"): masked. CVODE sees exactly 0 (inactive); at
 //         the dense-output samples of the following steps hysim watches the real value:
-//           it reaches the firing side beyond the band -> the transition fires at t_s
-//             (falling: g < 0, rising: g > 0; `either` has no firing side and never fires here)
+//           it reaches the firing side beyond the band -> the transition fires: at t_s if
+//             that shows in the flow's first step, else where g leaves the band (time never
+//             goes back past samples already written). Falling: g < 0, rising: g > 0; `either`
+//             has no firing side and never fires from a mask.
 //           it moves to the other side -> unmasked, an ordinary guard from then on
 //     CVodeReInit(t_s, x), root directions of the mode, its Jacobian (or difference quotients)
 //   loop:
@@ -76,7 +78,7 @@ struct EventDrivenOptions {
   /// that CVODE cannot see (its check is between step ends only). 0 disables it.
   int interior_guard_checks = 4;
   /// |g| at or below this counts as "on the guard" at the start of a flow.
-  double guard_zero_band = 1e-12;
+  double guard_zero_band = 1e-14;
   double event_time_tolerance = 0.0;  ///< 0: CVODE's own (about 100 ulp of t)
   long max_jumps = 1000000;
   /// Zeno / chattering: stop when zeno_events jumps happen within zeno_window time units.
