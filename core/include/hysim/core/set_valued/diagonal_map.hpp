@@ -1,0 +1,65 @@
+#pragma once
+// The feedback map rho : R^l -> 2^(R^l) of a Lur'e inclusion, as a diagonal (componentwise)
+// product rho(v) = rho_1(v_1) x ... x rho_l(v_l) of scalar maps. Copies share the components.
+//
+//   DiagonalMap relay = SignMap(-1, 1);                        // l = 1, implicit from one scalar map
+//   DiagonalMap pair = DiagonalMap::product(SignMap(-1, 1), Saturation(2.0, 1.0));  // l = 2
+//   Vector v(2), lambda(2);
+//   pair.resolvent(Vector::Constant(2, 0.1), w, v);           // componentwise (I + gamma_i rho_i)^{-1}
+//
+// Phases: each component is in one region of its map (see ScalarSetValuedMap::region); the phase
+// of the whole map is the tuple of regions, numbered phase = sum_i region_i * prod_{j<i} R_j.
+// Its name joins the component names with ',' ("stick", "slip+,stick", ...). Time-stepping arcs
+// use these phases as their modes.
+#include <concepts>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hysim/core/set_valued/scalar_set_valued_map.hpp"
+#include "hysim/core/types.hpp"
+
+namespace hysim {
+
+class DiagonalMap {
+ public:
+  DiagonalMap() = default;
+  /// Throws ModelError if `components` is empty or holds a null pointer.
+  explicit DiagonalMap(std::vector<std::shared_ptr<const ScalarSetValuedMap>> components);
+  /// A map with one component (l = 1).
+  DiagonalMap(std::shared_ptr<const ScalarSetValuedMap> component);
+  template <std::derived_from<ScalarSetValuedMap> Map>
+  DiagonalMap(Map component) : DiagonalMap(std::make_shared<const Map>(std::move(component))) {}
+
+  template <std::derived_from<ScalarSetValuedMap>... Maps>
+  static DiagonalMap product(Maps... components) {
+    return DiagonalMap(std::vector<std::shared_ptr<const ScalarSetValuedMap>>{
+        std::make_shared<const Maps>(std::move(components))...});
+  }
+
+  int dimension() const { return static_cast<int>(components_.size()); }
+  const ScalarSetValuedMap& component(int i) const { return *components_.at(static_cast<std::size_t>(i)); }
+  const std::shared_ptr<const ScalarSetValuedMap>& component_ptr(int i) const {
+    return components_.at(static_cast<std::size_t>(i));
+  }
+  std::string describe() const;
+
+  /// lambda_i = least-norm element of rho_i(v_i).
+  void selection(ConstVectorRef v, VectorRef lambda) const;
+  /// Euclidean distance from lambda to rho(v) (0 if lambda in rho(v)).
+  double distance(ConstVectorRef v, ConstVectorRef lambda) const;
+  /// v_i = (I + gamma_i rho_i)^{-1}(w_i).
+  void resolvent(ConstVectorRef gamma, ConstVectorRef w, VectorRef v) const;
+
+  /// Number of phases: prod_i region_count_i. Throws ArgumentError beyond `limit`.
+  std::size_t phase_count(std::size_t limit = 4096) const;
+  std::size_t phase(ConstVectorRef v) const;
+  std::vector<std::string> phase_names(std::size_t limit = 4096) const;
+  /// A phase counts as "stick" when at least one component sticks (its multiplier lies inside a set value).
+  bool is_stick_phase(std::size_t phase) const;
+
+ private:
+  std::vector<std::shared_ptr<const ScalarSetValuedMap>> components_;
+};
+
+}  // namespace hysim

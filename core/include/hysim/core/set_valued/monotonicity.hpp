@@ -1,0 +1,40 @@
+#pragma once
+// Is a scalar map monotone? Maximal monotone maps are what the Moreau scheme (and the observer
+// theory of Doris et al. 2008, Sec. II-B) need; friction laws with a Stribeck effect are not.
+//
+//   MonotonicityReport r = check_monotonicity(StribeckFriction(doris2008_lower_disc_friction()));
+//   r.monotone;              // false
+//   r.most_negative_slope;   // about -0.02086, r.at about +-1.337 rad/s
+//
+// The check samples branch_slope() on every branch inside [v_min, v_max] (evenly spaced points
+// plus points crowding geometrically towards each set-valued point, where slopes such as those of
+// F_s sign(v)/(1 + delta|v|) are steepest), refines the smallest sample by golden-section search,
+// and checks that each vertical segment joins its neighbouring branches (rho(s-) <= lower end,
+// upper end <= rho(s+)).
+#include <string>
+
+#include "hysim/core/set_valued/scalar_set_valued_map.hpp"
+
+namespace hysim {
+
+struct MonotonicityScan {
+  double v_min = -100.0;
+  double v_max = 100.0;
+  int samples_per_branch = 20000;
+  /// Slopes down to -tolerance count as monotone (rounding in difference-free slopes is far smaller).
+  double tolerance = 1e-9;
+};
+
+struct MonotonicityReport {
+  bool monotone = true;
+  /// The smallest slope found on any branch (positive for strictly increasing maps, 0 for relays).
+  double most_negative_slope = 0.0;
+  double at = 0.0;  ///< where it was found
+  /// Why the map is not monotone, or a one-line confirmation.
+  std::string message;
+};
+
+/// Throws ArgumentError if the scan range is empty or has fewer than 3 samples per branch.
+MonotonicityReport check_monotonicity(const ScalarSetValuedMap& map, const MonotonicityScan& scan = {});
+
+}  // namespace hysim

@@ -1,0 +1,95 @@
+#pragma once
+// A scalar set-valued map rho : R -> 2^R, the building block of the feedback in a Lur'e
+// inclusion xdot in A x + B u - G rho(H x + D u) (eq. 9 of Doris et al. 2008).
+//
+// The graph of every map here is a continuous curve: single-valued *branches* between finitely
+// many *set-valued points* s_1 < ... < s_k, where rho(s_i) is an interval (a vertical segment of
+// the graph, e.g. the static friction interval [-Ts, Ts] at zero velocity). A user map implements
+// value(), set_valued_points() and branch_slope(); the resolvent, the sampled graph, the phase of
+// a point and the least-norm selection come for free.
+//
+//   SignMap relay(-1.0, 1.0);                 // rho(v) = sign(v), rho(0) = [-1, 1]
+//   relay.value(0.0);                         // Interval{-1, 1}
+//   relay.selection(0.0);                     // 0: the element of least norm
+//   double v = relay.resolvent(0.1, 0.05);    // (I + 0.1 rho)^{-1}(0.05) = 0: stuck at the set-valued point
+//   relay.region_name(relay.region(v));       // "stick"
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace hysim {
+
+/// A closed interval [lower, upper] of the real line; either end may be infinite. Empty when
+/// lower > upper (a point outside the domain of a map).
+struct Interval {
+  double lower = 0.0;
+  double upper = 0.0;
+
+  static Interval point(double v) { return {v, v}; }
+  static Interval empty() { return {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}; }
+
+  bool is_empty() const { return lower > upper; }
+  bool is_point() const { return lower == upper; }
+  bool contains(double x, double tolerance = 0.0) const { return x >= lower - tolerance && x <= upper + tolerance; }
+  /// Distance from x to the interval (0 inside; +inf for an empty interval).
+  double distance(double x) const;
+  /// The element of least absolute value (the "minimal section" of the map).
+  double least_norm() const;
+};
+
+/// One vertex of a sampled graph: the point (v, rho) of the graph.
+struct GraphPoint {
+  double v = 0.0;
+  double rho = 0.0;
+};
+
+class ScalarSetValuedMap {
+ public:
+  virtual ~ScalarSetValuedMap() = default;
+
+  /// What the map is, with its parameters, e.g. "sign(v) with rho(0) = [-1, 1]" (for messages).
+  virtual std::string describe() const = 0;
+  /// rho(v): a point on a branch, an interval (possibly unbounded) at a set-valued point, or empty
+  /// outside the map's domain.
+  virtual Interval value(double v) const = 0;
+  /// The set-valued points s_1 < ... < s_k, sorted (empty for a single-valued map).
+  virtual std::span<const double> set_valued_points() const = 0;
+  /// d rho / dv on a branch. `v` is never a set-valued point.
+  virtual double branch_slope(double v) const = 0;
+
+  /// The resolvent (I + gamma rho)^{-1}(w) for gamma > 0: the unique v with w in v + gamma rho(v).
+  /// Requires rho monotone. The default locates w against the vertical segments of the graph
+  /// (returning s_i exactly when w hits one, which is what keeps a stuck velocity at exactly zero)
+  /// and otherwise solves v + gamma rho(v) = w on the branch by Newton's method safeguarded with a
+  /// bisection bracket. Piecewise-linear maps override it with the closed form.
+  virtual double resolvent(double gamma, double w) const;
+
+  /// Name of a region (see region()): for one set-valued point "slip-", "stick", "slip+"; for none
+  /// "smooth"; otherwise "branch0", "point0", "branch1", ... Maps may give better names.
+  virtual std::string region_name(int region) const;
+
+  /// The element of least norm of rho(v) (a single-valued selection; rho(v) itself where it is single-valued).
+  double selection(double v) const { return value(v).least_norm(); }
+  bool is_set_valued_at(double v) const;
+  /// Where v lies: region 2i is the branch below s_{i+1} (above s_i), region 2i+1 is the point s_{i+1}.
+  /// Odd regions are "stick" phases (the multiplier is inside a set value), even ones "slip" phases.
+  int region(double v) const;
+  int region_count() const { return 2 * static_cast<int>(set_valued_points().size()) + 1; }
+  static bool is_stick_region(int region) { return region % 2 == 1; }
+
+  /// A Clarke generalized derivative of w -> resolvent(gamma, w): 0 where the resolvent sits on a
+  /// set-valued point with w strictly inside its segment, 1 / (1 + gamma rho'(v)) on a branch.
+  /// This is what a semismooth Newton solve of the coupled (l > 1) step problem needs.
+  double resolvent_derivative(double gamma, double w) const;
+
+  /// The graph on [v_min, v_max], `samples` evenly spaced points plus both ends of every vertical
+  /// segment, ordered by v (for plots). Throws ArgumentError if v_min >= v_max or samples < 2.
+  std::vector<GraphPoint> graph(double v_min, double v_max, int samples) const;
+
+ protected:
+  /// The branch value at v (v not a set-valued point): value(v).lower.
+  double branch_value(double v) const { return value(v).lower; }
+};
+
+}  // namespace hysim

@@ -1,0 +1,49 @@
+#pragma once
+// Set-valued dry friction with a Stribeck (negative damping) branch: law (18) of Doris et al. 2008,
+//
+//   T(v) = (Ts + T1 (1 - 2/(1 + e^{w1|v|})) + T2 (1 - 2/(1 + e^{w2|v|}))) sign(v) + b v,  v != 0,
+//   T(0) = [-Ts, Ts].
+//
+// (1 - 2/(1 + e^x) = tanh(x/2), which is how it is evaluated.) With the identified parameters of
+// Table I the law is NOT monotone (T2 < 0 makes the friction drop with speed); check_monotonicity()
+// finds the most negative slope and loop_transform() removes it.
+//
+//   StribeckFriction paper = StribeckFriction(doris2008_lower_disc_friction());
+//   paper.value(0.0);          // [-0.1642, 0.1642]
+//   paper.branch_slope(1.34);  // about -0.0209 (negative: not monotone)
+#include <array>
+
+#include "hysim/core/set_valued/scalar_set_valued_map.hpp"
+
+namespace hysim {
+
+struct StribeckParameters {
+  double static_level = 0.0;  ///< Ts > 0: the static friction interval is [-Ts, Ts]
+  double T1 = 0.0;
+  double T2 = 0.0;
+  double w1 = 0.0;            ///< [s/rad] >= 0
+  double w2 = 0.0;            ///< [s/rad] >= 0
+  double viscous = 0.0;       ///< b [Nms/rad]
+};
+
+/// Table I of Doris et al. 2008 (friction at the lower disc of the rotor setup):
+/// Ts = 0.1642, T1 = 0.0603, T2 = -0.2267 Nm, w1 = 5.7468, w2 = 0.2941 s/rad, b = 0.0109 Nms/rad.
+StribeckParameters doris2008_lower_disc_friction();
+
+class StribeckFriction final : public ScalarSetValuedMap {
+ public:
+  /// Throws ModelError if a parameter is not finite, Ts <= 0 or w1, w2 < 0.
+  explicit StribeckFriction(const StribeckParameters& parameters);
+  const StribeckParameters& parameters() const { return p_; }
+
+  std::string describe() const override;
+  Interval value(double v) const override;
+  std::span<const double> set_valued_points() const override { return points_; }
+  double branch_slope(double v) const override;
+
+ private:
+  StribeckParameters p_;
+  std::array<double, 1> points_{0.0};
+};
+
+}  // namespace hysim

@@ -1,0 +1,87 @@
+#include "hysim/core/set_valued/diagonal_map.hpp"
+
+#include <fmt/format.h>
+
+#include "hysim/core/errors.hpp"
+
+namespace hysim {
+
+DiagonalMap::DiagonalMap(std::vector<std::shared_ptr<const ScalarSetValuedMap>> components)
+    : components_(std::move(components)) {
+  if (components_.empty()) throw ModelError("DiagonalMap: needs at least one component map");
+  for (std::size_t i = 0; i < components_.size(); ++i)
+    if (!components_[i]) throw ModelError(fmt::format("DiagonalMap: component {} is a null pointer", i));
+}
+
+DiagonalMap::DiagonalMap(std::shared_ptr<const ScalarSetValuedMap> component)
+    : DiagonalMap(std::vector<std::shared_ptr<const ScalarSetValuedMap>>{std::move(component)}) {}
+
+std::string DiagonalMap::describe() const {
+  if (components_.size() == 1) return components_[0]->describe();
+  std::string out = "diagonal map (";
+  for (std::size_t i = 0; i < components_.size(); ++i) out += fmt::format("{}{}", i ? "; " : "", components_[i]->describe());
+  return out + ")";
+}
+
+void DiagonalMap::selection(ConstVectorRef v, VectorRef lambda) const {
+  for (int i = 0; i < dimension(); ++i) lambda[i] = component(i).selection(v[i]);
+}
+
+double DiagonalMap::distance(ConstVectorRef v, ConstVectorRef lambda) const {
+  double sum = 0.0;
+  for (int i = 0; i < dimension(); ++i) {
+    const double d = component(i).value(v[i]).distance(lambda[i]);
+    sum += d * d;
+  }
+  return std::sqrt(sum);
+}
+
+void DiagonalMap::resolvent(ConstVectorRef gamma, ConstVectorRef w, VectorRef v) const {
+  for (int i = 0; i < dimension(); ++i) v[i] = component(i).resolvent(gamma[i], w[i]);
+}
+
+std::size_t DiagonalMap::phase_count(std::size_t limit) const {
+  std::size_t count = 1;
+  for (const auto& c : components_) {
+    count *= static_cast<std::size_t>(c->region_count());
+    if (count > limit)
+      throw ArgumentError(fmt::format("DiagonalMap: more than {} phases ({} components); too many to name as modes", limit,
+                                      components_.size()));
+  }
+  return count;
+}
+
+std::size_t DiagonalMap::phase(ConstVectorRef v) const {
+  std::size_t phase = 0, stride = 1;
+  for (int i = 0; i < dimension(); ++i) {
+    phase += static_cast<std::size_t>(component(i).region(v[i])) * stride;
+    stride *= static_cast<std::size_t>(component(i).region_count());
+  }
+  return phase;
+}
+
+std::vector<std::string> DiagonalMap::phase_names(std::size_t limit) const {
+  const std::size_t count = phase_count(limit);
+  std::vector<std::string> names(count);
+  for (std::size_t p = 0; p < count; ++p) {
+    std::size_t rest = p;
+    for (int i = 0; i < dimension(); ++i) {
+      const auto regions = static_cast<std::size_t>(component(i).region_count());
+      if (i > 0) names[p] += ',';
+      names[p] += component(i).region_name(static_cast<int>(rest % regions));
+      rest /= regions;
+    }
+  }
+  return names;
+}
+
+bool DiagonalMap::is_stick_phase(std::size_t phase) const {
+  for (int i = 0; i < dimension(); ++i) {
+    const auto regions = static_cast<std::size_t>(component(i).region_count());
+    if (ScalarSetValuedMap::is_stick_region(static_cast<int>(phase % regions))) return true;
+    phase /= regions;
+  }
+  return false;
+}
+
+}  // namespace hysim

@@ -1,0 +1,152 @@
+#include "hysim/core/set_valued/scalar_set_valued_map.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "hysim/core/errors.hpp"
+
+namespace hysim {
+
+double Interval::distance(double x) const {
+  if (is_empty()) return std::numeric_limits<double>::infinity();
+  if (x < lower) return lower - x;
+  if (x > upper) return x - upper;
+  return 0.0;
+}
+
+double Interval::least_norm() const {
+  if (lower > 0.0) return lower;
+  if (upper < 0.0) return upper;
+  return is_empty() ? std::numeric_limits<double>::quiet_NaN() : 0.0;
+}
+
+bool ScalarSetValuedMap::is_set_valued_at(double v) const {
+  const auto points = set_valued_points();
+  return std::binary_search(points.begin(), points.end(), v);
+}
+
+int ScalarSetValuedMap::region(double v) const {
+  const auto points = set_valued_points();
+  const auto it = std::lower_bound(points.begin(), points.end(), v);
+  const int below = static_cast<int>(it - points.begin());  // set-valued points < v
+  if (it != points.end() && *it == v) return 2 * below + 1;
+  return 2 * below;
+}
+
+std::string ScalarSetValuedMap::region_name(int region) const {
+  const int k = static_cast<int>(set_valued_points().size());
+  if (region < 0 || region > 2 * k) return fmt::format("region{}", region);
+  if (k == 0) return "smooth";
+  if (k == 1) return region == 0 ? "slip-" : region == 1 ? "stick" : "slip+";
+  return region % 2 == 0 ? fmt::format("branch{}", region / 2) : fmt::format("point{}", region / 2);
+}
+
+double ScalarSetValuedMap::resolvent(double gamma, double w) const {
+  if (!(gamma > 0.0) || !std::isfinite(gamma))
+    throw ArgumentError(fmt::format("resolvent of {}: gamma must be finite and > 0, got {}", describe(), gamma));
+  if (!std::isfinite(w)) throw ArgumentError(fmt::format("resolvent of {}: argument w = {} is not finite", describe(), w));
+
+  // v + gamma rho(v) is increasing with vertical segments [s + gamma lo, s + gamma hi] at the
+  // set-valued points. Find the segment w hits, or the branch (left, right) it lies over.
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  double left = -inf, right = inf;
+  for (double s : set_valued_points()) {
+    const Interval set = value(s);
+    if (w < s + gamma * set.lower) {
+      right = s;
+      break;
+    }
+    if (w <= s + gamma * set.upper) return s;
+    left = s;
+  }
+
+  auto excess = [&](double v) { return v + gamma * branch_value(v) - w; };  // increasing in v
+  double a = left, b = right;
+  if (std::isinf(a) && std::isinf(b)) {
+    const double g = excess(w);
+    if (g == 0.0) return w;
+    (g > 0.0 ? b : a) = w;
+  }
+  // Open an unbounded side of the bracket by doubling steps away from its finite end.
+  double step = 1.0 + std::abs(w);
+  if (std::isinf(b)) {
+    double probe = a + step;
+    for (double g = excess(probe); g < 0.0; g = excess(probe)) {
+      a = probe;
+      step *= 2.0;
+      probe = a + step;
+      if (!std::isfinite(probe)) throw ModelError(fmt::format("resolvent of {}: no solution for w = {}", describe(), w));
+    }
+    b = probe;
+  }
+  if (std::isinf(a)) {
+    double probe = b - step;
+    for (double g = excess(probe); g > 0.0; g = excess(probe)) {
+      b = probe;
+      step *= 2.0;
+      probe = b - step;
+      if (!std::isfinite(probe)) throw ModelError(fmt::format("resolvent of {}: no solution for w = {}", describe(), w));
+    }
+    a = probe;
+  }
+
+  // Newton from the middle of the bracket; a step leaving the bracket (or a non-positive
+  // derivative, which a monotone map cannot have but a slightly non-monotone one can) bisects.
+  double v = 0.5 * (a + b);
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  for (int iteration = 0; iteration < 200; ++iteration) {
+    const double g = excess(v);
+    if (g == 0.0) return v;
+    (g < 0.0 ? a : b) = v;
+    const double derivative = 1.0 + gamma * branch_slope(v);
+    double next = v - g / derivative;
+    if (!(derivative > 0.0) || !(next > a && next < b)) next = 0.5 * (a + b);
+    if (std::abs(next - v) <= 4.0 * eps * std::max(std::abs(v), 1e-300)) return next;
+    if (b - a <= 4.0 * eps * std::max(std::abs(a), std::abs(b))) return 0.5 * (a + b);
+    v = next;
+  }
+  return v;  // 200 steps with bisection fallback halve any double bracket to its last bits
+}
+
+double ScalarSetValuedMap::resolvent_derivative(double gamma, double w) const {
+  const double v = resolvent(gamma, w);
+  if (is_set_valued_at(v)) {
+    const Interval set = value(v);
+    if (w > v + gamma * set.lower && w < v + gamma * set.upper) return 0.0;
+    // On the edge of a segment: take the adjacent branch's derivative (an element of the Clarke
+    // Jacobian); that side is where w moves the resolvent.
+    const double side = (w >= v + gamma * set.upper) ? 1.0 : -1.0;
+    const double nearby = v + side * 1e-9 * std::max(1.0, std::abs(v));
+    return 1.0 / (1.0 + gamma * branch_slope(nearby));
+  }
+  return 1.0 / (1.0 + gamma * branch_slope(v));
+}
+
+std::vector<GraphPoint> ScalarSetValuedMap::graph(double v_min, double v_max, int samples) const {
+  if (!(v_min < v_max) || !std::isfinite(v_min) || !std::isfinite(v_max))
+    throw ArgumentError(fmt::format("graph of {}: need finite v_min < v_max, got [{}, {}]", describe(), v_min, v_max));
+  if (samples < 2) throw ArgumentError(fmt::format("graph of {}: need at least 2 samples, got {}", describe(), samples));
+  std::vector<GraphPoint> out;
+  out.reserve(static_cast<std::size_t>(samples) + 2 * set_valued_points().size());
+  auto points = set_valued_points();
+  auto next_point = points.begin();
+  for (int i = 0; i < samples; ++i) {
+    const double v = v_min + (v_max - v_min) * i / (samples - 1);
+    for (; next_point != points.end() && *next_point <= v; ++next_point) {
+      if (*next_point < v_min) continue;
+      const Interval set = value(*next_point);
+      // Unbounded segments (normal cones) are drawn up to the graph's extent.
+      const double extent = 1.0 + std::abs(v_max - v_min);
+      out.push_back({*next_point, std::isfinite(set.lower) ? set.lower : -extent});
+      out.push_back({*next_point, std::isfinite(set.upper) ? set.upper : extent});
+    }
+    if (is_set_valued_at(v)) continue;
+    const Interval y = value(v);
+    if (!y.is_empty()) out.push_back({v, y.lower});
+  }
+  return out;
+}
+
+}  // namespace hysim
