@@ -33,7 +33,9 @@ Interval StribeckFriction::value(double v) const {
   const double speed = std::abs(v);
   // 1 - 2/(1 + e^x) = tanh(x/2): the same function without overflow of e^x for large speeds.
   const double level = p_.static_level + p_.T1 * std::tanh(0.5 * p_.w1 * speed) + p_.T2 * std::tanh(0.5 * p_.w2 * speed);
-  return Interval::point(std::copysign(level, v) + p_.viscous * v);
+  // level * sign(v), not copysign: with Table I, Ts + T1 + T2 < 0, so the level itself turns negative
+  // at high speed (about 30 rad/s), where the viscous term b v dominates.
+  return Interval::point((v > 0.0 ? level : -level) + p_.viscous * v);
 }
 
 double StribeckFriction::branch_slope(double v) const {
