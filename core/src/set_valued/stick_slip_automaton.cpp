@@ -54,10 +54,6 @@ struct StickSlipData {
 
 }  // namespace
 
-InputSignal constant_input(Vector u) {
-  return [u = std::move(u)](double, VectorRef out) { out = u; };
-}
-
 HybridAutomaton make_stick_slip_automaton(const LureSystem& system, std::shared_ptr<const ScalarSetValuedMap> rho,
                                           InputSignal input) {
   system.validate();

@@ -162,6 +162,11 @@ MoreauSummary simulate_moreau(const LureSystem& system, const DiagonalMap& rho, 
     if (m > 0) x_free.noalias() += op.input_gain * u_theta;
     feedback_argument(system, x_free, u_next, v_free);
 
+    if (!all_finite(v_free) || !all_finite(x_free)) {  // a NaN input, or overflow
+      summary.termination = Termination::non_finite_state;
+      summary.message = fmt::format("the predicted state or the input u({}) is not finite", t_next);
+      break;
+    }
     const detail::StepResult result = step_solver.solve(op, v_free, v, state.lambda);
     summary.newton_iterations += (l > 1) ? result.iterations : 0;
     summary.max_step_residual = std::max(summary.max_step_residual, result.residual);

@@ -29,15 +29,13 @@
 //   simulate_event_driven(ha, ctx, options, arc);
 #include <memory>
 
+#include "hysim/core/constant_input.hpp"
 #include "hysim/core/context.hpp"
 #include "hysim/core/hybrid_automaton.hpp"
 #include "hysim/core/lure_system.hpp"
 #include "hysim/core/set_valued/scalar_set_valued_map.hpp"
 
 namespace hysim {
-
-/// u(t) = u for all t.
-InputSignal constant_input(Vector u);
 
 /// Throws ModelError if the system is invalid, l != 1, rho does not have exactly one set-valued
 /// point with a bounded set, or H G <= 0 (the multiplier must act against v for stick to exist).

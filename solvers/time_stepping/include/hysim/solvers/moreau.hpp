@@ -37,6 +37,7 @@
 // (reserved up front for the expected samples).
 #include <string>
 
+#include "hysim/core/constant_input.hpp"
 #include "hysim/core/context.hpp"
 #include "hysim/core/hybrid_arc.hpp"
 #include "hysim/core/lure_system.hpp"
