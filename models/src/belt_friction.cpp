@@ -6,7 +6,7 @@
 
 #include "hysim/core/errors.hpp"
 
-namespace hysim {
+namespace hysim::models {
 
 DecreasingCoulombFriction::DecreasingCoulombFriction(double static_level, double delta)
     : static_level_(static_level), delta_(delta) {
@@ -56,4 +56,4 @@ InclusionModel belt_friction_model(const BeltFrictionParameters& p) {
   return model;
 }
 
-}  // namespace hysim
+}  // namespace hysim::models

@@ -7,7 +7,7 @@
 #include "hysim/core/errors.hpp"
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"
 
-namespace hysim {
+namespace hysim::models {
 
 InclusionModel relay_model(const RelayParameters& p) {
   if (!(p.a > 0.0) || !std::isfinite(p.a)) throw ModelError(fmt::format("relay_model: a must be finite and > 0, got {}", p.a));
@@ -30,4 +30,4 @@ double relay_arrival_time(const RelayParameters& p) {
   return std::abs(p.x0) / (p.a - p.b * (p.x0 > 0.0 ? 1.0 : -1.0));
 }
 
-}  // namespace hysim
+}  // namespace hysim::models

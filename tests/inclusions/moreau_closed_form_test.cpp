@@ -13,6 +13,7 @@
 #include "hysim/solvers/moreau.hpp"
 
 using namespace hysim;
+using namespace hysim::models;
 
 namespace {
 

@@ -12,6 +12,7 @@
 #include "hysim/solvers/moreau.hpp"
 
 using namespace hysim;
+using namespace hysim::models;
 using Catch::Contains;
 
 TEST_CASE("Default Moreau options are valid; a summary says when it was never run", "[moreau][errors]") {

@@ -14,6 +14,7 @@
 #include "hysim/models/belt_friction.hpp"
 
 using namespace hysim;
+using namespace hysim::models;
 
 namespace {
 

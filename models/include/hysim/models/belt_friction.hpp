@@ -9,7 +9,7 @@
 // it is NOT monotone: a Moreau run needs loop_transform() first. From x = xdot = 0 the mass sticks
 // to the belt, is pulled until the spring force exceeds F_s, slips back, and so on (stick-slip).
 //
-//   InclusionModel belt = belt_friction_model();        // m = k = 1, v_dr = 0.2, F_s = 1, delta = 3
+//   InclusionModel belt = hysim::models::belt_friction_model();  // m = k = 1, v_dr = 0.2, F_s = 1, delta = 3
 //   DecreasingCoulombFriction law(1.0, 3.0);
 //   law.branch_slope(1e-9);                             // about -3
 #include <array>
@@ -17,7 +17,7 @@
 #include "hysim/core/set_valued/scalar_set_valued_map.hpp"
 #include "hysim/models/inclusion_model.hpp"
 
-namespace hysim {
+namespace hysim::models {
 
 /// F(v) = F_s sign(v) / (1 + delta |v|), F(0) = [-F_s, F_s]. A user-defined map: only value(),
 /// set_valued_points() and branch_slope() are written here; the resolvent is the generic one.
@@ -47,4 +47,4 @@ struct BeltFrictionParameters {
 
 InclusionModel belt_friction_model(const BeltFrictionParameters& parameters = {});
 
-}  // namespace hysim
+}  // namespace hysim::models

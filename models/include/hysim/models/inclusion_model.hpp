@@ -12,7 +12,7 @@
 #include "hysim/core/lure_system.hpp"
 #include "hysim/core/set_valued/diagonal_map.hpp"
 
-namespace hysim {
+namespace hysim::models {
 
 struct InclusionModel {
   std::string name;
@@ -24,4 +24,4 @@ struct InclusionModel {
   double t_end = 10.0;  ///< a horizon that shows the model's behaviour
 };
 
-}  // namespace hysim
+}  // namespace hysim::models

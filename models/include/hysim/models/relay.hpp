@@ -5,7 +5,7 @@
 //   InclusionModel relay = relay_model({.a = 2.0, .b = 0.5, .x0 = 1.0});   // reaches 0 at t = 1/1.5
 #include "hysim/models/inclusion_model.hpp"
 
-namespace hysim {
+namespace hysim::models {
 
 struct RelayParameters {
   double a = 1.0;   ///< relay gain, > 0
@@ -19,4 +19,4 @@ InclusionModel relay_model(const RelayParameters& parameters = {});
 /// The time at which the state of relay_model(parameters) reaches 0.
 double relay_arrival_time(const RelayParameters& parameters);
 
-}  // namespace hysim
+}  // namespace hysim::models
