@@ -1,0 +1,196 @@
+// The two paradigms on the same inclusion: Moreau time-stepping (on the loop-transformed system)
+// against the event-driven stick/slip automaton (on the original one), run on CVODE.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <vector>
+
+#include "hysim/core/errors.hpp"
+#include "hysim/core/set_valued/loop_transformation.hpp"
+#include "hysim/core/set_valued/piecewise_linear_maps.hpp"
+#include "hysim/core/set_valued/stick_slip_automaton.hpp"
+#include "hysim/core/set_valued/stribeck_friction.hpp"
+#include "hysim/models/belt_friction.hpp"
+#include "hysim/solvers/event_driven.hpp"
+#include "hysim/solvers/moreau.hpp"
+
+using namespace hysim;
+using namespace hysim::models;
+
+namespace {
+
+// The rotor of Doris et al. 2008, eq. (17) with T_fu = b_up x2, built from Table I.
+InclusionModel doris2008_rotor() {
+  const double Ju = 0.4765, km = 3.9950, bup = 2.2247, ktheta = 0.0727, Jl = 0.0326;
+  Matrix A(3, 3), B(3, 1), G(3, 1), H(1, 3), C(1, 3);
+  A << 0, 1, -1, -ktheta / Ju, -bup / Ju, 0, ktheta / Jl, 0, 0;
+  B << 0, km / Ju, 0;
+  G << 0, 0, 1 / Jl;
+  H << 0, 0, 1;
+  C << 1, 0, 0;
+  InclusionModel rotor;
+  rotor.name = "doris2008-rotor";
+  rotor.system = LureSystem{.A = A, .B = B, .C = C, .G = G, .H = H};
+  rotor.map = StribeckFriction(doris2008_lower_disc_friction());
+  rotor.u = Vector::Constant(1, 2.0);  // u = 2 V, as in Sec. IV-B
+  rotor.x0 = Vector::Zero(3);
+  rotor.t_end = 10.0;
+  return rotor;
+}
+
+struct Reference {
+  HybridArc arc;
+  std::vector<double> times;
+  std::vector<Vector> states;
+};
+
+Reference event_driven_reference(const InclusionModel& model, const std::vector<double>& times) {
+  const HybridAutomaton automaton = make_stick_slip_automaton(model.system, model.map.component_ptr(0), constant_input(model.u));
+  Context ctx = automaton.make_context(stick_slip_initial_mode(model.system, model.map.component(0), model.x0, model.u), model.x0);
+  EventDrivenOptions options;
+  options.t_end = model.t_end;
+  options.rtol = 1e-10;
+  options.atol = 1e-12;
+  options.output_times = times;
+  Reference ref;
+  const EventDrivenSummary summary = simulate_event_driven(automaton, ctx, options, ref.arc);
+  REQUIRE(summary.ok());
+  ref.times = times;
+  for (double t : times) {
+    bool found = false;
+    for (std::size_t i = 0; i < ref.arc.size() && !found; ++i)
+      if (ref.arc.time(i) == t) ref.states.emplace_back(ref.arc.state(i)), found = true;
+    REQUIRE(found);
+  }
+  return ref;
+}
+
+HybridArc moreau_run(const InclusionModel& model, double h) {
+  const LoopTransformation lt = loop_transform(model.system, model.map);
+  REQUIRE(lt.monotone());
+  MoreauOptions options;
+  options.h = h;
+  options.t_end = model.t_end;
+  MoreauState state = make_moreau_state(lt.system, lt.map, model.x0, 0.0, constant_input(model.u));
+  HybridArc arc;
+  const MoreauSummary summary = simulate_moreau(lt.system, lt.map, state, options, arc);
+  REQUIRE(summary.ok());
+  REQUIRE(summary.max_step_residual < 1e-10);
+  return arc;
+}
+
+// Largest deviation from the reference over its output times (the Moreau arc has a sample at every step).
+double max_error(const HybridArc& arc, const Reference& ref, double h) {
+  double error = 0.0;
+  std::size_t i = 0;
+  for (std::size_t k = 0; k < ref.times.size(); ++k) {
+    while (i < arc.size() && arc.time(i) < ref.times[k] - 1e-6 * h) ++i;
+    REQUIRE(i < arc.size());
+    REQUIRE(std::abs(arc.time(i) - ref.times[k]) <= 1e-6 * h);
+    error = std::max(error, (arc.state(i) - ref.states[k]).lpNorm<Eigen::Infinity>());
+  }
+  return error;
+}
+
+// Least-squares slope of log(error) against log(h).
+double observed_order(const std::vector<double>& h, const std::vector<double>& error) {
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < h.size(); ++i) mx += std::log(h[i]), my += std::log(error[i]);
+  mx /= h.size(), my /= h.size();
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    sxy += (std::log(h[i]) - mx) * (std::log(error[i]) - my);
+    sxx += (std::log(h[i]) - mx) * (std::log(h[i]) - mx);
+  }
+  return sxy / sxx;
+}
+
+// The largest |t_moreau - t_event| over matching events; both logs must list the same changes.
+double max_transition_gap(const HybridArc& moreau, const HybridArc& reference) {
+  REQUIRE(moreau.events().size() == reference.events().size());
+  double gap = 0.0;
+  for (std::size_t e = 0; e < reference.events().size(); ++e) {
+    REQUIRE(moreau.event_label(e) == reference.event_label(e));
+    gap = std::max(gap, std::abs(moreau.events()[e].time - reference.events()[e].time));
+  }
+  return gap;
+}
+
+std::vector<double> grid(double t_end, int points) {
+  std::vector<double> times;
+  for (int k = 1; k <= points; ++k) times.push_back(t_end * k / points);
+  return times;
+}
+
+}  // namespace
+
+TEST_CASE("Moreau converges to the event-driven stick-slip solution with order 1 in h", "[paradigms][convergence]") {
+  for (const InclusionModel& model : {belt_friction_model(), doris2008_rotor()}) {
+    INFO(model.name);
+    const Reference reference = event_driven_reference(model, grid(model.t_end, 8));
+    const std::vector<double> steps = {2e-3, 1e-3, 5e-4, 2.5e-4};
+    std::vector<double> errors;
+    for (double h : steps) errors.push_back(max_error(moreau_run(model, h), reference, h));
+    const double order = observed_order(steps, errors);
+    INFO("errors " << errors[0] << " " << errors[1] << " " << errors[2] << " " << errors[3] << ", observed order " << order);
+    REQUIRE(order > 0.85);
+    REQUIRE(order < 1.15);
+    REQUIRE(errors.back() < errors.front());
+  }
+}
+
+TEST_CASE("Both paradigms log the same stick/slip transitions, within O(h) of each other", "[paradigms][events]") {
+  for (const InclusionModel& model : {belt_friction_model(), doris2008_rotor()}) {
+    INFO(model.name);
+    const Reference reference = event_driven_reference(model, {});
+    REQUIRE(reference.arc.events().size() >= 3);
+    // Every change of the event-driven run is a stick/slip change (no slip+ <-> slip- reversals here).
+    for (std::size_t e = 0; e < reference.arc.events().size(); ++e)
+      REQUIRE(reference.arc.event_label(e).find("stick") != std::string::npos);
+    double previous_gap = 0.0;
+    for (double h : {2e-3, 5e-4}) {
+      const double gap = max_transition_gap(moreau_run(model, h), reference.arc);
+      INFO("h = " << h << ": largest transition-time gap " << gap << " = " << gap / h << " h");
+      // A stick phase ends when the required multiplier crosses the static bound; an O(h) state
+      // error moves that crossing by O(h) divided by the multiplier's rate, hence the constant.
+      REQUIRE(gap <= 20 * h);
+      if (previous_gap > 0.0) REQUIRE(gap < previous_gap);
+      previous_gap = gap;
+    }
+  }
+}
+
+TEST_CASE("The stick/slip automaton has the three modes and six transitions", "[paradigms][automaton]") {
+  const InclusionModel belt = belt_friction_model();
+  const HybridAutomaton automaton = make_stick_slip_automaton(belt.system, belt.map.component_ptr(0), constant_input(belt.u));
+  REQUIRE(automaton.mode_names() == std::vector<std::string>{"slip+", "stick", "slip-"});
+  REQUIRE(automaton.transition_count() == 6);
+  const std::string dot = automaton.to_dot();
+  for (const char* label : {"slip+->stick", "slip-->stick", "stick->slip+", "stick->slip-", "slip+->slip-", "slip-->slip+"})
+    REQUIRE(dot.find(label) != std::string::npos);
+  // Sticking is exact: in stick the relative velocity does not move.
+  Vector x(2), xdot(2);
+  x << 0.3, belt.u[0];
+  automaton.mode(automaton.mode_id("stick")).flow(0.0, x, Vector(), xdot);
+  REQUIRE((belt.system.H * xdot)(0) == Approx(0.0).margin(1e-15));
+  REQUIRE(stick_slip_initial_mode(belt.system, belt.map.component(0), x, belt.u) == "stick");
+  x[0] = 1.5;  // the spring pulls harder than F_s: the mass leaves the belt backwards
+  REQUIRE(stick_slip_initial_mode(belt.system, belt.map.component(0), x, belt.u) == "slip-");
+}
+
+TEST_CASE("The stick/slip automaton builder refuses systems it cannot represent", "[paradigms][errors]") {
+  const InclusionModel belt = belt_friction_model();
+  REQUIRE_THROWS_WITH(make_stick_slip_automaton(belt.system, std::make_shared<const Saturation>(1.0, 1.0)),
+                      Catch::Contains("0 set-valued points"));
+  REQUIRE_THROWS_WITH(make_stick_slip_automaton(belt.system, std::make_shared<const IntervalNormalCone>(0.0, kInfinity)),
+                      Catch::Contains("unbounded"));
+  LureSystem reversed = belt.system;
+  reversed.G = -reversed.G;
+  REQUIRE_THROWS_WITH(make_stick_slip_automaton(reversed, belt.map.component_ptr(0)), Catch::Contains("H G = -1"));
+  LureSystem two = belt.system;
+  two.G = Matrix::Identity(2, 2);
+  two.H = Matrix::Identity(2, 2);
+  two.D = Matrix::Zero(2, 1);
+  REQUIRE_THROWS_WITH(make_stick_slip_automaton(two, belt.map.component_ptr(0)), Catch::Contains("l = 2"));
+  REQUIRE_THROWS_AS(make_stick_slip_automaton(belt.system, nullptr), ModelError);
+}
