@@ -15,3 +15,7 @@ add_test(NAME cli_simulate_json
   COMMAND ${CMAKE_COMMAND} -DHYSIM=$<TARGET_FILE:hysim> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_json.cmake)
 add_test(NAME cli_unknown_model COMMAND $<TARGET_FILE:hysim> simulate no-such-model)
 set_tests_properties(cli_unknown_model PROPERTIES WILL_FAIL TRUE)
+
+# Differential inclusions on the command line: both paradigms, the same phases.
+add_test(NAME cli_inclusion_json
+  COMMAND ${CMAKE_COMMAND} -DHYSIM=$<TARGET_FILE:hysim> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/inclusion_json.cmake)

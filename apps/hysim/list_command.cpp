@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include "command_registry.hpp"
+#include "inclusion_models.hpp"
 #include "model_registry.hpp"
 
 namespace hysim::cli {
@@ -15,6 +16,11 @@ void add_list_command(CLI::App& root) {
       const auto ha = m.build();
       fmt::print("  {:<16} {} [{} modes, {} transitions, n = {}]\n", m.name, m.description, ha.mode_count(),
                  ha.transition_count(), ha.state_dim());
+    }
+    fmt::print("Differential inclusions (hysim simulate <model> --solver moreau|event):\n");
+    for (const auto& m : inclusion_models()) {
+      const auto model = m.build();
+      fmt::print("  {:<16} {} [n = {}, l = {}]\n", m.name, m.description, model.system.state_dim(), model.map.dimension());
     }
   });
 }

@@ -6,6 +6,7 @@
 
 #include "command_registry.hpp"
 #include "hysim/solvers/event_driven.hpp"
+#include "inclusion_models.hpp"
 #include "model_registry.hpp"
 
 namespace hysim::cli {
@@ -17,6 +18,8 @@ struct SimulateArguments {
   double t_end = -1.0;  // < 0: the model's default
   double rtol = 1e-8;
   double atol = 1e-10;
+  double h = 1e-3;       // Moreau step (inclusion models)
+  double theta = 1.0;    // Moreau theta (inclusion models)
   std::string method = "bdf";
   double output_interval = 0.0;
   std::string samples_csv;
@@ -85,7 +88,11 @@ void add_simulate_command(CLI::App& root) {
   static SimulateArguments args;
   auto* cmd = root.add_subcommand("simulate", "Simulate a model and report its events");
   cmd->add_option("model", args.model, "Model name (see `hysim list`)")->required();
-  cmd->add_option("--solver", args.solver, "Simulation paradigm")->check(CLI::IsMember({"event"}))->capture_default_str();
+  cmd->add_option("--solver", args.solver, "Simulation paradigm (moreau: inclusion models only)")
+      ->check(CLI::IsMember({"event", "moreau"}))
+      ->capture_default_str();
+  cmd->add_option("--h", args.h, "Moreau step size (inclusion models)")->capture_default_str();
+  cmd->add_option("--theta", args.theta, "Moreau theta in [0.5, 1] (inclusion models)")->capture_default_str();
   cmd->add_option("--t-end", args.t_end, "End time (default: the model's)");
   cmd->add_option("--rtol", args.rtol, "Relative tolerance")->capture_default_str();
   cmd->add_option("--atol", args.atol, "Absolute tolerance")->capture_default_str();
@@ -95,9 +102,23 @@ void add_simulate_command(CLI::App& root) {
   cmd->add_option("--events-out", args.events_csv, "Write the event log as CSV");
   cmd->add_flag("--json", args.json, "Print one JSON object on stdout");
   cmd->callback([] {
+    if (const InclusionModelEntry* inclusion = find_inclusion_model(args.model)) {
+      run_inclusion_simulation({.solver = args.solver, .t_end = args.t_end, .h = args.h, .theta = args.theta,
+                                .rtol = args.rtol, .atol = args.atol, .output_interval = args.output_interval,
+                                .samples_csv = args.samples_csv, .events_csv = args.events_csv, .json = args.json},
+                               *inclusion);
+      return;
+    }
     const HybridModelEntry* entry = find_hybrid_model(args.model);
     if (!entry) {
-      fmt::print(stderr, "hysim simulate: unknown model '{}' (models: {})\n", args.model, hybrid_model_names());
+      fmt::print(stderr, "hysim simulate: unknown model '{}' (models: {}, {})\n", args.model, hybrid_model_names(),
+                 inclusion_model_names());
+      exit_code() = exit_bad_input;
+      return;
+    }
+    if (args.solver == "moreau") {
+      fmt::print(stderr, "hysim simulate: --solver moreau needs a differential inclusion ({}); '{}' is a hybrid automaton\n",
+                 inclusion_model_names(), args.model);
       exit_code() = exit_bad_input;
       return;
     }
