@@ -65,17 +65,26 @@ Reference event_driven_reference(const InclusionModel& model, const std::vector<
   return ref;
 }
 
-HybridArc moreau_run(const InclusionModel& model, double h) {
+HybridArc moreau_run(const InclusionModel& model, double h, double theta = 1.0) {
   const LoopTransformation lt = loop_transform(model.system, model.map);
   REQUIRE(lt.monotone());
   MoreauOptions options;
   options.h = h;
+  options.theta = theta;
   options.t_end = model.t_end;
   MoreauState state = make_moreau_state(lt.system, lt.map, model.x0, 0.0, constant_input(model.u));
   HybridArc arc;
   const MoreauSummary summary = simulate_moreau(lt.system, lt.map, state, options, arc);
   REQUIRE(summary.ok());
   REQUIRE(summary.max_step_residual < 1e-10);
+  // No chattering: wherever the run sticks, v = H x + D u is exactly 0 (the sample just before a
+  // phase change carries the new step's state under the old label, so it is skipped).
+  for (std::size_t i = 0; i + 1 < arc.size(); ++i) {
+    if (!lt.map.is_stick_phase(arc.mode(i)) || arc.jump_index(i + 1) != arc.jump_index(i)) continue;
+    double v = (model.system.H * arc.state(i))(0);
+    if (model.system.D.size() != 0) v += (model.system.D * model.u)(0);
+    REQUIRE(v == 0.0);
+  }
   return arc;
 }
 
@@ -129,13 +138,19 @@ TEST_CASE("Moreau converges to the event-driven stick-slip solution with order 1
     INFO(model.name);
     const Reference reference = event_driven_reference(model, grid(model.t_end, 8));
     const std::vector<double> steps = {2e-3, 1e-3, 5e-4, 2.5e-4};
-    std::vector<double> errors;
-    for (double h : steps) errors.push_back(max_error(moreau_run(model, h), reference, h));
-    const double order = observed_order(steps, errors);
-    INFO("errors " << errors[0] << " " << errors[1] << " " << errors[2] << " " << errors[3] << ", observed order " << order);
-    REQUIRE(order > 0.85);
-    REQUIRE(order < 1.15);
-    REQUIRE(errors.back() < errors.front());
+    // Backward Euler, and the trapezoidal rule in the linear part: the implicit multiplier (and the
+    // non-smooth stick/slip switches) keep both at order 1.
+    for (double theta : {1.0, 0.5}) {
+      std::vector<double> errors;
+      for (double h : steps) errors.push_back(max_error(moreau_run(model, h, theta), reference, h));
+      const double order = observed_order(steps, errors);
+      // Printed on every run: these are the figures the issue asks to report.
+      WARN(model.name << ", "theta = " << theta << ": errors " << errors[0] << " " << errors[1] << " " << errors[2] << " " << errors[3]
+                      << ", observed order " << order);
+      REQUIRE(order > 0.85);
+      REQUIRE(order < 1.15);
+      REQUIRE(errors.back() < errors.front());
+    }
   }
 }
 
@@ -150,7 +165,7 @@ TEST_CASE("Both paradigms log the same stick/slip transitions, within O(h) of ea
     double previous_gap = 0.0;
     for (double h : {2e-3, 5e-4}) {
       const double gap = max_transition_gap(moreau_run(model, h), reference.arc);
-      INFO("h = " << h << ": largest transition-time gap " << gap << " = " << gap / h << " h");
+      WARN(model.name << ", h = " << h << ": largest transition-time gap " << gap << " = " << gap / h << " h");
       // A stick phase ends when the required multiplier crosses the static bound; an O(h) state
       // error moves that crossing by O(h) divided by the multiplier's rate, hence the constant.
       REQUIRE(gap <= 20 * h);
