@@ -145,7 +145,7 @@ TEST_CASE("Moreau converges to the event-driven stick-slip solution with order 1
       for (double h : steps) errors.push_back(max_error(moreau_run(model, h, theta), reference, h));
       const double order = observed_order(steps, errors);
       // Printed on every run: these are the figures the issue asks to report.
-      WARN(model.name << ", "theta = " << theta << ": errors " << errors[0] << " " << errors[1] << " " << errors[2] << " " << errors[3]
+      WARN(model.name << ", theta = " << theta << ": errors " << errors[0] << " " << errors[1] << " " << errors[2] << " " << errors[3]
                       << ", observed order " << order);
       REQUIRE(order > 0.85);
       REQUIRE(order < 1.15);
