@@ -209,3 +209,55 @@ TEST_CASE("The stick/slip automaton builder refuses systems it cannot represent"
   REQUIRE_THROWS_WITH(make_stick_slip_automaton(two, belt.map.component_ptr(0)), Catch::Contains("l = 2"));
   REQUIRE_THROWS_AS(make_stick_slip_automaton(belt.system, nullptr), ModelError);
 }
+
+TEST_CASE("Coulomb oscillator: closed-form reversal and stick times in both paradigms", "[paradigms][closed_form]") {
+  // xddot = -x - sign(xdot), xdot(0) = 0, x(0) = 4.5: each half period (pi) the amplitude drops by
+  // 2, so the velocity reverses at t = pi (x = -2.5, spring force 2.5 > 1 = F_s) and sticks for
+  // good at t = 2 pi (x = 0.5, spring force inside the static interval).
+  Matrix A(2, 2), G(2, 1), H(1, 2);
+  A << 0, 1, -1, 0;
+  G << 0, 1;
+  H << 0, 1;
+  InclusionModel oscillator;
+  oscillator.name = "coulomb-oscillator";
+  oscillator.system = LureSystem{.A = A, .B = Matrix::Zero(2, 0), .C = Matrix::Identity(2, 2), .G = G, .H = H};
+  oscillator.map = SignMap(-1.0, 1.0);
+  oscillator.u = Vector(0);
+  oscillator.x0 = (Vector(2) << 4.5, 0.0).finished();
+  oscillator.t_end = 8.0;
+  const double pi = std::acos(-1.0);
+
+  const Reference reference = event_driven_reference(oscillator, {oscillator.t_end});
+  REQUIRE(reference.arc.mode_names()[reference.arc.mode(0)] == "slip-");
+  REQUIRE(reference.arc.events().size() == 2);
+  REQUIRE(reference.arc.event_label(0) == "slip-->slip+");
+  REQUIRE(reference.arc.events()[0].time == Approx(pi).margin(1e-8));
+  REQUIRE(reference.arc.event_label(1) == "slip+->stick");
+  REQUIRE(reference.arc.events()[1].time == Approx(2 * pi).margin(1e-8));
+  REQUIRE(reference.states[0][0] == Approx(0.5).margin(1e-8));
+
+  const double h = 1e-3;
+  const HybridArc moreau = moreau_run(oscillator, h);
+  REQUIRE(moreau.mode_names()[moreau.mode(0)] == "slip-");
+  // A reversal may show as slip- -> stick -> slip+ with a stick of one step: the step that
+  // brackets the reversal ends exactly on v = 0. Drop such one-step sticks before comparing.
+  std::vector<std::pair<std::string, double>> changes;
+  for (std::size_t e = 0; e < moreau.events().size(); ++e) {
+    const bool one_step_stick = e + 1 < moreau.events().size() && moreau.event_label(e) == "slip-->stick" &&
+                                moreau.event_label(e + 1) == "stick->slip+" &&
+                                moreau.events()[e + 1].time - moreau.events()[e].time <= h * (1 + 1e-9);
+    if (one_step_stick) {
+      changes.emplace_back("slip-->slip+", moreau.events()[e].time);
+      ++e;
+    } else {
+      changes.emplace_back(moreau.event_label(e), moreau.events()[e].time);
+    }
+  }
+  REQUIRE(changes.size() == 2);
+  REQUIRE(changes[0].first == "slip-->slip+");
+  REQUIRE(std::abs(changes[0].second - pi) <= 2 * h);
+  REQUIRE(changes[1].first == "slip+->stick");
+  REQUIRE(std::abs(changes[1].second - 2 * pi) <= 5 * h);
+  REQUIRE(moreau.state(moreau.size() - 1)[0] == Approx(0.5).margin(10 * h));
+  REQUIRE(moreau.state(moreau.size() - 1)[1] == 0.0);
+}

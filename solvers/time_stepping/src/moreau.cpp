@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <vector>
@@ -96,6 +97,22 @@ MoreauState make_moreau_state(const LureSystem& system, const DiagonalMap& rho, 
   state.lambda.resize(rho.dimension());
   rho.selection(v, state.lambda);
   state.phase = rho.phase(v);
+
+  // l = 1 starting on a set-valued point: the phase is the one the state is about to be in. It
+  // sticks only if the multiplier that holds v still, H (A x + B u) / (H G), lies in the set;
+  // otherwise it starts slipping towards that side (as make_stick_slip_automaton's initial mode).
+  const ScalarSetValuedMap& map = rho.component(0);
+  const double HG = (system.H * system.G)(0, 0);
+  if (rho.dimension() == 1 && map.is_set_valued_at(v[0]) && HG > 0.0) {
+    Vector xdot = system.A * x0;
+    if (system.input_dim() > 0) xdot += system.B * u;
+    const double required = (system.H * xdot)(0) / HG;
+    const Interval set = map.value(v[0]);
+    const int region = map.region(v[0]);
+    if (required > set.upper) state.phase = static_cast<std::size_t>(region + 1);
+    if (required < set.lower) state.phase = static_cast<std::size_t>(region - 1);
+    state.lambda[0] = std::clamp(required, set.lower, set.upper);
+  }
   return state;
 }
 

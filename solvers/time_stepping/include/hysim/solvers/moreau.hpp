@@ -71,7 +71,10 @@ struct MoreauState {
   InputSignal input = {};  ///< u(t); empty means u = 0
 };
 
-/// A state at (t0, x0) with lambda the least-norm selection of rho(H x0 + D u(t0)). Throws
+/// A state at (t0, x0) with lambda the least-norm selection of rho(v0), v0 = H x0 + D u(t0), and the
+/// phase of v0. For l = 1 with v0 on a set-valued point, the phase and lambda come from the
+/// multiplier that would hold v still, H (A x0 + B u) / (H G): stick if it lies in rho(v0), else the
+/// slip phase on the side it pushes to (as stick_slip_initial_mode() does for the automaton). Throws
 /// ArgumentError on a dimension mismatch or non-finite x0 / t0, ModelError for an invalid system.
 MoreauState make_moreau_state(const LureSystem& system, const DiagonalMap& rho, const Vector& x0, double t0 = 0.0,
                               InputSignal input = {});
