@@ -2,6 +2,8 @@
 #include <fmt/format.h>
 
 #include "command_registry.hpp"
+#include "hysim/core/set_valued/stick_slip_automaton.hpp"
+#include "inclusion_models.hpp"
 #include "model_registry.hpp"
 
 namespace hysim::cli {
@@ -12,9 +14,16 @@ void add_graph_command(CLI::App& root) {
   static std::string model;
   cmd->add_option("model", model, "Model name (see `hysim list`)")->required();
   cmd->callback([] {
+    if (const InclusionModelEntry* inclusion = find_inclusion_model(model)) {
+      // The stick/slip automaton that `hysim simulate <model> --solver event` runs.
+      const models::InclusionModel m = inclusion->build();
+      fmt::print("{}", make_stick_slip_automaton(m.system, m.map.component_ptr(0), constant_input(m.u)).to_dot(m.name));
+      return;
+    }
     const HybridModelEntry* entry = find_hybrid_model(model);
     if (!entry) {
-      fmt::print(stderr, "hysim graph: unknown model '{}' (models: {})\n", model, hybrid_model_names());
+      fmt::print(stderr, "hysim graph: unknown model '{}' (models: {}, {})\n", model, hybrid_model_names(),
+                 inclusion_model_names());
       exit_code() = exit_bad_input;
       return;
     }
