@@ -194,3 +194,22 @@ TEST_CASE("Coupled multipliers: the semismooth Newton step solves the inclusion"
   REQUIRE(summary.stick_steps > 0);
   REQUIRE(summary.stick_steps < summary.steps);
 }
+
+TEST_CASE("A sweeping process xdot in -1 - N_[0,inf)(x) stops exactly on the constraint", "[moreau][normal_cone]") {
+  // Complementarity: the state slides down at unit speed and stays at x = 0 from t = x0 on.
+  const LureSystem system{.A = Matrix::Zero(1, 1), .B = Matrix::Ones(1, 1), .C = Matrix::Ones(1, 1),
+                          .G = Matrix::Ones(1, 1), .H = Matrix::Ones(1, 1)};
+  const DiagonalMap cone = IntervalNormalCone(0.0, kInfinity);
+  MoreauOptions options;
+  options.h = 0.01;
+  options.t_end = 2.0;
+  MoreauState state = make_moreau_state(system, cone, Vector::Constant(1, 0.75), 0.0, constant_input(Vector::Constant(1, -1.0)));
+  HybridArc arc;
+  const MoreauSummary summary = simulate_moreau(system, cone, state, options, arc);
+  REQUIRE(summary.ok());
+  for (std::size_t i = 0; i < arc.size(); ++i) REQUIRE(arc.state(i)[0] == Approx(std::max(0.75 - arc.time(i), 0.0)).margin(1e-12));
+  REQUIRE(state.x[0] == 0.0);
+  REQUIRE(state.lambda[0] == Approx(-1.0));  // the constraint's reaction, in N_[0,inf)(0) = (-inf, 0]
+  REQUIRE(arc.events().size() == 1);
+  REQUIRE(arc.event_label(0) == "free->contact");
+}

@@ -271,3 +271,21 @@ TEST_CASE("Bad map parameters and resolvent arguments are refused by name", "[se
   REQUIRE_THROWS_AS(DiagonalMap(std::vector<std::shared_ptr<const ScalarSetValuedMap>>{}), ModelError);
   REQUIRE_THROWS_AS(check_monotonicity(SignMap(), MonotonicityScan{.v_min = 1.0, .v_max = -1.0}), ArgumentError);
 }
+
+TEST_CASE("The resolvent derivative matches difference quotients away from kinks", "[set_valued][resolvent]") {
+  for (const auto& map : monotone_maps()) {
+    INFO(map->describe());
+    for (double gamma : {0.05, 2.0})
+      for (int i = 0; i <= 60; ++i) {
+        const double w = -3.0 + 6.0 * i / 60.0 + 0.0123;  // off the grid of kinks
+        const double dw = 1e-7;
+        const double a = map->resolvent(gamma, w - dw), b = map->resolvent(gamma, w + dw);
+        const double quotient = (b - a) / (2 * dw);
+        // Across a kink the quotient mixes both sides; the derivative is one of them.
+        const bool smooth_here = map->region(a) == map->region(b);
+        if (!smooth_here) continue;
+        INFO("gamma = " << gamma << ", w = " << w);
+        REQUIRE(map->resolvent_derivative(gamma, w) == Approx(quotient).margin(1e-5));
+      }
+  }
+}
