@@ -105,7 +105,7 @@ void run_moreau(const InclusionRunArguments& args, const models::InclusionModel&
                         {"wall_time_s", summary.wall_time_s},
                         {"loop_transformation", loop_transformation_json(lt)},
                         {"phases", phases_json(arc, [&](ModeId q) { return lt.map.is_stick_phase(q); })}};
-  finish(args, arc, std::move(out), lt.report() + summary.brief_report());
+  finish(args, arc, std::move(out), lt.report() + summary.full_report());
   exit_code() = summary.ok() ? exit_ok : exit_run_failed;
 }
 

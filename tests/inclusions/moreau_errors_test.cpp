@@ -21,6 +21,8 @@ TEST_CASE("Default Moreau options are valid; a summary says when it was never ru
   REQUIRE(summary.termination == Termination::not_run);
   REQUIRE_FALSE(summary.ok());
   REQUIRE(summary.message.find("never called") != std::string::npos);
+  REQUIRE(summary.brief_report().find("not_run") != std::string::npos);
+  REQUIRE(summary.full_report().find("never called") != std::string::npos);
 }
 
 TEST_CASE("A non-monotone map is refused with its slope and a hint to loop-transform", "[moreau][errors]") {

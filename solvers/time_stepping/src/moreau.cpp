@@ -78,6 +78,23 @@ std::string MoreauSummary::brief_report() const {
       newton_iterations, wall_time_s);
 }
 
+std::string MoreauSummary::full_report() const {
+  return fmt::format(
+      "Moreau time-stepping summary\n"
+      "  termination        {}\n"
+      "  message            {}\n"
+      "  t_final            {}\n"
+      "  h, theta           {}, {}\n"
+      "  steps              {}\n"
+      "  stick steps        {}\n"
+      "  phase changes      {}\n"
+      "  max step residual  {:.3g}\n"
+      "  Newton iterations  {}\n"
+      "  wall time          {:.3g} s\n",
+      to_string(termination), message, t_final, h_used, theta_used, steps, stick_steps, phase_changes, max_step_residual,
+      newton_iterations, wall_time_s);
+}
+
 MoreauState make_moreau_state(const LureSystem& system, const DiagonalMap& rho, const Vector& x0, double t0,
                               InputSignal input) {
   check_system_and_map(system, rho, "make_moreau_state");

@@ -94,6 +94,8 @@ struct MoreauSummary {
 
   bool ok() const { return termination == Termination::reached_end_time; }
   std::string brief_report() const;
+  /// One line per figure.
+  std::string full_report() const;
 };
 
 MoreauSummary simulate_moreau(const LureSystem& system, const DiagonalMap& rho, MoreauState& state,
