@@ -120,12 +120,14 @@ void run_event_driven(const InclusionRunArguments& args, const models::Inclusion
   options.t_end = args.t_end >= 0.0 ? args.t_end : model.t_end;
   options.rtol = args.rtol;
   options.atol = args.atol;
+  options.method = args.method == "adams" ? MultistepMethod::adams : MultistepMethod::bdf;
   options.output_interval = args.output_interval;
   HybridArc arc;
   const EventDrivenSummary summary = simulate_event_driven(automaton, ctx, options, arc);
   nlohmann::json out = {{"model", model.name},
                         {"solver", "event"},
                         {"rtol", args.rtol},
+                        {"method", std::string(to_string(summary.method_used))},
                         {"status", std::string(to_string(summary.termination))},
                         {"message", summary.message},
                         {"t_final", summary.t_final},

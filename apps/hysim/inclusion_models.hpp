@@ -31,6 +31,7 @@ struct InclusionRunArguments {
   double theta = 1.0;             ///< Moreau theta
   double rtol = 1e-8;             ///< event-driven tolerances
   double atol = 1e-10;
+  std::string method = "bdf";     ///< event-driven: "bdf" or "adams"
   double output_interval = 0.0;   ///< Moreau: record every round(interval / h) steps (0: every step)
   std::string samples_csv;
   std::string events_csv;

@@ -104,7 +104,7 @@ void add_simulate_command(CLI::App& root) {
   cmd->callback([] {
     if (const InclusionModelEntry* inclusion = find_inclusion_model(args.model)) {
       run_inclusion_simulation({.solver = args.solver, .t_end = args.t_end, .h = args.h, .theta = args.theta,
-                                .rtol = args.rtol, .atol = args.atol, .output_interval = args.output_interval,
+                                .rtol = args.rtol, .atol = args.atol, .method = args.method, .output_interval = args.output_interval,
                                 .samples_csv = args.samples_csv, .events_csv = args.events_csv, .json = args.json},
                                *inclusion);
       return;
