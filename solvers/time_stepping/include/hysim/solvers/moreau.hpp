@@ -19,7 +19,9 @@
 // modes are DiagonalMap::phase_names(); a phase change between steps k and k+1 is logged as an event
 // at t_{k+1} (x- = x+ = x_{k+1}) labelled "<from>-><to>", the same labels as the transitions of
 // make_stick_slip_automaton(), so event logs of the two paradigms compare directly. The transition
-// time is thus known to within one step h.
+// time is thus known to within one step h, and the arc's sample just before such a jump holds
+// x_{k+1} under the old phase's name. A velocity reversal (slip- straight to slip+) may show as
+// slip- -> stick -> slip+ with a stick of one step, when the bracketing step ends exactly on v = 0.
 //
 // Stuck components are exact: the resolvent returns s itself, and when a row of H has a single
 // non-zero entry the corresponding state entry is set so that H x + D u = s holds in floating point
@@ -34,7 +36,7 @@
 // Misuse throws: invalid options or state (ArgumentError), an inconsistent system or a map that is
 // not monotone (ModelError: the message gives the slope found and says a loop transformation is
 // needed, see loop_transformation.hpp). The loop allocates nothing beyond the arc's own storage
-// (reserved up front for the expected samples).
+// (reserved up front for the expected samples) and the first use of each event label.
 #include <string>
 
 #include "hysim/core/constant_input.hpp"
