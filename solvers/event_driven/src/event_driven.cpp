@@ -40,7 +40,9 @@ struct Crossing {
   bool seen_by_cvode = false;
 };
 
-// A crossing found simultaneous with the one that fired, not yet consumed by a jump.
+// A crossing found simultaneous with the one that fired, not yet consumed by a jump. It is matched
+// in the target mode by transition name: the same guard leaving different modes is one guard (as
+// in a product of coupled automata, where a component's transition is lifted to many modes).
 struct PendingCrossing {
   TransitionId transition;
   int index_in_guard;
@@ -222,6 +224,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
       }
       if (opt_.record_every_step) arc_.add_sample(time_, jump_index_, mode_, x_);
       check_invariant();
+      if (opt_.progress && (steps_ & 255) == 0) report_progress();
     }
   }
 
@@ -266,7 +269,9 @@ class EventDrivenRun final : public detail::CvodeProblem {
       masks_[i] = Mask{};
       int pending_sign = 0;
       for (const auto& p : pending_)
-        if (p.transition == layout[i].transition && p.index_in_guard == layout[i].index_in_guard) pending_sign = p.post_sign;
+        if (p.index_in_guard == layout[i].index_in_guard &&
+            ha_.transition(p.transition).name == ha_.transition(layout[i].transition).name)
+          pending_sign = p.post_sign;
       if (pending_sign != 0 && sign_of(g) == pending_sign && std::abs(g) > opt_.guard_zero_band) {
         crossings_.push_back({static_cast<int>(i), time_, pending_sign, false});  // crossed together with the last jump
       } else if (std::abs(g) <= opt_.guard_zero_band) {
@@ -510,6 +515,14 @@ class EventDrivenRun final : public detail::CvodeProblem {
     }
   }
 
+  // Reading the clock every 256 steps keeps its cost out of the step loop.
+  void report_progress() {
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_progress_).count() < opt_.progress_interval_s) return;
+    last_progress_ = now;
+    opt_.progress(time_, summary_.jumps, steps_);
+  }
+
   void prepare_output_times() {
     outputs_.clear();
     const double t0 = ctx_.time();
@@ -621,6 +634,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
 
   std::string callback_failure_;
   std::exception_ptr user_exception_;
+  std::chrono::steady_clock::time_point last_progress_ = std::chrono::steady_clock::now();
 };
 
 }  // namespace
