@@ -92,9 +92,15 @@ double ScalarSetValuedMap::resolvent(double gamma, double w) const {
     a = probe;
   }
 
-  // Newton from the middle of the bracket; a step leaving the bracket (or a non-positive
-  // derivative, which a monotone map cannot have but a slightly non-monotone one can) bisects.
+  // Newton from one fixed-point step v = w - gamma rho(w) (close for the small gamma of a time
+  // step) or, if that leaves the bracket, its middle. A Newton step leaving the bracket (or a
+  // non-positive derivative, which a monotone map cannot have but a slightly non-monotone one
+  // can) bisects.
   double v = 0.5 * (a + b);
+  if (w > a && w < b) {
+    const double guess = w - gamma * branch_value(w);
+    if (guess > a && guess < b) v = guess;
+  }
   constexpr double eps = std::numeric_limits<double>::epsilon();
   for (int iteration = 0; iteration < 200; ++iteration) {
     const double g = excess(v);
