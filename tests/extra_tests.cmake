@@ -19,3 +19,8 @@ set_tests_properties(cli_unknown_model PROPERTIES WILL_FAIL TRUE)
 # Differential inclusions on the command line: both paradigms, the same phases.
 add_test(NAME cli_inclusion_json
   COMMAND ${CMAKE_COMMAND} -DHYSIM=$<TARGET_FILE:hysim> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/inclusion_json.cmake)
+# The paper's m = -0.02 does not make its friction law (18) monotone; the computed m does.
+add_test(NAME cli_monotonicity_paper_m COMMAND $<TARGET_FILE:hysim> monotonicity doris2008 --m -0.02)
+set_tests_properties(cli_monotonicity_paper_m PROPERTIES PASS_REGULAR_EXPRESSION "with m = -0.02: .* is not monotone")
+add_test(NAME cli_monotonicity_computed_m COMMAND $<TARGET_FILE:hysim> monotonicity doris2008)
+set_tests_properties(cli_monotonicity_computed_m PROPERTIES PASS_REGULAR_EXPRESSION "with m = -0.0208[0-9]*: .* is monotone")
