@@ -213,3 +213,34 @@ TEST_CASE("A sweeping process xdot in -1 - N_[0,inf)(x) stops exactly on the con
   REQUIRE(arc.events().size() == 1);
   REQUIRE(arc.event_label(0) == "free->contact");
 }
+
+TEST_CASE("A stepper advanced in pieces gives the run in one piece", "[moreau][stepper]") {
+  const InclusionModel belt = belt_friction_model();
+  const LoopTransformation lt = loop_transform(belt.system, belt.map);
+  MoreauOptions options;
+  options.h = 1e-3;
+  options.t_end = 12.0;
+  MoreauState whole = make_moreau_state(lt.system, lt.map, belt.x0, 0.0, constant_input(belt.u));
+  HybridArc whole_arc;
+  REQUIRE(simulate_moreau(lt.system, lt.map, whole, options, whole_arc).ok());
+
+  MoreauStepper stepper(lt.system, lt.map, options);
+  MoreauState pieces = make_moreau_state(lt.system, lt.map, belt.x0, 0.0, constant_input(belt.u));
+  HybridArc pieces_arc;
+  long phase_changes = 0;
+  for (int k = 1; k <= 12; ++k) {
+    const MoreauSummary s = stepper.advance_to(static_cast<double>(k), pieces, pieces_arc);
+    REQUIRE(s.ok());
+    phase_changes += s.phase_changes;
+  }
+  REQUIRE(pieces.t == 12.0);
+  REQUIRE((pieces.x - whole.x).norm() < 1e-9);
+  REQUIRE(pieces_arc.events().size() == whole_arc.events().size());
+  REQUIRE(phase_changes == static_cast<long>(whole_arc.events().size()));
+  for (std::size_t e = 0; e < whole_arc.events().size(); ++e) {
+    REQUIRE(pieces_arc.event_label(e) == whole_arc.event_label(e));
+    REQUIRE(pieces_arc.events()[e].time == Approx(whole_arc.events()[e].time).margin(1e-9));
+  }
+  REQUIRE_THROWS_WITH(stepper.advance_to(11.0, pieces, pieces_arc), Catch::Contains("before the state's time"));
+  REQUIRE_THROWS_AS(MoreauStepper(belt.system, belt.map, options), ModelError);  // not monotone
+}

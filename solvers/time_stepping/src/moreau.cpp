@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <vector>
 
@@ -133,11 +134,67 @@ MoreauState make_moreau_state(const LureSystem& system, const DiagonalMap& rho, 
   return state;
 }
 
-MoreauSummary simulate_moreau(const LureSystem& system, const DiagonalMap& rho, MoreauState& state,
-                              const MoreauOptions& options, HybridArc& arc) {
-  const auto wall_start = std::chrono::steady_clock::now();
+// Everything a run needs that does not change between runs: the checked model, the step
+// operator for h (and one for a shortened last step), the step solver and its work vectors.
+struct MoreauStepper::Impl {
+  LureSystem system;
+  DiagonalMap rho;
+  MoreauOptions options;
+  detail::StepOperator regular;
+  detail::StepOperator shortened;  // valid when shortened.h > 0
+  detail::StepSolver step_solver;
+  std::vector<Eigen::Index> exact_entry;  // per row of H: the single state entry it reads, or -1
+  std::vector<std::string> phase_names;
+  Vector u_previous, u_next, u_theta, x_free, v_free, v;
+
+  Impl(LureSystem system_, DiagonalMap rho_, const MoreauOptions& options_)
+      : system(std::move(system_)), rho(std::move(rho_)), options(options_),
+        regular(detail::make_step_operator(system, options.h, options.theta)),
+        step_solver(rho, options.newton_max_iterations, options.newton_tolerance) {
+    const int n = system.state_dim(), l = rho.dimension(), m = system.input_dim();
+    // Rows of H that read one state entry: their stuck value is imposed on that entry exactly.
+    exact_entry.assign(static_cast<std::size_t>(l), -1);
+    for (int i = 0; i < l; ++i) {
+      Eigen::Index nonzeros = 0, where = -1;
+      for (Eigen::Index j = 0; j < n; ++j)
+        if (system.H(i, j) != 0.0) ++nonzeros, where = j;
+      if (nonzeros == 1) exact_entry[static_cast<std::size_t>(i)] = where;
+    }
+    phase_names = rho.phase_names();
+    u_previous.setZero(m), u_next.setZero(m), u_theta.setZero(m);
+    x_free.setZero(n), v_free.setZero(l), v.setZero(l);
+  }
+
+  const detail::StepOperator& operator_for(double h) {
+    if (std::abs(h - options.h) <= 1e-12 * options.h) return regular;
+    if (shortened.h != h) shortened = detail::make_step_operator(system, h, options.theta);
+    return shortened;
+  }
+
+  MoreauSummary advance(double t_end, MoreauState& state, HybridArc& arc);
+};
+
+MoreauStepper::MoreauStepper(LureSystem system, DiagonalMap rho, const MoreauOptions& options) {
   if (const std::string problems = options.validate(); !problems.empty()) throw ArgumentError(problems);
   check_system_and_map(system, rho, "simulate_moreau");
+  refuse_non_monotone(rho, options.monotonicity);
+  impl_ = std::make_unique<Impl>(std::move(system), std::move(rho), options);
+}
+
+MoreauStepper::~MoreauStepper() = default;
+MoreauStepper::MoreauStepper(MoreauStepper&&) noexcept = default;
+MoreauStepper& MoreauStepper::operator=(MoreauStepper&&) noexcept = default;
+
+const LureSystem& MoreauStepper::system() const { return impl_->system; }
+const DiagonalMap& MoreauStepper::map() const { return impl_->rho; }
+const MoreauOptions& MoreauStepper::options() const { return impl_->options; }
+
+MoreauSummary MoreauStepper::advance_to(double t_end, MoreauState& state, HybridArc& arc) {
+  return impl_->advance(t_end, state, arc);
+}
+
+MoreauSummary MoreauStepper::Impl::advance(double t_end, MoreauState& state, HybridArc& arc) {
+  const auto wall_start = std::chrono::steady_clock::now();
   const int n = system.state_dim(), l = rho.dimension(), m = system.input_dim();
   if (state.x.size() != n)
     throw ArgumentError(fmt::format("simulate_moreau: state.x has {} entries but the system's state_dim is {}", state.x.size(), n));
@@ -145,40 +202,27 @@ MoreauSummary simulate_moreau(const LureSystem& system, const DiagonalMap& rho, 
     throw ArgumentError(fmt::format("simulate_moreau: the state (t = {}, x = [{}]) is not finite", state.t,
                                     fmt::join(state.x.data(), state.x.data() + n, ", ")));
   if (state.lambda.size() != l) state.lambda = Vector::Zero(l);
-  if (options.t_end < state.t)
-    throw ArgumentError(fmt::format("simulate_moreau: t_end = {} is before the state's time t = {}", options.t_end, state.t));
-  refuse_non_monotone(rho, options.monotonicity);
+  if (!std::isfinite(t_end)) throw ArgumentError(fmt::format("simulate_moreau: t_end = {} is not finite", t_end));
+  if (t_end < state.t)
+    throw ArgumentError(fmt::format("simulate_moreau: t_end = {} is before the state's time t = {}", t_end, state.t));
+  if (state.phase >= rho.phase_count())
+    throw ArgumentError(fmt::format("simulate_moreau: state.phase = {} but the map has {} phases", state.phase, rho.phase_count()));
 
   // Step count: full steps of h, the last one shortened to land on t_end.
-  const double span = options.t_end - state.t;
+  const double span = t_end - state.t;
   const double full_steps = std::ceil(span / options.h * (1.0 - 1e-12));
   if (full_steps > static_cast<double>(options.max_steps))
     throw ArgumentError(fmt::format("simulate_moreau: t_end - t = {} needs {} steps of h = {}, more than max_steps = {}", span,
                                     full_steps, options.h, options.max_steps));
   const long step_count = static_cast<long>(full_steps);
   const double t_start = state.t;
-  const double last_h = step_count > 0 ? options.t_end - (t_start + static_cast<double>(step_count - 1) * options.h) : options.h;
+  const double last_h = step_count > 0 ? t_end - (t_start + static_cast<double>(step_count - 1) * options.h) : options.h;
+  const detail::StepOperator& last = operator_for(last_h);
 
-  const detail::StepOperator regular = detail::make_step_operator(system, options.h, options.theta);
-  const bool last_is_short = std::abs(last_h - options.h) > 1e-12 * options.h;
-  const detail::StepOperator last = last_is_short ? detail::make_step_operator(system, last_h, options.theta) : regular;
-  detail::StepSolver step_solver(rho, options.newton_max_iterations, options.newton_tolerance);
-
-  // Rows of H that read one state entry: their stuck value is imposed on that entry exactly.
-  std::vector<Eigen::Index> exact_entry(static_cast<std::size_t>(l), -1);
-  for (int i = 0; i < l; ++i) {
-    Eigen::Index nonzeros = 0, where = -1;
-    for (Eigen::Index j = 0; j < n; ++j)
-      if (system.H(i, j) != 0.0) ++nonzeros, where = j;
-    if (nonzeros == 1) exact_entry[static_cast<std::size_t>(i)] = where;
-  }
-
-  const std::vector<std::string> phase_names = rho.phase_names();
   if (arc.state_dim() != n || arc.mode_names() != phase_names) arc = HybridArc(phase_names, n);
   arc.reserve(arc.size() + static_cast<std::size_t>(step_count / options.record_every) + 514, arc.events().size() + 256);
   if (arc.empty() || arc.time(arc.size() - 1) != state.t) arc.add_sample(state.t, state.jump_index, state.phase, state.x);
 
-  Vector u_previous(m), u_next(m), u_theta(m), x_free(n), v_free(l), v(l);
   evaluate_input(state.input, state.t, u_previous);
 
   MoreauSummary summary;
@@ -188,7 +232,7 @@ MoreauSummary simulate_moreau(const LureSystem& system, const DiagonalMap& rho, 
   summary.message = "reached t_end";
   for (long k = 1; k <= step_count; ++k) {
     const detail::StepOperator& op = (k == step_count) ? last : regular;
-    const double t_next = (k == step_count) ? options.t_end : t_start + static_cast<double>(k) * options.h;
+    const double t_next = (k == step_count) ? t_end : t_start + static_cast<double>(k) * options.h;
 
     evaluate_input(state.input, t_next, u_next);
     u_theta = options.theta * u_next + (1.0 - options.theta) * u_previous;
@@ -245,6 +289,15 @@ MoreauSummary simulate_moreau(const LureSystem& system, const DiagonalMap& rho, 
     }
   }
   summary.t_final = state.t;
+  summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return summary;
+}
+
+MoreauSummary simulate_moreau(const LureSystem& system, const DiagonalMap& rho, MoreauState& state,
+                              const MoreauOptions& options, HybridArc& arc) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  MoreauStepper stepper(system, rho, options);
+  MoreauSummary summary = stepper.advance_to(options.t_end, state, arc);
   summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return summary;
 }

@@ -37,6 +37,7 @@
 // not monotone (ModelError: the message gives the slope found and says a loop transformation is
 // needed, see loop_transformation.hpp). The loop allocates nothing beyond the arc's own storage
 // (reserved up front for the expected samples) and the first use of each event label.
+#include <memory>
 #include <string>
 
 #include "hysim/core/constant_input.hpp"
@@ -100,7 +101,34 @@ struct MoreauSummary {
   std::string full_report() const;
 };
 
+/// Runs state to options.t_end: MoreauStepper(system, rho, options).advance_to(options.t_end, ...).
 MoreauSummary simulate_moreau(const LureSystem& system, const DiagonalMap& rho, MoreauState& state,
                               const MoreauOptions& options, HybridArc& arc);
+
+/// The same scheme, set up once for many runs or for a run in pieces (co-simulation, restarts):
+/// the constructor validates the options, the system and the map, refuses a non-monotone map and
+/// factorizes the step; advance_to() then only steps (options.t_end is not used by it).
+///
+///   MoreauStepper stepper(system, rho, options);
+///   for (double t = 0.1; t <= 10.0; t += 0.1) stepper.advance_to(t, state, arc);  // one arc, appended
+class MoreauStepper {
+ public:
+  MoreauStepper(LureSystem system, DiagonalMap rho, const MoreauOptions& options);
+  ~MoreauStepper();
+  MoreauStepper(MoreauStepper&&) noexcept;
+  MoreauStepper& operator=(MoreauStepper&&) noexcept;
+
+  /// Advances `state` to t_end (>= state.t) and appends to `arc`. Throws ArgumentError for a state
+  /// of the wrong size, non-finite, or past t_end.
+  MoreauSummary advance_to(double t_end, MoreauState& state, HybridArc& arc);
+
+  const LureSystem& system() const;
+  const DiagonalMap& map() const;
+  const MoreauOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace hysim
