@@ -1,0 +1,6 @@
+# hysim::time_stepping - Moreau-type time-stepping for Lur'e differential inclusions.
+hysim_add_library(time_stepping
+  src/moreau.cpp
+  src/moreau_step.cpp
+)
+target_link_libraries(hysim_time_stepping PUBLIC hysim::core)
