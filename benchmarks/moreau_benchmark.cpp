@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "hysim/models/paper_rotor.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
@@ -36,15 +37,9 @@ Case belt_case() {
 
 // The rotor of Doris et al. 2008 (eq. 17, Table I) with its Stribeck friction, u = 2 V.
 Case rotor_case() {
-  const double Ju = 0.4765, km = 3.9950, bup = 2.2247, ktheta = 0.0727, Jl = 0.0326;
-  Matrix A(3, 3), B(3, 1), G(3, 1), H(1, 3);
-  A << 0, 1, -1, -ktheta / Ju, -bup / Ju, 0, ktheta / Jl, 0, 0;
-  B << 0, km / Ju, 0;
-  G << 0, 0, 1 / Jl;
-  H << 0, 0, 1;
-  const LureSystem rotor{.A = A, .B = B, .C = Matrix::Zero(0, 3), .G = G, .H = H};
-  const LoopTransformation lt = loop_transform(rotor, StribeckFriction(doris2008_lower_disc_friction()));
-  return {lt.system, lt.map, Vector::Zero(3), constant_input(Vector::Constant(1, 2.0))};
+  const models::PaperRotor paper = models::paper_rotor();
+  const LoopTransformation lt = loop_transform(paper.system(), StribeckFriction(paper.friction()));
+  return {lt.system, lt.map, paper.x0, constant_input(Vector::Constant(1, paper.input_voltage))};
 }
 
 // Two masses with Coulomb friction coupled by a spring and by the multipliers (l = 2, semismooth Newton).

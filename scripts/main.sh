@@ -5,4 +5,4 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 bash "$here/scripts/bootstrap.sh"
 bash "$here/scripts/build.sh" "$here/build/release" Release
-bash "$here/scripts/reproduce.sh" "$here/build/release/apps/hysim" "$here/out"
+bash "$here/scripts/reproduce.sh" "$here/build/release" "$here/out"

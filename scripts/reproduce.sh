@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
-# Runs the reproduction with a built `hysim`: reproduce.sh <path-to-hysim> <output-dir>
+# Runs the reproduction with a built tree: reproduce.sh <build-dir> <output-dir>
+# Each section prints its measured figures; files (CSV, JSON, DOT, PNG) go to <output-dir>.
 set -euo pipefail
-hysim=$1
+here=$(cd "$(dirname "$0")" && pwd)
+build=$1
 out=$2
+hysim="$build/apps/hysim"
 mkdir -p "$out"
 
 echo "== Bouncing ball (event-driven, CVODE root-finding): impacts and Zeno detection"
@@ -45,4 +48,19 @@ plot "$out/thermostat.csv" using 1:4 with lines title "x(t)"
 GP
   echo "plots: $out/bouncing_ball.png $out/thermostat.png"
 fi
+
+echo
+echo "== Observer gains by LMI synthesis (CSDP), certificates re-checked independently"
+for system in beam rotor; do
+  echo "-- $system: the paper's gains"
+  "$hysim" design "$system" --verify-paper --json > "$out/design_${system}_paper.json" || true
+  "$hysim" design "$system" --verify-paper 2>&1 | sed -n '1,12p' || true
+  echo "-- $system: synthesis (maximum decay rate)"
+  "$hysim" design "$system" --json > "$out/design_${system}.json"
+  "$hysim" design "$system" 2>&1 | sed -n '1,12p'
+done
+
+echo
+bash "$here/reproduce_inclusions.sh" "$build" "$out"
+
 echo "results in $out"

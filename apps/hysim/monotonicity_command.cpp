@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "command_registry.hpp"
+#include "hysim/models/paper_rotor.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
 #include "hysim/models/belt_friction.hpp"
@@ -15,7 +16,7 @@ namespace hysim::cli {
 namespace {
 
 std::shared_ptr<const ScalarSetValuedMap> friction_law(const std::string& name) {
-  if (name == "doris2008") return std::make_shared<const StribeckFriction>(doris2008_lower_disc_friction());
+  if (name == "doris2008") return std::make_shared<const StribeckFriction>(models::paper_rotor().friction());
   if (name == "belt") return std::make_shared<const models::DecreasingCoulombFriction>(1.0, 3.0);
   return nullptr;
 }

@@ -36,4 +36,9 @@ Matrix PaperRotor::A_tilde() const {
   return s.A - loop_slope * s.G * s.H;
 }
 
+StribeckParameters PaperRotor::friction() const {
+  const RotorParameters& p = parameters;
+  return {.static_level = p.T_sl, .T1 = p.T_1, .T2 = p.T_2, .w1 = p.w_1, .w2 = p.w_2, .viscous = p.b_l};
+}
+
 }  // namespace hysim::models

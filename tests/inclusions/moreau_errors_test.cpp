@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "hysim/models/paper_rotor.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"
@@ -34,7 +35,7 @@ TEST_CASE("A non-monotone map is refused with its slope and a hint to loop-trans
                       Contains("most negative slope -3 at v = ") && Contains("loop transformation"));
 
   // The paper's rotor friction with the paper's m = -0.02 is still refused.
-  const auto stribeck = std::make_shared<const StribeckFriction>(doris2008_lower_disc_friction());
+  const auto stribeck = std::make_shared<const StribeckFriction>(models::paper_rotor().friction());
   Matrix A = Matrix::Zero(3, 3), G = Matrix::Zero(3, 1), H = Matrix::Zero(1, 3);
   A << 0, 1, -1, -0.1526, -4.6688, 0, 2.2301, 0, 0;
   G(2, 0) = 30.6748;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "hysim/models/paper_rotor.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"
@@ -19,21 +20,15 @@ using namespace hysim::models;
 
 namespace {
 
-// The rotor of Doris et al. 2008, eq. (17) with T_fu = b_up x2, built from Table I.
+// The rotor of Doris et al. 2008, eq. (17) with T_fu = b_up x2 and Table I (hysim::models).
 InclusionModel doris2008_rotor() {
-  const double Ju = 0.4765, km = 3.9950, bup = 2.2247, ktheta = 0.0727, Jl = 0.0326;
-  Matrix A(3, 3), B(3, 1), G(3, 1), H(1, 3), C(1, 3);
-  A << 0, 1, -1, -ktheta / Ju, -bup / Ju, 0, ktheta / Jl, 0, 0;
-  B << 0, km / Ju, 0;
-  G << 0, 0, 1 / Jl;
-  H << 0, 0, 1;
-  C << 1, 0, 0;
+  const models::PaperRotor paper = models::paper_rotor();
   InclusionModel rotor;
   rotor.name = "doris2008-rotor";
-  rotor.system = LureSystem{.A = A, .B = B, .C = C, .G = G, .H = H};
-  rotor.map = StribeckFriction(doris2008_lower_disc_friction());
-  rotor.u = Vector::Constant(1, 2.0);  // u = 2 V, as in Sec. IV-B
-  rotor.x0 = Vector::Zero(3);
+  rotor.system = paper.system();
+  rotor.map = StribeckFriction(paper.friction());
+  rotor.u = Vector::Constant(1, paper.input_voltage);  // u = 2 V, as in Sec. IV-B
+  rotor.x0 = paper.x0;
   rotor.t_end = 10.0;
   return rotor;
 }

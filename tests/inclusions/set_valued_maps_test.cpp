@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "hysim/models/paper_rotor.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/core/set_valued/diagonal_map.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
@@ -33,7 +34,7 @@ class GenericResolventOf final : public ScalarSetValuedMap {
 };
 
 std::vector<std::shared_ptr<const ScalarSetValuedMap>> monotone_maps() {
-  auto stribeck = std::make_shared<const StribeckFriction>(doris2008_lower_disc_friction());
+  auto stribeck = std::make_shared<const StribeckFriction>(models::paper_rotor().friction());
   auto belt = std::make_shared<const DecreasingCoulombFriction>(1.0, 3.0);
   return {std::make_shared<const SignMap>(-1.0, 2.0),
           std::make_shared<const Saturation>(2.0, 1.0),
@@ -91,7 +92,7 @@ TEST_CASE("The generic resolvent agrees with the closed forms of piecewise-linea
 }
 
 TEST_CASE("A resolvent inside a vertical segment returns the set-valued point exactly", "[set_valued][resolvent]") {
-  const StribeckFriction paper(doris2008_lower_disc_friction());
+  const StribeckFriction paper(models::paper_rotor().friction());
   const LoopTransformedMap transformed(std::make_shared<const StribeckFriction>(paper), -0.021);
   const double Ts = paper.parameters().static_level;
   for (double gamma : {1e-3, 0.5})
@@ -104,7 +105,7 @@ TEST_CASE("A resolvent inside a vertical segment returns the set-valued point ex
 }
 
 TEST_CASE("Stribeck friction evaluates law (18) with the parameters of Table I", "[set_valued][stribeck]") {
-  const StribeckParameters p = doris2008_lower_disc_friction();
+  const StribeckParameters p = models::paper_rotor().friction();
   const StribeckFriction law(p);
   REQUIRE(law.value(0.0).lower == -p.static_level);
   REQUIRE(law.value(0.0).upper == p.static_level);
@@ -121,7 +122,7 @@ TEST_CASE("Stribeck friction evaluates law (18) with the parameters of Table I",
 }
 
 TEST_CASE("The paper's friction law is not monotone and m = -0.02 does not make it so", "[set_valued][monotonicity]") {
-  const auto law = std::make_shared<const StribeckFriction>(doris2008_lower_disc_friction());
+  const auto law = std::make_shared<const StribeckFriction>(models::paper_rotor().friction());
   const MonotonicityReport report = check_monotonicity(*law);
   REQUIRE_FALSE(report.monotone);
   REQUIRE(report.message.find("slope") != std::string::npos);
@@ -202,7 +203,7 @@ TEST_CASE("The loop transformation keeps the vector field and reports its m", "[
 
   LoopTransformOptions paper;
   paper.m = Vector::Constant(1, -0.02);
-  const DiagonalMap stribeck = StribeckFriction(doris2008_lower_disc_friction());
+  const DiagonalMap stribeck = StribeckFriction(models::paper_rotor().friction());
   Matrix A3 = Matrix::Zero(3, 3), G3 = Matrix::Zero(3, 1), H3 = Matrix::Zero(1, 3);
   G3(2, 0) = 30.6748;
   H3(0, 2) = 1.0;
@@ -260,11 +261,11 @@ TEST_CASE("Bad map parameters and resolvent arguments are refused by name", "[se
   REQUIRE_THROWS_WITH(Saturation(-1.0, 1.0), Catch::Contains("gain"));
   REQUIRE_THROWS_WITH(DeadZone(-0.1, 1.0), Catch::Contains("half_width"));
   REQUIRE_THROWS_AS(IntervalNormalCone(1.0, 0.0), ModelError);
-  StribeckParameters p = doris2008_lower_disc_friction();
+  StribeckParameters p = models::paper_rotor().friction();
   p.T2 = std::nan("");
   REQUIRE_THROWS_WITH(StribeckFriction(p), Catch::Contains("T2"));
   REQUIRE_THROWS_AS(DecreasingCoulombFriction(0.0, 1.0), ModelError);
-  const StribeckFriction law(doris2008_lower_disc_friction());
+  const StribeckFriction law(models::paper_rotor().friction());
   REQUIRE_THROWS_WITH(law.resolvent(0.0, 1.0), Catch::Contains("gamma"));
   REQUIRE_THROWS_WITH(law.resolvent(1.0, std::nan("")), Catch::Contains("not finite"));
   REQUIRE_THROWS_AS(SignMap().resolvent(-1.0, 0.0), ArgumentError);

@@ -8,10 +8,6 @@
 
 namespace hysim {
 
-StribeckParameters doris2008_lower_disc_friction() {
-  return {.static_level = 0.1642, .T1 = 0.0603, .T2 = -0.2267, .w1 = 5.7468, .w2 = 0.2941, .viscous = 0.0109};
-}
-
 StribeckFriction::StribeckFriction(const StribeckParameters& p) : p_(p) {
   const std::pair<const char*, double> all[] = {{"static_level", p.static_level}, {"T1", p.T1}, {"T2", p.T2},
                                                 {"w1", p.w1}, {"w2", p.w2}, {"viscous", p.viscous}};

@@ -19,6 +19,7 @@
 //   Matrix At = rotor.A_tilde();                       // A - m G H
 //   double T_sl = rotor.parameters.T_sl;               // friction law (18) parameters
 #include "hysim/core/lure_system.hpp"
+#include "hysim/core/set_valued/stribeck_friction.hpp"
 #include "hysim/core/types.hpp"
 
 namespace hysim::models {
@@ -52,6 +53,8 @@ struct PaperRotor {
   LureSystem system() const;
   /// A - m G H with m = loop_slope: the system matrix of (19).
   Matrix A_tilde() const;
+  /// The friction law (18) at the lower disc with Table I's values, for StribeckFriction.
+  StribeckParameters friction() const;
 };
 
 /// The rotor with Table I's parameters and the paper's gains.

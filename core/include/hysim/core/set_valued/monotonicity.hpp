@@ -2,7 +2,7 @@
 // Is a scalar map monotone? Maximal monotone maps are what the Moreau scheme (and the observer
 // theory of Doris et al. 2008, Sec. II-B) need; friction laws with a Stribeck effect are not.
 //
-//   MonotonicityReport r = check_monotonicity(StribeckFriction(doris2008_lower_disc_friction()));
+//   MonotonicityReport r = check_monotonicity(StribeckFriction(models::paper_rotor().friction()));
 //   r.monotone;              // false
 //   r.most_negative_slope;   // about -0.02086, r.at about +-1.337 rad/s
 //

@@ -8,7 +8,7 @@
 // Table I the law is NOT monotone (T2 < 0 makes the friction drop with speed); check_monotonicity()
 // finds the most negative slope and loop_transform() removes it.
 //
-//   StribeckFriction paper = StribeckFriction(doris2008_lower_disc_friction());
+//   StribeckFriction paper(models::paper_rotor().friction());  // Table I (hysim/models/paper_rotor.hpp)
 //   paper.value(0.0);          // [-0.1642, 0.1642]
 //   paper.branch_slope(1.34);  // about -0.0209 (negative: not monotone)
 #include <array>
@@ -25,10 +25,6 @@ struct StribeckParameters {
   double w2 = 0.0;            ///< [s/rad] >= 0
   double viscous = 0.0;       ///< b [Nms/rad]
 };
-
-/// Table I of Doris et al. 2008 (friction at the lower disc of the rotor setup):
-/// Ts = 0.1642, T1 = 0.0603, T2 = -0.2267 Nm, w1 = 5.7468, w2 = 0.2941 s/rad, b = 0.0109 Nms/rad.
-StribeckParameters doris2008_lower_disc_friction();
 
 class StribeckFriction final : public ScalarSetValuedMap {
  public:
