@@ -1,9 +1,13 @@
-// Builds against an installed hysim: a user's own model, simulated event-driven.
+// Builds against an installed hysim and touches every library: a user's own automaton simulated
+// event-driven, a relay inclusion by Moreau time-stepping, and an observer designed through CSDP.
 #include <cstdio>
 
 #include "hysim/core/hybrid_automaton.hpp"
-#include "hysim/models/bouncing_ball.hpp"
+#include "hysim/models/paper_rotor.hpp"
+#include "hysim/models/relay.hpp"
+#include "hysim/observers/lure_observer_design.hpp"
 #include "hysim/solvers/event_driven.hpp"
+#include "hysim/solvers/moreau.hpp"
 
 int main() {
   using namespace hysim;
@@ -19,7 +23,23 @@ int main() {
   opt.t_end = 3.5;
   HybridArc arc;
   const auto summary = simulate_event_driven(sawtooth, ctx, opt, arc);
-  std::printf("%s\n", summary.brief_report().c_str());
-  const auto ball = models::bouncing_ball({});
-  return (summary.ok() && arc.events().size() == 3 && ball.mode_count() == 1) ? 0 : 1;
+  std::printf("event-driven: %s\n", summary.brief_report().c_str());
+
+  const models::InclusionModel relay = models::relay_model({.a = 2.0, .b = 0.5, .x0 = 1.0});
+  MoreauState state = make_moreau_state(relay.system, relay.map, relay.x0, 0.0, [u = relay.u](double, VectorRef v) { v = u; });
+  MoreauOptions moreau;
+  moreau.h = 1e-3;
+  moreau.t_end = 2.0;
+  HybridArc relay_arc;
+  const auto stepped = simulate_moreau(relay.system, relay.map, state, moreau, relay_arc);
+  std::printf("moreau: %s\n", stepped.brief_report().c_str());
+
+  const models::PaperRotor rotor = models::paper_rotor();
+  LureSystem transformed = rotor.system();
+  transformed.A = rotor.A_tilde();
+  const auto design = design_lure_observer(transformed);
+  std::printf("design: %s\n", design.brief_report().c_str());
+
+  const bool ok = summary.ok() && arc.events().size() == 3 && stepped.ok() && state.x[0] == 0.0 && design.ok();
+  return ok ? 0 : 1;
 }
