@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "balancing.hpp"
+#include "decay_bisection.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/core/lmi/eigen_checks.hpp"
 #include "hysim/core/lmi/lmi_problem.hpp"
@@ -170,43 +171,12 @@ LureObserverDesign maximize_rate(const LureSystem& system, const BalancedLure& b
   LureFormulation f;
   f.objective = DesignObjective::max_decay;
   f.nu_is_variable = false;
-  double total_time = 0.0;
-  int solves = 0;
-  auto attempt = [&](double alpha_s) {
-    f.alpha_balanced = alpha_s;
-    LureObserverDesign d = solve_once(system, b, f, options, nullptr, nullptr);
-    total_time += d.solve_time_s;
-    ++solves;
-    return d;
-  };
-  LureObserverDesign best = attempt(0.0);
-  if (!best.ok()) {
-    best.solve_time_s = total_time;
-    return best;
-  }
-  double lo = 0.0, hi = 1.0;
-  for (int k = 0; k < 40; ++k, hi *= 4.0) {
-    LureObserverDesign d = attempt(hi);
-    if (!d.ok()) break;
-    best = std::move(d);
-    lo = hi;
-  }
-  while (hi - lo > 1e-3 * hi && solves < 80) {
-    const double mid = lo > 0.0 ? std::sqrt(lo * hi) : 0.5 * hi;
-    if (lo == 0.0 && hi < 1e-12) break;
-    LureObserverDesign d = attempt(mid);
-    if (d.ok()) {
-      best = std::move(d);
-      lo = mid;
-    } else {
-      hi = mid;
-    }
-  }
-  best.objective = DesignObjective::max_decay;
-  best.solve_time_s = total_time;
-  best.message += fmt::format(" (bisection over alpha: {} SDP solves, alpha in [{:.6g}, {:.6g}] 1/s)", solves, lo * b.balancing.omega,
-                              hi * b.balancing.omega);
-  return best;
+  return detail::maximise_decay_by_bisection<LureObserverDesign>(
+      [&](double alpha_s) {
+        f.alpha_balanced = alpha_s;
+        return solve_once(system, b, f, options, nullptr, nullptr);
+      },
+      b.balancing.omega);
 }
 
 // The checks every design and verification starts with; a status other than not_run ends it.

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "balancing.hpp"
+#include "decay_bisection.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/core/lmi/eigen_checks.hpp"
 #include "hysim/core/lmi/lmi_problem.hpp"
@@ -223,43 +224,12 @@ PwlObserverDesign maximize_rate(const PwlObserverProblem& problem, const Balance
   PwlFormulation f;
   f.objective = DesignObjective::max_decay;
   f.mu_is_variable = false;
-  double total_time = 0.0;
-  int solves = 0;
-  auto attempt = [&](double alpha_s) {
-    f.alpha_balanced = alpha_s;
-    PwlObserverDesign d = solve_once(problem, b, f, options, nullptr);
-    total_time += d.solve_time_s;
-    ++solves;
-    return d;
-  };
-  PwlObserverDesign best = attempt(0.0);
-  if (!best.ok()) {
-    best.solve_time_s = total_time;
-    return best;
-  }
-  double lo = 0.0, hi = 1.0;
-  for (int k = 0; k < 40; ++k, hi *= 4.0) {
-    PwlObserverDesign d = attempt(hi);
-    if (!d.ok()) break;
-    best = std::move(d);
-    lo = hi;
-  }
-  while (hi - lo > 1e-3 * hi && solves < 80) {
-    const double mid = lo > 0.0 ? std::sqrt(lo * hi) : 0.5 * hi;
-    if (lo == 0.0 && hi < 1e-12) break;
-    PwlObserverDesign d = attempt(mid);
-    if (d.ok()) {
-      best = std::move(d);
-      lo = mid;
-    } else {
-      hi = mid;
-    }
-  }
-  best.objective = DesignObjective::max_decay;
-  best.solve_time_s = total_time;
-  best.message += fmt::format(" (bisection over alpha: {} SDP solves, alpha in [{:.6g}, {:.6g}] 1/s)", solves, lo * b.balancing.omega,
-                              hi * b.balancing.omega);
-  return best;
+  return detail::maximise_decay_by_bisection<PwlObserverDesign>(
+      [&](double alpha_s) {
+        f.alpha_balanced = alpha_s;
+        return solve_once(problem, b, f, options, nullptr);
+      },
+      b.balancing.omega);
 }
 
 }  // namespace
