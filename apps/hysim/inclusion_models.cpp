@@ -1,3 +1,4 @@
+#include "arc_json.hpp"
 #include "inclusion_models.hpp"
 
 #include <fmt/format.h>
@@ -18,18 +19,6 @@
 namespace hysim::cli {
 namespace {
 
-nlohmann::json events_json(const HybridArc& arc) {
-  nlohmann::json events = nlohmann::json::array();
-  for (std::size_t k = 0; k < arc.events().size(); ++k) {
-    const EventRecord& e = arc.events()[k];
-    events.push_back({{"t", e.time},
-                      {"j", e.jump_index},
-                      {"from", arc.mode_names()[e.from]},
-                      {"to", arc.mode_names()[e.to]},
-                      {"guard", arc.event_label(k)}});
-  }
-  return events;
-}
 
 // Consecutive stretches of one mode between events, each tagged stick or slip.
 nlohmann::json phases_json(const HybridArc& arc, const std::function<bool(ModeId)>& is_stick) {

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "arc_json.hpp"
 #include "command_registry.hpp"
 #include "hysim/solvers/event_driven.hpp"
 #include "inclusion_models.hpp"
@@ -27,18 +28,6 @@ struct SimulateArguments {
   bool json = false;
 };
 
-nlohmann::json arc_events_json(const HybridArc& arc) {
-  nlohmann::json events = nlohmann::json::array();
-  for (std::size_t k = 0; k < arc.events().size(); ++k) {
-    const EventRecord& e = arc.events()[k];
-    events.push_back({{"t", e.time},
-                      {"j", e.jump_index},
-                      {"from", arc.mode_names()[e.from]},
-                      {"to", arc.mode_names()[e.to]},
-                      {"guard", arc.event_label(k)}});
-  }
-  return events;
-}
 
 void write_file(const std::string& path, const std::function<void(std::ostream&)>& writer) {
   std::ofstream out(path);
@@ -77,7 +66,7 @@ void run_event_driven(const SimulateArguments& args, const HybridModelEntry& ent
                           {"steps", summary.steps},
                           {"interior_crossings", summary.interior_crossings},
                           {"wall_time_s", summary.wall_time_s},
-                          {"events", arc_events_json(arc)}};
+                          {"events", events_json(arc)}};
     fmt::print("{}\n", out.dump(2));
   } else {
     fmt::print(stderr, "{}", summary.full_report());
