@@ -180,3 +180,45 @@ TEST_CASE("long runs report progress; short ones stay quiet") {
   REQUIRE(simulate_event_driven(thermostat, ctx2, opt, arc).ok());
   CHECK(reports == 0);
 }
+
+namespace {
+
+// A projectile x'' = -1 whose apex is 1 + delta, with a guard at x = 1 (rising): it crosses twice
+// close together (delta > 0), touches tangentially (delta = 0) or just misses (delta < 0).
+HybridAutomaton grazing_projectile() {
+  HybridAutomaton::Builder b(2);
+  b.add_mode({.name = "flying", .flow = [](double, ConstVectorRef x, ConstVectorRef, VectorRef dx) {
+                dx[0] = x[1];
+                dx[1] = -1.0;
+              }});
+  b.add_mode({.name = "above", .flow = [](double, ConstVectorRef x, ConstVectorRef, VectorRef dx) {
+                dx[0] = x[1];
+                dx[1] = -1.0;
+              }});
+  b.add_transition({.name = "reach", .from = "flying", .to = "above",
+                    .guard = [](double, ConstVectorRef x, VectorRef g) { g[0] = x[0] - 1.0; },
+                    .direction = CrossingDirection::rising});
+  return b.build();
+}
+
+std::size_t events_for_apex(double delta, int interior_checks) {
+  const auto ha = grazing_projectile();
+  auto ctx = ha.make_context("flying", (Vector(2) << 0.0, std::sqrt(2.0 * (1.0 + delta))).finished());
+  EventDrivenOptions opt;
+  opt.t_end = 3.0;
+  opt.rtol = 1e-10;
+  opt.atol = 1e-12;
+  opt.interior_guard_checks = interior_checks;
+  HybridArc arc;
+  const auto s = simulate_event_driven(ha, ctx, opt, arc);
+  REQUIRE(s.ok());
+  return arc.events().size();
+}
+
+}  // namespace
+
+TEST_CASE("grazing: a near miss does not fire, a shallow double crossing does, a tangency ends cleanly") {
+  CHECK(events_for_apex(-1e-6, 4) == 0);
+  CHECK(events_for_apex(1e-2, 50) == 1);  // crossings 0.28 s apart, maybe within one step
+  CHECK(events_for_apex(0.0, 50) <= 1);   // touching zero is not a crossing; either answer is finite
+}
