@@ -31,3 +31,17 @@ echo "== Wall time per Moreau step"
 if [ -x "$build/benchmarks/moreau_benchmark" ]; then
   "$build/benchmarks/moreau_benchmark" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true | grep median
 fi
+
+if command -v gnuplot > /dev/null; then
+  gnuplot <<GP
+set terminal pngcairo size 900,500
+set datafile separator ","
+set output "$out/belt_friction.png"
+set title "Belt friction (Leine et al. 1998): stick-slip, Moreau (h = 1e-3) and event-driven"
+set xlabel "t [s]"; set ylabel "velocity [m/s]"
+set key bottom right
+plot "$out/belt_moreau.csv" using 1:5 every 10 with lines lw 2 title "Moreau", \
+     "$out/belt_event.csv" using 1:5 with lines dt 2 lw 2 title "event-driven (CVODE)"
+GP
+  echo "plot: $out/belt_friction.png"
+fi
