@@ -14,11 +14,12 @@ namespace {
 // evaluation of a run no flow or guard call allocates.
 class ScratchFrame {
  public:
-  explicit ScratchFrame(std::size_t size) : level_(depth()++) {
+  explicit ScratchFrame(std::size_t size) : level_(depth()) {
     auto& buffers = pool();
     if (buffers.size() <= level_) buffers.resize(level_ + 1);
     if (buffers[level_].size() < size) buffers[level_].resize(size);
     data_ = buffers[level_].data();
+    ++depth();  // only once the frame exists, so a failed resize leaves the depth intact
   }
   ~ScratchFrame() { --depth(); }
   ScratchFrame(const ScratchFrame&) = delete;

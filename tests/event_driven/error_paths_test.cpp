@@ -178,3 +178,67 @@ TEST_CASE("an exception thrown by a model function reaches the caller") {
   EventDrivenOptions opt;
   CHECK_THROWS_WITH(simulate_event_driven(ha, ctx, opt, arc), "sensor table exhausted");
 }
+
+TEST_CASE("after a failure the context holds the last finite state, consistent with its mode") {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  HybridAutomaton::Builder b(1);
+  b.add_mode({.name = "before", .flow = constant_flow(1.0)});
+  b.add_mode({.name = "after", .flow = constant_flow(1.0)});
+  b.add_transition({.name = "broken", .from = "before", .to = "after",
+                    .guard = [](double, ConstVectorRef x, VectorRef g) { g[0] = x[0] - 1.0; },
+                    .direction = CrossingDirection::rising,
+                    .reset = [nan](double, ConstVectorRef, VectorRef xp) { xp[0] = nan; }});
+  const auto ha = b.build();
+  auto ctx = ha.make_context("before", Vector::Zero(1));
+  HybridArc arc;
+  EventDrivenOptions opt;
+  opt.t_end = 3.0;
+  const auto s = simulate_event_driven(ha, ctx, opt, arc);
+  REQUIRE(s.termination == Termination::non_finite_state);
+  CHECK(ctx.mode() == ha.mode_id("before"));
+  CHECK(ctx.time() == Approx(1.0).epsilon(1e-9));
+  CHECK(ctx.state()[0] == Approx(1.0).epsilon(1e-9));
+  CHECK(arc.events().empty());
+}
+
+TEST_CASE("a model exception leaves the context at the time it was thrown") {
+  HybridAutomaton::Builder b(1);
+  b.add_mode({.name = "m", .flow = [](double t, ConstVectorRef, ConstVectorRef, VectorRef dx) {
+                if (t > 0.5) throw std::runtime_error("table ended");
+                dx[0] = 1.0;
+              }});
+  const auto ha = b.build();
+  auto ctx = ha.make_context("m", Vector::Zero(1));
+  HybridArc arc;
+  EventDrivenOptions opt;
+  CHECK_THROWS_WITH(simulate_event_driven(ha, ctx, opt, arc), "table ended");
+  CHECK(ctx.time() > 0.0);
+  CHECK(ctx.time() <= 0.5 + 1e-9);
+  CHECK(ctx.state()[0] == Approx(ctx.time()).epsilon(1e-6));
+}
+
+TEST_CASE("max_jumps = 0 stops before the first jump; a jump at t_end ends the run normally") {
+  const auto ball = models::bouncing_ball({});
+  EventDrivenOptions opt;
+  opt.t_end = 2.0;
+  opt.max_jumps = 0;
+  {
+    auto ctx = ball.make_context("flight", (Vector(2) << 1.0, 0.0).finished());
+    HybridArc arc;
+    const auto s = simulate_event_driven(ball, ctx, opt, arc);
+    CHECK(s.termination == Termination::jump_limit);
+    CHECK(s.jumps == 0);
+    CHECK(s.t_final == Approx(std::sqrt(2.0 / 9.81)).epsilon(1e-6));
+  }
+  opt.max_jumps = 100;
+  opt.t_end = models::bouncing_ball_impact_time({}, 1.0, 1);  // the impact lands on t_end up to rounding
+  for (double shift : {-2e-16, 0.0, 2e-16}) {
+    EventDrivenOptions o = opt;
+    o.t_end += shift;
+    auto ctx = ball.make_context("flight", (Vector(2) << 1.0, 0.0).finished());
+    HybridArc arc;
+    const auto s = simulate_event_driven(ball, ctx, o, arc);
+    INFO("shift " << shift << ": " << s.message);
+    CHECK(s.termination == Termination::reached_end_time);
+  }
+}

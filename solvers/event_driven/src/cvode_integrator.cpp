@@ -29,27 +29,34 @@ CvodeIntegrator::CvodeIntegrator(int state_dim, int root_count, const EventDrive
   linear_solver_ = SUNLinSol_Dense(y_, matrix_, context_);
   memory_ = CVodeCreate(options.method == MultistepMethod::bdf ? CV_BDF : CV_ADAMS, context_);
   if (!y_ || !dense_ || !matrix_ || !linear_solver_ || !memory_) {
-    this->~CvodeIntegrator();
+    release();
     throw std::runtime_error("CVODE: could not allocate the integrator");
   }
   new (&state_) Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(y_), state_dim);
   state_ = x0;
-  check(CVodeSetErrHandlerFn(memory_, &CvodeIntegrator::error_callback, this), "CVodeSetErrHandlerFn");
-  check(CVodeInit(memory_, &CvodeIntegrator::rhs_callback, t0, y_), "CVodeInit");
-  check(CVodeSetUserData(memory_, this), "CVodeSetUserData");
-  check(CVodeSStolerances(memory_, options.rtol, options.atol), "CVodeSStolerances");
-  check(CVodeSetLinearSolver(memory_, linear_solver_, matrix_), "CVodeSetLinearSolver");
-  // Step counting is ours (one CVode call per step); CVODE's own limit applies per call.
-  check(CVodeSetMaxNumSteps(memory_, 1000), "CVodeSetMaxNumSteps");
-  if (options.max_step > 0.0) check(CVodeSetMaxStep(memory_, options.max_step), "CVodeSetMaxStep");
-  if (root_count_ > 0) {
-    check(CVodeRootInit(memory_, root_count_, &CvodeIntegrator::root_callback), "CVodeRootInit");
-    // Masked guard components are exactly zero on purpose; CVODE need not warn about them.
-    check(CVodeSetNoInactiveRootWarn(memory_), "CVodeSetNoInactiveRootWarn");
+  try {
+    check(CVodeSetErrHandlerFn(memory_, &CvodeIntegrator::error_callback, this), "CVodeSetErrHandlerFn");
+    check(CVodeInit(memory_, &CvodeIntegrator::rhs_callback, t0, y_), "CVodeInit");
+    check(CVodeSetUserData(memory_, this), "CVodeSetUserData");
+    check(CVodeSStolerances(memory_, options.rtol, options.atol), "CVodeSStolerances");
+    check(CVodeSetLinearSolver(memory_, linear_solver_, matrix_), "CVodeSetLinearSolver");
+    // Step counting is ours (one CVode call per step); CVODE's own limit applies per call.
+    check(CVodeSetMaxNumSteps(memory_, 1000), "CVodeSetMaxNumSteps");
+    if (options.max_step > 0.0) check(CVodeSetMaxStep(memory_, options.max_step), "CVodeSetMaxStep");
+    if (root_count_ > 0) {
+      check(CVodeRootInit(memory_, root_count_, &CvodeIntegrator::root_callback), "CVodeRootInit");
+      // Masked guard components are exactly zero on purpose; CVODE need not warn about them.
+      check(CVodeSetNoInactiveRootWarn(memory_), "CVodeSetNoInactiveRootWarn");
+    }
+  } catch (...) {
+    release();
+    throw;
   }
 }
 
-CvodeIntegrator::~CvodeIntegrator() {
+CvodeIntegrator::~CvodeIntegrator() { release(); }
+
+void CvodeIntegrator::release() {
   if (memory_) CVodeFree(&memory_);
   if (linear_solver_) SUNLinSolFree(linear_solver_);
   if (matrix_) SUNMatDestroy(matrix_);
@@ -157,8 +164,15 @@ int CvodeIntegrator::jacobian_callback(realtype t, N_Vector y, N_Vector, SUNMatr
 void CvodeIntegrator::error_callback(int error_code, const char* module, const char* function, char* msg,
                                      void* user_data) {
   auto* self = static_cast<CvodeIntegrator*>(user_data);
-  // Warnings (positive codes) are not failures; keep only the last error for the summary.
-  if (error_code < 0) self->last_message_ = fmt::format("{} in {}: {}", module, function, msg);
+  // Warnings (positive codes) are not failures; keep only the last error for the summary. Nothing
+  // may throw through CVODE's C frames.
+  if (error_code < 0) {
+    try {
+      self->last_message_ = fmt::format("{} in {}: {}", module, function, msg);
+    } catch (...) {
+      self->last_message_.clear();
+    }
+  }
 }
 
 }  // namespace hysim::detail

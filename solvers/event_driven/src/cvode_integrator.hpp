@@ -68,6 +68,7 @@ class CvodeIntegrator {
  private:
   void accumulate_stats();
   void check(int flag, const char* call);
+  void release();  // frees every SUNDIALS object; safe on a partly built integrator
 
   static int rhs_callback(realtype t, N_Vector y, N_Vector ydot, void* user_data);
   static int root_callback(realtype t, N_Vector y, realtype* gout, void* user_data);

@@ -110,7 +110,9 @@ class EventDrivenRun final : public detail::CvodeProblem {
     mode_ = ctx_.mode();
     time_ = ctx_.time();
     jump_index_ = ctx_.jump_index();
-    arc_.add_sample(time_, jump_index_, mode_, x_);
+    if (arc_.empty() || arc_.time(arc_.size() - 1) != time_ || arc_.mode(arc_.size() - 1) != mode_ ||
+        arc_.jump_index(arc_.size() - 1) != jump_index_)
+      arc_.add_sample(time_, jump_index_, mode_, x_);
 
     integrator_ = std::make_unique<CvodeIntegrator>(n_, root_count_, opt_, *this, time_, x_);
     try {
@@ -124,7 +126,10 @@ class EventDrivenRun final : public detail::CvodeProblem {
       store_context();
       throw;
     }
-    if (user_exception_) std::rethrow_exception(user_exception_);
+    if (user_exception_) {
+      store_context();
+      std::rethrow_exception(user_exception_);
+    }
 
     if (arc_.empty() || arc_.time(arc_.size() - 1) != time_ || arc_.mode(arc_.size() - 1) != mode_ ||
         arc_.jump_index(arc_.size() - 1) != jump_index_)
@@ -142,20 +147,25 @@ class EventDrivenRun final : public detail::CvodeProblem {
 
   // --- CVODE callbacks -------------------------------------------------------------------------
 
+  // A non-finite derivative at a non-finite trial iterate is recoverable (+1): CVODE retries with a
+  // smaller step. At a finite state it is the model's answer, and the run stops (-1): retrying
+  // would creep towards the point where the flow breaks with ever smaller steps.
   int rhs(double t, ConstVectorRef x, VectorRef xdot) override {
     try {
       ctx_.evaluate_input(t, u_);
       ha_.mode(mode_).flow(t, x, u_, xdot);
+      for (Eigen::Index i = 0; i < n_; ++i) {
+        if (!std::isfinite(xdot[i])) {
+          const bool wild_iterate = !x.allFinite();
+          callback_failure_ =
+              fmt::format("the flow of mode '{}' returned {} in component {} at t = {:.17g} (its state argument {})",
+                          ha_.mode(mode_).name, xdot[i], i, t, wild_iterate ? "was not finite" : "was finite");
+          return wild_iterate ? 1 : -1;
+        }
+      }
     } catch (...) {
       user_exception_ = std::current_exception();
       return -1;
-    }
-    for (Eigen::Index i = 0; i < n_; ++i) {
-      if (!std::isfinite(xdot[i])) {
-        callback_failure_ = fmt::format("the flow of mode '{}' returned {} in component {} at t = {:.17g}",
-                                        ha_.mode(mode_).name, xdot[i], i, t);
-        return -1;
-      }
     }
     return 0;
   }
@@ -173,13 +183,15 @@ class EventDrivenRun final : public detail::CvodeProblem {
     try {
       ctx_.evaluate_input(t, u_);
       ha_.mode(mode_).jacobian(t, x, u_, jac);
+      if (!jac.allFinite()) {
+        callback_failure_ = fmt::format("the Jacobian of mode '{}' is not finite at t = {:.17g}", ha_.mode(mode_).name, t);
+        return 1;
+      }
     } catch (...) {
       user_exception_ = std::current_exception();
       return -1;
     }
-    return jac.allFinite() ? 0 : (callback_failure_ = fmt::format("the Jacobian of mode '{}' is not finite at t = {:.17g}",
-                                                                 ha_.mode(mode_).name, t),
-                                  -1);
+    return 0;
   }
 
  private:
@@ -191,7 +203,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
         jump();
         continue;
       }
-      if (time_ >= opt_.t_end) {
+      if (time_ >= opt_.t_end - end_tolerance()) {
         finish(Termination::reached_end_time, fmt::format("reached t_end = {}", opt_.t_end));
         break;
       }
@@ -216,13 +228,14 @@ class EventDrivenRun final : public detail::CvodeProblem {
       write_outputs(t_before, t_reached, !crossings_.empty());
       if (!crossings_.empty()) continue;
 
-      time_ = t_after;
-      x_ = integrator_->state();
-      if (!x_.allFinite()) {
+      if (!integrator_->state().allFinite()) {  // the context keeps the last finite state
         finish(Termination::non_finite_state, fmt::format("the state became {} at t = {:.17g} in mode '{}'",
-                                                          describe_non_finite(x_), time_, ha_.mode(mode_).name));
+                                                          describe_non_finite(integrator_->state()), t_after,
+                                                          ha_.mode(mode_).name));
         break;
       }
+      time_ = t_after;
+      x_ = integrator_->state();
       if (opt_.record_every_step) arc_.add_sample(time_, jump_index_, mode_, x_);
       check_invariant();
       if (opt_.progress && (steps_ & 255) == 0) report_progress();
@@ -285,7 +298,13 @@ class EventDrivenRun final : public detail::CvodeProblem {
       collect_simultaneous();
       return;
     }
-    integrator_->restart(time_, x_, directions_[mode_].data(), static_cast<bool>(ha_.mode(mode_).jacobian), opt_.t_end);
+    try {
+      integrator_->restart(time_, x_, directions_[mode_].data(), static_cast<bool>(ha_.mode(mode_).jacobian),
+                           opt_.t_end);
+    } catch (const std::exception& e) {
+      finish(Termination::solver_failure, fmt::format("restarting CVODE at t = {:.17g} failed: {}", time_, e.what()));
+      return;
+    }
     steps_in_flow_ = 0;
     if (!ha_.mode(mode_).jacobian) summary_.jacobian_used = false;
   }
@@ -303,8 +322,8 @@ class EventDrivenRun final : public detail::CvodeProblem {
       const double s = last ? tb : ta + (tb - ta) * static_cast<double>(k) / samples;
       if (last) {
         x_event_ = integrator_->state();
-      } else if (!integrator_->interpolate(s, x_event_)) {
-        continue;
+      } else if (!interpolate_or_fail(s, x_event_)) {
+        return;
       }
       if (!evaluate_guards(s, x_event_, g_sample_)) {
         fail_from_callback();
@@ -324,8 +343,12 @@ class EventDrivenRun final : public detail::CvodeProblem {
                 steps_in_flow_ == 1 ? flow_start_time_ : locate_firing_entry(i, ta, s, mask.firing_side);
             if (finished_) return;
             crossings_.push_back({static_cast<int>(i), t_fire, mask.firing_side, false});
-          } else if (g != 0.0 && sign_of(g) != mask.firing_side) {
-            mask.active = false;  // moved away from its firing side: an ordinary guard from now on
+          } else if (g != 0.0 && sign_of(g) != mask.firing_side &&
+                     (mask.firing_side != 0 || std::abs(g) > opt_.guard_zero_band)) {
+            // Moved away from its firing side: an ordinary guard from now on. A rising/falling
+            // guard unmasks on the sign alone, so a bounce lower than the band is still seen; an
+            // `either` guard has no side to leave and must clear the band, or noise would flip it.
+            mask.active = false;
             g_before_[idx] = g;
           }
           continue;
@@ -349,6 +372,8 @@ class EventDrivenRun final : public detail::CvodeProblem {
     }
   }
 
+  double end_tolerance() const { return 4.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(opt_.t_end)); }
+
   double time_tolerance(double t) {
     if (opt_.event_time_tolerance > 0.0) return opt_.event_time_tolerance;
     return 100.0 * std::numeric_limits<double>::epsilon() * (std::abs(t) + std::abs(integrator_->last_step_size()));
@@ -367,7 +392,8 @@ class EventDrivenRun final : public detail::CvodeProblem {
       if (!(m > a && m < b) || !std::isfinite(m)) m = 0.5 * (a + b);
       // Keep away from the ends so the bracket shrinks even when the guard is flat.
       m = std::clamp(m, a + 0.5 * tol, b - 0.5 * tol);
-      if (!integrator_->interpolate(m, x_event_) || !evaluate_guards(m, x_event_, g_work_)) {
+      if (!interpolate_or_fail(m, x_event_)) return b;
+      if (!evaluate_guards(m, x_event_, g_work_)) {
         fail_from_callback();
         return b;
       }
@@ -392,7 +418,8 @@ class EventDrivenRun final : public detail::CvodeProblem {
   double locate_firing_entry(std::size_t i, double a, double b, int side) {
     const auto idx = static_cast<Eigen::Index>(i);
     auto on_firing_side = [&](double t) {
-      if (!integrator_->interpolate(t, x_event_) || !evaluate_guards(t, x_event_, g_work_)) {
+      if (!interpolate_or_fail(t, x_event_)) return true;
+      if (!evaluate_guards(t, x_event_, g_work_)) {
         fail_from_callback();
         return true;
       }
@@ -431,8 +458,15 @@ class EventDrivenRun final : public detail::CvodeProblem {
 
     if (t_event == flow_start_time_) {
       x_event_ = x_flow_start_;
-    } else if (!integrator_->interpolate(t_event, x_event_)) {
-      x_event_ = integrator_->state();
+    } else if (!interpolate_or_fail(t_event, x_event_)) {
+      return;
+    }
+    if (summary_.jumps >= opt_.max_jumps) {  // max_jumps = 0: the run ends at the first crossing
+      time_ = t_event;
+      x_ = x_event_;
+      finish(Termination::jump_limit, fmt::format("reached max_jumps = {} at t = {:.17g} (transition '{}' not taken)",
+                                                  opt_.max_jumps, time_, tr.name));
+      return;
     }
     pending_.clear();
     for (const auto& c : crossings_) {
@@ -453,29 +487,31 @@ class EventDrivenRun final : public detail::CvodeProblem {
       return;
     }
     const ModeId target = ha_.transition_target(fired.transition);
+    if (!x_plus_.allFinite()) {  // nothing is committed: the context keeps x- in the source mode
+      time_ = t_event;
+      x_ = x_event_;
+      arc_.add_sample(t_event, jump_index_, mode_, x_event_);
+      finish(Termination::non_finite_state,
+             fmt::format("the reset of transition '{}' ({} -> {}) returned {} at t = {:.17g}", tr.name,
+                         ha_.mode(mode_).name, ha_.mode(target).name, describe_non_finite(x_plus_), t_event));
+      return;
+    }
     arc_.add_sample(t_event, jump_index_, mode_, x_event_);
     arc_.add_event(t_event, jump_index_, mode_, target, arc_.add_label(tr.name), x_event_, x_plus_);
     ++summary_.jumps;
     ++jump_index_;
-    const ModeId source = mode_;
     mode_ = target;
     time_ = t_event;
     x_ = x_plus_;
     arc_.add_sample(time_, jump_index_, mode_, x_);
 
-    if (!x_.allFinite()) {
-      finish(Termination::non_finite_state,
-             fmt::format("the reset of transition '{}' ({} -> {}) returned {} at t = {:.17g}", tr.name,
-                         ha_.mode(source).name, ha_.mode(target).name, describe_non_finite(x_), t_event));
-      return;
-    }
     if (detect_zeno()) return;
     if (summary_.jumps >= opt_.max_jumps) {
       finish(Termination::jump_limit,
              fmt::format("reached max_jumps = {} at t = {:.17g} (last transition '{}')", opt_.max_jumps, time_, tr.name));
       return;
     }
-    if (time_ >= opt_.t_end) {
+    if (time_ >= opt_.t_end - end_tolerance()) {  // CVODE cannot restart within rounding of its stop time
       finish(Termination::reached_end_time, fmt::format("reached t_end = {} with a jump at t_end", opt_.t_end));
       return;
     }
@@ -533,6 +569,11 @@ class EventDrivenRun final : public detail::CvodeProblem {
       return;
     }
     for (int k = 0; k < mode.invariant_dim; ++k) {
+      if (std::isnan(c[k])) {
+        finish(Termination::non_finite_state,
+               fmt::format("the invariant of mode '{}' returned NaN in component {} at t = {:.17g}", mode.name, k, time_));
+        return;
+      }
       if (!(c[k] >= -opt_.invariant_tolerance)) {
         finish(Termination::left_invariant,
                fmt::format("the state left the invariant of mode '{}' (component {} = {:.6g} < 0) at t = {:.17g} "
@@ -581,8 +622,8 @@ class EventDrivenRun final : public detail::CvodeProblem {
       if (t > tb || (exclusive_end && t == tb)) break;
       if (t == tb && !exclusive_end) {
         x_plus_ = integrator_->state();
-      } else if (!integrator_->interpolate(t, x_plus_)) {
-        x_plus_ = integrator_->state();
+      } else if (!interpolate_or_fail(t, x_plus_)) {
+        return;
       }
       arc_.add_sample(t, jump_index_, mode_, x_plus_);
       ++next_output_;
@@ -595,7 +636,15 @@ class EventDrivenRun final : public detail::CvodeProblem {
     return dim;
   }
 
-  static std::string describe_non_finite(const Vector& x) {
+  // Dense output is only asked for inside the last step, so a failure here is CVODE's, not the model's.
+  bool interpolate_or_fail(double t, VectorRef x) {
+    if (integrator_->interpolate(t, x)) return true;
+    finish(Termination::solver_failure,
+           fmt::format("CVodeGetDky failed at t = {:.17g} (outside the last step?); please report this", t));
+    return false;
+  }
+
+  static std::string describe_non_finite(ConstVectorRef x) {
     for (Eigen::Index i = 0; i < x.size(); ++i)
       if (!std::isfinite(x[i])) return fmt::format("{} in component {}", x[i], i);
     return "finite";
@@ -628,7 +677,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
     ctx_.set_time(time_);
     ctx_.set_mode(mode_);
     ctx_.set_jump_index(jump_index_);
-    if (x_.allFinite()) ctx_.set_state(x_);
+    ctx_.set_state(x_);  // always finite: non-finite states are caught before they are committed
   }
 
   const HybridAutomaton& ha_;

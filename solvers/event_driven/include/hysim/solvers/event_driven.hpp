@@ -17,10 +17,11 @@
 //       |g_i| <= guard_zero_band ("on the guard"): masked. CVODE sees exactly 0 (inactive); at
 //         the dense-output samples of the following steps hysim watches the real value:
 //           it reaches the firing side beyond the band -> the transition fires: at t_s if
-//             that shows in the flow's first step, else where g leaves the band (time never
-//             goes back past samples already written). Falling: g < 0, rising: g > 0; `either`
-//             has no firing side and never fires from a mask.
-//           it moves to the other side -> unmasked, an ordinary guard from then on
+//             that shows in the flow's first step, else where g entered its firing side in
+//             that step (at the step's start if it was there already; time never goes back
+//             past samples already written). Falling: g < 0, rising: g > 0; `either` has no
+//             firing side and never fires from a mask.
+//           it moves to the other side beyond the band -> unmasked, an ordinary guard from then on
 //     CVodeReInit(t_s, x), root directions of the mode, its Jacobian (or difference quotients)
 //   loop:
 //     take one CVODE step [t_a, t_b] (CV_ONE_STEP), or stop at a root t_r located by CVODE
@@ -31,10 +32,13 @@
 //       (event_time_tolerance, or 100 ulp of (|t| + |h|) like CVODE); the earliest wins
 //     output samples at requested times in (t_a, t_event) or (t_a, t_b] from the dense output
 //     if a crossing: jump at t_e:
-//       crossings within twice the tolerance of t_e are simultaneous: the transition with the
-//       highest priority fires (ties: declaration order); the others stay pending and are
-//       re-examined by start_of_flow in the target mode, so two guards hit at once give two
-//       jumps at the same t (j and j + 1)
+//       crossings in the same sub-interval within twice the tolerance of t_e are simultaneous:
+//       the transition with the highest priority fires (ties: declaration order); the others
+//       stay pending and are re-examined by start_of_flow in the target mode, where a guard is
+//       identified by its transition's name (so a component's transition lifted to many product
+//       modes is one guard); two guards hit at once give two jumps at the same t (j and j + 1).
+//       A crossing just past the sub-interval's end is found after the restart, as a separate
+//       jump a few ulp later.
 //       x- = x(t_e), x+ = reset(t_e, x-), mode = target, j += 1; samples (t_e, j, q-, x-) and
 //       (t_e, j+1, q+, x+) and an event record are added to the arc
 //       if zeno_events jumps fall within zeno_window -> stop (zeno)
@@ -80,7 +84,7 @@ struct EventDrivenOptions {
   /// |g| at or below this counts as "on the guard" at the start of a flow.
   double guard_zero_band = 1e-14;
   double event_time_tolerance = 0.0;  ///< 0: CVODE's own (about 100 ulp of t)
-  long max_jumps = 1000000;
+  long max_jumps = 1000000;  ///< the run stops when this many jumps have happened (0: before the first)
   /// Zeno / chattering: stop when zeno_events jumps happen within zeno_window time units.
   int zeno_events = 30;
   double zeno_window = 1e-6;
