@@ -24,3 +24,11 @@ add_test(NAME cli_monotonicity_paper_m COMMAND $<TARGET_FILE:hysim> monotonicity
 set_tests_properties(cli_monotonicity_paper_m PROPERTIES PASS_REGULAR_EXPRESSION "with m = -0.02: .* is not monotone")
 add_test(NAME cli_monotonicity_computed_m COMMAND $<TARGET_FILE:hysim> monotonicity doris2008)
 set_tests_properties(cli_monotonicity_computed_m PROPERTIES PASS_REGULAR_EXPRESSION "with m = -0.0208[0-9]*: .* is monotone")
+
+# The rotor's loop transformation: the paper's m = -0.02 leaves law (18) non-monotone, so the
+# observer theorem does not apply and the design says so (exit 1); the exact m certifies the
+# paper's gains.
+add_test(NAME cli_design_rotor_paper_m_not_monotone
+  COMMAND $<TARGET_FILE:hysim> design rotor --verify-paper --loop-slope paper)
+set_tests_properties(cli_design_rotor_paper_m_not_monotone PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli_design_rotor_exact_m COMMAND $<TARGET_FILE:hysim> design rotor --verify-paper)

@@ -13,6 +13,8 @@
 
 #include "command_registry.hpp"
 #include "hysim/core/errors.hpp"
+#include "hysim/core/set_valued/loop_transformation.hpp"
+#include "hysim/core/set_valued/stribeck_friction.hpp"
 #include "hysim/models/paper_beam.hpp"
 #include "hysim/models/paper_rotor.hpp"
 #include "hysim/observers/lure_observer_design.hpp"
@@ -34,6 +36,7 @@ struct DesignArguments {
   bool verify_paper = false;
   bool as_json = false;
   bool solver_output = false;
+  std::string loop_slope = "exact";  ///< rotor: "exact" (from the friction law) or "paper" (m = -0.02)
 };
 
 json matrix_rows(const Matrix& M) {
@@ -140,10 +143,17 @@ int run_beam(const DesignArguments& args) {
 int run_rotor(const DesignArguments& args) {
   const models::PaperRotor rotor = models::paper_rotor();
   const LureSystem system = rotor.system();
+  // The friction law's own steepest descent decides the loop transformation, not the paper's
+  // m = -0.02: with that m the transformed law is still not monotone, and Theorem II.2 needs it.
+  const StribeckFriction friction(rotor.friction());
+  const LoopTransformation exact = loop_transform(system, DiagonalMap(friction));
+  const double law_slope = exact.original.at(0).most_negative_slope;
+  const double m_used = args.loop_slope == "paper" ? rotor.loop_slope : exact.m[0];
+  const bool paper_m_monotone = law_slope - rotor.loop_slope >= -1e-9;
   LureDesignOptions options;
   options.objective = *design_objective_from_string(args.objective);
-  options.loop_slope = rotor.loop_slope;
-  options.map_min_slope = rotor.loop_slope;
+  options.loop_slope = m_used;
+  options.map_min_slope = law_slope;
   if (args.nu) options.nu = *args.nu;
   if (args.kappa) options.conditioning_bound = *args.kappa;
   if (args.gain_bound) options.gain_bound = *args.gain_bound;
@@ -179,7 +189,12 @@ int run_rotor(const DesignArguments& args) {
                           {"passed", c.passed},
                           {"failure", c.failure}};
     out["problem"] = {{"A", matrix_rows(system.A)}, {"A_tilde", matrix_rows(d.A_tilde)}, {"C", matrix_rows(system.C)},
-                      {"G", matrix_rows(system.G)}, {"H", matrix_rows(system.H)}, {"B", matrix_rows(system.B)}, {"m", rotor.loop_slope}};
+                      {"G", matrix_rows(system.G)}, {"H", matrix_rows(system.H)}, {"B", matrix_rows(system.B)}, {"m", m_used}};
+    out["monotonicity"] = {{"law_most_negative_slope", law_slope},
+                           {"at", exact.original.at(0).at},
+                           {"paper_m", rotor.loop_slope},
+                           {"paper_m_makes_monotone", paper_m_monotone},
+                           {"m_used", m_used}};
     out["bound"] = bound_json(d.bound);
     out["solve_time_s"] = d.solve_time_s;
     out["solver"] = solver_json(d.solver);
@@ -187,6 +202,9 @@ int run_rotor(const DesignArguments& args) {
                       {"kappa", options.conditioning_bound}, {"gain_bound", options.gain_bound}};
     fmt::print("{}\n", out.dump(2));
   } else {
+    fmt::print("friction law (18): most negative slope {:.6g} at |v| = {:.4g} rad/s; the paper's m = {} {}; m used: {:.7g}\n",
+               law_slope, std::abs(exact.original.at(0).at), rotor.loop_slope,
+               paper_m_monotone ? "makes it monotone" : "does NOT make it monotone", m_used);
     fmt::print("{}\n", d.brief_report());
     if (d.L.size() > 0) fmt::print("  L = {}, K = {}\n", flat(d.L), flat(d.K));
     fmt::print("  paper: L = {}, K = {}\n", flat(rotor.paper_L), flat(rotor.paper_K));
@@ -222,6 +240,11 @@ void add_design_command(CLI::App& root) {
   cmd->add_option_function<double>("--gain-bound", [args](double v) { args->gain_bound = v; },
                                    "bound on |P L| in balanced coordinates (decay, feasible)");
   cmd->add_flag("--verify-paper", args->verify_paper, "verify the paper's gains instead of synthesising new ones");
+  cmd->add_option("--loop-slope", args->loop_slope,
+                  "rotor: m of the loop transformation, 'exact' (steepest descent of law (18), makes it monotone) or "
+                  "'paper' (m = -0.02 as printed, which does not)")
+      ->check(CLI::IsMember({"exact", "paper"}))
+      ->capture_default_str();
   cmd->add_flag("--json", args->as_json, "print the result as JSON");
   cmd->add_flag("--solver-output", args->solver_output, "let CSDP print its iteration log");
   cmd->callback([args] {
