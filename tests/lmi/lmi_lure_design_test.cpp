@@ -5,9 +5,13 @@
 #include <cmath>
 
 #include "hysim/core/errors.hpp"
+#include "hysim/core/constant_input.hpp"
 #include "hysim/core/lmi/eigen_checks.hpp"
+#include "hysim/core/set_valued/loop_transformation.hpp"
+#include "hysim/core/set_valued/stribeck_friction.hpp"
 #include "hysim/models/paper_rotor.hpp"
 #include "hysim/observers/lure_observer_design.hpp"
+#include "hysim/solvers/moreau.hpp"
 #include "observer_simulation.hpp"
 
 using namespace hysim;
@@ -212,4 +216,88 @@ TEST_CASE("lmi: the independent re-check rejects a Lur'e certificate that breaks
   // The paper's L with the synthesised K: the equality pins P's last row to the K it was made for.
   const LureCertificate mixed = check_lure_certificate(rotor.system(), rotor.loop_slope, d.L, rotor.paper_K, d.certificate.P, d.certificate.nu);
   CHECK_FALSE(mixed.passed);
+}
+
+namespace {
+
+// Plant (19) and observer (10) as one Lur'e system z = [x; xhat] with l = 2:
+//   zdot in [A~ 0; L C  A~ - L C] z + [B; B] u - diag(G, G) rho~([H 0; K C  H - K C] z),
+// rho~ the loop-transformed friction law in both components. Backward Euler on this inclusion
+// keeps |e|_P non-increasing exactly: (I - h A_cl) e+ + h G (w - what) = e and monotonicity give
+// |e+|_P^2 <= e+' P e, and with Q: V+ <= V / (1 + h alpha), the discrete form of the bound.
+LureSystem plant_and_observer(const LureSystem& loop, const Matrix& L, const Matrix& K) {
+  const Matrix& A = loop.A;
+  const Matrix& C = loop.C;
+  LureSystem z;
+  z.A = Matrix::Zero(6, 6);
+  z.A.topLeftCorner(3, 3) = A;
+  z.A.bottomLeftCorner(3, 3) = L * C;
+  z.A.bottomRightCorner(3, 3) = A - L * C;
+  z.B = Matrix::Zero(6, 1);
+  z.B << loop.B, loop.B;
+  z.C = Matrix::Zero(1, 6);
+  z.C.leftCols(3) = C;
+  z.G = Matrix::Zero(6, 2);
+  z.G.block(0, 0, 3, 1) = loop.G;
+  z.G.block(3, 1, 3, 1) = loop.G;
+  z.H = Matrix::Zero(2, 6);
+  z.H.block(0, 0, 1, 3) = loop.H;
+  z.H.block(1, 0, 1, 3) = K * C;
+  z.H.block(1, 3, 1, 3) = loop.H - K * C;
+  return z;
+}
+
+}  // namespace
+
+TEST_CASE("lmi: with the set-valued friction law (18), plant and observer by Moreau time-stepping obey the certificate",
+          "[lmi][lure][simulation][moreau]") {
+  const auto rotor = models::paper_rotor();
+  const LureSystem plant = rotor.system();
+  const LoopTransformation loop = loop_transform(plant, DiagonalMap(StribeckFriction(rotor.friction())));
+  REQUIRE(loop.monotone());
+  LureDesignOptions options;
+  options.loop_slope = loop.m[0];
+  options.map_min_slope = loop.original[0].most_negative_slope;
+  const LureObserverDesign designs[] = {design_lure_observer(plant, options),
+                                        verify_lure_gains(plant, rotor.paper_L, rotor.paper_K, options)};
+  for (const LureObserverDesign& d : designs) {
+    REQUIRE(d.ok());
+    const LureSystem joint = plant_and_observer(loop.system, d.L, d.K);
+    const DiagonalMap both(std::vector<std::shared_ptr<const ScalarSetValuedMap>>{loop.map.component_ptr(0),
+                                                                                  loop.map.component_ptr(0)});
+    Vector z0(6);
+    z0 << rotor.x0, rotor.xhat0;
+    MoreauState state = make_moreau_state(joint, both, z0, 0.0, constant_input(Vector::Constant(1, rotor.input_voltage)));
+    MoreauOptions opt;
+    opt.h = 1e-3;
+    opt.t_end = 10.0;
+    HybridArc arc;
+    const MoreauSummary run = simulate_moreau(joint, both, state, opt, arc);
+    REQUIRE(run.ok());
+    CHECK(run.stick_steps > 0);  // the plant does stick: the set-valued part is exercised
+
+    const Matrix& P = d.certificate.P;
+    const double e0 = (rotor.x0 - rotor.xhat0).squaredNorm();
+    const double alpha = d.bound.rate;
+    const Vector e_start = rotor.x0 - rotor.xhat0;
+    const double V0 = e_start.dot(P * e_start);
+    double V_prev = -1.0, worst_increase = 0.0, worst_ratio = 0.0;
+    for (std::size_t i = 0; i < arc.size(); ++i) {
+      const Vector z = arc.state(i);
+      const Vector e = z.head(3) - z.tail(3);
+      const double V = e.dot(P * e);
+      // Relative to V(0): the step solver's residual (1e-12 in v) is an absolute error in e.
+      if (V_prev >= 0.0) worst_increase = std::max(worst_increase, (V - V_prev) / V0);
+      V_prev = V;
+      const double steps = std::round(arc.time(i) / opt.h);
+      const double discrete_bound = d.bound.prefactor * e0 * std::pow(1.0 + opt.h * alpha, -steps);
+      worst_ratio = std::max(worst_ratio, e.squaredNorm() / (discrete_bound + 1e-24 * e0));
+    }
+    const Vector e_end = state.x.head(3) - state.x.tail(3);
+    INFO((d.verification ? "paper gains" : "synthesised gains") << ": e'e(10) = " << e_end.squaredNorm()
+                                                                 << ", alpha = " << alpha << ", stick steps " << run.stick_steps);
+    CHECK(worst_increase <= 1e-12);  // |e|_P never grows, up to the step solver's residual
+    CHECK(worst_ratio <= 1.0 + 1e-6);
+    CHECK(e_end.squaredNorm() < 1e-2 * e0);
+  }
 }
