@@ -1,25 +1,11 @@
 // The step loop allocates nothing: a run ten times longer (ten times the steps and events) makes
 // exactly as many heap allocations as a short one, once the arc has room for its samples.
 #include <catch2/catch.hpp>
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
+#include "../support/allocation_counter.hpp"
 #include "hysim/models/thermostat.hpp"
 #include "hysim/solvers/event_driven.hpp"
 
-#ifndef HYSIM_SANITIZED
-namespace {
-std::atomic<long> allocations{0};
-}
-void* operator new(std::size_t size) {
-  ++allocations;
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#endif
 
 using namespace hysim;
 
@@ -35,9 +21,9 @@ TEST_CASE("event-driven runs allocate the same whatever their length") {
     auto ctx = thermostat.make_context("heating", Vector::Constant(1, params.switch_on));
     EventDrivenOptions opt;
     opt.t_end = t_end;
-    const long before = allocations.load();
+    const long before = test::heap_allocations();
     const auto s = simulate_event_driven(thermostat, ctx, opt, arc);
-    const long used = allocations.load() - before;
+    const long used = test::heap_allocations() - before;
     REQUIRE(s.ok());
     jumps = s.jumps;
     return used;
@@ -48,6 +34,7 @@ TEST_CASE("event-driven runs allocate the same whatever their length") {
   INFO("short run: " << short_run << " allocations, " << short_jumps << " jumps; long run: " << long_run
                      << " allocations, " << long_jumps << " jumps");
   REQUIRE(long_jumps >= 10 * short_jumps - 2);
+  CHECK(short_run > 0);  // the counter works: set-up does allocate
   CHECK(long_run == short_run);
 #endif
 }

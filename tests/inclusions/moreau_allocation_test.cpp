@@ -2,26 +2,12 @@
 // changes) makes exactly as many heap allocations as a short one, once the arc has room.
 #include <catch2/catch.hpp>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
+#include "../support/allocation_counter.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/models/belt_friction.hpp"
 #include "hysim/solvers/moreau.hpp"
 
-#ifndef HYSIM_SANITIZED
-namespace {
-std::atomic<long> allocations{0};
-}
-void* operator new(std::size_t size) {
-  ++allocations;
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#endif
 
 using namespace hysim;
 
@@ -40,9 +26,9 @@ TEST_CASE("Moreau runs allocate the same whatever their length", "[moreau][alloc
     MoreauOptions options;
     options.h = 1e-3;
     options.t_end = t_end;
-    const long before = allocations.load();
+    const long before = test::heap_allocations();
     const MoreauSummary summary = simulate_moreau(lt.system, lt.map, state, options, arc);
-    const long used = allocations.load() - before;
+    const long used = test::heap_allocations() - before;
     REQUIRE(summary.ok());
     phase_changes = summary.phase_changes;
     return used;
@@ -53,6 +39,7 @@ TEST_CASE("Moreau runs allocate the same whatever their length", "[moreau][alloc
   INFO("short run: " << short_run << " allocations, " << short_changes << " phase changes; long run: " << long_run
                      << " allocations, " << long_changes << " phase changes");
   REQUIRE(long_changes >= 5 * short_changes);
+  CHECK(short_run > 0);  // the counter works: set-up does allocate
   CHECK(long_run == short_run);
 #endif
 }
