@@ -54,18 +54,11 @@ LureCertificate check_lure_certificate(const LureSystem& system, double loop_slo
 }
 
 ExponentialBound lure_error_bound(const LureCertificate& c) {
-  ExponentialBound bound;
-  if (!(c.lambda_min_P > 0.0) || !(c.alpha > 0.0)) {
-    bound.formula = "no bound: the certificate does not give a positive decay rate";
-    return bound;
-  }
-  bound.prefactor = c.lambda_max_P / c.lambda_min_P;
-  bound.rate = c.alpha;
-  bound.formula =
-      "e'e(t) <= prefactor * e'e(0) * exp(-rate * t), from V = e'Pe/2 with Vdot <= -e'Qe/2 (proof of Theorem II.2): "
+  return ExponentialBound::from_lyapunov(
+      c.lambda_min_P, c.lambda_max_P, c.alpha,
+      "from V = e'Pe/2 with Vdot <= -e'Qe/2 (proof of Theorem II.2): "
       "prefactor = lambda_max(P)/lambda_min(P), rate = alpha = lambda_min(P^-1 Q) >= lambda_min(Q)/lambda_max(P). "
-      "(12) as printed uses the rate lambda_min(Q)/lambda_min(P), valid only when P is a multiple of I";
-  return bound;
+      "(12) as printed uses the rate lambda_min(Q)/lambda_min(P), valid only when P is a multiple of I");
 }
 
 }  // namespace hysim

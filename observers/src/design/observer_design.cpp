@@ -1,6 +1,7 @@
 #include "hysim/observers/observer_design.hpp"
 
 #include <cmath>
+#include <utility>
 
 namespace hysim {
 
@@ -37,6 +38,19 @@ std::string_view to_string(DesignStatus status) {
 
 double ExponentialBound::squared_error(double initial_squared_error, double t) const {
   return prefactor * initial_squared_error * std::exp(-rate * t);
+}
+
+ExponentialBound ExponentialBound::from_lyapunov(double lambda_min_P, double lambda_max_P, double alpha,
+                                                 std::string derivation) {
+  ExponentialBound bound;
+  if (!(lambda_min_P > 0.0) || !(alpha > 0.0)) {
+    bound.formula = "no bound: the certificate does not give a positive decay rate";
+    return bound;
+  }
+  bound.prefactor = lambda_max_P / lambda_min_P;
+  bound.rate = alpha;
+  bound.formula = "e'e(t) <= prefactor * e'e(0) * exp(-rate * t), " + std::move(derivation);
+  return bound;
 }
 
 }  // namespace hysim

@@ -127,18 +127,11 @@ PwlCertificate check_pwl_certificate(const PwlObserverProblem& problem, const st
 }
 
 ExponentialBound pwl_error_bound(const PwlCertificate& c) {
-  ExponentialBound bound;
-  if (!(c.lambda_min_P > 0.0) || !(c.alpha > 0.0)) {
-    bound.formula = "no bound: the certificate does not give a positive decay rate";
-    return bound;
-  }
-  bound.prefactor = c.lambda_max_P / c.lambda_min_P;
-  bound.rate = c.alpha;
-  bound.formula =
-      "e'e(t) <= prefactor * e'e(0) * exp(-rate * t), from V = e'Pe with Vdot <= -mu e'e (5) sharpened to Vdot <= -alpha V: "
+  return ExponentialBound::from_lyapunov(
+      c.lambda_min_P, c.lambda_max_P, c.alpha,
+      "from V = e'Pe with Vdot <= -mu e'e (5) sharpened to Vdot <= -alpha V: "
       "prefactor = lambda_max(P)/lambda_min(P), rate = alpha = largest a such that every LMI holds with mu I replaced by a P "
-      "(alpha >= mu/lambda_max(P))";
-  return bound;
+      "(alpha >= mu/lambda_max(P))");
 }
 
 }  // namespace hysim

@@ -47,6 +47,11 @@ struct ExponentialBound {
   std::string formula;     ///< how prefactor and rate follow from the certificate
 
   double squared_error(double initial_squared_error, double t) const;
+
+  /// e'e(t) <= (lambda_max(P) / lambda_min(P)) e'e(0) exp(-alpha t), the bound both designs derive
+  /// from V = e'Pe with Vdot <= -alpha V; `derivation` says where alpha comes from. No bound
+  /// (prefactor = rate = 0) unless lambda_min(P) > 0 and alpha > 0.
+  static ExponentialBound from_lyapunov(double lambda_min_P, double lambda_max_P, double alpha, std::string derivation);
 };
 
 }  // namespace hysim
