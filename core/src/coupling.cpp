@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <limits>
 #include <memory>
 
 #include "hysim/core/errors.hpp"
@@ -46,11 +48,12 @@ struct CouplingData {
   int external_input_dim = 0;
   int state_dim = 0, input_dim = 0, output_dim = 0;
 
-  // Evaluates every component's input and output in order; u and y are scratch of input_dim and
-  // output_dim entries.
+  // Evaluates the inputs and outputs of components 0..last in order (every component by default);
+  // u and y are scratch of input_dim and output_dim entries.
   void signals(const std::vector<ModeId>& modes, double t, ConstVectorRef x, ConstVectorRef u_ext, double* u,
-               double* y) const {
-    for (std::size_t k = 0; k < components.size(); ++k) {
+               double* y, std::size_t last = std::numeric_limits<std::size_t>::max() - 1) const {
+    const std::size_t end = std::min(components.size(), last + 1);
+    for (std::size_t k = 0; k < end; ++k) {
       const HybridAutomaton& ha = components[k].automaton;
       Eigen::Map<Vector> u_k(u + input_offset[k], ha.input_dim());
       if (components[k].input) {
@@ -162,13 +165,17 @@ HybridAutomaton couple(std::vector<Component> components, int external_input_dim
               }};
     if (invariant_dim > 0) {
       mode.invariant_dim = invariant_dim;
-      mode.invariant = [data, modes](double t, ConstVectorRef x, VectorRef c) {
+      mode.invariant = [data, modes, scratch](double t, ConstVectorRef x, ConstVectorRef u_ext, VectorRef c) {
+        ScratchFrame frame(scratch);
+        double* u = frame.data();
+        data->signals(modes, t, x, u_ext, u, u + data->input_dim);
         int offset = 0;
         for (std::size_t k = 0; k < modes.size(); ++k) {
           const HybridAutomaton& ha = data->components[k].automaton;
           const Mode& m = ha.mode(modes[k]);
           if (!m.invariant) continue;
-          m.invariant(t, x.segment(data->state_offset[k], ha.state_dim()), c.segment(offset, m.invariant_dim));
+          Eigen::Map<const Vector> u_k(u + data->input_offset[k], ha.input_dim());
+          m.invariant(t, x.segment(data->state_offset[k], ha.state_dim()), u_k, c.segment(offset, m.invariant_dim));
           offset += m.invariant_dim;
         }
       };
@@ -192,15 +199,28 @@ HybridAutomaton couple(std::vector<Component> components, int external_input_dim
         b.add_transition({.name = data->names[k] + "." + tr.name,
                           .from = join_modes(*data, modes),
                           .to = join_modes(*data, target),
-                          .guard = [data, k, id, offset, dim](double t, ConstVectorRef x, VectorRef g) {
-                            data->components[k].automaton.transition(id).guard(t, x.segment(offset, dim), g);
+                          .guard = [data, modes, k, id, offset, dim, scratch](double t, ConstVectorRef x,
+                                                                              ConstVectorRef u_ext, VectorRef g) {
+                            ScratchFrame frame(scratch);
+                            double* u = frame.data();
+                            data->signals(modes, t, x, u_ext, u, u + data->input_dim, k);
+                            const HybridAutomaton& ha = data->components[k].automaton;
+                            Eigen::Map<const Vector> u_k(u + data->input_offset[k], ha.input_dim());
+                            ha.transition(id).guard(t, x.segment(offset, dim), u_k, g);
                           },
                           .guard_dim = tr.guard_dim,
                           .direction = tr.direction,
-                          .reset = [data, k, id, offset, dim](double t, ConstVectorRef xm, VectorRef xp) {
+                          .reset = [data, modes, k, id, offset, dim, scratch](double t, ConstVectorRef xm,
+                                                                              ConstVectorRef u_ext, VectorRef xp) {
                             xp = xm;
-                            const Transition& own = data->components[k].automaton.transition(id);
-                            if (own.reset) own.reset(t, xm.segment(offset, dim), xp.segment(offset, dim));
+                            const HybridAutomaton& ha = data->components[k].automaton;
+                            const Transition& own = ha.transition(id);
+                            if (!own.reset) return;
+                            ScratchFrame frame(scratch);
+                            double* u = frame.data();
+                            data->signals(modes, t, xm, u_ext, u, u + data->input_dim, k);
+                            Eigen::Map<const Vector> u_k(u + data->input_offset[k], ha.input_dim());
+                            own.reset(t, xm.segment(offset, dim), u_k, xp.segment(offset, dim));
                           },
                           .priority = tr.priority});
       }

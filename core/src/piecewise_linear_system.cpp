@@ -51,7 +51,7 @@ HybridAutomaton to_hybrid_automaton(const BimodalPwlSystem& s) {
   auto jacobian = [](const Matrix& A) { return [A](double, ConstVectorRef, ConstVectorRef, MatrixRef J) { J = A; }; };
   b.add_mode({.name = "mode1", .flow = linear_flow(A1), .jacobian = jacobian(A1)});
   b.add_mode({.name = "mode2", .flow = linear_flow(A2), .jacobian = jacobian(A2)});
-  auto plane = [H](double, ConstVectorRef x, VectorRef g) { g[0] = H.dot(x); };
+  auto plane = [H](double, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = H.dot(x); };
   b.add_transition({.name = "enter_mode2", .from = "mode1", .to = "mode2", .guard = plane,
                     .direction = CrossingDirection::rising});
   b.add_transition({.name = "enter_mode1", .from = "mode2", .to = "mode1", .guard = plane,

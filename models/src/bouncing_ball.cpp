@@ -28,9 +28,9 @@ HybridAutomaton bouncing_ball(const BouncingBallParameters& p) {
   b.add_transition({.name = "impact",
                     .from = "flight",
                     .to = "flight",
-                    .guard = [](double, ConstVectorRef x, VectorRef gv) { gv[0] = x[0]; },
+                    .guard = [](double, ConstVectorRef x, ConstVectorRef, VectorRef gv) { gv[0] = x[0]; },
                     .direction = CrossingDirection::falling,
-                    .reset = [e, to_zero](double, ConstVectorRef xm, VectorRef xp) {
+                    .reset = [e, to_zero](double, ConstVectorRef xm, ConstVectorRef, VectorRef xp) {
                       xp[0] = to_zero ? 0.0 : xm[0];
                       xp[1] = -e * xm[1];
                     }});

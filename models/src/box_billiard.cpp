@@ -17,22 +17,22 @@ HybridAutomaton box_billiard(const BoxBilliardParameters& p) {
                 dx[3] = 0.0;
               }});
   auto reflect = [](int velocity) {
-    return [velocity](double, ConstVectorRef xm, VectorRef xp) {
+    return [velocity](double, ConstVectorRef xm, ConstVectorRef, VectorRef xp) {
       xp = xm;
       xp[velocity] = -xm[velocity];
     };
   };
   b.add_transition({.name = "right", .from = "free", .to = "free",
-                    .guard = [p](double, ConstVectorRef x, VectorRef g) { g[0] = x[0] - p.width; },
+                    .guard = [p](double, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = x[0] - p.width; },
                     .direction = CrossingDirection::rising, .reset = reflect(2), .priority = 1});
   b.add_transition({.name = "top", .from = "free", .to = "free",
-                    .guard = [p](double, ConstVectorRef x, VectorRef g) { g[0] = x[1] - p.height; },
+                    .guard = [p](double, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = x[1] - p.height; },
                     .direction = CrossingDirection::rising, .reset = reflect(3)});
   b.add_transition({.name = "left", .from = "free", .to = "free",
-                    .guard = [](double, ConstVectorRef x, VectorRef g) { g[0] = x[0]; },
+                    .guard = [](double, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = x[0]; },
                     .direction = CrossingDirection::falling, .reset = reflect(2), .priority = 1});
   b.add_transition({.name = "bottom", .from = "free", .to = "free",
-                    .guard = [](double, ConstVectorRef x, VectorRef g) { g[0] = x[1]; },
+                    .guard = [](double, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = x[1]; },
                     .direction = CrossingDirection::falling, .reset = reflect(3)});
   return b.build();
 }

@@ -22,10 +22,10 @@ HybridAutomaton thermostat(const ThermostatParameters& p) {
                 dx[0] = p.rate * (p.ambient - x[0]);
               }});
   b.add_transition({.name = "too_warm", .from = "heating", .to = "cooling",
-                    .guard = [p](double, ConstVectorRef x, VectorRef g) { g[0] = x[0] - p.switch_off; },
+                    .guard = [p](double, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = x[0] - p.switch_off; },
                     .direction = CrossingDirection::rising});
   b.add_transition({.name = "too_cold", .from = "cooling", .to = "heating",
-                    .guard = [p](double, ConstVectorRef x, VectorRef g) { g[0] = x[0] - p.switch_on; },
+                    .guard = [p](double, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = x[0] - p.switch_on; },
                     .direction = CrossingDirection::falling});
   return b.build();
 }

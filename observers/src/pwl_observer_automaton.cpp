@@ -28,7 +28,7 @@ HybridAutomaton pwl_observer_automaton(const BimodalPwlSystem& plant, const Matr
   };
   b.add_mode({.name = "mode1", .flow = observer_flow(plant.A1, L1)});
   b.add_mode({.name = "mode2", .flow = observer_flow(plant.A2, L2)});
-  auto plane = [H](double, ConstVectorRef xhat, VectorRef g) { g[0] = H.dot(xhat); };
+  auto plane = [H](double, ConstVectorRef xhat, ConstVectorRef, VectorRef g) { g[0] = H.dot(xhat); };
   b.add_transition({.name = "enter_mode2", .from = "mode1", .to = "mode2", .guard = plane,
                     .direction = CrossingDirection::rising});
   b.add_transition({.name = "enter_mode1", .from = "mode2", .to = "mode1", .guard = plane,

@@ -20,9 +20,9 @@ TEST_CASE("the README's authoring example runs and stops as Zeno near t = 4.0637
                 dx[1] = -9.81;
               }});
   b.add_transition({.name = "impact", .from = "flight", .to = "flight",
-                    .guard = [](double, ConstVectorRef x, VectorRef g) { g[0] = x[0]; },
+                    .guard = [](double, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = x[0]; },
                     .direction = CrossingDirection::falling,
-                    .reset = [](double, ConstVectorRef xm, VectorRef xp) {
+                    .reset = [](double, ConstVectorRef xm, ConstVectorRef, VectorRef xp) {
                       xp[0] = 0.0;
                       xp[1] = -0.8 * xm[1];
                     }});
@@ -52,7 +52,7 @@ TEST_CASE("the mode graph is a Boost.Graph with one vertex per mode and one edge
 TEST_CASE("transitions leave a mode in priority order, ties by declaration") {
   HybridAutomaton::Builder b(1);
   b.add_mode({.name = "m", .flow = [](double, ConstVectorRef, ConstVectorRef, VectorRef dx) { dx[0] = 1.0; }});
-  auto guard = [](double, ConstVectorRef x, VectorRef g) { g[0] = x[0]; };
+  auto guard = [](double, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = x[0]; };
   b.add_transition({.name = "first", .from = "m", .to = "m", .guard = guard});
   b.add_transition({.name = "urgent", .from = "m", .to = "m", .guard = guard, .priority = 5});
   b.add_transition({.name = "second", .from = "m", .to = "m", .guard = guard});

@@ -23,7 +23,7 @@ TEST_CASE("malformed automata are refused with the culprit's name") {
     HybridAutomaton::Builder b(1);
     b.add_mode({.name = "on", .flow = constant_flow(1.0)});
     b.add_transition({.name = "switch", .from = "on", .to = "of",
-                      .guard = [](double, ConstVectorRef x, VectorRef g) { g[0] = x[0]; }});
+                      .guard = [](double, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = x[0]; }});
     CHECK_THROWS_WITH(b.build(), Contains("transition 'switch' has unknown target mode 'of'") && Contains("'on'"));
   }
   SECTION("mode without a flow") {
@@ -94,7 +94,7 @@ TEST_CASE("NaN from a flow, a guard or a reset stops the run as non_finite_state
     HybridAutomaton::Builder b(1);
     b.add_mode({.name = "m", .flow = constant_flow(1.0)});
     b.add_transition({.name = "bad_guard", .from = "m", .to = "m",
-                      .guard = [nan](double, ConstVectorRef x, VectorRef g) { g[0] = x[0] < 1.0 ? 1.0 : nan; }});
+                      .guard = [nan](double, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = x[0] < 1.0 ? 1.0 : nan; }});
     const auto ha = b.build();
     auto ctx = ha.make_context("m", Vector::Zero(1));
     HybridArc arc;
@@ -106,9 +106,9 @@ TEST_CASE("NaN from a flow, a guard or a reset stops the run as non_finite_state
     HybridAutomaton::Builder b(1);
     b.add_mode({.name = "m", .flow = constant_flow(1.0)});
     b.add_transition({.name = "wrap", .from = "m", .to = "m",
-                      .guard = [](double, ConstVectorRef x, VectorRef g) { g[0] = x[0] - 1.0; },
+                      .guard = [](double, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = x[0] - 1.0; },
                       .direction = CrossingDirection::rising,
-                      .reset = [nan](double, ConstVectorRef, VectorRef xp) { xp[0] = nan; }});
+                      .reset = [nan](double, ConstVectorRef, ConstVectorRef, VectorRef xp) { xp[0] = nan; }});
     const auto ha = b.build();
     auto ctx = ha.make_context("m", Vector::Zero(1));
     HybridArc arc;
@@ -152,9 +152,9 @@ TEST_CASE("a transition enabled again by its own reset is caught as Zeno at one 
   HybridAutomaton::Builder b(1);
   b.add_mode({.name = "stuck", .flow = constant_flow(-1.0)});
   b.add_transition({.name = "floor", .from = "stuck", .to = "stuck",
-                    .guard = [](double, ConstVectorRef x, VectorRef g) { g[0] = x[0]; },
+                    .guard = [](double, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = x[0]; },
                     .direction = CrossingDirection::falling,
-                    .reset = [](double, ConstVectorRef, VectorRef xp) { xp[0] = 0.0; }});
+                    .reset = [](double, ConstVectorRef, ConstVectorRef, VectorRef xp) { xp[0] = 0.0; }});
   const auto ha = b.build();
   auto ctx = ha.make_context("stuck", Vector::Ones(1));
   EventDrivenOptions opt;
@@ -185,9 +185,9 @@ TEST_CASE("after a failure the context holds the last finite state, consistent w
   b.add_mode({.name = "before", .flow = constant_flow(1.0)});
   b.add_mode({.name = "after", .flow = constant_flow(1.0)});
   b.add_transition({.name = "broken", .from = "before", .to = "after",
-                    .guard = [](double, ConstVectorRef x, VectorRef g) { g[0] = x[0] - 1.0; },
+                    .guard = [](double, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = x[0] - 1.0; },
                     .direction = CrossingDirection::rising,
-                    .reset = [nan](double, ConstVectorRef, VectorRef xp) { xp[0] = nan; }});
+                    .reset = [nan](double, ConstVectorRef, ConstVectorRef, VectorRef xp) { xp[0] = nan; }});
   const auto ha = b.build();
   auto ctx = ha.make_context("before", Vector::Zero(1));
   HybridArc arc;

@@ -68,7 +68,7 @@ HybridAutomaton narrow_dip() {
   b.add_mode({.name = "a", .flow = [](double, ConstVectorRef, ConstVectorRef, VectorRef dx) { dx[0] = 1.0; }});
   b.add_mode({.name = "b", .flow = [](double, ConstVectorRef, ConstVectorRef, VectorRef dx) { dx[0] = 1.0; }});
   b.add_transition({.name = "dip", .from = "a", .to = "b",
-                    .guard = [](double, ConstVectorRef x, VectorRef g) { g[0] = (x[0] - 1.0) * (x[0] - 1.05); },
+                    .guard = [](double, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = (x[0] - 1.0) * (x[0] - 1.05); },
                     .direction = CrossingDirection::falling});
   return b.build();
 }
@@ -104,7 +104,7 @@ TEST_CASE("leaving the invariant without a transition stops the run and says whe
   HybridAutomaton::Builder b(1);
   b.add_mode({.name = "bounded",
               .flow = [](double, ConstVectorRef, ConstVectorRef, VectorRef dx) { dx[0] = 1.0; },
-              .invariant = [](double, ConstVectorRef x, VectorRef c) { c[0] = 1.0 - x[0]; },
+              .invariant = [](double, ConstVectorRef x, ConstVectorRef, VectorRef c) { c[0] = 1.0 - x[0]; },
               .invariant_dim = 1});
   const auto ha = b.build();
   auto ctx = ha.make_context("bounded", Vector::Zero(1));
@@ -196,7 +196,7 @@ HybridAutomaton grazing_projectile() {
                 dx[1] = -1.0;
               }});
   b.add_transition({.name = "reach", .from = "flying", .to = "above",
-                    .guard = [](double, ConstVectorRef x, VectorRef g) { g[0] = x[0] - 1.0; },
+                    .guard = [](double, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = x[0] - 1.0; },
                     .direction = CrossingDirection::rising});
   return b.build();
 }

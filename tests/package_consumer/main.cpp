@@ -14,9 +14,9 @@ int main() {
   HybridAutomaton::Builder b(1);
   b.add_mode({.name = "ramp", .flow = [](double, ConstVectorRef, ConstVectorRef, VectorRef dx) { dx[0] = 1.0; }});
   b.add_transition({.name = "wrap", .from = "ramp", .to = "ramp",
-                    .guard = [](double, ConstVectorRef x, VectorRef g) { g[0] = x[0] - 1.0; },
+                    .guard = [](double, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = x[0] - 1.0; },
                     .direction = CrossingDirection::rising,
-                    .reset = [](double, ConstVectorRef, VectorRef xp) { xp[0] = 0.0; }});
+                    .reset = [](double, ConstVectorRef, ConstVectorRef, VectorRef xp) { xp[0] = 0.0; }});
   const HybridAutomaton sawtooth = b.build();
   Context ctx = sawtooth.make_context("ramp", Vector::Zero(1));
   EventDrivenOptions opt;

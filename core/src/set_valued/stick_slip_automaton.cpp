@@ -122,36 +122,36 @@ HybridAutomaton make_stick_slip_automaton(const LureSystem& system, std::shared_
                       if (v < d->s) J -= d->G.col(0) * (d->rho->branch_slope(v) * d->H);
                     }});
 
-  const ResetMap project_onto_stick = [d](double t, ConstVectorRef x_minus, VectorRef x_plus) {
+  const ResetMap project_onto_stick = [d](double t, ConstVectorRef x_minus, ConstVectorRef, VectorRef x_plus) {
     x_plus = x_minus - d->G.col(0) * ((d->v(t, x_minus) - d->s) / d->HG);
   };
   auto lambda = [d](double t, ConstVectorRef x) { return d->required_multiplier(t, x); };
 
   builder.add_transition({.name = "slip+->stick", .from = "slip+", .to = "stick",
-                          .guard = [d, lambda](double t, ConstVectorRef x, VectorRef g) {
+                          .guard = [d, lambda](double t, ConstVectorRef x, ConstVectorRef, VectorRef g) {
                             g[0] = std::max(d->v(t, x) - d->s, d->lo - lambda(t, x));
                           },
                           .direction = CrossingDirection::falling, .reset = project_onto_stick});
   builder.add_transition({.name = "slip+->slip-", .from = "slip+", .to = "slip-",
-                          .guard = [d, lambda](double t, ConstVectorRef x, VectorRef g) {
+                          .guard = [d, lambda](double t, ConstVectorRef x, ConstVectorRef, VectorRef g) {
                             g[0] = std::max(d->v(t, x) - d->s, lambda(t, x) - d->lo);
                           },
                           .direction = CrossingDirection::falling});
   builder.add_transition({.name = "slip-->stick", .from = "slip-", .to = "stick",
-                          .guard = [d, lambda](double t, ConstVectorRef x, VectorRef g) {
+                          .guard = [d, lambda](double t, ConstVectorRef x, ConstVectorRef, VectorRef g) {
                             g[0] = std::max(d->s - d->v(t, x), lambda(t, x) - d->hi);
                           },
                           .direction = CrossingDirection::falling, .reset = project_onto_stick});
   builder.add_transition({.name = "slip-->slip+", .from = "slip-", .to = "slip+",
-                          .guard = [d, lambda](double t, ConstVectorRef x, VectorRef g) {
+                          .guard = [d, lambda](double t, ConstVectorRef x, ConstVectorRef, VectorRef g) {
                             g[0] = std::max(d->s - d->v(t, x), d->hi - lambda(t, x));
                           },
                           .direction = CrossingDirection::falling});
   builder.add_transition({.name = "stick->slip+", .from = "stick", .to = "slip+",
-                          .guard = [lambda, d](double t, ConstVectorRef x, VectorRef g) { g[0] = lambda(t, x) - d->hi; },
+                          .guard = [lambda, d](double t, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = lambda(t, x) - d->hi; },
                           .direction = CrossingDirection::rising});
   builder.add_transition({.name = "stick->slip-", .from = "stick", .to = "slip-",
-                          .guard = [lambda, d](double t, ConstVectorRef x, VectorRef g) { g[0] = lambda(t, x) - d->lo; },
+                          .guard = [lambda, d](double t, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = lambda(t, x) - d->lo; },
                           .direction = CrossingDirection::falling});
   if (system.output_dim() > 0) {
     builder.set_output(system.output_dim(), [C = system.C](double, ConstVectorRef x, ConstVectorRef, VectorRef y) {

@@ -89,6 +89,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
       }
     }
     u_ = Vector::Zero(ha_.input_dim());
+    u_witness_ = Vector::Zero(ha_.input_dim());
     x_ = ctx.state();
     x_event_ = Vector::Zero(n_);
     x_plus_ = Vector::Zero(n_);
@@ -246,10 +247,11 @@ class EventDrivenRun final : public detail::CvodeProblem {
   bool evaluate_guards(double t, ConstVectorRef x, VectorRef g) {
     const auto& layout = layouts_[mode_];
     try {
+      ctx_.evaluate_input(t, u_witness_);
       int offset = 0;  // same order as the layout
       for (TransitionId id : ha_.transitions_from(mode_)) {
         const Transition& tr = ha_.transition(id);
-        tr.guard(t, x, g.segment(offset, tr.guard_dim));
+        tr.guard(t, x, u_witness_, g.segment(offset, tr.guard_dim));
         offset += tr.guard_dim;
       }
     } catch (...) {
@@ -477,7 +479,8 @@ class EventDrivenRun final : public detail::CvodeProblem {
 
     try {
       if (tr.reset) {
-        tr.reset(t_event, x_event_, x_plus_);
+        ctx_.evaluate_input(t_event, u_witness_);
+        tr.reset(t_event, x_event_, u_witness_, x_plus_);
       } else {
         x_plus_ = x_event_;
       }
@@ -562,7 +565,8 @@ class EventDrivenRun final : public detail::CvodeProblem {
     if (!mode.invariant) return;
     auto c = invariant_.head(mode.invariant_dim);
     try {
-      mode.invariant(time_, x_, c);
+      ctx_.evaluate_input(time_, u_witness_);
+      mode.invariant(time_, x_, u_witness_, c);
     } catch (...) {
       user_exception_ = std::current_exception();
       finish(Termination::solver_failure, fmt::format("the invariant of mode '{}' threw at t = {:.17g}", mode.name, time_));
@@ -700,7 +704,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
   bool finished_ = false;
   double flow_start_time_ = 0.0;
 
-  Vector u_, x_, x_event_, x_plus_, x_flow_start_;
+  Vector u_, u_witness_, x_, x_event_, x_plus_, x_flow_start_;
   Vector g_before_, g_sample_, g_work_, invariant_;
   std::vector<Mask> masks_;
   std::vector<Crossing> crossings_, simultaneous_;

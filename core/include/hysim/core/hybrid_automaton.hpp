@@ -9,9 +9,9 @@
 //                 dx[1] = -9.81;
 //               }});
 //   b.add_transition({.name = "impact", .from = "flight", .to = "flight",
-//                     .guard = [](double, ConstVectorRef x, VectorRef g) { g[0] = x[0]; },
+//                     .guard = [](double, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = x[0]; },
 //                     .direction = CrossingDirection::falling,
-//                     .reset = [](double, ConstVectorRef xm, VectorRef xp) {
+//                     .reset = [](double, ConstVectorRef xm, ConstVectorRef, VectorRef xp) {
 //                       xp[0] = 0.0;
 //                       xp[1] = -0.8 * xm[1];
 //                     }});
@@ -19,10 +19,12 @@
 //
 // Semantics (shared by every solver):
 //  - In mode q the state flows by xdot = f_q(t, x, u(t)).
-//  - A transition from q is a guard g(t, x) in R^k. It fires when any component crosses zero in
-//    the transition's direction; then x+ = reset(t, x-) and the mode becomes the target.
-//  - An invariant c_q(t, x) in R^r holds while every component is >= 0; a solver stops a run whose
-//    state leaves the invariant of its mode without a transition firing.
+//  - A transition from q is a guard g(t, x, u(t)) in R^k. It fires when any component crosses zero
+//    in the transition's direction; then x+ = reset(t, x-, u(t)) and the mode becomes the target.
+//    Guards, resets and invariants see the input exactly as flows do (a witness of the whole
+//    context, as in Drake), so a forced model needs no copy of its input signal.
+//  - An invariant c_q(t, x, u(t)) in R^r holds while every component is >= 0; a solver stops a run
+//    whose state leaves the invariant of its mode without a transition firing.
 //  - An optional output y = h(t, x, u) (same for all modes, or per mode) is what other components
 //    see when automata are coupled.
 #include <functional>
@@ -42,9 +44,9 @@ class Context;
 
 using FlowFunction = std::function<void(double t, ConstVectorRef x, ConstVectorRef u, VectorRef xdot)>;
 using FlowJacobian = std::function<void(double t, ConstVectorRef x, ConstVectorRef u, MatrixRef dfdx)>;
-using GuardFunction = std::function<void(double t, ConstVectorRef x, VectorRef g)>;
-using ResetMap = std::function<void(double t, ConstVectorRef x_minus, VectorRef x_plus)>;
-using InvariantFunction = std::function<void(double t, ConstVectorRef x, VectorRef c)>;
+using GuardFunction = std::function<void(double t, ConstVectorRef x, ConstVectorRef u, VectorRef g)>;
+using ResetMap = std::function<void(double t, ConstVectorRef x_minus, ConstVectorRef u, VectorRef x_plus)>;
+using InvariantFunction = std::function<void(double t, ConstVectorRef x, ConstVectorRef u, VectorRef c)>;
 using OutputFunction = std::function<void(double t, ConstVectorRef x, ConstVectorRef u, VectorRef y)>;
 
 /// One discrete mode: its flow, and optionally the flow's Jacobian df/dx and an invariant.
