@@ -9,6 +9,7 @@ hysim_add_library(core
   src/piecewise_linear_system.cpp
   src/termination.cpp
   src/coupling.cpp
+  src/arc_analysis.cpp
 )
 # Further parts of core (set-valued maps, LMI descriptions) list their sources in their own file.
 foreach(part set_valued lmi)

@@ -1,0 +1,113 @@
+#include "hysim/core/arc_analysis.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "hysim/core/coupling.hpp"
+#include "hysim/core/errors.hpp"
+
+namespace hysim {
+namespace {
+
+// The mode name of sample i, or its component's part of it.
+std::string name_of(const HybridArc& arc, std::size_t i, std::size_t component, bool product_mode) {
+  const std::string& name = arc.mode_names().at(arc.mode(i));
+  if (!product_mode) return name;
+  const auto parts = split_product_mode(name);
+  if (component >= parts.size())
+    throw ArgumentError(fmt::format("arc analysis: mode '{}' has {} components, asked for component {}", name,
+                                    parts.size(), component));
+  return parts[component];
+}
+
+template <class Name>
+std::map<std::string, double> durations(const HybridArc& arc, Name name) {
+  if (arc.empty()) throw ArgumentError("mode_durations: the arc has no samples");
+  std::map<std::string, double> out;
+  // Consecutive samples with the same jump index belong to one flow; a jump repeats the time.
+  for (std::size_t i = 0; i + 1 < arc.size(); ++i) {
+    if (arc.jump_index(i + 1) != arc.jump_index(i)) continue;
+    out[name(i)] += arc.time(i + 1) - arc.time(i);
+  }
+  if (out.empty()) out[name(arc.size() - 1)] = 0.0;
+  return out;
+}
+
+}  // namespace
+
+std::map<std::string, double> mode_durations(const HybridArc& arc) {
+  return durations(arc, [&](std::size_t i) { return arc.mode_names().at(arc.mode(i)); });
+}
+
+std::map<std::string, double> component_mode_durations(const HybridArc& arc, std::size_t component) {
+  return durations(arc, [&](std::size_t i) { return name_of(arc, i, component, true); });
+}
+
+long count_events(const HybridArc& arc, std::string_view label_prefix) {
+  long count = 0;
+  for (std::size_t k = 0; k < arc.events().size(); ++k)
+    if (std::string_view(arc.event_label(k)).starts_with(label_prefix)) ++count;
+  return count;
+}
+
+double settling_time(std::span<const double> times, std::span<const double> values, double fraction) {
+  if (times.empty() || times.size() != values.size())
+    throw ArgumentError(fmt::format("settling_time: {} times and {} values; need the same, non-zero number",
+                                    times.size(), values.size()));
+  if (!(fraction > 0.0 && fraction < 1.0))
+    throw ArgumentError(fmt::format("settling_time: fraction = {} must lie in (0, 1)", fraction));
+  double peak = 0.0;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!std::isfinite(values[i]) || !std::isfinite(times[i]))
+      throw ArgumentError(fmt::format("settling_time: sample {} (t = {}) is not finite", i, times[i]));
+    if (i > 0 && times[i] < times[i - 1])
+      throw ArgumentError(fmt::format("settling_time: times decrease at sample {} ({} < {})", i, times[i], times[i - 1]));
+    peak = std::max(peak, std::abs(values[i]));
+  }
+  const double band = fraction * peak;
+  for (std::size_t i = values.size(); i-- > 0;)
+    if (std::abs(values[i]) > band) return times[i];
+  return times.front();
+}
+
+std::vector<StickInterval> stick_intervals(const HybridArc& arc, std::string_view stick_mode, std::size_t component,
+                                           bool product_mode) {
+  std::vector<StickInterval> out;
+  bool stuck = false;
+  for (std::size_t i = 0; i < arc.size(); ++i) {
+    const bool now = name_of(arc, i, component, product_mode) == stick_mode;
+    if (now && !stuck) out.push_back({arc.time(i), arc.time(i), false});
+    if (!now && stuck) {
+      out.back().exit = arc.time(i);
+      out.back().closed = true;
+    }
+    if (now) out.back().exit = arc.time(i);
+    stuck = now;
+  }
+  return out;
+}
+
+StickSlipCycle last_stick_slip_cycle(const HybridArc& arc, std::string_view stick_mode, std::size_t component,
+                                     bool product_mode) {
+  StickSlipCycle cycle;
+  const auto phases = stick_intervals(arc, stick_mode, component, product_mode);
+  for (const auto& p : phases) {
+    cycle.stick_entries.push_back(p.entry);
+    if (p.closed) cycle.stick_exits.push_back(p.exit);
+  }
+  // A stick phase that starts the run at t0 was not entered: it does not begin a cycle.
+  std::vector<StickInterval> entered;
+  for (const auto& p : phases)
+    if (!(arc.size() > 0 && p.entry == arc.time(0))) entered.push_back(p);
+  if (entered.size() < 2 || !entered[entered.size() - 2].closed) return cycle;
+  const StickInterval& first = entered[entered.size() - 2];
+  cycle.complete = true;
+  cycle.cycle_start_s = first.entry;
+  cycle.period_s = entered.back().entry - first.entry;
+  cycle.stick_duration_s = first.exit - first.entry;
+  return cycle;
+}
+
+}  // namespace hysim
