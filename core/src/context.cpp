@@ -32,6 +32,14 @@ void Context::set_mode(ModeId mode) {
   mode_ = mode;
 }
 
+void Context::set_input(InputSignal u, double time_scale) {
+  if (!(time_scale >= 0.0) || !std::isfinite(time_scale))
+    throw ArgumentError(fmt::format("Context::set_input: time_scale = {} must be 0 (none declared) or positive and finite",
+                                    time_scale));
+  input_ = std::move(u);
+  input_time_scale_ = time_scale;
+}
+
 void Context::evaluate_input(double t, VectorRef u) const {
   if (input_) {
     input_(t, u);

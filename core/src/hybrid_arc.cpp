@@ -29,13 +29,27 @@ void HybridArc::clear() {
   event_states_.clear();
 }
 
+namespace {
+
+// std::vector::reserve allocates exactly what is asked: a run resumed many times, each call
+// reserving a little more, would copy the whole arc every time. Growing to at least twice the
+// current capacity keeps the total copying linear in the arc's final size.
+template <class T>
+void reserve_geometric(std::vector<T>& v, std::size_t wanted) {
+  if (wanted <= v.capacity()) return;
+  v.reserve(std::max(wanted, 2 * v.capacity()));
+}
+
+}  // namespace
+
 void HybridArc::reserve(std::size_t samples, std::size_t events) {
-  times_.reserve(samples);
-  jumps_.reserve(samples);
-  modes_.reserve(samples);
-  states_.reserve(samples * static_cast<std::size_t>(state_dim_));
-  events_.reserve(events);
-  event_states_.reserve(events * 2 * static_cast<std::size_t>(state_dim_));
+  const auto n = static_cast<std::size_t>(state_dim_);
+  reserve_geometric(times_, samples);
+  reserve_geometric(jumps_, samples);
+  reserve_geometric(modes_, samples);
+  reserve_geometric(states_, samples * n);
+  reserve_geometric(events_, events);
+  reserve_geometric(event_states_, events * 2 * n);
 }
 
 void HybridArc::add_sample(double t, int j, ModeId mode, ConstVectorRef x) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <boost/graph/graphviz.hpp>
 #include <numeric>
 #include <sstream>
@@ -108,7 +109,18 @@ HybridAutomaton HybridAutomaton::Builder::build() const {
     if (t.name.empty()) throw ModelError(fmt::format("HybridAutomaton: transition #{} has an empty name", i));
     const ModeId from = find_mode(t.from, t, "source");
     const ModeId to = find_mode(t.to, t, "target");
-    if (!t.guard) throw ModelError(fmt::format("HybridAutomaton: transition '{}' has no guard", t.name));
+    if (t.time_triggered()) {
+      if (t.guard)
+        throw ModelError(fmt::format("HybridAutomaton: transition '{}' is time-triggered (period > 0) and has a guard", t.name));
+      if (!std::isfinite(t.period) || !std::isfinite(t.phase))
+        throw ModelError(fmt::format("HybridAutomaton: transition '{}' has period {} / phase {}; both must be finite",
+                                     t.name, t.period, t.phase));
+    } else if (!t.guard) {
+      throw ModelError(fmt::format("HybridAutomaton: transition '{}' has no guard", t.name));
+    }
+    if (!(t.time_scale >= 0.0) || !std::isfinite(t.time_scale))
+      throw ModelError(fmt::format("HybridAutomaton: transition '{}' has time_scale {}; it must be 0 or positive and finite",
+                                   t.name, t.time_scale));
     if (t.guard_dim < 1)
       throw ModelError(fmt::format("HybridAutomaton: transition '{}' has guard_dim {} < 1", t.name, t.guard_dim));
     ha.sources_.push_back(from);

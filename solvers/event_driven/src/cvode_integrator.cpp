@@ -42,7 +42,6 @@ CvodeIntegrator::CvodeIntegrator(int state_dim, int root_count, const EventDrive
     check(CVodeSetLinearSolver(memory_, linear_solver_, matrix_), "CVodeSetLinearSolver");
     // Step counting is ours (one CVode call per step); CVODE's own limit applies per call.
     check(CVodeSetMaxNumSteps(memory_, 1000), "CVodeSetMaxNumSteps");
-    if (options.max_step > 0.0) check(CVodeSetMaxStep(memory_, options.max_step), "CVodeSetMaxStep");
     if (root_count_ > 0) {
       check(CVodeRootInit(memory_, root_count_, &CvodeIntegrator::root_callback), "CVodeRootInit");
       // Masked guard components are exactly zero on purpose; CVODE need not warn about them.
@@ -75,13 +74,15 @@ void CvodeIntegrator::check(int flag, const char* call) {
   if (flag < 0) throw std::runtime_error(fmt::format("{} failed with {}: {}", call, flag_name(flag), last_message_));
 }
 
-void CvodeIntegrator::restart(double t, ConstVectorRef x, const int* root_directions, bool use_jacobian, double t_stop) {
+void CvodeIntegrator::restart(double t, ConstVectorRef x, const int* root_directions, bool use_jacobian, double t_stop,
+                              double max_step) {
   accumulate_stats();
   state_ = x;
   check(CVodeReInit(memory_, t, y_), "CVodeReInit");
   if (root_count_ > 0) check(CVodeSetRootDirection(memory_, const_cast<int*>(root_directions)), "CVodeSetRootDirection");
   check(CVodeSetJacFn(memory_, use_jacobian ? &CvodeIntegrator::jacobian_callback : nullptr), "CVodeSetJacFn");
   check(CVodeSetStopTime(memory_, t_stop), "CVodeSetStopTime");
+  check(CVodeSetMaxStep(memory_, max_step), "CVodeSetMaxStep");
 }
 
 CvodeIntegrator::StepOutcome CvodeIntegrator::step(double t_stop, double& t) {

@@ -46,7 +46,9 @@ class CvodeIntegrator {
 
   /// Restarts at (t, x), as after a jump: CVODE's history is discarded, not its settings.
   /// `root_directions` has root_count entries (+1 rising, -1 falling, 0 either).
-  void restart(double t, ConstVectorRef x, const int* root_directions, bool use_jacobian, double t_stop);
+  /// `max_step` 0: no limit.
+  void restart(double t, ConstVectorRef x, const int* root_directions, bool use_jacobian, double t_stop,
+               double max_step);
 
   /// One internal step towards the stop time (CV_ONE_STEP); the step's end (or the root) is
   /// returned in t and state().

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <iterator>
 #include <limits>
 
 #include "cvode_integrator.hpp"
@@ -22,6 +23,13 @@ struct GuardComponent {
   int index_in_guard;  // component of that transition's guard vector
   int offset;          // first root index of that transition in the mode
   CrossingDirection direction;
+  int rank;            // position in transitions_from(mode): priority order
+};
+
+// A time-triggered transition leaving a mode.
+struct TimedTransition {
+  TransitionId transition;
+  int rank;
 };
 
 // A guard component that starts a flow on (or within guard_zero_band of) zero. It is hidden from
@@ -33,11 +41,16 @@ struct Mask {
 };
 
 // A crossing found in a step, already located in time.
+// A due time-triggered instance is a Crossing too (component -1), so that one rule (rank)
+// decides between it and simultaneous state events.
 struct Crossing {
-  int component = -1;
+  int component = -1;  // layout index of the guard component; -1: a time-triggered instance
   double time = 0.0;
   int post_sign = 0;  // sign of g just after the crossing (for simultaneous crossings left pending)
   bool seen_by_cvode = false;
+  int rank = 0;
+  TransitionId transition = 0;
+  long instance = 0;  // k of t = phase + k period (time-triggered only)
 };
 
 // A crossing found simultaneous with the one that fired, not yet consumed by a jump. It is matched
@@ -76,18 +89,38 @@ class EventDrivenRun final : public detail::CvodeProblem {
       : ha_(automaton), ctx_(ctx), opt_(options), arc_(arc), summary_(summary), n_(automaton.state_dim()),
         root_count_(automaton.max_guard_dim()) {
     layouts_.resize(ha_.mode_count());
+    timed_.resize(ha_.mode_count());
     directions_.assign(ha_.mode_count(), std::vector<int>(static_cast<std::size_t>(root_count_), 0));
     for (ModeId q = 0; q < ha_.mode_count(); ++q) {
       int offset = 0;
+      int rank = 0;
       for (TransitionId id : ha_.transitions_from(q)) {
         const Transition& tr = ha_.transition(id);
+        if (tr.time_triggered()) {
+          timed_[q].push_back({id, rank++});
+          continue;
+        }
         for (int k = 0; k < tr.guard_dim; ++k) {
-          layouts_[q].push_back({id, k, offset, tr.direction});
+          layouts_[q].push_back({id, k, offset, tr.direction, rank});
           directions_[q][static_cast<std::size_t>(offset + k)] = root_direction(tr.direction);
         }
         offset += tr.guard_dim;
+        ++rank;
       }
     }
+    // A time-triggered transition lifted to many modes (same name, as in a product of coupled
+    // automata) is one clock: its instances fire once, whichever mode is active.
+    clock_of_.resize(ha_.transition_count());
+    for (TransitionId id = 0; id < ha_.transition_count(); ++id) {
+      clock_of_[id] = id;
+      for (TransitionId other = 0; other < id; ++other)
+        if (ha_.transition(other).name == ha_.transition(id).name) {
+          clock_of_[id] = other;
+          break;
+        }
+    }
+    last_fired_instance_.assign(ha_.transition_count(), std::numeric_limits<long>::min());
+    warned_.assign(ha_.transition_count(), 0);
     u_ = Vector::Zero(ha_.input_dim());
     u_witness_ = Vector::Zero(ha_.input_dim());
     x_ = ctx.state();
@@ -98,40 +131,46 @@ class EventDrivenRun final : public detail::CvodeProblem {
     g_sample_ = Vector::Zero(root_count_);
     g_work_ = Vector::Zero(root_count_);
     masks_.assign(static_cast<std::size_t>(root_count_), Mask{});
-    crossings_.reserve(static_cast<std::size_t>(root_count_));
-    simultaneous_.reserve(static_cast<std::size_t>(root_count_));
-    pending_.reserve(static_cast<std::size_t>(root_count_));
+    const auto crossing_room = static_cast<std::size_t>(root_count_) + ha_.transition_count();
+    crossings_.reserve(crossing_room);
+    simultaneous_.reserve(crossing_room);
+    pending_.reserve(crossing_room);
     zeno_times_.assign(static_cast<std::size_t>(opt_.zeno_events), 0.0);
     invariant_ = Vector::Zero(max_invariant_dim());
   }
 
-  void run() {
-    const auto wall_start = std::chrono::steady_clock::now();
+  // Set-up for a run from the context: output grid, first sample, CVODE, the first flow.
+  void start() {
     prepare_output_times();
-    mode_ = ctx_.mode();
-    time_ = ctx_.time();
-    jump_index_ = ctx_.jump_index();
-    if (arc_.empty() || arc_.time(arc_.size() - 1) != time_ || arc_.mode(arc_.size() - 1) != mode_ ||
-        arc_.jump_index(arc_.size() - 1) != jump_index_)
-      arc_.add_sample(time_, jump_index_, mode_, x_);
+    integrator_ = std::make_unique<CvodeIntegrator>(n_, root_count_, opt_, *this, ctx_.time(), ctx_.state());
+    synchronise_with_context();
+  }
 
-    integrator_ = std::make_unique<CvodeIntegrator>(n_, root_count_, opt_, *this, time_, x_);
+  /// The next advance_to starts from the context as it then is (state, time, mode, input).
+  void context_changed() { context_changed_ = true; }
+
+  // One call: advances to `target` (<= opt_.t_end, the horizon CVODE never steps past), or until
+  // the run stops. Reaching the horizon ends the run; an earlier target leaves it resumable.
+  void advance_to(double target) {
+    const auto wall_start = std::chrono::steady_clock::now();
+    if (context_changed_) synchronise_with_context();
     try {
-      if (opt_.t_end > time_) {
-        begin_flow();
-        integrate();
-      } else {
-        finish(Termination::reached_end_time, "t_end equals the context's start time; nothing to do");
-      }
+      advance(target);
     } catch (...) {
       store_context();
       throw;
     }
     if (user_exception_) {
       store_context();
-      std::rethrow_exception(user_exception_);
+      std::exception_ptr e = user_exception_;
+      user_exception_ = nullptr;
+      std::rethrow_exception(e);
     }
-
+    if (!finished_) {
+      summary_.termination = Termination::reached_end_time;
+      summary_.message.clear();  // formatted in place: no allocation per call once it has room
+      fmt::format_to(std::back_inserter(summary_.message), "reached t = {}", target);
+    }
     if (arc_.empty() || arc_.time(arc_.size() - 1) != time_ || arc_.mode(arc_.size() - 1) != mode_ ||
         arc_.jump_index(arc_.size() - 1) != jump_index_)
       arc_.add_sample(time_, jump_index_, mode_, x_);
@@ -143,8 +182,10 @@ class EventDrivenRun final : public detail::CvodeProblem {
     summary_.root_function_calls = stats.root_function_calls;
     summary_.method_used = opt_.method;
     summary_.t_final = time_;
-    summary_.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    summary_.wall_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   }
+
+  bool stopped() const { return finished_ && !context_changed_; }
 
   // --- CVODE callbacks -------------------------------------------------------------------------
 
@@ -198,15 +239,64 @@ class EventDrivenRun final : public detail::CvodeProblem {
  private:
   // --- the run ---------------------------------------------------------------------------------
 
-  void integrate() {
+  // (Re)starts from the context: at set-up, and after the user changed it between calls.
+  void synchronise_with_context() {
+    context_changed_ = false;
+    finished_ = false;
+    mode_ = ctx_.mode();
+    time_ = ctx_.time();
+    jump_index_ = ctx_.jump_index();
+    x_ = ctx_.state();
+    crossings_.clear();
+    pending_.clear();
+    step_end_ = time_;
+    next_timed_ = std::numeric_limits<double>::infinity();
+    std::fill(last_fired_instance_.begin(), last_fired_instance_.end(), std::numeric_limits<long>::min());
+    next_output_ = static_cast<std::size_t>(std::upper_bound(outputs_.begin(), outputs_.end(), time_) - outputs_.begin());
+    if (arc_.empty() || arc_.time(arc_.size() - 1) != time_ || arc_.mode(arc_.size() - 1) != mode_ ||
+        arc_.jump_index(arc_.size() - 1) != jump_index_)
+      arc_.add_sample(time_, jump_index_, mode_, x_);
+    if (opt_.t_end > time_) begin_flow();
+  }
+
+  // The step loop. CVODE's last step [t_a, step_end_] may reach past `target`: then the state at
+  // target comes from the dense output and the rest of the step (and a crossing found in it) is
+  // used by the next call, so a run cut into pieces takes the same steps as one run.
+  void advance(double target) {
     while (!finished_) {
-      if (!crossings_.empty()) {  // enabled at the start of the flow: jump without stepping
+      if (!crossings_.empty()) {  // located in the last step, or enabled at the start of the flow
+        const double t_cross = crossings_.front().time;
+        if (t_cross > target) {
+          stop_inside_step(target);
+          return;
+        }
+        write_outputs(time_, t_cross, true);
+        if (finished_) break;
         jump();
         continue;
       }
-      if (time_ >= opt_.t_end - end_tolerance()) {
-        finish(Termination::reached_end_time, fmt::format("reached t_end = {}", opt_.t_end));
-        break;
+      if (step_end_ > time_) {  // the rest of a step taken already
+        if (step_end_ > target) {
+          stop_inside_step(target);
+          return;
+        }
+        write_outputs(time_, step_end_, false);
+        if (finished_) break;
+        time_ = step_end_;
+        x_ = integrator_->state();
+        if (opt_.record_every_step) arc_.add_sample(time_, jump_index_, mode_, x_);
+        check_invariant();
+        if (opt_.progress && (steps_ & 255) == 0) report_progress();
+        continue;
+      }
+      if (next_timed_ <= time_) {  // CVODE stopped at a time-triggered instance
+        add_due_timed(time_);
+        if (finished_) break;
+        if (!crossings_.empty()) continue;
+      }
+      if (time_ >= target - end_tolerance(target)) {
+        if (target >= opt_.t_end) finish(Termination::reached_end_time, fmt::format("reached t_end = {}", opt_.t_end));
+        return;
       }
       if (steps_ >= opt_.max_steps) {
         finish(Termination::solver_failure,
@@ -216,7 +306,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
       }
       const double t_before = time_;
       double t_after = time_;
-      const auto outcome = integrator_->step(opt_.t_end, t_after);
+      const auto outcome = integrator_->step(stop_time_, t_after);
       ++steps_;
       ++steps_in_flow_;
       if (outcome == CvodeIntegrator::StepOutcome::failed) {
@@ -225,21 +315,120 @@ class EventDrivenRun final : public detail::CvodeProblem {
       }
       scan_step(t_before, t_after, outcome == CvodeIntegrator::StepOutcome::root_found);
       if (finished_) break;
-      const double t_reached = crossings_.empty() ? t_after : crossings_.front().time;
-      write_outputs(t_before, t_reached, !crossings_.empty());
-      if (!crossings_.empty()) continue;
-
-      if (!integrator_->state().allFinite()) {  // the context keeps the last finite state
+      if (!crossings_.empty() && next_timed_ <= t_after &&
+          crossings_.front().time >= next_timed_ - 2.0 * time_tolerance(next_timed_)) {
+        add_due_timed(next_timed_);  // a state event at the time-triggered instance: simultaneous
+        for (auto& c : crossings_) c.time = next_timed_;
+        if (finished_) break;
+      }
+      if (crossings_.empty() && !integrator_->state().allFinite()) {  // the context keeps the last finite state
         finish(Termination::non_finite_state, fmt::format("the state became {} at t = {:.17g} in mode '{}'",
                                                           describe_non_finite(integrator_->state()), t_after,
                                                           ha_.mode(mode_).name));
         break;
       }
-      time_ = t_after;
-      x_ = integrator_->state();
-      if (opt_.record_every_step) arc_.add_sample(time_, jump_index_, mode_, x_);
-      check_invariant();
-      if (opt_.progress && (steps_ & 255) == 0) report_progress();
+      step_end_ = t_after;
+    }
+  }
+
+  // Ends a call at `target` inside the last step: the state there is CVODE's dense output.
+  void stop_inside_step(double target) {
+    if (target <= time_) return;
+    write_outputs(time_, target, false);
+    if (finished_) return;
+    if (!interpolate_or_fail(target, x_plus_)) return;
+    time_ = target;
+    x_ = x_plus_;
+  }
+
+  // Pushes a crossing for every time-triggered transition of the active mode due at t.
+  void add_due_timed(double t) {
+    for (const TimedTransition& tt : timed_[mode_]) {
+      const long k = next_instance(tt.transition, t);
+      if (finished_) return;
+      if (instance_time(tt.transition, k) == t) {
+        Crossing c;
+        c.time = t;
+        c.rank = tt.rank;
+        c.transition = tt.transition;
+        c.instance = k;
+        crossings_.push_back(c);
+      }
+    }
+  }
+
+  double instance_time(TransitionId id, long k) const {
+    const Transition& tr = ha_.transition(id);
+    return tr.phase + static_cast<double>(k) * tr.period;
+  }
+
+  // The first instance k of a time-triggered transition with phase + k period >= t that has not
+  // fired yet. Times are phase + k period for integer k, never accumulated sums.
+  long next_instance(TransitionId id, double t) {
+    const Transition& tr = ha_.transition(id);
+    const double k_real = std::ceil((t - tr.phase) / tr.period);
+    if (!(std::abs(k_real) < 4e15)) {
+      finish(Termination::solver_failure,
+             fmt::format("time-triggered transition '{}': t = {:.17g} is {:.3g} periods from its phase; at most 4e15",
+                         tr.name, t, k_real));
+      return 0;
+    }
+    long k = static_cast<long>(k_real);
+    if (instance_time(id, k) < t) ++k;  // rounding of the division
+    if (instance_time(id, k - 1) >= t) --k;
+    const long last = last_fired_instance_[clock_of_[id]];
+    return last == std::numeric_limits<long>::min() ? k : std::max(k, last + 1);
+  }
+
+  // The guard sampling interval of a mode: the smallest declared time scale of its guards and, if
+  // the system has inputs, of the input (0: none declared).
+  double sampling_interval(ModeId q) const {
+    double h = 0.0;
+    auto take = [&h](double scale) {
+      if (scale > 0.0) h = h > 0.0 ? std::min(h, scale) : scale;
+    };
+    if (layouts_[q].empty()) return 0.0;
+    for (const auto& gc : layouts_[q]) take(ha_.transition(gc.transition).time_scale);
+    if (ha_.input_dim() > 0) take(ctx_.input_time_scale());
+    return h;
+  }
+
+  // Warns (once per transition) about a guard that changes with t at a fixed state while no time
+  // scale is declared: its crossings can fall between samples unnoticed. The probe is one guard
+  // evaluation at (t + delta, x); a failure there is not the run's, so it only skips the probe.
+  void probe_time_dependence() {
+    const auto& layout = layouts_[mode_];
+    bool all_warned = true;
+    for (const auto& gc : layout) all_warned = all_warned && warned_[gc.transition];
+    if (all_warned) return;
+    const double delta = 1e-4 * std::max(1.0, std::abs(time_));
+    const double t = time_ + delta;
+    try {
+      ctx_.evaluate_input(t, u_witness_);
+      int offset = 0;
+      for (TransitionId id : ha_.transitions_from(mode_)) {
+        const Transition& tr = ha_.transition(id);
+        if (tr.time_triggered()) continue;
+        tr.guard(t, x_flow_start_, u_witness_, g_work_.segment(offset, tr.guard_dim));
+        offset += tr.guard_dim;
+      }
+    } catch (...) {
+      return;
+    }
+    for (std::size_t i = 0; i < layout.size(); ++i) {
+      const auto idx = static_cast<Eigen::Index>(i);
+      const double a = g_before_[idx];
+      const double b = g_work_[idx];
+      const TransitionId id = layout[i].transition;
+      if (warned_[id] || !std::isfinite(b)) continue;
+      if (std::abs(b - a) > 64.0 * std::numeric_limits<double>::epsilon() * std::max({1.0, std::abs(a), std::abs(b)})) {
+        warned_[id] = 1;
+        summary_.warnings.push_back(fmt::format(
+            "guard '{}' (mode '{}') changes with time at a fixed state, and no time scale is declared "
+            "(Transition::time_scale, or Context::set_input(u, time_scale) for inputs): crossings between CVODE's "
+            "guard samples may have been missed",
+            ha_.transition(id).name, ha_.mode(mode_).name));
+      }
     }
   }
 
@@ -251,6 +440,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
       int offset = 0;  // same order as the layout
       for (TransitionId id : ha_.transitions_from(mode_)) {
         const Transition& tr = ha_.transition(id);
+        if (tr.time_triggered()) continue;
         tr.guard(t, x, u_witness_, g.segment(offset, tr.guard_dim));
         offset += tr.guard_dim;
       }
@@ -274,12 +464,21 @@ class EventDrivenRun final : public detail::CvodeProblem {
   void begin_flow() {
     flow_start_time_ = time_;
     x_flow_start_ = x_;
+    step_end_ = time_;
     crossings_.clear();
     const auto& layout = layouts_[mode_];
+    sampling_interval_ = sampling_interval(mode_);
+    next_timed_ = std::numeric_limits<double>::infinity();
+    for (const TimedTransition& tt : timed_[mode_]) {
+      const long k = next_instance(tt.transition, time_);
+      if (finished_) return;
+      next_timed_ = std::min(next_timed_, instance_time(tt.transition, k));
+    }
     if (!evaluate_guards(time_, x_, g_before_)) {
       fail_from_callback();
       return;
     }
+    if (sampling_interval_ == 0.0 && !layout.empty()) probe_time_dependence();
     for (std::size_t i = 0; i < layout.size(); ++i) {
       const double g = g_before_[static_cast<Eigen::Index>(i)];
       masks_[i] = Mask{};
@@ -291,18 +490,31 @@ class EventDrivenRun final : public detail::CvodeProblem {
       if (pending_sign != 0 && sign_of(g) == pending_sign && std::abs(g) > opt_.guard_zero_band) {
         crossings_.push_back({static_cast<int>(i), time_, pending_sign, false});  // crossed together with the last jump
       } else if (std::abs(g) <= opt_.guard_zero_band) {
-        const int side = pending_sign != 0 ? pending_sign : root_direction(layout[i].direction);
+        int side = pending_sign != 0 ? pending_sign : root_direction(layout[i].direction);
+        // The transition just taken left the state as it was: moving on into its firing side
+        // is the same crossing, not a new one (an identity self-loop on a guard of t or u).
+        if (continued_ != nullptr && ha_.transition(layout[i].transition).name == *continued_) side = 0;
         masks_[i] = Mask{true, side};
       }
     }
     pending_.clear();
+    continued_ = nullptr;
+    for (auto& c : crossings_) {
+      c.rank = layout[static_cast<std::size_t>(c.component)].rank;
+      c.transition = layout[static_cast<std::size_t>(c.component)].transition;
+    }
+    if (next_timed_ <= time_) add_due_timed(time_);
+    if (finished_) return;
     if (!crossings_.empty()) {
       collect_simultaneous();
       return;
     }
+    stop_time_ = std::min(opt_.t_end, next_timed_);
+    double max_step = opt_.max_step;
+    if (sampling_interval_ > 0.0) max_step = max_step > 0.0 ? std::min(max_step, sampling_interval_) : sampling_interval_;
     try {
       integrator_->restart(time_, x_, directions_[mode_].data(), static_cast<bool>(ha_.mode(mode_).jacobian),
-                           opt_.t_end);
+                           stop_time_, max_step);
     } catch (const std::exception& e) {
       finish(Termination::solver_failure, fmt::format("restarting CVODE at t = {:.17g} failed: {}", time_, e.what()));
       return;
@@ -317,7 +529,9 @@ class EventDrivenRun final : public detail::CvodeProblem {
     crossings_.clear();
     const auto& layout = layouts_[mode_];
     if (layout.empty()) return;
-    const int samples = opt_.interior_guard_checks + 1;
+    int samples = opt_.interior_guard_checks + 1;
+    if (sampling_interval_ > 0.0)  // CVODE's max step keeps this small; the count makes the spacing certain
+      samples = std::max(samples, static_cast<int>(std::min(1e6, std::ceil((tb - ta) / sampling_interval_))));
     double s_before = ta;
     for (int k = 1; k <= samples; ++k) {
       const bool last = (k == samples);
@@ -344,7 +558,8 @@ class EventDrivenRun final : public detail::CvodeProblem {
             const double t_fire =
                 steps_in_flow_ == 1 ? flow_start_time_ : locate_firing_entry(i, ta, s, mask.firing_side);
             if (finished_) return;
-            crossings_.push_back({static_cast<int>(i), t_fire, mask.firing_side, false});
+            crossings_.push_back({static_cast<int>(i), t_fire, mask.firing_side, false, layout[i].rank,
+                                  layout[i].transition});
           } else if (g != 0.0 && sign_of(g) != mask.firing_side &&
                      (mask.firing_side != 0 || std::abs(g) > opt_.guard_zero_band)) {
             // Moved away from its firing side: an ordinary guard from now on. A rising/falling
@@ -359,7 +574,8 @@ class EventDrivenRun final : public detail::CvodeProblem {
           const bool by_cvode = cvode_roots && (*cvode_roots)[i] != 0;
           const double t_cross = by_cvode ? tb : locate(i, s_before, s, g_before_[idx]);
           if (finished_) return;
-          crossings_.push_back({static_cast<int>(i), t_cross, -sign_of(g_before_[idx]), by_cvode});
+          crossings_.push_back({static_cast<int>(i), t_cross, -sign_of(g_before_[idx]), by_cvode, layout[i].rank,
+                                layout[i].transition});
         }
       }
       if (!crossings_.empty()) {
@@ -374,7 +590,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
     }
   }
 
-  double end_tolerance() const { return 4.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(opt_.t_end)); }
+  static double end_tolerance(double t) { return 4.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t)); }
 
   double time_tolerance(double t) {
     if (opt_.event_time_tolerance > 0.0) return opt_.event_time_tolerance;
@@ -448,15 +664,20 @@ class EventDrivenRun final : public detail::CvodeProblem {
     for (auto& c : crossings_) c.time = std::max(earliest, flow_start_time_);
   }
 
-  // Fires the highest-priority transition among crossings_ (layout order is priority order).
+  static bool fires_before(const Crossing& a, const Crossing& b) {
+    if (a.rank != b.rank) return a.rank < b.rank;
+    return a.component < b.component;
+  }
+
+  // Fires the highest-priority transition among crossings_ (rank: the order of transitions_from).
   void jump() {
     const auto& layout = layouts_[mode_];
     const Crossing* winner = &crossings_.front();
     for (const auto& c : crossings_)
-      if (c.component < winner->component) winner = &c;
-    const GuardComponent& fired = layout[static_cast<std::size_t>(winner->component)];
+      if (fires_before(c, *winner)) winner = &c;
+    const Crossing fired = *winner;
     const Transition& tr = ha_.transition(fired.transition);
-    const double t_event = winner->time;
+    const double t_event = fired.time;
 
     if (t_event == flow_start_time_) {
       x_event_ = x_flow_start_;
@@ -472,10 +693,12 @@ class EventDrivenRun final : public detail::CvodeProblem {
     }
     pending_.clear();
     for (const auto& c : crossings_) {
+      if (c.component < 0) continue;  // a time-triggered instance not taken is due again in the target mode
       const GuardComponent& gc = layout[static_cast<std::size_t>(c.component)];
       if (gc.transition != fired.transition) pending_.push_back({gc.transition, gc.index_in_guard, c.post_sign});
     }
     crossings_.clear();
+    if (fired.component < 0) last_fired_instance_[clock_of_[fired.transition]] = fired.instance;
 
     try {
       if (tr.reset) {
@@ -499,6 +722,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
                          ha_.mode(mode_).name, ha_.mode(target).name, describe_non_finite(x_plus_), t_event));
       return;
     }
+    continued_ = fired.component >= 0 && x_plus_ == x_event_ ? &tr.name : nullptr;
     arc_.add_sample(t_event, jump_index_, mode_, x_event_);
     arc_.add_event(t_event, jump_index_, mode_, target, arc_.add_label(tr.name), x_event_, x_plus_);
     ++summary_.jumps;
@@ -514,7 +738,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
              fmt::format("reached max_jumps = {} at t = {:.17g} (last transition '{}')", opt_.max_jumps, time_, tr.name));
       return;
     }
-    if (time_ >= opt_.t_end - end_tolerance()) {  // CVODE cannot restart within rounding of its stop time
+    if (time_ >= opt_.t_end - end_tolerance(opt_.t_end)) {  // CVODE cannot restart within rounding of its stop time
       finish(Termination::reached_end_time, fmt::format("reached t_end = {} with a jump at t_end", opt_.t_end));
       return;
     }
@@ -693,6 +917,10 @@ class EventDrivenRun final : public detail::CvodeProblem {
   const int root_count_;
 
   std::vector<std::vector<GuardComponent>> layouts_;
+  std::vector<std::vector<TimedTransition>> timed_;
+  std::vector<TransitionId> clock_of_;     // per transition: the first transition of its name
+  std::vector<long> last_fired_instance_;  // per clock: k of its last time-triggered firing
+  std::vector<char> warned_;               // per transition: time-dependence warning given
   std::vector<std::vector<int>> directions_;
   std::unique_ptr<CvodeIntegrator> integrator_;
 
@@ -703,6 +931,12 @@ class EventDrivenRun final : public detail::CvodeProblem {
   long steps_in_flow_ = 0;  // CVODE steps since the last restart
   bool finished_ = false;
   double flow_start_time_ = 0.0;
+  double step_end_ = 0.0;          // end of CVODE's last step (== time_ when all of it is used)
+  double stop_time_ = 0.0;         // CVODE's stop time in this flow: t_end or the next timed instance
+  double next_timed_ = std::numeric_limits<double>::infinity();
+  double sampling_interval_ = 0.0;  // of the active mode (0: none declared)
+  bool context_changed_ = false;
+  const std::string* continued_ = nullptr;  // name of the transition just taken, if it left x as it was
 
   Vector u_, u_witness_, x_, x_event_, x_plus_, x_flow_start_;
   Vector g_before_, g_sample_, g_work_, invariant_;
@@ -719,29 +953,93 @@ class EventDrivenRun final : public detail::CvodeProblem {
   std::chrono::steady_clock::time_point last_progress_ = std::chrono::steady_clock::now();
 };
 
-}  // namespace
 
-EventDrivenSummary simulate_event_driven(const HybridAutomaton& automaton, Context& ctx,
-                                         const EventDrivenOptions& options, HybridArc& arc) {
+void check_run_arguments(const char* who, const HybridAutomaton& automaton, const Context& ctx,
+                         const EventDrivenOptions& options, HybridArc& arc) {
   if (const std::string problems = options.validate(); !problems.empty())
-    throw ArgumentError("simulate_event_driven: invalid options:\n" + problems);
+    throw ArgumentError(fmt::format("{}: invalid options:\n{}", who, problems));
   if (ctx.automaton_id() != automaton.id())
-    throw ArgumentError("simulate_event_driven: the context was made by another automaton; use automaton.make_context()");
+    throw ArgumentError(fmt::format("{}: the context was made by another automaton; use automaton.make_context()", who));
   if (options.t_end < ctx.time())
-    throw ArgumentError(fmt::format("simulate_event_driven: t_end = {} is before the context's time {}", options.t_end,
-                                    ctx.time()));
+    throw ArgumentError(fmt::format("{}: t_end = {} is before the context's time {}", who, options.t_end, ctx.time()));
   if (arc.state_dim() != automaton.state_dim() || arc.mode_names() != automaton.mode_names()) {
     if (!arc.empty() || !arc.events().empty())
-      throw ArgumentError("simulate_event_driven: the arc already holds samples of another system; pass an empty arc");
+      throw ArgumentError(fmt::format("{}: the arc already holds samples of another system; pass an empty arc", who));
     arc = HybridArc(automaton.mode_names(), automaton.state_dim());
   }
+}
+
+EventDrivenSummary fresh_summary() {
   EventDrivenSummary summary;
   summary.termination = Termination::not_run;
   summary.message.clear();
   summary.jacobian_used = true;
-  EventDrivenRun run(automaton, ctx, options, arc, summary);
-  run.run();
   return summary;
 }
+
+}  // namespace
+
+EventDrivenSummary simulate_event_driven(const HybridAutomaton& automaton, Context& ctx,
+                                         const EventDrivenOptions& options, HybridArc& arc) {
+  check_run_arguments("simulate_event_driven", automaton, ctx, options, arc);
+  EventDrivenSummary summary = fresh_summary();
+  EventDrivenRun run(automaton, ctx, options, arc, summary);
+  run.start();
+  run.advance_to(options.t_end);
+  return summary;
+}
+
+struct EventDrivenSimulator::Impl {
+  Impl(HybridAutomaton a, Context c, EventDrivenOptions o)
+      : automaton(std::move(a)), options(std::move(o)), context(std::move(c)), summary(fresh_summary()),
+        run(automaton, context, options, arc, summary) {}
+
+  const HybridAutomaton automaton;
+  const EventDrivenOptions options;
+  Context context;
+  HybridArc arc;
+  EventDrivenSummary summary;
+  EventDrivenRun run;
+};
+
+EventDrivenSimulator::EventDrivenSimulator(HybridAutomaton automaton, Context context, EventDrivenOptions options) {
+  HybridArc arc;
+  check_run_arguments("EventDrivenSimulator", automaton, context, options, arc);
+  impl_ = std::make_unique<Impl>(std::move(automaton), std::move(context), std::move(options));
+  impl_->arc = std::move(arc);
+  impl_->run.start();
+}
+
+EventDrivenSimulator::~EventDrivenSimulator() = default;
+EventDrivenSimulator::EventDrivenSimulator(EventDrivenSimulator&&) noexcept = default;
+EventDrivenSimulator& EventDrivenSimulator::operator=(EventDrivenSimulator&&) noexcept = default;
+
+const EventDrivenSummary& EventDrivenSimulator::advance_to(double t) {
+  const Context& ctx = impl_->context;
+  if (!std::isfinite(t)) throw ArgumentError(fmt::format("EventDrivenSimulator::advance_to: t = {} is not finite", t));
+  if (t < ctx.time())
+    throw ArgumentError(fmt::format("EventDrivenSimulator::advance_to: t = {:.17g} is before the context's time {:.17g}",
+                                    t, ctx.time()));
+  if (t > impl_->options.t_end)
+    throw ArgumentError(fmt::format(
+        "EventDrivenSimulator::advance_to: t = {} is past options.t_end = {}, the horizon CVODE never steps past; "
+        "make the simulator with a later t_end",
+        t, impl_->options.t_end));
+  if (impl_->run.stopped()) return impl_->summary;
+  impl_->run.advance_to(t);
+  return impl_->summary;
+}
+
+const Context& EventDrivenSimulator::context() const { return impl_->context; }
+
+Context& EventDrivenSimulator::mutable_context() {
+  impl_->run.context_changed();
+  return impl_->context;
+}
+
+const HybridArc& EventDrivenSimulator::arc() const { return impl_->arc; }
+const EventDrivenSummary& EventDrivenSimulator::summary() const { return impl_->summary; }
+const EventDrivenOptions& EventDrivenSimulator::options() const { return impl_->options; }
+const HybridAutomaton& EventDrivenSimulator::automaton() const { return impl_->automaton; }
 
 }  // namespace hysim

@@ -43,8 +43,10 @@ std::string EventDrivenOptions::validate() const {
 }
 
 std::string EventDrivenSummary::brief_report() const {
-  return fmt::format("{}: t = {:.9g}, {} jumps, {} steps ({}). {}", to_string(termination), t_final, jumps, steps,
-                     to_string(method_used), message);
+  std::string text = fmt::format("{}: t = {:.9g}, {} jumps, {} steps ({}). {}", to_string(termination), t_final, jumps,
+                                 steps, to_string(method_used), message);
+  for (const std::string& w : warnings) text += fmt::format("\nwarning: {}", w);
+  return text;
 }
 
 std::string EventDrivenSummary::full_report() const {
@@ -63,7 +65,12 @@ std::string EventDrivenSummary::full_report() const {
       "  wall time            {:.6f} s\n",
       to_string(method_used), to_string(termination), message, t_final, jumps, steps, rhs_evaluations,
       jacobian_evaluations, jacobian_used ? "analytic" : "difference quotients", root_function_calls,
-      interior_crossings, zeno_stops, wall_time_s);
+      interior_crossings, zeno_stops, wall_time_s) +
+         [this] {
+           std::string text;
+           for (const std::string& w : warnings) text += fmt::format("  warning              {}\n", w);
+           return text;
+         }();
 }
 
 }  // namespace hysim

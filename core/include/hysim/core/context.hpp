@@ -4,7 +4,7 @@
 // context in place, so a run can be resumed, restarted or copied to branch off.
 //
 //   Context ctx = ball.make_context("flight", Vector::Constant(2, 0.0) /* x0 */);
-//   ctx.set_input([](double t, VectorRef u) { u[0] = std::sin(t); });  // if input_dim() == 1
+//   ctx.set_input([](double t, VectorRef u) { u[0] = std::sin(t); }, /*time_scale=*/0.05);  // input_dim() == 1
 #include <cstdint>
 #include <functional>
 
@@ -32,8 +32,14 @@ class Context {
   /// Throws ArgumentError if `mode` is out of range for the automaton that made this context.
   void set_mode(ModeId mode);
   void set_jump_index(int j) { jump_index_ = j; }
-  /// An empty signal means u(t) = 0.
-  void set_input(InputSignal u) { input_ = std::move(u); }
+  /// An empty signal means u(t) = 0. `time_scale` declares how fast the signal can change: the
+  /// event-driven solver samples every guard of a system with inputs at least every time_scale
+  /// (and limits its step to it), so a guard window on its firing side longer than time_scale is
+  /// never missed. 0 declares nothing (the solver warns if a guard is seen to vary with time).
+  /// Throws ArgumentError unless time_scale is 0 or positive and finite.
+  void set_input(InputSignal u, double time_scale = 0.0);
+  /// The time_scale given to set_input (0: none declared).
+  double input_time_scale() const { return input_time_scale_; }
 
   /// Evaluates u(t) into `u`, or zeros it when no signal is set.
   void evaluate_input(double t, VectorRef u) const;
@@ -53,6 +59,7 @@ class Context {
   ModeId mode_;
   Vector state_;
   InputSignal input_;
+  double input_time_scale_ = 0.0;
 };
 
 }  // namespace hysim

@@ -35,6 +35,8 @@ class HybridArc {
 
   /// Clears samples and events; keeps capacity, mode names and labels.
   void clear();
+  /// Room for at least this many samples and events in all. Capacity grows to at least twice
+  /// what it was, so repeated small reservations (a run resumed piece by piece) copy O(size) in all.
   void reserve(std::size_t samples, std::size_t events);
 
   void add_sample(double t, int j, ModeId mode, ConstVectorRef x);

@@ -71,6 +71,17 @@ struct Transition {
   /// When several guards are found crossing at the same time, the transition with the highest
   /// priority fires; equal priorities go by declaration order (earlier first).
   int priority = 0;
+  /// For a guard that depends on t explicitly (not only through x and u): the longest interval
+  /// on which it may be on its firing side unnoticed. While the source mode is active, solvers
+  /// sample the guard at least this often (0: not declared; see also Context::set_input).
+  double time_scale = 0.0;
+  /// Time-triggered transition (period > 0): fires exactly at t = phase + k period (k integer)
+  /// while its source mode is active, without a guard or root-finding (a sampler, a zero-order
+  /// hold, a digital observer's update). `guard` must then be empty.
+  double period = 0.0;
+  double phase = 0.0;
+
+  bool time_triggered() const { return period > 0.0; }
 };
 
 class HybridAutomaton {

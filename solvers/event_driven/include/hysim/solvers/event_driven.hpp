@@ -7,10 +7,42 @@
 //   EventDrivenSummary s = simulate_event_driven(ball, ctx, opt, arc);
 //   fmt::print("{}\n", s.brief_report());
 //
+// The same run resumed piece by piece (as Drake's Simulator::AdvanceTo), e.g. to read the state
+// or change the input between pieces; CVODE keeps its history between calls:
+//
+//   EventDrivenSimulator sim(ball, ball.make_context("flight", x0), opt);   // opt.t_end: horizon
+//   for (int k = 1; k <= 100; ++k) sim.advance_to(0.05 * k);
+//   sim.context().state();  sim.arc();  sim.summary();
+//
+// Guard sampling and the crossing-detection guarantee. Each mode q has a guard sampling interval
+//   h_q = the smallest of: Transition::time_scale over the guarded transitions leaving q, and, if
+//         the automaton has inputs (input_dim() > 0), the context's input time scale
+//         (Context::set_input(u, time_scale)); values 0 ("not declared") are left out.
+// While q is active with h_q > 0, CVODE's step is at most h_q (and options.max_step) and every
+// guard is sampled inside each step at points at most h_q apart (more than interior_guard_checks
+// if needed). Guarantee: if a guard component is on its non-firing side throughout some interval
+// longer than h_q and afterwards on its firing side throughout an interval longer than h_q, in
+// one flow of q, then a crossing of it between those two intervals is located and the jump
+// happens no later than the end of the second interval (unless another transition fires first).
+// Without a declared h_q nothing is promised about windows shorter than a CVODE step: CVODE
+// chooses its steps from the flow alone, so a guard that varies with t while x is still can be
+// missed entirely. At each flow start with h_q = 0, every guard of q is therefore probed at
+// (t_s, x) and (t_s + 1e-4 max(1, |t_s|), x); a guard that changes gets one warning in
+// EventDrivenSummary::warnings (and brief_report). The probe cannot see an input that changes
+// only later (a step in u at t = 5): declare the time scale of every input a guard reads.
+//
+// Time-triggered transitions (Transition::period > 0) fire exactly at t = phase + k period
+// (computed as such, never accumulated), for every integer k with that time in a flow of their
+// source mode (a flow starting at such a time included), without a guard or root-finding: the
+// instance is CVODE's stop time. At most one firing per instance and transition.
+//
 // One run, as pseudocode (x- / x+ are the state just before / after a jump):
 //
 //   validate(options); check ctx belongs to the automaton
 //   start_of_flow (at t0 and after every jump, time t_s):
+//     h = h_q (above); t_timed = earliest instance phase + k period >= t_s, not fired yet, of the
+//       time-triggered transitions of q (+inf if none); if h = 0: probe the guards for time
+//       dependence (warning, see above)
 //     for each guard component g_i of the active mode:
 //       pending (crossed together with the jump just taken, same transition name):
 //         on its post-crossing side beyond guard_zero_band -> fires now, at t_s
@@ -22,19 +54,36 @@
 //             past samples already written). Falling: g < 0, rising: g > 0; `either` has no
 //             firing side and never fires from a mask.
 //           it moves to the other side beyond the band -> unmasked, an ordinary guard from then on
-//     CVodeReInit(t_s, x), root directions of the mode, its Jacobian (or difference quotients)
-//   loop:
-//     take one CVODE step [t_a, t_b] (CV_ONE_STEP), or stop at a root t_r located by CVODE
-//     sample every guard at `interior_guard_checks` dense-output points inside the step and at
-//       its end (CVODE sees sign changes only between step ends: two crossings in one step cancel)
+//         If the jump just taken left the state unchanged (x+ = x-), the components of its own
+//           transition's guard get no firing side: going on into it is the crossing just taken
+//     a time-triggered instance due at t_s is a crossing at t_s, like a pending one
+//     if crossings at t_s: jump (below) without stepping
+//     CVodeReInit(t_s, x), root directions of the mode, its Jacobian (or difference quotients),
+//       stop time min(t_end, t_timed), max step min(options.max_step, h) (0s left out)
+//   loop (advance_to(target); simulate_event_driven is one call with target = t_end):
+//     a crossing found already (in a step that reaches past an earlier call's target) at
+//       t_c <= target: jump at t_c. Past target: stop at target (below)
+//     the rest of CVODE's last step, if it ends at t_b <= target: output samples up to t_b,
+//       t = t_b, invariant check. If t_b > target: stop at target (below)
+//     t = t_timed (CVODE stopped there): the due time-triggered transitions are crossings at t
+//     t >= target (within 4 ulp): end of the call; at target = t_end the run ends
+//     take one CVODE step [t_a, t_b] (CV_ONE_STEP; t_b may pass target, never the stop time),
+//       or stop at a root t_r located by CVODE
+//     sample every guard at max(interior_guard_checks, ceil((t_b - t_a) / h) - 1) dense-output
+//       points inside the step and at its end (CVODE sees sign changes only between step ends:
+//       two crossings in one step cancel)
 //     the first sub-interval with a crossing in a transition's direction is searched: each
 //       crossing in it is located on the dense output (Illinois) to the event time tolerance
 //       (event_time_tolerance, or 100 ulp of (|t| + |h|) like CVODE); the earliest wins
 //     output samples at requested times in (t_a, t_event) or (t_a, t_b] from the dense output
 //     if a crossing: jump at t_e:
-//       crossings in the same sub-interval within twice the tolerance of t_e are simultaneous:
-//       the transition with the highest priority fires (ties: declaration order); the others
-//       stay pending and are re-examined by start_of_flow in the target mode, where a guard is
+//       crossings in the same sub-interval within twice the tolerance of t_e are simultaneous,
+//       and so is a time-triggered instance at t_b = t_timed within that tolerance of t_e (then
+//       all of them are at t_timed exactly): the transition with the highest priority fires
+//       (ties: declaration order; time-triggered and guarded transitions alike); a
+//       time-triggered instance not taken is due again in the target mode if that mode has it;
+//       the other crossings stay pending and are re-examined by start_of_flow in the target
+//       mode, where a guard is
 //       identified by its transition's name (so a component's transition lifted to many product
 //       modes is one guard); two guards hit at once give two jumps at the same t (j and j + 1).
 //       A crossing just past the sub-interval's end is found after the restart, as a separate
@@ -44,7 +93,13 @@
 //       if zeno_events jumps fall within zeno_window -> stop (zeno)
 //       goto start_of_flow
 //     check the state is finite, and the active mode's invariant >= -invariant_tolerance
-//   until t_end, max_jumps, max_steps, or a failure
+//   until target, t_end, max_jumps, max_steps, or a failure
+//   stop at target inside the last step: output samples up to target, x = dense output at
+//     target, t = target; CVODE's history and the rest of the step are kept for the next call
+//   end of every call: a sample (t, j, q, x) unless the arc ends with it; the context is updated
+//
+// A run cut into pieces takes the same CVODE steps, finds the same events and ends in the same
+// state as one call (to rounding of the dense output); its arc has one more sample per piece.
 //
 // A guard already strictly past zero at t0 (g > 0 for a rising guard) does not fire: a
 // transition needs a crossing, or a start on the guard moving into it.
@@ -112,6 +167,9 @@ struct EventDrivenSummary {
   MultistepMethod method_used = MultistepMethod::bdf;
   bool jacobian_used = false;  ///< true if every visited mode had an analytic Jacobian
   double wall_time_s = 0.0;
+  /// Things the run could not vouch for (e.g. a guard that varies with time without a declared
+  /// time scale). One line each; also appended to brief_report() and full_report().
+  std::vector<std::string> warnings = {};
 
   bool ok() const { return termination == Termination::reached_end_time; }
   std::string brief_report() const;
@@ -120,7 +178,42 @@ struct EventDrivenSummary {
 
 /// Advances `ctx` to options.t_end (or until the run stops) and appends samples and events to
 /// `arc` (which is reset to this automaton's modes if it is empty or belongs to another system).
+/// The same as one EventDrivenSimulator::advance_to(options.t_end).
 EventDrivenSummary simulate_event_driven(const HybridAutomaton& automaton, Context& ctx,
                                          const EventDrivenOptions& options, HybridArc& arc);
+
+/// A resumable event-driven run that owns its automaton (a copy), context, options and arc. CVODE
+/// keeps its history between advance_to calls and is re-initialised only at jumps (and after
+/// mutable_context()), so a run cut into many pieces costs about what one run costs and gives
+/// the same arc (plus one sample per piece). options.t_end is the horizon: CVODE never steps past
+/// it, and advance_to refuses a later time.
+class EventDrivenSimulator {
+ public:
+  /// Throws ArgumentError for invalid options, a context of another automaton or t_end before
+  /// the context's time.
+  EventDrivenSimulator(HybridAutomaton automaton, Context context, EventDrivenOptions options);
+  ~EventDrivenSimulator();
+  EventDrivenSimulator(EventDrivenSimulator&&) noexcept;
+  EventDrivenSimulator& operator=(EventDrivenSimulator&&) noexcept;
+
+  /// Advances to t (context().time() <= t <= options().t_end; otherwise ArgumentError). Returns
+  /// the run's summary so far: termination reached_end_time when t was reached (the run is over
+  /// at t = t_end), otherwise why it stopped; a stopped run stays stopped (further calls return
+  /// at once) until mutable_context() is used. Rethrows an exception of a model function.
+  const EventDrivenSummary& advance_to(double t);
+
+  const Context& context() const;
+  /// The context to change between calls (state, time, mode, input): the next advance_to
+  /// restarts CVODE from it, as at a jump.
+  Context& mutable_context();
+  const HybridArc& arc() const;
+  const EventDrivenSummary& summary() const;
+  const EventDrivenOptions& options() const;
+  const HybridAutomaton& automaton() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace hysim
