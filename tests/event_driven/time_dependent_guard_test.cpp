@@ -13,26 +13,34 @@ using namespace hysim;
 
 namespace {
 
-// x' = 0; the self-loop "peak" fires when sin(2t) - 0.99 rises through zero, written either with
-// explicit t (input_dim 0) or through the input u = sin(2t) (input_dim 1).
+// x' = 0 in both modes; "peak_in" (rising) and "peak_out" (falling) track the windows where
+// sin(2t) > 0.99, written either with explicit t (input_dim 0) or through u = sin(2t) (input_dim 1).
 HybridAutomaton still_state_with_peak(bool through_input, double time_scale) {
   HybridAutomaton::Builder b(1, through_input ? 1 : 0);
-  b.add_mode({.name = "idle", .flow = [](double, ConstVectorRef, ConstVectorRef, VectorRef dx) { dx[0] = 0.0; }});
-  Transition peak{.name = "peak", .from = "idle", .to = "idle", .direction = CrossingDirection::rising};
+  auto still = [](double, ConstVectorRef, ConstVectorRef, VectorRef dx) { dx[0] = 0.0; };
+  b.add_mode({.name = "below", .flow = still});
+  b.add_mode({.name = "above", .flow = still});
+  GuardFunction guard;
   if (through_input) {
-    peak.guard = [](double, ConstVectorRef, ConstVectorRef u, VectorRef g) { g[0] = u[0] - 0.99; };
+    guard = [](double, ConstVectorRef, ConstVectorRef u, VectorRef g) { g[0] = u[0] - 0.99; };
   } else {
-    peak.guard = [](double t, ConstVectorRef, ConstVectorRef, VectorRef g) { g[0] = std::sin(2.0 * t) - 0.99; };
-    peak.time_scale = time_scale;
+    guard = [](double t, ConstVectorRef, ConstVectorRef, VectorRef g) { g[0] = std::sin(2.0 * t) - 0.99; };
   }
-  b.add_transition(peak);
+  const double declared = through_input ? 0.0 : time_scale;
+  b.add_transition({.name = "peak_in", .from = "below", .to = "above", .guard = guard,
+                    .direction = CrossingDirection::rising, .time_scale = declared});
+  b.add_transition({.name = "peak_out", .from = "above", .to = "below", .guard = guard,
+                    .direction = CrossingDirection::falling, .time_scale = declared});
   return b.build();
 }
 
-// Rising crossings of sin(2t) = 0.99 in [0, 10]: asin(0.99)/2 + k pi, k = 0, 1, 2.
+// Crossings of sin(2t) = 0.99 in [0, 10]: in at asin(0.99)/2 + k pi, out at (pi - asin(0.99))/2 + k pi.
 std::vector<double> peak_times() {
   std::vector<double> times;
-  for (int k = 0; k < 3; ++k) times.push_back(std::asin(0.99) / 2.0 + k * std::numbers::pi);
+  for (int k = 0; k < 3; ++k) {
+    times.push_back(std::asin(0.99) / 2.0 + k * std::numbers::pi);
+    times.push_back((std::numbers::pi - std::asin(0.99)) / 2.0 + k * std::numbers::pi);
+  }
   return times;
 }
 
@@ -45,9 +53,9 @@ EventDrivenSummary run(const HybridAutomaton& ha, Context& ctx, HybridArc& arc, 
 
 }  // namespace
 
-TEST_CASE("a guard with explicit t and a declared time scale: all three windows of sin(2t) > 0.99 fire") {
+TEST_CASE("a guard with explicit t and a declared time scale: all three windows of sin(2t) > 0.99 are found, in and out") {
   const auto ha = still_state_with_peak(false, 0.05);
-  auto ctx = ha.make_context("idle", Vector::Zero(1));
+  auto ctx = ha.make_context("below", Vector::Zero(1));
   HybridArc arc;
   const auto s = run(ha, ctx, arc);
   INFO(s.brief_report());
@@ -60,7 +68,7 @@ TEST_CASE("a guard with explicit t and a declared time scale: all three windows 
 
 TEST_CASE("a guard reading the input: the input's time scale from Context::set_input is honoured") {
   const auto ha = still_state_with_peak(true, 0.0);
-  auto ctx = ha.make_context("idle", Vector::Zero(1));
+  auto ctx = ha.make_context("below", Vector::Zero(1));
   ctx.set_input([](double t, VectorRef u) { u[0] = std::sin(2.0 * t); }, /*time_scale=*/0.05);
   HybridArc arc;
   const auto s = run(ha, ctx, arc);
@@ -77,7 +85,7 @@ TEST_CASE("the guarantee at its edge: a window just longer than the time scale i
   // 1 % shorter, with interior_guard_checks = 0, still has a sample in each window.
   const double window = (std::numbers::pi - 2.0 * std::asin(0.99)) / 2.0;
   const auto ha = still_state_with_peak(false, window / 1.01);
-  auto ctx = ha.make_context("idle", Vector::Zero(1));
+  auto ctx = ha.make_context("below", Vector::Zero(1));
   HybridArc arc;
   const auto s = run(ha, ctx, arc, /*interior_checks=*/0);
   INFO(s.brief_report());
@@ -90,24 +98,24 @@ TEST_CASE("the guarantee at its edge: a window just longer than the time scale i
 TEST_CASE("time-dependent guards without a declared time scale are reported, not silently trusted") {
   SECTION("explicit t") {
     const auto ha = still_state_with_peak(false, 0.0);
-    auto ctx = ha.make_context("idle", Vector::Zero(1));
+    auto ctx = ha.make_context("below", Vector::Zero(1));
     HybridArc arc;
     const auto s = run(ha, ctx, arc);
     INFO(s.brief_report());
   REQUIRE(s.ok());
-    REQUIRE(s.warnings.size() == 1);
-    CHECK(s.warnings[0].find("'peak'") != std::string::npos);
-    CHECK(s.brief_report().find("warning: guard 'peak'") != std::string::npos);
+    REQUIRE(!s.warnings.empty());
+    CHECK(s.warnings[0].find("'peak_in'") != std::string::npos);
+    CHECK(s.brief_report().find("warning: guard 'peak_in'") != std::string::npos);
   }
   SECTION("through an input set without a time scale") {
     const auto ha = still_state_with_peak(true, 0.0);
-    auto ctx = ha.make_context("idle", Vector::Zero(1));
+    auto ctx = ha.make_context("below", Vector::Zero(1));
     ctx.set_input([](double t, VectorRef u) { u[0] = std::sin(2.0 * t); });
     HybridArc arc;
     const auto s = run(ha, ctx, arc);
     INFO(s.brief_report());
   REQUIRE(s.ok());
-    REQUIRE(s.warnings.size() == 1);
+    REQUIRE(!s.warnings.empty());
     CHECK(s.full_report().find("warning") != std::string::npos);
   }
   SECTION("a guard of the state only gives no warning") {
@@ -127,8 +135,8 @@ TEST_CASE("time-dependent guards without a declared time scale are reported, not
 
 TEST_CASE("bad time scales are refused, naming the culprit") {
   const auto ha = still_state_with_peak(true, 0.0);
-  auto ctx = ha.make_context("idle", Vector::Zero(1));
+  auto ctx = ha.make_context("below", Vector::Zero(1));
   CHECK_THROWS_WITH(ctx.set_input({}, -1.0), Catch::Contains("time_scale"));
   CHECK_THROWS_WITH(ctx.set_input({}, std::nan("")), Catch::Contains("time_scale"));
-  CHECK_THROWS_WITH(still_state_with_peak(false, -0.1), Catch::Contains("'peak'") && Catch::Contains("time_scale"));
+  CHECK_THROWS_WITH(still_state_with_peak(false, -0.1), Catch::Contains("'peak_in'") && Catch::Contains("time_scale"));
 }

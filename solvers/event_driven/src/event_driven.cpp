@@ -490,15 +490,11 @@ class EventDrivenRun final : public detail::CvodeProblem {
       if (pending_sign != 0 && sign_of(g) == pending_sign && std::abs(g) > opt_.guard_zero_band) {
         crossings_.push_back({static_cast<int>(i), time_, pending_sign, false});  // crossed together with the last jump
       } else if (std::abs(g) <= opt_.guard_zero_band) {
-        int side = pending_sign != 0 ? pending_sign : root_direction(layout[i].direction);
-        // The transition just taken left the state as it was: moving on into its firing side
-        // is the same crossing, not a new one (an identity self-loop on a guard of t or u).
-        if (continued_ != nullptr && ha_.transition(layout[i].transition).name == *continued_) side = 0;
+        const int side = pending_sign != 0 ? pending_sign : root_direction(layout[i].direction);
         masks_[i] = Mask{true, side};
       }
     }
     pending_.clear();
-    continued_ = nullptr;
     for (auto& c : crossings_) {
       c.rank = layout[static_cast<std::size_t>(c.component)].rank;
       c.transition = layout[static_cast<std::size_t>(c.component)].transition;
@@ -722,7 +718,6 @@ class EventDrivenRun final : public detail::CvodeProblem {
                          ha_.mode(mode_).name, ha_.mode(target).name, describe_non_finite(x_plus_), t_event));
       return;
     }
-    continued_ = fired.component >= 0 && x_plus_ == x_event_ ? &tr.name : nullptr;
     arc_.add_sample(t_event, jump_index_, mode_, x_event_);
     arc_.add_event(t_event, jump_index_, mode_, target, arc_.add_label(tr.name), x_event_, x_plus_);
     ++summary_.jumps;
@@ -936,7 +931,6 @@ class EventDrivenRun final : public detail::CvodeProblem {
   double next_timed_ = std::numeric_limits<double>::infinity();
   double sampling_interval_ = 0.0;  // of the active mode (0: none declared)
   bool context_changed_ = false;
-  const std::string* continued_ = nullptr;  // name of the transition just taken, if it left x as it was
 
   Vector u_, u_witness_, x_, x_event_, x_plus_, x_flow_start_;
   Vector g_before_, g_sample_, g_work_, invariant_;

@@ -54,8 +54,6 @@
 //             past samples already written). Falling: g < 0, rising: g > 0; `either` has no
 //             firing side and never fires from a mask.
 //           it moves to the other side beyond the band -> unmasked, an ordinary guard from then on
-//         If the jump just taken left the state unchanged (x+ = x-), the components of its own
-//           transition's guard get no firing side: going on into it is the crossing just taken
 //     a time-triggered instance due at t_s is a crossing at t_s, like a pending one
 //     if crossings at t_s: jump (below) without stepping
 //     CVodeReInit(t_s, x), root directions of the mode, its Jacobian (or difference quotients),
