@@ -292,7 +292,10 @@ class EventDrivenRun final : public detail::CvodeProblem {
       if (next_timed_ <= time_) {  // CVODE stopped at a time-triggered instance
         add_due_timed(time_);
         if (finished_) break;
-        if (!crossings_.empty()) continue;
+        if (!crossings_.empty()) {
+          add_guards_reaching_zero(time_);
+          continue;
+        }
       }
       if (time_ >= target - end_tolerance(target)) {
         if (target >= opt_.t_end) finish(Termination::reached_end_time, fmt::format("reached t_end = {}", opt_.t_end));
@@ -339,6 +342,19 @@ class EventDrivenRun final : public detail::CvodeProblem {
     if (!interpolate_or_fail(target, x_plus_)) return;
     time_ = target;
     x_ = x_plus_;
+  }
+
+  // At a time-triggered instance t (a step end): a rising / falling guard component within
+  // guard_zero_band of zero but not yet past it is a state event at t within rounding, so it
+  // takes part in the priority rule now rather than firing a few ulp after the instance.
+  void add_guards_reaching_zero(double t) {
+    const auto& layout = layouts_[mode_];
+    for (std::size_t i = 0; i < layout.size(); ++i) {
+      const double g = g_before_[static_cast<Eigen::Index>(i)];  // the value at the step end t
+      const int side = root_direction(layout[i].direction);
+      if (masks_[i].active || side == 0 || std::abs(g) > opt_.guard_zero_band || sign_of(g) == side) continue;
+      crossings_.push_back({static_cast<int>(i), t, side, false, layout[i].rank, layout[i].transition});
+    }
   }
 
   // Pushes a crossing for every time-triggered transition of the active mode due at t.

@@ -63,7 +63,9 @@
 //       t_c <= target: jump at t_c. Past target: stop at target (below)
 //     the rest of CVODE's last step, if it ends at t_b <= target: output samples up to t_b,
 //       t = t_b, invariant check. If t_b > target: stop at target (below)
-//     t = t_timed (CVODE stopped there): the due time-triggered transitions are crossings at t
+//     t = t_timed (CVODE stopped there): the due time-triggered transitions are crossings at t,
+//       and so is every unmasked rising / falling guard component with |g(t)| <= guard_zero_band
+//       not yet on its firing side (a state event at the instant within rounding)
 //     t >= target (within 4 ulp): end of the call; at target = t_end the run ends
 //     take one CVODE step [t_a, t_b] (CV_ONE_STEP; t_b may pass target, never the stop time),
 //       or stop at a root t_r located by CVODE
