@@ -1,4 +1,5 @@
-// Event-driven hot path: runs of 1000 events. Report medians over repetitions:
+// Event-driven hot path: runs of 1000 events, and a run resumed in 10^4 pieces. Report medians
+// over repetitions:
 //   event_driven_benchmark --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -55,6 +56,37 @@ void elastic_ball_1000_impacts(benchmark::State& state) {
   state.counters["events"] = static_cast<double>(events);
 }
 BENCHMARK(elastic_ball_1000_impacts)->Unit(benchmark::kMillisecond);
+
+// One run against the same run cut into 10^4 EventDrivenSimulator::advance_to pieces (ball with
+// e = 0.9 over [0, 8]); the ratio of the two medians is the cost of resuming.
+EventDrivenOptions piecewise_ball_options() {
+  EventDrivenOptions opt;
+  opt.t_end = 8.0;
+  opt.rtol = 1e-10;
+  opt.atol = 1e-12;
+  return opt;
+}
+
+void ball_one_run(benchmark::State& state) {
+  const auto ball = models::bouncing_ball({.restitution = 0.9});
+  const auto opt = piecewise_ball_options();
+  for (auto _ : state) {
+    EventDrivenSimulator sim(ball, ball.make_context("flight", (Vector(2) << 1.0, 0.0).finished()), opt);
+    benchmark::DoNotOptimize(sim.advance_to(opt.t_end).t_final);
+  }
+}
+BENCHMARK(ball_one_run)->Unit(benchmark::kMillisecond);
+
+void ball_10000_pieces(benchmark::State& state) {
+  const auto ball = models::bouncing_ball({.restitution = 0.9});
+  const auto opt = piecewise_ball_options();
+  const int pieces = 10000;
+  for (auto _ : state) {
+    EventDrivenSimulator sim(ball, ball.make_context("flight", (Vector(2) << 1.0, 0.0).finished()), opt);
+    for (int k = 1; k <= pieces; ++k) benchmark::DoNotOptimize(sim.advance_to(opt.t_end * k / pieces).t_final);
+  }
+}
+BENCHMARK(ball_10000_pieces)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
-#include <iterator>
 #include <limits>
 
 #include "cvode_integrator.hpp"
@@ -168,8 +167,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
     }
     if (!finished_) {
       summary_.termination = Termination::reached_end_time;
-      summary_.message.clear();  // formatted in place: no allocation per call once it has room
-      fmt::format_to(std::back_inserter(summary_.message), "reached t = {}", target);
+      summary_.message.assign("reached the requested time (t_final)");  // reuses its room: no allocation per call
     }
     if (arc_.empty() || arc_.time(arc_.size() - 1) != time_ || arc_.mode(arc_.size() - 1) != mode_ ||
         arc_.jump_index(arc_.size() - 1) != jump_index_)
