@@ -199,7 +199,7 @@ HybridAutomaton couple(std::vector<Component> components, int external_input_dim
         b.add_transition({.name = data->names[k] + "." + tr.name,
                           .from = join_modes(*data, modes),
                           .to = join_modes(*data, target),
-                          .guard = [data, modes, k, id, offset, dim, scratch](double t, ConstVectorRef x,
+                          .guard = tr.time_triggered() ? GuardFunction{} : GuardFunction([data, modes, k, id, offset, dim, scratch](double t, ConstVectorRef x,
                                                                               ConstVectorRef u_ext, VectorRef g) {
                             ScratchFrame frame(scratch);
                             double* u = frame.data();
@@ -207,7 +207,7 @@ HybridAutomaton couple(std::vector<Component> components, int external_input_dim
                             const HybridAutomaton& ha = data->components[k].automaton;
                             Eigen::Map<const Vector> u_k(u + data->input_offset[k], ha.input_dim());
                             ha.transition(id).guard(t, x.segment(offset, dim), u_k, g);
-                          },
+                          }),
                           .guard_dim = tr.guard_dim,
                           .direction = tr.direction,
                           .reset = [data, modes, k, id, offset, dim, scratch](double t, ConstVectorRef xm,
@@ -222,7 +222,10 @@ HybridAutomaton couple(std::vector<Component> components, int external_input_dim
                             Eigen::Map<const Vector> u_k(u + data->input_offset[k], ha.input_dim());
                             own.reset(t, xm.segment(offset, dim), u_k, xp.segment(offset, dim));
                           },
-                          .priority = tr.priority});
+                          .priority = tr.priority,
+                          .time_scale = tr.time_scale,
+                          .period = tr.period,
+                          .phase = tr.phase});
       }
     }
   }

@@ -34,7 +34,9 @@
 // Time-triggered transitions (Transition::period > 0) fire exactly at t = phase + k period
 // (computed as such, never accumulated), for every integer k with that time in a flow of their
 // source mode (a flow starting at such a time included), without a guard or root-finding: the
-// instance is CVODE's stop time. At most one firing per instance and transition.
+// instance is CVODE's stop time. Time-triggered transitions of one name (a sampler in every
+// mode, or one lifted to many product modes) share one clock: each instance fires once, in
+// whichever mode is active then. The event log names them like guarded transitions.
 //
 // One run, as pseudocode (x- / x+ are the state just before / after a jump):
 //
