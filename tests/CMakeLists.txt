@@ -20,7 +20,10 @@ foreach(src IN LISTS HYSIM_TEST_SOURCES)
   target_link_libraries(${name} PRIVATE hysim_catch_main ${HYSIM_TEST_LIBS} hysim_warnings)
   target_compile_definitions(${name} PRIVATE HYSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              HYSIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES TIMEOUT 300)
+  # A test that cannot run in this build (allocation counting under the sanitizers) prints
+  # HYSIM_TEST_SKIPPED (tests/support/allocation_counter.hpp) and ctest reports it as skipped.
+  catch_discover_tests(${name} TEST_PREFIX "${name}: "
+                       PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "HYSIM_TEST_SKIPPED")
 endforeach()
 
 # Extra, non-Catch tests (package consumer, CLI) register themselves here.

@@ -19,11 +19,13 @@ HybridAutomaton pwl_observer_automaton(const BimodalPwlSystem& plant, const Matr
   const Vector H = plant.H;
   HybridAutomaton::Builder b(n, m + p);
   b.set_output(n, [](double, ConstVectorRef xhat, ConstVectorRef, VectorRef y) { y = xhat; });
+  // xhat' = A xhat + B u + L (y - C xhat), written with A - L C so that no term needs a temporary
+  // (the step loop allocates nothing).
   auto observer_flow = [B, C, m, p](const Matrix& A, const Matrix& L) {
-    return [A, L, B, C, m, p](double, ConstVectorRef xhat, ConstVectorRef uy, VectorRef dx) {
-      dx.noalias() = A * xhat;
+    return [A_LC = Matrix(A - L * C), L, B, m, p](double, ConstVectorRef xhat, ConstVectorRef uy, VectorRef dx) {
+      dx.noalias() = A_LC * xhat;
       if (m > 0) dx.noalias() += B * uy.head(m);
-      dx.noalias() += L * (uy.segment(m, p) - C * xhat);
+      dx.noalias() += L * uy.segment(m, p);
     };
   };
   b.add_mode({.name = "mode1", .flow = observer_flow(plant.A1, L1)});

@@ -1,20 +1,28 @@
 // The Moreau step loop allocates nothing: a run ten times longer (ten times the steps, several times the phase
-// changes) makes exactly as many heap allocations as a short one, once the arc has room.
+// changes) makes exactly as many heap allocations as a short one, once the arc has room. The counter
+// sees malloc and its kin (Eigen's temporaries included), for l = 1 and for coupled multipliers
+// (l = 2: the semismooth Newton's Jacobian and its factorization).
 #include <catch2/catch.hpp>
 
 
 #include "../support/allocation_counter.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
+#include "hysim/core/set_valued/piecewise_linear_maps.hpp"
 #include "hysim/models/belt_friction.hpp"
 #include "hysim/solvers/moreau.hpp"
 
 
 using namespace hysim;
 
+namespace {
+// A power of two, so that t_end / h is exact for both run lengths: a last step shorter than h
+// builds its own step operator (a factorization, once per distinct length), which is set-up
+// for that step size, not a cost of the loop.
+constexpr double kStep = 1.0 / 1024.0;
+}  // namespace
+
 TEST_CASE("Moreau runs allocate the same whatever their length", "[moreau][allocation]") {
-#ifdef HYSIM_SANITIZED
-  SUCCEED("allocation counting is off under the sanitizers, which replace operator new");
-#else
+  HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   const models::InclusionModel belt = models::belt_friction_model();
   const LoopTransformation lt = loop_transform(belt.system, belt.map);
   auto count_for = [&](double t_end, long& phase_changes) {
@@ -24,7 +32,7 @@ TEST_CASE("Moreau runs allocate the same whatever their length", "[moreau][alloc
     arc.add_label("stick->slip-");
     MoreauState state = make_moreau_state(lt.system, lt.map, belt.x0, 0.0, constant_input(belt.u));
     MoreauOptions options;
-    options.h = 1e-3;
+    options.h = kStep;
     options.t_end = t_end;
     const long before = test::heap_allocations();
     const MoreauSummary summary = simulate_moreau(lt.system, lt.map, state, options, arc);
@@ -41,5 +49,52 @@ TEST_CASE("Moreau runs allocate the same whatever their length", "[moreau][alloc
   REQUIRE(long_changes >= 5 * short_changes);
   CHECK(short_run > 0);  // the counter works: set-up does allocate
   CHECK(long_run == short_run);
-#endif
+}
+
+TEST_CASE("Moreau runs with coupled multipliers (l = 2) allocate the same whatever their length", "[moreau][allocation]") {
+  HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
+  // Two masses on a spring with Coulomb friction each, a sine force on the first, and G coupling
+  // the multipliers so that every step needs the Newton on the full l = 2 problem.
+  Matrix A(4, 4), B(4, 1), G = Matrix::Zero(4, 2), H = Matrix::Zero(2, 4);
+  A << 0, 0, 1, 0,  //
+      0, 0, 0, 1,   //
+      -2, 2, -0.1, 0,  //
+      2, -2, 0, -0.1;
+  B << 0, 0, 1, 0;
+  G(2, 0) = 1.0;
+  G(3, 1) = 1.0;
+  G(2, 1) = 0.3;
+  H(0, 2) = 1.0;
+  H(1, 3) = 1.0;
+  const LureSystem system{.A = A, .B = B, .C = Matrix::Identity(4, 4), .G = G, .H = H};
+  const DiagonalMap map = DiagonalMap::product(SignMap(-0.4, 0.4), SignMap(-0.3, 0.3));
+  const std::vector<std::string> phases = map.phase_names();
+  auto count_for = [&](double t_end, long& phase_changes, long& newton) {
+    HybridArc arc(phases, 4);
+    arc.reserve(200000, 20000);
+    for (const std::string& from : phases)  // every label a phase change can carry, registered up front
+      for (const std::string& to : phases)
+        if (from != to) arc.add_label(from + "->" + to);
+    MoreauState state = make_moreau_state(system, map, Vector::Zero(4), 0.0, [](double t, VectorRef u) { u[0] = std::sin(t); });
+    MoreauOptions options;
+    options.h = kStep;
+    options.t_end = t_end;
+    const long before = test::heap_allocations();
+    const MoreauSummary summary = simulate_moreau(system, map, state, options, arc);
+    const long used = test::heap_allocations() - before;
+    REQUIRE(summary.ok());
+    phase_changes = summary.phase_changes;
+    newton = summary.newton_iterations;
+    return used;
+  };
+  long short_changes = 0, long_changes = 0, short_newton = 0, long_newton = 0;
+  const long short_run = count_for(10.0, short_changes, short_newton);
+  const long long_run = count_for(100.0, long_changes, long_newton);
+  INFO("short run: " << short_run << " allocations, " << short_changes << " phase changes, " << short_newton
+                     << " Newton iterations; long run: " << long_run << " allocations, " << long_changes
+                     << " phase changes, " << long_newton << " Newton iterations");
+  REQUIRE(long_changes >= 5 * short_changes);
+  REQUIRE(long_newton >= 5 * short_newton);
+  CHECK(short_run > 0);
+  CHECK(long_run == short_run);
 }

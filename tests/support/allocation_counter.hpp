@@ -1,17 +1,41 @@
 #pragma once
-// Counts heap allocations by replacing the global operator new, for the tests that check a step
-// loop allocates nothing. Include it in exactly one file of a test executable. Under the
-// sanitizers, which replace operator new themselves, counting is off (allocation_counting()).
+// Counts every heap allocation of the test executable, for the tests that check a step loop
+// allocates nothing. Include it in exactly one file of a test executable.
+//
+// It interposes the C allocator (malloc, calloc, realloc, aligned_alloc, posix_memalign, memalign,
+// valloc, pvalloc; free is counted apart), forwarding to glibc's own entry points (__libc_malloc
+// ...), which glibc documents as the way to replace malloc. An executable's definitions win over
+// libc's for every shared library too, so this sees what operator new (plain and aligned, in
+// libstdc++), Eigen (aligned_malloc is malloc on glibc), SUNDIALS and CSDP allocate: all of them
+// end in these functions. operator new is not replaced, so nothing is counted twice.
+//
+// Under the sanitizers, which interpose the allocator themselves, there is nothing to count:
+// allocation tests open with HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS(), which prints the skip
+// marker that tests/CMakeLists.txt gives ctest as SKIP_REGULAR_EXPRESSION and returns, so ctest
+// reports them as skipped, not passed.
+//
+//   TEST_CASE("the loop allocates nothing") {
+//     HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
+//     const long before = hysim::test::heap_allocations();
+//     run();
+//     CHECK(hysim::test::heap_allocations() == before);
+//   }
 #include <atomic>
-#include <cstdlib>
-#include <new>
+#include <cerrno>
+#include <cstddef>
+#include <cstdio>
 
 namespace hysim::test {
 
 inline std::atomic<long> allocation_count{0};
+inline std::atomic<long> free_count{0};
 
-/// Heap allocations so far (0 forever when counting is off).
-inline long heap_allocations() { return allocation_count.load(); }
+inline void count_allocation() { allocation_count.fetch_add(1, std::memory_order_relaxed); }
+
+/// Allocations (malloc and its kin, whoever called them) so far; 0 forever when counting is off.
+inline long heap_allocations() { return allocation_count.load(std::memory_order_relaxed); }
+/// Calls to free() with a non-null pointer so far; 0 forever when counting is off.
+inline long heap_frees() { return free_count.load(std::memory_order_relaxed); }
 
 inline constexpr bool allocation_counting() {
 #ifdef HYSIM_SANITIZED
@@ -21,14 +45,75 @@ inline constexpr bool allocation_counting() {
 #endif
 }
 
+/// The marker ctest reads as "skipped" (tests/CMakeLists.txt, SKIP_REGULAR_EXPRESSION).
+inline constexpr const char* skip_marker = "HYSIM_TEST_SKIPPED";
+
+inline void report_skipped(const char* why) {
+  std::printf("%s: %s\n", skip_marker, why);
+  std::fflush(stdout);
+}
+
 }  // namespace hysim::test
 
+#define HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS()                                                   \
+  do {                                                                                             \
+    if (!::hysim::test::allocation_counting()) {                                                   \
+      ::hysim::test::report_skipped("allocation counting is off under the sanitizers, which "      \
+                                    "interpose malloc themselves");                                \
+      return;                                                                                      \
+    }                                                                                              \
+  } while (false)
+
 #ifndef HYSIM_SANITIZED
-void* operator new(std::size_t size) {
-  ++hysim::test::allocation_count;
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
+extern "C" {
+void* __libc_malloc(std::size_t size) noexcept;
+void* __libc_calloc(std::size_t count, std::size_t size) noexcept;
+void* __libc_realloc(void* p, std::size_t size) noexcept;
+void* __libc_memalign(std::size_t alignment, std::size_t size) noexcept;
+void* __libc_valloc(std::size_t size) noexcept;
+void* __libc_pvalloc(std::size_t size) noexcept;
+void __libc_free(void* p) noexcept;
+
+void* malloc(std::size_t size) noexcept {
+  hysim::test::count_allocation();
+  return __libc_malloc(size);
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void* calloc(std::size_t count, std::size_t size) noexcept {
+  hysim::test::count_allocation();
+  return __libc_calloc(count, size);
+}
+void* realloc(void* p, std::size_t size) noexcept {
+  hysim::test::count_allocation();
+  return __libc_realloc(p, size);
+}
+void free(void* p) noexcept {
+  if (p != nullptr) hysim::test::free_count.fetch_add(1, std::memory_order_relaxed);
+  __libc_free(p);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
+  hysim::test::count_allocation();
+  return __libc_memalign(alignment, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) noexcept {
+  hysim::test::count_allocation();
+  return __libc_memalign(alignment, size);
+}
+void* valloc(std::size_t size) noexcept {
+  hysim::test::count_allocation();
+  return __libc_valloc(size);
+}
+void* pvalloc(std::size_t size) noexcept {
+  hysim::test::count_allocation();
+  return __libc_pvalloc(size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
+  hysim::test::count_allocation();
+  // POSIX: a power of two that is a multiple of sizeof(void*); *out is untouched on failure.
+  if (alignment % sizeof(void*) != 0 || (alignment & (alignment - 1)) != 0) return EINVAL;
+  void* p = __libc_memalign(alignment, size);
+  if (p == nullptr) return ENOMEM;
+  *out = p;
+  return 0;
+}
+}
 #endif

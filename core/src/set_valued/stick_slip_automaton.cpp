@@ -14,6 +14,7 @@ namespace {
 struct StickSlipData {
   Matrix A, B, G;
   Eigen::RowVectorXd H, D;  // D empty: no feedthrough
+  Eigen::RowVectorXd HA, HB;  // H A and H B, so that lambda_req needs no temporary
   double HG = 0.0;
   double s = 0.0, lo = 0.0, hi = 0.0;
   Matrix stick_projector;  // I - G H / (H G): removes the part of xdot that would change v
@@ -38,13 +39,17 @@ struct StickSlipData {
     return value;
   }
   double required_multiplier(double t, ConstVectorRef x) const {
-    double Hxdot = (H * A * x).value();
-    if (m > 0) Hxdot += (H * B * u(t)).value();
+    double Hxdot = HA.dot(x);
+    if (m > 0) Hxdot += HB.dot(u(t));
     return Hxdot / HG;
   }
   void linear_part(double t, ConstVectorRef x, VectorRef xdot) const {
     xdot.noalias() = A * x;
     if (m > 0) xdot.noalias() += B * u(t);
+  }
+  // J -= slope G H, column by column: an outer-product expression would need a temporary.
+  void subtract_branch_slope(double slope, MatrixRef J) const {
+    for (Eigen::Index j = 0; j < J.cols(); ++j) J.col(j) -= (slope * H[j]) * G.col(0);
   }
   // The branch above s, continued by its limit hi at and below s (and symmetrically for slip-):
   // continuous, so the guard crossing slightly beyond s is located smoothly.
@@ -70,6 +75,8 @@ HybridAutomaton make_stick_slip_automaton(const LureSystem& system, std::shared_
   data->B = system.B;
   data->G = system.G;
   data->H = system.H.row(0);
+  data->HA = data->H * system.A;
+  data->HB = data->H * system.B;
   if (system.D.size() != 0) data->D = system.D.row(0);
   data->m = system.input_dim();
   data->HG = (system.H * system.G)(0, 0);
@@ -99,7 +106,7 @@ HybridAutomaton make_stick_slip_automaton(const LureSystem& system, std::shared_
                     .jacobian = [d](double t, ConstVectorRef x, ConstVectorRef, MatrixRef J) {
                       const double v = d->v(t, x);
                       J = d->A;
-                      if (v > d->s) J -= d->G.col(0) * (d->rho->branch_slope(v) * d->H);
+                      if (v > d->s) d->subtract_branch_slope(d->rho->branch_slope(v), J);
                     }});
   builder.add_mode({.name = "stick",
                     .flow = [d](double t, ConstVectorRef x, ConstVectorRef, VectorRef xdot) {
@@ -119,7 +126,7 @@ HybridAutomaton make_stick_slip_automaton(const LureSystem& system, std::shared_
                     .jacobian = [d](double t, ConstVectorRef x, ConstVectorRef, MatrixRef J) {
                       const double v = d->v(t, x);
                       J = d->A;
-                      if (v < d->s) J -= d->G.col(0) * (d->rho->branch_slope(v) * d->H);
+                      if (v < d->s) d->subtract_branch_slope(d->rho->branch_slope(v), J);
                     }});
 
   const ResetMap project_onto_stick = [d](double t, ConstVectorRef x_minus, ConstVectorRef, VectorRef x_plus) {

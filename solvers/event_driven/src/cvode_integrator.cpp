@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "hysim/core/errors.hpp"
@@ -80,7 +83,9 @@ void CvodeIntegrator::restart(double t, ConstVectorRef x, const int* root_direct
   state_ = x;
   check(CVodeReInit(memory_, t, y_), "CVodeReInit");
   if (root_count_ > 0) check(CVodeSetRootDirection(memory_, const_cast<int*>(root_directions)), "CVodeSetRootDirection");
-  check(CVodeSetJacFn(memory_, use_jacobian ? &CvodeIntegrator::jacobian_callback : nullptr), "CVodeSetJacFn");
+  check(CVodeSetJacFn(memory_,
+                      use_jacobian ? &CvodeIntegrator::jacobian_callback : &CvodeIntegrator::difference_quotient_callback),
+        "CVodeSetJacFn");
   check(CVodeSetStopTime(memory_, t_stop), "CVodeSetStopTime");
 }
 
@@ -159,6 +164,36 @@ int CvodeIntegrator::jacobian_callback(realtype t, N_Vector y, N_Vector, SUNMatr
   // SUNDIALS dense matrices are column-major with leading dimension = rows, like Eigen's default.
   Eigen::Map<Eigen::MatrixXd> jac(SM_DATA_D(J), self->state_dim_, self->state_dim_);
   return self->problem_.jacobian(t, x, jac);
+}
+
+int CvodeIntegrator::difference_quotient_callback(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user_data,
+                                                  N_Vector tmp1, N_Vector, N_Vector tmp3) {
+  // CVODE's own dense difference quotients (cvLsDenseDQJac) allocate a vector header on every
+  // Jacobian evaluation; this is the same formula on the work vectors CVODE hands us, so a mode
+  // without an analytic Jacobian does not allocate in the step loop either.
+  auto* self = static_cast<CvodeIntegrator*>(user_data);
+  const int n = self->state_dim_;
+  realtype h = 0.0;
+  if (CVodeGetErrWeights(self->memory_, tmp3) != CV_SUCCESS || CVodeGetCurrentStep(self->memory_, &h) != CV_SUCCESS)
+    return -1;
+  const double uround = std::numeric_limits<double>::epsilon();
+  const double fnorm = N_VWrmsNorm(fy, tmp3);
+  const double min_increment = fnorm != 0.0 ? 1000.0 * std::abs(h) * uround * n * fnorm : 1.0;
+  double* x = N_VGetArrayPointer(y);
+  const double* weights = N_VGetArrayPointer(tmp3);
+  Eigen::Map<const Eigen::VectorXd> f(N_VGetArrayPointer(fy), n);
+  Eigen::Map<Eigen::VectorXd> f_shifted(N_VGetArrayPointer(tmp1), n);
+  Eigen::Map<Eigen::MatrixXd> jac(SM_DATA_D(J), n, n);
+  for (int j = 0; j < n; ++j) {
+    const double xj = x[j];
+    const double increment = std::max(std::sqrt(uround) * std::abs(xj), min_increment / weights[j]);
+    x[j] += increment;
+    const int flag = self->problem_.rhs(t, Eigen::Map<const Eigen::VectorXd>(x, n), f_shifted);
+    x[j] = xj;
+    if (flag != 0) return flag;
+    jac.col(j) = (f_shifted - f) / increment;
+  }
+  return 0;
 }
 
 void CvodeIntegrator::error_callback(int error_code, const char* module, const char* function, char* msg,

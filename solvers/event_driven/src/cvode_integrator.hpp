@@ -74,6 +74,8 @@ class CvodeIntegrator {
   static int root_callback(realtype t, N_Vector y, realtype* gout, void* user_data);
   static int jacobian_callback(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user_data, N_Vector tmp1,
                                N_Vector tmp2, N_Vector tmp3);
+  static int difference_quotient_callback(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user_data,
+                                          N_Vector tmp1, N_Vector tmp2, N_Vector tmp3);
   static void error_callback(int error_code, const char* module, const char* function, char* msg, void* user_data);
 
   int state_dim_;

@@ -604,6 +604,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
       if (count > 5e7)
         throw ArgumentError(fmt::format("simulate_event_driven: output_interval = {} gives {:.3g} samples; at most 5e7",
                                         opt_.output_interval, count));
+      outputs_.reserve(static_cast<std::size_t>(count) + opt_.output_times.size());  // one allocation, whatever t_end
       for (long k = 1; k <= static_cast<long>(count); ++k) outputs_.push_back(t0 + static_cast<double>(k) * opt_.output_interval);
     }
     for (double t : opt_.output_times)

@@ -145,6 +145,7 @@ struct MoreauStepper::Impl {
   detail::StepSolver step_solver;
   std::vector<Eigen::Index> exact_entry;  // per row of H: the single state entry it reads, or -1
   std::vector<std::string> phase_names;
+  std::string change_label;  // "from->to", built in place: a phase change allocates only for a new label
   Vector u_previous, u_next, u_theta, x_free, v_free, v;
 
   Impl(LureSystem system_, DiagonalMap rho_, const MoreauOptions& options_)
@@ -161,6 +162,9 @@ struct MoreauStepper::Impl {
       if (nonzeros == 1) exact_entry[static_cast<std::size_t>(i)] = where;
     }
     phase_names = rho.phase_names();
+    std::size_t longest = 0;
+    for (const std::string& name : phase_names) longest = std::max(longest, name.size());
+    change_label.reserve(2 * longest + 2);
     u_previous.setZero(m), u_next.setZero(m), u_theta.setZero(m);
     x_free.setZero(n), v_free.setZero(l), v.setZero(l);
   }
@@ -278,7 +282,8 @@ MoreauSummary MoreauStepper::Impl::advance(double t_end, MoreauState& state, Hyb
     if (rho.is_stick_phase(phase)) ++summary.stick_steps;
     if (phase != state.phase) {
       arc.add_sample(state.t, state.jump_index, state.phase, state.x);
-      const std::size_t label = arc.add_label(phase_names[state.phase] + "->" + phase_names[phase]);
+      change_label.assign(phase_names[state.phase]).append("->").append(phase_names[phase]);
+      const std::size_t label = arc.add_label(change_label);
       arc.add_event(state.t, state.jump_index, state.phase, phase, label, state.x, state.x);
       ++state.jump_index;
       ++summary.phase_changes;
