@@ -110,12 +110,21 @@ TEST_CASE("leaving the invariant without a transition stops the run and says whe
   auto ctx = ha.make_context("bounded", Vector::Zero(1));
   EventDrivenOptions opt;
   opt.t_end = 5.0;
+  opt.record_every_step = true;
   HybridArc arc;
   const auto summary = simulate_event_driven(ha, ctx, opt, arc);
-  CHECK(summary.termination == Termination::left_invariant);
-  CHECK_THAT(summary.message, Catch::Contains("invariant of mode 'bounded'"));
-  CHECK(summary.t_final > 1.0);
-  CHECK(summary.t_final < 5.0);
+  // x = t leaves {x <= 1} at t = 1. The invariant is checked at step ends (the run's pseudocode),
+  // so the run stops at the first step end beyond 1 + invariant_tolerance, there and no later.
+  REQUIRE(summary.termination == Termination::left_invariant);
+  CHECK_THAT(summary.message, Catch::Contains("invariant of mode 'bounded'") && Catch::Contains("component 0"));
+  REQUIRE(arc.size() >= 2);
+  const double t_before = arc.time(arc.size() - 2);
+  CHECK(summary.t_final == arc.time(arc.size() - 1));
+  CHECK(summary.t_final > 1.0 + opt.invariant_tolerance);
+  CHECK(t_before <= 1.0 + opt.invariant_tolerance);  // the step end before it was still inside
+  CHECK(ctx.state()[0] == Approx(summary.t_final).epsilon(1e-12));  // the flow is exact: x = t
+  CHECK(arc.state(arc.size() - 2)[0] == Approx(t_before).epsilon(1e-12));
+  CHECK(summary.jumps == 0);
 }
 
 TEST_CASE("outputs at requested times come from the dense output") {
@@ -217,8 +226,42 @@ std::size_t events_for_apex(double delta, int interior_checks) {
 
 }  // namespace
 
-TEST_CASE("grazing: a near miss does not fire, a shallow double crossing does, a tangency ends cleanly") {
+TEST_CASE("grazing: a near miss does not fire, a shallow double crossing does") {
   CHECK(events_for_apex(-1e-6, 4) == 0);
   CHECK(events_for_apex(1e-2, 50) == 1);  // crossings 0.28 s apart, maybe within one step
-  CHECK(events_for_apex(0.0, 50) <= 1);   // touching zero is not a crossing; either answer is finite
+  // (The projectile with apex exactly 1 is no test of tangency: whether the computed x passes 1
+  // is decided by the integration error, about rtol, not by the model.)
+}
+
+namespace {
+
+// xdot = 1 with the rising guard g = -(x - 1)^2 + lift: for lift = 0 it touches zero at t = 1 and
+// is <= 0 everywhere, in floating point too (a negated square), whatever the integration error.
+std::size_t events_for_touching_guard(double lift) {
+  HybridAutomaton::Builder b(1);
+  b.add_mode({.name = "a", .flow = [](double, ConstVectorRef, ConstVectorRef, VectorRef dx) { dx[0] = 1.0; }});
+  b.add_mode({.name = "b", .flow = [](double, ConstVectorRef, ConstVectorRef, VectorRef dx) { dx[0] = 1.0; }});
+  b.add_transition({.name = "touch", .from = "a", .to = "b",
+                    .guard = [lift](double, ConstVectorRef x, ConstVectorRef, VectorRef g) {
+                      g[0] = -(x[0] - 1.0) * (x[0] - 1.0) + lift;
+                    },
+                    .direction = CrossingDirection::rising});
+  const HybridAutomaton ha = b.build();
+  auto ctx = ha.make_context("a", Vector::Zero(1));
+  EventDrivenOptions opt;
+  opt.t_end = 3.0;
+  opt.output_times = {1.0};  // a sample exactly on the tangency, where g = 0
+  opt.interior_guard_checks = 50;
+  HybridArc arc;
+  const auto s = simulate_event_driven(ha, ctx, opt, arc);
+  REQUIRE(s.ok());
+  CHECK(s.t_final == 3.0);
+  return arc.events().size();
+}
+
+}  // namespace
+
+TEST_CASE("grazing: a guard that touches zero without crossing never fires; lifted, it does") {
+  CHECK(events_for_touching_guard(0.0) == 0);  // touching zero is not a crossing
+  CHECK(events_for_touching_guard(1e-2) == 1);  // a real double crossing, 0.2 s apart
 }
