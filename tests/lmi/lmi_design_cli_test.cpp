@@ -79,8 +79,11 @@ TEST_CASE("lmi: hysim design rotor --json gives gains and a certificate that re-
 TEST_CASE("lmi: hysim design beam --verify-paper --json states the verdict on the paper's gains with its margin", "[lmi][cli]") {
   const Run run = run_hysim("design beam --verify-paper --json");
   const json d = json::parse(run.out);
-  const bool feasible = d.at("feasible").get<bool>();
-  CHECK(run.exit_code == (feasible ? 0 : 1));
+  // The paper's beam gains fail (4a)-(4b): an infeasible design exits 1, with mu = -1.9e-4.
+  CHECK(run.exit_code == 1);
+  CHECK_FALSE(d.at("feasible").get<bool>());
+  CHECK(d.at("status") == "infeasible");
+  CHECK(d.at("certificate").at("mu").get<double>() == Approx(-1.9e-4).margin(0.05e-4));
   CHECK(d.at("mode") == "verification");
   const Matrix A1 = rows(d.at("problem").at("A1")), A2 = rows(d.at("problem").at("A2")), C = rows(d.at("problem").at("C"));
   const Matrix H = column(d.at("problem").at("H"));
@@ -96,7 +99,7 @@ TEST_CASE("lmi: hysim design beam --verify-paper --json states the verdict on th
   Matrix F(12, 12);
   F << Acl.transpose() * P + P * Acl + mu * Matrix::Identity(6, 6), off, off.transpose(), -lambda1 * HH;
   CHECK(hysim::lmi::max_eigenvalue(F) <= 1e-9 * F.cwiseAbs().maxCoeff());
-  CHECK(feasible == (mu > 0.0));
+  CHECK(mu < 0.0);
   CHECK(d.at("certificate").at("max_eig_lmi").contains("(4a)"));
   CHECK(d.at("certificate").at("max_eig_lmi").contains("(4b)"));
   CHECK(d.at("certificate").contains("lambda2"));
@@ -110,4 +113,26 @@ TEST_CASE("lmi: hysim design refuses contradictory arguments with the bad-input 
   const Run gain = run_hysim("design beam --objective gain --json");
   CHECK(gain.exit_code == 0);
   CHECK(json::parse(gain.out).at("objective") == "min_gain");
+}
+
+TEST_CASE("lmi: hysim design rotor --verify-paper passes the paper's gains and prints the figures the README quotes", "[lmi][cli]") {
+  const Run run = run_hysim("design rotor --verify-paper");
+  CHECK(run.exit_code == 0);
+  INFO(run.out);
+  CHECK_THAT(run.out, Catch::Contains("Lur'e observer certified"));
+  CHECK_THAT(run.out, Catch::Contains("does NOT make it monotone"));
+  CHECK_THAT(run.out, Catch::Contains("nu = 0.0903"));                          // README: nu = 0.0903
+  CHECK_THAT(run.out, Catch::Contains("exp(-0.3725 t)"));                        // README: 0.373 1/s
+  CHECK_THAT(run.out, Catch::Contains("(12) as printed would claim rate 3.358"));  // README: not 3.36 1/s
+  const Run as_json = run_hysim("design rotor --verify-paper --json");
+  CHECK(as_json.exit_code == 0);
+  const json d = json::parse(as_json.out);
+  CHECK(d.at("status") == "certified");
+  const double nu = d.at("certificate").at("nu").get<double>();
+  const double printed = d.at("certificate").at("paper_eq12_rate").get<double>();
+  const double rate = d.at("bound").at("rate").get<double>();
+  // The printed (12) divides by lambda_min(P); the corrected rate is alpha, far smaller.
+  CHECK(printed == Approx(nu / d.at("certificate").at("lambda_min_P").get<double>()).epsilon(1e-9));
+  CHECK(rate == Approx(d.at("certificate").at("alpha").get<double>()));
+  CHECK(rate < printed / 5.0);
 }

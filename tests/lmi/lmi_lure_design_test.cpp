@@ -2,6 +2,7 @@
 // rotor and for small systems whose answers are known.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "hysim/core/errors.hpp"
@@ -18,10 +19,18 @@ using namespace hysim;
 
 namespace {
 
+// The loop transformation from the friction law (18) itself: m is its steepest descent (-0.020862),
+// not the paper's -0.02, which leaves the transformed law non-monotone (refused below).
+const LoopTransformation& rotor_loop(const models::PaperRotor& rotor) {
+  static const LoopTransformation loop = loop_transform(rotor.system(), DiagonalMap(StribeckFriction(rotor.friction())));
+  return loop;
+}
+double law_m(const models::PaperRotor& rotor) { return rotor_loop(rotor).m[0]; }
+
 LureDesignOptions rotor_options(const models::PaperRotor& rotor) {
   LureDesignOptions options;
-  options.loop_slope = rotor.loop_slope;
-  options.map_min_slope = rotor.loop_slope;
+  options.loop_slope = law_m(rotor);
+  options.map_min_slope = rotor_loop(rotor).original[0].most_negative_slope;
   return options;
 }
 
@@ -32,7 +41,7 @@ struct RotorData {
 RotorData rotor_data(const models::PaperRotor& rotor) {
   const auto& p = rotor.parameters;
   RotorData d;
-  d.A_tilde = (Matrix(3, 3) << 0, 1, -1, -p.k_theta / p.J_u, -p.b_up / p.J_u, 0, p.k_theta / p.J_l, 0, -rotor.loop_slope / p.J_l).finished();
+  d.A_tilde = (Matrix(3, 3) << 0, 1, -1, -p.k_theta / p.J_u, -p.b_up / p.J_u, 0, p.k_theta / p.J_l, 0, -law_m(rotor) / p.J_l).finished();
   d.C = (Matrix(1, 3) << 1, 0, 0).finished();
   d.G = (Matrix(3, 1) << 0, 0, 1 / p.J_l).finished();
   d.H = (Matrix(1, 3) << 0, 0, 1).finished();
@@ -60,19 +69,63 @@ TEST_CASE("lmi: the paper's rotor gains L, K are checked against (14) and the ve
   const LureObserverDesign v = verify_lure_gains(rotor.system(), rotor.paper_L, rotor.paper_K, rotor_options(rotor));
   INFO(v.brief_report());
   REQUIRE(v.verification);
-  REQUIRE((v.status == DesignStatus::certified || v.status == DesignStatus::infeasible));
+  // The verdict: at the law's own slope the paper's L, K pass (14), with the margin the README
+  // quotes (nu = 0.0903, alpha = 0.373 1/s).
+  REQUIRE(v.status == DesignStatus::certified);
   REQUIRE(v.solver.usable());
   CHECK(v.certificate.nu == Approx(v.certificate.lambda_min_Q));
-  if (v.status == DesignStatus::certified) {
-    require_strictly_passive(rotor_data(rotor), rotor.paper_L, rotor.paper_K, v.certificate.P, v.certificate.nu);
-    // The equality G'P = H - KC pins the last row of P: P31 = -K/g, P32 = 0, P33 = 1/g.
-    const double g = 1.0 / rotor.parameters.J_l;
-    CHECK(v.certificate.P(2, 2) == Approx(1.0 / g).epsilon(1e-9));
-    CHECK(v.certificate.P(2, 0) == Approx(-rotor.paper_K(0, 0) / g).epsilon(1e-9));
-    CHECK(std::abs(v.certificate.P(2, 1)) < 1e-12);
-  } else {
-    CHECK(v.certificate.nu <= 0.0);
+  CHECK(v.certificate.nu == Approx(0.0903).margin(5e-5));
+  require_strictly_passive(rotor_data(rotor), rotor.paper_L, rotor.paper_K, v.certificate.P, v.certificate.nu);
+  // The equality G'P = H - KC pins the last row of P: P31 = -K/g, P32 = 0, P33 = 1/g.
+  const double g = 1.0 / rotor.parameters.J_l;
+  CHECK(v.certificate.P(2, 2) == Approx(1.0 / g).epsilon(1e-9));
+  CHECK(v.certificate.P(2, 0) == Approx(-rotor.paper_K(0, 0) / g).epsilon(1e-9));
+  CHECK(std::abs(v.certificate.P(2, 1)) < 1e-12);
+
+  // (12) as printed decays at lambda_min(Q)/lambda_min(P). V = e'Pe supports alpha, the smallest
+  // generalised eigenvalue of (Q, P) (Vdot = -e'Qe <= -alpha V), at least lambda_min(Q)/lambda_max(P)
+  // and at most lambda_min(Q)/lambda_min(P): e'e(t) <= cond(P) e'e(0) exp(-alpha t). All recomputed
+  // from the returned P and Q; the bound uses the corrected rate.
+  const RotorData r = rotor_data(rotor);
+  const Matrix Acl = r.A_tilde - rotor.paper_L * r.C;
+  const Matrix Q = -(Acl.transpose() * v.certificate.P + v.certificate.P * Acl);
+  const double q_min = lmi::min_eigenvalue(Q);
+  const double p_min = lmi::min_eigenvalue(v.certificate.P), p_max = lmi::max_eigenvalue(v.certificate.P);
+  CHECK(v.certificate.paper_eq12_rate == Approx(q_min / p_min).epsilon(1e-6));
+  CHECK(v.certificate.paper_eq12_rate == Approx(3.36).margin(5e-3));  // the README's "not 3.36 1/s"
+  const Eigen::LLT<Matrix> chol(v.certificate.P);
+  const Matrix Linv = chol.matrixL().solve(Matrix::Identity(3, 3));
+  const double alpha = lmi::min_eigenvalue(Matrix(Linv * Q * Linv.transpose()));
+  CHECK(v.bound.rate == Approx(alpha).epsilon(1e-6));
+  CHECK(v.bound.rate == Approx(0.373).margin(5e-4));
+  CHECK(alpha >= q_min / p_max);
+  CHECK(v.bound.rate < v.certificate.paper_eq12_rate / 5.0);  // P is far from a multiple of I
+  CHECK(v.bound.prefactor == Approx(p_max / p_min).epsilon(1e-6));
+}
+
+TEST_CASE("lmi: the paper's m = -0.02 leaves friction law (18) non-monotone and is refused", "[lmi][lure][paper][bad-input]") {
+  const auto rotor = models::paper_rotor();
+  const double steepest = rotor_loop(rotor).original[0].most_negative_slope;
+  // The law's own steepest descent, recomputed from (18) as printed: for v > 0,
+  // d/dv (1 - 2/(1 + e^(w v))) = 2 w e^(w v) / (1 + e^(w v))^2, on a grid of 1e-5 rad/s up to 2 rad/s.
+  const auto& p = rotor.parameters;
+  const auto sigmoid_slope = [](double w, double v) { const double e = std::exp(w * v); return 2.0 * w * e / ((1.0 + e) * (1.0 + e)); };
+  double grid_min = 0.0;
+  for (int i = 1; i <= 200000; ++i) {
+    const double v = 1e-5 * i;
+    grid_min = std::min(grid_min, p.T_1 * sigmoid_slope(p.w_1, v) + p.T_2 * sigmoid_slope(p.w_2, v) + p.b_l);
   }
+  CHECK(steepest == Approx(grid_min).epsilon(1e-6));
+  CHECK(steepest < rotor.loop_slope);  // steeper than the paper's m
+  LureDesignOptions options;
+  options.loop_slope = rotor.loop_slope;  // -0.02
+  options.map_min_slope = steepest;
+  const LureObserverDesign d = design_lure_observer(rotor.system(), options);
+  CHECK(d.status == DesignStatus::not_monotone);
+  CHECK(d.L.size() == 0);
+  const LureObserverDesign v = verify_lure_gains(rotor.system(), rotor.paper_L, rotor.paper_K, options);
+  CHECK(v.status == DesignStatus::not_monotone);
+  CHECK_FALSE(v.ok());
 }
 
 TEST_CASE("lmi: synthesised rotor gains are certified, Hurwitz, and make the triple strictly passive", "[lmi][lure][paper]") {
@@ -140,10 +193,10 @@ TEST_CASE("lmi: the rotor's decay objective beats the nu-maximising design on al
 TEST_CASE("lmi: the non-monotone friction map without loop transformation is refused as not monotone", "[lmi][lure][bad-input]") {
   const auto rotor = models::paper_rotor();
   LureDesignOptions options;
-  options.map_min_slope = rotor.loop_slope;  // slope -0.02, but no loop transformation (m = 0)
+  options.map_min_slope = rotor_loop(rotor).original[0].most_negative_slope;  // slope -0.0209, but no loop transformation (m = 0)
   const LureObserverDesign d = design_lure_observer(rotor.system(), options);
   CHECK(d.status == DesignStatus::not_monotone);
-  CHECK_THAT(d.message, Catch::Contains("-0.02") && Catch::Contains("loop transformation"));
+  CHECK_THAT(d.message, Catch::Contains("-0.0208") && Catch::Contains("loop transformation"));
   CHECK(d.L.size() == 0);
   const LureObserverDesign v = verify_lure_gains(rotor.system(), rotor.paper_L, rotor.paper_K, options);
   CHECK(v.status == DesignStatus::not_monotone);
@@ -205,16 +258,16 @@ TEST_CASE("lmi: the independent re-check rejects a Lur'e certificate that breaks
   const auto rotor = models::paper_rotor();
   const LureObserverDesign d = design_lure_observer(rotor.system(), rotor_options(rotor));
   REQUIRE(d.ok());
-  const LureCertificate same = check_lure_certificate(rotor.system(), rotor.loop_slope, d.L, d.K, d.certificate.P, d.certificate.nu);
+  const LureCertificate same = check_lure_certificate(rotor.system(), law_m(rotor), d.L, d.K, d.certificate.P, d.certificate.nu);
   CHECK(same.passed);
   Matrix P = d.certificate.P;
   P(2, 2) *= 1.01;  // still positive definite, but G'P no longer equals H - K C
-  const LureCertificate broken = check_lure_certificate(rotor.system(), rotor.loop_slope, d.L, d.K, P, d.certificate.nu);
+  const LureCertificate broken = check_lure_certificate(rotor.system(), law_m(rotor), d.L, d.K, P, d.certificate.nu);
   CHECK_FALSE(broken.passed);
   CHECK(broken.equality_residual > 1e-3);
   CHECK_THAT(broken.failure, Catch::Contains("G'P = H - KC"));
   // The paper's L with the synthesised K: the equality pins P's last row to the K it was made for.
-  const LureCertificate mixed = check_lure_certificate(rotor.system(), rotor.loop_slope, d.L, rotor.paper_K, d.certificate.P, d.certificate.nu);
+  const LureCertificate mixed = check_lure_certificate(rotor.system(), law_m(rotor), d.L, rotor.paper_K, d.certificate.P, d.certificate.nu);
   CHECK_FALSE(mixed.passed);
 }
 

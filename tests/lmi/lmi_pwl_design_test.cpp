@@ -70,22 +70,22 @@ TEST_CASE("lmi: the paper's beam gains are checked against (4a)-(4b) and the ver
   const PwlObserverDesign v = verify_pwl_gains(system, {beam.paper_L1, beam.paper_L2});
   INFO(v.brief_report());
   REQUIRE(v.verification);
-  // A verdict either way, never a solver failure dressed up as one.
-  REQUIRE((v.status == DesignStatus::certified || v.status == DesignStatus::infeasible));
+  // The verdict: the paper's gains do not satisfy (4a)-(4b); the best margin is mu = -1.9e-4 (the
+  // figure the README quotes, P normalised by I <= T'PT <= 1e4 I), negative in both blocks.
+  REQUIRE(v.status == DesignStatus::infeasible);
   REQUIRE(v.solver.usable());
-  // The paper's gains do stabilise each mode on its own...
+  CHECK_FALSE(v.ok());
+  CHECK_FALSE(v.certificate.passed);
+  CHECK(v.certificate.mu == Approx(-1.9e-4).margin(0.05e-4));
+  CHECK(v.certificate.lmis[0].mu_limit < 0.0);
+  CHECK(v.certificate.lmis[1].mu_limit < 0.0);
+  CHECK_THAT(v.message, Catch::Contains("mu ="));
+  // The paper's gains do stabilise each mode on its own: it is the switching that (4) cannot certify.
   for (double a : v.certificate.closed_loop_abscissa) CHECK(a < 0.0);
-  // ...and the verdict agrees with the sign of the best mu, block by block.
   const double worst = std::min(v.certificate.lmis[0].mu_limit, v.certificate.lmis[1].mu_limit);
   CHECK(v.certificate.mu == Approx(worst).margin(1e-12 * std::abs(worst)));
-  if (v.status == DesignStatus::infeasible) {
-    CHECK(v.certificate.mu <= 0.0);
-    CHECK_THAT(v.message, Catch::Contains("mu ="));
-  } else {
-    CHECK(v.certificate.passed);
-  }
-  // Whatever the verdict, the full (4a)/(4b) at the reported mu hold for the returned P, lambda:
-  // the margin is a fact about the paper's gains, not an artefact of the solver.
+  // The full (4a)/(4b) at the reported mu hold for the returned P, lambda: the margin is a fact
+  // about the paper's gains, not an artefact of the solver.
   const PaperLmis lmis = paper_lmis(beam);
   for (int which = 0; which < 2; ++which) {
     const Matrix F = lmis.block(which, v.certificate.P, beam.paper_L1, beam.paper_L2, v.certificate.lmis[which].lambda, v.certificate.mu);

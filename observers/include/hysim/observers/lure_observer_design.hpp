@@ -10,9 +10,12 @@
 // slope m <= s the design uses A_tilde = A - m G H and the monotone map rho(v) - m v.
 //
 //   const auto rotor = models::paper_rotor();
+//   // m from the friction law (18) itself: its steepest descent is -0.0208614, so the paper's
+//   // m = -0.02 leaves rho(v) - m v non-monotone and the design would end not_monotone.
+//   const LoopTransformation loop = loop_transform(rotor.system(), DiagonalMap(StribeckFriction(rotor.friction())));
 //   LureDesignOptions options;
-//   options.loop_slope = rotor.loop_slope;         // m = -0.02
-//   options.map_min_slope = rotor.loop_slope;      // the friction law's steepest descent
+//   options.loop_slope = loop.m[0];                                  // m = -0.020862 (a hair steeper)
+//   options.map_min_slope = loop.original[0].most_negative_slope;  // the law's steepest descent
 //   LureObserverDesign d = design_lure_observer(rotor.system(), options);
 //   LureObserverDesign v = verify_lure_gains(rotor.system(), rotor.paper_L, rotor.paper_K, options);
 //
