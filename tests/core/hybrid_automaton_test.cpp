@@ -1,6 +1,7 @@
 // The core vocabulary, used the way the README shows: authoring, the mode graph, the arc.
 #include <catch2/catch.hpp>
 #include <boost/graph/strong_components.hpp>
+#include <cmath>
 #include <sstream>
 
 #include "hysim/core/context.hpp"
@@ -13,7 +14,7 @@
 using namespace hysim;
 using Catch::Contains;
 
-TEST_CASE("the README's authoring example runs and stops as Zeno near t = 4.0637 s") {
+TEST_CASE("the README's authoring example bounces at the closed-form times and stops as Zeno just before t_inf = 4.0637 s") {
   HybridAutomaton::Builder b(/*state_dim=*/2);
   b.add_mode({.name = "flight", .flow = [](double, ConstVectorRef x, ConstVectorRef, VectorRef dx) {
                 dx[0] = x[1];
@@ -33,8 +34,25 @@ TEST_CASE("the README's authoring example runs and stops as Zeno near t = 4.0637
   opt.rtol = 1e-10;
   HybridArc arc;
   const EventDrivenSummary s = simulate_event_driven(ball, ctx, opt, arc);
-  CHECK(s.termination == Termination::zeno);
-  CHECK(s.t_final == Approx(4.0637).margin(1e-3));
+  // Closed form: the first impact at t1 = sqrt(2 h / g) with speed v1 = g t1, then flights of
+  // 2 e^k v1 / g, so impact k (from 0) is at t1 + 2 v1 e (1 - e^k) / (g (1 - e)) and they
+  // accumulate at t_inf = t1 (1 + e) / (1 - e) = 4.0637 s.
+  const double g = 9.81, e = 0.8, t1 = std::sqrt(2.0 * 1.0 / g), v1 = g * t1;
+  const double t_inf = t1 * (1.0 + e) / (1.0 - e);
+  REQUIRE(s.termination == Termination::zeno);
+  REQUIRE(arc.events().size() >= 30);
+  for (std::size_t k = 0; k < 20; ++k) {
+    const double t_k = t1 + 2.0 * v1 * e * (1.0 - std::pow(e, static_cast<double>(k))) / (g * (1.0 - e));
+    CHECK(arc.events()[k].time == Approx(t_k).epsilon(1e-7));
+  }
+  // The run stops before t_inf, once the bounces are too small to resolve: a bounce whose apex is
+  // about atol high lasts T = 2 sqrt(2 atol / g), and those after it add up to T / (1 - e). The
+  // stop lies within a few such tails of t_inf (measured: 2 of them at atol = 1e-10, 1e-12, 1e-14).
+  const double unresolved_tail = 2.0 * std::sqrt(2.0 * opt.atol / g) / (1.0 - e);
+  INFO("t_inf - t_final = " << t_inf - s.t_final << ", tail at atol: " << unresolved_tail << ", events "
+                            << arc.events().size());
+  CHECK(s.t_final < t_inf);
+  CHECK(s.t_final > t_inf - 5.0 * unresolved_tail);
 }
 
 TEST_CASE("the mode graph is a Boost.Graph with one vertex per mode and one edge per transition") {
