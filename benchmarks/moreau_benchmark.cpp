@@ -26,13 +26,13 @@ struct Case {
 
 Case relay_case() {
   const models::InclusionModel relay = models::relay_model();
-  return {relay.system, relay.map, relay.x0, constant_input(relay.u)};
+  return {relay.system, relay.map, relay.x0, relay.input};
 }
 
 Case belt_case() {
   const models::InclusionModel belt = models::belt_friction_model();
   const LoopTransformation lt = loop_transform(belt.system, belt.map);
-  return {lt.system, lt.map, belt.x0, constant_input(belt.u)};
+  return {lt.system, lt.map, belt.x0, belt.input};
 }
 
 // The rotor of Doris et al. 2008 (eq. 17, Table I) with its Stribeck friction, u = 2 V.

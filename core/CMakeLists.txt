@@ -3,6 +3,7 @@
 hysim_add_library(core
   src/crossing_direction.cpp
   src/hybrid_automaton.cpp
+  src/initial_mode.cpp
   src/context.cpp
   src/hybrid_arc.cpp
   src/lure_system.cpp

@@ -17,7 +17,7 @@ void add_graph_command(CLI::App& root) {
     if (const InclusionModelEntry* inclusion = find_inclusion_model(model)) {
       // The stick/slip automaton that `hysim simulate <model> --solver event` runs.
       const models::InclusionModel m = inclusion->build();
-      fmt::print("{}", make_stick_slip_automaton(m.system, m.map.component_ptr(0), constant_input(m.u)).to_dot(m.name));
+      fmt::print("{}", models::stick_slip_automaton(m).to_dot(m.name));
       return;
     }
     const HybridModelEntry* entry = find_hybrid_model(model);

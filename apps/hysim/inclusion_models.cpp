@@ -75,7 +75,7 @@ void run_moreau(const InclusionRunArguments& args, const models::InclusionModel&
   options.theta = args.theta;
   if (args.output_interval > 0.0 && args.h > 0.0)
     options.record_every = std::max(1, static_cast<int>(std::lround(args.output_interval / args.h)));
-  MoreauState state = make_moreau_state(lt.system, lt.map, model.x0, 0.0, constant_input(model.u));
+  MoreauState state = make_moreau_state(lt.system, lt.map, model.x0, 0.0, model.input);
   HybridArc arc;
   const MoreauSummary summary = simulate_moreau(lt.system, lt.map, state, options, arc);
   nlohmann::json out = {{"model", model.name},
@@ -102,9 +102,8 @@ void run_event_driven(const InclusionRunArguments& args, const models::Inclusion
   if (model.map.dimension() != 1)
     throw ArgumentError(fmt::format("hysim simulate: --solver event needs a scalar map; '{}' has l = {}", model.name,
                                     model.map.dimension()));
-  const HybridAutomaton automaton =
-      make_stick_slip_automaton(model.system, model.map.component_ptr(0), constant_input(model.u));
-  Context ctx = automaton.make_context(stick_slip_initial_mode(model.system, model.map.component(0), model.x0, model.u), model.x0);
+  const HybridAutomaton automaton = models::stick_slip_automaton(model);
+  Context ctx = automaton.make_context(model.x0, 0.0, model.input);  // the mode follows from x0
   EventDrivenOptions options;
   options.t_end = args.t_end >= 0.0 ? args.t_end : model.t_end;
   options.rtol = args.rtol;

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <string_view>
 #include <limits>
 #include <memory>
 
@@ -67,6 +69,58 @@ struct CouplingData {
       }
     }
   }
+  // The product flow in product mode `modes`.
+  void flow(const std::vector<ModeId>& modes, double t, ConstVectorRef x, ConstVectorRef u_ext, VectorRef dx) const {
+    ScratchFrame frame(static_cast<std::size_t>(input_dim + output_dim));
+    double* u = frame.data();
+    signals(modes, t, x, u_ext, u, u + input_dim);
+    for (std::size_t k = 0; k < modes.size(); ++k) {
+      const HybridAutomaton& ha = components[k].automaton;
+      Eigen::Map<const Vector> u_k(u + input_offset[k], ha.input_dim());
+      ha.mode(modes[k]).flow(t, x.segment(state_offset[k], ha.state_dim()), u_k,
+                             dx.segment(state_offset[k], ha.state_dim()));
+    }
+  }
+
+  // The product Jacobian: component Jacobians on the diagonal, and the wiring terms below it by
+  // forward differences in the columns of components whose output a later component reads.
+  void jacobian(const std::vector<ModeId>& modes, double t, ConstVectorRef x, ConstVectorRef u_ext, MatrixRef J) const {
+    J.setZero();
+    {
+      ScratchFrame frame(static_cast<std::size_t>(input_dim + output_dim));
+      double* u = frame.data();
+      signals(modes, t, x, u_ext, u, u + input_dim);
+      for (std::size_t k = 0; k < modes.size(); ++k) {
+        const HybridAutomaton& ha = components[k].automaton;
+        const int o = state_offset[k], n = ha.state_dim();
+        Eigen::Map<const Vector> u_k(u + input_offset[k], ha.input_dim());
+        ha.mode(modes[k]).jacobian(t, x.segment(o, n), u_k, J.block(o, o, n, n));
+      }
+    }
+    if (first_read_output >= components.size()) return;
+    ScratchFrame frame(3 * static_cast<std::size_t>(state_dim));
+    Eigen::Map<Vector> xp(frame.data(), state_dim), f0(frame.data() + state_dim, state_dim),
+        f1(frame.data() + 2 * state_dim, state_dim);
+    xp = x;
+    flow(modes, t, x, u_ext, f0);
+    const double root_eps = std::sqrt(std::numeric_limits<double>::epsilon());
+    for (std::size_t j = first_read_output; j + 1 < components.size(); ++j) {
+      if (components[j].automaton.output_dim() == 0) continue;
+      const int later = state_offset[j + 1], rows = state_dim - later;
+      for (int i = state_offset[j]; i < later; ++i) {
+        const double h = root_eps * std::max(1.0, std::abs(x[i]));
+        xp[i] = x[i] + h;
+        const double dxi = xp[i] - x[i];  // the step actually taken
+        flow(modes, t, xp, u_ext, f1);
+        J.block(later, i, rows, 1) = (f1.tail(rows) - f0.tail(rows)) / dxi;
+        xp[i] = x[i];
+      }
+    }
+  }
+
+  // Components before this one have an output some later component may read through its wiring
+  // (components.size(): no component has an input wiring, so there are no wiring terms).
+  std::size_t first_read_output = 0;
 };
 
 std::string join_modes(const CouplingData& data, const std::vector<ModeId>& modes) {
@@ -87,6 +141,23 @@ Eigen::Map<const Vector> ComponentOutputs::operator[](std::size_t k) const {
   return Eigen::Map<const Vector>(data_ + offsets_[k], offsets_[k + 1] - offsets_[k]);
 }
 
+struct CouplingLayoutAccess {
+  static void fill(CouplingLayout& layout, const CouplingData& data) {
+    const std::size_t n = data.components.size();
+    layout.names_ = data.names;
+    layout.total_state_dim_ = data.state_dim;
+    layout.stride_.assign(n, 1);
+    for (std::size_t k = 0; k < n; ++k) {
+      const HybridAutomaton& ha = data.components[k].automaton;
+      layout.state_offset_.push_back(data.state_offset[k]);
+      layout.state_dim_.push_back(ha.state_dim());
+      layout.mode_names_.push_back(ha.mode_names());
+      layout.mode_count_.push_back(ha.mode_count());
+    }
+    for (std::size_t k = n; k-- > 1;) layout.stride_[k - 1] = layout.stride_[k] * layout.mode_count_[k];
+  }
+};
+
 std::vector<std::string> split_product_mode(const std::string& product_mode) {
   std::vector<std::string> parts;
   std::size_t start = 0;
@@ -96,7 +167,7 @@ std::vector<std::string> split_product_mode(const std::string& product_mode) {
   return parts;
 }
 
-HybridAutomaton couple(std::vector<Component> components, int external_input_dim) {
+CoupledAutomaton couple(std::vector<Component> components, int external_input_dim) {
   if (components.empty()) throw ModelError("couple: no components");
   if (external_input_dim < 0) throw ModelError(fmt::format("couple: external_input_dim {} < 0", external_input_dim));
   auto data = std::make_shared<CouplingData>();
@@ -129,6 +200,12 @@ HybridAutomaton couple(std::vector<Component> components, int external_input_dim
   if (product_modes > 1e5)
     throw ModelError(fmt::format("couple: {:.0f} product modes; at most 100000 are supported", product_modes));
   data->components = std::move(components);
+  data->first_read_output = data->components.size();
+  for (std::size_t k = 0; k < data->components.size(); ++k)
+    if (data->components[k].input) {
+      data->first_read_output = 0;  // a wiring may read any earlier output
+      break;
+    }
   const std::size_t scratch = static_cast<std::size_t>(data->input_dim + data->output_dim);
   const std::size_t n = data->components.size();
 
@@ -151,18 +228,16 @@ HybridAutomaton couple(std::vector<Component> components, int external_input_dim
     int invariant_dim = 0;
     for (std::size_t k = 0; k < n; ++k) invariant_dim += data->components[k].automaton.mode(modes[k]).invariant_dim;
     Mode mode{.name = join_modes(*data, modes),
-              .flow = [data, modes, scratch](double t, ConstVectorRef x, ConstVectorRef u_ext, VectorRef dx) {
-                ScratchFrame frame(scratch);
-                double* u = frame.data();
-                double* y = u + data->input_dim;
-                data->signals(modes, t, x, u_ext, u, y);
-                for (std::size_t k = 0; k < modes.size(); ++k) {
-                  const HybridAutomaton& ha = data->components[k].automaton;
-                  Eigen::Map<const Vector> u_k(u + data->input_offset[k], ha.input_dim());
-                  ha.mode(modes[k]).flow(t, x.segment(data->state_offset[k], ha.state_dim()), u_k,
-                                         dx.segment(data->state_offset[k], ha.state_dim()));
-                }
+              .flow = [data, modes](double t, ConstVectorRef x, ConstVectorRef u_ext, VectorRef dx) {
+                data->flow(modes, t, x, u_ext, dx);
               }};
+    bool every_jacobian = true;
+    for (std::size_t k = 0; k < n; ++k)
+      every_jacobian = every_jacobian && static_cast<bool>(data->components[k].automaton.mode(modes[k]).jacobian);
+    if (every_jacobian)
+      mode.jacobian = [data, modes](double t, ConstVectorRef x, ConstVectorRef u_ext, MatrixRef J) {
+        data->jacobian(modes, t, x, u_ext, J);
+      };
     if (invariant_dim > 0) {
       mode.invariant_dim = invariant_dim;
       mode.invariant = [data, modes, scratch](double t, ConstVectorRef x, ConstVectorRef u_ext, VectorRef c) {
@@ -226,7 +301,64 @@ HybridAutomaton couple(std::vector<Component> components, int external_input_dim
       }
     }
   }
-  return b.build();
+  CouplingLayout layout;
+  CouplingLayoutAccess::fill(layout, *data);
+  return {b.build(), std::move(layout)};
+}
+
+void CouplingLayout::check(std::size_t k) const {
+  if (k >= names_.size())
+    throw ArgumentError(fmt::format("CouplingLayout: component #{} does not exist (there are {})", k, names_.size()));
+}
+
+std::size_t CouplingLayout::index(std::string_view component) const {
+  for (std::size_t k = 0; k < names_.size(); ++k)
+    if (names_[k] == component) return k;
+  std::string known;
+  for (const auto& name : names_) known += fmt::format("{}'{}'", known.empty() ? "" : ", ", name);
+  throw ArgumentError(fmt::format("CouplingLayout: no component '{}' (components: {})", component, known));
+}
+
+Eigen::VectorBlock<const Vector> CouplingLayout::state(const Vector& x, std::size_t k) const {
+  check(k);
+  if (x.size() != total_state_dim_)
+    throw ArgumentError(fmt::format("CouplingLayout: the state has {} entries, the product has {}", x.size(), total_state_dim_));
+  return x.segment(state_offset_[k], state_dim_[k]);
+}
+
+Eigen::VectorBlock<Vector> CouplingLayout::state(Vector& x, std::size_t k) const {
+  check(k);
+  if (x.size() != total_state_dim_)
+    throw ArgumentError(fmt::format("CouplingLayout: the state has {} entries, the product has {}", x.size(), total_state_dim_));
+  return x.segment(state_offset_[k], state_dim_[k]);
+}
+
+ModeId CouplingLayout::component_mode(ModeId product, std::size_t k) const {
+  check(k);
+  std::size_t total = 1;
+  for (std::size_t c : mode_count_) total *= c;
+  if (product >= total)
+    throw ArgumentError(fmt::format("CouplingLayout: product mode {} out of range (there are {})", product, total));
+  return (product / stride_[k]) % mode_count_[k];
+}
+
+const std::string& CouplingLayout::component_mode_name(ModeId product, std::string_view component) const {
+  const std::size_t k = index(component);
+  return mode_names_[k][component_mode(product, k)];
+}
+
+ModeId CouplingLayout::product_mode(const std::vector<ModeId>& component_modes) const {
+  if (component_modes.size() != names_.size())
+    throw ArgumentError(fmt::format("CouplingLayout: {} component modes given, the product has {} components",
+                                    component_modes.size(), names_.size()));
+  ModeId product = 0;
+  for (std::size_t k = 0; k < names_.size(); ++k) {
+    if (component_modes[k] >= mode_count_[k])
+      throw ArgumentError(fmt::format("CouplingLayout: mode {} of component '{}' out of range (it has {})",
+                                      component_modes[k], names_[k], mode_count_[k]));
+    product += component_modes[k] * stride_[k];
+  }
+  return product;
 }
 
 }  // namespace hysim

@@ -160,11 +160,32 @@ void HybridAutomaton::output(ModeId mode, double t, ConstVectorRef x, ConstVecto
   throw ModelError(fmt::format("HybridAutomaton: mode '{}' has no output (call Builder::set_output())", m.name));
 }
 
-Context HybridAutomaton::make_context(std::string_view mode, const Vector& x0, double t0) const {
-  Context ctx(id_, modes_.size(), input_dim_, mode_id(mode), Vector::Zero(state_dim_), t0);
+Context HybridAutomaton::make_context(std::string_view mode, const Vector& x0, double t0, InputSignal input) const {
+  const ModeId q = mode_id(mode);
+  Context ctx(id_, modes_.size(), input_dim_, q, Vector::Zero(state_dim_), t0);
   ctx.set_state(x0);
   ctx.set_time(t0);
+  ctx.set_input(std::move(input));
+  const Mode& m = modes_[q];
+  if (m.invariant) {
+    Vector u(input_dim_), c(m.invariant_dim);
+    ctx.evaluate_input(t0, u);
+    m.invariant(t0, x0, u, c);
+    for (int i = 0; i < m.invariant_dim; ++i)
+      if (!(c[i] >= -kInitialInvariantTolerance))
+        throw ArgumentError(fmt::format(
+            "make_context: x0 is outside the invariant of mode '{}' at t0 = {} (component {} = {:.6g} < 0); a run "
+            "there would follow the wrong dynamics (make_context(x0) picks the mode from the state)",
+            m.name, t0, i, c[i]));
+  }
   return ctx;
+}
+
+Context HybridAutomaton::make_context(const Vector& x0, double t0, InputSignal input) const {
+  if (x0.size() != state_dim_)
+    throw ArgumentError(fmt::format("make_context: x0 has {} entries but the automaton's state_dim is {}", x0.size(), state_dim_));
+  const ModeId q = initial_mode(t0, x0, input);
+  return make_context(modes_[q].name, x0, t0, std::move(input));
 }
 
 }  // namespace hysim

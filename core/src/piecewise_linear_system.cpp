@@ -49,8 +49,14 @@ HybridAutomaton to_hybrid_automaton(const BimodalPwlSystem& s) {
     };
   };
   auto jacobian = [](const Matrix& A) { return [A](double, ConstVectorRef, ConstVectorRef, MatrixRef J) { J = A; }; };
-  b.add_mode({.name = "mode1", .flow = linear_flow(A1), .jacobian = jacobian(A1)});
-  b.add_mode({.name = "mode2", .flow = linear_flow(A2), .jacobian = jacobian(A2)});
+  // The regions as invariants (mode1: -H^T x >= 0, mode2: H^T x >= 0), so the initial mode follows
+  // from x0 and a run started on the wrong side is refused.
+  b.add_mode({.name = "mode1", .flow = linear_flow(A1), .jacobian = jacobian(A1),
+              .invariant = [H](double, ConstVectorRef x, ConstVectorRef, VectorRef c) { c[0] = -H.dot(x); },
+              .invariant_dim = 1});
+  b.add_mode({.name = "mode2", .flow = linear_flow(A2), .jacobian = jacobian(A2),
+              .invariant = [H](double, ConstVectorRef x, ConstVectorRef, VectorRef c) { c[0] = H.dot(x); },
+              .invariant_dim = 1});
   auto plane = [H](double, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = H.dot(x); };
   b.add_transition({.name = "enter_mode2", .from = "mode1", .to = "mode2", .guard = plane,
                     .direction = CrossingDirection::rising});

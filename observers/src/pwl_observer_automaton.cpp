@@ -26,8 +26,17 @@ HybridAutomaton pwl_observer_automaton(const BimodalPwlSystem& plant, const Matr
       dx.noalias() += L * (uy.segment(m, p) - C * xhat);
     };
   };
-  b.add_mode({.name = "mode1", .flow = observer_flow(plant.A1, L1)});
-  b.add_mode({.name = "mode2", .flow = observer_flow(plant.A2, L2)});
+  // d(xhat)/dxhat = A_i - L_i C; the region of xhat as invariant, so a coupled product's initial
+  // mode follows from the stacked state.
+  auto jacobian = [C](const Matrix& A, const Matrix& L) {
+    return [J0 = Matrix(A - L * C)](double, ConstVectorRef, ConstVectorRef, MatrixRef J) { J = J0; };
+  };
+  b.add_mode({.name = "mode1", .flow = observer_flow(plant.A1, L1), .jacobian = jacobian(plant.A1, L1),
+              .invariant = [H](double, ConstVectorRef xhat, ConstVectorRef, VectorRef c) { c[0] = -H.dot(xhat); },
+              .invariant_dim = 1});
+  b.add_mode({.name = "mode2", .flow = observer_flow(plant.A2, L2), .jacobian = jacobian(plant.A2, L2),
+              .invariant = [H](double, ConstVectorRef xhat, ConstVectorRef, VectorRef c) { c[0] = H.dot(xhat); },
+              .invariant_dim = 1});
   auto plane = [H](double, ConstVectorRef xhat, ConstVectorRef, VectorRef g) { g[0] = H.dot(xhat); };
   b.add_transition({.name = "enter_mode2", .from = "mode1", .to = "mode2", .guard = plane,
                     .direction = CrossingDirection::rising});

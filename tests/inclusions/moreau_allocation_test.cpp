@@ -22,7 +22,7 @@ TEST_CASE("Moreau runs allocate the same whatever their length", "[moreau][alloc
     arc.reserve(200000, 1000);
     arc.add_label("slip-->stick");  // labels are registered once per kind of change, at its first occurrence
     arc.add_label("stick->slip-");
-    MoreauState state = make_moreau_state(lt.system, lt.map, belt.x0, 0.0, constant_input(belt.u));
+    MoreauState state = make_moreau_state(lt.system, lt.map, belt.x0, 0.0, belt.input);
     MoreauOptions options;
     options.h = 1e-3;
     options.t_end = t_end;

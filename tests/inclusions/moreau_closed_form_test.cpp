@@ -25,7 +25,7 @@ struct Run {
 
 Run run_model(const InclusionModel& model, const LureSystem& system, const DiagonalMap& map, MoreauOptions options) {
   Run run;
-  run.state = make_moreau_state(system, map, model.x0, 0.0, constant_input(model.u));
+  run.state = make_moreau_state(system, map, model.x0, 0.0, model.input);
   run.summary = simulate_moreau(system, map, run.state, options, run.arc);
   return run;
 }
@@ -128,7 +128,7 @@ TEST_CASE("A stuck belt velocity is exactly the belt's, with one event per stick
     // The sample just before a phase change holds the new step's state under the old phase's label.
     const bool before_jump = i + 1 < run.arc.size() && run.arc.jump_index(i + 1) == run.arc.jump_index(i) + 1;
     if (run.arc.mode_names()[run.arc.mode(i)] == "stick" && !before_jump) {
-      REQUIRE(run.arc.state(i)[1] - belt.u[0] == 0.0);  // relative velocity exactly 0
+      REQUIRE(run.arc.state(i)[1] - belt.input_at(0.0)[0] == 0.0);  // relative velocity exactly 0
       ++stuck_samples;
     }
   }
@@ -158,7 +158,7 @@ TEST_CASE("A diagonal l = 2 map of uncoupled relays gives the two scalar runs", 
   REQUIRE(summary.max_step_residual < 1e-10);
   for (int i = 0; i < 2; ++i) {
     const InclusionModel scalar = relay_model({.a = G(i, i), .b = u[i], .x0 = x0[i]});
-    MoreauState s = make_moreau_state(scalar.system, scalar.map, scalar.x0, 0.0, constant_input(scalar.u));
+    MoreauState s = make_moreau_state(scalar.system, scalar.map, scalar.x0, 0.0, scalar.input);
     HybridArc a;
     simulate_moreau(scalar.system, scalar.map, s, options, a);
     REQUIRE(state.x[i] == Approx(s.x[0]).margin(1e-12));
@@ -220,12 +220,12 @@ TEST_CASE("A stepper advanced in pieces gives the run in one piece", "[moreau][s
   MoreauOptions options;
   options.h = 1e-3;
   options.t_end = 12.0;
-  MoreauState whole = make_moreau_state(lt.system, lt.map, belt.x0, 0.0, constant_input(belt.u));
+  MoreauState whole = make_moreau_state(lt.system, lt.map, belt.x0, 0.0, belt.input);
   HybridArc whole_arc;
   REQUIRE(simulate_moreau(lt.system, lt.map, whole, options, whole_arc).ok());
 
   MoreauStepper stepper(lt.system, lt.map, options);
-  MoreauState pieces = make_moreau_state(lt.system, lt.map, belt.x0, 0.0, constant_input(belt.u));
+  MoreauState pieces = make_moreau_state(lt.system, lt.map, belt.x0, 0.0, belt.input);
   HybridArc pieces_arc;
   long phase_changes = 0;
   for (int k = 1; k <= 12; ++k) {

@@ -28,7 +28,7 @@ TEST_CASE("Default Moreau options are valid; a summary says when it was never ru
 
 TEST_CASE("A non-monotone map is refused with its slope and a hint to loop-transform", "[moreau][errors]") {
   const InclusionModel belt = belt_friction_model();
-  MoreauState state = make_moreau_state(belt.system, belt.map, belt.x0, 0.0, constant_input(belt.u));
+  MoreauState state = make_moreau_state(belt.system, belt.map, belt.x0, 0.0, belt.input);
   HybridArc arc;
   REQUIRE_THROWS_AS(simulate_moreau(belt.system, belt.map, state, MoreauOptions{}, arc), ModelError);
   REQUIRE_THROWS_WITH(simulate_moreau(belt.system, belt.map, state, MoreauOptions{}, arc),

@@ -27,7 +27,7 @@ InclusionModel doris2008_rotor() {
   rotor.name = "doris2008-rotor";
   rotor.system = paper.system();
   rotor.map = StribeckFriction(paper.friction());
-  rotor.u = Vector::Constant(1, paper.input_voltage);  // u = 2 V, as in Sec. IV-B
+  rotor.set_constant_input(Vector::Constant(1, paper.input_voltage));  // u = 2 V, as in Sec. IV-B
   rotor.x0 = paper.x0;
   rotor.t_end = 10.0;
   return rotor;
@@ -40,8 +40,8 @@ struct Reference {
 };
 
 Reference event_driven_reference(const InclusionModel& model, const std::vector<double>& times) {
-  const HybridAutomaton automaton = make_stick_slip_automaton(model.system, model.map.component_ptr(0), constant_input(model.u));
-  Context ctx = automaton.make_context(stick_slip_initial_mode(model.system, model.map.component(0), model.x0, model.u), model.x0);
+  const HybridAutomaton automaton = stick_slip_automaton(model);
+  Context ctx = automaton.make_context(model.x0, 0.0, model.input);
   EventDrivenOptions options;
   options.t_end = model.t_end;
   options.rtol = 1e-10;
@@ -67,7 +67,7 @@ HybridArc moreau_run(const InclusionModel& model, double h, double theta = 1.0) 
   options.h = h;
   options.theta = theta;
   options.t_end = model.t_end;
-  MoreauState state = make_moreau_state(lt.system, lt.map, model.x0, 0.0, constant_input(model.u));
+  MoreauState state = make_moreau_state(lt.system, lt.map, model.x0, 0.0, model.input);
   HybridArc arc;
   const MoreauSummary summary = simulate_moreau(lt.system, lt.map, state, options, arc);
   REQUIRE(summary.ok());
@@ -77,7 +77,7 @@ HybridArc moreau_run(const InclusionModel& model, double h, double theta = 1.0) 
   for (std::size_t i = 0; i + 1 < arc.size(); ++i) {
     if (!lt.map.is_stick_phase(arc.mode(i)) || arc.jump_index(i + 1) != arc.jump_index(i)) continue;
     double v = (model.system.H * arc.state(i))(0);
-    if (model.system.D.size() != 0) v += (model.system.D * model.u)(0);
+    if (model.system.D.size() != 0) v += (model.system.D * model.input_at(arc.time(i)))(0);
     REQUIRE(v == 0.0);
   }
   return arc;
@@ -172,7 +172,7 @@ TEST_CASE("Both paradigms log the same stick/slip transitions, within O(h) of ea
 
 TEST_CASE("The stick/slip automaton has the three modes and six transitions", "[paradigms][automaton]") {
   const InclusionModel belt = belt_friction_model();
-  const HybridAutomaton automaton = make_stick_slip_automaton(belt.system, belt.map.component_ptr(0), constant_input(belt.u));
+  const HybridAutomaton automaton = stick_slip_automaton(belt);
   REQUIRE(automaton.mode_names() == std::vector<std::string>{"slip+", "stick", "slip-"});
   REQUIRE(automaton.transition_count() == 6);
   const std::string dot = automaton.to_dot();
@@ -180,28 +180,32 @@ TEST_CASE("The stick/slip automaton has the three modes and six transitions", "[
     REQUIRE(dot.find(label) != std::string::npos);
   // Sticking is exact: in stick the relative velocity does not move.
   Vector x(2), xdot(2);
-  x << 0.3, belt.u[0];
-  automaton.mode(automaton.mode_id("stick")).flow(0.0, x, Vector(), xdot);
-  REQUIRE((belt.system.H * xdot)(0) == Approx(0.0).margin(1e-15));
-  REQUIRE(stick_slip_initial_mode(belt.system, belt.map.component(0), x, belt.u) == "stick");
+  const Vector u = belt.input_at(0.0);
+  x << 0.3, u[0];
+  automaton.mode(automaton.mode_id("stick")).flow(0.0, x, u, xdot);
+  REQUIRE((belt.system.H * xdot + belt.system.D * u)(0) == Approx(0.0).margin(1e-15));
+  REQUIRE(automaton.initial_mode(0.0, x, belt.input) == automaton.mode_id("stick"));
   x[0] = 1.5;  // the spring pulls harder than F_s: the mass leaves the belt backwards
-  REQUIRE(stick_slip_initial_mode(belt.system, belt.map.component(0), x, belt.u) == "slip-");
+  REQUIRE(automaton.initial_mode(0.0, x, belt.input) == automaton.mode_id("slip-"));
 }
 
 TEST_CASE("The stick/slip automaton builder refuses systems it cannot represent", "[paradigms][errors]") {
   const InclusionModel belt = belt_friction_model();
+  // The belt's relative velocity has a feedthrough (D = -1): only a constant input is supported.
+  REQUIRE_THROWS_WITH(make_stick_slip_automaton(belt.system, belt.map.component_ptr(0)),
+                      Catch::Contains("D = [-1]") && Catch::Contains("time-varying input"));
   REQUIRE_THROWS_WITH(make_stick_slip_automaton(belt.system, std::make_shared<const Saturation>(1.0, 1.0)),
                       Catch::Contains("0 set-valued points"));
-  REQUIRE_THROWS_WITH(make_stick_slip_automaton(belt.system, std::make_shared<const IntervalNormalCone>(0.0, kInfinity)),
+  REQUIRE_THROWS_WITH(make_stick_slip_automaton(belt.system, std::make_shared<const IntervalNormalCone>(0.0, kInfinity), StickSlipInput::constant),
                       Catch::Contains("unbounded"));
   LureSystem reversed = belt.system;
   reversed.G = -reversed.G;
-  REQUIRE_THROWS_WITH(make_stick_slip_automaton(reversed, belt.map.component_ptr(0)), Catch::Contains("H G = -1"));
+  REQUIRE_THROWS_WITH(make_stick_slip_automaton(reversed, belt.map.component_ptr(0), StickSlipInput::constant), Catch::Contains("H G = -1"));
   LureSystem two = belt.system;
   two.G = Matrix::Identity(2, 2);
   two.H = Matrix::Identity(2, 2);
   two.D = Matrix::Zero(2, 1);
-  REQUIRE_THROWS_WITH(make_stick_slip_automaton(two, belt.map.component_ptr(0)), Catch::Contains("l = 2"));
+  REQUIRE_THROWS_WITH(make_stick_slip_automaton(two, belt.map.component_ptr(0), StickSlipInput::constant), Catch::Contains("l = 2"));
   REQUIRE_THROWS_AS(make_stick_slip_automaton(belt.system, nullptr), ModelError);
 }
 
@@ -217,7 +221,6 @@ TEST_CASE("Coulomb oscillator: closed-form reversal and stick times in both para
   oscillator.name = "coulomb-oscillator";
   oscillator.system = LureSystem{.A = A, .B = Matrix::Zero(2, 0), .C = Matrix::Identity(2, 2), .G = G, .H = H};
   oscillator.map = SignMap(-1.0, 1.0);
-  oscillator.u = Vector(0);
   oscillator.x0 = (Vector(2) << 4.5, 0.0).finished();
   oscillator.t_end = 8.0;
   const double pi = std::acos(-1.0);

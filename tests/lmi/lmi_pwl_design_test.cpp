@@ -59,7 +59,7 @@ HybridAutomaton beam_pair(const BimodalPwlSystem& s, const std::vector<Matrix>& 
                      uo[0] = u[0];
                      uo[1] = y[0][0];
                    }});
-  return couple(std::move(parts), s.input_dim());
+  return couple(std::move(parts), s.input_dim()).automaton;
 }
 
 }  // namespace
@@ -129,9 +129,8 @@ TEST_CASE("lmi: with the synthesised beam gains, V = e'Pe never increases along 
   Vector z0(12);
   z0 << beam.x0, beam.xhat0;
   const HybridAutomaton pair = beam_pair(system, d.L);
-  const auto mode_of = [&](const Vector& x) { return system.H.dot(x) <= 0.0 ? "mode1" : "mode2"; };
-  Context ctx = pair.make_context(std::string(mode_of(beam.x0)) + "|" + mode_of(beam.xhat0), z0);
-  ctx.set_input([&](double t, VectorRef u) { u[0] = beam.input(t); });
+  // The product mode follows from the states (the plant at rest moves into the mode the forcing pushes it to).
+  Context ctx = pair.make_context(z0, 0.0, [&](double t, VectorRef u) { u[0] = beam.input(t); });
   EventDrivenOptions opt;
   opt.t_end = 0.2;
   opt.rtol = 1e-10;

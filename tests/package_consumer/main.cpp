@@ -26,7 +26,7 @@ int main() {
   std::printf("event-driven: %s\n", summary.brief_report().c_str());
 
   const models::InclusionModel relay = models::relay_model({.a = 2.0, .b = 0.5, .x0 = 1.0});
-  MoreauState state = make_moreau_state(relay.system, relay.map, relay.x0, 0.0, [u = relay.u](double, VectorRef v) { v = u; });
+  MoreauState state = make_moreau_state(relay.system, relay.map, relay.x0, 0.0, relay.input);
   MoreauOptions moreau;
   moreau.h = 1e-3;
   moreau.t_end = 2.0;

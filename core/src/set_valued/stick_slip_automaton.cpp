@@ -1,6 +1,7 @@
 #include "hysim/core/set_valued/stick_slip_automaton.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +11,8 @@
 namespace hysim {
 namespace {
 
-// Everything the flows and guards need, shared by their closures.
+// Everything the flows and guards need, shared by their closures. u is the context's input, as
+// every flow and guard receives it.
 struct StickSlipData {
   Matrix A, B, G;
   Eigen::RowVectorXd H, D;  // D empty: no feedthrough
@@ -18,33 +20,21 @@ struct StickSlipData {
   double s = 0.0, lo = 0.0, hi = 0.0;
   Matrix stick_projector;  // I - G H / (H G): removes the part of xdot that would change v
   std::shared_ptr<const ScalarSetValuedMap> rho;
-  InputSignal input;
   int m = 0;
 
-  // u(t) into a per-thread buffer, so flows and guards do not allocate once it has its size.
-  const Vector& u(double t) const {
-    thread_local Vector buffer;
-    buffer.resize(m);
-    if (input && m > 0) {
-      input(t, buffer);
-    } else {
-      buffer.setZero();
-    }
-    return buffer;
-  }
-  double v(double t, ConstVectorRef x) const {
+  double v(ConstVectorRef x, ConstVectorRef u) const {
     double value = H.dot(x);
-    if (D.size() != 0) value += D.dot(u(t));
+    if (D.size() != 0) value += D.dot(u);
     return value;
   }
-  double required_multiplier(double t, ConstVectorRef x) const {
+  double required_multiplier(ConstVectorRef x, ConstVectorRef u) const {
     double Hxdot = (H * A * x).value();
-    if (m > 0) Hxdot += (H * B * u(t)).value();
+    if (m > 0) Hxdot += (H * B * u).value();
     return Hxdot / HG;
   }
-  void linear_part(double t, ConstVectorRef x, VectorRef xdot) const {
+  void linear_part(ConstVectorRef x, ConstVectorRef u, VectorRef xdot) const {
     xdot.noalias() = A * x;
-    if (m > 0) xdot.noalias() += B * u(t);
+    if (m > 0) xdot.noalias() += B * u;
   }
   // The branch above s, continued by its limit hi at and below s (and symmetrically for slip-):
   // continuous, so the guard crossing slightly beyond s is located smoothly.
@@ -55,7 +45,7 @@ struct StickSlipData {
 }  // namespace
 
 HybridAutomaton make_stick_slip_automaton(const LureSystem& system, std::shared_ptr<const ScalarSetValuedMap> rho,
-                                          InputSignal input) {
+                                          StickSlipInput input) {
   system.validate();
   if (!rho) throw ModelError("make_stick_slip_automaton: rho is a null pointer");
   if (system.multiplier_dim() != 1)
@@ -86,72 +76,86 @@ HybridAutomaton make_stick_slip_automaton(const LureSystem& system, std::shared_
   const int n = system.state_dim();
   data->stick_projector = Matrix::Identity(n, n) - system.G * system.H / data->HG;
   data->rho = std::move(rho);
-  data->input = std::move(input);
+  if (data->D.size() != 0 && data->D.lpNorm<Eigen::Infinity>() != 0.0 && input != StickSlipInput::constant)
+    throw ModelError(fmt::format(
+        "make_stick_slip_automaton: the system has a feedthrough D = [{}] in v = H x + D u; with a time-varying "
+        "input lambda_req would miss d(D u)/dt, which is not supported. Pass StickSlipInput::constant if u is "
+        "constant, or move u into the state",
+        fmt::join(data->D.data(), data->D.data() + data->D.size(), ", ")));
 
-  HybridAutomaton::Builder builder(n);
+  HybridAutomaton::Builder builder(n, data->m);
   auto d = std::shared_ptr<const StickSlipData>(data);
 
   builder.add_mode({.name = "slip+",
-                    .flow = [d](double t, ConstVectorRef x, ConstVectorRef, VectorRef xdot) {
-                      d->linear_part(t, x, xdot);
-                      xdot -= d->G.col(0) * d->upper_branch(d->v(t, x));
+                    .flow = [d](double, ConstVectorRef x, ConstVectorRef u, VectorRef xdot) {
+                      d->linear_part(x, u, xdot);
+                      xdot -= d->G.col(0) * d->upper_branch(d->v(x, u));
                     },
-                    .jacobian = [d](double t, ConstVectorRef x, ConstVectorRef, MatrixRef J) {
-                      const double v = d->v(t, x);
+                    .jacobian = [d](double, ConstVectorRef x, ConstVectorRef u, MatrixRef J) {
+                      const double v = d->v(x, u);
                       J = d->A;
                       if (v > d->s) J -= d->G.col(0) * (d->rho->branch_slope(v) * d->H);
-                    }});
+                    },
+                    .invariant = [d](double, ConstVectorRef x, ConstVectorRef u, VectorRef c) { c[0] = d->v(x, u) - d->s; },
+                    .invariant_dim = 1});
   builder.add_mode({.name = "stick",
-                    .flow = [d](double t, ConstVectorRef x, ConstVectorRef, VectorRef xdot) {
+                    .flow = [d](double, ConstVectorRef x, ConstVectorRef u, VectorRef xdot) {
                       thread_local Vector free;
                       free.resize(x.size());
-                      d->linear_part(t, x, free);
+                      d->linear_part(x, u, free);
                       xdot.noalias() = d->stick_projector * free;
                     },
                     .jacobian = [d](double, ConstVectorRef, ConstVectorRef, MatrixRef J) {
                       J.noalias() = d->stick_projector * d->A;
-                    }});
-  builder.add_mode({.name = "slip-",
-                    .flow = [d](double t, ConstVectorRef x, ConstVectorRef, VectorRef xdot) {
-                      d->linear_part(t, x, xdot);
-                      xdot -= d->G.col(0) * d->lower_branch(d->v(t, x));
                     },
-                    .jacobian = [d](double t, ConstVectorRef x, ConstVectorRef, MatrixRef J) {
-                      const double v = d->v(t, x);
+                    // v = s, and the multiplier that holds it inside rho(s) = [lo, hi]
+                    .invariant = [d](double, ConstVectorRef x, ConstVectorRef u, VectorRef c) {
+                      const double v = d->v(x, u), lambda = d->required_multiplier(x, u);
+                      c[0] = v - d->s;
+                      c[1] = d->s - v;
+                      c[2] = d->hi - lambda;
+                      c[3] = lambda - d->lo;
+                    },
+                    .invariant_dim = 4});
+  builder.add_mode({.name = "slip-",
+                    .flow = [d](double, ConstVectorRef x, ConstVectorRef u, VectorRef xdot) {
+                      d->linear_part(x, u, xdot);
+                      xdot -= d->G.col(0) * d->lower_branch(d->v(x, u));
+                    },
+                    .jacobian = [d](double, ConstVectorRef x, ConstVectorRef u, MatrixRef J) {
+                      const double v = d->v(x, u);
                       J = d->A;
                       if (v < d->s) J -= d->G.col(0) * (d->rho->branch_slope(v) * d->H);
-                    }});
+                    },
+                    .invariant = [d](double, ConstVectorRef x, ConstVectorRef u, VectorRef c) { c[0] = d->s - d->v(x, u); },
+                    .invariant_dim = 1});
 
-  const ResetMap project_onto_stick = [d](double t, ConstVectorRef x_minus, ConstVectorRef, VectorRef x_plus) {
-    x_plus = x_minus - d->G.col(0) * ((d->v(t, x_minus) - d->s) / d->HG);
+  const ResetMap project_onto_stick = [d](double, ConstVectorRef x_minus, ConstVectorRef u, VectorRef x_plus) {
+    x_plus = x_minus - d->G.col(0) * ((d->v(x_minus, u) - d->s) / d->HG);
   };
-  auto lambda = [d](double t, ConstVectorRef x) { return d->required_multiplier(t, x); };
-
+  auto guard = [d](auto g_of) {
+    return [d, g_of](double, ConstVectorRef x, ConstVectorRef u, VectorRef g) {
+      g[0] = g_of(d->v(x, u) - d->s, d->required_multiplier(x, u));
+    };
+  };
+  const double lo = d->lo, hi = d->hi;
   builder.add_transition({.name = "slip+->stick", .from = "slip+", .to = "stick",
-                          .guard = [d, lambda](double t, ConstVectorRef x, ConstVectorRef, VectorRef g) {
-                            g[0] = std::max(d->v(t, x) - d->s, d->lo - lambda(t, x));
-                          },
+                          .guard = guard([lo](double dv, double lambda) { return std::max(dv, lo - lambda); }),
                           .direction = CrossingDirection::falling, .reset = project_onto_stick});
   builder.add_transition({.name = "slip+->slip-", .from = "slip+", .to = "slip-",
-                          .guard = [d, lambda](double t, ConstVectorRef x, ConstVectorRef, VectorRef g) {
-                            g[0] = std::max(d->v(t, x) - d->s, lambda(t, x) - d->lo);
-                          },
+                          .guard = guard([lo](double dv, double lambda) { return std::max(dv, lambda - lo); }),
                           .direction = CrossingDirection::falling});
   builder.add_transition({.name = "slip-->stick", .from = "slip-", .to = "stick",
-                          .guard = [d, lambda](double t, ConstVectorRef x, ConstVectorRef, VectorRef g) {
-                            g[0] = std::max(d->s - d->v(t, x), lambda(t, x) - d->hi);
-                          },
+                          .guard = guard([hi](double dv, double lambda) { return std::max(-dv, lambda - hi); }),
                           .direction = CrossingDirection::falling, .reset = project_onto_stick});
   builder.add_transition({.name = "slip-->slip+", .from = "slip-", .to = "slip+",
-                          .guard = [d, lambda](double t, ConstVectorRef x, ConstVectorRef, VectorRef g) {
-                            g[0] = std::max(d->s - d->v(t, x), d->hi - lambda(t, x));
-                          },
+                          .guard = guard([hi](double dv, double lambda) { return std::max(-dv, hi - lambda); }),
                           .direction = CrossingDirection::falling});
   builder.add_transition({.name = "stick->slip+", .from = "stick", .to = "slip+",
-                          .guard = [lambda, d](double t, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = lambda(t, x) - d->hi; },
+                          .guard = guard([hi](double, double lambda) { return lambda - hi; }),
                           .direction = CrossingDirection::rising});
   builder.add_transition({.name = "stick->slip-", .from = "stick", .to = "slip-",
-                          .guard = [lambda, d](double t, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = lambda(t, x) - d->lo; },
+                          .guard = guard([lo](double, double lambda) { return lambda - lo; }),
                           .direction = CrossingDirection::falling});
   if (system.output_dim() > 0) {
     builder.set_output(system.output_dim(), [C = system.C](double, ConstVectorRef x, ConstVectorRef, VectorRef y) {
@@ -159,29 +163,6 @@ HybridAutomaton make_stick_slip_automaton(const LureSystem& system, std::shared_
     });
   }
   return builder.build();
-}
-
-std::string stick_slip_initial_mode(const LureSystem& system, const ScalarSetValuedMap& rho, const Vector& x0,
-                                    const Vector& u0, double tolerance) {
-  system.validate();
-  const auto points = rho.set_valued_points();
-  if (points.size() != 1)
-    throw ModelError(fmt::format("stick_slip_initial_mode: {} must have exactly one set-valued point", rho.describe()));
-  if (x0.size() != system.state_dim() || u0.size() != system.input_dim())
-    throw ArgumentError(fmt::format("stick_slip_initial_mode: x0 has {} entries (need {}), u0 has {} (need {})", x0.size(),
-                                    system.state_dim(), u0.size(), system.input_dim()));
-  double v = (system.H * x0)(0);
-  if (system.D.size() != 0) v += (system.D * u0)(0);
-  const double s = points[0];
-  if (v > s + tolerance) return "slip+";
-  if (v < s - tolerance) return "slip-";
-  Vector xdot = system.A * x0;
-  if (system.input_dim() > 0) xdot += system.B * u0;
-  const double lambda = (system.H * xdot)(0) / (system.H * system.G)(0, 0);
-  const Interval set = rho.value(s);
-  if (lambda > set.upper) return "slip+";
-  if (lambda < set.lower) return "slip-";
-  return "stick";
 }
 
 }  // namespace hysim

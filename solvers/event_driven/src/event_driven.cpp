@@ -118,8 +118,11 @@ class EventDrivenRun final : public detail::CvodeProblem {
     integrator_ = std::make_unique<CvodeIntegrator>(n_, root_count_, opt_, *this, time_, x_);
     try {
       if (opt_.t_end > time_) {
-        begin_flow();
-        integrate();
+        check_invariant();  // a run never starts outside its mode's invariant (on the wrong dynamics)
+        if (!finished_) {
+          begin_flow();
+          integrate();
+        }
       } else {
         finish(Termination::reached_end_time, "t_end equals the context's start time; nothing to do");
       }

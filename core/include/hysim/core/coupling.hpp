@@ -13,10 +13,25 @@
 //                    .input = [](double, ConstVectorRef u, const ComponentOutputs& y, VectorRef uo) {
 //                      uo << u, y[0];                                 // observer input (u, y_plant)
 //                    }});
-//   const HybridAutomaton coupled = couple(std::move(parts), /*external_input_dim=*/1);
+//   const CoupledAutomaton coupled = couple(std::move(parts), /*external_input_dim=*/1);
+//   Context ctx = coupled.automaton.make_context(x0, 0.0, u);           // product mode from x0
+//   auto xhat = coupled.layout.state(ctx.state(), "observer");          // the observer's block
+//   coupled.layout.component_mode_name(ctx.mode(), "plant");            // e.g. "mode2"
 //
 // Signals flow in component order: the input of component k may read the outputs of components
 // 0..k-1 only (reading a later one throws ModelError: that would be an algebraic loop).
+//
+// Jacobian: a product mode has one when every component mode in it has one. It is the block
+// diagonal of the component Jacobians plus the wiring terms df_k/dx_j (j < k: component k's
+// flow sees x_j through its wired input and component j's output), which are difference
+// quotients of the product flow in the columns of each component whose output is read (only
+// those columns; the components declare no d(output)/dx or d(flow)/du). So CVODE never falls back
+// to difference quotients of the whole product.
+//
+// Initial mode: the product mode's invariant stacks the component invariants, so
+// make_context(x0) picks each component's mode from its own block by the rule in
+// hybrid_automaton.hpp (components whose modes declare their regions, like PWL systems and
+// their observers, are decided from their states).
 #include <functional>
 #include <string>
 #include <vector>
@@ -54,9 +69,51 @@ struct Component {
   InputWiring input = {};
 };
 
+/// Where each component lives in a product automaton: its block of the stacked state and its mode
+/// in each product mode. Component arguments are an index or a name; unknown ones throw
+/// ArgumentError listing the components.
+class CouplingLayout {
+ public:
+  std::size_t component_count() const { return names_.size(); }
+  const std::string& name(std::size_t k) const { return names_.at(k); }
+  std::size_t index(std::string_view component) const;
+  int state_offset(std::size_t k) const { return state_offset_.at(k); }
+  int state_dim(std::size_t k) const { return state_dim_.at(k); }
+
+  /// Component k's (or the named component's) block of a stacked state x.
+  Eigen::VectorBlock<const Vector> state(const Vector& x, std::size_t k) const;
+  Eigen::VectorBlock<const Vector> state(const Vector& x, std::string_view component) const {
+    return state(x, index(component));
+  }
+  Eigen::VectorBlock<Vector> state(Vector& x, std::size_t k) const;
+  Eigen::VectorBlock<Vector> state(Vector& x, std::string_view component) const { return state(x, index(component)); }
+
+  /// The mode of component k in product mode `product` (a ModeId of that component's automaton).
+  ModeId component_mode(ModeId product, std::size_t k) const;
+  const std::string& component_mode_name(ModeId product, std::string_view component) const;
+  /// The product mode made of these component modes (one per component).
+  ModeId product_mode(const std::vector<ModeId>& component_modes) const;
+
+ private:
+  friend struct CouplingLayoutAccess;
+  void check(std::size_t k) const;
+  std::vector<std::string> names_;
+  std::vector<int> state_offset_, state_dim_;
+  std::vector<std::vector<std::string>> mode_names_;
+  std::vector<std::size_t> mode_count_, stride_;  // product mode = sum q_k stride_k (first slowest)
+  int total_state_dim_ = 0;
+};
+
+/// The product automaton and where its components live in it.
+struct CoupledAutomaton {
+  HybridAutomaton automaton;
+  CouplingLayout layout;
+};
+
 /// Builds the product automaton. Throws ModelError for empty or duplicate component names, a
-/// component needing an input it is not wired to, or more than 100000 product modes.
-HybridAutomaton couple(std::vector<Component> components, int external_input_dim = 0);
+/// component needing an input it is not wired to, a component mode name containing '|' (the
+/// product separator), or more than 100000 product modes.
+CoupledAutomaton couple(std::vector<Component> components, int external_input_dim = 0);
 
 /// The component modes of a product mode name "a|b|c".
 std::vector<std::string> split_product_mode(const std::string& product_mode);

@@ -24,7 +24,17 @@
 //    Guards, resets and invariants see the input exactly as flows do (a witness of the whole
 //    context, as in Drake), so a forced model needs no copy of its input signal.
 //  - An invariant c_q(t, x, u(t)) in R^r holds while every component is >= 0; a solver stops a run
-//    whose state leaves the invariant of its mode without a transition firing.
+//    whose state leaves the invariant of its mode without a transition firing, and refuses to start
+//    one outside it. Modes that partition the state space (PWL regions, stick/slip) declare their
+//    regions as invariants, which is what lets the initial mode follow from the state:
+//  - Initial mode (make_context without a mode, initial_mode()): the modes whose invariant holds at
+//    (t0, x0) within kInitialInvariantTolerance. A component on its boundary (|c_i| <= tolerance)
+//    is decided by the flow of that mode: it is probed by RK4 over growing times
+//    delta = 1e-10 ... 1e-2 (time units) and the first value of c_i beyond noise (1e-12 (1 + |x0|_inf))
+//    gives its sign, i.e. the sign of the first non-vanishing Lie derivative of c_i along the flow.
+//    A mode whose flow leaves its invariant is not admissible; one that stays on the boundary
+//    (an equality, as v = s in stick) is. Exactly one admissible mode: that one; none or several:
+//    ArgumentError / ModelError naming the modes and why.
 //  - An optional output y = h(t, x, u) (same for all modes, or per mode) is what other components
 //    see when automata are coupled.
 #include <functional>
@@ -34,6 +44,7 @@
 #include <string_view>
 #include <vector>
 
+#include "hysim/core/context.hpp"
 #include "hysim/core/crossing_direction.hpp"
 #include "hysim/core/mode_graph.hpp"
 #include "hysim/core/types.hpp"
@@ -105,9 +116,20 @@ class HybridAutomaton {
   /// Evaluates the output y = h_q(t, x, u) of `mode`; throws ModelError if the automaton has none.
   void output(ModeId mode, double t, ConstVectorRef x, ConstVectorRef u, VectorRef y) const;
 
-  /// A context for a run starting in `mode` at (t0, x0). Throws ArgumentError on a dimension
-  /// mismatch or a non-finite x0.
-  Context make_context(std::string_view mode, const Vector& x0, double t0 = 0.0) const;
+  /// A context for a run starting in `mode` at (t0, x0) under `input` (empty: u = 0). Throws
+  /// ArgumentError on a dimension mismatch, a non-finite x0, or an x0 outside the mode's invariant
+  /// (a component below -kInitialInvariantTolerance), naming the mode and the component.
+  Context make_context(std::string_view mode, const Vector& x0, double t0 = 0.0, InputSignal input = {}) const;
+  /// A context whose mode follows from the state: initial_mode(t0, x0, input).
+  Context make_context(const Vector& x0, double t0 = 0.0, InputSignal input = {}) const;
+
+  /// The mode a run at (t0, x0) under `input` starts in (see "Initial mode" above). Throws
+  /// ArgumentError if no mode admits x0 (listing each mode's violated component), ModelError if
+  /// several do (listing them: declare invariants that separate them, or name the mode).
+  ModeId initial_mode(double t0, const Vector& x0, const InputSignal& input = {}) const;
+
+  /// |c_i| at or below this is "on the boundary" of an invariant when a run starts.
+  static constexpr double kInitialInvariantTolerance = 1e-9;
 
   /// Identifies the automaton a Context was made by (copies of an automaton share it).
   std::uint64_t id() const { return id_; }

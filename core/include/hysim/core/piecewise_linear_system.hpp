@@ -35,8 +35,10 @@ struct BimodalPwlSystem {
 namespace hysim {
 
 /// The system as a hybrid automaton: modes "mode1" (H^T x <= 0, A1) and "mode2" (H^T x > 0, A2),
-/// transitions "enter_mode2" (H^T x rising through 0) and "enter_mode1" (falling), no resets,
-/// input u (B's columns), output y = C x. Validates the system first.
+/// each with its region as invariant (-H^T x >= 0, H^T x >= 0), transitions "enter_mode2" (H^T x
+/// rising through 0) and "enter_mode1" (falling), no resets, input u (B's columns), output y = C x.
+/// Validates the system first. make_context(x0) picks the mode from H^T x0 (on the plane: the side
+/// the flow moves into).
 HybridAutomaton to_hybrid_automaton(const BimodalPwlSystem& system);
 
 }  // namespace hysim

@@ -1,14 +1,21 @@
 #pragma once
-// A Lur'e differential inclusion ready to simulate: xdot in A x + B u - G rho(H x + D u) with a
-// constant input u, an initial state and a default horizon. Both paradigms run it:
+// A Lur'e differential inclusion ready to simulate: xdot in A x + B u(t) - G rho(H x + D u) with
+// its input signal u(t), an initial state and a default horizon. Both paradigms run it:
 //
 //   InclusionModel belt = belt_friction_model();
 //   LoopTransformation lt = loop_transform(belt.system, belt.map);      // rho is not monotone
-//   MoreauState st = make_moreau_state(lt.system, lt.map, belt.x0, 0.0, constant_input(belt.u));
+//   MoreauState st = make_moreau_state(lt.system, lt.map, belt.x0, 0.0, belt.input);
 //   simulate_moreau(lt.system, lt.map, st, options, arc);
-//   HybridAutomaton ha = make_stick_slip_automaton(belt.system, belt.map.component_ptr(0), constant_input(belt.u));
+//   HybridAutomaton ha = stick_slip_automaton(belt);                    // l = 1 maps only
+//   Context ctx = ha.make_context(belt.x0, 0.0, belt.input);            // mode from the state
+//
+// A constant input is one call: model.set_constant_input(Vector::Constant(1, 0.2)).
+#include <cmath>
+#include <limits>
 #include <string>
 
+#include "hysim/core/context.hpp"
+#include "hysim/core/hybrid_automaton.hpp"
 #include "hysim/core/lure_system.hpp"
 #include "hysim/core/set_valued/diagonal_map.hpp"
 
@@ -19,9 +26,22 @@ struct InclusionModel {
   std::string description;
   LureSystem system;
   DiagonalMap map;
-  Vector u;       ///< the constant input (size system.input_dim())
+  InputSignal input = {};  ///< u(t), writes system.input_dim() entries; empty: u = 0
+  /// The time over which u(t) changes appreciably (1/omega for sin(omega t)), for solvers that
+  /// must not step over its features; infinity: u is constant.
+  double input_time_scale = std::numeric_limits<double>::infinity();
   Vector x0;
   double t_end = 10.0;  ///< a horizon that shows the model's behaviour
+
+  /// u(t) = u for all t (input_time_scale infinity).
+  void set_constant_input(Vector u);
+  bool input_is_constant() const { return std::isinf(input_time_scale); }
+  /// u(t) as a vector of system.input_dim() entries.
+  Vector input_at(double t) const;
 };
+
+/// make_stick_slip_automaton() of a scalar-map model, declaring its input constant when it is.
+/// Throws ModelError as make_stick_slip_automaton() does, and if the map is not scalar.
+HybridAutomaton stick_slip_automaton(const InclusionModel& model);
 
 }  // namespace hysim::models

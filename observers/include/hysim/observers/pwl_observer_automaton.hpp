@@ -13,7 +13,7 @@
 //                                 .input = [](double, ConstVectorRef u, const ComponentOutputs& y, VectorRef uo) {
 //                                   uo << u, y[0];
 //                                 }}};
-//   HybridAutomaton plant_and_observer = couple(std::move(parts), beam.input_dim());
+//   HybridAutomaton plant_and_observer = couple(std::move(parts), beam.input_dim()).automaton;
 #include "hysim/core/piecewise_linear_system.hpp"
 
 namespace hysim {

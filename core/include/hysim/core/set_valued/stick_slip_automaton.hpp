@@ -20,16 +20,22 @@
 // exact from the jump on. The transition names ("slip+->stick", ...) are the labels the Moreau
 // stepper uses for its phase changes, so the event logs of both paradigms can be compared.
 //
-// The automaton has input_dim() == 0: the input signal u(t) is captured at build time (guards see
-// no input otherwise). It assumes D u(t) is constant in time (true for D = 0 or a constant u), since
-// lambda_req ignores d(Du)/dt.
+// The modes declare their regions as invariants: slip+ v - s >= 0, slip- s - v >= 0, stick
+// v = s and lo <= lambda_req <= hi. So make_context(x0, t0, input) picks the mode from the state
+// (on v = s: stick if lambda_req is inside rho(s), else the slip side the flow moves into), and a
+// context started in stick with v != s, or with a multiplier outside rho(s), is refused.
 //
-//   HybridAutomaton ha = make_stick_slip_automaton(belt.system, belt.map.component_ptr(0), constant_input(belt.u));
-//   Context ctx = ha.make_context("stick", x0);
+// The input is the context's: input_dim() == m, and flows and guards read u(t) from their
+// arguments, so lambda_req follows a time-varying input. lambda_req ignores d(D u)/dt, so a
+// feedthrough D != 0 needs a constant input: the build refuses D != 0 unless the caller declares
+// StickSlipInput::constant, and the stick invariant (v = s) stops a run whose D u(t) moves anyway.
+//
+//   HybridAutomaton ha = make_stick_slip_automaton(belt.system, belt.map.component_ptr(0),
+//                                                  StickSlipInput::constant);   // belt: D = -1
+//   Context ctx = ha.make_context(belt.x0, 0.0, belt.input);   // mode from the state
 //   simulate_event_driven(ha, ctx, options, arc);
 #include <memory>
 
-#include "hysim/core/constant_input.hpp"
 #include "hysim/core/context.hpp"
 #include "hysim/core/hybrid_automaton.hpp"
 #include "hysim/core/lure_system.hpp"
@@ -37,14 +43,13 @@
 
 namespace hysim {
 
-/// Throws ModelError if the system is invalid, l != 1, rho does not have exactly one set-valued
-/// point with a bounded set, or H G <= 0 (the multiplier must act against v for stick to exist).
-HybridAutomaton make_stick_slip_automaton(const LureSystem& system, std::shared_ptr<const ScalarSetValuedMap> rho,
-                                          InputSignal input = {});
+/// What the caller promises about u(t). Only matters when the system has a feedthrough D != 0.
+enum class StickSlipInput { time_varying, constant };
 
-/// The mode a state starts in: stick if v = s exactly (|v - s| <= tolerance) and lambda_req inside
-/// rho(s), otherwise the slip mode on v's side (at v = s with lambda_req outside: the side it leaves to).
-std::string stick_slip_initial_mode(const LureSystem& system, const ScalarSetValuedMap& rho, const Vector& x0,
-                                    const Vector& u0, double tolerance = 0.0);
+/// Throws ModelError if the system is invalid, l != 1, rho does not have exactly one set-valued
+/// point with a bounded set, H G <= 0 (the multiplier must act against v for stick to exist), or
+/// D != 0 without StickSlipInput::constant (a time-varying D u(t) is not supported).
+HybridAutomaton make_stick_slip_automaton(const LureSystem& system, std::shared_ptr<const ScalarSetValuedMap> rho,
+                                          StickSlipInput input = StickSlipInput::time_varying);
 
 }  // namespace hysim

@@ -10,6 +10,7 @@
 // One run, as pseudocode (x- / x+ are the state just before / after a jump):
 //
 //   validate(options); check ctx belongs to the automaton
+//   x0 outside the invariant of ctx.mode() (beyond invariant_tolerance) -> stop (left_invariant), no step
 //   start_of_flow (at t0 and after every jump, time t_s):
 //     for each guard component g_i of the active mode:
 //       pending (crossed together with the jump just taken, same transition name):
