@@ -142,7 +142,7 @@ void compare(const std::vector<Event>& got, const std::vector<Event>& expected, 
     INFO("event " << e << ": " << got[e].first << " at " << got[e].second << ", reference " << expected[e].first
                   << " at " << expected[e].second);
     CHECK(got[e].first == expected[e].first);
-    CHECK(std::abs(got[e].second - expected[e].second) <= tolerance);
+    CHECK(got[e].second == Approx(expected[e].second).margin(tolerance));  // with -s: both times
   }
 }
 
