@@ -175,8 +175,9 @@ TEST_CASE("forced friction, Fc = 0.8: sticks and slips repeatedly, both paradigm
   CHECK(event_driven[0].second == Approx(std::asin(0.8) / 2).margin(1e-7));
   compare(event_driven, reference, 1e-6);
 
-  const double h = 1e-3;
-  compare(moreau_events(model, h), reference, 10 * h);
+  // Moreau locates each event within the step that brackets it, and its trajectory is O(h) off:
+  // the times are within 2 h (measured: 0.9 h at Fc = 0.8, 1.2 h at Fc = 0.4), at two step sizes.
+  for (double h : {1e-3, 1e-4}) compare(moreau_events(model, h), reference, 2 * h);
 }
 
 TEST_CASE("forced friction, Fc = 0.4: sticks once, then only reverses", "[models][forced_friction][paradigms]") {
@@ -188,8 +189,9 @@ TEST_CASE("forced friction, Fc = 0.4: sticks once, then only reverses", "[models
   for (std::size_t e = 1; e < reference.size(); ++e) CHECK(reference[e].first.find("stick") == std::string::npos);
 
   compare(event_driven_events(model), reference, 1e-6);
-  const double h = 1e-3;
-  compare(moreau_events(model, h), reference, 10 * h);
+  // Moreau locates each event within the step that brackets it, and its trajectory is O(h) off:
+  // the times are within 2 h (measured: 0.9 h at Fc = 0.8, 1.2 h at Fc = 0.4), at two step sizes.
+  for (double h : {1e-3, 1e-4}) compare(moreau_events(model, h), reference, 2 * h);
 }
 
 TEST_CASE("forced friction: a context started in stick while slipping is refused", "[models][forced_friction][errors]") {

@@ -6,6 +6,9 @@
 // Its mode follows the estimate, not the plant (the observer needs no knowledge of the plant's
 // mode). Input: (u, y) stacked, m + p entries; output: the estimate xhat (n entries). Coupled with
 // the plant through couple(), the product has the 4 modes of the error dynamics (eq. 3).
+// Each mode declares its region of xhat as invariant (-H^T xhat >= 0, H^T xhat >= 0) and its
+// Jacobian A_j - L_j C, so a product's initial mode follows from the stacked state and its
+// Jacobian is composed without difference quotients of the whole product.
 //
 //   HybridAutomaton observer = pwl_observer_automaton(beam, L1, L2);
 //   std::vector<Component> parts{{.name = "plant", .automaton = to_hybrid_automaton(beam)},
