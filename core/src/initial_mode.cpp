@@ -82,7 +82,9 @@ Admission admit(const Mode& mode, int input_dim, const InputSignal& input, doubl
   const double noise = 1e-12 * (1.0 + x0.lpNorm<Eigen::Infinity>());
   for (double delta = 1e-10; delta <= 1.01e-2 && !boundary.empty(); delta *= 10.0) {
     const Vector x = probe.flow_for(t0, x0, delta);
-    if (!x.allFinite()) return {false, fmt::format("its flow is not finite within {:g} of t0", delta)};
+    // A stiff flow can make the explicit probe blow up at the larger probe times: what it showed
+    // until then stands (the components still undecided stayed on their boundary).
+    if (!x.allFinite()) break;
     const Vector c = probe.invariant(t0 + delta, x);
     std::vector<int> undecided;
     for (int i : boundary) {
