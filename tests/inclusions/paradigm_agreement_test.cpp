@@ -183,7 +183,7 @@ TEST_CASE("The stick/slip automaton has the three modes and six transitions", "[
   const Vector u = belt.input_at(0.0);
   x << 0.3, u[0];
   automaton.mode(automaton.mode_id("stick")).flow(0.0, x, u, xdot);
-  REQUIRE((belt.system.H * xdot + belt.system.D * u)(0) == Approx(0.0).margin(1e-15));
+  REQUIRE((belt.system.H * xdot)(0) == Approx(0.0).margin(1e-15));  // dv/dt = H xdot (u is constant)
   REQUIRE(automaton.initial_mode(0.0, x, belt.input) == automaton.mode_id("stick"));
   x[0] = 1.5;  // the spring pulls harder than F_s: the mass leaves the belt backwards
   REQUIRE(automaton.initial_mode(0.0, x, belt.input) == automaton.mode_id("slip-"));
