@@ -254,7 +254,10 @@ class EventDrivenRun final : public detail::CvodeProblem {
     if (arc_.empty() || arc_.time(arc_.size() - 1) != time_ || arc_.mode(arc_.size() - 1) != mode_ ||
         arc_.jump_index(arc_.size() - 1) != jump_index_)
       arc_.add_sample(time_, jump_index_, mode_, x_);
-    if (opt_.t_end > time_) begin_flow();
+    if (opt_.t_end > time_) {
+      check_invariant();  // a run never starts outside its mode's invariant (on the wrong dynamics)
+      if (!finished_) begin_flow();
+    }
   }
 
   // The step loop. CVODE's last step [t_a, step_end_] may reach past `target`: then the state at

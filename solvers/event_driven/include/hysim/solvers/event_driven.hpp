@@ -41,6 +41,7 @@
 // One run, as pseudocode (x- / x+ are the state just before / after a jump):
 //
 //   validate(options); check ctx belongs to the automaton
+//   x0 outside the invariant of ctx.mode() (beyond invariant_tolerance) -> stop (left_invariant), no step
 //   start_of_flow (at t0 and after every jump, time t_s):
 //     h = h_q (above); t_timed = earliest instance phase + k period >= t_s, not fired yet, of the
 //       time-triggered transitions of q (+inf if none); if h = 0: probe the guards for time
