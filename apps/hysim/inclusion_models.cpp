@@ -73,11 +73,17 @@ void run_moreau(const InclusionRunArguments& args, const models::InclusionModel&
   options.t_end = args.t_end >= 0.0 ? args.t_end : model.t_end;
   options.h = args.h;
   options.theta = args.theta;
-  if (args.output_interval > 0.0 && args.h > 0.0)
-    options.record_every = std::max(1, static_cast<int>(std::lround(args.output_interval / args.h)));
+  // Samples are kept only when they are written (--out); otherwise events only, so memory stays
+  // bounded by the number of phase changes however long the run.
+  int every = 0;
+  if (!args.samples_csv.empty())
+    every = args.output_interval > 0.0 && args.h > 0.0 ? std::max(1, static_cast<int>(std::lround(args.output_interval / args.h))) : 1;
   MoreauState state = make_moreau_state(lt.system, lt.map, model.x0, 0.0, constant_input(model.u));
   HybridArc arc;
-  const MoreauSummary summary = simulate_moreau(lt.system, lt.map, state, options, arc);
+  ArcRecorder recorder(arc, lt.map, lt.system.state_dim(), every);
+  MoreauStepper stepper(lt.system, lt.map, options);
+  recorder.reserve(every > 0 ? std::max(0L, std::lround((options.t_end - state.t) / options.h)) + 1 : 0, 256);
+  const MoreauSummary summary = stepper.advance_to(options.t_end, state, recorder);
   nlohmann::json out = {{"model", model.name},
                         {"solver", "moreau"},
                         {"h", summary.h_used},
@@ -85,7 +91,7 @@ void run_moreau(const InclusionRunArguments& args, const models::InclusionModel&
                         {"status", std::string(to_string(summary.termination))},
                         {"message", summary.message},
                         {"t_final", summary.t_final},
-                        {"final_mode", arc.mode_names()[state.phase]},
+                        {"final_mode", lt.map.phase_name(state.regions)},
                         {"final_state", as_vector(state.x)},
                         {"jumps", summary.phase_changes},
                         {"steps", summary.steps},
@@ -93,7 +99,7 @@ void run_moreau(const InclusionRunArguments& args, const models::InclusionModel&
                         {"max_step_residual", summary.max_step_residual},
                         {"wall_time_s", summary.wall_time_s},
                         {"loop_transformation", loop_transformation_json(lt)},
-                        {"phases", phases_json(arc, [&](ModeId q) { return lt.map.is_stick_phase(q); })}};
+                        {"phases", phases_json(arc, [&](ModeId q) { return recorder.is_stick_mode(q); })}};
   finish(args, arc, std::move(out), lt.report() + summary.full_report());
   exit_code() = summary.ok() ? exit_ok : exit_run_failed;
 }

@@ -59,6 +59,13 @@ std::size_t HybridArc::add_label(std::string_view name) {
   return labels_.size() - 1;
 }
 
+ModeId HybridArc::add_mode(std::string_view name) {
+  auto it = std::find(mode_names_.begin(), mode_names_.end(), name);
+  if (it != mode_names_.end()) return static_cast<ModeId>(it - mode_names_.begin());
+  mode_names_.emplace_back(name);
+  return mode_names_.size() - 1;
+}
+
 Eigen::Map<const Vector> HybridArc::state(std::size_t i) const {
   return Eigen::Map<const Vector>(states_.data() + i * static_cast<std::size_t>(state_dim_), state_dim_);
 }

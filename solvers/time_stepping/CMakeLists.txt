@@ -2,5 +2,6 @@
 hysim_add_library(time_stepping
   src/moreau.cpp
   src/moreau_step.cpp
+  src/moreau_recorders.cpp
 )
 target_link_libraries(hysim_time_stepping PUBLIC hysim::core)

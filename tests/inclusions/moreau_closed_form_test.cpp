@@ -163,7 +163,8 @@ TEST_CASE("A diagonal l = 2 map of uncoupled relays gives the two scalar runs", 
     simulate_moreau(scalar.system, scalar.map, s, options, a);
     REQUIRE(state.x[i] == Approx(s.x[0]).margin(1e-12));
   }
-  REQUIRE(arc.mode_names()[state.phase] == "stick,stick");
+  REQUIRE(map.phase_name(state.regions) == "stick,stick");
+  REQUIRE(arc.mode_names()[arc.mode(arc.size() - 1)] == "stick,stick");
 }
 
 TEST_CASE("Coupled multipliers: the semismooth Newton step solves the inclusion", "[moreau][coupled]") {

@@ -82,7 +82,7 @@ TEST_CASE("Step sizes <= 0, bad theta and NaN input are refused", "[moreau][erro
   }
   MoreauOptions options;
   options.theta = 0.3;
-  options.record_every = 0;
+  options.record_every = -1;
   REQUIRE_THROWS_WITH(simulate_moreau(relay.system, relay.map, state, options, arc),
                       Contains("theta must be in [0.5, 1]") && Contains("record_every"));
   options = MoreauOptions{};

@@ -75,7 +75,7 @@ HybridArc moreau_run(const InclusionModel& model, double h, double theta = 1.0) 
   // No chattering: wherever the run sticks, v = H x + D u is exactly 0 (the sample just before a
   // phase change carries the new step's state under the old label, so it is skipped).
   for (std::size_t i = 0; i + 1 < arc.size(); ++i) {
-    if (!lt.map.is_stick_phase(arc.mode(i)) || arc.jump_index(i + 1) != arc.jump_index(i)) continue;
+    if (arc.mode_names()[arc.mode(i)] != "stick" || arc.jump_index(i + 1) != arc.jump_index(i)) continue;
     double v = (model.system.H * arc.state(i))(0);
     if (model.system.D.size() != 0) v += (model.system.D * model.u)(0);
     REQUIRE(v == 0.0);

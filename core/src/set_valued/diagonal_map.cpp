@@ -75,6 +75,19 @@ std::vector<std::string> DiagonalMap::phase_names(std::size_t limit) const {
   return names;
 }
 
+void DiagonalMap::regions(ConstVectorRef v, std::span<int> regions) const {
+  for (int i = 0; i < dimension(); ++i) regions[static_cast<std::size_t>(i)] = component(i).region(v[i]);
+}
+
+std::string DiagonalMap::phase_name(std::span<const int> regions) const {
+  std::string name;
+  for (int i = 0; i < dimension(); ++i) {
+    if (i > 0) name += ',';
+    name += component(i).region_name(regions[static_cast<std::size_t>(i)]);
+  }
+  return name;
+}
+
 bool DiagonalMap::is_stick_phase(std::size_t phase) const {
   for (int i = 0; i < dimension(); ++i) {
     const auto regions = static_cast<std::size_t>(component(i).region_count());

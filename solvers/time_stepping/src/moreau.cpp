@@ -7,6 +7,7 @@
 #include <memory>
 #include <cmath>
 #include <vector>
+#include <algorithm>
 
 #include "hysim/core/errors.hpp"
 #include "moreau_step.hpp"
@@ -58,7 +59,10 @@ std::string MoreauOptions::validate() const {
   if (!std::isfinite(t_end)) complain(fmt::format("MoreauOptions: t_end = {} is not finite", t_end));
   if (!(h > 0.0) || !std::isfinite(h)) complain(fmt::format("MoreauOptions: h must be finite and > 0, got {}", h));
   if (!(theta >= 0.5 && theta <= 1.0)) complain(fmt::format("MoreauOptions: theta must be in [0.5, 1], got {}", theta));
-  if (record_every < 1) complain(fmt::format("MoreauOptions: record_every must be >= 1, got {}", record_every));
+  if (record_every < 0)
+    complain(fmt::format("MoreauOptions: record_every must be >= 1, or 0 for events only, got {}", record_every));
+  if (!(progress_interval_s > 0.0))
+    complain(fmt::format("MoreauOptions: progress_interval_s must be > 0, got {}", progress_interval_s));
   if (max_steps < 1) complain(fmt::format("MoreauOptions: max_steps must be >= 1, got {}", max_steps));
   if (newton_max_iterations < 1)
     complain(fmt::format("MoreauOptions: newton_max_iterations must be >= 1, got {}", newton_max_iterations));
@@ -96,6 +100,10 @@ std::string MoreauSummary::full_report() const {
       newton_iterations, wall_time_s);
 }
 
+bool MoreauState::any_pending() const {
+  return std::any_of(pending_point.begin(), pending_point.end(), [](int p) { return p >= 0; });
+}
+
 MoreauState make_moreau_state(const LureSystem& system, const DiagonalMap& rho, const Vector& x0, double t0,
                               InputSignal input) {
   check_system_and_map(system, rho, "make_moreau_state");
@@ -105,47 +113,59 @@ MoreauState make_moreau_state(const LureSystem& system, const DiagonalMap& rho, 
   for (Eigen::Index i = 0; i < x0.size(); ++i)
     if (!std::isfinite(x0[i])) throw ArgumentError(fmt::format("make_moreau_state: x0[{}] = {} is not finite", i, x0[i]));
   if (!std::isfinite(t0)) throw ArgumentError(fmt::format("make_moreau_state: t0 = {} is not finite", t0));
+  const int l = rho.dimension();
   MoreauState state;
   state.t = t0;
   state.x = x0;
   state.input = std::move(input);
-  Vector u(system.input_dim()), v(rho.dimension());
+  Vector u(system.input_dim()), v(l);
   evaluate_input(state.input, t0, u);
   feedback_argument(system, x0, u, v);
-  state.lambda.resize(rho.dimension());
+  state.lambda.resize(l);
   rho.selection(v, state.lambda);
-  state.phase = rho.phase(v);
+  state.regions.assign(static_cast<std::size_t>(l), 0);
+  rho.regions(v, state.regions);
+  state.pending_point.assign(static_cast<std::size_t>(l), -1);
+  state.pending_x = x0;
 
   // l = 1 starting on a set-valued point: the phase is the one the state is about to be in. It
   // sticks only if the multiplier that holds v still, H (A x + B u) / (H G), lies in the set;
   // otherwise it starts slipping towards that side (as make_stick_slip_automaton's initial mode).
   const ScalarSetValuedMap& map = rho.component(0);
   const double HG = (system.H * system.G)(0, 0);
-  if (rho.dimension() == 1 && map.is_set_valued_at(v[0]) && HG > 0.0) {
+  if (l == 1 && map.is_set_valued_at(v[0]) && HG > 0.0) {
     Vector xdot = system.A * x0;
     if (system.input_dim() > 0) xdot += system.B * u;
     const double required = (system.H * xdot)(0) / HG;
     const Interval set = map.value(v[0]);
     const int region = map.region(v[0]);
-    if (required > set.upper) state.phase = static_cast<std::size_t>(region + 1);
-    if (required < set.lower) state.phase = static_cast<std::size_t>(region - 1);
+    if (required > set.upper) state.regions[0] = region + 1;
+    if (required < set.lower) state.regions[0] = region - 1;
     state.lambda[0] = std::clamp(required, set.lower, set.upper);
   }
   return state;
 }
 
+namespace detail {
+struct StepFailure {
+  Termination kind = Termination::reached_end_time;
+  std::string message;
+};
+}  // namespace detail
+
 // Everything a run needs that does not change between runs: the checked model, the step
-// operator for h (and one for a shortened last step), the step solver and its work vectors.
+// operator for h (and one for another step size), the step solver and its work vectors.
 struct MoreauStepper::Impl {
   LureSystem system;
   DiagonalMap rho;
   MoreauOptions options;
   detail::StepOperator regular;
-  detail::StepOperator shortened;  // valid when shortened.h > 0
+  detail::StepOperator other;  // valid when other.h > 0
   detail::StepSolver step_solver;
   std::vector<Eigen::Index> exact_entry;  // per row of H: the single state entry it reads, or -1
-  std::vector<std::string> phase_names;
-  Vector u_previous, u_next, u_theta, x_free, v_free, v;
+  Vector u_previous, u_next, u_theta, x_free, v_free, v, x_new, lambda_new;
+  std::vector<int> regions_new;
+  NullSink null_sink;
 
   Impl(LureSystem system_, DiagonalMap rho_, const MoreauOptions& options_)
       : system(std::move(system_)), rho(std::move(rho_)), options(options_),
@@ -160,19 +180,152 @@ struct MoreauStepper::Impl {
         if (system.H(i, j) != 0.0) ++nonzeros, where = j;
       if (nonzeros == 1) exact_entry[static_cast<std::size_t>(i)] = where;
     }
-    phase_names = rho.phase_names();
     u_previous.setZero(m), u_next.setZero(m), u_theta.setZero(m);
-    x_free.setZero(n), v_free.setZero(l), v.setZero(l);
+    x_free.setZero(n), x_new.setZero(n), v_free.setZero(l), v.setZero(l), lambda_new.setZero(l);
+    regions_new.assign(static_cast<std::size_t>(l), 0);
   }
 
   const detail::StepOperator& operator_for(double h) {
     if (std::abs(h - options.h) <= 1e-12 * options.h) return regular;
-    if (shortened.h != h) shortened = detail::make_step_operator(system, h, options.theta);
-    return shortened;
+    if (other.h != h) other = detail::make_step_operator(system, h, options.theta);
+    return other;
   }
 
-  MoreauSummary advance(double t_end, MoreauState& state, HybridArc& arc);
+  void check_state(const MoreauState& state, const char* caller) const;
+  // One step from state.t to t_next with inputs u(state.t) = u_now, u(t_next) = u_step_end. On
+  // failure the state is unchanged and report.ok is false; message says why.
+  MoreauStepReport take_step(const detail::StepOperator& op, double t_next, MoreauState& state, ConstVectorRef u_now,
+                             ConstVectorRef u_step_end, MoreauSink& sink, detail::StepFailure* failure);
+  void report(MoreauSink& sink, MoreauState& state, int component, int from, int to, double t, ConstVectorRef x);
+  int track_phases(MoreauState& state, MoreauSink& sink);
+  int settle_pending(MoreauState& state, MoreauSink& sink);
+  MoreauSummary advance(double t_end, MoreauState& state, MoreauSink& sink);
 };
+
+void MoreauStepper::Impl::check_state(const MoreauState& state, const char* caller) const {
+  const int n = system.state_dim(), l = rho.dimension();
+  if (state.x.size() != n)
+    throw ArgumentError(fmt::format("{}: state.x has {} entries but the system's state_dim is {}", caller, state.x.size(), n));
+  if (!all_finite(state.x) || !std::isfinite(state.t))
+    throw ArgumentError(fmt::format("{}: the state (t = {}, x = [{}]) is not finite", caller, state.t,
+                                    fmt::join(state.x.data(), state.x.data() + n, ", ")));
+  if (state.lambda.size() != l || state.regions.size() != static_cast<std::size_t>(l) ||
+      state.pending_point.size() != static_cast<std::size_t>(l) || state.pending_x.size() != n)
+    throw ArgumentError(fmt::format("{}: the state is not sized for this map (l = {}); make it with make_moreau_state", caller, l));
+  for (int i = 0; i < l; ++i) {
+    const int r = state.regions[static_cast<std::size_t>(i)];
+    if (r < 0 || r >= rho.component(i).region_count())
+      throw ArgumentError(fmt::format("{}: state.regions[{}] = {} but component {} has {} regions", caller, i, r, i,
+                                      rho.component(i).region_count()));
+  }
+}
+
+void MoreauStepper::Impl::report(MoreauSink& sink, MoreauState& state, int component, int from, int to, double t,
+                                 ConstVectorRef x) {
+  state.regions[static_cast<std::size_t>(component)] = to;
+  const MoreauPhaseChange change{t, component, from, to, state.jump_index, Eigen::Map<const Vector>(x.data(), x.size())};
+  ++state.jump_index;
+  sink.on_phase_change(change, state);
+}
+
+// The reversal rule of moreau.hpp: first decide the arrivals held back on the previous step,
+// then report this step's changes, holding back arrivals at a point from a branch.
+int MoreauStepper::Impl::track_phases(MoreauState& state, MoreauSink& sink) {
+  const int l = rho.dimension();
+  int changes = 0;
+  for (int i = 0; i < l; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const int point = state.pending_point[k];
+    if (point < 0) continue;
+    state.pending_point[k] = -1;
+    const int branch = state.regions[k];
+    const int across = 2 * point - branch;  // the branch on the other side of the point
+    report(sink, state, i, branch, regions_new[k] == across ? across : point, state.pending_t, state.pending_x);
+    ++changes;
+  }
+  bool held = false;
+  for (int i = 0; i < l; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const int from = state.regions[k], to = regions_new[k];
+    if (from == to) continue;
+    const bool arrival = !ScalarSetValuedMap::is_stick_region(from) && ScalarSetValuedMap::is_stick_region(to) &&
+                         std::abs(to - from) == 1;
+    if (arrival) {
+      state.pending_point[k] = to;
+      held = true;
+    } else {
+      report(sink, state, i, from, to, state.t, state.x);
+      ++changes;
+    }
+  }
+  if (held) {
+    state.pending_t = state.t;
+    state.pending_x = state.x;
+  }
+  return changes;
+}
+
+// Reports every held-back arrival as a stick (the end of an advance_to).
+int MoreauStepper::Impl::settle_pending(MoreauState& state, MoreauSink& sink) {
+  int changes = 0;
+  for (int i = 0; i < rho.dimension(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const int point = state.pending_point[k];
+    if (point < 0) continue;
+    state.pending_point[k] = -1;
+    report(sink, state, i, state.regions[k], point, state.pending_t, state.pending_x);
+    ++changes;
+  }
+  return changes;
+}
+
+MoreauStepReport MoreauStepper::Impl::take_step(const detail::StepOperator& op, double t_next, MoreauState& state,
+                                               ConstVectorRef u_now, ConstVectorRef u_step_end, MoreauSink& sink,
+                                               detail::StepFailure* failure) {
+  const int l = rho.dimension(), m = system.input_dim();
+  MoreauStepReport out;
+  if (m > 0) u_theta = options.theta * u_step_end + (1.0 - options.theta) * u_now;
+  x_free.noalias() = op.propagate * state.x;
+  if (m > 0) x_free.noalias() += op.input_gain * u_theta;
+  feedback_argument(system, x_free, u_step_end, v_free);
+  if (!all_finite(v_free) || !all_finite(x_free)) {  // a NaN input, or overflow
+    out.ok = false;
+    if (failure) *failure = {Termination::non_finite_state, fmt::format("the predicted state or the input u({}) is not finite", t_next)};
+    return out;
+  }
+  lambda_new = state.lambda;
+  const detail::StepResult result = step_solver.solve(op, v_free, v, lambda_new);
+  out.iterations = result.iterations;
+  out.residual = result.residual;
+  if (!result.converged) {
+    out.ok = false;
+    if (failure)
+      *failure = {Termination::solver_failure,
+                  fmt::format("the semismooth Newton solve of the step problem did not converge at t = {} (residual {:.3g})",
+                              t_next, result.residual)};
+    return out;
+  }
+  x_new = x_free;
+  x_new.noalias() -= op.WG * lambda_new;
+  for (int i = 0; i < l; ++i) {
+    const Eigen::Index j = exact_entry[static_cast<std::size_t>(i)];
+    if (j < 0 || !rho.component(i).is_set_valued_at(v[i])) continue;
+    double offset = 0.0;  // D_i u: the part of v_i not carried by x_j
+    if (system.D.size() != 0) offset = system.D.row(i).dot(u_step_end);
+    x_new[j] = (v[i] - offset) / system.H(i, j);
+  }
+  if (!all_finite(x_new) || !all_finite(lambda_new)) {
+    out.ok = false;
+    if (failure) *failure = {Termination::non_finite_state, fmt::format("the state became non-finite at t = {}", t_next)};
+    return out;
+  }
+  state.x.swap(x_new);
+  state.lambda.swap(lambda_new);
+  state.t = t_next;
+  rho.regions(v, regions_new);
+  out.phase_changes = track_phases(state, sink);
+  return out;
+}
 
 MoreauStepper::MoreauStepper(LureSystem system, DiagonalMap rho, const MoreauOptions& options) {
   if (const std::string problems = options.validate(); !problems.empty()) throw ArgumentError(problems);
@@ -189,24 +342,50 @@ const LureSystem& MoreauStepper::system() const { return impl_->system; }
 const DiagonalMap& MoreauStepper::map() const { return impl_->rho; }
 const MoreauOptions& MoreauStepper::options() const { return impl_->options; }
 
-MoreauSummary MoreauStepper::advance_to(double t_end, MoreauState& state, HybridArc& arc) {
-  return impl_->advance(t_end, state, arc);
+MoreauSummary MoreauStepper::advance_to(double t_end, MoreauState& state, MoreauSink& sink) {
+  return impl_->advance(t_end, state, sink);
 }
 
-MoreauSummary MoreauStepper::Impl::advance(double t_end, MoreauState& state, HybridArc& arc) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  const int n = system.state_dim(), l = rho.dimension(), m = system.input_dim();
-  if (state.x.size() != n)
-    throw ArgumentError(fmt::format("simulate_moreau: state.x has {} entries but the system's state_dim is {}", state.x.size(), n));
-  if (!all_finite(state.x) || !std::isfinite(state.t))
-    throw ArgumentError(fmt::format("simulate_moreau: the state (t = {}, x = [{}]) is not finite", state.t,
-                                    fmt::join(state.x.data(), state.x.data() + n, ", ")));
-  if (state.lambda.size() != l) state.lambda = Vector::Zero(l);
+MoreauSummary MoreauStepper::advance_to(double t_end, MoreauState& state, HybridArc& arc) {
+  const MoreauOptions& options = impl_->options;
+  ArcRecorder recorder(arc, impl_->rho, impl_->system.state_dim(), options.record_every);
+  if (std::isfinite(t_end) && t_end > state.t) {
+    const double steps = std::min((t_end - state.t) / options.h, static_cast<double>(options.max_steps));
+    recorder.reserve(static_cast<long>(steps) + 1, 256);
+  }
+  return impl_->advance(t_end, state, recorder);
+}
+
+MoreauStepReport MoreauStepper::step(MoreauState& state) {
+  Impl& impl = *impl_;
+  const double t_next = state.t + impl.options.h;
+  evaluate_input(state.input, state.t, impl.u_previous);
+  evaluate_input(state.input, t_next, impl.u_next);
+  return impl.take_step(impl.regular, t_next, state, impl.u_previous, impl.u_next, impl.null_sink, nullptr);
+}
+
+MoreauStepReport MoreauStepper::step(MoreauState& state, ConstVectorRef u_now, ConstVectorRef u_next) {
+  Impl& impl = *impl_;
+  return impl.take_step(impl.regular, state.t + impl.options.h, state, u_now, u_next, impl.null_sink, nullptr);
+}
+
+MoreauStepReport MoreauStepper::step_to(double t_next, MoreauState& state) {
+  Impl& impl = *impl_;
+  if (!(t_next > state.t) || !std::isfinite(t_next))
+    throw ArgumentError(fmt::format("MoreauStepper::step_to: t_next = {} must be finite and after state.t = {}", t_next, state.t));
+  evaluate_input(state.input, state.t, impl.u_previous);
+  evaluate_input(state.input, t_next, impl.u_next);
+  return impl.take_step(impl.operator_for(t_next - state.t), t_next, state, impl.u_previous, impl.u_next, impl.null_sink,
+                        nullptr);
+}
+
+MoreauSummary MoreauStepper::Impl::advance(double t_end, MoreauState& state, MoreauSink& sink) {
+  using Clock = std::chrono::steady_clock;
+  const auto wall_start = Clock::now();
+  check_state(state, "simulate_moreau");
   if (!std::isfinite(t_end)) throw ArgumentError(fmt::format("simulate_moreau: t_end = {} is not finite", t_end));
   if (t_end < state.t)
     throw ArgumentError(fmt::format("simulate_moreau: t_end = {} is before the state's time t = {}", t_end, state.t));
-  if (state.phase >= rho.phase_count())
-    throw ArgumentError(fmt::format("simulate_moreau: state.phase = {} but the map has {} phases", state.phase, rho.phase_count()));
 
   // Step count: full steps of h, the last one shortened to land on t_end.
   const double span = t_end - state.t;
@@ -219,10 +398,7 @@ MoreauSummary MoreauStepper::Impl::advance(double t_end, MoreauState& state, Hyb
   const double last_h = step_count > 0 ? t_end - (t_start + static_cast<double>(step_count - 1) * options.h) : options.h;
   const detail::StepOperator& last = operator_for(last_h);
 
-  if (arc.state_dim() != n || arc.mode_names() != phase_names) arc = HybridArc(phase_names, n);
-  arc.reserve(arc.size() + static_cast<std::size_t>(step_count / options.record_every) + 514, arc.events().size() + 256);
-  if (arc.empty() || arc.time(arc.size() - 1) != state.t) arc.add_sample(state.t, state.jump_index, state.phase, state.x);
-
+  sink.on_start(state);
   evaluate_input(state.input, state.t, u_previous);
 
   MoreauSummary summary;
@@ -230,66 +406,41 @@ MoreauSummary MoreauStepper::Impl::advance(double t_end, MoreauState& state, Hyb
   summary.theta_used = options.theta;
   summary.termination = Termination::reached_end_time;
   summary.message = "reached t_end";
+  auto next_progress = wall_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.progress_interval_s));
+  detail::StepFailure failure;
   for (long k = 1; k <= step_count; ++k) {
-    const detail::StepOperator& op = (k == step_count) ? last : regular;
-    const double t_next = (k == step_count) ? t_end : t_start + static_cast<double>(k) * options.h;
-
+    const bool final_step = (k == step_count);
+    const detail::StepOperator& op = final_step ? last : regular;
+    const double t_next = final_step ? t_end : t_start + static_cast<double>(k) * options.h;
     evaluate_input(state.input, t_next, u_next);
-    u_theta = options.theta * u_next + (1.0 - options.theta) * u_previous;
-    x_free.noalias() = op.propagate * state.x;
-    if (m > 0) x_free.noalias() += op.input_gain * u_theta;
-    feedback_argument(system, x_free, u_next, v_free);
-
-    if (!all_finite(v_free) || !all_finite(x_free)) {  // a NaN input, or overflow
-      summary.termination = Termination::non_finite_state;
-      summary.message = fmt::format("the predicted state or the input u({}) is not finite", t_next);
+    const MoreauStepReport step = take_step(op, t_next, state, u_previous, u_next, sink, &failure);
+    summary.newton_iterations += (rho.dimension() > 1) ? step.iterations : 0;
+    summary.max_step_residual = std::max(summary.max_step_residual, step.residual);
+    if (!step.ok) {
+      summary.termination = failure.kind;
+      summary.message = failure.message;
+      summary.phase_changes += settle_pending(state, sink);
+      sink.on_step(state, true);
       break;
     }
-    const detail::StepResult result = step_solver.solve(op, v_free, v, state.lambda);
-    summary.newton_iterations += (l > 1) ? result.iterations : 0;
-    summary.max_step_residual = std::max(summary.max_step_residual, result.residual);
-    if (!result.converged) {
-      summary.termination = Termination::solver_failure;
-      summary.message = fmt::format("the semismooth Newton solve of the step problem did not converge at t = {} (residual {:.3g})",
-                                    t_next, result.residual);
-      break;
-    }
-    state.x = x_free;
-    state.x.noalias() -= op.WG * state.lambda;
-    for (int i = 0; i < l; ++i) {
-      const Eigen::Index j = exact_entry[static_cast<std::size_t>(i)];
-      if (j < 0 || !rho.component(i).is_set_valued_at(v[i])) continue;
-      double offset = 0.0;  // D_i u: the part of v_i not carried by x_j
-      if (system.D.size() != 0) offset = system.D.row(i).dot(u_next);
-      state.x[j] = (v[i] - offset) / system.H(i, j);
-    }
-    state.t = t_next;
     u_previous.swap(u_next);
     ++summary.steps;
-
-    if (!all_finite(state.x) || !all_finite(state.lambda)) {
-      summary.termination = Termination::non_finite_state;
-      summary.message = fmt::format("the state became non-finite at t = {}", state.t);
-      arc.add_sample(state.t, state.jump_index, state.phase, state.x);
-      break;
-    }
-
-    const std::size_t phase = rho.phase(v);
-    if (rho.is_stick_phase(phase)) ++summary.stick_steps;
-    if (phase != state.phase) {
-      arc.add_sample(state.t, state.jump_index, state.phase, state.x);
-      const std::size_t label = arc.add_label(phase_names[state.phase] + "->" + phase_names[phase]);
-      arc.add_event(state.t, state.jump_index, state.phase, phase, label, state.x, state.x);
-      ++state.jump_index;
-      ++summary.phase_changes;
-      state.phase = phase;
-      arc.add_sample(state.t, state.jump_index, state.phase, state.x);
-    } else if (k % options.record_every == 0 || k == step_count) {
-      arc.add_sample(state.t, state.jump_index, state.phase, state.x);
+    summary.phase_changes += step.phase_changes;
+    for (int i = 0; i < rho.dimension(); ++i)
+      if (ScalarSetValuedMap::is_stick_region(regions_new[static_cast<std::size_t>(i)])) {
+        ++summary.stick_steps;
+        break;
+      }
+    if (final_step) summary.phase_changes += settle_pending(state, sink);
+    sink.on_step(state, final_step);
+    if (options.progress && (k & 1023) == 0 && Clock::now() >= next_progress) {
+      options.progress(state.t, summary.phase_changes, summary.steps);
+      next_progress = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.progress_interval_s));
     }
   }
+  if (step_count == 0) sink.on_step(state, true);
   summary.t_final = state.t;
-  summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  summary.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
   return summary;
 }
 
@@ -298,6 +449,15 @@ MoreauSummary simulate_moreau(const LureSystem& system, const DiagonalMap& rho, 
   const auto wall_start = std::chrono::steady_clock::now();
   MoreauStepper stepper(system, rho, options);
   MoreauSummary summary = stepper.advance_to(options.t_end, state, arc);
+  summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return summary;
+}
+
+MoreauSummary simulate_moreau(const LureSystem& system, const DiagonalMap& rho, MoreauState& state,
+                              const MoreauOptions& options, MoreauSink& sink) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  MoreauStepper stepper(system, rho, options);
+  MoreauSummary summary = stepper.advance_to(options.t_end, state, sink);
   summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return summary;
 }

@@ -43,6 +43,10 @@ class HybridArc {
                  ConstVectorRef x_plus);
   /// Registers a name for events (idempotent: the same name gives the same index).
   std::size_t add_label(std::string_view name);
+  /// Registers a mode name after construction (idempotent) and returns its ModeId: for solvers
+  /// whose modes are too many to list up front and are named when first visited (a Moreau run on
+  /// a map with many components).
+  ModeId add_mode(std::string_view name);
 
   int state_dim() const { return state_dim_; }
   const std::vector<std::string>& mode_names() const { return mode_names_; }

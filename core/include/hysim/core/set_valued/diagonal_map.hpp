@@ -9,10 +9,14 @@
 //
 // Phases: each component is in one region of its map (see ScalarSetValuedMap::region); the phase
 // of the whole map is the tuple of regions, numbered phase = sum_i region_i * prod_{j<i} R_j.
-// Its name joins the component names with ',' ("stick", "slip+,stick", ...). Time-stepping arcs
-// use these phases as their modes.
+// Its name joins the component names with ',' ("stick", "slip+,stick", ...). Enumerating all
+// phases (phase_count, phase, phase_names) is for small maps only (it refuses beyond 4096); a map
+// with many components (3^64 phases for 64 friction contacts) is handled per component: regions()
+// gives each component's region and phase_name() names one combination on demand. Time-stepping
+// arcs name their modes that way, only for the combinations a run visits.
 #include <concepts>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -55,6 +59,10 @@ class DiagonalMap {
   std::size_t phase_count(std::size_t limit = 4096) const;
   std::size_t phase(ConstVectorRef v) const;
   std::vector<std::string> phase_names(std::size_t limit = 4096) const;
+  /// regions[i] = component(i).region(v_i), for any number of components.
+  void regions(ConstVectorRef v, std::span<int> regions) const;
+  /// The components' region names joined with ',' ("slip+,stick"): the name of one phase.
+  std::string phase_name(std::span<const int> regions) const;
   /// A phase counts as "stick" when at least one component sticks (its multiplier lies inside a set value).
   bool is_stick_phase(std::size_t phase) const;
 

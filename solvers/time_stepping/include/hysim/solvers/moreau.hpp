@@ -14,18 +14,36 @@
 //   l > 1:  semismooth Newton on  Phi(lambda)_i = v_i - (I + g_i rho_i)^{-1}(v_i + g_i lambda_i),
 //           v = v_free - M lambda, g_i = M_ii, with a backtracking line search; its residual is reported.
 //
-// Phases: each step is classified by where v lies (ScalarSetValuedMap::region): on a set-valued
-// point ("stick": the multiplier is inside a set value) or on a branch ("slip+", "slip-"). The arc's
-// modes are DiagonalMap::phase_names(); a phase change between steps k and k+1 is logged as an event
-// at t_{k+1} (x- = x+ = x_{k+1}) labelled "<from>-><to>", the same labels as the transitions of
-// make_stick_slip_automaton(), so event logs of the two paradigms compare directly. The transition
-// time is thus known to within one step h, and the arc's sample just before such a jump holds
-// x_{k+1} under the old phase's name. A velocity reversal (slip- straight to slip+) may show as
-// slip- -> stick -> slip+ with a stick of one step, when the bracketing step ends exactly on v = 0.
+// Phases are per component: component i is in region_i = rho_i.region(v_i) (ScalarSetValuedMap::
+// region), "stick" on a set-valued point (its multiplier inside a set value) or on a branch
+// ("slip+", "slip-"). MoreauState::regions holds them; nothing enumerates the product of the
+// components' regions, so a map with 64 friction contacts runs like one with 2. A phase change of
+// component i between steps k and k+1 is reported at t_{k+1} (x- = x+ = x_{k+1}) with the label
+//   l = 1:  "<from>-><to>"       ("slip+->stick"), the labels of make_stick_slip_automaton(),
+//   l > 1:  "c<i>:<from>-><to>"  ("c3:slip+->stick"), one event per changed component, in order,
+// so event logs of the two paradigms compare label for label. The transition time is known to
+// within one step h.
+//
+// Reversal rule. A velocity that passes through a set-valued point within one step can end that
+// step exactly on the point (the resolvent returns s when w hits the segment), which would read as
+// a stick of one step. So: when component i arrives at a set-valued point from the branch on one
+// side, the change is held back one step (MoreauState::pending); if the next step puts it on the
+// branch on the other side, ONE event "<below>-><above>" (e.g. "slip+->slip-") is reported at the
+// arrival time t_{k+1} with x_{k+1}; otherwise "<branch>->stick" is reported at t_{k+1} and, if the
+// next step left the point back to the same side, a second change at t_{k+2}. A genuine stick
+// shorter than one step between opposite branches is thus a reversal: the scheme cannot tell them
+// apart and the two differ by less than h. advance_to() settles a held-back change as a stick when
+// it ends (so its final phase is true); step() leaves it pending for the next step.
 //
 // Stuck components are exact: the resolvent returns s itself, and when a row of H has a single
 // non-zero entry the corresponding state entry is set so that H x + D u = s holds in floating point
 // (an implicit scheme has no chattering; rounding would otherwise leave |v| ~ 1e-17).
+//
+// Recording is the caller's choice, through a MoreauSink (below):
+//   ArcRecorder      fills a HybridArc: every k-th step, or events only (bounded memory);
+//   CsvStreamRecorder writes samples (every k-th step) and events to streams as they happen;
+//   your own sink    any class deriving from MoreauSink (on_step / on_phase_change).
+// The HybridArc& overloads are shorthands for an ArcRecorder with options.record_every.
 //
 //   MoreauOptions opt;  opt.h = 1e-3;  opt.t_end = 10.0;
 //   MoreauState state = make_moreau_state(relay_system, SignMap(-1, 1), x0);
@@ -33,12 +51,22 @@
 //   MoreauSummary s = simulate_moreau(relay_system, SignMap(-1, 1), state, opt, arc);
 //   fmt::print("{}\n", s.brief_report());
 //
+// Online use (an observer stepped at its sample rate; nothing is recorded, nothing allocated):
+//   MoreauStepper stepper(system, rho, opt);             // validates and factorizes once
+//   MoreauState s = make_moreau_state(system, rho, x0);
+//   for (;;) { stepper.step(s, u_now, u_next); use(s.x); }  // or stepper.step(s) with s.input
+//
 // Misuse throws: invalid options or state (ArgumentError), an inconsistent system or a map that is
 // not monotone (ModelError: the message gives the slope found and says a loop transformation is
-// needed, see loop_transformation.hpp). The loop allocates nothing beyond the arc's own storage
-// (reserved up front for the expected samples) and the first use of each event label.
+// needed, see loop_transformation.hpp). The step loop allocates nothing beyond what its sink
+// stores (an ArcRecorder: the arc's samples, reserved up front, and the first use of each event
+// label and of each visited phase combination).
+#include <functional>
+#include <iosfwd>
 #include <memory>
 #include <string>
+#include <unordered_map>
+#include <vector>
 
 #include "hysim/core/constant_input.hpp"
 #include "hysim/core/context.hpp"
@@ -54,11 +82,17 @@ struct MoreauOptions {
   double t_end = 1.0;
   double h = 1e-3;             ///< step size; the last step is shortened to land on t_end
   double theta = 1.0;          ///< in [1/2, 1]: 1 is backward Euler, 1/2 the trapezoidal rule (linear part only)
-  int record_every = 1;        ///< store every record_every-th step (phase changes and t_end always)
+  /// For the HybridArc& overloads: store every record_every-th step (phase changes and the ends of
+  /// each advance_to always); 0 stores events only (memory bounded by the number of events).
+  int record_every = 1;
   long max_steps = 100000000;  ///< refuse runs that would need more steps than this
   int newton_max_iterations = 50;  ///< l > 1 only
   double newton_tolerance = 1e-12;  ///< l > 1: |Phi|_inf <= tol (1 + |v_free|_inf)
   MonotonicityScan monotonicity = {};  ///< how rho is checked before the run
+  /// Called about every progress_interval_s seconds of wall time during a long advance_to (never
+  /// for a run shorter than that): simulated time reached, phase changes so far, steps so far.
+  std::function<void(double t, long phase_changes, long steps)> progress = {};
+  double progress_interval_s = 2.0;
 
   /// Empty when valid, otherwise every problem, one per line.
   std::string validate() const;
@@ -68,19 +102,119 @@ struct MoreauOptions {
 struct MoreauState {
   double t = 0.0;
   Vector x;
-  Vector lambda;          ///< the last multiplier (lambda_k in rho(v_k))
-  std::size_t phase = 0;  ///< DiagonalMap::phase(v_k)
-  int jump_index = 0;     ///< phase changes so far
-  InputSignal input = {};  ///< u(t); empty means u = 0
+  Vector lambda;             ///< the last multiplier (lambda_k in rho(v_k))
+  std::vector<int> regions;  ///< the reported phase: regions[i] = region of component i (see the reversal rule)
+  int jump_index = 0;        ///< phase changes reported so far (one per component change)
+  InputSignal input = {};    ///< u(t); empty means u = 0
+  /// Held-back arrivals at a set-valued point (the reversal rule): pending_point[i] is the region
+  /// of the point component i reached on the step ending at pending_t (state pending_x), -1 if none.
+  std::vector<int> pending_point;
+  double pending_t = 0.0;
+  Vector pending_x;
+
+  bool any_pending() const;
 };
 
 /// A state at (t0, x0) with lambda the least-norm selection of rho(v0), v0 = H x0 + D u(t0), and the
-/// phase of v0. For l = 1 with v0 on a set-valued point, the phase and lambda come from the
+/// regions of v0. For l = 1 with v0 on a set-valued point, the phase and lambda come from the
 /// multiplier that would hold v still, H (A x0 + B u) / (H G): stick if it lies in rho(v0), else the
 /// slip phase on the side it pushes to (as stick_slip_initial_mode() does for the automaton). Throws
 /// ArgumentError on a dimension mismatch or non-finite x0 / t0, ModelError for an invalid system.
 MoreauState make_moreau_state(const LureSystem& system, const DiagonalMap& rho, const Vector& x0, double t0 = 0.0,
                               InputSignal input = {});
+
+/// One reported phase change of one component (see the reversal rule for its time).
+struct MoreauPhaseChange {
+  double t = 0.0;
+  int component = 0;
+  int from = 0;  ///< region before (ScalarSetValuedMap::region)
+  int to = 0;    ///< region after
+  int jump_index = 0;  ///< j before the change; after it, j + 1
+  Eigen::Map<const Vector> x{nullptr, 0};  ///< the state at t (x- = x+)
+};
+
+/// Where a run reports. All calls come from the step loop: a sink that must stay allocation-free
+/// must not allocate in them. `state` is the state after the step (its regions are the reported
+/// phases; during on_phase_change they already include this change).
+class MoreauSink {
+ public:
+  virtual ~MoreauSink() = default;
+  /// Once at the start of each advance_to, with the state it starts from.
+  virtual void on_start(const MoreauState& /*state*/) {}
+  /// After every step, after the phase changes it reports. `last` is true for the final step of an advance_to.
+  virtual void on_step(const MoreauState& state, bool last) = 0;
+  virtual void on_phase_change(const MoreauPhaseChange& change, const MoreauState& state) = 0;
+};
+
+/// A sink that ignores everything (the recorder of step()).
+class NullSink final : public MoreauSink {
+ public:
+  void on_step(const MoreauState&, bool) override {}
+  void on_phase_change(const MoreauPhaseChange&, const MoreauState&) override {}
+};
+
+/// Fills a HybridArc: a sample every `every`-th step (0: none) and at the ends of each advance_to,
+/// two samples and an event per phase change. Modes are phase combinations named on first visit
+/// (DiagonalMap::phase_name, e.g. "slip+,stick"), so ModeIds are in order of first visit; mode_regions()
+/// gives each one's regions. An arc from an earlier run of the same map is appended to.
+///
+///   HybridArc arc;
+///   ArcRecorder events_only(arc, rho, 2, /*every=*/0);
+///   stepper.advance_to(99.0, state, events_only);   // memory ~ number of events
+class ArcRecorder final : public MoreauSink {
+ public:
+  /// Throws ArgumentError if every < 0, state_dim < 1, or `arc` holds another system's samples.
+  ArcRecorder(HybridArc& arc, const DiagonalMap& rho, int state_dim, int every = 1);
+
+  void on_start(const MoreauState& state) override;
+  void on_step(const MoreauState& state, bool last) override;
+  void on_phase_change(const MoreauPhaseChange& change, const MoreauState& state) override;
+
+  /// Reserves room for `steps` more steps (what this recorder will keep of them) and `events` events.
+  void reserve(long steps, long events);
+  HybridArc& arc() { return arc_; }
+  /// The regions of mode q of the arc (q < arc().mode_names().size()).
+  const std::vector<int>& mode_regions(ModeId q) const { return mode_regions_.at(q); }
+  /// True if some component of mode q sticks.
+  bool is_stick_mode(ModeId q) const;
+
+ private:
+  ModeId mode_of(const std::vector<int>& regions);
+
+  HybridArc& arc_;
+  const DiagonalMap& rho_;
+  int every_;
+  long steps_since_sample_ = 0;
+  std::unordered_map<std::string, ModeId> modes_;  // phase name -> ModeId
+  std::vector<std::vector<int>> mode_regions_;
+  std::string name_buffer_;
+  std::vector<std::size_t> labels_;  // per (component, from, to): arc label index + 1, 0 unknown
+  int max_regions_ = 0;
+  ModeId mode_ = 0;
+};
+
+/// Streams samples (every `every`-th step and the ends, as CSV rows t,j,mode,x0..) and events
+/// (t,j,label,x0..) to two streams while the run goes; memory stays constant. Pass the
+/// same stream twice to interleave, or a null pointer to skip either.
+class CsvStreamRecorder final : public MoreauSink {
+ public:
+  CsvStreamRecorder(std::ostream* samples, std::ostream* events, const DiagonalMap& rho, int state_dim, int every = 1);
+  void on_start(const MoreauState& state) override;
+  void on_step(const MoreauState& state, bool last) override;
+  void on_phase_change(const MoreauPhaseChange& change, const MoreauState& state) override;
+
+ private:
+  void write_row(std::ostream& out, double t, int j, const MoreauState& state, ConstVectorRef x);
+
+  std::ostream* samples_;
+  std::ostream* events_;
+  const DiagonalMap& rho_;
+  int state_dim_;
+  int every_;
+  long steps_since_sample_ = 0;
+  bool header_written_ = false;
+  std::string name_, row_;
+};
 
 struct MoreauSummary {
   Termination termination = Termination::not_run;
@@ -88,7 +222,7 @@ struct MoreauSummary {
   double t_final = 0.0;
   long steps = 0;
   long phase_changes = 0;
-  long stick_steps = 0;          ///< steps that ended in a stick phase
+  long stick_steps = 0;          ///< steps that ended with at least one component stuck
   double max_step_residual = 0.0;  ///< max over steps of |v - v_free + M lambda| + dist(lambda, rho(v))
   long newton_iterations = 0;    ///< l > 1: total semismooth Newton iterations
   double h_used = 0.0;
@@ -101,13 +235,24 @@ struct MoreauSummary {
   std::string full_report() const;
 };
 
+/// What one step did (step(), step_to()).
+struct MoreauStepReport {
+  bool ok = true;            ///< false: the Newton solve failed or the state became non-finite (state unchanged then)
+  int iterations = 0;        ///< semismooth Newton iterations (l > 1), 1 for l = 1
+  double residual = 0.0;     ///< as MoreauSummary::max_step_residual, for this step
+  int phase_changes = 0;     ///< reported by this step
+};
+
 /// Runs state to options.t_end: MoreauStepper(system, rho, options).advance_to(options.t_end, ...).
 MoreauSummary simulate_moreau(const LureSystem& system, const DiagonalMap& rho, MoreauState& state,
                               const MoreauOptions& options, HybridArc& arc);
+MoreauSummary simulate_moreau(const LureSystem& system, const DiagonalMap& rho, MoreauState& state,
+                              const MoreauOptions& options, MoreauSink& sink);
 
-/// The same scheme, set up once for many runs or for a run in pieces (co-simulation, restarts):
-/// the constructor validates the options, the system and the map, refuses a non-monotone map and
-/// factorizes the step; advance_to() then only steps (options.t_end is not used by it).
+/// The same scheme, set up once for many runs, for a run in pieces (co-simulation, restarts) or
+/// for online stepping: the constructor validates the options, the system and the map, refuses a
+/// non-monotone map and factorizes the step; advance_to() and step() then only step
+/// (options.t_end is not used by them).
 ///
 ///   MoreauStepper stepper(system, rho, options);
 ///   for (double t = 0.1; t <= 10.0; t += 0.1) stepper.advance_to(t, state, arc);  // one arc, appended
@@ -118,9 +263,20 @@ class MoreauStepper {
   MoreauStepper(MoreauStepper&&) noexcept;
   MoreauStepper& operator=(MoreauStepper&&) noexcept;
 
-  /// Advances `state` to t_end (>= state.t) and appends to `arc`. Throws ArgumentError for a state
+  /// Advances `state` to t_end (>= state.t), reporting to `sink`. Throws ArgumentError for a state
   /// of the wrong size, non-finite, or past t_end.
+  MoreauSummary advance_to(double t_end, MoreauState& state, MoreauSink& sink);
+  /// The same into `arc` (an ArcRecorder with options().record_every, reserved for the run).
   MoreauSummary advance_to(double t_end, MoreauState& state, HybridArc& arc);
+
+  /// One step of size options().h from state.t, with u from state.input. Allocation-free; records
+  /// nothing (phase tracking and the reversal rule still apply to state.regions / jump_index).
+  /// The state must be sized for this system (as make_moreau_state() makes it); not checked here.
+  MoreauStepReport step(MoreauState& state);
+  /// The same with the input given: u_now = u(state.t), u_next = u(state.t + h) (size input_dim).
+  MoreauStepReport step(MoreauState& state, ConstVectorRef u_now, ConstVectorRef u_next);
+  /// One step landing on t_next > state.t (a step size other than h factorizes once per new size).
+  MoreauStepReport step_to(double t_next, MoreauState& state);
 
   const LureSystem& system() const;
   const DiagonalMap& map() const;
