@@ -1,8 +1,12 @@
 // Moreau time-stepping hot path: wall time per step for runs of 100000 fixed steps (the one-off
 // set-up - monotonicity scan, factorization - is measured separately by the *_setup cases).
+// rotor_step_* compare the framework's step (MoreauStepper::step, nothing recorded) with a
+// hand-written, framework-free twin of the same scheme (fixed-size backward Euler and the scalar
+// resolvent of the loop-transformed Stribeck law); chain_N the cost per step for N friction contacts.
 //   moreau_benchmark --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <Eigen/LU>
 #include <cmath>
 
 #include "hysim/models/paper_rotor.hpp"
@@ -76,6 +80,121 @@ void run(benchmark::State& state, const Case& c, double t_end) {
                                                   benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
+
+// The rotor's Moreau step written by hand: x+ = W (x + h B u) - h W G lambda, v = H x+, with
+// lambda from the closed-form stuck test or Newton on the branch of rho~(v) = T(v) - m v.
+struct RotorTwin {
+  Eigen::Matrix3d W;
+  Eigen::Vector3d WBu, WG, H;
+  double M = 0.0, h = 0.0, m = 0.0;
+  StribeckParameters p;
+
+  RotorTwin(const LureSystem& s, const StribeckParameters& friction, double m_, double h_, double u) : h(h_), m(m_), p(friction) {
+    const Eigen::Matrix3d A = s.A;
+    W = (Eigen::Matrix3d::Identity() - h * A).inverse();
+    WBu = h * W * s.B.col(0) * u;
+    WG = h * W * Eigen::Vector3d(s.G.col(0));
+    H = s.H.row(0).transpose();
+    M = H.dot(WG);
+  }
+  double branch(double v) const {  // rho~ on v != 0
+    const double a = std::abs(v), sg = v > 0 ? 1.0 : -1.0;
+    return sg * (p.static_level + p.T1 * std::tanh(0.5 * p.w1 * a) + p.T2 * std::tanh(0.5 * p.w2 * a)) + (p.viscous - m) * v;
+  }
+  double slope(double v) const {
+    const double a = std::abs(v);
+    const double t1 = std::tanh(0.5 * p.w1 * a), t2 = std::tanh(0.5 * p.w2 * a);
+    return p.T1 * 0.5 * p.w1 * (1 - t1 * t1) + p.T2 * 0.5 * p.w2 * (1 - t2 * t2) + p.viscous - m;
+  }
+  void step(Eigen::Vector3d& x) const {
+    const Eigen::Vector3d free = W * x + WBu;
+    const double w = H.dot(free);
+    double v = 0.0;
+    if (std::abs(w) > M * p.static_level) {  // slipping: v + M rho~(v) = w on the branch of w's sign
+      v = w - M * branch(w);
+      for (int k = 0; k < 30; ++k) {
+        const double f = v + M * branch(v) - w, d = 1.0 + M * slope(v);
+        const double next = v - f / d;
+        if (std::abs(next - v) <= 1e-15 * std::abs(v)) {
+          v = next;
+          break;
+        }
+        v = next;
+      }
+    }
+    const double lambda = (w - v) / M;
+    x = free - WG * lambda;
+  }
+};
+
+void rotor_step_hand_written(benchmark::State& state) {
+  const models::PaperRotor paper = models::paper_rotor();
+  const LoopTransformation lt = loop_transform(paper.system(), StribeckFriction(paper.friction()));
+  const RotorTwin twin(lt.system, paper.friction(), lt.m[0], 1e-4, paper.input_voltage);
+  const long steps = 200000;  // 20 s at h = 1e-4
+  for (auto _ : state) {
+    Eigen::Vector3d x = paper.x0;
+    for (long k = 0; k < steps; ++k) twin.step(x);
+    benchmark::DoNotOptimize(x.data());
+  }
+  state.counters["per_step"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate |
+                                                                                  benchmark::Counter::kInvert);
+}
+
+// The same 20 s with the framework: one MoreauStepper::step per step, nothing recorded.
+void rotor_step_hysim(benchmark::State& state) {
+  const Case c = rotor_case();
+  MoreauOptions options;
+  options.h = 1e-4;
+  MoreauStepper stepper(c.system, c.map, options);
+  const long steps = 200000;
+  const Vector u = Vector::Constant(1, models::paper_rotor().input_voltage);
+  for (auto _ : state) {
+    MoreauState s = make_moreau_state(c.system, c.map, c.x0, 0.0, c.input);
+    for (long k = 0; k < steps; ++k) stepper.step(s, u, u);
+    benchmark::DoNotOptimize(s.x.data());
+  }
+  state.counters["per_step"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate |
+                                                                                  benchmark::Counter::kInvert);
+}
+
+// A chain of N masses with a Coulomb contact each (l = N), springs between neighbours, 1000 steps.
+Case chain_case(int N) {
+  Matrix K = Matrix::Zero(N, N);
+  for (int i = 0; i < N; ++i) {
+    K(i, i) = 2.0;
+    if (i > 0) K(i, i - 1) = -1.0;
+    if (i + 1 < N) K(i, i + 1) = -1.0;
+  }
+  Matrix A = Matrix::Zero(2 * N, 2 * N), B = Matrix::Zero(2 * N, 1), G = Matrix::Zero(2 * N, N), H = Matrix::Zero(N, 2 * N);
+  A.topRightCorner(N, N).setIdentity();
+  A.bottomLeftCorner(N, N) = -K;
+  A.bottomRightCorner(N, N) = -0.05 * Matrix::Identity(N, N);
+  B(N, 0) = 1.0;
+  G.bottomRows(N).setIdentity();
+  H.rightCols(N).setIdentity();
+  std::vector<std::shared_ptr<const ScalarSetValuedMap>> contacts;
+  for (int i = 0; i < N; ++i) contacts.push_back(std::make_shared<const SignMap>(-0.1 - 0.05 * (i % 3), 0.1 + 0.05 * (i % 3)));
+  return {LureSystem{.A = A, .B = B, .C = Matrix::Zero(0, 2 * N), .G = G, .H = H}, DiagonalMap(contacts), Vector::Zero(2 * N),
+          [](double t, VectorRef u) { u[0] = 1.5 * std::sin(2.0 * t); }};
+}
+
+void chain_steps(benchmark::State& state) {
+  const Case c = chain_case(static_cast<int>(state.range(0)));
+  MoreauOptions options;
+  options.h = 1e-3;
+  MoreauStepper stepper(c.system, c.map, options);
+  NullSink nothing;
+  long steps = 0;
+  for (auto _ : state) {
+    MoreauState s = make_moreau_state(c.system, c.map, c.x0, 0.0, c.input);
+    steps = stepper.advance_to(2.0, s, nothing).steps;
+    benchmark::DoNotOptimize(s.x.data());
+  }
+  state.counters["per_step"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate |
+                                                                                  benchmark::Counter::kInvert);
+}
+
 void relay_100k_steps(benchmark::State& state) { run(state, relay_case(), 100.0); }
 void belt_100k_steps(benchmark::State& state) { run(state, belt_case(), 100.0); }
 void rotor_100k_steps(benchmark::State& state) { run(state, rotor_case(), 100.0); }
@@ -85,6 +204,9 @@ void relay_setup(benchmark::State& state) { run(state, relay_case(), 1e-3); }
 void belt_setup(benchmark::State& state) { run(state, belt_case(), 1e-3); }
 void rotor_setup(benchmark::State& state) { run(state, rotor_case(), 1e-3); }
 void coupled_l2_setup(benchmark::State& state) { run(state, coupled_case(), 1e-3); }
+BENCHMARK(rotor_step_hand_written)->Unit(benchmark::kMillisecond);
+BENCHMARK(rotor_step_hysim)->Unit(benchmark::kMillisecond);
+BENCHMARK(chain_steps)->Arg(1)->Arg(8)->Arg(16)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
 BENCHMARK(relay_100k_steps)->Unit(benchmark::kMillisecond);
 BENCHMARK(belt_100k_steps)->Unit(benchmark::kMillisecond);
 BENCHMARK(rotor_100k_steps)->Unit(benchmark::kMillisecond);
