@@ -45,11 +45,26 @@ void evaluate_input(const InputSignal& input, double t, VectorRef u) {
 
 // v = H x + D u.
 void feedback_argument(const LureSystem& system, ConstVectorRef x, ConstVectorRef u, VectorRef v) {
-  v.noalias() = system.H * x;
+  if (system.H.size() <= 64) {
+    v.noalias() = system.H.lazyProduct(x);
+  } else {
+    v.noalias() = system.H * x;
+  }
   if (system.D.size() != 0) v.noalias() += system.D * u;
 }
 
-bool all_finite(ConstVectorRef x) { return x.allFinite(); }
+// NaN and +-inf times 0 are NaN; finite entries give exactly 0. One vectorized pass, no branches.
+bool all_finite(ConstVectorRef x) { return (x.array() * 0.0).sum() == 0.0; }
+
+// dst = M x: coefficient-wise for the small matrices of a scalar contact (no GEMV kernel call),
+// the blocked kernel for large ones.
+void multiply(const Matrix& M, ConstVectorRef x, VectorRef dst) {
+  if (M.size() <= 64) {
+    dst.noalias() = M.lazyProduct(x);
+  } else {
+    dst.noalias() = M * x;
+  }
+}
 
 }  // namespace
 
@@ -284,11 +299,14 @@ MoreauStepReport MoreauStepper::Impl::take_step(const detail::StepOperator& op, 
                                                detail::StepFailure* failure) {
   const int l = rho.dimension(), m = system.input_dim();
   MoreauStepReport out;
-  if (m > 0) u_theta = options.theta * u_step_end + (1.0 - options.theta) * u_now;
-  x_free.noalias() = op.propagate * state.x;
-  if (m > 0) x_free.noalias() += op.input_gain * u_theta;
+  multiply(op.propagate, state.x, x_free);
+  if (m > 0) {
+    u_theta = options.theta * u_step_end + (1.0 - options.theta) * u_now;
+    multiply(op.input_gain, u_theta, x_new);
+    x_free += x_new;
+  }
   feedback_argument(system, x_free, u_step_end, v_free);
-  if (!all_finite(v_free) || !all_finite(x_free)) {  // a NaN input, or overflow
+  if (!all_finite(v_free)) {  // a NaN input, or overflow (a non-finite x_free is caught in x_new below)
     out.ok = false;
     if (failure) *failure = {Termination::non_finite_state, fmt::format("the predicted state or the input u({}) is not finite", t_next)};
     return out;
@@ -305,8 +323,8 @@ MoreauStepReport MoreauStepper::Impl::take_step(const detail::StepOperator& op, 
                               t_next, result.residual)};
     return out;
   }
-  x_new = x_free;
-  x_new.noalias() -= op.WG * lambda_new;
+  multiply(op.WG, lambda_new, x_new);
+  x_new = x_free - x_new;
   for (int i = 0; i < l; ++i) {
     const Eigen::Index j = exact_entry[static_cast<std::size_t>(i)];
     if (j < 0 || !rho.component(i).is_set_valued_at(v[i])) continue;
