@@ -5,35 +5,74 @@
 #include "hysim/core/errors.hpp"
 
 namespace hysim {
+namespace {
+
+// The modes and boundary transitions shared by the plant and the observer automata.
+void add_modes_and_transitions(const PwlSystem& system, HybridAutomaton::Builder& builder,
+                               const std::function<FlowFunction(int mode)>& flow_of) {
+  for (int j = 0; j < system.mode_count(); ++j) builder.add_mode({.name = system.mode_name(j), .flow = flow_of(j)});
+  for (const PwlBoundary& b : system.boundaries) {
+    auto plane = [H = b.H](double, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = H.dot(x); };
+    builder.add_transition({.name = "enter_" + system.mode_name(b.mode_b), .from = system.mode_name(b.mode_a),
+                            .to = system.mode_name(b.mode_b), .guard = plane, .direction = CrossingDirection::rising});
+    builder.add_transition({.name = "enter_" + system.mode_name(b.mode_a), .from = system.mode_name(b.mode_b),
+                            .to = system.mode_name(b.mode_a), .guard = plane, .direction = CrossingDirection::falling});
+  }
+}
+
+}  // namespace
+
+HybridAutomaton pwl_observer_automaton(const PwlSystem& plant, const std::vector<Matrix>& gains) {
+  plant.validate();
+  check_pwl_gains(plant, gains, "pwl_observer_automaton");
+  const int n = plant.state_dim(), m = plant.input_dim(), p = plant.output_dim();
+  const Matrix B = plant.B, C = plant.C;
+  HybridAutomaton::Builder builder(n, m + p);
+  builder.set_output(n, [](double, ConstVectorRef xhat, ConstVectorRef, VectorRef y) { y = xhat; });
+  add_modes_and_transitions(plant, builder, [&](int j) -> FlowFunction {
+    const Matrix& L = gains[static_cast<std::size_t>(j)];
+    // A_j - L_j C once, so that the flow allocates no temporaries.
+    return [A_cl = Matrix(plant.A[static_cast<std::size_t>(j)] - L * C), L, B, m, p](double, ConstVectorRef xhat,
+                                                                                     ConstVectorRef uy, VectorRef dx) {
+      dx.noalias() = A_cl * xhat;
+      if (m > 0) dx.noalias() += B * uy.head(m);
+      dx.noalias() += L * uy.segment(m, p);
+    };
+  });
+  return builder.build();
+}
 
 HybridAutomaton pwl_observer_automaton(const BimodalPwlSystem& plant, const Matrix& L1, const Matrix& L2) {
-  plant.validate();
-  const int n = plant.state_dim(), m = plant.input_dim(), p = plant.output_dim();
-  for (const auto& [L, name] : {std::pair{&L1, "L1"}, std::pair{&L2, "L2"}}) {
-    if (L->rows() != n || L->cols() != p)
-      throw ModelError(fmt::format("pwl_observer_automaton: {} is {}x{} but must be {}x{} (n x p)", name, L->rows(),
-                                   L->cols(), n, p));
-    if (!L->allFinite()) throw ModelError(fmt::format("pwl_observer_automaton: {} has a NaN or infinite entry", name));
-  }
-  const Matrix B = plant.B, C = plant.C;
-  const Vector H = plant.H;
-  HybridAutomaton::Builder b(n, m + p);
-  b.set_output(n, [](double, ConstVectorRef xhat, ConstVectorRef, VectorRef y) { y = xhat; });
-  auto observer_flow = [B, C, m, p](const Matrix& A, const Matrix& L) {
-    return [A, L, B, C, m, p](double, ConstVectorRef xhat, ConstVectorRef uy, VectorRef dx) {
-      dx.noalias() = A * xhat;
-      if (m > 0) dx.noalias() += B * uy.head(m);
-      dx.noalias() += L * (uy.segment(m, p) - C * xhat);
+  return pwl_observer_automaton(PwlSystem::from(plant), std::vector<Matrix>{L1, L2});
+}
+
+HybridAutomaton to_hybrid_automaton(const PwlSystem& system) {
+  system.validate();
+  const int n = system.state_dim(), m = system.input_dim();
+  HybridAutomaton::Builder builder(n, m);
+  builder.set_output(system.output_dim(),
+                     [C = system.C](double, ConstVectorRef x, ConstVectorRef, VectorRef y) { y.noalias() = C * x; });
+  add_modes_and_transitions(system, builder, [&](int j) -> FlowFunction {
+    return [A = system.A[static_cast<std::size_t>(j)], B = system.B, m](double, ConstVectorRef x, ConstVectorRef u,
+                                                                          VectorRef dx) {
+      dx.noalias() = A * x;
+      if (m > 0) dx.noalias() += B * u;
     };
-  };
-  b.add_mode({.name = "mode1", .flow = observer_flow(plant.A1, L1)});
-  b.add_mode({.name = "mode2", .flow = observer_flow(plant.A2, L2)});
-  auto plane = [H](double, ConstVectorRef xhat, ConstVectorRef, VectorRef g) { g[0] = H.dot(xhat); };
-  b.add_transition({.name = "enter_mode2", .from = "mode1", .to = "mode2", .guard = plane,
-                    .direction = CrossingDirection::rising});
-  b.add_transition({.name = "enter_mode1", .from = "mode2", .to = "mode1", .guard = plane,
-                    .direction = CrossingDirection::falling});
-  return b.build();
+  });
+  return builder.build();
+}
+
+HybridAutomaton couple_pwl_plant_and_observer(const PwlSystem& plant, const std::vector<Matrix>& gains) {
+  std::vector<Component> parts;
+  parts.push_back({.name = "plant", .automaton = to_hybrid_automaton(plant)});
+  const int m = plant.input_dim();
+  parts.push_back({.name = "observer",
+                   .automaton = pwl_observer_automaton(plant, gains),
+                   .input = [m](double, ConstVectorRef u, const ComponentOutputs& outputs, VectorRef uy) {
+                     if (m > 0) uy.head(m) = u;
+                     uy.tail(uy.size() - m) = outputs[0];
+                   }});
+  return couple(std::move(parts), m);
 }
 
 }  // namespace hysim

@@ -1,0 +1,70 @@
+#pragma once
+// The Lur'e observer (10) as it runs next to an experiment: one call per sample of period h, fed
+// the measured y_k and the applied u_k, held over [t_k, t_k + h) (zero-order hold). One step is a
+// Moreau step of the observer's inclusion (LureObserver::observer_system()), backward Euler in the
+// linear part and implicit in the set-valued part:
+//
+//   xhat_{k+1} = W xhat_k + h W ([B L] [u_k; y_k]) - h W G w_{k+1},    W = (I - h (A - L C))^{-1}
+//   w_{k+1} in rho(v_{k+1}),   v_{k+1} = (H - K C) xhat_{k+1} + [D K] [u_k; y_k].
+//
+// The step problem v_free in v + M rho(v), M = h (H - K C) W G, is solved for l = 1 by the map's
+// resolvent (exact); for l > 1 by Gauss-Seidel sweeps of the componentwise resolvents, which
+// converge when M is close to symmetric positive definite (a certified observer has
+// M = h G^T P G + O(h^2)); a sweep that does not converge is reported, not hidden.
+// (Merge note: this is a small internal Moreau step; it will be MoreauStepper's single step once
+// that is public. advance_to() cannot serve: it allocates per call.)
+//
+// Against the observer fed the continuous y, the error is O(h) (hold of y, Euler step).
+//
+//   SampledLureObserver observer(LureObserver(loop.system, loop.map, L, K), /*h=*/1e-3);
+//   SampledObserverState s = observer.make_state(xhat0);
+//   for (...) { if (!observer.step(s, y_k, u_k).converged) stop(); use(s.xhat); }  // allocates nothing
+#include <string>
+
+#include "hysim/observers/lure_observer.hpp"
+#include "hysim/observers/sampled_observer_state.hpp"
+
+namespace hysim {
+
+struct SampledLureStepReport {
+  bool converged = true;
+  int sweeps = 0;         ///< Gauss-Seidel sweeps (l > 1), 0 for l = 1
+  double residual = 0.0;  ///< |v - v_free + M w|_inf of the step problem
+};
+
+struct SampledLureOptions {
+  int max_sweeps = 200;       ///< l > 1 only
+  double tolerance = 1e-12;   ///< l > 1: |v - v_free + M w|_inf <= tolerance (1 + |v_free|_inf)
+};
+
+class SampledLureObserver {
+ public:
+  /// Throws ArgumentError for h not finite and > 0 or invalid options, ModelError if I - h (A - L C)
+  /// is singular or M has a non-positive diagonal entry (the multiplier would not oppose v).
+  SampledLureObserver(LureObserver observer, double h, SampledLureOptions options = {});
+
+  /// The state at (t0, xhat0) with the multiplier the least-norm element of rho(v_hat(0)), where
+  /// v_hat(0) = (H - K C) xhat0 + [D K] [u0; y0], and its phase. Throws ArgumentError for wrong sizes
+  /// or non-finite entries.
+  SampledObserverState make_state(const Vector& xhat0, const Vector& y0, const Vector& u0, double t0 = 0.0) const;
+
+  /// Advances `state` by one sample: t += h. Throws ArgumentError for y or u of the wrong size or
+  /// not finite, or a state of the wrong size. Allocation-free.
+  SampledLureStepReport step(SampledObserverState& state, ConstVectorRef y, ConstVectorRef u);
+
+  double sample_period() const { return h_; }
+  const LureObserver& observer() const { return observer_; }
+  /// Names of the phases state.mode indexes (DiagonalMap::phase_names()).
+  const std::vector<std::string>& phase_names() const { return phase_names_; }
+
+ private:
+  LureObserver observer_;
+  LureSystem system_;  // the observer's inclusion, input (u, y)
+  double h_;
+  SampledLureOptions options_;
+  std::vector<std::string> phase_names_;
+  Matrix propagate_, input_gain_, WG_, M_;
+  Vector held_, x_free_, v_free_, v_;
+};
+
+}  // namespace hysim
