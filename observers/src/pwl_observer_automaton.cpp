@@ -2,21 +2,46 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "hysim/core/errors.hpp"
 
 namespace hysim {
 namespace {
 
-// The modes and boundary transitions shared by the plant and the observer automata.
+// Region j as slacks that are all > 0 inside it: H^T x for boundaries with j on the H^T x > 0 side,
+// -H^T x for those with j on the H^T x <= 0 side.
+std::vector<Vector> region_slacks(const PwlSystem& system, int j) {
+  std::vector<Vector> slacks;
+  for (const PwlBoundary& b : system.boundaries) {
+    if (b.mode_b == j) slacks.push_back(b.H);
+    if (b.mode_a == j) slacks.push_back(-b.H);
+  }
+  return slacks;
+}
+
+// The modes, and for every pair of neighbours (a, b) the transitions a -> b and b -> a. The one
+// into b fires when min of b's slacks rises through 0, i.e. when the state enters region b: with
+// more than two modes a crossed plane leads into the neighbour whose other constraints hold.
 void add_modes_and_transitions(const PwlSystem& system, HybridAutomaton::Builder& builder,
                                const std::function<FlowFunction(int mode)>& flow_of) {
   for (int j = 0; j < system.mode_count(); ++j) builder.add_mode({.name = system.mode_name(j), .flow = flow_of(j)});
+  std::vector<std::pair<int, int>> added;
+  auto add = [&](int from, int to) {
+    for (const auto& pair : added)
+      if (pair == std::pair{from, to}) return;
+    added.emplace_back(from, to);
+    auto enter = [slacks = region_slacks(system, to)](double, ConstVectorRef x, ConstVectorRef, VectorRef g) {
+      double margin = slacks.front().dot(x);
+      for (std::size_t k = 1; k < slacks.size(); ++k) margin = std::min(margin, slacks[k].dot(x));
+      g[0] = margin;
+    };
+    builder.add_transition({.name = "enter_" + system.mode_name(to), .from = system.mode_name(from),
+                            .to = system.mode_name(to), .guard = enter, .direction = CrossingDirection::rising});
+  };
   for (const PwlBoundary& b : system.boundaries) {
-    auto plane = [H = b.H](double, ConstVectorRef x, ConstVectorRef, VectorRef g) { g[0] = H.dot(x); };
-    builder.add_transition({.name = "enter_" + system.mode_name(b.mode_b), .from = system.mode_name(b.mode_a),
-                            .to = system.mode_name(b.mode_b), .guard = plane, .direction = CrossingDirection::rising});
-    builder.add_transition({.name = "enter_" + system.mode_name(b.mode_a), .from = system.mode_name(b.mode_b),
-                            .to = system.mode_name(b.mode_a), .guard = plane, .direction = CrossingDirection::falling});
+    add(b.mode_a, b.mode_b);
+    add(b.mode_b, b.mode_a);
   }
 }
 

@@ -5,9 +5,11 @@
 //
 // Its mode follows the estimate, not the plant (the observer needs no knowledge of the plant's
 // mode). Input: (u, y) stacked, m + p entries; output: the estimate xhat (n entries). Modes are
-// named as the system's modes; a boundary (a, b, H) gives the transitions "enter_<b>" (a -> b,
-// H^T xhat rising through 0) and "enter_<a>" (b -> a, falling), so for the bimodal system (1) they
-// are "enter_mode2" and "enter_mode1". Coupled with the plant through couple(), the product has
+// named as the system's modes; neighbours a, b (a boundary joins them) get the transitions
+// "enter_<b>" (a -> b) and "enter_<a>" (b -> a), each firing when the estimate enters the
+// target's region (the least of the target's slacks rises through 0). For the bimodal system (1)
+// they are "enter_mode2" (H^T xhat rising through 0) and "enter_mode1" (falling), as before.
+// Coupled with the plant through couple(), the product has
 // the N^2 modes of the error dynamics (the 4 of eq. (3) for N = 2), named "plant_mode|observer_mode".
 //
 //   const BimodalPwlSystem beam = models::paper_beam().system();
