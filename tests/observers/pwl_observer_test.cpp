@@ -111,10 +111,11 @@ TEST_CASE("observers: the paper's beam, plant and observer as one product automa
   const long plant_switches = component_switches(arc, 0, '|');
   const long observer_switches = component_switches(arc, 1, '|');
   // The plant does not see the observer: it switches as often as the plant run alone.
-  Context alone = to_hybrid_automaton(plant).make_context("mode1", beam.x0);
+  const HybridAutomaton plant_automaton = to_hybrid_automaton(plant);
+  Context alone = plant_automaton.make_context("mode1", beam.x0);
   alone.set_input([&beam](double t, VectorRef u) { u[0] = beam.input(t); });
   HybridArc plant_arc;
-  REQUIRE(simulate_event_driven(to_hybrid_automaton(plant), alone, options, plant_arc).ok());
+  REQUIRE(simulate_event_driven(plant_automaton, alone, options, plant_arc).ok());
   CHECK(plant_switches == static_cast<long>(plant_arc.events().size()));
   CHECK(plant_switches > 10);
   CHECK(observer_switches > 10);
