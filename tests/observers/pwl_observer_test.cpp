@@ -232,3 +232,45 @@ TEST_CASE("observers: the online PWL observer fed the plant's samples tracks the
     CHECK(gaps[i - 1] / gaps[i] < 2.5);
   }
 }
+
+TEST_CASE("observers: the online beam observer (paper's gains) against the coupled continuous run, O(h) in yhat2",
+          "[observers][pwl][beam][sampled][agreement]") {
+  const models::PaperBeam beam = models::paper_beam();
+  const PwlSystem plant = PwlSystem::from(beam.system());
+  const std::vector<Matrix> gains{beam.paper_L1, beam.paper_L2};
+  const HybridAutomaton coupled = couple_pwl_plant_and_observer(plant, gains);
+  Vector z0(12);
+  z0 << beam.x0, beam.xhat0;
+  const double t_end = 0.3;
+  std::vector<double> gaps;
+  double peak = 0.0;
+  for (const double h : {1e-4, 5e-5}) {
+    const int K = static_cast<int>(std::lround(t_end / h));
+    Context ctx = coupled.make_context("mode1|mode2", z0);
+    ctx.set_input([&beam](double t, VectorRef u) { u[0] = beam.input(t); });
+    EventDrivenOptions options;
+    options.t_end = t_end;
+    options.rtol = 1e-10;
+    options.atol = 1e-14;
+    options.output_interval = h;
+    HybridArc arc;
+    REQUIRE(simulate_event_driven(coupled, ctx, options, arc).ok());
+    const std::vector<Vector> z = on_grid(arc, h, K);
+    SampledPwlObserver observer(plant, gains, h);
+    SampledObserverState state = observer.make_state(beam.xhat0);
+    double gap = 0.0;
+    for (int k = 0; k < K; ++k) {
+      const Vector y = plant.C * z[static_cast<std::size_t>(k)].head(6);
+      observer.step(state, y, Vector::Constant(1, beam.input(k * h)));
+      const Vector& zk = z[static_cast<std::size_t>(k + 1)];
+      gap = std::max(gap, std::abs((beam.C2 * (state.xhat - zk.tail(6)))(0, 0)));
+      peak = std::max(peak, std::abs((beam.C2 * zk.tail(6))(0, 0)));
+    }
+    INFO("h = " << h << ": max |yhat2_online - yhat2_coupled| = " << gap << " (peak |yhat2| " << peak << ")");
+    CHECK(gap < 0.01 * peak);  // the stated tolerance: 1 % of the peak of yhat2 (measured 0.48 % at h = 1e-4)
+    gaps.push_back(gap);
+  }
+  INFO("ratio " << gaps[0] / gaps[1]);
+  CHECK(gaps[0] / gaps[1] > 1.6);
+  CHECK(gaps[0] / gaps[1] < 2.5);
+}
