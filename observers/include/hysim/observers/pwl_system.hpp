@@ -6,13 +6,17 @@
 //
 // where the regions are cut out by the boundaries {H^T x = 0} between neighbouring modes: a
 // boundary (a, b, H) puts mode a on the side H^T x <= 0 and mode b on the side H^T x > 0, and
-// region j is the set of x on j's side of every boundary that names j. Each facet of a region is
-// assumed to be shared, whole, with the one neighbour its boundary names (slabs along one
-// direction, or the two half-spaces of the bimodal case). A point inside no region is a modelling
-// error (mode_of() returns -1; the observers refuse it).
+// region j is the set of x on j's side of every boundary that names j (the boundaries are linear,
+// through the origin, as in (1)). A plane may border several neighbours (below: x1 = 0 borders
+// both right-hand modes); give one boundary per pair of neighbours, and the automata switch into
+// whichever region the state enters. Regions should not overlap (mode_of() takes the first); a
+// point inside no region is a modelling error (mode_of() returns -1; the observers refuse it).
 //
-//   PwlSystem three{.A = {A_low, A_mid, A_high}, .B = B, .C = C,
-//                   .boundaries = {{.mode_a = 0, .mode_b = 1, .H = -e1 - e1_offset...}}};
+//   // three modes: "left" (x1 <= 0), "lower_right" (x1 > 0, x2 <= 0), "upper_right" (x1 > 0, x2 > 0)
+//   PwlSystem three{.A = {A0, A1, A1}, .B = B, .C = C,
+//                    .boundaries = {{.mode_a = 0, .mode_b = 1, .H = e1}, {.mode_a = 1, .mode_b = 2, .H = e2},
+//                                   {.mode_a = 0, .mode_b = 2, .H = e1}},
+//                    .mode_names = {"left", "lower_right", "upper_right"}};
 //   PwlSystem beam = PwlSystem::from(models::paper_beam().system());  // modes 0 (H^T x <= 0), 1
 //   beam.validate();              // dimensions, finiteness, continuity across every boundary
 //   int j = beam.mode_of(x);      // 0 or 1
