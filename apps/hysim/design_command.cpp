@@ -19,6 +19,7 @@
 #include "hysim/models/paper_rotor.hpp"
 #include "hysim/observers/lure_observer_design.hpp"
 #include "hysim/observers/pwl_observer_design.hpp"
+#include "strict_numbers.hpp"
 
 namespace hysim::cli {
 namespace {
@@ -232,12 +233,12 @@ void add_design_command(CLI::App& root) {
          "decay (maximise the coordinate-free decay rate alpha, default), mu or nu (maximise the paper's mu/nu), "
          "gain (minimise the gain for a fixed mu/nu), feasible (any certificate for a fixed mu/nu)")
       ->check(CLI::IsMember({"decay", "mu", "nu", "gain", "feasible"}));
-  auto* mu = cmd->add_option_function<double>("--mu", [args](double v) { args->mu = v; }, "mu of (4) for gain/feasible (beam)");
-  auto* nu = cmd->add_option_function<double>("--nu", [args](double v) { args->nu = v; }, "nu of (14) for gain/feasible (rotor)");
+  auto* mu = cmd->add_option_function<std::string>("--mu", [args](const std::string& v) { args->mu = parse_real("--mu", v); }, "mu of (4) for gain/feasible (beam)");
+  auto* nu = cmd->add_option_function<std::string>("--nu", [args](const std::string& v) { args->nu = parse_real("--nu", v); }, "nu of (14) for gain/feasible (rotor)");
   mu->excludes(nu);
   nu->excludes(mu);
-  cmd->add_option_function<double>("--kappa", [args](double v) { args->kappa = v; }, "conditioning bound on P in balanced coordinates");
-  cmd->add_option_function<double>("--gain-bound", [args](double v) { args->gain_bound = v; },
+  cmd->add_option_function<std::string>("--kappa", [args](const std::string& v) { args->kappa = parse_real("--kappa", v); }, "conditioning bound on P in balanced coordinates");
+  cmd->add_option_function<std::string>("--gain-bound", [args](const std::string& v) { args->gain_bound = parse_real("--gain-bound", v); },
                                    "bound on |P L| in balanced coordinates (decay, feasible)");
   cmd->add_flag("--verify-paper", args->verify_paper, "verify the paper's gains instead of synthesising new ones");
   cmd->add_option("--loop-slope", args->loop_slope,

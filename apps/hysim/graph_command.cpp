@@ -2,7 +2,7 @@
 #include <fmt/format.h>
 
 #include "command_registry.hpp"
-#include "hysim/core/set_valued/stick_slip_automaton.hpp"
+#include "hysim/core/errors.hpp"
 #include "inclusion_models.hpp"
 #include "model_registry.hpp"
 
@@ -16,18 +16,14 @@ void add_graph_command(CLI::App& root) {
   cmd->callback([] {
     if (const InclusionModelEntry* inclusion = find_inclusion_model(model)) {
       // The stick/slip automaton that `hysim simulate <model> --solver event` runs.
-      const models::InclusionModel m = inclusion->build();
-      fmt::print("{}", make_stick_slip_automaton(m.system, m.map.component_ptr(0), constant_input(m.u)).to_dot(m.name));
+      const models::InclusionModel m = inclusion->build(ParameterValues(inclusion->parameters));
+      fmt::print("{}", stick_slip_automaton_of(m).to_dot(m.name));
       return;
     }
     const HybridModelEntry* entry = find_hybrid_model(model);
-    if (!entry) {
-      fmt::print(stderr, "hysim graph: unknown model '{}' (models: {}, {})\n", model, hybrid_model_names(),
-                 inclusion_model_names());
-      exit_code() = exit_bad_input;
-      return;
-    }
-    fmt::print("{}", entry->build().to_dot(entry->name));
+    if (!entry)
+      throw ArgumentError(fmt::format("unknown model '{}' (models: {}, {})", model, hybrid_model_names(), inclusion_model_names()));
+    fmt::print("{}", entry->build(ParameterValues(entry->parameters)).to_dot(entry->name));
   });
 }
 

@@ -1,13 +1,11 @@
-#include "arc_json.hpp"
 #include "inclusion_models.hpp"
 
 #include <fmt/format.h>
 
+#include <climits>
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "command_registry.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/stick_slip_automaton.hpp"
@@ -15,10 +13,18 @@
 #include "hysim/models/relay.hpp"
 #include "hysim/solvers/event_driven.hpp"
 #include "hysim/solvers/moreau.hpp"
+#if __has_include("hysim/models/forced_friction.hpp")
+#include "hysim/models/forced_friction.hpp"
+#define HYSIM_CLI_HAS_FORCED_FRICTION 1
+#endif
 
 namespace hysim::cli {
 namespace {
 
+// The model's input as the solvers take it, and its value at t = 0. (InclusionModel carries a
+// constant u today; when it carries an input signal, these two lines are all that change.)
+InputSignal input_of(const models::InclusionModel& model) { return constant_input(model.u); }
+Vector input_at_start(const models::InclusionModel& model) { return model.u; }
 
 // Consecutive stretches of one mode between events, each tagged stick or slip.
 nlohmann::json phases_json(const HybridArc& arc, const std::function<bool(ModeId)>& is_stick) {
@@ -38,14 +44,6 @@ nlohmann::json phases_json(const HybridArc& arc, const std::function<bool(ModeId
   return phases;
 }
 
-void write_file(const std::string& path, const std::function<void(std::ostream&)>& writer) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(fmt::format("cannot write '{}'", path));
-  writer(out);
-}
-
-std::vector<double> as_vector(const Vector& x) { return std::vector<double>(x.data(), x.data() + x.size()); }
-
 nlohmann::json loop_transformation_json(const LoopTransformation& lt) {
   nlohmann::json out = nlohmann::json::array();
   for (std::size_t i = 0; i < lt.original.size(); ++i)
@@ -56,88 +54,138 @@ nlohmann::json loop_transformation_json(const LoopTransformation& lt) {
   return out;
 }
 
-void finish(const InclusionRunArguments& args, const HybridArc& arc, nlohmann::json out, const std::string& report) {
-  if (!args.samples_csv.empty()) write_file(args.samples_csv, [&](std::ostream& o) { arc.write_csv(o); });
-  if (!args.events_csv.empty()) write_file(args.events_csv, [&](std::ostream& o) { arc.write_events_csv(o); });
-  if (args.json) {
-    out["events"] = events_json(arc);
-    fmt::print("{}\n", out.dump(2));
-  } else {
-    fmt::print(stderr, "{}\n", report);
-  }
-}
-
-void run_moreau(const InclusionRunArguments& args, const models::InclusionModel& model) {
+RunReport run_moreau(const models::InclusionModel& model, const SimulateRequest& request) {
   const LoopTransformation lt = loop_transform(model.system, model.map);
   MoreauOptions options;
-  options.t_end = args.t_end >= 0.0 ? args.t_end : model.t_end;
-  options.h = args.h;
-  options.theta = args.theta;
-  if (args.output_interval > 0.0 && args.h > 0.0)
-    options.record_every = std::max(1, static_cast<int>(std::lround(args.output_interval / args.h)));
-  MoreauState state = make_moreau_state(lt.system, lt.map, model.x0, 0.0, constant_input(model.u));
-  HybridArc arc;
-  const MoreauSummary summary = simulate_moreau(lt.system, lt.map, state, options, arc);
-  nlohmann::json out = {{"model", model.name},
-                        {"solver", "moreau"},
-                        {"h", summary.h_used},
-                        {"theta", summary.theta_used},
-                        {"status", std::string(to_string(summary.termination))},
-                        {"message", summary.message},
-                        {"t_final", summary.t_final},
-                        {"final_mode", arc.mode_names()[state.phase]},
-                        {"final_state", as_vector(state.x)},
-                        {"jumps", summary.phase_changes},
-                        {"steps", summary.steps},
-                        {"stick_steps", summary.stick_steps},
-                        {"max_step_residual", summary.max_step_residual},
-                        {"wall_time_s", summary.wall_time_s},
-                        {"loop_transformation", loop_transformation_json(lt)},
-                        {"phases", phases_json(arc, [&](ModeId q) { return lt.map.is_stick_phase(q); })}};
-  finish(args, arc, std::move(out), lt.report() + summary.full_report());
-  exit_code() = summary.ok() ? exit_ok : exit_run_failed;
+  options.t_end = request.t_end.value_or(model.t_end);
+  options.h = request.h;
+  options.theta = request.theta;
+  const double steps_needed = std::ceil(options.t_end / options.h);
+  if (!(steps_needed <= static_cast<double>(options.max_steps)))
+    throw ArgumentError(fmt::format("--t-end {} with --h {} needs {:.3g} Moreau steps; the limit is {}", options.t_end, options.h,
+                                    steps_needed, options.max_steps));
+  // Without --out only events and the final state are reported: record phase changes and t_end only.
+  if (!request.samples_wanted)
+    options.record_every = INT_MAX;
+  else if (request.output_interval > 0.0)
+    options.record_every = static_cast<int>(std::clamp(std::round(request.output_interval / options.h), 1.0, double(INT_MAX)));
+  MoreauState state = make_moreau_state(lt.system, lt.map, model.x0, 0.0, input_of(model));
+  RunReport run;
+  const MoreauSummary summary = simulate_moreau(lt.system, lt.map, state, options, run.arc);
+  run.solver = "moreau";
+  run.solver_text = fmt::format("Moreau time-stepping (h = {}, theta = {})", summary.h_used, summary.theta_used);
+  run.status = std::string(to_string(summary.termination));
+  run.message = summary.message;
+  run.usable = summary.ok();
+  run.t_final = summary.t_final;
+  run.final_mode = run.arc.mode_names().at(state.phase);
+  run.final_state = state.x;
+  run.jumps = summary.phase_changes;
+  run.steps = summary.steps;
+  run.wall_time_s = summary.wall_time_s;
+  run.solver_figures = {{"stick steps", std::to_string(summary.stick_steps)},
+                        {"residual", fmt::format("{:.3g} (largest one-step residual)", summary.max_step_residual)}};
+  if (!lt.m.isZero()) run.solver_figures.emplace_back("loop slope", fmt::format("m = {:.9g} (loop transformation)", lt.m[0]));
+  run.extra = {{"h", summary.h_used},
+               {"theta", summary.theta_used},
+               {"stick_steps", summary.stick_steps},
+               {"max_step_residual", summary.max_step_residual},
+               {"loop_transformation", loop_transformation_json(lt)},
+               {"phases", phases_json(run.arc, [&](ModeId q) { return lt.map.is_stick_phase(q); })}};
+  return run;
 }
 
-void run_event_driven(const InclusionRunArguments& args, const models::InclusionModel& model) {
-  if (model.map.dimension() != 1)
-    throw ArgumentError(fmt::format("hysim simulate: --solver event needs a scalar map; '{}' has l = {}", model.name,
-                                    model.map.dimension()));
-  const HybridAutomaton automaton =
-      make_stick_slip_automaton(model.system, model.map.component_ptr(0), constant_input(model.u));
-  Context ctx = automaton.make_context(stick_slip_initial_mode(model.system, model.map.component(0), model.x0, model.u), model.x0);
+RunReport run_event_driven(const models::InclusionModel& model, const SimulateRequest& request) {
+  const HybridAutomaton automaton = stick_slip_automaton_of(model);
+  Context ctx = automaton.make_context(stick_slip_initial_mode(model.system, model.map.component(0), model.x0, input_at_start(model)),
+                                       model.x0);
   EventDrivenOptions options;
-  options.t_end = args.t_end >= 0.0 ? args.t_end : model.t_end;
-  options.rtol = args.rtol;
-  options.atol = args.atol;
-  options.method = args.method == "adams" ? MultistepMethod::adams : MultistepMethod::bdf;
-  options.output_interval = args.output_interval;
-  HybridArc arc;
-  const EventDrivenSummary summary = simulate_event_driven(automaton, ctx, options, arc);
-  nlohmann::json out = {{"model", model.name},
-                        {"solver", "event"},
-                        {"rtol", args.rtol},
-                        {"method", std::string(to_string(summary.method_used))},
-                        {"status", std::string(to_string(summary.termination))},
-                        {"message", summary.message},
-                        {"t_final", summary.t_final},
-                        {"final_mode", automaton.mode(ctx.mode()).name},
-                        {"final_state", as_vector(ctx.state())},
-                        {"jumps", summary.jumps},
-                        {"steps", summary.steps},
-                        {"wall_time_s", summary.wall_time_s},
-                        {"phases", phases_json(arc, [&](ModeId q) { return automaton.mode(q).name == "stick"; })}};
-  finish(args, arc, std::move(out), summary.full_report());
-  exit_code() = summary.ok() ? exit_ok : exit_run_failed;
+  options.t_end = request.t_end.value_or(model.t_end);
+  options.rtol = request.rtol;
+  options.atol = request.atol;
+  options.method = request.method == "adams" ? MultistepMethod::adams : MultistepMethod::bdf;
+  options.output_interval = request.output_interval;
+  if (request.max_jumps) options.max_jumps = *request.max_jumps;
+  if (request.max_steps) options.max_steps = *request.max_steps;
+  RunReport run;
+  const EventDrivenSummary summary = simulate_event_driven(automaton, ctx, options, run.arc);
+  run.solver = "event";
+  run.solver_text = fmt::format("event-driven (CVODE {}, rtol = {}, atol = {})", to_string(summary.method_used), request.rtol, request.atol);
+  run.status = std::string(to_string(summary.termination));
+  run.message = summary.message;
+  run.usable = summary.termination == Termination::reached_end_time || summary.termination == Termination::zeno ||
+               summary.termination == Termination::jump_limit;
+  run.t_final = summary.t_final;
+  run.final_mode = automaton.mode(ctx.mode()).name;
+  run.final_state = ctx.state();
+  run.jumps = summary.jumps;
+  run.steps = summary.steps;
+  run.wall_time_s = summary.wall_time_s;
+  run.solver_figures = {{"jacobian", summary.jacobian_used ? "analytic" : "difference quotients"},
+                        {"crossings", fmt::format("{} found inside a step by the dense-output check", summary.interior_crossings)}};
+  run.extra = {{"rtol", request.rtol},
+               {"atol", request.atol},
+               {"method", std::string(to_string(summary.method_used))},
+               {"interior_crossings", summary.interior_crossings},
+               {"phases", phases_json(run.arc, [&](ModeId q) { return automaton.mode(q).name == "stick"; })}};
+  return run;
+}
+
+InclusionModelEntry belt_friction_entry() {
+  InclusionModelEntry e;
+  e.name = "belt-friction";
+  e.description = "mass on a moving belt (Leine et al. 1998), F(v) = sign(v)/(1 + 3|v|): stick-slip; not monotone (loop-transformed)";
+  e.parameters = {{"mass", 1.0, "kg", "m, > 0"},
+                  {"stiffness", 1.0, "N/m", "spring constant k"},
+                  {"belt_velocity", 0.2, "m/s", "v_dr, the belt's speed (the input u)"},
+                  {"static_level", 1.0, "N", "F_s: friction F(v) = F_s sign(v) / (1 + delta |v|), > 0"},
+                  {"delta", 3.0, "s/m", "how fast friction falls with speed, >= 0"}};
+  e.states = {{"x", "m"}, {"xdot", "m/s"}};
+  e.build = [](const ParameterValues& p) {
+    return models::belt_friction_model({.mass = p["mass"], .stiffness = p["stiffness"], .belt_velocity = p["belt_velocity"],
+                                        .static_level = p["static_level"], .delta = p["delta"]});
+  };
+  return e;
+}
+
+InclusionModelEntry relay_entry() {
+  InclusionModelEntry e;
+  e.name = "relay";
+  e.description = "xdot in -sign(x) + 0.5 from x = 1: reaches 0 at t = 2 and sticks";
+  e.parameters = {{"a", 1.0, "", "relay gain, > 0"}, {"b", 0.5, "", "constant drift, |b| < a"}};
+  e.states = {{"x", ""}};
+  e.build = [](const ParameterValues& p) { return models::relay_model({.a = p["a"], .b = p["b"]}); };
+  return e;
+}
+
+// x'' + k x + c x' + Fc Sign(x') ∋ F0 sin(omega t), unit mass (issue 7, item 1). The table is
+// here now; the entry is listed once models/ provides forced_friction.hpp.
+[[maybe_unused]] InclusionModelEntry forced_friction_entry() {
+  InclusionModelEntry e;
+  e.name = "forced-friction";
+  e.description = "unit mass, spring and Coulomb friction forced by F0 sin(omega t): sticks and slips repeatedly at Fc = 0.8";
+  e.parameters = {{"k", 1.0, "N/m", "spring constant"},
+                  {"c", 0.0, "N s/m", "viscous damping"},
+                  {"Fc", 0.8, "N", "Coulomb friction level, > 0"},
+                  {"F0", 1.0, "N", "forcing amplitude"},
+                  {"omega", 2.0, "rad/s", "forcing frequency"}};
+  e.states = {{"x", "m"}, {"xdot", "m/s"}};
+#ifdef HYSIM_CLI_HAS_FORCED_FRICTION
+  e.build = [](const ParameterValues& p) {
+    return models::forced_friction_model({.k = p["k"], .c = p["c"], .Fc = p["Fc"], .F0 = p["F0"], .omega = p["omega"]});
+  };
+#endif
+  return e;
 }
 
 }  // namespace
 
 const std::vector<InclusionModelEntry>& inclusion_models() {
   static const std::vector<InclusionModelEntry> entries = {
-      {"belt-friction",
-       "mass on a moving belt (Leine et al. 1998), F(v) = sign(v)/(1 + 3|v|): stick-slip; not monotone (loop-transformed)",
-       [] { return models::belt_friction_model(); }},
-      {"relay", "xdot in -sign(x) + 0.5 from x = 1: reaches 0 at t = 2 and sticks", [] { return models::relay_model(); }},
+    belt_friction_entry(), relay_entry(),
+#ifdef HYSIM_CLI_HAS_FORCED_FRICTION
+    forced_friction_entry(),
+#endif
   };
   return entries;
 }
@@ -154,11 +202,22 @@ std::string inclusion_model_names() {
   return names;
 }
 
-void run_inclusion_simulation(const InclusionRunArguments& arguments, const InclusionModelEntry& entry) {
-  const models::InclusionModel model = entry.build();
-  if (arguments.solver == "moreau") return run_moreau(arguments, model);
-  if (arguments.solver == "event") return run_event_driven(arguments, model);
-  throw ArgumentError(fmt::format("hysim simulate: unknown solver '{}' (solvers: event, moreau)", arguments.solver));
+HybridAutomaton stick_slip_automaton_of(const models::InclusionModel& model) {
+  if (model.map.dimension() != 1)
+    throw ArgumentError(fmt::format("--solver event needs a scalar map; '{}' has l = {}", model.name, model.map.dimension()));
+  return make_stick_slip_automaton(model.system, model.map.component_ptr(0), input_of(model));
+}
+
+RunReport run_inclusion_model(const InclusionModelEntry& entry, const ParameterValues& parameters, const SimulateRequest& request) {
+  models::InclusionModel model = entry.build(parameters);
+  if (request.x0) model.x0 = *request.x0;
+  RunReport run = request.solver == "moreau" ? run_moreau(model, request) : run_event_driven(model, request);
+  run.model = entry.name;
+  run.states = entry.states;
+  run.parameter_table = entry.parameters;
+  run.parameters = parameters.values();
+  run.initial_state = model.x0;
+  return run;
 }
 
 }  // namespace hysim::cli

@@ -1,21 +1,29 @@
 #pragma once
-// The differential inclusions `hysim simulate` knows by name, and how it runs them:
+// The differential inclusions `hysim simulate` knows by name, their parameters and state names,
+// and how it runs them:
 //   --solver moreau : Moreau time-stepping (after a loop transformation if the map is not monotone)
 //   --solver event  : the stick/slip hybrid automaton of the same inclusion, on CVODE
-// Both print the same JSON: the run summary, `events`, `phases` ({kind: "stick"|"slip", t_start,
-// t_end}) and `steps`.
+// Both give the same RunReport (run_report.hpp); the JSON adds `phases` ({kind: "stick"|"slip",
+// mode, t_start, t_end}) for both.
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "hysim/core/hybrid_automaton.hpp"
 #include "hysim/models/inclusion_model.hpp"
+#include "model_parameters.hpp"
+#include "run_report.hpp"
+#include "simulate_request.hpp"
 
 namespace hysim::cli {
 
 struct InclusionModelEntry {
   std::string name;
   std::string description;
-  std::function<models::InclusionModel()> build;
+  std::vector<ModelParameter> parameters;  ///< not the initial state: that is --x0
+  std::vector<StateVariable> states;
+  /// Throws ModelError for parameter values the model refuses.
+  std::function<models::InclusionModel(const ParameterValues&)> build;
 };
 
 const std::vector<InclusionModelEntry>& inclusion_models();
@@ -24,21 +32,11 @@ const InclusionModelEntry* find_inclusion_model(const std::string& name);
 /// "a, b": for error messages and help texts.
 std::string inclusion_model_names();
 
-struct InclusionRunArguments {
-  std::string solver = "moreau";  ///< "moreau" or "event"
-  double t_end = -1.0;            ///< < 0: the model's default
-  double h = 1e-3;                ///< Moreau step
-  double theta = 1.0;             ///< Moreau theta
-  double rtol = 1e-8;             ///< event-driven tolerances
-  double atol = 1e-10;
-  std::string method = "bdf";     ///< event-driven: "bdf" or "adams"
-  double output_interval = 0.0;   ///< Moreau: record every round(interval / h) steps (0: every step)
-  std::string samples_csv;
-  std::string events_csv;
-  bool json = false;
-};
+/// Runs the model with request.solver. Throws ArgumentError / ModelError for bad input.
+RunReport run_inclusion_model(const InclusionModelEntry& entry, const ParameterValues& parameters,
+                              const SimulateRequest& request);
 
-/// Runs the model, prints JSON on stdout (or a report on stderr) and sets exit_code().
-void run_inclusion_simulation(const InclusionRunArguments& arguments, const InclusionModelEntry& entry);
+/// The stick/slip automaton `--solver event` runs (also what `hysim graph` draws).
+HybridAutomaton stick_slip_automaton_of(const models::InclusionModel& model);
 
 }  // namespace hysim::cli

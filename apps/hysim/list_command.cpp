@@ -1,27 +1,66 @@
-// hysim list: the models the other subcommands accept.
+// hysim list [--params MODEL]: the models the other subcommands accept; with --params, one
+// model's parameters (defaults and units), state, default initial state and horizon.
 #include <fmt/format.h>
 
 #include "command_registry.hpp"
+#include "hysim/core/errors.hpp"
 #include "inclusion_models.hpp"
 #include "model_registry.hpp"
 
 namespace hysim::cli {
 namespace {
 
+void print_model_details(const std::string& name, const std::string& kind, const std::vector<ModelParameter>& parameters,
+                         const std::vector<StateVariable>& states, const Vector& x0, double t_end, const std::string& modes) {
+  fmt::print("{} ({})\n", name, kind);
+  fmt::print("parameters (--param NAME=VALUE):\n");
+  if (parameters.empty()) fmt::print("  none\n");
+  for (const ModelParameter& p : parameters)
+    fmt::print("  {:<14} = {:<8g} {:<7} {}\n", p.name, p.default_value, p.unit.empty() ? "-" : p.unit, p.description);
+  fmt::print("state (--x0):\n");
+  for (std::size_t k = 0; k < states.size(); ++k)
+    fmt::print("  {:<14} = {:<8g} {}\n", states[k].name, x0[static_cast<Eigen::Index>(k)], states[k].unit.empty() ? "-" : states[k].unit);
+  fmt::print("end time (--t-end): {:g}\n", t_end);
+  fmt::print("modes: {}\n", modes);
+}
+
+void print_parameters(const std::string& name) {
+  if (const HybridModelEntry* entry = find_hybrid_model(name)) {
+    const ParameterValues defaults(entry->parameters);
+    const auto automaton = entry->build(defaults);
+    std::string modes;
+    for (const auto& m : automaton.mode_names()) modes += (modes.empty() ? "" : ", ") + m;
+    print_model_details(entry->name, "hybrid automaton; --solver event", entry->parameters, entry->states, entry->initial_state,
+                        entry->default_t_end, modes);
+    return;
+  }
+  if (const InclusionModelEntry* entry = find_inclusion_model(name)) {
+    const models::InclusionModel model = entry->build(ParameterValues(entry->parameters));
+    print_model_details(entry->name, "differential inclusion; --solver event or moreau", entry->parameters, entry->states, model.x0,
+                        model.t_end, "stick, slip+, slip- (the phases of the set-valued law)");
+    return;
+  }
+  throw ArgumentError(fmt::format("--params: unknown model '{}' (models: {}, {})", name, hybrid_model_names(), inclusion_model_names()));
+}
+
 void add_list_command(CLI::App& root) {
-  auto* cmd = root.add_subcommand("list", "List the available models");
-  cmd->callback([] {
-    fmt::print("Hybrid automata (hysim simulate <model> --solver event):\n");
+  static std::string params_of;
+  auto* cmd = root.add_subcommand("list", "List the available models (--params MODEL: its parameters, state and defaults)");
+  auto* params = cmd->add_option("--params", params_of, "Show this model's parameters with defaults and units")->type_name("MODEL");
+  cmd->callback([params] {
+    if (params->count()) return print_parameters(params_of);
+    fmt::print("Hybrid automata (hysim simulate <model>):\n");
     for (const auto& m : hybrid_models()) {
-      const auto ha = m.build();
-      fmt::print("  {:<16} {} [{} modes, {} transitions, n = {}]\n", m.name, m.description, ha.mode_count(),
-                 ha.transition_count(), ha.state_dim());
+      const auto ha = m.build(ParameterValues(m.parameters));
+      fmt::print("  {:<16} {} [{} modes, {} transitions, state {}]\n", m.name, m.description, ha.mode_count(), ha.transition_count(),
+                 describe_states(m.states));
     }
     fmt::print("Differential inclusions (hysim simulate <model> --solver moreau|event):\n");
     for (const auto& m : inclusion_models()) {
-      const auto model = m.build();
-      fmt::print("  {:<16} {} [n = {}, l = {}]\n", m.name, m.description, model.system.state_dim(), model.map.dimension());
+      const auto model = m.build(ParameterValues(m.parameters));
+      fmt::print("  {:<16} {} [state {}, l = {}]\n", m.name, m.description, describe_states(m.states), model.map.dimension());
     }
+    fmt::print("hysim list --params MODEL shows a model's parameters, defaults and units.\n");
   });
 }
 

@@ -1,19 +1,30 @@
 #pragma once
-// The models `hysim simulate` and `hysim list` know by name. Each entry builds its automaton on
-// demand and carries the initial condition and horizon the examples use.
+// The hybrid automata `hysim simulate` and `hysim list` know by name, with their parameters, the
+// names and units of their states, a default initial state and horizon:
+//
+//   const HybridModelEntry* ball = find_hybrid_model("bouncing-ball");
+//   ParameterValues p = parse_parameter_assignments(ball->name, ball->parameters, {"restitution=0.5"});
+//   HybridAutomaton automaton = ball->build(p);
+//   std::string mode = ball->initial_mode(p, ball->initial_state);   // "flight"
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "hysim/core/hybrid_automaton.hpp"
+#include "model_parameters.hpp"
 
 namespace hysim::cli {
 
 struct HybridModelEntry {
   std::string name;
   std::string description;
-  std::function<HybridAutomaton()> build;
-  std::string initial_mode;
+  std::vector<ModelParameter> parameters;
+  std::vector<StateVariable> states;
+  /// Throws ModelError for parameter values the model refuses.
+  std::function<HybridAutomaton(const ParameterValues&)> build;
+  /// The mode a run from x0 starts in; throws ArgumentError if x0 is not a state the model allows
+  /// (a ball below the floor, a point outside the box).
+  std::function<std::string(const ParameterValues&, const Vector& x0)> initial_mode;
   Vector initial_state;
   double default_t_end = 1.0;
 };

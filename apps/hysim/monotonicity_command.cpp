@@ -7,10 +7,12 @@
 #include <optional>
 
 #include "command_registry.hpp"
+#include "hysim/core/errors.hpp"
 #include "hysim/models/paper_rotor.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
 #include "hysim/models/belt_friction.hpp"
+#include "strict_numbers.hpp"
 
 namespace hysim::cli {
 namespace {
@@ -27,15 +29,14 @@ void add_monotonicity_command(CLI::App& root) {
   static bool json = false;
   auto* cmd = root.add_subcommand("monotonicity", "Most negative slope of a friction law and its loop transformation");
   cmd->add_option("law", law, "doris2008 (law 18, Table I of Doris et al. 2008) or belt (F_s = 1, delta = 3)")->required();
-  cmd->add_option("--m", m, "Slope m of the loop transformation rho(v) - m v (default: the one computed)");
+  cmd->add_option_function<std::string>(
+         "--m", [](const std::string& text) { m = parse_real("--m", text); },
+         "Slope m of the loop transformation rho(v) - m v (default: the one computed)")
+      ->type_name("M");
   cmd->add_flag("--json", json, "Print one JSON object on stdout");
   cmd->callback([] {
     const auto rho = friction_law(law);
-    if (!rho) {
-      fmt::print(stderr, "hysim monotonicity: unknown law '{}' (laws: doris2008, belt)\n", law);
-      exit_code() = exit_bad_input;
-      return;
-    }
+    if (!rho) throw ArgumentError(fmt::format("unknown law '{}' (laws: doris2008, belt)", law));
     const MonotonicityReport original = check_monotonicity(*rho);
     const double m_used =
         m ? *m : (original.monotone ? 0.0 : original.most_negative_slope - 1e-6 * std::max(1.0, std::abs(original.most_negative_slope)));

@@ -1,122 +1,208 @@
-// hysim simulate <model>: one run of a model, as a summary on stderr, CSV files, or JSON on stdout.
+// hysim simulate <model>: one run of a model, as a text summary (stdout), CSV files, or JSON.
+//
+// Every argument is checked before the run, and the output paths are reserved: a bad input exits
+// with code 2 before any work is done, and a run that does not give its documented outcome
+// (exit 1) writes no file.
 #include <fmt/format.h>
 
-#include <fstream>
-#include <nlohmann/json.hpp>
+#include <memory>
+#include <optional>
 
-#include "arc_json.hpp"
 #include "command_registry.hpp"
+#include "hysim/core/errors.hpp"
 #include "hysim/solvers/event_driven.hpp"
 #include "inclusion_models.hpp"
 #include "model_registry.hpp"
+#include "output_file.hpp"
+#include "run_report.hpp"
+#include "strict_numbers.hpp"
 
 namespace hysim::cli {
 namespace {
 
+// What the user typed, as text: numbers are converted strictly once the model (and so which
+// options apply) is known.
 struct SimulateArguments {
   std::string model;
   std::string solver = "event";
-  double t_end = -1.0;  // < 0: the model's default
-  double rtol = 1e-8;
-  double atol = 1e-10;
-  double h = 1e-3;       // Moreau step (inclusion models)
-  double theta = 1.0;    // Moreau theta (inclusion models)
-  std::string method = "bdf";
-  double output_interval = 0.0;
-  std::string samples_csv;
-  std::string events_csv;
+  std::string t_end, rtol, atol, method, h, theta, output_interval, max_jumps, max_steps, x0;
+  std::vector<std::string> parameters;
+  std::string samples_csv, events_csv;
   bool json = false;
 };
 
+struct SimulateOptions {
+  CLI::Option *solver, *t_end, *x0, *rtol, *atol, *method, *h, *theta, *max_jumps, *max_steps, *output_interval, *out, *events_out;
+};
 
-void write_file(const std::string& path, const std::function<void(std::ostream&)>& writer) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(fmt::format("cannot write '{}'", path));
-  writer(out);
+RunReport run_hybrid_model(const HybridModelEntry& entry, const ParameterValues& parameters, const SimulateRequest& request) {
+  const HybridAutomaton automaton = entry.build(parameters);
+  const Vector x0 = request.x0.value_or(entry.initial_state);
+  Context ctx = automaton.make_context(entry.initial_mode(parameters, x0), x0);
+  EventDrivenOptions options;
+  options.t_end = request.t_end.value_or(entry.default_t_end);
+  options.rtol = request.rtol;
+  options.atol = request.atol;
+  options.method = request.method == "adams" ? MultistepMethod::adams : MultistepMethod::bdf;
+  options.output_interval = request.output_interval;
+  if (request.max_jumps) options.max_jumps = *request.max_jumps;
+  if (request.max_steps) options.max_steps = *request.max_steps;
+  options.progress = [t_end = options.t_end](double t, long jumps, long steps) {
+    fmt::print(stderr, "hysim simulate: t = {:.6g} of {:.6g} ({:.0f}%), {} jumps, {} steps\n", t, t_end, 100.0 * t / t_end, jumps,
+               steps);
+  };
+  RunReport run;
+  const EventDrivenSummary summary = simulate_event_driven(automaton, ctx, options, run.arc);
+  run.model = entry.name;
+  run.solver = "event";
+  run.solver_text = fmt::format("event-driven (CVODE {}, rtol = {}, atol = {})", to_string(summary.method_used), request.rtol, request.atol);
+  run.status = std::string(to_string(summary.termination));
+  run.message = summary.message;
+  // Zeno and the jump limit are findings about the model, reported as such; only failures are errors.
+  run.usable = summary.termination == Termination::reached_end_time || summary.termination == Termination::zeno ||
+               summary.termination == Termination::jump_limit;
+  run.t_final = summary.t_final;
+  run.final_mode = automaton.mode(ctx.mode()).name;
+  run.final_state = ctx.state();
+  run.jumps = summary.jumps;
+  run.steps = summary.steps;
+  run.wall_time_s = summary.wall_time_s;
+  run.states = entry.states;
+  run.parameter_table = entry.parameters;
+  run.parameters = parameters.values();
+  run.initial_state = x0;
+  run.solver_figures = {{"jacobian", summary.jacobian_used ? "analytic" : "difference quotients"},
+                        {"crossings", fmt::format("{} found inside a step by the dense-output check", summary.interior_crossings)}};
+  run.extra = {{"rtol", request.rtol},
+               {"atol", request.atol},
+               {"method", std::string(to_string(summary.method_used))},
+               {"interior_crossings", summary.interior_crossings}};
+  return run;
 }
 
-void run_event_driven(const SimulateArguments& args, const HybridModelEntry& entry) {
-  const HybridAutomaton automaton = entry.build();
-  Context ctx = automaton.make_context(entry.initial_mode, entry.initial_state);
-  EventDrivenOptions opt;
-  opt.t_end = args.t_end >= 0.0 ? args.t_end : entry.default_t_end;
-  opt.rtol = args.rtol;
-  opt.atol = args.atol;
-  opt.method = args.method == "adams" ? MultistepMethod::adams : MultistepMethod::bdf;
-  opt.output_interval = args.output_interval;
-  opt.progress = [t_end = opt.t_end](double t, long jumps, long steps) {
-    fmt::print(stderr, "hysim simulate: t = {:.6g} of {:.6g} ({:.0f}%), {} jumps, {} steps\n", t, t_end,
-               100.0 * t / t_end, jumps, steps);
-  };
-  HybridArc arc;
-  const EventDrivenSummary summary = simulate_event_driven(automaton, ctx, opt, arc);
+void refuse_if_given(const CLI::Option* option, const std::string& why) {
+  if (option->count() > 0) throw ArgumentError(fmt::format("{} does not apply: {}", option->get_name(), why));
+}
 
-  if (!args.samples_csv.empty()) write_file(args.samples_csv, [&](std::ostream& o) { arc.write_csv(o); });
-  if (!args.events_csv.empty()) write_file(args.events_csv, [&](std::ostream& o) { arc.write_events_csv(o); });
-  if (args.json) {
-    nlohmann::json out = {{"model", entry.name},
-                          {"solver", "event"},
-                          {"method", std::string(to_string(summary.method_used))},
-                          {"status", std::string(to_string(summary.termination))},
-                          {"message", summary.message},
-                          {"t_final", summary.t_final},
-                          {"final_mode", automaton.mode(ctx.mode()).name},
-                          {"final_state", std::vector<double>(ctx.state().data(), ctx.state().data() + ctx.state().size())},
-                          {"jumps", summary.jumps},
-                          {"steps", summary.steps},
-                          {"interior_crossings", summary.interior_crossings},
-                          {"wall_time_s", summary.wall_time_s},
-                          {"events", events_json(arc)}};
-    fmt::print("{}\n", out.dump(2));
+double positive(const CLI::Option* option, const std::string& text) {
+  const double value = parse_real(option->get_name(), text);
+  if (!(value > 0.0)) throw ArgumentError(fmt::format("{}: must be > 0, got {}", option->get_name(), text));
+  return value;
+}
+
+// Converts and checks the arguments for this model; throws ArgumentError naming the first problem.
+SimulateRequest make_request(const SimulateArguments& args, const SimulateOptions& opt, bool inclusion,
+                             const std::vector<StateVariable>& states) {
+  SimulateRequest request;
+  request.solver = args.solver;
+  if (!inclusion && args.solver == "moreau")
+    throw ArgumentError(fmt::format("--solver moreau needs a differential inclusion ({}); '{}' is a hybrid automaton",
+                                    inclusion_model_names(), args.model));
+  if (request.solver == "moreau") {
+    const std::string why = "it sets CVODE, and --solver moreau runs Moreau time-stepping";
+    for (const CLI::Option* o : {opt.rtol, opt.atol, opt.method, opt.max_jumps, opt.max_steps}) refuse_if_given(o, why);
+    if (opt.h->count()) request.h = positive(opt.h, args.h);
+    if (opt.theta->count()) {
+      request.theta = parse_real("--theta", args.theta);
+      if (!(request.theta >= 0.5 && request.theta <= 1.0)) throw ArgumentError(fmt::format("--theta: must be in [0.5, 1], got {}", args.theta));
+    }
   } else {
-    fmt::print(stderr, "{}", summary.full_report());
+    const std::string why = inclusion ? "it sets the Moreau scheme, and this run is event-driven (--solver event; add --solver moreau)"
+                                      : "it sets the Moreau scheme, and a hybrid automaton runs event-driven";
+    for (const CLI::Option* o : {opt.h, opt.theta}) refuse_if_given(o, why);
+    if (opt.rtol->count()) {
+      request.rtol = positive(opt.rtol, args.rtol);
+      if (!(request.rtol < 1.0)) throw ArgumentError(fmt::format("--rtol: must be in (0, 1), got {}", args.rtol));
+    }
+    if (opt.atol->count()) request.atol = positive(opt.atol, args.atol);
+    if (opt.method->count()) request.method = args.method;
+    if (opt.max_jumps->count()) request.max_jumps = parse_count("--max-jumps", args.max_jumps);
+    if (opt.max_steps->count()) {
+      request.max_steps = parse_count("--max-steps", args.max_steps);
+      if (*request.max_steps < 1) throw ArgumentError("--max-steps: must be >= 1, got 0");
+    }
   }
-  // Zeno is a finding about the model, reported as such; only failures are errors.
-  const bool usable = summary.termination == Termination::reached_end_time || summary.termination == Termination::zeno ||
-                      summary.termination == Termination::jump_limit;
-  exit_code() = usable ? exit_ok : exit_run_failed;
+  if (opt.t_end->count()) {
+    // Runs start at t = 0: an end time must lie after it.
+    const double t_end = parse_real("--t-end", args.t_end);
+    if (!(t_end > 0.0)) throw ArgumentError(fmt::format("--t-end: the run starts at t = 0, so the end time must be > 0, got {}", args.t_end));
+    request.t_end = t_end;
+  }
+  if (opt.output_interval->count()) {
+    request.output_interval = parse_real("--output-interval", args.output_interval);
+    if (request.output_interval < 0.0)
+      throw ArgumentError(fmt::format("--output-interval: must be >= 0 (0: events only), got {}", args.output_interval));
+  }
+  if (opt.x0->count()) request.x0 = parse_initial_state(args.model, states, args.x0);
+  request.samples_wanted = opt.out->count() > 0;
+  return request;
+}
+
+void run_simulation(const SimulateArguments& args, const SimulateOptions& opt) {
+  const InclusionModelEntry* inclusion = find_inclusion_model(args.model);
+  const HybridModelEntry* hybrid = find_hybrid_model(args.model);
+  if (!inclusion && !hybrid)
+    throw ArgumentError(fmt::format("unknown model '{}' (models: {}, {})", args.model, hybrid_model_names(), inclusion_model_names()));
+  const std::vector<ModelParameter>& table = inclusion ? inclusion->parameters : hybrid->parameters;
+  const ParameterValues parameters = parse_parameter_assignments(args.model, table, args.parameters);
+  const SimulateRequest request = make_request(args, opt, inclusion != nullptr, inclusion ? inclusion->states : hybrid->states);
+
+  // The output paths are checked, and the files reserved, before the run.
+  std::vector<std::pair<std::string, std::string>> paths;
+  if (opt.out->count()) paths.emplace_back("--out", args.samples_csv);
+  if (opt.events_out->count()) paths.emplace_back("--events-out", args.events_csv);
+  require_distinct_paths(paths);
+  std::optional<OutputFile> samples_file, events_file;
+  if (opt.out->count()) samples_file.emplace("--out", args.samples_csv);
+  if (opt.events_out->count()) events_file.emplace("--events-out", args.events_csv);
+
+  const RunReport run = inclusion ? run_inclusion_model(*inclusion, parameters, request) : run_hybrid_model(*hybrid, parameters, request);
+
+  if (run.usable) {
+    if (samples_file) samples_file->commit([&](std::ostream& o) { write_samples_csv(o, run.arc, run.states); });
+    if (events_file) events_file->commit([&](std::ostream& o) { write_events_csv(o, run.arc, run.states); });
+  }
+  if (args.json) {
+    fmt::print("{}\n", run_json(run).dump(2));
+  } else {
+    fmt::print("{}", run_text(run));
+    if (!run.usable && (samples_file || events_file)) fmt::print("no output file written: the run did not reach its end\n");
+  }
+  if (!run.usable)
+    fmt::print(stderr, "hysim simulate: the run stopped with status {}: {}\n", run.status, run.message);
+  exit_code() = run.usable ? exit_ok : exit_run_failed;
 }
 
 void add_simulate_command(CLI::App& root) {
   static SimulateArguments args;
+  static SimulateOptions opt;
   auto* cmd = root.add_subcommand("simulate", "Simulate a model and report its events");
   cmd->add_option("model", args.model, "Model name (see `hysim list`)")->required();
-  cmd->add_option("--solver", args.solver, "Simulation paradigm (moreau: inclusion models only)")
-      ->check(CLI::IsMember({"event", "moreau"}))
-      ->capture_default_str();
-  cmd->add_option("--h", args.h, "Moreau step size (inclusion models)")->capture_default_str();
-  cmd->add_option("--theta", args.theta, "Moreau theta in [0.5, 1] (inclusion models)")->capture_default_str();
-  cmd->add_option("--t-end", args.t_end, "End time (default: the model's)");
-  cmd->add_option("--rtol", args.rtol, "Relative tolerance")->capture_default_str();
-  cmd->add_option("--atol", args.atol, "Absolute tolerance")->capture_default_str();
-  cmd->add_option("--method", args.method, "CVODE multistep method")->check(CLI::IsMember({"bdf", "adams"}))->capture_default_str();
-  cmd->add_option("--output-interval", args.output_interval, "Sample spacing of the CSV output (0: events only)");
-  cmd->add_option("--out", args.samples_csv, "Write the hybrid arc samples (t, j, mode, x) as CSV");
-  cmd->add_option("--events-out", args.events_csv, "Write the event log as CSV");
-  cmd->add_flag("--json", args.json, "Print one JSON object on stdout");
-  cmd->callback([] {
-    if (const InclusionModelEntry* inclusion = find_inclusion_model(args.model)) {
-      run_inclusion_simulation({.solver = args.solver, .t_end = args.t_end, .h = args.h, .theta = args.theta,
-                                .rtol = args.rtol, .atol = args.atol, .method = args.method, .output_interval = args.output_interval,
-                                .samples_csv = args.samples_csv, .events_csv = args.events_csv, .json = args.json},
-                               *inclusion);
-      return;
-    }
-    const HybridModelEntry* entry = find_hybrid_model(args.model);
-    if (!entry) {
-      fmt::print(stderr, "hysim simulate: unknown model '{}' (models: {}, {})\n", args.model, hybrid_model_names(),
-                 inclusion_model_names());
-      exit_code() = exit_bad_input;
-      return;
-    }
-    if (args.solver == "moreau") {
-      fmt::print(stderr, "hysim simulate: --solver moreau needs a differential inclusion ({}); '{}' is a hybrid automaton\n",
-                 inclusion_model_names(), args.model);
-      exit_code() = exit_bad_input;
-      return;
-    }
-    run_event_driven(args, *entry);
-  });
+  opt.solver = cmd->add_option("--solver", args.solver, "event (default; every model) or moreau (inclusion models)")
+                   ->check(CLI::IsMember({"event", "moreau"}));
+  opt.t_end = cmd->add_option("--t-end", args.t_end, "End time, > 0 (default: the model's; see hysim list --params MODEL)")->type_name("T");
+  opt.x0 = cmd->add_option("--x0", args.x0, "Initial state, comma-separated, in the model's state order (see hysim list --params MODEL)")
+      ->type_name("A,B,...")
+      ->allow_extra_args(false);
+  cmd->add_option("--param", args.parameters, "Set a model parameter, NAME=VALUE (repeatable; see hysim list --params MODEL)")
+      ->type_name("NAME=VALUE")
+      ->allow_extra_args(false);
+  opt.rtol = cmd->add_option("--rtol", args.rtol, "event: relative tolerance, in (0, 1) (default 1e-8)")->type_name("R");
+  opt.atol = cmd->add_option("--atol", args.atol, "event: absolute tolerance, > 0 (default 1e-10)")->type_name("A");
+  opt.method = cmd->add_option("--method", args.method, "event: CVODE multistep method, bdf (default) or adams")
+                   ->check(CLI::IsMember({"bdf", "adams"}));
+  opt.max_jumps = cmd->add_option("--max-jumps", args.max_jumps, "event: stop (status jump_limit, exit 0) after N jumps")->type_name("N");
+  opt.max_steps = cmd->add_option("--max-steps", args.max_steps, "event: give up (status solver_failure, exit 1) after N CVODE steps")
+                      ->type_name("N");
+  opt.h = cmd->add_option("--h", args.h, "moreau: step size, > 0 (default 1e-3)")->type_name("H");
+  opt.theta = cmd->add_option("--theta", args.theta, "moreau: theta in [0.5, 1] (default 1)")->type_name("THETA");
+  opt.output_interval = cmd->add_option("--output-interval", args.output_interval, "Sample spacing of the --out CSV, >= 0 (0: events and end points only)")
+      ->type_name("DT");
+  opt.out = cmd->add_option("--out", args.samples_csv, "Write the hybrid arc's samples (t, j, mode, state by name) as CSV")->type_name("FILE");
+  opt.events_out = cmd->add_option("--events-out", args.events_csv, "Write the event log (t, j, from, to, guard, state before and after) as CSV")
+      ->type_name("FILE");
+  cmd->add_flag("--json", args.json, "Print one JSON object on stdout (errors too: {\"status\": \"bad_input\", \"error\": ...})");
+  cmd->callback([] { run_simulation(args, opt); });
 }
 
 const CommandRegistration simulate_registration{20, &add_simulate_command};

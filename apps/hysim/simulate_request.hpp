@@ -1,0 +1,28 @@
+#pragma once
+// The validated arguments of one `hysim simulate` run, in the form the runners take them. Every
+// number here has been parsed strictly and checked against what it means (t_end > 0, ...); which
+// options apply to which paradigm is checked by simulate_command.cpp before a runner sees them.
+#include <optional>
+#include <string>
+
+#include "hysim/core/types.hpp"
+#include "model_parameters.hpp"
+
+namespace hysim::cli {
+
+struct SimulateRequest {
+  std::string solver = "event";   ///< "event" or "moreau"
+  std::optional<double> t_end;    ///< empty: the model's default
+  double rtol = 1e-8;             ///< event-driven
+  double atol = 1e-10;            ///< event-driven
+  std::string method = "bdf";     ///< event-driven: "bdf" or "adams"
+  std::optional<long> max_jumps;  ///< event-driven
+  std::optional<long> max_steps;  ///< event-driven
+  double h = 1e-3;                ///< Moreau step
+  double theta = 1.0;             ///< Moreau theta
+  double output_interval = 0.0;   ///< sample spacing (Moreau: record every round(interval / h) steps); 0: events only
+  bool samples_wanted = false;    ///< --out was given: the arc's samples are needed
+  std::optional<Vector> x0;       ///< empty: the model's default
+};
+
+}  // namespace hysim::cli
