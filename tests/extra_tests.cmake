@@ -13,8 +13,17 @@ set_tests_properties(package_consumer PROPERTIES TIMEOUT 600)
 # The command line: JSON shape and exit codes.
 add_test(NAME cli_simulate_json
   COMMAND ${CMAKE_COMMAND} -DHYSIM=$<TARGET_FILE:hysim> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/simulate_json.cmake)
-add_test(NAME cli_unknown_model COMMAND $<TARGET_FILE:hysim> simulate no-such-model)
-set_tests_properties(cli_unknown_model PROPERTIES WILL_FAIL TRUE)
+# Exact exit codes (0 success, 1 a run or design that did not succeed, 2 bad input); WILL_FAIL
+# would pass on any non-zero code, a crash included. The table of bad inputs is cli_bad_input_test.
+function(hysim_expect_exit name code regex)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DHYSIM=$<TARGET_FILE:hysim> "-DARGS=${ARGN}" -DEXPECT_CODE=${code}
+                                "-DEXPECT_REGEX=${regex}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_exit.cmake)
+endfunction()
+hysim_expect_exit(cli_unknown_model 2 "unknown model 'no-such-model'" simulate no-such-model)
+hysim_expect_exit(cli_unknown_command 2 "unknown command 'frobnicate'" frobnicate)
+hysim_expect_exit(cli_bouncing_ball_zeno 0 "status       zeno" simulate bouncing-ball)
+hysim_expect_exit(cli_thermostat_jump_limit 0 "status       jump_limit" simulate thermostat --max-jumps 3)
+hysim_expect_exit(cli_thermostat_step_limit 1 "status       solver_failure" simulate thermostat --max-steps 5)
 
 # Differential inclusions on the command line: both paradigms, the same phases.
 add_test(NAME cli_inclusion_json
@@ -28,7 +37,5 @@ set_tests_properties(cli_monotonicity_computed_m PROPERTIES PASS_REGULAR_EXPRESS
 # The rotor's loop transformation: the paper's m = -0.02 leaves law (18) non-monotone, so the
 # observer theorem does not apply and the design says so (exit 1); the exact m certifies the
 # paper's gains.
-add_test(NAME cli_design_rotor_paper_m_not_monotone
-  COMMAND $<TARGET_FILE:hysim> design rotor --verify-paper --loop-slope paper)
-set_tests_properties(cli_design_rotor_paper_m_not_monotone PROPERTIES WILL_FAIL TRUE)
-add_test(NAME cli_design_rotor_exact_m COMMAND $<TARGET_FILE:hysim> design rotor --verify-paper)
+hysim_expect_exit(cli_design_rotor_paper_m_not_monotone 1 "does NOT make it monotone" design rotor --verify-paper --loop-slope paper)
+hysim_expect_exit(cli_design_rotor_exact_m 0 "" design rotor --verify-paper)

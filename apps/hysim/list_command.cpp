@@ -29,7 +29,7 @@ void print_parameters(const std::string& name) {
     const ParameterValues defaults(entry->parameters);
     const auto automaton = entry->build(defaults);
     std::string modes;
-    for (const auto& m : automaton.mode_names()) modes += (modes.empty() ? "" : ", ") + m;
+    for (const auto& m : automaton.mode_names()) modes += fmt::format("{}{}", modes.empty() ? "" : ", ", m);
     print_model_details(entry->name, "hybrid automaton; --solver event", entry->parameters, entry->states, entry->initial_state,
                         entry->default_t_end, modes);
     return;

@@ -24,7 +24,7 @@ using namespace hysim::cli;
 std::string command_names(const CLI::App& app) {
   std::string names;
   for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
-    names += (names.empty() ? "" : ", ") + sub->get_name();
+    names += fmt::format("{}{}", names.empty() ? "" : ", ", sub->get_name());
   return names;
 }
 
@@ -46,7 +46,10 @@ void require_known_command(const CLI::App& app, int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string_view arg = argv[i];
     if (arg == "-h" || arg == "--help") return;
-    if (arg.starts_with('-')) continue;
+    if (arg == "--json") continue;  // it belongs after the command, but it already says how to report errors
+    if (arg.starts_with('-'))
+      throw std::invalid_argument(fmt::format("unknown option '{}' before the command (hysim COMMAND [OPTIONS]; commands: {})", arg,
+                                              command_names(app)));
     if (!is_command(app, arg))
       throw std::invalid_argument(fmt::format("unknown command '{}' (commands: {})", arg, command_names(app)));
     return;
@@ -84,7 +87,7 @@ int main(int argc, char** argv) {
     if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // --help
     std::string message = e.what();
     if (message == "A subcommand is required") message = fmt::format("no command given (commands: {})", command_names(app));
-    const std::string where = command.empty() ? "hysim" : "hysim " + command;
+    const std::string where = command.empty() ? std::string("hysim") : fmt::format("hysim {}", command);
     return report_error(json, exit_bad_input, "bad_input", fmt::format("{}: {} (see {} --help)", where, message, where));
   } catch (const std::invalid_argument& e) {
     // ArgumentError, ModelError: models and options validate themselves and name the culprit.

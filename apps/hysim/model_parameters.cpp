@@ -21,14 +21,14 @@ double ParameterValues::operator[](std::string_view name) const {
 
 std::string parameter_names(const std::vector<ModelParameter>& table) {
   std::string names;
-  for (const ModelParameter& p : table) names += (names.empty() ? "" : ", ") + p.name;
+  for (const ModelParameter& p : table) names += fmt::format("{}{}", names.empty() ? "" : ", ", p.name);
   return names.empty() ? "none" : names;
 }
 
 std::string describe_states(const std::vector<StateVariable>& states) {
   std::string out;
   for (const StateVariable& s : states)
-    out += (out.empty() ? "" : ", ") + (s.unit.empty() ? s.name : fmt::format("{} [{}]", s.name, s.unit));
+    out += fmt::format("{}{}", out.empty() ? "" : ", ", s.unit.empty() ? s.name : fmt::format("{} [{}]", s.name, s.unit));
   return out;
 }
 

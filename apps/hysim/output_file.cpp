@@ -64,7 +64,7 @@ OutputFile::OutputFile(std::string option, std::string path) : option_(std::move
   const fs::path directory = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   if (!fs::is_directory(directory, ec))
     throw ArgumentError(fmt::format("{} {}: directory '{}' does not exist", option_, path_, directory.string()));
-  std::string pattern = (directory / ("." + target.filename().string() + ".hysim-XXXXXX")).string();
+  std::string pattern = (directory / fmt::format(".{}.hysim-XXXXXX", target.filename().string())).string();
   const int fd = ::mkstemp(pattern.data());
   if (fd < 0)
     throw ArgumentError(fmt::format("{} {}: cannot create a file in '{}': {}", option_, path_, directory.string(), std::strerror(errno)));

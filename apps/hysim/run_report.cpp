@@ -18,7 +18,7 @@ std::string state_text(const std::vector<StateVariable>& states, ConstVectorRef 
   std::string out;
   for (std::size_t k = 0; k < states.size() && static_cast<Eigen::Index>(k) < x.size(); ++k)
     out += fmt::format("{}{} = {:.10g}{}", out.empty() ? "" : ", ", states[k].name, x[static_cast<Eigen::Index>(k)],
-                       states[k].unit.empty() ? "" : " " + states[k].unit);
+                       states[k].unit.empty() ? std::string() : fmt::format(" {}", states[k].unit));
   return out;
 }
 

@@ -1,7 +1,9 @@
 # hysim simulate belt-friction with both solvers: the same sequence of stick and slip phases.
 # (The O(h) agreement of their times is checked by tests/inclusions/paradigm_agreement_test.)
+set(settings_moreau --h 1e-3)
+set(settings_event --rtol 1e-10)
 foreach(solver moreau event)
-  execute_process(COMMAND ${HYSIM} simulate belt-friction --solver ${solver} --h 1e-3 --rtol 1e-10 --t-end 12 --json
+  execute_process(COMMAND ${HYSIM} simulate belt-friction --solver ${solver} ${settings_${solver}} --t-end 12 --json
                   OUTPUT_VARIABLE out_${solver} RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "hysim simulate belt-friction --solver ${solver} exited with ${rc}")

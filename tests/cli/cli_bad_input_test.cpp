@@ -1,0 +1,437 @@
+// The command line refuses bad input the same way every time: exit code 2 exactly, a message on
+// stderr that names the problem, the JSON error object on stdout under --json, no file left in the
+// output directory (not even a temporary), and no hang (every run has a deadline). The table holds
+// the bad inputs of issue 7 and of the earlier reviews; runs that fail (exit 1) and the documented
+// outcomes that are not failures (Zeno, the jump limit: exit 0) are checked alongside.
+#include <catch2/catch.hpp>
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct Run {
+  int exit_code = -1;  ///< -1: killed by a signal or by the deadline
+  bool timed_out = false;
+  std::string out, err;
+};
+
+// Runs build/apps/hysim with exactly these arguments (no shell), with a deadline.
+Run run_hysim(const std::vector<std::string>& arguments, double deadline_s = 30.0) {
+  const std::string binary = std::string(HYSIM_BINARY_DIR) + "/apps/hysim";
+  int out_pipe[2], err_pipe[2];
+  REQUIRE(::pipe(out_pipe) == 0);
+  REQUIRE(::pipe(err_pipe) == 0);
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    ::dup2(out_pipe[1], 1);
+    ::dup2(err_pipe[1], 2);
+    ::close(out_pipe[0]);
+    ::close(err_pipe[0]);
+    std::vector<char*> argv{const_cast<char*>(binary.c_str())};
+    for (const std::string& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(binary.c_str(), argv.data());
+    ::_exit(127);
+  }
+  ::close(out_pipe[1]);
+  ::close(err_pipe[1]);
+  Run run;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(deadline_s);
+  pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
+  int open_fds = 2;
+  char buffer[4096];
+  while (open_fds > 0) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
+    if (left <= 0) {
+      run.timed_out = true;
+      ::kill(-pid, SIGKILL);
+      break;
+    }
+    if (::poll(fds, 2, static_cast<int>(left)) <= 0) continue;
+    for (int k = 0; k < 2; ++k) {
+      if (fds[k].fd < 0 || !(fds[k].revents & (POLLIN | POLLHUP))) continue;
+      const ssize_t n = ::read(fds[k].fd, buffer, sizeof buffer);
+      if (n > 0) {
+        (k == 0 ? run.out : run.err).append(buffer, static_cast<std::size_t>(n));
+      } else {
+        ::close(fds[k].fd);
+        fds[k].fd = -1;
+        --open_fds;
+      }
+    }
+  }
+  for (auto& f : fds)
+    if (f.fd >= 0) ::close(f.fd);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+// A fresh, empty directory for one case's output files.
+fs::path scratch_directory(const std::string& name) {
+  const fs::path dir = fs::path(HYSIM_BINARY_DIR) / "tests" / "cli_scratch" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::vector<std::string> directory_entries(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename().string());
+  return names;
+}
+
+std::string replace_all(std::string text, const std::string& from, const std::string& to) {
+  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) text.replace(at, from.size(), to);
+  return text;
+}
+
+struct BadInput {
+  std::vector<std::string> arguments;  ///< "{dir}" stands for the case's scratch directory
+  std::string names;                   ///< the message must contain this (it names the problem)
+  bool add_outputs = true;             ///< simulate: also pass --out/--events-out into {dir}
+};
+
+// Commands whose runs print JSON; an error under --json must be the JSON error object.
+bool takes_json(const std::vector<std::string>& arguments) {
+  if (arguments.empty()) return true;
+  const std::string& command = arguments[0];
+  return command == "simulate" || command == "design" || command == "monotonicity" || command == "frobnicate" ||
+         command.starts_with("-");
+}
+
+const std::vector<BadInput>& bad_inputs() {
+  static const std::vector<BadInput> table = {
+      // Commands and the words CLI11 used to answer with "A subcommand is required" or its own exit codes 104-114.
+      {{}, "no command given", false},
+      {{"frobnicate"}, "unknown command 'frobnicate'", false},
+      {{"--bogus"}, "--bogus", false},
+      {{"simulate"}, "model is required", false},
+      {{"simulate", "no-such-model"}, "unknown model 'no-such-model'"},
+      {{"simulate", "bouncing-ball", "surplus"}, "surplus"},
+      {{"simulate", "bouncing-ball", "--bogus"}, "--bogus"},
+      {{"simulate", "bouncing-ball", "--t-end"}, "--t-end", false},
+      {{"simulate", "bouncing-ball", "--t-end", "1", "--t-end", "2"}, "--t-end"},
+      {{"simulate", "bouncing-ball", "--solver", "rk4"}, "--solver"},
+      {{"simulate", "bouncing-ball", "--method", "rk4"}, "--method"},
+      // --t-end: negative, zero-length, not finite, not a number (all used to become the default).
+      {{"simulate", "bouncing-ball", "--t-end", "-1"}, "--t-end"},
+      {{"simulate", "bouncing-ball", "--t-end", "0"}, "--t-end"},
+      {{"simulate", "bouncing-ball", "--t-end", "-0"}, "--t-end"},
+      {{"simulate", "bouncing-ball", "--t-end", "nan"}, "--t-end"},
+      {{"simulate", "bouncing-ball", "--t-end", "NaN"}, "--t-end"},
+      {{"simulate", "bouncing-ball", "--t-end", "inf"}, "--t-end"},
+      {{"simulate", "bouncing-ball", "--t-end", "-inf"}, "--t-end"},
+      {{"simulate", "bouncing-ball", "--t-end", "1e999"}, "--t-end"},
+      {{"simulate", "bouncing-ball", "--t-end", "1e-3x"}, "'1e-3x' is not a number"},
+      {{"simulate", "bouncing-ball", "--t-end", "0x10"}, "--t-end"},
+      {{"simulate", "bouncing-ball", "--t-end", ""}, "--t-end"},
+      {{"simulate", "bouncing-ball", "--t-end", " 1"}, "--t-end"},
+      {{"simulate", "bouncing-ball", "--t-end", "++1"}, "--t-end"},
+      {{"simulate", "belt-friction", "--solver", "moreau", "--t-end", "-5"}, "--t-end"},
+      // Options that do not apply to the paradigm that runs.
+      {{"simulate", "bouncing-ball", "--h", "1e-3"}, "--h does not apply"},
+      {{"simulate", "bouncing-ball", "--theta", "0.5"}, "--theta does not apply"},
+      {{"simulate", "bouncing-ball", "--solver", "moreau"}, "--solver moreau needs a differential inclusion"},
+      {{"simulate", "belt-friction", "--h", "1e-3"}, "--h does not apply"},
+      {{"simulate", "belt-friction", "--solver", "event", "--theta", "0.5"}, "--theta does not apply"},
+      {{"simulate", "belt-friction", "--solver", "moreau", "--rtol", "1e-6"}, "--rtol does not apply"},
+      {{"simulate", "belt-friction", "--solver", "moreau", "--atol", "1e-9"}, "--atol does not apply"},
+      {{"simulate", "belt-friction", "--solver", "moreau", "--method", "adams"}, "--method does not apply"},
+      {{"simulate", "belt-friction", "--solver", "moreau", "--max-jumps", "3"}, "--max-jumps does not apply"},
+      {{"simulate", "relay", "--solver", "moreau", "--max-steps", "3"}, "--max-steps does not apply"},
+      // Numbers out of their meaning.
+      {{"simulate", "belt-friction", "--solver", "moreau", "--h", "0"}, "--h"},
+      {{"simulate", "belt-friction", "--solver", "moreau", "--h", "-1e-3"}, "--h"},
+      {{"simulate", "belt-friction", "--solver", "moreau", "--h", "nan"}, "--h"},
+      {{"simulate", "belt-friction", "--solver", "moreau", "--theta", "0.3"}, "--theta"},
+      {{"simulate", "belt-friction", "--solver", "moreau", "--theta", "2"}, "--theta"},
+      {{"simulate", "belt-friction", "--solver", "moreau", "--t-end", "1e9", "--h", "1e-9"}, "Moreau steps"},
+      {{"simulate", "thermostat", "--rtol", "0"}, "--rtol"},
+      {{"simulate", "thermostat", "--rtol", "1"}, "--rtol"},
+      {{"simulate", "thermostat", "--rtol", "-1e-8"}, "--rtol"},
+      {{"simulate", "thermostat", "--rtol", "abc"}, "--rtol"},
+      {{"simulate", "thermostat", "--atol", "0"}, "--atol"},
+      {{"simulate", "thermostat", "--atol", "inf"}, "--atol"},
+      {{"simulate", "thermostat", "--output-interval", "-1"}, "--output-interval"},
+      {{"simulate", "thermostat", "--output-interval", "nan"}, "--output-interval"},
+      {{"simulate", "thermostat", "--max-jumps", "-1"}, "--max-jumps"},
+      {{"simulate", "thermostat", "--max-jumps", "1.5"}, "--max-jumps"},
+      {{"simulate", "thermostat", "--max-steps", "0"}, "--max-steps"},
+      // Initial states.
+      {{"simulate", "bouncing-ball", "--x0", "1"}, "--x0"},
+      {{"simulate", "bouncing-ball", "--x0", "1,2,3"}, "h [m], v [m/s]"},
+      {{"simulate", "bouncing-ball", "--x0", "1,nan"}, "--x0"},
+      {{"simulate", "bouncing-ball", "--x0", "1,,2"}, "--x0"},
+      {{"simulate", "bouncing-ball", "--x0", ""}, "--x0"},
+      {{"simulate", "bouncing-ball", "--x0", "1;0"}, "--x0"},
+      {{"simulate", "bouncing-ball", "--x0=-1,0"}, "below the floor"},
+      {{"simulate", "box-billiard", "--x0", "2,0.5,1,1"}, "outside the box"},
+      {{"simulate", "relay", "--x0", "1,2"}, "--x0"},
+      {{"simulate", "belt-friction", "--solver", "moreau", "--x0", "0,inf"}, "--x0"},
+      // Parameters: unknown names (the valid ones listed), malformed, non-finite, refused by the model.
+      {{"simulate", "bouncing-ball", "--param", "foo=1"}, "gravity, restitution"},
+      {{"simulate", "bouncing-ball", "--param", "gravity"}, "NAME=VALUE"},
+      {{"simulate", "bouncing-ball", "--param", "=1"}, "--param"},
+      {{"simulate", "bouncing-ball", "--param", "gravity=abc"}, "--param gravity"},
+      {{"simulate", "bouncing-ball", "--param", "gravity=nan"}, "--param gravity"},
+      {{"simulate", "bouncing-ball", "--param", "gravity=-1"}, "gravity must be > 0"},
+      {{"simulate", "bouncing-ball", "--param", "restitution=1.5"}, "restitution"},
+      {{"simulate", "bouncing-ball", "--param", "gravity=1", "--param", "gravity=2"}, "given twice"},
+      {{"simulate", "thermostat", "--param", "switch_on=25"}, "switch_on"},
+      {{"simulate", "thermostat", "--param", "rate=0"}, "rate"},
+      {{"simulate", "box-billiard", "--param", "width=0"}, "width"},
+      {{"simulate", "relay", "--param", "b=2"}, "|b| < a"},
+      {{"simulate", "relay", "--solver", "moreau", "--param", "a=-1"}, "a must be"},
+      {{"simulate", "belt-friction", "--param", "mass=0"}, "mass"},
+      {{"simulate", "belt-friction", "--solver", "moreau", "--param", "delta=-1"}, "delta"},
+      {{"simulate", "belt-friction", "--param", "x0=1"}, "static_level, delta"},
+      // Output paths: checked before the run, distinct, writable.
+      {{"simulate", "bouncing-ball", "--out", "{dir}/no/such/dir/arc.csv"}, "does not exist", false},
+      {{"simulate", "bouncing-ball", "--events-out", "{dir}/no/events.csv"}, "does not exist", false},
+      {{"simulate", "bouncing-ball", "--out", "{dir}"}, "is a directory", false},
+      {{"simulate", "bouncing-ball", "--out", ""}, "empty", false},
+      {{"simulate", "bouncing-ball", "--out", "/proc/hysim-arc.csv"}, "cannot create a file", false},
+      {{"simulate", "bouncing-ball", "--out", "{dir}/a.csv", "--events-out", "{dir}/a.csv"}, "name the same file", false},
+      {{"simulate", "bouncing-ball", "--out", "{dir}/a.csv", "--events-out", "{dir}/./a.csv"}, "name the same file", false},
+      {{"simulate", "bouncing-ball", "--out", "{dir}/a.csv", "--events-out", "{dir}/x/../a.csv"}, "name the same file", false},
+      {{"simulate", "belt-friction", "--solver", "moreau", "--out", "{dir}//a.csv", "--events-out", "{dir}/a.csv"}, "name the same file",
+       false},
+      // The other commands.
+      {{"list", "surplus"}, "surplus", false},
+      {{"list", "--params", "no-such-model"}, "unknown model 'no-such-model'", false},
+      {{"list", "--params"}, "--params", false},
+      {{"graph"}, "model is required", false},
+      {{"graph", "no-such-model"}, "unknown model 'no-such-model'", false},
+      {{"monotonicity"}, "law is required", false},
+      {{"monotonicity", "no-such-law"}, "unknown law 'no-such-law'", false},
+      {{"monotonicity", "doris2008", "--m", "nan"}, "--m", false},
+      {{"monotonicity", "doris2008", "--m", "-0.02x"}, "--m", false},
+      {{"design"}, "system is required", false},
+      {{"design", "frob"}, "frob", false},
+      {{"design", "beam", "--objective", "bogus"}, "--objective", false},
+      {{"design", "beam", "--mu", "nan"}, "--mu", false},
+      {{"design", "beam", "--mu", "1e-3x"}, "--mu", false},
+      {{"design", "beam", "--kappa", "inf"}, "--kappa", false},
+      {{"design", "beam", "--gain-bound", "-1"}, "gain_bound", false},
+      {{"design", "beam", "--nu", "0.1"}, "--nu belongs to the rotor", false},
+      {{"design", "rotor", "--mu", "0.1"}, "--mu belongs to the beam", false},
+      {{"design", "beam", "--mu", "0.1", "--nu", "0.1"}, "excludes", false},
+      {{"design", "beam", "--verify-paper", "--objective", "gain"}, "takes no --objective", false},
+      {{"design", "beam", "--objective", "decay", "--mu", "0.1"}, "--objective decay", false},
+      {{"design", "rotor", "--loop-slope", "steep"}, "--loop-slope", false},
+  };
+  return table;
+}
+
+std::string show(const std::vector<std::string>& arguments) {
+  std::string text = "hysim";
+  for (const std::string& a : arguments) text += " '" + a + "'";
+  return text;
+}
+
+}  // namespace
+
+TEST_CASE("cli: every bad input exits with 2, names the problem, prints the JSON error under --json and leaves no file",
+          "[cli]") {
+  int tried = 0;
+  for (std::size_t k = 0; k < bad_inputs().size(); ++k) {
+    const BadInput& bad = bad_inputs()[k];
+    const fs::path dir = scratch_directory("bad_" + std::to_string(k));
+    std::vector<std::string> arguments;
+    for (const std::string& a : bad.arguments) arguments.push_back(replace_all(a, "{dir}", dir.string()));
+    if (bad.add_outputs) {
+      for (const std::string& a : {std::string("--out"), (dir / "arc.csv").string(), std::string("--events-out"), (dir / "events.csv").string()})
+        arguments.push_back(a);
+    }
+    for (const bool json_output : {false, true}) {
+      if (json_output && !takes_json(bad.arguments)) continue;
+      std::vector<std::string> args = arguments;
+      if (json_output) args.push_back("--json");
+      INFO(show(args));
+      const Run run = run_hysim(args);
+      ++tried;
+      INFO("stderr: " << run.err << "\nstdout: " << run.out);
+      CHECK_FALSE(run.timed_out);
+      CHECK(run.exit_code == 2);
+      CHECK(run.err.find("hysim: error: ") != std::string::npos);
+      CHECK(run.err.find(bad.names) != std::string::npos);
+      if (json_output) {
+        const json error = json::parse(run.out, nullptr, /*allow_exceptions=*/false);
+        REQUIRE_FALSE(error.is_discarded());
+        CHECK(error.value("status", "") == "bad_input");
+        CHECK(error.value("exit_code", 0) == 2);
+        CHECK(error.value("error", "").find(bad.names) != std::string::npos);
+      } else {
+        CHECK(run.out.empty());
+      }
+      CHECK(directory_entries(dir).empty());
+    }
+  }
+  WARN(tried << " bad inputs tried (" << bad_inputs().size() << " cases, with and without --json)");
+}
+
+TEST_CASE("cli: the same file through a symbolic link is refused", "[cli]") {
+  const fs::path dir = scratch_directory("symlink");
+  fs::create_directory(dir / "real");
+  fs::create_directory_symlink(dir / "real", dir / "link");
+  const Run run = run_hysim({"simulate", "thermostat", "--out", (dir / "real" / "a.csv").string(), "--events-out",
+                             (dir / "link" / "a.csv").string()});
+  INFO(run.err);
+  CHECK(run.exit_code == 2);
+  CHECK(run.err.find("name the same file") != std::string::npos);
+  CHECK(directory_entries(dir / "real").empty());
+}
+
+TEST_CASE("cli: a failed run exits with 1, says so, and writes no file (an existing one is left as it was)", "[cli]") {
+  const fs::path dir = scratch_directory("failed_run");
+  { std::ofstream(dir / "events.csv") << "kept\n"; }
+  for (const bool json_output : {false, true}) {
+    std::vector<std::string> args = {"simulate", "thermostat", "--max-steps", "5", "--out", (dir / "arc.csv").string(), "--events-out",
+                                     (dir / "events.csv").string()};
+    if (json_output) args.push_back("--json");
+    const Run run = run_hysim(args);
+    INFO(run.err << run.out);
+    CHECK(run.exit_code == 1);
+    CHECK(run.err.find("solver_failure") != std::string::npos);
+    if (json_output) {
+      const json out = json::parse(run.out);
+      CHECK(out.at("status") == "solver_failure");
+      CHECK(out.at("steps") == 5);
+    } else {
+      CHECK(run.out.find("status       solver_failure") != std::string::npos);
+      CHECK(run.out.find("no output file written") != std::string::npos);
+    }
+    CHECK(directory_entries(dir) == std::vector<std::string>{"events.csv"});
+    std::ifstream kept(dir / "events.csv");
+    std::string line;
+    std::getline(kept, line);
+    CHECK(line == "kept");
+  }
+}
+
+TEST_CASE("cli: design verdicts have exact exit codes: certified 0, not certified 1", "[cli]") {
+  // The rotor's paper gains pass (14) at the law's own slope; with the paper's m = -0.02 the law is
+  // not monotone, so the theorem does not apply and the design says so.
+  CHECK(run_hysim({"design", "rotor", "--verify-paper"}).exit_code == 0);
+  const Run not_monotone = run_hysim({"design", "rotor", "--verify-paper", "--loop-slope", "paper", "--json"});
+  CHECK(not_monotone.exit_code == 1);
+  CHECK_FALSE(json::parse(not_monotone.out).at("feasible").get<bool>());
+  // The beam's paper gains fail (4a)-(4b).
+  const Run beam = run_hysim({"design", "beam", "--verify-paper", "--json"});
+  CHECK(beam.exit_code == 1);
+  CHECK_FALSE(json::parse(beam.out).at("feasible").get<bool>());
+}
+
+TEST_CASE("cli: Zeno and the jump limit are documented outcomes, exit 0, and their files are written", "[cli]") {
+  SECTION("bouncing ball: Zeno near the accumulation time t = t1 (1 + 2e/(1-e)) = 9 sqrt(2/9.81)") {
+    const Run run = run_hysim({"simulate", "bouncing-ball", "--json"});
+    CHECK(run.exit_code == 0);
+    const json out = json::parse(run.out);
+    CHECK(out.at("status") == "zeno");
+    CHECK(std::abs(out.at("t_final").get<double>() - 9.0 * std::sqrt(2.0 / 9.81)) < 1e-3);
+  }
+  SECTION("thermostat --max-jumps 3: jump_limit after three switches, alternating") {
+    const fs::path dir = scratch_directory("jump_limit");
+    const Run run = run_hysim({"simulate", "thermostat", "--max-jumps", "3", "--events-out", (dir / "events.csv").string(), "--json"});
+    CHECK(run.exit_code == 0);
+    const json out = json::parse(run.out);
+    CHECK(out.at("status") == "jump_limit");
+    REQUIRE(out.at("events").size() == 3);
+    CHECK(out.at("events")[0].at("guard") == "too_warm");
+    CHECK(out.at("events")[1].at("guard") == "too_cold");
+    CHECK(directory_entries(dir) == std::vector<std::string>{"events.csv"});
+  }
+}
+
+TEST_CASE("cli: --param and --x0 set the model, checked against closed forms", "[cli]") {
+  SECTION("bouncing ball on the Moon from 2 m: first impact at sqrt(2 h0 / g), rebound at e times the speed") {
+    const Run run = run_hysim({"simulate", "bouncing-ball", "--param", "gravity=1.62", "--param", "restitution=0.5", "--x0", "2,0",
+                               "--t-end", "2", "--rtol", "1e-10", "--json"});
+    REQUIRE(run.exit_code == 0);
+    const json out = json::parse(run.out);
+    CHECK(out.at("parameters").at("gravity") == 1.62);
+    CHECK(out.at("initial_state").at("h") == 2.0);
+    const double t1 = std::sqrt(2.0 * 2.0 / 1.62);
+    REQUIRE(out.at("events").size() == 1);
+    CHECK(std::abs(out.at("events")[0].at("t").get<double>() - t1) < 1e-8);
+    CHECK(std::abs(out.at("events")[0].at("x_plus").at("v").get<double>() - 0.5 * 1.62 * t1) < 1e-7);
+  }
+  SECTION("thermostat from 25 degC: starts cooling, reaches switch_on = 15 at ln((25 - 10)/(15 - 10)) / 0.25") {
+    const Run run = run_hysim({"simulate", "thermostat", "--param", "rate=0.25", "--param", "switch_on=15", "--x0", "25", "--max-jumps",
+                               "1", "--t-end", "100", "--rtol", "1e-10", "--json"});
+    REQUIRE(run.exit_code == 0);
+    const json out = json::parse(run.out);
+    REQUIRE(out.at("events").size() == 1);
+    CHECK(out.at("events")[0].at("from") == "cooling");
+    CHECK(std::abs(out.at("events")[0].at("t").get<double>() - std::log(15.0 / 5.0) / 0.25) < 1e-7);
+  }
+  SECTION("relay with a = 2, b = 0.5 from x = 3: reaches 0 at |x0| / (a - b) = 2, both solvers") {
+    for (const std::string solver : {"event", "moreau"}) {
+      const Run run = run_hysim({"simulate", "relay", "--solver", solver, "--param", "a=2", "--x0", "3", "--t-end", "4", "--json"});
+      INFO(solver << ": " << run.err);
+      REQUIRE(run.exit_code == 0);
+      const json out = json::parse(run.out);
+      REQUIRE(out.at("events").size() == 1);
+      CHECK(std::abs(out.at("events")[0].at("t").get<double>() - 2.0) < (solver == "moreau" ? 2e-3 : 1e-8));
+      CHECK(out.at("final_mode") == "stick");
+    }
+  }
+}
+
+TEST_CASE("cli: CSV headers and JSON use the models' state names; files appear only complete", "[cli]") {
+  const fs::path dir = scratch_directory("names");
+  const Run run = run_hysim({"simulate", "belt-friction", "--solver", "moreau", "--t-end", "2", "--output-interval", "0.5", "--out",
+                             (dir / "arc.csv").string(), "--events-out", (dir / "events.csv").string(), "--json"});
+  REQUIRE(run.exit_code == 0);
+  const json out = json::parse(run.out);
+  CHECK(out.at("state")[0].at("name") == "x");
+  CHECK(out.at("state")[1].at("unit") == "m/s");
+  CHECK(out.at("final_state").contains("xdot"));
+  std::string header;
+  std::getline(std::ifstream(dir / "arc.csv") >> std::ws, header);
+  CHECK(header == "t,j,mode,x,xdot");
+  std::getline(std::ifstream(dir / "events.csv") >> std::ws, header);
+  CHECK(header == "t,j,from,to,guard,x_minus,xdot_minus,x_plus,xdot_plus");
+  std::vector<std::string> files = directory_entries(dir);
+  std::sort(files.begin(), files.end());
+  CHECK(files == std::vector<std::string>{"arc.csv", "events.csv"});
+}
+
+TEST_CASE("cli: the text summary is on stdout, with the same words for both paradigms", "[cli]") {
+  for (const std::string solver : {"event", "moreau"}) {
+    const Run run = run_hysim({"simulate", "belt-friction", "--solver", solver, "--t-end", "12"});
+    INFO(solver << ":\n" << run.out);
+    REQUIRE(run.exit_code == 0);
+    for (const char* line : {"  status       reached_end_time", "  final time   12", "  final mode   stick", "  final state  x = ",
+                             "  jumps        3", "  steps        ", "events (3):", "slip- -> stick", "stick -> slip-"})
+      CHECK(run.out.find(line) != std::string::npos);
+  }
+}
+
+TEST_CASE("cli: hysim list --params shows each model's parameters with defaults and units", "[cli]") {
+  const Run run = run_hysim({"list", "--params", "bouncing-ball"});
+  REQUIRE(run.exit_code == 0);
+  CHECK(run.out.find("gravity        = 9.81     m/s^2") != std::string::npos);
+  CHECK(run.out.find("h              = 1        m") != std::string::npos);
+  const Run help = run_hysim({"--help"});
+  CHECK(help.exit_code == 0);
+  CHECK(help.out.find("2  bad input") != std::string::npos);
+}
