@@ -54,6 +54,17 @@ nlohmann::json loop_transformation_json(const LoopTransformation& lt) {
   return out;
 }
 
+}  // namespace
+
+void refuse_too_many_samples(double samples) {
+  if (samples > max_recorded_samples)
+    throw ArgumentError(fmt::format("--out would record {:.3g} samples (the limit is {:.0e}, about {:.1f} GB for a small state); "
+                                    "set a coarser --output-interval",
+                                    samples, max_recorded_samples, max_recorded_samples * 48e-9));
+}
+
+namespace {
+
 RunReport run_moreau(const models::InclusionModel& model, const SimulateRequest& request) {
   const LoopTransformation lt = loop_transform(model.system, model.map);
   MoreauOptions options;
@@ -69,6 +80,7 @@ RunReport run_moreau(const models::InclusionModel& model, const SimulateRequest&
     options.record_every = INT_MAX;
   else if (request.output_interval > 0.0)
     options.record_every = static_cast<int>(std::clamp(std::round(request.output_interval / options.h), 1.0, double(INT_MAX)));
+  if (request.samples_wanted) refuse_too_many_samples(steps_needed / options.record_every);
   MoreauState state = make_moreau_state(lt.system, lt.map, model.x0, 0.0, input_of(model));
   RunReport run;
   const MoreauSummary summary = simulate_moreau(lt.system, lt.map, state, options, run.arc);
@@ -105,6 +117,7 @@ RunReport run_event_driven(const models::InclusionModel& model, const SimulateRe
   options.atol = request.atol;
   options.method = request.method == "adams" ? MultistepMethod::adams : MultistepMethod::bdf;
   options.output_interval = request.output_interval;
+  if (request.samples_wanted && request.output_interval > 0.0) refuse_too_many_samples(options.t_end / request.output_interval);
   if (request.max_jumps) options.max_jumps = *request.max_jumps;
   if (request.max_steps) options.max_steps = *request.max_steps;
   RunReport run;

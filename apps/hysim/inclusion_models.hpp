@@ -36,6 +36,11 @@ std::string inclusion_model_names();
 RunReport run_inclusion_model(const InclusionModelEntry& entry, const ParameterValues& parameters,
                               const SimulateRequest& request);
 
+/// --out keeps the arc in memory until the run ends: a run that would record more samples than
+/// this is refused up front (ArgumentError) instead of growing until it is killed.
+inline constexpr double max_recorded_samples = 1e7;
+void refuse_too_many_samples(double samples);
+
 /// The stick/slip automaton `--solver event` runs (also what `hysim graph` draws).
 HybridAutomaton stick_slip_automaton_of(const models::InclusionModel& model);
 

@@ -45,6 +45,7 @@ RunReport run_hybrid_model(const HybridModelEntry& entry, const ParameterValues&
   options.atol = request.atol;
   options.method = request.method == "adams" ? MultistepMethod::adams : MultistepMethod::bdf;
   options.output_interval = request.output_interval;
+  if (request.samples_wanted && request.output_interval > 0.0) refuse_too_many_samples(options.t_end / request.output_interval);
   if (request.max_jumps) options.max_jumps = *request.max_jumps;
   if (request.max_steps) options.max_steps = *request.max_steps;
   options.progress = [t_end = options.t_end](double t, long jumps, long steps) {
