@@ -29,8 +29,9 @@ struct Run {
   std::string out, err;
 };
 
-// Runs build/apps/hysim with exactly these arguments (no shell), with a deadline.
-Run run_hysim(const std::vector<std::string>& arguments, double deadline_s = 30.0) {
+// Runs build/apps/hysim with exactly these arguments (no shell), with a deadline at which the
+// process group gets `deadline_signal`.
+Run run_hysim(const std::vector<std::string>& arguments, double deadline_s = 30.0, int deadline_signal = SIGKILL) {
   const std::string binary = std::string(HYSIM_BINARY_DIR) + "/apps/hysim";
   int out_pipe[2], err_pipe[2];
   REQUIRE(::pipe(out_pipe) == 0);
@@ -58,12 +59,14 @@ Run run_hysim(const std::vector<std::string>& arguments, double deadline_s = 30.
   char buffer[4096];
   while (open_fds > 0) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
-    if (left <= 0) {
+    if (left <= 0 && !run.timed_out) {
       run.timed_out = true;
-      ::kill(-pid, SIGKILL);
-      break;
+      ::kill(-pid, deadline_signal);
     }
-    if (::poll(fds, 2, static_cast<int>(left)) <= 0) continue;
+    if (::poll(fds, 2, run.timed_out ? 10000 : static_cast<int>(left)) <= 0) {
+      if (run.timed_out) break;
+      continue;
+    }
     for (int k = 0; k < 2; ++k) {
       if (fds[k].fd < 0 || !(fds[k].revents & (POLLIN | POLLHUP))) continue;
       const ssize_t n = ::read(fds[k].fd, buffer, sizeof buffer);
@@ -434,4 +437,17 @@ TEST_CASE("cli: hysim list --params shows each model's parameters with defaults 
   const Run help = run_hysim({"--help"});
   CHECK(help.exit_code == 0);
   CHECK(help.out.find("2  bad input") != std::string::npos);
+}
+
+TEST_CASE("cli: a run ended by SIGTERM or SIGINT leaves no file, not even its temporary", "[cli]") {
+  for (const int signal_number : {SIGTERM, SIGINT}) {
+    const fs::path dir = scratch_directory("signal_" + std::to_string(signal_number));
+    // About a minute of Moreau steps; the files are reserved before the first step.
+    const Run run = run_hysim({"simulate", "belt-friction", "--solver", "moreau", "--t-end", "60", "--h", "1e-6", "--output-interval",
+                               "1", "--out", (dir / "arc.csv").string(), "--events-out", (dir / "events.csv").string()},
+                              1.0, signal_number);
+    CHECK(run.timed_out);
+    CHECK(run.exit_code == -1);  // ended by the signal, as an interrupted program should be
+    CHECK(directory_entries(dir).empty());
+  }
 }
