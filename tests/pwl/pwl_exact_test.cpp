@@ -1,0 +1,202 @@
+// Exact propagation of PWL systems: switch times against closed forms, and the paper's beam
+// against the event-driven solver.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+
+#include "hysim/core/errors.hpp"
+#include "hysim/core/coupling.hpp"
+#include "hysim/models/paper_beam.hpp"
+#include "hysim/observers/pwl_observer_automaton.hpp"
+#include "hysim/solvers/event_driven.hpp"
+#include "hysim/solvers/pwl_exact.hpp"
+
+using namespace hysim;
+using std::numbers::pi;
+
+namespace {
+
+// The bilinear oscillator q'' = -w1^2 q (q <= 0), -w2^2 q (q > 0): from q = 0, q' = v0 > 0 it
+// spends pi/w2 above and pi/w1 below the plane, and crosses it with |q'| = v0 every time.
+BimodalPwlSystem bilinear_oscillator(double w1, double w2) {
+  BimodalPwlSystem s;
+  s.A1 = (Matrix(2, 2) << 0.0, 1.0, -w1 * w1, 0.0).finished();
+  s.A2 = (Matrix(2, 2) << 0.0, 1.0, -w2 * w2, 0.0).finished();
+  s.B = (Matrix(2, 1) << 0.0, 1.0).finished();
+  s.C = (Matrix(1, 2) << 1.0, 0.0).finished();
+  s.H = Vector::Unit(2, 0);
+  return s;
+}
+
+// x' = a_j x + u0 sin(w t): between switches x(t) = e^{a (t - ts)} (x(ts) - p(ts)) + p(t), with the
+// periodic particular solution p(t) = u0 (a sin wt + w cos wt) / -(a^2 + w^2)... written out below.
+double scalar_closed_form(double a, double u0, double w, double ts, double xs, double t) {
+  auto p = [&](double s) { return -u0 * (a * std::sin(w * s) + w * std::cos(w * s)) / (a * a + w * w); };
+  return std::exp(a * (t - ts)) * (xs - p(ts)) + p(t);
+}
+
+// Same labels in the same order, and the largest difference of switch times. The plant starts
+// at rest on the plane, x(0) = 0, and g = H^T x grows like t^3: the exact solver switches at t = 0,
+// the event-driven one where g has left its zero band (1e-14), a few microseconds later; that first
+// switch is checked for that and left out of the maximum.
+double largest_switch_time_difference(const HybridArc& exact, const HybridArc& reference) {
+  double worst = 0.0;
+  for (std::size_t e = 0; e < exact.events().size(); ++e) {
+    CHECK(exact.event_label(e) == reference.event_label(e));
+    if (e == 0 && exact.events()[0].time == 0.0) {
+      CHECK(reference.events()[0].time < 1e-5);
+      continue;
+    }
+    worst = std::max(worst, std::abs(exact.events()[e].time - reference.events()[e].time));
+  }
+  UNSCOPED_INFO("largest switch-time difference " << worst << " s over " << exact.events().size() << " switches");
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("pwl_exact: the bilinear oscillator switches at the closed-form times pi/w2, pi/w1, ...", "[pwl][exact]") {
+  const double w1 = 3.0, w2 = 1.3, v0 = 0.7;
+  ExactPwlOptions opt;
+  opt.t_end = 40.0;
+  HybridArc arc;
+  const auto s = simulate_pwl_exact(bilinear_oscillator(w1, w2), {}, 0.0, (Vector(2) << 0.0, v0).finished(), opt, arc);
+  INFO(s.brief_report());
+  REQUIRE(s.ok());
+  // x(0) is on the plane moving up: enter_mode2 at t = 0, then alternately pi/w2 and pi/w1 later.
+  std::vector<double> expected;
+  for (double t = 0.0; t < opt.t_end; t += expected.size() % 2 ? pi / w2 : pi / w1) expected.push_back(t);
+  REQUIRE(arc.events().size() == expected.size());
+  for (std::size_t e = 0; e < expected.size(); ++e) {
+    CHECK(arc.event_label(e) == (e % 2 == 0 ? "enter_mode2" : "enter_mode1"));
+    CHECK(arc.events()[e].time == Approx(expected[e]).margin(1e-13 * std::max(1.0, expected[e])));
+    CHECK(std::abs(arc.state_before(e)[1]) == Approx(v0).epsilon(1e-13));
+    CHECK(std::abs(arc.state_before(e)[0]) <= 1e-14);
+  }
+}
+
+TEST_CASE("pwl_exact: a forced scalar PWL system switches where its closed-form solution crosses zero", "[pwl][exact]") {
+  // Mode 1 (x <= 0): a = -0.5, mode 2: a = -4. The independent check: for each switch, the closed
+  // form from the previous switch, bisected to 1e-15 in t.
+  const double a1 = -0.5, a2 = -4.0, u0 = 2.0, w = 5.0;
+  BimodalPwlSystem s;
+  s.A1 = Matrix::Constant(1, 1, a1);
+  s.A2 = Matrix::Constant(1, 1, a2);
+  s.B = Matrix::Constant(1, 1, 1.0);
+  s.C = Matrix::Constant(1, 1, 1.0);
+  s.H = Vector::Constant(1, 1.0);
+  ExactPwlOptions opt;
+  opt.t_end = 10.0;
+  HybridArc arc;
+  const auto run = simulate_pwl_exact(s, {.amplitude = u0, .angular_frequency = w}, 0.0, Vector::Constant(1, -0.3), opt, arc);
+  INFO(run.brief_report());
+  REQUIRE(run.ok());
+  REQUIRE(arc.events().size() >= 10);
+  double ts = 0.0, xs = -0.3;
+  double a = a1;
+  for (std::size_t e = 0; e < arc.events().size(); ++e) {
+    // The first zero of the closed form after ts: scan with a step far below the period, bisect.
+    auto x = [&](double t) { return scalar_closed_form(a, u0, w, ts, xs, t); };
+    double lo = ts + 1e-9, hi = lo;
+    const double sign0 = a == a1 ? -1.0 : 1.0;  // the side the mode lives on
+    while (sign0 * x(hi) > 0.0) lo = hi, hi += 1e-3;
+    for (int it = 0; it < 200 && hi - lo > 1e-16 * hi; ++it) {
+      const double m = 0.5 * (lo + hi);
+      (sign0 * x(m) > 0.0 ? lo : hi) = m;
+    }
+    CHECK(arc.events()[e].time == Approx(hi).epsilon(1e-13));
+    ts = arc.events()[e].time;
+    xs = 0.0;
+    a = a == a1 ? a2 : a1;
+  }
+  // Between switches the state follows the closed form too (final sample).
+  const std::size_t last = arc.size() - 1;
+  CHECK(arc.state(last)[0] == Approx(scalar_closed_form(a, u0, w, ts, 0.0, 10.0)).epsilon(1e-12));
+}
+
+TEST_CASE("pwl_exact: the paper's beam switches when the event-driven solver (rtol 1e-12) says, over 2 s", "[pwl][exact][paper]") {
+  const auto beam = models::paper_beam();
+  const auto system = beam.system();
+  const double omega = 2.0 * pi * beam.excitation_frequency_hz;
+  ExactPwlOptions opt;
+  opt.t_end = 2.0;
+  HybridArc exact;
+  const auto s = simulate_pwl_exact(system, {.amplitude = beam.excitation_amplitude_N, .angular_frequency = omega}, 0.0, beam.x0,
+                                    opt, exact);
+  INFO(s.brief_report());
+  REQUIRE(s.ok());
+
+  const HybridAutomaton ha = to_hybrid_automaton(system);
+  Context ctx = ha.make_context("mode1", beam.x0);
+  ctx.set_input([&](double t, VectorRef u) { u[0] = beam.input(t); });
+  EventDrivenOptions eo;
+  eo.t_end = 2.0;
+  eo.rtol = 1e-12;
+  eo.atol = 1e-16;
+  HybridArc reference;
+  const auto r = simulate_event_driven(ha, ctx, eo, reference);
+  INFO(r.brief_report());
+  REQUIRE(r.ok());
+  REQUIRE(exact.mode_names() == reference.mode_names());
+  REQUIRE(exact.events().size() == reference.events().size());
+  REQUIRE(exact.events().size() > 50);
+  CHECK(largest_switch_time_difference(exact, reference) <= 1e-9);
+  // And the states at the end agree to the reference's accuracy.
+  const Vector xe = exact.state(exact.size() - 1), xr = reference.state(reference.size() - 1);
+  CHECK((xe - xr).norm() <= 1e-8 * xr.norm());
+}
+
+TEST_CASE("pwl_exact: beam plant and observer stacked switch with the coupled automaton on the event-driven solver",
+          "[pwl][exact][paper]") {
+  const auto beam = models::paper_beam();
+  const auto system = beam.system();
+  ExactPwlOptions opt;
+  opt.t_end = 0.5;
+  ExactPwlSimulator sim(SignSwitchedLinearSystem::plant_and_observer(system, beam.paper_L1, beam.paper_L2),
+                        {.amplitude = beam.excitation_amplitude_N, .angular_frequency = 2.0 * pi * beam.excitation_frequency_hz}, opt);
+  Vector z0(12);
+  z0 << beam.x0, beam.xhat0;
+  HybridArc exact;
+  REQUIRE(sim.run(0.0, z0, exact).ok());
+
+  std::vector<Component> parts;
+  parts.push_back({.name = "plant", .automaton = to_hybrid_automaton(system)});
+  parts.push_back({.name = "observer",
+                   .automaton = pwl_observer_automaton(system, beam.paper_L1, beam.paper_L2),
+                   .input = [](double, ConstVectorRef u, const ComponentOutputs& y, VectorRef uo) {
+                     uo[0] = u[0];
+                     uo[1] = y[0][0];
+                   }});
+  const HybridAutomaton pair = couple(std::move(parts), 1);
+  Context ctx = pair.make_context("mode1|mode2", z0);
+  ctx.set_input([&](double t, VectorRef u) { u[0] = beam.input(t); });
+  EventDrivenOptions eo;
+  eo.t_end = 0.5;
+  eo.rtol = 1e-12;
+  eo.atol = 1e-16;
+  HybridArc reference;
+  REQUIRE(simulate_event_driven(pair, ctx, eo, reference).ok());
+  REQUIRE(exact.mode_names() == reference.mode_names());
+  REQUIRE(exact.events().size() == reference.events().size());
+  REQUIRE(exact.events().size() > 20);
+  CHECK(largest_switch_time_difference(exact, reference) <= 1e-9);
+}
+
+TEST_CASE("pwl_exact: bad input is refused with a message naming it", "[pwl][exact][bad-input]") {
+  const BimodalPwlSystem s = bilinear_oscillator(1.0, 2.0);
+  ExactPwlOptions bad;
+  bad.step_fraction = 0.5;
+  CHECK_THROWS_AS(ExactPwlSimulator(SignSwitchedLinearSystem::from(s), {}, bad), ArgumentError);
+  CHECK_THROWS_AS(ExactPwlSimulator(SignSwitchedLinearSystem::from(s), {.amplitude = 1.0, .angular_frequency = -1.0}, {}),
+                  ArgumentError);
+  ExactPwlSimulator sim(SignSwitchedLinearSystem::from(s), {}, {});
+  HybridArc arc;
+  CHECK_THROWS_AS(sim.run(0.0, Vector::Zero(3), arc), ArgumentError);
+  BimodalPwlSystem two_inputs = s;
+  two_inputs.B = Matrix::Zero(2, 2);
+  CHECK_THROWS_WITH(SignSwitchedLinearSystem::from(two_inputs), Catch::Contains("2 inputs"));
+  SignSwitchedLinearSystem broken = SignSwitchedLinearSystem::from(s);
+  broken.A.pop_back();
+  CHECK_THROWS_WITH(broken.validate(), Catch::Contains("need 2 matrices"));
+}
