@@ -30,11 +30,12 @@ if(HYSIM_SANITIZE)
   add_compile_definitions(HYSIM_SANITIZED)
 endif()
 
-# Dependencies point into core: core <- solvers <- (models, observers) <- apps.
+# Dependencies point into core: core <- solvers <- (models, observers, experiments) <- apps.
 add_subdirectory(core)
 add_subdirectory(solvers)
 add_subdirectory(models)
 add_subdirectory(observers)
+add_subdirectory(experiments)
 add_subdirectory(apps)
 
 if(HYSIM_BUILD_BENCHMARKS)

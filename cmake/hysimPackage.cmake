@@ -7,5 +7,5 @@ configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/hysimConfig.cmake.in
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/hysimConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hysimConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/hysimConfigVersion.cmake
-  ${CMAKE_CURRENT_LIST_DIR}/FindCSDP.cmake
+  ${CMAKE_CURRENT_LIST_DIR}/FindCSDP.cmake ${CMAKE_CURRENT_LIST_DIR}/FindLibCSV.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hysim)

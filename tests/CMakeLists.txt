@@ -7,7 +7,7 @@ add_library(hysim_catch_main OBJECT catch_main.cpp)
 target_link_libraries(hysim_catch_main PUBLIC Catch2::Catch2)
 
 set(HYSIM_TEST_LIBS hysim::core)
-foreach(lib models event_driven time_stepping sdp observers)
+foreach(lib models event_driven time_stepping sdp observers experiments)
   if(TARGET hysim::${lib})
     list(APPEND HYSIM_TEST_LIBS hysim::${lib})
   endif()
@@ -25,3 +25,4 @@ endforeach()
 
 # Extra, non-Catch tests (package consumer, CLI) register themselves here.
 include(${CMAKE_CURRENT_SOURCE_DIR}/extra_tests.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/experiments/experiments_tests.cmake OPTIONAL)

@@ -1,0 +1,41 @@
+# hysim::experiments - the experimental workflow: experiment logs in and out (CSV through libcsv),
+# virtual sensors (noise, quantisation, sample-and-hold, differentiation + low-pass), parameter
+# perturbation, and sweeps on all cores with resume.
+# hysim::experiments_mpi - the same sweep split over MPI ranks (only when MPI is found).
+find_package(LibCSV REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+hysim_add_library(experiments
+  src/csv_table.cpp
+  src/experiment_log.cpp
+  src/log_spec.cpp
+  src/signal.cpp
+  src/sensors.cpp
+  src/differentiation.cpp
+  src/seeding.cpp
+  src/parameter_perturbation.cpp
+  src/results_file.cpp
+  src/progress.cpp
+  src/sweep.cpp
+)
+target_link_libraries(hysim_experiments
+  PUBLIC hysim::core Threads::Threads
+  PRIVATE LibCSV::LibCSV $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  hysim_add_library(experiments_mpi src/sweep_mpi.cpp)
+  target_link_libraries(hysim_experiments_mpi PUBLIC hysim::experiments MPI::MPI_CXX)
+  set(HYSIM_HAVE_MPI ON CACHE INTERNAL "hysim::experiments_mpi is built")
+else()
+  message(STATUS "hysim: MPI not found, hysim::experiments_mpi is not built")
+  set(HYSIM_HAVE_MPI OFF CACHE INTERNAL "hysim::experiments_mpi is built")
+endif()
+
+# The sweep demo: the program the resume and MPI tests run and kill.
+add_executable(hysim_sweep_demo examples/sweep_demo.cpp)
+target_link_libraries(hysim_sweep_demo PRIVATE hysim::experiments hysim_warnings)
+if(TARGET hysim::experiments_mpi)
+  target_link_libraries(hysim_sweep_demo PRIVATE hysim::experiments_mpi)
+  target_compile_definitions(hysim_sweep_demo PRIVATE HYSIM_WITH_MPI=1)
+endif()

@@ -1,0 +1,102 @@
+#pragma once
+// Sweeps: many independent points (a design parameter, a seed, ...), each a callable computing one
+// result row from its index and its own seed, run on all cores with the rows written to a CSV
+// results file in point order.
+//
+//   SweepSpec spec{.points = 40, .seed = 2008, .columns = {"mu", "settling_s", "error_m"},
+//                  .compute = [&](const SweepPoint& p) -> ResultRow {
+//                    const double mu = mus[p.index];
+//                    const Outcome o = design_and_run(mu, p.seed);      // p.seed: the noise
+//                    return {exact_number(mu), exact_number(o.settling), exact_number(o.error)};
+//                  }};
+//   SweepSummary s = run_sweep(spec, {.results = "pareto.csv", .threads = 0});
+//   std::cerr << s.brief_report();
+//
+// The file: a header "index,seed,<columns>", then one line per point, in index order, each
+// written with a single write() once the points before it are written. So it is a valid CSV
+// holding a prefix of the points at every moment, also after a kill -9 or a power cut (a
+// last line without its line end is dropped on resume).
+// Guarantees:
+//   - identical files for any thread count (and for run_sweep_mpi on any number of ranks):
+//     a row depends only on (index, point_seed(seed, index)), and rows are written in order;
+//   - resume (ExistingResults::resume, the default): an existing file whose header matches and
+//     whose rows carry this sweep's indices and seeds is continued from its first missing point;
+//     anything else is a LogError naming the line;
+//   - Ctrl-C (SIGINT, when stop_on_sigint): no new point starts; the points in flight finish and
+//     are written; run_sweep returns with interrupted = true. A second Ctrl-C kills at once
+//     (the file stays valid);
+//   - a point that throws stops the sweep: the rows before it are kept, and run_sweep throws
+//     SweepError naming the point.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <iosfwd>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace hysim::experiments {
+
+/// The fields of one result row, already formatted (exact_number() for doubles).
+using ResultRow = std::vector<std::string>;
+
+struct SweepPoint {
+  std::size_t index = 0;
+  std::uint64_t seed = 0;  ///< point_seed(spec.seed, index)
+};
+
+struct SweepSpec {
+  std::size_t points = 0;
+  std::uint64_t seed = 0;
+  std::vector<std::string> columns;  ///< the row's fields; "index" and "seed" come first in the file
+  std::function<ResultRow(const SweepPoint&)> compute;  ///< must be safe to call from several threads
+  /// ArgumentError unless there are points, columns (unique, not "index" / "seed") and compute.
+  void validate() const;
+  /// The file's header: index, seed, columns...
+  std::vector<std::string> header() const;
+};
+
+enum class ExistingResults {
+  resume,     ///< continue a matching partial file (default)
+  overwrite,  ///< start afresh
+  fail,       ///< an ArgumentError if the file exists
+};
+
+enum class ProgressStyle {
+  automatic,  ///< a bar when the progress stream is a terminal (stderr: isatty), lines otherwise
+  bar,
+  lines,
+  none,
+};
+
+struct SweepOptions {
+  std::filesystem::path results;           ///< the CSV results file (required)
+  unsigned threads = 0;                    ///< 0: std::thread::hardware_concurrency()
+  ExistingResults existing = ExistingResults::resume;
+  ProgressStyle progress = ProgressStyle::automatic;
+  std::ostream* progress_stream = nullptr; ///< nullptr: std::cerr
+  bool stop_on_sigint = true;              ///< install a SIGINT handler for the run's duration
+  void validate() const;
+};
+
+struct SweepSummary {
+  std::size_t points = 0;     ///< in the sweep
+  std::size_t resumed = 0;    ///< already in the file at the start
+  std::size_t computed = 0;   ///< written by this run
+  unsigned workers = 0;       ///< threads (run_sweep) or ranks (run_sweep_mpi)
+  bool interrupted = false;   ///< stopped by SIGINT before the last point
+  double wall_seconds = 0.0;
+  bool complete() const { return resumed + computed == points; }
+  std::string brief_report() const;
+};
+
+/// A point's compute threw (the message names the point) or returned the wrong number of fields.
+class SweepError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Runs the points not yet in options.results on options.threads threads.
+SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& options);
+
+}  // namespace hysim::experiments
