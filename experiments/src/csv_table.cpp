@@ -33,7 +33,7 @@ void on_record_end(int /*terminator*/, void* user) {
 }
 
 bool is_blank(std::string_view line) {
-  return line.find_first_not_of(" \t\r") == std::string_view::npos;
+  return line.find_first_not_of(" \t\r\n") == std::string_view::npos;
 }
 
 class Parser {

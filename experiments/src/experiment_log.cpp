@@ -70,8 +70,9 @@ std::vector<Role> map_header(const CsvRecord& header, const LogColumns& columns,
     }
     for (std::size_t j = 0; j < i; ++j) {
       if (names[j] == names[i]) {
-        throw LogError(fmt::format("{}: line {}: column name '{}' appears twice in the header (columns {} and {})",
-                                   source, header.line, names[i], j + 1, i + 1),
+        throw LogError(fmt::format("{}: line {}, column {}: column name '{}' appears twice in the header (columns {} "
+                                   "and {})",
+                                   source, header.line, i + 1, names[i], j + 1, i + 1),
                        header.line, i + 1);
       }
     }
