@@ -54,7 +54,7 @@ class Parser {
 
 }  // namespace
 
-CsvTable parse_csv(std::string_view text, const std::string& source) {
+CsvTable parse_csv(std::string_view text, const std::string& source, CutOffEnd cut_off) {
   CsvTable table;
   table.source = source;
   ParseState state;
@@ -86,6 +86,10 @@ CsvTable parse_csv(std::string_view text, const std::string& source) {
   if (state.record_line != 0) {
     table.ends_without_newline = true;
     const std::size_t open_line = state.record_line;
+    if (cut_off == CutOffEnd::drop) {
+      table.cut_off_line = open_line;
+      return table;
+    }
     if (csv_fini(parser.get(), on_field, on_record_end, &state) != 0) {
       throw LogError(fmt::format("{}: line {}: a quoted field opened here is never closed", source, open_line),
                      open_line);
@@ -94,14 +98,14 @@ CsvTable parse_csv(std::string_view text, const std::string& source) {
   return table;
 }
 
-CsvTable read_csv_table(const std::filesystem::path& path) {
+CsvTable read_csv_table(const std::filesystem::path& path, CutOffEnd cut_off) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw LogError(fmt::format("{}: cannot open the file", path.string()), 0);
   }
   std::ostringstream buffer;
   buffer << in.rdbuf();
-  return parse_csv(buffer.str(), path.string());
+  return parse_csv(buffer.str(), path.string(), cut_off);
 }
 
 std::string csv_field(std::string_view text) {

@@ -40,17 +40,13 @@ int open_for_append(const std::filesystem::path& path, bool truncate) {
 
 // Checks an existing file against the sweep; returns the number of complete points in it.
 std::size_t check_existing(const std::filesystem::path& path, const SweepSpec& spec, bool& rewrite) {
-  CsvTable table = read_csv_table(path);
+  const CsvTable table = read_csv_table(path, CutOffEnd::drop);
   const std::string source = path.string();
   if (table.records.empty()) {
-    rewrite = true;  // an empty file: created but nothing written yet
+    rewrite = true;  // an empty file (or a cut-off header): created, nothing written yet
     return 0;
   }
-  if (table.ends_without_newline) {
-    table.records.pop_back();  // a cut-off write: that point is computed again
-    rewrite = true;
-    if (table.records.empty()) return 0;
-  }
+  rewrite = table.cut_off_line != 0;  // a cut-off write: that point is computed again
   const std::vector<std::string> header = spec.header();
   if (table.records.front().fields != header) {
     throw LogError(fmt::format("{}: line {}: the header ({}) is not this sweep's ({}); not resuming another "

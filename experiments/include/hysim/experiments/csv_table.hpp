@@ -40,13 +40,20 @@ struct CsvTable {
   std::vector<CsvRecord> records;    ///< every non-blank record, the header included
   std::vector<std::size_t> blank_lines;  ///< lines holding nothing (reported, never data)
   bool ends_without_newline = false; ///< the last record has no line end (a cut-off write?)
+  std::size_t cut_off_line = 0;      ///< with drop_cut_off_end: where the dropped record began
+};
+
+enum class CutOffEnd {
+  keep_or_fail,  ///< a last record without line end is kept; an unclosed quote there is an error
+  drop,          ///< a last record without its line end is dropped (a write cut off by a kill)
 };
 
 /// Parses CSV text. Throws LogError (naming the line) on an unterminated quoted field or on text
 /// after a closing quote. `source` names the text in messages.
-CsvTable parse_csv(std::string_view text, const std::string& source = "<text>");
+CsvTable parse_csv(std::string_view text, const std::string& source = "<text>",
+                   CutOffEnd cut_off = CutOffEnd::keep_or_fail);
 /// Reads and parses a file; a missing or unreadable file is a LogError naming it (line 0).
-CsvTable read_csv_table(const std::filesystem::path& path);
+CsvTable read_csv_table(const std::filesystem::path& path, CutOffEnd cut_off = CutOffEnd::keep_or_fail);
 
 /// One field, quoted only when it must be (it holds a comma, quote, CR, LF, or edge spaces).
 std::string csv_field(std::string_view text);

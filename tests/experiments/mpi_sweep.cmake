@@ -1,0 +1,48 @@
+# Runs the demo sweep on 2 threads and under `mpirun -np 2`, and compares the files byte for byte;
+# then cuts the MPI file short and resumes it under MPI, which must give the same file again.
+if(NOT MPI_AVAILABLE)
+  message("SKIPPED: mpirun or hysim::experiments_mpi not available")
+  return()
+endif()
+file(REMOVE_RECURSE ${WORK_DIR})
+file(MAKE_DIRECTORY ${WORK_DIR})
+set(mpirun ${MPIRUN} -np 2 --allow-run-as-root --oversubscribe)
+
+execute_process(COMMAND ${DEMO} --points 30 --seed 7 --threads 2 --progress none --out ${WORK_DIR}/threads.csv
+                RESULT_VARIABLE rc)
+if(rc)
+  message(FATAL_ERROR "threaded sweep failed: ${rc}")
+endif()
+execute_process(COMMAND ${mpirun} ${DEMO} --mpi --points 30 --seed 7 --progress none --out ${WORK_DIR}/mpi.csv
+                RESULT_VARIABLE rc)
+if(rc)
+  message(FATAL_ERROR "mpirun sweep failed: ${rc}")
+endif()
+file(READ ${WORK_DIR}/threads.csv threads)
+file(READ ${WORK_DIR}/mpi.csv mpi)
+if(NOT threads STREQUAL mpi)
+  message(FATAL_ERROR "the MPI file differs from the threaded one:\n--- threads\n${threads}\n--- mpi\n${mpi}")
+endif()
+string(LENGTH "${threads}" size)
+if(size LESS 500)
+  message(FATAL_ERROR "the results file is too short to be a sweep of 30 points: ${threads}")
+endif()
+
+# Resume: keep the first 40 % of the bytes (a cut-off last row included) and finish under MPI.
+math(EXPR keep "${size} * 2 / 5")
+string(SUBSTRING "${mpi}" 0 ${keep} partial)
+file(WRITE ${WORK_DIR}/mpi.csv "${partial}")
+execute_process(COMMAND ${mpirun} ${DEMO} --mpi --points 30 --seed 7 --progress lines --out ${WORK_DIR}/mpi.csv
+                RESULT_VARIABLE rc ERROR_VARIABLE log)
+message("${log}")
+if(rc)
+  message(FATAL_ERROR "resumed mpirun sweep failed: ${rc}")
+endif()
+if(NOT log MATCHES "already done")
+  message(FATAL_ERROR "the resumed MPI run did not report the points already done")
+endif()
+file(READ ${WORK_DIR}/mpi.csv resumed)
+if(NOT threads STREQUAL resumed)
+  message(FATAL_ERROR "the resumed MPI file differs from the threaded one")
+endif()
+message("MPI sweep (2 ranks) and resumed MPI sweep equal the threaded file (${size} bytes)")
