@@ -41,7 +41,7 @@ const std::string good_head = "t,u,y1,y2\n0,0,0,0\n0.001,1,2,3\n";
 
 }  // namespace
 
-TEST_CASE("A clean log reads into its signals, column k the sample at time[k]") {
+TEST_CASE("A clean log reads into its signals, column k the sample at time k") {
   const ExperimentLog log = parse_experiment_log("t,u,y1,y2,temp\n0,1,2,3,20\n0.001,4,5,6,20\n0.002,7,8,9,21\n",
                                                  beam_spec(), "lab.csv");
   REQUIRE(log.samples() == 3);

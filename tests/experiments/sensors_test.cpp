@@ -68,7 +68,7 @@ TEST_CASE("Noise is reproducible per seed, differs between seeds, and a channel'
   CHECK(std::abs(correlation) < 4.0 / std::sqrt(20000.0));
 }
 
-TEST_CASE("Quantisation: |error| <= resolution / 2 when rounding, [0, resolution) when counting edges") {
+TEST_CASE("Quantisation: |error| <= resolution / 2 when rounding, 0 <= x - q < resolution when counting edges") {
   const double r = 1e-3;  // the rotor's encoders
   Signal ramp{Vector::LinSpaced(100001, 0.0, 1.0), Matrix(1, 100001)};
   ramp.values.row(0) = Eigen::RowVectorXd::LinSpaced(100001, -0.37, 0.41);
