@@ -64,7 +64,7 @@ TEST_CASE("Quoted fields with commas, quotes and newlines are read as RFC 4180 s
   CHECK(log.outputs(0, 1) == 5.0);
 }
 
-TEST_CASE("Non-uniform steps and small gaps are handled and reported; a long gap is an error naming the line") {
+TEST_CASE("Non-uniform steps and small gaps are handled and reported, a long gap is an error naming the line") {
   // Median step 1 ms; the step to t = 0.0065 is 2.5x it (a gap, within max_gap_factor = 10).
   const std::string text = "t,u,y1,y2\n0,0,0,0\n0.001,0,0,0\n0.0021,0,0,0\n0.003,0,0,0\n0.004,0,0,0\n"
                            "0.0065,0,0,0\n0.0075,0,0,0\n";
