@@ -135,7 +135,7 @@ TEST_CASE("The Butterworth low-pass has gain 1 at DC, 1/sqrt(2) at the cut-off, 
   CHECK_THROWS_WITH(ButterworthLowPass(600.0, h), Catch::Contains("Nyquist"));
 }
 
-TEST_CASE("A filtered sine settles to gain |H| and phase arg H; forward-backward gives |H|^2 and no phase") {
+TEST_CASE("A filtered sine settles to gain |H| and phase arg H, forward-backward gives |H|^2 and no phase") {
   const double h = 1e-3, fc = 20.0, f = 12.0, w = 2 * pi * f;
   const ButterworthLowPass filter(fc, h);
   const std::complex<double> H = filter.response(f);

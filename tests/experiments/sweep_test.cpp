@@ -169,7 +169,7 @@ TEST_CASE("A results file whose last line was cut off mid-write is resumed witho
   fs::remove(cut);
 }
 
-TEST_CASE("Resuming refuses another sweep's file, naming the line; overwrite and fail do what they say") {
+TEST_CASE("Resuming refuses another sweep's file, naming the line, and overwrite and fail do what they say") {
   const fs::path p = scratch("other");
   run_sweep(spec_with(5), quiet(p, 1));
   SweepSpec other_seed = spec_with(5);
