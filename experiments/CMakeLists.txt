@@ -17,6 +17,7 @@ hysim_add_library(experiments
   src/results_file.cpp
   src/progress.cpp
   src/sweep.cpp
+  src/observer_on_log.cpp
 )
 target_link_libraries(hysim_experiments
   PUBLIC hysim::core Threads::Threads
