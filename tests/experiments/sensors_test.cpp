@@ -214,3 +214,18 @@ TEST_CASE("Point seeds are distinct for distinct points and sweeps") {
   std::sort(seeds.begin(), seeds.end());
   CHECK(std::adjacent_find(seeds.begin(), seeds.end()) == seeds.end());
 }
+
+TEST_CASE("measure() is sample-and-hold, then noise, then quantisation, in that order") {
+  const Signal truth = sine(2.0, 1e-4, 0.5, 0.3);
+  const SensorModel encoder{.rate_hz = 1000.0, .noise_std = Vector::Constant(1, 2e-4),
+                            .resolution = Vector::Constant(1, 1e-3), .quantiser = Quantiser::floor};
+  const Signal y = measure(truth, encoder, 99);
+  const Signal by_hand =
+      quantise(add_gaussian_noise(sample_and_hold(truth, 1000.0), encoder.noise_std, 99), encoder.resolution,
+               Quantiser::floor);
+  REQUIRE(y.samples() == 501);
+  CHECK((y.time.array() == by_hand.time.array()).all());
+  CHECK((y.values.array() == by_hand.values.array()).all());
+  CHECK_THROWS_WITH(measure(truth, {.rate_hz = -1.0, .noise_std = {}, .resolution = {}, .quantiser = Quantiser::round}, 1),
+                    Catch::Contains("rate_hz"));
+}
