@@ -142,7 +142,7 @@ std::string LogSummary::report() const {
   if (gaps.empty()) {
     out += "  gaps: none\n";
   } else {
-    out += fmt::format("  gaps: {} (bridged with the actual step)\n", gaps.size());
+    out += fmt::format("  gaps: {} (samples kept as logged)\n", gaps.size());
     for (const LogGap& g : gaps) {
       out += fmt::format("    line {}: t = {} -> {} s, {:.3g}x the median step\n", g.line, g.t_before, g.t_after,
                          g.step_over_median);
@@ -292,7 +292,7 @@ ExperimentLog parse_experiment_log(std::string_view text, const LogSpec& spec, c
     const double ratio = steps[k - 1] / summary.median_step;
     if (ratio > spec.options.max_gap_factor) {
       throw LogError(fmt::format("{}: line {}: a gap of {:.6g} s after line {} (t = {}) is {:.3g}x the median step "
-                                 "{:.6g} s; gaps up to {}x are bridged (max_gap_factor)",
+                                 "{:.6g} s; gaps up to {}x are accepted (max_gap_factor)",
                                  source, log.lines[k], steps[k - 1], log.lines[k - 1],
                                  log.time[static_cast<Eigen::Index>(k - 1)], ratio, summary.median_step,
                                  spec.options.max_gap_factor),
