@@ -3,12 +3,17 @@
 find_program(HYSIM_MPIRUN NAMES mpirun mpiexec)
 if(TARGET hysim_sweep_demo)
   set(_mpi_available OFF)
+  set(_skip_reason "mpirun or hysim::experiments_mpi not available")
   if(TARGET hysim::experiments_mpi AND HYSIM_MPIRUN)
     set(_mpi_available ON)
   endif()
+  if(HYSIM_SANITIZE)  # LeakSanitizer reports OpenMPI's own allocations at exit
+    set(_mpi_available OFF)
+    set(_skip_reason "MPI is not run under the sanitizers (OpenMPI's own leaks)")
+  endif()
   add_test(NAME experiments_sweep_mpi_matches_threads
     COMMAND ${CMAKE_COMMAND} -DDEMO=$<TARGET_FILE:hysim_sweep_demo> -DMPIRUN=${HYSIM_MPIRUN}
-            -DMPI_AVAILABLE=${_mpi_available} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/experiments_mpi
+            -DMPI_AVAILABLE=${_mpi_available} "-DSKIP_REASON=${_skip_reason}" -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/experiments_mpi
             -P ${CMAKE_CURRENT_LIST_DIR}/mpi_sweep.cmake)
   set_tests_properties(experiments_sweep_mpi_matches_threads PROPERTIES
     SKIP_REGULAR_EXPRESSION "SKIPPED:" TIMEOUT 300 PROCESSORS 2)

@@ -1,7 +1,7 @@
 # Runs the demo sweep on 2 threads and under `mpirun -np 2`, and compares the files byte for byte;
 # then cuts the MPI file short and resumes it under MPI, which must give the same file again.
 if(NOT MPI_AVAILABLE)
-  message("SKIPPED: mpirun or hysim::experiments_mpi not available")
+  message("SKIPPED: ${SKIP_REASON}")
   return()
 endif()
 file(REMOVE_RECURSE ${WORK_DIR})

@@ -80,7 +80,7 @@ int run_and_signal(const fs::path& results, std::size_t rows, int sig, bool sigi
     o.stop_on_sigint = sigint_handler;
     int code = 1;
     try {
-      code = run_sweep(spec_with(40, 25), o).interrupted ? 3 : 0;
+      code = run_sweep(spec_with(40, 50), o).interrupted ? 3 : 0;
     } catch (...) {
     }
     ::_exit(code);
