@@ -315,6 +315,32 @@ ExperimentLog read_experiment_log(const std::filesystem::path& path, const LogSp
   return parse_experiment_log(text, spec, path.string());
 }
 
+ExperimentLog log_from_signals(const LogColumns& columns, const Signal& inputs, const Signal& outputs,
+                               const Signal& validation) {
+  outputs.validate("log_from_signals: outputs");
+  auto check = [&](const Signal& s, std::size_t channels, const char* what) {
+    if (static_cast<std::size_t>(s.channels()) != channels) {
+      throw ArgumentError(fmt::format("log_from_signals: {} has {} channels, the columns name {}", what,
+                                      s.channels(), channels));
+    }
+    if (s.time.size() != outputs.time.size() || (s.time.array() != outputs.time.array()).any()) {
+      throw ArgumentError(fmt::format("log_from_signals: {} is not on the outputs' times (sample them together)",
+                                      what));
+    }
+  };
+  check(inputs, columns.inputs.size(), "inputs");
+  check(outputs, columns.outputs.size(), "outputs");
+  check(validation, columns.validation.size(), "validation");
+  ExperimentLog log;
+  log.columns = columns;
+  log.time = outputs.time;
+  log.inputs = inputs.values;
+  log.outputs = outputs.values;
+  log.validation = validation.values;
+  log.validate();
+  return log;
+}
+
 std::string format_experiment_log(const ExperimentLog& log) {
   log.validate();
   std::vector<std::string> fields{log.columns.time};

@@ -4,8 +4,10 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
 
 #include "hysim/experiments/observer_on_log.hpp"
+#include "hysim/experiments/sensors.hpp"
 
 using namespace hysim;
 using namespace hysim::experiments;
@@ -71,4 +73,31 @@ TEST_CASE("Holding a non-uniform log on a uniform grid takes the latest sample a
   CHECK(report.repeated == 3);
   CHECK(report.skipped == 1);  // sample 2 (t = .021) is overtaken by sample 3 before t = .03
   CHECK_THROWS_WITH(hold_on_uniform_grid(log, 0.0), Catch::Contains("h = 0"));
+}
+
+TEST_CASE("A virtual experiment's log: measured signals on one sensor grid, written and read back exactly") {
+  const Eigen::Index n = 2001;
+  Signal truth{Vector::LinSpaced(n, 0.0, 0.2), Matrix(2, n)};
+  for (Eigen::Index k = 0; k < n; ++k) {
+    truth.values(0, k) = std::sin(30.0 * truth.time[k]);
+    truth.values(1, k) = std::cos(30.0 * truth.time[k]);
+  }
+  const Signal held = sample_and_hold(truth, 1000.0);
+  const Signal y = measure(truth.channel(0), {.rate_hz = 1000.0, .noise_std = Vector::Constant(1, 1e-3),
+                                              .resolution = {}, .quantiser = Quantiser::round}, 3);
+  const Signal u{held.time, Matrix::Ones(1, held.samples())};
+  const LogColumns columns{.time = "t", .inputs = {"u"}, .outputs = {"y1"}, .validation = {"y2"}};
+  const ExperimentLog log = log_from_signals(columns, u, y, held.channel(1));
+  const auto path = std::filesystem::temp_directory_path() / "hysim_virtual_log.csv";
+  write_experiment_log(path, log);
+  const ExperimentLog back = read_experiment_log(path, {.columns = columns, .options = {}});
+  CHECK(back.samples() == 201);
+  CHECK(back.summary.uniform());
+  CHECK((back.outputs.array() == log.outputs.array()).all());
+  CHECK((back.validation.array() == held.values.row(1).array()).all());
+  std::filesystem::remove(path);
+
+  const Signal coarse = sample_and_hold(truth.channel(1), 500.0);
+  CHECK_THROWS_WITH(log_from_signals(columns, u, y, coarse), Catch::Contains("validation is not on the outputs' times"));
+  CHECK_THROWS_WITH(log_from_signals(columns, u, held, held.channel(1)), Catch::Contains("outputs has 2 channels"));
 }

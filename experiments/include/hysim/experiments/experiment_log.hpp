@@ -28,6 +28,7 @@
 
 #include "hysim/core/types.hpp"
 #include "hysim/experiments/csv_table.hpp"
+#include "hysim/experiments/signal.hpp"
 
 namespace hysim::experiments {
 
@@ -110,6 +111,12 @@ ExperimentLog read_experiment_log(const std::filesystem::path& path, const LogSp
 /// The same from CSV text (tests, pipes); `source` names it in messages.
 ExperimentLog parse_experiment_log(std::string_view text, const LogSpec& spec,
                                    const std::string& source = "<text>");
+
+/// A virtual experiment's log: the three signals on the same times (the sensor grid); `inputs` or
+/// `validation` may have no channels. ArgumentError naming the signal whose times or channel count
+/// disagree with `columns`.
+ExperimentLog log_from_signals(const LogColumns& columns, const Signal& inputs, const Signal& outputs,
+                               const Signal& validation);
 
 /// The CSV text: header time, inputs, outputs, validation; numbers in shortest exact form.
 std::string format_experiment_log(const ExperimentLog& log);
