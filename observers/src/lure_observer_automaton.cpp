@@ -201,7 +201,7 @@ HybridAutomaton couple_lure_plant_and_observer(const HybridAutomaton& plant, con
                      if (m > 0) input.head(m) = u;
                      input.tail(input.size() - m) = outputs[0];
                    }});
-  return couple(std::move(parts), m);
+  return couple(std::move(parts), m).automaton;
 }
 
 }  // namespace hysim

@@ -101,7 +101,7 @@ TEST_CASE("event-driven runs of coupled plant and PWL observer allocate the same
                      uo[0] = u[0];
                      uo[1] = y[0][0];
                    }});
-  const HybridAutomaton pair = couple(std::move(parts), plant.input_dim());
+  const HybridAutomaton pair = couple(std::move(parts), plant.input_dim()).automaton;
   Vector z0(12);
   z0 << beam.x0, beam.xhat0;
   const auto mode_of = [&](const Vector& x) { return plant.H.dot(x) <= 0.0 ? "mode1" : "mode2"; };

@@ -106,7 +106,7 @@ TEST_CASE("observers: bad wiring of plant and observer is refused when coupled",
     std::vector<Component> parts{{.name = "observer", .automaton = observer,
                                   .input = [](double, ConstVectorRef u, const ComponentOutputs& y, VectorRef uo) { uo << u, y[1]; }},
                                  {.name = "plant", .automaton = to_hybrid_automaton(s)}};
-    const HybridAutomaton coupled = couple(std::move(parts), 1);
+    const HybridAutomaton coupled = couple(std::move(parts), 1).automaton;
     Vector dx(12), u(1);
     u << 0.0;
     CHECK_THROWS_AS(coupled.mode(0).flow(0.0, Vector::Zero(12), u, dx), ModelError);

@@ -168,7 +168,7 @@ TEST_CASE("pwl_exact: beam plant and observer stacked switch with the coupled au
                      uo[0] = u[0];
                      uo[1] = y[0][0];
                    }});
-  const HybridAutomaton pair = couple(std::move(parts), 1);
+  const HybridAutomaton pair = couple(std::move(parts), 1).automaton;
   Context ctx = pair.make_context("mode1|mode2", z0);
   ctx.set_input([&](double t, VectorRef u) { u[0] = beam.input(t); });
   EventDrivenOptions eo;
