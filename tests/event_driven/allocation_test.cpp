@@ -79,9 +79,8 @@ TEST_CASE("event-driven runs on an output grid allocate the same whatever their 
 TEST_CASE("event-driven runs of the stick/slip automaton allocate the same whatever their length", "[allocation]") {
   HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   const models::InclusionModel belt = models::belt_friction_model();
-  const HybridAutomaton ha = make_stick_slip_automaton(belt.system, belt.map.component_ptr(0), constant_input(belt.u));
-  const std::string first = stick_slip_initial_mode(belt.system, belt.map.component(0), belt.x0, belt.u);
-  const auto start = [&] { return ha.make_context(first, belt.x0); };
+  const HybridAutomaton ha = models::stick_slip_automaton(belt);
+  const auto start = [&] { return ha.make_context(belt.x0, 0.0, belt.input); };
   EventDrivenOptions options;
   options.output_interval = 0.01;
   // Every mode and every guard of the automaton is exercised: stick, slip+ and the stick/slip changes.

@@ -45,9 +45,9 @@ TEST_CASE("Forced friction oscillator: the Moreau event log matches the event-dr
     const DiagonalMap sign = SignMap(-1.0, 1.0);
     const double t_end = 20.0;
 
-    const HybridAutomaton automaton = make_stick_slip_automaton(system, sign.component_ptr(0), forcing);
-    Context ctx = automaton.make_context(stick_slip_initial_mode(system, sign.component(0), Vector::Zero(2), Vector::Zero(1)),
-                                         Vector::Zero(2));
+    const HybridAutomaton automaton = make_stick_slip_automaton(system, sign.component_ptr(0));
+    Context ctx = automaton.make_context(Vector::Zero(2), 0.0, forcing);  // the mode follows from x0
+    ctx.set_input(forcing, 0.5);  // sin(2 t): declared time scale 1/omega
     EventDrivenOptions event_options;
     event_options.t_end = t_end;
     event_options.rtol = 1e-10;

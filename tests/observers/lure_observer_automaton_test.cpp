@@ -36,11 +36,11 @@ TEST_CASE("observers: rotor plant and Lur'e observer event-driven agree with the
   for (const LureObserverDesign& d : designs) {
     REQUIRE(d.ok());
     const LureObserver observer(loop.system, loop.map, d.L, d.K);
-    const HybridAutomaton both =
-        couple_lure_plant_and_observer(make_stick_slip_automaton(plant, friction, constant_input(u)), observer);
+    const HybridAutomaton plant_automaton = make_stick_slip_automaton(plant, friction);
+    const HybridAutomaton both = couple_lure_plant_and_observer(plant_automaton, observer);
     CHECK(both.mode_count() == 9);
     const Vector y0 = plant.C * rotor.x0, ydot0 = plant.C * (plant.A * rotor.x0 + plant.B * u);
-    const std::string start = stick_slip_initial_mode(plant, *friction, rotor.x0, u) + "|" +
+    const std::string start = plant_automaton.mode(plant_automaton.initial_mode(0.0, rotor.x0, constant_input(u))).name + "|" +
                               lure_observer_initial_mode(observer, rotor.xhat0, u, y0, ydot0);
     CHECK(start == "stick|slip+");
     Vector z0(6);

@@ -129,7 +129,7 @@ TEST_CASE("observers: one online step of the Lur'e observer is the Moreau step o
       REQUIRE(report.converged);
       REQUIRE(stepper.advance_to(k * h, reference, arc).ok());
       REQUIRE((state.xhat - reference.x).cwiseAbs().maxCoeff() <= 1e-9 * (1.0 + reference.x.cwiseAbs().maxCoeff()));
-      REQUIRE(state.mode == reference.phase);
+      REQUIRE(online.phase_names()[state.mode] == c.observer.map().phase_name(reference.regions));
       if (c.observer.map().is_stick_phase(state.mode)) ++stuck;
     }
     INFO("case with l = " << c.observer.map().dimension());
@@ -144,8 +144,8 @@ namespace {
 std::vector<Vector> rotor_plant_samples(const RotorSetup& r, double h, int K) {
   const auto friction = std::make_shared<const StribeckFriction>(r.rotor.friction());
   const Vector u = Vector::Constant(1, r.rotor.input_voltage);
-  const HybridAutomaton plant = make_stick_slip_automaton(r.plant, friction, constant_input(u));
-  Context ctx = plant.make_context(stick_slip_initial_mode(r.plant, *friction, r.rotor.x0, u), r.rotor.x0);
+  const HybridAutomaton plant = make_stick_slip_automaton(r.plant, friction);
+  Context ctx = plant.make_context(r.rotor.x0, 0.0, constant_input(u));  // the mode follows from x0
   std::vector<Vector> samples{r.rotor.x0};
   EventDrivenOptions options;
   options.rtol = 1e-11;

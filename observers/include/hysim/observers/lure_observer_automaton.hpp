@@ -19,7 +19,7 @@
 // with the Moreau stepper, or SampledLureObserver, which handle any maximal monotone map.
 //
 //   LureObserver observer(loop.system, loop.map, L, K);
-//   HybridAutomaton plant = make_stick_slip_automaton(rotor.system(), friction, constant_input(u));
+//   HybridAutomaton plant = make_stick_slip_automaton(rotor.system(), friction);   // u from the context
 //   HybridAutomaton both = couple_lure_plant_and_observer(plant, observer);   // modes "stick|slip+", ...
 //   Context ctx = both.make_context("stick|" + lure_observer_initial_mode(observer, xhat0, u0, y0, ydot0), z0);
 //   ctx.set_input(constant_input(u));                  // the observer's u (the plant captured its own)
@@ -34,7 +34,7 @@ namespace hysim {
 HybridAutomaton lure_observer_automaton(const LureObserver& observer);
 
 /// The mode lure_observer_automaton() starts in at xhat0 with inputs (u0, y0, ydot0): as
-/// stick_slip_initial_mode() for the set-valued case, "observer" for a single-valued map.
+/// the plant's initial_mode() rule for the set-valued case, "observer" for a single-valued map.
 std::string lure_observer_initial_mode(const LureObserver& observer, const Vector& xhat0, const Vector& u0,
                                        const Vector& y0, const Vector& ydot0);
 
