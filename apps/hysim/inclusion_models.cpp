@@ -138,10 +138,13 @@ RunReport run_event_driven(const models::InclusionModel& model, const SimulateRe
   run.wall_time_s = summary.wall_time_s;
   run.solver_figures = {{"jacobian", summary.jacobian_used ? "analytic" : "difference quotients"},
                         {"crossings", fmt::format("{} found inside a step by the dense-output check", summary.interior_crossings)}};
+  // Undeclared time dependence of a guard: the solver cannot promise it saw every crossing.
+  for (const std::string& warning : summary.warnings) run.solver_figures.emplace_back("warning", warning);
   run.extra = {{"rtol", request.rtol},
                {"atol", request.atol},
                {"method", std::string(to_string(summary.method_used))},
                {"interior_crossings", summary.interior_crossings},
+               {"warnings", summary.warnings},
                {"phases", phases_json(run.arc, [&](ModeId q) { return automaton.mode(q).name == "stick"; })}};
   return run;
 }

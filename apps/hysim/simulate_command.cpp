@@ -78,6 +78,9 @@ RunReport run_hybrid_model(const HybridModelEntry& entry, const ParameterValues&
                {"atol", request.atol},
                {"method", std::string(to_string(summary.method_used))},
                {"interior_crossings", summary.interior_crossings}};
+  // Undeclared time dependence of a guard: the solver cannot promise it saw every crossing.
+  run.extra["warnings"] = summary.warnings;
+  for (const std::string& warning : summary.warnings) run.solver_figures.emplace_back("warning", warning);
   return run;
 }
 

@@ -4,4 +4,4 @@ project(hysim_package_consumer CXX)
 find_package(hysim REQUIRED)
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE hysim::core hysim::event_driven hysim::time_stepping hysim::sdp
-                                       hysim::observers hysim::models hysim::pwl_exact)
+                                       hysim::observers hysim::models hysim::pwl_exact hysim::experiments)

@@ -1,6 +1,10 @@
 // Builds against an installed hysim and touches every library: a user's own automaton simulated
-// event-driven, a relay inclusion by Moreau time-stepping, and an observer designed through CSDP.
+// event-driven, a relay inclusion by Moreau time-stepping, an observer designed through CSDP, a
+// user's own time-dependent gate run in pieces with a sampler, the online PWL observer, the exact
+// PWL paradigm and an experiment log written and read back.
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "hysim/core/hybrid_automaton.hpp"
 #include "hysim/models/paper_rotor.hpp"
@@ -8,6 +12,9 @@
 #include "hysim/observers/lure_observer_design.hpp"
 #include "hysim/solvers/event_driven.hpp"
 #include "hysim/solvers/moreau.hpp"
+#include "hysim/experiments/experiment_log.hpp"
+#include "hysim/observers/sampled_pwl_observer.hpp"
+#include "hysim/solvers/pwl_exact.hpp"
 
 int main() {
   using namespace hysim;
@@ -40,6 +47,66 @@ int main() {
   const auto design = design_lure_observer(transformed);
   std::printf("design: %s\n", design.brief_report().c_str());
 
-  const bool ok = summary.ok() && arc.events().size() == 3 && stepped.ok() && state.x[0] == 0.0 && design.ok();
+  // A gate of the user's own, open while sin(3 t) > 0.95 (windows 0.07 s wide): a state that never
+  // moves, so only the declared time scale keeps CVODE from stepping over the windows; and a
+  // sampler that counts, time-triggered every 0.25 s. Run in 100 pieces.
+  HybridAutomaton::Builder g(2);
+  for (const char* name : {"closed", "open"})
+    g.add_mode({.name = name, .flow = [](double, ConstVectorRef, ConstVectorRef, VectorRef dx) { dx.setZero(); }});
+  auto window = [](double t, ConstVectorRef, ConstVectorRef, VectorRef v) { v[0] = std::sin(3.0 * t) - 0.95; };
+  g.add_transition({.name = "opens", .from = "closed", .to = "open", .guard = window,
+                    .direction = CrossingDirection::rising, .time_scale = 0.01});
+  g.add_transition({.name = "closes", .from = "open", .to = "closed", .guard = window,
+                    .direction = CrossingDirection::falling, .time_scale = 0.01});
+  for (const char* from : {"closed", "open"})
+    g.add_transition({.name = "sample", .from = from, .to = from,
+                      .reset = [](double, ConstVectorRef x, ConstVectorRef, VectorRef xp) { xp = x; xp[1] += 1.0; },
+                      .period = 0.25});
+  EventDrivenOptions gate_options;
+  gate_options.t_end = 10.0;
+  const HybridAutomaton gate_model = g.build();
+  EventDrivenSimulator gate(gate_model, gate_model.make_context("closed", Vector::Zero(2)), gate_options);
+  for (int k = 1; k <= 100; ++k) gate.advance_to(0.1 * k);
+  long openings = 0;
+  for (std::size_t k = 0; k < gate.arc().events().size(); ++k) openings += gate.arc().event_label(k) == "opens";
+  const bool gate_ok = gate.summary().ok() && openings == 5 && gate.context().state()[1] == 41.0;
+  std::printf("gate: %ld openings (5 expected), %g samples (41 expected: t = 0, 0.25, ..., 10)\n", openings, gate.context().state()[1]);
+
+  // The online switched observer of a one-sided oscillator, against the exact plant.
+  BimodalPwlSystem oscillator;
+  oscillator.A1 = (Matrix(2, 2) << 0.0, 1.0, -4.0, -0.4).finished();
+  oscillator.A2 = (Matrix(2, 2) << 0.0, 1.0, -1.0, -0.4).finished();
+  oscillator.B = (Matrix(2, 1) << 0.0, 1.0).finished();
+  oscillator.C = (Matrix(1, 2) << 1.0, 0.0).finished();
+  oscillator.H = (Vector(2) << 1.0, 0.0).finished();
+  const Matrix gain = (Matrix(2, 1) << 3.0, 2.0).finished();
+  HybridArc exact_arc;
+  const auto exact = simulate_pwl_exact(oscillator, SinusoidalInput{1.0, 1.5}, 0.0, (Vector(2) << 0.5, 0.0).finished(),
+                                        ExactPwlOptions{.t_end = 20.0, .output_interval = 0.01}, exact_arc);
+  SampledPwlObserver observer(PwlSystem::from(oscillator), {gain, gain}, 0.01);
+  SampledObserverState estimate = observer.make_state(Vector::Zero(2));
+  double last_error = 0.0;
+  for (std::size_t i = 0; i + 1 < exact_arc.size(); ++i) {
+    if (exact_arc.time(i + 1) == exact_arc.time(i)) continue;  // the two samples of a switch
+    const Vector y = oscillator.C * exact_arc.state(i);
+    const Vector u = Vector::Constant(1, std::sin(1.5 * exact_arc.time(i)));
+    observer.step(estimate, y, u);
+    last_error = (estimate.xhat - exact_arc.state(i + 1)).norm();
+  }
+  std::printf("online observer: |e(20)| = %.3g\n", last_error);
+
+  // An experiment log written and read back.
+  namespace ex = hysim::experiments;
+  const std::filesystem::path log_path = std::filesystem::temp_directory_path() / "hysim_consumer_log.csv";
+  ex::ExperimentLog log;
+  ex::LogSpec spec = ex::LogSpec::from_json(R"({"time": "t", "inputs": ["u"], "outputs": ["y"]})");
+  log = ex::parse_experiment_log("t,u,y\n0,0,1\n0.01,0.5,2\n0.02,1,3\n", spec);
+  ex::write_experiment_log(log_path, log);
+  const ex::ExperimentLog back = ex::read_experiment_log(log_path, spec);
+  std::filesystem::remove(log_path);
+  const bool log_ok = back.time.size() == 3 && back.outputs(0, 2) == 3.0;
+
+  const bool ok = summary.ok() && arc.events().size() == 3 && stepped.ok() && state.x[0] == 0.0 && design.ok() &&
+                  gate_ok && exact.ok() && last_error < 0.05 && log_ok;  // |e(0)| = 0.5; the hold of y leaves O(h)
   return ok ? 0 : 1;
 }
