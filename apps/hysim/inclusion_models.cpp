@@ -124,28 +124,8 @@ RunReport run_event_driven(const models::InclusionModel& model, const SimulateRe
   if (request.max_steps) options.max_steps = *request.max_steps;
   RunReport run;
   const EventDrivenSummary summary = simulate_event_driven(automaton, ctx, options, run.arc);
-  run.solver = "event";
-  run.solver_text = fmt::format("event-driven (CVODE {}, rtol = {}, atol = {})", to_string(summary.method_used), request.rtol, request.atol);
-  run.status = std::string(to_string(summary.termination));
-  run.message = summary.message;
-  run.usable = summary.termination == Termination::reached_end_time || summary.termination == Termination::zeno ||
-               summary.termination == Termination::jump_limit;
-  run.t_final = summary.t_final;
-  run.final_mode = automaton.mode(ctx.mode()).name;
-  run.final_state = ctx.state();
-  run.jumps = summary.jumps;
-  run.steps = summary.steps;
-  run.wall_time_s = summary.wall_time_s;
-  run.solver_figures = {{"jacobian", summary.jacobian_used ? "analytic" : "difference quotients"},
-                        {"crossings", fmt::format("{} found inside a step by the dense-output check", summary.interior_crossings)}};
-  // Undeclared time dependence of a guard: the solver cannot promise it saw every crossing.
-  for (const std::string& warning : summary.warnings) run.solver_figures.emplace_back("warning", warning);
-  run.extra = {{"rtol", request.rtol},
-               {"atol", request.atol},
-               {"method", std::string(to_string(summary.method_used))},
-               {"interior_crossings", summary.interior_crossings},
-               {"warnings", summary.warnings},
-               {"phases", phases_json(run.arc, [&](ModeId q) { return automaton.mode(q).name == "stick"; })}};
+  fill_event_driven_report(run, summary, automaton, ctx, request.rtol, request.atol);
+  run.extra["phases"] = phases_json(run.arc, [&](ModeId q) { return automaton.mode(q).name == "stick"; });
   return run;
 }
 

@@ -110,4 +110,29 @@ void write_events_csv(std::ostream& out, const HybridArc& arc, const std::vector
   }
 }
 
+void fill_event_driven_report(RunReport& run, const EventDrivenSummary& summary, const HybridAutomaton& automaton,
+                              const Context& ctx, double rtol, double atol) {
+  run.solver = "event";
+  run.solver_text = fmt::format("event-driven (CVODE {}, rtol = {}, atol = {})", to_string(summary.method_used), rtol, atol);
+  run.status = std::string(to_string(summary.termination));
+  run.message = summary.message;
+  run.usable = summary.termination == Termination::reached_end_time || summary.termination == Termination::zeno ||
+               summary.termination == Termination::jump_limit;
+  run.t_final = summary.t_final;
+  run.final_mode = automaton.mode(ctx.mode()).name;
+  run.final_state = ctx.state();
+  run.jumps = summary.jumps;
+  run.steps = summary.steps;
+  run.wall_time_s = summary.wall_time_s;
+  run.solver_figures = {{"jacobian", summary.jacobian_used ? "analytic" : "difference quotients"},
+                        {"crossings", fmt::format("{} found inside a step by the dense-output check", summary.interior_crossings)}};
+  // Undeclared time dependence of a guard: the solver cannot promise it saw every crossing.
+  for (const std::string& warning : summary.warnings) run.solver_figures.emplace_back("warning", warning);
+  run.extra["rtol"] = rtol;
+  run.extra["atol"] = atol;
+  run.extra["method"] = std::string(to_string(summary.method_used));
+  run.extra["interior_crossings"] = summary.interior_crossings;
+  run.extra["warnings"] = summary.warnings;
+}
+
 }  // namespace hysim::cli

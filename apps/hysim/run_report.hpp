@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "hysim/core/hybrid_arc.hpp"
+#include "hysim/solvers/event_driven.hpp"
 #include "model_parameters.hpp"
 
 namespace hysim::cli {
@@ -40,6 +41,12 @@ struct RunReport {
   nlohmann::json extra = nlohmann::json::object();                ///< paradigm-specific JSON keys
   HybridArc arc;
 };
+
+/// Fills the paradigm-independent fields and the event-driven solver figures of `run` from one
+/// event-driven run (the same for hybrid models and for inclusions run by their stick/slip
+/// automaton). Zeno and the jump limit are findings about the model (usable), failures are not.
+void fill_event_driven_report(RunReport& run, const EventDrivenSummary& summary, const HybridAutomaton& automaton,
+                              const Context& ctx, double rtol, double atol);
 
 /// The JSON object `simulate --json` prints.
 nlohmann::json run_json(const RunReport& run);

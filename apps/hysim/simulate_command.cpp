@@ -55,32 +55,11 @@ RunReport run_hybrid_model(const HybridModelEntry& entry, const ParameterValues&
   RunReport run;
   const EventDrivenSummary summary = simulate_event_driven(automaton, ctx, options, run.arc);
   run.model = entry.name;
-  run.solver = "event";
-  run.solver_text = fmt::format("event-driven (CVODE {}, rtol = {}, atol = {})", to_string(summary.method_used), request.rtol, request.atol);
-  run.status = std::string(to_string(summary.termination));
-  run.message = summary.message;
-  // Zeno and the jump limit are findings about the model, reported as such; only failures are errors.
-  run.usable = summary.termination == Termination::reached_end_time || summary.termination == Termination::zeno ||
-               summary.termination == Termination::jump_limit;
-  run.t_final = summary.t_final;
-  run.final_mode = automaton.mode(ctx.mode()).name;
-  run.final_state = ctx.state();
-  run.jumps = summary.jumps;
-  run.steps = summary.steps;
-  run.wall_time_s = summary.wall_time_s;
+  fill_event_driven_report(run, summary, automaton, ctx, request.rtol, request.atol);
   run.states = entry.states;
   run.parameter_table = entry.parameters;
   run.parameters = parameters.values();
   run.initial_state = x0;
-  run.solver_figures = {{"jacobian", summary.jacobian_used ? "analytic" : "difference quotients"},
-                        {"crossings", fmt::format("{} found inside a step by the dense-output check", summary.interior_crossings)}};
-  run.extra = {{"rtol", request.rtol},
-               {"atol", request.atol},
-               {"method", std::string(to_string(summary.method_used))},
-               {"interior_crossings", summary.interior_crossings}};
-  // Undeclared time dependence of a guard: the solver cannot promise it saw every crossing.
-  run.extra["warnings"] = summary.warnings;
-  for (const std::string& warning : summary.warnings) run.solver_figures.emplace_back("warning", warning);
   return run;
 }
 

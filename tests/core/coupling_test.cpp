@@ -8,22 +8,14 @@
 #include "hysim/core/errors.hpp"
 #include "hysim/observers/pwl_observer_automaton.hpp"
 #include "hysim/solvers/event_driven.hpp"
+#include "../support/one_sided_oscillator.hpp"
 
 using namespace hysim;
 using Catch::Contains;
 
 namespace {
 
-// A one-sided spring: stiffer when H^T x <= 0, like the paper's beam in miniature.
-BimodalPwlSystem one_sided_oscillator() {
-  BimodalPwlSystem s;
-  s.A1 = (Matrix(2, 2) << 0.0, 1.0, -4.0, -0.2).finished();
-  s.A2 = (Matrix(2, 2) << 0.0, 1.0, -1.0, -0.2).finished();
-  s.B = (Matrix(2, 1) << 0.0, 1.0).finished();
-  s.C = (Matrix(1, 2) << 1.0, 0.0).finished();
-  s.H = (Vector(2) << 1.0, 0.0).finished();
-  return s;
-}
+using test::one_sided_oscillator;
 
 CoupledAutomaton plant_and_observer(const BimodalPwlSystem& s, const Matrix& L) {
   std::vector<Component> parts;

@@ -8,22 +8,14 @@
 #include "hysim/core/piecewise_linear_system.hpp"
 #include "hysim/models/paper_beam.hpp"
 #include "hysim/solvers/event_driven.hpp"
+#include "../support/one_sided_oscillator.hpp"
 
 using namespace hysim;
 using Catch::Contains;
 
 namespace {
 
-// A one-sided spring: stiffer when x1 <= 0.
-BimodalPwlSystem one_sided_oscillator() {
-  BimodalPwlSystem s;
-  s.A1 = (Matrix(2, 2) << 0.0, 1.0, -4.0, -0.2).finished();
-  s.A2 = (Matrix(2, 2) << 0.0, 1.0, -1.0, -0.2).finished();
-  s.B = (Matrix(2, 1) << 0.0, 1.0).finished();
-  s.C = (Matrix(1, 2) << 1.0, 0.0).finished();
-  s.H = (Vector(2) << 1.0, 0.0).finished();
-  return s;
-}
+using test::one_sided_oscillator;
 
 Vector state(double a, double b) { return (Vector(2) << a, b).finished(); }
 

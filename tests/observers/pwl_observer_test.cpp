@@ -12,22 +12,14 @@
 #include "hysim/observers/pwl_observer_automaton.hpp"
 #include "hysim/observers/sampled_pwl_observer.hpp"
 #include "hysim/solvers/event_driven.hpp"
+#include "../support/one_sided_oscillator.hpp"
 
 using namespace hysim;
 using Catch::Contains;
 
 namespace {
 
-// A one-sided spring in miniature (as in tests/core/coupling_test.cpp).
-PwlSystem one_sided_oscillator() {
-  BimodalPwlSystem s;
-  s.A1 = (Matrix(2, 2) << 0.0, 1.0, -4.0, -0.2).finished();
-  s.A2 = (Matrix(2, 2) << 0.0, 1.0, -1.0, -0.2).finished();
-  s.B = (Matrix(2, 1) << 0.0, 1.0).finished();
-  s.C = (Matrix(1, 2) << 1.0, 0.0).finished();
-  s.H = (Vector(2) << 1.0, 0.0).finished();
-  return PwlSystem::from(s);
-}
+PwlSystem one_sided_oscillator() { return PwlSystem::from(test::one_sided_oscillator()); }
 
 // Samples of an arc at t = k h (k = 0..K): the first sample at each grid time.
 std::vector<Vector> on_grid(const HybridArc& arc, double h, int K) {
