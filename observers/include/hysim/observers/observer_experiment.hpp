@@ -1,0 +1,122 @@
+#pragma once
+// A plant and its observer run side by side, the two ways of Doris et al. 2008's experiments, for
+// any PWL system (Sec. III) or any Lur'e system with a friction-like map (Sec. IV); the paper's
+// beam and rotor are inputs like any other.
+//
+//   monolithic: plant and observer as one system. PWL: the product automaton of
+//     couple_pwl_plant_and_observer on the event-driven solver (its N^2 modes are the error modes
+//     of (3), "plant_mode|observer_mode"). Lur'e: the l = 2 inclusion plant_and_observer() by
+//     Moreau time-stepping with step h.
+//   sampled: the plant alone on the event-driven solver (EventDrivenSimulator::advance_to at each
+//     sample t_k = k h, so the plant is as exact as the solver's tolerance), the observer stepped
+//     once per sample (SampledPwlObserver, SampledLureObserver) with y(t_k), u(t_k) held.
+//
+//   PwlExperiment beam{.plant = PwlSystem::from(paper_beam().system()), .gains = {L1, L2},
+//                      .validation_output = paper_beam().C2, .input = u_of_t, .input_time_scale = 1 / omega,
+//                      .x0 = x0, .xhat0 = xhat0, .t_end = 2.0};
+//   PwlExperimentResult r = run_pwl_experiment(beam);
+//   r.settling_time_s;  r.mode_time_s["mode1|mode2"];  r.plant_switches;  r.observer_switches;
+//
+//   LureExperiment rotor{.plant = paper_rotor().system(), .map = DiagonalMap(StribeckFriction(...)),
+//                        .L = L, .K = K, .input = Vector::Constant(1, 2.0), .x0 = x0, .xhat0 = xhat0,
+//                        .t_end = 10.0, .coupling = Coupling::sampled, .h = 1e-3, .bound = design.bound};
+//   LureExperimentResult r = run_lure_experiment(rotor);
+//   r.bound_holds;  r.stick_slip.period_s;  r.error_norm_sq.back();
+//
+// Definitions used in every figure:
+//   settling time: the last time |e_o| exceeds 1 % of its peak |e_o| over the run (arc_analysis.hpp),
+//     e_o = yhat2 - y2 with the validation output (C2 for the beam), from the recorded samples.
+//   switches: events of the component's mode, not counting the initial mode assignment. In a
+//     sampled run the observer's switches are changes of its mode between samples.
+//   mode time shares (PWL): seconds in each "plant_mode|observer_mode". Monolithic: from the arc,
+//     exact to the event times. Sampled: each sample interval [t_k, t_k+1) counts for the pair of
+//     modes at t_k (the plant's from its region at t_k), so shares are within h per switch.
+//   bound: e'e(t) <= bound.squared_error(e'e(0), t); bound_holds checks every recorded sample with
+//     an absolute floor of 1e-24 e'e(0) (below it e'e is rounding in x - xhat, not dynamics).
+//
+// Bad wiring never runs: dimensions of gains, x0, xhat0, the input and the validation output are
+// checked first (ModelError / ArgumentError naming the field).
+#include <map>
+#include <string>
+#include <vector>
+
+#include "hysim/core/context.hpp"
+#include "hysim/core/arc_analysis.hpp"
+#include "hysim/core/lure_system.hpp"
+#include "hysim/core/set_valued/diagonal_map.hpp"
+#include "hysim/core/types.hpp"
+#include "hysim/observers/observer_design.hpp"
+#include "hysim/observers/pwl_system.hpp"
+
+namespace hysim {
+
+enum class Coupling { monolithic, sampled };
+std::string_view to_string(Coupling coupling);
+
+struct PwlExperiment {
+  PwlSystem plant;
+  std::vector<Matrix> gains;       ///< one n x p gain per mode
+  Matrix validation_output;        ///< 1 x n: e_o = validation_output (xhat - x) (C2 for the beam)
+  InputSignal input = {};          ///< u(t), m entries (empty: u = 0)
+  double input_time_scale = 0.0;   ///< declared to the event-driven solver (1/omega for a sine)
+  Vector x0, xhat0;
+  double t_end = 1.0;
+  Coupling coupling = Coupling::monolithic;
+  double h = 1e-4;                 ///< sampled: the observer's sample period; monolithic: the output interval
+  double rtol = 1e-9, atol = 1e-13;
+};
+
+struct PwlExperimentResult {
+  std::vector<double> t;
+  std::vector<Vector> x, xhat;
+  std::vector<std::string> error_mode;   ///< "plant_mode|observer_mode" at each sample
+  std::vector<double> y_validation, yhat_validation, e_o;  ///< y2, yhat2, yhat2 - y2
+  double settling_time_s = 0.0;
+  std::map<std::string, double> mode_time_s;
+  long plant_switches = 0, observer_switches = 0;
+  std::vector<double> plant_switch_times, observer_switch_times;
+  double wall_time_s = 0.0;
+  std::string solver_report;
+};
+
+/// Throws ModelError / ArgumentError for bad wiring (see above); a failed solver run throws
+/// std::runtime_error with the solver's report (the figures would be wrong).
+PwlExperimentResult run_pwl_experiment(const PwlExperiment& experiment);
+
+struct LureExperiment {
+  LureSystem plant;              ///< the physical system (9)
+  DiagonalMap map;               ///< its map, monotone or not (loop-transformed here if not)
+  Matrix L, K;                   ///< the observer's gains for the loop-transformed pair
+  Vector input;                  ///< constant u (m entries)
+  Vector x0, xhat0;
+  double t_end = 10.0;
+  Coupling coupling = Coupling::monolithic;
+  double h = 1e-3;               ///< Moreau step (monolithic) or the observer's sample period (sampled)
+  ExponentialBound bound = {};   ///< certified bound on e'e (prefactor 0: none, bound_holds false)
+  ExponentialBound printed_bound = {};  ///< the paper's (12) as printed, for comparison (optional)
+  int record_every = 1;          ///< keep every k-th sample in the result
+  double rtol = 1e-10, atol = 1e-12;
+};
+
+struct LureExperimentResult {
+  std::vector<double> t;
+  std::vector<Vector> x, xhat;
+  std::vector<double> error_norm_sq, bound;  ///< e'e and the certified bound at each sample
+  bool bound_holds = false;
+  double max_bound_ratio = 0.0;              ///< max e'e / bound
+  bool printed_bound_exceeded = false;
+  double printed_bound_first_exceeded_at = -1.0;
+  StickSlipCycle stick_slip;                 ///< of the plant
+  long plant_switches = 0, observer_switches = 0;
+  double loop_slope = 0.0;                   ///< m used for the observer
+  double wall_time_s = 0.0;
+  std::string solver_report;
+  /// e'e at the recorded sample nearest to t (NaN outside the run).
+  double error_norm_sq_at(double t) const;
+};
+
+/// Throws ModelError / ArgumentError for bad wiring; sampled needs l = 1 (the plant's exact
+/// stick/slip automaton). A failed run throws std::runtime_error with the solver's report.
+LureExperimentResult run_lure_experiment(const LureExperiment& experiment);
+
+}  // namespace hysim
