@@ -39,3 +39,12 @@ set_tests_properties(cli_monotonicity_computed_m PROPERTIES PASS_REGULAR_EXPRESS
 # paper's gains.
 hysim_expect_exit(cli_design_rotor_paper_m_not_monotone 1 "does NOT make it monotone" design rotor --verify-paper --loop-slope paper)
 hysim_expect_exit(cli_design_rotor_exact_m 0 "" design rotor --verify-paper)
+# hysim observe: bad input exits 2 with a message naming the culprit.
+hysim_expect_exit(cli_observe_unknown_system 2 "unknown system 'pendulum'" observe pendulum)
+hysim_expect_exit(cli_observe_bad_h 2 "--h" observe beam --h -1)
+hysim_expect_exit(cli_observe_nan_h 2 "--h" observe rotor --h nan)
+hysim_expect_exit(cli_observe_bad_mode 2 "--mode" observe beam --mode hybrid)
+hysim_expect_exit(cli_observe_unreadable_gains 2 "cannot read" observe beam --gains ${CMAKE_CURRENT_SOURCE_DIR}/cli/data/no-such-file.json)
+hysim_expect_exit(cli_observe_gains_wrong_shape 2 "gain 'L1' has 3 entries, expected 6x1" observe beam --gains ${CMAKE_CURRENT_SOURCE_DIR}/cli/data/beam_gains_wrong_shape.json)
+hysim_expect_exit(cli_observe_rotor_gains_missing_K 2 "no gain 'K'" observe rotor --gains ${CMAKE_CURRENT_SOURCE_DIR}/cli/data/beam_gains_wrong_shape.json)
+hysim_expect_exit(cli_observe_beam_short 0 "settling_time_s" observe beam --t-end 0.05)

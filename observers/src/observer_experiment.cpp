@@ -196,7 +196,7 @@ void finish_lure(const LureExperiment& e, LureExperimentResult& r) {
     const double b = have_bound ? e.bound.squared_error(e0, r.t[i]) : std::numeric_limits<double>::quiet_NaN();
     r.bound.push_back(b);
     if (have_bound) {
-      r.max_bound_ratio = std::max(r.max_bound_ratio, ee / b);
+      r.max_bound_ratio = std::max(r.max_bound_ratio, ee / (b + 1e-24 * e0));
       if (ee > b + 1e-24 * e0) r.bound_holds = false;
     }
     if (e.printed_bound.prefactor > 0.0 && ee > e.printed_bound.squared_error(e0, r.t[i]) + 1e-24 * e0 &&

@@ -103,7 +103,7 @@ struct LureExperimentResult {
   std::vector<Vector> x, xhat;
   std::vector<double> error_norm_sq, bound;  ///< e'e and the certified bound at each sample
   bool bound_holds = false;
-  double max_bound_ratio = 0.0;              ///< max e'e / bound
+  double max_bound_ratio = 0.0;              ///< max e'e / (bound + the floor above)
   bool printed_bound_exceeded = false;
   double printed_bound_first_exceeded_at = -1.0;
   StickSlipCycle stick_slip;                 ///< of the plant

@@ -1,0 +1,221 @@
+// The paper's experiments through the experiment API (observer_experiment.hpp), as a user runs
+// them: the beam's settling time and error modes (Sec. III, Fig. 3), the rotor's stick-slip limit
+// cycle and the certified bound on e'e (Sec. IV, Fig. 6), the sampled observer against the
+// monolithic run, and bad wiring refused.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+
+#include "hysim/core/errors.hpp"
+#include "hysim/core/set_valued/loop_transformation.hpp"
+#include "hysim/core/set_valued/stribeck_friction.hpp"
+#include "hysim/models/paper_beam.hpp"
+#include "hysim/models/paper_rotor.hpp"
+#include "hysim/observers/lure_observer_design.hpp"
+#include "hysim/observers/observer_experiment.hpp"
+
+using namespace hysim;
+using Catch::Contains;
+
+namespace {
+
+PwlExperiment beam_experiment(Coupling coupling, double t_end, double h) {
+  const models::PaperBeam beam = models::paper_beam();
+  return PwlExperiment{.plant = PwlSystem::from(beam.system()),
+                       .gains = {beam.paper_L1, beam.paper_L2},
+                       .validation_output = beam.C2,
+                       .input = [beam](double t, VectorRef u) { u[0] = beam.input(t); },
+                       .input_time_scale = 1.0 / (2.0 * std::numbers::pi * beam.excitation_frequency_hz),
+                       .x0 = beam.x0,
+                       .xhat0 = beam.xhat0,
+                       .t_end = t_end,
+                       .coupling = coupling,
+                       .h = h};
+}
+
+struct Rotor {
+  models::PaperRotor rotor = models::paper_rotor();
+  LureSystem plant = rotor.system();
+  DiagonalMap map{StribeckFriction(rotor.friction())};
+  LureObserverDesign design;
+  Rotor() {
+    const LoopTransformation loop = loop_transform(plant, map);
+    LureDesignOptions options;
+    options.loop_slope = loop.m[0];
+    options.map_min_slope = loop.original[0].most_negative_slope;
+    design = design_lure_observer(plant, options);
+  }
+  LureExperiment experiment(Coupling coupling, double h, double t_end = 10.0) const {
+    return LureExperiment{.plant = plant, .map = map, .L = design.L, .K = design.K,
+                          .input = Vector::Constant(1, rotor.input_voltage), .x0 = rotor.x0, .xhat0 = rotor.xhat0,
+                          .t_end = t_end, .coupling = coupling, .h = h, .bound = design.bound};
+  }
+};
+
+const Rotor& rotor_setup() {
+  static const Rotor r;
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("experiment: the beam with the paper's gains settles in < 0.7 s and visits the 4 error modes of (3)",
+          "[observers][experiment][beam]") {
+  const PwlExperimentResult r = run_pwl_experiment(beam_experiment(Coupling::monolithic, 2.0, 1e-4));
+  INFO(r.solver_report);
+  // Settling time: the last time |e_o| = |yhat2 - y2| exceeds 1 % of its peak over the run.
+  INFO("settling time " << r.settling_time_s << " s");
+  CHECK(r.settling_time_s < 0.7);
+  REQUIRE(r.mode_time_s.size() == 4);
+  double total = 0.0;
+  for (const auto& [mode, seconds] : r.mode_time_s) {
+    INFO(mode);
+    CHECK(seconds > 0.0);
+    total += seconds;
+  }
+  CHECK(total == Approx(2.0).epsilon(1e-12));
+  CHECK(r.plant_switches == static_cast<long>(r.plant_switch_times.size()));
+  CHECK(r.plant_switches > 10);
+  CHECK(r.observer_switches > 10);
+  // Plant and observer do not switch at the same instants while the error is large (Fig. 3(d)),
+  // and switch together once it has vanished (the same steady state).
+  const auto closest_plant_switch = [&](double t) {
+    double d = 1.0;
+    for (double tp : r.plant_switch_times) d = std::min(d, std::abs(tp - t));
+    return d;
+  };
+  long apart_early = 0, early = 0;
+  for (double to : r.observer_switch_times) {
+    if (to > 0.1) break;
+    ++early;
+    if (closest_plant_switch(to) > 1e-4) ++apart_early;
+  }
+  INFO(apart_early << " of the " << early << " observer switches before 0.1 s are > 0.1 ms from any plant switch; last one "
+                   << closest_plant_switch(r.observer_switch_times.back()) << " s from one");
+  CHECK(early > 2);
+  CHECK(apart_early == early);
+  CHECK(closest_plant_switch(r.observer_switch_times.back()) < 1e-6);
+  CHECK(std::abs(r.e_o.back()) < 1e-6 * std::abs(r.y_validation.front() - r.yhat_validation.front()) + 1e-9);
+}
+
+TEST_CASE("experiment: the sampled beam observer converges to the monolithic run as O(h)", "[observers][experiment][beam][sampled]") {
+  // Both record on the grid t_k = k h; the gap in yhat2 is the hold of (u, y) and a mode switch
+  // taking effect at the next sample: halving h halves it.
+  double gap[2];
+  const double hs[2] = {2e-4, 1e-4};
+  for (int i = 0; i < 2; ++i) {
+    const PwlExperimentResult mono = run_pwl_experiment(beam_experiment(Coupling::monolithic, 0.3, hs[i]));
+    const PwlExperimentResult samp = run_pwl_experiment(beam_experiment(Coupling::sampled, 0.3, hs[i]));
+    REQUIRE(samp.t.size() == static_cast<std::size_t>(std::lround(0.3 / hs[i])) + 1);
+    // The monolithic arc also holds the event samples: match by time.
+    std::size_t j = 0;
+    double worst = 0.0, peak = 0.0;
+    for (std::size_t k = 0; k < samp.t.size(); ++k) {
+      while (j < mono.t.size() && mono.t[j] < samp.t[k] - 1e-9) ++j;
+      REQUIRE(j < mono.t.size());
+      REQUIRE(mono.t[j] == Approx(samp.t[k]).margin(1e-9));
+      worst = std::max(worst, std::abs(samp.yhat_validation[k] - mono.yhat_validation[j]));
+      peak = std::max(peak, std::abs(mono.yhat_validation[j]));
+    }
+    gap[i] = worst / peak;
+    CHECK(samp.plant_switches == mono.plant_switches);  // the plant is the same, event-driven
+  }
+  INFO("relative gap in yhat2: " << gap[0] << " (h = 2e-4), " << gap[1] << " (h = 1e-4)");
+  CHECK(gap[1] < 1e-2);
+  CHECK(gap[0] / gap[1] == Approx(2.0).margin(0.5));
+}
+
+TEST_CASE("experiment: the rotor plant's stick-slip cycle agrees between the event-driven plant and a fine Moreau run",
+          "[observers][experiment][rotor]") {
+  const Rotor& r = rotor_setup();
+  REQUIRE(r.design.ok());
+  // The sampled run's plant is the exact stick/slip automaton (event-driven); the monolithic run's
+  // plant is the Moreau scheme at step h, whose event times are known to O(h).
+  const LureExperimentResult exact = run_lure_experiment(r.experiment(Coupling::sampled, 1e-3));
+  const double h = 1e-4;
+  const LureExperimentResult moreau = run_lure_experiment(r.experiment(Coupling::monolithic, h));
+  REQUIRE(exact.stick_slip.complete);
+  REQUIRE(moreau.stick_slip.complete);
+  INFO("event-driven: period " << exact.stick_slip.period_s << " s, stick " << exact.stick_slip.stick_duration_s
+                               << " s; Moreau h = 1e-4: " << moreau.stick_slip.period_s << ", "
+                               << moreau.stick_slip.stick_duration_s);
+  CHECK(exact.stick_slip.stick_entries.size() == moreau.stick_slip.stick_entries.size());
+  CHECK(exact.stick_slip.period_s == Approx(moreau.stick_slip.period_s).margin(10 * h));
+  CHECK(exact.stick_slip.stick_duration_s == Approx(moreau.stick_slip.stick_duration_s).margin(10 * h));
+  CHECK(exact.stick_slip.stick_duration_s > 0.1);
+  CHECK(exact.plant_switches == moreau.plant_switches);
+}
+
+TEST_CASE("experiment: e'e stays under the certified bound for the designed rotor gains (monolithic)",
+          "[observers][experiment][rotor][bound]") {
+  const Rotor& r = rotor_setup();
+  REQUIRE(r.design.ok());
+  for (double h : {1e-3, 1e-4}) {
+    const LureExperimentResult run = run_lure_experiment(r.experiment(Coupling::monolithic, h));
+    INFO("h = " << h << ": max e'e / bound " << run.max_bound_ratio);
+    CHECK(run.bound_holds);
+    CHECK(run.max_bound_ratio <= 1.0);
+    CHECK(run.max_bound_ratio > 1e-3);  // the bound is checked against a live error, not zero
+  }
+}
+
+TEST_CASE("experiment: the sampled rotor observer keeps the bound until its O(h^2) hold floor, which scales with h",
+          "[observers][experiment][rotor][bound][sampled]") {
+  // The certified bound is for the continuous observer. A digital one reads y held over each
+  // sample, which leaves a floor in e'e: the designed gains' fast bound (rate ~6 1/s) falls under
+  // it, so the bound does NOT hold over 10 s; the floor shrinks as h^2.
+  const Rotor& r = rotor_setup();
+  const LureExperimentResult coarse = run_lure_experiment(r.experiment(Coupling::sampled, 1e-3));
+  const LureExperimentResult fine = run_lure_experiment(r.experiment(Coupling::sampled, 1e-4));
+  INFO("e'e(10): " << coarse.error_norm_sq_at(10.0) << " (h = 1e-3), " << fine.error_norm_sq_at(10.0) << " (h = 1e-4)");
+  CHECK_FALSE(coarse.bound_holds);
+  CHECK(coarse.error_norm_sq_at(10.0) / fine.error_norm_sq_at(10.0) == Approx(100.0).epsilon(0.5));
+  // Before the floor, the bound holds: over the first second e'e is far above the floor.
+  const LureExperimentResult early = run_lure_experiment(r.experiment(Coupling::sampled, 1e-4, 0.5));
+  CHECK(early.bound_holds);
+}
+
+TEST_CASE("experiment: bad wiring is refused before anything runs", "[observers][experiment][errors]") {
+  PwlExperiment beam = beam_experiment(Coupling::monolithic, 0.1, 1e-4);
+  SECTION("gain of the wrong shape") {
+    beam.gains[1] = Matrix::Zero(5, 1);
+    CHECK_THROWS_AS(run_pwl_experiment(beam), ModelError);
+  }
+  SECTION("one gain missing") {
+    beam.gains.pop_back();
+    CHECK_THROWS_AS(run_pwl_experiment(beam), ModelError);
+  }
+  SECTION("x0 of the wrong size") {
+    beam.x0 = Vector::Zero(4);
+    CHECK_THROWS_WITH(run_pwl_experiment(beam), Contains("x0 has 4 entries"));
+  }
+  SECTION("validation output of the wrong shape") {
+    beam.validation_output = Matrix::Zero(1, 3);
+    CHECK_THROWS_WITH(run_pwl_experiment(beam), Contains("validation output is 1x3"));
+  }
+  SECTION("no input for a plant with one") {
+    beam.input = {};
+    CHECK_THROWS_WITH(run_pwl_experiment(beam), Contains("no input signal"));
+  }
+  SECTION("bad sample period") {
+    beam.h = -1.0;
+    CHECK_THROWS_AS(run_pwl_experiment(beam), ArgumentError);
+    beam.h = std::nan("");
+    CHECK_THROWS_AS(run_pwl_experiment(beam), ArgumentError);
+  }
+  const Rotor& r = rotor_setup();
+  LureExperiment rotor = r.experiment(Coupling::sampled, 1e-3, 0.1);
+  SECTION("rotor: K of the wrong shape") {
+    rotor.K = Matrix::Zero(2, 1);
+    CHECK_THROWS_AS(run_lure_experiment(rotor), ModelError);
+  }
+  SECTION("rotor: map of the wrong dimension") {
+    rotor.map = DiagonalMap::product(StribeckFriction(r.rotor.friction()), StribeckFriction(r.rotor.friction()));
+    CHECK_THROWS_WITH(run_lure_experiment(rotor), Contains("the map has 2 components"));
+  }
+  SECTION("rotor: input of the wrong size") {
+    rotor.input = Vector::Zero(2);
+    CHECK_THROWS_WITH(run_lure_experiment(rotor), Contains("the input has 2 entries"));
+  }
+}
