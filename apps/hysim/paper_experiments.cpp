@@ -80,7 +80,8 @@ json error_norms_at(const std::vector<double>& t, const std::vector<double>& ee)
   json out = json::object();
   for (const char* label : {"1", "2", "3.7", "5", "10"}) {
     const double at = std::stod(label);
-    if (t.empty() || at > t.back() + 1e-12) continue;
+    const double last_step = t.size() > 1 ? t[t.size() - 1] - t[t.size() - 2] : 0.0;
+    if (t.empty() || at > t.back() + last_step + 1e-12) continue;  // a horizon not a multiple of h ends early
     std::size_t best = 0;
     for (std::size_t i = 1; i < t.size(); ++i)
       if (std::abs(t[i] - at) < std::abs(t[best] - at)) best = i;

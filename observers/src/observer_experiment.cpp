@@ -299,7 +299,11 @@ LureExperimentResult run_lure_experiment(const LureExperiment& experiment) {
 }
 
 double LureExperimentResult::error_norm_sq_at(double time) const {
-  if (t.empty() || time < t.front() - 1e-12 || time > t.back() + 1e-12) return std::numeric_limits<double>::quiet_NaN();
+  // A run whose horizon is not a multiple of its step ends up to one step before t_end: within one
+  // sample interval of the ends, the nearest sample answers.
+  const double last_step = t.size() > 1 ? t[t.size() - 1] - t[t.size() - 2] : 0.0;
+  if (t.empty() || time < t.front() - 1e-12 || time > t.back() + last_step + 1e-12)
+    return std::numeric_limits<double>::quiet_NaN();
   std::size_t best = 0;
   for (std::size_t i = 1; i < t.size(); ++i)
     if (std::abs(t[i] - time) < std::abs(t[best] - time)) best = i;

@@ -111,7 +111,7 @@ struct LureExperimentResult {
   double loop_slope = 0.0;                   ///< m used for the observer
   double wall_time_s = 0.0;
   std::string solver_report;
-  /// e'e at the recorded sample nearest to t (NaN outside the run).
+  /// e'e at the recorded sample nearest to t (NaN beyond one sample interval outside the run).
   double error_norm_sq_at(double t) const;
 };
 

@@ -1,0 +1,224 @@
+// hysim reproduce [--out DIR]: the paper's observer experiments end to end (Doris et al. 2008,
+// Fig. 3 and Fig. 6), both ways of simulating each, with CSVs, PNG plots (gnuplot, if installed)
+// and DIR/report.md: every measured figure next to the paper's, and the findings.
+//
+//   hysim reproduce --out out/
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "command_registry.hpp"
+#include "hysim/core/errors.hpp"
+#include "output_file.hpp"
+#include "paper_experiments.hpp"
+
+namespace hysim::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+void progress(const std::string& line) { fmt::print(stderr, "reproduce: {}\n", line); }
+
+std::string fmt_g(double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : std::string("n/a"); }
+
+std::string mode_shares(const BeamOutcome& o) {
+  std::string s;
+  for (const auto& [name, seconds] : o.result.mode_time_s)
+    s += fmt::format("{}{} {:.4f} s ({:.1f} %)", s.empty() ? "" : ", ", name, seconds, 100.0 * seconds / o.t_end);
+  return s;
+}
+
+bool have_gnuplot() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
+
+std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+
+// One gnuplot script per run of plots; returns the PNGs written.
+std::vector<std::string> make_plots(const fs::path& dir) {
+  const fs::path beam = dir / "beam_monolithic.csv", beam_s = dir / "beam_sampled.csv";
+  const fs::path rotor = dir / "rotor_monolithic.csv", rotor_s = dir / "rotor_sampled.csv";
+  const fs::path residual = dir / "rotor_residual_vs_h.csv";
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 900,520\nset datafile separator ','\nset key autotitle columnhead\nset grid\n"
+     << "set xlabel 't [s]'\n";
+  gp << "set output " << quoted(dir / "fig3a_beam_y2.png") << "\nset title 'Fig. 3(a): beam, y2 and its estimate (paper gains)'\n"
+     << "set ylabel 'displacement [m]'\nplot " << quoted(beam) << " using 1:2 with lines lw 2 title 'y2', '' using 1:3 with lines dt 2 title 'yhat2'\n";
+  gp << "set output " << quoted(dir / "fig3b_beam_error.png")
+     << "\nset title 'Fig. 3(b): e_o = yhat2 - y2 (settling: last |e_o| > 1 % of its peak)'\nset ylabel 'e_o [m]'\n"
+     << "plot " << quoted(beam) << " using 1:4 with lines title 'monolithic', " << quoted(beam_s)
+     << " using 1:4 with lines dt 2 title 'sampled'\n";
+  gp << "set output " << quoted(dir / "fig3c_beam_zoom.png") << "\nset title 'Fig. 3(c): zoom, y2 and yhat2 for t in [0, 0.2] s'\n"
+     << "set xrange [0:0.2]\nset ylabel 'displacement [m]'\nplot " << quoted(beam)
+     << " using 1:2 with lines lw 2 title 'y2', '' using 1:3 with lines dt 2 title 'yhat2'\n";
+  gp << "set output " << quoted(dir / "fig3d_beam_qmid.png")
+     << "\nset title 'Fig. 3(d): q_mid and its estimate (mode boundary q_mid = 0), t in [0, 0.2] s'\n"
+     << "set ylabel 'q_mid [m]'\nplot " << quoted(beam) << " using 1:5 with lines lw 2 title 'q_mid', '' using 1:6 with lines dt 2 "
+     << "title 'qhat_mid', 0 with lines lc rgb 'gray' notitle\nunset xrange\n";
+  gp << "set output " << quoted(dir / "fig6a_rotor_states.png") << "\nset title 'Fig. 6(a): rotor states and estimates (paper gains, Moreau)'\n"
+     << "set ylabel 'x'\nplot for [k=2:4] " << quoted(rotor) << " using 1:k with lines lw 2, for [k=5:7] '' using 1:k with lines dt 2\n";
+  gp << "set output " << quoted(dir / "fig6c_rotor_error.png") << "\nset title \"Fig. 6(c): e'e and the certified bound (paper gains)\"\n"
+     << "set logscale y\nset format y '10^{%L}'\nset ylabel \"e'e\"\nplot " << quoted(rotor)
+     << " using 1:8 with lines lw 2 title \"e'e monolithic (Moreau)\", " << quoted(rotor_s)
+     << " using 1:8 with lines dt 2 title \"e'e sampled\", " << quoted(rotor) << " using 1:9 with lines lc rgb 'black' title 'bound'\n";
+  gp << "set output " << quoted(dir / "rotor_residual_vs_h.png") << "\nset title \"Rotor: e'e(10 s) versus the step / sample period h\"\n"
+     << "set logscale xy\nset xlabel 'h [s]'\nplot " << quoted(residual) << " using 1:2 with linespoints title 'monolithic (Moreau)', '' "
+     << "using 1:3 with linespoints title 'sampled observer'\n";
+  const fs::path script = dir / "plots.gp";
+  std::ofstream(script) << gp.str();
+  const std::string command = "gnuplot " + quoted(script);
+  if (std::system(command.c_str()) != 0) throw std::runtime_error("gnuplot failed on " + script.string());
+  return {"fig3a_beam_y2.png", "fig3b_beam_error.png", "fig3c_beam_zoom.png", "fig3d_beam_qmid.png",
+          "fig6a_rotor_states.png", "fig6c_rotor_error.png", "rotor_residual_vs_h.png"};
+}
+
+struct Residual {
+  double h = 0.0, monolithic = 0.0, sampled = 0.0, monolithic_37 = 0.0, sampled_37 = 0.0;
+};
+
+void add_reproduce_command(CLI::App& root) {
+  auto out = std::make_shared<std::string>("out");
+  auto* cmd = root.add_subcommand("reproduce", "Reproduce the paper's observer experiments (Fig. 3, Fig. 6): CSVs, plots, report.md");
+  cmd->add_option("--out", *out, "output directory")->capture_default_str();
+  cmd->callback([out] {
+    const auto start = std::chrono::steady_clock::now();
+    const fs::path dir = *out;
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (!fs::is_directory(dir)) throw ArgumentError(fmt::format("--out: cannot create the directory '{}'", dir.string()));
+    OutputFile report_file("--out", (dir / "report.md").string());  // fails now, not after the runs
+
+    progress("beam, paper gains, monolithic (event-driven product automaton)");
+    const BeamOutcome beam_m = run_beam({.system = "beam", .coupling = Coupling::monolithic});
+    write_beam_csv((dir / "beam_monolithic.csv").string(), beam_m);
+    progress("beam, paper gains, sampled (h = 1e-4)");
+    const BeamOutcome beam_s = run_beam({.system = "beam", .coupling = Coupling::sampled});
+    write_beam_csv((dir / "beam_sampled.csv").string(), beam_s);
+    progress("beam, designed gains, monolithic");
+    const BeamOutcome beam_d = run_beam({.system = "beam", .coupling = Coupling::monolithic, .gains = "designed"});
+    write_beam_csv((dir / "beam_designed_monolithic.csv").string(), beam_d);
+
+    progress("rotor, paper gains, monolithic (Moreau, h = 1e-3)");
+    const RotorOutcome rotor_m = run_rotor({.system = "rotor", .coupling = Coupling::monolithic});
+    write_rotor_csv((dir / "rotor_monolithic.csv").string(), rotor_m);
+    progress("rotor, paper gains, sampled (h = 1e-3)");
+    const RotorOutcome rotor_s = run_rotor({.system = "rotor", .coupling = Coupling::sampled});
+    write_rotor_csv((dir / "rotor_sampled.csv").string(), rotor_s);
+    progress("rotor, designed gains, both ways");
+    const RotorOutcome rotor_dm = run_rotor({.system = "rotor", .coupling = Coupling::monolithic, .gains = "designed"});
+    const RotorOutcome rotor_ds = run_rotor({.system = "rotor", .coupling = Coupling::sampled, .gains = "designed"});
+    write_rotor_csv((dir / "rotor_designed_monolithic.csv").string(), rotor_dm);
+    write_rotor_csv((dir / "rotor_designed_sampled.csv").string(), rotor_ds);
+
+    std::vector<Residual> residuals;
+    for (double h : {1e-2, 3e-3, 1e-3, 3e-4, 1e-4}) {
+      progress(fmt::format("rotor residual, h = {:g} (both ways)", h));
+      const RotorOutcome m = run_rotor({.system = "rotor", .coupling = Coupling::monolithic, .h = h});
+      const RotorOutcome s = run_rotor({.system = "rotor", .coupling = Coupling::sampled, .h = h});
+      residuals.push_back({h, m.result.error_norm_sq_at(10.0), s.result.error_norm_sq_at(10.0), m.result.error_norm_sq_at(3.7),
+                           s.result.error_norm_sq_at(3.7)});
+    }
+    OutputFile residual_file("--out", (dir / "rotor_residual_vs_h.csv").string());
+    residual_file.commit([&](std::ostream& o) {
+      o << "h,ete10_monolithic,ete10_sampled,ete3.7_monolithic,ete3.7_sampled\n";
+      for (const Residual& r : residuals)
+        o << fmt::format("{:g},{:.6g},{:.6g},{:.6g},{:.6g}\n", r.h, r.monolithic, r.sampled, r.monolithic_37, r.sampled_37);
+    });
+
+    std::vector<std::string> plots;
+    if (have_gnuplot()) {
+      progress("plots (gnuplot)");
+      plots = make_plots(dir);
+    } else {
+      progress("gnuplot not found: no plots (apt-get install gnuplot-nox); CSVs and report.md are written");
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    std::ostringstream md;
+    md << "# Reproduction of Doris et al. 2008 (observer designs), generated by `hysim reproduce`\n\n";
+    md << "Settling time: the last time |e_o| = |yhat2 - y2| exceeds 1 % of its peak over the run (2 s).\n"
+          "Switches do not count the initial mode assignment. The rotor's bound is (12) with the certified rate "
+          "(alpha, Q >= alpha P) instead of the printed lambda_min(Q)/lambda_min(P).\n\n";
+    md << "## Beam (Sec. III, Fig. 3): 35 Hz, u0 = 50 N, paper gains L1, L2\n\n";
+    md << "| figure | paper | monolithic (event-driven product) | sampled (h = 1e-4) | designed gains (monolithic) |\n|---|---|---|---|---|\n";
+    const auto beam_row = [&](const std::string& what, const std::string& paper, auto get) {
+      md << "| " << what << " | " << paper << " | " << get(beam_m) << " | " << get(beam_s) << " | " << get(beam_d) << " |\n";
+    };
+    beam_row("settling time of e_o [s]", "< 0.7", [](const BeamOutcome& o) { return fmt_g(o.result.settling_time_s); });
+    beam_row("abs(e_o) at 2 s [m]", "-> 0", [](const BeamOutcome& o) { return fmt_g(std::abs(o.result.e_o.back())); });
+    beam_row("plant switches", "-", [](const BeamOutcome& o) { return std::to_string(o.result.plant_switches); });
+    beam_row("observer switches", "-", [](const BeamOutcome& o) { return std::to_string(o.result.observer_switches); });
+    beam_row("first plant / observer switch [s]", "at different instants", [](const BeamOutcome& o) {
+      return fmt_g(o.result.plant_switch_times.empty() ? NAN : o.result.plant_switch_times.front()) + " / " +
+             fmt_g(o.result.observer_switch_times.empty() ? NAN : o.result.observer_switch_times.front());
+    });
+    beam_row("(4a)-(4b) certified", "claimed", [](const BeamOutcome& o) { return std::string(o.gains_certified ? "yes" : "no"); });
+    beam_row("wall time [s]", "-", [](const BeamOutcome& o) { return fmt_g(o.result.wall_time_s); });
+    md << "\nError-mode time shares (plant|observer), monolithic: " << mode_shares(beam_m) << ".\n\nSampled: "
+       << mode_shares(beam_s) << ".\n\n";
+    md << "## Rotor (Sec. IV, Fig. 6): u = 2 V, xhat(0) = [3 3 3], paper gains L, K\n\n";
+    md << "| figure | paper | monolithic (Moreau, h = 1e-3) | sampled (h = 1e-3) | designed, monolithic | designed, sampled |\n|---|---|---|---|---|---|\n";
+    const auto rotor_row = [&](const std::string& what, const std::string& paper, auto get) {
+      md << "| " << what << " | " << paper << " | " << get(rotor_m) << " | " << get(rotor_s) << " | " << get(rotor_dm) << " | "
+         << get(rotor_ds) << " |\n";
+    };
+    for (double t : {1.0, 2.0, 3.7, 5.0, 10.0})
+      rotor_row(fmt::format("e'e({:g} s)", t), t == 3.7 ? "~1e-3 (after 3.7 s)" : "-",
+                [t](const RotorOutcome& o) { return fmt_g(o.result.error_norm_sq_at(t)); });
+    rotor_row("e'e under the certified bound", "yes", [](const RotorOutcome& o) {
+      return std::string(o.result.bound_holds ? "yes" : "no") + fmt::format(" (max ratio {:.3g})", o.result.max_bound_ratio);
+    });
+    rotor_row("printed (12) exceeded", "-", [](const RotorOutcome& o) {
+      return o.result.printed_bound_exceeded ? fmt::format("yes, from {:.3g} s", o.result.printed_bound_first_exceeded_at)
+                                             : std::string("no");
+    });
+    rotor_row("certified rate / printed rate [1/s]", "-",
+              [](const RotorOutcome& o) { return fmt_g(o.certified_rate) + " / " + fmt_g(o.printed_rate); });
+    rotor_row("stick-slip period (last cycle) [s]", "limit cycle",
+              [](const RotorOutcome& o) { return o.result.stick_slip.complete ? fmt_g(o.result.stick_slip.period_s) : "none"; });
+    rotor_row("stick duration (last cycle) [s]", "-", [](const RotorOutcome& o) {
+      return o.result.stick_slip.complete ? fmt_g(o.result.stick_slip.stick_duration_s) : "none";
+    });
+    rotor_row("plant / observer phase switches", "-", [](const RotorOutcome& o) {
+      return fmt::format("{} / {}", o.result.plant_switches, o.result.observer_switches);
+    });
+    rotor_row("wall time [s]", "-", [](const RotorOutcome& o) { return fmt_g(o.result.wall_time_s); });
+    md << "\nStick entries (sampled run, exact plant) [s]:";
+    for (double t : rotor_s.result.stick_slip.stick_entries) md << " " << fmt_g(t);
+    md << "; exits:";
+    for (double t : rotor_s.result.stick_slip.stick_exits) md << " " << fmt_g(t);
+    md << "\n\n### Residual e'e versus h (paper gains)\n\n| h [s] | e'e(10) monolithic | e'e(10) sampled | e'e(3.7) monolithic | e'e(3.7) sampled |\n|---|---|---|---|---|\n";
+    for (const Residual& r : residuals)
+      md << fmt::format("| {:g} | {} | {} | {} | {} |\n", r.h, fmt_g(r.monolithic), fmt_g(r.sampled), fmt_g(r.monolithic_37),
+                        fmt_g(r.sampled_37));
+    md << "\n## Findings (computed by the framework's checks)\n\n";
+    std::vector<std::string> findings = beam_m.findings;
+    for (const RotorOutcome* o : {&rotor_m, &rotor_s, &rotor_dm, &rotor_ds})
+      for (const std::string& f : o->findings) {
+        // Findings about the model or the gains repeat in every run; say them once.
+        const bool about_run = f.rfind("e'e", 0) == 0;
+        const std::string tagged = fmt::format("rotor ({} gains{}{}): {}", o->request.gains, about_run ? ", " : "",
+                                               about_run ? std::string(to_string(o->request.coupling)) : "", f);
+        if (std::find(findings.begin(), findings.end(), tagged) == findings.end()) findings.push_back(tagged);
+      }
+    for (const std::string& f : findings) md << "- " << f << "\n";
+    md << "\n## Plots\n\n";
+    if (plots.empty()) md << "gnuplot was not found: no plots.\n";
+    for (const std::string& p : plots) md << "![" << p << "](" << p << ")\n";
+    md << fmt::format("\nWall time of the whole reproduction: {:.2f} s.\n", wall);
+    report_file.commit([&](std::ostream& o) { o << md.str(); });
+    progress(fmt::format("done in {:.2f} s: {}", wall, (dir / "report.md").string()));
+    fmt::print("{}", md.str());
+    exit_code() = exit_ok;
+  });
+}
+
+const CommandRegistration reproduce_registration{45, &add_reproduce_command};
+
+}  // namespace
+}  // namespace hysim::cli
