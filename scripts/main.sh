@@ -6,3 +6,5 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 bash "$here/scripts/bootstrap.sh"
 bash "$here/scripts/build.sh" "$here/build/release" Release
 bash "$here/scripts/reproduce.sh" "$here/build/release" "$here/out"
+# The paper's observer experiments end to end (Fig. 3, Fig. 6): CSVs, PNG plots, out/report.md.
+"$here/build/release/apps/hysim" reproduce --out "$here/out"
