@@ -45,7 +45,7 @@ std::vector<std::string> make_plots(const fs::path& dir) {
   const fs::path rotor = dir / "rotor_monolithic.csv", rotor_s = dir / "rotor_sampled.csv";
   const fs::path residual = dir / "rotor_residual_vs_h.csv";
   std::ostringstream gp;
-  gp << "set terminal pngcairo size 900,520\nset datafile separator ','\nset key autotitle columnhead\nset grid\n"
+  gp << "set terminal pngcairo size 900,520 noenhanced\nset datafile separator ','\nset key autotitle columnhead\nset grid\n"
      << "set xlabel 't [s]'\n";
   gp << "set output " << quoted(dir / "fig3a_beam_y2.png") << "\nset title 'Fig. 3(a): beam, y2 and its estimate (paper gains)'\n"
      << "set ylabel 'displacement [m]'\nplot " << quoted(beam) << " using 1:2 with lines lw 2 title 'y2', '' using 1:3 with lines dt 2 title 'yhat2'\n";
@@ -63,7 +63,7 @@ std::vector<std::string> make_plots(const fs::path& dir) {
   gp << "set output " << quoted(dir / "fig6a_rotor_states.png") << "\nset title 'Fig. 6(a): rotor states and estimates (paper gains, Moreau)'\n"
      << "set ylabel 'x'\nplot for [k=2:4] " << quoted(rotor) << " using 1:k with lines lw 2, for [k=5:7] '' using 1:k with lines dt 2\n";
   gp << "set output " << quoted(dir / "fig6c_rotor_error.png") << "\nset title \"Fig. 6(c): e'e and the certified bound (paper gains)\"\n"
-     << "set key bottom left\nset logscale y\nset format y '10^{%L}'\nset ylabel \"e'e\"\nplot " << quoted(rotor)
+     << "set key bottom left\nset logscale y\nset format y '%.0e'\nset ylabel \"e'e\"\nplot " << quoted(rotor)
      << " using 1:8 with lines lw 2 title \"e'e monolithic (Moreau)\", " << quoted(rotor_s)
      << " using 1:8 with lines dt 2 title \"e'e sampled\", " << quoted(rotor) << " using 1:9 with lines lc rgb 'black' title 'bound'\n";
   gp << "set output " << quoted(dir / "rotor_residual_vs_h.png") << "\nset title \"Rotor: e'e(10 s) versus the step / sample period h\"\n"
