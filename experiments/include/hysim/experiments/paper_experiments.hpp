@@ -1,0 +1,148 @@
+#pragma once
+// Virtual experiments on the paper's beam and rotor, the observers run over their logs, and the
+// paper's experimental comparisons (Figs. 3(e)-(f), 6(b), (d); Section V's trade-off). These are
+// VIRTUAL experiments: the plant is the framework's own event-driven simulation of the model with
+// perturbed parameters and modelled sensors, not the paper's rig.
+//
+//   VirtualExperimentOptions o{.system = PaperSystem::beam, .perturb = {{"K_r", 2.0}}, .seed = 7};
+//   VirtualExperiment run = run_virtual_experiment(o);         // log + its spec + what was perturbed
+//   write_experiment_log("beam.csv", run.log);
+//   ObserverGains gains = paper_gains(PaperSystem::beam);      // or designed_gains / gains_from_design_json
+//   LogEstimate est = estimate_on_log(PaperSystem::beam, run.log, gains);
+//   BeamComparison c = compare_beam(run.log, est, o.t_end / 2); // e_o against e_m
+//
+// Sensors (defaults; each overridable):
+//   beam : y1 = q_mid, y2 measured at 10 kHz, Gaussian noise 1e-6 m, no quantisation.
+//   rotor: encoders on theta_u and theta_l at 1 kHz, resolution 1e-3 rad (round), no noise;
+//          the output x1 = theta_u - theta_l from the quantised angles; the validation velocities
+//          x2, x3 by central differences of the quantised angles and a zero-phase 2nd-order
+//          Butterworth low-pass (velocity_cutoff_hz), as the paper obtains them.
+// Perturbation: NAME=PCT scales the named parameter by (1 + d/100), d uniform in [-PCT, PCT] drawn
+// from the seed (beam: M_r, K_r, B_r, k_nl; rotor: any field of RotorParameters).
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hysim/core/types.hpp"
+#include "hysim/experiments/experiment_log.hpp"
+#include "hysim/experiments/observer_on_log.hpp"
+#include "hysim/experiments/parameter_perturbation.hpp"
+#include "hysim/observers/observer_design.hpp"
+
+namespace hysim::experiments {
+
+enum class PaperSystem { beam, rotor };
+/// "beam" / "rotor"; ArgumentError naming the text otherwise.
+PaperSystem paper_system_from_string(std::string_view text);
+std::string_view to_string(PaperSystem system);
+
+struct VirtualExperimentOptions {
+  PaperSystem system = PaperSystem::beam;
+  double t_end = 0.0;        ///< 0: beam 1 s, rotor 10 s
+  double rate_hz = 0.0;      ///< sensor rate; 0: beam 10 kHz, rotor 1 kHz
+  double noise_std = -1.0;   ///< < 0: beam 1e-6 m, rotor 0
+  double resolution = -1.0;  ///< < 0: beam none (0), rotor 1e-3 rad; 0: none
+  std::vector<std::pair<std::string, double>> perturb;  ///< NAME, bound in percent
+  std::uint64_t seed = 2008;
+  double velocity_cutoff_hz = 20.0;  ///< rotor only
+  /// Fills the defaults in; ArgumentError for a negative or non-finite t_end / rate, an unknown
+  /// parameter name.
+  VirtualExperimentOptions resolved() const;
+};
+
+struct VirtualExperiment {
+  VirtualExperimentOptions options;  ///< resolved
+  ExperimentLog log;
+  LogSpec spec;                      ///< the columns of `log`, for --spec-out
+  PerturbationReport perturbation;
+  std::string description() const;  ///< a few lines: virtual, sensors, perturbation
+};
+
+/// Simulates the perturbed plant (event-driven), applies the sensors. ArgumentError for bad
+/// options; std::runtime_error if the plant's simulation fails (its report).
+VirtualExperiment run_virtual_experiment(const VirtualExperimentOptions& options);
+
+/// Gains with their certificate: beam L = {L1, L2}; rotor L = {L}, K.
+struct ObserverGains {
+  std::string source;          ///< "paper", "designed", a file name
+  std::vector<Matrix> L;
+  Matrix K;                    ///< rotor only
+  bool certified = false;
+  std::string certificate;     ///< one line: passed, or why not
+  ExponentialBound bound;      ///< e'e(t) <= prefactor e'e(0) exp(-rate t) (when certified)
+  double parameter = 0.0;      ///< mu (beam) or nu (rotor) of the certificate
+};
+
+/// The paper's gains, verified by LMI (verify_pwl_gains / verify_lure_gains).
+ObserverGains paper_gains(PaperSystem system);
+/// Synthesised gains: objective max_decay if parameter <= 0, else min_gain at mu = parameter (beam)
+/// / nu = parameter (rotor).
+ObserverGains designed_gains(PaperSystem system, double parameter = 0.0);
+/// `hysim design beam|rotor --json` output: the gains, P, the multipliers and mu / nu are read and
+/// the certificate is re-checked from the model's own matrices (check_pwl_certificate /
+/// check_lure_certificate), never trusted. ArgumentError naming `source` for malformed JSON, the
+/// wrong system, missing keys or wrong shapes; a certificate that fails the re-check gives
+/// certified = false with the reason in `certificate`.
+ObserverGains gains_from_design_json(PaperSystem system, const std::string& json_text, const std::string& source);
+
+/// The columns a virtual experiment writes (what --spec defaults to).
+LogSpec default_log_spec(PaperSystem system);
+
+struct LogEstimate {
+  EstimateTrace trace;
+  std::vector<std::string> state_names;       ///< q1.. / x1..
+  std::vector<std::string> validation_names;  ///< the log's validation columns
+  double sample_period = 0.0;
+  bool held = false;        ///< the log was not uniform and was held on a uniform grid
+  HoldReport hold;          ///< when held
+  ExperimentLog observed;   ///< the log as the observer saw it (held, if it was held)
+};
+
+/// Runs the sampled observer (SampledPwlObserver / SampledLureObserver, period = the log's median
+/// step) over the log from the paper's xhat0; a non-uniform log is held on a uniform grid first.
+/// Beam: outputs = {y1}, validation (optional) = {y2}; rotor: outputs = {x1}, validation
+/// (optional) = {x2, x3}. ArgumentError for other channel counts or uncertified gains are allowed
+/// (the caller flags them). std::runtime_error if the Lur'e step fails to converge.
+LogEstimate estimate_on_log(PaperSystem system, const ExperimentLog& log, const ObserverGains& gains);
+
+/// The beam's comparison (Fig. 3(e)-(f)): e_o = yhat2 - y_m2 against e_m = y2 - y_m2, where y2 is
+/// the NOMINAL model run open-loop on the log's input (held, from the paper's x0) and y_m2 the
+/// log's validation column; maxima over t >= steady_from.
+struct BeamComparison {
+  double steady_from = 0.0;
+  double max_abs_e_o = 0.0;
+  double max_abs_e_m = 0.0;
+  double ratio() const { return max_abs_e_m / max_abs_e_o; }  ///< the paper: >= 3
+};
+BeamComparison compare_beam(const ExperimentLog& log, const LogEstimate& estimate, double steady_from);
+
+/// The rotor's comparison (Fig. 6(d)): e'e with e = (x1_measured, x2, x3) - xhat against the
+/// certified bound from the initial error; the largest ratio, where it is, and e'e at the end.
+struct RotorComparison {
+  double max_ratio_to_bound = 0.0;
+  double at = 0.0;
+  double final_squared_error = 0.0;
+  double final_bound = 0.0;
+};
+RotorComparison compare_rotor(const ExperimentLog& log, const LogEstimate& estimate, const ObserverGains& gains);
+
+/// Section V's trade-off: the design parameter each sweep point fixes.
+enum class SweepParameter { mu, nu, alpha };
+struct TradeOffPoint {
+  double value = 0.0;
+  bool certified = false;
+  double gain_norm = 0.0;        ///< max_j ||L_j|| (beam), ||L|| (rotor)
+  double settling_time = 0.0;    ///< last t where |e| > max(5 % of its peak, 1.5 x steady max)
+  double steady_error = 0.0;     ///< max |e| over the last quarter of the run (under noise)
+};
+/// Designs gains for `value` (mu: beam min_gain at that mu; nu: rotor min_gain at that nu;
+/// alpha: beam max_decay with gain_bound = value), runs a virtual experiment (noise from `seed`)
+/// and the observer on it. |e|: |e_y2| (beam), |(e_x2, e_x3)| (rotor).
+TradeOffPoint trade_off_point(PaperSystem system, SweepParameter parameter, double value, std::uint64_t seed,
+                              const VirtualExperimentOptions& experiment);
+/// The same figures for given gains (the paper's, to place them on the plot).
+TradeOffPoint trade_off_for_gains(PaperSystem system, const ObserverGains& gains, std::uint64_t seed,
+                                  const VirtualExperimentOptions& experiment);
+
+}  // namespace hysim::experiments
