@@ -7,7 +7,7 @@ add_library(hysim_catch_main OBJECT catch_main.cpp)
 target_link_libraries(hysim_catch_main PUBLIC Catch2::Catch2)
 
 set(HYSIM_TEST_LIBS hysim::core)
-foreach(lib models event_driven time_stepping sdp pwl_exact observers experiments)
+foreach(lib models event_driven time_stepping sdp pwl_exact observers experiments paper_experiments)
   if(TARGET hysim::${lib})
     list(APPEND HYSIM_TEST_LIBS hysim::${lib})
   endif()

@@ -39,3 +39,12 @@ set_tests_properties(cli_monotonicity_computed_m PROPERTIES PASS_REGULAR_EXPRESS
 # paper's gains.
 hysim_expect_exit(cli_design_rotor_paper_m_not_monotone 1 "does NOT make it monotone" design rotor --verify-paper --loop-slope paper)
 hysim_expect_exit(cli_design_rotor_exact_m 0 "" design rotor --verify-paper)
+
+# issue 10: hysim experiment / estimate / sweep end to end (exit codes, gains JSON re-check, log
+# defects, sweep determinism across thread counts).
+if(TARGET hysim::paper_experiments)
+  add_test(NAME cli_estimate_workflow
+    COMMAND ${CMAKE_COMMAND} -DHYSIM=$<TARGET_FILE:hysim> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/estimate_cli
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/experiments/estimate_cli.cmake)
+  set_tests_properties(cli_estimate_workflow PROPERTIES TIMEOUT 120 PROCESSORS 2)
+endif()

@@ -113,10 +113,14 @@ int run(const EstimateArguments& args) {
       const RotorComparison c = compare_rotor(log, est, gains);
       j["comparison"] = {{"max_ratio_to_bound", c.max_ratio_to_bound}, {"at", c.at}, {"final_squared_error", c.final_squared_error},
                          {"final_bound", c.final_bound}, {"bound", gains.bound.formula},
+                         {"first_above_bound", c.first_above_bound}, {"floor_last_quarter", c.floor},
                          {"note", "e = (x1 measured, x2, x3 from filtered differences) - xhat: the sensors' floor is in it; if the log came "
                                   "from hysim experiment it is a virtual experiment, not the paper's rig"}};
-      text += fmt::format("rotor: max e'e / bound = {:.3g} at t = {:.3g} s; e'e(end) = {:.3g}, bound(end) = {:.3g}\n", c.max_ratio_to_bound,
-                          c.at, c.final_squared_error, c.final_bound);
+      text += fmt::format("rotor: max e'e / bound = {:.3g} at t = {:.3g} s; e'e(end) = {:.3g}, bound(end) = {:.3g}; e'e floor (last quarter) "
+                          "{:.3g}; {}\n", c.max_ratio_to_bound, c.at, c.final_squared_error, c.final_bound, c.floor,
+                          c.first_above_bound < 0.0 ? std::string("under the bound throughout")
+                                                    : fmt::format("above the (nominal, noise-free) bound from t = {:.3g} s: the model error and "
+                                                                  "encoder floor, which the bound does not cover", c.first_above_bound));
     }
   }
   if (args.as_json) fmt::print("{}\n", j.dump(2));

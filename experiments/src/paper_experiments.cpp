@@ -100,7 +100,9 @@ VirtualExperiment beam_experiment(const VirtualExperimentOptions& o) {
   const PaperBeam plant = perturb(nominal, bounds_for(beam_parameters(), o.perturb), stream_seed(o.seed, "plant"),
                                   Deviation::uniform, &out.perturbation);
   const HybridAutomaton automaton = to_hybrid_automaton(plant.system());
-  Context ctx = automaton.make_context(plant.x0);
+  // (1): mode 1 on H^T x <= 0 (the invariants share the boundary, so name the mode).
+  const BimodalPwlSystem pwl = plant.system();
+  Context ctx = automaton.make_context(pwl.H.dot(plant.x0) <= 0.0 ? "mode1" : "mode2", plant.x0);
   ctx.set_input([&plant](double t, VectorRef u) { u[0] = plant.input(t); });
   HybridArc arc(automaton.mode_names(), 6);
   run_plant(automaton, ctx, o.t_end, 1.0 / o.rate_hz, arc);
@@ -271,7 +273,9 @@ std::string VirtualExperiment::description() const {
       to_string(options.system), options.t_end, options.rate_hz, options.noise_std,
       options.resolution > 0.0 ? fmt::format("{}", options.resolution) : std::string("none"), options.seed);
   if (!beam) s += fmt::format("  velocities: central differences of the encoder angles, zero-phase Butterworth at {} Hz\n", options.velocity_cutoff_hz);
-  s += perturbation.parameters.empty() ? std::string("  plant = the observer's model (no perturbation)\n") : "  plant parameters: " + perturbation.text() + "\n";
+  if (perturbation.parameters.empty()) s += "  plant = the observer's model (no perturbation)\n";
+  for (const PerturbedParameter& p : perturbation.parameters)
+    s += fmt::format("  plant {}: {:+.3f} % (bound {} %)\n", p.name, p.deviation_percent, p.bound_percent);
   return s;
 }
 
@@ -368,13 +372,15 @@ ObserverGains gains_from_design_json(PaperSystem system, const std::string& json
 LogEstimate estimate_on_log(PaperSystem system, const ExperimentLog& log, const ObserverGains& gains) {
   log.validate();
   LogEstimate out;
-  out.sample_period = log.summary.median_step > 0.0 ? log.summary.median_step : (log.time[log.time.size() - 1] - log.time[0]) / double(log.time.size() - 1);
-  out.held = !log.summary.uniform() && log.summary.median_step > 0.0;
-  if (log.summary.median_step == 0.0) {  // a generated log: check uniformity here
-    const double h0 = log.time[1] - log.time[0];
-    for (Eigen::Index k = 1; k < log.time.size(); ++k)
-      if (std::abs(log.time[k] - log.time[k - 1] - h0) > 1e-6 * h0) out.held = true;
-  }
+  // The period: the mean step of a uniform log (so a log and its copy read back agree exactly),
+  // else the median step, on whose grid the log is held.
+  const Eigen::Index n = log.time.size();
+  const double mean_step = (log.time[n - 1] - log.time[0]) / static_cast<double>(n - 1);
+  std::vector<double> steps(static_cast<std::size_t>(n - 1));
+  for (Eigen::Index k = 1; k < n; ++k) steps[static_cast<std::size_t>(k - 1)] = log.time[k] - log.time[k - 1];
+  out.held = std::any_of(steps.begin(), steps.end(), [&](double h) { return std::abs(h - mean_step) > 1e-6 * mean_step; });
+  std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
+  out.sample_period = out.held ? steps[steps.size() / 2] : mean_step;
   out.observed = out.held ? hold_on_uniform_grid(log, out.sample_period, &out.hold) : log;
   out.validation_names = log.columns.validation;
   const ExperimentLog& l = out.observed;
@@ -446,6 +452,8 @@ RotorComparison compare_rotor(const ExperimentLog& log, const LogEstimate& estim
     const double bound = gains.bound.squared_error(e0, l.time[k] - l.time[0]);
     const double ratio = bound > 0.0 ? ee(k) / bound : INFINITY;
     if (ratio > c.max_ratio_to_bound) c.max_ratio_to_bound = ratio, c.at = l.time[k];
+    if (ratio > 1.0 && c.first_above_bound < 0.0) c.first_above_bound = l.time[k];
+    if (k >= l.time.size() - l.time.size() / 4) c.floor = std::max(c.floor, ee(k));
     c.final_squared_error = ee(k);
     c.final_bound = bound;
   }

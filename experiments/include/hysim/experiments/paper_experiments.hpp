@@ -119,7 +119,11 @@ BeamComparison compare_beam(const ExperimentLog& log, const LogEstimate& estimat
 
 /// The rotor's comparison (Fig. 6(d)): e'e with e = (x1_measured, x2, x3) - xhat against the
 /// certified bound from the initial error; the largest ratio, where it is, and e'e at the end.
+/// The bound is the nominal, noise-free model's: on a perturbed plant with quantised encoders e'e
+/// settles on a floor while the bound keeps decaying, so it is crossed once the bound is below it.
 struct RotorComparison {
+  double first_above_bound = -1.0;  ///< first t with e'e > bound (-1: never)
+  double floor = 0.0;               ///< max e'e over the last quarter of the log
   double max_ratio_to_bound = 0.0;
   double at = 0.0;
   double final_squared_error = 0.0;

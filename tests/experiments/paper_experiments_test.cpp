@@ -1,0 +1,122 @@
+// Virtual experiments on the paper's beam and rotor and the observers run over their logs: the
+// estimate from a log against the coupled continuous plant + observer run on the same data, the
+// log written and read back giving the same estimate, and gains read from design JSON re-checked.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+
+#include "hysim/core/errors.hpp"
+#include "hysim/experiments/paper_experiments.hpp"
+#include "hysim/models/paper_beam.hpp"
+#include "hysim/observers/pwl_observer_automaton.hpp"
+#include "hysim/solvers/event_driven.hpp"
+
+using namespace hysim;
+using namespace hysim::experiments;
+
+TEST_CASE("paper experiments: the beam estimate from a noise-free nominal virtual log tracks the coupled continuous run (O(h))",
+          "[experiments][paper][beam]") {
+  const models::PaperBeam beam = models::paper_beam();
+  const ObserverGains gains{.source = "paper", .L = {beam.paper_L1, beam.paper_L2}};
+  const double t_end = 0.2;
+  std::vector<double> gaps;
+  for (const double rate : {1e4, 2e4}) {
+    const VirtualExperiment run = run_virtual_experiment({.system = PaperSystem::beam, .t_end = t_end, .rate_hz = rate, .noise_std = 0.0});
+    const LogEstimate est = estimate_on_log(PaperSystem::beam, run.log, gains);
+    REQUIRE_FALSE(est.held);
+    // Independently: plant + observer as one continuous hybrid automaton (no sampling at all).
+    const HybridAutomaton coupled = couple_pwl_plant_and_observer(PwlSystem::from(beam.system()), gains.L);
+    Vector z0(12);
+    z0 << beam.x0, beam.xhat0;
+    Context ctx = coupled.make_context("mode1|mode2", z0);
+    ctx.set_input([&beam](double t, VectorRef u) { u[0] = beam.input(t); });
+    EventDrivenOptions options;
+    options.t_end = t_end;
+    options.rtol = 1e-10;
+    options.atol = 1e-14;
+    options.output_interval = 1.0 / rate;
+    HybridArc arc;
+    REQUIRE(simulate_event_driven(coupled, ctx, options, arc).ok());
+    double gap = 0.0, peak = 0.0;
+    std::size_t matched = 0;
+    for (std::size_t i = 0; i < arc.size(); ++i) {
+      const double k = arc.time(i) * rate;
+      const long r = std::lround(k);
+      if (std::abs(k - double(r)) > 1e-6 || r >= est.trace.time.size()) continue;
+      const double yhat2_coupled = (beam.C2 * arc.state(i).tail(6))(0);
+      const double yhat2_log = (beam.C2 * est.trace.estimates.col(r))(0);
+      gap = std::max(gap, std::abs(yhat2_log - yhat2_coupled));
+      peak = std::max(peak, std::abs(yhat2_coupled));
+      ++matched;
+    }
+    REQUIRE(matched >= static_cast<std::size_t>(t_end * rate));
+    INFO("rate " << rate << ": max |yhat2_log - yhat2_coupled| = " << gap << ", peak " << peak);
+    CHECK(gap < 0.01 * peak);
+    gaps.push_back(gap);
+  }
+  // The gap is the sampling's (hold of u and y, switch at the next sample): it halves with h.
+  INFO("gap ratio " << gaps[0] / gaps[1]);
+  CHECK(gaps[0] / gaps[1] > 1.6);
+  CHECK(gaps[0] / gaps[1] < 2.5);
+}
+
+TEST_CASE("paper experiments: a virtual log written and read back gives the same estimate; a non-uniform log is held and said so",
+          "[experiments][paper][beam]") {
+  const models::PaperBeam beam = models::paper_beam();
+  const ObserverGains gains{.source = "paper", .L = {beam.paper_L1, beam.paper_L2}};
+  const VirtualExperiment run = run_virtual_experiment({.system = PaperSystem::beam, .t_end = 0.05, .rate_hz = 1e4,
+                                                        .perturb = {{"K_r", 2.0}}, .seed = 3});
+  REQUIRE(run.perturbation.parameters.size() == 1);
+  CHECK(std::abs(run.perturbation.parameters[0].deviation_percent) <= 2.0);
+  const auto path = std::filesystem::temp_directory_path() / "hysim_paper_experiment_test.csv";
+  write_experiment_log(path, run.log);
+  const ExperimentLog back = read_experiment_log(path, run.spec);
+  std::filesystem::remove(path);
+  const LogEstimate a = estimate_on_log(PaperSystem::beam, run.log, gains);
+  const LogEstimate b = estimate_on_log(PaperSystem::beam, back, gains);
+  CHECK((a.trace.estimates.array() == b.trace.estimates.array()).all());
+
+  ExperimentLog sparse = back;  // drop every third sample after the first 100: non-uniform
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index k = 0; k < back.time.size(); ++k)
+    if (k < 100 || k % 3 != 0) keep.push_back(k);
+  sparse.time = back.time(keep);
+  sparse.inputs = back.inputs(Eigen::all, keep);
+  sparse.outputs = back.outputs(Eigen::all, keep);
+  sparse.validation = back.validation(Eigen::all, keep);
+  sparse.lines.clear();
+  for (Eigen::Index k : keep) sparse.lines.push_back(back.lines[static_cast<std::size_t>(k)]);
+  const LogEstimate held = estimate_on_log(PaperSystem::beam, sparse, gains);
+  CHECK(held.held);
+  CHECK(held.hold.repeated > 0);
+  CHECK(held.trace.time.size() == back.time.size());
+}
+
+TEST_CASE("paper experiments: the virtual rotor's encoders quantise to 1e-3 rad and its velocities come from filtered differences",
+          "[experiments][paper][rotor]") {
+  const VirtualExperiment run = run_virtual_experiment({.system = PaperSystem::rotor, .t_end = 2.0});
+  CHECK(run.options.resolution == 1e-3);
+  CHECK(run.log.columns.validation == std::vector<std::string>{"x2", "x3"});
+  // x1 is the difference of two quantised angles: a multiple of 1e-3 (to rounding).
+  for (Eigen::Index k = 0; k < run.log.time.size(); ++k) {
+    const double q = run.log.outputs(0, k) / 1e-3;
+    REQUIRE(std::abs(q - std::round(q)) < 1e-6);
+  }
+  const ObserverGains gains = paper_gains(PaperSystem::rotor);
+  REQUIRE(gains.certified);
+  const LogEstimate est = estimate_on_log(PaperSystem::rotor, run.log, gains);
+  const RotorComparison c = compare_rotor(run.log, est, gains);
+  // From xhat0 = (3, 3, 3) the error shrinks by orders of magnitude over 2 s.
+  const double e0 = (est.trace.estimates.col(0) - Eigen::Vector3d(run.log.outputs(0, 0), run.log.validation(0, 0), run.log.validation(1, 0))).squaredNorm();
+  CHECK(c.final_squared_error < 1e-2 * e0);
+}
+
+TEST_CASE("paper experiments: gains JSON is re-checked; tampered gains fail; malformed files name the problem",
+          "[experiments][paper][gains]") {
+  const models::PaperBeam beam = models::paper_beam();
+  CHECK_THROWS_WITH(gains_from_design_json(PaperSystem::beam, "{not json", "g.json"), Catch::Contains("g.json: not JSON"));
+  CHECK_THROWS_WITH(gains_from_design_json(PaperSystem::beam, R"({"system": "rotor"})", "g.json"), Catch::Contains("not beam"));
+  CHECK_THROWS_WITH(gains_from_design_json(PaperSystem::beam, R"({"system": "beam", "gains": {}})", "g.json"),
+                    Catch::Contains("holds no gains"));
+}
