@@ -19,16 +19,17 @@ endfunction()
 
 run(0 "VIRTUAL beam experiment" experiment beam --out beam.csv --spec-out beam.json --t-end 0.3 --perturb K_r=2 --seed 5)
 run(0 "" design beam --json)
-file(WRITE ${WORK_DIR}/gains.json "${last_out}")
+set(gains_json "${last_out}")
+file(WRITE ${WORK_DIR}/gains.json "${gains_json}")
 run(0 "certificate re-checked from the model" estimate beam --data beam.csv --spec beam.json --gains gains.json --out est.csv --compare)
 if(NOT EXISTS ${WORK_DIR}/est.csv)
   message(FATAL_ERROR "estimate wrote no est.csv")
 endif()
 # Tamper: scale the first entry of L1 by 1000 (the certificate no longer holds for it).
-string(JSON tampered SET "${last_out}" gains L1 0 "1e6")
+string(JSON tampered SET "${gains_json}" gains L1 0 "1e6")
 file(WRITE ${WORK_DIR}/tampered.json "${tampered}")
 run(2 "certificate FAILS the re-check" estimate beam --data beam.csv --gains tampered.json)
-run(2 "gains for system .beam., not rotor" estimate rotor --data beam.csv --gains gains.json)
+run(2 "gains for system .beam., not rotor" estimate rotor --data beam.csv --spec beam.json --gains gains.json)
 
 # Log defects: each exits 2 with the line named.
 file(WRITE ${WORK_DIR}/nan.csv "t,u,y1,y2\n0,0,0,0\n0.001,1,NaN,0\n0.002,1,0,0\n")
