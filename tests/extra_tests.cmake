@@ -43,8 +43,13 @@ hysim_expect_exit(cli_design_rotor_exact_m 0 "" design rotor --verify-paper)
 # issue 10: hysim experiment / estimate / sweep end to end (exit codes, gains JSON re-check, log
 # defects, sweep determinism across thread counts).
 if(TARGET hysim::paper_experiments)
+  find_program(HYSIM_ESTIMATE_MPIRUN NAMES mpirun mpiexec)
+  set(_estimate_mpirun "")
+  if(TARGET hysim::experiments_mpi AND HYSIM_ESTIMATE_MPIRUN AND NOT HYSIM_SANITIZE)
+    set(_estimate_mpirun ${HYSIM_ESTIMATE_MPIRUN})
+  endif()
   add_test(NAME cli_estimate_workflow
-    COMMAND ${CMAKE_COMMAND} -DHYSIM=$<TARGET_FILE:hysim> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/estimate_cli
+    COMMAND ${CMAKE_COMMAND} -DHYSIM=$<TARGET_FILE:hysim> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/estimate_cli "-DMPIRUN=${_estimate_mpirun}"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/experiments/estimate_cli.cmake)
   set_tests_properties(cli_estimate_workflow PROPERTIES TIMEOUT 120 PROCESSORS 2)
 endif()
