@@ -48,3 +48,17 @@ hysim_expect_exit(cli_observe_unreadable_gains 2 "cannot read" observe beam --ga
 hysim_expect_exit(cli_observe_gains_wrong_shape 2 "gain 'L1' has 3 entries, expected 6x1" observe beam --gains ${CMAKE_CURRENT_SOURCE_DIR}/cli/data/beam_gains_wrong_shape.json)
 hysim_expect_exit(cli_observe_rotor_gains_missing_K 2 "no gain 'K'" observe rotor --gains ${CMAKE_CURRENT_SOURCE_DIR}/cli/data/rotor_gains_no_K.json)
 hysim_expect_exit(cli_observe_beam_short 0 "settling_time_s" observe beam --t-end 0.05)
+
+# issue 10: hysim experiment / estimate / sweep end to end (exit codes, gains JSON re-check, log
+# defects, sweep determinism across thread counts).
+if(TARGET hysim::paper_experiments)
+  find_program(HYSIM_ESTIMATE_MPIRUN NAMES mpirun mpiexec)
+  set(_estimate_mpirun "")
+  if(TARGET hysim::experiments_mpi AND HYSIM_ESTIMATE_MPIRUN AND NOT HYSIM_SANITIZE)
+    set(_estimate_mpirun ${HYSIM_ESTIMATE_MPIRUN})
+  endif()
+  add_test(NAME cli_estimate_workflow
+    COMMAND ${CMAKE_COMMAND} -DHYSIM=$<TARGET_FILE:hysim> -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/estimate_cli "-DMPIRUN=${_estimate_mpirun}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/experiments/estimate_cli.cmake)
+  set_tests_properties(cli_estimate_workflow PROPERTIES TIMEOUT 120 PROCESSORS 2)
+endif()
