@@ -13,3 +13,8 @@ foreach(src IN LISTS HYSIM_BENCHMARK_SOURCES)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE benchmark::benchmark ${HYSIM_BENCHMARK_LIBS} hysim_warnings)
 endforeach()
+
+# Work-precision diagrams (plain executable, JSON + gnuplot PNGs); scripts/benchmarks.sh runs it.
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(work_precision work_precision.cpp)
+target_link_libraries(work_precision PRIVATE ${HYSIM_BENCHMARK_LIBS} nlohmann_json::nlohmann_json hysim_warnings)
