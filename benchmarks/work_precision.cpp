@@ -19,15 +19,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <sys/utsname.h>
-#include <thread>
 #include <vector>
 
 #include "hysim/core/constant_input.hpp"
@@ -42,17 +39,16 @@
 #include "hysim/solvers/event_driven.hpp"
 #include "hysim/solvers/moreau.hpp"
 #include "hysim/solvers/pwl_exact.hpp"
+#include "bench_support.hpp"
 
 using namespace hysim;
 using json = nlohmann::json;
 
 namespace {
 
-double cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+using bench::cpu_seconds;
+using bench::median;
+using bench::machine_json;
 
 // What a run produces: the final state and the event times per label.
 struct Outcome {
@@ -104,17 +100,8 @@ struct Timing {
   std::vector<double> cpu, wall;
 };
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n == 0 ? std::nan("") : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
-}
-
 json timing_json(const Timing& t) {
-  auto stats = [](const std::vector<double>& v) {
-    return json{{"median", median(v)}, {"min", *std::min_element(v.begin(), v.end())}, {"max", *std::max_element(v.begin(), v.end())}};
-  };
-  return json{{"cpu_s", stats(t.cpu)}, {"wall_s", stats(t.wall)}, {"repetitions", t.cpu.size()}};
+  return json{{"cpu_s", bench::stats(t.cpu)}, {"wall_s", bench::stats(t.wall)}, {"repetitions", t.cpu.size()}};
 }
 
 // Runs `once` reps times (the outcome of the last run is kept).
@@ -265,15 +252,6 @@ System beam_observer_system() {
   return s;
 }
 
-json machine_json() {
-  utsname u{};
-  uname(&u);
-  return json{{"uname", std::string(u.sysname) + " " + u.release + " " + u.machine},
-              {"host", u.nodename},
-              {"nproc", std::thread::hardware_concurrency()},
-              {"note", "shared machine: compare ratios and medians from the same run"}};
-}
-
 void print_line(const std::string& system, const std::string& config, double err, const EventError& ev, const Timing& t) {
   std::printf("%-15s %-26s err(x_end) %9.2e  err(t_event) %9.2e (%ld unmatched)  cpu %9.3f ms (median of %zu)\n", system.c_str(),
               config.c_str(), err, ev.max_gap, ev.unmatched, 1e3 * median(t.cpu), t.cpu.size());
@@ -386,7 +364,7 @@ void plot(const std::string& dir, const std::string& name, const json& system) {
       << "set title 'work-precision: " << name << " (t_end = " << system["t_end"].get<double>() << " s)'\nset key bottom left\nset grid\n"
       << "plot " << plot_cmd << "\n";
     g.close();
-    if (std::system(("command -v gnuplot >/dev/null && gnuplot '" + script + "'").c_str()) != 0)
+    if (!bench::run_gnuplot(script))
       std::printf("gnuplot not run for %s (not installed or failed): data in %s\n", name.c_str(), data.c_str());
   }
 }

@@ -1,0 +1,50 @@
+#pragma once
+// Shared by the plain (non-Google-Benchmark) executables: process CPU time, medians, the machine
+// description written into every JSON file, and a log-log gnuplot helper.
+#include <sys/utsname.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <ctime>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace hysim::bench {
+
+/// CPU time of the whole process: steadier than wall time on a shared machine.
+inline double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+inline double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/// {"median", "min", "max"} of a non-empty sample.
+inline nlohmann::json stats(const std::vector<double>& v) {
+  return {{"median", median(v)}, {"min", *std::min_element(v.begin(), v.end())}, {"max", *std::max_element(v.begin(), v.end())}};
+}
+
+inline nlohmann::json machine_json() {
+  utsname u{};
+  uname(&u);
+  return {{"uname", std::string(u.sysname) + " " + u.release + " " + u.machine},
+          {"host", u.nodename},
+          {"nproc", std::thread::hardware_concurrency()},
+          {"note", "shared machine: compare ratios and medians from the same run"}};
+}
+
+/// Runs gnuplot on `script` if it is installed; false if it is not or it failed.
+inline bool run_gnuplot(const std::string& script) {
+  return std::system(("command -v gnuplot >/dev/null && gnuplot '" + script + "'").c_str()) == 0;
+}
+
+}  // namespace hysim::bench
