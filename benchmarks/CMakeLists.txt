@@ -20,3 +20,11 @@ add_executable(work_precision work_precision.cpp)
 target_link_libraries(work_precision PRIVATE ${HYSIM_BENCHMARK_LIBS} nlohmann_json::nlohmann_json hysim_warnings)
 add_executable(chain_scaling chain_scaling.cpp)
 target_link_libraries(chain_scaling PRIVATE ${HYSIM_BENCHMARK_LIBS} nlohmann_json::nlohmann_json hysim_warnings)
+
+# A smoke run of the work-precision executable (about 3 s): it checks that every configuration
+# runs and writes its JSON; it asserts no timing (benchmarks are not unit tests).
+if(HYSIM_BUILD_TESTS)
+  enable_testing()  # the top level enables testing only after this directory
+  add_test(NAME benchmarks.work_precision_quick
+           COMMAND ${CMAKE_COMMAND} -E env sh -c "mkdir -p '${CMAKE_CURRENT_BINARY_DIR}/quick' && '$<TARGET_FILE:work_precision>' --quick --out '${CMAKE_CURRENT_BINARY_DIR}/quick' && test -s '${CMAKE_CURRENT_BINARY_DIR}/quick/work_precision.json'")
+endif()

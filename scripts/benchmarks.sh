@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Runs every benchmark executable and collects JSON + PNGs in one directory:
+#   scripts/benchmarks.sh [--quick] [build-dir] [out-dir]        (defaults: build/release bench-out)
+# Builds the Release tree first if needed. Prints one line per configuration. The full run takes
+# a few minutes on 2 cores; --quick is a smoke run (seconds). Timings are CPU-time medians of the
+# same run: on a shared machine compare ratios within one run, not figures across runs.
+set -euo pipefail
+quick=0
+args=()
+for a in "$@"; do
+  case "$a" in
+    --quick) quick=1 ;;
+    -h|--help) sed -n 2,6p "$0"; exit 0 ;;
+    *) args+=("$a") ;;
+  esac
+done
+root="$(cd "$(dirname "$0")/.." && pwd)"
+build="${args[0]:-$root/build/release}"
+out="${args[1]:-$root/bench-out}"
+mkdir -p "$out"
+out="$(cd "$out" && pwd)"
+
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release
+fi
+if ! grep -q '^CMAKE_BUILD_TYPE:STRING=Release' "$build/CMakeCache.txt"; then
+  echo "warning: $build is not a Release tree; timings will not mean much" >&2
+fi
+targets=(work_precision chain_scaling observer_step_benchmark moreau_benchmark event_driven_benchmark)
+cmake --build "$build" -j2 --target "${targets[@]}"
+bin="$build/benchmarks"
+start=$(date +%s)
+
+if [ $quick = 1 ]; then
+  gb=(--benchmark_repetitions=1 --benchmark_min_time=0.01)
+  wp=(--quick)
+else
+  gb=(--benchmark_repetitions=5 --benchmark_report_aggregates_only=true)
+  wp=(--reps 3 --budget 20)
+fi
+
+echo "== work_precision"
+"$bin/work_precision" "${wp[@]}" --out "$out"
+echo "== chain_scaling"
+"$bin/chain_scaling" $([ $quick = 1 ] && echo --quick) --out "$out"
+for b in observer_step_benchmark moreau_benchmark event_driven_benchmark; do
+  echo "== $b"
+  # One summary line per configuration: the median row (or the single row of a quick run).
+  "$bin/$b" "${gb[@]}" --benchmark_out="$out/$b.json" --benchmark_out_format=json 2>/dev/null |
+    { if [ $quick = 1 ]; then grep -E '^[a-z_]+' | grep -v '^Run on\|^Load' ; else grep -E '_median '; fi; } || true
+done
+echo "machine: $(uname -srm), $(nproc) cores; total $(( $(date +%s) - start )) s; results in $out"
