@@ -13,6 +13,9 @@ foreach(src IN LISTS HYSIM_BENCHMARK_SOURCES)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE benchmark::benchmark ${HYSIM_BENCHMARK_LIBS} hysim_warnings)
 endforeach()
+# The raw CVODE twin of the event-driven rotor (the yardstick of the event-driven overhead).
+target_link_libraries(cvode_twin_benchmark PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+                      SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
 
 # Work-precision diagrams (plain executable, JSON + gnuplot PNGs); scripts/benchmarks.sh runs it.
 find_package(nlohmann_json 3 REQUIRED)
