@@ -196,7 +196,7 @@ int main(int argc, char** argv) {
   dat.close();
   const std::string script = out + "/chain_scaling.gp";
   std::ofstream g(script);
-  g << "set terminal pngcairo size 720,480\nset output '" << out << "/chain_scaling.png'\nset logscale xy\n"
+  g << "set terminal pngcairo size 720,480 noenhanced\nset output '" << out << "/chain_scaling.png'\nset logscale xy\n"
     << "set xlabel 'N (masses = friction contacts)'\nset ylabel 'CPU s per simulated s (median)'\nset grid\nset key top left\n"
     << "set title 'friction chain: cost vs N (Moreau h = 1e-3; event-driven rtol = 1e-8)'\n"
     << "plot '" << out << "/chain_scaling.dat' index 0 with linespoints title 'Moreau', '" << out

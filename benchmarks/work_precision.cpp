@@ -359,7 +359,7 @@ void plot(const std::string& dir, const std::string& name, const json& system) {
     if (plot_cmd.empty()) return;
     const std::string script = dir + "/wp_" + name + ".gp";
     std::ofstream g(script);
-    g << "set terminal pngcairo size 720,480\nset output '" << dir << "/wp_" << name << ".png'\n"
+    g << "set terminal pngcairo size 720,480 noenhanced\nset output '" << dir << "/wp_" << name << ".png'\n"
       << "set logscale xy\nset format y '10^{%L}'\nset xlabel 'CPU time per run [s] (median)'\nset ylabel 'max |x(t_end) - x_ref(t_end)|'\n"
       << "set title 'work-precision: " << name << " (t_end = " << system["t_end"].get<double>() << " s)'\nset key bottom left\nset grid\n"
       << "plot " << plot_cmd << "\n";

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs every benchmark executable and collects JSON + PNGs in one directory:
-#   scripts/benchmarks.sh [--quick] [build-dir] [out-dir]        (defaults: build/release bench-out)
+#   scripts/benchmarks.sh [--quick] [build-dir] [out-dir]        (defaults: build/release, <build-dir>/bench-out)
 # Builds the Release tree first if needed. Prints one line per configuration. The full run takes
 # a few minutes on 2 cores; --quick is a smoke run (seconds). Timings are CPU-time medians of the
 # same run: on a shared machine compare ratios within one run, not figures across runs.
@@ -16,7 +16,7 @@ for a in "$@"; do
 done
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${args[0]:-$root/build/release}"
-out="${args[1]:-$root/bench-out}"
+out="${args[1]:-$build/bench-out}"
 mkdir -p "$out"
 out="$(cd "$out" && pwd)"
 
