@@ -15,6 +15,8 @@
 #include <sstream>
 
 #include "command_registry.hpp"
+#include "hysim/experiments/experiment_log.hpp"
+#include "hysim/experiments/paper_experiments.hpp"
 #include "hysim/core/errors.hpp"
 #include "output_file.hpp"
 #include "paper_experiments.hpp"
@@ -130,6 +132,30 @@ void add_reproduce_command(CLI::App& root) {
         o << fmt::format("{:g},{:.6g},{:.6g},{:.6g},{:.6g}\n", r.h, r.monolithic, r.sampled, r.monolithic_37, r.sampled_37);
     });
 
+    // Virtual experiments (issue 10): perturbed plants and modelled sensors, the observers run over
+    // the logs, the paper's experimental comparisons. Not the paper's rig.
+    namespace ex = hysim::experiments;
+    progress("virtual experiments: beam (K_r 2 %, k_nl 5 %, B_r 10 %, seed 7), rotor (J_l 5 %, T_sl 10 %, seed 7)");
+    const ex::VirtualExperiment beam_log = ex::run_virtual_experiment(
+        {.system = ex::PaperSystem::beam, .perturb = {{"K_r", 2.0}, {"k_nl", 5.0}, {"B_r", 10.0}}, .seed = 7});
+    ex::write_experiment_log(dir / "virtual_beam_log.csv", beam_log.log);
+    struct BeamVirtual {
+      std::string gains;
+      ex::BeamComparison c;
+    };
+    std::vector<BeamVirtual> beam_virtual;
+    for (const ex::ObserverGains& g : {ex::paper_gains(ex::PaperSystem::beam), ex::designed_gains(ex::PaperSystem::beam)}) {
+      const ex::LogEstimate est = ex::estimate_on_log(ex::PaperSystem::beam, beam_log.log, g);
+      beam_virtual.push_back({g.source + (g.certified ? "" : " (not certified)"),
+                              ex::compare_beam(beam_log.log, est, beam_log.options.t_end / 2)});
+    }
+    const ex::VirtualExperiment rotor_log = ex::run_virtual_experiment(
+        {.system = ex::PaperSystem::rotor, .perturb = {{"J_l", 5.0}, {"T_sl", 10.0}}, .seed = 7});
+    ex::write_experiment_log(dir / "virtual_rotor_log.csv", rotor_log.log);
+    const ex::ObserverGains rotor_gains = ex::paper_gains(ex::PaperSystem::rotor);
+    const ex::RotorComparison rotor_virtual = ex::compare_rotor(
+        rotor_log.log, ex::estimate_on_log(ex::PaperSystem::rotor, rotor_log.log, rotor_gains), rotor_gains);
+
     std::vector<std::string> plots;
     if (have_gnuplot()) {
       progress("plots (gnuplot)");
@@ -196,6 +222,21 @@ void add_reproduce_command(CLI::App& root) {
     for (const Residual& r : residuals)
       md << fmt::format("| {:g} | {} | {} | {} | {} |\n", r.h, fmt_g(r.monolithic), fmt_g(r.sampled), fmt_g(r.monolithic_37),
                         fmt_g(r.sampled_37));
+    md << "\n## Virtual experiments (Figs. 3(e)-(f), 6(d)): perturbed plants, modelled sensors - not the paper's rig\n\n";
+    md << "Beam: " << beam_log.description() << "\n\n";
+    md << fmt::format("| gains | max abs(e_o), t >= {:g} s [m] | max abs(e_m) [m] | e_m / e_o | paper (rig) |\n|---|---|---|---|---|\n",
+                      beam_log.options.t_end / 2);
+    for (const BeamVirtual& b : beam_virtual)
+      md << fmt::format("| {} | {} | {} | {:.3g} | 2e-5 vs 2.2e-4, e_o at least 3x smaller |\n", b.gains, fmt_g(b.c.max_abs_e_o),
+                        fmt_g(b.c.max_abs_e_m), b.c.ratio());
+    md << "\nRotor (paper gains): " << rotor_log.description() << "\n\n";
+    md << fmt::format(
+        "| figure | value | paper (rig) |\n|---|---|---|\n| e'e at the end | {} | ~1e-1 after 3.7 s |\n| floor (max e'e, last quarter) | {} | - |\n"
+        "| largest e'e / bound | {:.3g} at {:.3g} s | under the bound |\n| first time above the bound | {} | - |\n",
+        fmt_g(rotor_virtual.final_squared_error), fmt_g(rotor_virtual.floor), rotor_virtual.max_ratio_to_bound, rotor_virtual.at,
+        rotor_virtual.first_above_bound < 0 ? std::string("never") : fmt::format("{:.3g} s", rotor_virtual.first_above_bound));
+    md << "\nThe bound (12) is the nominal, noise-free model's: on a perturbed plant with quantised encoders e'e "
+          "settles on a floor, so the bound is crossed once it falls below that floor.\n";
     md << "\n## Findings (computed by the framework's checks)\n\n";
     std::vector<std::string> findings = beam_m.findings;
     for (const RotorOutcome* o : {&rotor_m, &rotor_s, &rotor_dm, &rotor_ds})
