@@ -68,6 +68,14 @@ std::vector<std::string> make_plots(const fs::path& dir) {
      << "set key bottom left\nset logscale y\nset format y '%.0e'\nset ylabel \"e'e\"\nplot " << quoted(rotor)
      << " using 1:8 with lines lw 2 title \"e'e monolithic (Moreau)\", " << quoted(rotor_s)
      << " using 1:8 with lines dt 2 title \"e'e sampled\", " << quoted(rotor) << " using 1:9 with lines lc rgb 'black' title 'bound'\n";
+  gp << "set output " << quoted(dir / "fig3f_virtual_beam_error.png")
+     << "\nset title 'Virtual beam experiment (not the rig): |e_o| = |yhat2 - y_m2|'\nset key top right\nset logscale y\n"
+     << "set format y '%.0e'\nset ylabel '|e_o| [m]'\nplot " << quoted(dir / "virtual_beam_e_o.csv")
+     << " using 1:(abs($2)) with lines title 'paper gains', '' using 1:(abs($3)) with lines title 'designed gains'\n";
+  gp << "set output " << quoted(dir / "fig6d_virtual_rotor_error.png")
+     << "\nset title \"Virtual rotor experiment (not the rig): e'e and the certified bound (paper gains)\"\nset ylabel \"e'e\"\nplot "
+     << quoted(dir / "virtual_rotor_ete.csv") << " using 1:2 with lines title \"e'e\", '' using 1:3 with lines lc rgb 'black' title 'bound'\n"
+     << "unset logscale y\nset format y '%g'\n";
   gp << "set output " << quoted(dir / "rotor_residual_vs_h.png") << "\nset title \"Rotor: e'e(10 s) versus the step / sample period h\"\n"
      << "set logscale xy\nset xlabel 'h [s]'\nplot " << quoted(residual) << " using 1:2 with linespoints title 'monolithic (Moreau)', '' "
      << "using 1:3 with linespoints title 'sampled observer'\n";
@@ -76,7 +84,8 @@ std::vector<std::string> make_plots(const fs::path& dir) {
   const std::string command = "gnuplot " + quoted(script);
   if (std::system(command.c_str()) != 0) throw std::runtime_error("gnuplot failed on " + script.string());
   return {"fig3a_beam_y2.png", "fig3b_beam_error.png", "fig3c_beam_zoom.png", "fig3d_beam_qmid.png",
-          "fig6a_rotor_states.png", "fig6c_rotor_error.png", "rotor_residual_vs_h.png"};
+          "fig6a_rotor_states.png", "fig6c_rotor_error.png", "rotor_residual_vs_h.png",
+          "fig3f_virtual_beam_error.png", "fig6d_virtual_rotor_error.png"};
 }
 
 struct Residual {
@@ -144,17 +153,41 @@ void add_reproduce_command(CLI::App& root) {
       ex::BeamComparison c;
     };
     std::vector<BeamVirtual> beam_virtual;
+    std::vector<ex::LogEstimate> beam_estimates;
     for (const ex::ObserverGains& g : {ex::paper_gains(ex::PaperSystem::beam), ex::designed_gains(ex::PaperSystem::beam)}) {
-      const ex::LogEstimate est = ex::estimate_on_log(ex::PaperSystem::beam, beam_log.log, g);
+      beam_estimates.push_back(ex::estimate_on_log(ex::PaperSystem::beam, beam_log.log, g));
       beam_virtual.push_back({g.source + (g.certified ? "" : " (not certified)"),
-                              ex::compare_beam(beam_log.log, est, beam_log.options.t_end / 2)});
+                              ex::compare_beam(beam_log.log, beam_estimates.back(), beam_log.options.t_end / 2)});
     }
+    // e_o = yhat2 - y_m2 of both gains against the measured y_m2, for the plot of Fig. 3(e.3)/(f.3).
+    OutputFile virtual_beam_file("--out", (dir / "virtual_beam_e_o.csv").string());
+    virtual_beam_file.commit([&](std::ostream& o) {
+      o << "t,e_o_paper,e_o_designed\n";
+      const ex::EstimateTrace& a = beam_estimates[0].trace;
+      const ex::EstimateTrace& b = beam_estimates[1].trace;
+      for (Eigen::Index k = 0; k < std::min(a.time.size(), b.time.size()); ++k)
+        o << fmt::format("{:.9g},{:.9g},{:.9g}\n", a.time[k], a.validation_error(0, k), b.validation_error(0, k));
+    });
     const ex::VirtualExperiment rotor_log = ex::run_virtual_experiment(
         {.system = ex::PaperSystem::rotor, .perturb = {{"J_l", 5.0}, {"T_sl", 10.0}}, .seed = 7});
     ex::write_experiment_log(dir / "virtual_rotor_log.csv", rotor_log.log);
     const ex::ObserverGains rotor_gains = ex::paper_gains(ex::PaperSystem::rotor);
-    const ex::RotorComparison rotor_virtual = ex::compare_rotor(
-        rotor_log.log, ex::estimate_on_log(ex::PaperSystem::rotor, rotor_log.log, rotor_gains), rotor_gains);
+    const ex::LogEstimate rotor_estimate = ex::estimate_on_log(ex::PaperSystem::rotor, rotor_log.log, rotor_gains);
+    const ex::RotorComparison rotor_virtual = ex::compare_rotor(rotor_log.log, rotor_estimate, rotor_gains);
+    // e'e with e = (measured x1, differenced x2, x3) - xhat, and the certified bound from e'e(0), for Fig. 6(d).
+    OutputFile virtual_rotor_file("--out", (dir / "virtual_rotor_ete.csv").string());
+    virtual_rotor_file.commit([&](std::ostream& o) {
+      o << "t,ete,bound\n";
+      const ex::EstimateTrace& tr = rotor_estimate.trace;
+      const ex::ExperimentLog& seen = rotor_estimate.observed;
+      double ete0 = 0.0;
+      for (Eigen::Index k = 0; k < tr.time.size(); ++k) {
+        const double e1 = seen.outputs(0, k) - tr.estimates(0, k);
+        const double ete = e1 * e1 + tr.validation_error.col(k).squaredNorm();
+        if (k == 0) ete0 = ete;
+        o << fmt::format("{:.9g},{:.9g},{:.9g}\n", tr.time[k], ete, rotor_gains.bound.squared_error(ete0, tr.time[k] - tr.time[0]));
+      }
+    });
 
     std::vector<std::string> plots;
     if (have_gnuplot()) {
