@@ -13,6 +13,13 @@ foreach(lib models event_driven time_stepping sdp pwl_exact observers experiment
   endif()
 endforeach()
 
+# Instrumented binaries start and run several times slower (the CLI table runs hysim 213 times).
+if(HYSIM_SANITIZE)
+  set(HYSIM_TEST_TIMEOUT 900)
+else()
+  set(HYSIM_TEST_TIMEOUT 300)
+endif()
+
 file(GLOB_RECURSE HYSIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src IN LISTS HYSIM_TEST_SOURCES)
   get_filename_component(name ${src} NAME_WE)
@@ -23,7 +30,7 @@ foreach(src IN LISTS HYSIM_TEST_SOURCES)
   # A test that cannot run in this build (allocation counting under the sanitizers) prints
   # HYSIM_TEST_SKIPPED (tests/support/allocation_counter.hpp) and ctest reports it as skipped.
   catch_discover_tests(${name} TEST_PREFIX "${name}: "
-                       PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "HYSIM_TEST_SKIPPED")
+                       PROPERTIES TIMEOUT ${HYSIM_TEST_TIMEOUT} SKIP_REGULAR_EXPRESSION "HYSIM_TEST_SKIPPED")
 endforeach()
 
 # Extra, non-Catch tests (package consumer, CLI) register themselves here.
