@@ -9,6 +9,7 @@
 #include <Eigen/LU>
 #include <cmath>
 
+#include "twins.hpp"
 #include "hysim/models/paper_rotor.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"
@@ -86,10 +87,11 @@ void run(benchmark::State& state, const Case& c, double t_end) {
 struct RotorTwin {
   Eigen::Matrix3d W;
   Eigen::Vector3d WBu, WG, H;
-  double M = 0.0, h = 0.0, m = 0.0;
-  StribeckParameters p;
+  double M = 0.0, h = 0.0;
+  twins::StribeckResolvent resolvent;
 
-  RotorTwin(const LureSystem& s, const StribeckParameters& friction, double m_, double h_, double u) : h(h_), m(m_), p(friction) {
+  RotorTwin(const LureSystem& s, const StribeckParameters& friction, double m, double h_, double u)
+      : h(h_), resolvent{friction, m} {
     const Eigen::Matrix3d A = s.A;
     W = (Eigen::Matrix3d::Identity() - h * A).inverse();
     WBu = h * W * s.B.col(0) * u;
@@ -97,33 +99,11 @@ struct RotorTwin {
     H = s.H.row(0).transpose();
     M = H.dot(WG);
   }
-  double branch(double v) const {  // rho~ on v != 0
-    const double a = std::abs(v), sg = v > 0 ? 1.0 : -1.0;
-    return sg * (p.static_level + p.T1 * std::tanh(0.5 * p.w1 * a) + p.T2 * std::tanh(0.5 * p.w2 * a)) + (p.viscous - m) * v;
-  }
-  double slope(double v) const {
-    const double a = std::abs(v);
-    const double t1 = std::tanh(0.5 * p.w1 * a), t2 = std::tanh(0.5 * p.w2 * a);
-    return p.T1 * 0.5 * p.w1 * (1 - t1 * t1) + p.T2 * 0.5 * p.w2 * (1 - t2 * t2) + p.viscous - m;
-  }
   void step(Eigen::Vector3d& x) const {
     const Eigen::Vector3d free = W * x + WBu;
     const double w = H.dot(free);
-    double v = 0.0;
-    if (std::abs(w) > M * p.static_level) {  // slipping: v + M rho~(v) = w on the branch of w's sign
-      v = w - M * branch(w);
-      for (int k = 0; k < 30; ++k) {
-        const double f = v + M * branch(v) - w, d = 1.0 + M * slope(v);
-        const double next = v - f / d;
-        if (std::abs(next - v) <= 1e-15 * std::abs(v)) {
-          v = next;
-          break;
-        }
-        v = next;
-      }
-    }
-    const double lambda = (w - v) / M;
-    x = free - WG * lambda;
+    const double v = resolvent.solve(w, M);  // 0 when stuck: the multiplier w / M lies in [-Ts, Ts]
+    x = free - WG * ((w - v) / M);
   }
 };
 
