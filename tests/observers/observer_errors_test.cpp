@@ -104,7 +104,12 @@ TEST_CASE("observers: bad wiring of plant and observer is refused when coupled",
   // Observer first, reading the plant's output that is not computed yet: an algebraic loop.
   {
     std::vector<Component> parts{{.name = "observer", .automaton = observer,
-                                  .input = [](double, ConstVectorRef u, const ComponentOutputs& y, VectorRef uo) { uo << u, y[1]; }},
+                                  .input = [](double, ConstVectorRef u, const ComponentOutputs& y, VectorRef uo) {
+                                    // y[1] throws before the comma initializer exists: an exception
+                                    // inside one trips Eigen's "too few coefficients" assertion.
+                                    const Vector y_plant = y[1];
+                                    uo << u, y_plant;
+                                  }},
                                  {.name = "plant", .automaton = to_hybrid_automaton(s)}};
     const HybridAutomaton coupled = couple(std::move(parts), 1).automaton;
     Vector dx(12), u(1);
