@@ -7,6 +7,8 @@
 #include <filesystem>
 
 #include "hysim/core/hybrid_automaton.hpp"
+#include "hysim/core/set_valued/loop_transformation.hpp"
+#include "hysim/core/set_valued/stribeck_friction.hpp"
 #include "hysim/models/paper_rotor.hpp"
 #include "hysim/models/relay.hpp"
 #include "hysim/observers/lure_observer_design.hpp"
@@ -42,9 +44,9 @@ int main() {
   std::printf("moreau: %s\n", stepped.brief_report().c_str());
 
   const models::PaperRotor rotor = models::paper_rotor();
-  LureSystem transformed = rotor.system();
-  transformed.A = rotor.A_tilde();
-  const auto design = design_lure_observer(transformed);
+  // The loop transformation with the friction law's own steepest slope (the paper's -0.02 is not enough).
+  const LoopTransformation loop = loop_transform(rotor.system(), DiagonalMap(StribeckFriction(rotor.friction())));
+  const auto design = design_lure_observer(loop.system);
   std::printf("design: %s\n", design.brief_report().c_str());
 
   // A gate of the user's own, open while sin(3 t) > 0.95 (windows 0.07 s wide): a state that never

@@ -10,7 +10,9 @@
 //   A = [0 1 -1; -k_theta/J_u -b_up/J_u 0; k_theta/J_l 0 0],  B = [0; k_m/J_u; 0],
 //   G = [0; 0; 1/J_l],  H = [0 0 1],  C = [1 0 0].
 // A33 = 0 because the viscous part b_l x3 belongs to the friction law T_fl (eq. 18, Stribeck with
-// set-valued stiction), which is not monotone: its steepest descent has slope m = -0.02, so the
+// set-valued stiction), which is not monotone: the paper gives its steepest descent as m = -0.02,
+// but law (18) with Table I reaches -0.0208614 (at |v| = 1.337 rad/s), so -0.02 leaves it non-monotone
+// and the solvers and designs use the law's own slope (loop_transform(), check_monotonicity()); the
 // observer is designed for the loop-transformed system with A_tilde = A - m G H and the monotone
 // map T_fl(v) - m v (eq. 19).
 //
@@ -42,7 +44,7 @@ struct RotorParameters {
 
 struct PaperRotor {
   RotorParameters parameters;
-  double loop_slope = -0.02;     ///< m: the steepest negative slope of T_fl (loop transformation)
+  double loop_slope = -0.02;     ///< m as printed in the paper; NOT monotone for (18): see above
   double input_voltage = 2.0;    ///< constant u [V] (Fig. 6)
   Vector x0;                     ///< plant initial state [0 0 0]
   Vector xhat0;                  ///< observer initial state [3 3 3]
