@@ -53,6 +53,23 @@ nlohmann::json loop_transformation_json(const LoopTransformation& lt) {
 
 }  // namespace
 
+EventDrivenOptions event_driven_options(const SimulateRequest& request, double default_t_end) {
+  EventDrivenOptions options;
+  options.t_end = request.t_end.value_or(default_t_end);
+  options.rtol = request.rtol;
+  options.atol = request.atol;
+  options.method = request.method == "adams" ? MultistepMethod::adams : MultistepMethod::bdf;
+  options.output_interval = request.output_interval;
+  if (request.samples_wanted && request.output_interval > 0.0) refuse_too_many_samples(options.t_end / request.output_interval);
+  if (request.max_jumps) options.max_jumps = *request.max_jumps;
+  if (request.max_steps) options.max_steps = *request.max_steps;
+  options.progress = [t_end = options.t_end](double t, long jumps, long steps) {
+    fmt::print(stderr, "hysim simulate: t = {:.6g} of {:.6g} ({:.0f}%), {} jumps, {} steps\n", t, t_end, 100.0 * t / t_end, jumps,
+               steps);
+  };
+  return options;
+}
+
 void refuse_too_many_samples(double samples) {
   if (samples > max_recorded_samples)
     throw ArgumentError(fmt::format("--out would record {:.3g} samples (the limit is {:.0e}, about {:.1f} GB for a small state); "
@@ -113,15 +130,7 @@ RunReport run_event_driven(const models::InclusionModel& model, const SimulateRe
   const HybridAutomaton automaton = stick_slip_automaton_of(model);
   Context ctx = automaton.make_context(model.x0, 0.0, model.input);  // the mode follows from x0
   ctx.set_input(model.input, input_time_scale_of(model));
-  EventDrivenOptions options;
-  options.t_end = request.t_end.value_or(model.t_end);
-  options.rtol = request.rtol;
-  options.atol = request.atol;
-  options.method = request.method == "adams" ? MultistepMethod::adams : MultistepMethod::bdf;
-  options.output_interval = request.output_interval;
-  if (request.samples_wanted && request.output_interval > 0.0) refuse_too_many_samples(options.t_end / request.output_interval);
-  if (request.max_jumps) options.max_jumps = *request.max_jumps;
-  if (request.max_steps) options.max_steps = *request.max_steps;
+  const EventDrivenOptions options = event_driven_options(request, model.t_end);
   RunReport run;
   const EventDrivenSummary summary = simulate_event_driven(automaton, ctx, options, run.arc);
   fill_event_driven_report(run, summary, automaton, ctx, request.rtol, request.atol);

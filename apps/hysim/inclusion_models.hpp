@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "hysim/solvers/event_driven.hpp"
+
 #include "hysim/core/hybrid_automaton.hpp"
 #include "hysim/models/inclusion_model.hpp"
 #include "model_parameters.hpp"
@@ -40,6 +42,11 @@ RunReport run_inclusion_model(const InclusionModelEntry& entry, const ParameterV
 /// this is refused up front (ArgumentError) instead of growing until it is killed.
 inline constexpr double max_recorded_samples = 1e7;
 void refuse_too_many_samples(double samples);
+
+/// The event-driven options of a `simulate` request (tolerances, method, output grid, limits, and
+/// progress lines on stderr), with `default_t_end` when the request gives none. The one place both
+/// hybrid models and inclusions (their stick/slip automaton) take them from.
+EventDrivenOptions event_driven_options(const SimulateRequest& request, double default_t_end);
 
 /// The stick/slip automaton `--solver event` runs (also what `hysim graph` draws).
 HybridAutomaton stick_slip_automaton_of(const models::InclusionModel& model);

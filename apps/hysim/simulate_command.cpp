@@ -39,19 +39,7 @@ RunReport run_hybrid_model(const HybridModelEntry& entry, const ParameterValues&
   const HybridAutomaton automaton = entry.build(parameters);
   const Vector x0 = request.x0.value_or(entry.initial_state);
   Context ctx = automaton.make_context(entry.initial_mode(parameters, x0), x0);
-  EventDrivenOptions options;
-  options.t_end = request.t_end.value_or(entry.default_t_end);
-  options.rtol = request.rtol;
-  options.atol = request.atol;
-  options.method = request.method == "adams" ? MultistepMethod::adams : MultistepMethod::bdf;
-  options.output_interval = request.output_interval;
-  if (request.samples_wanted && request.output_interval > 0.0) refuse_too_many_samples(options.t_end / request.output_interval);
-  if (request.max_jumps) options.max_jumps = *request.max_jumps;
-  if (request.max_steps) options.max_steps = *request.max_steps;
-  options.progress = [t_end = options.t_end](double t, long jumps, long steps) {
-    fmt::print(stderr, "hysim simulate: t = {:.6g} of {:.6g} ({:.0f}%), {} jumps, {} steps\n", t, t_end, 100.0 * t / t_end, jumps,
-               steps);
-  };
+  const EventDrivenOptions options = event_driven_options(request, entry.default_t_end);
   RunReport run;
   const EventDrivenSummary summary = simulate_event_driven(automaton, ctx, options, run.arc);
   run.model = entry.name;
