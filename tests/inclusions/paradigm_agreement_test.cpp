@@ -128,13 +128,17 @@ std::vector<double> grid(double t_end, int points) {
 
 }  // namespace
 
-TEST_CASE("Moreau converges to the event-driven stick-slip solution with order 1 in h", "[paradigms][convergence]") {
+TEST_CASE("Moreau converges to the event-driven stick-slip solution: order 1 for theta = 1, 2 for theta = 1/2",
+          "[paradigms][convergence]") {
   for (const InclusionModel& model : {belt_friction_model(), doris2008_rotor()}) {
     INFO(model.name);
     const Reference reference = event_driven_reference(model, grid(model.t_end, 8));
     const std::vector<double> steps = {2e-3, 1e-3, 5e-4, 2.5e-4};
-    // Backward Euler, and the trapezoidal rule in the linear part: the implicit multiplier (and the
-    // non-smooth stick/slip switches) keep both at order 1.
+    // Backward Euler is first order. The trapezoidal rule with the law split into its jump part
+    // (implicit) and its smooth part (theta-rule, ThetaSplitMap) is second order between switches,
+    // and a switch located to O(h) costs only O(h^2): the velocity is continuous there, only its
+    // derivative jumps.
+    std::vector<double> finest;
     for (double theta : {1.0, 0.5}) {
       std::vector<double> errors;
       for (double h : steps) errors.push_back(max_error(moreau_run(model, h, theta), reference, h));
@@ -142,10 +146,16 @@ TEST_CASE("Moreau converges to the event-driven stick-slip solution with order 1
       // Printed on every run: these are the figures the issue asks to report.
       WARN(model.name << ", theta = " << theta << ": errors " << errors[0] << " " << errors[1] << " " << errors[2] << " " << errors[3]
                       << ", observed order " << order);
-      REQUIRE(order > 0.85);
-      REQUIRE(order < 1.15);
+      if (theta == 1.0) {
+        REQUIRE(order > 0.85);
+        REQUIRE(order < 1.15);
+      } else {
+        REQUIRE(order > 1.6);
+      }
       REQUIRE(errors.back() < errors.front());
+      finest.push_back(errors.back());
     }
+    REQUIRE(finest[1] < 1e-2 * finest[0]);
   }
 }
 

@@ -10,6 +10,7 @@
 #include <algorithm>
 
 #include "hysim/core/errors.hpp"
+#include "hysim/core/set_valued/theta_split_map.hpp"
 #include "moreau_step.hpp"
 
 namespace hysim {
@@ -168,25 +169,56 @@ struct StepFailure {
 };
 }  // namespace detail
 
+namespace {
+// For theta < 1: each splittable component rho_i becomes its ThetaSplitMap (sigma_i + theta phi_i,
+// what the step resolves implicitly); the others stay fully implicit. For theta = 1 the split
+// changes nothing, so the map is rho itself.
+DiagonalMap step_problem_map(const DiagonalMap& rho, double theta) {
+  if (theta == 1.0) return rho;
+  std::vector<std::shared_ptr<const ScalarSetValuedMap>> components;
+  for (int i = 0; i < rho.dimension(); ++i) {
+    const auto& original = rho.component_ptr(i);
+    if (ThetaSplitMap::splittable(*original)) {
+      components.push_back(std::make_shared<const ThetaSplitMap>(original, theta));
+    } else {
+      components.push_back(original);
+    }
+  }
+  return DiagonalMap(std::move(components));
+}
+}  // namespace
+
 // Everything a run needs that does not change between runs: the checked model, the step
 // operator for h (and one for another step size), the step solver and its work vectors.
 struct MoreauStepper::Impl {
   LureSystem system;
   DiagonalMap rho;
   MoreauOptions options;
+  DiagonalMap step_map;                   // what the step problem resolves (see step_problem_map)
+  std::vector<const ThetaSplitMap*> split;  // per component: its split, or null (fully implicit)
+  bool splitting = false;                 // some component's smooth part goes by the theta-rule
   detail::StepOperator regular;
   detail::StepOperator other;  // valid when other.h > 0
   detail::StepSolver step_solver;
   std::vector<Eigen::Index> exact_entry;  // per row of H: the single state entry it reads, or -1
   Vector u_previous, u_next, u_theta, x_free, v_free, v, x_new, lambda_new;
+  Vector v_now, smooth_now;  // splitting: v_k and phi(v_k), the explicit part of the step
   std::vector<int> regions_new;
   NullSink null_sink;
 
   Impl(LureSystem system_, DiagonalMap rho_, const MoreauOptions& options_)
       : system(std::move(system_)), rho(std::move(rho_)), options(options_),
+        step_map(step_problem_map(rho, options.theta)),
         regular(detail::make_step_operator(system, options.h, options.theta)),
-        step_solver(rho, options.newton_max_iterations, options.newton_tolerance) {
+        step_solver(step_map, options.newton_max_iterations, options.newton_tolerance) {
     const int n = system.state_dim(), l = rho.dimension(), m = system.input_dim();
+    split.assign(static_cast<std::size_t>(l), nullptr);
+    for (int i = 0; i < l; ++i)
+      if (step_map.component_ptr(i) != rho.component_ptr(i)) {
+        split[static_cast<std::size_t>(i)] = static_cast<const ThetaSplitMap*>(&step_map.component(i));
+        splitting = true;
+      }
+    v_now.setZero(l), smooth_now.setZero(l);
     // Rows of H that read one state entry: their stuck value is imposed on that entry exactly.
     exact_entry.assign(static_cast<std::size_t>(l), -1);
     for (int i = 0; i < l; ++i) {
@@ -305,13 +337,23 @@ MoreauStepReport MoreauStepper::Impl::take_step(const detail::StepOperator& op, 
     multiply(op.input_gain, u_theta, x_new);
     x_free += x_new;
   }
+  if (splitting) {  // the theta-rule's explicit part: x_free -= (1 - theta) h W G phi(v_k)
+    feedback_argument(system, state.x, u_now, v_now);
+    for (int i = 0; i < l; ++i) {
+      const ThetaSplitMap* s = split[static_cast<std::size_t>(i)];
+      smooth_now[i] = s ? s->smooth_part(v_now[i]) : 0.0;
+    }
+    multiply(op.WG, smooth_now, x_new);
+    x_free -= (1.0 - options.theta) * x_new;
+  }
   feedback_argument(system, x_free, u_step_end, v_free);
   if (!all_finite(v_free)) {  // a NaN input, or overflow (a non-finite x_free is caught in x_new below)
     out.ok = false;
     if (failure) *failure = {Termination::non_finite_state, fmt::format("the predicted state or the input u({}) is not finite", t_next)};
     return out;
   }
-  lambda_new = state.lambda;
+  lambda_new = state.lambda;  // the Newton start (l > 1), in the step map's terms when splitting
+  if (splitting) lambda_new -= (1.0 - options.theta) * smooth_now;
   const detail::StepResult result = step_solver.solve(op, v_free, v, lambda_new);
   out.iterations = result.iterations;
   out.residual = result.residual;
@@ -332,6 +374,10 @@ MoreauStepReport MoreauStepper::Impl::take_step(const detail::StepOperator& op, 
     if (system.D.size() != 0) offset = system.D.row(i).dot(u_step_end);
     x_new[j] = (v[i] - offset) / system.H(i, j);
   }
+  // Report the multiplier of rho itself: lambda + (1 - theta) phi(v_{k+1}) lies in
+  // sigma(v) + phi(v) = rho(v_{k+1}), as for theta = 1.
+  for (int i = 0; i < l && splitting; ++i)
+    if (const ThetaSplitMap* s = split[static_cast<std::size_t>(i)]) lambda_new[i] += (1.0 - options.theta) * s->smooth_part(v[i]);
   if (!all_finite(x_new) || !all_finite(lambda_new)) {
     out.ok = false;
     if (failure) *failure = {Termination::non_finite_state, fmt::format("the state became non-finite at t = {}", t_next)};
