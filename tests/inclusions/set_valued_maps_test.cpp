@@ -12,6 +12,7 @@
 #include "hysim/core/set_valued/monotonicity.hpp"
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
+#include "hysim/core/set_valued/theta_split_map.hpp"
 #include "hysim/models/belt_friction.hpp"
 
 using namespace hysim;
@@ -119,6 +120,58 @@ TEST_CASE("Stribeck friction evaluates law (18) with the parameters of Table I",
   }
   // The branch joins the static interval: T(0+) = Ts (maximality of the graph).
   REQUIRE(law.value(1e-12).lower == Approx(p.static_level).epsilon(1e-9));
+}
+
+TEST_CASE("A law splits into its jump part and a continuous smooth part", "[set_valued][theta_split]") {
+  const StribeckParameters p = models::paper_rotor().friction();
+  const auto law = std::make_shared<const StribeckFriction>(p);
+  const auto transformed = std::make_shared<const LoopTransformedMap>(law, -0.0209);
+  for (const auto& rho : {std::shared_ptr<const ScalarSetValuedMap>(law), std::shared_ptr<const ScalarSetValuedMap>(transformed)}) {
+    INFO(rho->describe());
+    const ThetaSplitMap half(rho, 0.5), one(rho, 1.0);
+    // sigma = Ts Sign(v): -Ts below 0, Ts above, the static interval at 0.
+    REQUIRE(half.jump_part(-0.3).is_point());
+    REQUIRE(half.jump_part(-0.3).lower == -p.static_level);
+    REQUIRE(half.jump_part(2.0).lower == p.static_level);
+    REQUIRE(half.jump_part(0.0).lower == -p.static_level);
+    REQUIRE(half.jump_part(0.0).upper == p.static_level);
+    // phi is continuous through the set-valued point (phi(0) = 0 for friction) and rho = sigma + phi.
+    REQUIRE(half.smooth_part(0.0) == 0.0);
+    REQUIRE(std::abs(half.smooth_part(1e-9)) < 1e-8);
+    REQUIRE(std::abs(half.smooth_part(-1e-9)) < 1e-8);
+    for (double v : {-5.0, -1.3, -0.01, 0.02, 0.7, 4.0}) {
+      REQUIRE(half.jump_part(v).lower + half.smooth_part(v) == Approx(rho->value(v).lower).epsilon(1e-14));
+      // What the step resolves: sigma + theta phi, whose slope is theta rho'.
+      REQUIRE(half.value(v).lower == Approx(half.jump_part(v).lower + 0.5 * half.smooth_part(v)).epsilon(1e-14));
+      REQUIRE(half.branch_slope(v) == 0.5 * rho->branch_slope(v));
+      REQUIRE(one.value(v).lower == Approx(rho->value(v).lower).epsilon(1e-14));
+    }
+    REQUIRE(half.value(0.0).lower == -p.static_level);
+    REQUIRE(half.value(0.0).upper == p.static_level);
+    REQUIRE(half.region_name(half.region(0.0)) == "stick");
+  }
+  // The transformed law is monotone, so its split is too.
+  REQUIRE(check_monotonicity(ThetaSplitMap(transformed, 0.5)).monotone);
+}
+
+TEST_CASE("A relay's smooth part is zero and a single-valued map's jump part is", "[set_valued][theta_split]") {
+  const ThetaSplitMap relay(std::make_shared<const SignMap>(-0.5, 2.0), 0.5);
+  for (double v : {-3.0, -0.1, 0.0, 0.4, 8.0}) REQUIRE(relay.smooth_part(v) == 0.0);
+  REQUIRE(relay.value(0.0).lower == -0.5);
+  REQUIRE(relay.value(0.0).upper == 2.0);
+  REQUIRE(relay.value(1.0).lower == 2.0);
+  const ThetaSplitMap dead_zone(std::make_shared<const DeadZone>(1.0, 3.0), 0.5);
+  for (double v : {-3.0, 0.5, 2.0}) {
+    REQUIRE(dead_zone.jump_part(v).lower == 0.0);
+    REQUIRE(dead_zone.smooth_part(v) == DeadZone(1.0, 3.0).value(v).lower);
+  }
+}
+
+TEST_CASE("A normal cone has no finite jump part and is refused by the split", "[set_valued][theta_split][errors]") {
+  const auto cone = std::make_shared<const IntervalNormalCone>(0.0, 1.0);
+  REQUIRE_FALSE(ThetaSplitMap::splittable(*cone));
+  REQUIRE_THROWS_WITH(ThetaSplitMap(cone, 0.5), Catch::Contains("unbounded set value"));
+  REQUIRE_THROWS_WITH(ThetaSplitMap(std::make_shared<const SignMap>(), 1.5), Catch::Contains("theta must be in [0, 1]"));
 }
 
 TEST_CASE("The paper's friction law is not monotone and m = -0.02 does not make it so", "[set_valued][monotonicity]") {

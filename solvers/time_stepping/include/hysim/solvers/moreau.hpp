@@ -8,6 +8,20 @@
 //   (I - h theta A) x_{k+1} = (I + h (1 - theta) A) x_k + h B (theta u_{k+1} + (1 - theta) u_k) - h G lambda_{k+1}
 //   lambda_{k+1} in rho(v_{k+1}),   v_{k+1} = H x_{k+1} + D u_{k+1}
 //
+// For theta < 1 each component whose set values are bounded (friction, relays, single-valued
+// maps) is split, rho_i = sigma_i + phi_i (ThetaSplitMap: sigma_i the jumps, phi_i continuous), and
+// only sigma_i stays fully implicit; phi_i goes by the theta-rule with the linear part:
+//
+//   ... - h G ((1 - theta) phi(v_k) + lambda_{k+1}),   lambda_{k+1} in sigma(v_{k+1}) + theta phi(v_{k+1})
+//
+// A fully implicit multiplier makes any theta first order; with the split, theta = 1/2 is second
+// order between switches, and a switch located to O(h) costs O(h^2) (the velocity is continuous
+// there). Measured on the rotor and the belt (paradigm_agreement_test): observed order 2.1 and
+// 1.9, against 1.0 for theta = 1. Stick phases stay exact: sigma_i sticks where rho_i does.
+// MoreauState::lambda is reported as the multiplier of rho itself (lambda_{k+1} +
+// (1 - theta) phi(v_{k+1}), an element of rho(v_{k+1})). For theta = 1 the split changes nothing.
+// Normal cones (unbounded set values) are not split and stay fully implicit.
+//
 // With W = (I - h theta A)^{-1} (factorized once per step size) this is x_{k+1} = x_free - h W G lambda,
 // v = v_free - M lambda, M = h H W G: the one-step generalized equation  v_free in v + M rho(v).
 //   l = 1:  v = (I + M rho)^{-1}(v_free), the resolvent of the map (exact for piecewise-linear maps).
@@ -81,7 +95,7 @@ namespace hysim {
 struct MoreauOptions {
   double t_end = 1.0;
   double h = 1e-3;             ///< step size; the last step is shortened to land on t_end
-  double theta = 1.0;          ///< in [1/2, 1]: 1 is backward Euler, 1/2 the trapezoidal rule (linear part only)
+  double theta = 1.0;          ///< in [1/2, 1]: 1 is backward Euler, 1/2 the trapezoidal rule (linear and smooth parts)
   /// For the HybridArc& overloads: store every record_every-th step (phase changes and the ends of
   /// each advance_to always); 0 stores events only (memory bounded by the number of events).
   int record_every = 1;
