@@ -321,14 +321,15 @@ json evaluate(const System& s, const Settings& set) {
         char config[64];
         std::snprintf(config, sizeof config, "moreau theta=%.1f h=%.0e", theta, h);
         record("moreau", config, {{"h", h}, {"theta", theta}}, o, t);
-        if (theta == 1.0 && o.ok) finest_h = h, finest = o;
+        if (theta == 0.5 && o.ok) finest_h = h, finest = o;
       }
     }
     out["moreau_capped_h"] = capped;
     if (finest.ok)
-      out["cross_check"] = {{"method", "moreau theta=1"}, {"h", finest_h}, {"distance_final", state_error(finest, ref)},
+      out["cross_check"] = {{"method", "moreau theta=1/2"}, {"h", finest_h}, {"distance_final", state_error(finest, ref)},
                             {"distance_event_times", event_error(finest, ref).max_gap},
-                            {"note", "Moreau is first order: the distance is its O(h) error, not the reference's"}};
+                            {"note", "Moreau theta = 1/2 with the split law is second order in the state (event times: "
+                                     "within one step): the distance bounds the reference's error plus O(h^2)"}};
   }
   out["runs"] = rows;
   return out;
