@@ -20,8 +20,8 @@ namespace hysim::cli {
 struct ObserveRequest {
   std::string system;                   ///< "beam" or "rotor"
   Coupling coupling = Coupling::monolithic;
-  std::optional<double> h;              ///< default: 1e-4 (beam), 1e-3 (rotor)
-  std::optional<double> t_end;          ///< default: 2 s (beam), 10 s (rotor), as in the paper
+  std::optional<double> h = std::nullopt;      ///< default: 1e-4 (beam), 1e-3 (rotor)
+  std::optional<double> t_end = std::nullopt;  ///< default: 2 s (beam), 10 s (rotor), as in the paper
   std::string gains = "paper";          ///< "paper", "designed" or a JSON file
 };
 
