@@ -25,7 +25,10 @@ find_package(fmt 9 REQUIRED)
 find_package(SUNDIALS 6.4 REQUIRED)
 
 if(HYSIM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # -Og -g1: ASan's own advice is to optimize a little (an -O0 Eigen build under ASan runs the
+  # suite several times slower), and line tables are all a sanitizer report needs; full -g
+  # debug info of the Eigen templates makes the objects and links heavier for nothing.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -Og -g1)
   add_link_options(-fsanitize=address,undefined)
   add_compile_definitions(HYSIM_SANITIZED)
 endif()

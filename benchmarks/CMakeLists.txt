@@ -23,6 +23,8 @@ add_executable(work_precision work_precision.cpp)
 target_link_libraries(work_precision PRIVATE ${HYSIM_BENCHMARK_LIBS} nlohmann_json::nlohmann_json hysim_warnings)
 add_executable(chain_scaling chain_scaling.cpp)
 target_link_libraries(chain_scaling PRIVATE ${HYSIM_BENCHMARK_LIBS} nlohmann_json::nlohmann_json hysim_warnings)
+add_executable(fe_beam_scaling fe_beam_scaling.cpp)
+target_link_libraries(fe_beam_scaling PRIVATE ${HYSIM_BENCHMARK_LIBS} nlohmann_json::nlohmann_json hysim_warnings)
 
 # A smoke run of the work-precision executable (about 3 s): it checks that every configuration
 # runs and writes its JSON; it asserts no timing (benchmarks are not unit tests).

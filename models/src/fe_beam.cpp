@@ -133,6 +133,11 @@ BimodalPwlSystem FeBeam::modal_reduction(int modes) const {
                              Phi.transpose() * c);
 }
 
+Matrix FeBeam::mode_shapes(int modes) const {
+  if (modes < 1 || modes > dof()) throw ArgumentError(fmt::format("FeBeam::mode_shapes: modes = {} must be in 1..{}", modes, dof()));
+  return free_modes(*this).eigenvectors().leftCols(modes);
+}
+
 double euler_bernoulli_frequency_hz(const FeBeamParameters& p, int mode) {
   p.validate();
   if (mode < 1) throw ArgumentError(fmt::format("euler_bernoulli_frequency_hz: mode = {} must be >= 1", mode));

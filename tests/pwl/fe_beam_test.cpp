@@ -63,6 +63,27 @@ TEST_CASE("fe_beam: the 112-DOF beam is a continuous bimodal PWL system whose co
   CHECK(slowest(r.A1) == Approx(w1_contact).epsilon(2e-2));
 }
 
+TEST_CASE("fe_beam: the mode shapes are the reduction's basis and lift its states to full order", "[pwl][fe_beam]") {
+  const FeBeam beam = fe_beam({});
+  const Matrix Phi = beam.mode_shapes(4);
+  REQUIRE(Phi.rows() == beam.dof());
+  REQUIRE(Phi.cols() == 4);
+  CHECK((Phi.transpose() * beam.M * Phi - Matrix::Identity(4, 4)).norm() < 1e-10);
+  const Vector w = beam.free_frequencies_hz(4) * 2.0 * M_PI;
+  const Matrix K_modal = Phi.transpose() * beam.K * Phi;
+  // The generalised eigenproblem spans lambda_max / lambda_1 ~ 1e12 (element modes at 5.9e7 1/s),
+  // which limits the relative accuracy of the low eigenpairs: 2e-9 is what LAPACK-style solvers
+  // give here, 1e-6 would still catch a wrong normalisation or basis by orders of magnitude.
+  for (int m = 0; m < 4; ++m) CHECK(K_modal(m, m) == Approx(w[m] * w[m]).epsilon(1e-6));
+  CHECK(std::abs(K_modal(0, 1)) < 1e-6 * K_modal(1, 1));
+  // The reduction's sensor and contact rows are the full ones seen through Phi.
+  const BimodalPwlSystem r = beam.modal_reduction(4);
+  CHECK((r.H.head(4) - Phi.transpose() * beam.h).norm() < 1e-12 * beam.h.norm() * Phi.norm());
+  CHECK((r.C.leftCols(4).transpose() - Phi.transpose() * beam.c).norm() < 1e-12 * beam.c.norm() * Phi.norm());
+  CHECK_THROWS_WITH(beam.mode_shapes(0), Catch::Contains("modes = 0"));
+  CHECK_THROWS_WITH(beam.mode_shapes(beam.dof() + 1), Catch::Contains("must be in 1.."));
+}
+
 TEST_CASE("fe_beam: bad parameters are refused by name", "[pwl][fe_beam][bad-input]") {
   FeBeamParameters p;
   p.elements = 7;

@@ -58,6 +58,11 @@ struct FeBeam {
   /// spring, input and sensor, 2 modes states; D stays diagonal (Rayleigh). Throws ArgumentError
   /// for modes outside 1..dof().
   BimodalPwlSystem modal_reduction(int modes) const;
+  /// The first `modes` free, mass-normalised mode shapes Phi (dof() x modes, Phi^T M Phi = I): the
+  /// basis of modal_reduction(), so a reduced state [eta; eta'] is [Phi eta; Phi eta'] in full
+  /// order (and a gain designed on the reduction lifts as blkdiag(Phi, Phi) L). Throws
+  /// ArgumentError for modes outside 1..dof().
+  Matrix mode_shapes(int modes) const;
 };
 
 /// Assembles the beam. Throws ArgumentError for invalid parameters.
