@@ -199,8 +199,8 @@ TEST_CASE("Progress is reported during a long run", "[moreau][progress]") {
   const DiagonalMap sign = SignMap(-1.0, 1.0);
   MoreauOptions options;
   options.h = 1e-5;
-  options.t_end = 50.0;  // 5e6 steps, well over the interval
-  options.progress_interval_s = 0.05;
+  options.t_end = 10.0;  // 1e6 steps: about 0.2 s in Release, 20 intervals
+  options.progress_interval_s = 0.01;
   std::vector<double> reported;
   options.progress = [&](double t, long, long steps) {
     reported.push_back(t);
