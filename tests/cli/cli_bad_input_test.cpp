@@ -250,12 +250,13 @@ std::string show(const std::vector<std::string>& arguments) {
   return text;
 }
 
-}  // namespace
+// The table is checked in kParts slices, one TEST_CASE each, so that ctest runs them side by side
+// (each case starts hysim twice; under the sanitizers a start costs about a second).
+constexpr std::size_t kParts = 4;
 
-TEST_CASE("cli: every bad input exits with 2, names the problem, prints the JSON error under --json and leaves no file",
-          "[cli]") {
+void check_bad_inputs(std::size_t part) {
   int tried = 0;
-  for (std::size_t k = 0; k < bad_inputs().size(); ++k) {
+  for (std::size_t k = part; k < bad_inputs().size(); k += kParts) {
     const BadInput& bad = bad_inputs()[k];
     const fs::path dir = scratch_directory("bad_" + std::to_string(k));
     std::vector<std::string> arguments;
@@ -288,7 +289,28 @@ TEST_CASE("cli: every bad input exits with 2, names the problem, prints the JSON
       CHECK(directory_entries(dir).empty());
     }
   }
-  WARN(tried << " bad inputs tried (" << bad_inputs().size() << " cases, with and without --json)");
+  WARN(tried << " bad inputs tried in part " << part + 1 << " of " << kParts << " (" << bad_inputs().size()
+              << " cases in all, with and without --json)");
+  REQUIRE(tried > 0);
+}
+
+}  // namespace
+
+TEST_CASE("cli: every bad input exits with 2, names the problem, prints the JSON error under --json and leaves no file (1/4)",
+          "[cli]") {
+  check_bad_inputs(0);
+}
+TEST_CASE("cli: every bad input exits with 2, names the problem, prints the JSON error under --json and leaves no file (2/4)",
+          "[cli]") {
+  check_bad_inputs(1);
+}
+TEST_CASE("cli: every bad input exits with 2, names the problem, prints the JSON error under --json and leaves no file (3/4)",
+          "[cli]") {
+  check_bad_inputs(2);
+}
+TEST_CASE("cli: every bad input exits with 2, names the problem, prints the JSON error under --json and leaves no file (4/4)",
+          "[cli]") {
+  check_bad_inputs(3);
 }
 
 TEST_CASE("cli: the same file through a symbolic link is refused", "[cli]") {
