@@ -21,12 +21,23 @@ else()
 endif()
 
 file(GLOB_RECURSE HYSIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# Every test executable has the same flags, so they share one precompiled header (Catch2 and the
+# common headers), built with the first of them.
+set(HYSIM_TEST_PCH_OWNER "")
 foreach(src IN LISTS HYSIM_TEST_SOURCES)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE hysim_catch_main ${HYSIM_TEST_LIBS} hysim_warnings)
   target_compile_definitions(${name} PRIVATE HYSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              HYSIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  if(HYSIM_PRECOMPILED_HEADERS)
+    if(HYSIM_TEST_PCH_OWNER)
+      target_precompile_headers(${name} REUSE_FROM ${HYSIM_TEST_PCH_OWNER})
+    else()
+      hysim_precompile_headers(${name} <catch2/catch.hpp>)
+      set(HYSIM_TEST_PCH_OWNER ${name})
+    endif()
+  endif()
   # A test that cannot run in this build (allocation counting under the sanitizers) prints
   # HYSIM_TEST_SKIPPED (tests/support/allocation_counter.hpp) and ctest reports it as skipped.
   catch_discover_tests(${name} TEST_PREFIX "${name}: "
