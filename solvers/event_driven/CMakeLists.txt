@@ -4,6 +4,7 @@ hysim_add_library(event_driven
   src/event_driven.cpp
   src/event_driven_options.cpp
   src/cvode_integrator.cpp
+  src/contact_event_driven.cpp
 )
 target_link_libraries(hysim_event_driven
   PUBLIC hysim::core
