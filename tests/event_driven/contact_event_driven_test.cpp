@@ -81,3 +81,112 @@ TEST_CASE("l = 1 forced friction: the same events as the stick/slip automaton", 
     CHECK(arc.mode_names().size() <= 3);
   }
 }
+
+namespace {
+
+struct ChainRun {
+  std::vector<Event> events;
+  Vector x;
+  EventDrivenSummary summary;
+  long region_vectors = 0;
+};
+
+ChainRun contacts_run(const models::InclusionModel& chain, double t_end) {
+  ContactEventDriven solver(chain.system, chain.map, tight(t_end));
+  ContactState state = solver.make_state(chain.x0, 0.0, chain.input);
+  HybridArc arc;
+  ChainRun r;
+  r.summary = solver.run(state, arc);
+  r.events = events_of(arc);
+  r.x = state.x;
+  r.region_vectors = solver.stats().region_vectors_visited;
+  return r;
+}
+
+ChainRun moreau_run(const models::InclusionModel& chain, double t_end, double h) {
+  MoreauOptions o;
+  o.h = h;
+  o.t_end = t_end;
+  o.record_every = 0;
+  MoreauState state = make_moreau_state(chain.system, chain.map, chain.x0, 0.0, chain.input);
+  HybridArc arc;
+  const MoreauSummary s = simulate_moreau(chain.system, chain.map, state, o, arc);
+  REQUIRE(s.ok());
+  ChainRun r;
+  r.events = events_of(arc);
+  r.x = state.x;
+  return r;
+}
+
+}  // namespace
+
+// Moreau is first order: its trajectory, and with it every event time, is off by C h with C
+// growing along the run (about 7 at t = 10 here). So the test asks for the same labels at two step
+// sizes, event times within 2 h over the first two time units, and the differences (events and
+// final state) shrinking with h as O(h).
+TEST_CASE("Symmetric friction chains N = 3..8: the same events as Moreau, times converging as O(h)",
+          "[contacts][event_driven][chain]") {
+  const double h = 1e-4, t_end = 10.0;
+  for (int N = 3; N <= 8; ++N) {
+    INFO("N = " << N);
+    const models::InclusionModel chain = models::friction_chain_model({.N = N});
+    const ChainRun ed = contacts_run(chain, t_end);
+    REQUIRE(ed.summary.ok());
+    REQUIRE(ed.events.size() >= static_cast<std::size_t>(2 * N));
+    double worst[2] = {0.0, 0.0}, final_error[2] = {0.0, 0.0};
+    for (int pass = 0; pass < 2; ++pass) {
+      const double step = pass == 0 ? h : h / 4;
+      const ChainRun mo = moreau_run(chain, t_end, step);
+      INFO("h = " << step);
+      INFO("event-driven: " << labels_text(ed.events));
+      INFO("Moreau:       " << labels_text(mo.events));
+      REQUIRE(ed.events.size() == mo.events.size());
+      for (std::size_t e = 0; e < ed.events.size(); ++e) {
+        CHECK(ed.events[e].label == mo.events[e].label);
+        const double dt = std::abs(ed.events[e].t - mo.events[e].t);
+        if (ed.events[e].t <= 2.0) CHECK(dt <= 2.0 * step);
+        worst[pass] = std::max(worst[pass], dt);
+      }
+      final_error[pass] = (ed.x - mo.x).cwiseAbs().maxCoeff();
+    }
+    INFO("largest event time difference " << worst[0] << " at h, " << worst[1] << " at h/4; final state "
+                                           << final_error[0] << ", " << final_error[1]);
+    CHECK(worst[0] <= 10.0 * h);
+    CHECK(worst[1] <= 0.35 * worst[0]);
+    CHECK(final_error[0] < 1e-2);
+    CHECK(final_error[1] <= 0.35 * final_error[0]);
+  }
+}
+
+TEST_CASE("A chain of 64 contacts runs without enumerating its 3^64 phases", "[contacts][event_driven][chain64]") {
+  const models::InclusionModel chain = models::friction_chain_model({.N = 64});
+  const auto wall0 = std::chrono::steady_clock::now();
+  ContactEventDriven solver(chain.system, chain.map, tight(10.0));
+  ContactState state = solver.make_state(chain.x0, 0.0, chain.input);
+  HybridArc arc;
+  const EventDrivenSummary summary = solver.run(state, arc);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  INFO(summary.brief_report() << "; " << solver.stats().region_vectors_visited << " region vectors, " << wall << " s");
+  REQUIRE(summary.ok());
+  CHECK(summary.jumps >= 20);
+  // One region vector per event at most, plus the initial one: nothing was enumerated.
+  CHECK(solver.stats().region_vectors_visited <= summary.jumps + 1);
+  CHECK(arc.mode_names().size() == static_cast<std::size_t>(solver.stats().region_vectors_visited));
+  CHECK(wall < 30.0);  // 3^64 modes could not even be named in this time
+  // Stuck contacts hold their velocity at exactly the point (the projection at the stick event).
+  for (int i = 0; i < 64; ++i)
+    if (state.regions[static_cast<std::size_t>(i)] == 1) CHECK(std::abs(state.x[64 + i]) < 1e-12);
+
+  // The same run by Moreau: same event labels; times and final state close.
+  const ChainRun mo = moreau_run(chain, 10.0, 1e-4);
+  const auto got = events_of(arc);
+  REQUIRE(got.size() == mo.events.size());
+  double worst = 0.0;
+  for (std::size_t e = 0; e < got.size(); ++e) {
+    CHECK(got[e].label == mo.events[e].label);
+    worst = std::max(worst, std::abs(got[e].t - mo.events[e].t));
+  }
+  INFO("largest event time difference " << worst);
+  CHECK(worst <= 1e-3);
+  CHECK((state.x - mo.x).cwiseAbs().maxCoeff() < 1e-2);
+}
