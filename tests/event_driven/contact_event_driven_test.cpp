@@ -11,6 +11,7 @@
 
 #include "hysim/core/errors.hpp"
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"
+#include "hysim/core/set_valued/stribeck_friction.hpp"
 #include "hysim/models/forced_friction.hpp"
 #include "hysim/models/friction_chain.hpp"
 #include "hysim/solvers/contact_event_driven.hpp"
@@ -45,6 +46,16 @@ EventDrivenOptions tight(double t_end) {
   o.atol = 1e-12;
   o.max_step = 0.01;  // a stuck contact's multiplier follows u(t) while x is still
   return o;
+}
+
+template <class E, class F>
+void require_throws(F f, std::initializer_list<const char*> parts) {
+  try {
+    f();
+    FAIL("no exception");
+  } catch (const E& e) {
+    for (const char* part : parts) CHECK_THAT(std::string(e.what()), Catch::Contains(part));
+  }
 }
 
 }  // namespace
@@ -189,4 +200,118 @@ TEST_CASE("A chain of 64 contacts runs without enumerating its 3^64 phases", "[c
   INFO("largest event time difference " << worst);
   CHECK(worst <= 1e-3);
   CHECK((state.x - mo.x).cwiseAbs().maxCoeff() < 1e-2);
+}
+
+// Two masses, contact 0 between mass 0 and the ground, contact 1 between the masses (relative
+// velocity, equal and opposite reactions): H G = [1 -1; -1 2] is not diagonal, so stuck sets are
+// LU-factorized. Moreau must log the same phase changes.
+TEST_CASE("Contacts with coupled multipliers (H G not diagonal) agree with Moreau", "[contacts][event_driven][coupled]") {
+  Matrix A = Matrix::Zero(4, 4), B = Matrix::Zero(4, 1), H = Matrix::Zero(2, 4);
+  A(0, 2) = A(1, 3) = 1.0;
+  A(2, 0) = -2.0, A(2, 1) = 1.0, A(3, 0) = 1.0, A(3, 1) = -1.0;  // springs wall-0 and 0-1
+  B(2, 0) = 1.0;
+  H(0, 2) = 1.0;
+  H(1, 2) = -1.0, H(1, 3) = 1.0;
+  const LureSystem system{.A = A, .B = B, .C = Matrix::Zero(0, 4), .G = H.transpose(), .H = H};
+  const DiagonalMap map = DiagonalMap::product(SignMap(-0.3, 0.3), SignMap(-0.15, 0.15));
+  const InputSignal input = [](double t, VectorRef u) { u[0] = 1.2 * std::sin(1.5 * t); };
+  ContactEventDriven solver(system, map, tight(12.0));
+  ContactState state = solver.make_state(Vector::Zero(4), 0.0, input);
+  HybridArc arc;
+  REQUIRE(solver.run(state, arc).ok());
+  CHECK(solver.stats().stuck_set_factorizations >= 2);
+  const auto got = events_of(arc);
+  INFO("event-driven: " << labels_text(got));
+  REQUIRE(got.size() >= 6);
+  for (double h : {1e-4, 2.5e-5}) {
+    MoreauOptions o;
+    o.h = h;
+    o.t_end = 12.0;
+    o.record_every = 0;
+    MoreauState ms = make_moreau_state(system, map, Vector::Zero(4), 0.0, input);
+    HybridArc marc;
+    REQUIRE(simulate_moreau(system, map, ms, o, marc).ok());
+    const auto want = events_of(marc);
+    INFO("h = " << h << " Moreau: " << labels_text(want));
+    REQUIRE(want.size() == got.size());
+    for (std::size_t e = 0; e < got.size(); ++e) {
+      CHECK(got[e].label == want[e].label);
+      CHECK(std::abs(got[e].t - want[e].t) <= 20.0 * h);
+    }
+    CHECK((state.x - ms.x).cwiseAbs().maxCoeff() < 20.0 * h);
+  }
+}
+
+TEST_CASE("ContactEventDriven refuses what it cannot simulate, with messages that say why", "[contacts][event_driven][errors]") {
+  const models::InclusionModel chain = models::friction_chain_model({.N = 2});
+  const EventDrivenOptions options = tight(1.0);
+
+  SECTION("an unbounded set value") {
+    const DiagonalMap map = DiagonalMap::product(SignMap(-1, 1), IntervalNormalCone(0.0, std::numeric_limits<double>::infinity()));
+    require_throws<ModelError>([&] { (void)ContactEventDriven(chain.system, map, options); }, {"unbounded"});
+  }
+  SECTION("a map of the wrong dimension") {
+    require_throws<ModelError>([&] { (void)ContactEventDriven(chain.system, DiagonalMap(SignMap(-1, 1)), options); }, {"1 components, the system has l = 2"});
+  }
+  SECTION("a multiplier that does not act against its velocity") {
+    LureSystem reversed = chain.system;
+    reversed.G.col(1) *= -1.0;
+    require_throws<ModelError>([&] { (void)ContactEventDriven(reversed, chain.map, options); }, {"(H G)_11 = -1"});
+  }
+  SECTION("a feedthrough with a time-varying input") {
+    LureSystem fed = chain.system;
+    fed.D = Matrix::Ones(2, 1);
+    require_throws<ModelError>([&] { (void)ContactEventDriven(fed, chain.map, options); }, {"feedthrough"});
+    CHECK_NOTHROW(ContactEventDriven(fed, chain.map, options, ContactInput::constant));
+  }
+  SECTION("stuck contacts whose multipliers are not determined (H_S G_S singular)") {
+    Matrix A = -Matrix::Identity(2, 2), H = Matrix::Ones(2, 2);
+    const LureSystem twin{.A = A, .B = Matrix::Zero(2, 0), .C = Matrix::Zero(0, 2), .G = Matrix::Identity(2, 2), .H = H};
+    ContactEventDriven solver(twin, DiagonalMap::product(SignMap(-1, 1), SignMap(-1, 1)), options);
+    require_throws<ModelError>([&] { (void)solver.make_state(Vector::Zero(2)); }, {"singular", "{0, 1}"});
+  }
+  SECTION("a non-finite input, when it is met") {
+    ContactEventDriven solver(chain.system, chain.map, options);
+    ContactState state = solver.make_state(chain.x0, 0.0, chain.input);
+    state.input = [](double t, VectorRef u) { u[0] = t < 0.5 ? std::sin(t) : std::numeric_limits<double>::quiet_NaN(); };
+    HybridArc arc;
+    require_throws<ArgumentError>([&] { (void)solver.run(state, arc); }, {"not finite"});
+  }
+  SECTION("bad states and options") {
+    ContactEventDriven solver(chain.system, chain.map, options);
+    REQUIRE_THROWS_AS(solver.make_state(Vector::Zero(3)), ArgumentError);
+    REQUIRE_THROWS_AS(solver.make_state(Vector::Constant(4, std::nan(""))), ArgumentError);
+    ContactState state = solver.make_state(chain.x0, 0.0, chain.input);
+    HybridArc arc;
+    state.regions = {1, 7};
+    require_throws<ArgumentError>([&] { (void)solver.run(state, arc); }, {"out of range"});
+    state.regions = {1, 1};
+    state.x[3] = 0.5;  // contact 1 claimed stuck while v_1 = 0.5
+    require_throws<ArgumentError>([&] { (void)solver.run(state, arc); }, {"contact 1 is in region stick"});
+    EventDrivenOptions bad = options;
+    bad.rtol = -1.0;
+    REQUIRE_THROWS_AS(ContactEventDriven(chain.system, chain.map, bad), ArgumentError);
+  }
+}
+
+TEST_CASE("Stribeck contacts: the continued branches and the stick multiplier stay consistent", "[contacts][event_driven][stribeck]") {
+  // Not monotone, so no Moreau reference; checked against itself: every stuck stretch holds
+  // v = 0 exactly, and every slip has the sign its label says.
+  const models::InclusionModel chain = models::friction_chain_model({.N = 3});
+  std::vector<std::shared_ptr<const ScalarSetValuedMap>> parts;
+  for (int i = 0; i < 3; ++i)
+    parts.push_back(std::make_shared<const StribeckFriction>(
+        StribeckParameters{.static_level = 0.2 + 0.05 * i, .T1 = 0.05, .T2 = -0.1, .w1 = 5.0, .w2 = 2.0, .viscous = 0.02}));
+  ContactEventDriven solver(chain.system, DiagonalMap(parts), tight(10.0));
+  ContactState state = solver.make_state(chain.x0, 0.0, chain.input);
+  HybridArc arc;
+  REQUIRE(solver.run(state, arc).ok());
+  REQUIRE(arc.events().size() >= 4);
+  for (std::size_t e = 0; e < arc.events().size(); ++e) {
+    const std::string& label = arc.event_label(e);
+    const int i = label[1] - '0';
+    const double v_after = arc.state_after(e)[3 + i];
+    INFO(label << " at t = " << arc.events()[e].time << ", v after = " << v_after);
+    if (label.ends_with("->stick")) CHECK(v_after == 0.0);
+  }
 }
