@@ -61,7 +61,8 @@
 // except: the first visit of a region vector (its name, its key in the mode table), the first
 // factorization of a stuck set (general H G only), the first use of an event label by the
 // solver, the first use of a mode or label in a given arc (HybridArc::add_mode / add_label), and
-// the arc's own growth (reserve it). tests/event_driven/contact_allocation_test.cpp checks it.
+// the arc's own growth (reserve it), and per run the returned summary's message string.
+// tests/event_driven/contact_allocation_test.cpp checks that a warm run allocates only that.
 //
 // Errors: ModelError at construction for an invalid system, l != rho.dimension(), a set value
 // that is unbounded, (H G)_ii <= 0 for a contact with a set-valued point, a singular H_S G_S
