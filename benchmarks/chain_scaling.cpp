@@ -1,32 +1,37 @@
-// Scaling: a chain of N masses with a Coulomb contact each (l = N), cost per simulated second
-// versus N, for Moreau time-stepping and for the event-driven counterpart.
+// Scaling: a chain of N masses with a Coulomb contact each (l = N; springs between neighbours and
+// to both walls), cost per simulated second versus N, for Moreau time-stepping and for the
+// per-contact event-driven solver.
 //
 //   chain_scaling [--quick] [--out DIR] [--reps N]
 //
-// The chain is feed-forward: mass 0 is tied to the wall by a spring and forced, F(t) = 1.5 sin 2t;
-// mass i > 0 is pulled by a spring towards mass i - 1 (force k (q_{i-1} - q_i)), damping c,
-// friction bound 0.1 + 0.05 (i mod 3):
-//   q_i'' = -k q_i - c q_i' + k q_{i-1} (i > 0) or + F(t) (i = 0) - lambda_i,  lambda_i in bound_i Sign(q_i')
-// Feed-forward because couple(), which builds the event-driven model from one stick/slip automaton
-// per contact, wires a component's input from EARLIER components only (a symmetric spring between
-// neighbours would be refused as an algebraic loop, although it is not one). Both paradigms
-// simulate this same system, so their costs compare. couple() enumerates the 3^N product modes
-// up front and refuses more than 1e5 (N >= 11); the event-driven runs stop at N = event_max_n.
-// Writes DIR/chain_scaling.json and DIR/chain_scaling.png (gnuplot).
+// The chain is models::friction_chain_model (mass 0 forced by 1.5 sin 2t, Fc_i = 0.1 + 0.05 (i mod 3)),
+// from rest, over t_end. Moreau: MoreauStepper at h = 1e-3 with a NullSink (nothing recorded).
+// Event-driven: ContactEventDriven (CVODE BDF, rtol 1e-8, atol 1e-10, max_step 0.05 = 1/(10 omega),
+// since a stuck contact's multiplier follows u(t) while x stands still), which holds the phase as
+// a vector of per-contact regions and never enumerates the 3^N combinations. Each timing is the
+// median CPU time of `reps` runs (the event-driven solver is built once; its first run, which
+// creates CVODE and names the region vectors, is a warm-up and not timed).
+//
+// For each N the JSON also holds: events of each paradigm, whether their label sequences agree,
+// the largest event-time difference and the final-state distance (Moreau's O(h) error sets the
+// scale), and the region vectors the event-driven run visited. The fitted exponent p of
+// cost ~ N^p is a least-squares line in log-log over N >= 4.
+// Writes DIR/chain_scaling.json, DIR/chain_scaling.dat and DIR/chain_scaling.png (gnuplot).
+//
+// The former event-driven side (couple() of one stick/slip automaton per mass, 3^N product modes)
+// needed a feed-forward chain, because couple() refuses a symmetric spring as an algebraic loop;
+// it cannot run this chain and is dropped.
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "bench_support.hpp"
-#include "hysim/core/coupling.hpp"
-#include "hysim/core/set_valued/diagonal_map.hpp"
-#include "hysim/core/set_valued/piecewise_linear_maps.hpp"
-#include "hysim/core/set_valued/stick_slip_automaton.hpp"
-#include "hysim/solvers/event_driven.hpp"
+#include "hysim/models/friction_chain.hpp"
+#include "hysim/solvers/contact_event_driven.hpp"
 #include "hysim/solvers/moreau.hpp"
 
 using namespace hysim;
@@ -34,56 +39,37 @@ using json = nlohmann::json;
 
 namespace {
 
-constexpr double kSpring = 1.0, kDamping = 0.05;
-
-double bound(int i) { return 0.1 + 0.05 * (i % 3); }
-
-void forcing(double t, VectorRef u) { u[0] = 1.5 * std::sin(2.0 * t); }
-
-// The whole chain as one Lur'e inclusion, state [q0 v0 q1 v1 ...].
-std::pair<LureSystem, DiagonalMap> moreau_chain(int N) {
-  Matrix A = Matrix::Zero(2 * N, 2 * N), B = Matrix::Zero(2 * N, 1), G = Matrix::Zero(2 * N, N), H = Matrix::Zero(N, 2 * N);
-  std::vector<std::shared_ptr<const ScalarSetValuedMap>> contacts;
-  for (int i = 0; i < N; ++i) {
-    A(2 * i, 2 * i + 1) = 1.0;
-    A(2 * i + 1, 2 * i) = -kSpring;
-    A(2 * i + 1, 2 * i + 1) = -kDamping;
-    if (i > 0) A(2 * i + 1, 2 * (i - 1)) = kSpring;
-    G(2 * i + 1, i) = 1.0;
-    H(i, 2 * i + 1) = 1.0;
-    contacts.push_back(std::make_shared<const SignMap>(-bound(i), bound(i)));
-  }
-  B(1, 0) = 1.0;
-  return {LureSystem{.A = A, .B = B, .C = Matrix::Zero(0, 2 * N), .G = G, .H = H}, DiagonalMap(contacts)};
-}
-
-// One stick/slip automaton per mass (input: F for mass 0, q_{i-1} otherwise; output q_i), coupled.
-HybridAutomaton event_driven_chain(int N) {
-  std::vector<Component> parts;
-  for (int i = 0; i < N; ++i) {
-    Matrix A(2, 2), B(2, 1), C(1, 2), G(2, 1), H(1, 2);
-    A << 0, 1, -kSpring, -kDamping;
-    B << 0, (i == 0 ? 1.0 : kSpring);
-    C << 1, 0;
-    G << 0, 1;
-    H << 0, 1;
-    const LureSystem mass{.A = A, .B = B, .C = C, .G = G, .H = H};
-    Component c{.name = "m" + std::to_string(i),
-                .automaton = make_stick_slip_automaton(mass, std::make_shared<const SignMap>(-bound(i), bound(i)))};
-    if (i > 0)
-      c.input = [i](double, ConstVectorRef, const ComponentOutputs& y, VectorRef u) { u[0] = y[static_cast<std::size_t>(i - 1)][0]; };
-    parts.push_back(std::move(c));
-  }
-  return couple(std::move(parts), 1).automaton;
-}
-
 struct Measured {
   std::vector<double> cpu;
   bool ok = true;
   std::string message;
   Vector x_final;
+  std::vector<std::string> labels;
+  std::vector<double> times;
   long events = 0;
 };
+
+void collect_events(const HybridArc& arc, Measured& m) {
+  m.labels.clear();
+  m.times.clear();
+  for (std::size_t e = 0; e < arc.events().size(); ++e) {
+    m.labels.push_back(arc.event_label(e));
+    m.times.push_back(arc.events()[e].time);
+  }
+}
+
+// Least-squares slope of log(cost) against log(N).
+double fitted_exponent(const std::vector<std::pair<int, double>>& points, int min_n) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int k = 0;
+  for (auto [n, c] : points) {
+    if (n < min_n || !(c > 0.0)) continue;
+    const double x = std::log(static_cast<double>(n)), y = std::log(c);
+    sx += x, sy += y, sxx += x * x, sxy += x * y, ++k;
+  }
+  if (k < 2) return std::nan("");
+  return (k * sxy - sx * sy) / (k * sxx - sx * sx);
+}
 
 }  // namespace
 
@@ -101,107 +87,144 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const double t_end = quick ? 2.0 : 10.0, h = 1e-3, rtol = 1e-8, atol = 1e-10;
-  const std::vector<int> moreau_ns = quick ? std::vector<int>{1, 4, 16} : std::vector<int>{1, 2, 4, 8, 16, 32, 64};
-  const int event_max_n = quick ? 4 : 8;
+  const double t_end = quick ? 2.0 : 10.0, h = 1e-3, rtol = 1e-8, atol = 1e-10, max_step = 0.05;
+  const std::vector<int> ns = quick ? std::vector<int>{1, 4, 16} : std::vector<int>{1, 2, 4, 8, 16, 32, 64};
   json doc;
   doc["machine"] = bench::machine_json();
-  doc["settings"] = {{"t_end", t_end}, {"moreau_h", h}, {"event_driven_rtol", rtol}, {"event_driven_atol", atol}, {"repetitions", reps},
-                     {"event_driven_max_n", event_max_n}};
+  doc["settings"] = {{"t_end", t_end},           {"moreau_h", h},
+                     {"event_driven_rtol", rtol}, {"event_driven_atol", atol},
+                     {"event_driven_max_step", max_step}, {"repetitions", reps},
+                     {"chain", "models::friction_chain_model: symmetric springs between neighbours and to both walls"}};
   std::vector<json> rows;
-  std::ofstream dat(out + "/chain_scaling.dat");
   std::vector<std::pair<int, double>> moreau_pts, event_pts;
-  std::vector<Vector> moreau_final(65);
 
-  for (int N : moreau_ns) {
-    const auto [system, map] = moreau_chain(N);
-    MoreauOptions o;
-    o.h = h;
-    MoreauStepper stepper(system, map, o);
-    NullSink nothing;
-    Measured m;
-    for (int r = 0; r < reps && m.ok; ++r) {
-      MoreauState s = make_moreau_state(system, map, Vector::Zero(2 * N), 0.0, forcing);
-      const double c0 = bench::cpu_seconds();
-      const MoreauSummary sum = stepper.advance_to(t_end, s, nothing);
-      m.cpu.push_back(bench::cpu_seconds() - c0);
-      m.ok = sum.ok();
-      m.message = sum.brief_report();
-      m.events = sum.phase_changes;
-      m.x_final = s.x;
+  for (int N : ns) {
+    const models::InclusionModel chain = models::friction_chain_model({.N = N});
+    const LureSystem& system = chain.system;
+    const DiagonalMap& map = chain.map;
+
+    Measured mo;
+    {
+      MoreauOptions o;
+      o.h = h;
+      MoreauStepper stepper(system, map, o);
+      NullSink nothing;
+      for (int r = 0; r < reps && mo.ok; ++r) {
+        MoreauState s = make_moreau_state(system, map, chain.x0, 0.0, chain.input);
+        const double c0 = bench::cpu_seconds();
+        const MoreauSummary sum = stepper.advance_to(t_end, s, nothing);
+        mo.cpu.push_back(bench::cpu_seconds() - c0);
+        mo.ok = sum.ok();
+        mo.message = sum.brief_report();
+        mo.events = sum.phase_changes;
+        mo.x_final = s.x;
+      }
+      // The event log, from one untimed run with an events-only recorder.
+      MoreauState s = make_moreau_state(system, map, chain.x0, 0.0, chain.input);
+      HybridArc arc;
+      ArcRecorder events_only(arc, map, system.state_dim(), 0);
+      stepper.advance_to(t_end, s, events_only);
+      collect_events(arc, mo);
     }
-    moreau_final[static_cast<std::size_t>(N)] = m.x_final;
-    const double per_s = bench::median(m.cpu) / t_end;
-    std::printf("chain N=%-3d moreau h=%.0e         cpu per simulated s %10.3f ms  (%ld phase changes, median of %zu)%s\n", N, h, 1e3 * per_s,
-                m.events, m.cpu.size(), m.ok ? "" : (" FAILED: " + m.message).c_str());
-    rows.push_back({{"N", N}, {"paradigm", "moreau"}, {"h", h}, {"ok", m.ok}, {"cpu_s", bench::stats(m.cpu)}, {"cpu_per_simulated_s", per_s},
-                    {"phase_changes", m.events}, {"repetitions", m.cpu.size()}});
-    if (m.ok) moreau_pts.emplace_back(N, per_s);
-  }
 
-  for (int N = 1; N <= event_max_n; ++N) {
-    Measured m;
-    double build_s = 0.0;
+    Measured ed;
+    long region_vectors = 0, steps = 0;
     try {
-      const double b0 = bench::cpu_seconds();
-      const HybridAutomaton chain = event_driven_chain(N);
-      build_s = bench::cpu_seconds() - b0;
       EventDrivenOptions o;
       o.t_end = t_end;
       o.rtol = rtol;
       o.atol = atol;
-      for (int r = 0; r < reps && m.ok; ++r) {
-        Context ctx = chain.make_context(Vector::Zero(2 * N), 0.0, forcing);
-        HybridArc arc;
-        const double c0 = bench::cpu_seconds();
-        const EventDrivenSummary sum = simulate_event_driven(chain, ctx, o, arc);
-        m.cpu.push_back(bench::cpu_seconds() - c0);
-        m.ok = sum.ok();
-        m.message = sum.brief_report();
-        m.events = sum.jumps;
-        m.x_final = ctx.state();
+      o.max_step = max_step;
+      ContactEventDriven solver(system, map, o);
+      const ContactState start = solver.make_state(chain.x0, 0.0, chain.input);
+      HybridArc arc;
+      {
+        ContactState s = start;
+        solver.run(s, arc);  // warm-up: CVODE is created, region vectors named
       }
+      for (int r = 0; r < reps && ed.ok; ++r) {
+        ContactState s = start;
+        arc.clear();
+        const double c0 = bench::cpu_seconds();
+        const EventDrivenSummary sum = solver.run(s, arc);
+        ed.cpu.push_back(bench::cpu_seconds() - c0);
+        ed.ok = sum.ok();
+        ed.message = sum.brief_report();
+        ed.events = sum.jumps;
+        ed.x_final = s.x;
+        steps = sum.steps;
+      }
+      collect_events(arc, ed);
+      region_vectors = solver.stats().region_vectors_visited;
     } catch (const std::exception& e) {
-      m.ok = false;
-      m.message = e.what();
+      ed.ok = false;
+      ed.message = e.what();
     }
-    json row = {{"N", N}, {"paradigm", "event_driven"}, {"rtol", rtol}, {"ok", m.ok}, {"product_modes", std::pow(3.0, N)}, {"build_cpu_s", build_s}};
-    if (!m.cpu.empty()) {
-      const double per_s = bench::median(m.cpu) / t_end;
-      row["cpu_s"] = bench::stats(m.cpu);
-      row["cpu_per_simulated_s"] = per_s;
-      row["events"] = m.events;
-      row["repetitions"] = m.cpu.size();
-      // Sanity: the two paradigms simulate the same chain (Moreau's O(h) error sets the scale).
-      if (m.ok && moreau_final[static_cast<std::size_t>(N)].size() == 2 * N)
-        row["distance_to_moreau_final"] = (m.x_final - moreau_final[static_cast<std::size_t>(N)]).cwiseAbs().maxCoeff();
-      std::printf("chain N=%-3d event_driven rtol=%.0e cpu per simulated s %10.3f ms  (%ld events, %.0f modes, build %.3f s)%s\n", N, rtol,
-                  1e3 * per_s, m.events, std::pow(3.0, N), build_s, m.ok ? "" : (" FAILED: " + m.message).c_str());
-      if (m.ok) event_pts.emplace_back(N, per_s);
+
+    const double mo_per_s = bench::median(mo.cpu) / t_end;
+    json row_mo = {{"N", N}, {"paradigm", "moreau"}, {"h", h}, {"ok", mo.ok}, {"cpu_s", bench::stats(mo.cpu)},
+                   {"cpu_per_simulated_s", mo_per_s}, {"phase_changes", mo.events}, {"repetitions", mo.cpu.size()}};
+    if (!mo.ok) row_mo["message"] = mo.message;
+    rows.push_back(row_mo);
+    if (mo.ok) moreau_pts.emplace_back(N, mo_per_s);
+    std::printf("chain N=%-3d moreau h=%.0e          cpu per simulated s %10.3f ms  (%ld phase changes, median of %zu)%s\n", N, h,
+                1e3 * mo_per_s, mo.events, mo.cpu.size(), mo.ok ? "" : (" FAILED: " + mo.message).c_str());
+
+    json row_ed = {{"N", N}, {"paradigm", "event_driven_per_contact"}, {"rtol", rtol}, {"ok", ed.ok}, {"phase_combinations", std::pow(3.0, N)},
+                   {"region_vectors_visited", region_vectors}};
+    if (!ed.cpu.empty()) {
+      const double per_s = bench::median(ed.cpu) / t_end;
+      const bool same_labels = ed.labels == mo.labels;
+      double worst_dt = std::nan("");
+      if (same_labels) {
+        worst_dt = 0.0;
+        for (std::size_t e = 0; e < ed.times.size(); ++e) worst_dt = std::max(worst_dt, std::abs(ed.times[e] - mo.times[e]));
+      }
+      const double distance = ed.x_final.size() == mo.x_final.size() ? (ed.x_final - mo.x_final).cwiseAbs().maxCoeff() : std::nan("");
+      row_ed["cpu_s"] = bench::stats(ed.cpu);
+      row_ed["cpu_per_simulated_s"] = per_s;
+      row_ed["events"] = ed.events;
+      row_ed["cvode_steps"] = steps;
+      row_ed["repetitions"] = ed.cpu.size();
+      row_ed["same_event_labels_as_moreau"] = same_labels;
+      if (same_labels) row_ed["max_event_time_difference_to_moreau"] = worst_dt;
+      row_ed["distance_to_moreau_final"] = distance;
+      std::printf("chain N=%-3d event-driven rtol=%.0e cpu per simulated s %10.3f ms  (%ld events, %ld CVODE steps, %ld region vectors "
+                  "of 3^%d; labels %s Moreau's, max |dt| %.2g, final |dx| %.2g)%s\n",
+                  N, rtol, 1e3 * per_s, ed.events, steps, region_vectors, N, same_labels ? "=" : "!=", worst_dt, distance,
+                  ed.ok ? "" : (" FAILED: " + ed.message).c_str());
+      if (ed.ok) event_pts.emplace_back(N, per_s);
     } else {
-      std::printf("chain N=%-3d event_driven FAILED: %s\n", N, m.message.c_str());
-      row["message"] = m.message;
+      std::printf("chain N=%-3d event-driven FAILED: %s\n", N, ed.message.c_str());
     }
-    rows.push_back(row);
+    if (!ed.ok) row_ed["message"] = ed.message;
+    rows.push_back(row_ed);
   }
+
+  const double p_mo = fitted_exponent(moreau_pts, 4), p_ed = fitted_exponent(event_pts, 4);
   doc["runs"] = rows;
-  doc["event_driven_limit"] = "couple() enumerates 3^N product modes and refuses more than 1e5 (N >= 11); not run above N = " +
-                              std::to_string(event_max_n);
+  doc["fitted_exponent_N_ge_4"] = {{"moreau", p_mo}, {"event_driven_per_contact", p_ed}};
+  std::printf("fitted exponent p (cost ~ N^p, N >= 4): Moreau %.2f, event-driven %.2f\n", p_mo, p_ed);
   std::ofstream(out + "/chain_scaling.json") << doc.dump(2) << "\n";
 
+  std::ofstream dat(out + "/chain_scaling.dat");
   dat << "# moreau: N cpu_per_simulated_s\n";
   for (auto [n, c] : moreau_pts) dat << n << " " << c << "\n";
-  dat << "\n\n# event_driven\n";
+  dat << "\n\n# event_driven (per contact)\n";
   for (auto [n, c] : event_pts) dat << n << " " << c << "\n";
   dat.close();
   const std::string script = out + "/chain_scaling.gp";
   std::ofstream g(script);
+  char title_mo[64], title_ed[64];
+  std::snprintf(title_mo, sizeof title_mo, "Moreau h = 1e-3 (p = %.2f)", p_mo);
+  std::snprintf(title_ed, sizeof title_ed, "event-driven per contact (p = %.2f)", p_ed);
+  const double anchor = moreau_pts.empty() ? 1.0 : moreau_pts.front().second;
   g << "set terminal pngcairo size 720,480 noenhanced\nset output '" << out << "/chain_scaling.png'\nset logscale xy\n"
     << "set xlabel 'N (masses = friction contacts)'\nset ylabel 'CPU s per simulated s (median)'\nset grid\nset key top left\n"
-    << "set title 'friction chain: cost vs N (Moreau h = 1e-3; event-driven rtol = 1e-8)'\n"
-    << "plot '" << out << "/chain_scaling.dat' index 0 with linespoints title 'Moreau', '" << out
-    << "/chain_scaling.dat' index 1 with linespoints title 'event-driven (3^N product modes)', x*" << (moreau_pts.empty() ? 1.0 : moreau_pts.front().second)
-    << " dashtype 2 title 'linear in N'\n";
+    << "set title 'symmetric friction chain: cost vs N (event-driven rtol = 1e-8)'\n"
+    << "plot '" << out << "/chain_scaling.dat' index 0 with linespoints title '" << title_mo << "', '" << out
+    << "/chain_scaling.dat' index 1 with linespoints title '" << title_ed << "', x*" << anchor
+    << " dashtype 2 title 'linear in N', x*x*" << anchor << " dashtype 3 title 'quadratic in N'\n";
   g.close();
   if (!bench::run_gnuplot(script)) std::printf("gnuplot not run (not installed or failed)\n");
   std::printf("wrote %s/chain_scaling.json\n", out.c_str());
