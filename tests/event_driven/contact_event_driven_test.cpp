@@ -315,3 +315,67 @@ TEST_CASE("Stribeck contacts: the continued branches and the stick multiplier st
     if (label.ends_with("->stick")) CHECK(v_after == 0.0);
   }
 }
+
+TEST_CASE("Simultaneous events: twin contacts change at the same instant, one event each, in index order",
+          "[contacts][event_driven][simultaneous]") {
+  // Two identical, uncoupled masses under the same forcing: every root of contact 0 is a root of
+  // contact 1 at the same t. Each gets its own event (j and j + 1) at that t.
+  Matrix A = Matrix::Zero(4, 4), B = Matrix::Zero(4, 1), H = Matrix::Zero(2, 4);
+  A(0, 2) = A(1, 3) = 1.0;
+  A(2, 0) = A(3, 1) = -1.0;
+  A(2, 2) = A(3, 3) = -0.05;
+  B(2, 0) = B(3, 0) = 1.0;
+  H(0, 2) = H(1, 3) = 1.0;
+  const LureSystem system{.A = A, .B = B, .C = Matrix::Zero(0, 4), .G = H.transpose(), .H = H};
+  const DiagonalMap map = DiagonalMap::product(SignMap(-0.4, 0.4), SignMap(-0.4, 0.4));
+  const InputSignal input = [](double t, VectorRef u) { u[0] = std::sin(2.0 * t); };
+  ContactEventDriven solver(system, map, tight(10.0));
+  ContactState state = solver.make_state(Vector::Zero(4), 0.0, input);
+  HybridArc arc;
+  REQUIRE(solver.run(state, arc).ok());
+  const auto got = events_of(arc);
+  INFO(labels_text(got));
+  REQUIRE(got.size() >= 6);
+  REQUIRE(got.size() % 2 == 0);
+  for (std::size_t e = 0; e < got.size(); e += 2) {
+    CHECK(got[e].t == got[e + 1].t);
+    CHECK(got[e].label.substr(0, 3) == "c0:");
+    CHECK(got[e + 1].label == "c1:" + got[e].label.substr(3));
+    CHECK(arc.events()[e + 1].jump_index == arc.events()[e].jump_index + 1);
+  }
+  CHECK(state.x[0] == state.x[1]);
+  CHECK(state.x[2] == state.x[3]);
+  // Moreau reports the same pairs, in the same order.
+  MoreauOptions o;
+  o.h = 1e-4;
+  o.t_end = 10.0;
+  o.record_every = 0;
+  MoreauState ms = make_moreau_state(system, map, Vector::Zero(4), 0.0, input);
+  HybridArc marc;
+  REQUIRE(simulate_moreau(system, map, ms, o, marc).ok());
+  const auto want = events_of(marc);
+  REQUIRE(want.size() == got.size());
+  for (std::size_t e = 0; e < got.size(); ++e) CHECK(got[e].label == want[e].label);
+}
+
+TEST_CASE("A declared input time scale bounds the step, as max_step does", "[contacts][event_driven][time_scale]") {
+  const models::InclusionModel model = models::forced_friction_model({.Fc = 0.8});
+  EventDrivenOptions free_options = tight(model.t_end);
+  free_options.max_step = 0.0;
+  ContactEventDriven solver(model.system, model.map, free_options);
+  ContactState bounded = solver.make_state(model.x0, 0.0, model.input);
+  bounded.input_time_scale = 0.01;
+  HybridArc a1, a2;
+  ContactState unbounded = bounded;
+  unbounded.input_time_scale = 0.0;
+  const EventDrivenSummary s1 = solver.run(bounded, a1);
+  const EventDrivenSummary s2 = solver.run(unbounded, a2);
+  REQUIRE(s1.ok());
+  REQUIRE(s2.ok());
+  CHECK(s1.steps >= static_cast<long>(model.t_end / 0.01));
+  CHECK(s2.steps < s1.steps);
+  ContactState bad = bounded;
+  bad.input_time_scale = -1.0;
+  HybridArc a3;
+  require_throws<ArgumentError>([&] { (void)solver.run(bad, a3); }, {"input_time_scale"});
+}

@@ -362,9 +362,9 @@ struct ContactEventDriven::Impl final : detail::CvodeProblem {
     }
   }
 
-  void restart_cvode(double t) {
-    cvode->restart(t, x, directions.data(), true, options.t_end, options.max_step);
-  }
+  double max_step = 0.0;  // of the current run: options.max_step and the input's time scale
+
+  void restart_cvode(double t) { cvode->restart(t, x, directions.data(), true, options.t_end, max_step); }
 
   bool zeno(double t) {
     if (options.zeno_events <= 0 || zeno_times.empty()) return false;
@@ -378,6 +378,9 @@ struct ContactEventDriven::Impl final : detail::CvodeProblem {
     if (s.x.size() != n)
       throw ArgumentError(fmt::format("contact event-driven run: the state has {} entries, the system has n = {}", s.x.size(), n));
     if (!s.x.allFinite() || !std::isfinite(s.t)) throw ArgumentError("contact event-driven run: x0 or t0 is not finite");
+    if (!(s.input_time_scale >= 0.0))
+      throw ArgumentError(fmt::format("contact event-driven run: input_time_scale = {} must be >= 0 (0: not declared)",
+                                      s.input_time_scale));
     if (static_cast<int>(s.regions.size()) != l)
       throw ArgumentError(fmt::format("contact event-driven run: the state has {} regions, the map has l = {} components",
                                       s.regions.size(), l));
@@ -424,6 +427,9 @@ struct ContactEventDriven::Impl final : detail::CvodeProblem {
     std::fill(zeno_times.begin(), zeno_times.end(), -std::numeric_limits<double>::infinity());
     callback_error = nullptr;
     input = &state.input;
+    max_step = options.max_step;
+    if (m > 0 && state.input_time_scale > 0.0 && std::isfinite(state.input_time_scale))
+      max_step = max_step > 0.0 ? std::min(max_step, state.input_time_scale) : state.input_time_scale;
     regions = state.regions;
     x = state.x;
     refresh_stuck();

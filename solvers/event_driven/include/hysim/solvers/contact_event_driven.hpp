@@ -11,6 +11,7 @@
 //
 //   ContactEventDriven solver(chain.system, chain.map, options);   // checks the model once
 //   ContactState s = solver.make_state(x0, 0.0, forcing);          // regions from the state
+//   s.input_time_scale = 0.5;                                       // u = sin(2 t)
 //   HybridArc arc;
 //   EventDrivenSummary summary = solver.run(s, arc);               // to options.t_end
 //   arc.event_label(0);                                             // "c0:stick->slip+"
@@ -50,8 +51,17 @@
 // named by DiagonalMap::phase_name on first visit ("stick,slip+,stick").
 //
 // Limits, as the l = 1 automaton's: two crossings of one root inside one CVODE step are not seen
-// (CVODE compares step ends; bound the step with options.max_step when a multiplier depends on a
-// fast input); d(D u)/dt is ignored, so D != 0 needs ContactInput::constant.
+// (CVODE compares step ends; declare ContactState::input_time_scale or bound options.max_step
+// when a multiplier depends on a fast input); d(D u)/dt is ignored, so D != 0 needs
+// ContactInput::constant.
+//
+// Why a solver of its own and not a HybridAutomaton for simulate_event_driven: the automaton and
+// its engine index everything by an enumerated ModeId (transitions_from, guard_dim per mode,
+// initial-mode search over all modes, coupling's product), so modes generated on demand would
+// reach through the whole engine. Here the root functions have one fixed layout (2 per contact)
+// whatever the region vector, so nothing per mode needs to exist before it is visited. The CVODE
+// side is shared: the same RAII wrapper (solvers/event_driven/src/cvode_integrator.hpp) and the
+// same options, summary and arc types.
 //
 // Options used (EventDrivenOptions): t_end, method, rtol, atol, max_step, max_steps, max_jumps,
 // zeno_events / zeno_window, record_every_step, output_interval. Others are ignored.
@@ -91,6 +101,10 @@ struct ContactState {
   std::vector<int> regions;  ///< regions[i]: region of contact i (ScalarSetValuedMap::region numbering)
   int jump_index = 0;
   InputSignal input = {};  ///< u(t); empty: u = 0
+  /// The time over which u(t) changes appreciably (1/omega for sin(omega t)); 0 or infinity: not
+  /// declared. When declared, CVODE's step is at most this (and options.max_step), so a stuck
+  /// contact's multiplier, which follows u(t) while x may stand still, is not stepped over.
+  double input_time_scale = 0.0;
 };
 
 /// Counters of one run that a summary of simulate_event_driven has no place for.
