@@ -11,9 +11,12 @@
 
 #include "hysim/core/errors.hpp"
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"
+#include "hysim/core/set_valued/stick_slip_automaton.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
 #include "hysim/models/forced_friction.hpp"
+#include "hysim/models/belt_friction.hpp"
 #include "hysim/models/friction_chain.hpp"
+#include "hysim/models/paper_rotor.hpp"
 #include "hysim/solvers/contact_event_driven.hpp"
 #include "hysim/solvers/event_driven.hpp"
 #include "hysim/solvers/moreau.hpp"
@@ -378,4 +381,49 @@ TEST_CASE("A declared input time scale bounds the step, as max_step does", "[con
   bad.input_time_scale = -1.0;
   HybridArc a3;
   require_throws<ArgumentError>([&] { (void)solver.run(bad, a3); }, {"input_time_scale"});
+}
+
+// The paper's rotor (Stribeck law (18): non-monotone branches with non-zero slopes, so the
+// continued branches and the analytic Jacobian matter) and the belt (feedthrough D = -1 under a
+// constant belt velocity): the same events as the l = 1 automaton.
+TEST_CASE("l = 1 rotor and belt: the same events as the stick/slip automaton", "[contacts][event_driven][rotor]") {
+  struct Case {
+    const char* name;
+    LureSystem system;
+    DiagonalMap map;
+    Vector x0;
+    InputSignal input;
+    double t_end;
+  };
+  const models::PaperRotor paper = models::paper_rotor();
+  const models::InclusionModel belt = models::belt_friction_model();
+  const double voltage = paper.input_voltage;
+  std::vector<Case> cases;
+  cases.push_back({"rotor", paper.system(), DiagonalMap(StribeckFriction(paper.friction())), paper.x0,
+                   [voltage](double, VectorRef u) { u[0] = voltage; }, 20.0});
+  cases.push_back({"belt", belt.system, belt.map, belt.x0, belt.input, 30.0});
+  for (const Case& c : cases) {
+    INFO(c.name);
+    EventDrivenOptions options = tight(c.t_end);
+    const HybridAutomaton automaton = make_stick_slip_automaton(c.system, c.map.component_ptr(0), StickSlipInput::constant);
+    Context ctx = automaton.make_context(c.x0, 0.0, c.input);
+    const std::string initial_mode = automaton.mode(ctx.mode()).name;
+    HybridArc reference;
+    REQUIRE(simulate_event_driven(automaton, ctx, options, reference).ok());
+    ContactEventDriven solver(c.system, c.map, options, ContactInput::constant);
+    ContactState state = solver.make_state(c.x0, 0.0, c.input);
+    CHECK(solver.map().component(0).region_name(state.regions[0]) == initial_mode);
+    HybridArc arc;
+    REQUIRE(solver.run(state, arc).ok());
+    const auto want = events_of(reference), got = events_of(arc);
+    INFO("automaton: " << labels_text(want));
+    INFO("contacts:  " << labels_text(got));
+    REQUIRE(want.size() >= 1);
+    REQUIRE(got.size() == want.size());
+    for (std::size_t e = 0; e < want.size(); ++e) {
+      CHECK(got[e].label == want[e].label);
+      CHECK(got[e].t == Approx(want[e].t).margin(1e-7));
+    }
+    CHECK((state.x - ctx.state()).cwiseAbs().maxCoeff() < 1e-6 * (1.0 + ctx.state().cwiseAbs().maxCoeff()));
+  }
 }
