@@ -128,7 +128,7 @@ int main(int argc, char** argv) {
     }
 
     Measured ed;
-    long region_vectors = 0, steps = 0;
+    long region_vectors = 0, steps = 0, missed = 0;
     try {
       EventDrivenOptions o;
       o.t_end = t_end;
@@ -153,6 +153,7 @@ int main(int argc, char** argv) {
         ed.events = sum.jumps;
         ed.x_final = s.x;
         steps = sum.steps;
+        missed = sum.interior_crossings;
       }
       collect_events(arc, ed);
       region_vectors = solver.stats().region_vectors_visited;
@@ -185,6 +186,7 @@ int main(int argc, char** argv) {
       row_ed["cpu_per_simulated_s"] = per_s;
       row_ed["events"] = ed.events;
       row_ed["cvode_steps"] = steps;
+      row_ed["step_end_catches"] = missed;  // roots CVODE missed, caught by the step-end check
       row_ed["repetitions"] = ed.cpu.size();
       row_ed["same_event_labels_as_moreau"] = same_labels;
       if (same_labels) row_ed["max_event_time_difference_to_moreau"] = worst_dt;

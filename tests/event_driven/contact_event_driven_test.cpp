@@ -92,6 +92,7 @@ TEST_CASE("l = 1 forced friction: the same events as the stick/slip automaton", 
     }
     CHECK((state.x - ctx.state()).cwiseAbs().maxCoeff() < 1e-6);
     CHECK(summary.jumps == static_cast<long>(want.size()));
+    CHECK(summary.interior_crossings == 0);  // CVODE found every root: the safety net never fired
     CHECK(arc.mode_names().size() <= 3);
   }
 }
@@ -183,6 +184,7 @@ TEST_CASE("A chain of 64 contacts runs without enumerating its 3^64 phases", "[c
   INFO(summary.brief_report() << "; " << solver.stats().region_vectors_visited << " region vectors, " << wall << " s");
   REQUIRE(summary.ok());
   CHECK(summary.jumps >= 20);
+  CHECK(summary.interior_crossings == 0);
   // One region vector per event at most, plus the initial one: nothing was enumerated.
   CHECK(solver.stats().region_vectors_visited <= summary.jumps + 1);
   CHECK(arc.mode_names().size() == static_cast<std::size_t>(solver.stats().region_vectors_visited));
@@ -426,4 +428,26 @@ TEST_CASE("l = 1 rotor and belt: the same events as the stick/slip automaton", "
     }
     CHECK((state.x - ctx.state()).cwiseAbs().maxCoeff() < 1e-6 * (1.0 + ctx.state().cwiseAbs().maxCoeff()));
   }
+}
+
+TEST_CASE("A release whose root is exactly zero at the start is caught at the first step end", "[contacts][event_driven][safety_net]") {
+  // rho(0) = [-1, 0]: at rest at t = 0 the required multiplier is exactly hi = 0 and rising with
+  // sin 2t, so the root lambda - hi is exactly 0 when CVODE starts, and CVODE takes its positive
+  // value a moment later as the start value: no crossing. The step-end check releases it.
+  const models::InclusionModel model = models::forced_friction_model({.Fc = 0.8});
+  const DiagonalMap one_sided = SignMap(-1.0, 0.0);
+  ContactEventDriven solver(model.system, one_sided, tight(2.0));
+  ContactState state = solver.make_state(model.x0, 0.0, model.input);
+  REQUIRE(state.regions == std::vector<int>{1});  // lambda = hi exactly: still stuck
+  HybridArc arc;
+  const EventDrivenSummary summary = solver.run(state, arc);
+  REQUIRE(summary.ok());
+  REQUIRE(!arc.events().empty());
+  CHECK(arc.event_label(0) == "stick->slip+");
+  CHECK(arc.events()[0].time < 1e-3);
+  CHECK(summary.interior_crossings == 1);
+  // From then on it slips forward with friction 0 and cannot stick on its way back unless
+  // the velocity returns to 0: every state after the release has v >= 0 while in slip+.
+  for (std::size_t k = 0; k < arc.size(); ++k)
+    if (arc.mode_names()[arc.mode(k)] == "slip+") CHECK(arc.state(k)[1] >= -1e-9);
 }

@@ -364,6 +364,42 @@ struct ContactEventDriven::Impl final : detail::CvodeProblem {
 
   double max_step = 0.0;  // of the current run: options.max_step and the input's time scale
 
+  // The safety net behind CVODE's root-finding, at every step end: a root CVODE cannot see (one
+  // that was exactly zero at a restart and left to its firing side at once: CVODE then takes the
+  // new side as the start value) leaves a slipping contact beyond its branch's end point or a
+  // stuck contact's multiplier outside its set value. Such contacts are flagged in missed_flags
+  // and handled as roots at the step end.
+  std::vector<int> missed_flags;
+
+  bool find_missed_crossings(double t) {
+    evaluate(t, x);
+    bool any = false;
+    for (int i = 0; i < l; ++i) {
+      const Contact& c = contacts[static_cast<std::size_t>(i)];
+      const int r = regions[static_cast<std::size_t>(i)];
+      bool low = false, high = false;
+      if (is_stuck(r)) {
+        const auto p = static_cast<std::size_t>((r - 1) / 2);
+        low = lambda[i] < c.lo[p] - 1e-10 * (1.0 + std::abs(c.lo[p]));
+        high = lambda[i] > c.hi[p] + 1e-10 * (1.0 + std::abs(c.hi[p]));
+      } else {
+        const int b = r / 2;
+        if (b > 0) {
+          const double s_lo = c.points[static_cast<std::size_t>(b - 1)];
+          low = v[i] < s_lo - 1e-10 * (1.0 + std::abs(s_lo));
+        }
+        if (b < static_cast<int>(c.points.size())) {
+          const double s_hi = c.points[static_cast<std::size_t>(b)];
+          high = v[i] > s_hi + 1e-10 * (1.0 + std::abs(s_hi));
+        }
+      }
+      missed_flags[static_cast<std::size_t>(2 * i)] = low ? -1 : 0;
+      missed_flags[static_cast<std::size_t>(2 * i + 1)] = high ? 1 : 0;
+      any = any || low || high;
+    }
+    return any;
+  }
+
   void restart_cvode(double t) { cvode->restart(t, x, directions.data(), true, options.t_end, max_step); }
 
   bool zeno(double t) {
@@ -497,11 +533,14 @@ struct ContactEventDriven::Impl final : detail::CvodeProblem {
         stats_into(before);
         return finish(Termination::non_finite_state, fmt::format("the state is not finite at t = {}", r.t));
       }
-      if (outcome != detail::CvodeIntegrator::StepOutcome::root_found) {
+      const bool root = outcome == detail::CvodeIntegrator::StepOutcome::root_found;
+      const bool missed = !root && find_missed_crossings(r.t);
+      if (!root && !missed) {
         if (options.record_every_step) arc.add_sample(r.t, r.j, arc_mode(arc, r.mode), x);
         continue;
       }
-      handle_roots(r, cvode->roots_found());
+      if (missed) ++summary.interior_crossings;
+      handle_roots(r, root ? cvode->roots_found() : missed_flags);
       const bool settled = settle(&r, r.t);
       if (!settled || zeno(r.t)) {
         stats_into(before);
@@ -590,6 +629,7 @@ ContactEventDriven::ContactEventDriven(LureSystem system, DiagonalMap rho, Event
   d.x = d.x_minus = d.x_plus = d.x_out = Vector::Zero(d.n);
   d.Z = d.Z2 = Matrix::Zero(d.l, d.n);
   d.directions.resize(static_cast<std::size_t>(2 * d.l));
+  d.missed_flags.assign(static_cast<std::size_t>(2 * d.l), 0);
   for (int i = 0; i < d.l; ++i) {
     d.directions[static_cast<std::size_t>(2 * i)] = -1;     // v_i to the point below / lambda_i below lo
     d.directions[static_cast<std::size_t>(2 * i + 1)] = 1;  // v_i to the point above / lambda_i above hi

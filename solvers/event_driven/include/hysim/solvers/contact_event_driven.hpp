@@ -50,6 +50,12 @@
 // (t, j, q-, x-), (t, j + 1, q+, x+) and an event record to the arc; arc modes are region vectors,
 // named by DiagonalMap::phase_name on first visit ("stick,slip+,stick").
 //
+// Safety net: at every CVODE step end the solver checks that each slipping v_i lies on its
+// branch and each stuck lambda_i in its set value (to 1e-10 relative). CVODE misses a root that is
+// exactly zero at a restart and moves to its firing side at once (a grazing release); such a
+// contact is handled at that step end, as if its root had fired there, and counted in
+// EventDrivenSummary::interior_crossings (0 in every test and benchmark run so far).
+//
 // Limits, as the l = 1 automaton's: two crossings of one root inside one CVODE step are not seen
 // (CVODE compares step ends; declare ContactState::input_time_scale or bound options.max_step
 // when a multiplier depends on a fast input); d(D u)/dt is ignored, so D != 0 needs
