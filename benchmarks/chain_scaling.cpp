@@ -18,9 +18,12 @@
 // cost ~ N^p is a least-squares line in log-log over N >= 4.
 // Writes DIR/chain_scaling.json, DIR/chain_scaling.dat and DIR/chain_scaling.png (gnuplot).
 //
-// The former event-driven side (couple() of one stick/slip automaton per mass, 3^N product modes)
-// needed a feed-forward chain, because couple() refuses a symmetric spring as an algebraic loop;
-// it cannot run this chain and is dropped.
+// The former event-driven side, couple() of one stick/slip automaton per mass (3^N product modes
+// built up front), cannot run this chain: couple() wires inputs from earlier components only and
+// refuses the symmetric springs as an algebraic loop. It is kept as a comparison on the
+// feed-forward chain it can run (mass i pulled towards mass i - 1 only; mass 0 tied to the wall
+// and forced), N = 1 ... 6, against the per-contact solver on the same chain written as one
+// LureSystem, with the same CVODE settings: "product_comparison" in the JSON.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -30,6 +33,9 @@
 #include <vector>
 
 #include "bench_support.hpp"
+#include "hysim/core/coupling.hpp"
+#include "hysim/core/set_valued/piecewise_linear_maps.hpp"
+#include "hysim/core/set_valued/stick_slip_automaton.hpp"
 #include "hysim/models/friction_chain.hpp"
 #include "hysim/solvers/contact_event_driven.hpp"
 #include "hysim/solvers/moreau.hpp"
@@ -69,6 +75,98 @@ double fitted_exponent(const std::vector<std::pair<int, double>>& points, int mi
   }
   if (k < 2) return std::nan("");
   return (k * sxy - sx * sy) / (k * sxx - sx * sx);
+}
+
+constexpr double kSpring = 1.0, kDamping = 0.05;
+
+void feed_forward_forcing(double t, VectorRef u) { u[0] = 1.5 * std::sin(2.0 * t); }
+
+// The feed-forward chain as one Lur'e inclusion, state [q0 v0 q1 v1 ...].
+std::pair<LureSystem, DiagonalMap> feed_forward_chain(int N) {
+  Matrix A = Matrix::Zero(2 * N, 2 * N), B = Matrix::Zero(2 * N, 1), G = Matrix::Zero(2 * N, N), H = Matrix::Zero(N, 2 * N);
+  std::vector<std::shared_ptr<const ScalarSetValuedMap>> contacts;
+  for (int i = 0; i < N; ++i) {
+    A(2 * i, 2 * i + 1) = 1.0;
+    A(2 * i + 1, 2 * i) = -kSpring;
+    A(2 * i + 1, 2 * i + 1) = -kDamping;
+    if (i > 0) A(2 * i + 1, 2 * (i - 1)) = kSpring;
+    G(2 * i + 1, i) = 1.0;
+    H(i, 2 * i + 1) = 1.0;
+    contacts.push_back(std::make_shared<const SignMap>(-models::friction_chain_bound(i), models::friction_chain_bound(i)));
+  }
+  B(1, 0) = 1.0;
+  return {LureSystem{.A = A, .B = B, .C = Matrix::Zero(0, 2 * N), .G = G, .H = H}, DiagonalMap(contacts)};
+}
+
+// The same chain as couple()d stick/slip automata (input: F for mass 0, q_{i-1} otherwise).
+HybridAutomaton feed_forward_product(int N) {
+  std::vector<Component> parts;
+  for (int i = 0; i < N; ++i) {
+    Matrix A(2, 2), B(2, 1), C(1, 2), G(2, 1), H(1, 2);
+    A << 0, 1, -kSpring, -kDamping;
+    B << 0, (i == 0 ? 1.0 : kSpring);
+    C << 1, 0;
+    G << 0, 1;
+    H << 0, 1;
+    const LureSystem mass{.A = A, .B = B, .C = C, .G = G, .H = H};
+    Component c{.name = "m" + std::to_string(i),
+                .automaton = make_stick_slip_automaton(
+                    mass, std::make_shared<const SignMap>(-models::friction_chain_bound(i), models::friction_chain_bound(i)))};
+    if (i > 0)
+      c.input = [i](double, ConstVectorRef, const ComponentOutputs& y, VectorRef u) { u[0] = y[static_cast<std::size_t>(i - 1)][0]; };
+    parts.push_back(std::move(c));
+  }
+  return couple(std::move(parts), 1).automaton;
+}
+
+json product_comparison(int max_n, double t_end, const EventDrivenOptions& o, int reps) {
+  std::vector<json> rows;
+  for (int N = 1; N <= max_n; ++N) {
+    std::vector<double> cpu_product, cpu_contacts;
+    long jumps_product = 0, jumps_contacts = 0;
+    Vector x_product, x_contacts;
+    const double b0 = bench::cpu_seconds();
+    const HybridAutomaton product = feed_forward_product(N);
+    const double build_s = bench::cpu_seconds() - b0;
+    for (int r = 0; r < reps; ++r) {
+      Context ctx = product.make_context(Vector::Zero(2 * N), 0.0, feed_forward_forcing);
+      HybridArc arc;
+      const double c0 = bench::cpu_seconds();
+      const EventDrivenSummary s = simulate_event_driven(product, ctx, o, arc);
+      cpu_product.push_back(bench::cpu_seconds() - c0);
+      jumps_product = s.ok() ? s.jumps : -1;
+      x_product = ctx.state();
+    }
+    const auto [system, map] = feed_forward_chain(N);
+    ContactEventDriven solver(system, map, o);
+    const ContactState start = solver.make_state(Vector::Zero(2 * N), 0.0, feed_forward_forcing);
+    HybridArc arc;
+    {
+      ContactState s = start;
+      solver.run(s, arc);  // warm-up
+    }
+    for (int r = 0; r < reps; ++r) {
+      ContactState s = start;
+      arc.clear();
+      const double c0 = bench::cpu_seconds();
+      const EventDrivenSummary sum = solver.run(s, arc);
+      cpu_contacts.push_back(bench::cpu_seconds() - c0);
+      jumps_contacts = sum.ok() ? sum.jumps : -1;
+      x_contacts = s.x;
+    }
+    // The product's state is [q0 v0 q1 v1 ...] as well (components in order).
+    const double distance = (x_product - x_contacts).cwiseAbs().maxCoeff();
+    const double product_per_s = bench::median(cpu_product) / t_end, contacts_per_s = bench::median(cpu_contacts) / t_end;
+    std::printf("feed-forward N=%d: couple() product (%.0f modes, build %.3f s) %9.3f ms per simulated s, %ld jumps; per-contact "
+                "%7.3f ms, %ld jumps; ratio %.1f; final |dx| %.2g\n",
+                N, std::pow(3.0, N), build_s, 1e3 * product_per_s, jumps_product, 1e3 * contacts_per_s, jumps_contacts,
+                product_per_s / contacts_per_s, distance);
+    rows.push_back({{"N", N}, {"product_modes", std::pow(3.0, N)}, {"product_build_cpu_s", build_s},
+                    {"product_cpu_per_simulated_s", product_per_s}, {"product_jumps", jumps_product},
+                    {"per_contact_cpu_per_simulated_s", contacts_per_s}, {"per_contact_jumps", jumps_contacts},
+                    {"product_over_per_contact", product_per_s / contacts_per_s}, {"final_state_distance", distance}});
+  }
+  return rows;
 }
 
 }  // namespace
@@ -201,6 +299,15 @@ int main(int argc, char** argv) {
     }
     if (!ed.ok) row_ed["message"] = ed.message;
     rows.push_back(row_ed);
+  }
+
+  {
+    EventDrivenOptions o;
+    o.t_end = t_end;
+    o.rtol = rtol;
+    o.atol = atol;
+    o.max_step = max_step;
+    doc["product_comparison"] = product_comparison(quick ? 3 : 6, t_end, o, reps);
   }
 
   const double p_mo = fitted_exponent(moreau_pts, 4), p_ed = fitted_exponent(event_pts, 4);
