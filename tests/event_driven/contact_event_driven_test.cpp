@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "hysim/core/coupling.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"
 #include "hysim/core/set_valued/stick_slip_automaton.hpp"
@@ -450,4 +451,68 @@ TEST_CASE("A release whose root is exactly zero at the start is caught at the fi
   // the velocity returns to 0: every state after the release has v >= 0 while in slip+.
   for (std::size_t k = 0; k < arc.size(); ++k)
     if (arc.mode_names()[arc.mode(k)] == "slip+") CHECK(arc.state(k)[1] >= -1e-9);
+}
+
+// An independent event-driven reference for l > 1: the feed-forward chain (mass i pulled towards
+// mass i - 1 only), which couple() can build as the product of one stick/slip automaton per mass
+// (3^N modes, enumerated). Both event-driven solutions must agree to the integration tolerance:
+// the same events ("m<i>.<change>" there, "c<i>:<change>" here) at the same times.
+TEST_CASE("Feed-forward chains: the same events as the couple()d product of stick/slip automata",
+          "[contacts][event_driven][product]") {
+  for (int N : {2, 4, 5}) {
+    INFO("N = " << N);
+    Matrix A = Matrix::Zero(2 * N, 2 * N), B = Matrix::Zero(2 * N, 1), G = Matrix::Zero(2 * N, N), H = Matrix::Zero(N, 2 * N);
+    std::vector<std::shared_ptr<const ScalarSetValuedMap>> contacts;
+    std::vector<Component> parts;
+    for (int i = 0; i < N; ++i) {
+      A(2 * i, 2 * i + 1) = 1.0;
+      A(2 * i + 1, 2 * i) = -1.0;
+      A(2 * i + 1, 2 * i + 1) = -0.05;
+      if (i > 0) A(2 * i + 1, 2 * (i - 1)) = 1.0;
+      G(2 * i + 1, i) = 1.0;
+      H(i, 2 * i + 1) = 1.0;
+      const auto contact = std::make_shared<const SignMap>(-models::friction_chain_bound(i), models::friction_chain_bound(i));
+      contacts.push_back(contact);
+      Matrix a(2, 2), b(2, 1), c(1, 2), g(2, 1), hh(1, 2);
+      a << 0, 1, -1.0, -0.05;
+      b << 0, 1.0;
+      c << 1, 0;
+      g << 0, 1;
+      hh << 0, 1;
+      std::string name = std::to_string(i);
+      name.insert(name.begin(), 'm');
+      Component part{.name = name,
+                     .automaton = make_stick_slip_automaton(LureSystem{.A = a, .B = b, .C = c, .G = g, .H = hh}, contact)};
+      if (i > 0)
+        part.input = [i](double, ConstVectorRef, const ComponentOutputs& y, VectorRef u) { u[0] = y[static_cast<std::size_t>(i - 1)][0]; };
+      parts.push_back(std::move(part));
+    }
+    B(1, 0) = 1.0;
+    const InputSignal forcing = [](double t, VectorRef u) { u[0] = 1.5 * std::sin(2.0 * t); };
+    const HybridAutomaton product = couple(std::move(parts), 1).automaton;
+    Context ctx = product.make_context(Vector::Zero(2 * N), 0.0, forcing);
+    HybridArc reference;
+    REQUIRE(simulate_event_driven(product, ctx, tight(10.0), reference).ok());
+
+    const LureSystem system{.A = A, .B = B, .C = Matrix::Zero(0, 2 * N), .G = G, .H = H};
+    ContactEventDriven solver(system, DiagonalMap(contacts), tight(10.0));
+    ContactState state = solver.make_state(Vector::Zero(2 * N), 0.0, forcing);
+    HybridArc arc;
+    REQUIRE(solver.run(state, arc).ok());
+    const auto want = events_of(reference), got = events_of(arc);
+    INFO("product:     " << labels_text(want));
+    INFO("per contact: " << labels_text(got));
+    REQUIRE(want.size() >= static_cast<std::size_t>(2 * N));
+    REQUIRE(got.size() == want.size());
+    for (std::size_t e = 0; e < want.size(); ++e) {
+      const std::string& w = want[e].label;  // "m3.slip+->stick"
+      const auto dot = w.find('.');
+      std::string expected = "c";
+      expected.append(w, 1, dot - 1).append(":").append(w, dot + 1);
+      CHECK(got[e].label == expected);
+      CHECK(got[e].t == Approx(want[e].t).margin(1e-7));
+    }
+    CHECK((state.x - ctx.state()).cwiseAbs().maxCoeff() < 1e-6);
+    CHECK(solver.stats().region_vectors_visited <= static_cast<long>(got.size()) + 1);
+  }
 }
