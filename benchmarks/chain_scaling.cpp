@@ -226,7 +226,7 @@ int main(int argc, char** argv) {
     }
 
     Measured ed;
-    long region_vectors = 0, steps = 0, missed = 0;
+    long region_vectors = 0, steps = 0, missed = 0, rhs = 0, jacobians = 0;
     try {
       EventDrivenOptions o;
       o.t_end = t_end;
@@ -252,6 +252,8 @@ int main(int argc, char** argv) {
         ed.x_final = s.x;
         steps = sum.steps;
         missed = sum.interior_crossings;
+        rhs = sum.rhs_evaluations;
+        jacobians = sum.jacobian_evaluations;
       }
       collect_events(arc, ed);
       region_vectors = solver.stats().region_vectors_visited;
@@ -284,6 +286,8 @@ int main(int argc, char** argv) {
       row_ed["cpu_per_simulated_s"] = per_s;
       row_ed["events"] = ed.events;
       row_ed["cvode_steps"] = steps;
+      row_ed["rhs_evaluations"] = rhs;
+      row_ed["jacobian_evaluations"] = jacobians;
       row_ed["step_end_catches"] = missed;  // roots CVODE missed, caught by the step-end check
       row_ed["repetitions"] = ed.cpu.size();
       row_ed["same_event_labels_as_moreau"] = same_labels;
