@@ -73,6 +73,15 @@ struct ContactEventDriven::Impl final : detail::CvodeProblem {
   ContactRunStats stats;
   std::unique_ptr<detail::CvodeIntegrator> cvode;
 
+  // Points `input` at a caller's signal for one call; never left dangling, exceptions included.
+  struct InputScope {
+    Impl& d;
+    InputScope(Impl& impl, const InputSignal* signal) : d(impl) { d.input = signal; }
+    ~InputScope() { d.input = nullptr; }
+    InputScope(const InputScope&) = delete;
+    InputScope& operator=(const InputScope&) = delete;
+  };
+
   // ---- model ---------------------------------------------------------------------------------
 
   // lambda_i on slipping contact i's branch, continued by the set value's end beyond the branch.
@@ -462,7 +471,6 @@ struct ContactEventDriven::Impl final : detail::CvodeProblem {
     std::fill(arc_labels.begin(), arc_labels.end(), -1);
     std::fill(zeno_times.begin(), zeno_times.end(), -std::numeric_limits<double>::infinity());
     callback_error = nullptr;
-    input = &state.input;
     max_step = options.max_step;
     if (m > 0 && state.input_time_scale > 0.0 && std::isfinite(state.input_time_scale))
       max_step = max_step > 0.0 ? std::min(max_step, state.input_time_scale) : state.input_time_scale;
@@ -654,7 +662,7 @@ ContactState ContactEventDriven::make_state(const Vector& x0, double t0, InputSi
   if (x0.size() != d.n)
     throw ArgumentError(fmt::format("ContactEventDriven::make_state: x0 has {} entries, the system has n = {}", x0.size(), d.n));
   if (!x0.allFinite() || !std::isfinite(t0)) throw ArgumentError("ContactEventDriven::make_state: x0 or t0 is not finite");
-  d.input = &s.input;
+  const Impl::InputScope scope(d, &s.input);
   d.eval_input(t0);
   for (int i = 0; i < d.l; ++i) s.regions[static_cast<std::size_t>(i)] = d.contacts[static_cast<std::size_t>(i)].map->region(d.velocity(i, x0));
   d.regions = s.regions;
@@ -663,15 +671,11 @@ ContactState ContactEventDriven::make_state(const Vector& x0, double t0, InputSi
   if (!d.settle(nullptr, t0))
     throw ModelError("ContactEventDriven::make_state: the stuck contacts at x0 do not settle into a consistent phase");
   s.regions = d.regions;
-  d.input = nullptr;
   return s;
 }
 
 EventDrivenSummary ContactEventDriven::run(ContactState& state, HybridArc& arc) {
-  struct ClearInput {
-    Impl& d;
-    ~ClearInput() { d.input = nullptr; }
-  } clear{*impl_};
+  const Impl::InputScope scope(*impl_, &state.input);
   return impl_->run(state, arc);
 }
 
