@@ -7,7 +7,7 @@
 // the event-driven counterpart of MoreauStepper for l > 1. The active "mode" is the vector of
 // per-contact regions r_i = rho_i.region(v_i) (ScalarSetValuedMap::region: even = a branch,
 // odd = a set-valued point). It is held as a vector and never enumerated: 64 Coulomb contacts
-// have 3^64 phase combinations; a run meets a few hundred of them.
+// have 3^64 phase combinations; the 10 s chain run of benchmarks/chain_scaling meets 25 of them.
 //
 //   ContactEventDriven solver(chain.system, chain.map, options);   // checks the model once
 //   ContactState s = solver.make_state(x0, 0.0, forcing);          // regions from the state
@@ -34,7 +34,8 @@
 //
 // Events. At a root only the contacts whose roots fired change region, in index order:
 //   stuck i, lambda_i leaves [lo, hi]:  -> the branch on that side ("c<i>:stick->slip+");
-//   slipping i reaches a point s from above (below): x is projected along G_i onto v_i = s and
+//   slipping i reaches a point s from above (below): x is projected along G_i onto v_i = s (this
+//     moves other v_j by (H G)_ji / (H G)_ii times the root tolerance, 0 for a diagonal H G) and
 //     the multiplier lambda_i that would hold it there (with every other contact's current
 //     region) is computed; if lambda_i >= lo (<= hi) the contact sticks ("c<i>:slip+->stick"),
 //     otherwise even the extreme friction cannot stop it and it passes through the point to the
@@ -70,7 +71,8 @@
 // same options, summary and arc types.
 //
 // Options used (EventDrivenOptions): t_end, method, rtol, atol, max_step, max_steps, max_jumps,
-// zeno_events / zeno_window, record_every_step, output_interval. Others are ignored.
+// zeno_events / zeno_window (counted in event instants: the events of one instant count once),
+// record_every_step, output_interval. Others (progress, interior_guard_checks, ...) are ignored.
 //
 // Allocation: the solver owns one CVODE integrator for its lifetime (created at the first run).
 // After that, the step loop (RHS, roots, Jacobian, event handling, restarts) allocates nothing
