@@ -516,3 +516,37 @@ TEST_CASE("Feed-forward chains: the same events as the couple()d product of stic
     CHECK(solver.stats().region_vectors_visited <= static_cast<long>(got.size()) + 1);
   }
 }
+
+TEST_CASE("Output grid and per-step samples come from the dense output, between the events", "[contacts][event_driven][output]") {
+  const models::InclusionModel model = models::forced_friction_model({.Fc = 0.8});
+  EventDrivenOptions options = tight(5.0);
+  options.output_interval = 0.25;
+  ContactEventDriven solver(model.system, model.map, options);
+  ContactState state = solver.make_state(model.x0, 0.0, model.input);
+  HybridArc arc;
+  REQUIRE(solver.run(state, arc).ok());
+  // The grid times 0.25 k (0 < k < 20) are all there, with the state of the reference run.
+  const HybridAutomaton automaton = models::stick_slip_automaton(model);
+  Context ctx = automaton.make_context(model.x0, 0.0, model.input);
+  HybridArc reference;
+  REQUIRE(simulate_event_driven(automaton, ctx, options, reference).ok());
+  int found = 0;
+  for (std::size_t k = 0; k < arc.size(); ++k) {
+    const double t = arc.time(k), grid = std::round(t / 0.25) * 0.25;
+    if (std::abs(t - grid) > 1e-12 || t <= 0.0 || t >= 5.0) continue;
+    ++found;
+    for (std::size_t r = 0; r < reference.size(); ++r)
+      if (std::abs(reference.time(r) - t) <= 1e-12) CHECK((arc.state(k) - reference.state(r)).cwiseAbs().maxCoeff() < 1e-6);
+  }
+  CHECK(found >= 19);
+  for (std::size_t k = 1; k < arc.size(); ++k) CHECK(arc.time(k) >= arc.time(k - 1));
+
+  EventDrivenOptions every = tight(5.0);
+  every.record_every_step = true;
+  ContactEventDriven stepwise(model.system, model.map, every);
+  ContactState s2 = stepwise.make_state(model.x0, 0.0, model.input);
+  HybridArc arc2;
+  const EventDrivenSummary summary = stepwise.run(s2, arc2);
+  REQUIRE(summary.ok());
+  CHECK(static_cast<long>(arc2.size()) >= summary.steps);
+}
