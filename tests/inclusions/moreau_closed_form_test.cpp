@@ -154,7 +154,7 @@ TEST_CASE("A diagonal l = 2 map of uncoupled relays gives the two scalar runs", 
   HybridArc arc;
   const MoreauSummary summary = simulate_moreau(pair, map, state, options, arc);
   REQUIRE(summary.ok());
-  REQUIRE(summary.newton_iterations > 0);
+  REQUIRE(summary.newton_iterations == 0);  // a diagonal M is solved by substitution, one resolvent per relay
   REQUIRE(summary.max_step_residual < 1e-10);
   for (int i = 0; i < 2; ++i) {
     const InclusionModel scalar = relay_model({.a = G(i, i), .b = u[i], .x0 = x0[i]});

@@ -432,7 +432,7 @@ MoreauSummary MoreauStepper::Impl::advance(double t_end, MoreauState& state, Mor
     const double t_next = final_step ? t_end : t_start + static_cast<double>(k) * options.h;
     evaluate_input(state.input, t_next, u_next);
     const MoreauStepReport step = take_step(op, t_next, state, u_previous, u_next, sink, &failure);
-    summary.newton_iterations += (rho.dimension() > 1) ? step.iterations : 0;
+    summary.newton_iterations += (op.structure == detail::StepStructure::coupled) ? step.iterations : 0;
     summary.max_step_residual = std::max(summary.max_step_residual, step.residual);
     if (!step.ok) {
       summary.termination = failure.kind;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "hysim/core/errors.hpp"
@@ -28,28 +29,86 @@ StepOperator make_step_operator(const LureSystem& system, double h, double theta
           "simulate_moreau: the step problem's M = h H (I - h theta A)^-1 G has M({0},{0}) = {1} <= 0 for h = {2}: "
           "component {0} of the multiplier does not oppose v = H x + D u (check the signs of G and H)",
           i, op.M(i, i), h));
+  op.structure = detect_structure(op.M);
   return op;
+}
+
+StepStructure detect_structure(const Matrix& M) {
+  const Eigen::Index l = M.rows();
+  const double zero = kStructureTolerance * M.cwiseAbs().maxCoeff();
+  bool lower = true, upper = true;
+  for (Eigen::Index i = 0; i < l; ++i)
+    for (Eigen::Index j = 0; j < l; ++j) {
+      if (j > i && std::abs(M(i, j)) > zero) lower = false;
+      if (j < i && std::abs(M(i, j)) > zero) upper = false;
+    }
+  if (lower) return StepStructure::lower_triangular;
+  if (upper) return StepStructure::upper_triangular;
+  return StepStructure::coupled;
 }
 
 StepSolver::StepSolver(const DiagonalMap& rho, int max_iterations, double tolerance)
     : rho_(rho), max_iterations_(max_iterations), tolerance_(tolerance) {
   const int l = rho.dimension();
+  for (int i = 0; i < l; ++i) maps_.push_back(&rho.component(i));
   for (Vector* work : {&gamma_, &v_, &w_, &resolved_, &phi_, &step_, &trial_, &slopes_}) work->setZero(l);
   jacobian_.setZero(l, l);
   lu_ = Eigen::PartialPivLU<Matrix>(l);
 }
 
-StepResult StepSolver::solve(const StepOperator& op, ConstVectorRef v_free, VectorRef v, VectorRef lambda) {
-  return rho_.dimension() == 1 ? solve_scalar(op, v_free, v, lambda) : solve_coupled(op, v_free, v, lambda);
+StepResult StepSolver::solve(const StepOperator& op, ConstVectorRef v_free, VectorRef v, VectorRef lambda, bool force_newton) {
+  if (!force_newton || maps_.size() == 1) {
+    if (op.structure == StepStructure::lower_triangular) return solve_lower(op, v_free, v, lambda);
+    if (op.structure == StepStructure::upper_triangular) return solve_upper(op, v_free, v, lambda);
+  }
+  return solve_coupled(op, v_free, v, lambda);
 }
 
-StepResult StepSolver::solve_scalar(const StepOperator& op, ConstVectorRef v_free, VectorRef v, VectorRef lambda) const {
-  // v_free in v + M rho(v)  <=>  v = (I + M rho)^{-1}(v_free); then lambda follows from v = v_free - M lambda.
-  const double M = op.M(0, 0);
-  const ScalarSetValuedMap& map = rho_.component(0);
-  v[0] = map.resolvent(M, v_free[0]);
-  lambda[0] = (v_free[0] - v[0]) / M;
-  return {true, 1, map.value(v[0]).distance(lambda[0])};
+// Row i of v_free in v + M rho(v) with the multipliers of the rows already solved moved to the
+// left: target_i in v_i + M_ii rho_i(v_i), so v_i = (I + M_ii rho_i)^{-1}(target_i) and lambda_i
+// follows from v_i = target_i - M_ii lambda_i.
+StepResult StepSolver::solve_lower(const StepOperator& op, ConstVectorRef v_free, VectorRef v, VectorRef lambda) const {
+  const Eigen::Index l = v.size();
+  const double* M = op.M.data();  // column-major, l x l
+  for (Eigen::Index i = 0; i < l; ++i) {
+    double target = v_free[i];
+    for (Eigen::Index j = 0; j < i; ++j) target -= M[i + j * l] * lambda[j];
+    const double Mii = M[i + i * l];
+    v[i] = maps_[static_cast<std::size_t>(i)]->resolvent(Mii, target);
+    lambda[i] = (target - v[i]) / Mii;
+  }
+  return {true, 1, substitution_residual(op, v_free, v, lambda)};
+}
+
+StepResult StepSolver::solve_upper(const StepOperator& op, ConstVectorRef v_free, VectorRef v, VectorRef lambda) const {
+  const Eigen::Index l = v.size();
+  const double* M = op.M.data();
+  for (Eigen::Index i = l - 1; i >= 0; --i) {
+    double target = v_free[i];
+    for (Eigen::Index j = i + 1; j < l; ++j) target -= M[i + j * l] * lambda[j];
+    const double Mii = M[i + i * l];
+    v[i] = maps_[static_cast<std::size_t>(i)]->resolvent(Mii, target);
+    lambda[i] = (target - v[i]) / Mii;
+  }
+  return {true, 1, substitution_residual(op, v_free, v, lambda)};
+}
+
+double StepSolver::substitution_residual(const StepOperator& op, ConstVectorRef v_free, ConstVectorRef v,
+                                         ConstVectorRef lambda) const {
+  const Eigen::Index l = v.size();
+  if (l == 1) return maps_[0]->value(v[0]).distance(lambda[0]);  // the linear part holds by construction
+  // The linear part with the whole M: what the substitution dropped (off-triangle entries below
+  // kStructureTolerance) shows here.
+  const double* M = op.M.data();
+  double linear = 0.0, distance2 = 0.0;
+  for (Eigen::Index i = 0; i < l; ++i) {
+    double row = v[i] - v_free[i];
+    for (Eigen::Index j = 0; j < l; ++j) row += M[i + j * l] * lambda[j];
+    linear = std::max(linear, std::abs(row));
+    const double d = maps_[static_cast<std::size_t>(i)]->value(v[i]).distance(lambda[i]);
+    distance2 += d * d;
+  }
+  return linear + std::sqrt(distance2);
 }
 
 double StepSolver::evaluate(const StepOperator& op, ConstVectorRef v_free, ConstVectorRef lambda) {

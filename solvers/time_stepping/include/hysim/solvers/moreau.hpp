@@ -11,8 +11,13 @@
 // With W = (I - h theta A)^{-1} (factorized once per step size) this is x_{k+1} = x_free - h W G lambda,
 // v = v_free - M lambda, M = h H W G: the one-step generalized equation  v_free in v + M rho(v).
 //   l = 1:  v = (I + M rho)^{-1}(v_free), the resolvent of the map (exact for piecewise-linear maps).
-//   l > 1:  semismooth Newton on  Phi(lambda)_i = v_i - (I + g_i rho_i)^{-1}(v_i + g_i lambda_i),
-//           v = v_free - M lambda, g_i = M_ii, with a backtracking line search; its residual is reported.
+//   l > 1, M lower (or upper) triangular (decoupled contacts, a plant + observer stacking, whose
+//           W is block triangular): forward (backward) substitution, one scalar resolvent per
+//           component, v_i = (I + M_ii rho_i)^{-1}(v_free_i - sum_{j<i} M_ij lambda_j), exact. The
+//           structure is detected once per step size, off-triangle entries below 1e-14 max|M| being zero.
+//   l > 1, otherwise: semismooth Newton on  Phi(lambda)_i = v_i - (I + g_i rho_i)^{-1}(v_i + g_i lambda_i),
+//           v = v_free - M lambda, g_i = M_ii, with a backtracking line search from the previous
+//           multiplier; its residual is reported.
 //
 // Phases are per component: component i is in region_i = rho_i.region(v_i) (ScalarSetValuedMap::
 // region), "stick" on a set-valued point (its multiplier inside a set value) or on a branch
@@ -224,7 +229,7 @@ struct MoreauSummary {
   long phase_changes = 0;
   long stick_steps = 0;          ///< steps that ended with at least one component stuck
   double max_step_residual = 0.0;  ///< max over steps of |v - v_free + M lambda| + dist(lambda, rho(v))
-  long newton_iterations = 0;    ///< l > 1: total semismooth Newton iterations
+  long newton_iterations = 0;    ///< total semismooth Newton iterations (0 when M is triangular: substitution)
   double h_used = 0.0;
   double theta_used = 1.0;
   double wall_time_s = 0.0;
@@ -238,7 +243,7 @@ struct MoreauSummary {
 /// What one step did (step(), step_to()).
 struct MoreauStepReport {
   bool ok = true;            ///< false: the Newton solve failed or the state became non-finite (state unchanged then)
-  int iterations = 0;        ///< semismooth Newton iterations (l > 1), 1 for l = 1
+  int iterations = 0;        ///< semismooth Newton iterations (coupled M), 1 for a substitution (l = 1, triangular M)
   double residual = 0.0;     ///< as MoreauSummary::max_step_residual, for this step
   int phase_changes = 0;     ///< reported by this step
 };
