@@ -64,42 +64,51 @@ double ScalarSetValuedMap::resolvent(double gamma, double w) const {
 
   auto excess = [&](double v) { return v + gamma * branch_value(v) - w; };  // increasing in v
   double a = left, b = right;
+  double guess = std::numeric_limits<double>::quiet_NaN();  // one fixed-point step v = w - gamma rho(w)
   if (std::isinf(a) && std::isinf(b)) {
     const double g = excess(w);
     if (g == 0.0) return w;
     (g > 0.0 ? b : a) = w;
+    guess = w - g;
+  } else if (w > a && w < b) {
+    guess = w - gamma * branch_value(w);
   }
-  // Open an unbounded side of the bracket by doubling steps away from its finite end.
-  double step = 1.0 + std::abs(w);
-  if (std::isinf(b)) {
-    double probe = a + step;
-    for (double g = excess(probe); g < 0.0; g = excess(probe)) {
-      a = probe;
-      step *= 2.0;
-      probe = a + step;
-      if (!std::isfinite(probe)) throw ModelError(fmt::format("resolvent of {}: no solution for w = {}", describe(), w));
-    }
-    b = probe;
-  }
-  if (std::isinf(a)) {
-    double probe = b - step;
-    for (double g = excess(probe); g > 0.0; g = excess(probe)) {
+  // Open an unbounded side of the bracket by doubling steps away from its finite end. Only a
+  // bisection needs it: Newton from below the root on an increasing function moves right and
+  // tightens a (from above, left and tightens b), so a finite bracket is usually built on the way.
+  auto close_bracket = [&] {
+    double step = 1.0 + std::abs(w);
+    if (std::isinf(b)) {
+      double probe = a + step;
+      for (double g = excess(probe); g < 0.0; g = excess(probe)) {
+        a = probe;
+        step *= 2.0;
+        probe = a + step;
+        if (!std::isfinite(probe)) throw ModelError(fmt::format("resolvent of {}: no solution for w = {}", describe(), w));
+      }
       b = probe;
-      step *= 2.0;
-      probe = b - step;
-      if (!std::isfinite(probe)) throw ModelError(fmt::format("resolvent of {}: no solution for w = {}", describe(), w));
     }
-    a = probe;
-  }
+    if (std::isinf(a)) {
+      double probe = b - step;
+      for (double g = excess(probe); g > 0.0; g = excess(probe)) {
+        b = probe;
+        step *= 2.0;
+        probe = b - step;
+        if (!std::isfinite(probe)) throw ModelError(fmt::format("resolvent of {}: no solution for w = {}", describe(), w));
+      }
+      a = probe;
+    }
+  };
 
-  // Newton from one fixed-point step v = w - gamma rho(w) (close for the small gamma of a time
-  // step) or, if that leaves the bracket, its middle. A Newton step leaving the bracket (or a
-  // non-positive derivative, which a monotone map cannot have but a slightly non-monotone one
-  // can) bisects.
-  double v = 0.5 * (a + b);
-  if (w > a && w < b) {
-    const double guess = w - gamma * branch_value(w);
-    if (guess > a && guess < b) v = guess;
+  // Newton from the fixed-point step (close for the small gamma of a time step) or, if that
+  // leaves the bracket, its middle. A Newton step leaving the bracket (or a non-positive
+  // derivative, which a monotone map cannot have but a slightly non-monotone one can) bisects.
+  double v;
+  if (guess > a && guess < b) {
+    v = guess;
+  } else {
+    close_bracket();
+    v = 0.5 * (a + b);
   }
   constexpr double eps = std::numeric_limits<double>::epsilon();
   for (int iteration = 0; iteration < 200; ++iteration) {
@@ -108,9 +117,12 @@ double ScalarSetValuedMap::resolvent(double gamma, double w) const {
     (g < 0.0 ? a : b) = v;
     const double derivative = 1.0 + gamma * branch_slope(v);
     double next = v - g / derivative;
-    if (!(derivative > 0.0) || !(next > a && next < b)) next = 0.5 * (a + b);
+    if (!(derivative > 0.0) || !(next > a && next < b)) {
+      close_bracket();
+      next = 0.5 * (a + b);
+    }
     if (std::abs(next - v) <= 4.0 * eps * std::max(std::abs(v), 1e-300)) return next;
-    if (b - a <= 4.0 * eps * std::max(std::abs(a), std::abs(b))) return 0.5 * (a + b);
+    if (std::isfinite(b - a) && b - a <= 4.0 * eps * std::max(std::abs(a), std::abs(b))) return 0.5 * (a + b);
     v = next;
   }
   return v;  // 200 steps with bisection fallback halve any double bracket to its last bits
