@@ -71,10 +71,16 @@ SampledLureStepReport SampledLureObserver::step(SampledObserverState& state, Con
     throw ArgumentError("SampledLureObserver::step: the state was not made by this observer's make_state");
   if (m > 0) held_.head(m) = u;
   held_.tail(p) = y;
-  x_free_.noalias() = propagate_ * state.xhat;
-  x_free_.noalias() += input_gain_ * held_;
-  v_free_.noalias() = system_.H * x_free_;
-  v_free_.noalias() += system_.D * held_;
+  // Coefficient-wise products for the small systems observers run on (no GEMV kernel dispatch).
+  if (propagate_.size() <= 256) {
+    x_free_.noalias() = propagate_.lazyProduct(state.xhat) + input_gain_.lazyProduct(held_);
+    v_free_.noalias() = system_.H.lazyProduct(x_free_) + system_.D.lazyProduct(held_);
+  } else {
+    x_free_.noalias() = propagate_ * state.xhat;
+    x_free_.noalias() += input_gain_ * held_;
+    v_free_.noalias() = system_.H * x_free_;
+    v_free_.noalias() += system_.D * held_;
+  }
 
   const DiagonalMap& rho = observer_.map();
   Vector& w = state.multiplier;
@@ -102,8 +108,12 @@ SampledLureStepReport SampledLureObserver::step(SampledObserverState& state, Con
       }
     }
   }
-  state.xhat = x_free_;
-  state.xhat.noalias() -= WG_ * w;
+  if (WG_.size() <= 256) {
+    state.xhat.noalias() = x_free_ - WG_.lazyProduct(w);
+  } else {
+    state.xhat = x_free_;
+    state.xhat.noalias() -= WG_ * w;
+  }
   state.t += h_;
   ++state.steps;
   const std::size_t phase = rho.phase(v_);

@@ -8,6 +8,34 @@
 #include "hysim/core/errors.hpp"
 
 namespace hysim {
+namespace {
+
+// out = T z for T with N rows, column by column into a fixed-size accumulator that stays in
+// registers (unrolled and vectorized; a dynamic-size product pays a kernel dispatch or a strided
+// row walk that cost more than the product itself at the sizes observers run on).
+template <int N>
+void multiply_fixed_rows(const Matrix& T, const Vector& z, Vector& out) {
+  using Column = Eigen::Matrix<double, N, 1>;
+  Column acc = Eigen::Map<const Column>(T.data()) * z[0];
+  for (Eigen::Index k = 1; k < z.size(); ++k) acc += Eigen::Map<const Column>(T.data() + k * N) * z[k];
+  Eigen::Map<Column>(out.data()) = acc;
+}
+
+void multiply_small(const Matrix& T, const Vector& z, Vector& out) {
+  switch (T.rows()) {
+    case 1: return multiply_fixed_rows<1>(T, z, out);
+    case 2: return multiply_fixed_rows<2>(T, z, out);
+    case 3: return multiply_fixed_rows<3>(T, z, out);
+    case 4: return multiply_fixed_rows<4>(T, z, out);
+    case 5: return multiply_fixed_rows<5>(T, z, out);
+    case 6: return multiply_fixed_rows<6>(T, z, out);
+    case 7: return multiply_fixed_rows<7>(T, z, out);
+    case 8: return multiply_fixed_rows<8>(T, z, out);
+    default: out.noalias() = T * z;
+  }
+}
+
+}  // namespace
 
 SampledPwlObserver::SampledPwlObserver(PwlSystem plant, std::vector<Matrix> gains, double h)
     : plant_(std::move(plant)), gains_(std::move(gains)), h_(h) {
@@ -28,8 +56,10 @@ SampledPwlObserver::SampledPwlObserver(PwlSystem plant, std::vector<Matrix> gain
       throw ModelError(fmt::format("SampledPwlObserver: exp((A_{0} - L_{0} C) h) overflows for h = {1}", j + 1, h));
     phi_.push_back(exponential.topLeftCorner(n, n));
     gamma_.push_back(exponential.topRightCorner(n, m + p));
+    step_.push_back(exponential.topRows(n));
   }
-  held_.setZero(m + p);
+  stacked_.setZero(n + m + p);
+  side_.assign(plant_.boundaries.size(), 0.0);
   next_.setZero(n);
 }
 
@@ -57,20 +87,34 @@ void SampledPwlObserver::step(SampledObserverState& state, ConstVectorRef y, Con
     throw ArgumentError(fmt::format("SampledPwlObserver::step: the sample at t = {} has a non-finite y or u", state.t));
   if (state.xhat.size() != n || state.mode >= static_cast<std::size_t>(plant_.mode_count()))
     throw ArgumentError("SampledPwlObserver::step: the state was not made by this observer's make_state");
-  if (m > 0) held_.head(m) = u;
-  held_.tail(p) = y;
-  next_.noalias() = phi_[state.mode] * state.xhat;
-  next_.noalias() += gamma_[state.mode] * held_;
+  stacked_.head(n) = state.xhat;
+  if (m > 0) stacked_.segment(n, m) = u;
+  stacked_.tail(p) = y;
+  multiply_small(step_[state.mode], stacked_, next_);
   state.xhat = next_;
   state.t += h_;
   ++state.steps;
-  const int mode = plant_.mode_of(state.xhat);
+  const int mode = mode_of_estimate(state.xhat);
   if (mode < 0)
     throw ModelError(fmt::format("SampledPwlObserver::step: the estimate at t = {} lies inside no region", state.t));
   if (static_cast<std::size_t>(mode) != state.mode) {
     state.mode = static_cast<std::size_t>(mode);
     ++state.mode_switches;
   }
+}
+
+int SampledPwlObserver::mode_of_estimate(ConstVectorRef x) {
+  const std::vector<PwlBoundary>& boundaries = plant_.boundaries;
+  for (std::size_t b = 0; b < boundaries.size(); ++b) side_[b] = boundaries[b].H.dot(x);
+  for (int j = 0; j < plant_.mode_count(); ++j) {
+    bool inside = true;
+    for (std::size_t b = 0; b < boundaries.size() && inside; ++b) {
+      if (boundaries[b].mode_a == j && !(side_[b] <= 0.0)) inside = false;
+      if (boundaries[b].mode_b == j && !(side_[b] > 0.0)) inside = false;
+    }
+    if (inside) return j;
+  }
+  return -1;
 }
 
 }  // namespace hysim

@@ -48,7 +48,11 @@ class SampledPwlObserver {
   std::vector<Matrix> gains_;
   double h_;
   std::vector<Matrix> phi_, gamma_;
-  Vector held_, next_;
+  std::vector<Matrix> step_;  // [Phi_j  Gamma_j]: one product per sample
+  Vector stacked_, next_;     // [xhat; u; y], the next estimate
+  std::vector<double> side_;  // H_b . xhat per boundary: computed once, not once per mode
+
+  int mode_of_estimate(ConstVectorRef x);  // PwlSystem::mode_of, with each boundary's product computed once
 };
 
 }  // namespace hysim
