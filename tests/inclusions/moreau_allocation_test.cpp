@@ -7,8 +7,12 @@
 
 #include "../support/allocation_counter.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
+#include "hysim/core/constant_input.hpp"
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"
+#include "hysim/core/set_valued/stribeck_friction.hpp"
 #include "hysim/models/belt_friction.hpp"
+#include "hysim/models/paper_rotor.hpp"
+#include "hysim/observers/lure_observer.hpp"
 #include "hysim/solvers/moreau.hpp"
 
 
@@ -97,4 +101,120 @@ TEST_CASE("Moreau runs with coupled multipliers (l = 2) allocate the same whatev
   REQUIRE(long_newton >= 5 * short_newton);
   CHECK(short_run > 0);
   CHECK(long_run == short_run);
+}
+
+namespace {
+
+hysim::LurePlantAndObserver rotor_plant_and_observer() {
+  const models::PaperRotor rotor = models::paper_rotor();
+  const LoopTransformation loop = loop_transform(rotor.system(), DiagonalMap(StribeckFriction(rotor.friction())));
+  return plant_and_observer(LureObserver(loop.system, loop.map, rotor.paper_L, rotor.paper_K));
+}
+
+// Three masses, friction on each, G coupling the multipliers both ways: M is not triangular.
+struct CoupledChain {
+  LureSystem system;
+  DiagonalMap map;
+};
+CoupledChain coupled_l3() {
+  Matrix A = Matrix::Zero(6, 6), B = Matrix::Zero(6, 1), G = Matrix::Zero(6, 3), H = Matrix::Zero(3, 6);
+  A.topRightCorner(3, 3).setIdentity();
+  A.bottomLeftCorner(3, 3) << -2, 1, 0, 1, -2, 1, 0, 1, -2;
+  A.bottomRightCorner(3, 3) = -0.1 * Matrix::Identity(3, 3);
+  B(3, 0) = 1.0;
+  G.bottomRows(3) << 1.0, 0.3, 0.0, 0.2, 1.0, 0.3, 0.0, 0.2, 1.0;
+  H.rightCols(3).setIdentity();
+  return {LureSystem{.A = A, .B = B, .C = Matrix::Zero(0, 6), .G = G, .H = H},
+          DiagonalMap::product(SignMap(-0.4, 0.4), SignMap(-0.3, 0.3), SignMap(-0.2, 0.2))};
+}
+
+}  // namespace
+
+// (MoreauStepper::step for l = 1 is counted in moreau_single_step_test.)
+TEST_CASE("MoreauStepper::step allocates nothing: plant + observer (l = 2, triangular M)", "[moreau][allocation]") {
+  HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
+  const LurePlantAndObserver joint = rotor_plant_and_observer();
+  const models::PaperRotor rotor = models::paper_rotor();
+  MoreauOptions options;
+  options.h = 1e-3;
+  MoreauStepper stepper(joint.system, joint.map, options);
+  const Vector u = Vector::Constant(1, rotor.input_voltage);
+  MoreauState state = make_moreau_state(joint.system, joint.map, joint.stack(rotor.x0, rotor.xhat0), 0.0, constant_input(u));
+  const long before = test::heap_allocations();
+  for (int k = 0; k < 20000; ++k) REQUIRE(stepper.step(state, u, u).ok);
+  const long during = test::heap_allocations() - before;
+  INFO("phase changes " << state.jump_index);
+  REQUIRE(state.jump_index >= 4);  // both components changed phase while counting
+  CHECK(during == 0);
+}
+
+TEST_CASE("MoreauStepper::step allocates nothing: coupled l = 3 (semismooth Newton)", "[moreau][allocation]") {
+  HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
+  const CoupledChain chain = coupled_l3();
+  MoreauStepper stepper(chain.system, chain.map, MoreauOptions{});
+  MoreauState state = make_moreau_state(chain.system, chain.map, Vector::Zero(6), 0.0,
+                                        [](double t, VectorRef u) { u[0] = 1.5 * std::sin(t); });
+  long iterations = 0;
+  const long before = test::heap_allocations();
+  for (int k = 0; k < 20000; ++k) {
+    const MoreauStepReport report = stepper.step(state);
+    REQUIRE(report.ok);
+    iterations += report.iterations;
+  }
+  const long during = test::heap_allocations() - before;
+  INFO("phase changes " << state.jump_index << ", Newton iterations " << iterations);
+  REQUIRE(state.jump_index >= 4);
+  REQUIRE(iterations > 100);  // the Newton did work while counting
+  CHECK(during == 0);
+}
+
+TEST_CASE("advance_to allocates nothing with a NullSink, and with an events-only ArcRecorder once warmed up",
+          "[moreau][allocation]") {
+  HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
+  const LurePlantAndObserver joint = rotor_plant_and_observer();
+  const models::PaperRotor rotor = models::paper_rotor();
+  const CoupledChain chain = coupled_l3();
+  struct Setup {
+    const LureSystem& system;
+    const DiagonalMap& map;
+    Vector x0;
+    InputSignal input;
+  };
+  const Setup setups[] = {
+      {joint.system, joint.map, joint.stack(rotor.x0, rotor.xhat0), constant_input(Vector::Constant(1, rotor.input_voltage))},
+      {chain.system, chain.map, Vector::Zero(6), [](double t, VectorRef u) { u[0] = 1.5 * std::sin(t); }}};
+  for (const Setup& setup : setups) {
+    INFO("l = " << setup.map.dimension());
+    MoreauOptions options;
+    options.h = kStep;
+    MoreauStepper stepper(setup.system, setup.map, options);
+
+    MoreauState state = make_moreau_state(setup.system, setup.map, setup.x0, 0.0, setup.input);
+    NullSink nothing;
+    (void)stepper.advance_to(1.0, state, nothing);
+    long before = test::heap_allocations();
+    const MoreauSummary quiet = stepper.advance_to(20.0, state, nothing);
+    long during = test::heap_allocations() - before;
+    REQUIRE(quiet.ok());
+    REQUIRE(quiet.phase_changes >= 2);
+    CHECK(during == 0);
+
+    // Events only: memory grows with the events, reserved up front; the first visit of a phase
+    // and the first change of each kind name themselves (a warm-up run visits them).
+    state = make_moreau_state(setup.system, setup.map, setup.x0, 0.0, setup.input);
+    HybridArc arc;
+    ArcRecorder events(arc, setup.map, static_cast<int>(setup.x0.size()), /*every=*/0);
+    events.reserve(0, 20000);
+    (void)stepper.advance_to(20.0, state, events);
+    const std::size_t modes_seen = arc.mode_names().size(), events_seen = arc.events().size();
+    before = test::heap_allocations();
+    const MoreauSummary recorded = stepper.advance_to(40.0, state, events);
+    during = test::heap_allocations() - before;
+    REQUIRE(recorded.ok());
+    INFO("events before " << events_seen << ", after " << arc.events().size() << "; modes " << modes_seen << " -> "
+                          << arc.mode_names().size());
+    REQUIRE(arc.events().size() >= events_seen + 2);  // the counted run recorded events
+    REQUIRE(arc.mode_names().size() == modes_seen);   // and visited no new phase (else naming it allocates)
+    CHECK(during == 0);
+  }
 }

@@ -181,6 +181,7 @@ struct MoreauStepper::Impl {
   Vector u_previous, u_next, u_theta, x_free, v_free, v, x_new, lambda_new;
   std::vector<int> regions_new;
   NullSink null_sink;
+  MoreauSummary summary_, blank_summary_;  // advance()'s result, and what it starts from
 
   Impl(LureSystem system_, DiagonalMap rho_, const MoreauOptions& options_)
       : system(std::move(system_)), rho(std::move(rho_)), options(options_),
@@ -419,7 +420,10 @@ MoreauSummary MoreauStepper::Impl::advance(double t_end, MoreauState& state, Mor
   sink.on_start(state);
   evaluate_input(state.input, state.t, u_previous);
 
-  MoreauSummary summary;
+  // Filled in place and copied out: a fresh MoreauSummary's default message is longer than the
+  // short-string buffer, and building one would be advance_to's only allocation.
+  summary_ = blank_summary_;
+  MoreauSummary& summary = summary_;
   summary.h_used = options.h;
   summary.theta_used = options.theta;
   summary.termination = Termination::reached_end_time;
