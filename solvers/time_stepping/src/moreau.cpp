@@ -43,27 +43,38 @@ void evaluate_input(const InputSignal& input, double t, VectorRef u) {
   }
 }
 
+// dst = M x. For the small matrices of a few contacts a plain loop over the column-major storage:
+// Eigen's dynamic-size products (GEMV dispatch, or lazyProduct's evaluator and Ref set-up) cost
+// several times the arithmetic there. Row by row with one accumulator per entry, summed in the
+// same order as lazyProduct. The blocked kernel for large matrices.
+void multiply(const Matrix& M, ConstVectorRef x, VectorRef dst) {
+  if (M.size() > 64) {
+    dst.noalias() = M * x;
+    return;
+  }
+  const Eigen::Index rows = M.rows(), cols = M.cols();
+  const double* a = M.data();
+  const double* in = x.data();
+  double* out = dst.data();
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    double sum = 0.0;
+    for (Eigen::Index k = 0; k < cols; ++k) sum += a[i + k * rows] * in[k];
+    out[i] = sum;
+  }
+}
+
 // v = H x + D u.
 void feedback_argument(const LureSystem& system, ConstVectorRef x, ConstVectorRef u, VectorRef v) {
-  if (system.H.size() <= 64) {
-    v.noalias() = system.H.lazyProduct(x);
-  } else {
-    v.noalias() = system.H * x;
-  }
+  multiply(system.H, x, v);
   if (system.D.size() != 0) v.noalias() += system.D * u;
 }
 
-// NaN and +-inf times 0 are NaN; finite entries give exactly 0. One vectorized pass, no branches.
-bool all_finite(ConstVectorRef x) { return (x.array() * 0.0).sum() == 0.0; }
-
-// dst = M x: coefficient-wise for the small matrices of a scalar contact (no GEMV kernel call),
-// the blocked kernel for large ones.
-void multiply(const Matrix& M, ConstVectorRef x, VectorRef dst) {
-  if (M.size() <= 64) {
-    dst.noalias() = M.lazyProduct(x);
-  } else {
-    dst.noalias() = M * x;
-  }
+// NaN and +-inf times 0 are NaN; finite entries give exactly 0. One pass, no branches.
+bool all_finite(ConstVectorRef x) {
+  const double* p = x.data();
+  double zero = 0.0;
+  for (Eigen::Index i = 0; i < x.size(); ++i) zero += p[i] * 0.0;
+  return zero == 0.0;
 }
 
 }  // namespace
