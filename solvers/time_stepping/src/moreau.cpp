@@ -44,27 +44,38 @@ void evaluate_input(const InputSignal& input, double t, VectorRef u) {
   }
 }
 
+// dst = M x. For the small matrices of a few contacts a plain loop over the column-major storage:
+// Eigen's dynamic-size products (GEMV dispatch, or lazyProduct's evaluator and Ref set-up) cost
+// several times the arithmetic there. Row by row with one accumulator per entry, summed in the
+// same order as lazyProduct. The blocked kernel for large matrices.
+void multiply(const Matrix& M, ConstVectorRef x, VectorRef dst) {
+  if (M.size() > 64) {
+    dst.noalias() = M * x;
+    return;
+  }
+  const Eigen::Index rows = M.rows(), cols = M.cols();
+  const double* a = M.data();
+  const double* in = x.data();
+  double* out = dst.data();
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    double sum = 0.0;
+    for (Eigen::Index k = 0; k < cols; ++k) sum += a[i + k * rows] * in[k];
+    out[i] = sum;
+  }
+}
+
 // v = H x + D u.
 void feedback_argument(const LureSystem& system, ConstVectorRef x, ConstVectorRef u, VectorRef v) {
-  if (system.H.size() <= 64) {
-    v.noalias() = system.H.lazyProduct(x);
-  } else {
-    v.noalias() = system.H * x;
-  }
+  multiply(system.H, x, v);
   if (system.D.size() != 0) v.noalias() += system.D * u;
 }
 
-// NaN and +-inf times 0 are NaN; finite entries give exactly 0. One vectorized pass, no branches.
-bool all_finite(ConstVectorRef x) { return (x.array() * 0.0).sum() == 0.0; }
-
-// dst = M x: coefficient-wise for the small matrices of a scalar contact (no GEMV kernel call),
-// the blocked kernel for large ones.
-void multiply(const Matrix& M, ConstVectorRef x, VectorRef dst) {
-  if (M.size() <= 64) {
-    dst.noalias() = M.lazyProduct(x);
-  } else {
-    dst.noalias() = M * x;
-  }
+// NaN and +-inf times 0 are NaN; finite entries give exactly 0. One pass, no branches.
+bool all_finite(ConstVectorRef x) {
+  const double* p = x.data();
+  double zero = 0.0;
+  for (Eigen::Index i = 0; i < x.size(); ++i) zero += p[i] * 0.0;
+  return zero == 0.0;
 }
 
 }  // namespace
@@ -205,6 +216,7 @@ struct MoreauStepper::Impl {
   Vector v_now, smooth_now;  // splitting: v_k and phi(v_k), the explicit part of the step
   std::vector<int> regions_new;
   NullSink null_sink;
+  MoreauSummary summary_, blank_summary_;  // advance()'s result, and what it starts from
 
   Impl(LureSystem system_, DiagonalMap rho_, const MoreauOptions& options_)
       : system(std::move(system_)), rho(std::move(rho_)), options(options_),
@@ -465,7 +477,10 @@ MoreauSummary MoreauStepper::Impl::advance(double t_end, MoreauState& state, Mor
   sink.on_start(state);
   evaluate_input(state.input, state.t, u_previous);
 
-  MoreauSummary summary;
+  // Filled in place and copied out: a fresh MoreauSummary's default message is longer than the
+  // short-string buffer, and building one would be advance_to's only allocation.
+  summary_ = blank_summary_;
+  MoreauSummary& summary = summary_;
   summary.h_used = options.h;
   summary.theta_used = options.theta;
   summary.termination = Termination::reached_end_time;
@@ -478,7 +493,7 @@ MoreauSummary MoreauStepper::Impl::advance(double t_end, MoreauState& state, Mor
     const double t_next = final_step ? t_end : t_start + static_cast<double>(k) * options.h;
     evaluate_input(state.input, t_next, u_next);
     const MoreauStepReport step = take_step(op, t_next, state, u_previous, u_next, sink, &failure);
-    summary.newton_iterations += (rho.dimension() > 1) ? step.iterations : 0;
+    summary.newton_iterations += (op.structure == detail::StepStructure::coupled) ? step.iterations : 0;
     summary.max_step_residual = std::max(summary.max_step_residual, step.residual);
     if (!step.ok) {
       summary.termination = failure.kind;
