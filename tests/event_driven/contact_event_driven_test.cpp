@@ -550,3 +550,24 @@ TEST_CASE("Output grid and per-step samples come from the dense output, between 
   REQUIRE(summary.ok());
   CHECK(static_cast<long>(arc2.size()) >= summary.steps);
 }
+
+TEST_CASE("Options the per-contact solver does not carry out are named in the summary", "[contacts][event_driven][options]") {
+  const models::InclusionModel chain = models::friction_chain_model({.N = 3});
+  EventDrivenOptions options = tight(1.0);
+  options.interior_guard_checks = 4;
+  options.progress = [](double, long, long) {};
+  ContactEventDriven solver(chain.system, chain.map, options);
+  ContactState state = solver.make_state(chain.x0, 0.0, chain.input);
+  HybridArc arc;
+  const EventDrivenSummary with_checks = solver.run(state, arc);
+  REQUIRE(with_checks.ok());
+  REQUIRE(with_checks.warnings.size() == 2);
+  CHECK_THAT(with_checks.warnings[0], Catch::Contains("interior_guard_checks = 4 is not carried out"));
+  CHECK_THAT(with_checks.warnings[1], Catch::Contains("progress callback is not called"));
+  options.interior_guard_checks = 0;
+  options.progress = {};
+  ContactEventDriven acknowledged(chain.system, chain.map, options);
+  ContactState again = acknowledged.make_state(chain.x0, 0.0, chain.input);
+  HybridArc arc2;
+  CHECK(acknowledged.run(again, arc2).warnings.empty());
+}

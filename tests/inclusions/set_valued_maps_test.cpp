@@ -154,6 +154,30 @@ TEST_CASE("A law splits into its jump part and a continuous smooth part", "[set_
   REQUIRE(check_monotonicity(ThetaSplitMap(transformed, 0.5)).monotone);
 }
 
+TEST_CASE("The loop-transformed and split maps' resolvents agree with the generic one", "[set_valued][resolvent][theta_split]") {
+  auto stribeck = std::make_shared<const StribeckFriction>(models::paper_rotor().friction());
+  auto belt = std::make_shared<const DecreasingCoulombFriction>(1.0, 3.0);
+  std::vector<std::shared_ptr<const ScalarSetValuedMap>> maps = {std::make_shared<const LoopTransformedMap>(stribeck, -0.0209),
+                                                                 std::make_shared<const LoopTransformedMap>(belt, -3.0)};
+  for (const double theta : {0.5, 0.75}) {
+    maps.push_back(std::make_shared<const ThetaSplitMap>(maps[0], theta));
+    maps.push_back(std::make_shared<const ThetaSplitMap>(maps[1], theta));
+    maps.push_back(std::make_shared<const ThetaSplitMap>(std::make_shared<const SignMap>(-0.5, 2.0), theta));
+    maps.push_back(std::make_shared<const ThetaSplitMap>(std::make_shared<const DeadZone>(0.3, 2.0), theta));
+  }
+  for (const auto& map : maps) {
+    const GenericResolventOf generic(map);
+    INFO(map->describe());
+    for (double gamma : {1e-4, 0.01, 0.5, 3.0})
+      for (double w = -6.0; w <= 6.0; w += 0.0731) {
+        const double v = map->resolvent(gamma, w), reference = generic.resolvent(gamma, w);
+        INFO("gamma " << gamma << ", w " << w);
+        REQUIRE(std::abs(v - reference) <= 1e-12 * (1.0 + std::abs(reference)));
+        REQUIRE(map->is_set_valued_at(v) == generic.is_set_valued_at(reference));
+      }
+  }
+}
+
 TEST_CASE("A relay's smooth part is zero and a single-valued map's jump part is", "[set_valued][theta_split]") {
   const ThetaSplitMap relay(std::make_shared<const SignMap>(-0.5, 2.0), 0.5);
   for (double v : {-3.0, -0.1, 0.0, 0.4, 8.0}) REQUIRE(relay.smooth_part(v) == 0.0);

@@ -23,7 +23,11 @@ Interval LoopTransformedMap::value(double v) const {
 }
 
 double LoopTransformedMap::resolvent(double gamma, double w) const {
-  if (m_ == 0.0) return original_->resolvent(gamma, w);
+  // v + gamma (rho(v) - m v) = w  <=>  v + g rho(v) = w / c  with c = 1 - gamma m, g = gamma / c:
+  // the original's resolvent (its closed form, or the generic one without this wrapper's
+  // indirection) whenever c > 0, which m <= 0 (every loop transformation of a friction law) gives.
+  const double c = 1.0 - gamma * m_;
+  if (c > 0.0 && std::isfinite(gamma) && gamma > 0.0) return original_->resolvent(gamma / c, w / c);
   return ScalarSetValuedMap::resolvent(gamma, w);
 }
 

@@ -52,6 +52,22 @@ Interval ThetaSplitMap::jump_part(double v) const {
   return is_stick_region(r) ? Interval{levels_[i], levels_[i + 1]} : Interval::point(levels_[i]);
 }
 
+double ThetaSplitMap::resolvent(double gamma, double w) const {
+  if (!(gamma > 0.0) || !std::isfinite(gamma) || !std::isfinite(w) || theta_ == 0.0) return ScalarSetValuedMap::resolvent(gamma, w);
+  // v + gamma (sigma + theta phi)(v) = w. Locate w against the vertical segments first; on branch b
+  // sigma is the constant levels_[b], so v + gamma theta rho(v) = w - gamma (1 - theta) levels_[b]:
+  // the original's resolvent at gamma theta, whose unique solution is the branch point sought.
+  const auto points = set_valued_points();
+  std::size_t branch = 0;
+  for (; branch < points.size(); ++branch) {
+    const double s = points[branch];
+    const Interval set = value(s);
+    if (w < s + gamma * set.lower) break;
+    if (w <= s + gamma * set.upper) return s;
+  }
+  return original_->resolvent(gamma * theta_, w - gamma * (1.0 - theta_) * levels_[branch]);
+}
+
 Interval ThetaSplitMap::value(double v) const {
   const Interval rho = original_->value(v);
   if (rho.is_empty()) return rho;

@@ -482,6 +482,14 @@ struct ContactEventDriven::Impl final : detail::CvodeProblem {
     EventDrivenSummary summary;
     summary.method_used = options.method;
     summary.jacobian_used = true;
+    // Options this solver does not carry out are said in every summary, not skipped silently.
+    if (options.interior_guard_checks > 0)
+      summary.warnings.push_back(fmt::format(
+          "interior_guard_checks = {} is not carried out by the per-contact solver: roots are compared at CVODE step "
+          "ends only, so two crossings of one root inside one step are not seen (bound options.max_step or declare "
+          "ContactState::input_time_scale; set interior_guard_checks = 0 to acknowledge)",
+          options.interior_guard_checks));
+    if (options.progress) summary.warnings.push_back(fmt::format("the progress callback is not called by the per-contact solver"));
     Run r{arc, state.t, state.jump_index, mode_of_regions(), 0};
     const auto finish = [&](Termination why, std::string message) {
       summary.termination = why;

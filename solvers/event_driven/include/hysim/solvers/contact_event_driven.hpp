@@ -72,7 +72,8 @@
 //
 // Options used (EventDrivenOptions): t_end, method, rtol, atol, max_step, max_steps, max_jumps,
 // zeno_events / zeno_window (counted in event instants: the events of one instant count once),
-// record_every_step, output_interval. Others (progress, interior_guard_checks, ...) are ignored.
+// record_every_step, output_interval. interior_guard_checks > 0 (the default 4) and a progress
+// callback are not carried out: each run says so in EventDrivenSummary::warnings.
 //
 // Allocation: the solver owns one CVODE integrator for its lifetime (created at the first run).
 // After that, the step loop (RHS, roots, Jacobian, event handling, restarts) allocates nothing
