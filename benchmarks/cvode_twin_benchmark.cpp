@@ -1,8 +1,12 @@
-// Event-driven overhead: the rotor plant (stick/slip automaton, u = 2 V, 20 s, rtol 1e-10, atol
-// 1e-12) by hysim's event-driven solver next to a hand-written raw CVODE twin (BDF, dense linear
-// solver, analytic Jacobian, the same guards as CVODE root functions with directions, CVodeReInit
-// after every switch). The twin has no in-step guard checks; hysim runs with its default (4 dense
-// output points per step) and with them off. "agreement" is max |x_hysim(20) - x_twin(20)|.
+// Event-driven overhead against hand-written raw CVODE twins (BDF, dense linear solver, analytic
+// Jacobian, the same guards as CVODE root functions with directions, CVodeReInit after every
+// switch, CV_NORMAL; no in-step guard checks):
+//  - the rotor plant (stick/slip automaton, u = 2 V, 20 s, rtol 1e-10, atol 1e-12);
+//  - the beam plant + PWL observer (12 states, product of couple_pwl_plant_and_observer, 0.5 s).
+// hysim runs with its default in-step checks (4 dense-output points per step, adaptive) and with
+// them off. "agreement": max |x_hysim - x_twin| at the end (the beam: relative to max |x_twin|);
+// steps / rhs / g_evals are CVODE's counters; unsampled_steps: steps hysim's sufficiency test let
+// go without interior guard samples.
 //   cvode_twin_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 #include <cvode/cvode.h>
@@ -199,6 +203,7 @@ void rotor_hysim_event_driven(benchmark::State& state) {
   state.counters["steps"] = static_cast<double>(summary.steps);
   state.counters["rhs"] = static_cast<double>(summary.rhs_evaluations);
   state.counters["g_evals"] = static_cast<double>(summary.root_function_calls);
+  state.counters["unsampled_steps"] = static_cast<double>(summary.steps_without_interior_checks);
   state.counters["agreement"] = (x - Eigen::Map<Eigen::Vector3d>(xt)).cwiseAbs().maxCoeff();
 }
 
@@ -361,6 +366,7 @@ void beam_observer_hysim_event_driven(benchmark::State& state) {
   state.counters["steps"] = static_cast<double>(summary.steps);
   state.counters["rhs"] = static_cast<double>(summary.rhs_evaluations);
   state.counters["g_evals"] = static_cast<double>(summary.root_function_calls);
+  state.counters["unsampled_steps"] = static_cast<double>(summary.steps_without_interior_checks);
   // Relative to the state's size: the beam's displacements are about 1e-3 m, its speeds about 1 m/s.
   const Eigen::Map<const Eigen::Matrix<double, 12, 1>> twin(zt);
   state.counters["agreement"] = (z - twin).cwiseAbs().maxCoeff() / twin.cwiseAbs().maxCoeff();

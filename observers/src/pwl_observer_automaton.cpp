@@ -72,12 +72,13 @@ HybridAutomaton pwl_observer_automaton(const PwlSystem& plant, const std::vector
   builder.set_output(n, [](double, ConstVectorRef xhat, ConstVectorRef, VectorRef y) { y = xhat; });
   add_modes_and_transitions(plant, builder, [&](int j) -> FlowFunction {
     const Matrix& L = gains[static_cast<std::size_t>(j)];
-    // A_j - L_j C once, so that the flow allocates no temporaries.
+    // A_j - L_j C once, so that the flow allocates no temporaries. lazyProduct: for these small
+    // matrices Eigen's general matrix-vector kernel costs more than the sums themselves.
     return [A_cl = Matrix(plant.A[static_cast<std::size_t>(j)] - L * C), L, B, m, p](double, ConstVectorRef xhat,
                                                                                      ConstVectorRef uy, VectorRef dx) {
-      dx.noalias() = A_cl * xhat;
-      if (m > 0) dx.noalias() += B * uy.head(m);
-      dx.noalias() += L * uy.segment(m, p);
+      dx.noalias() = A_cl.lazyProduct(xhat);
+      if (m > 0) dx.noalias() += B.lazyProduct(uy.head(m));
+      dx.noalias() += L.lazyProduct(uy.segment(m, p));
     };
   }, [&](int j) { return Matrix(plant.A[static_cast<std::size_t>(j)] - gains[static_cast<std::size_t>(j)] * C); });
   return builder.build();
@@ -92,12 +93,12 @@ HybridAutomaton to_hybrid_automaton(const PwlSystem& system) {
   const int n = system.state_dim(), m = system.input_dim();
   HybridAutomaton::Builder builder(n, m);
   builder.set_output(system.output_dim(),
-                     [C = system.C](double, ConstVectorRef x, ConstVectorRef, VectorRef y) { y.noalias() = C * x; });
+                     [C = system.C](double, ConstVectorRef x, ConstVectorRef, VectorRef y) { y.noalias() = C.lazyProduct(x); });
   add_modes_and_transitions(system, builder, [&](int j) -> FlowFunction {
     return [A = system.A[static_cast<std::size_t>(j)], B = system.B, m](double, ConstVectorRef x, ConstVectorRef u,
                                                                           VectorRef dx) {
-      dx.noalias() = A * x;
-      if (m > 0) dx.noalias() += B * u;
+      dx.noalias() = A.lazyProduct(x);
+      if (m > 0) dx.noalias() += B.lazyProduct(u);
     };
   }, [&](int j) { return system.A[static_cast<std::size_t>(j)]; });
   return builder.build();

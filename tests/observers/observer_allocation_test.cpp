@@ -7,6 +7,7 @@
 #include "hysim/core/set_valued/stribeck_friction.hpp"
 #include "hysim/models/paper_beam.hpp"
 #include "hysim/models/paper_rotor.hpp"
+#include "hysim/observers/pwl_observer_automaton.hpp"
 #include "hysim/observers/sampled_lure_observer.hpp"
 #include "hysim/observers/sampled_pwl_observer.hpp"
 
@@ -61,5 +62,36 @@ TEST_CASE("observers: the sampled Lur'e observer's step allocates nothing (l = 1
     INFO("l = " << observer->observer().map().dimension() << ", phase switches " << state.mode_switches);
     CHECK(state.mode_switches > 0);  // the set-valued part changed phase while counting
     CHECK(during == 0);
+  }
+}
+
+TEST_CASE("observers: the PWL observer automaton's flows, guards and Jacobians allocate nothing", "[observers][allocation]") {
+  HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
+  const models::PaperBeam beam = models::paper_beam();
+  const PwlSystem plant = PwlSystem::from(beam.system());
+  const HybridAutomaton observer = pwl_observer_automaton(plant, {beam.paper_L1, beam.paper_L2});
+  const HybridAutomaton pair = couple_pwl_plant_and_observer(plant, {beam.paper_L1, beam.paper_L2});
+  for (const HybridAutomaton* ha : {&observer, &pair}) {
+    const int n = ha->state_dim();
+    Vector x = Vector::LinSpaced(n, -1e-3, 2e-3), dx(n), g(4), c(8), y(ha->output_dim());
+    Vector u = Vector::Constant(ha->input_dim(), 0.3);
+    Matrix J(n, n);
+    auto evaluate_all = [&](int k) {
+      x[0] = 1e-3 * std::sin(0.1 * k);  // both sides of the plane
+      for (ModeId q = 0; q < ha->mode_count(); ++q) {
+        const Mode& mode = ha->mode(q);
+        mode.flow(0.0, x, u, dx);
+        mode.jacobian(0.0, x, u, J);
+        if (mode.invariant) mode.invariant(0.0, x, u, c.head(mode.invariant_dim));
+        ha->output(q, 0.0, x, u, y);
+      }
+      for (TransitionId id = 0; id < ha->transition_count(); ++id)
+        ha->transition(id).guard(0.0, x, u, g.head(ha->transition(id).guard_dim));
+    };
+    evaluate_all(0);  // warm-up: the product's per-thread scratch gets its size
+    const long before = test::heap_allocations();
+    for (int k = 1; k <= 1000; ++k) evaluate_all(k);
+    INFO(ha->state_dim() << " states, " << ha->mode_count() << " modes");
+    CHECK(test::heap_allocations() - before == 0);
   }
 }

@@ -33,9 +33,10 @@ struct StickSlipData {
     if (m > 0) Hxdot += HB.dot(u);
     return Hxdot / HG;
   }
+  // lazyProduct: for a few states Eigen's general matrix-vector kernel costs more than the sums.
   void linear_part(ConstVectorRef x, ConstVectorRef u, VectorRef xdot) const {
-    xdot.noalias() = A * x;
-    if (m > 0) xdot.noalias() += B * u;
+    xdot.noalias() = A.lazyProduct(x);
+    if (m > 0) xdot.noalias() += B.lazyProduct(u);
   }
   // J -= slope G H, column by column: an outer-product expression would need a temporary.
   void subtract_branch_slope(double slope, MatrixRef J) const {
@@ -110,7 +111,7 @@ HybridAutomaton make_stick_slip_automaton(const LureSystem& system, std::shared_
                       thread_local Vector free;
                       free.resize(x.size());
                       d->linear_part(x, u, free);
-                      xdot.noalias() = d->stick_projector * free;
+                      xdot.noalias() = d->stick_projector.lazyProduct(free);
                     },
                     .jacobian = [d](double, ConstVectorRef, ConstVectorRef, MatrixRef J) {
                       J.noalias() = d->stick_projector * d->A;

@@ -6,9 +6,11 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <iterator>
 #include <limits>
 
 #include "cvode_integrator.hpp"
+#include "hysim/core/constant_input.hpp"
 #include "hysim/core/errors.hpp"
 
 namespace hysim {
@@ -129,6 +131,10 @@ class EventDrivenRun final : public detail::CvodeProblem {
     g_before_ = Vector::Zero(root_count_);
     g_sample_ = Vector::Zero(root_count_);
     g_work_ = Vector::Zero(root_count_);
+    g_start_ = Vector::Zero(root_count_);
+    g_previous_ = Vector::Zero(root_count_);
+    cached_roots_ = Vector::Zero(root_count_);
+    cached_root_state_ = Vector::Zero(n_);
     masks_.assign(static_cast<std::size_t>(root_count_), Mask{});
     const auto crossing_room = static_cast<std::size_t>(root_count_) + ha_.transition_count();
     crossings_.reserve(crossing_room);
@@ -192,7 +198,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
   // would creep towards the point where the flow breaks with ever smaller steps.
   int rhs(double t, ConstVectorRef x, VectorRef xdot) override {
     try {
-      ctx_.evaluate_input(t, u_);
+      input_at(t, u_);
       ha_.mode(mode_).flow(t, x, u_, xdot);
       for (Eigen::Index i = 0; i < n_; ++i) {
         if (!std::isfinite(xdot[i])) {
@@ -213,6 +219,10 @@ class EventDrivenRun final : public detail::CvodeProblem {
   int roots(double t, ConstVectorRef x, VectorRef g) override {
     if (!evaluate_guards(t, x, g)) return -1;
     const auto& layout = layouts_[mode_];
+    // CVODE evaluates the guards at every step end; scan_step reuses these values there.
+    cached_root_time_ = t;
+    cached_root_state_ = x;
+    cached_roots_.head(static_cast<Eigen::Index>(layout.size())) = g.head(static_cast<Eigen::Index>(layout.size()));
     for (std::size_t i = 0; i < layout.size(); ++i)
       if (masks_[i].active) g[static_cast<Eigen::Index>(i)] = 0.0;
     for (Eigen::Index i = static_cast<Eigen::Index>(layout.size()); i < g.size(); ++i) g[i] = 1.0;  // unused slots
@@ -221,7 +231,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
 
   int jacobian(double t, ConstVectorRef x, MatrixRef jac) override {
     try {
-      ctx_.evaluate_input(t, u_);
+      input_at(t, u_);
       ha_.mode(mode_).jacobian(t, x, u_, jac);
       if (!jac.allFinite()) {
         callback_failure_ = fmt::format("the Jacobian of mode '{}' is not finite at t = {:.17g}", ha_.mode(mode_).name, t);
@@ -237,6 +247,27 @@ class EventDrivenRun final : public detail::CvodeProblem {
  private:
   // --- the run ---------------------------------------------------------------------------------
 
+  // A constant input (constant_input(), or none set) is read once here instead of at every flow,
+  // guard and Jacobian call: for small systems the std::function call is a visible part of a step.
+  void detect_constant_input() {
+    input_constant_ = false;
+    if (ha_.input_dim() == 0) {
+      input_constant_ = true;
+    } else if (!ctx_.input()) {
+      u_.setZero();
+      input_constant_ = true;
+    } else if (const auto* c = ctx_.input().target<ConstantInput>(); c && c->value.size() == ha_.input_dim()) {
+      u_ = c->value;
+      input_constant_ = true;
+    }
+    if (input_constant_) u_witness_ = u_;
+  }
+
+  // u(t) into `u` (u_ or u_witness_, which a constant input has filled already).
+  void input_at(double t, VectorRef u) const {
+    if (!input_constant_) ctx_.evaluate_input(t, u);
+  }
+
   // (Re)starts from the context: at set-up, and after the user changed it between calls.
   void synchronise_with_context() {
     context_changed_ = false;
@@ -245,6 +276,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
     time_ = ctx_.time();
     jump_index_ = ctx_.jump_index();
     x_ = ctx_.state();
+    detect_constant_input();
     crossings_.clear();
     pending_.clear();
     step_end_ = time_;
@@ -299,7 +331,12 @@ class EventDrivenRun final : public detail::CvodeProblem {
         }
       }
       if (time_ >= target - end_tolerance(target)) {
-        if (target >= opt_.t_end) finish(Termination::reached_end_time, fmt::format("reached t_end = {}", opt_.t_end));
+        if (target >= opt_.t_end && !finished_) {  // written into the message's room: no allocation at the end
+          finished_ = true;
+          summary_.termination = Termination::reached_end_time;
+          summary_.message.clear();
+          fmt::format_to(std::back_inserter(summary_.message), "reached t_end = {}", opt_.t_end);
+        }
         return;
       }
       if (steps_ >= opt_.max_steps) {
@@ -421,7 +458,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
     const double delta = 1e-4 * std::max(1.0, std::abs(time_));
     const double t = time_ + delta;
     try {
-      ctx_.evaluate_input(t, u_witness_);
+      input_at(t, u_witness_);
       int offset = 0;
       for (TransitionId id : ha_.transitions_from(mode_)) {
         const Transition& tr = ha_.transition(id);
@@ -453,7 +490,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
   bool evaluate_guards(double t, ConstVectorRef x, VectorRef g) {
     const auto& layout = layouts_[mode_];
     try {
-      ctx_.evaluate_input(t, u_witness_);
+      input_at(t, u_witness_);
       int offset = 0;  // same order as the layout
       for (TransitionId id : ha_.transitions_from(mode_)) {
         const Transition& tr = ha_.transition(id);
@@ -480,6 +517,8 @@ class EventDrivenRun final : public detail::CvodeProblem {
   // whether it masks or is pending, then restart CVODE.
   void begin_flow() {
     flow_start_time_ = time_;
+    previous_valid_ = false;
+    cached_root_time_ = std::numeric_limits<double>::quiet_NaN();
     x_flow_start_ = x_;
     step_end_ = time_;
     crossings_.clear();
@@ -542,9 +581,22 @@ class EventDrivenRun final : public detail::CvodeProblem {
     crossings_.clear();
     const auto& layout = layouts_[mode_];
     if (layout.empty()) return;
-    int samples = opt_.interior_guard_checks + 1;
-    if (sampling_interval_ > 0.0)  // CVODE's max step keeps this small; the count makes the spacing certain
-      samples = std::max(samples, static_cast<int>(std::min(1e6, std::ceil((tb - ta) / sampling_interval_))));
+    const auto count = static_cast<Eigen::Index>(layout.size());
+    const int forced = sampling_interval_ > 0.0  // CVODE's max step keeps this small; the count makes the spacing certain
+                           ? static_cast<int>(std::min(1e6, std::ceil((tb - ta) / sampling_interval_)))
+                           : 1;
+    const int samples = std::max(opt_.interior_guard_checks + 1, forced);
+    const bool end_known = cached_root_time_ == tb && cached_root_state_ == integrator_->state();
+    if (end_known && !cvode_root && forced <= 1 && samples > 1 && opt_.adaptive_guard_checks && guards_clear(ta, tb)) {
+      g_previous_.head(count) = g_before_.head(count);
+      g_before_.head(count) = cached_roots_.head(count);
+      previous_step_time_ = ta;
+      ++summary_.steps_without_interior_checks;
+      return;
+    }
+    bool any_masked = false;
+    for (std::size_t i = 0; i < layout.size(); ++i) any_masked = any_masked || masks_[i].active;
+    g_start_.head(count) = g_before_.head(count);
     double s_before = ta;
     for (int k = 1; k <= samples; ++k) {
       const bool last = (k == samples);
@@ -554,7 +606,9 @@ class EventDrivenRun final : public detail::CvodeProblem {
       } else if (!interpolate_or_fail(s, x_event_)) {
         return;
       }
-      if (!evaluate_guards(s, x_event_, g_sample_)) {
+      if (last && end_known) {
+        g_sample_.head(count) = cached_roots_.head(count);
+      } else if (!evaluate_guards(s, x_event_, g_sample_)) {
         fail_from_callback();
         return;
       }
@@ -601,7 +655,37 @@ class EventDrivenRun final : public detail::CvodeProblem {
         if (!masks_[i].active) g_before_[static_cast<Eigen::Index>(i)] = g_sample_[static_cast<Eigen::Index>(i)];
       s_before = s;
     }
+    g_previous_.head(count) = g_start_.head(count);
+    previous_step_time_ = ta;
+    previous_valid_ = !any_masked;
   }
+
+  // The sufficiency test that lets a step go without interior samples: every guard component keeps
+  // one strict sign at both ends of [ta, tb], and by more than kCurvatureSafety times what its
+  // curvature allows. A pair of crossings inside the step needs g to leave its chord by more
+  // than min(|g(ta)|, |g(tb)|); a g with second derivative g'' leaves it by at most
+  // |g''| (tb - ta)^2 / 8, and g'' is estimated by the divided difference of the last three step
+  // ends (exact for a quadratic g(t)). The guarantee of a declared h_q rests on the step ends
+  // alone (max step h_q), so it is not affected.
+  bool guards_clear(double ta, double tb) const {
+    if (!previous_valid_) return false;
+    const double tp = previous_step_time_;
+    if (!(tp < ta)) return false;
+    const double h = tb - ta;
+    const auto& layout = layouts_[mode_];
+    for (std::size_t i = 0; i < layout.size(); ++i) {
+      const auto idx = static_cast<Eigen::Index>(i);
+      if (masks_[i].active) return false;
+      const double ga = g_before_[idx], gb = cached_roots_[idx], gp = g_previous_[idx];
+      const int side = sign_of(ga);
+      if (side == 0 || sign_of(gb) != side) return false;
+      const double curvature = 2.0 * ((gb - ga) / h - (ga - gp) / (ta - tp)) / (tb - tp);
+      const double deviation = std::abs(curvature) * h * h / 8.0;
+      if (!(std::min(std::abs(ga), std::abs(gb)) > kCurvatureSafety * deviation)) return false;
+    }
+    return true;
+  }
+  static constexpr double kCurvatureSafety = 8.0;
 
   static double end_tolerance(double t) { return 4.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(t)); }
 
@@ -715,7 +799,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
 
     try {
       if (tr.reset) {
-        ctx_.evaluate_input(t_event, u_witness_);
+        input_at(t_event, u_witness_);
         tr.reset(t_event, x_event_, u_witness_, x_plus_);
       } else {
         x_plus_ = x_event_;
@@ -801,7 +885,7 @@ class EventDrivenRun final : public detail::CvodeProblem {
     if (!mode.invariant) return;
     auto c = invariant_.head(mode.invariant_dim);
     try {
-      ctx_.evaluate_input(time_, u_witness_);
+      input_at(time_, u_witness_);
       mode.invariant(time_, x_, u_witness_, c);
     } catch (...) {
       user_exception_ = std::current_exception();
@@ -952,6 +1036,16 @@ class EventDrivenRun final : public detail::CvodeProblem {
 
   Vector u_, u_witness_, x_, x_event_, x_plus_, x_flow_start_;
   Vector g_before_, g_sample_, g_work_, invariant_;
+  // The guards at the step end before the last one (g_previous_ at previous_step_time_), for the
+  // curvature test of scan_step; valid from the second unmasked step of a flow on.
+  Vector g_start_, g_previous_;
+  double previous_step_time_ = 0.0;
+  bool previous_valid_ = false;
+  // CVODE's last root-function evaluation (unmasked values), reused at the step end it was made at.
+  Vector cached_roots_, cached_root_state_;
+  double cached_root_time_ = std::numeric_limits<double>::quiet_NaN();
+  // u(t) of a constant input (constant_input(), or none), read once per synchronisation.
+  bool input_constant_ = false;
   std::vector<Mask> masks_;
   std::vector<Crossing> crossings_, simultaneous_;
   std::vector<PendingCrossing> pending_;
@@ -1050,6 +1144,10 @@ Context& EventDrivenSimulator::mutable_context() {
 }
 
 const HybridArc& EventDrivenSimulator::arc() const { return impl_->arc; }
+
+void EventDrivenSimulator::reserve_arc(std::size_t samples, std::size_t events) {
+  impl_->arc.reserve(impl_->arc.size() + samples, impl_->arc.events().size() + events);
+}
 const EventDrivenSummary& EventDrivenSimulator::summary() const { return impl_->summary; }
 const EventDrivenOptions& EventDrivenSimulator::options() const { return impl_->options; }
 const HybridAutomaton& EventDrivenSimulator::automaton() const { return impl_->automaton; }

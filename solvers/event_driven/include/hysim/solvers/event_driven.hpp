@@ -74,7 +74,17 @@
 //       or stop at a root t_r located by CVODE
 //     sample every guard at max(interior_guard_checks, ceil((t_b - t_a) / h) - 1) dense-output
 //       points inside the step and at its end (CVODE sees sign changes only between step ends:
-//       two crossings in one step cancel)
+//       two crossings in one step cancel), except (adaptive_guard_checks) in a step with
+//       t_b - t_a <= h (or h = 0), no root found by CVODE and no masked guard, where every guard
+//       component g keeps one strict sign at t_a and t_b with
+//         min(|g(t_a)|, |g(t_b)|) > 8 |g''| (t_b - t_a)^2 / 8,
+//       g'' the divided difference of g at the last three step ends of the flow (from its second
+//       step on): a pair of crossings would need g to leave its chord by more than that. The step
+//       end values are CVODE's own root-function evaluations. The guarantee above needs only the
+//       step ends (the step is at most h), so it holds either way; the interior points are a
+//       heuristic for modes without a declared h, and so is this test: a guard whose curvature
+//       grows more than 8-fold from one step to the next can hide a pair (set
+//       adaptive_guard_checks = false to sample every step)
 //     the first sub-interval with a crossing in a transition's direction is searched: each
 //       crossing in it is located on the dense output (Illinois) to the event time tolerance
 //       (event_time_tolerance, or 100 ulp of (|t| + |h|) like CVODE); the earliest wins
@@ -139,6 +149,9 @@ struct EventDrivenOptions {
   /// Dense-output points per step at which every guard is sampled, to catch pairs of crossings
   /// that CVODE cannot see (its check is between step ends only). 0 disables it.
   int interior_guard_checks = 4;
+  /// Skip the interior points of a step whose ends show every guard clear of zero by more than
+  /// its curvature allows (the sufficiency test in the pseudocode below); false: sample every step.
+  bool adaptive_guard_checks = true;
   /// |g| at or below this counts as "on the guard" at the start of a flow.
   double guard_zero_band = 1e-14;
   double event_time_tolerance = 0.0;  ///< 0: CVODE's own (about 100 ulp of t)
@@ -166,6 +179,7 @@ struct EventDrivenSummary {
   long root_function_calls = 0;  ///< guard evaluations by CVODE
   long jumps = 0;
   long interior_crossings = 0;  ///< crossings found by the in-step dense-output check, not by CVODE
+  long steps_without_interior_checks = 0;  ///< steps the sufficiency test let go unsampled inside
   long zeno_stops = 0;
   MultistepMethod method_used = MultistepMethod::bdf;
   bool jacobian_used = false;  ///< true if every visited mode had an analytic Jacobian
@@ -210,6 +224,10 @@ class EventDrivenSimulator {
   /// restarts CVODE from it, as at a jump.
   Context& mutable_context();
   const HybridArc& arc() const;
+  /// Room in the arc for this many more samples and events, so that recording them allocates
+  /// nothing (the arc grows geometrically otherwise; an event's label is stored once, at its
+  /// first firing).
+  void reserve_arc(std::size_t samples, std::size_t events);
   const EventDrivenSummary& summary() const;
   const EventDrivenOptions& options() const;
   const HybridAutomaton& automaton() const;
