@@ -279,22 +279,22 @@ CoupledAutomaton couple(std::vector<Component> components, int external_input_di
                             ScratchFrame frame(scratch);
                             double* u = frame.data();
                             data->signals(modes, t, x, u_ext, u, u + data->input_dim, k);
-                            const HybridAutomaton& ha = data->components[k].automaton;
-                            Eigen::Map<const Vector> u_k(u + data->input_offset[k], ha.input_dim());
-                            ha.transition(id).guard(t, x.segment(offset, dim), u_k, g);
+                            const HybridAutomaton& part = data->components[k].automaton;
+                            Eigen::Map<const Vector> u_k(u + data->input_offset[k], part.input_dim());
+                            part.transition(id).guard(t, x.segment(offset, dim), u_k, g);
                           }),
                           .guard_dim = tr.guard_dim,
                           .direction = tr.direction,
                           .reset = [data, modes, k, id, offset, dim, scratch](double t, ConstVectorRef xm,
                                                                               ConstVectorRef u_ext, VectorRef xp) {
                             xp = xm;
-                            const HybridAutomaton& ha = data->components[k].automaton;
-                            const Transition& own = ha.transition(id);
+                            const HybridAutomaton& part = data->components[k].automaton;
+                            const Transition& own = part.transition(id);
                             if (!own.reset) return;
                             ScratchFrame frame(scratch);
                             double* u = frame.data();
                             data->signals(modes, t, xm, u_ext, u, u + data->input_dim, k);
-                            Eigen::Map<const Vector> u_k(u + data->input_offset[k], ha.input_dim());
+                            Eigen::Map<const Vector> u_k(u + data->input_offset[k], part.input_dim());
                             own.reset(t, xm.segment(offset, dim), u_k, xp.segment(offset, dim));
                           },
                           .priority = tr.priority,

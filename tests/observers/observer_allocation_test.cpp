@@ -91,7 +91,8 @@ TEST_CASE("observers: the PWL observer automaton's flows, guards and Jacobians a
     evaluate_all(0);  // warm-up: the product's per-thread scratch gets its size
     const long before = test::heap_allocations();
     for (int k = 1; k <= 1000; ++k) evaluate_all(k);
+    const long during = test::heap_allocations() - before;  // before INFO, which allocates its message
     INFO(ha->state_dim() << " states, " << ha->mode_count() << " modes");
-    CHECK(test::heap_allocations() - before == 0);
+    CHECK(during == 0);
   }
 }
