@@ -51,9 +51,11 @@ struct CouplingData {
   int state_dim = 0, input_dim = 0, output_dim = 0;
 
   // Evaluates the inputs and outputs of components 0..last in order (every component by default);
-  // u and y are scratch of input_dim and output_dim entries.
+  // u and y are scratch of input_dim and output_dim entries. The output of the last one is left out
+  // unless asked for: only later components read an output, and a flow or guard needs none of them.
   void signals(const std::vector<ModeId>& modes, double t, ConstVectorRef x, ConstVectorRef u_ext, double* u,
-               double* y, std::size_t last = std::numeric_limits<std::size_t>::max() - 1) const {
+               double* y, std::size_t last = std::numeric_limits<std::size_t>::max() - 1,
+               bool last_output = false) const {
     const std::size_t end = std::min(components.size(), last + 1);
     for (std::size_t k = 0; k < end; ++k) {
       const HybridAutomaton& ha = components[k].automaton;
@@ -63,18 +65,20 @@ struct CouplingData {
       } else if (ha.input_dim() > 0) {
         u_k = u_ext;
       }
-      if (ha.output_dim() > 0) {
+      if (ha.output_dim() > 0 && (k + 1 < end || last_output)) {
         Eigen::Map<Vector> y_k(y + output_offset[k], ha.output_dim());
         ha.output(modes[k], t, x.segment(state_offset[k], ha.state_dim()), u_k, y_k);
       }
     }
   }
-  // The product flow in product mode `modes`.
-  void flow(const std::vector<ModeId>& modes, double t, ConstVectorRef x, ConstVectorRef u_ext, VectorRef dx) const {
+  // The product flow in product mode `modes`, of components first.. only (the other rows of dx
+  // are left as they are).
+  void flow(const std::vector<ModeId>& modes, double t, ConstVectorRef x, ConstVectorRef u_ext, VectorRef dx,
+            std::size_t first = 0) const {
     ScratchFrame frame(static_cast<std::size_t>(input_dim + output_dim));
     double* u = frame.data();
     signals(modes, t, x, u_ext, u, u + input_dim);
-    for (std::size_t k = 0; k < modes.size(); ++k) {
+    for (std::size_t k = first; k < modes.size(); ++k) {
       const HybridAutomaton& ha = components[k].automaton;
       Eigen::Map<const Vector> u_k(u + input_offset[k], ha.input_dim());
       ha.mode(modes[k]).flow(t, x.segment(state_offset[k], ha.state_dim()), u_k,
@@ -102,7 +106,9 @@ struct CouplingData {
     Eigen::Map<Vector> xp(frame.data(), state_dim), f0(frame.data() + state_dim, state_dim),
         f1(frame.data() + 2 * state_dim, state_dim);
     xp = x;
-    flow(modes, t, x, u_ext, f0);
+    f0.setZero();
+    f1.setZero();
+    flow(modes, t, x, u_ext, f0, first_read_output + 1);
     const double root_eps = std::sqrt(std::numeric_limits<double>::epsilon());
     for (std::size_t j = first_read_output; j + 1 < components.size(); ++j) {
       if (components[j].automaton.output_dim() == 0) continue;
@@ -111,7 +117,7 @@ struct CouplingData {
         const double h = root_eps * std::max(1.0, std::abs(x[i]));
         xp[i] = x[i] + h;
         const double dxi = xp[i] - x[i];  // the step actually taken
-        flow(modes, t, xp, u_ext, f1);
+        flow(modes, t, xp, u_ext, f1, j + 1);  // component j's own rows come from its Jacobian
         J.block(later, i, rows, 1) = (f1.tail(rows) - f0.tail(rows)) / dxi;
         xp[i] = x[i];
       }
@@ -258,7 +264,8 @@ CoupledAutomaton couple(std::vector<Component> components, int external_input_di
     if (data->output_dim > 0)
       mode.output = [data, modes, scratch](double t, ConstVectorRef x, ConstVectorRef u_ext, VectorRef y_out) {
         ScratchFrame frame(scratch);
-        data->signals(modes, t, x, u_ext, frame.data(), frame.data() + data->input_dim);
+        data->signals(modes, t, x, u_ext, frame.data(), frame.data() + data->input_dim,
+                      std::numeric_limits<std::size_t>::max() - 1, true);
         y_out = Eigen::Map<const Vector>(frame.data() + data->input_dim, data->output_dim);
       };
     b.add_mode(std::move(mode));
