@@ -77,9 +77,10 @@
 //       two crossings in one step cancel), except (adaptive_guard_checks) in a step with
 //       t_b - t_a <= h (or h = 0), no root found by CVODE and no masked guard, where every guard
 //       component g keeps one strict sign at t_a and t_b with
-//         min(|g(t_a)|, |g(t_b)|) > 8 |g''| (t_b - t_a)^2 / 8,
+//         min(|g(t_a)|, |g(t_b)|) > 8 * |g''| (t_b - t_a)^2 / 8     (safety factor 8),
 //       g'' the divided difference of g at the last three step ends of the flow (from its second
-//       step on): a pair of crossings would need g to leave its chord by more than that. The step
+//       step on): a pair of crossings needs g to leave its chord by more than min |g(ends)|, a g
+//       with second derivative g'' leaves it by at most |g''| (t_b - t_a)^2 / 8. The step
 //       end values are CVODE's own root-function evaluations. The guarantee above needs only the
 //       step ends (the step is at most h), so it holds either way; the interior points are a
 //       heuristic for modes without a declared h, and so is this test: a guard whose curvature
