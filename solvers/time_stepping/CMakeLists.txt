@@ -2,6 +2,8 @@
 hysim_add_library(time_stepping
   src/moreau.cpp
   src/moreau_step.cpp
+  src/moreau_sparse_step.cpp
+  src/band_lu.cpp
   src/moreau_recorders.cpp
 )
 target_link_libraries(hysim_time_stepping PUBLIC hysim::core)

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"
+#include "hysim/core/errors.hpp"
 #include "hysim/solvers/moreau.hpp"
 
 using namespace hysim;
@@ -56,13 +57,15 @@ void forcing(double t, VectorRef u) { u[0] = 1.5 * std::sin(2.0 * t); }
 
 TEST_CASE("Friction chains with l = 8 and l = 64: per-contact phases, exact sticking, multipliers in rho(v)",
           "[moreau][chain][phases]") {
+  const MoreauLinearAlgebra algebra = GENERATE(MoreauLinearAlgebra::dense, MoreauLinearAlgebra::sparse);
   for (int N : {8, 64}) {
-    INFO("N = " << N);
+    INFO("N = " << N << ", linear algebra " << (algebra == MoreauLinearAlgebra::sparse ? "sparse" : "dense"));
     const Chain chain = make_chain(N);
     REQUIRE_THROWS(chain.map.phase_count());  // 3^N phases: too many to enumerate
     MoreauOptions options;
     options.h = 1e-3;
     options.t_end = 6.0;
+    options.linear_algebra = algebra;
     MoreauState state = make_moreau_state(chain.system, chain.map, Vector::Zero(2 * N), 0.0, forcing);
     HybridArc arc;
     const MoreauSummary summary = simulate_moreau(chain.system, chain.map, state, options, arc);
@@ -133,4 +136,145 @@ TEST_CASE("Friction chains with l = 8 and l = 64: per-contact phases, exact stic
     REQUIRE(stuck_samples > 1000);
     REQUIRE(slipping_samples > 1000);
   }
+}
+
+namespace {
+
+struct Run {
+  HybridArc arc;
+  MoreauSummary summary;
+};
+
+Run run_chain(const Chain& chain, MoreauLinearAlgebra algebra, double t_end) {
+  MoreauOptions options;
+  options.h = 1e-3;
+  options.t_end = t_end;
+  options.linear_algebra = algebra;
+  const int n = chain.system.state_dim();
+  Run run;
+  MoreauState state = make_moreau_state(chain.system, chain.map, Vector::Zero(n), 0.0, forcing);
+  run.summary = simulate_moreau(chain.system, chain.map, state, options, run.arc);
+  return run;
+}
+
+}  // namespace
+
+TEST_CASE("Dense and sparse linear algebra give the same chain runs (N = 8, 40)", "[moreau][chain][sparse]") {
+  for (int N : {8, 40}) {
+    INFO("N = " << N);
+    const Chain chain = make_chain(N);
+    const Run dense = run_chain(chain, MoreauLinearAlgebra::dense, 6.0);
+    const Run sparse = run_chain(chain, MoreauLinearAlgebra::sparse, 6.0);
+    REQUIRE(dense.summary.ok());
+    REQUIRE(sparse.summary.ok());
+    REQUIRE(sparse.summary.max_step_residual < 1e-9);
+    REQUIRE(dense.summary.phase_changes >= 4);
+    REQUIRE(sparse.summary.phase_changes == dense.summary.phase_changes);
+    REQUIRE(sparse.summary.stick_steps == dense.summary.stick_steps);
+    // Identical phase-change logs: same labels at the same times (the same steps).
+    REQUIRE(sparse.arc.events().size() == dense.arc.events().size());
+    for (std::size_t e = 0; e < dense.arc.events().size(); ++e) {
+      INFO("event " << e);
+      REQUIRE(sparse.arc.event_label(e) == dense.arc.event_label(e));
+      REQUIRE(sparse.arc.events()[e].time == dense.arc.events()[e].time);
+    }
+    REQUIRE(sparse.arc.mode_names() == dense.arc.mode_names());
+    // The same states at every sample, to rounding.
+    REQUIRE(sparse.arc.size() == dense.arc.size());
+    double worst = 0.0;
+    for (std::size_t k = 0; k < dense.arc.size(); ++k) {
+      REQUIRE(sparse.arc.time(k) == dense.arc.time(k));
+      REQUIRE(sparse.arc.mode(k) == dense.arc.mode(k));
+      const Eigen::Map<const Vector> a = dense.arc.state(k), b = sparse.arc.state(k);
+      worst = std::max(worst, (a - b).lpNorm<Eigen::Infinity>() / (1.0 + a.lpNorm<Eigen::Infinity>()));
+    }
+    INFO("largest relative state difference " << worst);
+    REQUIRE(worst < 1e-10);
+  }
+}
+
+TEST_CASE("The automatic choice takes the sparse path for a long chain and the dense one for a short chain",
+          "[moreau][chain][sparse]") {
+  // The two paths differ only by rounding, so the choice shows in the states' last bits: the
+  // automatic run matches the forced path's run bit for bit.
+  for (const auto& [N, expected] : {std::pair{8, MoreauLinearAlgebra::dense}, std::pair{40, MoreauLinearAlgebra::sparse}}) {
+    INFO("N = " << N);
+    const Chain chain = make_chain(N);
+    const Run automatic = run_chain(chain, MoreauLinearAlgebra::automatic, 1.0);
+    const Run forced = run_chain(chain, expected, 1.0);
+    REQUIRE(automatic.arc.size() == forced.arc.size());
+    for (std::size_t k = 0; k < forced.arc.size(); ++k) REQUIRE((automatic.arc.state(k).array() == forced.arc.state(k).array()).all());
+  }
+}
+
+TEST_CASE("The sparse path on a system that is not a chain: coupled multipliers, feedthrough, trapezoidal rule",
+          "[moreau][sparse]") {
+  // 40 states in a ring of springs with cross links, 12 contacts whose G columns touch two masses
+  // and whose H rows read two velocities (M is not diagonal), D != 0, theta = 1/2.
+  const int N = 20, n = 2 * N, l = 12;
+  Matrix A = Matrix::Zero(n, n), B = Matrix::Zero(n, 1), G = Matrix::Zero(n, l), H = Matrix::Zero(l, n), D = Matrix::Zero(l, 1);
+  for (int i = 0; i < N; ++i) {
+    A(i, N + i) = 1.0;
+    const int next = (i + 1) % N, far = (i + 7) % N;
+    A(N + i, i) -= 2.5;
+    A(N + i, next) += 1.0;
+    A(N + i, (i + N - 1) % N) += 1.0;
+    A(N + i, far) += 0.25;
+    A(N + i, i) -= 0.25;
+    A(N + i, N + i) = -0.1;
+  }
+  B(N, 0) = 1.0;
+  std::vector<std::shared_ptr<const ScalarSetValuedMap>> contacts;
+  for (int c = 0; c < l; ++c) {
+    const int a = N + c, b = N + (c + 1) % N;
+    G(a, c) = 1.0;
+    G(b, c) = 0.5;
+    H(c, a) = 1.0;
+    H(c, b) = 0.5;
+    D(c, 0) = 0.01 * (c % 2);
+    contacts.push_back(std::make_shared<const SignMap>(-0.05 - 0.02 * (c % 4), 0.05 + 0.02 * (c % 4)));
+  }
+  const LureSystem system{.A = A, .B = B, .C = Matrix::Zero(0, n), .G = G, .H = H, .D = D};
+  const DiagonalMap map(contacts);
+  auto run = [&](MoreauLinearAlgebra algebra) {
+    MoreauOptions options;
+    options.h = 2e-3;
+    options.t_end = 4.0;
+    options.theta = 0.5;
+    options.linear_algebra = algebra;
+    Run r;
+    MoreauState state = make_moreau_state(system, map, Vector::Zero(n), 0.0, forcing);
+    r.summary = simulate_moreau(system, map, state, options, r.arc);
+    return r;
+  };
+  const Run dense = run(MoreauLinearAlgebra::dense), sparse = run(MoreauLinearAlgebra::sparse);
+  REQUIRE(dense.summary.ok());
+  REQUIRE(sparse.summary.ok());
+  REQUIRE(dense.summary.phase_changes >= 4);
+  REQUIRE(sparse.arc.events().size() == dense.arc.events().size());
+  for (std::size_t e = 0; e < dense.arc.events().size(); ++e) REQUIRE(sparse.arc.event_label(e) == dense.arc.event_label(e));
+  REQUIRE(sparse.arc.size() == dense.arc.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < dense.arc.size(); ++k) {
+    const Eigen::Map<const Vector> a = dense.arc.state(k), b = sparse.arc.state(k);
+    worst = std::max(worst, (a - b).lpNorm<Eigen::Infinity>() / (1.0 + a.lpNorm<Eigen::Infinity>()));
+  }
+  INFO("largest relative state difference " << worst);
+  REQUIRE(worst < 1e-10);
+}
+
+TEST_CASE("The sparse path reports a singular implicit part and a multiplier that does not oppose v", "[moreau][sparse]") {
+  Chain chain = make_chain(20);
+  MoreauOptions options;
+  options.linear_algebra = MoreauLinearAlgebra::sparse;
+  LureSystem wrong_sign = chain.system;
+  wrong_sign.G(20 + 3, 3) = -1.0;
+  REQUIRE_THROWS_AS(MoreauStepper(wrong_sign, chain.map, options), ModelError);
+  REQUIRE_THROWS_WITH(MoreauStepper(wrong_sign, chain.map, options), Catch::Contains("M(3,3)"));
+  LureSystem singular = chain.system;
+  singular.A = Matrix::Identity(40, 40) / (options.h * options.theta);  // I - h theta A = 0
+  REQUIRE_THROWS_WITH(MoreauStepper(singular, chain.map, options), Catch::Contains("singular"));
+  options.linear_algebra = static_cast<MoreauLinearAlgebra>(7);
+  REQUIRE(options.validate().find("linear_algebra") != std::string::npos);
+  REQUIRE_THROWS_AS(MoreauStepper(chain.system, chain.map, options), ArgumentError);
 }

@@ -10,6 +10,7 @@
 #include <algorithm>
 
 #include "hysim/core/errors.hpp"
+#include "moreau_sparse_step.hpp"
 #include "moreau_step.hpp"
 
 namespace hysim {
@@ -66,6 +67,14 @@ void multiply(const Matrix& M, ConstVectorRef x, VectorRef dst) {
   }
 }
 
+// The sparse path's stand-in for a StepOperator: the step size only (its factorizations live in
+// the SparseStepper).
+detail::StepOperator step_size_only(double h) {
+  detail::StepOperator op;
+  op.h = h;
+  return op;
+}
+
 }  // namespace
 
 std::string MoreauOptions::validate() const {
@@ -85,6 +94,9 @@ std::string MoreauOptions::validate() const {
   if (!(monotonicity.v_min < monotonicity.v_max))
     complain(fmt::format("MoreauOptions: monotonicity scan needs v_min < v_max, got [{}, {}]", monotonicity.v_min,
                          monotonicity.v_max));
+  if (linear_algebra != MoreauLinearAlgebra::automatic && linear_algebra != MoreauLinearAlgebra::dense &&
+      linear_algebra != MoreauLinearAlgebra::sparse)
+    complain(fmt::format("MoreauOptions: linear_algebra = {} is not automatic, dense or sparse", static_cast<int>(linear_algebra)));
   if (monotonicity.samples_per_branch < 3)
     complain(fmt::format("MoreauOptions: monotonicity.samples_per_branch must be >= 3, got {}", monotonicity.samples_per_branch));
   return problems;
@@ -174,9 +186,11 @@ struct MoreauStepper::Impl {
   LureSystem system;
   DiagonalMap rho;
   MoreauOptions options;
+  bool sparse_path;  // see "Linear algebra" in moreau.hpp; then the StepOperators carry only h
   detail::StepOperator regular;
   detail::StepOperator other;  // valid when other.h > 0
   detail::StepSolver step_solver;
+  std::unique_ptr<detail::SparseStepper> sparse;  // set iff sparse_path
   std::vector<Eigen::Index> exact_entry;  // per row of H: the single state entry it reads, or -1
   Vector u_previous, u_next, u_theta, x_free, v_free, v, x_new, lambda_new;
   std::vector<int> regions_new;
@@ -184,8 +198,13 @@ struct MoreauStepper::Impl {
 
   Impl(LureSystem system_, DiagonalMap rho_, const MoreauOptions& options_)
       : system(std::move(system_)), rho(std::move(rho_)), options(options_),
-        regular(detail::make_step_operator(system, options.h, options.theta)),
+        sparse_path(options.linear_algebra == MoreauLinearAlgebra::sparse ||
+                    (options.linear_algebra == MoreauLinearAlgebra::automatic && detail::sparse_step_pays(system))),
+        regular(sparse_path ? step_size_only(options.h) : detail::make_step_operator(system, options.h, options.theta)),
         step_solver(rho, options.newton_max_iterations, options.newton_tolerance) {
+    if (sparse_path)
+      sparse = std::make_unique<detail::SparseStepper>(system, rho, options.h, options.theta, options.newton_max_iterations,
+                                                       options.newton_tolerance);
     const int n = system.state_dim(), l = rho.dimension(), m = system.input_dim();
     // Rows of H that read one state entry: their stuck value is imposed on that entry exactly.
     exact_entry.assign(static_cast<std::size_t>(l), -1);
@@ -202,7 +221,7 @@ struct MoreauStepper::Impl {
 
   const detail::StepOperator& operator_for(double h) {
     if (std::abs(h - options.h) <= 1e-12 * options.h) return regular;
-    if (other.h != h) other = detail::make_step_operator(system, h, options.theta);
+    if (other.h != h) other = sparse_path ? step_size_only(h) : detail::make_step_operator(system, h, options.theta);
     return other;
   }
 
@@ -299,6 +318,10 @@ MoreauStepReport MoreauStepper::Impl::take_step(const detail::StepOperator& op, 
                                                detail::StepFailure* failure) {
   const int l = rho.dimension(), m = system.input_dim();
   MoreauStepReport out;
+  if (sparse) {
+    if (m > 0) u_theta = options.theta * u_step_end + (1.0 - options.theta) * u_now;
+    sparse->predict(op.h, state.x, u_theta, u_step_end, x_free, v_free);
+  } else {
   multiply(op.propagate, state.x, x_free);
   if (m > 0) {
     u_theta = options.theta * u_step_end + (1.0 - options.theta) * u_now;
@@ -306,13 +329,15 @@ MoreauStepReport MoreauStepper::Impl::take_step(const detail::StepOperator& op, 
     x_free += x_new;
   }
   feedback_argument(system, x_free, u_step_end, v_free);
+  }
   if (!all_finite(v_free)) {  // a NaN input, or overflow (a non-finite x_free is caught in x_new below)
     out.ok = false;
     if (failure) *failure = {Termination::non_finite_state, fmt::format("the predicted state or the input u({}) is not finite", t_next)};
     return out;
   }
   lambda_new = state.lambda;
-  const detail::StepResult result = step_solver.solve(op, v_free, v, lambda_new);
+  const detail::StepResult result = sparse ? sparse->solve(op.h, x_free, v_free, u_step_end, lambda_new, v, x_new)
+                                           : step_solver.solve(op, v_free, v, lambda_new);
   out.iterations = result.iterations;
   out.residual = result.residual;
   if (!result.converged) {
@@ -323,8 +348,10 @@ MoreauStepReport MoreauStepper::Impl::take_step(const detail::StepOperator& op, 
                               t_next, result.residual)};
     return out;
   }
-  multiply(op.WG, lambda_new, x_new);
-  x_new = x_free - x_new;
+  if (!sparse) {
+    multiply(op.WG, lambda_new, x_new);
+    x_new = x_free - x_new;
+  }
   for (int i = 0; i < l; ++i) {
     const Eigen::Index j = exact_entry[static_cast<std::size_t>(i)];
     if (j < 0 || !rho.component(i).is_set_valued_at(v[i])) continue;

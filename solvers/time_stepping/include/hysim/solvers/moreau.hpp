@@ -56,6 +56,20 @@
 //   MoreauState s = make_moreau_state(system, rho, x0);
 //   for (;;) { stepper.step(s, u_now, u_next); use(s.x); }  // or stepper.step(s) with s.input
 //
+// Linear algebra (MoreauOptions::linear_algebra). The dense path forms W, the propagator
+// W (I + h (1 - theta) A) and M once per step size: a step costs O(n^2), a Newton iteration
+// O(l^3). The sparse path (large sparse systems: chains, meshes) never forms W: x_free comes from a
+// band LU of I - h theta A (reverse Cuthill-McKee order), and the same semismooth Newton runs in
+// (x, lambda) on the augmented system [[I - h theta A, h G], [(I - S) H, -S diag(M)]] (S: the
+// resolvent derivatives), refactorized only when S changes; for a chain of N masses with a
+// contact each a step is O(N). Both paths give the same iterates up to rounding (states agree to
+// ~1e-12, phase logs label for label). `automatic` picks the sparse path when n >= 32, A has at
+// most 10 % non-zero entries and the band of the reordered augmented system takes at most a
+// quarter of its dense storage. The sparse step loop allocates nothing either (band storage is
+// sized once; Eigen's SparseLU is not used because its factorize and solve allocate per call).
+//
+//   MoreauOptions opt;  opt.linear_algebra = MoreauLinearAlgebra::sparse;   // force it (any system)
+//
 // Misuse throws: invalid options or state (ArgumentError), an inconsistent system or a map that is
 // not monotone (ModelError: the message gives the slope found and says a loop transformation is
 // needed, see loop_transformation.hpp). The step loop allocates nothing beyond what its sink
@@ -78,6 +92,9 @@
 
 namespace hysim {
 
+/// Which linear algebra the step uses (see "Linear algebra" above).
+enum class MoreauLinearAlgebra { automatic, dense, sparse };
+
 struct MoreauOptions {
   double t_end = 1.0;
   double h = 1e-3;             ///< step size; the last step is shortened to land on t_end
@@ -88,6 +105,7 @@ struct MoreauOptions {
   long max_steps = 100000000;  ///< refuse runs that would need more steps than this
   int newton_max_iterations = 50;  ///< l > 1 only
   double newton_tolerance = 1e-12;  ///< l > 1: |Phi|_inf <= tol (1 + |v_free|_inf)
+  MoreauLinearAlgebra linear_algebra = MoreauLinearAlgebra::automatic;  ///< dense W, or band solves for large sparse systems
   MonotonicityScan monotonicity = {};  ///< how rho is checked before the run
   /// Called about every progress_interval_s seconds of wall time during a long advance_to (never
   /// for a run shorter than that): simulated time reached, phase changes so far, steps so far.
