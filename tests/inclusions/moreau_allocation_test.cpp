@@ -98,3 +98,85 @@ TEST_CASE("Moreau runs with coupled multipliers (l = 2) allocate the same whatev
   CHECK(short_run > 0);
   CHECK(long_run == short_run);
 }
+
+namespace {
+
+// A chain of N masses (state (q, p)), springs between neighbours and to the walls, a Coulomb
+// contact on each mass, mass 0 forced: l = N, the sparse path's case.
+std::pair<LureSystem, DiagonalMap> friction_chain(int N) {
+  Matrix A = Matrix::Zero(2 * N, 2 * N), B = Matrix::Zero(2 * N, 1), G = Matrix::Zero(2 * N, N), H = Matrix::Zero(N, 2 * N);
+  A.topRightCorner(N, N).setIdentity();
+  for (int i = 0; i < N; ++i) {
+    A(N + i, i) = -2.0;
+    if (i > 0) A(N + i, i - 1) = 1.0;
+    if (i + 1 < N) A(N + i, i + 1) = 1.0;
+    A(N + i, N + i) = -0.05;
+  }
+  B(N, 0) = 1.0;
+  G.bottomRows(N).setIdentity();
+  H.rightCols(N).setIdentity();
+  std::vector<std::shared_ptr<const ScalarSetValuedMap>> contacts;
+  for (int i = 0; i < N; ++i) contacts.push_back(std::make_shared<const SignMap>(-0.1 - 0.05 * (i % 3), 0.1 + 0.05 * (i % 3)));
+  return {LureSystem{.A = A, .B = B, .C = Matrix::Zero(0, 2 * N), .G = G, .H = H}, DiagonalMap(contacts)};
+}
+
+void chain_forcing(double t, VectorRef u) { u[0] = 1.5 * std::sin(2.0 * t); }
+
+}  // namespace
+
+TEST_CASE("The sparse step path (a chain, l = 40) allocates nothing after the first step, phase changes included",
+          "[moreau][allocation][sparse]") {
+  HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
+  const auto [system, map] = friction_chain(40);
+  MoreauOptions options;
+  options.h = 1e-3;
+  options.linear_algebra = MoreauLinearAlgebra::sparse;
+  MoreauStepper stepper(system, map, options);
+  MoreauState state = make_moreau_state(system, map, Vector::Zero(80), 0.0, chain_forcing);
+  REQUIRE(stepper.step(state).ok);
+  // The phases change during the counted steps, so the Newton system is refactorized there (a new
+  // set of resolvent derivatives), not only solved.
+  REQUIRE(stepper.linear_algebra().sparse);
+  const long factorizations_before = stepper.linear_algebra().newton_factorizations;
+  long changes = 0, iterations = 0;
+  const long before = test::heap_allocations();
+  for (int k = 0; k < 6000; ++k) {
+    const MoreauStepReport report = stepper.step(state);
+    REQUIRE(report.ok);
+    changes += report.phase_changes;
+    iterations += report.iterations;
+  }
+  const long used = test::heap_allocations() - before;
+  const long factorizations = stepper.linear_algebra().newton_factorizations - factorizations_before;
+  INFO(changes << " phase changes, " << iterations << " Newton iterations, " << factorizations
+               << " factorizations of the Newton system in the counted steps");
+  REQUIRE(changes >= 4);
+  REQUIRE(factorizations >= 4);
+  CHECK(used == 0);
+}
+
+TEST_CASE("Sparse-path runs allocate the same whatever their length", "[moreau][allocation][sparse]") {
+  HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
+  const auto [system, map] = friction_chain(40);
+  auto count_for = [&](double t_end, long& phase_changes) {
+    MoreauOptions options;
+    options.h = kStep;
+    options.linear_algebra = MoreauLinearAlgebra::sparse;
+    MoreauStepper stepper(system, map, options);
+    MoreauState state = make_moreau_state(system, map, Vector::Zero(80), 0.0, chain_forcing);
+    NullSink sink;
+    const long before = test::heap_allocations();
+    const MoreauSummary summary = stepper.advance_to(t_end, state, sink);
+    const long used = test::heap_allocations() - before;
+    REQUIRE(summary.ok());
+    phase_changes = summary.phase_changes;
+    return used;
+  };
+  long short_changes = 0, long_changes = 0;
+  const long short_run = count_for(2.0, short_changes);
+  const long long_run = count_for(20.0, long_changes);
+  INFO("short run: " << short_run << " allocations, " << short_changes << " phase changes; long run: " << long_run
+                     << " allocations, " << long_changes << " phase changes");
+  REQUIRE(long_changes >= 5 * short_changes);
+  CHECK(long_run == short_run);
+}

@@ -195,11 +195,18 @@ TEST_CASE("Dense and sparse linear algebra give the same chain runs (N = 8, 40)"
 
 TEST_CASE("The automatic choice takes the sparse path for a long chain and the dense one for a short chain",
           "[moreau][chain][sparse]") {
-  // The two paths differ only by rounding, so the choice shows in the states' last bits: the
-  // automatic run matches the forced path's run bit for bit.
   for (const auto& [N, expected] : {std::pair{8, MoreauLinearAlgebra::dense}, std::pair{40, MoreauLinearAlgebra::sparse}}) {
     INFO("N = " << N);
     const Chain chain = make_chain(N);
+    const MoreauStepper stepper(chain.system, chain.map, MoreauOptions{});
+    const MoreauLinearAlgebraInfo info = stepper.linear_algebra();
+    REQUIRE(info.sparse == (expected == MoreauLinearAlgebra::sparse));
+    if (info.sparse) {  // a chain reordered is a band of constant width, whatever N
+      REQUIRE(info.lower_bandwidth <= 6);
+      REQUIRE(info.upper_bandwidth <= 6);
+    }
+    // The two paths differ only by rounding, so the choice also shows in the states' last bits:
+    // the automatic run matches the forced path's run bit for bit.
     const Run automatic = run_chain(chain, MoreauLinearAlgebra::automatic, 1.0);
     const Run forced = run_chain(chain, expected, 1.0);
     REQUIRE(automatic.arc.size() == forced.arc.size());

@@ -1,6 +1,7 @@
 #include "band_lu.hpp"
 
 #include <algorithm>
+#include <cstddef>
 #include <cmath>
 #include <limits>
 
@@ -55,7 +56,8 @@ BandSystem::BandSystem(const std::vector<std::pair<int, int>>& pattern, int size
   ldab_ = 2 * kl_ + ku_ + 1;
   band_.setZero(ldab_, size);
   pivots_.assign(static_cast<std::size_t>(size), 0);
-  work_.setZero(size);
+  work_.setZero(2 * size);
+  inverse_diagonal_.setZero(size);
 }
 
 void BandSystem::set_zero() { band_.setZero(); }
@@ -92,28 +94,53 @@ bool BandSystem::factorize() {
       }
     }
   }
+  // The substitution multiplies by reciprocals: a division on its critical path cost more than the rest.
+  for (int j = 0; j < n; ++j) inverse_diagonal_[j] = 1.0 / band_(kv_, j);
   pivot_ratio_ = n > 0 ? smallest / largest : 1.0;
   return true;
+}
+
+// L (with the interchanges in the order they were made), then U, on `count` right-hand sides
+// held in work_ one after another; raw column pointers, as these loops are the sparse step's hot spot.
+void BandSystem::substitute(int count) {
+  const int n = size_;
+  const double* band = band_.data();
+  for (int v = 0; v < count; ++v) {
+    double* x = work_.data() + static_cast<std::ptrdiff_t>(v) * n;
+    for (int j = 0; j + 1 < n; ++j) {
+      const int p = pivots_[static_cast<std::size_t>(j)];
+      if (p != j) std::swap(x[p], x[j]);
+      const int lm = std::min(kl_, n - 1 - j);
+      const double xj = x[j];
+      const double* column = band + static_cast<std::ptrdiff_t>(j) * ldab_ + kv_;  // column[r] = L(j + r, j)
+      for (int r = 1; r <= lm; ++r) x[j + r] -= column[r] * xj;
+    }
+    for (int j = n - 1; j >= 0; --j) {
+      const double* column = band + static_cast<std::ptrdiff_t>(j) * ldab_ + kv_ - j;  // column[i] = U(i, j)
+      const double xj = (x[j] *= inverse_diagonal_[j]);
+      for (int i = std::max(0, j - kv_); i < j; ++i) x[i] -= column[i] * xj;
+    }
+  }
 }
 
 void BandSystem::solve(VectorRef b) {
   const int n = size_;
   for (int k = 0; k < n; ++k) work_[k] = b[perm_[static_cast<std::size_t>(k)]];
-  for (int j = 0; j + 1 < n; ++j) {  // L, with the interchanges in the order they were made
-    const int p = pivots_[static_cast<std::size_t>(j)];
-    if (p != j) std::swap(work_[p], work_[j]);
-    const int lm = std::min(kl_, n - 1 - j);
-    const double x = work_[j];
-    if (x != 0.0)
-      for (int r = 1; r <= lm; ++r) work_[j + r] -= band_(kv_ + r, j) * x;
-  }
-  for (int j = n - 1; j >= 0; --j) {  // U, bandwidth kv
-    work_[j] /= band_(kv_, j);
-    const double x = work_[j];
-    if (x == 0.0) continue;
-    for (int i = std::max(0, j - kv_); i < j; ++i) work_[i] -= band_(kv_ + i - j, j) * x;
-  }
+  substitute(1);
   for (int k = 0; k < n; ++k) b[perm_[static_cast<std::size_t>(k)]] = work_[k];
+}
+
+void BandSystem::solve(VectorRef b, VectorRef c) {
+  const int n = size_;
+  for (int k = 0; k < n; ++k) {
+    const int i = perm_[static_cast<std::size_t>(k)];
+    work_[k] = b[i], work_[n + k] = c[i];
+  }
+  substitute(2);
+  for (int k = 0; k < n; ++k) {
+    const int i = perm_[static_cast<std::size_t>(k)];
+    b[i] = work_[k], c[i] = work_[n + k];
+  }
 }
 
 }  // namespace hysim::detail

@@ -37,14 +37,19 @@ class BandSystem {
   double pivot_ratio() const { return pivot_ratio_; }
   /// b := A^{-1} b, after factorize().
   void solve(VectorRef b);
+  /// The same for two right-hand sides at once (one pass over the factors).
+  void solve(VectorRef b, VectorRef c);
 
  private:
+  void substitute(int count);
+
   int size_ = 0, kl_ = 0, ku_ = 0, kv_ = 0, ldab_ = 1;
   std::vector<int> perm_;  // perm_[k]: the original index at band position k
   std::vector<int> pos_;   // pos_[i]: the band position of original index i
   std::vector<int> pivots_;
   Matrix band_;  // band_(kv + i - j, j) = A(i, j) in band positions (LAPACK's AB with room for fill)
   Vector work_;
+  Vector inverse_diagonal_;  // 1 / u_jj
   double pivot_ratio_ = 0.0;
 };
 

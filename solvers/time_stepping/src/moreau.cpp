@@ -320,7 +320,7 @@ MoreauStepReport MoreauStepper::Impl::take_step(const detail::StepOperator& op, 
   MoreauStepReport out;
   if (sparse) {
     if (m > 0) u_theta = options.theta * u_step_end + (1.0 - options.theta) * u_now;
-    sparse->predict(op.h, state.x, u_theta, u_step_end, x_free, v_free);
+    sparse->predict(op.h, state.x, state.lambda, u_theta, u_step_end, x_free, v_free);
   } else {
   multiply(op.propagate, state.x, x_free);
   if (m > 0) {
@@ -386,6 +386,17 @@ MoreauStepper& MoreauStepper::operator=(MoreauStepper&&) noexcept = default;
 const LureSystem& MoreauStepper::system() const { return impl_->system; }
 const DiagonalMap& MoreauStepper::map() const { return impl_->rho; }
 const MoreauOptions& MoreauStepper::options() const { return impl_->options; }
+
+MoreauLinearAlgebraInfo MoreauStepper::linear_algebra() const {
+  MoreauLinearAlgebraInfo info;
+  if (const detail::SparseStepper* sparse = impl_->sparse.get()) {
+    info.sparse = true;
+    info.lower_bandwidth = sparse->augmented_lower_bandwidth();
+    info.upper_bandwidth = sparse->augmented_upper_bandwidth();
+    info.newton_factorizations = sparse->newton_factorizations();
+  }
+  return info;
+}
 
 MoreauSummary MoreauStepper::advance_to(double t_end, MoreauState& state, MoreauSink& sink) {
   return impl_->advance(t_end, state, sink);

@@ -116,23 +116,23 @@ SparseStepper::StepSize& SparseStepper::step_size(double h) {
   return other_;
 }
 
-void SparseStepper::predict(double h, ConstVectorRef x, ConstVectorRef u_theta, ConstVectorRef u_next,
-                            VectorRef x_free, VectorRef v_free) {
+void SparseStepper::predict(double h, ConstVectorRef x, ConstVectorRef lambda_start, ConstVectorRef u_theta,
+                            ConstVectorRef u_next, VectorRef x_free, VectorRef v_free) {
   StepSize& op = step_size(h);
   x_free = x;
   if (theta_ < 1.0) multiply_add(A_, x, h * (1.0 - theta_), x_free);
   if (m_ > 0) multiply_add(B_, u_theta, h, x_free);
-  op.implicit.solve(x_free);
+  if (l_ == 1) {
+    op.implicit.solve(x_free);
+  } else {
+    x_.setZero();
+    multiply_add(G_, lambda_start, h, x_);
+    op.implicit.solve(x_free, x_);
+    x_ = x_free - x_;
+  }
   v_free.setZero();
   multiply_add(H_, x_free, 1.0, v_free);
   if (m_ > 0) multiply_add(D_, u_next, 1.0, v_free);
-}
-
-void SparseStepper::apply_multiplier(StepSize& op, ConstVectorRef x_free, ConstVectorRef lambda, VectorRef x) {
-  x.setZero();
-  multiply_add(G_, lambda, op.h, x);
-  op.implicit.solve(x);
-  x = x_free - x;
 }
 
 double SparseStepper::evaluate(const StepSize& op, ConstVectorRef x, ConstVectorRef u_next, ConstVectorRef lambda) {
@@ -179,7 +179,6 @@ StepResult SparseStepper::solve(double h, ConstVectorRef x_free, ConstVectorRef 
   const double scale = 1.0 + v_free.lpNorm<Eigen::Infinity>();
   StepResult result;
   result.converged = false;
-  apply_multiplier(op, x_free, lambda, x_);
   double norm = evaluate(op, x_, u_next, lambda);
   for (result.iterations = 0; result.iterations < max_iterations_; ++result.iterations) {
     if (phi_.lpNorm<Eigen::Infinity>() <= tolerance_ * scale) {
@@ -208,9 +207,8 @@ StepResult SparseStepper::solve(double h, ConstVectorRef x_free, ConstVectorRef 
     x_.swap(trial_x_);
     norm = trial_norm;
   }
-  // The state from lambda afresh (no drift from the accumulated Newton steps).
-  apply_multiplier(op, x_free, lambda, x_new);
-  evaluate(op, x_new, u_next, lambda);
+  // x_, v_, resolved_ are those of the accepted lambda (x_ carries the rounding of a few Newton steps).
+  x_new = x_;
   v = resolved_;
   result.residual = (v_ - v).lpNorm<Eigen::Infinity>() + rho_.distance(v, lambda);
   return result;

@@ -43,11 +43,13 @@ class SparseStepper {
   SparseStepper(const LureSystem& system, const DiagonalMap& rho, double h, double theta, int max_iterations,
                 double tolerance);
 
-  /// x_free and v_free of a step of size h (u_theta = theta u_{k+1} + (1 - theta) u_k).
-  void predict(double h, ConstVectorRef x, ConstVectorRef u_theta, ConstVectorRef u_next, VectorRef x_free,
-               VectorRef v_free);
-  /// v = v_free - M lambda, lambda in rho(v); `lambda` holds the Newton start on entry. x_new is
-  /// x_free - W h G lambda; v the resolvent point (stuck components exactly on their point).
+  /// x_free and v_free of a step of size h (u_theta = theta u_{k+1} + (1 - theta) u_k), and the
+  /// state x_free - W h G lambda_start of the Newton start (same band pass).
+  void predict(double h, ConstVectorRef x, ConstVectorRef lambda_start, ConstVectorRef u_theta, ConstVectorRef u_next,
+               VectorRef x_free, VectorRef v_free);
+  /// v = v_free - M lambda, lambda in rho(v); `lambda` holds on entry the lambda_start of the
+  /// predict() just before. x_new is x_free - W h G lambda; v the resolvent point (stuck
+  /// components exactly on their point).
   StepResult solve(double h, ConstVectorRef x_free, ConstVectorRef v_free, ConstVectorRef u_next, VectorRef lambda,
                    VectorRef v, VectorRef x_new);
 
@@ -68,8 +70,6 @@ class SparseStepper {
   StepSize& step_size(double h);  // a step size other than the first is factorized once per new size
   // v_ = H x + D u, w_ = v_ + g lambda, resolved_ = the resolvent of w_, phi_ = v_ - resolved_; |phi_|_2.
   double evaluate(const StepSize& op, ConstVectorRef x, ConstVectorRef u_next, ConstVectorRef lambda);
-  // x = x_free - W h G lambda.
-  void apply_multiplier(StepSize& op, ConstVectorRef x_free, ConstVectorRef lambda, VectorRef x);
   bool factorize_newton(const StepSize& op);
 
   const DiagonalMap& rho_;

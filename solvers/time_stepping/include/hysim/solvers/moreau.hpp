@@ -261,6 +261,14 @@ struct MoreauStepReport {
   int phase_changes = 0;     ///< reported by this step
 };
 
+/// Which linear algebra a MoreauStepper chose (MoreauStepper::linear_algebra()), for diagnostics.
+struct MoreauLinearAlgebraInfo {
+  bool sparse = false;             ///< the sparse path (band solves) rather than dense W
+  int lower_bandwidth = 0;         ///< sparse: of the reordered Newton system [[I - h theta A, h G], [H, I]]
+  int upper_bandwidth = 0;
+  long newton_factorizations = 0;  ///< sparse, l > 1: factorizations of the Newton system so far (one per new active set)
+};
+
 /// Runs state to options.t_end: MoreauStepper(system, rho, options).advance_to(options.t_end, ...).
 MoreauSummary simulate_moreau(const LureSystem& system, const DiagonalMap& rho, MoreauState& state,
                               const MoreauOptions& options, HybridArc& arc);
@@ -299,6 +307,7 @@ class MoreauStepper {
   const LureSystem& system() const;
   const DiagonalMap& map() const;
   const MoreauOptions& options() const;
+  MoreauLinearAlgebraInfo linear_algebra() const;
 
  private:
   struct Impl;
