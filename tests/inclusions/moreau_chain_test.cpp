@@ -285,3 +285,33 @@ TEST_CASE("The sparse path reports a singular implicit part and a multiplier tha
   REQUIRE(options.validate().find("linear_algebra") != std::string::npos);
   REQUIRE_THROWS_AS(MoreauStepper(chain.system, chain.map, options), ArgumentError);
 }
+
+TEST_CASE("The sparse path with one contact (l = 1), a shortened last step and step_to agrees with the dense path",
+          "[moreau][sparse]") {
+  const Chain chain = make_chain(1);
+  for (const double t_end : {3.0, 3.0004321}) {  // the second ends on a shortened step
+    INFO("t_end = " << t_end);
+    const Run dense = run_chain(chain, MoreauLinearAlgebra::dense, t_end);
+    const Run sparse = run_chain(chain, MoreauLinearAlgebra::sparse, t_end);
+    REQUIRE(sparse.summary.ok());
+    REQUIRE(dense.summary.phase_changes >= 2);
+    REQUIRE(sparse.arc.events().size() == dense.arc.events().size());
+    for (std::size_t e = 0; e < dense.arc.events().size(); ++e) REQUIRE(sparse.arc.event_label(e) == dense.arc.event_label(e));
+    REQUIRE(sparse.arc.size() == dense.arc.size());
+    for (std::size_t k = 0; k < dense.arc.size(); ++k)
+      REQUIRE((dense.arc.state(k) - sparse.arc.state(k)).lpNorm<Eigen::Infinity>() < 1e-12);
+  }
+  const Chain chain8 = make_chain(8);
+  MoreauOptions options;
+  MoreauState states[2] = {make_moreau_state(chain8.system, chain8.map, Vector::Zero(16), 0.0, forcing),
+                           make_moreau_state(chain8.system, chain8.map, Vector::Zero(16), 0.0, forcing)};
+  for (int p = 0; p < 2; ++p) {
+    options.linear_algebra = p == 0 ? MoreauLinearAlgebra::dense : MoreauLinearAlgebra::sparse;
+    MoreauStepper stepper(chain8.system, chain8.map, options);
+    for (int k = 1; k <= 400; ++k) REQUIRE(stepper.step_to(k * 0.0037, states[p]).ok);  // h = 3.7e-3, not options.h
+  }
+  REQUIRE((states[0].x - states[1].x).lpNorm<Eigen::Infinity>() < 1e-10 * (1.0 + states[0].x.lpNorm<Eigen::Infinity>()));
+  REQUIRE(states[0].regions == states[1].regions);
+  REQUIRE(states[0].jump_index >= 2);
+  REQUIRE(states[0].jump_index == states[1].jump_index);
+}

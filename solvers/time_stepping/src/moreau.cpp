@@ -222,6 +222,7 @@ struct MoreauStepper::Impl {
   const detail::StepOperator& operator_for(double h) {
     if (std::abs(h - options.h) <= 1e-12 * options.h) return regular;
     if (other.h != h) other = sparse_path ? step_size_only(h) : detail::make_step_operator(system, h, options.theta);
+    if (sparse) sparse->prepare(h);
     return other;
   }
 

@@ -43,6 +43,9 @@ class SparseStepper {
   SparseStepper(const LureSystem& system, const DiagonalMap& rho, double h, double theta, int max_iterations,
                 double tolerance);
 
+  /// Factorizes for step size h now (as the dense path does before a run's shortened last step),
+  /// so that the step loop does not. Only the first step size and the latest other one are kept.
+  void prepare(double h) { step_size(h); }
   /// x_free and v_free of a step of size h (u_theta = theta u_{k+1} + (1 - theta) u_k), and the
   /// state x_free - W h G lambda_start of the Newton start (same band pass).
   void predict(double h, ConstVectorRef x, ConstVectorRef lambda_start, ConstVectorRef u_theta, ConstVectorRef u_next,
