@@ -116,12 +116,19 @@ SparseStepper::StepSize& SparseStepper::step_size(double h) {
   return other_;
 }
 
+void SparseStepper::feedback(ConstVectorRef x, ConstVectorRef u, VectorRef v) const {
+  v.setZero();
+  multiply_add(H_, x, 1.0, v);
+  if (m_ > 0) multiply_add(D_, u, 1.0, v);
+}
+
 void SparseStepper::predict(double h, ConstVectorRef x, ConstVectorRef lambda_start, ConstVectorRef u_theta,
-                            ConstVectorRef u_next, VectorRef x_free, VectorRef v_free) {
+                            ConstVectorRef u_next, ConstVectorRef explicit_lambda, VectorRef x_free, VectorRef v_free) {
   StepSize& op = step_size(h);
   x_free = x;
   if (theta_ < 1.0) multiply_add(A_, x, h * (1.0 - theta_), x_free);
   if (m_ > 0) multiply_add(B_, u_theta, h, x_free);
+  if (explicit_lambda.size() != 0) multiply_add(G_, explicit_lambda, -h, x_free);
   if (l_ == 1) {
     op.implicit.solve(x_free);
   } else {
@@ -130,9 +137,7 @@ void SparseStepper::predict(double h, ConstVectorRef x, ConstVectorRef lambda_st
     op.implicit.solve(x_free, x_);
     x_ = x_free - x_;
   }
-  v_free.setZero();
-  multiply_add(H_, x_free, 1.0, v_free);
-  if (m_ > 0) multiply_add(D_, u_next, 1.0, v_free);
+  feedback(x_free, u_next, v_free);
 }
 
 double SparseStepper::evaluate(const StepSize& op, ConstVectorRef x, ConstVectorRef u_next, ConstVectorRef lambda) {

@@ -46,10 +46,13 @@ class SparseStepper {
   /// Factorizes for step size h now (as the dense path does before a run's shortened last step),
   /// so that the step loop does not. Only the first step size and the latest other one are kept.
   void prepare(double h) { step_size(h); }
-  /// x_free and v_free of a step of size h (u_theta = theta u_{k+1} + (1 - theta) u_k), and the
-  /// state x_free - W h G lambda_start of the Newton start (same band pass).
+  /// x_free and v_free of a step of size h (u_theta = theta u_{k+1} + (1 - theta) u_k), with
+  /// x_free -= W h G explicit_lambda unless that is empty (the theta-splitting's explicit part),
+  /// and the state x_free - W h G lambda_start of the Newton start (same band pass).
   void predict(double h, ConstVectorRef x, ConstVectorRef lambda_start, ConstVectorRef u_theta, ConstVectorRef u_next,
-               VectorRef x_free, VectorRef v_free);
+               ConstVectorRef explicit_lambda, VectorRef x_free, VectorRef v_free);
+  /// v = H x + D u with the sparse H and D.
+  void feedback(ConstVectorRef x, ConstVectorRef u, VectorRef v) const;
   /// v = v_free - M lambda, lambda in rho(v); `lambda` holds on entry the lambda_start of the
   /// predict() just before. x_new is x_free - W h G lambda; v the resolvent point (stuck
   /// components exactly on their point).
