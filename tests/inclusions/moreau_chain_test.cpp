@@ -214,10 +214,12 @@ TEST_CASE("The automatic choice takes the sparse path for a long chain and the d
   }
 }
 
-TEST_CASE("The sparse path on a system that is not a chain: coupled multipliers, feedthrough, trapezoidal rule",
+TEST_CASE("The sparse path on a system that is not a chain: coupled multipliers, feedthrough, theta = 1/2 splitting",
           "[moreau][sparse]") {
   // 40 states in a ring of springs with cross links, 12 contacts whose G columns touch two masses
-  // and whose H rows read two velocities (M is not diagonal), D != 0, theta = 1/2.
+  // and whose H rows read two velocities (M is not diagonal), D != 0, theta = 1/2 (so the
+  // theta-splitting's explicit part goes through the sparse predict as well), saturations among
+  // the Coulomb contacts (resolvent slopes strictly between 0 and 1).
   const int N = 20, n = 2 * N, l = 12;
   Matrix A = Matrix::Zero(n, n), B = Matrix::Zero(n, 1), G = Matrix::Zero(n, l), H = Matrix::Zero(l, n), D = Matrix::Zero(l, 1);
   for (int i = 0; i < N; ++i) {
@@ -239,7 +241,11 @@ TEST_CASE("The sparse path on a system that is not a chain: coupled multipliers,
     H(c, a) = 1.0;
     H(c, b) = 0.5;
     D(c, 0) = 0.01 * (c % 2);
-    contacts.push_back(std::make_shared<const SignMap>(-0.05 - 0.02 * (c % 4), 0.05 + 0.02 * (c % 4)));
+    if (c % 3 == 2) {  // single-valued: all of it goes by the theta-rule (ThetaSplitMap's smooth part)
+      contacts.push_back(std::make_shared<const Saturation>(0.5, 0.08));
+    } else {
+      contacts.push_back(std::make_shared<const SignMap>(-0.05 - 0.02 * (c % 4), 0.05 + 0.02 * (c % 4)));
+    }
   }
   const LureSystem system{.A = A, .B = B, .C = Matrix::Zero(0, n), .G = G, .H = H, .D = D};
   const DiagonalMap map(contacts);

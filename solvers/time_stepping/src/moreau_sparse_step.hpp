@@ -2,8 +2,9 @@
 // Internal: the Moreau step for large sparse systems (moreau.hpp, "Linear algebra"), which never
 // forms W = (I - h theta A)^{-1}, the dense propagator or the dense Delassus operator M = h H W G.
 //
-//   predict:  (I - h theta A) x_free = (I + h (1 - theta) A) x_k + h B u_theta     (one band solve)
-//             v_free = H x_free + D u_{k+1}
+//   predict:  (I - h theta A) x_free = (I + h (1 - theta) A) x_k + h B u_theta - h G lambda_explicit
+//             v_free = H x_free + D u_{k+1}          (lambda_explicit: the theta-splitting's
+//             (1 - theta) phi(v_k), empty without splitting; the map is the step map then)
 //   solve:    the semismooth Newton of the dense path (moreau_step.cpp), the same iterates and line
 //             search, carried in (x, lambda) with x = x_free - (I - h theta A)^{-1} h G lambda kept
 //             exact. Its Newton system  J dlambda = -Phi,  J = -(I - S) M - S diag(g),  is
