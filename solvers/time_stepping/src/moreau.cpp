@@ -11,6 +11,7 @@
 
 #include "hysim/core/errors.hpp"
 #include "hysim/core/set_valued/theta_split_map.hpp"
+#include "moreau_sparse_step.hpp"
 #include "moreau_step.hpp"
 
 namespace hysim {
@@ -78,6 +79,14 @@ bool all_finite(ConstVectorRef x) {
   return zero == 0.0;
 }
 
+// The sparse path's stand-in for a StepOperator: the step size only (its factorizations live in
+// the SparseStepper).
+detail::StepOperator step_size_only(double h) {
+  detail::StepOperator op;
+  op.h = h;
+  return op;
+}
+
 }  // namespace
 
 std::string MoreauOptions::validate() const {
@@ -97,6 +106,9 @@ std::string MoreauOptions::validate() const {
   if (!(monotonicity.v_min < monotonicity.v_max))
     complain(fmt::format("MoreauOptions: monotonicity scan needs v_min < v_max, got [{}, {}]", monotonicity.v_min,
                          monotonicity.v_max));
+  if (linear_algebra != MoreauLinearAlgebra::automatic && linear_algebra != MoreauLinearAlgebra::dense &&
+      linear_algebra != MoreauLinearAlgebra::sparse)
+    complain(fmt::format("MoreauOptions: linear_algebra = {} is not automatic, dense or sparse", static_cast<int>(linear_algebra)));
   if (monotonicity.samples_per_branch < 3)
     complain(fmt::format("MoreauOptions: monotonicity.samples_per_branch must be >= 3, got {}", monotonicity.samples_per_branch));
   return problems;
@@ -208,9 +220,11 @@ struct MoreauStepper::Impl {
   DiagonalMap step_map;                   // what the step problem resolves (see step_problem_map)
   std::vector<const ThetaSplitMap*> split;  // per component: its split, or null (fully implicit)
   bool splitting = false;                 // some component's smooth part goes by the theta-rule
+  bool sparse_path;  // see "Linear algebra" in moreau.hpp; then the StepOperators carry only h
   detail::StepOperator regular;
   detail::StepOperator other;  // valid when other.h > 0
   detail::StepSolver step_solver;
+  std::unique_ptr<detail::SparseStepper> sparse;  // set iff sparse_path
   std::vector<Eigen::Index> exact_entry;  // per row of H: the single state entry it reads, or -1
   Vector u_previous, u_next, u_theta, x_free, v_free, v, x_new, lambda_new;
   Vector v_now, smooth_now;  // splitting: v_k and phi(v_k), the explicit part of the step
@@ -221,8 +235,13 @@ struct MoreauStepper::Impl {
   Impl(LureSystem system_, DiagonalMap rho_, const MoreauOptions& options_)
       : system(std::move(system_)), rho(std::move(rho_)), options(options_),
         step_map(step_problem_map(rho, options.theta)),
-        regular(detail::make_step_operator(system, options.h, options.theta)),
+        sparse_path(options.linear_algebra == MoreauLinearAlgebra::sparse ||
+                    (options.linear_algebra == MoreauLinearAlgebra::automatic && detail::sparse_step_pays(system))),
+        regular(sparse_path ? step_size_only(options.h) : detail::make_step_operator(system, options.h, options.theta)),
         step_solver(step_map, options.newton_max_iterations, options.newton_tolerance) {
+    if (sparse_path)
+      sparse = std::make_unique<detail::SparseStepper>(system, step_map, options.h, options.theta,
+                                                       options.newton_max_iterations, options.newton_tolerance);
     const int n = system.state_dim(), l = rho.dimension(), m = system.input_dim();
     split.assign(static_cast<std::size_t>(l), nullptr);
     for (int i = 0; i < l; ++i)
@@ -246,7 +265,8 @@ struct MoreauStepper::Impl {
 
   const detail::StepOperator& operator_for(double h) {
     if (std::abs(h - options.h) <= 1e-12 * options.h) return regular;
-    if (other.h != h) other = detail::make_step_operator(system, h, options.theta);
+    if (other.h != h) other = sparse_path ? step_size_only(h) : detail::make_step_operator(system, h, options.theta);
+    if (sparse) sparse->prepare(h);
     return other;
   }
 
@@ -343,6 +363,22 @@ MoreauStepReport MoreauStepper::Impl::take_step(const detail::StepOperator& op, 
                                                detail::StepFailure* failure) {
   const int l = rho.dimension(), m = system.input_dim();
   MoreauStepReport out;
+  if (sparse) {  // the same, by band solves (moreau_sparse_step.hpp), the Newton start included
+    if (m > 0) u_theta = options.theta * u_step_end + (1.0 - options.theta) * u_now;
+    lambda_new = state.lambda;  // as below: the Newton start, in the step map's terms
+    if (splitting) {
+      sparse->feedback(state.x, u_now, v_now);
+      for (int i = 0; i < l; ++i) {
+        const ThetaSplitMap* s = split[static_cast<std::size_t>(i)];
+        smooth_now[i] = s ? s->smooth_part(v_now[i]) : 0.0;
+      }
+      lambda_new -= (1.0 - options.theta) * smooth_now;
+      v_now = (1.0 - options.theta) * smooth_now;  // the explicit multiplier
+      sparse->predict(op.h, state.x, lambda_new, u_theta, u_step_end, v_now, x_free, v_free);
+    } else {
+      sparse->predict(op.h, state.x, lambda_new, u_theta, u_step_end, Vector::ConstMapType(nullptr, 0), x_free, v_free);
+    }
+  } else {
   multiply(op.propagate, state.x, x_free);
   if (m > 0) {
     u_theta = options.theta * u_step_end + (1.0 - options.theta) * u_now;
@@ -359,6 +395,7 @@ MoreauStepReport MoreauStepper::Impl::take_step(const detail::StepOperator& op, 
     x_free -= (1.0 - options.theta) * x_new;
   }
   feedback_argument(system, x_free, u_step_end, v_free);
+  }
   if (!all_finite(v_free)) {  // a NaN input, or overflow (a non-finite x_free is caught in x_new below)
     out.ok = false;
     if (failure) *failure = {Termination::non_finite_state, fmt::format("the predicted state or the input u({}) is not finite", t_next)};
@@ -366,7 +403,8 @@ MoreauStepReport MoreauStepper::Impl::take_step(const detail::StepOperator& op, 
   }
   lambda_new = state.lambda;  // the Newton start (l > 1), in the step map's terms when splitting
   if (splitting) lambda_new -= (1.0 - options.theta) * smooth_now;
-  const detail::StepResult result = step_solver.solve(op, v_free, v, lambda_new);
+  const detail::StepResult result = sparse ? sparse->solve(op.h, x_free, v_free, u_step_end, lambda_new, v, x_new)
+                                           : step_solver.solve(op, v_free, v, lambda_new);
   out.iterations = result.iterations;
   out.residual = result.residual;
   if (!result.converged) {
@@ -377,8 +415,10 @@ MoreauStepReport MoreauStepper::Impl::take_step(const detail::StepOperator& op, 
                               t_next, result.residual)};
     return out;
   }
-  multiply(op.WG, lambda_new, x_new);
-  x_new = x_free - x_new;
+  if (!sparse) {
+    multiply(op.WG, lambda_new, x_new);
+    x_new = x_free - x_new;
+  }
   for (int i = 0; i < l; ++i) {
     const Eigen::Index j = exact_entry[static_cast<std::size_t>(i)];
     if (j < 0 || !rho.component(i).is_set_valued_at(v[i])) continue;
@@ -417,6 +457,17 @@ MoreauStepper& MoreauStepper::operator=(MoreauStepper&&) noexcept = default;
 const LureSystem& MoreauStepper::system() const { return impl_->system; }
 const DiagonalMap& MoreauStepper::map() const { return impl_->rho; }
 const MoreauOptions& MoreauStepper::options() const { return impl_->options; }
+
+MoreauLinearAlgebraInfo MoreauStepper::linear_algebra() const {
+  MoreauLinearAlgebraInfo info;
+  if (const detail::SparseStepper* sparse = impl_->sparse.get()) {
+    info.sparse = true;
+    info.lower_bandwidth = sparse->augmented_lower_bandwidth();
+    info.upper_bandwidth = sparse->augmented_upper_bandwidth();
+    info.newton_factorizations = sparse->newton_factorizations();
+  }
+  return info;
+}
 
 MoreauSummary MoreauStepper::advance_to(double t_end, MoreauState& state, MoreauSink& sink) {
   return impl_->advance(t_end, state, sink);
