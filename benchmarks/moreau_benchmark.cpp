@@ -138,6 +138,25 @@ void rotor_step_hysim(benchmark::State& state) {
                                                                                   benchmark::Counter::kInvert);
 }
 
+// The theta = 1/2 scheme with the split law (second order), at the step the issue compares with
+// Siconos' EulerMoreauOSI theta = 1/2 (h = 1e-3; 4.1 us per step measured there): 20 s.
+void rotor_step_theta_half(benchmark::State& state) {
+  const Case c = rotor_case();
+  MoreauOptions options;
+  options.h = 1e-3;
+  options.theta = 0.5;
+  MoreauStepper stepper(c.system, c.map, options);
+  const long steps = 20000;
+  const Vector u = Vector::Constant(1, models::paper_rotor().input_voltage);
+  for (auto _ : state) {
+    MoreauState s = make_moreau_state(c.system, c.map, c.x0, 0.0, c.input);
+    for (long k = 0; k < steps; ++k) stepper.step(s, u, u);
+    benchmark::DoNotOptimize(s.x.data());
+  }
+  state.counters["per_step"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate |
+                                                                                  benchmark::Counter::kInvert);
+}
+
 // A chain of N masses with a Coulomb contact each (l = N), springs between neighbours, 1000 steps.
 Case chain_case(int N) {
   Matrix K = Matrix::Zero(N, N);
@@ -186,6 +205,7 @@ void rotor_setup(benchmark::State& state) { run(state, rotor_case(), 1e-3); }
 void coupled_l2_setup(benchmark::State& state) { run(state, coupled_case(), 1e-3); }
 BENCHMARK(rotor_step_hand_written)->Unit(benchmark::kMillisecond);
 BENCHMARK(rotor_step_hysim)->Unit(benchmark::kMillisecond);
+BENCHMARK(rotor_step_theta_half)->Unit(benchmark::kMillisecond);
 BENCHMARK(chain_steps)->Arg(1)->Arg(8)->Arg(16)->Arg(32)->Arg(64)->Unit(benchmark::kMillisecond);
 BENCHMARK(relay_100k_steps)->Unit(benchmark::kMillisecond);
 BENCHMARK(belt_100k_steps)->Unit(benchmark::kMillisecond);
