@@ -16,34 +16,20 @@
 #include <vector>
 
 #include "bench_support.hpp"
-#include "hysim/core/set_valued/piecewise_linear_maps.hpp"
+#include "hysim/models/friction_chain.hpp"
 #include "hysim/solvers/moreau.hpp"
 
 using namespace hysim;
 
 namespace {
 
+// The symmetric chain of models/friction_chain.hpp (springs between neighbours and to the walls).
 std::pair<LureSystem, DiagonalMap> symmetric_chain(int N) {
-  Matrix A = Matrix::Zero(2 * N, 2 * N), B = Matrix::Zero(2 * N, 1), G = Matrix::Zero(2 * N, N), H = Matrix::Zero(N, 2 * N);
-  A.topRightCorner(N, N).setIdentity();
-  for (int i = 0; i < N; ++i) {
-    A(N + i, i) = -2.0;
-    if (i > 0) A(N + i, i - 1) = 1.0;
-    if (i + 1 < N) A(N + i, i + 1) = 1.0;
-    A(N + i, N + i) = -0.05;
-  }
-  B(N, 0) = 1.0;
-  G.bottomRows(N).setIdentity();
-  H.rightCols(N).setIdentity();
-  std::vector<std::shared_ptr<const ScalarSetValuedMap>> contacts;
-  for (int i = 0; i < N; ++i) {
-    const double bound = 0.1 + 0.05 * (i % 3);
-    contacts.push_back(std::make_shared<const SignMap>(-bound, bound));
-  }
-  return {LureSystem{.A = A, .B = B, .C = Matrix::Zero(0, 2 * N), .G = G, .H = H}, DiagonalMap(contacts)};
+  const models::InclusionModel chain = models::friction_chain_model({.N = N});
+  return {chain.system, chain.map};
 }
 
-void forcing(double t, VectorRef u) { u[0] = 1.5 * std::sin(2.0 * t); }
+const InputSignal forcing = models::friction_chain_model({.N = 1}).input;
 
 struct Timing {
   double cpu_per_simulated_s = 0.0;

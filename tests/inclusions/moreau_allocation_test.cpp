@@ -11,6 +11,7 @@
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
 #include "hysim/models/belt_friction.hpp"
+#include "hysim/models/friction_chain.hpp"
 #include "hysim/models/paper_rotor.hpp"
 #include "hysim/observers/lure_observer.hpp"
 #include "hysim/solvers/moreau.hpp"
@@ -128,26 +129,13 @@ CoupledChain coupled_l3() {
           DiagonalMap::product(SignMap(-0.4, 0.4), SignMap(-0.3, 0.3), SignMap(-0.2, 0.2))};
 }
 
-// A chain of N masses (state (q, p)), springs between neighbours and to the walls, a Coulomb
-// contact on each mass, mass 0 forced: l = N, the sparse path's case.
+// The friction chain of models/friction_chain.hpp (l = N): the sparse path's case.
 std::pair<LureSystem, DiagonalMap> friction_chain(int N) {
-  Matrix A = Matrix::Zero(2 * N, 2 * N), B = Matrix::Zero(2 * N, 1), G = Matrix::Zero(2 * N, N), H = Matrix::Zero(N, 2 * N);
-  A.topRightCorner(N, N).setIdentity();
-  for (int i = 0; i < N; ++i) {
-    A(N + i, i) = -2.0;
-    if (i > 0) A(N + i, i - 1) = 1.0;
-    if (i + 1 < N) A(N + i, i + 1) = 1.0;
-    A(N + i, N + i) = -0.05;
-  }
-  B(N, 0) = 1.0;
-  G.bottomRows(N).setIdentity();
-  H.rightCols(N).setIdentity();
-  std::vector<std::shared_ptr<const ScalarSetValuedMap>> contacts;
-  for (int i = 0; i < N; ++i) contacts.push_back(std::make_shared<const SignMap>(-0.1 - 0.05 * (i % 3), 0.1 + 0.05 * (i % 3)));
-  return {LureSystem{.A = A, .B = B, .C = Matrix::Zero(0, 2 * N), .G = G, .H = H}, DiagonalMap(contacts)};
+  const models::InclusionModel chain = models::friction_chain_model({.N = N});
+  return {chain.system, chain.map};
 }
 
-void chain_forcing(double t, VectorRef u) { u[0] = 1.5 * std::sin(2.0 * t); }
+const InputSignal chain_forcing = models::friction_chain_model({.N = 1}).input;
 
 }  // namespace
 
