@@ -28,11 +28,10 @@ hysim_expect_exit(cli_thermostat_step_limit 1 "status       solver_failure" simu
 # Differential inclusions on the command line: both paradigms, the same phases.
 add_test(NAME cli_inclusion_json
   COMMAND ${CMAKE_COMMAND} -DHYSIM=$<TARGET_FILE:hysim> -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/inclusion_json.cmake)
-# The paper's m = -0.02 does not make its friction law (18) monotone; the computed m does.
-add_test(NAME cli_monotonicity_paper_m COMMAND $<TARGET_FILE:hysim> monotonicity doris2008 --m -0.02)
-set_tests_properties(cli_monotonicity_paper_m PROPERTIES PASS_REGULAR_EXPRESSION "with m = -0.02: .* is not monotone")
-add_test(NAME cli_monotonicity_computed_m COMMAND $<TARGET_FILE:hysim> monotonicity doris2008)
-set_tests_properties(cli_monotonicity_computed_m PROPERTIES PASS_REGULAR_EXPRESSION "with m = -0.0208[0-9]*: .* is monotone")
+# The paper's m = -0.02 does not make its friction law (18) monotone; the computed m does. Either
+# answer is a report, not a failure: exit 0, and a crash after the message fails.
+hysim_expect_exit(cli_monotonicity_paper_m 0 "with m = -0.02: .* is not monotone" monotonicity doris2008 --m -0.02)
+hysim_expect_exit(cli_monotonicity_computed_m 0 "with m = -0.0208[0-9]*: .* is monotone" monotonicity doris2008)
 
 # The rotor's loop transformation: the paper's m = -0.02 leaves law (18) non-monotone, so the
 # observer theorem does not apply and the design says so (exit 1); the exact m certifies the

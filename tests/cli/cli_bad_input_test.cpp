@@ -10,10 +10,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -24,14 +26,24 @@ using nlohmann::json;
 namespace {
 
 struct Run {
-  int exit_code = -1;  ///< -1: killed by a signal or by the deadline
-  bool timed_out = false;
+  int exit_code = -1;  ///< -1: killed by a signal (the trigger's, or the hang guard's SIGKILL)
+  bool timed_out = false;  ///< the hang guard fired
+  bool signalled = false;  ///< the trigger held and its signal was sent
   std::string out, err;
 };
 
-// Runs build/apps/hysim with exactly these arguments (no shell), with a deadline at which the
-// process group gets `deadline_signal`.
-Run run_hysim(const std::vector<std::string>& arguments, double deadline_s = 30.0, int deadline_signal = SIGKILL) {
+// When to interrupt a run: once `ready()` holds (polled every 10 ms), the process group gets
+// `signal_number`.
+struct SignalTrigger {
+  std::function<bool()> ready;
+  int signal_number = SIGTERM;
+};
+
+// Runs build/apps/hysim with exactly these arguments (no shell). The hang guard is a deadline far
+// beyond any run of the table (under the sanitizers included) at which the process group is
+// killed; it only keeps a hang from stalling the suite, and a run that reaches it fails.
+Run run_hysim(const std::vector<std::string>& arguments, const SignalTrigger& trigger = {}) {
+  constexpr double hang_guard_s = 300.0;
   const std::string binary = std::string(HYSIM_BINARY_DIR) + "/apps/hysim";
   int out_pipe[2], err_pipe[2];
   REQUIRE(::pipe(out_pipe) == 0);
@@ -50,20 +62,27 @@ Run run_hysim(const std::vector<std::string>& arguments, double deadline_s = 30.
     ::execv(binary.c_str(), argv.data());
     ::_exit(127);
   }
+  ::setpgid(pid, pid);  // also here: the trigger may fire before the child has run setpgid itself
   ::close(out_pipe[1]);
   ::close(err_pipe[1]);
   Run run;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(deadline_s);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(hang_guard_s);
   pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
   int open_fds = 2;
   char buffer[4096];
   while (open_fds > 0) {
+    if (trigger.ready && !run.signalled && trigger.ready()) {
+      run.signalled = true;
+      ::kill(-pid, trigger.signal_number);
+    }
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
     if (left <= 0 && !run.timed_out) {
       run.timed_out = true;
-      ::kill(-pid, deadline_signal);
+      ::kill(-pid, SIGKILL);
     }
-    if (::poll(fds, 2, run.timed_out ? 10000 : static_cast<int>(left)) <= 0) {
+    int wait_ms = run.timed_out ? 10000 : static_cast<int>(left);
+    if (trigger.ready && !run.signalled) wait_ms = std::min(wait_ms, 10);
+    if (::poll(fds, 2, wait_ms) <= 0) {
       if (run.timed_out) break;
       continue;
     }
@@ -421,7 +440,7 @@ TEST_CASE("cli: --param and --x0 set the model, checked against closed forms", "
   }
 }
 
-TEST_CASE("cli: CSV headers and JSON use the models' state names; files appear only complete", "[cli]") {
+TEST_CASE("cli: CSV headers and JSON use the models' state names, files appear only complete", "[cli]") {
   const fs::path dir = scratch_directory("names");
   const Run run = run_hysim({"simulate", "belt-friction", "--solver", "moreau", "--t-end", "2", "--output-interval", "0.5", "--out",
                              (dir / "arc.csv").string(), "--events-out", (dir / "events.csv").string(), "--json"});
@@ -464,11 +483,16 @@ TEST_CASE("cli: hysim list --params shows each model's parameters with defaults 
 TEST_CASE("cli: a run ended by SIGTERM or SIGINT leaves no file, not even its temporary", "[cli]") {
   for (const int signal_number : {SIGTERM, SIGINT}) {
     const fs::path dir = scratch_directory("signal_" + std::to_string(signal_number));
-    // About a minute of Moreau steps; the files are reserved before the first step.
+    // About a minute of Moreau steps; the files are reserved before the first step. The signal
+    // goes once both have appeared (their temporaries), so "no file afterwards" means the run
+    // removed them, not that it had not made them yet.
+    const SignalTrigger once_files_exist{.ready = [&dir] { return directory_entries(dir).size() >= 2; },
+                                         .signal_number = signal_number};
     const Run run = run_hysim({"simulate", "belt-friction", "--solver", "moreau", "--t-end", "60", "--h", "1e-6", "--output-interval",
                                "1", "--out", (dir / "arc.csv").string(), "--events-out", (dir / "events.csv").string()},
-                              1.0, signal_number);
-    CHECK(run.timed_out);
+                              once_files_exist);
+    CHECK(run.signalled);
+    CHECK_FALSE(run.timed_out);
     CHECK(run.exit_code == -1);  // ended by the signal, as an interrupted program should be
     CHECK(directory_entries(dir).empty());
   }

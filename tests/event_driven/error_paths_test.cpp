@@ -217,7 +217,7 @@ TEST_CASE("a model exception leaves the context at the time it was thrown") {
   CHECK(ctx.state()[0] == Approx(ctx.time()).epsilon(1e-6));
 }
 
-TEST_CASE("max_jumps = 0 stops before the first jump; a jump at t_end ends the run normally") {
+TEST_CASE("max_jumps = 0 stops before the first jump, a jump at t_end ends the run normally") {
   const auto ball = models::bouncing_ball({});
   EventDrivenOptions opt;
   opt.t_end = 2.0;

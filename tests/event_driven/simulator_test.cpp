@@ -60,7 +60,7 @@ TEST_CASE("10^4 advance_to pieces give the events and final state of one call") 
 }
 
 TEST_CASE("advancing in pieces allocates nothing per piece once the arc has grown") {
-  if (!test::allocation_counting()) return;
+  HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   const auto ball = models::bouncing_ball({.restitution = 0.9});
   auto allocations_for = [&](int pieces) {
     EventDrivenSimulator sim(ball, ball.make_context("flight", ball_x0), ball_options());

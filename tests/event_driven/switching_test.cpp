@@ -165,7 +165,7 @@ TEST_CASE("Adams and BDF agree on the thermostat switching times") {
   for (std::size_t k = 0; k < times[0].size(); ++k) CHECK(times[0][k] == Approx(times[1][k]).epsilon(1e-7));
 }
 
-TEST_CASE("long runs report progress; short ones stay quiet") {
+TEST_CASE("long runs report progress, short ones stay quiet") {
   const auto thermostat = models::thermostat({});
   auto ctx = thermostat.make_context("heating", Vector::Constant(1, 18.0));
   EventDrivenOptions opt;
@@ -261,7 +261,7 @@ std::size_t events_for_touching_guard(double lift) {
 
 }  // namespace
 
-TEST_CASE("grazing: a guard that touches zero without crossing never fires; lifted, it does") {
+TEST_CASE("grazing: a guard that touches zero without crossing never fires, but lifted it does") {
   CHECK(events_for_touching_guard(0.0) == 0);  // touching zero is not a crossing
   CHECK(events_for_touching_guard(1e-2) == 1);  // a real double crossing, 0.2 s apart
 }

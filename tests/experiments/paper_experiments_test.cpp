@@ -61,7 +61,7 @@ TEST_CASE("paper experiments: the beam estimate from a noise-free nominal virtua
   CHECK(gaps[0] / gaps[1] < 2.5);
 }
 
-TEST_CASE("paper experiments: a virtual log written and read back gives the same estimate; a non-uniform log is held and said so",
+TEST_CASE("paper experiments: a virtual log written and read back gives the same estimate, a non-uniform log is held and said so",
           "[experiments][paper][beam]") {
   const models::PaperBeam beam = models::paper_beam();
   const ObserverGains gains{.source = "paper", .L = {beam.paper_L1, beam.paper_L2}};
@@ -112,7 +112,7 @@ TEST_CASE("paper experiments: the virtual rotor's encoders quantise to 1e-3 rad 
   CHECK(c.final_squared_error < 1e-2 * e0);
 }
 
-TEST_CASE("paper experiments: gains JSON is re-checked; tampered gains fail; malformed files name the problem",
+TEST_CASE("paper experiments: gains JSON is re-checked, tampered gains fail, malformed files name the problem",
           "[experiments][paper][gains]") {
   const models::PaperBeam beam = models::paper_beam();
   CHECK_THROWS_WITH(gains_from_design_json(PaperSystem::beam, "{not json", "g.json"), Catch::Contains("g.json: not JSON"));

@@ -196,7 +196,7 @@ TEST_CASE("Coupled multipliers: the semismooth Newton step solves the inclusion"
   REQUIRE(summary.stick_steps < summary.steps);
 }
 
-TEST_CASE("A sweeping process xdot in -1 - N_[0,inf)(x) stops exactly on the constraint", "[moreau][normal_cone]") {
+TEST_CASE("A sweeping process xdot in -1 - N_{x >= 0}(x) stops exactly on the constraint", "[moreau][normal_cone]") {
   // Complementarity: the state slides down at unit speed and stays at x = 0 from t = x0 on.
   const LureSystem system{.A = Matrix::Zero(1, 1), .B = Matrix::Ones(1, 1), .C = Matrix::Ones(1, 1),
                           .G = Matrix::Ones(1, 1), .H = Matrix::Ones(1, 1)};

@@ -16,7 +16,7 @@ using namespace hysim;
 using namespace hysim::models;
 using Catch::Contains;
 
-TEST_CASE("Default Moreau options are valid; a summary says when it was never run", "[moreau][errors]") {
+TEST_CASE("Default Moreau options are valid, a summary says when it was never run", "[moreau][errors]") {
   REQUIRE(MoreauOptions{}.validate().empty());
   const MoreauSummary summary;
   REQUIRE(summary.termination == Termination::not_run);

@@ -119,7 +119,7 @@ TEST_CASE("Reversal rule: a one-step stop between opposite slips is one reversal
   REQUIRE(held_reversals >= 1);  // the rule was exercised, not only direct slip- -> slip+ steps
 }
 
-TEST_CASE("A stick reached on the last step of advance_to is reported; step() keeps it pending", "[moreau][reversal]") {
+TEST_CASE("A stick reached on the last step of advance_to is reported, step() keeps it pending", "[moreau][reversal]") {
   // xdot in -sign(x) + 0.5 from x = 1 reaches 0 at t = 2 and sticks.
   const LureSystem relay{.A = Matrix::Zero(1, 1), .B = Matrix::Ones(1, 1), .C = Matrix::Ones(1, 1),
                          .G = Matrix::Ones(1, 1), .H = Matrix::Ones(1, 1)};
@@ -145,7 +145,7 @@ TEST_CASE("A stick reached on the last step of advance_to is reported; step() ke
   REQUIRE(online.jump_index == 1);
 }
 
-TEST_CASE("Events only and a streaming sink keep memory bounded; the CSV stream has the events", "[moreau][recording]") {
+TEST_CASE("Events only and a streaming sink keep memory bounded, the CSV stream has the events", "[moreau][recording]") {
   const LureSystem system = forced_friction_oscillator(0.8);
   const DiagonalMap sign = SignMap(-1.0, 1.0);
   MoreauOptions options;

@@ -77,10 +77,7 @@ TEST_CASE("step(state, u_now, u_next) is step(state) with the input passed in", 
 }
 
 TEST_CASE("step() allocates nothing", "[moreau][single_step][allocation]") {
-  if (!test::allocation_counting()) {
-    SUCCEED("allocation counting is off under the sanitizers");
-    return;
-  }
+  HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   const LureSystem system = forced_friction_oscillator();
   const DiagonalMap rho = SignMap(-0.4, 0.4);
   MoreauStepper stepper(system, rho, MoreauOptions{});

@@ -14,6 +14,7 @@
 using namespace hysim;
 
 TEST_CASE("observers: the sampled PWL observer's step allocates nothing", "[observers][allocation]") {
+  HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   const models::PaperBeam beam = models::paper_beam();
   SampledPwlObserver observer(PwlSystem::from(beam.system()), {beam.paper_L1, beam.paper_L2}, 1e-4);
   SampledObserverState state = observer.make_state(beam.xhat0);
@@ -27,14 +28,13 @@ TEST_CASE("observers: the sampled PWL observer's step allocates nothing", "[obse
   const long during = test::heap_allocations() - before;
   CHECK(state.mode_switches > 0);  // both modes were stepped
   CHECK(during == 0);
-  if (test::allocation_counting()) {  // the counter counts
-    const long probe = test::heap_allocations();
-    std::vector<double> v(10);
-    CHECK(test::heap_allocations() > probe);
-  }
+  const long probe = test::heap_allocations();  // the counter counts: 0 above is not its silence
+  std::vector<double> v(10);
+  CHECK(test::heap_allocations() > probe);
 }
 
 TEST_CASE("observers: the sampled Lur'e observer's step allocates nothing (l = 1 and l = 2)", "[observers][allocation]") {
+  HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   const models::PaperRotor rotor = models::paper_rotor();
   const LoopTransformation loop = loop_transform(rotor.system(), DiagonalMap(StribeckFriction(rotor.friction())));
   SampledLureObserver scalar(LureObserver(loop.system, loop.map, rotor.paper_L, rotor.paper_K), 1e-3);

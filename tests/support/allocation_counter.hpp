@@ -1,6 +1,7 @@
 #pragma once
 // Counts every heap allocation of the test executable, for the tests that check a step loop
-// allocates nothing. Include it in exactly one file of a test executable.
+// allocates nothing. The counting allocator itself is allocation_counter.cpp, linked into every
+// test executable outside the sanitizers (tests/CMakeLists.txt); include this header to read it.
 //
 // It interposes the C allocator (malloc, calloc, realloc, aligned_alloc, posix_memalign, memalign,
 // valloc, pvalloc; free is counted apart), forwarding to glibc's own entry points (__libc_malloc
@@ -63,57 +64,3 @@ inline void report_skipped(const char* why) {
       return;                                                                                      \
     }                                                                                              \
   } while (false)
-
-#ifndef HYSIM_SANITIZED
-extern "C" {
-void* __libc_malloc(std::size_t size) noexcept;
-void* __libc_calloc(std::size_t count, std::size_t size) noexcept;
-void* __libc_realloc(void* p, std::size_t size) noexcept;
-void* __libc_memalign(std::size_t alignment, std::size_t size) noexcept;
-void* __libc_valloc(std::size_t size) noexcept;
-void* __libc_pvalloc(std::size_t size) noexcept;
-void __libc_free(void* p) noexcept;
-
-void* malloc(std::size_t size) noexcept {
-  hysim::test::count_allocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  hysim::test::count_allocation();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* p, std::size_t size) noexcept {
-  hysim::test::count_allocation();
-  return __libc_realloc(p, size);
-}
-void free(void* p) noexcept {
-  if (p != nullptr) hysim::test::free_count.fetch_add(1, std::memory_order_relaxed);
-  __libc_free(p);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
-  hysim::test::count_allocation();
-  return __libc_memalign(alignment, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) noexcept {
-  hysim::test::count_allocation();
-  return __libc_memalign(alignment, size);
-}
-void* valloc(std::size_t size) noexcept {
-  hysim::test::count_allocation();
-  return __libc_valloc(size);
-}
-void* pvalloc(std::size_t size) noexcept {
-  hysim::test::count_allocation();
-  return __libc_pvalloc(size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
-  hysim::test::count_allocation();
-  // POSIX: a power of two that is a multiple of sizeof(void*); *out is untouched on failure.
-  if (alignment % sizeof(void*) != 0 || (alignment & (alignment - 1)) != 0) return EINVAL;
-  void* p = __libc_memalign(alignment, size);
-  if (p == nullptr) return ENOMEM;
-  *out = p;
-  return 0;
-}
-}
-#endif
