@@ -74,8 +74,10 @@ PwlExperimentResult run_pwl_monolithic(const PwlExperiment& e) {
   const HybridAutomaton coupled = couple_pwl_plant_and_observer(e.plant, e.gains);
   Vector z0(2 * n);
   z0 << e.x0, e.xhat0;
-  const std::string start = e.plant.mode_name(e.plant.mode_of(e.x0)) + "|" + e.plant.mode_name(e.plant.mode_of(e.xhat0));
-  Context ctx = coupled.make_context(start, z0);
+  // The start mode follows from the stacked state under the input (HybridAutomaton's initial-mode
+  // rule), not from the regions alone: a state on a switching plane starts in the mode its flow
+  // moves into, which for the beam at rest is decided by u'(0) (mode2), not by H^T x0 = 0 (mode1).
+  Context ctx = coupled.make_context(z0, 0.0, e.input);
   if (e.input) ctx.set_input(e.input, e.input_time_scale);
   EventDrivenOptions options;
   options.t_end = e.t_end;
@@ -107,7 +109,7 @@ PwlExperimentResult run_pwl_monolithic(const PwlExperiment& e) {
 
 PwlExperimentResult run_pwl_sampled(const PwlExperiment& e) {
   const HybridAutomaton plant = to_hybrid_automaton(e.plant);
-  Context ctx = plant.make_context(e.plant.mode_name(e.plant.mode_of(e.x0)), e.x0);
+  Context ctx = plant.make_context(e.x0, 0.0, e.input);  // the mode the flow moves into, as above
   if (e.input) ctx.set_input(e.input, e.input_time_scale);
   EventDrivenOptions options;
   options.t_end = e.t_end;
@@ -122,12 +124,11 @@ PwlExperimentResult run_pwl_sampled(const PwlExperiment& e) {
   for (long k = 0;; ++k) {
     const double t = static_cast<double>(k) * e.h;  // never accumulated
     const Vector x = sim.context().state();
-    const int plant_mode = e.plant.mode_of(x);
-    if (plant_mode < 0) throw ModelError(fmt::format("run_pwl_experiment: the plant's state at t = {} lies in no region", t));
     r.t.push_back(t);
     r.x.push_back(x);
     r.xhat.push_back(state.xhat);
-    const std::string pair = e.plant.mode_name(plant_mode) + "|" + e.plant.mode_name(static_cast<int>(state.mode));
+    // The plant's mode is the simulation's (a state on a plane is in the mode it moves into).
+    const std::string pair = plant.mode(sim.context().mode()).name + "|" + e.plant.mode_name(static_cast<int>(state.mode));
     r.error_mode.push_back(pair);
     if (k == samples) break;
     r.mode_time_s[pair] += e.h;

@@ -36,6 +36,13 @@ TEST_CASE("PWL: the mode follows from H^T x0, on the plane from the side the flo
   // Third derivative: u(t) = sin t starts at 0, x1''' = u'(0) = 1.
   const InputSignal sine = [](double t, VectorRef u) { u[0] = std::sin(t); };
   CHECK(pwl.mode(pwl.initial_mode(0.0, state(0.0, 0.0), sine)).name == "mode2");
+  const InputSignal minus_sine = [](double t, VectorRef u) { u[0] = -std::sin(t); };
+  CHECK(pwl.mode(pwl.initial_mode(0.0, state(0.0, 0.0), minus_sine)).name == "mode1");
+  // Fourth derivative: u(t) = 1 - cos t has u(0) = u'(0) = 0, so x1'''' = u''(0) = 1 decides.
+  const InputSignal ramp_up = [](double t, VectorRef u) { u[0] = 1.0 - std::cos(t); };
+  const InputSignal ramp_down = [](double t, VectorRef u) { u[0] = std::cos(t) - 1.0; };
+  CHECK(pwl.mode(pwl.initial_mode(0.0, state(0.0, 0.0), ramp_up)).name == "mode2");
+  CHECK(pwl.mode(pwl.initial_mode(0.0, state(0.0, 0.0), ramp_down)).name == "mode1");
   // At rest at the origin without input both modes stay on the plane: ambiguous, and said so.
   CHECK_THROWS_AS(pwl.initial_mode(0.0, state(0.0, 0.0)), ModelError);
   CHECK_THROWS_WITH(pwl.make_context(state(0.0, 0.0)), Contains("'mode1', 'mode2'") && Contains("name the mode"));

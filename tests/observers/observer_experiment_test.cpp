@@ -14,6 +14,7 @@
 #include "hysim/models/paper_rotor.hpp"
 #include "hysim/observers/lure_observer_design.hpp"
 #include "hysim/observers/observer_experiment.hpp"
+#include "hysim/solvers/pwl_exact.hpp"
 
 using namespace hysim;
 using Catch::Contains;
@@ -97,6 +98,40 @@ TEST_CASE("experiment: the beam with the paper's gains settles in < 0.7 s and vi
   CHECK(apart_early == early);
   CHECK(closest_plant_switch(r.observer_switch_times.back()) < 1e-6);
   CHECK(std::abs(r.e_o.back()) < 1e-6 * std::abs(r.y_validation.front() - r.yhat_validation.front()) + 1e-9);
+}
+
+TEST_CASE("experiment: the beam at rest starts in mode2 and its plant switches when the exact PWL solver says, none near t = 0",
+          "[observers][experiment][beam][initial_mode]") {
+  // x(0) = 0 is on the plane; u'(0) > 0 moves the beam into H^T x > 0 (mode2). Choosing the mode
+  // from the region alone (H^T x0 <= 0: mode1) made both couplings switch to mode2 a few
+  // microseconds in: one switch too many. The exact solver (matrix exponentials, its own initial
+  // rule) is the independent count.
+  const models::PaperBeam beam = models::paper_beam();
+  ExactPwlOptions exact_options;
+  exact_options.t_end = 2.0;
+  HybridArc exact;
+  REQUIRE(simulate_pwl_exact(beam.system(),
+                             {.amplitude = beam.excitation_amplitude_N,
+                              .angular_frequency = 2.0 * std::numbers::pi * beam.excitation_frequency_hz},
+                             0.0, beam.x0, exact_options, exact)
+              .ok());
+  REQUIRE(exact.mode_names()[exact.mode(0)] == "mode2");
+  for (const Coupling coupling : {Coupling::monolithic, Coupling::sampled}) {
+    INFO(to_string(coupling));
+    const PwlExperimentResult r = run_pwl_experiment(beam_experiment(coupling, 2.0, 1e-4));
+    REQUIRE(r.plant_switch_times.size() == exact.events().size());
+    CHECK(r.error_mode.front().starts_with("mode2|"));
+    // The first switch is the beam coming back down, not a jump at the start.
+    CHECK(r.plant_switch_times.front() > 0.25 / beam.excitation_frequency_hz);
+    // Event times agree to the integration tolerance: rtol = 1e-9 puts a crossing's state off by
+    // about 1e-9 of its size, i.e. its time off by about 1e-9 s at the beam's crossing speeds
+    // (measured: 1.7e-9 s monolithic, 3.1e-9 s sampled); 1e-8 s allows the slower crossings.
+    double worst = 0.0;
+    for (std::size_t e = 0; e < exact.events().size(); ++e)
+      worst = std::max(worst, std::abs(r.plant_switch_times[e] - exact.events()[e].time));
+    INFO("largest plant switch-time difference " << worst << " s over " << exact.events().size() << " switches");
+    CHECK(worst < 1e-8);
+  }
 }
 
 TEST_CASE("experiment: the sampled beam observer converges to the monolithic run as O(h)", "[observers][experiment][beam][sampled]") {

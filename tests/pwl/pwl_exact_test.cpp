@@ -11,6 +11,7 @@
 #include "hysim/observers/pwl_observer_automaton.hpp"
 #include "hysim/solvers/event_driven.hpp"
 #include "hysim/solvers/pwl_exact.hpp"
+#include "../support/one_sided_oscillator.hpp"
 
 using namespace hysim;
 using std::numbers::pi;
@@ -36,18 +37,11 @@ double scalar_closed_form(double a, double u0, double w, double ts, double xs, d
   return std::exp(a * (t - ts)) * (xs - p(ts)) + p(t);
 }
 
-// Same labels in the same order, and the largest difference of switch times. The plant starts
-// at rest on the plane, x(0) = 0, and g = H^T x grows like t^3: the exact solver switches at t = 0,
-// the event-driven one where g has left its zero band (1e-14), a few microseconds later; that first
-// switch is checked for that and left out of the maximum.
+// Same labels in the same order, and the largest difference of switch times.
 double largest_switch_time_difference(const HybridArc& exact, const HybridArc& reference) {
   double worst = 0.0;
   for (std::size_t e = 0; e < exact.events().size(); ++e) {
     CHECK(exact.event_label(e) == reference.event_label(e));
-    if (e == 0 && exact.events()[0].time == 0.0) {
-      CHECK(reference.events()[0].time < 1e-5);
-      continue;
-    }
     worst = std::max(worst, std::abs(exact.events()[e].time - reference.events()[e].time));
   }
   UNSCOPED_INFO("largest switch-time difference " << worst << " s over " << exact.events().size() << " switches");
@@ -64,12 +58,14 @@ TEST_CASE("pwl_exact: the bilinear oscillator switches at the closed-form times 
   const auto s = simulate_pwl_exact(bilinear_oscillator(w1, w2), {}, 0.0, (Vector(2) << 0.0, v0).finished(), opt, arc);
   INFO(s.brief_report());
   REQUIRE(s.ok());
-  // x(0) is on the plane moving up: enter_mode2 at t = 0, then alternately pi/w2 and pi/w1 later.
+  // x(0) is on the plane moving up: it starts in mode2 (no switch at t = 0), comes back down
+  // through the plane pi/w2 later, and then alternately pi/w1 and pi/w2 later.
+  CHECK(arc.mode_names()[arc.mode(0)] == "mode2");
   std::vector<double> expected;
-  for (double t = 0.0; t < opt.t_end; t += expected.size() % 2 ? pi / w2 : pi / w1) expected.push_back(t);
+  for (double t = pi / w2; t < opt.t_end; t += expected.size() % 2 ? pi / w1 : pi / w2) expected.push_back(t);
   REQUIRE(arc.events().size() == expected.size());
   for (std::size_t e = 0; e < expected.size(); ++e) {
-    CHECK(arc.event_label(e) == (e % 2 == 0 ? "enter_mode2" : "enter_mode1"));
+    CHECK(arc.event_label(e) == (e % 2 == 0 ? "enter_mode1" : "enter_mode2"));
     CHECK(arc.events()[e].time == Approx(expected[e]).margin(1e-13 * std::max(1.0, expected[e])));
     CHECK(std::abs(arc.state_before(e)[1]) == Approx(v0).epsilon(1e-13));
     CHECK(std::abs(arc.state_before(e)[0]) <= 1e-14);
@@ -127,9 +123,13 @@ TEST_CASE("pwl_exact: the paper's beam switches when the event-driven solver (rt
   INFO(s.brief_report());
   REQUIRE(s.ok());
 
+  // The beam at rest is on the plane; u'(0) > 0 moves it into mode2 (the third derivative of
+  // H^T x is u'(0) h^T M^-1 h > 0), and both solvers start there by their own rules: no switch
+  // near t = 0.
   const HybridAutomaton ha = to_hybrid_automaton(system);
-  Context ctx = ha.make_context("mode1", beam.x0);
-  ctx.set_input([&](double t, VectorRef u) { u[0] = beam.input(t); });
+  Context ctx = ha.make_context(beam.x0, 0.0, [&](double t, VectorRef u) { u[0] = beam.input(t); });
+  CHECK(ha.mode(ctx.mode()).name == "mode2");
+  CHECK(exact.mode_names()[exact.mode(0)] == "mode2");
   EventDrivenOptions eo;
   eo.t_end = 2.0;
   eo.rtol = 1e-12;
@@ -141,6 +141,7 @@ TEST_CASE("pwl_exact: the paper's beam switches when the event-driven solver (rt
   REQUIRE(exact.mode_names() == reference.mode_names());
   REQUIRE(exact.events().size() == reference.events().size());
   REQUIRE(exact.events().size() > 50);
+  CHECK(exact.events()[0].time > 0.25 / beam.excitation_frequency_hz);  // the first switch: coming back down
   CHECK(largest_switch_time_difference(exact, reference) <= 1e-9);
   // And the states at the end agree to the reference's accuracy.
   const Vector xe = exact.state(exact.size() - 1), xr = reference.state(reference.size() - 1);
@@ -169,8 +170,9 @@ TEST_CASE("pwl_exact: beam plant and observer stacked switch with the coupled au
                      uo[1] = y[0][0];
                    }});
   const HybridAutomaton pair = couple(std::move(parts), 1).automaton;
-  Context ctx = pair.make_context("mode1|mode2", z0);
-  ctx.set_input([&](double t, VectorRef u) { u[0] = beam.input(t); });
+  Context ctx = pair.make_context(z0, 0.0, [&](double t, VectorRef u) { u[0] = beam.input(t); });
+  CHECK(pair.mode(ctx.mode()).name == "mode2|mode2");  // the plant at rest moves into mode2, as above
+  CHECK(exact.mode_names()[exact.mode(0)] == "mode2|mode2");
   EventDrivenOptions eo;
   eo.t_end = 0.5;
   eo.rtol = 1e-12;
@@ -181,6 +183,37 @@ TEST_CASE("pwl_exact: beam plant and observer stacked switch with the coupled au
   REQUIRE(exact.events().size() == reference.events().size());
   REQUIRE(exact.events().size() > 20);
   CHECK(largest_switch_time_difference(exact, reference) <= 1e-9);
+}
+
+TEST_CASE("pwl_exact: a state at rest on the plane starts on the side the input moves it to, as make_context does",
+          "[pwl][exact][initial_mode]") {
+  // x = 0, u = a sin(w t): H^T x = x1 has x1' = x1'' = 0 and x1''' = a w, so the sign of a
+  // decides, from the third Taylor coefficient. No switch at t = 0, and the same first switch as
+  // the event-driven solver started by HybridAutomaton's rule.
+  const BimodalPwlSystem s = test::one_sided_oscillator();
+  const HybridAutomaton ha = to_hybrid_automaton(s);
+  for (const double amplitude : {1.0, -1.0}) {
+    INFO("amplitude " << amplitude);
+    const double w = 3.0;
+    ExactPwlOptions opt;
+    opt.t_end = 5.0;
+    HybridArc exact;
+    REQUIRE(simulate_pwl_exact(s, {.amplitude = amplitude, .angular_frequency = w}, 0.0, Vector::Zero(2), opt, exact).ok());
+    const std::string expected = amplitude > 0.0 ? "mode2" : "mode1";
+    CHECK(exact.mode_names()[exact.mode(0)] == expected);
+    Context ctx = ha.make_context(Vector::Zero(2), 0.0, [=](double t, VectorRef u) { u[0] = amplitude * std::sin(w * t); });
+    CHECK(ha.mode(ctx.mode()).name == expected);
+    EventDrivenOptions eo;
+    eo.t_end = 5.0;
+    eo.rtol = 1e-12;
+    eo.atol = 1e-16;
+    HybridArc reference;
+    REQUIRE(simulate_event_driven(ha, ctx, eo, reference).ok());
+    REQUIRE(!exact.events().empty());
+    REQUIRE(exact.events().size() == reference.events().size());
+    CHECK(exact.events()[0].time > 0.1);
+    CHECK(largest_switch_time_difference(exact, reference) <= 1e-9);
+  }
 }
 
 TEST_CASE("pwl_exact: bad input is refused with a message naming it", "[pwl][exact][bad-input]") {

@@ -160,6 +160,56 @@ void ExactPwlSimulator::propagate_series(int q, double tau, const Vector& z, Vec
   }
 }
 
+int ExactPwlSimulator::leaving_side(int q, std::size_t i, bool& on_plane) {
+  const int d = options_.taylor_degree;
+  coeffs_.noalias() = R_[static_cast<std::size_t>(q)].middleRows(static_cast<Eigen::Index>(i) * (d + 1), d + 1) * z_;
+  // The rounding levels of the search loop in run(): of g itself, and of its higher coefficients.
+  const double band =
+      64.0 * kEps * (system_.planes[i].lpNorm<1>() * z_.head(n_).lpNorm<Eigen::Infinity>() + coeffs_.lpNorm<1>());
+  on_plane = std::abs(coeffs_[0]) <= band;
+  if (!on_plane) return coeffs_[0] > 0.0 ? 1 : -1;
+  const double big = coeffs_.cwiseAbs().maxCoeff();
+  for (int m = 1; m <= d; ++m)
+    if (std::abs(coeffs_[m]) > 64.0 * kEps * big) return coeffs_[m] > 0.0 ? 1 : -1;
+  return 0;
+}
+
+int ExactPwlSimulator::start_mode() {
+  const std::size_t k = system_.planes.size();
+  int q = 0;
+  for (std::size_t i = 0; i < k; ++i)
+    if (system_.planes[i].dot(z_.head(n_)) > 0.0) q |= 1 << (k - 1 - i);
+  for (std::size_t i = 0; i < k; ++i) {
+    const int bit = 1 << (k - 1 - i);
+    bool on_plane = false;
+    const int below = leaving_side(q & ~bit, i, on_plane);
+    if (!on_plane) continue;  // the sign of H_i^T x0 decided it
+    // On plane i (within rounding): the side the flow moves into. Each side's own flow must stay
+    // on its side, as HybridAutomaton::initial_mode admits a mode; for a field continuous across
+    // the plane both give the same first significant coefficient.
+    const int above = leaving_side(q | bit, i, on_plane);
+    const bool below_ok = below <= 0, above_ok = above >= 0;
+    if (below == 0 && above == 0) {
+      q &= ~bit;  // at rest on the plane in both modes: the side H^T x <= 0, as off it
+    } else if (below_ok && !above_ok) {
+      q &= ~bit;
+    } else if (above_ok && !below_ok) {
+      q |= bit;
+    } else if (below_ok && above_ok) {
+      throw ArgumentError(fmt::format(
+          "ExactPwlSimulator::run: x0 lies on plane {} ('{}' / '{}') and the flows on both sides move away from it, so "
+          "either side could be the start; move x0 off the plane",
+          i, system_.rising_labels[i], system_.falling_labels[i]));
+    } else {
+      throw ArgumentError(fmt::format(
+          "ExactPwlSimulator::run: x0 lies on plane {} ('{}' / '{}') and the flow on each side moves into the other: "
+          "the solution slides along the plane, which this solver does not represent",
+          i, system_.rising_labels[i], system_.falling_labels[i]));
+    }
+  }
+  return q;
+}
+
 ExactPwlSummary ExactPwlSimulator::run(double t0, const Vector& x0, HybridArc& arc) {
   const auto wall_start = std::chrono::steady_clock::now();
   if (x0.size() != n_ || !x0.allFinite())
@@ -186,9 +236,7 @@ ExactPwlSummary ExactPwlSimulator::run(double t0, const Vector& x0, HybridArc& a
   int j = 0;
   z_.head(n_) = x0;
   set_exosystem(t, z_);
-  int q = 0;
-  for (std::size_t i = 0; i < k; ++i)
-    if (system_.planes[i].dot(x0) > 0.0) q |= 1 << (k - 1 - i);
+  int q = start_mode();
   arc.add_sample(t, j, q, z_.head(n_));
   double next_output = options_.output_interval > 0.0 ? t0 + options_.output_interval : std::numeric_limits<double>::infinity();
   long output_count = 1;

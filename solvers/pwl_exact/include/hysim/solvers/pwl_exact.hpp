@@ -134,7 +134,11 @@ class ExactPwlSimulator {
 
   /// Runs from (t0, x0) to options.t_end and appends to `arc` (reset to this system's modes if it
   /// is empty or has other modes). The initial mode follows the signs of H_i^T x0 (<= 0: bit
-  /// clear). Throws ArgumentError for a wrong-sized or non-finite x0.
+  /// clear); on a plane (within rounding) it is the side the flow moves into under the input, the
+  /// sign of the first significant Taylor coefficient of H_i^T x(t) (the beam at rest moves into
+  /// H^T x > 0 by u'(0) > 0), and the side H_i^T x <= 0 if the flow stays on the plane. Throws
+  /// ArgumentError for a wrong-sized or non-finite x0, and for x0 on a plane that both sides'
+  /// flows leave (either could be the start) or that both enter (sliding).
   ExactPwlSummary run(double t0, const Vector& x0, HybridArc& arc);
 
   const SignSwitchedLinearSystem& system() const { return system_; }
@@ -144,6 +148,11 @@ class ExactPwlSimulator {
  private:
   // Taylor series of exp(A_aug,q tau) z into out (uses work_ vectors).
   void propagate_series(int q, double tau, const Vector& z, Vector& out);
+  // The mode of the state in z_ (see run()).
+  int start_mode();
+  // Which way H_i^T x moves from z_ under mode q's flow: the sign of its first coefficient beyond
+  // rounding (0: none, at rest on the plane); on_plane says whether g itself is within rounding.
+  int leaving_side(int q, std::size_t i, bool& on_plane);
   SignSwitchedLinearSystem system_;
   SinusoidalInput input_;
   ExactPwlOptions options_;
