@@ -3,7 +3,6 @@
 // friction chains, runs 64 contacts without enumerating 3^64 phases, and refuses what it cannot do.
 #include <catch2/catch.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -176,23 +175,35 @@ TEST_CASE("Symmetric friction chains N = 3..8: the same events as Moreau, times 
 
 TEST_CASE("A chain of 64 contacts runs without enumerating its 3^64 phases", "[contacts][event_driven][chain64]") {
   const models::InclusionModel chain = models::friction_chain_model({.N = 64});
-  const auto wall0 = std::chrono::steady_clock::now();
   ContactEventDriven solver(chain.system, chain.map, tight(10.0));
   ContactState state = solver.make_state(chain.x0, 0.0, chain.input);
   HybridArc arc;
   const EventDrivenSummary summary = solver.run(state, arc);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  INFO(summary.brief_report() << "; " << solver.stats().region_vectors_visited << " region vectors, " << wall << " s");
+  INFO(summary.brief_report() << "; " << solver.stats().region_vectors_visited << " region vectors");
   REQUIRE(summary.ok());
   CHECK(summary.jumps >= 20);
   CHECK(summary.interior_crossings == 0);
   // One region vector per event at most, plus the initial one: nothing was enumerated.
   CHECK(solver.stats().region_vectors_visited <= summary.jumps + 1);
   CHECK(arc.mode_names().size() == static_cast<std::size_t>(solver.stats().region_vectors_visited));
-  CHECK(wall < 30.0);  // 3^64 modes could not even be named in this time
-  // Stuck contacts hold their velocity at exactly the point (the projection at the stick event).
+  // Stuck contacts hold their velocity at exactly the point (the projection at the stick event):
+  // at the end, and right after every stick event of the run.
+  int stuck_at_end = 0;
   for (int i = 0; i < 64; ++i)
-    if (state.regions[static_cast<std::size_t>(i)] == 1) CHECK(std::abs(state.x[64 + i]) < 1e-12);
+    if (state.regions[static_cast<std::size_t>(i)] == 1) {
+      ++stuck_at_end;
+      CHECK(std::abs(state.x[64 + i]) < 1e-12);
+    }
+  int stick_events = 0;
+  for (std::size_t e = 0; e < arc.events().size(); ++e) {
+    const std::string& label = arc.event_label(e);
+    if (!label.ends_with("->stick")) continue;
+    ++stick_events;
+    const int i = std::stoi(label.substr(1, label.find(':') - 1));
+    CHECK(arc.state_after(e)[64 + i] == 0.0);
+  }
+  INFO(stuck_at_end << " contacts stuck at the end, " << stick_events << " stick events");
+  CHECK(stuck_at_end + stick_events > 0);  // the checks above ran
 
   // The same run by Moreau: same event labels; times and final state close.
   const ChainRun mo = moreau_run(chain, 10.0, 1e-4);
@@ -302,24 +313,51 @@ TEST_CASE("ContactEventDriven refuses what it cannot simulate, with messages tha
 
 TEST_CASE("Stribeck contacts: the continued branches and the stick multiplier stay consistent", "[contacts][event_driven][stribeck]") {
   // Not monotone, so no Moreau reference; checked against itself: every stuck stretch holds
-  // v = 0 exactly, and every slip has the sign its label says.
+  // v = 0 exactly, and every slip has the sign its label says. The static levels are high enough
+  // for the forcing (F0 = 1.5) to let contacts stick; at 0.2 they only ever reverse, and the stick
+  // checks had nothing to check.
   const models::InclusionModel chain = models::friction_chain_model({.N = 3});
   std::vector<std::shared_ptr<const ScalarSetValuedMap>> parts;
   for (int i = 0; i < 3; ++i)
     parts.push_back(std::make_shared<const StribeckFriction>(
-        StribeckParameters{.static_level = 0.2 + 0.05 * i, .T1 = 0.05, .T2 = -0.1, .w1 = 5.0, .w2 = 2.0, .viscous = 0.02}));
+        StribeckParameters{.static_level = 0.6 + 0.1 * i, .T1 = 0.05, .T2 = -0.1, .w1 = 5.0, .w2 = 2.0, .viscous = 0.02}));
   ContactEventDriven solver(chain.system, DiagonalMap(parts), tight(10.0));
   ContactState state = solver.make_state(chain.x0, 0.0, chain.input);
   HybridArc arc;
   REQUIRE(solver.run(state, arc).ok());
   REQUIRE(arc.events().size() >= 4);
+  int sticks = 0;
   for (std::size_t e = 0; e < arc.events().size(); ++e) {
     const std::string& label = arc.event_label(e);
     const int i = label[1] - '0';
     const double v_after = arc.state_after(e)[3 + i];
     INFO(label << " at t = " << arc.events()[e].time << ", v after = " << v_after);
-    if (label.ends_with("->stick")) CHECK(v_after == 0.0);
+    if (label.ends_with("->stick")) {
+      ++sticks;
+      CHECK(v_after == 0.0);
+    }
   }
+  INFO(sticks << " stick events");
+  CHECK(sticks >= 1);
+  // Between events every sample's velocities have the signs of its phase: 0 in stick, > 0 in
+  // slip+, < 0 in slip- (up to the integration tolerance at the stretch's ends).
+  long slipping_samples = 0;
+  for (std::size_t k = 0; k < arc.size(); ++k) {
+    const std::string& phase = arc.mode_names()[arc.mode(k)];
+    std::size_t from = 0;
+    for (int i = 0; i < 3; ++i) {
+      const std::size_t to = phase.find(',', from);
+      const std::string contact = phase.substr(from, to == std::string::npos ? std::string::npos : to - from);
+      from = to + 1;
+      const double v = arc.state(k)[3 + i];
+      INFO("t = " << arc.time(k) << ", phase " << phase << ", v" << i << " = " << v);
+      if (contact == "stick") CHECK(v == 0.0);
+      if (contact == "slip+") CHECK(v >= -1e-9);
+      if (contact == "slip-") CHECK(v <= 1e-9);
+      if (contact != "stick") ++slipping_samples;
+    }
+  }
+  CHECK(slipping_samples > 0);
 }
 
 TEST_CASE("Simultaneous events: twin contacts change at the same instant, one event each, in index order",
@@ -449,8 +487,13 @@ TEST_CASE("A release whose root is exactly zero at the start is caught at the fi
   CHECK(summary.interior_crossings == 1);
   // From then on it slips forward with friction 0 and cannot stick on its way back unless
   // the velocity returns to 0: every state after the release has v >= 0 while in slip+.
+  long slip_samples = 0;
   for (std::size_t k = 0; k < arc.size(); ++k)
-    if (arc.mode_names()[arc.mode(k)] == "slip+") CHECK(arc.state(k)[1] >= -1e-9);
+    if (arc.mode_names()[arc.mode(k)] == "slip+") {
+      ++slip_samples;
+      CHECK(arc.state(k)[1] >= -1e-9);
+    }
+  CHECK(slip_samples >= 2);  // the samples at the release and at the end at least
 }
 
 // An independent event-driven reference for l > 1: the feed-forward chain (mass i pulled towards
@@ -530,15 +573,20 @@ TEST_CASE("Output grid and per-step samples come from the dense output, between 
   Context ctx = automaton.make_context(model.x0, 0.0, model.input);
   HybridArc reference;
   REQUIRE(simulate_event_driven(automaton, ctx, options, reference).ok());
-  int found = 0;
+  int found = 0, compared = 0;
   for (std::size_t k = 0; k < arc.size(); ++k) {
     const double t = arc.time(k), grid = std::round(t / 0.25) * 0.25;
     if (std::abs(t - grid) > 1e-12 || t <= 0.0 || t >= 5.0) continue;
     ++found;
     for (std::size_t r = 0; r < reference.size(); ++r)
-      if (std::abs(reference.time(r) - t) <= 1e-12) CHECK((arc.state(k) - reference.state(r)).cwiseAbs().maxCoeff() < 1e-6);
+      if (std::abs(reference.time(r) - t) <= 1e-12) {
+        ++compared;
+        CHECK((arc.state(k) - reference.state(r)).cwiseAbs().maxCoeff() < 1e-6);
+        break;
+      }
   }
   CHECK(found >= 19);
+  CHECK(compared == found);  // the reference run has every grid time too
   for (std::size_t k = 1; k < arc.size(); ++k) CHECK(arc.time(k) >= arc.time(k - 1));
 
   EventDrivenOptions every = tight(5.0);

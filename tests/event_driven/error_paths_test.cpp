@@ -118,8 +118,10 @@ TEST_CASE("NaN from a flow, a guard or a reset stops the run as non_finite_state
   }
 }
 
-TEST_CASE("a failing integration reports the SUNDIALS flag name and the time") {
-  // xdot = x^2 from x = 1 blows up at t = 1: CVODE cannot get past it.
+TEST_CASE("a solution that blows up stops as non_finite_state just before the blow-up, naming mode and time") {
+  // xdot = x^2 from x = 1: x = 1 / (1 - t) blows up at t = 1. CVODE's steps shrink towards it
+  // until a stage value overflows; the flow is then handed a non-finite state, and the run stops
+  // there and says so.
   HybridAutomaton::Builder b(1);
   b.add_mode({.name = "blowup", .flow = [](double, ConstVectorRef x, ConstVectorRef, VectorRef dx) { dx[0] = x[0] * x[0]; }});
   const auto ha = b.build();
@@ -129,9 +131,30 @@ TEST_CASE("a failing integration reports the SUNDIALS flag name and the time") {
   HybridArc arc;
   const auto s = simulate_event_driven(ha, ctx, opt, arc);
   INFO(s.message);
-  CHECK((s.termination == Termination::solver_failure || s.termination == Termination::non_finite_state));
-  CHECK(s.t_final < 1.0 + 1e-6);
-  if (s.termination == Termination::solver_failure) CHECK_THAT(s.message, Contains("CV_") && Contains("t = "));
+  CHECK(s.termination == Termination::non_finite_state);
+  CHECK_THAT(s.message, Contains("flow of mode 'blowup'") && Contains("t = "));
+  // Close to the blow-up (x = 1e3 at t = 0.999) and not past it.
+  CHECK(s.t_final > 0.999);
+  CHECK(s.t_final <= 1.0);
+}
+
+TEST_CASE("a failing integration reports the SUNDIALS flag name and the time") {
+  // rtol = 1e-17 is below the double precision CVODE works in: it refuses with CV_TOO_MUCH_ACC at
+  // its first step.
+  HybridAutomaton::Builder b(1);
+  b.add_mode({.name = "decay", .flow = [](double, ConstVectorRef x, ConstVectorRef, VectorRef dx) { dx[0] = -x[0]; }});
+  const auto ha = b.build();
+  auto ctx = ha.make_context("decay", Vector::Ones(1));
+  EventDrivenOptions opt;
+  opt.t_end = 1.0;
+  opt.rtol = 1e-17;
+  opt.atol = 1e-300;
+  HybridArc arc;
+  const auto s = simulate_event_driven(ha, ctx, opt, arc);
+  INFO(s.message);
+  CHECK(s.termination == Termination::solver_failure);
+  CHECK_THAT(s.message, Contains("CV_TOO_MUCH_ACC") && Contains("at t = 0"));
+  CHECK(s.t_final == 0.0);
 }
 
 TEST_CASE("the jump limit stops a run that is not Zeno") {

@@ -160,7 +160,21 @@ TEST_CASE("A diagonal l = 2 map of uncoupled relays gives the two scalar runs", 
     const InclusionModel scalar = relay_model({.a = G(i, i), .b = u[i], .x0 = x0[i]});
     MoreauState s = make_moreau_state(scalar.system, scalar.map, scalar.x0, 0.0, scalar.input);
     HybridArc a;
-    simulate_moreau(scalar.system, scalar.map, s, options, a);
+    REQUIRE(simulate_moreau(scalar.system, scalar.map, s, options, a).ok());
+    // Both end stuck at exactly 0 (by t = 2/3 and t = 1/2), so compare the whole arcs: every
+    // sample of the scalar run against the pair's sample at the same time.
+    long compared = 0, moving = 0;
+    std::size_t k = 0;
+    for (std::size_t r = 0; r < a.size(); ++r) {
+      while (k < arc.size() && arc.time(k) < a.time(r) - 1e-12) ++k;
+      if (k == arc.size() || std::abs(arc.time(k) - a.time(r)) > 1e-12) continue;
+      CHECK(arc.state(k)[static_cast<Eigen::Index>(i)] == Approx(a.state(r)[0]).margin(1e-12));
+      ++compared;
+      if (a.state(r)[0] != 0.0) ++moving;
+    }
+    INFO("component " << i << ": " << compared << " samples compared, " << moving << " before the stick");
+    CHECK(compared >= 150);  // every step of the 1.5 s run at h = 1e-2
+    CHECK(moving >= 50);     // x_i = 0 is reached after 2/3 s and 1/2 s: the samples before are not zero
     REQUIRE(state.x[i] == Approx(s.x[0]).margin(1e-12));
   }
   REQUIRE(map.phase_name(state.regions) == "stick,stick");

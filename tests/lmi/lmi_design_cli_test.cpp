@@ -109,7 +109,7 @@ TEST_CASE("lmi: hysim design refuses contradictory arguments with the bad-input 
   CHECK(run_hysim("design rotor --mu 1").exit_code == 2);
   CHECK(run_hysim("design beam --nu 1").exit_code == 2);
   CHECK(run_hysim("design beam --objective decay --mu 1").exit_code == 2);
-  CHECK(run_hysim("design pendulum").exit_code != 0);
+  CHECK(run_hysim("design pendulum").exit_code == 2);  // an unknown system is bad input
   const Run gain = run_hysim("design beam --objective gain --json");
   CHECK(gain.exit_code == 0);
   CHECK(json::parse(gain.out).at("objective") == "min_gain");
