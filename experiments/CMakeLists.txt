@@ -9,6 +9,7 @@ hysim_add_library(experiments
   src/csv_table.cpp
   src/experiment_log.cpp
   src/log_spec.cpp
+  src/output_file.cpp
   src/signal.cpp
   src/sensors.cpp
   src/differentiation.cpp

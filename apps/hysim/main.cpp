@@ -16,6 +16,7 @@
 #include <string_view>
 
 #include "command_registry.hpp"
+#include "hysim/experiments/output_file.hpp"
 
 namespace {
 
@@ -66,6 +67,8 @@ int report_error(bool json, int code, std::string_view status, const std::string
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Ctrl-C, SIGTERM, SIGHUP during a run: the output files reserved so far leave no temporaries.
+  hysim::experiments::remove_output_temporaries_on_signals();
   const bool json = std::any_of(argv + 1, argv + argc, [](const char* a) { return std::string_view(a) == "--json"; });
   CLI::App app{"hysim - hybrid and non-smooth dynamical systems: simulation and observer design"};
   app.require_subcommand(1);

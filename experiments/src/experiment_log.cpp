@@ -10,6 +10,8 @@
 #include <fstream>
 #include <optional>
 
+#include "hysim/experiments/output_file.hpp"
+
 namespace hysim::experiments {
 namespace {
 
@@ -362,17 +364,7 @@ std::string format_experiment_log(const ExperimentLog& log) {
 }
 
 void write_experiment_log(const std::filesystem::path& path, const ExperimentLog& log) {
-  const std::string text = format_experiment_log(log);
-  const std::filesystem::path temporary = path.string() + ".partial";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) {
-      throw ArgumentError(fmt::format("cannot write the log to {}", temporary.string()));
-    }
-  }
-  std::filesystem::rename(temporary, path);
+  write_output_file("the log", path, format_experiment_log(log));
 }
 
 }  // namespace hysim::experiments

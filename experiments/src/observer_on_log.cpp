@@ -3,7 +3,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <fstream>
+
+#include "hysim/experiments/output_file.hpp"
 
 namespace hysim::experiments {
 
@@ -78,14 +79,7 @@ std::string format_estimates(const EstimateTrace& trace, const std::vector<std::
 
 void write_estimates(const std::filesystem::path& path, const EstimateTrace& trace,
                      const std::vector<std::string>& state_names, const std::vector<std::string>& validation_names) {
-  const std::string text = format_estimates(trace, state_names, validation_names);
-  const std::filesystem::path temporary = path.string() + ".partial";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out.flush()) throw ArgumentError(fmt::format("cannot write the estimates to {}", temporary.string()));
-  }
-  std::filesystem::rename(temporary, path);
+  write_output_file("the estimates", path, format_estimates(trace, state_names, validation_names));
 }
 
 }  // namespace hysim::experiments

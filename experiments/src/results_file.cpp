@@ -9,10 +9,10 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
-#include <fstream>
 
 #include "hysim/core/errors.hpp"
 #include "hysim/experiments/csv_table.hpp"
+#include "hysim/experiments/output_file.hpp"
 #include "hysim/experiments/seeding.hpp"
 
 namespace hysim::experiments {
@@ -79,13 +79,7 @@ std::size_t check_existing(const std::filesystem::path& path, const SweepSpec& s
   if (rewrite) {
     std::string text = csv_line(header);
     for (std::size_t i = 1; i < table.records.size(); ++i) text += csv_line(table.records[i].fields);
-    const std::filesystem::path temporary = source + ".partial";
-    {
-      std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-      out << text;
-      if (!out.flush()) throw ArgumentError(fmt::format("{}: cannot rewrite", temporary.string()));
-    }
-    std::filesystem::rename(temporary, path);
+    write_output_file("the results file", path, text);
     rewrite = false;
   }
   return rows;

@@ -7,16 +7,21 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
+
+#include "../support/fifo_reader.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -472,4 +477,104 @@ TEST_CASE("cli: a run ended by SIGTERM or SIGINT leaves no file, not even its te
     CHECK(run.exit_code == -1);  // ended by the signal, as an interrupted program should be
     CHECK(directory_entries(dir).empty());
   }
+}
+
+namespace {
+
+std::string file_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> thermostat_run(const fs::path& samples, const fs::path& events) {
+  return {"simulate", "thermostat", "--t-end", "20", "--out", samples.string(), "--events-out", events.string()};
+}
+
+}  // namespace
+
+TEST_CASE("cli: an output path that is a symbolic link writes the link's target and the link stays a link", "[cli][outputs]") {
+  const fs::path dir = scratch_directory("output_links");
+  // The content a plain run writes, to compare with.
+  const Run plain = run_hysim(thermostat_run(dir / "arc.csv", dir / "events.csv"));
+  REQUIRE(plain.exit_code == 0);
+  const std::string arc = file_text(dir / "arc.csv"), events = file_text(dir / "events.csv");
+  REQUIRE(arc.starts_with("t,j,mode,"));
+  REQUIRE(events.starts_with("t,j,from,to,guard"));
+
+  fs::create_directory(dir / "results");
+  { std::ofstream(dir / "results" / "arc.csv") << "old\n"; }
+  fs::create_symlink("results/arc.csv", dir / "arc_link.csv");  // relative: read from the link's directory
+  fs::create_symlink(dir / "results" / "events.csv", dir / "hop.csv");
+  fs::create_symlink("hop.csv", dir / "events_link.csv");  // a chain, ending at a file that does not exist yet
+  const Run run = run_hysim(thermostat_run(dir / "arc_link.csv", dir / "events_link.csv"));
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  CHECK(fs::is_symlink(dir / "arc_link.csv"));
+  CHECK(fs::read_symlink(dir / "arc_link.csv") == "results/arc.csv");
+  CHECK(fs::is_symlink(dir / "events_link.csv"));
+  CHECK(fs::is_symlink(dir / "hop.csv"));
+  CHECK(file_text(dir / "results" / "arc.csv") == arc);
+  CHECK(file_text(dir / "results" / "events.csv") == events);
+  // No temporary left anywhere: the ones next to the targets were renamed into place.
+  std::vector<std::string> top = directory_entries(dir), results = directory_entries(dir / "results");
+  std::sort(top.begin(), top.end());
+  std::sort(results.begin(), results.end());
+  CHECK(top == std::vector<std::string>{"arc.csv", "arc_link.csv", "events.csv", "events_link.csv", "hop.csv", "results"});
+  CHECK(results == std::vector<std::string>{"arc.csv", "events.csv"});
+}
+
+TEST_CASE("cli: an output path that is a FIFO is written in place and stays a FIFO", "[cli][outputs]") {
+  const fs::path dir = scratch_directory("output_fifo");
+  const Run plain = run_hysim(thermostat_run(dir / "arc.csv", dir / "events.csv"));
+  REQUIRE(plain.exit_code == 0);
+  const std::string events = file_text(dir / "events.csv");
+  REQUIRE(::mkfifo((dir / "events.fifo").c_str(), 0600) == 0);
+  hysim::test::FifoReader reader(dir / "events.fifo");
+  const Run run = run_hysim(thermostat_run(dir / "arc2.csv", dir / "events.fifo"));
+  reader.writer_done();
+  INFO(run.err);
+  CHECK(run.exit_code == 0);
+  const std::string read = reader.text();
+  CHECK(reader.writer_connected());
+  CHECK(read == events);  // the same bytes a regular file gets
+  CHECK(fs::symlink_status(dir / "events.fifo").type() == fs::file_type::fifo);
+  std::vector<std::string> files = directory_entries(dir);
+  std::sort(files.begin(), files.end());
+  CHECK(files == std::vector<std::string>{"arc.csv", "arc2.csv", "events.csv", "events.fifo"});
+}
+
+TEST_CASE("cli: an output path that is a character device is written in place and never replaced", "[cli][outputs]") {
+  const fs::path dir = scratch_directory("output_device");
+  struct stat before {};
+  REQUIRE(::stat("/dev/null", &before) == 0);
+  REQUIRE(S_ISCHR(before.st_mode));
+  // /dev/null through a link: a version that replaces what the path names replaces the link (in
+  // the scratch directory), so this never risks the machine's /dev/null, yet the fixed code writes
+  // /dev/null itself, in place.
+  fs::create_symlink("/dev/null", dir / "null_link");
+  std::vector<std::string> paths{(dir / "null_link").string()};
+  // As root, a private node for the same device (1, 3) is also made here and named directly.
+  const bool private_node = ::mknod((dir / "null").c_str(), S_IFCHR | 0666, before.st_rdev) == 0;
+  if (private_node) paths.push_back((dir / "null").string());
+  for (const std::string& path : paths) {
+    INFO("--events-out " << path);
+    const Run run = run_hysim(thermostat_run(dir / "arc.csv", path));
+    INFO(run.err);
+    CHECK(run.exit_code == 0);
+    struct stat after {};
+    REQUIRE(::stat(path.c_str(), &after) == 0);  // through the link: /dev/null itself
+    CHECK(S_ISCHR(after.st_mode));
+    CHECK(after.st_rdev == before.st_rdev);
+    CHECK(fs::status("/dev/null").type() == fs::file_type::character);
+    CHECK(fs::file_size(dir / "arc.csv") > 0);
+  }
+  CHECK(fs::is_symlink(dir / "null_link"));
+  std::vector<std::string> files = directory_entries(dir);
+  std::sort(files.begin(), files.end());
+  std::vector<std::string> expected{"arc.csv", "null_link"};
+  if (private_node) expected = {"arc.csv", "null", "null_link"};
+  CHECK(files == expected);
+  fs::remove(dir / "null");
 }

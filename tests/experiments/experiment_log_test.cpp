@@ -1,11 +1,15 @@
 // Experiment logs: every defect a real log has gets a LogError naming its line (and column); what
 // can be handled is handled and reported in the summary; writing and reading back is exact.
 #include <catch2/catch.hpp>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "hysim/experiments/experiment_log.hpp"
 
@@ -213,4 +217,36 @@ TEST_CASE("The writer refuses a log whose sizes disagree or whose times do not i
   log.outputs = Matrix::Zero(1, 3);
   log.time[2] = 0.5;
   CHECK_THROWS_WITH(format_experiment_log(log), Catch::Contains("time[2]"));
+}
+
+TEST_CASE("A log written through a symbolic link replaces its target and keeps the link and a link to the null device is written in place") {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("hysim_log_links_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "logs");
+  ExperimentLog log;
+  log.columns = {.time = "t", .inputs = {}, .outputs = {"y"}, .validation = {}};
+  log.time = Vector::LinSpaced(4, 0.0, 0.003);
+  log.inputs = Matrix(0, 4);
+  log.outputs = Matrix::Random(1, 4);
+  log.validation = Matrix(0, 4);
+  { std::ofstream(dir / "logs" / "run.csv") << "old\n"; }
+  std::filesystem::create_symlink("logs/run.csv", dir / "latest.csv");
+  write_experiment_log(dir / "latest.csv", log);
+  CHECK(std::filesystem::is_symlink(dir / "latest.csv"));
+  std::ifstream in(dir / "logs" / "run.csv", std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  CHECK(text.str() == format_experiment_log(log));
+
+  std::filesystem::create_symlink("/dev/null", dir / "discard.csv");
+  write_experiment_log(dir / "discard.csv", log);
+  CHECK(std::filesystem::is_symlink(dir / "discard.csv"));
+  CHECK(std::filesystem::status("/dev/null").type() == std::filesystem::file_type::character);
+  // Nothing else appeared: no temporary and no ".partial" file next to the links or the target.
+  std::vector<std::string> entries;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir))
+    entries.push_back(entry.path().lexically_relative(dir).string());
+  std::sort(entries.begin(), entries.end());
+  CHECK(entries == std::vector<std::string>{"discard.csv", "latest.csv", "logs", "logs/run.csv"});
+  std::filesystem::remove_all(dir);
 }

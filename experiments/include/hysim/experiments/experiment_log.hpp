@@ -120,8 +120,9 @@ ExperimentLog log_from_signals(const LogColumns& columns, const Signal& inputs, 
 
 /// The CSV text: header time, inputs, outputs, validation; numbers in shortest exact form.
 std::string format_experiment_log(const ExperimentLog& log);
-/// Writes format_experiment_log to `path` through a temporary file and a rename, so that a
-/// reader never sees half a log. Validates the log first.
+/// Writes format_experiment_log to `path` as an OutputFile (output_file.hpp): a regular file through
+/// a temporary and a rename, so that a reader never sees half a log; a symbolic link's target the
+/// same way, the link kept; a FIFO or a device in place. Validates the log first.
 void write_experiment_log(const std::filesystem::path& path, const ExperimentLog& log);
 
 }  // namespace hysim::experiments

@@ -65,7 +65,8 @@ EstimateTrace run_observer_on_log(const ExperimentLog& log, Step&& step, Estimat
 }
 
 /// CSV: t, the estimate's components (state_names, one per row of estimates), then
-/// "e_<name>" per validation column. Written through a temporary file and a rename.
+/// "e_<name>" per validation column. Written as an OutputFile (output_file.hpp): never half a file,
+/// a link kept a link, a FIFO or a device written in place.
 std::string format_estimates(const EstimateTrace& trace, const std::vector<std::string>& state_names,
                              const std::vector<std::string>& validation_names);
 void write_estimates(const std::filesystem::path& path, const EstimateTrace& trace,
