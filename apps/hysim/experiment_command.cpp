@@ -67,10 +67,10 @@ int run(ExperimentArguments& args) {
                      {"system", args.system},
                      {"log", args.out},
                      {"samples", run.log.samples()},
-                     {"t_end", o.t_end},
-                     {"rate_hz", o.rate_hz},
-                     {"noise_std", o.noise_std},
-                     {"resolution", o.resolution},
+                     {"t_end", o.t_end.value()},
+                     {"rate_hz", o.rate_hz.value()},
+                     {"noise_std", o.noise_std.value()},
+                     {"resolution", o.resolution.value()},
                      {"seed", o.seed},
                      {"perturbation", perturbed}};
     if (!args.spec_out.empty()) j["spec"] = args.spec_out;
@@ -88,23 +88,21 @@ void add_experiment_command(CLI::App& root) {
   cmd->add_option("system", args->system, "beam or rotor")->required()->check(CLI::IsMember({"beam", "rotor"}));
   cmd->add_option("--out", args->out, "the log (CSV)")->required();
   cmd->add_option("--spec-out", args->spec_out, "the log's column spec (JSON, for hysim estimate --spec)");
+  // Values out of range (a rate or duration of 0, a negative noise) are refused by resolved(),
+  // never replaced by the defaults: an option not given is what takes the default.
   cmd->add_option_function<std::string>("--rate", [args](const std::string& v) { args->options.rate_hz = parse_real("--rate", v); },
-                                        "sensor rate in Hz (beam 10000, rotor 1000)");
-  cmd->add_option_function<std::string>("--noise", [args](const std::string& v) {
-       args->options.noise_std = parse_real("--noise", v);
-       if (args->options.noise_std < 0.0) throw ArgumentError("--noise: a standard deviation is >= 0");
-     }, "additive Gaussian sensor noise, standard deviation (beam 1e-6 m, rotor 0)");
-  cmd->add_option_function<std::string>("--resolution", [args](const std::string& v) {
-       args->options.resolution = parse_real("--resolution", v);
-       if (args->options.resolution < 0.0) throw ArgumentError("--resolution: >= 0 (0: no quantisation)");
-     }, "quantisation step (rotor encoders 1e-3 rad; beam none); 0: none");
+                                        "sensor rate in Hz, > 0 (beam 10000, rotor 1000)");
+  cmd->add_option_function<std::string>("--noise", [args](const std::string& v) { args->options.noise_std = parse_real("--noise", v); },
+                                        "additive Gaussian sensor noise, standard deviation >= 0 (beam 1e-6 m, rotor 0)");
+  cmd->add_option_function<std::string>("--resolution", [args](const std::string& v) { args->options.resolution = parse_real("--resolution", v); },
+                                        "quantisation step >= 0 (rotor encoders 1e-3 rad; beam none); 0: none");
   cmd->add_option("--perturb", args->perturb,
                   "NAME=PCT: the plant's parameter NAME scaled by up to +-PCT % (seeded; beam: M_r K_r B_r k_nl; rotor: J_u k_m b_up "
                   "k_theta J_l T_sl T_1 T_2 w_1 w_2 b_l); repeatable");
   cmd->add_option_function<std::string>("--seed", [args](const std::string& v) { args->options.seed = static_cast<std::uint64_t>(parse_count("--seed", v)); },
                                         "seed of the perturbation and the noise (2008)");
   cmd->add_option_function<std::string>("--t-end", [args](const std::string& v) { args->options.t_end = parse_real("--t-end", v); },
-                                        "duration in s (beam 1, rotor 10)");
+                                        "duration in s, > 0 (beam 1, rotor 10)");
   cmd->add_flag("--json", args->as_json, "print a JSON summary");
   cmd->callback([args] { exit_code() = run(*args); });
 }

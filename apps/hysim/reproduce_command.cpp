@@ -157,7 +157,7 @@ void add_reproduce_command(CLI::App& root) {
     for (const ex::ObserverGains& g : {ex::paper_gains(ex::PaperSystem::beam), ex::designed_gains(ex::PaperSystem::beam)}) {
       beam_estimates.push_back(ex::estimate_on_log(ex::PaperSystem::beam, beam_log.log, g));
       beam_virtual.push_back({g.source + (g.certified ? "" : " (not certified)"),
-                              ex::compare_beam(beam_log.log, beam_estimates.back(), beam_log.options.t_end / 2)});
+                              ex::compare_beam(beam_log.log, beam_estimates.back(), beam_log.options.t_end.value() / 2)});
     }
     // e_o = yhat2 - y_m2 of both gains against the measured y_m2, for the plot of Fig. 3(e.3)/(f.3).
     OutputFile virtual_beam_file("--out", (dir / "virtual_beam_e_o.csv").string());
@@ -258,7 +258,7 @@ void add_reproduce_command(CLI::App& root) {
     md << "\n## Virtual experiments (Figs. 3(e)-(f), 6(d)): perturbed plants, modelled sensors - not the paper's rig\n\n";
     md << "Beam: " << beam_log.description() << "\n\n";
     md << fmt::format("| gains | max abs(e_o), t >= {:g} s [m] | max abs(e_m) [m] | e_m / e_o | paper (rig) |\n|---|---|---|---|---|\n",
-                      beam_log.options.t_end / 2);
+                      beam_log.options.t_end.value() / 2);
     for (const BeamVirtual& b : beam_virtual)
       md << fmt::format("| {} | {} | {} | {:.3g} | 2e-5 vs 2.2e-4, e_o at least 3x smaller |\n", b.gains, fmt_g(b.c.max_abs_e_o),
                         fmt_g(b.c.max_abs_e_m), b.c.ratio());

@@ -157,8 +157,8 @@ int run(SweepArguments& args) {
   const std::vector<TradeOffPoint> rows = read_rows(args.out);
   const std::vector<bool> front = pareto_front(rows);
   const char* name = args.parameter == "alpha" ? "gain bound" : args.parameter.c_str();
-  fmt::print("VIRTUAL {} experiments ({} s at {} Hz, noise {}), not the paper's rig:\n", args.system, experiment.t_end, experiment.rate_hz,
-             experiment.noise_std);
+  fmt::print("VIRTUAL {} experiments ({} s at {} Hz, noise {}), not the paper's rig:\n", args.system, experiment.t_end.value(),
+             experiment.rate_hz.value(), experiment.noise_std.value());
   fmt::print("{:>12} {:>9} {:>11} {:>12} {:>14} {:>7}\n", name, "certified", "|L|", "settling [s]", "steady max|e|", "pareto");
   for (std::size_t i = 0; i < rows.size(); ++i)
     fmt::print("{:>12.5g} {:>9} {:>11.4g} {:>12.4g} {:>14.4g} {:>7}\n", rows[i].value, rows[i].certified ? "yes" : "NO", rows[i].gain_norm,
@@ -195,9 +195,10 @@ void add_sweep_command(CLI::App& root) {
   cmd->add_flag("--overwrite", args->overwrite, "start afresh instead of resuming");
   cmd->add_option("--progress", args->progress, "auto, bar, lines or none")->check(CLI::IsMember({"auto", "bar", "lines", "none"}))->capture_default_str();
   cmd->add_flag("--mpi", args->mpi, "split the points over MPI ranks (run under mpirun)");
-  cmd->add_option_function<std::string>("--t-end", [args](const std::string& v) { args->experiment.t_end = parse_real("--t-end", v); }, "each experiment's duration (beam 1 s, rotor 10 s)");
-  cmd->add_option_function<std::string>("--rate", [args](const std::string& v) { args->experiment.rate_hz = parse_real("--rate", v); }, "sensor rate (beam 10 kHz, rotor 1 kHz)");
-  cmd->add_option_function<std::string>("--noise", [args](const std::string& v) { args->experiment.noise_std = parse_real("--noise", v); }, "sensor noise std (beam 1e-6 m, rotor 0)");
+  // A duration or rate of 0 and a negative noise are refused by resolved(), never taken for the defaults.
+  cmd->add_option_function<std::string>("--t-end", [args](const std::string& v) { args->experiment.t_end = parse_real("--t-end", v); }, "each experiment's duration, > 0 (beam 1 s, rotor 10 s)");
+  cmd->add_option_function<std::string>("--rate", [args](const std::string& v) { args->experiment.rate_hz = parse_real("--rate", v); }, "sensor rate, > 0 (beam 10 kHz, rotor 1 kHz)");
+  cmd->add_option_function<std::string>("--noise", [args](const std::string& v) { args->experiment.noise_std = parse_real("--noise", v); }, "sensor noise std, >= 0 (beam 1e-6 m, rotor 0)");
   cmd->callback([args] { exit_code() = run(*args); });
 }
 

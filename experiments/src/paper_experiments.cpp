@@ -105,13 +105,13 @@ VirtualExperiment beam_experiment(const VirtualExperimentOptions& o) {
   Context ctx = automaton.make_context(pwl.H.dot(plant.x0) <= 0.0 ? "mode1" : "mode2", plant.x0);
   ctx.set_input([&plant](double t, VectorRef u) { u[0] = plant.input(t); });
   HybridArc arc(automaton.mode_names(), 6);
-  run_plant(automaton, ctx, o.t_end, 1.0 / o.rate_hz, arc);
+  run_plant(automaton, ctx, *o.t_end, 1.0 / *o.rate_hz, arc);
   const Signal x = arc_signal(arc);
   Signal y{x.time, Matrix(2, x.samples())};
   y.values.row(0) = plant.C1 * x.values;
   y.values.row(1) = plant.C2 * x.values;
-  SensorModel sensor{.rate_hz = o.rate_hz, .noise_std = Vector::Constant(2, o.noise_std), .resolution = {}};
-  if (o.resolution > 0.0) sensor.resolution = Vector::Constant(2, o.resolution);
+  SensorModel sensor{.rate_hz = *o.rate_hz, .noise_std = Vector::Constant(2, *o.noise_std), .resolution = {}};
+  if (*o.resolution > 0.0) sensor.resolution = Vector::Constant(2, *o.resolution);
   const Signal measured = measure(y, sensor, stream_seed(o.seed, "sensors"));
   Signal u{measured.time, Matrix(1, measured.samples())};
   for (Eigen::Index k = 0; k < u.samples(); ++k) u.values(0, k) = plant.input(u.time[k]);
@@ -130,8 +130,8 @@ VirtualExperiment rotor_experiment(const VirtualExperimentOptions& o) {
   const Vector u0 = Vector::Constant(1, rotor.input_voltage);
   Context ctx = automaton.make_context(rotor.x0, 0.0, constant_input(u0));
   HybridArc arc(automaton.mode_names(), 3);
-  const double fine = 1.0 / (10.0 * o.rate_hz);  // the angles are integrated on a 10x finer grid
-  run_plant(automaton, ctx, o.t_end, fine, arc);
+  const double fine = 1.0 / (10.0 * *o.rate_hz);  // the angles are integrated on a 10x finer grid
+  run_plant(automaton, ctx, *o.t_end, fine, arc);
   const Signal x = arc_signal(arc);
   // theta_l = int x3 (trapezoid), theta_u = theta_l + x1: the two encoders' angles.
   Signal angles{x.time, Matrix(2, x.samples())};
@@ -141,8 +141,8 @@ VirtualExperiment rotor_experiment(const VirtualExperimentOptions& o) {
     angles.values(1, k) = theta_l;
     angles.values(0, k) = theta_l + x.values(0, k);
   }
-  SensorModel encoders{.rate_hz = o.rate_hz, .noise_std = Vector::Constant(2, o.noise_std), .resolution = {}};
-  if (o.resolution > 0.0) encoders.resolution = Vector::Constant(2, o.resolution);
+  SensorModel encoders{.rate_hz = *o.rate_hz, .noise_std = Vector::Constant(2, *o.noise_std), .resolution = {}};
+  if (*o.resolution > 0.0) encoders.resolution = Vector::Constant(2, *o.resolution);
   const Signal measured = measure(angles, encoders, stream_seed(o.seed, "sensors"));
   Signal x1{measured.time, measured.values.row(0) - measured.values.row(1)};
   const Signal velocities = velocity_from_positions(measured, o.velocity_cutoff_hz);
@@ -251,16 +251,19 @@ std::string_view to_string(PaperSystem system) { return system == PaperSystem::b
 VirtualExperimentOptions VirtualExperimentOptions::resolved() const {
   VirtualExperimentOptions o = *this;
   const bool beam = system == PaperSystem::beam;
-  if (o.t_end == 0.0) o.t_end = beam ? 1.0 : 10.0;
-  if (o.rate_hz == 0.0) o.rate_hz = beam ? 1e4 : 1e3;
-  if (o.noise_std < 0.0) o.noise_std = beam ? 1e-6 : 0.0;
-  if (o.resolution < 0.0) o.resolution = beam ? 0.0 : 1e-3;
-  if (!std::isfinite(o.t_end) || o.t_end <= 0.0) throw ArgumentError(fmt::format("--t-end: {} is not a positive time", o.t_end));
-  if (!std::isfinite(o.rate_hz) || o.rate_hz <= 0.0) throw ArgumentError(fmt::format("--rate: {} is not a positive rate", o.rate_hz));
-  if (o.t_end * o.rate_hz < 10.0) throw ArgumentError(fmt::format("--t-end {} at --rate {} gives fewer than 10 samples", o.t_end, o.rate_hz));
-  if (!std::isfinite(o.noise_std)) throw ArgumentError("--noise: not finite");
-  if (!std::isfinite(o.resolution)) throw ArgumentError("--resolution: not finite");
-  if (!beam && (!std::isfinite(o.velocity_cutoff_hz) || o.velocity_cutoff_hz <= 0.0 || o.velocity_cutoff_hz >= o.rate_hz / 2.0))
+  if (!o.t_end) o.t_end = beam ? 1.0 : 10.0;
+  if (!o.rate_hz) o.rate_hz = beam ? 1e4 : 1e3;
+  if (!o.noise_std) o.noise_std = beam ? 1e-6 : 0.0;
+  if (!o.resolution) o.resolution = beam ? 0.0 : 1e-3;
+  const double duration = *o.t_end, rate = *o.rate_hz;
+  if (!std::isfinite(duration) || duration <= 0.0) throw ArgumentError(fmt::format("--t-end: {} is not a positive time", duration));
+  if (!std::isfinite(rate) || rate <= 0.0) throw ArgumentError(fmt::format("--rate: {} is not a positive rate", rate));
+  if (duration * rate < 10.0) throw ArgumentError(fmt::format("--t-end {} at --rate {} gives fewer than 10 samples", duration, rate));
+  if (!std::isfinite(*o.noise_std) || *o.noise_std < 0.0)
+    throw ArgumentError(fmt::format("--noise: {} is not a standard deviation (finite, >= 0)", *o.noise_std));
+  if (!std::isfinite(*o.resolution) || *o.resolution < 0.0)
+    throw ArgumentError(fmt::format("--resolution: {} is not a quantisation step (finite, >= 0; 0: none)", *o.resolution));
+  if (!beam && (!std::isfinite(o.velocity_cutoff_hz) || o.velocity_cutoff_hz <= 0.0 || o.velocity_cutoff_hz >= rate / 2.0))
     throw ArgumentError(fmt::format("velocity cut-off {} Hz must lie in (0, rate / 2)", o.velocity_cutoff_hz));
   return o;
 }
@@ -270,8 +273,8 @@ std::string VirtualExperiment::description() const {
   std::string s = fmt::format(
       "VIRTUAL {} experiment (the framework's event-driven simulation of the perturbed model, not the paper's rig): "
       "{} s at {} Hz, noise std {}, resolution {}, seed {}\n",
-      to_string(options.system), options.t_end, options.rate_hz, options.noise_std,
-      options.resolution > 0.0 ? fmt::format("{}", options.resolution) : std::string("none"), options.seed);
+      to_string(options.system), options.t_end.value(), options.rate_hz.value(), options.noise_std.value(),
+      options.resolution.value() > 0.0 ? fmt::format("{}", *options.resolution) : std::string("none"), options.seed);
   if (!beam) s += fmt::format("  velocities: central differences of the encoder angles, zero-phase Butterworth at {} Hz\n", options.velocity_cutoff_hz);
   if (perturbation.parameters.empty()) s += "  plant = the observer's model (no perturbation)\n";
   for (const PerturbedParameter& p : perturbation.parameters)

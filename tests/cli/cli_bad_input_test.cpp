@@ -245,6 +245,20 @@ const std::vector<BadInput>& bad_inputs() {
       {{"design", "beam", "--verify-paper", "--objective", "gain"}, "takes no --objective", false},
       {{"design", "beam", "--objective", "decay", "--mu", "0.1"}, "--objective decay", false},
       {{"design", "rotor", "--loop-slope", "steep"}, "--loop-slope", false},
+      // Virtual experiments and sweeps: a rate or duration of 0 and a negative noise used to become
+      // the defaults (10 kHz, 1 s, 1e-6 m); an option not given is what takes the default.
+      {{"experiment", "beam", "--rate", "0", "--out", "{dir}/log.csv"}, "--rate", false},
+      {{"experiment", "rotor", "--rate", "0", "--out", "{dir}/log.csv"}, "--rate", false},
+      {{"experiment", "beam", "--rate", "-5", "--out", "{dir}/log.csv"}, "--rate", false},
+      {{"experiment", "beam", "--t-end", "0", "--out", "{dir}/log.csv"}, "--t-end", false},
+      {{"experiment", "beam", "--noise", "-1", "--out", "{dir}/log.csv"}, "--noise", false},
+      {{"experiment", "rotor", "--resolution", "-1e-3", "--out", "{dir}/log.csv"}, "--resolution", false},
+      {{"sweep", "beam", "--parameter", "mu", "--from", "0.002", "--to", "0.01", "--points", "1", "--rate", "0", "--progress", "none",
+        "--plot", "none", "--out", "{dir}/pareto.csv"}, "--rate", false},
+      {{"sweep", "beam", "--parameter", "mu", "--from", "0.002", "--to", "0.01", "--points", "1", "--t-end", "0", "--progress", "none",
+        "--plot", "none", "--out", "{dir}/pareto.csv"}, "--t-end", false},
+      {{"sweep", "beam", "--parameter", "mu", "--from", "0.002", "--to", "0.01", "--points", "1", "--noise", "-1", "--progress", "none",
+        "--plot", "none", "--out", "{dir}/pareto.csv"}, "--noise", false},
   };
   return table;
 }

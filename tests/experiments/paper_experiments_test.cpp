@@ -120,3 +120,40 @@ TEST_CASE("paper experiments: gains JSON is re-checked; tampered gains fail; mal
   CHECK_THROWS_WITH(gains_from_design_json(PaperSystem::beam, R"({"system": "beam", "gains": {}})", "g.json"),
                     Catch::Contains("holds no gains"));
 }
+
+TEST_CASE("paper experiments: a rate or duration of 0 and a negative noise or resolution are refused and never taken for the defaults",
+          "[experiments][paper][errors]") {
+  // Unset options take each system's defaults.
+  const VirtualExperimentOptions beam = VirtualExperimentOptions{.system = PaperSystem::beam}.resolved();
+  CHECK(beam.t_end == 1.0);
+  CHECK(beam.rate_hz == 1e4);
+  CHECK(beam.noise_std == 1e-6);
+  CHECK(beam.resolution == 0.0);
+  const VirtualExperimentOptions rotor = VirtualExperimentOptions{.system = PaperSystem::rotor}.resolved();
+  CHECK(rotor.t_end == 10.0);
+  CHECK(rotor.rate_hz == 1e3);
+  CHECK(rotor.noise_std == 0.0);
+  CHECK(rotor.resolution == 1e-3);
+  // A value given is that value, checked, whatever it is; 0 is no sentinel. Each message names the option.
+  for (const PaperSystem system : {PaperSystem::beam, PaperSystem::rotor}) {
+    VirtualExperimentOptions o{.system = system};
+    o.rate_hz = 0.0;
+    CHECK_THROWS_WITH(o.resolved(), Catch::Contains("--rate: 0 is not a positive rate"));
+    o = {.system = system};
+    o.t_end = 0.0;
+    CHECK_THROWS_WITH(o.resolved(), Catch::Contains("--t-end: 0 is not a positive time"));
+    o = {.system = system};
+    o.noise_std = -1.0;
+    CHECK_THROWS_WITH(o.resolved(), Catch::Contains("--noise"));
+    o = {.system = system};
+    o.resolution = -1.0;
+    CHECK_THROWS_WITH(o.resolved(), Catch::Contains("--resolution"));
+    // 0 noise and 0 resolution mean what they say: none.
+    o = {.system = system};
+    o.noise_std = 0.0;
+    o.resolution = 0.0;
+    const VirtualExperimentOptions quiet = o.resolved();
+    CHECK(quiet.noise_std == 0.0);
+    CHECK(quiet.resolution == 0.0);
+  }
+}

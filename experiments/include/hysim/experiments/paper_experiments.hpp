@@ -20,6 +20,7 @@
 // Perturbation: NAME=PCT scales the named parameter by (1 + d/100), d uniform in [-PCT, PCT] drawn
 // from the seed (beam: M_r, K_r, B_r, k_nl; rotor: any field of RotorParameters).
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -37,22 +38,25 @@ enum class PaperSystem { beam, rotor };
 PaperSystem paper_system_from_string(std::string_view text);
 std::string_view to_string(PaperSystem system);
 
+// The settings left unset take the system's defaults; no value stands for "the default", so a
+// rate of 0 or a negative noise is refused, never quietly replaced.
 struct VirtualExperimentOptions {
   PaperSystem system = PaperSystem::beam;
-  double t_end = 0.0;        ///< 0: beam 1 s, rotor 10 s
-  double rate_hz = 0.0;      ///< sensor rate; 0: beam 10 kHz, rotor 1 kHz
-  double noise_std = -1.0;   ///< < 0: beam 1e-6 m, rotor 0
-  double resolution = -1.0;  ///< < 0: beam none (0), rotor 1e-3 rad; 0: none
-  std::vector<std::pair<std::string, double>> perturb;  ///< NAME, bound in percent
+  std::optional<double> t_end = std::nullopt;       ///< > 0; unset: beam 1 s, rotor 10 s
+  std::optional<double> rate_hz = std::nullopt;     ///< sensor rate, > 0; unset: beam 10 kHz, rotor 1 kHz
+  std::optional<double> noise_std = std::nullopt;   ///< >= 0; unset: beam 1e-6 m, rotor 0
+  std::optional<double> resolution = std::nullopt;  ///< >= 0, 0: no quantisation; unset: beam none, rotor 1e-3 rad
+  std::vector<std::pair<std::string, double>> perturb = {};  ///< NAME, bound in percent
   std::uint64_t seed = 2008;
   double velocity_cutoff_hz = 20.0;  ///< rotor only
-  /// Fills the defaults in; ArgumentError for a negative or non-finite t_end / rate, an unknown
-  /// parameter name.
+  /// Every optional set (the defaults filled in). ArgumentError, naming the option (--t-end,
+  /// --rate, --noise, --resolution), for a t_end or rate that is not > 0, a negative noise or
+  /// resolution, a non-finite value, fewer than 10 samples, a cut-off outside (0, rate / 2).
   VirtualExperimentOptions resolved() const;
 };
 
 struct VirtualExperiment {
-  VirtualExperimentOptions options;  ///< resolved
+  VirtualExperimentOptions options;  ///< resolved: every optional set
   ExperimentLog log;
   LogSpec spec;                      ///< the columns of `log`, for --spec-out
   PerturbationReport perturbation;
@@ -65,13 +69,13 @@ VirtualExperiment run_virtual_experiment(const VirtualExperimentOptions& options
 
 /// Gains with their certificate: beam L = {L1, L2}; rotor L = {L}, K.
 struct ObserverGains {
-  std::string source;          ///< "paper", "designed", a file name
-  std::vector<Matrix> L;
-  Matrix K;                    ///< rotor only
+  std::string source = {};       ///< "paper", "designed", a file name
+  std::vector<Matrix> L = {};
+  Matrix K = {};                 ///< rotor only
   bool certified = false;
-  std::string certificate;     ///< one line: passed, or why not
-  ExponentialBound bound;      ///< e'e(t) <= prefactor e'e(0) exp(-rate t) (when certified)
-  double parameter = 0.0;      ///< mu (beam) or nu (rotor) of the certificate
+  std::string certificate = {};  ///< one line: passed, or why not
+  ExponentialBound bound = {};   ///< e'e(t) <= prefactor e'e(0) exp(-rate t) (when certified)
+  double parameter = 0.0;        ///< mu (beam) or nu (rotor) of the certificate
 };
 
 /// The paper's gains, verified by LMI (verify_pwl_gains / verify_lure_gains).
