@@ -7,8 +7,10 @@
 //   hysim sweep beam --parameter mu --from 0.5 --to 20 --points 8 --threads 2 --out pareto.csv
 //   mpirun -np 2 hysim sweep beam --parameter mu --from 0.5 --to 20 --points 8 --out pareto.csv --mpi
 //
-// Rows depend only on (index, point seed): the file is identical for any thread count and under
-// MPI; an existing matching file is resumed (--overwrite starts afresh); Ctrl-C keeps what is done.
+// Rows depend only on (index, point seed) and the settings each row records (the range, the
+// experiment's horizon, rate, noise, ...): the file is identical for any thread count and under
+// MPI; an existing file with the same settings is resumed, one with other settings is refused
+// (exit 2, naming the setting; --overwrite starts afresh); Ctrl-C keeps what is done.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -59,6 +61,25 @@ ProgressStyle progress_from(const std::string& p) {
 }
 
 std::string field(double v) { return std::isfinite(v) ? exact_number(v) : std::string("nan"); }
+
+// Everything a row depends on besides its index and seed: the values swept (from the range) and the
+// virtual experiment each point runs, as resolved (so `--t-end 1` and the beam's default 1 s are
+// the same sweep). Written with every row; a resume with any of them changed is refused.
+std::vector<SweepSetting> row_settings(const SweepArguments& args, const VirtualExperimentOptions& experiment) {
+  std::string perturbation;
+  for (const auto& [name, percent] : experiment.perturb) perturbation += fmt::format("{}{}={}", perturbation.empty() ? "" : " ", name, exact_number(percent));
+  return {{"system", args.system},
+          {"parameter", args.parameter},
+          {"from", exact_number(args.from)},
+          {"to", exact_number(args.to)},
+          {"points", std::to_string(args.points)},
+          {"t_end_s", exact_number(experiment.t_end.value())},
+          {"rate_hz", exact_number(experiment.rate_hz.value())},
+          {"noise_std", exact_number(experiment.noise_std.value())},
+          {"resolution", exact_number(experiment.resolution.value())},
+          {"velocity_cutoff_hz", exact_number(experiment.velocity_cutoff_hz)},
+          {"perturbation", perturbation.empty() ? std::string("none") : perturbation}};
+}
 
 // Pareto front (minimise settling time and steady error) of the certified rows.
 std::vector<bool> pareto_front(const std::vector<TradeOffPoint>& rows) {
@@ -119,7 +140,8 @@ int run(SweepArguments& args) {
                  .compute = [&](const SweepPoint& p) -> ResultRow {
                    const TradeOffPoint r = trade_off_point(system, parameter, values[p.index], p.seed, experiment);
                    return {exact_number(r.value), r.certified ? "1" : "0", field(r.gain_norm), field(r.settling_time), field(r.steady_error)};
-                 }};
+                 },
+                 .settings = row_settings(args, experiment)};
   SweepOptions options{.results = args.out, .threads = static_cast<unsigned>(args.threads),
                        .existing = args.overwrite ? ExistingResults::overwrite : ExistingResults::resume,
                        .progress = progress_from(args.progress)};
@@ -190,7 +212,7 @@ void add_sweep_command(CLI::App& root) {
   cmd->add_option_function<std::string>("--points", [args](const std::string& v) { args->points = parse_count("--points", v); }, "number of values (linear)")->required();
   cmd->add_option_function<std::string>("--seed", [args](const std::string& v) { args->seed = static_cast<std::uint64_t>(parse_count("--seed", v)); }, "sweep seed (2008)");
   cmd->add_option_function<std::string>("--threads", [args](const std::string& v) { args->threads = parse_count("--threads", v); }, "threads (0: all cores)");
-  cmd->add_option("--out", args->out, "results CSV (resumed if it matches)")->capture_default_str();
+  cmd->add_option("--out", args->out, "results CSV (resumed if its rows have this sweep's settings)")->capture_default_str();
   cmd->add_option("--plot", args->plot, "Pareto plot PNG (default: --out with .png; 'none': no plot)");
   cmd->add_flag("--overwrite", args->overwrite, "start afresh instead of resuming");
   cmd->add_option("--progress", args->progress, "auto, bar, lines or none")->check(CLI::IsMember({"auto", "bar", "lines", "none"}))->capture_default_str();

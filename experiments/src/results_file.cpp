@@ -75,6 +75,19 @@ std::size_t check_existing(const std::filesystem::path& path, const SweepSpec& s
                                  source, r.line, r.fields[0], r.fields[1], index, seed),
                      r.line);
     }
+    // The header matched, so the settings' names are in place; a row computed with other values
+    // (another range, horizon, noise ...) is another sweep's result, however alike it looks.
+    const std::size_t first_setting = 2 + spec.columns.size();
+    for (std::size_t k = 0; k < spec.settings.size(); ++k) {
+      const SweepSetting& setting = spec.settings[k];
+      const std::string& found = r.fields[first_setting + k];
+      if (found != setting.value) {
+        throw LogError(fmt::format("{}: line {}: point {} was computed with {} = {}, this sweep has {} = {}; not "
+                                   "resuming a sweep with other settings (overwrite the file, or write another one)",
+                                   source, r.line, index, setting.name, found, setting.name, setting.value),
+                       r.line, first_setting + k + 1);
+      }
+    }
   }
   if (rewrite) {
     std::string text = csv_line(header);
@@ -95,6 +108,7 @@ void on_sigint(int) { g_interrupted.store(true); }
 std::string result_line(const SweepSpec& spec, std::size_t index, const ResultRow& row) {
   ResultRow fields{std::to_string(index), std::to_string(point_seed(spec.seed, index))};
   fields.insert(fields.end(), row.begin(), row.end());
+  for (const SweepSetting& setting : spec.settings) fields.push_back(setting.value);
   return csv_line(fields);
 }
 

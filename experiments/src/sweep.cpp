@@ -16,13 +16,21 @@ void SweepSpec::validate() const {
   if (points == 0) throw ArgumentError("sweep: no points");
   if (!compute) throw ArgumentError("sweep: no compute callable");
   if (columns.empty()) throw ArgumentError("sweep: no result columns");
-  for (std::size_t i = 0; i < columns.size(); ++i) {
-    if (columns[i].empty() || columns[i] == "index" || columns[i] == "seed") {
-      throw ArgumentError(fmt::format("sweep: column {} is named '{}' (empty, 'index' and 'seed' are taken)", i,
-                                      columns[i]));
+  // Columns and settings share the header, so their names must be unique together.
+  std::vector<std::string> names;
+  for (const std::string& c : columns) names.push_back(c);
+  for (const SweepSetting& s : settings) names.push_back(s.name);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const bool is_column = i < columns.size();
+    const std::size_t number = is_column ? i : i - columns.size();
+    if (names[i].empty() || names[i] == "index" || names[i] == "seed") {
+      throw ArgumentError(fmt::format("sweep: {} {} is named '{}' (empty, 'index' and 'seed' are taken)",
+                                      is_column ? "column" : "setting", number, names[i]));
     }
     for (std::size_t j = 0; j < i; ++j) {
-      if (columns[j] == columns[i]) throw ArgumentError(fmt::format("sweep: column '{}' appears twice", columns[i]));
+      if (names[j] == names[i]) {
+        throw ArgumentError(fmt::format("sweep: '{}' appears twice among the columns and settings", names[i]));
+      }
     }
   }
 }
@@ -30,6 +38,7 @@ void SweepSpec::validate() const {
 std::vector<std::string> SweepSpec::header() const {
   std::vector<std::string> out{"index", "seed"};
   out.insert(out.end(), columns.begin(), columns.end());
+  for (const SweepSetting& s : settings) out.push_back(s.name);
   return out;
 }
 

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "../support/fifo_reader.hpp"
+#include "hysim/experiments/csv_table.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -591,4 +592,77 @@ TEST_CASE("cli: an output path that is a character device is written in place an
   if (private_node) expected = {"arc.csv", "null", "null_link"};
   CHECK(files == expected);
   fs::remove(dir / "null");
+}
+
+TEST_CASE("cli: a sweep resumes only a results file whose rows have its settings and names the one that differs", "[cli][sweep]") {
+  const fs::path dir = scratch_directory("sweep_settings");
+  const std::string out = (dir / "pareto.csv").string();
+  const std::vector<std::string> base{"sweep",    "beam",  "--parameter", "mu",   "--from",     "0.002", "--to",     "0.01",
+                                      "--points", "2",     "--t-end",     "0.1",  "--rate",     "2000",  "--seed",   "11",
+                                      "--threads", "2",    "--progress",  "none", "--plot",     "none",  "--out",    out};
+  // `base` with option `name` given `value` instead.
+  const auto with = [&](const std::string& name, const std::string& value) {
+    std::vector<std::string> args = base;
+    const auto at = std::find(args.begin(), args.end(), name);
+    if (at == args.end()) {
+      args.push_back(name);
+      args.push_back(value);
+    } else {
+      *(at + 1) = value;
+    }
+    return args;
+  };
+  const Run first = run_hysim(base, 120.0);
+  INFO(first.err);
+  REQUIRE(first.exit_code == 0);
+  CHECK(first.out.find("(0 resumed, 2 computed)") != std::string::npos);
+  const std::string rows = file_text(out);
+
+  struct Changed {
+    std::string option, value, setting;  ///< the message must name the setting and both values
+  };
+  const std::vector<Changed> changes{{"--t-end", "0.3", "t_end_s = 0.1, this sweep has t_end_s = 0.3"},
+                                     {"--from", "0.003", "from = 0.002, this sweep has from = 0.003"},
+                                     {"--to", "0.02", "to = 0.01, this sweep has to = 0.02"},
+                                     {"--points", "3", "points = 2, this sweep has points = 3"},
+                                     {"--noise", "2e-6", "noise_std = 1e-06, this sweep has noise_std = 2e-06"},
+                                     {"--rate", "4000", "rate_hz = 2000, this sweep has rate_hz = 4000"},
+                                     {"--parameter", "alpha", "parameter = mu, this sweep has parameter = alpha"}};
+  for (const Changed& c : changes) {
+    INFO(c.option << " " << c.value);
+    const Run run = run_hysim(with(c.option, c.value), 120.0);
+    INFO("stdout: " << run.out << "\nstderr: " << run.err);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err.find("hysim: error: ") != std::string::npos);
+    CHECK(run.err.find(c.setting) != std::string::npos);
+    CHECK(run.out.find("resumed") == std::string::npos);
+    CHECK(file_text(out) == rows);  // refused before anything is written
+  }
+  // The same settings, spelled otherwise (1e-1 is 0.1): resumed, nothing computed, the file as it was.
+  const Run again = run_hysim(with("--t-end", "1e-1"), 120.0);
+  INFO(again.err);
+  CHECK(again.exit_code == 0);
+  CHECK(again.out.find("(2 resumed, 0 computed)") != std::string::npos);
+  CHECK(file_text(out) == rows);
+  // --overwrite with the other horizon: computed afresh, and every row says which horizon it had.
+  std::vector<std::string> overwrite = with("--t-end", "0.3");
+  overwrite.push_back("--overwrite");
+  const Run fresh = run_hysim(overwrite, 120.0);
+  INFO(fresh.err);
+  REQUIRE(fresh.exit_code == 0);
+  CHECK(fresh.out.find("(0 resumed, 2 computed)") != std::string::npos);
+  const hysim::experiments::CsvTable table = hysim::experiments::read_csv_table(out);
+  REQUIRE(table.records.size() == 3);
+  const std::vector<std::string>& header = table.records[0].fields;
+  const auto column = [&](const std::string& name) {
+    const auto at = std::find(header.begin(), header.end(), name);
+    REQUIRE(at != header.end());
+    return static_cast<std::size_t>(at - header.begin());
+  };
+  for (std::size_t r = 1; r < table.records.size(); ++r) {
+    const std::vector<std::string>& f = table.records[r].fields;
+    REQUIRE(f.size() == header.size());
+    CHECK(f[column("t_end_s")] == "0.3");
+    CHECK(std::stod(f[column("settling_s")]) <= 0.3);  // a settling time within the run it comes from
+  }
 }

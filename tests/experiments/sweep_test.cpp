@@ -197,6 +197,51 @@ TEST_CASE("Resuming refuses another sweep's file, naming the line, and overwrite
   fs::remove(p);
 }
 
+TEST_CASE("Resuming refuses rows computed with other settings and names the setting with both values and the line") {
+  const fs::path p = scratch("settings");
+  SweepSpec spec = spec_with(5);
+  spec.settings = {{"t_end_s", "1"}, {"noise_std", "0.1"}};
+  run_sweep(spec, quiet(p, 2));
+  const CsvTable written = read_csv_table(p);
+  REQUIRE(written.records.size() == 6);
+  CHECK(written.records[0].fields == std::vector<std::string>{"index", "seed", "mu", "sum", "note", "t_end_s", "noise_std"});
+  for (std::size_t r = 1; r < written.records.size(); ++r) {
+    const std::vector<std::string>& f = written.records[r].fields;
+    REQUIRE(f.size() == 7);
+    CHECK(std::vector<std::string>(f.begin() + 2, f.begin() + 5) == noisy_row({r - 1, point_seed(spec.seed, r - 1)}));
+    CHECK(f[5] == "1");
+    CHECK(f[6] == "0.1");
+  }
+  const std::string text = contents(p);
+
+  SweepSpec noisier = spec;
+  noisier.settings[1].value = "0.2";
+  try {
+    run_sweep(noisier, quiet(p, 2));
+    FAIL("resumed rows computed with another noise");
+  } catch (const LogError& e) {
+    CHECK(e.line() == 2);
+    CHECK(e.column() == 7);
+    CHECK_THAT(e.what(), Catch::Contains("line 2") && Catch::Contains("noise_std = 0.1") &&
+                             Catch::Contains("this sweep has noise_std = 0.2"));
+  }
+  CHECK(contents(p) == text);  // refused before anything is written
+  // A file without the settings is another sweep's too (its header differs).
+  CHECK_THROWS_WITH(run_sweep(spec_with(5), quiet(p, 1)), Catch::Contains("line 1: the header"));
+  // The same settings: resumed, nothing to compute.
+  CHECK(run_sweep(spec, quiet(p, 2)).computed == 0);
+  CHECK(contents(p) == text);
+
+  SweepSpec clash = spec_with(2);
+  clash.settings = {{"mu", "1"}};
+  CHECK_THROWS_WITH(run_sweep(clash, quiet(scratch("clash"), 1)), Catch::Contains("'mu' appears twice"));
+  clash.settings = {{"", "1"}};
+  CHECK_THROWS_WITH(run_sweep(clash, quiet(scratch("clash"), 1)), Catch::Contains("setting 0 is named ''"));
+  clash.settings = {{"seed", "1"}};
+  CHECK_THROWS_WITH(run_sweep(clash, quiet(scratch("clash"), 1)), Catch::Contains("'seed'"));
+  fs::remove(p);
+}
+
 TEST_CASE("A point that throws stops the sweep, keeps the points before it, and is named") {
   const fs::path p = scratch("throws");
   SweepSpec spec = spec_with(30);

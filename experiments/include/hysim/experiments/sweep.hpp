@@ -12,16 +12,23 @@
 //   SweepSummary s = run_sweep(spec, {.results = "pareto.csv", .threads = 0});
 //   std::cerr << s.brief_report();
 //
-// The file: a header "index,seed,<columns>", then one line per point, in index order, each
-// written with a single write() once the points before it are written. So it is a valid CSV
+// A row depends on its index and seed, and on whatever else compute() reads (the values swept, an
+// experiment's horizon, its noise): those are the spec's settings, written with every row and
+// compared on resume, so that rows computed with other settings are never taken for this sweep's.
+//
+//   spec.settings = {{"t_end_s", exact_number(t_end)}, {"noise_std", exact_number(noise)}};
+//
+// The file: a header "index,seed,<columns>,<settings>", then one line per point, in index order,
+// each written with a single write() once the points before it are written. So it is a valid CSV
 // holding a prefix of the points at every moment, also after a kill -9 or a power cut (a
 // last line without its line end is dropped on resume).
 // Guarantees:
 //   - identical files for any thread count (and for run_sweep_mpi on any number of ranks):
-//     a row depends only on (index, point_seed(seed, index)), and rows are written in order;
+//     a row depends only on (index, point_seed(seed, index)) and the settings, and rows are
+//     written in order;
 //   - resume (ExistingResults::resume, the default): an existing file whose header matches and
-//     whose rows carry this sweep's indices and seeds is continued from its first missing point;
-//     anything else is a LogError naming the line;
+//     whose rows carry this sweep's indices, seeds and settings is continued from its first
+//     missing point; anything else is a LogError naming the line (and the setting that differs);
 //   - Ctrl-C (SIGINT, when stop_on_sigint): no new point starts; the points in flight finish and
 //     are written; run_sweep returns with interrupted = true. A second Ctrl-C kills at once
 //     (the file stays valid);
@@ -45,14 +52,24 @@ struct SweepPoint {
   std::uint64_t seed = 0;  ///< point_seed(spec.seed, index)
 };
 
+/// Something besides (index, seed) that a row depends on: a column of the results file whose value
+/// is the same in every row.
+struct SweepSetting {
+  std::string name;
+  std::string value;  ///< as written (exact_number() for doubles, so that a resume compares exactly)
+};
+
 struct SweepSpec {
   std::size_t points = 0;
   std::uint64_t seed = 0;
   std::vector<std::string> columns;  ///< the row's fields; "index" and "seed" come first in the file
   std::function<ResultRow(const SweepPoint&)> compute;  ///< must be safe to call from several threads
-  /// ArgumentError unless there are points, columns (unique, not "index" / "seed") and compute.
+  /// Everything else compute() depends on; written after the columns in every row, checked on resume.
+  std::vector<SweepSetting> settings = {};
+  /// ArgumentError unless there are points, columns and compute, and the names of the columns and
+  /// settings are non-empty, unique, and not "index" / "seed".
   void validate() const;
-  /// The file's header: index, seed, columns...
+  /// The file's header: index, seed, columns..., settings...
   std::vector<std::string> header() const;
 };
 
