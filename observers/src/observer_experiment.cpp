@@ -239,7 +239,9 @@ LureExperimentResult run_lure_monolithic(const LureExperiment& e, const LoopTran
 LureExperimentResult run_lure_sampled(const LureExperiment& e, const LoopTransformation& loop) {
   if (e.plant.multiplier_dim() != 1)
     throw ModelError("run_lure_experiment (sampled): the plant's exact stick/slip automaton needs l = 1; use monolithic");
-  const HybridAutomaton plant = make_stick_slip_automaton(e.plant, e.map.component_ptr(0));
+  // LureExperiment::input is a constant u by type, so the plant's v = H x + D u moves only with x
+  // and the automaton's lambda_req is exact also with a feedthrough D != 0 (the belt's v = xdot - v_dr).
+  const HybridAutomaton plant = make_stick_slip_automaton(e.plant, e.map.component_ptr(0), StickSlipInput::constant);
   Context ctx = plant.make_context(e.x0, 0.0, constant_input(e.input));
   EventDrivenOptions options;
   options.t_end = e.t_end;

@@ -4,12 +4,14 @@
 // monolithic run, and bad wiring refused.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include "hysim/core/errors.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
+#include "hysim/models/belt_friction.hpp"
 #include "hysim/models/paper_beam.hpp"
 #include "hysim/models/paper_rotor.hpp"
 #include "hysim/observers/lure_observer_design.hpp"
@@ -174,6 +176,82 @@ TEST_CASE("experiment: the sampled rotor observer keeps the bound until its O(h^
   // Before the floor, the bound holds: over the first second e'e is far above the floor.
   const LureExperimentResult early = run_lure_experiment(r.experiment(Coupling::sampled, 1e-4, 0.5));
   CHECK(early.bound_holds);
+}
+
+TEST_CASE("experiment: the sampled Lur'e experiment runs the belt (feedthrough D not 0) and agrees with the monolithic run",
+          "[observers][experiment][belt][sampled]") {
+  const models::InclusionModel belt = models::belt_friction_model();
+  REQUIRE(belt.system.D.lpNorm<Eigen::Infinity>() != 0.0);  // v = xdot - v_dr: u enters the map's argument
+  const LoopTransformation loop = loop_transform(belt.system, belt.map);
+  LureDesignOptions options;
+  options.loop_slope = loop.m[0];
+  options.map_min_slope = loop.original[0].most_negative_slope;
+  // Modest gains, checked by (14) rather than synthesised: the belt has m = 1, so G = H^T and with
+  // K = 0 the equality G^T P = H - K C holds for P = I; the loop slope m ~ -3 (the law's steepest
+  // descent) gives A~ - L = [[-5, 1], [-1, -m - 8]] for L = diag(5, 8), whose symmetric part is
+  // about -5 I: certified with alpha ~ 10 1/s (V = e'e, so |e| decays at alpha / 2 ~ 5 1/s).
+  const Matrix L = (Matrix(2, 2) << 5.0, 0.0, 0.0, 8.0).finished();
+  const double L_norm = 8.0;  // L is diagonal: its norm is its largest entry
+  const LureObserverDesign design = verify_lure_gains(belt.system, L, Matrix::Zero(1, 2), options);
+  INFO(design.brief_report());
+  REQUIRE(design.ok());
+  const double alpha = design.certificate.alpha;
+
+  const double hs[2] = {1e-3, 5e-4};
+  double plant_gap[2];
+  for (int i = 0; i < 2; ++i) {
+    const double h = hs[i];
+    const auto experiment = [&](Coupling coupling) {
+      return LureExperiment{.plant = belt.system, .map = belt.map, .L = L, .K = Matrix::Zero(1, 2), .input = belt.input_at(0.0),
+                            .x0 = belt.x0, .xhat0 = (Vector(2) << 0.5, -0.3).finished(), .t_end = belt.t_end, .coupling = coupling,
+                            .h = h, .bound = design.bound};
+    };
+    const LureExperimentResult sampled = run_lure_experiment(experiment(Coupling::sampled));
+    const LureExperimentResult monolithic = run_lure_experiment(experiment(Coupling::monolithic));
+    INFO("h = " << h << "\nsampled: " << sampled.solver_report << "\nmonolithic: " << monolithic.solver_report);
+    // The same stick-slip history: two stick phases in 20 s, four plant switches.
+    REQUIRE(sampled.stick_slip.complete);
+    REQUIRE(monolithic.stick_slip.complete);
+    CHECK(sampled.stick_slip.stick_entries.size() == monolithic.stick_slip.stick_entries.size());
+    CHECK(sampled.plant_switches == monolithic.plant_switches);
+
+    // The plants on the common grid t_k = k h (the monolithic arc also holds phase-change samples).
+    std::size_t j = 0;
+    double gap = 0.0, max_rate = 0.0;
+    for (std::size_t k = 0; k < sampled.t.size(); ++k) {
+      while (j < monolithic.t.size() && monolithic.t[j] < sampled.t[k] - 1e-9) ++j;
+      REQUIRE(j < monolithic.t.size());
+      REQUIRE(monolithic.t[j] == Approx(sampled.t[k]).margin(1e-9));
+      gap = std::max(gap, (sampled.x[k] - monolithic.x[j]).lpNorm<Eigen::Infinity>());
+      if (k > 0) max_rate = std::max(max_rate, (sampled.x[k] - sampled.x[k - 1]).norm() / h);  // max |zdot| of the exact plant
+    }
+    plant_gap[i] = gap;
+    // The tolerance: the sampled plant is exact (event-driven), the monolithic one backward-Euler
+    // Moreau, first order. Its error over the 4.3 s slip phase, (h/2) times the integral of |z''|
+    // (|z''| is about 1 there), is about 2.2 h at the second stick entry. In stick both move at
+    // v_dr = 0.2 m/s to the exit at x = F_s / k, so the exit moves by 1 / v_dr = 5 times that in
+    // time (11 h), and after it the two orbits run shifted by that time: a state gap of up to
+    // max|z'| (1.55, measured on the exact plant) x 11 h, about 17 h. Measured: 11.4 h.
+    INFO("plant gap " << gap << " = " << gap / h << " h");
+    CHECK(gap <= 20.0 * h);
+
+    // The observers. Monolithic: backward Euler keeps the certified decrease of V, so the bound holds.
+    CHECK(monolithic.bound_holds);
+    // Sampled: y is held over each sample, an input error of at most h max|ydot| (C = I) through L,
+    // against which |e| contracts at alpha / 2: once the initial error has decayed (e^-5t, 1e-33 of
+    // e(0) after 15 s), |e| stays below the floor 2 |L| h max|zdot| / alpha (about 2.5 h).
+    const double floor = 2.0 * L_norm * h * max_rate / alpha;
+    double late = 0.0;
+    for (std::size_t k = 0; k < sampled.t.size(); ++k)
+      if (sampled.t[k] >= 0.75 * belt.t_end) late = std::max(late, std::sqrt(sampled.error_norm_sq[k]));
+    INFO("sampled |e| over the last quarter " << late << ", floor " << floor);
+    CHECK(late <= floor);
+    CHECK(late > 0.0);
+  }
+  // First order: halving h halves the plants' gap (the leading term C h, constant C from above).
+  INFO("plant gaps " << plant_gap[0] << " (h = 1e-3), " << plant_gap[1] << " (h = 5e-4)");
+  CHECK(plant_gap[0] / plant_gap[1] > 1.6);
+  CHECK(plant_gap[0] / plant_gap[1] < 2.5);
 }
 
 TEST_CASE("experiment: bad wiring is refused before anything runs", "[observers][experiment][errors]") {
