@@ -7,8 +7,10 @@
 //   hysim sweep beam --parameter mu --from 0.5 --to 20 --points 8 --threads 2 --out pareto.csv
 //   mpirun -np 2 hysim sweep beam --parameter mu --from 0.5 --to 20 --points 8 --out pareto.csv --mpi
 //
-// Rows depend only on (index, point seed): the file is identical for any thread count and under
-// MPI; an existing matching file is resumed (--overwrite starts afresh); Ctrl-C keeps what is done.
+// Rows depend only on (index, point seed) and the settings each row records (the range, the
+// experiment's horizon, rate, noise, ...): the file is identical for any thread count and under
+// MPI; an existing file with the same settings is resumed, one with other settings is refused
+// (exit 2, naming the setting; --overwrite starts afresh); Ctrl-C keeps what is done.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -59,6 +61,25 @@ ProgressStyle progress_from(const std::string& p) {
 }
 
 std::string field(double v) { return std::isfinite(v) ? exact_number(v) : std::string("nan"); }
+
+// Everything a row depends on besides its index and seed: the values swept (from the range) and the
+// virtual experiment each point runs, as resolved (so `--t-end 1` and the beam's default 1 s are
+// the same sweep). Written with every row; a resume with any of them changed is refused.
+std::vector<SweepSetting> row_settings(const SweepArguments& args, const VirtualExperimentOptions& experiment) {
+  std::string perturbation;
+  for (const auto& [name, percent] : experiment.perturb) perturbation += fmt::format("{}{}={}", perturbation.empty() ? "" : " ", name, exact_number(percent));
+  return {{"system", args.system},
+          {"parameter", args.parameter},
+          {"from", exact_number(args.from)},
+          {"to", exact_number(args.to)},
+          {"points", std::to_string(args.points)},
+          {"t_end_s", exact_number(experiment.t_end.value())},
+          {"rate_hz", exact_number(experiment.rate_hz.value())},
+          {"noise_std", exact_number(experiment.noise_std.value())},
+          {"resolution", exact_number(experiment.resolution.value())},
+          {"velocity_cutoff_hz", exact_number(experiment.velocity_cutoff_hz)},
+          {"perturbation", perturbation.empty() ? std::string("none") : perturbation}};
+}
 
 // Pareto front (minimise settling time and steady error) of the certified rows.
 std::vector<bool> pareto_front(const std::vector<TradeOffPoint>& rows) {
@@ -119,7 +140,8 @@ int run(SweepArguments& args) {
                  .compute = [&](const SweepPoint& p) -> ResultRow {
                    const TradeOffPoint r = trade_off_point(system, parameter, values[p.index], p.seed, experiment);
                    return {exact_number(r.value), r.certified ? "1" : "0", field(r.gain_norm), field(r.settling_time), field(r.steady_error)};
-                 }};
+                 },
+                 .settings = row_settings(args, experiment)};
   SweepOptions options{.results = args.out, .threads = static_cast<unsigned>(args.threads),
                        .existing = args.overwrite ? ExistingResults::overwrite : ExistingResults::resume,
                        .progress = progress_from(args.progress)};
@@ -157,8 +179,8 @@ int run(SweepArguments& args) {
   const std::vector<TradeOffPoint> rows = read_rows(args.out);
   const std::vector<bool> front = pareto_front(rows);
   const char* name = args.parameter == "alpha" ? "gain bound" : args.parameter.c_str();
-  fmt::print("VIRTUAL {} experiments ({} s at {} Hz, noise {}), not the paper's rig:\n", args.system, experiment.t_end, experiment.rate_hz,
-             experiment.noise_std);
+  fmt::print("VIRTUAL {} experiments ({} s at {} Hz, noise {}), not the paper's rig:\n", args.system, experiment.t_end.value(),
+             experiment.rate_hz.value(), experiment.noise_std.value());
   fmt::print("{:>12} {:>9} {:>11} {:>12} {:>14} {:>7}\n", name, "certified", "|L|", "settling [s]", "steady max|e|", "pareto");
   for (std::size_t i = 0; i < rows.size(); ++i)
     fmt::print("{:>12.5g} {:>9} {:>11.4g} {:>12.4g} {:>14.4g} {:>7}\n", rows[i].value, rows[i].certified ? "yes" : "NO", rows[i].gain_norm,
@@ -190,14 +212,15 @@ void add_sweep_command(CLI::App& root) {
   cmd->add_option_function<std::string>("--points", [args](const std::string& v) { args->points = parse_count("--points", v); }, "number of values (linear)")->required();
   cmd->add_option_function<std::string>("--seed", [args](const std::string& v) { args->seed = static_cast<std::uint64_t>(parse_count("--seed", v)); }, "sweep seed (2008)");
   cmd->add_option_function<std::string>("--threads", [args](const std::string& v) { args->threads = parse_count("--threads", v); }, "threads (0: all cores)");
-  cmd->add_option("--out", args->out, "results CSV (resumed if it matches)")->capture_default_str();
+  cmd->add_option("--out", args->out, "results CSV (resumed if its rows have this sweep's settings)")->capture_default_str();
   cmd->add_option("--plot", args->plot, "Pareto plot PNG (default: --out with .png; 'none': no plot)");
   cmd->add_flag("--overwrite", args->overwrite, "start afresh instead of resuming");
   cmd->add_option("--progress", args->progress, "auto, bar, lines or none")->check(CLI::IsMember({"auto", "bar", "lines", "none"}))->capture_default_str();
   cmd->add_flag("--mpi", args->mpi, "split the points over MPI ranks (run under mpirun)");
-  cmd->add_option_function<std::string>("--t-end", [args](const std::string& v) { args->experiment.t_end = parse_real("--t-end", v); }, "each experiment's duration (beam 1 s, rotor 10 s)");
-  cmd->add_option_function<std::string>("--rate", [args](const std::string& v) { args->experiment.rate_hz = parse_real("--rate", v); }, "sensor rate (beam 10 kHz, rotor 1 kHz)");
-  cmd->add_option_function<std::string>("--noise", [args](const std::string& v) { args->experiment.noise_std = parse_real("--noise", v); }, "sensor noise std (beam 1e-6 m, rotor 0)");
+  // A duration or rate of 0 and a negative noise are refused by resolved(), never taken for the defaults.
+  cmd->add_option_function<std::string>("--t-end", [args](const std::string& v) { args->experiment.t_end = parse_real("--t-end", v); }, "each experiment's duration, > 0 (beam 1 s, rotor 10 s)");
+  cmd->add_option_function<std::string>("--rate", [args](const std::string& v) { args->experiment.rate_hz = parse_real("--rate", v); }, "sensor rate, > 0 (beam 10 kHz, rotor 1 kHz)");
+  cmd->add_option_function<std::string>("--noise", [args](const std::string& v) { args->experiment.noise_std = parse_real("--noise", v); }, "sensor noise std, >= 0 (beam 1e-6 m, rotor 0)");
   cmd->callback([args] { exit_code() = run(*args); });
 }
 

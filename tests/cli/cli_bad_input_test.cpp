@@ -7,6 +7,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,8 +18,12 @@
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
+
+#include "../support/fifo_reader.hpp"
+#include "hysim/experiments/csv_table.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -259,6 +264,20 @@ const std::vector<BadInput>& bad_inputs() {
       {{"design", "beam", "--verify-paper", "--objective", "gain"}, "takes no --objective", false},
       {{"design", "beam", "--objective", "decay", "--mu", "0.1"}, "--objective decay", false},
       {{"design", "rotor", "--loop-slope", "steep"}, "--loop-slope", false},
+      // Virtual experiments and sweeps: a rate or duration of 0 and a negative noise used to become
+      // the defaults (10 kHz, 1 s, 1e-6 m); an option not given is what takes the default.
+      {{"experiment", "beam", "--rate", "0", "--out", "{dir}/log.csv"}, "--rate", false},
+      {{"experiment", "rotor", "--rate", "0", "--out", "{dir}/log.csv"}, "--rate", false},
+      {{"experiment", "beam", "--rate", "-5", "--out", "{dir}/log.csv"}, "--rate", false},
+      {{"experiment", "beam", "--t-end", "0", "--out", "{dir}/log.csv"}, "--t-end", false},
+      {{"experiment", "beam", "--noise", "-1", "--out", "{dir}/log.csv"}, "--noise", false},
+      {{"experiment", "rotor", "--resolution", "-1e-3", "--out", "{dir}/log.csv"}, "--resolution", false},
+      {{"sweep", "beam", "--parameter", "mu", "--from", "0.002", "--to", "0.01", "--points", "1", "--rate", "0", "--progress", "none",
+        "--plot", "none", "--out", "{dir}/pareto.csv"}, "--rate", false},
+      {{"sweep", "beam", "--parameter", "mu", "--from", "0.002", "--to", "0.01", "--points", "1", "--t-end", "0", "--progress", "none",
+        "--plot", "none", "--out", "{dir}/pareto.csv"}, "--t-end", false},
+      {{"sweep", "beam", "--parameter", "mu", "--from", "0.002", "--to", "0.01", "--points", "1", "--noise", "-1", "--progress", "none",
+        "--plot", "none", "--out", "{dir}/pareto.csv"}, "--noise", false},
   };
   return table;
 }
@@ -495,5 +514,178 @@ TEST_CASE("cli: a run ended by SIGTERM or SIGINT leaves no file, not even its te
     CHECK_FALSE(run.timed_out);
     CHECK(run.exit_code == -1);  // ended by the signal, as an interrupted program should be
     CHECK(directory_entries(dir).empty());
+  }
+}
+
+namespace {
+
+std::string file_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> thermostat_run(const fs::path& samples, const fs::path& events) {
+  return {"simulate", "thermostat", "--t-end", "20", "--out", samples.string(), "--events-out", events.string()};
+}
+
+}  // namespace
+
+TEST_CASE("cli: an output path that is a symbolic link writes the link's target and the link stays a link", "[cli][outputs]") {
+  const fs::path dir = scratch_directory("output_links");
+  // The content a plain run writes, to compare with.
+  const Run plain = run_hysim(thermostat_run(dir / "arc.csv", dir / "events.csv"));
+  REQUIRE(plain.exit_code == 0);
+  const std::string arc = file_text(dir / "arc.csv"), events = file_text(dir / "events.csv");
+  REQUIRE(arc.starts_with("t,j,mode,"));
+  REQUIRE(events.starts_with("t,j,from,to,guard"));
+
+  fs::create_directory(dir / "results");
+  { std::ofstream(dir / "results" / "arc.csv") << "old\n"; }
+  fs::create_symlink("results/arc.csv", dir / "arc_link.csv");  // relative: read from the link's directory
+  fs::create_symlink(dir / "results" / "events.csv", dir / "hop.csv");
+  fs::create_symlink("hop.csv", dir / "events_link.csv");  // a chain, ending at a file that does not exist yet
+  const Run run = run_hysim(thermostat_run(dir / "arc_link.csv", dir / "events_link.csv"));
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  CHECK(fs::is_symlink(dir / "arc_link.csv"));
+  CHECK(fs::read_symlink(dir / "arc_link.csv") == "results/arc.csv");
+  CHECK(fs::is_symlink(dir / "events_link.csv"));
+  CHECK(fs::is_symlink(dir / "hop.csv"));
+  CHECK(file_text(dir / "results" / "arc.csv") == arc);
+  CHECK(file_text(dir / "results" / "events.csv") == events);
+  // No temporary left anywhere: the ones next to the targets were renamed into place.
+  std::vector<std::string> top = directory_entries(dir), results = directory_entries(dir / "results");
+  std::sort(top.begin(), top.end());
+  std::sort(results.begin(), results.end());
+  CHECK(top == std::vector<std::string>{"arc.csv", "arc_link.csv", "events.csv", "events_link.csv", "hop.csv", "results"});
+  CHECK(results == std::vector<std::string>{"arc.csv", "events.csv"});
+}
+
+TEST_CASE("cli: an output path that is a FIFO is written in place and stays a FIFO", "[cli][outputs]") {
+  const fs::path dir = scratch_directory("output_fifo");
+  const Run plain = run_hysim(thermostat_run(dir / "arc.csv", dir / "events.csv"));
+  REQUIRE(plain.exit_code == 0);
+  const std::string events = file_text(dir / "events.csv");
+  REQUIRE(::mkfifo((dir / "events.fifo").c_str(), 0600) == 0);
+  hysim::test::FifoReader reader(dir / "events.fifo");
+  const Run run = run_hysim(thermostat_run(dir / "arc2.csv", dir / "events.fifo"));
+  reader.writer_done();
+  INFO(run.err);
+  CHECK(run.exit_code == 0);
+  const std::string read = reader.text();
+  CHECK(reader.writer_connected());
+  CHECK(read == events);  // the same bytes a regular file gets
+  CHECK(fs::symlink_status(dir / "events.fifo").type() == fs::file_type::fifo);
+  std::vector<std::string> files = directory_entries(dir);
+  std::sort(files.begin(), files.end());
+  CHECK(files == std::vector<std::string>{"arc.csv", "arc2.csv", "events.csv", "events.fifo"});
+}
+
+TEST_CASE("cli: an output path that is a character device is written in place and never replaced", "[cli][outputs]") {
+  const fs::path dir = scratch_directory("output_device");
+  struct stat before {};
+  REQUIRE(::stat("/dev/null", &before) == 0);
+  REQUIRE(S_ISCHR(before.st_mode));
+  // /dev/null through a link: a version that replaces what the path names replaces the link (in
+  // the scratch directory), so this never risks the machine's /dev/null, yet the fixed code writes
+  // /dev/null itself, in place.
+  fs::create_symlink("/dev/null", dir / "null_link");
+  std::vector<std::string> paths{(dir / "null_link").string()};
+  // As root, a private node for the same device (1, 3) is also made here and named directly.
+  const bool private_node = ::mknod((dir / "null").c_str(), S_IFCHR | 0666, before.st_rdev) == 0;
+  if (private_node) paths.push_back((dir / "null").string());
+  for (const std::string& path : paths) {
+    INFO("--events-out " << path);
+    const Run run = run_hysim(thermostat_run(dir / "arc.csv", path));
+    INFO(run.err);
+    CHECK(run.exit_code == 0);
+    struct stat after {};
+    REQUIRE(::stat(path.c_str(), &after) == 0);  // through the link: /dev/null itself
+    CHECK(S_ISCHR(after.st_mode));
+    CHECK(after.st_rdev == before.st_rdev);
+    CHECK(fs::status("/dev/null").type() == fs::file_type::character);
+    CHECK(fs::file_size(dir / "arc.csv") > 0);
+  }
+  CHECK(fs::is_symlink(dir / "null_link"));
+  std::vector<std::string> files = directory_entries(dir);
+  std::sort(files.begin(), files.end());
+  std::vector<std::string> expected{"arc.csv", "null_link"};
+  if (private_node) expected = {"arc.csv", "null", "null_link"};
+  CHECK(files == expected);
+  fs::remove(dir / "null");
+}
+
+TEST_CASE("cli: a sweep resumes only a results file whose rows have its settings and names the one that differs", "[cli][sweep]") {
+  const fs::path dir = scratch_directory("sweep_settings");
+  const std::string out = (dir / "pareto.csv").string();
+  const std::vector<std::string> base{"sweep",    "beam",  "--parameter", "mu",   "--from",     "0.002", "--to",     "0.01",
+                                      "--points", "2",     "--t-end",     "0.1",  "--rate",     "2000",  "--seed",   "11",
+                                      "--threads", "2",    "--progress",  "none", "--plot",     "none",  "--out",    out};
+  // `base` with option `name` given `value` instead.
+  const auto with = [&](const std::string& name, const std::string& value) {
+    std::vector<std::string> args = base;
+    const auto at = std::find(args.begin(), args.end(), name);
+    if (at == args.end()) {
+      args.push_back(name);
+      args.push_back(value);
+    } else {
+      *(at + 1) = value;
+    }
+    return args;
+  };
+  const Run first = run_hysim(base, 120.0);
+  INFO(first.err);
+  REQUIRE(first.exit_code == 0);
+  CHECK(first.out.find("(0 resumed, 2 computed)") != std::string::npos);
+  const std::string rows = file_text(out);
+
+  struct Changed {
+    std::string option, value, setting;  ///< the message must name the setting and both values
+  };
+  const std::vector<Changed> changes{{"--t-end", "0.3", "t_end_s = 0.1, this sweep has t_end_s = 0.3"},
+                                     {"--from", "0.003", "from = 0.002, this sweep has from = 0.003"},
+                                     {"--to", "0.02", "to = 0.01, this sweep has to = 0.02"},
+                                     {"--points", "3", "points = 2, this sweep has points = 3"},
+                                     {"--noise", "2e-6", "noise_std = 1e-06, this sweep has noise_std = 2e-06"},
+                                     {"--rate", "4000", "rate_hz = 2000, this sweep has rate_hz = 4000"},
+                                     {"--parameter", "alpha", "parameter = mu, this sweep has parameter = alpha"}};
+  for (const Changed& c : changes) {
+    INFO(c.option << " " << c.value);
+    const Run run = run_hysim(with(c.option, c.value), 120.0);
+    INFO("stdout: " << run.out << "\nstderr: " << run.err);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err.find("hysim: error: ") != std::string::npos);
+    CHECK(run.err.find(c.setting) != std::string::npos);
+    CHECK(run.out.find("resumed") == std::string::npos);
+    CHECK(file_text(out) == rows);  // refused before anything is written
+  }
+  // The same settings, spelled otherwise (1e-1 is 0.1): resumed, nothing computed, the file as it was.
+  const Run again = run_hysim(with("--t-end", "1e-1"), 120.0);
+  INFO(again.err);
+  CHECK(again.exit_code == 0);
+  CHECK(again.out.find("(2 resumed, 0 computed)") != std::string::npos);
+  CHECK(file_text(out) == rows);
+  // --overwrite with the other horizon: computed afresh, and every row says which horizon it had.
+  std::vector<std::string> overwrite = with("--t-end", "0.3");
+  overwrite.push_back("--overwrite");
+  const Run fresh = run_hysim(overwrite, 120.0);
+  INFO(fresh.err);
+  REQUIRE(fresh.exit_code == 0);
+  CHECK(fresh.out.find("(0 resumed, 2 computed)") != std::string::npos);
+  const hysim::experiments::CsvTable table = hysim::experiments::read_csv_table(out);
+  REQUIRE(table.records.size() == 3);
+  const std::vector<std::string>& header = table.records[0].fields;
+  const auto column = [&](const std::string& name) {
+    const auto at = std::find(header.begin(), header.end(), name);
+    REQUIRE(at != header.end());
+    return static_cast<std::size_t>(at - header.begin());
+  };
+  for (std::size_t r = 1; r < table.records.size(); ++r) {
+    const std::vector<std::string>& f = table.records[r].fields;
+    REQUIRE(f.size() == header.size());
+    CHECK(f[column("t_end_s")] == "0.3");
+    CHECK(std::stod(f[column("settling_s")]) <= 0.3);  // a settling time within the run it comes from
   }
 }
