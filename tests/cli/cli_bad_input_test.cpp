@@ -635,7 +635,7 @@ TEST_CASE("cli: a sweep resumes only a results file whose rows have its settings
     }
     return args;
   };
-  const Run first = run_hysim(base, 120.0);
+  const Run first = run_hysim(base);
   INFO(first.err);
   REQUIRE(first.exit_code == 0);
   CHECK(first.out.find("(0 resumed, 2 computed)") != std::string::npos);
@@ -653,7 +653,7 @@ TEST_CASE("cli: a sweep resumes only a results file whose rows have its settings
                                      {"--parameter", "alpha", "parameter = mu, this sweep has parameter = alpha"}};
   for (const Changed& c : changes) {
     INFO(c.option << " " << c.value);
-    const Run run = run_hysim(with(c.option, c.value), 120.0);
+    const Run run = run_hysim(with(c.option, c.value));
     INFO("stdout: " << run.out << "\nstderr: " << run.err);
     CHECK(run.exit_code == 2);
     CHECK(run.err.find("hysim: error: ") != std::string::npos);
@@ -662,7 +662,7 @@ TEST_CASE("cli: a sweep resumes only a results file whose rows have its settings
     CHECK(file_text(out) == rows);  // refused before anything is written
   }
   // The same settings, spelled otherwise (1e-1 is 0.1): resumed, nothing computed, the file as it was.
-  const Run again = run_hysim(with("--t-end", "1e-1"), 120.0);
+  const Run again = run_hysim(with("--t-end", "1e-1"));
   INFO(again.err);
   CHECK(again.exit_code == 0);
   CHECK(again.out.find("(2 resumed, 0 computed)") != std::string::npos);
@@ -670,7 +670,7 @@ TEST_CASE("cli: a sweep resumes only a results file whose rows have its settings
   // --overwrite with the other horizon: computed afresh, and every row says which horizon it had.
   std::vector<std::string> overwrite = with("--t-end", "0.3");
   overwrite.push_back("--overwrite");
-  const Run fresh = run_hysim(overwrite, 120.0);
+  const Run fresh = run_hysim(overwrite);
   INFO(fresh.err);
   REQUIRE(fresh.exit_code == 0);
   CHECK(fresh.out.find("(0 resumed, 2 computed)") != std::string::npos);
