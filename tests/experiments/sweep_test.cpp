@@ -14,6 +14,7 @@
 #include "hysim/experiments/csv_table.hpp"
 #include "hysim/experiments/seeding.hpp"
 #include "hysim/experiments/sweep.hpp"
+#include "hysim/experiments/results_file.hpp"
 
 using namespace hysim;
 using namespace hysim::experiments;
@@ -29,14 +30,8 @@ ResultRow noisy_row(const SweepPoint& p) {
   return {exact_number(0.1 * static_cast<double>(p.index)), exact_number(sum), "ok, \"quoted\""};
 }
 
-SweepSpec spec_with(std::size_t points, int delay_ms = 0) {
-  return {.points = points,
-          .seed = 2008,
-          .columns = {"mu", "sum", "note"},
-          .compute = [delay_ms](const SweepPoint& p) {
-            if (delay_ms) std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
-            return noisy_row(p);
-          }};
+SweepSpec spec_with(std::size_t points) {
+  return {.points = points, .seed = 2008, .columns = {"mu", "sum", "note"}, .compute = noisy_row};
 }
 
 fs::path scratch(const std::string& name) {
@@ -71,27 +66,42 @@ std::size_t valid_prefix_rows(const fs::path& p, const SweepSpec& spec) {
   return t.records.size() - 1;
 }
 
-// Forks a child that runs the slow sweep; once `rows` rows are in the file, sends it `sig`.
+// Forks a child that runs a sweep of 40 points; once `rows` rows are in the file, sends it `sig`.
+// Points from `rows` + 3 on wait until the sweep has seen the interrupt (SIGKILL ends the child
+// while they wait), so the sweep cannot finish before the signal, however fast or slow the
+// machine is.
 int run_and_signal(const fs::path& results, std::size_t rows, int sig, bool sigint_handler) {
+  const std::size_t gated_from = rows + 3;
   const pid_t child = ::fork();
   REQUIRE(child >= 0);
   if (child == 0) {
     SweepOptions o = quiet(results, 2);
     o.stop_on_sigint = sigint_handler;
+    SweepSpec spec = spec_with(40);
+    spec.compute = [gated_from](const SweepPoint& p) {
+      if (p.index >= gated_from)
+        while (!SigintGuard::interrupted()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      return noisy_row(p);
+    };
     int code = 1;
     try {
-      code = run_sweep(spec_with(40, 50), o).interrupted ? 3 : 0;
+      code = run_sweep(spec, o).interrupted ? 3 : 0;
     } catch (...) {
     }
     ::_exit(code);
   }
-  for (int tries = 0; tries < 2000; ++tries) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  // Waits for the rows; the deadline is a hang guard only (the rows before the gate take
+  // milliseconds), and reaching it fails the test.
+  const auto hang_guard = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  bool ready = false;
+  while (!ready && std::chrono::steady_clock::now() < hang_guard) {
     if (fs::exists(results)) {
       const std::string text = contents(results);
-      if (static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) >= rows + 1) break;
+      ready = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) >= rows + 1;
     }
+    if (!ready) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+  CHECK(ready);
   ::kill(child, sig);
   int status = 0;
   ::waitpid(child, &status, 0);

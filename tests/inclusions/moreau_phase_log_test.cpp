@@ -199,8 +199,10 @@ TEST_CASE("Progress is reported during a long run", "[moreau][progress]") {
   const DiagonalMap sign = SignMap(-1.0, 1.0);
   MoreauOptions options;
   options.h = 1e-5;
-  options.t_end = 10.0;  // 1e6 steps: about 0.2 s in Release, 20 intervals
-  options.progress_interval_s = 0.01;
+  options.t_end = 1.0;  // 1e5 steps
+  // The clock is read every 1024 steps; an interval far below the time 1024 steps take makes
+  // every reading report, so the count is the number of readings, whatever the machine's speed.
+  options.progress_interval_s = 1e-9;
   std::vector<double> reported;
   options.progress = [&](double t, long, long steps) {
     reported.push_back(t);
@@ -209,7 +211,15 @@ TEST_CASE("Progress is reported during a long run", "[moreau][progress]") {
   MoreauState state = make_moreau_state(system, sign, Vector::Zero(2), 0.0, forcing);
   NullSink nothing;
   REQUIRE(simulate_moreau(system, sign, state, options, nothing).ok());
-  REQUIRE(reported.size() >= 2);
+  INFO(reported.size() << " reports");
+  REQUIRE(reported.size() >= 1e5 / 1024 - 1);
+  REQUIRE(reported.size() <= 1e5 / 1024 + 1);
   for (std::size_t i = 1; i < reported.size(); ++i) REQUIRE(reported[i] > reported[i - 1]);
   REQUIRE(reported.back() < options.t_end);
+  // An interval longer than any run reports nothing.
+  options.progress_interval_s = 3600.0;
+  reported.clear();
+  MoreauState again = make_moreau_state(system, sign, Vector::Zero(2), 0.0, forcing);
+  REQUIRE(simulate_moreau(system, sign, again, options, nothing).ok());
+  REQUIRE(reported.empty());
 }

@@ -353,6 +353,7 @@ TEST_CASE("Bad map parameters and resolvent arguments are refused by name", "[se
 TEST_CASE("The resolvent derivative matches difference quotients away from kinks", "[set_valued][resolvent]") {
   for (const auto& map : monotone_maps()) {
     INFO(map->describe());
+    int compared = 0;
     for (double gamma : {0.05, 2.0})
       for (int i = 0; i <= 60; ++i) {
         const double w = -3.0 + 6.0 * i / 60.0 + 0.0123;  // off the grid of kinks
@@ -362,8 +363,13 @@ TEST_CASE("The resolvent derivative matches difference quotients away from kinks
         // Across a kink the quotient mixes both sides; the derivative is one of them.
         const bool smooth_here = map->region(a) == map->region(b);
         if (!smooth_here) continue;
+        ++compared;
         INFO("gamma = " << gamma << ", w = " << w);
         REQUIRE(map->resolvent_derivative(gamma, w) == Approx(quotient).margin(1e-5));
       }
+    // A map has a few kinks in [-3, 3]: a pair of points (w - dw, w + dw) straddles one at most
+    // once per kink and gamma, so nearly all of the 122 points are compared.
+    INFO(compared << " of 122 points compared");
+    CHECK(compared >= 110);
   }
 }
