@@ -37,15 +37,28 @@ TEST_CASE("10^4 advance_to pieces give the events and final state of one call") 
 
   EventDrivenSimulator sim(ball, ball.make_context("flight", ball_x0), opt);
   const int pieces = 10000;
+  long jumps_of_calls = 0, steps_of_calls = 0;
   for (int k = 1; k <= pieces; ++k) {
     const double t = opt.t_end * k / pieces;
     const auto& s = sim.advance_to(t);
     REQUIRE(s.termination == Termination::reached_end_time);
     REQUIRE(sim.context().time() == Approx(t).margin(1e-12));
+    REQUIRE(s.t_final == sim.context().time());
+    // advance_to says what this call did; summary() sums the calls.
+    jumps_of_calls += s.jumps;
+    steps_of_calls += s.steps;
+    REQUIRE(sim.summary().jumps == jumps_of_calls);
   }
   const auto& summary = sim.summary();
   CHECK(summary.jumps == whole.jumps);
   CHECK(summary.steps == whole.steps);  // CVODE's history is kept: the very same steps
+  CHECK(steps_of_calls == whole.steps);
+  // At the horizon the run is over: one more call does nothing and says how the run ended.
+  const auto& after = sim.advance_to(opt.t_end);
+  CHECK(after.termination == Termination::reached_end_time);
+  CHECK(after.steps == 0);
+  CHECK(after.jumps == 0);
+  CHECK(sim.summary().steps == whole.steps);
   const auto& events = sim.arc().events();
   REQUIRE(events.size() == one_call.events().size());
   for (std::size_t e = 0; e < events.size(); ++e) {

@@ -12,6 +12,7 @@
 #include "hysim/core/set_valued/stick_slip_automaton.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
 #include "hysim/models/belt_friction.hpp"
+#include "hysim/models/forced_friction.hpp"
 #include "hysim/solvers/event_driven.hpp"
 #include "hysim/solvers/moreau.hpp"
 
@@ -120,6 +121,13 @@ double max_transition_gap(const HybridArc& moreau, const HybridArc& reference) {
   return gap;
 }
 
+// Whether `value`, given to `digits` significant digits, is `stated` (as a document states it).
+bool rounds_to(double value, double stated, int digits) {
+  const double unit = std::pow(10.0, std::floor(std::log10(std::abs(stated))) - digits + 1);
+  INFO(value << " stated as " << stated << " (" << digits << " significant digits)");
+  return std::abs(value - stated) <= 0.5 * unit;
+}
+
 std::vector<double> grid(double t_end, int points) {
   std::vector<double> times;
   for (int k = 1; k <= points; ++k) times.push_back(t_end * k / points);
@@ -136,23 +144,41 @@ TEST_CASE("Moreau converges to the event-driven stick-slip solution: order 1 for
     const std::vector<double> steps = {2e-3, 1e-3, 5e-4, 2.5e-4};
     // Backward Euler is first order. The trapezoidal rule with the law split into its jump part
     // (implicit) and its smooth part (theta-rule, ThetaSplitMap) is second order between switches,
-    // and a switch located to O(h) costs only O(h^2): the velocity is continuous there, only its
-    // derivative jumps.
+    // and a switch into or out of stick located to O(h) costs only O(h^2): the velocity is
+    // continuous there, only its derivative jumps. Neither model reverses a slip (the [reversal]
+    // test below is the case where that argument fails).
+    // The figures docs/inclusions.md and README.md state, at the precision they state them (a
+    // figure given to 3 digits must round to itself). The runs are deterministic: fixed steps
+    // against a fixed-tolerance reference.
+    const bool belt = model.name == "belt-friction";
+    const double stated_order[2] = {belt ? 0.997 : 0.995, belt ? 1.86 : 2.07};     // theta = 1, 1/2
+    const double stated_finest[2] = {belt ? 2.8e-3 : 5.4e-3, belt ? 1.5e-8 : 5.5e-7};  // error at h = 2.5e-4
     std::vector<double> finest;
-    for (double theta : {1.0, 0.5}) {
+    for (int t = 0; t < 2; ++t) {
+      const double theta = t == 0 ? 1.0 : 0.5;
       std::vector<double> errors;
       for (double h : steps) errors.push_back(max_error(moreau_run(model, h, theta), reference, h));
       const double order = observed_order(steps, errors);
-      // Printed on every run: these are the figures the issue asks to report.
+      // Printed on every run: these are the figures the docs report.
       WARN(model.name << ", theta = " << theta << ": errors " << errors[0] << " " << errors[1] << " " << errors[2] << " " << errors[3]
                       << ", observed order " << order);
-      if (theta == 1.0) {
-        REQUIRE(order > 0.85);
-        REQUIRE(order < 1.15);
-      } else {
-        REQUIRE(order > 1.6);
+      CHECK(rounds_to(order, stated_order[t], 3));
+      CHECK(rounds_to(errors.back(), stated_finest[t], 2));
+      // Pairwise orders (log2 of the ratio of successive errors): theta = 1 is first order at
+      // every halving; theta = 1/2 is second order at every halving on the rotor, whose slips all
+      // end in stick, but not on the belt, where they are erratic (1.5, 1.0, 3.3) and only the
+      // fitted slope is near 2: the docs say so.
+      for (std::size_t k = 1; k < errors.size(); ++k) {
+        const double pairwise = std::log2(errors[k - 1] / errors[k]);
+        INFO("pairwise order " << pairwise << " between h = " << steps[k - 1] << " and " << steps[k]);
+        if (theta == 1.0) {
+          CHECK(pairwise > 0.95);
+          CHECK(pairwise < 1.05);
+        } else if (!belt) {
+          CHECK(pairwise > 1.9);
+          CHECK(pairwise < 2.3);
+        }
       }
-      REQUIRE(errors.back() < errors.front());
       finest.push_back(errors.back());
     }
     REQUIRE(finest[1] < 1e-2 * finest[0]);
@@ -172,8 +198,12 @@ TEST_CASE("Both paradigms log the same stick/slip transitions, within O(h) of ea
       const double gap = max_transition_gap(moreau_run(model, h), reference.arc);
       WARN(model.name << ", h = " << h << ": largest transition-time gap " << gap << " = " << gap / h << " h");
       // A stick phase ends when the required multiplier crosses the static bound; an O(h) state
-      // error moves that crossing by O(h) divided by the multiplier's rate, hence the constant.
-      REQUIRE(gap <= 20 * h);
+      // error moves that crossing by O(h) divided by the multiplier's rate, hence the constant:
+      // event times are first order but not within one step. docs/inclusions.md states the
+      // constants (belt 11.9 and 11.5, rotor 4.8 and 5.2), to the digits it gives.
+      const bool belt = model.name == "belt-friction";
+      const double stated = h == 2e-3 ? (belt ? 11.9 : 4.8) : (belt ? 11.5 : 5.2);
+      CHECK(rounds_to(gap / h, stated, 3 - (stated < 10.0)));
       if (previous_gap > 0.0) REQUIRE(gap < previous_gap);
       previous_gap = gap;
     }
@@ -268,4 +298,30 @@ TEST_CASE("Coulomb oscillator: closed-form reversal and stick times in both para
   REQUIRE(std::abs(changes[1].second - 2 * pi) <= 5 * h);
   REQUIRE(moreau.state(moreau.size() - 1)[0] == Approx(0.5).margin(10 * h));
   REQUIRE(moreau.state(moreau.size() - 1)[1] == 0.0);
+}
+
+TEST_CASE("theta = 1/2 after slip reversals: a reversal located to within a step costs O(h), so the order drops to 1",
+          "[paradigms][convergence][reversal]") {
+  // Forced friction at Fc = 0.4 reverses (v through 0 without sticking) again and again. The step
+  // that brackets a reversal applies the friction of its end state to the whole step, so the
+  // velocity is off by up to 2 Fc h (m = 1) after each reversal: first order, whatever theta.
+  InclusionModel model = models::forced_friction_model({.Fc = 0.4});
+  const Reference reference = event_driven_reference(model, grid(model.t_end, 8));
+  long reversals = 0;
+  for (std::size_t e = 0; e < reference.arc.events().size(); ++e)
+    if (reference.arc.event_label(e) == "slip+->slip-" || reference.arc.event_label(e) == "slip-->slip+") ++reversals;
+  INFO(reversals << " reversals in " << model.t_end << " s");
+  REQUIRE(reversals >= 5);
+  const std::vector<double> steps = {4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4};
+  std::vector<double> errors;
+  for (double h : steps) errors.push_back(max_error(moreau_run(model, h, 0.5), reference, h));
+  const double order = observed_order(steps, errors);
+  WARN("forced friction Fc = 0.4, theta = 0.5: errors " << errors[0] << " " << errors[1] << " " << errors[2] << " " << errors[3] << " "
+                                                        << errors[4] << ", observed order " << order);
+  // First order, not second (measured: 1.07 over h = 4e-3 ... 2.5e-4).
+  CHECK(order > 0.8);
+  CHECK(order < 1.5);
+  // And within the bound the argument gives: 2 Fc h per reversal, the oscillator damping rather
+  // than growing what each one leaves (measured: 0.28 h to 0.38 h against 2 Fc R h >= 4 h).
+  for (std::size_t k = 0; k < steps.size(); ++k) CHECK(errors[k] <= 2.0 * 0.4 * static_cast<double>(reversals) * steps[k]);
 }

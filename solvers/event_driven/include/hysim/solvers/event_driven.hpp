@@ -215,9 +215,12 @@ class EventDrivenSimulator {
   EventDrivenSimulator& operator=(EventDrivenSimulator&&) noexcept;
 
   /// Advances to t (context().time() <= t <= options().t_end; otherwise ArgumentError). Returns
-  /// the run's summary so far: termination reached_end_time when t was reached (the run is over
-  /// at t = t_end), otherwise why it stopped; a stopped run stays stopped (further calls return
-  /// at once) until mutable_context() is used. Rethrows an exception of a model function.
+  /// what this call did, as MoreauStepper::advance_to does: its steps, evaluations, jumps and wall
+  /// time; termination reached_end_time when t was reached (the run is over at t = t_end),
+  /// otherwise why the run stopped, with t_final, the message and the run's warnings as they now
+  /// are. A stopped run stays stopped (further calls do nothing and return that termination with
+  /// zero counts) until mutable_context() is used. summary() is the whole run so far. Rethrows an
+  /// exception of a model function. The reference stays valid until the next call.
   const EventDrivenSummary& advance_to(double t);
 
   const Context& context() const;
@@ -229,6 +232,7 @@ class EventDrivenSimulator {
   /// nothing (the arc grows geometrically otherwise; an event's label is stored once, at its
   /// first firing).
   void reserve_arc(std::size_t samples, std::size_t events);
+  /// The whole run so far: counts and wall time summed over every advance_to since construction.
   const EventDrivenSummary& summary() const;
   const EventDrivenOptions& options() const;
   const HybridAutomaton& automaton() const;

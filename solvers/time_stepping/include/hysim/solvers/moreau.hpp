@@ -15,9 +15,12 @@
 //   ... - h G ((1 - theta) phi(v_k) + lambda_{k+1}),   lambda_{k+1} in sigma(v_{k+1}) + theta phi(v_{k+1})
 //
 // A fully implicit multiplier makes any theta first order; with the split, theta = 1/2 is second
-// order between switches, and a switch located to O(h) costs O(h^2) (the velocity is continuous
-// there). Measured on the rotor and the belt (paradigm_agreement_test): observed order 2.1 and
-// 1.9, against 1.0 for theta = 1. Stick phases stay exact: sigma_i sticks where rho_i does.
+// order between switches, and a switch into or out of stick located to O(h) costs O(h^2) (the
+// velocity is continuous there). A slip reversal (v through 0 without sticking) is not: the
+// friction force jumps inside the step, and the step applies its end value throughout, an O(h)
+// error in the velocity, so after a reversal theta = 1/2 is first order. Measured
+// (paradigm_agreement_test): order 2.07 on the rotor (no reversals), 1.07 on forced friction at
+// Fc = 0.4 (many), 1.0 for theta = 1. Stick phases stay exact: sigma_i sticks where rho_i does.
 // MoreauState::lambda is reported as the multiplier of rho itself (lambda_{k+1} +
 // (1 - theta) phi(v_{k+1}), an element of rho(v_{k+1})). For theta = 1 the split changes nothing.
 // Normal cones (unbounded set values) are not split and stay fully implicit.
@@ -308,8 +311,11 @@ class MoreauStepper {
   MoreauStepper(MoreauStepper&&) noexcept;
   MoreauStepper& operator=(MoreauStepper&&) noexcept;
 
-  /// Advances `state` to t_end (>= state.t), reporting to `sink`. Throws ArgumentError for a state
-  /// of the wrong size, non-finite, or past t_end.
+  /// Advances `state` to t_end (>= state.t), reporting to `sink`. Returns what this call did (its
+  /// steps, phase changes, Newton iterations, largest residual, wall time; t_final and the
+  /// termination at its end), as EventDrivenSimulator::advance_to does; the stepper keeps no
+  /// record of earlier calls (the run's state is the caller's MoreauState). Throws ArgumentError
+  /// for a state of the wrong size, non-finite, or past t_end.
   MoreauSummary advance_to(double t_end, MoreauState& state, MoreauSink& sink);
   /// The same into `arc` (an ArcRecorder with options().record_every, reserved for the run).
   MoreauSummary advance_to(double t_end, MoreauState& state, HybridArc& arc);
