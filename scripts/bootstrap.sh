@@ -8,6 +8,7 @@ packages=(
   libsdp-dev liblapack-dev libblas-dev      # CSDP and the BLAS/LAPACK it links
   catch2 libcli11-dev nlohmann-json3-dev libbenchmark-dev
   gnuplot-nox                               # plots of the reproduction
+  python3                                   # the reproduction's closed-form checks
   libcsv-dev                                # experiment logs (RFC 4180 CSV)
   libopenmpi-dev openmpi-bin                # sweeps over MPI ranks
 )

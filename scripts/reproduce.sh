@@ -11,7 +11,7 @@ mkdir -p "$out"
 echo "== Bouncing ball (event-driven, CVODE root-finding): impacts and Zeno detection"
 "$hysim" simulate bouncing-ball --t-end 5 --rtol 1e-10 --atol 1e-14 --output-interval 0.002 \
   --out "$out/bouncing_ball.csv" --events-out "$out/bouncing_ball_events.csv" --json > "$out/bouncing_ball.json"
-python3 - "$out/bouncing_ball.json" <<'PY' || true
+python3 - "$out/bouncing_ball.json" <<'PY'
 import json, math, sys
 r = json.load(open(sys.argv[1]))
 g, e, h0 = 9.81, 0.8, 1.0
