@@ -13,6 +13,14 @@ endif()
 option(HYSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(HYSIM_BUILD_BENCHMARKS "Build the benchmark executables" ON)
 option(HYSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# Unity builds: CMake compiles a target's sources in batches of 8 as one translation unit, so the
+# Eigen and fmt templates they share are parsed and instantiated once per batch instead of once
+# per file (a from-scratch build takes about a third less CPU time). Names at file scope, in
+# anonymous namespaces too, must then be unique within a target. OFF compiles file by file, e.g.
+# for quick rebuilds of one file or to check that every file includes what it uses.
+option(HYSIM_UNITY_BUILD "Compile each target's sources in batches (unity build)" ON)
+set(CMAKE_UNITY_BUILD ${HYSIM_UNITY_BUILD})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)

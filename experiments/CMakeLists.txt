@@ -25,12 +25,14 @@ target_link_libraries(hysim_experiments
   PRIVATE LibCSV::LibCSV $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
 find_package(MPI COMPONENTS CXX QUIET)
-if(MPI_CXX_FOUND)
+# Not under the sanitizers: LeakSanitizer reports OpenMPI's own allocations, so the MPI test is
+# skipped there and the library would be built for nothing.
+if(MPI_CXX_FOUND AND NOT HYSIM_SANITIZE)
   hysim_add_library(experiments_mpi src/sweep_mpi.cpp)
   target_link_libraries(hysim_experiments_mpi PUBLIC hysim::experiments MPI::MPI_CXX)
   set(HYSIM_HAVE_MPI ON CACHE INTERNAL "hysim::experiments_mpi is built")
 else()
-  message(STATUS "hysim: MPI not found, hysim::experiments_mpi is not built")
+  message(STATUS "hysim: MPI not found or a sanitizer build, hysim::experiments_mpi is not built")
   set(HYSIM_HAVE_MPI OFF CACHE INTERNAL "hysim::experiments_mpi is built")
 endif()
 

@@ -51,7 +51,7 @@ Chain make_chain(int N) {
   return chain;
 }
 
-void forcing(double t, VectorRef u) { u[0] = 1.5 * std::sin(2.0 * t); }
+void chain_drive(double t, VectorRef u) { u[0] = 1.5 * std::sin(2.0 * t); }
 
 }  // namespace
 
@@ -66,7 +66,7 @@ TEST_CASE("Friction chains with l = 8 and l = 64: per-contact phases, exact stic
     options.h = 1e-3;
     options.t_end = 6.0;
     options.linear_algebra = algebra;
-    MoreauState state = make_moreau_state(chain.system, chain.map, Vector::Zero(2 * N), 0.0, forcing);
+    MoreauState state = make_moreau_state(chain.system, chain.map, Vector::Zero(2 * N), 0.0, chain_drive);
     HybridArc arc;
     const MoreauSummary summary = simulate_moreau(chain.system, chain.map, state, options, arc);
     REQUIRE(summary.ok());
@@ -112,7 +112,7 @@ TEST_CASE("Friction chains with l = 8 and l = 64: per-contact phases, exact stic
       std::size_t last_at_time = s + 1;  // after the jumps at that time, if any
       while (last_at_time + 1 < arc.size() && arc.time(last_at_time + 1) == arc.time(s + 1)) ++last_at_time;
       const std::string& mode = arc.mode_names()[arc.mode(last_at_time)];
-      forcing(arc.time(s + 1), u);
+      chain_drive(arc.time(s + 1), u);
       const Vector q = after.head(N), p_next = after.tail(N), p = before.tail(N);
       const Vector spring = chain.K * q;
       std::size_t token_start = 0;
@@ -140,19 +140,19 @@ TEST_CASE("Friction chains with l = 8 and l = 64: per-contact phases, exact stic
 
 namespace {
 
-struct Run {
+struct ChainRun {
   HybridArc arc;
   MoreauSummary summary;
 };
 
-Run run_chain(const Chain& chain, MoreauLinearAlgebra algebra, double t_end) {
+ChainRun run_chain(const Chain& chain, MoreauLinearAlgebra algebra, double t_end) {
   MoreauOptions options;
   options.h = 1e-3;
   options.t_end = t_end;
   options.linear_algebra = algebra;
   const int n = chain.system.state_dim();
-  Run run;
-  MoreauState state = make_moreau_state(chain.system, chain.map, Vector::Zero(n), 0.0, forcing);
+  ChainRun run;
+  MoreauState state = make_moreau_state(chain.system, chain.map, Vector::Zero(n), 0.0, chain_drive);
   run.summary = simulate_moreau(chain.system, chain.map, state, options, run.arc);
   return run;
 }
@@ -163,8 +163,8 @@ TEST_CASE("Dense and sparse linear algebra give the same chain runs (N = 8, 40)"
   for (int N : {8, 40}) {
     INFO("N = " << N);
     const Chain chain = make_chain(N);
-    const Run dense = run_chain(chain, MoreauLinearAlgebra::dense, 6.0);
-    const Run sparse = run_chain(chain, MoreauLinearAlgebra::sparse, 6.0);
+    const ChainRun dense = run_chain(chain, MoreauLinearAlgebra::dense, 6.0);
+    const ChainRun sparse = run_chain(chain, MoreauLinearAlgebra::sparse, 6.0);
     REQUIRE(dense.summary.ok());
     REQUIRE(sparse.summary.ok());
     REQUIRE(sparse.summary.max_step_residual < 1e-9);
@@ -207,8 +207,8 @@ TEST_CASE("The automatic choice takes the sparse path for a long chain and the d
     }
     // The two paths differ only by rounding, so the choice also shows in the states' last bits:
     // the automatic run matches the forced path's run bit for bit.
-    const Run automatic = run_chain(chain, MoreauLinearAlgebra::automatic, 1.0);
-    const Run forced = run_chain(chain, expected, 1.0);
+    const ChainRun automatic = run_chain(chain, MoreauLinearAlgebra::automatic, 1.0);
+    const ChainRun forced = run_chain(chain, expected, 1.0);
     REQUIRE(automatic.arc.size() == forced.arc.size());
     for (std::size_t k = 0; k < forced.arc.size(); ++k) REQUIRE((automatic.arc.state(k).array() == forced.arc.state(k).array()).all());
   }
@@ -255,12 +255,12 @@ TEST_CASE("The sparse path on a system that is not a chain: coupled multipliers,
     options.t_end = 4.0;
     options.theta = 0.5;
     options.linear_algebra = algebra;
-    Run r;
-    MoreauState state = make_moreau_state(system, map, Vector::Zero(n), 0.0, forcing);
+    ChainRun r;
+    MoreauState state = make_moreau_state(system, map, Vector::Zero(n), 0.0, chain_drive);
     r.summary = simulate_moreau(system, map, state, options, r.arc);
     return r;
   };
-  const Run dense = run(MoreauLinearAlgebra::dense), sparse = run(MoreauLinearAlgebra::sparse);
+  const ChainRun dense = run(MoreauLinearAlgebra::dense), sparse = run(MoreauLinearAlgebra::sparse);
   REQUIRE(dense.summary.ok());
   REQUIRE(sparse.summary.ok());
   REQUIRE(dense.summary.phase_changes >= 4);
@@ -297,8 +297,8 @@ TEST_CASE("The sparse path with one contact (l = 1), a shortened last step and s
   const Chain chain = make_chain(1);
   for (const double t_end : {3.0, 3.0004321}) {  // the second ends on a shortened step
     INFO("t_end = " << t_end);
-    const Run dense = run_chain(chain, MoreauLinearAlgebra::dense, t_end);
-    const Run sparse = run_chain(chain, MoreauLinearAlgebra::sparse, t_end);
+    const ChainRun dense = run_chain(chain, MoreauLinearAlgebra::dense, t_end);
+    const ChainRun sparse = run_chain(chain, MoreauLinearAlgebra::sparse, t_end);
     REQUIRE(sparse.summary.ok());
     REQUIRE(dense.summary.phase_changes >= 2);
     REQUIRE(sparse.arc.events().size() == dense.arc.events().size());
@@ -309,8 +309,8 @@ TEST_CASE("The sparse path with one contact (l = 1), a shortened last step and s
   }
   const Chain chain8 = make_chain(8);
   MoreauOptions options;
-  MoreauState states[2] = {make_moreau_state(chain8.system, chain8.map, Vector::Zero(16), 0.0, forcing),
-                           make_moreau_state(chain8.system, chain8.map, Vector::Zero(16), 0.0, forcing)};
+  MoreauState states[2] = {make_moreau_state(chain8.system, chain8.map, Vector::Zero(16), 0.0, chain_drive),
+                           make_moreau_state(chain8.system, chain8.map, Vector::Zero(16), 0.0, chain_drive)};
   for (int p = 0; p < 2; ++p) {
     options.linear_algebra = p == 0 ? MoreauLinearAlgebra::dense : MoreauLinearAlgebra::sparse;
     MoreauStepper stepper(chain8.system, chain8.map, options);

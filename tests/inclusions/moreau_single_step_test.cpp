@@ -25,7 +25,7 @@ LureSystem forced_friction_oscillator() {
   return LureSystem{.A = A, .B = B, .C = Matrix::Identity(2, 2), .G = G, .H = H};
 }
 
-void forcing(double t, VectorRef u) { u[0] = std::sin(2.0 * t); }
+void step_forcing(double t, VectorRef u) { u[0] = std::sin(2.0 * t); }
 
 }  // namespace
 
@@ -36,13 +36,13 @@ TEST_CASE("step() repeated gives the states of a recorded run, step for step", "
   options.h = 1e-3;
   MoreauStepper stepper(system, rho, options);
 
-  MoreauState recorded = make_moreau_state(system, rho, Vector::Zero(2), 0.0, forcing);
+  MoreauState recorded = make_moreau_state(system, rho, Vector::Zero(2), 0.0, step_forcing);
   HybridArc arc;
   ArcRecorder every_step(arc, rho, 2, 1);
   const long steps = 5000;
   REQUIRE(stepper.advance_to(static_cast<double>(steps) * options.h, recorded, every_step).ok());
 
-  MoreauState online = make_moreau_state(system, rho, Vector::Zero(2), 0.0, forcing);
+  MoreauState online = make_moreau_state(system, rho, Vector::Zero(2), 0.0, step_forcing);
   std::size_t sample = 1;  // arc sample 0 is the start
   for (long k = 1; k <= steps; ++k) {
     // The recorded run computes t_k = k h; step() adds h each time: the inputs differ by rounding only.
@@ -63,12 +63,12 @@ TEST_CASE("step(state, u_now, u_next) is step(state) with the input passed in", 
   options.h = 1e-2;
   options.theta = 0.5;  // the input at both ends of the step matters
   MoreauStepper stepper(system, rho, options);
-  MoreauState from_signal = make_moreau_state(system, rho, Vector::Zero(2), 0.0, forcing);
+  MoreauState from_signal = make_moreau_state(system, rho, Vector::Zero(2), 0.0, step_forcing);
   MoreauState given = make_moreau_state(system, rho, Vector::Zero(2));
   Vector u_now(1), u_next(1);
   for (int k = 0; k < 1000; ++k) {
-    forcing(given.t, u_now);
-    forcing(given.t + options.h, u_next);
+    step_forcing(given.t, u_now);
+    step_forcing(given.t + options.h, u_next);
     REQUIRE(stepper.step(given, u_now, u_next).ok);
     REQUIRE(stepper.step(from_signal).ok);
     REQUIRE(given.x == from_signal.x);  // bit for bit
@@ -85,8 +85,8 @@ TEST_CASE("step() allocates nothing", "[moreau][single_step][allocation]") {
   Vector u_now(1), u_next(1);
   const long before = test::heap_allocations();
   for (int k = 0; k < 20000; ++k) {
-    forcing(state.t, u_now);
-    forcing(state.t + 1e-3, u_next);
+    step_forcing(state.t, u_now);
+    step_forcing(state.t + 1e-3, u_next);
     REQUIRE(stepper.step(state, u_now, u_next).ok);
   }
   CHECK(test::heap_allocations() - before == 0);

@@ -37,12 +37,12 @@ PwlExperiment beam_experiment(Coupling coupling, double t_end, double h) {
                        .h = h};
 }
 
-struct Rotor {
+struct RotorExperiment {
   models::PaperRotor rotor = models::paper_rotor();
   LureSystem plant = rotor.system();
   DiagonalMap map{StribeckFriction(rotor.friction())};
   LureObserverDesign design;
-  Rotor() {
+  RotorExperiment() {
     const LoopTransformation loop = loop_transform(plant, map);
     LureDesignOptions options;
     options.loop_slope = loop.m[0];
@@ -56,8 +56,8 @@ struct Rotor {
   }
 };
 
-const Rotor& rotor_setup() {
-  static const Rotor r;
+const RotorExperiment& rotor_experiment_setup() {
+  static const RotorExperiment r;
   return r;
 }
 
@@ -165,7 +165,7 @@ TEST_CASE("experiment: the sampled beam observer converges to the monolithic run
 
 TEST_CASE("experiment: the rotor plant's stick-slip cycle agrees between the event-driven plant and a fine Moreau run",
           "[observers][experiment][rotor]") {
-  const Rotor& r = rotor_setup();
+  const RotorExperiment& r = rotor_experiment_setup();
   REQUIRE(r.design.ok());
   // The sampled run's plant is the exact stick/slip automaton (event-driven); the monolithic run's
   // plant is the Moreau scheme at step h, whose event times are known to O(h).
@@ -186,7 +186,7 @@ TEST_CASE("experiment: the rotor plant's stick-slip cycle agrees between the eve
 
 TEST_CASE("experiment: e'e stays under the certified bound for the designed rotor gains (monolithic)",
           "[observers][experiment][rotor][bound]") {
-  const Rotor& r = rotor_setup();
+  const RotorExperiment& r = rotor_experiment_setup();
   REQUIRE(r.design.ok());
   for (double h : {1e-3, 1e-4}) {
     const LureExperimentResult run = run_lure_experiment(r.experiment(Coupling::monolithic, h));
@@ -202,7 +202,7 @@ TEST_CASE("experiment: the sampled rotor observer keeps the bound until its O(h^
   // The certified bound is for the continuous observer. A digital one reads y held over each
   // sample, which leaves a floor in e'e: the designed gains' fast bound (rate ~6 1/s) falls under
   // it, so the bound does NOT hold over 10 s; the floor shrinks as h^2.
-  const Rotor& r = rotor_setup();
+  const RotorExperiment& r = rotor_experiment_setup();
   const LureExperimentResult coarse = run_lure_experiment(r.experiment(Coupling::sampled, 1e-3));
   const LureExperimentResult fine = run_lure_experiment(r.experiment(Coupling::sampled, 1e-4));
   INFO("e'e(10): " << coarse.error_norm_sq_at(10.0) << " (h = 1e-3), " << fine.error_norm_sq_at(10.0) << " (h = 1e-4)");
@@ -317,7 +317,7 @@ TEST_CASE("experiment: bad wiring is refused before anything runs", "[observers]
     beam.h = std::nan("");
     CHECK_THROWS_AS(run_pwl_experiment(beam), ArgumentError);
   }
-  const Rotor& r = rotor_setup();
+  const RotorExperiment& r = rotor_experiment_setup();
   LureExperiment rotor = r.experiment(Coupling::sampled, 1e-3, 0.1);
   SECTION("rotor: K of the wrong shape") {
     rotor.K = Matrix::Zero(2, 1);

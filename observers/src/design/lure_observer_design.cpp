@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "balancing.hpp"
+#include "lmi_blocks.hpp"
 #include "decay_bisection.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/core/lmi/eigen_checks.hpp"
@@ -18,8 +19,8 @@ namespace {
 
 using lmi::AffineMatrix;
 
-Matrix eye(int n) { return Matrix::Identity(n, n); }
-AffineMatrix constant(double v) { return AffineMatrix(Matrix::Constant(1, 1, v)); }
+using design_detail::constant;
+using design_detail::eye;
 
 // The LMI data in balanced coordinates. With P_s = T^T P T and the equality rescaled by
 // c_eq = |G_s| / |H_s| (so that the solver's Pbar = c_eq P_s is O(1)):

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "balancing.hpp"
+#include "lmi_blocks.hpp"
 #include "decay_bisection.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/core/lmi/eigen_checks.hpp"
@@ -20,8 +21,8 @@ namespace {
 
 using lmi::AffineMatrix;
 
-Matrix eye(int n) { return Matrix::Identity(n, n); }
-AffineMatrix constant(double v) { return AffineMatrix(Matrix::Constant(1, 1, v)); }
+using design_detail::constant;
+using design_detail::eye;
 
 // What the SDP is asked: which objective, and which quantities are decision variables.
 struct PwlFormulation {
