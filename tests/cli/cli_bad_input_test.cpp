@@ -4,126 +4,28 @@
 // the bad inputs of issue 7 and of the earlier reviews; runs that fail (exit 1) and the documented
 // outcomes that are not failures (Zeno, the jump limit: exit 0) are checked alongside.
 #include <catch2/catch.hpp>
-#include <fcntl.h>
-#include <poll.h>
 #include <signal.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "../support/fifo_reader.hpp"
+#include "run_hysim.hpp"
 #include "hysim/experiments/csv_table.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using namespace hysim::test;
 
 namespace {
-
-struct Run {
-  int exit_code = -1;  ///< -1: killed by a signal (the trigger's, or the hang guard's SIGKILL)
-  bool timed_out = false;  ///< the hang guard fired
-  bool signalled = false;  ///< the trigger held and its signal was sent
-  std::string out, err;
-};
-
-// When to interrupt a run: once `ready()` holds (polled every 10 ms), the process group gets
-// `signal_number`.
-struct SignalTrigger {
-  std::function<bool()> ready;
-  int signal_number = SIGTERM;
-};
-
-// Runs build/apps/hysim with exactly these arguments (no shell). The hang guard is a deadline far
-// beyond any run of the table (under the sanitizers included) at which the process group is
-// killed; it only keeps a hang from stalling the suite, and a run that reaches it fails.
-Run run_hysim(const std::vector<std::string>& arguments, const SignalTrigger& trigger = {}) {
-  constexpr double hang_guard_s = 300.0;
-  const std::string binary = std::string(HYSIM_BINARY_DIR) + "/apps/hysim";
-  int out_pipe[2], err_pipe[2];
-  REQUIRE(::pipe(out_pipe) == 0);
-  REQUIRE(::pipe(err_pipe) == 0);
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    ::setpgid(0, 0);
-    ::dup2(out_pipe[1], 1);
-    ::dup2(err_pipe[1], 2);
-    ::close(out_pipe[0]);
-    ::close(err_pipe[0]);
-    std::vector<char*> argv{const_cast<char*>(binary.c_str())};
-    for (const std::string& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(binary.c_str(), argv.data());
-    ::_exit(127);
-  }
-  ::setpgid(pid, pid);  // also here: the trigger may fire before the child has run setpgid itself
-  ::close(out_pipe[1]);
-  ::close(err_pipe[1]);
-  Run run;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(hang_guard_s);
-  pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
-  int open_fds = 2;
-  char buffer[4096];
-  while (open_fds > 0) {
-    if (trigger.ready && !run.signalled && trigger.ready()) {
-      run.signalled = true;
-      ::kill(-pid, trigger.signal_number);
-    }
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
-    if (left <= 0 && !run.timed_out) {
-      run.timed_out = true;
-      ::kill(-pid, SIGKILL);
-    }
-    int wait_ms = run.timed_out ? 10000 : static_cast<int>(left);
-    if (trigger.ready && !run.signalled) wait_ms = std::min(wait_ms, 10);
-    if (::poll(fds, 2, wait_ms) <= 0) {
-      if (run.timed_out) break;
-      continue;
-    }
-    for (int k = 0; k < 2; ++k) {
-      if (fds[k].fd < 0 || !(fds[k].revents & (POLLIN | POLLHUP))) continue;
-      const ssize_t n = ::read(fds[k].fd, buffer, sizeof buffer);
-      if (n > 0) {
-        (k == 0 ? run.out : run.err).append(buffer, static_cast<std::size_t>(n));
-      } else {
-        ::close(fds[k].fd);
-        fds[k].fd = -1;
-        --open_fds;
-      }
-    }
-  }
-  for (auto& f : fds)
-    if (f.fd >= 0) ::close(f.fd);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
-}
-
-// A fresh, empty directory for one case's output files.
-fs::path scratch_directory(const std::string& name) {
-  const fs::path dir = fs::path(HYSIM_BINARY_DIR) / "tests" / "cli_scratch" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::vector<std::string> directory_entries(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename().string());
-  return names;
-}
 
 std::string replace_all(std::string text, const std::string& from, const std::string& to) {
   for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) text.replace(at, from.size(), to);
@@ -280,12 +182,6 @@ const std::vector<BadInput>& bad_inputs() {
         "--plot", "none", "--out", "{dir}/pareto.csv"}, "--noise", false},
   };
   return table;
-}
-
-std::string show(const std::vector<std::string>& arguments) {
-  std::string text = "hysim";
-  for (const std::string& a : arguments) text += " '" + a + "'";
-  return text;
 }
 
 // The table is checked in kParts slices, one TEST_CASE each, so that ctest runs them side by side
@@ -518,13 +414,6 @@ TEST_CASE("cli: a run ended by SIGTERM or SIGINT leaves no file, not even its te
 }
 
 namespace {
-
-std::string file_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::vector<std::string> thermostat_run(const fs::path& samples, const fs::path& events) {
   return {"simulate", "thermostat", "--t-end", "20", "--out", samples.string(), "--events-out", events.string()};

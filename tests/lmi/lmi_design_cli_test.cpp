@@ -1,38 +1,18 @@
 // `hysim design`: the JSON it prints is complete enough to re-check the certificate from it alone.
 #include <catch2/catch.hpp>
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
-#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "../cli/run_hysim.hpp"
 #include "hysim/core/lmi/eigen_checks.hpp"
 #include "hysim/core/types.hpp"
 
 using hysim::Matrix;
 using nlohmann::json;
+using hysim::test::Run;
+using hysim::test::run_hysim;
 
 namespace {
-
-struct Run {
-  int exit_code = -1;
-  std::string out;
-};
-
-Run run_hysim(const std::string& arguments) {
-  const std::string command = std::string(HYSIM_BINARY_DIR) + "/apps/hysim " + arguments + " 2>/dev/null";
-  Run run;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) run.out.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
-}
 
 Matrix rows(const json& j) {
   Matrix M(static_cast<int>(j.size()), static_cast<int>(j.at(0).size()));
@@ -50,7 +30,7 @@ Matrix column(const json& j) {
 }  // namespace
 
 TEST_CASE("lmi: hysim design rotor --json gives gains and a certificate that re-check from the JSON alone", "[lmi][cli]") {
-  const Run run = run_hysim("design rotor --json");
+  const Run run = run_hysim({"design", "rotor", "--json"});
   REQUIRE(run.exit_code == 0);
   const json d = json::parse(run.out);
   CHECK(d.at("feasible").get<bool>());
@@ -77,7 +57,7 @@ TEST_CASE("lmi: hysim design rotor --json gives gains and a certificate that re-
 }
 
 TEST_CASE("lmi: hysim design beam --verify-paper --json states the verdict on the paper's gains with its margin", "[lmi][cli]") {
-  const Run run = run_hysim("design beam --verify-paper --json");
+  const Run run = run_hysim({"design", "beam", "--verify-paper", "--json"});
   const json d = json::parse(run.out);
   // The paper's beam gains fail (4a)-(4b): an infeasible design exits 1, with mu = -1.9e-4.
   CHECK(run.exit_code == 1);
@@ -106,17 +86,17 @@ TEST_CASE("lmi: hysim design beam --verify-paper --json states the verdict on th
 }
 
 TEST_CASE("lmi: hysim design refuses contradictory arguments with the bad-input exit code", "[lmi][cli]") {
-  CHECK(run_hysim("design rotor --mu 1").exit_code == 2);
-  CHECK(run_hysim("design beam --nu 1").exit_code == 2);
-  CHECK(run_hysim("design beam --objective decay --mu 1").exit_code == 2);
-  CHECK(run_hysim("design pendulum").exit_code == 2);  // an unknown system is bad input
-  const Run gain = run_hysim("design beam --objective gain --json");
+  CHECK(run_hysim({"design", "rotor", "--mu", "1"}).exit_code == 2);
+  CHECK(run_hysim({"design", "beam", "--nu", "1"}).exit_code == 2);
+  CHECK(run_hysim({"design", "beam", "--objective", "decay", "--mu", "1"}).exit_code == 2);
+  CHECK(run_hysim({"design", "pendulum"}).exit_code == 2);  // an unknown system is bad input
+  const Run gain = run_hysim({"design", "beam", "--objective", "gain", "--json"});
   CHECK(gain.exit_code == 0);
   CHECK(json::parse(gain.out).at("objective") == "min_gain");
 }
 
 TEST_CASE("lmi: hysim design rotor --verify-paper passes the paper's gains and prints the figures the README quotes", "[lmi][cli]") {
-  const Run run = run_hysim("design rotor --verify-paper");
+  const Run run = run_hysim({"design", "rotor", "--verify-paper"});
   CHECK(run.exit_code == 0);
   INFO(run.out);
   CHECK_THAT(run.out, Catch::Contains("Lur'e observer certified"));
@@ -124,7 +104,7 @@ TEST_CASE("lmi: hysim design rotor --verify-paper passes the paper's gains and p
   CHECK_THAT(run.out, Catch::Contains("nu = 0.0903"));                          // README: nu = 0.0903
   CHECK_THAT(run.out, Catch::Contains("exp(-0.3725 t)"));                        // README: 0.373 1/s
   CHECK_THAT(run.out, Catch::Contains("(12) as printed would claim rate 3.358"));  // README: not 3.36 1/s
-  const Run as_json = run_hysim("design rotor --verify-paper --json");
+  const Run as_json = run_hysim({"design", "rotor", "--verify-paper", "--json"});
   CHECK(as_json.exit_code == 0);
   const json d = json::parse(as_json.out);
   CHECK(d.at("status") == "certified");
