@@ -148,26 +148,38 @@ PwlExperimentResult run_pwl_sampled(const PwlExperiment& e) {
 }
 
 // Stick phases of component 0 from a Moreau arc, whose phase names join the components' regions
-// with ',' ("stick,slip+"); the same definition as last_stick_slip_cycle.
+// with ',' ("stick,slip+"); the same definition as last_stick_slip_cycle: a stick phase that starts
+// the run was not entered, so it does not begin a cycle; the cycle is the last two entered phases.
 StickSlipCycle plant_cycle_from_phases(const HybridArc& arc) {
+  struct Phase {
+    double entry = 0.0, exit = 0.0;
+    bool closed = false;
+  };
   StickSlipCycle c;
+  std::vector<Phase> entered;
   bool stuck = false;
   for (std::size_t i = 0; i < arc.size(); ++i) {
     const std::string& name = arc.mode_names().at(arc.mode(i));
     const bool now = name.substr(0, name.find(',')) == "stick";
-    if (now && !stuck) c.stick_entries.push_back(arc.time(i));
-    if (!now && stuck) c.stick_exits.push_back(arc.time(i));
+    if (now && !stuck) {
+      c.stick_entries.push_back(arc.time(i));
+      if (arc.time(i) != arc.time(0)) entered.push_back({arc.time(i), arc.time(i), false});
+    }
+    if (!now && stuck) {
+      c.stick_exits.push_back(arc.time(i));
+      if (!entered.empty() && !entered.back().closed && entered.back().entry == c.stick_entries.back()) {
+        entered.back().exit = arc.time(i);
+        entered.back().closed = true;
+      }
+    }
     stuck = now;
   }
-  // The last two entries whose first phase is closed.
-  for (std::size_t k = c.stick_entries.size(); k >= 2; --k) {
-    if (k - 2 < c.stick_exits.size()) {
-      c.complete = true;
-      c.cycle_start_s = c.stick_entries[k - 2];
-      c.period_s = c.stick_entries[k - 1] - c.stick_entries[k - 2];
-      c.stick_duration_s = c.stick_exits[k - 2] - c.stick_entries[k - 2];
-      break;
-    }
+  if (entered.size() >= 2 && entered[entered.size() - 2].closed) {
+    const Phase& first = entered[entered.size() - 2];
+    c.complete = true;
+    c.cycle_start_s = first.entry;
+    c.period_s = entered.back().entry - first.entry;
+    c.stick_duration_s = first.exit - first.entry;
   }
   return c;
 }
