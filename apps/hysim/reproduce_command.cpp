@@ -1,8 +1,10 @@
-// hysim reproduce [--out DIR]: the paper's observer experiments end to end (Doris et al. 2008,
-// Fig. 3 and Fig. 6), both ways of simulating each, with CSVs, PNG plots (gnuplot, if installed)
-// and DIR/report.md: every measured figure next to the paper's, and the findings.
+// hysim reproduce [--out DIR] [--t-end-scale S]: the paper's observer experiments end to end
+// (Doris et al. 2008, Fig. 3 and Fig. 6), both ways of simulating each, with CSVs, PNG plots
+// (gnuplot, if installed; without it the run says so on stderr and in the report) and
+// DIR/report.md: every measured figure next to the paper's, and the findings.
 //
 //   hysim reproduce --out out/
+//   hysim reproduce --out quick/ --t-end-scale 0.1   # every horizon x 0.1: a quick check, not the paper's figures
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -20,6 +22,7 @@
 #include "hysim/core/errors.hpp"
 #include "output_file.hpp"
 #include "paper_experiments.hpp"
+#include "strict_numbers.hpp"
 
 namespace hysim::cli {
 namespace {
@@ -41,8 +44,29 @@ bool have_gnuplot() { return std::system("command -v gnuplot > /dev/null 2>&1") 
 
 std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
 
+// The horizons of one reproduction: the paper's (scale 1) or all of them multiplied by `scale`.
+struct Horizons {
+  double scale = 1.0;
+  double beam = 2.0;             ///< Fig. 3: 2 s
+  double rotor = 10.0;           ///< Fig. 6: 10 s
+  double virtual_beam = 1.0;     ///< run_virtual_experiment's defaults
+  double virtual_rotor = 10.0;
+  double residual_early = 3.7;   ///< the second time of the residual study (the paper's "after 3.7 s")
+  explicit Horizons(double s)
+      : scale(s), beam(2.0 * s), rotor(10.0 * s), virtual_beam(1.0 * s), virtual_rotor(10.0 * s), residual_early(3.7 * s) {}
+};
+
+// --t-end-scale: (0, 1]; below 1e-3 the rotor's horizon would be shorter than the residual study's
+// longest step (1e-2 s) and the virtual logs would have fewer than 10 samples.
+double parse_scale(const std::string& text) {
+  const double s = parse_real("--t-end-scale", text);
+  if (!(s >= 1e-3 && s <= 1.0))
+    throw ArgumentError(fmt::format("--t-end-scale must lie in [0.001, 1] (it shortens every horizon), got {}", text));
+  return s;
+}
+
 // One gnuplot script per run of plots; returns the PNGs written.
-std::vector<std::string> make_plots(const fs::path& dir) {
+std::vector<std::string> make_plots(const fs::path& dir, const Horizons& horizons) {
   const fs::path beam = dir / "beam_monolithic.csv", beam_s = dir / "beam_sampled.csv";
   const fs::path rotor = dir / "rotor_monolithic.csv", rotor_s = dir / "rotor_sampled.csv";
   const fs::path residual = dir / "rotor_residual_vs_h.csv";
@@ -76,7 +100,8 @@ std::vector<std::string> make_plots(const fs::path& dir) {
      << "\nset title \"Virtual rotor experiment (not the rig): e'e and the certified bound (paper gains)\"\nset ylabel \"e'e\"\nplot "
      << quoted(dir / "virtual_rotor_ete.csv") << " using 1:2 with lines title \"e'e\", '' using 1:3 with lines lc rgb 'black' title 'bound'\n"
      << "unset logscale y\nset format y '%g'\n";
-  gp << "set output " << quoted(dir / "rotor_residual_vs_h.png") << "\nset title \"Rotor: e'e(10 s) versus the step / sample period h\"\n"
+  gp << "set output " << quoted(dir / "rotor_residual_vs_h.png")
+     << fmt::format("\nset title \"Rotor: e'e({:g} s) versus the step / sample period h\"\n", horizons.rotor)
      << "set logscale xy\nset xlabel 'h [s]'\nplot " << quoted(residual) << " using 1:2 with linespoints title 'monolithic (Moreau)', '' "
      << "using 1:3 with linespoints title 'sampled observer'\n";
   const fs::path script = dir / "plots.gp";
@@ -89,56 +114,68 @@ std::vector<std::string> make_plots(const fs::path& dir) {
 }
 
 struct Residual {
-  double h = 0.0, monolithic = 0.0, sampled = 0.0, monolithic_37 = 0.0, sampled_37 = 0.0;
+  double h = 0.0, monolithic = 0.0, sampled = 0.0, monolithic_early = 0.0, sampled_early = 0.0;
 };
 
 void add_reproduce_command(CLI::App& root) {
   auto out = std::make_shared<std::string>("out");
+  auto scale = std::make_shared<double>(1.0);
   auto* cmd = root.add_subcommand("reproduce", "Reproduce the paper's observer experiments (Fig. 3, Fig. 6): CSVs, plots, report.md");
   cmd->add_option("--out", *out, "output directory")->capture_default_str();
-  cmd->callback([out] {
+  cmd->add_option_function<std::string>("--t-end-scale", [scale](const std::string& v) { *scale = parse_scale(v); },
+                                        "multiply every horizon by S in [0.001, 1] (beam 2 s, rotor 10 s, the virtual experiments "
+                                        "1 s and 10 s, the residual study's 10 s and 3.7 s): a quick check, not the paper's "
+                                        "figures; default 1, the paper's horizons")
+      ->type_name("S");
+  cmd->callback([out, scale] {
+    const Horizons horizons(*scale);
+    const bool quick = *scale != 1.0;
     const auto start = std::chrono::steady_clock::now();
     const fs::path dir = *out;
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (!fs::is_directory(dir)) throw ArgumentError(fmt::format("--out: cannot create the directory '{}'", dir.string()));
     OutputFile report_file("--out", (dir / "report.md").string());  // fails now, not after the runs
+    if (quick)
+      progress(fmt::format("--t-end-scale {:g}: every horizon x {:g} (beam {:g} s, rotor {:g} s): a quick check, not the paper's figures",
+                           horizons.scale, horizons.scale, horizons.beam, horizons.rotor));
 
     progress("beam, paper gains, monolithic (event-driven product automaton)");
-    const BeamOutcome beam_m = run_beam({.system = "beam", .coupling = Coupling::monolithic});
+    const BeamOutcome beam_m = run_beam({.system = "beam", .coupling = Coupling::monolithic, .t_end = horizons.beam});
     write_beam_csv((dir / "beam_monolithic.csv").string(), beam_m);
     progress("beam, paper gains, sampled (h = 1e-4)");
-    const BeamOutcome beam_s = run_beam({.system = "beam", .coupling = Coupling::sampled});
+    const BeamOutcome beam_s = run_beam({.system = "beam", .coupling = Coupling::sampled, .t_end = horizons.beam});
     write_beam_csv((dir / "beam_sampled.csv").string(), beam_s);
     progress("beam, designed gains, monolithic");
-    const BeamOutcome beam_d = run_beam({.system = "beam", .coupling = Coupling::monolithic, .gains = "designed"});
+    const BeamOutcome beam_d = run_beam({.system = "beam", .coupling = Coupling::monolithic, .t_end = horizons.beam, .gains = "designed"});
     write_beam_csv((dir / "beam_designed_monolithic.csv").string(), beam_d);
 
     progress("rotor, paper gains, monolithic (Moreau, h = 1e-3)");
-    const RotorOutcome rotor_m = run_rotor({.system = "rotor", .coupling = Coupling::monolithic});
+    const RotorOutcome rotor_m = run_rotor({.system = "rotor", .coupling = Coupling::monolithic, .t_end = horizons.rotor});
     write_rotor_csv((dir / "rotor_monolithic.csv").string(), rotor_m);
     progress("rotor, paper gains, sampled (h = 1e-3)");
-    const RotorOutcome rotor_s = run_rotor({.system = "rotor", .coupling = Coupling::sampled});
+    const RotorOutcome rotor_s = run_rotor({.system = "rotor", .coupling = Coupling::sampled, .t_end = horizons.rotor});
     write_rotor_csv((dir / "rotor_sampled.csv").string(), rotor_s);
     progress("rotor, designed gains, both ways");
-    const RotorOutcome rotor_dm = run_rotor({.system = "rotor", .coupling = Coupling::monolithic, .gains = "designed"});
-    const RotorOutcome rotor_ds = run_rotor({.system = "rotor", .coupling = Coupling::sampled, .gains = "designed"});
+    const RotorOutcome rotor_dm = run_rotor({.system = "rotor", .coupling = Coupling::monolithic, .t_end = horizons.rotor, .gains = "designed"});
+    const RotorOutcome rotor_ds = run_rotor({.system = "rotor", .coupling = Coupling::sampled, .t_end = horizons.rotor, .gains = "designed"});
     write_rotor_csv((dir / "rotor_designed_monolithic.csv").string(), rotor_dm);
     write_rotor_csv((dir / "rotor_designed_sampled.csv").string(), rotor_ds);
 
     std::vector<Residual> residuals;
     for (double h : {1e-2, 3e-3, 1e-3, 3e-4, 1e-4}) {
       progress(fmt::format("rotor residual, h = {:g} (both ways)", h));
-      const RotorOutcome m = run_rotor({.system = "rotor", .coupling = Coupling::monolithic, .h = h});
-      const RotorOutcome s = run_rotor({.system = "rotor", .coupling = Coupling::sampled, .h = h});
-      residuals.push_back({h, m.result.error_norm_sq_at(10.0), s.result.error_norm_sq_at(10.0), m.result.error_norm_sq_at(3.7),
-                           s.result.error_norm_sq_at(3.7)});
+      const RotorOutcome m = run_rotor({.system = "rotor", .coupling = Coupling::monolithic, .h = h, .t_end = horizons.rotor});
+      const RotorOutcome s = run_rotor({.system = "rotor", .coupling = Coupling::sampled, .h = h, .t_end = horizons.rotor});
+      residuals.push_back({h, m.result.error_norm_sq_at(horizons.rotor), s.result.error_norm_sq_at(horizons.rotor),
+                           m.result.error_norm_sq_at(horizons.residual_early), s.result.error_norm_sq_at(horizons.residual_early)});
     }
     OutputFile residual_file("--out", (dir / "rotor_residual_vs_h.csv").string());
     residual_file.commit([&](std::ostream& o) {
-      o << "h,ete10_monolithic,ete10_sampled,ete3.7_monolithic,ete3.7_sampled\n";
+      o << fmt::format("h,ete{0:g}_monolithic,ete{0:g}_sampled,ete{1:g}_monolithic,ete{1:g}_sampled\n", horizons.rotor,
+                       horizons.residual_early);
       for (const Residual& r : residuals)
-        o << fmt::format("{:g},{:.6g},{:.6g},{:.6g},{:.6g}\n", r.h, r.monolithic, r.sampled, r.monolithic_37, r.sampled_37);
+        o << fmt::format("{:g},{:.6g},{:.6g},{:.6g},{:.6g}\n", r.h, r.monolithic, r.sampled, r.monolithic_early, r.sampled_early);
     });
 
     // Virtual experiments (issue 10): perturbed plants and modelled sensors, the observers run over
@@ -146,7 +183,7 @@ void add_reproduce_command(CLI::App& root) {
     namespace ex = hysim::experiments;
     progress("virtual experiments: beam (K_r 2 %, k_nl 5 %, B_r 10 %, seed 7), rotor (J_l 5 %, T_sl 10 %, seed 7)");
     const ex::VirtualExperiment beam_log = ex::run_virtual_experiment(
-        {.system = ex::PaperSystem::beam, .perturb = {{"K_r", 2.0}, {"k_nl", 5.0}, {"B_r", 10.0}}, .seed = 7});
+        {.system = ex::PaperSystem::beam, .t_end = horizons.virtual_beam, .perturb = {{"K_r", 2.0}, {"k_nl", 5.0}, {"B_r", 10.0}}, .seed = 7});
     ex::write_experiment_log(dir / "virtual_beam_log.csv", beam_log.log);
     struct BeamVirtual {
       std::string gains;
@@ -169,7 +206,7 @@ void add_reproduce_command(CLI::App& root) {
         o << fmt::format("{:.9g},{:.9g},{:.9g}\n", a.time[k], a.validation_error(0, k), b.validation_error(0, k));
     });
     const ex::VirtualExperiment rotor_log = ex::run_virtual_experiment(
-        {.system = ex::PaperSystem::rotor, .perturb = {{"J_l", 5.0}, {"T_sl", 10.0}}, .seed = 7});
+        {.system = ex::PaperSystem::rotor, .t_end = horizons.virtual_rotor, .perturb = {{"J_l", 5.0}, {"T_sl", 10.0}}, .seed = 7});
     ex::write_experiment_log(dir / "virtual_rotor_log.csv", rotor_log.log);
     const ex::ObserverGains rotor_gains = ex::paper_gains(ex::PaperSystem::rotor);
     const ex::LogEstimate rotor_estimate = ex::estimate_on_log(ex::PaperSystem::rotor, rotor_log.log, rotor_gains);
@@ -192,7 +229,7 @@ void add_reproduce_command(CLI::App& root) {
     std::vector<std::string> plots;
     if (have_gnuplot()) {
       progress("plots (gnuplot)");
-      plots = make_plots(dir);
+      plots = make_plots(dir, horizons);
     } else {
       progress("gnuplot not found: no plots (apt-get install gnuplot-nox); CSVs and report.md are written");
     }
@@ -200,8 +237,12 @@ void add_reproduce_command(CLI::App& root) {
 
     std::ostringstream md;
     md << "# Reproduction of Doris et al. 2008 (observer designs), generated by `hysim reproduce`\n\n";
-    md << "Settling time: the last time |e_o| = |yhat2 - y2| exceeds 1 % of its peak over the run (2 s).\n"
-          "Switches do not count the initial mode assignment. The rotor's bound is (12) with the certified rate "
+    if (quick)
+      md << fmt::format("**Quick run (`--t-end-scale {:g}`): every horizon multiplied by {:g} (beam {:g} s, rotor {:g} s, virtual "
+                        "experiments {:g} s and {:g} s). These are not the paper's horizons, so the figures are not the paper's.**\n\n",
+                        horizons.scale, horizons.scale, horizons.beam, horizons.rotor, horizons.virtual_beam, horizons.virtual_rotor);
+    md << fmt::format("Settling time: the last time |e_o| = |yhat2 - y2| exceeds 1 % of its peak over the run ({:g} s).\n", horizons.beam)
+       << "Switches do not count the initial mode assignment. The rotor's bound is (12) with the certified rate "
           "(alpha, Q >= alpha P) instead of the printed lambda_min(Q)/lambda_min(P).\n\n";
     md << "## Beam (Sec. III, Fig. 3): 35 Hz, u0 = 50 N, paper gains L1, L2\n\n";
     md << "| figure | paper | monolithic (event-driven product) | sampled (h = 1e-4) | designed gains (monolithic) |\n|---|---|---|---|---|\n";
@@ -209,7 +250,7 @@ void add_reproduce_command(CLI::App& root) {
       md << "| " << what << " | " << paper << " | " << get(beam_m) << " | " << get(beam_s) << " | " << get(beam_d) << " |\n";
     };
     beam_row("settling time of e_o [s]", "< 0.7", [](const BeamOutcome& o) { return fmt_g(o.result.settling_time_s); });
-    beam_row("abs(e_o) at 2 s [m]", "-> 0", [](const BeamOutcome& o) { return fmt_g(std::abs(o.result.e_o.back())); });
+    beam_row(fmt::format("abs(e_o) at {:g} s [m]", horizons.beam), "-> 0", [](const BeamOutcome& o) { return fmt_g(std::abs(o.result.e_o.back())); });
     beam_row("plant switches", "-", [](const BeamOutcome& o) { return std::to_string(o.result.plant_switches); });
     beam_row("observer switches", "-", [](const BeamOutcome& o) { return std::to_string(o.result.observer_switches); });
     beam_row("first plant / observer switch [s]", "at different instants", [](const BeamOutcome& o) {
@@ -226,7 +267,12 @@ void add_reproduce_command(CLI::App& root) {
       md << "| " << what << " | " << paper << " | " << get(rotor_m) << " | " << get(rotor_s) << " | " << get(rotor_dm) << " | "
          << get(rotor_ds) << " |\n";
     };
+    // The paper's times within the horizon, and the horizon's end (the same five at the paper's 10 s).
+    std::vector<double> rotor_times;
     for (double t : {1.0, 2.0, 3.7, 5.0, 10.0})
+      if (t <= horizons.rotor) rotor_times.push_back(t);
+    if (rotor_times.empty() || rotor_times.back() != horizons.rotor) rotor_times.push_back(horizons.rotor);
+    for (double t : rotor_times)
       rotor_row(fmt::format("e'e({:g} s)", t), t == 3.7 ? "~1e-3 (after 3.7 s)" : "-",
                 [t](const RotorOutcome& o) { return fmt_g(o.result.error_norm_sq_at(t)); });
     rotor_row("e'e under the certified bound", "yes", [](const RotorOutcome& o) {
@@ -251,10 +297,12 @@ void add_reproduce_command(CLI::App& root) {
     for (double t : rotor_s.result.stick_slip.stick_entries) md << " " << fmt_g(t);
     md << "; exits:";
     for (double t : rotor_s.result.stick_slip.stick_exits) md << " " << fmt_g(t);
-    md << "\n\n### Residual e'e versus h (paper gains)\n\n| h [s] | e'e(10) monolithic | e'e(10) sampled | e'e(3.7) monolithic | e'e(3.7) sampled |\n|---|---|---|---|---|\n";
+    md << fmt::format("\n\n### Residual e'e versus h (paper gains)\n\n| h [s] | e'e({0:g}) monolithic | e'e({0:g}) sampled | "
+                      "e'e({1:g}) monolithic | e'e({1:g}) sampled |\n|---|---|---|---|---|\n",
+                      horizons.rotor, horizons.residual_early);
     for (const Residual& r : residuals)
-      md << fmt::format("| {:g} | {} | {} | {} | {} |\n", r.h, fmt_g(r.monolithic), fmt_g(r.sampled), fmt_g(r.monolithic_37),
-                        fmt_g(r.sampled_37));
+      md << fmt::format("| {:g} | {} | {} | {} | {} |\n", r.h, fmt_g(r.monolithic), fmt_g(r.sampled), fmt_g(r.monolithic_early),
+                        fmt_g(r.sampled_early));
     md << "\n## Virtual experiments (Figs. 3(e)-(f), 6(d)): perturbed plants, modelled sensors - not the paper's rig\n\n";
     md << "Beam: " << beam_log.description() << "\n\n";
     md << fmt::format("| gains | max abs(e_o), t >= {:g} s [m] | max abs(e_m) [m] | e_m / e_o | paper (rig) |\n|---|---|---|---|---|\n",
