@@ -3,7 +3,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake git pkg-config      # toolchain
+  build-essential cmake ninja-build git pkg-config  # toolchain
   libeigen3-dev libsundials-dev libboost-graph-dev libfmt-dev
   libsdp-dev liblapack-dev libblas-dev      # CSDP and the BLAS/LAPACK it links
   catch2 libcli11-dev nlohmann-json3-dev libbenchmark-dev

@@ -6,8 +6,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 bash "$here/scripts/bootstrap.sh"
-cmake -S "$here" -B "$here/build/release" -DCMAKE_BUILD_TYPE=Release
-cmake --build "$here/build/release" -j "$(nproc)" --target hysim
+bash "$here/scripts/build.sh" "$here/build/release" Release -- hysim
 bash "$here/scripts/reproduce.sh" "$here/build/release" "$here/out"
 # The paper's observer experiments end to end (Fig. 3, Fig. 6): CSVs, PNG plots, out/report.md.
 "$here/build/release/apps/hysim" reproduce --out "$here/out"

@@ -142,7 +142,14 @@ ChainRun moreau_run(const models::InclusionModel& chain, double t_end, double h)
 TEST_CASE("Symmetric friction chains N = 3..8: the same events as Moreau, times converging as O(h)",
           "[contacts][event_driven][chain]") {
   const double h = 1e-4, t_end = 10.0;
-  for (int N = 3; N <= 8; ++N) {
+  // Under the sanitizers (several times slower; memory errors show on any chain) the smallest
+  // and a middle chain only: the Release run covers every N.
+#ifdef HYSIM_SANITIZED
+  const std::vector<int> chains = {3, 5};
+#else
+  const std::vector<int> chains = {3, 4, 5, 6, 7, 8};
+#endif
+  for (const int N : chains) {
     INFO("N = " << N);
     const models::InclusionModel chain = models::friction_chain_model({.N = N});
     const ChainRun ed = contacts_run(chain, t_end);
