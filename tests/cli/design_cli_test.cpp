@@ -21,15 +21,6 @@ using namespace hysim::test;
 
 namespace {
 
-json run_json(const std::vector<std::string>& arguments) {
-  std::vector<std::string> args = arguments;
-  args.push_back("--json");
-  const Run run = run_hysim(args);
-  INFO(show(args) << "\nstderr: " << run.err);
-  REQUIRE(run.exit_code == 0);
-  return json::parse(run.out);
-}
-
 Matrix rows(const json& j) {
   Matrix M(static_cast<int>(j.size()), static_cast<int>(j.at(0).size()));
   for (int i = 0; i < M.rows(); ++i)

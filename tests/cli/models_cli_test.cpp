@@ -75,13 +75,6 @@ std::vector<LibraryModel> library_models() {
   return out;
 }
 
-Run run_ok(const std::vector<std::string>& args) {
-  const Run run = run_hysim(args);
-  INFO(show(args) << "\nstderr: " << run.err);
-  REQUIRE(run.exit_code == 0);
-  return run;
-}
-
 // The line of `hysim list` that describes `name`.
 std::string list_line(const std::string& listing, const std::string& name) {
   std::istringstream lines(listing);

@@ -16,17 +16,6 @@ using namespace hysim::test;
 
 namespace {
 
-constexpr double eps = std::numeric_limits<double>::epsilon();
-
-json run_json(const std::vector<std::string>& arguments) {
-  std::vector<std::string> args = arguments;
-  args.push_back("--json");
-  const Run run = run_hysim(args);
-  INFO(show(args) << "\nstderr: " << run.err);
-  REQUIRE(run.exit_code == 0);
-  return json::parse(run.out);
-}
-
 // Law (18) with Table I, written out here from the paper: for v > 0
 //   T(v)   = Ts + T1 tanh(w1 v / 2) + T2 tanh(w2 v / 2) + b v,
 //   T'(v)  = T1 w1/2 s1 + T2 w2/2 s2 + b,                  s_i = sech^2(w_i v / 2),

@@ -33,18 +33,6 @@ using namespace hysim::test;
 
 namespace {
 
-json run_json(const std::vector<std::string>& arguments) {
-  std::vector<std::string> args = arguments;
-  args.push_back("--json");
-  const Run run = run_hysim(args);
-  INFO(show(args) << "\nstderr: " << run.err);
-  REQUIRE_FALSE(run.timed_out);
-  REQUIRE(run.exit_code == 0);
-  const json j = json::parse(run.out, nullptr, /*allow_exceptions=*/false);
-  REQUIRE_FALSE(j.is_discarded());
-  return j;
-}
-
 // The figures of an observe JSON, without what legitimately differs between two runs of the same
 // experiment (wall time, the solver report that quotes it, where the CSV went, how the gains were named).
 json figures(json j) {

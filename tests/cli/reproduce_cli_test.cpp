@@ -34,15 +34,6 @@ constexpr double scale = 0.625;
 const std::string scale_text = "0.625";
 const double beam_t_end = 2.0 * scale, rotor_t_end = 10.0 * scale;
 
-json run_json(const std::vector<std::string>& arguments) {
-  std::vector<std::string> args = arguments;
-  args.push_back("--json");
-  const Run run = run_hysim(args);
-  INFO(show(args) << "\nstderr: " << run.err);
-  REQUIRE(run.exit_code == 0);
-  return json::parse(run.out);
-}
-
 std::string fmt_g(double v) {
   std::ostringstream s;
   s << v;
@@ -90,14 +81,6 @@ void check_3g(const std::string& text, double value) {
   INFO("report: '" << text << "', run: " << value);
   const double printed = std::stod(text);
   CHECK(std::abs(printed - value) <= 5e-3 * std::abs(value));
-}
-
-// The number that follows `after` in `text`.
-double number_after(const std::string& text, const std::string& after) {
-  const std::size_t at = text.find(after);
-  INFO("looking for '" << after << "' in: " << text);
-  REQUIRE(at != std::string::npos);
-  return std::stod(text.substr(at + after.size()));
 }
 
 bool is_png(const fs::path& p) {

@@ -22,7 +22,9 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -160,5 +162,34 @@ inline std::string file_text(const std::filesystem::path& p) {
   s << in.rdbuf();
   return s.str();
 }
+
+// A run that must succeed: exit code 0, no hang, else the test fails showing its output.
+inline Run run_ok(const std::vector<std::string>& arguments) {
+  const Run run = run_hysim(arguments);
+  INFO(show(arguments) << "\nstdout: " << run.out << "\nstderr: " << run.err);
+  REQUIRE_FALSE(run.timed_out);
+  REQUIRE(run.exit_code == 0);
+  return run;
+}
+
+// The JSON object a successful run with --json added prints (the test fails if it is not one).
+inline nlohmann::json run_json(std::vector<std::string> arguments) {
+  arguments.push_back("--json");
+  const Run run = run_ok(arguments);
+  INFO(show(arguments) << "\nstdout: " << run.out);
+  const nlohmann::json j = nlohmann::json::parse(run.out, nullptr, /*allow_exceptions=*/false);
+  REQUIRE_FALSE(j.is_discarded());
+  return j;
+}
+
+// The number that follows `marker` in `text` (the test fails if `marker` is not there).
+inline double number_after(const std::string& text, const std::string& marker) {
+  const std::size_t at = text.find(marker);
+  INFO("'" << marker << "' in:\n" << text);
+  REQUIRE(at != std::string::npos);
+  return std::stod(text.substr(at + marker.size()));
+}
+
+inline constexpr double eps = std::numeric_limits<double>::epsilon();
 
 }  // namespace hysim::test

@@ -29,8 +29,6 @@ using namespace hysim::test;
 
 namespace {
 
-constexpr double eps = std::numeric_limits<double>::epsilon();
-
 Run run_checked(const std::vector<std::string>& args, int code = 0) {
   const Run run = run_hysim(args);
   INFO(show(args) << "\nstdout: " << run.out << "\nstderr: " << run.err);

@@ -32,29 +32,6 @@ namespace ex = hysim::experiments;
 
 namespace {
 
-constexpr double eps = std::numeric_limits<double>::epsilon();
-
-Run run_ok(const std::vector<std::string>& args) {
-  const Run run = run_hysim(args);
-  INFO(show(args) << "\nstdout: " << run.out << "\nstderr: " << run.err);
-  REQUIRE_FALSE(run.timed_out);
-  REQUIRE(run.exit_code == 0);
-  return run;
-}
-
-json run_json(std::vector<std::string> args) {
-  args.push_back("--json");
-  return json::parse(run_ok(args).out);
-}
-
-// The number after `marker` in `text`.
-double number_after(const std::string& text, const std::string& marker) {
-  const std::size_t at = text.find(marker);
-  INFO("'" << marker << "' in:\n" << text);
-  REQUIRE(at != std::string::npos);
-  return std::stod(text.substr(at + marker.size()));
-}
-
 // {:.3g}: within half a unit of the third digit, 5e-3 of the size.
 bool close_3g(double printed, double value) { return std::abs(printed - value) <= 5e-3 * std::abs(value); }
 
