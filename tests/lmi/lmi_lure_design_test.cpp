@@ -7,15 +7,16 @@
 
 #include "hysim/core/errors.hpp"
 #include "hysim/core/constant_input.hpp"
-#include "hysim/core/lmi/eigen_checks.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
 #include "hysim/models/paper_rotor.hpp"
 #include "hysim/observers/lure_observer_design.hpp"
 #include "hysim/solvers/moreau.hpp"
+#include "independent_lmi_checks.hpp"
 #include "observer_simulation.hpp"
 
 using namespace hysim;
+namespace check = hysim::lmi_test;
 
 namespace {
 
@@ -48,14 +49,18 @@ RotorData rotor_data(const models::PaperRotor& rotor) {
   return d;
 }
 
-// Checks (14) from scratch: P > 0, Q = -((A~ - LC)'P + P(A~ - LC)) >= nu I, G'P = H - KC.
-void require_strictly_passive(const RotorData& r, const Matrix& L, const Matrix& K, const Matrix& P, double nu) {
-  const Matrix Acl = r.A_tilde - L * r.C;
-  const Matrix Q = -(Acl.transpose() * P + P * Acl);
-  CHECK(lmi::min_eigenvalue(P) > 0.0);
+// Checks (14) from scratch, eigenvalues by Eigen directly (independent_lmi_checks.hpp): P > 0,
+// Q = -((A~ - LC)'P + P(A~ - LC)) >= nu I, G'P = H - KC, each to the rounding of forming it.
+// `variables`: the SDP's decision variables, through which it imposed the equality.
+check::LureLmi14 require_strictly_passive(const RotorData& r, const Matrix& L, const Matrix& K, const Matrix& P, double nu, int variables) {
+  const check::LureLmi14 lmi(r.A_tilde, L, r.C, r.G, r.H, K, P);
+  CHECK(check::min_eigenvalue(P) > check::eigensolver_error(P));
   CHECK(nu > 0.0);
-  CHECK(lmi::min_eigenvalue(Q) >= nu * (1.0 - 1e-9));
-  CHECK((r.G.transpose() * P - (r.H - K * r.C)).cwiseAbs().maxCoeff() <= 1e-9);
+  INFO("lambda_min(Q) = " << lmi.nu() << " +- " << lmi.Q_error << ", nu = " << nu);
+  CHECK(lmi.nu() >= nu - lmi.Q_error);
+  INFO("equality residual " << lmi.equality_residual << ", bound " << lmi.equality_bound(variables, r.G, P, K));
+  CHECK(lmi.equality_residual <= lmi.equality_bound(variables, r.G, P, K));
+  return lmi;
 }
 
 // A smooth, strictly increasing stand-in for the loop-transformed friction map: Theorem II.2 holds
@@ -74,31 +79,42 @@ TEST_CASE("lmi: the paper's rotor gains L, K are checked against (14) and the ve
   REQUIRE(v.status == DesignStatus::certified);
   REQUIRE(v.solver.usable());
   CHECK(v.certificate.nu == Approx(v.certificate.lambda_min_Q));
-  CHECK(v.certificate.nu == Approx(0.0903).margin(5e-5));
-  require_strictly_passive(rotor_data(rotor), rotor.paper_L, rotor.paper_K, v.certificate.P, v.certificate.nu);
+  const RotorData r = rotor_data(rotor);
+  const Matrix& P = v.certificate.P;
+  const check::LureLmi14 lmi = require_strictly_passive(r, rotor.paper_L, rotor.paper_K, P, v.certificate.nu, v.solver.variables_given);
+  // nu recomputed from the returned P is the reported one, to the rounding of Q (~1e-15 here).
+  CHECK(std::abs(lmi.nu() - v.certificate.nu) <= lmi.Q_error);
+  // README: nu = lambda_min(Q) = 0.0903, three significant digits: in [0.09025, 0.09035).
+  CHECK(lmi.nu() >= 0.09025);
+  CHECK(lmi.nu() < 0.09035);
   // The equality G'P = H - KC pins the last row of P: P31 = -K/g, P32 = 0, P33 = 1/g.
   const double g = 1.0 / rotor.parameters.J_l;
-  CHECK(v.certificate.P(2, 2) == Approx(1.0 / g).epsilon(1e-9));
-  CHECK(v.certificate.P(2, 0) == Approx(-rotor.paper_K(0, 0) / g).epsilon(1e-9));
-  CHECK(std::abs(v.certificate.P(2, 1)) < 1e-12);
+  CHECK(P(2, 2) == Approx(1.0 / g).epsilon(1e-9));
+  CHECK(P(2, 0) == Approx(-rotor.paper_K(0, 0) / g).epsilon(1e-9));
+  CHECK(std::abs(P(2, 1)) < 1e-12);
 
   // (12) as printed decays at lambda_min(Q)/lambda_min(P). V = e'Pe supports alpha, the smallest
   // generalised eigenvalue of (Q, P) (Vdot = -e'Qe <= -alpha V), at least lambda_min(Q)/lambda_max(P)
   // and at most lambda_min(Q)/lambda_min(P): e'e(t) <= cond(P) e'e(0) exp(-alpha t). All recomputed
-  // from the returned P and Q; the bound uses the corrected rate.
-  const RotorData r = rotor_data(rotor);
-  const Matrix Acl = r.A_tilde - rotor.paper_L * r.C;
-  const Matrix Q = -(Acl.transpose() * v.certificate.P + v.certificate.P * Acl);
-  const double q_min = lmi::min_eigenvalue(Q);
-  const double p_min = lmi::min_eigenvalue(v.certificate.P), p_max = lmi::max_eigenvalue(v.certificate.P);
-  CHECK(v.certificate.paper_eq12_rate == Approx(q_min / p_min).epsilon(1e-6));
-  CHECK(v.certificate.paper_eq12_rate == Approx(3.36).margin(5e-3));  // the README's "not 3.36 1/s"
-  const Eigen::LLT<Matrix> chol(v.certificate.P);
-  const Matrix Linv = chol.matrixL().solve(Matrix::Identity(3, 3));
-  const double alpha = lmi::min_eigenvalue(Matrix(Linv * Q * Linv.transpose()));
-  CHECK(v.bound.rate == Approx(alpha).epsilon(1e-6));
-  CHECK(v.bound.rate == Approx(0.373).margin(5e-4));
+  // here from the returned P by Eigen's solvers; the bound uses the corrected rate.
+  const double q_min = lmi.nu();
+  const double p_min = check::min_eigenvalue(P), p_max = check::max_eigenvalue(P);
+  const double printed = q_min / p_min;
+  // The rounding of a ratio of two eigenvalues, each off by at most its bound.
+  const double printed_error = printed * (lmi.Q_error / q_min + check::eigensolver_error(P) / p_min);
+  CHECK(std::abs(v.certificate.paper_eq12_rate - printed) <= printed_error);
+  // README: "not nu / lambda_min(P) = 3.36 1/s": three digits, [3.355, 3.365).
+  CHECK(printed >= 3.355);
+  CHECK(printed < 3.365);
+  const double alpha = lmi.alpha(P);
+  INFO("alpha recomputed " << alpha << " +- " << lmi.alpha_error(P) << ", reported " << v.bound.rate);
+  CHECK(std::abs(v.bound.rate - alpha) <= lmi.alpha_error(P));
+  // README: "the rate the certificate supports is alpha = 0.373 1/s": three digits, [0.3725, 0.3735)
+  // (the certificate's value, 0.37253, is 2.7e-5 inside; its recomputation is good to ~1e-13).
+  CHECK(alpha >= 0.3725);
+  CHECK(alpha < 0.3735);
   CHECK(alpha >= q_min / p_max);
+  CHECK(alpha <= printed);
   CHECK(v.bound.rate < v.certificate.paper_eq12_rate / 5.0);  // P is far from a multiple of I
   CHECK(v.bound.prefactor == Approx(p_max / p_min).epsilon(1e-6));
 }
@@ -115,8 +131,32 @@ TEST_CASE("lmi: the paper's m = -0.02 leaves friction law (18) non-monotone and 
     const double v = 1e-5 * i;
     grid_min = std::min(grid_min, p.T_1 * sigmoid_slope(p.w_1, v) + p.T_2 * sigmoid_slope(p.w_2, v) + p.b_l);
   }
+  double grid_at = 0.0;
+  for (int i = 1; i <= 200000; ++i) {
+    const double v = 1e-5 * i;
+    if (p.T_1 * sigmoid_slope(p.w_1, v) + p.T_2 * sigmoid_slope(p.w_2, v) + p.b_l == grid_min) grid_at = v;
+  }
   CHECK(steepest == Approx(grid_min).epsilon(1e-6));
   CHECK(steepest < rotor.loop_slope);  // steeper than the paper's m
+  CHECK(grid_min < rotor.loop_slope);  // and so says (18) as printed: T(v) - (-0.02) v decreases somewhere
+  // README: "the most negative slope of (18) with Table I is -0.02086 (at |v| = 1.337 rad/s)" and
+  // "the time-stepper applies m = -0.020862". Each held to its rounding interval: the slope to four
+  // digits, [-0.020865, -0.020855); the place to four, [1.3365, 1.3375) (the grid's 1e-5 and the
+  // library's root-finding are both far finer); m to five, [-0.0208625, -0.0208615), and m is the
+  // slope less the loop transformation's documented margin, 1e-6 max(1, |slope|).
+  const double at = std::abs(rotor_loop(rotor).original[0].at);
+  INFO("steepest slope " << steepest << " at |v| = " << at << " (grid: " << grid_min << " at " << grid_at << "), m = " << law_m(rotor));
+  for (const double slope : {steepest, grid_min}) {
+    CHECK(slope >= -0.020865);
+    CHECK(slope < -0.020855);
+  }
+  for (const double v : {at, grid_at}) {
+    CHECK(v >= 1.3365);
+    CHECK(v < 1.3375);
+  }
+  CHECK(law_m(rotor) >= -0.0208625);
+  CHECK(law_m(rotor) < -0.0208615);
+  CHECK(law_m(rotor) == Approx(steepest - 1e-6).epsilon(1e-12));
   LureDesignOptions options;
   options.loop_slope = rotor.loop_slope;  // -0.02
   options.map_min_slope = steepest;
@@ -136,9 +176,9 @@ TEST_CASE("lmi: synthesised rotor gains are certified, Hurwitz, and make the tri
   REQUIRE(d.solver.status == SdpStatus::solved);
   const RotorData r = rotor_data(rotor);
   CHECK((d.A_tilde - r.A_tilde).cwiseAbs().maxCoeff() < 1e-12);
-  CHECK(lmi::spectral_abscissa(r.A_tilde - d.L * r.C) < 0.0);
-  require_strictly_passive(r, d.L, d.K, d.certificate.P, d.certificate.nu);
-  CHECK(d.gain_norm_L == Approx(lmi::spectral_norm(d.L)));
+  CHECK(Eigen::EigenSolver<Matrix>(r.A_tilde - d.L * r.C, false).eigenvalues().real().maxCoeff() < 0.0);
+  require_strictly_passive(r, d.L, d.K, d.certificate.P, d.certificate.nu, d.solver.variables_given);
+  CHECK(d.gain_norm_L == Approx(Eigen::JacobiSVD<Matrix>(d.L).singularValues()(0)));
   CHECK(d.bound.rate >= d.certificate.lambda_min_Q / d.certificate.lambda_max_P * (1.0 - 1e-9));
 }
 

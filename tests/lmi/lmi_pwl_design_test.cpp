@@ -4,32 +4,30 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "hysim/core/errors.hpp"
-#include "hysim/core/lmi/eigen_checks.hpp"
 #include "hysim/models/paper_beam.hpp"
 #include "hysim/observers/pwl_observer_design.hpp"
 #include "hysim/core/coupling.hpp"
 #include "hysim/observers/pwl_observer_automaton.hpp"
 #include "hysim/solvers/event_driven.hpp"
+#include "independent_lmi_checks.hpp"
 
 using namespace hysim;
+namespace check = hysim::lmi_test;
 
 namespace {
 
 // (4a)/(4b) written out once more from the model's own M_r, K_r, B_r, k_nl, exactly as printed in
-// the paper, so that the test does not trust the library's assembly of them.
+// the paper, so that the test does not trust the library's assembly of them; the blocks and their
+// eigenvalues are checked by independent_lmi_checks.hpp (Eigen directly), never by the library's
+// own check.
 struct PaperLmis {
   Matrix A1, A2, C, H;
-  Matrix block(int which, const Matrix& P, const Matrix& L1, const Matrix& L2, double lambda, double mu) const {
-    const Matrix dA = A1 - A2;
-    const Matrix HH = H * H.transpose();
-    const int n = static_cast<int>(A1.rows());
-    const Matrix Acl = which == 0 ? Matrix(A2 - L2 * C) : Matrix(A1 - L1 * C);
-    const Matrix off = (which == 0 ? Matrix(P * dA) : Matrix(-P * dA)) + 0.5 * lambda * HH;
-    Matrix F(2 * n, 2 * n);
-    F << Acl.transpose() * P + P * Acl + mu * Matrix::Identity(n, n), off, off.transpose(), -lambda * HH;
-    return F;
+  // (4a): plant in mode 1, estimate in mode 2 (A2 - L2 C); (4b): plant in mode 2, estimate in mode 1.
+  check::PwlPairLmi block(int which, const Matrix& P, const Matrix& L1, const Matrix& L2, double lambda) const {
+    return which == 0 ? check::PwlPairLmi(A1, A2, L2, C, H, P, lambda) : check::PwlPairLmi(A2, A1, L1, C, H, P, lambda);
   }
 };
 
@@ -46,6 +44,14 @@ PaperLmis paper_lmis(const models::PaperBeam& beam) {
   lmis.H = Matrix::Zero(6, 1);
   lmis.H.topRows(3) = beam.h;
   return lmis;
+}
+
+// A1 - A2 = -M^-1 k_nl h h^T is rank one in exact arithmetic; as formed here (the same M^-1 in both)
+// it deviates from rank one by at most the rounding of the two products and their difference.
+double continuity_rounding(const models::PaperBeam& beam) {
+  const Matrix Minv = beam.M_r.inverse().cwiseAbs();
+  const Matrix K1 = (beam.K_r + beam.k_nl * beam.h * beam.h.transpose()).cwiseAbs();
+  return ((check::gamma(3) + check::unit_roundoff) * (Minv * K1 + Minv * beam.K_r.cwiseAbs())).maxCoeff() * 4.0;
 }
 
 // Plant (1) and observer (2) as coupled components, simulated by the event-driven solver: the
@@ -70,13 +76,11 @@ TEST_CASE("lmi: the paper's beam gains are checked against (4a)-(4b) and the ver
   const PwlObserverDesign v = verify_pwl_gains(system, {beam.paper_L1, beam.paper_L2});
   INFO(v.brief_report());
   REQUIRE(v.verification);
-  // The verdict: the paper's gains do not satisfy (4a)-(4b); the best margin is mu = -1.9e-4 (the
-  // figure the README quotes, P normalised by I <= T'PT <= 1e4 I), negative in both blocks.
+  // The verdict: the paper's gains do not satisfy (4a)-(4b), negative in both blocks.
   REQUIRE(v.status == DesignStatus::infeasible);
   REQUIRE(v.solver.usable());
   CHECK_FALSE(v.ok());
   CHECK_FALSE(v.certificate.passed);
-  CHECK(v.certificate.mu == Approx(-1.9e-4).margin(0.05e-4));
   CHECK(v.certificate.lmis[0].mu_limit < 0.0);
   CHECK(v.certificate.lmis[1].mu_limit < 0.0);
   CHECK_THAT(v.message, Catch::Contains("mu ="));
@@ -84,13 +88,60 @@ TEST_CASE("lmi: the paper's beam gains are checked against (4a)-(4b) and the ver
   for (double a : v.certificate.closed_loop_abscissa) CHECK(a < 0.0);
   const double worst = std::min(v.certificate.lmis[0].mu_limit, v.certificate.lmis[1].mu_limit);
   CHECK(v.certificate.mu == Approx(worst).margin(1e-12 * std::abs(worst)));
-  // The full (4a)/(4b) at the reported mu hold for the returned P, lambda: the margin is a fact
-  // about the paper's gains, not an artefact of the solver.
+
+  // Both blocks rebuilt from M_r, K_r, B_r, k_nl and the returned P, lambda (Eigen's own
+  // eigensolver): the margin the library reports is the one its P gives, to the rounding the
+  // data allow (the bounds of independent_lmi_checks.hpp, about 1e-8 here against mu ~ 2e-4).
   const PaperLmis lmis = paper_lmis(beam);
+  const Matrix& P = v.certificate.P;
+  REQUIRE(check::min_eigenvalue(P) > check::eigensolver_error(P));
+  double recomputed_mu = 0.0;
   for (int which = 0; which < 2; ++which) {
-    const Matrix F = lmis.block(which, v.certificate.P, beam.paper_L1, beam.paper_L2, v.certificate.lmis[which].lambda, v.certificate.mu);
-    CHECK(lmi::max_eigenvalue(F) <= 1e-9 * F.cwiseAbs().maxCoeff());
+    INFO((which == 0 ? "(4a)" : "(4b)"));
+    const double lambda = v.certificate.lmis[which].lambda;
+    REQUIRE(lambda > 0.0);
+    const check::PwlPairLmi lmi = lmis.block(which, P, beam.paper_L1, beam.paper_L2, lambda);
+    CHECK(lmi.continuity_residual <= continuity_rounding(beam));
+    const double limit = lmi.mu_limit(), error = lmi.schur_error();
+    INFO("mu limit " << limit << " +- " << error << ", reported " << v.certificate.lmis[which].mu_limit);
+    CHECK(std::abs(limit - v.certificate.lmis[which].mu_limit) <= error);
+    recomputed_mu = which == 0 ? limit : std::min(recomputed_mu, limit);
+    // The full 2n x 2n form holds at the reported mu, and fails at mu = 0 (what a certificate
+    // needs) by more than its rounding: the sign of the margin is resolved, not lost in it.
+    const Matrix F = lmi.full(v.certificate.mu);
+    INFO("full (4) at mu: max eig " << check::max_eigenvalue(F) << ", rounding " << lmi.full_error(v.certificate.mu));
+    CHECK(check::max_eigenvalue(F) <= lmi.full_error(v.certificate.mu));
+    CHECK(check::max_eigenvalue(lmi.full(0.0)) > lmi.full_error(0.0));
   }
+  // The figures the README quotes (two and three significant digits), each held to its rounding
+  // interval: the margin at the solver's P, re-checked, is -1.86e-4, i.e. in [-1.865e-4, -1.855e-4)
+  // (recomputed here to ~1e-8, far inside); the SDP's own optimum, its primal and dual objectives
+  // (the problem minimises -mu), is -1.84e-4: both objectives in [-1.845e-4, -1.835e-4). They
+  // differ by 1.3 %: CSDP's tolerance (1e-8 of its balanced data, where mu enters with weights down
+  // to T1^2 / omega ~ 1e-3) is what separates the solver's point from one that passes the re-check.
+  INFO("re-checked mu " << v.certificate.mu << ", recomputed " << recomputed_mu << "; SDP objectives " << v.solver.primal_objective
+                        << " / " << v.solver.dual_objective);
+  CHECK(recomputed_mu >= -1.865e-4);
+  CHECK(recomputed_mu < -1.855e-4);
+  CHECK(v.certificate.mu >= -1.865e-4);
+  CHECK(v.certificate.mu < -1.855e-4);
+  for (const double objective : {v.solver.primal_objective, v.solver.dual_objective}) {
+    CHECK(-objective >= -1.845e-4);
+    CHECK(-objective < -1.835e-4);
+  }
+  // The message (what `hysim design beam --verify-paper` and the report print) states both, to
+  // the three digits just pinned (the recomputation resolves the re-checked mu to ~2e-8, 1e-4 of it).
+  CHECK_THAT(v.message, Catch::Contains("mu = -0.000186 <= 0 at the solver's P") && Catch::Contains("the SDP's optimum is mu = -0.000184"));
+  // A point that passes the re-check cannot beat the solver's optimum (up to the solver's gap).
+  CHECK(v.certificate.mu <= -std::min(v.solver.primal_objective, v.solver.dual_objective));
+  // The normalisation the README states, I <= T'PT <= 1e4 I (T = diag of the balancing, powers of
+  // two, so T'PT is exact): the solver keeps it to its feasibility tolerance, 1e-8 of its data,
+  // whose largest entry is kappa = 1e4, i.e. 1e-4 absolute.
+  const Matrix Ps = v.state_scaling.asDiagonal() * P * v.state_scaling.asDiagonal();
+  const Vector eig_Ps = check::eigenvalues(Ps);
+  INFO("eigenvalues of T'PT: " << eig_Ps.transpose());
+  CHECK(eig_Ps.minCoeff() >= 1.0 - 1e-4);
+  CHECK(eig_Ps.maxCoeff() <= 1e4 + 1e-4);
 }
 
 TEST_CASE("lmi: synthesised beam gains are certified, Hurwitz in each mode, and pass (4a)-(4b) rebuilt from M_r, K_r, B_r",
@@ -102,21 +153,46 @@ TEST_CASE("lmi: synthesised beam gains are certified, Hurwitz in each mode, and 
   REQUIRE(d.L.size() == 2);
   REQUIRE(d.solver.status == SdpStatus::solved);
   const PaperLmis lmis = paper_lmis(beam);
-  CHECK(lmi::spectral_abscissa(lmis.A1 - d.L[0] * lmis.C) < 0.0);
-  CHECK(lmi::spectral_abscissa(lmis.A2 - d.L[1] * lmis.C) < 0.0);
-  CHECK(lmi::min_eigenvalue(d.certificate.P) > 0.0);
+  const auto abscissa = [](const Matrix& A) { return Eigen::EigenSolver<Matrix>(A, false).eigenvalues().real().maxCoeff(); };
+  CHECK(abscissa(lmis.A1 - d.L[0] * lmis.C) < 0.0);
+  CHECK(abscissa(lmis.A2 - d.L[1] * lmis.C) < 0.0);
+  const Matrix& P = d.certificate.P;
+  CHECK(check::min_eigenvalue(P) > check::eigensolver_error(P));
   CHECK(d.certificate.mu > 0.0);
+  double alpha = std::numeric_limits<double>::infinity(), alpha_error = 0.0;
   for (int which = 0; which < 2; ++which) {
-    CHECK(d.certificate.lmis[which].lambda >= 0.0);
-    const Matrix F = lmis.block(which, d.certificate.P, d.L[0], d.L[1], d.certificate.lmis[which].lambda, d.certificate.mu);
-    CHECK(lmi::max_eigenvalue(F) <= 1e-9 * F.cwiseAbs().maxCoeff());
+    INFO((which == 0 ? "(4a)" : "(4b)"));
+    const double lambda = d.certificate.lmis[which].lambda;
+    REQUIRE(lambda > 0.0);
+    const check::PwlPairLmi lmi = lmis.block(which, P, d.L[0], d.L[1], lambda);
+    // (4a)/(4b) hold with the certified mu > 0: the Schur complement (which resolves mu) and the full form.
+    INFO("mu limit " << lmi.mu_limit() << " +- " << lmi.schur_error() << ", certified mu " << d.certificate.mu);
+    CHECK(lmi.mu_limit() >= d.certificate.mu - lmi.schur_error());
+    CHECK(check::max_eigenvalue(lmi.full(d.certificate.mu)) <= lmi.full_error(d.certificate.mu));
+    if (lmi.alpha_limit(P) < alpha) {
+      alpha = lmi.alpha_limit(P);
+      alpha_error = lmi.alpha_error(P);
+    }
   }
+  // The designed rate, recomputed from P and the multipliers (the largest a with every block's
+  // Schur complement + a P <= 0, by Eigen's generalised eigensolver), is what the design reports,
+  // to the rounding of that recomputation.
+  INFO("alpha recomputed " << alpha << " +- " << alpha_error << ", reported " << d.certificate.alpha);
+  CHECK(std::abs(alpha - d.certificate.alpha) <= alpha_error);
+  CHECK(d.bound.rate == d.certificate.alpha);
+  // README: "synthesised gains are certified (alpha = 70.7 1/s)": three significant digits, so the
+  // certified rate must round to 70.7, i.e. lie in [70.65, 70.75). The bisection that finds it
+  // stops at a bracket of 0.1 % (0.07 1/s), no finer than that interval: three digits is all the
+  // figure can carry, and the certified (lower) end is the one stated.
+  CHECK(d.certificate.alpha >= 70.65);
+  CHECK(d.certificate.alpha < 70.75);
+  CHECK(alpha >= 70.65 - alpha_error);
+  CHECK(alpha < 70.75 + alpha_error);
   // The gain sizes are reported, and the bound derived from the certificate is a real one.
   CHECK(d.gain_norms.size() == 2);
-  CHECK(d.gain_norms[0] == Approx(lmi::spectral_norm(d.L[0])));
-  CHECK(d.bound.rate > 0.0);
-  CHECK(d.bound.rate >= d.certificate.mu / d.certificate.lambda_max_P * (1.0 - 1e-9));
-  CHECK(d.bound.prefactor == Approx(d.certificate.lambda_max_P / d.certificate.lambda_min_P));
+  CHECK(d.gain_norms[0] == Approx(Eigen::JacobiSVD<Matrix>(d.L[0]).singularValues()(0)));
+  CHECK(d.bound.rate >= d.certificate.mu / check::max_eigenvalue(P) * (1.0 - 1e-9));
+  CHECK(d.bound.prefactor == Approx(check::max_eigenvalue(P) / check::min_eigenvalue(P)));
 }
 
 TEST_CASE("lmi: with the synthesised beam gains, V = e'Pe never increases along plant and observer, across switches",
@@ -215,10 +291,32 @@ TEST_CASE("lmi: the N-mode form has one LMI per ordered pair of neighbouring mod
   const PwlObserverDesign d = design_pwl_observer(problem);
   INFO(d.brief_report());
   REQUIRE(d.status == DesignStatus::certified);
-  CHECK(d.L.size() == 3);
-  CHECK(d.certificate.lmis.size() == 4);
-  for (const auto& block : d.certificate.lmis) CHECK(block.max_eigenvalue <= 1e-9 * block.scale);
-  for (double a : d.certificate.closed_loop_abscissa) CHECK(a < 0.0);
+  REQUIRE(d.L.size() == 3);
+  REQUIRE(d.certificate.lmis.size() == 4);
+  // The certificate re-checked here, not by the library's own check: every LMI assembled from the
+  // problem's A_j, C, boundaries and the returned P, L_j, lambdas, eigenvalues by Eigen directly.
+  // Boundary k gives "plant in a, estimate in b" then "plant in b, estimate in a".
+  const Matrix& P = d.certificate.P;
+  CHECK(check::min_eigenvalue(P) > check::eigensolver_error(P));
+  CHECK(d.certificate.mu > 0.0);
+  for (std::size_t k = 0; k < problem.boundaries.size(); ++k) {
+    const PwlBoundary& boundary = problem.boundaries[k];
+    for (int side = 0; side < 2; ++side) {
+      const int plant = side == 0 ? boundary.mode_a : boundary.mode_b, estimate = side == 0 ? boundary.mode_b : boundary.mode_a;
+      const PwlLmiCheck& block = d.certificate.lmis[2 * k + side];
+      INFO("plant in mode " << plant + 1 << ", estimate in mode " << estimate + 1);
+      REQUIRE(block.plant_mode == plant);
+      REQUIRE(block.estimate_mode == estimate);
+      REQUIRE(block.lambda > 0.0);
+      const check::PwlPairLmi lmi(problem.A[plant], problem.A[estimate], d.L[estimate], problem.C, boundary.H, P, block.lambda);
+      INFO("mu limit " << lmi.mu_limit() << " +- " << lmi.schur_error() << ", certified " << d.certificate.mu);
+      CHECK(lmi.mu_limit() >= d.certificate.mu - lmi.schur_error());
+      CHECK(check::max_eigenvalue(lmi.full(d.certificate.mu)) <= lmi.full_error(d.certificate.mu));
+      CHECK(std::abs(lmi.mu_limit() - block.mu_limit) <= lmi.schur_error());
+    }
+  }
+  for (std::size_t j = 0; j < problem.A.size(); ++j)
+    CHECK(Eigen::EigenSolver<Matrix>(problem.A[j] - d.L[j] * problem.C, false).eigenvalues().real().maxCoeff() < 0.0);
   CHECK_THAT(d.certificate.lmis[2].name, Catch::Contains("mode 2") && Catch::Contains("mode 3"));
 }
 

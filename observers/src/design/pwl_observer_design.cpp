@@ -181,10 +181,17 @@ PwlObserverDesign solve_once(const PwlObserverProblem& problem, const BalancedPw
   const bool positive = f.uses_margin() ? margin > 0.0 : design.certificate.mu > 0.0;
   if (!positive) {
     design.status = DesignStatus::infeasible;
+    // The re-checked mu is the margin of the P the solver returns; where mu is the objective, the
+    // solver's optimum (its objective minimises -mu) is the best margin, which that P misses by the
+    // solver's tolerance (1.3 % for the paper's beam gains): both are stated, to three digits (the
+    // beam's blocks, 2e6 against mu ~ 2e-4, leave the re-checked mu no more).
+    const bool mu_is_objective = f.mu_is_variable && (f.fixed_gains_balanced || f.objective == DesignObjective::max_mu);
+    const std::string optimum =
+        mu_is_objective ? fmt::format("best margin: the SDP's optimum is mu = {:.3g}; ", -solution.summary.dual_objective) : "";
     design.message = f.uses_margin()
                          ? fmt::format("no strictly feasible point: the best margin is {:.6g} <= 0", margin)
-                         : fmt::format("the LMIs hold only with mu = {:.6g} <= 0 (best margin, P normalised by I <= T'PT <= {:g} I)",
-                                       design.certificate.mu, options.conditioning_bound);
+                         : fmt::format("the LMIs hold only with mu = {:.3g} <= 0 at the solver's P ({}P normalised by I <= T'PT <= {:g} I)",
+                                       design.certificate.mu, optimum, options.conditioning_bound);
     if (!given_gains) {
       design.L.clear();
       design.gain_norms.clear();
