@@ -59,16 +59,7 @@ TEST_CASE("lmi: hysim design rotor --json gives gains and a certificate that re-
   const Matrix A = rows(d.at("problem").at("A"));
   const double m = d.at("problem").at("m").get<double>();
   CHECK((At - (A - m * G * H)).cwiseAbs().maxCoeff() < 1e-12);
-  const Matrix L = column(d.at("gains").at("L")), K = column(d.at("gains").at("K"));
-  const Matrix P = rows(d.at("certificate").at("P"));
-  const double nu = d.at("certificate").at("nu").get<double>();
-  const Matrix Acl = At - L * C;
-  const Matrix block = Acl.transpose() * P + P * Acl + nu * Matrix::Identity(3, 3);
-  CHECK(hysim::lmi::min_eigenvalue(P) > 0.0);
-  CHECK(nu > 0.0);
-  CHECK(hysim::lmi::max_eigenvalue(block) <= 1e-9 * block.cwiseAbs().maxCoeff());
-  CHECK((G.transpose() * P - (H - K * C)).cwiseAbs().maxCoeff() < 1e-9);
-  CHECK(d.at("certificate").at("lambda_min_P").get<double>() == Approx(hysim::lmi::min_eigenvalue(P)));
+  // (14) itself is rebuilt from this JSON, eigenvalues by Eigen, in the last test case below.
   CHECK(d.at("certificate").at("max_eig_lmi").contains("(14)"));
   CHECK(d.at("certificate").contains("equality_residual"));
   CHECK(d.at("bound").at("rate").get<double>() > 0.0);
@@ -79,27 +70,16 @@ TEST_CASE("lmi: hysim design rotor --json gives gains and a certificate that re-
 TEST_CASE("lmi: hysim design beam --verify-paper --json states the verdict on the paper's gains with its margin", "[lmi][cli]") {
   const Run run = run_hysim("design beam --verify-paper --json");
   const json d = json::parse(run.out);
-  // The paper's beam gains fail (4a)-(4b): an infeasible design exits 1, with mu = -1.9e-4.
+  // The paper's beam gains fail (4a)-(4b): an infeasible design exits 1, with the margin the README
+  // quotes, re-checked at the solver's P: -1.86e-4 (three digits: [-1.865e-4, -1.855e-4)).
   CHECK(run.exit_code == 1);
   CHECK_FALSE(d.at("feasible").get<bool>());
   CHECK(d.at("status") == "infeasible");
-  CHECK(d.at("certificate").at("mu").get<double>() == Approx(-1.9e-4).margin(0.05e-4));
+  CHECK(d.at("certificate").at("mu").get<double>() >= -1.865e-4);
+  CHECK(d.at("certificate").at("mu").get<double>() < -1.855e-4);
   CHECK(d.at("mode") == "verification");
-  const Matrix A1 = rows(d.at("problem").at("A1")), A2 = rows(d.at("problem").at("A2")), C = rows(d.at("problem").at("C"));
-  const Matrix H = column(d.at("problem").at("H"));
-  const Matrix L1 = column(d.at("gains").at("L1")), L2 = column(d.at("gains").at("L2"));
-  CHECK((L1 - column(d.at("paper_gains").at("L1"))).cwiseAbs().maxCoeff() == 0.0);
-  const Matrix P = rows(d.at("certificate").at("P"));
-  const double mu = d.at("certificate").at("mu").get<double>();
-  const double lambda1 = d.at("certificate").at("lambda1").get<double>();
-  // (4a) from the JSON's own matrices: holds at the reported mu, whatever its sign.
-  const Matrix dA = A1 - A2, HH = H * H.transpose();
-  const Matrix Acl = A2 - L2 * C;
-  const Matrix off = P * dA + 0.5 * lambda1 * HH;
-  Matrix F(12, 12);
-  F << Acl.transpose() * P + P * Acl + mu * Matrix::Identity(6, 6), off, off.transpose(), -lambda1 * HH;
-  CHECK(hysim::lmi::max_eigenvalue(F) <= 1e-9 * F.cwiseAbs().maxCoeff());
-  CHECK(mu < 0.0);
+  CHECK((column(d.at("gains").at("L1")) - column(d.at("paper_gains").at("L1"))).cwiseAbs().maxCoeff() == 0.0);
+  // (4a) and (4b) are rebuilt from this JSON, eigenvalues by Eigen, in the last test case below.
   CHECK(d.at("certificate").at("max_eig_lmi").contains("(4a)"));
   CHECK(d.at("certificate").at("max_eig_lmi").contains("(4b)"));
   CHECK(d.at("certificate").contains("lambda2"));
@@ -135,4 +115,91 @@ TEST_CASE("lmi: hysim design rotor --verify-paper passes the paper's gains and p
   CHECK(printed == Approx(nu / d.at("certificate").at("lambda_min_P").get<double>()).epsilon(1e-9));
   CHECK(rate == Approx(d.at("certificate").at("alpha").get<double>()));
   CHECK(rate < printed / 5.0);
+}
+
+// ---- The certificates rebuilt from the JSON alone: (4a) and (4b) for the beam (the paper's gains
+// and the designed ones), (14) for the rotor. The LMI matrices are assembled here from the JSON's
+// problem matrices, gains and certificate, and their eigenvalues come from Eigen directly
+// (independent_lmi_checks.hpp), never from hysim's own check; every comparison carries the
+// rounding bound of forming the matrix it looks at.
+#include "independent_lmi_checks.hpp"
+
+namespace {
+
+json design_json(const std::string& arguments, int expected_exit_code) {
+  const Run run = run_hysim(arguments);
+  REQUIRE(run.exit_code == expected_exit_code);
+  return json::parse(run.out);
+}
+
+}  // namespace
+
+TEST_CASE("lmi: hysim design --json certificates rebuilt from the JSON alone, (4a) and (4b) for the beam, (14) for the rotor",
+          "[lmi][cli]") {
+  namespace check = hysim::lmi_test;
+  SECTION("beam: the paper's gains (verification) and the designed gains") {
+    for (const bool paper : {true, false}) {
+      INFO((paper ? "--verify-paper" : "designed"));
+      const json d = design_json(paper ? "design beam --verify-paper --json" : "design beam --json", paper ? 1 : 0);
+      const Matrix A1 = rows(d.at("problem").at("A1")), A2 = rows(d.at("problem").at("A2")), C = rows(d.at("problem").at("C"));
+      const Matrix H = column(d.at("problem").at("H"));
+      const Matrix L1 = column(d.at("gains").at("L1")), L2 = column(d.at("gains").at("L2"));
+      const json& c = d.at("certificate");
+      const Matrix P = rows(c.at("P"));
+      const double mu = c.at("mu").get<double>();
+      REQUIRE(check::min_eigenvalue(P) > check::eigensolver_error(P));
+      // (4a): plant in mode 1, estimate in mode 2 (A2 - L2 C), multiplier lambda1; (4b): the other way, lambda2.
+      const check::PwlPairLmi lmi_a(A1, A2, L2, C, H, P, c.at("lambda1").get<double>());
+      const check::PwlPairLmi lmi_b(A2, A1, L1, C, H, P, c.at("lambda2").get<double>());
+      double smallest_limit = std::numeric_limits<double>::infinity();
+      for (const auto& [name, lmi] : {std::pair<std::string, const check::PwlPairLmi&>{"(4a)", lmi_a}, {"(4b)", lmi_b}}) {
+        INFO(name << ": lambda = " << lmi.lambda << ", mu limit " << lmi.mu_limit() << " +- " << lmi.schur_error() << ", JSON "
+                  << c.at("mu_limit").at(name).get<double>() << "; mu = " << mu);
+        REQUIRE(lmi.lambda > 0.0);
+        // The JSON's per-block limit is this block's (a swapped label or multiplier would show here).
+        CHECK(std::abs(lmi.mu_limit() - c.at("mu_limit").at(name).get<double>()) <= lmi.schur_error());
+        // The block holds at the reported mu: the Schur complement, which resolves mu, and the full 2n x 2n form.
+        CHECK(lmi.mu_limit() >= mu - lmi.schur_error());
+        CHECK(check::max_eigenvalue(lmi.full(mu)) <= lmi.full_error(mu));
+        smallest_limit = std::min(smallest_limit, lmi.mu_limit());
+      }
+      // The reported mu is the binding block's limit: the margin is tight, not merely satisfied.
+      CHECK(std::abs(smallest_limit - mu) <= std::max(lmi_a.schur_error(), lmi_b.schur_error()));
+      if (paper) {
+        // The verdict's sign is resolved by the full forms too: at mu = 0 (what certification
+        // needs) (4a) fails by more than its rounding.
+        CHECK(mu < 0.0);
+        CHECK(check::max_eigenvalue(lmi_a.full(0.0)) > lmi_a.full_error(0.0));
+        CHECK_FALSE(d.at("feasible").get<bool>());
+      } else {
+        CHECK(mu > 0.0);
+        CHECK(d.at("feasible").get<bool>());
+        // The rate the JSON reports, recomputed: the largest a with each block's S + a P <= 0.
+        const double alpha = std::min(lmi_a.alpha_limit(P), lmi_b.alpha_limit(P));
+        const double error = std::max(lmi_a.alpha_error(P), lmi_b.alpha_error(P));
+        INFO("alpha " << alpha << " +- " << error << ", JSON " << c.at("alpha").get<double>());
+        CHECK(std::abs(alpha - c.at("alpha").get<double>()) <= error);
+        CHECK(d.at("bound").at("rate").get<double>() == c.at("alpha").get<double>());
+      }
+    }
+  }
+  SECTION("rotor: the designed gains") {
+    const json d = design_json("design rotor --json", 0);
+    const Matrix At = rows(d.at("problem").at("A_tilde")), C = rows(d.at("problem").at("C"));
+    const Matrix G = rows(d.at("problem").at("G")), H = rows(d.at("problem").at("H"));
+    const Matrix L = column(d.at("gains").at("L")), K = column(d.at("gains").at("K"));
+    const json& c = d.at("certificate");
+    const Matrix P = rows(c.at("P"));
+    const double nu = c.at("nu").get<double>();
+    const check::LureLmi14 lmi(At, L, C, G, H, K, P);
+    INFO("lambda_min(Q) = " << lmi.nu() << " +- " << lmi.Q_error << ", nu = " << nu << "; equality residual " << lmi.equality_residual
+                            << " (bound " << lmi.equality_bound(d.at("solver").at("variables").get<int>(), G, P, K) << ")");
+    CHECK(check::min_eigenvalue(P) > check::eigensolver_error(P));
+    CHECK(nu > 0.0);
+    CHECK(std::abs(lmi.nu() - nu) <= lmi.Q_error);  // nu = lambda_min(Q), recomputed
+    CHECK(lmi.equality_residual <= lmi.equality_bound(d.at("solver").at("variables").get<int>(), G, P, K));
+    CHECK(std::abs(c.at("lambda_min_P").get<double>() - check::min_eigenvalue(P)) <= check::eigensolver_error(P));
+    // The rate: alpha = lambda_min(P^-1 Q), recomputed.
+    CHECK(std::abs(lmi.alpha(P) - d.at("bound").at("rate").get<double>()) <= lmi.alpha_error(P));
+  }
 }
