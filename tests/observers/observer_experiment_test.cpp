@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "hysim/core/errors.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
@@ -61,15 +62,54 @@ const Rotor& rotor_setup() {
   return r;
 }
 
+// The settling time as README.md and the report define it, computed here from the samples: the
+// last sample time at which |e_o| = |yhat2 - y2| exceeds 1 % of its peak over the run.
+double settling_time_by_definition(const PwlExperimentResult& r) {
+  double peak = 0.0;
+  for (double e : r.e_o) peak = std::max(peak, std::abs(e));
+  double last = 0.0;
+  for (std::size_t i = 0; i < r.e_o.size(); ++i)
+    if (std::abs(r.e_o[i]) > 0.01 * peak) last = r.t[i];
+  return last;
+}
+
+// How far the sample that decides the settling time is from the 1 % threshold (relative): the
+// last sample above it and the first one after it. A margin far above the run's integration
+// accuracy (rtol 1e-9) means the settling time is the same grid point in every build.
+std::pair<double, double> threshold_margins(const PwlExperimentResult& r) {
+  double peak = 0.0;
+  for (double e : r.e_o) peak = std::max(peak, std::abs(e));
+  std::size_t last = 0;
+  for (std::size_t i = 0; i < r.e_o.size(); ++i)
+    if (std::abs(r.e_o[i]) > 0.01 * peak) last = i;
+  REQUIRE(last + 1 < r.e_o.size());
+  return {std::abs(r.e_o[last]) / (0.01 * peak) - 1.0, 1.0 - std::abs(r.e_o[last + 1]) / (0.01 * peak)};
+}
+
 }  // namespace
 
-TEST_CASE("experiment: the beam with the paper's gains settles in < 0.7 s and visits the 4 error modes of (3)",
+TEST_CASE("experiment: the beam with the paper's gains settles at 0.64 s monolithic, 0.72 s sampled, and visits the 4 error modes of (3)",
           "[observers][experiment][beam]") {
   const PwlExperimentResult r = run_pwl_experiment(beam_experiment(Coupling::monolithic, 2.0, 1e-4));
   INFO(r.solver_report);
-  // Settling time: the last time |e_o| = |yhat2 - y2| exceeds 1 % of its peak over the run.
+  // Settling time: the last time |e_o| = |yhat2 - y2| exceeds 1 % of its peak over the run, the
+  // definition README.md and the report state, recomputed here from the samples.
   INFO("settling time " << r.settling_time_s << " s");
+  CHECK(r.settling_time_s == settling_time_by_definition(r));
+  // README: "beam settling time 0.64 s monolithic" (the paper: < 0.7 s). Two digits: it must round
+  // to 0.64, i.e. lie in [0.635, 0.645). It is a sample time of the arc, whose samples are at most
+  // the output interval h = 1e-4 apart (the grid, plus event samples in between), so the
+  // continuous last exceedance lies in [t_s, t_s + h): all of it must round to 0.64, hence the
+  // upper limit 0.645 - h.
   CHECK(r.settling_time_s < 0.7);
+  CHECK(r.settling_time_s >= 0.635);
+  CHECK(r.settling_time_s < 0.645 - 1e-4);
+  // The deciding samples are clear of the threshold by far more than the integration error
+  // (rtol 1e-9): measured 0.47 % above and 0.22 % below.
+  const auto [above, below] = threshold_margins(r);
+  INFO("deciding samples: " << above << " above, " << below << " below the threshold (relative)");
+  CHECK(above > 1e-6);
+  CHECK(below > 1e-6);
   REQUIRE(r.mode_time_s.size() == 4);
   double total = 0.0;
   for (const auto& [mode, seconds] : r.mode_time_s) {
@@ -100,6 +140,19 @@ TEST_CASE("experiment: the beam with the paper's gains settles in < 0.7 s and vi
   CHECK(apart_early == early);
   CHECK(closest_plant_switch(r.observer_switch_times.back()) < 1e-6);
   CHECK(std::abs(r.e_o.back()) < 1e-6 * std::abs(r.y_validation.front() - r.yhat_validation.front()) + 1e-9);
+
+  // README: "0.72 s sampled at h = 1e-4": the observer stepped every h (its estimate exists only
+  // on the grid, so the settling time is a grid point, exactly): must round to 0.72, [0.715, 0.725).
+  const PwlExperimentResult sampled = run_pwl_experiment(beam_experiment(Coupling::sampled, 2.0, 1e-4));
+  INFO("sampled: settling time " << sampled.settling_time_s << " s");
+  CHECK(sampled.settling_time_s == settling_time_by_definition(sampled));
+  CHECK(sampled.settling_time_s >= 0.715);
+  CHECK(sampled.settling_time_s < 0.725);
+  // The deciding samples: measured 0.12 % above and 1.5 % below the threshold.
+  const auto [sampled_above, sampled_below] = threshold_margins(sampled);
+  INFO("deciding samples: " << sampled_above << " above, " << sampled_below << " below the threshold (relative)");
+  CHECK(sampled_above > 1e-6);
+  CHECK(sampled_below > 1e-6);
 }
 
 TEST_CASE("experiment: the beam at rest starts in mode2 and its plant switches when the exact PWL solver says, none near t = 0",
@@ -182,6 +235,59 @@ TEST_CASE("experiment: the rotor plant's stick-slip cycle agrees between the eve
   CHECK(exact.stick_slip.stick_duration_s == Approx(moreau.stick_slip.stick_duration_s).margin(10 * h));
   CHECK(exact.stick_slip.stick_duration_s > 0.1);
   CHECK(exact.plant_switches == moreau.plant_switches);
+}
+
+TEST_CASE("experiment: the paper's rotor gains both ways at h = 1e-3, the README's runs: stick-slip 4.463 s with 0.779 s of stick, e'e under the bound",
+          "[observers][experiment][rotor][bound]") {
+  const Rotor& r = rotor_setup();
+  const LoopTransformation loop = loop_transform(r.plant, r.map);
+  LureDesignOptions options;
+  options.loop_slope = loop.m[0];
+  options.map_min_slope = loop.original[0].most_negative_slope;
+  const LureObserverDesign paper = verify_lure_gains(r.plant, r.rotor.paper_L, r.rotor.paper_K, options);
+  INFO(paper.brief_report());
+  REQUIRE(paper.ok());
+  const auto experiment = [&](Coupling coupling) {
+    return LureExperiment{.plant = r.plant, .map = r.map, .L = r.rotor.paper_L, .K = r.rotor.paper_K,
+                          .input = Vector::Constant(1, r.rotor.input_voltage), .x0 = r.rotor.x0, .xhat0 = r.rotor.xhat0,
+                          .t_end = 10.0, .coupling = coupling, .h = 1e-3, .bound = paper.bound};
+  };
+  const LureExperimentResult sampled = run_lure_experiment(experiment(Coupling::sampled));
+  const LureExperimentResult monolithic = run_lure_experiment(experiment(Coupling::monolithic));
+  REQUIRE(sampled.stick_slip.complete);
+  REQUIRE(monolithic.stick_slip.complete);
+  INFO("exact plant: period " << sampled.stick_slip.period_s << " s, stick " << sampled.stick_slip.stick_duration_s
+                              << " s; Moreau h = 1e-3: " << monolithic.stick_slip.period_s << ", " << monolithic.stick_slip.stick_duration_s);
+  // README: "rotor stick-slip period 4.463 s with 0.779 s of stick", the last complete cycle of the
+  // exact plant (the sampled run's stick/slip automaton, event-driven at rtol 1e-10: its stick
+  // entries and exits are located to ~1e-9 s). Four and three digits: [4.4625, 4.4635) and
+  // [0.7785, 0.7795); the values (4.46256, 0.77884) are 5.7e-5 and 3.4e-4 inside, far more than
+  // the event times' error. The plant does not see the observer, so the gains do not change it.
+  CHECK(sampled.stick_slip.period_s >= 4.4625);
+  CHECK(sampled.stick_slip.period_s < 4.4635);
+  CHECK(sampled.stick_slip.stick_duration_s >= 0.7785);
+  CHECK(sampled.stick_slip.stick_duration_s < 0.7795);
+  // README: the monolithic run's Moreau plant changes phase on its 1 ms steps, so its cycle is made
+  // of step times: 4.460 s and 0.775 s, held to the same four-digit intervals [4.4595, 4.4605) and
+  // [0.7745, 0.7755); within 3 h and 4 h of the exact plant (first order in h).
+  CHECK(monolithic.stick_slip.period_s >= 4.4595);
+  CHECK(monolithic.stick_slip.period_s < 4.4605);
+  CHECK(monolithic.stick_slip.stick_duration_s >= 0.7745);
+  CHECK(monolithic.stick_slip.stick_duration_s < 0.7755);
+  // README: "the time-stepper applies m = -0.020862" (five digits: [-0.0208625, -0.0208615)): the
+  // loop slope both runs' observers (and the monolithic run's Moreau plant) are transformed with.
+  for (const LureExperimentResult* run : {&sampled, &monolithic}) {
+    CHECK(run->loop_slope >= -0.0208625);
+    CHECK(run->loop_slope < -0.0208615);
+  }
+  // README: "e'e under the certified bound (paper gains, both ways)": at every recorded sample of
+  // both runs, and against a live error (the largest ratio is far from 0: measured 0.20 both ways).
+  for (const LureExperimentResult* run : {&sampled, &monolithic}) {
+    INFO("max e'e / bound " << run->max_bound_ratio);
+    CHECK(run->bound_holds);
+    CHECK(run->max_bound_ratio <= 1.0);
+    CHECK(run->max_bound_ratio > 1e-2);
+  }
 }
 
 TEST_CASE("experiment: e'e stays under the certified bound for the designed rotor gains (monolithic)",
@@ -331,4 +437,21 @@ TEST_CASE("experiment: bad wiring is refused before anything runs", "[observers]
     rotor.input = Vector::Zero(2);
     CHECK_THROWS_WITH(run_lure_experiment(rotor), Contains("the input has 2 entries"));
   }
+}
+
+TEST_CASE("experiment: the paper's set-ups as hysim reproduce and README.md state them", "[observers][experiment][paper]") {
+  // The report's headings state them as "35 Hz, u0 = 50 N" (Fig. 3) and "u = 2 V, xhat(0) = [3 3 3]"
+  // (Fig. 6); the paper's own text, not the model code, is the reference: Fig. 3's caption
+  // (omega / 2 pi = 35 Hz, u0 = 50 N), Sec. III (x0 = 0, xhat0 = [1e-3 0 0 0 0 0]), Sec. IV-B
+  // (u = 2 V, x(0) = 0, xhat(0) = [3 3 3]).
+  const models::PaperBeam beam = models::paper_beam();
+  CHECK(beam.excitation_frequency_hz == 35.0);
+  CHECK(beam.excitation_amplitude_N == 50.0);
+  CHECK(beam.x0 == Vector::Zero(6));
+  CHECK(beam.xhat0 == (Vector(6) << 1e-3, 0, 0, 0, 0, 0).finished());
+  const models::PaperRotor rotor = models::paper_rotor();
+  CHECK(rotor.input_voltage == 2.0);
+  CHECK(rotor.x0 == Vector::Zero(3));
+  CHECK(rotor.xhat0 == Vector::Constant(3, 3.0));
+  CHECK(rotor.loop_slope == -0.02);  // the m the paper prints, which the findings test and refuse
 }
