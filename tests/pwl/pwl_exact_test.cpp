@@ -9,6 +9,7 @@
 #include "hysim/core/coupling.hpp"
 #include "hysim/models/paper_beam.hpp"
 #include "hysim/observers/pwl_observer_automaton.hpp"
+#include "hysim/observers/pwl_system.hpp"
 #include "hysim/solvers/event_driven.hpp"
 #include "hysim/solvers/pwl_exact.hpp"
 #include "../support/one_sided_oscillator.hpp"
@@ -183,6 +184,50 @@ TEST_CASE("pwl_exact: beam plant and observer stacked switch with the coupled au
   REQUIRE(exact.events().size() == reference.events().size());
   REQUIRE(exact.events().size() > 20);
   CHECK(largest_switch_time_difference(exact, reference) <= 1e-9);
+}
+
+TEST_CASE("pwl_exact: beam plant and observer over 2 s, x(2) 5e-11 from the event-driven solver at rtol 1e-12, as README.md states",
+          "[pwl][exact][paper]") {
+  // The cross-check README.md's work-precision table rests on (benchmarks/work_precision.cpp,
+  // system beam_observer): plant + observer with the paper's gains, 12 states, 2 s, x(2) by
+  // exact propagation against the event-driven reference at rtol 1e-12, atol 1e-16 (the
+  // benchmark's 1e-4 rtol), the distance the largest |difference| of a component. Both start where
+  // the state says (the plant at rest moves into mode2), so they switch alike: the same 152
+  // switches, at times 1e-11 s apart.
+  const auto beam = models::paper_beam();
+  const PwlSystem plant = PwlSystem::from(beam.system());
+  Vector z0(12);
+  z0 << beam.x0, beam.xhat0;
+  ExactPwlOptions opt;
+  opt.t_end = 2.0;
+  ExactPwlSimulator sim(SignSwitchedLinearSystem::plant_and_observer(beam.system(), beam.paper_L1, beam.paper_L2),
+                        {.amplitude = beam.excitation_amplitude_N, .angular_frequency = 2.0 * pi * beam.excitation_frequency_hz}, opt);
+  HybridArc exact;
+  REQUIRE(sim.run(0.0, z0, exact).ok());
+  const HybridAutomaton coupled = couple_pwl_plant_and_observer(plant, {beam.paper_L1, beam.paper_L2});
+  const auto input = [&](double t, VectorRef u) { u[0] = beam.input(t); };
+  Context ctx = coupled.make_context(z0, 0.0, input);
+  ctx.set_input(input);
+  CHECK(coupled.mode(ctx.mode()).name == "mode2|mode2");
+  EventDrivenOptions eo;
+  eo.t_end = 2.0;
+  eo.rtol = 1e-12;
+  eo.atol = 1e-16;
+  HybridArc reference;
+  REQUIRE(simulate_event_driven(coupled, ctx, eo, reference).ok());
+  REQUIRE(exact.mode_names() == reference.mode_names());
+  REQUIRE(reference.events().size() == exact.events().size());
+  REQUIRE(exact.events().size() > 100);
+  CHECK(largest_switch_time_difference(exact, reference) <= 1e-9);
+  const Vector xe = exact.state(exact.size() - 1), xr = reference.state(reference.size() - 1);
+  const double distance = (xe - xr).cwiseAbs().maxCoeff();
+  INFO("max |x_exact(2) - x_event_driven(2)| = " << distance << " (|x(2)| = " << xr.cwiseAbs().maxCoeff() << ")");
+  // README: "cross-checked by pwl_exact for the beam, 5e-11 apart". The distance is the
+  // reference's own error (CVODE at rtol 1e-12 over 2 s of 35 Hz forcing; the exact solution's
+  // switch times agree with it to 1e-11 s): fixed for a given build, but its second digit follows
+  // CVODE's step sequence, so the README states one digit: it must round to 5e-11, [4.5e-11, 5.5e-11).
+  CHECK(distance >= 4.5e-11);
+  CHECK(distance < 5.5e-11);
 }
 
 TEST_CASE("pwl_exact: a state at rest on the plane starts on the side the input moves it to, as make_context does",
