@@ -223,14 +223,17 @@ System beam_observer_system() {
   const auto coupled = std::make_shared<const HybridAutomaton>(couple_pwl_plant_and_observer(plant, {beam.paper_L1, beam.paper_L2}));
   Vector z0(12);
   z0 << beam.x0, beam.xhat0;
-  const std::string start = plant.mode_name(plant.mode_of(beam.x0)) + "|" + plant.mode_name(plant.mode_of(beam.xhat0));
   System s;
   s.name = "beam_observer";
   s.t_end = 2.0;
   s.atol_scale = 1e-4;
   s.event_driven = [=](double rtol, double atol) {
-    Context ctx = coupled->make_context(start, z0);
-    ctx.set_input([beam](double t, VectorRef u) { u[0] = beam.input(t); });
+    // The start mode follows from the state under the input, as pwl_exact decides it: the plant at
+    // rest on the plane moves into mode2 (u'(0) > 0). Choosing by region alone (mode1) made the
+    // reference switch at t = 2.2e-6 s, one event pwl_exact does not have.
+    const auto u = [beam](double t, VectorRef out) { out[0] = beam.input(t); };
+    Context ctx = coupled->make_context(z0, 0.0, u);
+    ctx.set_input(u);
     EventDrivenOptions o;
     o.t_end = 2.0;
     o.rtol = rtol;
