@@ -53,6 +53,22 @@ TEST_CASE("the README's authoring example bounces at the closed-form times and s
                             << arc.events().size());
   CHECK(s.t_final < t_inf);
   CHECK(s.t_final > t_inf - 5.0 * unresolved_tail);
+  // README: "the impacts accumulate at t = 4.0637 s" (also `hysim list`): five significant digits,
+  // so the closed form (9 t1 for e = 0.8: 4.063710) must round to 4.0637, [4.06365, 4.06375).
+  CHECK(t_inf >= 4.06365);
+  CHECK(t_inf < 4.06375);
+  // README: "the Zeno stop at t_inf = 4.0637 s", as scripts/reproduce.sh runs it (rtol 1e-10,
+  // atol 1e-14): the stop lies within a few unresolved tails (2 sqrt(2 atol / g) / (1 - e) =
+  // 4.5e-7 s at atol 1e-14) below t_inf, so it rounds to 4.0637 too. (At the example's default
+  // atol 1e-10 the tail is 4.5e-5 s and the stop, 4.06360, is "just before t_inf", as above.)
+  opt.atol = 1e-14;
+  Context fine = ball.make_context("flight", (Vector(2) << 1.0, 0.0).finished());
+  HybridArc fine_arc;
+  const EventDrivenSummary stop = simulate_event_driven(ball, fine, opt, fine_arc);
+  INFO("stop at atol 1e-14: t = " << stop.t_final);
+  REQUIRE(stop.termination == Termination::zeno);
+  CHECK(stop.t_final < t_inf);
+  CHECK(stop.t_final >= 4.06365);
 }
 
 TEST_CASE("the mode graph is a Boost.Graph with one vertex per mode and one edge per transition") {

@@ -23,6 +23,13 @@ TEST_CASE("thermostat: the hysteresis orbit has the analytic period") {
   const auto& events = arc.events();
   REQUIRE(events.size() >= 6);
   const double period = models::thermostat_period(params);
+  // The closed form written out here, not taken from the model code: heating from 18 to 22 towards
+  // 30 takes ln((30 - 18) / (30 - 22)) / 0.5, cooling from 22 to 18 towards 10 takes
+  // ln((22 - 10) / (18 - 10)) / 0.5: 4 ln 1.5 = 1.6219 s in all (`hysim list` states "period 4 ln 1.5 s").
+  CHECK(period == Approx(std::log((30.0 - 18.0) / (30.0 - 22.0)) / 0.5 + std::log((22.0 - 10.0) / (18.0 - 10.0)) / 0.5).epsilon(1e-15));
+  CHECK(period == Approx(4.0 * std::log(1.5)).epsilon(1e-15));
+  // Each crossing is located to about rtol times the temperature scale over its rate (1e-10 x 20 /
+  // 4 ~ 5e-10 s); 1e-8 of the period (1.6e-8 s) leaves room for the global error over 20 s.
   for (std::size_t k = 2; k < events.size(); ++k) CHECK(events[k].time - events[k - 2].time == Approx(period).epsilon(1e-8));
   for (std::size_t k = 0; k < events.size(); ++k) {
     const bool off = arc.event_label(k) == "too_warm";
