@@ -9,7 +9,8 @@
 //    gamma_k = k u / (1 - k u), k the inner dimension and u the unit roundoff (Higham, Accuracy
 //    and Stability of Numerical Algorithms, Sec. 3.5); sums and differences add u |result|;
 //  - the symmetric eigensolver is backward stable: the computed eigenvalues are exact for S + E
-//    with ||E||_2 <= p(n) u ||S||_2, p(n) a modest polynomial; p(n) = 4 n is taken here;
+//    with ||E||_2 <= p(n) u ||S||_2 (Golub & Van Loan, Sec. 8.3); Householder tridiagonalisation
+//    and the implicit QR sweeps each contribute O(n) roundings per entry, so p(n) = 4 n here;
 //  - Weyl: an eigenvalue of a symmetric matrix moves by at most the 2-norm of a symmetric
 //    perturbation, bounded by its Frobenius norm.
 // The beam's data span 1e-3..1e6, so these bounds are not small in absolute terms; they are

@@ -46,12 +46,13 @@ PaperLmis paper_lmis(const models::PaperBeam& beam) {
   return lmis;
 }
 
-// A1 - A2 = -M^-1 k_nl h h^T is rank one in exact arithmetic; as formed here (the same M^-1 in both)
-// it deviates from rank one by at most the rounding of the two products and their difference.
+// A1 - A2 = -M^-1 k_nl h h^T is rank one in exact arithmetic; as formed here (the same M^-1 in both,
+// so its own error cancels) it deviates from rank one by at most the rounding of K_r + k_nl h h^T
+// (u), of the two products (gamma_3) and of their difference (u).
 double continuity_rounding(const models::PaperBeam& beam) {
   const Matrix Minv = beam.M_r.inverse().cwiseAbs();
   const Matrix K1 = (beam.K_r + beam.k_nl * beam.h * beam.h.transpose()).cwiseAbs();
-  return ((check::gamma(3) + check::unit_roundoff) * (Minv * K1 + Minv * beam.K_r.cwiseAbs())).maxCoeff() * 4.0;
+  return ((check::gamma(3) + 2.0 * check::unit_roundoff) * (Minv * K1 + Minv * beam.K_r.cwiseAbs())).maxCoeff();
 }
 
 // Plant (1) and observer (2) as coupled components, simulated by the event-driven solver: the
