@@ -83,11 +83,6 @@ void check_3g(const std::string& text, double value) {
   CHECK(std::abs(printed - value) <= 5e-3 * std::abs(value));
 }
 
-bool is_png(const fs::path& p) {
-  const std::string bytes = file_text(p);
-  return bytes.size() > 8 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n", 8) == 0;
-}
-
 bool gnuplot_installed() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
 
 const std::vector<std::string>& csv_files() {

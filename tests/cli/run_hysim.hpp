@@ -190,6 +190,12 @@ inline double number_after(const std::string& text, const std::string& marker) {
   return std::stod(text.substr(at + marker.size()));
 }
 
+// Whether the file at p starts with the PNG signature (a plot was written, not an empty file).
+inline bool is_png(const std::filesystem::path& p) {
+  const std::string bytes = file_text(p);
+  return bytes.size() > 8 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n", 8) == 0;
+}
+
 inline constexpr double eps = std::numeric_limits<double>::epsilon();
 
 }  // namespace hysim::test

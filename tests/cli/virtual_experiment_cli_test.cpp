@@ -322,11 +322,6 @@ void check_sweep(const SweepCase& c, const fs::path& out, const std::string& std
   CHECK(std::abs(printed_steady - p.steady_error) <= 5e-4 * p.steady_error);
 }
 
-bool is_png(const fs::path& p) {
-  const std::string bytes = file_text(p);
-  return bytes.size() > 8 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n", 8) == 0;
-}
-
 }  // namespace
 
 TEST_CASE("cli: sweep beam and rotor: the library's trade-off points, the Pareto front and its plot", "[cli][sweep]") {

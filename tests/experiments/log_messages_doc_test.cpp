@@ -29,7 +29,7 @@ std::string message_of(const std::string& text) {
   return {};
 }
 
-const std::string good_head = "t,u,y1,y2\n0,0,0,0\n0.001,1,2,3\n";
+const std::string documented_head = "t,u,y1,y2\n0,0,0,0\n0.001,1,2,3\n";
 
 }  // namespace
 
@@ -45,24 +45,24 @@ TEST_CASE("docs: each log defect gives the message docs/experiments.md prints fo
   CHECK(message_of("t,u,,y1,y2\n0,1,2,3,4\n1,1,2,3,4\n") == "lab.csv: line 1, column 3: empty column name in the header");
   CHECK(message_of("t,u,y1,y2,u\n0,1,2,3,4\n1,1,2,3,4\n") ==
         "lab.csv: line 1, column 5: column name 'u' appears twice in the header (columns 2 and 5)");
-  CHECK(message_of(good_head + "0.002,1,2\n0.003,1,2,3\n") == "lab.csv: line 4 has 3 fields, the header on line 1 has 4");
-  CHECK_THAT(message_of(good_head + "0.002,1,2"),
+  CHECK(message_of(documented_head + "0.002,1,2\n0.003,1,2,3\n") == "lab.csv: line 4 has 3 fields, the header on line 1 has 4");
+  CHECK_THAT(message_of(documented_head + "0.002,1,2"),
              Catch::EndsWith("has 3 fields, the header on line 1 has 4 (it is the last line and has no line end: the log may have "
                              "been cut off)"));
-  CHECK(message_of(good_head + "0.002,1,NaN,3\n") ==
+  CHECK(message_of(documented_head + "0.002,1,NaN,3\n") ==
         "lab.csv: line 4, column 3 ('y1'): 'NaN' is not a finite number (a dropped sample must be removed or filled in, not logged "
         "as NaN / inf)");
-  CHECK(message_of(good_head + "0.002,,2,3\n") == "lab.csv: line 4, column 2 ('u'): empty value");
-  CHECK(message_of(good_head + "0.002,1,2.5.1,3\n") == "lab.csv: line 4, column 3 ('y1'): '2.5.1' is not a number");
-  CHECK(message_of(good_head + "0.001,1,2,3\n") == "lab.csv: line 4: time 0.001 repeats line 3's (duplicate time stamp)");
-  CHECK(message_of(good_head + "0.0005,1,2,3\n") ==
+  CHECK(message_of(documented_head + "0.002,,2,3\n") == "lab.csv: line 4, column 2 ('u'): empty value");
+  CHECK(message_of(documented_head + "0.002,1,2.5.1,3\n") == "lab.csv: line 4, column 3 ('y1'): '2.5.1' is not a number");
+  CHECK(message_of(documented_head + "0.001,1,2,3\n") == "lab.csv: line 4: time 0.001 repeats line 3's (duplicate time stamp)");
+  CHECK(message_of(documented_head + "0.0005,1,2,3\n") ==
         "lab.csv: line 4: time 0.0005 is earlier than line 3's 0.001 (time stamps must increase)");
   // Median step 1 ms, then 0.497 s: 497x, above max_gap_factor = 10.
   CHECK(message_of("t,u,y1,y2\n0,0,0,0\n0.001,0,0,0\n0.002,0,0,0\n0.003,0,0,0\n0.5,0,0,0\n") ==
         "lab.csv: line 6: a gap of 0.497 s after line 5 (t = 0.003) is 497x the median step 0.001 s; gaps up to 10x are accepted "
         "(max_gap_factor)");
-  CHECK(message_of(good_head + "0.002,\"1,2,3\n0.003,1,2,3\n") == "lab.csv: line 4: a quoted field opened here is never closed");
-  CHECK(message_of(good_head + "0.002,\"1\"x,2,3\n") ==
+  CHECK(message_of(documented_head + "0.002,\"1,2,3\n0.003,1,2,3\n") == "lab.csv: line 4: a quoted field opened here is never closed");
+  CHECK(message_of(documented_head + "0.002,\"1\"x,2,3\n") ==
         "lab.csv: line 4: malformed CSV (error parsing data while strict checking enabled); a quote inside a field must be doubled");
   std::string spec_message;
   try {

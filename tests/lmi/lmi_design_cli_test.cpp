@@ -106,7 +106,7 @@ TEST_CASE("lmi: hysim design rotor --verify-paper passes the paper's gains and p
 
 namespace {
 
-json design_json(const std::string& arguments, int expected_exit_code) {
+json design_json(const std::vector<std::string>& arguments, int expected_exit_code) {
   const Run run = run_hysim(arguments);
   REQUIRE(run.exit_code == expected_exit_code);
   return json::parse(run.out);
@@ -120,7 +120,9 @@ TEST_CASE("lmi: hysim design --json certificates rebuilt from the JSON alone, (4
   SECTION("beam: the paper's gains (verification) and the designed gains") {
     for (const bool paper : {true, false}) {
       INFO((paper ? "--verify-paper" : "designed"));
-      const json d = design_json(paper ? "design beam --verify-paper --json" : "design beam --json", paper ? 1 : 0);
+      const json d = design_json(paper ? std::vector<std::string>{"design", "beam", "--verify-paper", "--json"}
+                                         : std::vector<std::string>{"design", "beam", "--json"},
+                                   paper ? 1 : 0);
       const Matrix A1 = rows(d.at("problem").at("A1")), A2 = rows(d.at("problem").at("A2")), C = rows(d.at("problem").at("C"));
       const Matrix H = column(d.at("problem").at("H"));
       const Matrix L1 = column(d.at("gains").at("L1")), L2 = column(d.at("gains").at("L2"));
@@ -164,7 +166,7 @@ TEST_CASE("lmi: hysim design --json certificates rebuilt from the JSON alone, (4
     }
   }
   SECTION("rotor: the designed gains") {
-    const json d = design_json("design rotor --json", 0);
+    const json d = design_json({"design", "rotor", "--json"}, 0);
     const Matrix At = rows(d.at("problem").at("A_tilde")), C = rows(d.at("problem").at("C"));
     const Matrix G = rows(d.at("problem").at("G")), H = rows(d.at("problem").at("H"));
     const Matrix L = column(d.at("gains").at("L")), K = column(d.at("gains").at("K"));

@@ -375,10 +375,13 @@ TEST_CASE("lmi: with the set-valued friction law (18), plant and observer by Mor
     const Vector e_start = rotor.x0 - rotor.xhat0;
     const double V0 = e_start.dot(P * e_start);
     double V_prev = -1.0, worst_increase = 0.0, worst_ratio = 0.0;
+    // Fixed sizes: GCC 12 sees a partial packet load in the dynamic-size e.dot(P e) once this file
+    // is compiled with others in a unity batch (-Warray-bounds, a false positive).
+    const Eigen::Matrix3d P3 = P;
     for (std::size_t i = 0; i < arc.size(); ++i) {
       const Vector z = arc.state(i);
-      const Vector e = z.head(3) - z.tail(3);
-      const double V = e.dot(P * e);
+      const Eigen::Vector3d e = z.head<3>() - z.tail<3>();
+      const double V = e.dot(P3 * e);
       // Relative to V(0): the step solver's residual (1e-12 in v) is an absolute error in e.
       if (V_prev >= 0.0) worst_increase = std::max(worst_increase, (V - V_prev) / V0);
       V_prev = V;

@@ -239,7 +239,7 @@ TEST_CASE("experiment: the rotor plant's stick-slip cycle agrees between the eve
 
 TEST_CASE("experiment: the paper's rotor gains both ways at h = 1e-3, the README's runs: stick-slip 4.463 s with 0.779 s of stick, e'e under the bound",
           "[observers][experiment][rotor][bound]") {
-  const Rotor& r = rotor_setup();
+  const RotorExperiment& r = rotor_experiment_setup();
   const LoopTransformation loop = loop_transform(r.plant, r.map);
   LureDesignOptions options;
   options.loop_slope = loop.m[0];
