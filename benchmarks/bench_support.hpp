@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <ctime>
+#include <filesystem>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -40,6 +42,18 @@ inline nlohmann::json machine_json() {
           {"host", u.nodename},
           {"nproc", std::thread::hardware_concurrency()},
           {"note", "shared machine: compare ratios and medians from the same run"}};
+}
+
+/// Creates the --out directory (and its parents) if it is missing, so that the JSON, data and
+/// plots are written rather than silently dropped; exits with code 2 and a message if it cannot.
+inline void make_output_directory(const std::string& dir, const char* program) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    std::cerr << program << ": --out " << dir << ": cannot create the output directory"
+              << (ec ? ": " + ec.message() : std::string()) << "\n";
+    std::exit(2);
+  }
 }
 
 /// Runs gnuplot on `script` if it is installed; false if it is not or it failed.

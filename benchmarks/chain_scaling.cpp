@@ -186,6 +186,7 @@ int main(int argc, char** argv) {
     }
   }
   const double t_end = quick ? 2.0 : 10.0, h = 1e-3, rtol = 1e-8, atol = 1e-10, max_step = 0.05;
+  bench::make_output_directory(out, "chain_scaling");
   const std::vector<int> ns = quick ? std::vector<int>{1, 4, 16} : std::vector<int>{1, 2, 4, 8, 16, 32, 64};
   json doc;
   doc["machine"] = bench::machine_json();

@@ -42,6 +42,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "bench_support.hpp"
 #include "hysim/models/fe_beam.hpp"
 #include "hysim/models/paper_beam.hpp"
 #include "hysim/observers/pwl_observer_automaton.hpp"
@@ -231,6 +232,7 @@ int main(int argc, char** argv) {
     }
   }
 
+  bench::make_output_directory(out_dir, "fe_beam_scaling");
   const models::FeBeam beam = models::fe_beam({});  // 56 elements, 112 DOF
   const BimodalPwlSystem full = beam.system();
   const int n = full.state_dim();

@@ -392,6 +392,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  bench::make_output_directory(set.out, "work_precision");
   json doc;
   doc["machine"] = machine_json();
   doc["settings"] = {{"quick", set.quick}, {"repetitions", set.reps}, {"moreau_budget_s", set.budget_s}};
