@@ -211,6 +211,20 @@ RotorOutcome run_rotor(const ObserveRequest& request) {
         "the observer uses m = {:.6g}",
         rotor.loop_slope, law_slope, loop.original.at(0).at, loop.m[0]));
   o.result = run_lure_experiment(e);
+  if (check.ok() && !o.result.bound_holds) {
+    // Said where the findings are read, not only in the table: the certificate's bound does not
+    // hold for this run. It certifies the continuous observer (10); a sampled one holds (u, y)
+    // between samples, which (14) does not cover.
+    double first_above = -1.0;
+    for (std::size_t k = 0; k < o.result.t.size() && first_above < 0.0; ++k)
+      if (o.result.error_norm_sq[k] > o.result.bound[k]) first_above = o.result.t[k];
+    o.findings.push_back(fmt::format(
+        "e'e exceeds the certified bound (from t = {:.4g} s, largest ratio {:.3g}){}", first_above,
+        o.result.max_bound_ratio,
+        request.coupling == Coupling::sampled ? ": the certificate covers the continuous observer (10), not one that holds "
+                                                "(u, y) between samples"
+                                              : ""));
+  }
   if (o.result.printed_bound_exceeded)
     o.findings.push_back(fmt::format("e'e exceeds the printed (12) at t = {:.4g} s", o.result.printed_bound_first_exceeded_at));
   return o;

@@ -483,6 +483,10 @@ TEST_CASE("cli: observe --gains designed and --gains FILE from hysim design --js
       } else {
         const RotorGains gains = designed_rotor_gains();
         check_rotor_against_library(designed, library_rotor(coupling, 1e-3, 5.5, gains), gains, 5.5);
+        // A certified bound that the run breaks is a finding, not only a false in the JSON.
+        bool said = false;
+        for (const json& f : designed.at("findings")) said = said || f.get<std::string>().starts_with("e'e exceeds the certified bound");
+        CHECK(said == !designed.at("bound_holds").get<bool>());
       }
     }
   }

@@ -30,7 +30,7 @@
 //     sampled run the observer's switches are changes of its mode between samples.
 //   mode time shares (PWL): seconds in each "plant_mode|observer_mode". Monolithic: from the arc,
 //     exact to the event times. Sampled: each sample interval [t_k, t_k+1) counts for the pair of
-//     modes at t_k (the plant's from its region at t_k), so shares are within h per switch.
+//     modes at t_k (the plant's as the simulation has it at t_k), so shares are within h per switch.
 //   bound: e'e(t) <= bound.squared_error(e'e(0), t); bound_holds checks every recorded sample with
 //     an absolute floor of 1e-24 e'e(0) (below it e'e is rounding in x - xhat, not dynamics).
 //
