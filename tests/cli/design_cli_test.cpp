@@ -21,19 +21,6 @@ using namespace hysim::test;
 
 namespace {
 
-Matrix rows(const json& j) {
-  Matrix M(static_cast<int>(j.size()), static_cast<int>(j.at(0).size()));
-  for (int i = 0; i < M.rows(); ++i)
-    for (int k = 0; k < M.cols(); ++k) M(i, k) = j.at(i).at(k).get<double>();
-  return M;
-}
-
-Matrix column(const json& j) {
-  Matrix v(static_cast<int>(j.size()), 1);
-  for (int i = 0; i < v.rows(); ++i) v(i, 0) = j.at(i).get<double>();
-  return v;
-}
-
 // A block of an LMI "<= 0" holds when its largest eigenvalue is at most 1e-9 of its largest entry:
 // the re-check's own tolerance (PwlDesignOptions::check_tolerance), needed because the full
 // (4a)-(4b) are singular by construction (rank-one lower right block), so their top eigenvalue is 0
@@ -43,10 +30,10 @@ bool negative_semidefinite(const Matrix& F) { return lmi::max_eigenvalue(F) <= 1
 // (4a) (plant in mode 1, estimate in mode 2) and (4b) (plant in mode 2, estimate in mode 1) of the
 // beam at the given rate term R (mu I, or alpha P for the coordinate-free rate), from the JSON.
 void check_beam_certificate(const json& d, double mu) {
-  const Matrix A1 = rows(d.at("problem").at("A1")), A2 = rows(d.at("problem").at("A2")), C = rows(d.at("problem").at("C"));
-  const Matrix H = column(d.at("problem").at("H"));
-  const Matrix L1 = column(d.at("gains").at("L1")), L2 = column(d.at("gains").at("L2"));
-  const Matrix P = rows(d.at("certificate").at("P"));
+  const Matrix A1 = matrix_from_json(d.at("problem").at("A1")), A2 = matrix_from_json(d.at("problem").at("A2")), C = matrix_from_json(d.at("problem").at("C"));
+  const Matrix H = column_from_json(d.at("problem").at("H"));
+  const Matrix L1 = column_from_json(d.at("gains").at("L1")), L2 = column_from_json(d.at("gains").at("L2"));
+  const Matrix P = matrix_from_json(d.at("certificate").at("P"));
   const double lambda1 = d.at("certificate").at("lambda1").get<double>(), lambda2 = d.at("certificate").at("lambda2").get<double>();
   const double alpha = d.at("certificate").at("alpha").get<double>();
   CHECK(lmi::min_eigenvalue(P) > 0.0);
@@ -75,12 +62,12 @@ void check_beam_certificate(const json& d, double mu) {
 // (14) for the rotor: (A~ - L C)' P + P (A~ - L C) + nu I <= 0 and G' P = H - K C (to the
 // equality's own re-check tolerance, 1e-9 of its size), with A~ = A - m G H.
 void check_rotor_certificate(const json& d, double nu) {
-  const Matrix A = rows(d.at("problem").at("A")), At = rows(d.at("problem").at("A_tilde")), C = rows(d.at("problem").at("C"));
-  const Matrix G = rows(d.at("problem").at("G")), H = rows(d.at("problem").at("H"));
+  const Matrix A = matrix_from_json(d.at("problem").at("A")), At = matrix_from_json(d.at("problem").at("A_tilde")), C = matrix_from_json(d.at("problem").at("C"));
+  const Matrix G = matrix_from_json(d.at("problem").at("G")), H = matrix_from_json(d.at("problem").at("H"));
   const double m = d.at("problem").at("m").get<double>();
   CHECK((At - (A - m * G * H)).cwiseAbs().maxCoeff() <= 1e-12 * A.cwiseAbs().maxCoeff());
-  const Matrix L = column(d.at("gains").at("L")), K = column(d.at("gains").at("K"));
-  const Matrix P = rows(d.at("certificate").at("P"));
+  const Matrix L = column_from_json(d.at("gains").at("L")), K = column_from_json(d.at("gains").at("K"));
+  const Matrix P = matrix_from_json(d.at("certificate").at("P"));
   CHECK(lmi::min_eigenvalue(P) > 0.0);
   const Matrix Acl = At - L * C;
   const Matrix F = Acl.transpose() * P + P * Acl + nu * Matrix::Identity(3, 3);

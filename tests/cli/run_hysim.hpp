@@ -29,6 +29,8 @@
 #include <string>
 #include <vector>
 
+#include "hysim/core/types.hpp"
+
 extern char** environ;
 
 namespace hysim::test {
@@ -197,5 +199,18 @@ inline bool is_png(const std::filesystem::path& p) {
 }
 
 inline constexpr double eps = std::numeric_limits<double>::epsilon();
+
+// A matrix printed as JSON rows ([[a, b], [c, d]]), and a vector printed as a JSON array.
+inline Matrix matrix_from_json(const nlohmann::json& j) {
+  Matrix M(static_cast<int>(j.size()), static_cast<int>(j.at(0).size()));
+  for (int i = 0; i < M.rows(); ++i)
+    for (int k = 0; k < M.cols(); ++k) M(i, k) = j.at(i).at(k).get<double>();
+  return M;
+}
+inline Matrix column_from_json(const nlohmann::json& j) {
+  Matrix v(static_cast<int>(j.size()), 1);
+  for (int i = 0; i < v.rows(); ++i) v(i, 0) = j.at(i).get<double>();
+  return v;
+}
 
 }  // namespace hysim::test

@@ -10,33 +10,18 @@
 using hysim::Matrix;
 using nlohmann::json;
 using hysim::test::Run;
+using hysim::test::column_from_json;
+using hysim::test::matrix_from_json;
 using hysim::test::run_hysim;
-
-namespace {
-
-Matrix rows(const json& j) {
-  Matrix M(static_cast<int>(j.size()), static_cast<int>(j.at(0).size()));
-  for (int i = 0; i < M.rows(); ++i)
-    for (int k = 0; k < M.cols(); ++k) M(i, k) = j.at(i).at(k).get<double>();
-  return M;
-}
-
-Matrix column(const json& j) {
-  Matrix v(static_cast<int>(j.size()), 1);
-  for (int i = 0; i < v.rows(); ++i) v(i, 0) = j.at(i).get<double>();
-  return v;
-}
-
-}  // namespace
 
 TEST_CASE("lmi: hysim design rotor --json gives gains and a certificate that re-check from the JSON alone", "[lmi][cli]") {
   const Run run = run_hysim({"design", "rotor", "--json"});
   REQUIRE(run.exit_code == 0);
   const json d = json::parse(run.out);
   CHECK(d.at("feasible").get<bool>());
-  const Matrix At = rows(d.at("problem").at("A_tilde")), C = rows(d.at("problem").at("C"));
-  const Matrix G = rows(d.at("problem").at("G")), H = rows(d.at("problem").at("H"));
-  const Matrix A = rows(d.at("problem").at("A"));
+  const Matrix At = matrix_from_json(d.at("problem").at("A_tilde")), C = matrix_from_json(d.at("problem").at("C"));
+  const Matrix G = matrix_from_json(d.at("problem").at("G")), H = matrix_from_json(d.at("problem").at("H"));
+  const Matrix A = matrix_from_json(d.at("problem").at("A"));
   const double m = d.at("problem").at("m").get<double>();
   CHECK((At - (A - m * G * H)).cwiseAbs().maxCoeff() < 1e-12);
   // (14) itself is rebuilt from this JSON, eigenvalues by Eigen, in the last test case below.
@@ -58,7 +43,7 @@ TEST_CASE("lmi: hysim design beam --verify-paper --json states the verdict on th
   CHECK(d.at("certificate").at("mu").get<double>() >= -1.865e-4);
   CHECK(d.at("certificate").at("mu").get<double>() < -1.855e-4);
   CHECK(d.at("mode") == "verification");
-  CHECK((column(d.at("gains").at("L1")) - column(d.at("paper_gains").at("L1"))).cwiseAbs().maxCoeff() == 0.0);
+  CHECK((column_from_json(d.at("gains").at("L1")) - column_from_json(d.at("paper_gains").at("L1"))).cwiseAbs().maxCoeff() == 0.0);
   // (4a) and (4b) are rebuilt from this JSON, eigenvalues by Eigen, in the last test case below.
   CHECK(d.at("certificate").at("max_eig_lmi").contains("(4a)"));
   CHECK(d.at("certificate").at("max_eig_lmi").contains("(4b)"));
@@ -123,11 +108,11 @@ TEST_CASE("lmi: hysim design --json certificates rebuilt from the JSON alone, (4
       const json d = design_json(paper ? std::vector<std::string>{"design", "beam", "--verify-paper", "--json"}
                                          : std::vector<std::string>{"design", "beam", "--json"},
                                    paper ? 1 : 0);
-      const Matrix A1 = rows(d.at("problem").at("A1")), A2 = rows(d.at("problem").at("A2")), C = rows(d.at("problem").at("C"));
-      const Matrix H = column(d.at("problem").at("H"));
-      const Matrix L1 = column(d.at("gains").at("L1")), L2 = column(d.at("gains").at("L2"));
+      const Matrix A1 = matrix_from_json(d.at("problem").at("A1")), A2 = matrix_from_json(d.at("problem").at("A2")), C = matrix_from_json(d.at("problem").at("C"));
+      const Matrix H = column_from_json(d.at("problem").at("H"));
+      const Matrix L1 = column_from_json(d.at("gains").at("L1")), L2 = column_from_json(d.at("gains").at("L2"));
       const json& c = d.at("certificate");
-      const Matrix P = rows(c.at("P"));
+      const Matrix P = matrix_from_json(c.at("P"));
       const double mu = c.at("mu").get<double>();
       REQUIRE(check::min_eigenvalue(P) > check::eigensolver_error(P));
       // (4a): plant in mode 1, estimate in mode 2 (A2 - L2 C), multiplier lambda1; (4b): the other way, lambda2.
@@ -167,11 +152,11 @@ TEST_CASE("lmi: hysim design --json certificates rebuilt from the JSON alone, (4
   }
   SECTION("rotor: the designed gains") {
     const json d = design_json({"design", "rotor", "--json"}, 0);
-    const Matrix At = rows(d.at("problem").at("A_tilde")), C = rows(d.at("problem").at("C"));
-    const Matrix G = rows(d.at("problem").at("G")), H = rows(d.at("problem").at("H"));
-    const Matrix L = column(d.at("gains").at("L")), K = column(d.at("gains").at("K"));
+    const Matrix At = matrix_from_json(d.at("problem").at("A_tilde")), C = matrix_from_json(d.at("problem").at("C"));
+    const Matrix G = matrix_from_json(d.at("problem").at("G")), H = matrix_from_json(d.at("problem").at("H"));
+    const Matrix L = column_from_json(d.at("gains").at("L")), K = column_from_json(d.at("gains").at("K"));
     const json& c = d.at("certificate");
-    const Matrix P = rows(c.at("P"));
+    const Matrix P = matrix_from_json(c.at("P"));
     const double nu = c.at("nu").get<double>();
     const check::LureLmi14 lmi(At, L, C, G, H, K, P);
     INFO("lambda_min(Q) = " << lmi.nu() << " +- " << lmi.Q_error << ", nu = " << nu << "; equality residual " << lmi.equality_residual
