@@ -11,15 +11,22 @@
 namespace hysim {
 namespace {
 
-// The mode name of sample i, or its component's part of it.
-std::string name_of(const HybridArc& arc, std::size_t i, std::size_t component, bool product_mode) {
+constexpr char kProductModeSeparator = '|';  // couple()'s product modes (split_product_mode)
+
+// The mode name of sample i, or, with a separator, its component's part of it.
+std::string name_of(const HybridArc& arc, std::size_t i, std::size_t component, char separator) {
   const std::string& name = arc.mode_names().at(arc.mode(i));
-  if (!product_mode) return name;
-  const auto parts = split_product_mode(name);
-  if (component >= parts.size())
-    throw ArgumentError(fmt::format("arc analysis: mode '{}' has {} components, asked for component {}", name,
-                                    parts.size(), component));
-  return parts[component];
+  if (separator == '\0') return name;
+  std::size_t start = 0;
+  for (std::size_t part = 0; part < component; ++part) {
+    start = name.find(separator, start);
+    if (start == std::string::npos)
+      throw ArgumentError(fmt::format("arc analysis: mode '{}' has {} components, asked for component {}", name, part + 1,
+                                      component));
+    ++start;
+  }
+  const std::size_t end = name.find(separator, start);
+  return name.substr(start, end == std::string::npos ? std::string::npos : end - start);
 }
 
 template <class Name>
@@ -42,7 +49,7 @@ std::map<std::string, double> mode_durations(const HybridArc& arc) {
 }
 
 std::map<std::string, double> component_mode_durations(const HybridArc& arc, std::size_t component) {
-  return durations(arc, [&](std::size_t i) { return name_of(arc, i, component, true); });
+  return durations(arc, [&](std::size_t i) { return name_of(arc, i, component, kProductModeSeparator); });
 }
 
 long count_events(const HybridArc& arc, std::string_view label_prefix) {
@@ -73,11 +80,11 @@ double settling_time(std::span<const double> times, std::span<const double> valu
 }
 
 std::vector<StickInterval> stick_intervals(const HybridArc& arc, std::string_view stick_mode, std::size_t component,
-                                           bool product_mode) {
+                                           char separator) {
   std::vector<StickInterval> out;
   bool stuck = false;
   for (std::size_t i = 0; i < arc.size(); ++i) {
-    const bool now = name_of(arc, i, component, product_mode) == stick_mode;
+    const bool now = name_of(arc, i, component, separator) == stick_mode;
     if (now && !stuck) out.push_back({arc.time(i), arc.time(i), false});
     if (!now && stuck) {
       out.back().exit = arc.time(i);
@@ -90,9 +97,9 @@ std::vector<StickInterval> stick_intervals(const HybridArc& arc, std::string_vie
 }
 
 StickSlipCycle last_stick_slip_cycle(const HybridArc& arc, std::string_view stick_mode, std::size_t component,
-                                     bool product_mode) {
+                                     char separator) {
   StickSlipCycle cycle;
-  const auto phases = stick_intervals(arc, stick_mode, component, product_mode);
+  const auto phases = stick_intervals(arc, stick_mode, component, separator);
   for (const auto& p : phases) {
     cycle.stick_entries.push_back(p.entry);
     if (p.closed) cycle.stick_exits.push_back(p.exit);

@@ -100,10 +100,10 @@ VirtualExperiment beam_experiment(const VirtualExperimentOptions& o) {
   const PaperBeam plant = perturb(nominal, bounds_for(beam_parameters(), o.perturb), stream_seed(o.seed, "plant"),
                                   Deviation::uniform, &out.perturbation);
   const HybridAutomaton automaton = to_hybrid_automaton(plant.system());
-  // (1): mode 1 on H^T x <= 0 (the invariants share the boundary, so name the mode).
-  const BimodalPwlSystem pwl = plant.system();
-  Context ctx = automaton.make_context(pwl.H.dot(plant.x0) <= 0.0 ? "mode1" : "mode2", plant.x0);
-  ctx.set_input([&plant](double t, VectorRef u) { u[0] = plant.input(t); });
+  // The beam at rest is on the plane H^T x = 0; the forcing moves it into mode2, and the
+  // automaton's initial-mode rule sees that (choosing mode1 by the region made a switch at 2 us).
+  const InputSignal forcing = [&plant](double t, VectorRef u) { u[0] = plant.input(t); };
+  Context ctx = automaton.make_context(plant.x0, 0.0, forcing);
   HybridArc arc(automaton.mode_names(), 6);
   run_plant(automaton, ctx, *o.t_end, 1.0 / *o.rate_hz, arc);
   const Signal x = arc_signal(arc);

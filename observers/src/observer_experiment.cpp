@@ -147,43 +147,6 @@ PwlExperimentResult run_pwl_sampled(const PwlExperiment& e) {
   return r;
 }
 
-// Stick phases of component 0 from a Moreau arc, whose phase names join the components' regions
-// with ',' ("stick,slip+"); the same definition as last_stick_slip_cycle: a stick phase that starts
-// the run was not entered, so it does not begin a cycle; the cycle is the last two entered phases.
-StickSlipCycle plant_cycle_from_phases(const HybridArc& arc) {
-  struct Phase {
-    double entry = 0.0, exit = 0.0;
-    bool closed = false;
-  };
-  StickSlipCycle c;
-  std::vector<Phase> entered;
-  bool stuck = false;
-  for (std::size_t i = 0; i < arc.size(); ++i) {
-    const std::string& name = arc.mode_names().at(arc.mode(i));
-    const bool now = name.substr(0, name.find(',')) == "stick";
-    if (now && !stuck) {
-      c.stick_entries.push_back(arc.time(i));
-      if (arc.time(i) != arc.time(0)) entered.push_back({arc.time(i), arc.time(i), false});
-    }
-    if (!now && stuck) {
-      c.stick_exits.push_back(arc.time(i));
-      if (!entered.empty() && !entered.back().closed && entered.back().entry == c.stick_entries.back()) {
-        entered.back().exit = arc.time(i);
-        entered.back().closed = true;
-      }
-    }
-    stuck = now;
-  }
-  if (entered.size() >= 2 && entered[entered.size() - 2].closed) {
-    const Phase& first = entered[entered.size() - 2];
-    c.complete = true;
-    c.cycle_start_s = first.entry;
-    c.period_s = entered.back().entry - first.entry;
-    c.stick_duration_s = first.exit - first.entry;
-  }
-  return c;
-}
-
 void check_lure_wiring(const LureExperiment& e) {
   e.plant.validate();
   const int n = e.plant.state_dim();
@@ -240,7 +203,7 @@ LureExperimentResult run_lure_monolithic(const LureExperiment& e, const LoopTran
     r.x.emplace_back(arc.state(i).head(n));
     r.xhat.emplace_back(arc.state(i).tail(n));
   }
-  r.stick_slip = plant_cycle_from_phases(arc);
+  r.stick_slip = last_stick_slip_cycle(arc, "stick", 0, ',');  // the plant's contact in the Moreau phase names
   for (std::size_t k = 0; k < arc.events().size(); ++k) {
     const std::string& label = arc.event_label(k);
     if (label.rfind("c0:", 0) == 0) ++r.plant_switches;

@@ -37,18 +37,21 @@ long count_events(const HybridArc& arc, std::string_view label_prefix);
 double settling_time(std::span<const double> times, std::span<const double> values, double fraction = 0.01);
 
 /// Stick phases of a friction contact, from the arc's modes: an interval [entry, exit] during
-/// which the mode's name (or, in a product automaton, component `component`'s part of it) equals
-/// `stick_mode`.
+/// which the mode's name equals `stick_mode`. With a `separator` the name is split there and its
+/// `component`-th part is compared: '|' for couple()'s product modes ("stick|slip+"), ',' for the
+/// per-contact phases of a Moreau or per-contact event-driven arc ("stick,slip+", DiagonalMap).
 struct StickInterval {
   double entry = 0.0;
   double exit = 0.0;  ///< the arc's end when still stuck there (then `closed` is false)
   bool closed = true;
 };
 std::vector<StickInterval> stick_intervals(const HybridArc& arc, std::string_view stick_mode,
-                                           std::size_t component = 0, bool product_mode = false);
+                                           std::size_t component = 0, char separator = '\0');
 
 /// The last complete stick-slip cycle: between the entries of the last two closed stick phases
-/// (period), and the duration of the first of those two phases (stick duration).
+/// (period), and the duration of the first of those two phases (stick duration). A stick phase
+/// that starts the run was not entered and begins no cycle. `component` and `separator` as for
+/// stick_intervals.
 struct StickSlipCycle {
   bool complete = false;       ///< false: fewer than two stick entries with the first one closed
   double period_s = 0.0;
@@ -57,6 +60,6 @@ struct StickSlipCycle {
   std::vector<double> stick_entries, stick_exits;  ///< every stick entry / exit time of the run
 };
 StickSlipCycle last_stick_slip_cycle(const HybridArc& arc, std::string_view stick_mode, std::size_t component = 0,
-                                     bool product_mode = false);
+                                     char separator = '\0');
 
 }  // namespace hysim
