@@ -3,7 +3,7 @@
 find_package(benchmark REQUIRED)
 file(GLOB HYSIM_BENCHMARK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cpp)
 set(HYSIM_BENCHMARK_LIBS hysim::core)
-foreach(lib models event_driven time_stepping sdp pwl_exact observers)
+foreach(lib models event_driven time_stepping sdp pwl_exact observers experiments)
   if(TARGET hysim::${lib})
     list(APPEND HYSIM_BENCHMARK_LIBS hysim::${lib})
   endif()

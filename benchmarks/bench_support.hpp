@@ -14,6 +14,8 @@
 #include <thread>
 #include <vector>
 
+#include "hysim/experiments/output_file.hpp"
+
 namespace hysim::bench {
 
 /// CPU time of the whole process: steadier than wall time on a shared machine.
@@ -44,14 +46,14 @@ inline nlohmann::json machine_json() {
           {"note", "shared machine: compare ratios and medians from the same run"}};
 }
 
-/// Creates the --out directory (and its parents) if it is missing, so that the JSON, data and
-/// plots are written rather than silently dropped; exits with code 2 and a message if it cannot.
+/// The --out directory, created if it is missing (experiments::prepare_output_directory, the rule
+/// of the command line), so that the JSON, data and plots are written rather than silently
+/// dropped; exits with code 2 and the message if it cannot.
 inline void make_output_directory(const std::string& dir, const char* program) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) {
-    std::cerr << program << ": --out " << dir << ": cannot create the output directory"
-              << (ec ? ": " + ec.message() : std::string()) << "\n";
+  try {
+    hysim::experiments::prepare_output_directory("--out", dir);
+  } catch (const std::exception& e) {
+    std::cerr << program << ": " << e.what() << "\n";
     std::exit(2);
   }
 }

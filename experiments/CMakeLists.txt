@@ -48,7 +48,7 @@ endif()
 # over logs, and the paper's experimental comparisons (needs the models, observers and solvers).
 if(TARGET hysim::models AND TARGET hysim::observers AND TARGET hysim::event_driven)
   find_package(fmt REQUIRED)
-  hysim_add_library(paper_experiments src/paper_experiments.cpp)
+  hysim_add_library(paper_experiments src/paper_gains.cpp src/paper_observe.cpp src/paper_experiments.cpp)
   target_link_libraries(hysim_paper_experiments
     PUBLIC hysim::experiments hysim::observers hysim::models hysim::event_driven
     PRIVATE fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)

@@ -8,8 +8,9 @@
 //
 // A log defect (NaN, a duplicate or decreasing time stamp, a ragged row, a missing column, ...)
 // exits 2 with the reader's message naming the line. A non-uniform log is held on a uniform grid
-// at its median step, and that is reported. Gains from a file are re-checked (certificate from the
-// model's own matrices); gains that fail are refused (exit 2).
+// at its median step, and that is reported. --gains as for every command (paper_gains.hpp): a
+// file's certificate is re-checked and a false one refused (exit 2); gains without a certificate
+// that fail the LMIs run, reported as not certified.
 #include <fmt/format.h>
 
 #include <fstream>
@@ -44,19 +45,6 @@ struct EstimateArguments {
   bool compare = false;
   std::optional<double> steady_from;
 };
-
-ObserverGains load_gains(PaperSystem system, const std::string& which) {
-  if (which == "paper") return paper_gains(system);
-  if (which == "designed") return designed_gains(system);
-  std::ifstream in(which);
-  if (!in) throw ArgumentError(fmt::format("--gains: '{}' is neither paper, designed nor a readable file", which));
-  std::stringstream text;
-  text << in.rdbuf();
-  ObserverGains g = gains_from_design_json(system, text.str(), which);
-  if (!g.certified)
-    throw ArgumentError(fmt::format("--gains {}: {}; refusing to run an observer whose convergence is not certified", which, g.certificate));
-  return g;
-}
 
 int run(const EstimateArguments& args) {
   const PaperSystem system = paper_system_from_string(args.system);
@@ -141,7 +129,7 @@ void add_estimate_command(CLI::App& root) {
   cmd->add_option_function<std::vector<std::string>>("--outputs", [args](const std::vector<std::string>& v) { args->outputs = v; args->outputs_given = true; }, "measured output column (beam y1, rotor x1)");
   cmd->add_option_function<std::vector<std::string>>("--validation", [args](const std::vector<std::string>& v) { args->validation = v; args->validation_given = true; }, "validation column(s) (beam y2, rotor x2 x3)");
   (void)spec;
-  cmd->add_option("--gains", args->gains, "paper, designed (LMI synthesis now) or a file from `hysim design ... --json` (re-checked)")->capture_default_str();
+  cmd->add_option("--gains", args->gains, "paper, designed (LMI synthesis now) or a gains file (docs/gains-file.md), e.g. from `hysim design ... --json` (re-checked)")->capture_default_str();
   cmd->add_option("--out", args->out, "estimates CSV: t, the estimate, e_<validation>");
   cmd->add_flag("--compare", args->compare, "the paper's comparison: beam e_o vs e_m, rotor e'e vs the bound (always in --json)");
   cmd->add_option_function<std::string>("--steady-from", [args](const std::string& v) { args->steady_from = parse_real("--steady-from", v); },

@@ -13,7 +13,8 @@
 
 #include "command_registry.hpp"
 #include "hysim/core/errors.hpp"
-#include "paper_experiments.hpp"
+#include "hysim/experiments/output_file.hpp"
+#include "observe_report.hpp"
 #include "strict_numbers.hpp"
 
 namespace hysim::cli {
@@ -21,17 +22,11 @@ namespace {
 
 struct ObserveArguments {
   ObserveRequest request;
+  std::string system;
   std::string mode = "monolithic";
   std::string out;
   bool json = false;
 };
-
-std::string require_out_dir(const std::string& dir) {
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec) && !std::filesystem::create_directories(dir, ec))
-    throw ArgumentError(fmt::format("--out: cannot create the directory '{}'", dir));
-  return dir;
-}
 
 void print_text(const nlohmann::json& j) {
   for (const auto& [key, value] : j.items()) {
@@ -44,7 +39,7 @@ void print_text(const nlohmann::json& j) {
 void add_observe_command(CLI::App& root) {
   auto args = std::make_shared<ObserveArguments>();
   auto* cmd = root.add_subcommand("observe", "Run the paper's observer experiment for the beam (Fig. 3) or the rotor (Fig. 6)");
-  cmd->add_option("system", args->request.system, "beam or rotor")->required();
+  cmd->add_option("system", args->system, "beam or rotor")->required();
   cmd->add_option("--mode", args->mode,
                   "monolithic (plant and observer as one system: event-driven product for the beam, Moreau for the "
                   "rotor) or sampled (plant event-driven, observer stepped every --h)")
@@ -55,8 +50,8 @@ void add_observe_command(CLI::App& root) {
   cmd->add_option_function<std::string>("--t-end", [args](const std::string& v) { args->request.t_end = parse_real("--t-end", v); },
                                         "end time [s]; default 2 (beam), 10 (rotor), as in the paper");
   cmd->add_option("--gains", args->request.gains,
-                  "paper (as printed), designed (certified by hysim's LMI design) or a JSON file with L1, L2 (beam) or "
-                  "L, K (rotor), e.g. the output of hysim design --json")
+                  "paper (as printed), designed (certified by hysim's LMI design) or a gains file (docs/gains-file.md), "
+                  "e.g. the output of hysim design --json")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "directory for the CSV of the run");
   cmd->add_flag("--json", args->json, "print the result as JSON");
@@ -64,12 +59,13 @@ void add_observe_command(CLI::App& root) {
     if (args->mode != "monolithic" && args->mode != "sampled")
       throw ArgumentError(fmt::format("--mode: '{}' is neither monolithic nor sampled", args->mode));
     args->request.coupling = args->mode == "sampled" ? Coupling::sampled : Coupling::monolithic;
-    validate(args->request);
-    if (!args->out.empty()) require_out_dir(args->out);
+    args->request.system = experiments::paper_system_from_string(args->system);
+    args->request.validate();
+    if (!args->out.empty()) experiments::prepare_output_directory("--out", args->out);
     const std::string csv = args->out.empty() ? "" : (std::filesystem::path(args->out) /
-                                                      fmt::format("{}_{}.csv", args->request.system, args->mode)).string();
+                                                      fmt::format("{}_{}.csv", args->system, args->mode)).string();
     nlohmann::json j;
-    if (args->request.system == "beam") {
+    if (args->request.system == PaperSystem::beam) {
       const BeamOutcome o = run_beam(args->request);
       if (!csv.empty()) write_beam_csv(csv, o);
       j = beam_json(o);

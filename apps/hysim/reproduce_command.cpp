@@ -21,7 +21,7 @@
 #include "hysim/experiments/paper_experiments.hpp"
 #include "hysim/core/errors.hpp"
 #include "output_file.hpp"
-#include "paper_experiments.hpp"
+#include "observe_report.hpp"
 #include "strict_numbers.hpp"
 
 namespace hysim::cli {
@@ -132,41 +132,39 @@ void add_reproduce_command(CLI::App& root) {
     const bool quick = *scale != 1.0;
     const auto start = std::chrono::steady_clock::now();
     const fs::path dir = *out;
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (!fs::is_directory(dir)) throw ArgumentError(fmt::format("--out: cannot create the directory '{}'", dir.string()));
+    experiments::prepare_output_directory("--out", dir);
     OutputFile report_file("--out", (dir / "report.md").string());  // fails now, not after the runs
     if (quick)
       progress(fmt::format("--t-end-scale {:g}: every horizon x {:g} (beam {:g} s, rotor {:g} s): a quick check, not the paper's figures",
                            horizons.scale, horizons.scale, horizons.beam, horizons.rotor));
 
     progress("beam, paper gains, monolithic (event-driven product automaton)");
-    const BeamOutcome beam_m = run_beam({.system = "beam", .coupling = Coupling::monolithic, .t_end = horizons.beam});
+    const BeamOutcome beam_m = run_beam({.system = PaperSystem::beam, .coupling = Coupling::monolithic, .t_end = horizons.beam});
     write_beam_csv((dir / "beam_monolithic.csv").string(), beam_m);
     progress("beam, paper gains, sampled (h = 1e-4)");
-    const BeamOutcome beam_s = run_beam({.system = "beam", .coupling = Coupling::sampled, .t_end = horizons.beam});
+    const BeamOutcome beam_s = run_beam({.system = PaperSystem::beam, .coupling = Coupling::sampled, .t_end = horizons.beam});
     write_beam_csv((dir / "beam_sampled.csv").string(), beam_s);
     progress("beam, designed gains, monolithic");
-    const BeamOutcome beam_d = run_beam({.system = "beam", .coupling = Coupling::monolithic, .t_end = horizons.beam, .gains = "designed"});
+    const BeamOutcome beam_d = run_beam({.system = PaperSystem::beam, .coupling = Coupling::monolithic, .t_end = horizons.beam, .gains = "designed"});
     write_beam_csv((dir / "beam_designed_monolithic.csv").string(), beam_d);
 
     progress("rotor, paper gains, monolithic (Moreau, h = 1e-3)");
-    const RotorOutcome rotor_m = run_rotor({.system = "rotor", .coupling = Coupling::monolithic, .t_end = horizons.rotor});
+    const RotorOutcome rotor_m = run_rotor({.system = PaperSystem::rotor, .coupling = Coupling::monolithic, .t_end = horizons.rotor});
     write_rotor_csv((dir / "rotor_monolithic.csv").string(), rotor_m);
     progress("rotor, paper gains, sampled (h = 1e-3)");
-    const RotorOutcome rotor_s = run_rotor({.system = "rotor", .coupling = Coupling::sampled, .t_end = horizons.rotor});
+    const RotorOutcome rotor_s = run_rotor({.system = PaperSystem::rotor, .coupling = Coupling::sampled, .t_end = horizons.rotor});
     write_rotor_csv((dir / "rotor_sampled.csv").string(), rotor_s);
     progress("rotor, designed gains, both ways");
-    const RotorOutcome rotor_dm = run_rotor({.system = "rotor", .coupling = Coupling::monolithic, .t_end = horizons.rotor, .gains = "designed"});
-    const RotorOutcome rotor_ds = run_rotor({.system = "rotor", .coupling = Coupling::sampled, .t_end = horizons.rotor, .gains = "designed"});
+    const RotorOutcome rotor_dm = run_rotor({.system = PaperSystem::rotor, .coupling = Coupling::monolithic, .t_end = horizons.rotor, .gains = "designed"});
+    const RotorOutcome rotor_ds = run_rotor({.system = PaperSystem::rotor, .coupling = Coupling::sampled, .t_end = horizons.rotor, .gains = "designed"});
     write_rotor_csv((dir / "rotor_designed_monolithic.csv").string(), rotor_dm);
     write_rotor_csv((dir / "rotor_designed_sampled.csv").string(), rotor_ds);
 
     std::vector<Residual> residuals;
     for (double h : {1e-2, 3e-3, 1e-3, 3e-4, 1e-4}) {
       progress(fmt::format("rotor residual, h = {:g} (both ways)", h));
-      const RotorOutcome m = run_rotor({.system = "rotor", .coupling = Coupling::monolithic, .h = h, .t_end = horizons.rotor});
-      const RotorOutcome s = run_rotor({.system = "rotor", .coupling = Coupling::sampled, .h = h, .t_end = horizons.rotor});
+      const RotorOutcome m = run_rotor({.system = PaperSystem::rotor, .coupling = Coupling::monolithic, .h = h, .t_end = horizons.rotor});
+      const RotorOutcome s = run_rotor({.system = PaperSystem::rotor, .coupling = Coupling::sampled, .h = h, .t_end = horizons.rotor});
       residuals.push_back({h, m.result.error_norm_sq_at(horizons.rotor), s.result.error_norm_sq_at(horizons.rotor),
                            m.result.error_norm_sq_at(horizons.residual_early), s.result.error_norm_sq_at(horizons.residual_early)});
     }
@@ -257,7 +255,7 @@ void add_reproduce_command(CLI::App& root) {
       return fmt_g(o.result.plant_switch_times.empty() ? NAN : o.result.plant_switch_times.front()) + " / " +
              fmt_g(o.result.observer_switch_times.empty() ? NAN : o.result.observer_switch_times.front());
     });
-    beam_row("(4a)-(4b) certified", "claimed", [](const BeamOutcome& o) { return std::string(o.gains_certified ? "yes" : "no"); });
+    beam_row("(4a)-(4b) certified", "claimed", [](const BeamOutcome& o) { return std::string(o.gains.certified ? "yes" : "no"); });
     beam_row("wall time [s]", "-", [](const BeamOutcome& o) { return fmt_g(o.result.wall_time_s); });
     md << "\nError-mode time shares (plant|observer), monolithic: " << mode_shares(beam_m) << ".\n\nSampled: "
        << mode_shares(beam_s) << ".\n\n";
@@ -283,7 +281,7 @@ void add_reproduce_command(CLI::App& root) {
                                              : std::string("no");
     });
     rotor_row("certified rate / printed rate [1/s]", "-",
-              [](const RotorOutcome& o) { return fmt_g(o.certified_rate) + " / " + fmt_g(o.printed_rate); });
+              [](const RotorOutcome& o) { return fmt_g(o.gains.certified ? o.gains.bound.rate : 0.0) + " / " + fmt_g(o.printed_rate); });
     rotor_row("stick-slip period (last cycle) [s]", "limit cycle",
               [](const RotorOutcome& o) { return o.result.stick_slip.complete ? fmt_g(o.result.stick_slip.period_s) : "none"; });
     rotor_row("stick duration (last cycle) [s]", "-", [](const RotorOutcome& o) {

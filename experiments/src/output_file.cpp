@@ -218,6 +218,18 @@ void write_output_file(std::string what, const fs::path& path, std::string_view 
   file.commit(text);
 }
 
+void prepare_output_directory(std::string_view what, const fs::path& directory) {
+  if (directory.empty()) throw ArgumentError(fmt::format("{}: the directory is an empty path", what));
+  std::error_code ec;
+  if (fs::is_directory(directory, ec)) return;
+  if (fs::exists(directory, ec))
+    throw ArgumentError(fmt::format("{}: '{}' is not a directory", what, directory.string()));
+  fs::create_directories(directory, ec);
+  if (ec || !fs::is_directory(directory))
+    throw ArgumentError(fmt::format("{}: cannot create the directory '{}': {}", what, directory.string(),
+                                    ec ? ec.message() : std::string("it is not a directory")));
+}
+
 void remove_output_temporaries_on_signals() {
   static const bool installed = [] {
     std::signal(SIGINT, remove_pending_and_exit);

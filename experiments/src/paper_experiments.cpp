@@ -7,7 +7,6 @@
 #include <cmath>
 #include <map>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "hysim/core/constant_input.hpp"
@@ -32,7 +31,6 @@
 namespace hysim::experiments {
 namespace {
 
-using nlohmann::json;
 using models::PaperBeam;
 using models::RotorParameters;
 
@@ -152,85 +150,6 @@ VirtualExperiment rotor_experiment(const VirtualExperimentOptions& o) {
   return out;
 }
 
-// Column vector from a JSON array of numbers, or of one-element rows.
-Matrix json_column(const json& j, const std::string& what, const std::string& source) {
-  if (!j.is_array() || j.empty()) throw ArgumentError(fmt::format("{}: {} is not a non-empty array", source, what));
-  Matrix m(static_cast<Eigen::Index>(j.size()), 1);
-  for (std::size_t i = 0; i < j.size(); ++i) {
-    const json& v = j[i].is_array() && j[i].size() == 1 ? j[i][0] : j[i];
-    if (!v.is_number()) throw ArgumentError(fmt::format("{}: {}[{}] is not a number", source, what, i));
-    m(static_cast<Eigen::Index>(i), 0) = v.get<double>();
-  }
-  return m;
-}
-
-Matrix json_matrix(const json& j, const std::string& what, const std::string& source) {
-  if (!j.is_array() || j.empty() || !j[0].is_array())
-    throw ArgumentError(fmt::format("{}: {} is not an array of rows", source, what));
-  Matrix m(static_cast<Eigen::Index>(j.size()), static_cast<Eigen::Index>(j[0].size()));
-  for (std::size_t r = 0; r < j.size(); ++r) {
-    if (!j[r].is_array() || j[r].size() != j[0].size()) throw ArgumentError(fmt::format("{}: {} row {} has the wrong length", source, what, r));
-    for (std::size_t c = 0; c < j[r].size(); ++c) {
-      if (!j[r][c].is_number()) throw ArgumentError(fmt::format("{}: {}[{}][{}] is not a number", source, what, r, c));
-      m(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = j[r][c].get<double>();
-    }
-  }
-  return m;
-}
-
-const json& key(const json& j, const std::string& name, const std::string& source) {
-  if (!j.is_object() || !j.contains(name)) throw ArgumentError(fmt::format("{}: no \"{}\" (is it `hysim design ... --json` output?)", source, name));
-  return j.at(name);
-}
-
-double number(const json& j, const std::string& name, const std::string& source) {
-  const json& v = key(j, name, source);
-  if (!v.is_number()) throw ArgumentError(fmt::format("{}: \"{}\" is not a number", source, name));
-  return v.get<double>();
-}
-
-struct RotorObserverModel {
-  models::PaperRotor rotor = models::paper_rotor();
-  LureSystem plant = rotor.system();
-  LoopTransformation loop = loop_transform(plant, DiagonalMap(StribeckFriction(rotor.friction())));
-  LureDesignOptions design_options() const {
-    LureDesignOptions o;
-    o.loop_slope = loop.m[0];
-    o.map_min_slope = loop.original.at(0).most_negative_slope;
-    return o;
-  }
-};
-
-const RotorObserverModel& rotor_model() {
-  static const RotorObserverModel m;
-  return m;
-}
-
-ObserverGains from_design(const PwlObserverDesign& d, std::string source) {
-  ObserverGains g;
-  g.source = std::move(source);
-  g.L = d.L;
-  g.certified = d.ok() && d.certificate.passed;
-  g.certificate = g.certified ? fmt::format("certified: mu = {:.4g}, alpha = {:.4g} 1/s", d.certificate.mu, d.certificate.alpha)
-                              : fmt::format("NOT certified: {} {}", to_string(d.status), d.certificate.failure.empty() ? d.message : d.certificate.failure);
-  g.bound = d.bound;
-  g.parameter = d.certificate.mu;
-  return g;
-}
-
-ObserverGains from_design(const LureObserverDesign& d, std::string source) {
-  ObserverGains g;
-  g.source = std::move(source);
-  if (d.L.size() > 0) g.L = {d.L};
-  g.K = d.K;
-  g.certified = d.ok() && d.certificate.passed;
-  g.certificate = g.certified ? fmt::format("certified: nu = {:.4g}, alpha = {:.4g} 1/s", d.certificate.nu, d.certificate.alpha)
-                              : fmt::format("NOT certified: {} {}", to_string(d.status), d.certificate.failure.empty() ? d.message : d.certificate.failure);
-  g.bound = d.bound;
-  g.parameter = d.certificate.nu;
-  return g;
-}
-
 // |e| per sample of a trace's validation error (Euclidean over the channels).
 std::vector<double> error_norms(const EstimateTrace& trace) {
   std::vector<double> e(static_cast<std::size_t>(trace.time.size()));
@@ -239,14 +158,6 @@ std::vector<double> error_norms(const EstimateTrace& trace) {
 }
 
 }  // namespace
-
-PaperSystem paper_system_from_string(std::string_view text) {
-  if (text == "beam") return PaperSystem::beam;
-  if (text == "rotor") return PaperSystem::rotor;
-  throw ArgumentError(fmt::format("unknown system '{}' (beam or rotor)", text));
-}
-
-std::string_view to_string(PaperSystem system) { return system == PaperSystem::beam ? "beam" : "rotor"; }
 
 VirtualExperimentOptions VirtualExperimentOptions::resolved() const {
   VirtualExperimentOptions o = *this;
@@ -296,82 +207,6 @@ LogSpec default_log_spec(PaperSystem system) {
   return spec;
 }
 
-ObserverGains paper_gains(PaperSystem system) {
-  if (system == PaperSystem::beam) {
-    const PaperBeam beam = models::paper_beam();
-    return from_design(verify_pwl_gains(beam.system(), {beam.paper_L1, beam.paper_L2}), "paper");
-  }
-  const RotorObserverModel& r = rotor_model();
-  return from_design(verify_lure_gains(r.plant, r.rotor.paper_L, r.rotor.paper_K, r.design_options()), "paper");
-}
-
-ObserverGains designed_gains(PaperSystem system, double parameter) {
-  if (system == PaperSystem::beam) {
-    PwlDesignOptions o;
-    if (parameter > 0.0) o.objective = DesignObjective::min_gain, o.mu = parameter;
-    return from_design(design_pwl_observer(models::paper_beam().system(), o), "designed");
-  }
-  LureDesignOptions o = rotor_model().design_options();
-  if (parameter > 0.0) o.objective = DesignObjective::min_gain, o.nu = parameter;
-  return from_design(design_lure_observer(rotor_model().plant, o), "designed");
-}
-
-ObserverGains gains_from_design_json(PaperSystem system, const std::string& json_text, const std::string& source) {
-  json j;
-  try {
-    j = json::parse(json_text);
-  } catch (const json::parse_error& e) {
-    throw ArgumentError(fmt::format("{}: not JSON ({})", source, e.what()));
-  }
-  const json& sys = key(j, "system", source);
-  if (!sys.is_string() || sys.get<std::string>() != to_string(system))
-    throw ArgumentError(fmt::format("{}: gains for system {}, not {}", source, sys.dump(), to_string(system)));
-  const json& gains = key(j, "gains", source);
-  if (!gains.is_object() || gains.empty())
-    throw ArgumentError(fmt::format("{}: holds no gains (the design's status: {})", source, j.value("status", std::string("?"))));
-  const json& cert = key(j, "certificate", source);
-  ObserverGains g;
-  g.source = source;
-  if (system == PaperSystem::beam) {
-    const PaperBeam beam = models::paper_beam();
-    g.L = {json_column(key(gains, "L1", source), "gains.L1", source), json_column(key(gains, "L2", source), "gains.L2", source)};
-    for (const Matrix& L : g.L)
-      if (L.rows() != 6) throw ArgumentError(fmt::format("{}: a beam gain has 6 entries, this one {}", source, L.rows()));
-    const Matrix P = json_matrix(key(cert, "P", source), "certificate.P", source);
-    if (P.rows() != 6 || P.cols() != 6) throw ArgumentError(fmt::format("{}: certificate.P is not 6x6", source));
-    const std::vector<double> lambdas{number(cert, "lambda1", source), number(cert, "lambda2", source)};
-    const double mu = number(cert, "mu", source);
-    const PwlCertificate c = check_pwl_certificate(PwlObserverProblem::from(beam.system()), g.L, P, lambdas, mu);
-    g.certified = c.passed;
-    g.parameter = c.mu;
-    g.bound = pwl_error_bound(c);
-    g.certificate = c.passed ? fmt::format("certificate re-checked from the model: mu = {:.4g}, alpha = {:.4g} 1/s", c.mu, c.alpha)
-                             : "certificate FAILS the re-check: " + c.failure;
-    return g;
-  }
-  const RotorObserverModel& r = rotor_model();
-  const Matrix L = json_column(key(gains, "L", source), "gains.L", source);
-  g.K = json_column(key(gains, "K", source), "gains.K", source);
-  if (L.rows() != 3 || g.K.rows() != 1) throw ArgumentError(fmt::format("{}: the rotor's L has 3 entries and K 1", source));
-  g.L = {L};
-  const Matrix P = json_matrix(key(cert, "P", source), "certificate.P", source);
-  if (P.rows() != 3 || P.cols() != 3) throw ArgumentError(fmt::format("{}: certificate.P is not 3x3", source));
-  const double nu = number(cert, "nu", source);
-  const double m = j.contains("problem") ? number(j.at("problem"), "m", source) : r.loop.m[0];
-  const LureCertificate c = check_lure_certificate(r.plant, m, L, g.K, P, nu);
-  g.certified = c.passed;
-  g.parameter = c.nu;
-  g.bound = lure_error_bound(c);
-  g.certificate = c.passed ? fmt::format("certificate re-checked from the model: nu = {:.4g}, alpha = {:.4g} 1/s", c.nu, c.alpha)
-                           : "certificate FAILS the re-check: " + c.failure;
-  if (c.passed && std::abs(m - r.loop.m[0]) > 1e-9 * std::max(1.0, std::abs(m))) {
-    g.certified = false;
-    g.certificate = fmt::format("certificate holds for m = {}, but the observer uses the friction law's exact slope m = {}: not certified for it",
-                                m, r.loop.m[0]);
-  }
-  return g;
-}
-
 LogEstimate estimate_on_log(PaperSystem system, const ExperimentLog& log, const ObserverGains& gains) {
   log.validate();
   LogEstimate out;
@@ -407,7 +242,7 @@ LogEstimate estimate_on_log(PaperSystem system, const ExperimentLog& log, const 
     return out;
   }
   if (gains.L.size() != 1 || gains.K.size() != 1) throw ArgumentError("the rotor observer needs gains L (3) and K (1)");
-  const RotorObserverModel& r = rotor_model();
+  const PaperRotorObserver& r = paper_rotor_observer();
   SampledLureObserver observer(LureObserver(r.loop.system, r.loop.map, gains.L[0], gains.K), out.sample_period);
   SampledObserverState s = observer.make_state(r.rotor.xhat0, l.outputs.col(0), l.inputs.col(0), l.time[0]);
   out.state_names = {"x1", "x2", "x3"};
@@ -493,13 +328,13 @@ TradeOffPoint trade_off_point(PaperSystem system, SweepParameter parameter, doub
   ObserverGains gains;
   if (parameter == SweepParameter::alpha) {
     if (system != PaperSystem::beam) {
-      LureDesignOptions o = rotor_model().design_options();
+      LureDesignOptions o = paper_rotor_observer().design_options();
       o.gain_bound = value;
-      gains = from_design(design_lure_observer(rotor_model().plant, o), "designed");
+      gains = observer_gains(design_lure_observer(paper_rotor_observer().plant, o), "designed");
     } else {
       PwlDesignOptions o;
       o.gain_bound = value;
-      gains = from_design(design_pwl_observer(models::paper_beam().system(), o), "designed");
+      gains = observer_gains(design_pwl_observer(models::paper_beam().system(), o), "designed");
     }
   } else {
     if ((parameter == SweepParameter::mu) != (system == PaperSystem::beam))

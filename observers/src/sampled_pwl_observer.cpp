@@ -95,6 +95,10 @@ void SampledPwlObserver::step(SampledObserverState& state, ConstVectorRef y, Con
   state.t += h_;
   ++state.steps;
   const int mode = mode_of_estimate(state.xhat);
+  if (mode < 0 && !state.xhat.allFinite())
+    throw ModelError(fmt::format("SampledPwlObserver::step: the estimate diverged (not finite) at t = {} after {} steps: "
+                                 "with these gains the sampled observer is unstable (are they certified? is h small enough?)",
+                                 state.t, state.steps));
   if (mode < 0)
     throw ModelError(fmt::format("SampledPwlObserver::step: the estimate at t = {} lies inside no region", state.t));
   if (static_cast<std::size_t>(mode) != state.mode) {

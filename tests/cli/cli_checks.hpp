@@ -109,6 +109,10 @@ inline PwlExperimentResult library_beam(Coupling coupling, double h, double t_en
 
 struct RotorGains {
   Matrix L, K;
+  /// Where the certified bound comes from: the design that made the gains (designed gains: the
+  /// design's own certificate, the one `hysim design --json` writes) or, for gains given, the
+  /// verification LMI solve with L and K fixed.
+  bool from_design = false;
 };
 
 inline RotorGains paper_rotor_gains() {
@@ -131,19 +135,21 @@ inline LureDesignOptions rotor_design_options() {
 inline RotorGains designed_rotor_gains() {
   const LureObserverDesign d = design_lure_observer(models::paper_rotor().system(), rotor_design_options());
   REQUIRE(d.ok());
-  return {d.L, d.K};
+  return {d.L, d.K, true};
 }
 
 struct LibraryRotor {
   LureExperimentResult result;
-  LureObserverDesign check;  ///< verify_lure_gains of the gains run
+  LureObserverDesign check;  ///< the certificate of the gains run (see RotorGains::from_design)
 };
 
 inline LibraryRotor library_rotor(Coupling coupling, double h, double t_end, const RotorGains& gains) {
   const models::PaperRotor rotor = models::paper_rotor();
   const StribeckFriction friction(rotor.friction());
   LibraryRotor out;
-  out.check = verify_lure_gains(rotor.system(), gains.L, gains.K, rotor_design_options());
+  out.check = gains.from_design ? design_lure_observer(rotor.system(), rotor_design_options())
+                                : verify_lure_gains(rotor.system(), gains.L, gains.K, rotor_design_options());
+  REQUIRE(out.check.L == gains.L);
   LureExperiment e{.plant = rotor.system(),
                    .map = DiagonalMap(friction),
                    .L = gains.L,

@@ -496,16 +496,16 @@ TEST_CASE("cli: observe --gains FILE with the paper's gains written by hand give
   const fs::path dir = scratch_directory("observe_gains_file");
   const std::vector<Matrix> beam = paper_beam_gains();
   const RotorGains rotor = paper_rotor_gains();
-  // Both layouts the option accepts: gains at the top level as flat columns, and under "gains" as
-  // rows of one entry each (as a design JSON of a gain with several columns would have them).
+  // The gains file (docs/gains-file.md) with each column both ways it may be written: a flat
+  // array, and rows of one entry each.
   json rows_L1 = json::array(), rows_L2 = json::array();
   for (Eigen::Index i = 0; i < beam[0].rows(); ++i) {
     rows_L1.push_back({beam[0](i, 0)});
     rows_L2.push_back({beam[1](i, 0)});
   }
-  std::ofstream(dir / "beam_flat.json") << json{{"L1", column_json(beam[0])}, {"L2", column_json(beam[1])}}.dump();
+  std::ofstream(dir / "beam_flat.json") << json{{"gains", {{"L1", column_json(beam[0])}, {"L2", column_json(beam[1])}}}}.dump();
   std::ofstream(dir / "beam_rows.json") << json{{"gains", {{"L1", rows_L1}, {"L2", rows_L2}}}}.dump();
-  std::ofstream(dir / "rotor_flat.json") << json{{"L", column_json(rotor.L)}, {"K", column_json(rotor.K)}}.dump();
+  std::ofstream(dir / "rotor_flat.json") << json{{"gains", {{"L", column_json(rotor.L)}, {"K", column_json(rotor.K)}}}}.dump();
   struct Case {
     std::string system, file, t_end;
   };

@@ -29,6 +29,18 @@ endif()
 string(JSON tampered SET "${gains_json}" gains L1 0 "1e6")
 file(WRITE ${WORK_DIR}/tampered.json "${tampered}")
 run(2 "certificate FAILS the re-check" estimate beam --data beam.csv --gains tampered.json)
+# One policy for --gains across commands: observe refuses the same file with the same message.
+run(2 "refusing gains whose certificate is false" observe beam --gains tampered.json --t-end 0.05)
+# Gains without a certificate are verified by an LMI solve: the paper's, which fail it, are run and
+# reported as not certified by both commands. Gains that make the observer diverge end the run with
+# a message saying so.
+string(JSON paper_gains GET "${gains_json}" paper_gains)
+file(WRITE ${WORK_DIR}/bare.json "{\"gains\": ${paper_gains}}")
+run(0 "NOT certified" estimate beam --data beam.csv --spec beam.json --gains bare.json)
+string(JSON wild_gains GET "${tampered}" gains)
+file(WRITE ${WORK_DIR}/wild.json "{\"gains\": ${wild_gains}}")
+run(2 "the estimate diverged" estimate beam --data beam.csv --spec beam.json --gains wild.json)
+run(0 "\"gains_certified\": false" observe beam --gains bare.json --t-end 0.05 --json)
 run(2 "gains for system .beam., not rotor" estimate rotor --data beam.csv --spec beam.json --gains gains.json)
 
 # Log defects: each exits 2 with the line named.

@@ -5,10 +5,13 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "hysim/core/errors.hpp"
 #include "hysim/experiments/paper_experiments.hpp"
 #include "hysim/models/paper_beam.hpp"
+#include "hysim/observers/pwl_observer_design.hpp"
 #include "hysim/observers/pwl_observer_automaton.hpp"
 #include "hysim/solvers/event_driven.hpp"
 
@@ -112,13 +115,79 @@ TEST_CASE("paper experiments: the virtual rotor's encoders quantise to 1e-3 rad 
   CHECK(c.final_squared_error < 1e-2 * e0);
 }
 
-TEST_CASE("paper experiments: gains JSON is re-checked, tampered gains fail, malformed files name the problem",
+namespace {
+
+nlohmann::json column_array(const Matrix& m) {
+  nlohmann::json a = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) a.push_back(m(i, 0));
+  return a;
+}
+
+// A gains file as `hysim design beam --json` writes it: the gains and the design's certificate.
+nlohmann::json beam_design_file(const ObserverGains& designed) {
+  const PwlObserverDesign d = design_pwl_observer(models::paper_beam().system());
+  REQUIRE(d.ok());
+  REQUIRE(d.L[0] == designed.L[0]);
+  nlohmann::json P = nlohmann::json::array();
+  for (Eigen::Index r = 0; r < d.certificate.P.rows(); ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index c = 0; c < d.certificate.P.cols(); ++c) row.push_back(d.certificate.P(r, c));
+    P.push_back(row);
+  }
+  return {{"system", "beam"},
+          {"gains", {{"L1", column_array(d.L[0])}, {"L2", column_array(d.L[1])}}},
+          {"certificate", {{"P", P}, {"mu", d.certificate.mu}, {"lambda1", d.certificate.lmis.at(0).lambda},
+                           {"lambda2", d.certificate.lmis.at(1).lambda}}}};
+}
+
+}  // namespace
+
+TEST_CASE("paper experiments: a gains file's certificate is re-checked, a false one refused, gains without one verified",
           "[experiments][paper][gains]") {
   const models::PaperBeam beam = models::paper_beam();
-  CHECK_THROWS_WITH(gains_from_design_json(PaperSystem::beam, "{not json", "g.json"), Catch::Contains("g.json: not JSON"));
-  CHECK_THROWS_WITH(gains_from_design_json(PaperSystem::beam, R"({"system": "rotor"})", "g.json"), Catch::Contains("not beam"));
-  CHECK_THROWS_WITH(gains_from_design_json(PaperSystem::beam, R"({"system": "beam", "gains": {}})", "g.json"),
+  const ObserverGains designed = designed_gains(PaperSystem::beam);
+  REQUIRE(designed.certified);
+  nlohmann::json file = beam_design_file(designed);
+
+  // The design's own file: its certificate holds, re-checked from the model, not an LMI solve.
+  const ObserverGains read = gains_from_json(PaperSystem::beam, file.dump(), "g.json");
+  CHECK(read.certified);
+  CHECK(read.certificate_given);
+  CHECK(read.L == designed.L);
+  CHECK(read.bound.rate == Approx(designed.bound.rate).epsilon(1e-9));
+
+  // One entry of L1 changed: the certificate no longer holds; load_gains refuses the file.
+  file["gains"]["L1"][0] = 1e6;
+  const ObserverGains tampered = gains_from_json(PaperSystem::beam, file.dump(), "g.json");
+  CHECK_FALSE(tampered.certified);
+  CHECK_THAT(tampered.certificate, Catch::Contains("certificate FAILS the re-check"));
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "hysim_tampered_gains.json";
+  std::ofstream(path) << file.dump();
+  CHECK_THROWS_WITH(load_gains(PaperSystem::beam, path.string()), Catch::Contains("refusing gains whose certificate is false"));
+
+  // The paper's gains written by hand, no certificate: verified by an LMI solve, which they fail
+  // ((4a)-(4b) do not hold for them); they are loaded, as not certified, exactly as "paper" is.
+  const nlohmann::json plain = {{"gains", {{"L1", column_array(beam.paper_L1)}, {"L2", column_array(beam.paper_L2)}}}};
+  std::ofstream(path) << plain.dump();
+  const ObserverGains hand = load_gains(PaperSystem::beam, path.string());
+  const ObserverGains paper = paper_gains(PaperSystem::beam);
+  CHECK_FALSE(hand.certificate_given);
+  CHECK_FALSE(hand.certified);
+  CHECK(hand.certified == paper.certified);
+  CHECK(hand.failure == paper.failure);
+  std::filesystem::remove(path);
+
+  // Malformed files name the problem.
+  CHECK_THROWS_WITH(gains_from_json(PaperSystem::beam, "{not json", "g.json"), Catch::Contains("g.json: not JSON"));
+  CHECK_THROWS_WITH(gains_from_json(PaperSystem::beam, R"({"system": "rotor"})", "g.json"), Catch::Contains("not beam"));
+  CHECK_THROWS_WITH(gains_from_json(PaperSystem::beam, R"({"system": "beam", "gains": {}})", "g.json"),
                     Catch::Contains("holds no gains"));
+  CHECK_THROWS_WITH(gains_from_json(PaperSystem::beam, R"({"L1": [1, 2, 3, 4, 5, 6], "L2": [1, 2, 3, 4, 5, 6]})", "g.json"),
+                    Catch::Contains("a gains file holds them as {\"gains\": {\"L1\""));
+  CHECK_THROWS_WITH(gains_from_json(PaperSystem::beam, R"({"gains": {"L1": [1, 2, 3], "L2": [1, 2, 3, 4, 5, 6]}})", "g.json"),
+                    Catch::Contains("gain 'L1' has 3 entries, expected 6x1"));
+  CHECK_THROWS_WITH(gains_from_json(PaperSystem::rotor, R"({"gains": {"L": [1, 2, 3]}})", "g.json"), Catch::Contains("no gain 'K'"));
+  CHECK_THROWS_WITH(load_gains(PaperSystem::rotor, "/no/such/gains.json"), Catch::Contains("cannot read"));
 }
 
 TEST_CASE("paper experiments: a rate or duration of 0 and a negative noise or resolution are refused and never taken for the defaults",

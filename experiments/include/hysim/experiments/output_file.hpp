@@ -60,6 +60,13 @@ class OutputFile {
 /// OutputFile(what, path).commit(text).
 void write_output_file(std::string what, const std::filesystem::path& path, std::string_view text);
 
+/// The one rule for output directories: an option that names a directory to write into (`--out
+/// DIR` of `observe`, `reproduce`, the benchmarks) gets it created, with its parents, when it is
+/// missing; an option that names a file needs the file's directory to exist (OutputFile), because
+/// a missing one there is more often a typo than a wish. ArgumentError naming `what` when the
+/// directory cannot be created or the path is something else.
+void prepare_output_directory(std::string_view what, const std::filesystem::path& directory);
+
 /// Installs handlers for SIGINT, SIGTERM and SIGHUP that remove the temporaries of every
 /// OutputFile still alive and then end the process as the signal would have. For programs (the
 /// hysim command line tool calls it first thing); the library never installs handlers itself.

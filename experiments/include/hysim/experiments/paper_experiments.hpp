@@ -7,7 +7,7 @@
 //   VirtualExperimentOptions o{.system = PaperSystem::beam, .perturb = {{"K_r", 2.0}}, .seed = 7};
 //   VirtualExperiment run = run_virtual_experiment(o);         // log + its spec + what was perturbed
 //   write_experiment_log("beam.csv", run.log);
-//   ObserverGains gains = paper_gains(PaperSystem::beam);      // or designed_gains / gains_from_design_json
+//   ObserverGains gains = load_gains(PaperSystem::beam, "paper"); // paper_gains.hpp
 //   LogEstimate est = estimate_on_log(PaperSystem::beam, run.log, gains);
 //   BeamComparison c = compare_beam(run.log, est, o.t_end / 2); // e_o against e_m
 //
@@ -28,15 +28,11 @@
 #include "hysim/core/types.hpp"
 #include "hysim/experiments/experiment_log.hpp"
 #include "hysim/experiments/observer_on_log.hpp"
+#include "hysim/experiments/paper_gains.hpp"
 #include "hysim/experiments/parameter_perturbation.hpp"
 #include "hysim/observers/observer_design.hpp"
 
 namespace hysim::experiments {
-
-enum class PaperSystem { beam, rotor };
-/// "beam" / "rotor"; ArgumentError naming the text otherwise.
-PaperSystem paper_system_from_string(std::string_view text);
-std::string_view to_string(PaperSystem system);
 
 // The settings left unset take the system's defaults; no value stands for "the default", so a
 // rate of 0 or a negative noise is refused, never quietly replaced.
@@ -66,29 +62,6 @@ struct VirtualExperiment {
 /// Simulates the perturbed plant (event-driven), applies the sensors. ArgumentError for bad
 /// options; std::runtime_error if the plant's simulation fails (its report).
 VirtualExperiment run_virtual_experiment(const VirtualExperimentOptions& options);
-
-/// Gains with their certificate: beam L = {L1, L2}; rotor L = {L}, K.
-struct ObserverGains {
-  std::string source = {};       ///< "paper", "designed", a file name
-  std::vector<Matrix> L = {};
-  Matrix K = {};                 ///< rotor only
-  bool certified = false;
-  std::string certificate = {};  ///< one line: passed, or why not
-  ExponentialBound bound = {};   ///< e'e(t) <= prefactor e'e(0) exp(-rate t) (when certified)
-  double parameter = 0.0;        ///< mu (beam) or nu (rotor) of the certificate
-};
-
-/// The paper's gains, verified by LMI (verify_pwl_gains / verify_lure_gains).
-ObserverGains paper_gains(PaperSystem system);
-/// Synthesised gains: objective max_decay if parameter <= 0, else min_gain at mu = parameter (beam)
-/// / nu = parameter (rotor).
-ObserverGains designed_gains(PaperSystem system, double parameter = 0.0);
-/// `hysim design beam|rotor --json` output: the gains, P, the multipliers and mu / nu are read and
-/// the certificate is re-checked from the model's own matrices (check_pwl_certificate /
-/// check_lure_certificate), never trusted. ArgumentError naming `source` for malformed JSON, the
-/// wrong system, missing keys or wrong shapes; a certificate that fails the re-check gives
-/// certified = false with the reason in `certificate`.
-ObserverGains gains_from_design_json(PaperSystem system, const std::string& json_text, const std::string& source);
 
 /// The columns a virtual experiment writes (what --spec defaults to).
 LogSpec default_log_spec(PaperSystem system);
