@@ -13,8 +13,7 @@
 
 #include "command_registry.hpp"
 #include "hysim/core/errors.hpp"
-#include "hysim/core/set_valued/loop_transformation.hpp"
-#include "hysim/core/set_valued/stribeck_friction.hpp"
+#include "hysim/experiments/paper_gains.hpp"
 #include "hysim/models/paper_beam.hpp"
 #include "hysim/models/paper_rotor.hpp"
 #include "hysim/observers/lure_observer_design.hpp"
@@ -146,15 +145,12 @@ int run_rotor(const DesignArguments& args) {
   const LureSystem system = rotor.system();
   // The friction law's own steepest descent decides the loop transformation, not the paper's
   // m = -0.02: with that m the transformed law is still not monotone, and Theorem II.2 needs it.
-  const StribeckFriction friction(rotor.friction());
-  const LoopTransformation exact = loop_transform(system, DiagonalMap(friction));
-  const double law_slope = exact.original.at(0).most_negative_slope;
-  const double m_used = args.loop_slope == "paper" ? rotor.loop_slope : exact.m[0];
+  LureDesignOptions options = experiments::paper_rotor_observer().design_options();
+  const double law_slope = options.map_min_slope.value();
+  const double m_used = args.loop_slope == "paper" ? rotor.loop_slope : options.loop_slope;
   const bool paper_m_monotone = law_slope - rotor.loop_slope >= -1e-9;
-  LureDesignOptions options;
   options.objective = *design_objective_from_string(args.objective);
   options.loop_slope = m_used;
-  options.map_min_slope = law_slope;
   if (args.nu) options.nu = *args.nu;
   if (args.kappa) options.conditioning_bound = *args.kappa;
   if (args.gain_bound) options.gain_bound = *args.gain_bound;
@@ -192,7 +188,7 @@ int run_rotor(const DesignArguments& args) {
     out["problem"] = {{"A", matrix_rows(system.A)}, {"A_tilde", matrix_rows(d.A_tilde)}, {"C", matrix_rows(system.C)},
                       {"G", matrix_rows(system.G)}, {"H", matrix_rows(system.H)}, {"B", matrix_rows(system.B)}, {"m", m_used}};
     out["monotonicity"] = {{"law_most_negative_slope", law_slope},
-                           {"at", exact.original.at(0).at},
+                           {"at", experiments::paper_rotor_observer().loop.original.at(0).at},
                            {"paper_m", rotor.loop_slope},
                            {"paper_m_makes_monotone", paper_m_monotone},
                            {"m_used", m_used}};
@@ -204,7 +200,7 @@ int run_rotor(const DesignArguments& args) {
     fmt::print("{}\n", out.dump(2));
   } else {
     fmt::print("friction law (18): most negative slope {:.6g} at |v| = {:.4g} rad/s; the paper's m = {} {}; m used: {:.7g}\n",
-               law_slope, std::abs(exact.original.at(0).at), rotor.loop_slope,
+               law_slope, std::abs(experiments::paper_rotor_observer().loop.original.at(0).at), rotor.loop_slope,
                paper_m_monotone ? "makes it monotone" : "does NOT make it monotone", m_used);
     fmt::print("{}\n", d.brief_report());
     if (d.L.size() > 0) fmt::print("  L = {}, K = {}\n", flat(d.L), flat(d.K));

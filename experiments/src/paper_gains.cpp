@@ -154,10 +154,7 @@ PaperSystem paper_system_from_string(std::string_view text) {
 std::string_view to_string(PaperSystem system) { return system == PaperSystem::beam ? "beam" : "rotor"; }
 
 LureDesignOptions PaperRotorObserver::design_options() const {
-  LureDesignOptions o;
-  o.loop_slope = loop.m[0];
-  o.map_min_slope = loop.original.at(0).most_negative_slope;
-  return o;
+  return LureDesignOptions::for_map(plant, DiagonalMap(StribeckFriction(rotor.friction())));
 }
 
 const PaperRotorObserver& paper_rotor_observer() {

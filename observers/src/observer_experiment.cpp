@@ -204,10 +204,11 @@ LureExperimentResult run_lure_monolithic(const LureExperiment& e, const LoopTran
     r.xhat.emplace_back(arc.state(i).tail(n));
   }
   r.stick_slip = last_stick_slip_cycle(arc, "stick", 0, ',');  // the plant's contact in the Moreau phase names
+  // The joint map's first l components are the plant's contacts, the next l the observer's.
+  const int l = e.plant.multiplier_dim();
   for (std::size_t k = 0; k < arc.events().size(); ++k) {
-    const std::string& label = arc.event_label(k);
-    if (label.rfind("c0:", 0) == 0) ++r.plant_switches;
-    if (label.rfind("c1:", 0) == 0) ++r.observer_switches;
+    const int contact = joint.map.component_of_event_label(arc.event_label(k));
+    if (contact >= 0) ++(contact < l ? r.plant_switches : r.observer_switches);
   }
   return r;
 }

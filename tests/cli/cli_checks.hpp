@@ -125,11 +125,7 @@ inline RotorGains paper_rotor_gains() {
 inline LureDesignOptions rotor_design_options() {
   const models::PaperRotor rotor = models::paper_rotor();
   const StribeckFriction friction(rotor.friction());
-  const LoopTransformation loop = loop_transform(rotor.system(), DiagonalMap(friction));
-  LureDesignOptions options;
-  options.loop_slope = loop.m[0];
-  options.map_min_slope = loop.original.at(0).most_negative_slope;
-  return options;
+  return LureDesignOptions::for_map(rotor.system(), DiagonalMap(friction));
 }
 
 inline RotorGains designed_rotor_gains() {

@@ -373,3 +373,19 @@ TEST_CASE("The resolvent derivative matches difference quotients away from kinks
     CHECK(compared >= 110);
   }
 }
+
+TEST_CASE("maps: a diagonal map names its events, and reads the contact back from a label", "[set_valued][labels]") {
+  const DiagonalMap one{SignMap(-1.0, 1.0)};
+  CHECK(one.event_label(0, 2, 1) == "slip+->stick");
+  CHECK(one.component_of_event_label("slip+->stick") == 0);
+  CHECK(one.component_of_event_label("enter_mode2") == -1);
+
+  // Twelve contacts: labels carry the contact's index, also past one digit.
+  std::vector<std::shared_ptr<const ScalarSetValuedMap>> components;
+  for (int i = 0; i < 12; ++i) components.push_back(std::make_shared<SignMap>(-1.0, 1.0));
+  const DiagonalMap chain(components);
+  CHECK(chain.event_label(11, 1, 0) == "c11:stick->slip-");
+  for (int i = 0; i < 12; ++i) CHECK(chain.component_of_event_label(chain.event_label(i, 0, 1)) == i);
+  for (const char* foreign : {"c12:stick->slip-", "c:stick->slip-", "c1", "x1:stick->slip-", "", "c99999999999:stick"})
+    CHECK(chain.component_of_event_label(foreign) == -1);
+}

@@ -351,6 +351,10 @@ TEST_CASE("lmi: with the set-valued friction law (18), plant and observer by Mor
   LureDesignOptions options;
   options.loop_slope = loop.m[0];
   options.map_min_slope = loop.original[0].most_negative_slope;
+  // The options every caller takes from the map are these, to the bit.
+  const LureDesignOptions from_map = LureDesignOptions::for_map(plant, DiagonalMap(StribeckFriction(rotor.friction())));
+  CHECK(from_map.loop_slope == options.loop_slope);
+  CHECK(from_map.map_min_slope == options.map_min_slope);
   const LureObserverDesign designs[] = {design_lure_observer(plant, options),
                                         verify_lure_gains(plant, rotor.paper_L, rotor.paper_K, options)};
   for (const LureObserverDesign& d : designs) {

@@ -27,9 +27,7 @@ TEST_CASE("observers: rotor plant and Lur'e observer event-driven agree with the
   const LureSystem plant = rotor.system();
   const auto friction = std::make_shared<const StribeckFriction>(rotor.friction());
   const LoopTransformation loop = loop_transform(plant, DiagonalMap(friction));
-  LureDesignOptions options;
-  options.loop_slope = loop.m[0];
-  options.map_min_slope = loop.original[0].most_negative_slope;
+  const LureDesignOptions options = LureDesignOptions::for_map(plant, DiagonalMap(friction));
   const LureObserverDesign designs[] = {design_lure_observer(plant, options),
                                         verify_lure_gains(plant, rotor.paper_L, rotor.paper_K, options)};
   const Vector u = Vector::Constant(1, rotor.input_voltage);

@@ -32,10 +32,7 @@ struct RotorSetup {
   double rate = 0.0;  // lambda_min(Q) / lambda_max(P)
 
   RotorSetup() {
-    LureDesignOptions options;
-    options.loop_slope = loop.m[0];
-    options.map_min_slope = loop.original[0].most_negative_slope;
-    design = design_lure_observer(plant, options);
+    design = design_lure_observer(plant, LureDesignOptions::for_map(plant, DiagonalMap(StribeckFriction(rotor.friction()))));
     rate = design.certificate.lambda_min_Q / design.certificate.lambda_max_P;
   }
   LureObserver observer() const { return LureObserver(loop.system, loop.map, design.L, design.K); }

@@ -12,11 +12,15 @@
 #include "hysim/core/errors.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
+#include "hysim/core/arc_analysis.hpp"
+#include "hysim/core/constant_input.hpp"
 #include "hysim/models/belt_friction.hpp"
+#include "hysim/models/friction_chain.hpp"
 #include "hysim/models/paper_beam.hpp"
 #include "hysim/models/paper_rotor.hpp"
 #include "hysim/observers/lure_observer_design.hpp"
 #include "hysim/observers/observer_experiment.hpp"
+#include "hysim/solvers/moreau.hpp"
 #include "hysim/solvers/pwl_exact.hpp"
 
 using namespace hysim;
@@ -44,11 +48,7 @@ struct RotorExperiment {
   DiagonalMap map{StribeckFriction(rotor.friction())};
   LureObserverDesign design;
   RotorExperiment() {
-    const LoopTransformation loop = loop_transform(plant, map);
-    LureDesignOptions options;
-    options.loop_slope = loop.m[0];
-    options.map_min_slope = loop.original[0].most_negative_slope;
-    design = design_lure_observer(plant, options);
+    design = design_lure_observer(plant, LureDesignOptions::for_map(plant, map));
   }
   LureExperiment experiment(Coupling coupling, double h, double t_end = 10.0) const {
     return LureExperiment{.plant = plant, .map = map, .L = design.L, .K = design.K,
@@ -240,10 +240,7 @@ TEST_CASE("experiment: the rotor plant's stick-slip cycle agrees between the eve
 TEST_CASE("experiment: the paper's rotor gains both ways at h = 1e-3, the README's runs: stick-slip 4.463 s with 0.779 s of stick, e'e under the bound",
           "[observers][experiment][rotor][bound]") {
   const RotorExperiment& r = rotor_experiment_setup();
-  const LoopTransformation loop = loop_transform(r.plant, r.map);
-  LureDesignOptions options;
-  options.loop_slope = loop.m[0];
-  options.map_min_slope = loop.original[0].most_negative_slope;
+  const LureDesignOptions options = LureDesignOptions::for_map(r.plant, r.map);
   const LureObserverDesign paper = verify_lure_gains(r.plant, r.rotor.paper_L, r.rotor.paper_K, options);
   INFO(paper.brief_report());
   REQUIRE(paper.ok());
@@ -324,9 +321,7 @@ TEST_CASE("experiment: the sampled Lur'e experiment runs the belt (feedthrough D
   const models::InclusionModel belt = models::belt_friction_model();
   REQUIRE(belt.system.D.lpNorm<Eigen::Infinity>() != 0.0);  // v = xdot - v_dr: u enters the map's argument
   const LoopTransformation loop = loop_transform(belt.system, belt.map);
-  LureDesignOptions options;
-  options.loop_slope = loop.m[0];
-  options.map_min_slope = loop.original[0].most_negative_slope;
+  const LureDesignOptions options = LureDesignOptions::for_map(belt.system, belt.map);
   // Modest gains, checked by (14) rather than synthesised: the belt has m = 1, so G = H^T and with
   // K = 0 the equality G^T P = H - K C holds for P = I; the loop slope m ~ -3 (the law's steepest
   // descent) gives A~ - L = [[-5, 1], [-1, -m - 8]] for L = diag(5, 8), whose symmetric part is
@@ -393,6 +388,40 @@ TEST_CASE("experiment: the sampled Lur'e experiment runs the belt (feedthrough D
   INFO("plant gaps " << plant_gap[0] << " (h = 1e-3), " << plant_gap[1] << " (h = 5e-4)");
   CHECK(plant_gap[0] / plant_gap[1] > 1.6);
   CHECK(plant_gap[0] / plant_gap[1] < 2.5);
+}
+
+TEST_CASE("experiment: a plant with two contacts counts its own and its observer's switches apart (monolithic)",
+          "[observers][experiment][lure]") {
+  // Two masses with Coulomb friction under a constant force on the first (l = 2). With L = 0 and
+  // K = 0 the observer is the plant's copy run from xhat0, so each count must equal the events
+  // of the plant alone run from x0 and from xhat0: the joint run's contacts 0, 1 are the plant's,
+  // 2, 3 the observer's (labels "c0:" .. "c3:").
+  models::InclusionModel chain = models::friction_chain_model({.N = 2});
+  chain.system.C = Matrix::Zero(1, 4);
+  chain.system.C(0, 0) = 1.0;  // y = q_0 (the model has no output of its own)
+  const Vector u = Vector::Constant(1, 1.5);
+  Vector xhat0 = chain.x0;
+  xhat0[0] = 0.4;
+  const double t_end = 6.0, h = 1e-3;
+  LureExperiment e{.plant = chain.system, .map = chain.map, .L = Matrix::Zero(4, chain.system.output_dim()),
+                   .K = Matrix::Zero(2, chain.system.output_dim()), .input = u, .x0 = chain.x0, .xhat0 = xhat0,
+                   .t_end = t_end, .coupling = Coupling::monolithic, .h = h};
+  const LureExperimentResult r = run_lure_experiment(e);
+  const auto events_alone = [&](const Vector& x0) {
+    MoreauOptions options;
+    options.t_end = t_end;
+    options.h = h;
+    MoreauState state = make_moreau_state(chain.system, chain.map, x0, 0.0, constant_input(u));
+    HybridArc arc;
+    REQUIRE(simulate_moreau(chain.system, chain.map, state, options, arc).ok());
+    // Both contacts change phase, so a count by the first contact's label alone would be short.
+    for (const char* contact : {"c0:", "c1:"}) REQUIRE(count_events(arc, contact) > 0);
+    return static_cast<long>(arc.events().size());
+  };
+  const long plant = events_alone(chain.x0), observer = events_alone(xhat0);
+  INFO("plant alone " << plant << ", observer alone " << observer);
+  CHECK(r.plant_switches == plant);
+  CHECK(r.observer_switches == observer);
 }
 
 TEST_CASE("experiment: bad wiring is refused before anything runs", "[observers][experiment][errors]") {

@@ -88,6 +88,22 @@ std::string DiagonalMap::phase_name(std::span<const int> regions) const {
   return name;
 }
 
+std::string DiagonalMap::event_label(int i, int from, int to) const {
+  const ScalarSetValuedMap& map = component(i);
+  if (dimension() == 1) return fmt::format("{}->{}", map.region_name(from), map.region_name(to));
+  return fmt::format("c{}:{}->{}", i, map.region_name(from), map.region_name(to));
+}
+
+int DiagonalMap::component_of_event_label(std::string_view label) const {
+  if (dimension() == 1) return label.find("->") != std::string_view::npos ? 0 : -1;
+  if (label.size() < 3 || label[0] != 'c') return -1;
+  int index = 0;
+  std::size_t k = 1;
+  for (; k < label.size() && label[k] >= '0' && label[k] <= '9' && index <= dimension(); ++k) index = 10 * index + (label[k] - '0');
+  if (k == 1 || k >= label.size() || label[k] != ':' || index >= dimension()) return -1;
+  return index;
+}
+
 bool DiagonalMap::is_stick_phase(std::size_t phase) const {
   for (int i = 0; i < dimension(); ++i) {
     const auto regions = static_cast<std::size_t>(component(i).region_count());

@@ -2,6 +2,7 @@
 // built in balanced coordinates, solved with hysim::sdp, mapped back and re-checked.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -12,6 +13,7 @@
 #include "hysim/core/errors.hpp"
 #include "hysim/core/lmi/eigen_checks.hpp"
 #include "hysim/core/lmi/lmi_problem.hpp"
+#include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/observers/lure_observer_design.hpp"
 
 namespace hysim {
@@ -208,6 +210,16 @@ LureObserverDesign precheck(const LureSystem& system, const BalancedLure& b, con
 }
 
 }  // namespace
+
+LureDesignOptions LureDesignOptions::for_map(const LureSystem& system, const DiagonalMap& map) {
+  const LoopTransformation loop = loop_transform(system, map);
+  LureDesignOptions options;
+  options.loop_slope = loop.m.minCoeff();
+  double steepest = std::numeric_limits<double>::infinity();
+  for (const MonotonicityReport& component : loop.original) steepest = std::min(steepest, component.most_negative_slope);
+  options.map_min_slope = steepest;
+  return options;
+}
 
 std::string LureDesignOptions::validate() const {
   std::string problems;

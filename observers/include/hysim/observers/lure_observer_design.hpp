@@ -12,10 +12,10 @@
 //   const auto rotor = models::paper_rotor();
 //   // m from the friction law (18) itself: its steepest descent is -0.0208614, so the paper's
 //   // m = -0.02 leaves rho(v) - m v non-monotone and the design would end not_monotone.
-//   const LoopTransformation loop = loop_transform(rotor.system(), DiagonalMap(StribeckFriction(rotor.friction())));
-//   LureDesignOptions options;
-//   options.loop_slope = loop.m[0];                                  // m = -0.020862 (a hair steeper)
-//   options.map_min_slope = loop.original[0].most_negative_slope;  // the law's steepest descent
+//   const LureDesignOptions options =
+//       LureDesignOptions::for_map(rotor.system(), DiagonalMap(StribeckFriction(rotor.friction())));
+//   options.loop_slope;     // m = -0.020862 (a hair steeper than the law's steepest descent)
+//   options.map_min_slope;  // -0.0208614, the law's steepest descent
 //   LureObserverDesign d = design_lure_observer(rotor.system(), options);
 //   LureObserverDesign v = verify_lure_gains(rotor.system(), rotor.paper_L, rotor.paper_K, options);
 //
@@ -27,6 +27,7 @@
 #include <string>
 
 #include "hysim/core/lure_system.hpp"
+#include "hysim/core/set_valued/diagonal_map.hpp"
 #include "hysim/core/types.hpp"
 #include "hysim/observers/observer_design.hpp"
 #include "hysim/solvers/sdp.hpp"
@@ -52,6 +53,12 @@ struct LureDesignOptions {
   bool balance = true;
   double check_tolerance = 1e-9;  ///< relative, for the LMI block and the equality residual
   SdpOptions sdp = {};
+
+  /// Options for an observer of (system, map): the loop transformation that makes the map
+  /// monotone (loop_transform; for several components the most negative of their m, which makes
+  /// each rho_i(v) - m v monotone) and the map's steepest slope. The one place where a design's
+  /// loop slope comes from the map, so a design and its verification never disagree about m.
+  static LureDesignOptions for_map(const LureSystem& system, const DiagonalMap& map);
 
   std::string validate() const;
 };

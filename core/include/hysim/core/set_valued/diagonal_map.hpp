@@ -18,6 +18,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hysim/core/set_valued/scalar_set_valued_map.hpp"
@@ -63,6 +64,13 @@ class DiagonalMap {
   void regions(ConstVectorRef v, std::span<int> regions) const;
   /// The components' region names joined with ',' ("slip+,stick"): the name of one phase.
   std::string phase_name(std::span<const int> regions) const;
+  /// The label of an event at which component i moves from region `from` to region `to`:
+  /// "slip+->stick" for a map of one component, "c<i>:slip+->stick" for several. The solvers label
+  /// events this way, so the event logs of the paradigms compare label for label.
+  std::string event_label(int component, int from, int to) const;
+  /// The component an event label of this map names (its "c<i>:" prefix; 0 for a map of one
+  /// component); -1 if the label is not one of this map's.
+  int component_of_event_label(std::string_view label) const;
   /// A phase counts as "stick" when at least one component sticks (its multiplier lies inside a set value).
   bool is_stick_phase(std::size_t phase) const;
 
