@@ -13,20 +13,44 @@ namespace {
 
 constexpr char kProductModeSeparator = '|';  // couple()'s product modes (split_product_mode)
 
+// The `component`-th part of a mode name split at `separator` ('\0': the whole name).
+std::string_view part_of(std::string_view name, std::size_t component, char separator, std::string_view caller) {
+  if (separator == '\0') return name;
+  std::string_view rest = name;
+  for (std::size_t part = 0; part < component; ++part) {
+    const std::size_t at = rest.find(separator);
+    if (at == std::string_view::npos)
+      throw ArgumentError(fmt::format("{}: mode '{}' has {} components split at '{}', so no component {}", caller, name,
+                                      part + 1, separator, component));
+    rest.remove_prefix(at + 1);
+  }
+  return rest.substr(0, rest.find(separator));
+}
+
 // The mode name of sample i, or, with a separator, its component's part of it.
 std::string name_of(const HybridArc& arc, std::size_t i, std::size_t component, char separator) {
-  const std::string& name = arc.mode_names().at(arc.mode(i));
-  if (separator == '\0') return name;
-  std::size_t start = 0;
-  for (std::size_t part = 0; part < component; ++part) {
-    start = name.find(separator, start);
-    if (start == std::string::npos)
-      throw ArgumentError(fmt::format("arc analysis: mode '{}' has {} components, asked for component {}", name, part + 1,
-                                      component));
-    ++start;
+  return std::string(part_of(arc.mode_names().at(arc.mode(i)), component, separator, "arc analysis"));
+}
+
+// Same length, non-decreasing finite times, finite values: what every settling time needs.
+void check_signal(std::span<const double> times, std::span<const double> values, std::string_view caller) {
+  if (times.empty() || times.size() != values.size())
+    throw ArgumentError(fmt::format("{}: {} times and {} values; need the same, non-zero number", caller, times.size(),
+                                    values.size()));
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!std::isfinite(values[i]) || !std::isfinite(times[i]))
+      throw ArgumentError(fmt::format("{}: sample {} (t = {}, value = {}) is not finite; a diverged or failed run has no "
+                                      "settling time",
+                                      caller, i, times[i], values[i]));
+    if (i > 0 && times[i] < times[i - 1])
+      throw ArgumentError(fmt::format("{}: times decrease at sample {} ({} < {})", caller, i, times[i], times[i - 1]));
   }
-  const std::size_t end = name.find(separator, start);
-  return name.substr(start, end == std::string::npos ? std::string::npos : end - start);
+}
+
+double last_time_outside(std::span<const double> times, std::span<const double> values, double band) {
+  for (std::size_t i = values.size(); i-- > 0;)
+    if (std::abs(values[i]) > band) return times[i];
+  return times.front();
 }
 
 template <class Name>
@@ -59,24 +83,30 @@ long count_events(const HybridArc& arc, std::string_view label_prefix) {
   return count;
 }
 
+long component_switches(const HybridArc& arc, std::size_t component, char separator) {
+  long count = 0;
+  const auto& names = arc.mode_names();
+  for (const EventRecord& e : arc.events()) {
+    const std::string_view before = part_of(names.at(e.from), component, separator, "component_switches");
+    if (before != part_of(names.at(e.to), component, separator, "component_switches")) ++count;
+  }
+  return count;
+}
+
+double settling_time_to_band(std::span<const double> times, std::span<const double> values, double band) {
+  check_signal(times, values, "settling_time_to_band");
+  if (!(band >= 0.0 && std::isfinite(band)))
+    throw ArgumentError(fmt::format("settling_time_to_band: band = {} must be finite and >= 0", band));
+  return last_time_outside(times, values, band);
+}
+
 double settling_time(std::span<const double> times, std::span<const double> values, double fraction) {
-  if (times.empty() || times.size() != values.size())
-    throw ArgumentError(fmt::format("settling_time: {} times and {} values; need the same, non-zero number",
-                                    times.size(), values.size()));
+  check_signal(times, values, "settling_time");
   if (!(fraction > 0.0 && fraction < 1.0))
     throw ArgumentError(fmt::format("settling_time: fraction = {} must lie in (0, 1)", fraction));
   double peak = 0.0;
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    if (!std::isfinite(values[i]) || !std::isfinite(times[i]))
-      throw ArgumentError(fmt::format("settling_time: sample {} (t = {}) is not finite", i, times[i]));
-    if (i > 0 && times[i] < times[i - 1])
-      throw ArgumentError(fmt::format("settling_time: times decrease at sample {} ({} < {})", i, times[i], times[i - 1]));
-    peak = std::max(peak, std::abs(values[i]));
-  }
-  const double band = fraction * peak;
-  for (std::size_t i = values.size(); i-- > 0;)
-    if (std::abs(values[i]) > band) return times[i];
-  return times.front();
+  for (double v : values) peak = std::max(peak, std::abs(v));
+  return last_time_outside(times, values, fraction * peak);
 }
 
 std::vector<StickInterval> stick_intervals(const HybridArc& arc, std::string_view stick_mode, std::size_t component,

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "hysim/core/arc_analysis.hpp"
 #include "hysim/core/constant_input.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/core/piecewise_linear_system.hpp"
@@ -479,11 +480,9 @@ TradeOffPoint trade_off_for_gains(PaperSystem system, const ObserverGains& gains
   double peak = 0.0, steady = 0.0;
   for (std::size_t k = 0; k < n; ++k) peak = std::max(peak, e[k]);
   for (std::size_t k = tail; k < n; ++k) steady = std::max(steady, e[k]);
-  const double threshold = std::max(0.05 * peak, 1.5 * steady);
-  std::size_t last = 0;
-  for (std::size_t k = 0; k < n; ++k)
-    if (e[k] > threshold) last = k;
-  p.settling_time = est.trace.time[static_cast<Eigen::Index>(last)] - est.trace.time[0];
+  // Under noise |e| never falls below its floor: the band sits above it (and above 5 % of the peak).
+  const std::span<const double> t(est.trace.time.data(), static_cast<std::size_t>(est.trace.time.size()));
+  p.settling_time = settling_time_to_band(t, e, std::max(0.05 * peak, 1.5 * steady)) - t.front();
   p.steady_error = steady;
   return p;
 }

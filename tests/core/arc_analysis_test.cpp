@@ -1,5 +1,5 @@
-// Figures read off an arc: mode durations, event counts by component, settling time, the last
-// stick-slip cycle. The arcs are written by hand so every expected figure is known exactly.
+// Figures read off an arc: mode durations, event counts by label and by component, settling
+// times, the last stick-slip cycle. The arcs are written by hand so every expected figure is known exactly.
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -56,6 +56,26 @@ TEST_CASE("events are counted by the component prefix of their labels") {
   CHECK(count_events(arc, "controller.") == 0);
 }
 
+TEST_CASE("component switches count the events that change one component's mode") {
+  HybridArc arc = product_arc();
+  CHECK(component_switches(arc, 0) == 1);  // a -> b at t = 1
+  CHECK(component_switches(arc, 1) == 1);  // x -> y at t = 3
+  // A plant event that keeps the plant's mode (a self-loop) is counted by its label, not here.
+  const Vector x = Vector::Zero(1);
+  arc.add_event(3.5, 2, 3, 3, arc.add_label("plant.tick"), x, x);
+  arc.add_sample(3.5, 3, 3, x);
+  CHECK(count_events(arc, "plant.") == 2);
+  CHECK(component_switches(arc, 0) == 1);
+  // Phases of a Moreau run on a two-contact map are split at ','.
+  HybridArc phases({"stick,slip+", "slip-,slip+", "slip-,stick"}, 1);
+  phases.add_sample(0.0, 0, 0, x);
+  phases.add_event(1.0, 0, 0, 1, phases.add_label("c0"), x, x);
+  phases.add_event(2.0, 1, 1, 2, phases.add_label("c1"), x, x);
+  CHECK(component_switches(phases, 0, ',') == 1);
+  CHECK(component_switches(phases, 1, ',') == 1);
+  CHECK_THROWS_WITH(component_switches(arc, 2), Contains("'a|x' has 2 components") && Contains("no component 2"));
+}
+
 TEST_CASE("settling time: the last time |e| exceeds the fraction of its peak") {
   // e(t) = exp(-t) cos(20 t) sampled finely: the last exceedance of 1 % lies just below ln(100).
   std::vector<double> t, e;
@@ -74,9 +94,41 @@ TEST_CASE("settling time: the last time |e| exceeds the fraction of its peak") {
   CHECK_THROWS_WITH(settling_time(std::vector<double>{0.0, 1.0}, std::vector<double>{1.0}, 0.01),
                     Contains("2 times and 1 values"));
   CHECK_THROWS_WITH(settling_time(t, e, 1.5), Contains("fraction"));
+  CHECK_THROWS_WITH(settling_time(std::vector<double>{}, std::vector<double>{}, 0.01), Contains("non-zero number"));
+  // A diverged run does not look settled: a NaN or infinite sample is named, not skipped.
   std::vector<double> bad = e;
   bad[10] = std::nan("");
-  CHECK_THROWS_WITH(settling_time(t, bad, 0.01), Contains("not finite"));
+  CHECK_THROWS_WITH(settling_time(t, bad, 0.01), Contains("sample 10 (t = 0.001") && Contains("not finite"));
+  bad[10] = e[10];
+  bad.back() = INFINITY;
+  CHECK_THROWS_WITH(settling_time(t, bad, 0.01), Contains("sample 100000 (t = 10") && Contains("not finite"));
+  // A signal that never leaves the band settles at its first sample.
+  CHECK(settling_time(std::vector<double>{2.0, 3.0, 4.0}, std::vector<double>{1.0, 0.0, 0.0}, 0.5) == 2.0);
+  CHECK(settling_time(std::vector<double>{2.0, 3.0}, std::vector<double>{0.0, 0.0}, 0.5) == 2.0);
+}
+
+TEST_CASE("settling time to a band: for a noisy signal whose error never falls below its noise floor") {
+  // e = 1 on [0, 1), then a noise floor alternating 0.2 and -0.3: relative to its peak (1 %) it
+  // never settles, to the band 0.25 it settles at the last -0.3.
+  std::vector<double> t, e;
+  for (int k = 0; k <= 40; ++k) {
+    t.push_back(0.05 * k);
+    e.push_back(t.back() < 1.0 ? 1.0 : (k % 2 ? 0.2 : -0.3));
+  }
+  CHECK(settling_time(t, e, 0.01) == t.back());
+  CHECK(settling_time_to_band(t, e, 0.25) == t[40]);
+  CHECK(settling_time_to_band(t, e, 0.3) == t[19]);   // |e| = 0.3 is not above 0.3: the last 1
+  CHECK(settling_time_to_band(t, e, 1.0) == t[0]);    // never above the band
+  // settling_time is the band at the fraction of the peak.
+  CHECK(settling_time(t, e, 0.25) == settling_time_to_band(t, e, 0.25));
+  CHECK_THROWS_WITH(settling_time_to_band(t, e, -1.0), Contains("band = -1"));
+  CHECK_THROWS_WITH(settling_time_to_band(t, e, NAN), Contains("band = nan"));
+  std::vector<double> bad = e;
+  bad[3] = std::nan("");
+  CHECK_THROWS_WITH(settling_time_to_band(t, bad, 0.25), Contains("sample 3") && Contains("not finite"));
+  std::vector<double> backwards = t;
+  std::swap(backwards[4], backwards[5]);
+  CHECK_THROWS_WITH(settling_time_to_band(backwards, e, 0.25), Contains("times decrease at sample 5"));
 }
 
 TEST_CASE("the last complete stick-slip cycle: period between stick entries, duration of the stick") {

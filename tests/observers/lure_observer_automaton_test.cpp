@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "hysim/core/arc_analysis.hpp"
 #include "hysim/core/constant_input.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
@@ -14,7 +15,6 @@
 #include "hysim/models/paper_rotor.hpp"
 #include "hysim/observers/lure_observer_automaton.hpp"
 #include "hysim/observers/lure_observer_design.hpp"
-#include "hysim/observers/observer_analysis.hpp"
 #include "hysim/solvers/event_driven.hpp"
 #include "hysim/solvers/moreau.hpp"
 

@@ -8,7 +8,6 @@
 #include "hysim/models/paper_beam.hpp"
 #include "hysim/models/paper_rotor.hpp"
 #include "hysim/observers/lure_observer.hpp"
-#include "hysim/observers/observer_analysis.hpp"
 #include "hysim/observers/pwl_observer_automaton.hpp"
 #include "hysim/observers/sampled_lure_observer.hpp"
 #include "hysim/observers/sampled_pwl_observer.hpp"
@@ -116,10 +115,4 @@ TEST_CASE("observers: bad wiring of plant and observer is refused when coupled",
     u << 0.0;
     CHECK_THROWS_AS(coupled.mode(0).flow(0.0, Vector::Zero(12), u, dx), ModelError);
   }
-  // Analysis of a run: a component index the mode names do not have.
-  HybridArc arc({"mode1|mode2"}, 1);
-  arc.add_sample(0.0, 0, 0, Vector::Zero(1));
-  arc.add_event(0.0, 0, 0, 0, arc.add_label("x"), Vector::Zero(1), Vector::Zero(1));
-  CHECK_THROWS_WITH(component_switches(arc, 2, '|'), Contains("has no component 2"));
-  CHECK_THROWS_WITH(settling_time({0.0, 1.0}, {1.0}, 0.01), Contains("2 times but 1 values"));
 }

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "hysim/core/arc_analysis.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/models/paper_beam.hpp"
-#include "hysim/observers/observer_analysis.hpp"
 #include "hysim/observers/pwl_observer_automaton.hpp"
 #include "hysim/observers/sampled_pwl_observer.hpp"
 #include "hysim/solvers/event_driven.hpp"
@@ -92,13 +92,15 @@ TEST_CASE("observers: the paper's beam, plant and observer as one product automa
   INFO(run.brief_report());
   REQUIRE(run.ok());
 
-  const auto times = mode_times(arc);
+  const auto times = mode_durations(arc);
   double total = 0.0;
-  for (const auto& [mode, seconds] : times) {
+  for (const std::string& mode : coupled.mode_names()) {
+    const double seconds = times.contains(mode) ? times.at(mode) : 0.0;
     INFO(mode << ": " << seconds << " s");
     CHECK(seconds > 0.0);  // every error mode of (3) is visited
     total += seconds;
   }
+  CHECK(times.size() == coupled.mode_names().size());
   CHECK(total == Approx(1.0).epsilon(1e-12));
   const long plant_switches = component_switches(arc, 0, '|');
   const long observer_switches = component_switches(arc, 1, '|');

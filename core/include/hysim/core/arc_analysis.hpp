@@ -1,13 +1,21 @@
 #pragma once
 // Figures read off a finished run, the same for both paradigms because both write a HybridArc:
 // how long each mode was active, how often each component switched, when a signal settled, and
-// the stick-slip limit cycle of a friction contact.
+// the stick-slip limit cycle of a friction contact. (Comparing two runs: run_comparison.hpp.)
 //
 //   const auto shares = mode_durations(arc);            // {"mode1|mode2": 0.31, ...} [s]
 //   long plant = count_events(arc, "plant.");          // events whose label starts with "plant."
+//   long moved = component_switches(arc, 0);           // events that change the plant's mode
 //   double ts = settling_time(t, e, 0.01);             // last time |e| > 1 % of its peak
+//   double tn = settling_time_to_band(t, e, 2e-3);     // last time |e| > 2e-3 (a noise floor)
 //   StickSlipCycle c = last_stick_slip_cycle(arc, "stick");
 //   if (c.complete) fmt::print("period {} s, stuck {} s\n", c.period_s, c.stick_duration_s);
+//
+// A mode name of a coupled run joins the component modes with '|' (couple()); a phase of a
+// Moreau run joins the map components' regions with ',' (DiagonalMap::phase_names()).
+//
+// Non-finite samples are refused, never skipped: a diverged run must not look settled, so the
+// settling times throw ArgumentError naming the first NaN or infinite sample.
 #include <map>
 #include <span>
 #include <string>
@@ -26,14 +34,25 @@ std::map<std::string, double> mode_durations(const HybridArc& arc);
 /// "a|b|c" mode name (split_product_mode's separator).
 std::map<std::string, double> component_mode_durations(const HybridArc& arc, std::size_t component);
 
-/// Number of events whose label starts with `label_prefix` ("" counts every event).
+/// Number of events whose label starts with `label_prefix` ("" counts every event): who fired.
 long count_events(const HybridArc& arc, std::string_view label_prefix);
 
-/// The last time at which |value| exceeds `fraction` of its peak |value| over the whole record:
-/// the signal stays within that band from then on. `times` is increasing and as long as `values`.
-/// This is the settling time as hysim reports it everywhere (e.g. `hysim observe`): a signal whose
-/// only excursion beyond the band is its first sample has settling time times.front(). Throws ArgumentError for empty or mismatched input,
-/// fraction outside (0, 1) or non-finite values.
+/// Number of events at which the `component`-th part of the mode name (split at `separator`)
+/// changes: whose mode moved. For couple()'s products this equals count_events(arc, "name.")
+/// unless a component has a self-loop (an event that keeps its mode); for a Moreau run (',')
+/// it counts the phase changes of one contact. Throws ArgumentError if a mode name has no such part.
+long component_switches(const HybridArc& arc, std::size_t component, char separator = '|');
+
+/// The settling time to an absolute band: the last time at which |value| exceeds `band`, so the
+/// signal stays within [-band, band] from then on (times.front() if it never leaves the band).
+/// For a noisy measured signal, whose error never falls below its noise floor, pass a band above
+/// that floor. `times` is non-decreasing and as long as `values`. Throws ArgumentError for empty
+/// or mismatched input, a negative or non-finite band, or a non-finite sample (named by index and time).
+double settling_time_to_band(std::span<const double> times, std::span<const double> values, double band);
+
+/// The settling time as hysim reports it (e.g. `hysim observe`): settling_time_to_band with the
+/// band `fraction` of the peak |value| over the whole record. Throws as settling_time_to_band
+/// does, and for `fraction` outside (0, 1).
 double settling_time(std::span<const double> times, std::span<const double> values, double fraction = 0.01);
 
 /// Stick phases of a friction contact, from the arc's modes: an interval [entry, exit] during

@@ -141,7 +141,7 @@ struct TradeOffPoint {
   double value = 0.0;
   bool certified = false;
   double gain_norm = 0.0;        ///< max_j ||L_j|| (beam), ||L|| (rotor)
-  double settling_time = 0.0;    ///< last t where |e| > max(5 % of its peak, 1.5 x steady max)
+  double settling_time = 0.0;    ///< settling_time_to_band of |e|, band max(5 % of its peak, 1.5 x steady max), from t0
   double steady_error = 0.0;     ///< max |e| over the last quarter of the run (under noise)
 };
 /// Designs gains for `value` (mu: beam min_gain at that mu; nu: rotor min_gain at that nu;

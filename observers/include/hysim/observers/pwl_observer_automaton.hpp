@@ -47,7 +47,7 @@ HybridAutomaton to_hybrid_automaton(const PwlSystem& system);
 /// Plant ("plant", input u) and observer ("observer", input (u, y_plant)) as one product
 /// automaton with external input u. Its state is [x; xhat], its modes "plant_mode|observer_mode",
 /// its output [y; xhat]. The error-dynamics mode of (3) a product mode stands for is the pair of
-/// names; see observer_analysis.hpp for time shares and switch counts.
+/// names; see hysim/core/arc_analysis.hpp for time shares and switch counts.
 HybridAutomaton couple_pwl_plant_and_observer(const PwlSystem& plant, const std::vector<Matrix>& gains);
 
 }  // namespace hysim
