@@ -34,6 +34,7 @@
 
 #include "bench_support.hpp"
 #include "hysim/core/coupling.hpp"
+#include "hysim/core/run_comparison.hpp"
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"
 #include "hysim/core/set_valued/stick_slip_automaton.hpp"
 #include "hysim/models/friction_chain.hpp"
@@ -50,19 +51,9 @@ struct Measured {
   bool ok = true;
   std::string message;
   Vector x_final;
-  std::vector<std::string> labels;
-  std::vector<double> times;
+  HybridArc log;  ///< the event log of one run
   long events = 0;
 };
-
-void collect_events(const HybridArc& arc, Measured& m) {
-  m.labels.clear();
-  m.times.clear();
-  for (std::size_t e = 0; e < arc.events().size(); ++e) {
-    m.labels.push_back(arc.event_label(e));
-    m.times.push_back(arc.events()[e].time);
-  }
-}
 
 // Least-squares slope of log(cost) against log(N).
 double fitted_exponent(const std::vector<std::pair<int, double>>& points, int min_n) {
@@ -223,7 +214,7 @@ int main(int argc, char** argv) {
       HybridArc arc;
       ArcRecorder events_only(arc, map, system.state_dim(), 0);
       stepper.advance_to(t_end, s, events_only);
-      collect_events(arc, mo);
+      mo.log = std::move(arc);
     }
 
     Measured ed;
@@ -256,7 +247,7 @@ int main(int argc, char** argv) {
         rhs = sum.rhs_evaluations;
         jacobians = sum.jacobian_evaluations;
       }
-      collect_events(arc, ed);
+      ed.log = std::move(arc);
       region_vectors = solver.stats().region_vectors_visited;
     } catch (const std::exception& e) {
       ed.ok = false;
@@ -276,12 +267,9 @@ int main(int argc, char** argv) {
                    {"region_vectors_visited", region_vectors}};
     if (!ed.cpu.empty()) {
       const double per_s = bench::median(ed.cpu) / t_end;
-      const bool same_labels = ed.labels == mo.labels;
-      double worst_dt = std::nan("");
-      if (same_labels) {
-        worst_dt = 0.0;
-        for (std::size_t e = 0; e < ed.times.size(); ++e) worst_dt = std::max(worst_dt, std::abs(ed.times[e] - mo.times[e]));
-      }
+      const EventMatch match = match_events(ed.log, mo.log);
+      const bool same_labels = match.same_sequence;
+      const double worst_dt = same_labels ? match.max_gap : std::nan("");
       const double distance = ed.x_final.size() == mo.x_final.size() ? (ed.x_final - mo.x_final).cwiseAbs().maxCoeff() : std::nan("");
       row_ed["cpu_s"] = bench::stats(ed.cpu);
       row_ed["cpu_per_simulated_s"] = per_s;

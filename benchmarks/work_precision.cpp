@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "hysim/core/constant_input.hpp"
+#include "hysim/core/run_comparison.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/stick_slip_automaton.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
@@ -50,50 +51,39 @@ using bench::cpu_seconds;
 using bench::median;
 using bench::machine_json;
 
-// What a run produces: the final state and the event times per label.
+// What a run produces: its arc (the final state is its last sample) and whether it ran.
 struct Outcome {
   bool ok = false;
   std::string message;
-  Vector x_final;
-  std::map<std::string, std::vector<double>> events;
+  HybridArc arc;
   bool events_comparable = true;  ///< false: this run's event labels do not match the reference's
 };
 
-Outcome outcome_of(const HybridArc& arc, bool ok, std::string message) {
+Outcome outcome_of(HybridArc arc, bool ok, std::string message) {
   Outcome o;
   o.ok = ok && !arc.empty();
   o.message = std::move(message);
-  if (!arc.empty()) o.x_final = arc.state(arc.size() - 1);
-  for (std::size_t e = 0; e < arc.events().size(); ++e) o.events[arc.event_label(e)].push_back(arc.events()[e].time);
+  o.arc = std::move(arc);
   return o;
 }
 
-// Largest |t_k - t_ref,k| over the k-th events of each label; events missing or extra on either
-// side are counted (a method that misses a stick phase shows it here, not as a small error).
+// Largest |t_k - t_ref,k| over the k-th events of each label (match_events with no time
+// tolerance); events missing or extra on either side are counted (a method that misses a stick
+// phase shows it here, not as a small error).
 struct EventError {
   double max_gap = 0.0;
   long matched = 0, unmatched = 0;
 };
 
 EventError event_error(const Outcome& run, const Outcome& ref) {
-  EventError err;
   if (!run.events_comparable) return {std::nan(""), 0, 0};
-  for (const auto& [label, times] : ref.events) {
-    const auto it = run.events.find(label);
-    const std::size_t n = it == run.events.end() ? 0 : it->second.size();
-    const std::size_t common = std::min(n, times.size());
-    for (std::size_t k = 0; k < common; ++k) err.max_gap = std::max(err.max_gap, std::abs(it->second[k] - times[k]));
-    err.matched += static_cast<long>(common);
-    err.unmatched += static_cast<long>(std::max(n, times.size()) - common);
-  }
-  for (const auto& [label, times] : run.events)
-    if (!ref.events.contains(label)) err.unmatched += static_cast<long>(times.size());
-  return err;
+  const EventMatch m = match_events(run.arc, ref.arc);
+  return {m.max_gap, static_cast<long>(m.pairs.size()), static_cast<long>(m.unmatched_run.size() + m.unmatched_reference.size())};
 }
 
 double state_error(const Outcome& run, const Outcome& ref) {
-  if (!run.ok || run.x_final.size() != ref.x_final.size()) return std::nan("");
-  return (run.x_final - ref.x_final).cwiseAbs().maxCoeff();
+  if (!run.ok || run.arc.state_dim() != ref.arc.state_dim()) return std::nan("");
+  return final_state_error(run.arc, ref.arc);
 }
 
 struct Timing {
@@ -153,7 +143,7 @@ System rotor_system() {
     o.atol = atol;
     HybridArc arc;
     const EventDrivenSummary r = simulate_event_driven(*automaton, ctx, o, arc);
-    return outcome_of(arc, r.ok(), r.brief_report());
+    return outcome_of(std::move(arc), r.ok(), r.brief_report());
   };
   s.moreau = [=](double h, double theta) {
     MoreauOptions o;
@@ -164,7 +154,7 @@ System rotor_system() {
     MoreauState st = make_moreau_state(loop.system, loop.map, rotor.x0, 0.0, constant_input(u));
     HybridArc arc;
     const MoreauSummary r = simulate_moreau(loop.system, loop.map, st, o, arc);
-    return outcome_of(arc, r.ok(), r.brief_report());
+    return outcome_of(std::move(arc), r.ok(), r.brief_report());
   };
   return s;
 }
@@ -196,7 +186,7 @@ System rotor_observer_system() {
     o.atol = atol;
     HybridArc arc;
     const EventDrivenSummary r = simulate_event_driven(*both, ctx, o, arc);
-    return outcome_of(arc, r.ok(), r.brief_report());
+    return outcome_of(std::move(arc), r.ok(), r.brief_report());
   };
   s.moreau = [=](double h, double theta) {
     MoreauOptions o;
@@ -207,10 +197,9 @@ System rotor_observer_system() {
     MoreauState st = make_moreau_state(joint->system, joint->map, z0, 0.0, constant_input(u));
     HybridArc arc;
     const MoreauSummary r = simulate_moreau(joint->system, joint->map, st, o, arc);
-    Outcome out = outcome_of(arc, r.ok(), r.brief_report());
+    Outcome out = outcome_of(std::move(arc), r.ok(), r.brief_report());
     // Moreau labels a phase change of the l = 2 map per component; they are not the automaton's
     // product labels, so only the final state is compared for this system.
-    out.events.clear();
     out.events_comparable = false;
     return out;
   };
@@ -240,7 +229,7 @@ System beam_observer_system() {
     o.atol = atol;
     HybridArc arc;
     const EventDrivenSummary r = simulate_event_driven(*coupled, ctx, o, arc);
-    return outcome_of(arc, r.ok(), r.brief_report());
+    return outcome_of(std::move(arc), r.ok(), r.brief_report());
   };
   const SignSwitchedLinearSystem stacked = SignSwitchedLinearSystem::plant_and_observer(beam.system(), beam.paper_L1, beam.paper_L2);
   const SinusoidalInput input{.amplitude = beam.excitation_amplitude_N, .angular_frequency = 2.0 * M_PI * beam.excitation_frequency_hz};
@@ -250,7 +239,7 @@ System beam_observer_system() {
     ExactPwlSimulator sim(stacked, input, o);
     HybridArc arc;
     const ExactPwlSummary r = sim.run(0.0, z0, arc);
-    return outcome_of(arc, r.ok(), r.brief_report());
+    return outcome_of(std::move(arc), r.ok(), r.brief_report());
   };
   return s;
 }

@@ -11,6 +11,7 @@ hysim_add_library(core
   src/termination.cpp
   src/coupling.cpp
   src/arc_analysis.cpp
+  src/run_comparison.cpp
 )
 # Further parts of core (set-valued maps, LMI descriptions) list their sources in their own file.
 foreach(part set_valued lmi)

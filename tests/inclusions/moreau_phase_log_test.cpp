@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "hysim/core/run_comparison.hpp"
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"
 #include "hysim/core/set_valued/stick_slip_automaton.hpp"
 #include "hysim/solvers/event_driven.hpp"
@@ -64,11 +65,12 @@ TEST_CASE("Forced friction oscillator: the Moreau event log matches the event-dr
     REQUIRE(simulate_moreau(system, sign, state, options, arc).ok());
 
     INFO("Fc = " << Fc);
-    const std::vector<std::string> expected = labels(reference), got = labels(arc);
+    const std::vector<std::string> expected = labels(reference);
     REQUIRE(expected.size() >= 3);
-    REQUIRE(got == expected);
-    for (std::size_t e = 0; e < expected.size(); ++e)
-      CHECK(std::abs(arc.events()[e].time - reference.events()[e].time) <= 20 * options.h);
+    const EventMatch match = match_events(arc, reference, 20 * options.h);
+    REQUIRE(labels(arc) == expected);
+    INFO("largest gap " << match.max_gap << " s");
+    CHECK(match.complete());  // every change within 20 h of its event-driven partner
     if (Fc == 0.4) {  // it sticks once (from the start) and then only reverses
       REQUIRE(expected[0] == "stick->slip+");
       for (std::size_t e = 1; e < expected.size(); ++e) REQUIRE(expected[e].find("stick") == std::string::npos);

@@ -7,6 +7,7 @@
 
 #include "hysim/models/paper_rotor.hpp"
 #include "hysim/core/errors.hpp"
+#include "hysim/core/run_comparison.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"
 #include "hysim/core/set_valued/stick_slip_automaton.hpp"
@@ -84,41 +85,18 @@ HybridArc moreau_run(const InclusionModel& model, double h, double theta = 1.0) 
   return arc;
 }
 
-// Largest deviation from the reference over its output times (the Moreau arc has a sample at every step).
+// Largest deviation from the reference over its output times (the Moreau arc has a sample at
+// every step; a sample within 1e-6 h of a grid time is the state there).
 double max_error(const HybridArc& arc, const Reference& ref, double h) {
-  double error = 0.0;
-  std::size_t i = 0;
-  for (std::size_t k = 0; k < ref.times.size(); ++k) {
-    while (i < arc.size() && arc.time(i) < ref.times[k] - 1e-6 * h) ++i;
-    REQUIRE(i < arc.size());
-    REQUIRE(std::abs(arc.time(i) - ref.times[k]) <= 1e-6 * h);
-    error = std::max(error, (arc.state(i) - ref.states[k]).lpNorm<Eigen::Infinity>());
-  }
-  return error;
-}
-
-// Least-squares slope of log(error) against log(h).
-double observed_order(const std::vector<double>& h, const std::vector<double>& error) {
-  double mx = 0, my = 0;
-  for (std::size_t i = 0; i < h.size(); ++i) mx += std::log(h[i]), my += std::log(error[i]);
-  mx /= h.size(), my /= h.size();
-  double sxy = 0, sxx = 0;
-  for (std::size_t i = 0; i < h.size(); ++i) {
-    sxy += (std::log(h[i]) - mx) * (std::log(error[i]) - my);
-    sxx += (std::log(h[i]) - mx) * (std::log(h[i]) - mx);
-  }
-  return sxy / sxx;
+  return max_state_error(arc, ref.arc, ref.times, {.time_tolerance = 1e-6 * h}).max;
 }
 
 // The largest |t_moreau - t_event| over matching events; both logs must list the same changes.
 double max_transition_gap(const HybridArc& moreau, const HybridArc& reference) {
-  REQUIRE(moreau.events().size() == reference.events().size());
-  double gap = 0.0;
-  for (std::size_t e = 0; e < reference.events().size(); ++e) {
-    REQUIRE(moreau.event_label(e) == reference.event_label(e));
-    gap = std::max(gap, std::abs(moreau.events()[e].time - reference.events()[e].time));
-  }
-  return gap;
+  const EventMatch m = match_events(moreau, reference);
+  INFO(moreau.events().size() << " Moreau events, " << reference.events().size() << " event-driven");
+  REQUIRE(m.same_sequence);
+  return m.max_gap;
 }
 
 // Whether `value`, given to `digits` significant digits, is `stated` (as a document states it).
@@ -158,7 +136,8 @@ TEST_CASE("Moreau converges to the event-driven stick-slip solution: order 1 for
       const double theta = t == 0 ? 1.0 : 0.5;
       std::vector<double> errors;
       for (double h : steps) errors.push_back(max_error(moreau_run(model, h, theta), reference, h));
-      const double order = observed_order(steps, errors);
+      const ObservedOrder observed = observed_order(steps, errors);
+      const double order = observed.fitted;
       // Printed on every run: these are the figures the docs report.
       WARN(model.name << ", theta = " << theta << ": errors " << errors[0] << " " << errors[1] << " " << errors[2] << " " << errors[3]
                       << ", observed order " << order);
@@ -169,7 +148,7 @@ TEST_CASE("Moreau converges to the event-driven stick-slip solution: order 1 for
       // end in stick, but not on the belt, where they are erratic (1.5, 1.0, 3.3) and only the
       // fitted slope is near 2: the docs say so.
       for (std::size_t k = 1; k < errors.size(); ++k) {
-        const double pairwise = std::log2(errors[k - 1] / errors[k]);
+        const double pairwise = observed.pairwise[k - 1];
         INFO("pairwise order " << pairwise << " between h = " << steps[k - 1] << " and " << steps[k]);
         if (theta == 1.0) {
           CHECK(pairwise > 0.95);
@@ -315,7 +294,7 @@ TEST_CASE("theta = 1/2 after slip reversals: a reversal located to within a step
   const std::vector<double> steps = {4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4};
   std::vector<double> errors;
   for (double h : steps) errors.push_back(max_error(moreau_run(model, h, 0.5), reference, h));
-  const double order = observed_order(steps, errors);
+  const double order = observed_order(steps, errors).fitted;
   WARN("forced friction Fc = 0.4, theta = 0.5: errors " << errors[0] << " " << errors[1] << " " << errors[2] << " " << errors[3] << " "
                                                         << errors[4] << ", observed order " << order);
   // First order, not second (measured: 1.07 over h = 4e-3 ... 2.5e-4).
