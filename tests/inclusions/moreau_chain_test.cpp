@@ -11,6 +11,7 @@
 
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"
 #include "hysim/core/errors.hpp"
+#include "hysim/core/run_comparison.hpp"
 #include "hysim/solvers/moreau.hpp"
 
 using namespace hysim;
@@ -172,12 +173,10 @@ TEST_CASE("Dense and sparse linear algebra give the same chain runs (N = 8, 40)"
     REQUIRE(sparse.summary.phase_changes == dense.summary.phase_changes);
     REQUIRE(sparse.summary.stick_steps == dense.summary.stick_steps);
     // Identical phase-change logs: same labels at the same times (the same steps).
-    REQUIRE(sparse.arc.events().size() == dense.arc.events().size());
-    for (std::size_t e = 0; e < dense.arc.events().size(); ++e) {
-      INFO("event " << e);
-      REQUIRE(sparse.arc.event_label(e) == dense.arc.event_label(e));
-      REQUIRE(sparse.arc.events()[e].time == dense.arc.events()[e].time);
-    }
+    const EventMatch same_steps = match_events(sparse.arc, dense.arc, 0.0);
+    INFO(sparse.arc.events().size() << " sparse events, " << dense.arc.events().size() << " dense");
+    REQUIRE(same_steps.same_sequence);
+    REQUIRE(same_steps.complete());
     REQUIRE(sparse.arc.mode_names() == dense.arc.mode_names());
     // The same states at every sample, to rounding.
     REQUIRE(sparse.arc.size() == dense.arc.size());
@@ -264,8 +263,7 @@ TEST_CASE("The sparse path on a system that is not a chain: coupled multipliers,
   REQUIRE(dense.summary.ok());
   REQUIRE(sparse.summary.ok());
   REQUIRE(dense.summary.phase_changes >= 4);
-  REQUIRE(sparse.arc.events().size() == dense.arc.events().size());
-  for (std::size_t e = 0; e < dense.arc.events().size(); ++e) REQUIRE(sparse.arc.event_label(e) == dense.arc.event_label(e));
+  REQUIRE(match_events(sparse.arc, dense.arc).same_sequence);
   REQUIRE(sparse.arc.size() == dense.arc.size());
   double worst = 0.0;
   for (std::size_t k = 0; k < dense.arc.size(); ++k) {
@@ -301,8 +299,7 @@ TEST_CASE("The sparse path with one contact (l = 1), a shortened last step and s
     const ChainRun sparse = run_chain(chain, MoreauLinearAlgebra::sparse, t_end);
     REQUIRE(sparse.summary.ok());
     REQUIRE(dense.summary.phase_changes >= 2);
-    REQUIRE(sparse.arc.events().size() == dense.arc.events().size());
-    for (std::size_t e = 0; e < dense.arc.events().size(); ++e) REQUIRE(sparse.arc.event_label(e) == dense.arc.event_label(e));
+    REQUIRE(match_events(sparse.arc, dense.arc).same_sequence);
     REQUIRE(sparse.arc.size() == dense.arc.size());
     for (std::size_t k = 0; k < dense.arc.size(); ++k)
       REQUIRE((dense.arc.state(k) - sparse.arc.state(k)).lpNorm<Eigen::Infinity>() < 1e-12);

@@ -7,6 +7,7 @@
 
 #include "hysim/core/errors.hpp"
 #include "hysim/core/coupling.hpp"
+#include "hysim/core/run_comparison.hpp"
 #include "hysim/models/paper_beam.hpp"
 #include "hysim/observers/pwl_observer_automaton.hpp"
 #include "hysim/observers/pwl_system.hpp"
@@ -40,13 +41,10 @@ double scalar_closed_form(double a, double u0, double w, double ts, double xs, d
 
 // Same labels in the same order, and the largest difference of switch times.
 double largest_switch_time_difference(const HybridArc& exact, const HybridArc& reference) {
-  double worst = 0.0;
-  for (std::size_t e = 0; e < exact.events().size(); ++e) {
-    CHECK(exact.event_label(e) == reference.event_label(e));
-    worst = std::max(worst, std::abs(exact.events()[e].time - reference.events()[e].time));
-  }
-  UNSCOPED_INFO("largest switch-time difference " << worst << " s over " << exact.events().size() << " switches");
-  return worst;
+  const EventMatch m = match_events(exact, reference);
+  CHECK(m.same_sequence);
+  UNSCOPED_INFO("largest switch-time difference " << m.max_gap << " s over " << exact.events().size() << " switches");
+  return m.max_gap;
 }
 
 }  // namespace
@@ -219,8 +217,8 @@ TEST_CASE("pwl_exact: beam plant and observer over 2 s, x(2) 5e-11 from the even
   REQUIRE(reference.events().size() == exact.events().size());
   REQUIRE(exact.events().size() > 100);
   CHECK(largest_switch_time_difference(exact, reference) <= 1e-9);
-  const Vector xe = exact.state(exact.size() - 1), xr = reference.state(reference.size() - 1);
-  const double distance = (xe - xr).cwiseAbs().maxCoeff();
+  const Vector xr = reference.state(reference.size() - 1);
+  const double distance = final_state_error(exact, reference);
   INFO("max |x_exact(2) - x_event_driven(2)| = " << distance << " (|x(2)| = " << xr.cwiseAbs().maxCoeff() << ")");
   // README: "cross-checked by pwl_exact for the beam, 5e-11 apart". The distance is the
   // reference's own error (CVODE at rtol 1e-12 over 2 s of 35 Hz forcing; the exact solution's
