@@ -33,3 +33,8 @@ if(HYSIM_BUILD_TESTS)
   add_test(NAME benchmarks.work_precision_quick
            COMMAND ${CMAKE_COMMAND} -E env sh -c "mkdir -p '${CMAKE_CURRENT_BINARY_DIR}/quick' && '$<TARGET_FILE:work_precision>' --quick --out '${CMAKE_CURRENT_BINARY_DIR}/quick' && test -s '${CMAKE_CURRENT_BINARY_DIR}/quick/work_precision.json'")
 endif()
+
+# The rotor's Moreau run timed as the yardstick outside the project times its own (plain
+# executable, one JSON line); scripts/rotor_yardstick.sh runs the two side by side.
+add_executable(rotor_yardstick_run rotor_yardstick_run.cpp)
+target_link_libraries(rotor_yardstick_run PRIVATE ${HYSIM_BENCHMARK_LIBS} hysim_warnings)

@@ -64,14 +64,24 @@ double ScalarSetValuedMap::resolvent(double gamma, double w) const {
 
   auto excess = [&](double v) { return v + gamma * branch_value(v) - w; };  // increasing in v
   double a = left, b = right;
-  double guess = std::numeric_limits<double>::quiet_NaN();  // one fixed-point step v = w - gamma rho(w)
+  // The Newton start: one Newton step from w itself (for the small gamma of a time step w is
+  // within gamma |rho(w)| of the root, so the step lands within O(gamma^2) of it), taken when w is
+  // on the branch; it also moves the bracket's end to w.
+  double guess = std::numeric_limits<double>::quiet_NaN();
   if (std::isinf(a) && std::isinf(b)) {
-    const double g = excess(w);
+    const BranchValue at = branch_value_and_slope(w);
+    const double g = w + gamma * at.value - w;
     if (g == 0.0) return w;
     (g > 0.0 ? b : a) = w;
-    guess = w - g;
+    const double derivative = 1.0 + gamma * at.slope;
+    guess = derivative > 0.0 ? w - g / derivative : w - g;
   } else if (w > a && w < b) {
-    guess = w - gamma * branch_value(w);
+    const BranchValue at = branch_value_and_slope(w);
+    const double g = w + gamma * at.value - w;
+    if (g == 0.0) return w;
+    (g < 0.0 ? a : b) = w;
+    const double derivative = 1.0 + gamma * at.slope;
+    if (derivative > 0.0) guess = w - g / derivative;
   }
   // Open an unbounded side of the bracket by doubling steps away from its finite end. Only a
   // bisection needs it: Newton from below the root on an increasing function moves right and
@@ -100,9 +110,10 @@ double ScalarSetValuedMap::resolvent(double gamma, double w) const {
     }
   };
 
-  // Newton from the fixed-point step (close for the small gamma of a time step) or, if that
-  // leaves the bracket, its middle. A Newton step leaving the bracket (or a non-positive
-  // derivative, which a monotone map cannot have but a slightly non-monotone one can) bisects.
+  // Newton from that start or, if it leaves the bracket, the bracket's middle. A Newton step
+  // leaving the bracket (or a non-positive derivative, which a monotone map cannot have but a
+  // slightly non-monotone one can) bisects. One evaluation of the law per iterate
+  // (branch_value_and_slope).
   double v;
   if (guess > a && guess < b) {
     v = guess;
@@ -112,10 +123,11 @@ double ScalarSetValuedMap::resolvent(double gamma, double w) const {
   }
   constexpr double eps = std::numeric_limits<double>::epsilon();
   for (int iteration = 0; iteration < 200; ++iteration) {
-    const double g = excess(v);
+    const BranchValue at = branch_value_and_slope(v);
+    const double g = v + gamma * at.value - w;
     if (g == 0.0) return v;
     (g < 0.0 ? a : b) = v;
-    const double derivative = 1.0 + gamma * branch_slope(v);
+    const double derivative = 1.0 + gamma * at.slope;
     double next = v - g / derivative;
     if (!(derivative > 0.0) || !(next > a && next < b)) {
       close_bracket();
@@ -128,8 +140,8 @@ double ScalarSetValuedMap::resolvent(double gamma, double w) const {
   return v;  // 200 steps with bisection fallback halve any double bracket to its last bits
 }
 
-double ScalarSetValuedMap::resolvent_derivative(double gamma, double w) const {
-  const double v = resolvent(gamma, w);
+double ScalarSetValuedMap::resolvent_derivative(double gamma, double w, double v) const {
+  // One evaluation of the law: the slope where the resolvent sits (v is given, not solved for again).
   if (is_set_valued_at(v)) {
     const Interval set = value(v);
     if (w > v + gamma * set.lower && w < v + gamma * set.upper) return 0.0;

@@ -43,4 +43,15 @@ double StribeckFriction::branch_slope(double v) const {
   return 0.5 * p_.T1 * p_.w1 * sech2(0.5 * p_.w1 * v) + 0.5 * p_.T2 * p_.w2 * sech2(0.5 * p_.w2 * v) + p_.viscous;
 }
 
+BranchValue StribeckFriction::branch_value_and_slope(double v) const {
+  // The same arithmetic as value() for the value (the resolvent's root depends on it to the last
+  // bit); sech^2(x) = (1 - tanh x)(1 + tanh x) for the slope. At v = 0 (never asked: a set-valued
+  // point) this is value(0).lower's -Ts.
+  const double speed = std::abs(v);
+  const double t1 = std::tanh(0.5 * p_.w1 * speed), t2 = std::tanh(0.5 * p_.w2 * speed);
+  const double level = p_.static_level + p_.T1 * t1 + p_.T2 * t2;
+  return {(v > 0.0 ? level : -level) + p_.viscous * v,
+          0.5 * p_.T1 * p_.w1 * ((1.0 - t1) * (1.0 + t1)) + 0.5 * p_.T2 * p_.w2 * ((1.0 - t2) * (1.0 + t2)) + p_.viscous};
+}
+
 }  // namespace hysim

@@ -68,6 +68,13 @@ double ThetaSplitMap::resolvent(double gamma, double w) const {
   return original_->resolvent(gamma * theta_, w - gamma * (1.0 - theta_) * levels_[branch]);
 }
 
+BranchValue ThetaSplitMap::branch_value_and_slope(double v) const {
+  // value(v).lower with sigma the constant level of v's branch, and the original's slope scaled.
+  const BranchValue o = original_->branch_value_and_slope(v);
+  const double sigma = levels_[static_cast<std::size_t>(region(v) / 2)];
+  return {theta_ * o.value + (1.0 - theta_) * sigma, theta_ * o.slope};
+}
+
 Interval ThetaSplitMap::value(double v) const {
   const Interval rho = original_->value(v);
   if (rho.is_empty()) return rho;

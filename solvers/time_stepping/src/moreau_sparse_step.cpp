@@ -190,7 +190,7 @@ StepResult SparseStepper::solve(double h, ConstVectorRef x_free, ConstVectorRef 
       result.converged = true;
       break;
     }
-    for (int i = 0; i < l_; ++i) slopes_[i] = rho_.component(i).resolvent_derivative(op.gamma[i], w_[i]);
+    for (int i = 0; i < l_; ++i) slopes_[i] = rho_.component(i).resolvent_derivative(op.gamma[i], w_[i], resolved_[i]);
     const bool reuse = augmented_valid_ && augmented_h_ == h && (slopes_.array() == augmented_slopes_.array()).all();
     if (!reuse && !factorize_newton(op)) break;
     rhs_.head(n_).setZero();

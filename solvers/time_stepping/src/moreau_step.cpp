@@ -134,7 +134,7 @@ StepResult StepSolver::solve_coupled(const StepOperator& op, ConstVectorRef v_fr
       result.converged = true;
       break;
     }
-    for (int i = 0; i < l; ++i) slopes_[i] = rho_.component(i).resolvent_derivative(gamma_[i], w_[i]);
+    for (int i = 0; i < l; ++i) slopes_[i] = rho_.component(i).resolvent_derivative(gamma_[i], w_[i], resolved_[i]);  // resolved_: of this lambda
     jacobian_ = -op.M;
     for (int i = 0; i < l; ++i) {
       jacobian_.row(i) += slopes_[i] * op.M.row(i);

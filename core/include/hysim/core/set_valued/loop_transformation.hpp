@@ -35,6 +35,10 @@ class LoopTransformedMap final : public ScalarSetValuedMap {
   Interval value(double v) const override;
   std::span<const double> set_valued_points() const override { return original_->set_valued_points(); }
   double branch_slope(double v) const override { return original_->branch_slope(v) - m_; }
+  BranchValue branch_value_and_slope(double v) const override {
+    const BranchValue o = original_->branch_value_and_slope(v);
+    return {o.value - m_ * v, o.slope - m_};
+  }
   double resolvent(double gamma, double w) const override;
   std::string region_name(int region) const override { return original_->region_name(region); }
 

@@ -29,6 +29,7 @@ class SignMap final : public ScalarSetValuedMap {
   Interval value(double v) const override;
   std::span<const double> set_valued_points() const override { return points_; }
   double branch_slope(double) const override { return 0.0; }
+  BranchValue branch_value_and_slope(double v) const override { return {v > 0.0 ? upper_ : lower_, 0.0}; }
   double resolvent(double gamma, double w) const override;
 
  private:
@@ -44,6 +45,7 @@ class Saturation final : public ScalarSetValuedMap {
   Interval value(double v) const override;
   std::span<const double> set_valued_points() const override { return {}; }
   double branch_slope(double v) const override;
+  BranchValue branch_value_and_slope(double v) const override { return {value(v).lower, branch_slope(v)}; }
   double resolvent(double gamma, double w) const override;
 
  private:
@@ -58,6 +60,7 @@ class DeadZone final : public ScalarSetValuedMap {
   Interval value(double v) const override;
   std::span<const double> set_valued_points() const override { return {}; }
   double branch_slope(double v) const override;
+  BranchValue branch_value_and_slope(double v) const override { return {value(v).lower, branch_slope(v)}; }
   double resolvent(double gamma, double w) const override;
 
  private:

@@ -6,7 +6,9 @@
 // many *set-valued points* s_1 < ... < s_k, where rho(s_i) is an interval (a vertical segment of
 // the graph, e.g. the static friction interval [-Ts, Ts] at zero velocity). A user map implements
 // value(), set_valued_points() and branch_slope(); the resolvent, the sampled graph, the phase of
-// a point and the least-norm selection come for free.
+// a point and the least-norm selection come for free. A map whose value and slope share work (the
+// tanh of a Stribeck law) also overrides branch_value_and_slope(), the one call the resolvent's
+// Newton iteration makes per iterate.
 //
 //   SignMap relay(-1.0, 1.0);                 // rho(v) = sign(v), rho(0) = [-1, 1]
 //   relay.value(0.0);                         // Interval{-1, 1}
@@ -38,6 +40,12 @@ struct Interval {
   double least_norm() const;
 };
 
+/// rho(v) and d rho / dv at a point v on a branch (branch_value_and_slope()).
+struct BranchValue {
+  double value = 0.0;
+  double slope = 0.0;
+};
+
 /// One vertex of a sampled graph: the point (v, rho) of the graph.
 struct GraphPoint {
   double v = 0.0;
@@ -57,6 +65,11 @@ class ScalarSetValuedMap {
   virtual std::span<const double> set_valued_points() const = 0;
   /// d rho / dv on a branch. `v` is never a set-valued point.
   virtual double branch_slope(double v) const = 0;
+  /// value(v).lower and branch_slope(v) in one call, for v not a set-valued point: what the default
+  /// resolvent evaluates once per Newton iterate. The default makes the two calls; a map overrides
+  /// it when they share work. The value must be value(v).lower exactly (the resolvent's root is
+  /// that of v + gamma value(v)); the slope may differ from branch_slope(v) by rounding.
+  virtual BranchValue branch_value_and_slope(double v) const { return {value(v).lower, branch_slope(v)}; }
 
   /// The resolvent (I + gamma rho)^{-1}(w) for gamma > 0: the unique v with w in v + gamma rho(v).
   /// Requires rho monotone. The default locates w against the vertical segments of the graph
@@ -81,7 +94,10 @@ class ScalarSetValuedMap {
   /// A Clarke generalized derivative of w -> resolvent(gamma, w): 0 where the resolvent sits on a
   /// set-valued point with w strictly inside its segment, 1 / (1 + gamma rho'(v)) on a branch.
   /// This is what a semismooth Newton solve of the coupled (l > 1) step problem needs.
-  double resolvent_derivative(double gamma, double w) const;
+  double resolvent_derivative(double gamma, double w) const { return resolvent_derivative(gamma, w, resolvent(gamma, w)); }
+  /// The same when v = resolvent(gamma, w) is already known (a Newton solve that has just resolved
+  /// w): no second resolvent.
+  double resolvent_derivative(double gamma, double w, double v) const;
 
   /// The graph on [v_min, v_max], `samples` evenly spaced points plus both ends of every vertical
   /// segment, ordered by v (for plots). Throws ArgumentError if v_min >= v_max or samples < 2.

@@ -36,6 +36,9 @@ class StribeckFriction final : public ScalarSetValuedMap {
   Interval value(double v) const override;
   std::span<const double> set_valued_points() const override { return points_; }
   double branch_slope(double v) const override;
+  /// The value and the slope from the same two tanh (the slope as (w/2)(1 - tanh)(1 + tanh), equal
+  /// to branch_slope()'s sech^2 to rounding).
+  BranchValue branch_value_and_slope(double v) const override;
 
  private:
   StribeckParameters p_;

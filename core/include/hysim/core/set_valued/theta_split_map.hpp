@@ -54,6 +54,7 @@ class ThetaSplitMap final : public ScalarSetValuedMap {
   Interval value(double v) const override;
   std::span<const double> set_valued_points() const override { return original_->set_valued_points(); }
   double branch_slope(double v) const override { return theta_ * original_->branch_slope(v); }
+  BranchValue branch_value_and_slope(double v) const override;
   /// Through the original's resolvent: on a branch sigma is constant (see the .cpp).
   double resolvent(double gamma, double w) const override;
   std::string region_name(int region) const override { return original_->region_name(region); }
