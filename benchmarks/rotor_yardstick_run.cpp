@@ -15,7 +15,7 @@
 // hard-codes (A21 = -0.1526, A22 = -4.6688, A31 = 2.2301, B2 = 8.3841, G3 = 30.6748) instead of
 // Table I's ratios, so that both programs integrate the same system and their final states can be
 // compared to rounding. Prints one JSON line with the yardstick's keys plus m, the phase-change
-// counts and the observer's final estimate.
+// counts, the observer's final estimate and ("digits") all final states to 17 digits.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -104,8 +104,10 @@ int main(int argc, char** argv) {
   std::printf(
       "{\"h\": %g, \"T\": %g, \"m\": %.17g, \"steps\": %ld, \"plant_ns_per_step\": %.1f, \"plant_observer_ns_per_step\": %.1f, "
       "\"x_T\": [%.9f, %.9f, %.9f], \"eTe_T\": %.3e, \"xs_T\": [%.9f, %.9f, %.9f], \"xhat_T\": [%.9f, %.9f, %.9f], "
-      "\"plant_phase_changes\": %ld, \"plant_observer_phase_changes\": %ld, \"coefficients\": \"%s\"}\n",
+      "\"plant_phase_changes\": %ld, \"plant_observer_phase_changes\": %ld, \"coefficients\": \"%s\", "
+      "\"digits\": \"%.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\"}\n",
       h, T, loop.m[0], p.steps, p.ns_per_step, z.ns_per_step, p.x[0], p.x[1], p.x[2], e.squaredNorm(), z.x[0], z.x[1], z.x[2],
-      z.x[3], z.x[4], z.x[5], p.phase_changes, z.phase_changes, yardstick_coefficients ? "yardstick" : "paper");
+      z.x[3], z.x[4], z.x[5], p.phase_changes, z.phase_changes, yardstick_coefficients ? "yardstick" : "paper", p.x[0], p.x[1],
+      p.x[2], z.x[0], z.x[1], z.x[2], z.x[3], z.x[4], z.x[5]);
   return 0;
 }

@@ -45,29 +45,9 @@ void evaluate_input(const InputSignal& input, double t, VectorRef u) {
   }
 }
 
-// dst = M x. For the small matrices of a few contacts a plain loop over the column-major storage:
-// Eigen's dynamic-size products (GEMV dispatch, or lazyProduct's evaluator and Ref set-up) cost
-// several times the arithmetic there. Row by row with one accumulator per entry, summed in the
-// same order as lazyProduct. The blocked kernel for large matrices.
-void multiply(const Matrix& M, ConstVectorRef x, VectorRef dst) {
-  if (M.size() > 64) {
-    dst.noalias() = M * x;
-    return;
-  }
-  const Eigen::Index rows = M.rows(), cols = M.cols();
-  const double* a = M.data();
-  const double* in = x.data();
-  double* out = dst.data();
-  for (Eigen::Index i = 0; i < rows; ++i) {
-    double sum = 0.0;
-    for (Eigen::Index k = 0; k < cols; ++k) sum += a[i + k * rows] * in[k];
-    out[i] = sum;
-  }
-}
-
 // v = H x + D u.
 void feedback_argument(const LureSystem& system, ConstVectorRef x, ConstVectorRef u, VectorRef v) {
-  multiply(system.H, x, v);
+  detail::multiply(system.H, x, v);
   if (system.D.size() != 0) v.noalias() += system.D * u;
 }
 
@@ -231,6 +211,9 @@ struct MoreauStepper::Impl {
   std::vector<int> regions_new;
   NullSink null_sink;
   MoreauSummary summary_, blank_summary_;  // advance()'s result, and what it starts from
+  // Dense path with matrices small enough for detail::predict_small() (the same sums as the
+  // general code's products, in one pass).
+  bool fused_prediction = false;
 
   Impl(LureSystem system_, DiagonalMap rho_, const MoreauOptions& options_)
       : system(std::move(system_)), rho(std::move(rho_)), options(options_),
@@ -258,6 +241,7 @@ struct MoreauStepper::Impl {
         if (system.H(i, j) != 0.0) ++nonzeros, where = j;
       if (nonzeros == 1) exact_entry[static_cast<std::size_t>(i)] = where;
     }
+    fused_prediction = !sparse_path && detail::small_prediction(regular, system);
     u_previous.setZero(m), u_next.setZero(m), u_theta.setZero(m);
     x_free.setZero(n), x_new.setZero(n), v_free.setZero(l), v.setZero(l), lambda_new.setZero(l);
     regions_new.assign(static_cast<std::size_t>(l), 0);
@@ -378,30 +362,34 @@ MoreauStepReport MoreauStepper::Impl::take_step(const detail::StepOperator& op, 
     } else {
       sparse->predict(op.h, state.x, lambda_new, u_theta, u_step_end, Vector::ConstMapType(nullptr, 0), x_free, v_free);
     }
+  } else if (fused_prediction && !splitting) {
+    const double theta = options.theta;
+    for (int j = 0; j < m; ++j) u_theta[j] = theta * u_step_end[j] + (1.0 - theta) * u_now[j];
+    detail::predict_small(op, system, state.x.data(), u_theta.data(), u_step_end, x_free.data(), v_free);
   } else {
-  multiply(op.propagate, state.x, x_free);
-  if (m > 0) {
-    u_theta = options.theta * u_step_end + (1.0 - options.theta) * u_now;
-    multiply(op.input_gain, u_theta, x_new);
-    x_free += x_new;
-  }
-  if (splitting) {  // the theta-rule's explicit part: x_free -= (1 - theta) h W G phi(v_k)
-    feedback_argument(system, state.x, u_now, v_now);
-    for (int i = 0; i < l; ++i) {
-      const ThetaSplitMap* s = split[static_cast<std::size_t>(i)];
-      smooth_now[i] = s ? s->smooth_part(v_now[i]) : 0.0;
+    detail::multiply(op.propagate, state.x, x_free);
+    if (m > 0) {
+      u_theta = options.theta * u_step_end + (1.0 - options.theta) * u_now;
+      detail::multiply(op.input_gain, u_theta, x_new);
+      x_free += x_new;
     }
-    multiply(op.WG, smooth_now, x_new);
-    x_free -= (1.0 - options.theta) * x_new;
-  }
-  feedback_argument(system, x_free, u_step_end, v_free);
+    if (splitting) {  // the theta-rule's explicit part: x_free -= (1 - theta) h W G phi(v_k)
+      feedback_argument(system, state.x, u_now, v_now);
+      for (int i = 0; i < l; ++i) {
+        const ThetaSplitMap* s = split[static_cast<std::size_t>(i)];
+        smooth_now[i] = s ? s->smooth_part(v_now[i]) : 0.0;
+      }
+      detail::multiply(op.WG, smooth_now, x_new);
+      x_free -= (1.0 - options.theta) * x_new;
+    }
+    feedback_argument(system, x_free, u_step_end, v_free);
   }
   if (!all_finite(v_free)) {  // a NaN input, or overflow (a non-finite x_free is caught in x_new below)
     out.ok = false;
     if (failure) *failure = {Termination::non_finite_state, fmt::format("the predicted state or the input u({}) is not finite", t_next)};
     return out;
   }
-  lambda_new = state.lambda;  // the Newton start (l > 1), in the step map's terms when splitting
+  std::copy_n(state.lambda.data(), l, lambda_new.data());  // the Newton start (l > 1), in the step map's terms when splitting
   if (splitting) lambda_new -= (1.0 - options.theta) * smooth_now;
   const detail::StepResult result = sparse ? sparse->solve(op.h, x_free, v_free, u_step_end, lambda_new, v, x_new)
                                            : step_solver.solve(op, v_free, v, lambda_new);
@@ -416,12 +404,17 @@ MoreauStepReport MoreauStepper::Impl::take_step(const detail::StepOperator& op, 
     return out;
   }
   if (!sparse) {
-    multiply(op.WG, lambda_new, x_new);
-    x_new = x_free - x_new;
+    if (fused_prediction) {
+      detail::subtract_product(op.WG, lambda_new.data(), x_free.data(), x_new.data());
+    } else {
+      detail::multiply(op.WG, lambda_new, x_new);
+      x_new = x_free - x_new;
+    }
   }
+  rho.regions(v, regions_new);
   for (int i = 0; i < l; ++i) {
     const Eigen::Index j = exact_entry[static_cast<std::size_t>(i)];
-    if (j < 0 || !rho.component(i).is_set_valued_at(v[i])) continue;
+    if (j < 0 || !ScalarSetValuedMap::is_stick_region(regions_new[static_cast<std::size_t>(i)])) continue;  // v_i not on a set-valued point
     double offset = 0.0;  // D_i u: the part of v_i not carried by x_j
     if (system.D.size() != 0) offset = system.D.row(i).dot(u_step_end);
     x_new[j] = (v[i] - offset) / system.H(i, j);
@@ -438,7 +431,6 @@ MoreauStepReport MoreauStepper::Impl::take_step(const detail::StepOperator& op, 
   state.x.swap(x_new);
   state.lambda.swap(lambda_new);
   state.t = t_next;
-  rho.regions(v, regions_new);
   out.phase_changes = track_phases(state, sink);
   return out;
 }
@@ -527,6 +519,9 @@ MoreauSummary MoreauStepper::Impl::advance(double t_end, MoreauState& state, Mor
 
   sink.on_start(state);
   evaluate_input(state.input, state.t, u_previous);
+  // A constant input (constant_input()) is read once: u_next then keeps that value for every step.
+  const bool constant_input = state.input && state.input.target<ConstantInput>() != nullptr;
+  if (constant_input) evaluate_input(state.input, state.t, u_next);
 
   // Filled in place and copied out: a fresh MoreauSummary's default message is longer than the
   // short-string buffer, and building one would be advance_to's only allocation.
@@ -542,7 +537,7 @@ MoreauSummary MoreauStepper::Impl::advance(double t_end, MoreauState& state, Mor
     const bool final_step = (k == step_count);
     const detail::StepOperator& op = final_step ? last : regular;
     const double t_next = final_step ? t_end : t_start + static_cast<double>(k) * options.h;
-    evaluate_input(state.input, t_next, u_next);
+    if (!constant_input) evaluate_input(state.input, t_next, u_next);
     const MoreauStepReport step = take_step(op, t_next, state, u_previous, u_next, sink, &failure);
     summary.newton_iterations += (op.structure == detail::StepStructure::coupled) ? step.iterations : 0;
     summary.max_step_residual = std::max(summary.max_step_residual, step.residual);

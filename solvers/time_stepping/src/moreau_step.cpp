@@ -33,6 +33,61 @@ StepOperator make_step_operator(const LureSystem& system, double h, double theta
   return op;
 }
 
+void multiply(const Matrix& M, ConstVectorRef x, VectorRef dst) {
+  if (M.size() > 64) {
+    dst.noalias() = M * x;
+    return;
+  }
+  const Eigen::Index rows = M.rows(), cols = M.cols();
+  const double* a = M.data();
+  const double* in = x.data();
+  double* out = dst.data();
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    double sum = 0.0;
+    for (Eigen::Index k = 0; k < cols; ++k) sum += a[i + k * rows] * in[k];
+    out[i] = sum;
+  }
+}
+
+void subtract_product(const Matrix& M, const double* lambda, const double* x, double* out) {
+  const Eigen::Index rows = M.rows(), cols = M.cols();
+  const double* a = M.data();
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    double sum = 0.0;
+    for (Eigen::Index k = 0; k < cols; ++k) sum += a[i + k * rows] * lambda[k];
+    out[i] = x[i] - sum;
+  }
+}
+
+bool small_prediction(const StepOperator& op, const LureSystem& system) {
+  return op.propagate.size() <= 64 && op.input_gain.size() <= 64 && op.WG.size() <= 64 && system.H.size() <= 64;
+}
+
+void predict_small(const StepOperator& op, const LureSystem& system, const double* x, const double* u_theta,
+                   ConstVectorRef u_next, double* x_free, VectorRef v_free) {
+  const Eigen::Index n = op.propagate.rows(), m = op.input_gain.cols(), l = system.H.rows();
+  const double* P = op.propagate.data();
+  const double* Bu = op.input_gain.data();
+  const double* H = system.H.data();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double sum = 0.0;
+    for (Eigen::Index k = 0; k < n; ++k) sum += P[i + k * n] * x[k];
+    if (m > 0) {  // the general code adds input_gain u_theta, summed on its own, to propagate x
+      double input = 0.0;
+      for (Eigen::Index j = 0; j < m; ++j) input += Bu[i + j * n] * u_theta[j];
+      sum += input;
+    }
+    x_free[i] = sum;
+  }
+  double* v = v_free.data();
+  for (Eigen::Index i = 0; i < l; ++i) {
+    double sum = 0.0;
+    for (Eigen::Index k = 0; k < n; ++k) sum += H[i + k * l] * x_free[k];
+    v[i] = sum;
+  }
+  if (system.D.size() != 0) v_free.noalias() += system.D * u_next;
+}
+
 StepStructure detect_structure(const Matrix& M) {
   const Eigen::Index l = M.rows();
   const double zero = kStructureTolerance * M.cwiseAbs().maxCoeff();

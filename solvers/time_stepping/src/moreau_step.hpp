@@ -40,6 +40,22 @@ struct StepOperator {
   StepStructure structure = StepStructure::coupled;  ///< detect_structure(M)
 };
 
+/// dst = M x. For the small matrices of a few contacts (at most 64 entries) a plain loop over the
+/// column-major storage, row by row with one accumulator per entry (the order of lazyProduct):
+/// Eigen's dynamic-size products (GEMV dispatch, or lazyProduct's evaluator and Ref set-up) cost
+/// several times the arithmetic there. The blocked kernel for large matrices.
+void multiply(const Matrix& M, ConstVectorRef x, VectorRef dst);
+/// out = x - M lambda, with M lambda summed as multiply() sums it (M of at most 64 entries).
+void subtract_product(const Matrix& M, const double* lambda, const double* x, double* out);
+/// True if predict_small() applies: op.propagate, op.input_gain, op.WG and system.H each have at
+/// most 64 entries (so multiply() would take its plain loop for every one of them).
+bool small_prediction(const StepOperator& op, const LureSystem& system);
+/// The dense prediction without a theta split: x_free = propagate x + input_gain u_theta,
+/// v_free = H x_free + D u_next, in one pass with exactly the sums (and so the rounding) of
+/// multiply() for each product. Requires small_prediction(op, system).
+void predict_small(const StepOperator& op, const LureSystem& system, const double* x, const double* u_theta,
+                   ConstVectorRef u_next, double* x_free, VectorRef v_free);
+
 /// Throws ModelError if I - h theta A is singular or M has a non-positive diagonal entry (then the
 /// multiplier does not oppose v and the step problem has no unique solution).
 StepOperator make_step_operator(const LureSystem& system, double h, double theta);
