@@ -22,7 +22,7 @@ while (($#)); do
     --rounds) rounds=$2; shift 2 ;;
     --cpu) cpu=$2; shift 2 ;;
     --yardstick) yardstick=$2; shift 2 ;;
-    -h|--help) sed -n 2,15p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,14p "$0"; exit 0 ;;
     *) args+=("$1"); shift ;;
   esac
 done

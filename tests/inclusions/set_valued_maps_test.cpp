@@ -373,3 +373,67 @@ TEST_CASE("The resolvent derivative matches difference quotients away from kinks
     CHECK(compared >= 110);
   }
 }
+
+namespace {
+
+// Forwards everything (the resolvent too, through the base class's Newton) and counts the law's
+// evaluations on a branch.
+class CountingMap final : public ScalarSetValuedMap {
+ public:
+  explicit CountingMap(std::shared_ptr<const ScalarSetValuedMap> map) : map_(std::move(map)) {}
+  std::string describe() const override { return "counting(" + map_->describe() + ")"; }
+  Interval value(double v) const override {
+    if (!map_->is_set_valued_at(v)) ++evaluations;
+    return map_->value(v);
+  }
+  std::span<const double> set_valued_points() const override { return map_->set_valued_points(); }
+  double branch_slope(double v) const override { return map_->branch_slope(v); }
+  BranchValue branch_value_and_slope(double v) const override {
+    ++evaluations;
+    return map_->branch_value_and_slope(v);
+  }
+  mutable int evaluations = 0;
+
+ private:
+  std::shared_ptr<const ScalarSetValuedMap> map_;
+};
+
+}  // namespace
+
+TEST_CASE("branch_value_and_slope is value() exactly and branch_slope() to rounding", "[set_valued][resolvent]") {
+  auto stribeck = std::make_shared<const StribeckFriction>(models::paper_rotor().friction());
+  std::vector<std::shared_ptr<const ScalarSetValuedMap>> maps = monotone_maps();
+  maps.push_back(stribeck);
+  maps.push_back(std::make_shared<const ThetaSplitMap>(std::make_shared<const LoopTransformedMap>(stribeck, -0.0209), 0.5));
+  for (const auto& map : maps) {
+    INFO(map->describe());
+    for (double v = -7.3; v <= 7.3; v += 0.0137) {
+      if (map->is_set_valued_at(v) || map->value(v).is_empty()) continue;
+      const BranchValue both = map->branch_value_and_slope(v);
+      REQUIRE(both.value == map->value(v).lower);
+      REQUIRE(both.slope == Approx(map->branch_slope(v)).epsilon(1e-14).margin(1e-15));
+    }
+  }
+}
+
+TEST_CASE("The generic resolvent evaluates the law once per Newton iterate, three times at a time step's gamma",
+          "[set_valued][resolvent]") {
+  // The rotor's loop-transformed Stribeck law at M = h H W G for h = 1e-4 (about 3e-3) and a
+  // larger gamma; w on either branch. Three evaluations: the Newton step from w, then two iterates
+  // (the second confirms convergence to the last bits).
+  const CountingMap law(std::make_shared<const LoopTransformedMap>(std::make_shared<const StribeckFriction>(
+                                                                        models::paper_rotor().friction()),
+                                                                    -0.0208624));
+  const GenericResolventOf reference(std::make_shared<const LoopTransformedMap>(
+      std::make_shared<const StribeckFriction>(models::paper_rotor().friction()), -0.0208624));
+  for (double gamma : {3.07e-3, 3.07e-2}) {
+    for (double w : {-5.0, -1.3, -0.01, 0.02, 0.7, 1.34, 4.5}) {
+      law.evaluations = 0;
+      const double v = law.resolvent(gamma, w);
+      INFO("gamma = " << gamma << ", w = " << w << ": " << law.evaluations << " evaluations");
+      REQUIRE(law.evaluations <= (gamma < 1e-2 ? 3 : 4));
+      REQUIRE(v + gamma * law.value(v).lower == Approx(w).epsilon(1e-15));
+      REQUIRE(v == Approx(reference.resolvent(gamma, w)).epsilon(4e-16));
+    }
+  }
+}
