@@ -388,6 +388,7 @@ TEST_CASE("maps: a diagonal map names its events, and reads the contact back fro
   for (int i = 0; i < 12; ++i) CHECK(chain.component_of_event_label(chain.event_label(i, 0, 1)) == i);
   for (const char* foreign : {"c12:stick->slip-", "c:stick->slip-", "c1", "x1:stick->slip-", "", "c99999999999:stick"})
     CHECK(chain.component_of_event_label(foreign) == -1);
+}
 
 namespace {
 
