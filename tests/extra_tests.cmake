@@ -61,3 +61,21 @@ if(TARGET hysim::paper_experiments)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/experiments/estimate_cli.cmake)
   set_tests_properties(cli_estimate_workflow PROPERTIES TIMEOUT 120 PROCESSORS 2)
 endif()
+
+# A model callable written with the wrong signature fails to compile with one error that names
+# the signature it must have (core/include/hysim/core/model_function.hpp).
+set(_signature_includes "${PROJECT_SOURCE_DIR}/core/include|$<JOIN:$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>,|>")
+foreach(_case IN ITEMS "right_signatures|" "wrong_flow|a mode's flow is called as flow\\(double t, ConstVectorRef x, ConstVectorRef u, VectorRef xdot\\)"
+                       "wrong_guard|a transition's guard is called as guard\\(double t" "wrong_input|an input signal is called as input\\(double t, VectorRef u\\)")
+  string(REPLACE "|" ";" _parts "${_case}")
+  list(GET _parts 0 _name)
+  list(LENGTH _parts _n)
+  set(_expect "")
+  if(_n GREATER 1)
+    list(GET _parts 1 _expect)
+  endif()
+  add_test(NAME core_signature_${_name}
+    COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} "-DINCLUDES=${_signature_includes}"
+            -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/core/signatures/${_name}.cpp "-DEXPECT=${_expect}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/core/signatures/expect_compile_error.cmake)
+endforeach()

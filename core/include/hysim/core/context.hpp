@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 
+#include "hysim/core/model_function.hpp"
 #include "hysim/core/types.hpp"
 
 namespace hysim {
@@ -15,7 +16,7 @@ namespace hysim {
 class HybridAutomaton;
 
 /// u(t): writes the input at time t into `u` (sized input_dim()).
-using InputSignal = std::function<void(double t, VectorRef u)>;
+using InputSignal = ModelFunction<model_function_roles::Input, double, VectorRef>;
 
 class Context {
  public:

@@ -47,18 +47,20 @@
 #include "hysim/core/context.hpp"
 #include "hysim/core/crossing_direction.hpp"
 #include "hysim/core/mode_graph.hpp"
+#include "hysim/core/model_function.hpp"
 #include "hysim/core/types.hpp"
 
 namespace hysim {
 
 class Context;
 
-using FlowFunction = std::function<void(double t, ConstVectorRef x, ConstVectorRef u, VectorRef xdot)>;
-using FlowJacobian = std::function<void(double t, ConstVectorRef x, ConstVectorRef u, MatrixRef dfdx)>;
-using GuardFunction = std::function<void(double t, ConstVectorRef x, ConstVectorRef u, VectorRef g)>;
-using ResetMap = std::function<void(double t, ConstVectorRef x_minus, ConstVectorRef u, VectorRef x_plus)>;
-using InvariantFunction = std::function<void(double t, ConstVectorRef x, ConstVectorRef u, VectorRef c)>;
-using OutputFunction = std::function<void(double t, ConstVectorRef x, ConstVectorRef u, VectorRef y)>;
+// (t, x, u, out): see model_function.hpp for why these are not plain std::function.
+using FlowFunction = ModelFunction<model_function_roles::Flow, double, ConstVectorRef, ConstVectorRef, VectorRef>;
+using FlowJacobian = ModelFunction<model_function_roles::Jacobian, double, ConstVectorRef, ConstVectorRef, MatrixRef>;
+using GuardFunction = ModelFunction<model_function_roles::Guard, double, ConstVectorRef, ConstVectorRef, VectorRef>;
+using ResetMap = ModelFunction<model_function_roles::Reset, double, ConstVectorRef, ConstVectorRef, VectorRef>;
+using InvariantFunction = ModelFunction<model_function_roles::Invariant, double, ConstVectorRef, ConstVectorRef, VectorRef>;
+using OutputFunction = ModelFunction<model_function_roles::Output, double, ConstVectorRef, ConstVectorRef, VectorRef>;
 
 /// One discrete mode: its flow, and optionally the flow's Jacobian df/dx and an invariant.
 struct Mode {

@@ -1,0 +1,92 @@
+#pragma once
+// The callables a model is written with — a mode's flow and its Jacobian, an invariant, a guard,
+// a reset, an output, an input signal — as std::function with a constructor that checks the
+// signature. A callable written wrong then fails to compile with a message that says what it must
+// be, where a plain std::function gives only "cannot convert '<brace-enclosed initializer list>'
+// to 'hysim::Mode'":
+//
+//   b.add_mode({.name = "flight", .flow = [](double, ConstVectorRef x, ConstVectorRef, VectorRef xdot) { xdot = ...; }});
+//   b.add_mode({.name = "flight", .flow = [](double t, ConstVectorRef x) { ... }});
+//   // error: static assertion failed: hysim: a mode's flow is called as
+//   //        flow(double t, ConstVectorRef x, ConstVectorRef u, VectorRef xdot)
+#include <cstddef>
+#include <functional>
+#include <type_traits>
+#include <utility>
+
+#include "hysim/core/types.hpp"
+
+namespace hysim {
+
+/// std::function<void(Args...)> whose converting constructor asserts, with Role's message, that
+/// the callable can be called with Args (Role::check<F>() holds the static_assert, since a
+/// static_assert's message must be a literal).
+template <class Role, class... Args>
+class ModelFunction : public std::function<void(Args...)> {
+  using Base = std::function<void(Args...)>;
+
+ public:
+  ModelFunction() noexcept = default;
+  ModelFunction(std::nullptr_t) noexcept {}
+  template <class F>
+    requires(!std::is_same_v<std::remove_cvref_t<F>, ModelFunction>)
+  ModelFunction(F&& f) {  // NOLINT: implicit, as std::function's
+    using Callable = std::remove_cvref_t<F>;
+    Role::template check<Callable>();  // the one error a wrong signature gives
+    if constexpr (std::is_invocable_v<Callable&, Args...>) static_cast<Base&>(*this) = std::forward<F>(f);
+  }
+};
+
+namespace model_function_roles {
+
+struct Flow {
+  template <class F>
+  static constexpr void check() {
+    static_assert(std::is_invocable_v<F&, double, ConstVectorRef, ConstVectorRef, VectorRef>,
+                  "hysim: a mode's flow is called as flow(double t, ConstVectorRef x, ConstVectorRef u, VectorRef xdot)");
+  }
+};
+struct Jacobian {
+  template <class F>
+  static constexpr void check() {
+    static_assert(std::is_invocable_v<F&, double, ConstVectorRef, ConstVectorRef, MatrixRef>,
+                  "hysim: a mode's jacobian is called as jacobian(double t, ConstVectorRef x, ConstVectorRef u, MatrixRef dfdx)");
+  }
+};
+struct Guard {
+  template <class F>
+  static constexpr void check() {
+    static_assert(std::is_invocable_v<F&, double, ConstVectorRef, ConstVectorRef, VectorRef>,
+                  "hysim: a transition's guard is called as guard(double t, ConstVectorRef x, ConstVectorRef u, VectorRef g)");
+  }
+};
+struct Reset {
+  template <class F>
+  static constexpr void check() {
+    static_assert(std::is_invocable_v<F&, double, ConstVectorRef, ConstVectorRef, VectorRef>,
+                  "hysim: a transition's reset is called as reset(double t, ConstVectorRef x_minus, ConstVectorRef u, VectorRef x_plus)");
+  }
+};
+struct Invariant {
+  template <class F>
+  static constexpr void check() {
+    static_assert(std::is_invocable_v<F&, double, ConstVectorRef, ConstVectorRef, VectorRef>,
+                  "hysim: a mode's invariant is called as invariant(double t, ConstVectorRef x, ConstVectorRef u, VectorRef c)");
+  }
+};
+struct Output {
+  template <class F>
+  static constexpr void check() {
+    static_assert(std::is_invocable_v<F&, double, ConstVectorRef, ConstVectorRef, VectorRef>,
+                  "hysim: an output is called as output(double t, ConstVectorRef x, ConstVectorRef u, VectorRef y)");
+  }
+};
+struct Input {
+  template <class F>
+  static constexpr void check() {
+    static_assert(std::is_invocable_v<F&, double, VectorRef>, "hysim: an input signal is called as input(double t, VectorRef u)");
+  }
+};
+
+}  // namespace model_function_roles
+}  // namespace hysim

@@ -1,0 +1,23 @@
+# Compiles SOURCE with CXX (-fsyntax-only, C++20, INCLUDES) and checks the outcome:
+# EXPECT empty: it compiles; otherwise it fails with exactly one error, the one matching EXPECT.
+# cmake -DCXX=... "-DINCLUDES=a|b" -DSOURCE=... [-DEXPECT=regex] -P expect_compile_error.cmake
+set(flags -std=c++20 -fsyntax-only)
+string(REPLACE "|" ";" INCLUDES "${INCLUDES}")
+foreach(dir IN LISTS INCLUDES)
+  list(APPEND flags -I${dir})
+endforeach()
+execute_process(COMMAND ${CXX} ${flags} ${SOURCE} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if("${EXPECT}" STREQUAL "")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${SOURCE} should compile:\n${err}")
+  endif()
+  return()
+endif()
+if(rc EQUAL 0)
+  message(FATAL_ERROR "${SOURCE} compiled, but a wrong signature must not")
+endif()
+string(REGEX MATCHALL "error: [^\n]*" errors "${err}")
+list(LENGTH errors count)
+if(NOT count EQUAL 1 OR NOT "${errors}" MATCHES "${EXPECT}")
+  message(FATAL_ERROR "${SOURCE}: expected one error matching '${EXPECT}', got ${count}:\n${err}")
+endif()
