@@ -138,7 +138,9 @@ json product_comparison(int max_n, double t_end, const EventDrivenOptions& o, in
       x_product = ctx.state();
     }
     const auto [system, map] = feed_forward_chain(N);
-    ContactEventDriven solver(system, map, o);
+    EventDrivenOptions per_contact = o;
+    per_contact.interior_guard_checks = 0;  // the per-contact solver compares roots at step ends only
+    ContactEventDriven solver(system, map, per_contact);
     const ContactState start = solver.make_state(Vector::Zero(2 * N), 0.0, feed_forward_forcing);
     HybridArc arc;
     {
@@ -234,6 +236,7 @@ int main(int argc, char** argv) {
       o.rtol = rtol;
       o.atol = atol;
       o.max_step = max_step;
+      o.interior_guard_checks = 0;  // the per-contact solver compares roots at step ends only
       ContactEventDriven solver(system, map, o);
       const ContactState start = solver.make_state(chain.x0, 0.0, chain.input);
       HybridArc arc;

@@ -16,12 +16,10 @@ hysim_add_library(event_driven
   src/timed_clocks.cpp
   src/invariant_check.cpp
   src/zeno_ring.cpp
+  src/contact_model.cpp
   src/contact_event_driven.cpp
 )
 target_link_libraries(hysim_event_driven
   PUBLIC hysim::core
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsoldense_shared)
-# The contact solver keeps its model in an anonymous namespace and holds it in a pimpl; inside a
-# unity batch GCC sees that type as coming from an included file and warns (-Wsubobject-linkage).
-set_source_files_properties(src/contact_event_driven.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

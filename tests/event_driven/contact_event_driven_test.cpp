@@ -51,6 +51,13 @@ EventDrivenOptions tight(double t_end) {
   return o;
 }
 
+// The options of a contact run: the reference runs of simulate_event_driven keep their in-step
+// guard checks; the per-contact solver compares roots at CVODE step ends only and refuses them.
+EventDrivenOptions per_contact(EventDrivenOptions o) {
+  o.interior_guard_checks = 0;
+  return o;
+}
+
 template <class E, class F>
 void require_throws(F f, std::initializer_list<const char*> parts) {
   try {
@@ -74,7 +81,7 @@ TEST_CASE("l = 1 forced friction: the same events as the stick/slip automaton", 
     HybridArc reference;
     REQUIRE(simulate_event_driven(automaton, ctx, options, reference).ok());
 
-    ContactEventDriven solver(model.system, model.map, options);
+    ContactEventDriven solver(model.system, model.map, per_contact(options));
     ContactState state = solver.make_state(model.x0, 0.0, model.input);
     REQUIRE(state.regions == std::vector<int>{1});  // at rest, |F(0)| < Fc: stuck
     HybridArc arc;
@@ -107,7 +114,7 @@ struct ChainRun {
 };
 
 ChainRun contacts_run(const models::InclusionModel& chain, double t_end) {
-  ContactEventDriven solver(chain.system, chain.map, tight(t_end));
+  ContactEventDriven solver(chain.system, chain.map, per_contact(tight(t_end)));
   ContactState state = solver.make_state(chain.x0, 0.0, chain.input);
   HybridArc arc;
   ChainRun r;
@@ -182,7 +189,7 @@ TEST_CASE("Symmetric friction chains N = 3..8: the same events as Moreau, times 
 
 TEST_CASE("A chain of 64 contacts runs without enumerating its 3^64 phases", "[contacts][event_driven][chain64]") {
   const models::InclusionModel chain = models::friction_chain_model({.N = 64});
-  ContactEventDriven solver(chain.system, chain.map, tight(10.0));
+  ContactEventDriven solver(chain.system, chain.map, per_contact(tight(10.0)));
   ContactState state = solver.make_state(chain.x0, 0.0, chain.input);
   HybridArc arc;
   const EventDrivenSummary summary = solver.run(state, arc);
@@ -239,7 +246,7 @@ TEST_CASE("Contacts with coupled multipliers (H G not diagonal) agree with Morea
   const LureSystem system{.A = A, .B = B, .C = Matrix::Zero(0, 4), .G = H.transpose(), .H = H};
   const DiagonalMap map = DiagonalMap::product(SignMap(-0.3, 0.3), SignMap(-0.15, 0.15));
   const InputSignal input = [](double t, VectorRef u) { u[0] = 1.2 * std::sin(1.5 * t); };
-  ContactEventDriven solver(system, map, tight(12.0));
+  ContactEventDriven solver(system, map, per_contact(tight(12.0)));
   ContactState state = solver.make_state(Vector::Zero(4), 0.0, input);
   HybridArc arc;
   REQUIRE(solver.run(state, arc).ok());
@@ -268,7 +275,7 @@ TEST_CASE("Contacts with coupled multipliers (H G not diagonal) agree with Morea
 
 TEST_CASE("ContactEventDriven refuses what it cannot simulate, with messages that say why", "[contacts][event_driven][errors]") {
   const models::InclusionModel chain = models::friction_chain_model({.N = 2});
-  const EventDrivenOptions options = tight(1.0);
+  const EventDrivenOptions options = per_contact(tight(1.0));
 
   SECTION("an unbounded set value") {
     const DiagonalMap map = DiagonalMap::product(SignMap(-1, 1), IntervalNormalCone(0.0, std::numeric_limits<double>::infinity()));
@@ -291,18 +298,18 @@ TEST_CASE("ContactEventDriven refuses what it cannot simulate, with messages tha
   SECTION("stuck contacts whose multipliers are not determined (H_S G_S singular)") {
     Matrix A = -Matrix::Identity(2, 2), H = Matrix::Ones(2, 2);
     const LureSystem twin{.A = A, .B = Matrix::Zero(2, 0), .C = Matrix::Zero(0, 2), .G = Matrix::Identity(2, 2), .H = H};
-    ContactEventDriven solver(twin, DiagonalMap::product(SignMap(-1, 1), SignMap(-1, 1)), options);
+    ContactEventDriven solver(twin, DiagonalMap::product(SignMap(-1, 1), SignMap(-1, 1)), per_contact(options));
     require_throws<ModelError>([&] { (void)solver.make_state(Vector::Zero(2)); }, {"singular", "{0, 1}"});
   }
   SECTION("a non-finite input, when it is met") {
-    ContactEventDriven solver(chain.system, chain.map, options);
+    ContactEventDriven solver(chain.system, chain.map, per_contact(options));
     ContactState state = solver.make_state(chain.x0, 0.0, chain.input);
     state.input = [](double t, VectorRef u) { u[0] = t < 0.5 ? std::sin(t) : std::numeric_limits<double>::quiet_NaN(); };
     HybridArc arc;
     require_throws<ArgumentError>([&] { (void)solver.run(state, arc); }, {"not finite"});
   }
   SECTION("bad states and options") {
-    ContactEventDriven solver(chain.system, chain.map, options);
+    ContactEventDriven solver(chain.system, chain.map, per_contact(options));
     REQUIRE_THROWS_AS(solver.make_state(Vector::Zero(3)), ArgumentError);
     REQUIRE_THROWS_AS(solver.make_state(Vector::Constant(4, std::nan(""))), ArgumentError);
     ContactState state = solver.make_state(chain.x0, 0.0, chain.input);
@@ -328,7 +335,7 @@ TEST_CASE("Stribeck contacts: the continued branches and the stick multiplier st
   for (int i = 0; i < 3; ++i)
     parts.push_back(std::make_shared<const StribeckFriction>(
         StribeckParameters{.static_level = 0.6 + 0.1 * i, .T1 = 0.05, .T2 = -0.1, .w1 = 5.0, .w2 = 2.0, .viscous = 0.02}));
-  ContactEventDriven solver(chain.system, DiagonalMap(parts), tight(10.0));
+  ContactEventDriven solver(chain.system, DiagonalMap(parts), per_contact(tight(10.0)));
   ContactState state = solver.make_state(chain.x0, 0.0, chain.input);
   HybridArc arc;
   REQUIRE(solver.run(state, arc).ok());
@@ -380,7 +387,7 @@ TEST_CASE("Simultaneous events: twin contacts change at the same instant, one ev
   const LureSystem system{.A = A, .B = B, .C = Matrix::Zero(0, 4), .G = H.transpose(), .H = H};
   const DiagonalMap map = DiagonalMap::product(SignMap(-0.4, 0.4), SignMap(-0.4, 0.4));
   const InputSignal input = [](double t, VectorRef u) { u[0] = std::sin(2.0 * t); };
-  ContactEventDriven solver(system, map, tight(10.0));
+  ContactEventDriven solver(system, map, per_contact(tight(10.0)));
   ContactState state = solver.make_state(Vector::Zero(4), 0.0, input);
   HybridArc arc;
   REQUIRE(solver.run(state, arc).ok());
@@ -413,7 +420,7 @@ TEST_CASE("A declared input time scale bounds the step, as max_step does", "[con
   const models::InclusionModel model = models::forced_friction_model({.Fc = 0.8});
   EventDrivenOptions free_options = tight(model.t_end);
   free_options.max_step = 0.0;
-  ContactEventDriven solver(model.system, model.map, free_options);
+  ContactEventDriven solver(model.system, model.map, per_contact(free_options));
   ContactState bounded = solver.make_state(model.x0, 0.0, model.input);
   bounded.input_time_scale = 0.01;
   HybridArc a1, a2;
@@ -458,7 +465,7 @@ TEST_CASE("l = 1 rotor and belt: the same events as the stick/slip automaton", "
     const std::string initial_mode = automaton.mode(ctx.mode()).name;
     HybridArc reference;
     REQUIRE(simulate_event_driven(automaton, ctx, options, reference).ok());
-    ContactEventDriven solver(c.system, c.map, options, ContactInput::constant);
+    ContactEventDriven solver(c.system, c.map, per_contact(options), ContactInput::constant);
     ContactState state = solver.make_state(c.x0, 0.0, c.input);
     CHECK(solver.map().component(0).region_name(state.regions[0]) == initial_mode);
     HybridArc arc;
@@ -482,7 +489,7 @@ TEST_CASE("A release whose root is exactly zero at the start is caught at the fi
   // value a moment later as the start value: no crossing. The step-end check releases it.
   const models::InclusionModel model = models::forced_friction_model({.Fc = 0.8});
   const DiagonalMap one_sided = SignMap(-1.0, 0.0);
-  ContactEventDriven solver(model.system, one_sided, tight(2.0));
+  ContactEventDriven solver(model.system, one_sided, per_contact(tight(2.0)));
   ContactState state = solver.make_state(model.x0, 0.0, model.input);
   REQUIRE(state.regions == std::vector<int>{1});  // lambda = hi exactly: still stuck
   HybridArc arc;
@@ -545,7 +552,7 @@ TEST_CASE("Feed-forward chains: the same events as the couple()d product of stic
     REQUIRE(simulate_event_driven(product, ctx, tight(10.0), reference).ok());
 
     const LureSystem system{.A = A, .B = B, .C = Matrix::Zero(0, 2 * N), .G = G, .H = H};
-    ContactEventDriven solver(system, DiagonalMap(contacts), tight(10.0));
+    ContactEventDriven solver(system, DiagonalMap(contacts), per_contact(tight(10.0)));
     ContactState state = solver.make_state(Vector::Zero(2 * N), 0.0, forcing);
     HybridArc arc;
     REQUIRE(solver.run(state, arc).ok());
@@ -571,7 +578,7 @@ TEST_CASE("Output grid and per-step samples come from the dense output, between 
   const models::InclusionModel model = models::forced_friction_model({.Fc = 0.8});
   EventDrivenOptions options = tight(5.0);
   options.output_interval = 0.25;
-  ContactEventDriven solver(model.system, model.map, options);
+  ContactEventDriven solver(model.system, model.map, per_contact(options));
   ContactState state = solver.make_state(model.x0, 0.0, model.input);
   HybridArc arc;
   REQUIRE(solver.run(state, arc).ok());
@@ -598,7 +605,7 @@ TEST_CASE("Output grid and per-step samples come from the dense output, between 
 
   EventDrivenOptions every = tight(5.0);
   every.record_every_step = true;
-  ContactEventDriven stepwise(model.system, model.map, every);
+  ContactEventDriven stepwise(model.system, model.map, per_contact(every));
   ContactState s2 = stepwise.make_state(model.x0, 0.0, model.input);
   HybridArc arc2;
   const EventDrivenSummary summary = stepwise.run(s2, arc2);
@@ -606,23 +613,84 @@ TEST_CASE("Output grid and per-step samples come from the dense output, between 
   CHECK(static_cast<long>(arc2.size()) >= summary.steps);
 }
 
-TEST_CASE("Options the per-contact solver does not carry out are named in the summary", "[contacts][event_driven][options]") {
+TEST_CASE("Options the per-contact solver cannot carry out are refused when it is made, by name",
+          "[contacts][event_driven][options]") {
   const models::InclusionModel chain = models::friction_chain_model({.N = 3});
-  EventDrivenOptions options = tight(1.0);
-  options.interior_guard_checks = 4;
-  options.progress = [](double, long, long) {};
-  ContactEventDriven solver(chain.system, chain.map, options);
-  ContactState state = solver.make_state(chain.x0, 0.0, chain.input);
+  const EventDrivenOptions good = per_contact(tight(1.0));
+  CHECK_NOTHROW(ContactEventDriven(chain.system, chain.map, good));
+  auto refused = [&](EventDrivenOptions o, std::initializer_list<const char*> parts) {
+    require_throws<ArgumentError>([&] { (void)ContactEventDriven(chain.system, chain.map, o); }, parts);
+  };
+  SECTION("in-step guard checks") {
+    EventDrivenOptions o = good;
+    o.interior_guard_checks = 4;
+    refused(o, {"ContactEventDriven does not carry out", "interior_guard_checks = 4", "set interior_guard_checks = 0"});
+    refused(tight(1.0), {"interior_guard_checks = 4"});  // the default asks for them too
+  }
+  SECTION("an event time tolerance") {
+    EventDrivenOptions o = good;
+    o.event_time_tolerance = 1e-9;
+    refused(o, {"event_time_tolerance = 1e-09", "leave event_time_tolerance at 0"});
+  }
+  SECTION("a guard zero band") {
+    EventDrivenOptions o = good;
+    o.guard_zero_band = 1e-8;
+    refused(o, {"guard_zero_band = 1e-08", "leave guard_zero_band at its default"});
+  }
+  SECTION("an invariant tolerance") {
+    EventDrivenOptions o = good;
+    o.invariant_tolerance = 1e-6;
+    refused(o, {"invariant_tolerance = 1e-06", "leave invariant_tolerance at its default"});
+  }
+  SECTION("all of them at once, one line each") {
+    EventDrivenOptions o = tight(1.0);
+    o.event_time_tolerance = 1e-9;
+    o.guard_zero_band = 1e-8;
+    o.invariant_tolerance = 1e-6;
+    refused(o, {"interior_guard_checks", "\nevent_time_tolerance", "\nguard_zero_band", "\ninvariant_tolerance"});
+  }
+}
+
+TEST_CASE("output_times and the progress callback are carried out by the per-contact solver",
+          "[contacts][event_driven][options]") {
+  const models::InclusionModel model = models::forced_friction_model({.Fc = 0.8});
+  EventDrivenOptions options = tight(5.0);
+  options.output_times = {0.3, 1.7, 2.2, 4.05};
+  const HybridAutomaton automaton = models::stick_slip_automaton(model);
+  Context ctx = automaton.make_context(model.x0, 0.0, model.input);
+  HybridArc reference;
+  REQUIRE(simulate_event_driven(automaton, ctx, options, reference).ok());
+
+  long progress_calls = 0;
+  double last_progress_t = -1.0;
+  bool progress_in_order = true;
+  EventDrivenOptions contact_options = per_contact(options);
+  contact_options.progress = [&](double t, long, long) {
+    ++progress_calls;
+    progress_in_order = progress_in_order && t > last_progress_t;
+    last_progress_t = t;
+  };
+  contact_options.progress_interval_s = 1e-9;  // every 256th step
+  ContactEventDriven solver(model.system, model.map, contact_options);
+  ContactState state = solver.make_state(model.x0, 0.0, model.input);
   HybridArc arc;
-  const EventDrivenSummary with_checks = solver.run(state, arc);
-  REQUIRE(with_checks.ok());
-  REQUIRE(with_checks.warnings.size() == 2);
-  CHECK_THAT(with_checks.warnings[0], Catch::Contains("interior_guard_checks = 4 is not carried out"));
-  CHECK_THAT(with_checks.warnings[1], Catch::Contains("progress callback is not called"));
-  options.interior_guard_checks = 0;
-  options.progress = {};
-  ContactEventDriven acknowledged(chain.system, chain.map, options);
-  ContactState again = acknowledged.make_state(chain.x0, 0.0, chain.input);
-  HybridArc arc2;
-  CHECK(acknowledged.run(again, arc2).warnings.empty());
+  const EventDrivenSummary summary = solver.run(state, arc);
+  REQUIRE(summary.ok());
+  CHECK(summary.warnings.empty());
+  for (double t : options.output_times) {
+    INFO("t = " << t);
+    auto sample_at = [t](const HybridArc& a) {
+      for (std::size_t k = 0; k < a.size(); ++k)
+        if (a.time(k) == t) return static_cast<long>(k);
+      return -1L;
+    };
+    const long k = sample_at(arc), r = sample_at(reference);
+    REQUIRE(k >= 0);
+    REQUIRE(r >= 0);
+    CHECK((arc.state(static_cast<std::size_t>(k)) - reference.state(static_cast<std::size_t>(r))).cwiseAbs().maxCoeff() < 1e-6);
+  }
+  REQUIRE(summary.steps >= 256);
+  CHECK(progress_calls >= 1);
+  CHECK(progress_calls <= summary.steps / 256 + 1);
+  CHECK(progress_in_order);
 }
