@@ -1,10 +1,12 @@
-// Event-driven hot path: runs of 1000 events, and a run resumed in 10^4 pieces. Report medians
-// over repetitions:
+// Event-driven hot path: runs of 1000 events, a run resumed in 10^4 pieces, and the per-contact
+// solver on a 16-mass friction chain. Report medians over repetitions:
 //   event_driven_benchmark --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include "hysim/models/bouncing_ball.hpp"
+#include "hysim/models/friction_chain.hpp"
 #include "hysim/models/thermostat.hpp"
+#include "hysim/solvers/contact_event_driven.hpp"
 #include "hysim/solvers/event_driven.hpp"
 
 using namespace hysim;
@@ -87,6 +89,35 @@ void ball_10000_pieces(benchmark::State& state) {
   }
 }
 BENCHMARK(ball_10000_pieces)->Unit(benchmark::kMillisecond);
+
+// ContactEventDriven on the 16-mass friction chain (one Coulomb contact per mass, forced by
+// 1.5 sin 2t) over 10 s, max_step 0.01; the solver is made once and warmed up (its first run
+// creates CVODE and names the region vectors), as a caller running many pieces would.
+void contact_chain16_10s(benchmark::State& state) {
+  const models::InclusionModel chain = models::friction_chain_model({.N = 16});
+  EventDrivenOptions opt;
+  opt.t_end = 10.0;
+  opt.max_step = 0.01;
+  opt.interior_guard_checks = 0;  // the per-contact solver compares roots at step ends only
+  ContactEventDriven solver(chain.system, chain.map, opt);
+  const ContactState start = solver.make_state(chain.x0, 0.0, chain.input);
+  HybridArc arc(std::vector<std::string>{}, chain.system.state_dim());
+  arc.reserve(100000, 10000);
+  {
+    ContactState s = start;
+    solver.run(s, arc);
+  }
+  long events = 0;
+  for (auto _ : state) {
+    ContactState s = start;
+    arc.clear();
+    const EventDrivenSummary summary = solver.run(s, arc);
+    events = summary.jumps;
+    benchmark::DoNotOptimize(summary.t_final);
+  }
+  state.counters["events"] = static_cast<double>(events);
+}
+BENCHMARK(contact_chain16_10s)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

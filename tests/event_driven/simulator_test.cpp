@@ -121,3 +121,24 @@ TEST_CASE("advance_to refuses times before the context, past the horizon, or not
   bad.rtol = -1.0;
   CHECK_THROWS_WITH(EventDrivenSimulator(ball, ball.make_context("flight", ball_x0), bad), Catch::Contains("rtol"));
 }
+
+// A grid time that is also the target of a call lies inside CVODE's last step: its sample is the
+// dense output there, the state the call ends in, not the state at the step's end.
+TEST_CASE("an output time that is a call's target is sampled on the dense output") {
+  const auto ball = models::bouncing_ball({.restitution = 0.9});
+  EventDrivenOptions opt = ball_options();
+  opt.output_interval = 0.01;
+  EventDrivenSimulator sim(ball, ball.make_context("flight", ball_x0), opt);
+  int compared = 0;
+  for (int k = 8; k < 800; k += 8) {
+    const double target = static_cast<double>(k) * opt.output_interval;  // a grid time exactly (t0 = 0)
+    REQUIRE(sim.advance_to(target).ok());
+    const HybridArc& arc = sim.arc();
+    const std::size_t last = arc.size() - 1;
+    REQUIRE(arc.time(last) == target);  // the grid sample, which also closes the call
+    if (!arc.events().empty() && arc.events().back().time == target) continue;
+    ++compared;
+    CHECK((arc.state(last) - sim.context().state()).cwiseAbs().maxCoeff() == 0.0);
+  }
+  CHECK(compared > 90);
+}

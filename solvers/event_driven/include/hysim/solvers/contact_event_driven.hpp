@@ -6,10 +6,12 @@
 //
 // the event-driven counterpart of MoreauStepper for l > 1. The active "mode" is the vector of
 // per-contact regions r_i = rho_i.region(v_i) (ScalarSetValuedMap::region: even = a branch,
-// odd = a set-valued point). It is held as a vector and never enumerated: 64 Coulomb contacts
-// have 3^64 phase combinations; the 10 s chain run of benchmarks/chain_scaling meets 25 of them.
+// odd = a set-valued point). It is held as a vector and never enumerated (64 Coulomb contacts
+// have 3^64 phase combinations); only the region vectors a run visits are named.
 //
-//   ContactEventDriven solver(chain.system, chain.map, options);   // checks the model once
+//   EventDrivenOptions options;  options.t_end = 10.0;  options.max_step = 0.05;
+//   options.interior_guard_checks = 0;                              // see Options below
+//   ContactEventDriven solver(chain.system, chain.map, options);   // checks model and options once
 //   ContactState s = solver.make_state(x0, 0.0, forcing);          // regions from the state
 //   s.input_time_scale = 0.5;                                       // u = sin(2 t)
 //   HybridArc arc;
@@ -55,7 +57,7 @@
 // branch and each stuck lambda_i in its set value (to 1e-10 relative). CVODE misses a root that is
 // exactly zero at a restart and moves to its firing side at once (a grazing release); such a
 // contact is handled at that step end, as if its root had fired there, and counted in
-// EventDrivenSummary::interior_crossings (0 in every test and benchmark run so far).
+// EventDrivenSummary::interior_crossings.
 //
 // Limits, as the l = 1 automaton's: two crossings of one root inside one CVODE step are not seen
 // (CVODE compares step ends; declare ContactState::input_time_scale or bound options.max_step
@@ -66,29 +68,37 @@
 // its engine index everything by an enumerated ModeId (transitions_from, guard_dim per mode,
 // initial-mode search over all modes, coupling's product), so modes generated on demand would
 // reach through the whole engine. Here the root functions have one fixed layout (2 per contact)
-// whatever the region vector, so nothing per mode needs to exist before it is visited. The CVODE
-// side is shared: the same RAII wrapper (solvers/event_driven/src/cvode_integrator.hpp) and the
-// same options, summary and arc types.
+// whatever the region vector, so nothing per mode needs to exist before it is visited. What the
+// two solvers share is written once: the CVODE wrapper, the options, summary and arc types, the
+// output grid, the Zeno ring and how a run stops and reports (solvers/event_driven/src/).
 //
-// Options used (EventDrivenOptions): t_end, method, rtol, atol, max_step, max_steps, max_jumps,
-// zeno_events / zeno_window (counted in event instants: the events of one instant count once),
-// record_every_step, output_interval. interior_guard_checks > 0 (the default 4) and a progress
-// callback are not carried out: each run says so in EventDrivenSummary::warnings.
+// Options (EventDrivenOptions). Carried out as by simulate_event_driven: t_end, method, rtol,
+// atol, max_step, max_steps, max_jumps, output_interval and output_times (samples from the dense
+// output; at an event time the event's own samples stand for them), record_every_step, progress
+// / progress_interval_s, zeno_events / zeno_window (counted in event instants: the events of one
+// instant count once). adaptive_guard_checks has nothing to skip, as in simulate_event_driven
+// with interior_guard_checks = 0. Refused with an ArgumentError at construction, since this
+// solver cannot carry them out: interior_guard_checks > 0 (the default 4 included: set 0),
+// event_time_tolerance > 0 (CVODE locates the roots to its own tolerance), and guard_zero_band or
+// invariant_tolerance other than their defaults (there is no zero band and no mode invariant
+// here: a root on zero at a restart is the safety net's, and leaving a region is a root).
 //
 // Allocation: the solver owns one CVODE integrator for its lifetime (created at the first run).
 // After that, the step loop (RHS, roots, Jacobian, event handling, restarts) allocates nothing
 // except: the first visit of a region vector (its name, its key in the mode table), the first
 // factorization of a stuck set (general H G only), the first use of an event label by the
-// solver, the first use of a mode or label in a given arc (HybridArc::add_mode / add_label), and
-// the arc's own growth (reserve it), and per run the returned summary's message string.
+// solver, the first use of a mode or label in a given arc (HybridArc::add_mode / add_label), the
+// arc's own growth (reserve it), a longer output grid than any earlier run's, the message of a
+// stop other than at t_end, and per run the returned summary's message string.
 // tests/event_driven/contact_allocation_test.cpp checks that a warm run allocates only that.
 //
 // Errors: ModelError at construction for an invalid system, l != rho.dimension(), a set value
 // that is unbounded, (H G)_ii <= 0 for a contact with a set-valued point, a singular H_S G_S
 // (when first met; the message names the contacts), D != 0 without ContactInput::constant.
-// ArgumentError for invalid options, a state of the wrong size, non-finite x0 / t0, regions out
-// of range or inconsistent with v, and a non-finite input u(t) (thrown from run() at the time it
-// is met). Run failures (CVODE) come back in the summary, as with simulate_event_driven.
+// ArgumentError for invalid or refused options, a state of the wrong size, non-finite x0 / t0,
+// regions out of range or inconsistent with v, and a non-finite input u(t) (thrown from run() at
+// the time it is met). Run failures (CVODE) come back in the summary, as with
+// simulate_event_driven.
 #include <memory>
 #include <vector>
 
@@ -124,7 +134,7 @@ struct ContactRunStats {
 
 class ContactEventDriven {
  public:
-  /// Checks the model and the options (see Errors above).
+  /// Checks the model and the options (see Options and Errors above).
   ContactEventDriven(LureSystem system, DiagonalMap rho, EventDrivenOptions options,
                      ContactInput input = ContactInput::time_varying);
   ~ContactEventDriven();
