@@ -16,6 +16,42 @@ namespace {
 using detail::EventDrivenRun;
 using detail::fresh_summary;
 
+// The counts of a summary, to take differences of.
+struct RunCounts {
+  long steps, rhs_evaluations, jacobian_evaluations, root_function_calls, jumps, interior_crossings,
+      steps_without_interior_checks, zeno_stops;
+  double wall_time_s;
+};
+
+RunCounts counts_of(const EventDrivenSummary& s) {
+  return {s.steps,        s.rhs_evaluations,    s.jacobian_evaluations,          s.root_function_calls,
+          s.jumps,        s.interior_crossings, s.steps_without_interior_checks, s.zeno_stops,
+          s.wall_time_s};
+}
+
+// `call` := what the run did since its counts were `before`: the counts and wall time are the
+// differences; termination, message, t_final, method, Jacobian use and warnings are the run's as
+// they are now. Copies into call's own storage (no allocation once it has grown to the run's
+// message and warnings).
+void describe_call(const EventDrivenSummary& run, const RunCounts& before, EventDrivenSummary& call) {
+  call.termination = run.termination;
+  call.message.assign(run.message);
+  call.t_final = run.t_final;
+  call.steps = run.steps - before.steps;
+  call.rhs_evaluations = run.rhs_evaluations - before.rhs_evaluations;
+  call.jacobian_evaluations = run.jacobian_evaluations - before.jacobian_evaluations;
+  call.root_function_calls = run.root_function_calls - before.root_function_calls;
+  call.jumps = run.jumps - before.jumps;
+  call.interior_crossings = run.interior_crossings - before.interior_crossings;
+  call.steps_without_interior_checks = run.steps_without_interior_checks - before.steps_without_interior_checks;
+  call.zeno_stops = run.zeno_stops - before.zeno_stops;
+  call.method_used = run.method_used;
+  call.jacobian_used = run.jacobian_used;
+  call.wall_time_s = run.wall_time_s - before.wall_time_s;
+  call.warnings.resize(run.warnings.size());
+  for (std::size_t i = 0; i < run.warnings.size(); ++i) call.warnings[i].assign(run.warnings[i]);
+}
+
 void check_run_arguments(const char* who, const HybridAutomaton& automaton, const Context& ctx,
                          const EventDrivenOptions& options, HybridArc& arc) {
   if (const std::string problems = options.validate(); !problems.empty())
@@ -81,9 +117,9 @@ const EventDrivenSummary& EventDrivenSimulator::advance_to(double t) {
         "EventDrivenSimulator::advance_to: t = {} is past options.t_end = {}, the horizon CVODE never steps past; "
         "make the simulator with a later t_end",
         t, impl_->options.t_end));
-  const detail::RunCounts before = detail::counts_of(impl_->summary);
+  const RunCounts before = counts_of(impl_->summary);
   if (!impl_->run.stopped()) impl_->run.advance_to(t);
-  detail::describe_call(impl_->summary, before, impl_->last_call);
+  describe_call(impl_->summary, before, impl_->last_call);
   return impl_->last_call;
 }
 

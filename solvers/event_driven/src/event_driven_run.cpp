@@ -47,6 +47,13 @@ void EventDrivenRun::start() {
   synchronise_with_context();
 }
 
+inline void EventDrivenRun::store_context() {
+  ctx_.set_time(time_);
+  ctx_.set_mode(mode_);
+  ctx_.set_jump_index(jump_index_);
+  ctx_.set_state(x_);  // always finite: non-finite states are caught before they are committed
+}
+
 void EventDrivenRun::advance_to(double target) {
   const auto wall_start = std::chrono::steady_clock::now();
   if (context_changed_) synchronise_with_context();
@@ -82,6 +89,20 @@ int EventDrivenRun::roots(double t, ConstVectorRef x, VectorRef g) {
     if (flow_start_.masked(static_cast<std::size_t>(i))) g[i] = 0.0;
   for (Eigen::Index i = count; i < g.size(); ++i) g[i] = 1.0;  // unused slots
   return 0;
+}
+
+// Output samples in (ta, tb] from the dense output; at a jump time the jump's own samples stand
+// for the output, so `exclusive_end` skips tb itself. CVODE's step end is used as it is.
+inline void EventDrivenRun::write_outputs(double ta, double tb, bool exclusive_end) {
+  outputs_.write(ta, tb, exclusive_end, [&](double t, bool) {
+    if (t == step_end_) {
+      x_plus_ = integrator_->state();
+    } else if (!interpolate_or_stop(*integrator_, t, x_plus_, stop_)) {
+      return false;
+    }
+    arc_.add_sample(t, jump_index_, mode_, x_plus_);
+    return true;
+  });
 }
 
 // (Re)starts from the context: at set-up, and after the user changed it between calls.
@@ -189,20 +210,6 @@ void EventDrivenRun::stop_inside_step(double target) {
   if (!interpolate_or_stop(*integrator_, target, x_plus_, stop_)) return;
   time_ = target;
   x_ = x_plus_;
-}
-
-// Output samples in (ta, tb] from the dense output; at a jump time the jump's own samples stand
-// for the output, so `exclusive_end` skips tb itself. CVODE's step end is used as it is.
-void EventDrivenRun::write_outputs(double ta, double tb, bool exclusive_end) {
-  outputs_.write(ta, tb, exclusive_end, [&](double t, bool) {
-    if (t == step_end_) {
-      x_plus_ = integrator_->state();
-    } else if (!interpolate_or_stop(*integrator_, t, x_plus_, stop_)) {
-      return false;
-    }
-    arc_.add_sample(t, jump_index_, mode_, x_plus_);
-    return true;
-  });
 }
 
 // At a time-triggered instance t (a step end): a rising / falling guard component within
@@ -328,11 +335,5 @@ void EventDrivenRun::jump() {
   begin_flow();
 }
 
-void EventDrivenRun::store_context() {
-  ctx_.set_time(time_);
-  ctx_.set_mode(mode_);
-  ctx_.set_jump_index(jump_index_);
-  ctx_.set_state(x_);  // always finite: non-finite states are caught before they are committed
-}
 
 }  // namespace hysim::detail

@@ -15,9 +15,8 @@ InvariantCheck::InvariantCheck(const HybridAutomaton& automaton, double toleranc
   values_ = Vector::Zero(dim);
 }
 
-void InvariantCheck::check(ModeId q, double t, ConstVectorRef x, ModelCalls& calls, RunStop& stop) {
+void InvariantCheck::check_values(ModeId q, double t, ConstVectorRef x, ModelCalls& calls, RunStop& stop) {
   const Mode& mode = automaton_.mode(q);
-  if (!mode.invariant) return;
   auto c = values_.head(mode.invariant_dim);
   try {
     calls.input_at(t, calls.guard_input());

@@ -12,9 +12,12 @@ class InvariantCheck {
  public:
   InvariantCheck(const HybridAutomaton& automaton, double tolerance);
   /// Checks mode q's invariant at (t, x) (nothing for a mode without one); stops the run if violated.
-  void check(ModeId q, double t, ConstVectorRef x, ModelCalls& calls, RunStop& stop);
+  void check(ModeId q, double t, ConstVectorRef x, ModelCalls& calls, RunStop& stop) {
+    if (automaton_.mode(q).invariant) check_values(q, t, x, calls, stop);
+  }
 
  private:
+  void check_values(ModeId q, double t, ConstVectorRef x, ModelCalls& calls, RunStop& stop);
   const HybridAutomaton& automaton_;
   double tolerance_;
   Vector values_;

@@ -31,24 +31,17 @@ void ModelCalls::detect_constant_input() {
   if (input_constant_) u_witness_ = u_;
 }
 
-int ModelCalls::flow(ModeId q, double t, ConstVectorRef x, VectorRef xdot) {
+int ModelCalls::record_non_finite_flow(ModeId q, double t, ConstVectorRef x, double value, Eigen::Index i) {
+  const bool wild_iterate = !x.allFinite();
   try {
-    input_at(t, u_);
-    automaton_.mode(q).flow(t, x, u_, xdot);
-    for (Eigen::Index i = 0; i < xdot.size(); ++i) {
-      if (!std::isfinite(xdot[i])) {
-        const bool wild_iterate = !x.allFinite();
-        callback_failure_ =
-            fmt::format("the flow of mode '{}' returned {} in component {} at t = {:.17g} (its state argument {})",
-                        automaton_.mode(q).name, xdot[i], i, t, wild_iterate ? "was not finite" : "was finite");
-        return wild_iterate ? 1 : -1;
-      }
-    }
+    callback_failure_ =
+        fmt::format("the flow of mode '{}' returned {} in component {} at t = {:.17g} (its state argument {})",
+                    automaton_.mode(q).name, value, i, t, wild_iterate ? "was not finite" : "was finite");
   } catch (...) {
     user_exception_ = std::current_exception();
     return -1;
   }
-  return 0;
+  return wild_iterate ? 1 : -1;
 }
 
 int ModelCalls::jacobian(ModeId q, double t, ConstVectorRef x, MatrixRef jac) {

@@ -34,7 +34,18 @@ class ModelCalls {
   // A non-finite derivative at a non-finite trial iterate is recoverable (+1): CVODE retries with a
   // smaller step. At a finite state it is the model's answer, and the run stops (-1): retrying
   // would creep towards the point where the flow breaks with ever smaller steps.
-  int flow(ModeId q, double t, ConstVectorRef x, VectorRef xdot);
+  int flow(ModeId q, double t, ConstVectorRef x, VectorRef xdot) {
+    try {
+      input_at(t, u_);
+      automaton_.mode(q).flow(t, x, u_, xdot);
+    } catch (...) {
+      user_exception_ = std::current_exception();
+      return -1;
+    }
+    for (Eigen::Index i = 0; i < xdot.size(); ++i)
+      if (!std::isfinite(xdot[i])) return record_non_finite_flow(q, t, x, xdot[i], i);
+    return 0;
+  }
   int jacobian(ModeId q, double t, ConstVectorRef x, MatrixRef jac);
   /// The guards of q at (t, x), unmasked, in component order; false (and why, recorded) when a
   /// guard threw or returned a non-finite value.
@@ -64,6 +75,7 @@ class ModelCalls {
   void stop_for_integrator_failure(RunStop& stop, const std::string& cvode_failure) const;
 
  private:
+  int record_non_finite_flow(ModeId q, double t, ConstVectorRef x, double value, Eigen::Index i);
   bool record_non_finite_guard(ModeId q, double t, ConstVectorRef g, Eigen::Index i);
 
   const HybridAutomaton& automaton_;

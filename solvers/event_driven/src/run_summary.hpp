@@ -64,26 +64,19 @@ class ProgressReporter {
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
-/// The counts of a summary, to take differences of.
-struct RunCounts {
-  long steps, rhs_evaluations, jacobian_evaluations, root_function_calls, jumps, interior_crossings,
-      steps_without_interior_checks, zeno_stops;
-  double wall_time_s;
-};
-RunCounts counts_of(const EventDrivenSummary& s);
-
-/// `call` := what the run did since its counts were `before`: the counts and wall time are the
-/// differences; termination, message, t_final, method, Jacobian use and warnings are the run's as
-/// they are now. Copies into call's own storage (no allocation once it has grown to the run's
-/// message and warnings).
-void describe_call(const EventDrivenSummary& run, const RunCounts& before, EventDrivenSummary& call);
-
 }  // namespace hysim::detail
 
 namespace hysim::detail {
 
+/// Stops the run for a failed dense output at t.
+void stop_for_interpolation(double t, RunStop& stop);
+
 /// Dense output x(t) inside CVODE's last step, or a stop: asked for only inside the last step, so
 /// a failure here is CVODE's, not the model's.
-bool interpolate_or_stop(CvodeIntegrator& integrator, double t, VectorRef x, RunStop& stop);
+inline bool interpolate_or_stop(CvodeIntegrator& integrator, double t, VectorRef x, RunStop& stop) {
+  if (integrator.interpolate(t, x)) return true;
+  stop_for_interpolation(t, stop);
+  return false;
+}
 
 }  // namespace hysim::detail

@@ -21,6 +21,32 @@ StepScan::StepScan(const EventDrivenOptions& options, const GuardTable& table, M
   scratch_.reserve(static_cast<std::size_t>(roots) + 64);
 }
 
+// The sufficiency test that lets a step go without interior samples: every guard component keeps
+// one strict sign at both ends of [ta, tb], and by more than kCurvatureSafety times what its
+// curvature allows. A pair of crossings inside the step needs g to leave its chord by more
+// than min(|g(ta)|, |g(tb)|); a g with second derivative g'' leaves it by at most
+// |g''| (tb - ta)^2 / 8, and g'' is estimated by the divided difference of the last three step
+// ends (exact for a quadratic g(t)). The guarantee of a declared h_q rests on the step ends
+// alone (max step h_q), so it is not affected.
+inline bool StepScan::guards_clear(const FlowView& flow, double ta, double tb) const {
+  if (!previous_valid_) return false;
+  const double tp = previous_step_time_;
+  if (!(tp < ta)) return false;
+  const double h = tb - ta;
+  const auto& layout = table_.components(flow.mode);
+  for (std::size_t i = 0; i < layout.size(); ++i) {
+    const auto idx = static_cast<Eigen::Index>(i);
+    if (flow_start_.masked(i)) return false;
+    const double ga = g_before_[idx], gb = cached_roots_[idx], gp = g_previous_[idx];
+    const int side = sign_of(ga);
+    if (side == 0 || sign_of(gb) != side) return false;
+    const double curvature = 2.0 * ((gb - ga) / h - (ga - gp) / (ta - tp)) / (tb - tp);
+    const double deviation = std::abs(curvature) * h * h / 8.0;
+    if (!(std::min(std::abs(ga), std::abs(gb)) > kCurvatureSafety * deviation)) return false;
+  }
+  return true;
+}
+
 void StepScan::scan(const FlowView& flow, double ta, double tb, bool cvode_root, std::vector<Crossing>& crossings) {
   crossings.clear();
   const auto& layout = table_.components(flow.mode);
@@ -100,32 +126,6 @@ void StepScan::scan(const FlowView& flow, double ta, double tb, bool cvode_root,
   g_previous_.head(count) = g_start_.head(count);
   previous_step_time_ = ta;
   previous_valid_ = !any_masked;
-}
-
-// The sufficiency test that lets a step go without interior samples: every guard component keeps
-// one strict sign at both ends of [ta, tb], and by more than kCurvatureSafety times what its
-// curvature allows. A pair of crossings inside the step needs g to leave its chord by more
-// than min(|g(ta)|, |g(tb)|); a g with second derivative g'' leaves it by at most
-// |g''| (tb - ta)^2 / 8, and g'' is estimated by the divided difference of the last three step
-// ends (exact for a quadratic g(t)). The guarantee of a declared h_q rests on the step ends
-// alone (max step h_q), so it is not affected.
-bool StepScan::guards_clear(const FlowView& flow, double ta, double tb) const {
-  if (!previous_valid_) return false;
-  const double tp = previous_step_time_;
-  if (!(tp < ta)) return false;
-  const double h = tb - ta;
-  const auto& layout = table_.components(flow.mode);
-  for (std::size_t i = 0; i < layout.size(); ++i) {
-    const auto idx = static_cast<Eigen::Index>(i);
-    if (flow_start_.masked(i)) return false;
-    const double ga = g_before_[idx], gb = cached_roots_[idx], gp = g_previous_[idx];
-    const int side = sign_of(ga);
-    if (side == 0 || sign_of(gb) != side) return false;
-    const double curvature = 2.0 * ((gb - ga) / h - (ga - gp) / (ta - tp)) / (tb - tp);
-    const double deviation = std::abs(curvature) * h * h / 8.0;
-    if (!(std::min(std::abs(ga), std::abs(gb)) > kCurvatureSafety * deviation)) return false;
-  }
-  return true;
 }
 
 // Locates the crossing of component i in (a, b] on the dense output (Illinois variant of
