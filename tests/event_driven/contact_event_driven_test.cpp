@@ -694,3 +694,21 @@ TEST_CASE("output_times and the progress callback are carried out by the per-con
   CHECK(progress_calls <= summary.steps / 256 + 1);
   CHECK(progress_in_order);
 }
+
+TEST_CASE("The per-contact solver stops on the shared Zeno ring, counted and named as simulate_event_driven does",
+          "[contacts][event_driven][zeno]") {
+  const models::InclusionModel model = models::forced_friction_model({.Fc = 0.8});
+  EventDrivenOptions options = per_contact(tight(model.t_end));
+  options.zeno_events = 3;
+  options.zeno_window = 2.0 * model.t_end;  // any three event instants of the run are "too close"
+  ContactEventDriven solver(model.system, model.map, options);
+  ContactState state = solver.make_state(model.x0, 0.0, model.input);
+  HybridArc arc;
+  const EventDrivenSummary summary = solver.run(state, arc);
+  REQUIRE(summary.termination == Termination::zeno);
+  CHECK(summary.zeno_stops == 1);
+  CHECK(summary.jumps >= 3);
+  CHECK_THAT(summary.message, Catch::Contains("Zeno behaviour: 3 event instants") && Catch::Contains("cycle"));
+  CHECK(state.t == summary.t_final);
+  CHECK(arc.time(arc.size() - 1) == summary.t_final);
+}
