@@ -128,8 +128,7 @@ RunReport run_moreau(const models::InclusionModel& model, const SimulateRequest&
 
 RunReport run_event_driven(const models::InclusionModel& model, const SimulateRequest& request) {
   const HybridAutomaton automaton = stick_slip_automaton_of(model);
-  Context ctx = automaton.make_context(model.x0, 0.0, model.input);  // the mode follows from x0
-  ctx.set_input(model.input, input_time_scale_of(model));
+  Context ctx = automaton.make_context(model.x0, 0.0, model.input, input_time_scale_of(model));  // the mode follows from x0
   const EventDrivenOptions options = event_driven_options(request, model.t_end);
   RunReport run;
   const EventDrivenSummary summary = simulate_event_driven(automaton, ctx, options, run.arc);

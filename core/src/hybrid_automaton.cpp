@@ -172,12 +172,13 @@ void HybridAutomaton::output(ModeId mode, double t, ConstVectorRef x, ConstVecto
   throw ModelError(fmt::format("HybridAutomaton: mode '{}' has no output (call Builder::set_output())", m.name));
 }
 
-Context HybridAutomaton::make_context(std::string_view mode, const Vector& x0, double t0, InputSignal input) const {
+Context HybridAutomaton::make_context(std::string_view mode, const Vector& x0, double t0, InputSignal input,
+                                      double input_time_scale) const {
   const ModeId q = mode_id(mode);
   Context ctx(id_, modes_.size(), input_dim_, q, Vector::Zero(state_dim_), t0);
   ctx.set_state(x0);
   ctx.set_time(t0);
-  ctx.set_input(std::move(input));
+  ctx.set_input(std::move(input), input_time_scale);
   const Mode& m = modes_[q];
   if (m.invariant) {
     Vector u(input_dim_), c(m.invariant_dim);
@@ -193,11 +194,11 @@ Context HybridAutomaton::make_context(std::string_view mode, const Vector& x0, d
   return ctx;
 }
 
-Context HybridAutomaton::make_context(const Vector& x0, double t0, InputSignal input) const {
+Context HybridAutomaton::make_context(const Vector& x0, double t0, InputSignal input, double input_time_scale) const {
   if (x0.size() != state_dim_)
     throw ArgumentError(fmt::format("make_context: x0 has {} entries but the automaton's state_dim is {}", x0.size(), state_dim_));
   const ModeId q = initial_mode(t0, x0, input);
-  return make_context(modes_[q].name, x0, t0, std::move(input));
+  return make_context(modes_[q].name, x0, t0, std::move(input), input_time_scale);
 }
 
 }  // namespace hysim

@@ -77,8 +77,7 @@ PwlExperimentResult run_pwl_monolithic(const PwlExperiment& e) {
   // The start mode follows from the stacked state under the input (HybridAutomaton's initial-mode
   // rule), not from the regions alone: a state on a switching plane starts in the mode its flow
   // moves into, which for the beam at rest is decided by u'(0) (mode2), not by H^T x0 = 0 (mode1).
-  Context ctx = coupled.make_context(z0, 0.0, e.input);
-  if (e.input) ctx.set_input(e.input, e.input_time_scale);
+  Context ctx = coupled.make_context(z0, 0.0, e.input, e.input ? e.input_time_scale : 0.0);
   EventDrivenOptions options;
   options.t_end = e.t_end;
   options.rtol = e.rtol;
@@ -109,8 +108,8 @@ PwlExperimentResult run_pwl_monolithic(const PwlExperiment& e) {
 
 PwlExperimentResult run_pwl_sampled(const PwlExperiment& e) {
   const HybridAutomaton plant = to_hybrid_automaton(e.plant);
-  Context ctx = plant.make_context(e.x0, 0.0, e.input);  // the mode the flow moves into, as above
-  if (e.input) ctx.set_input(e.input, e.input_time_scale);
+  // The mode the flow moves into, as above.
+  Context ctx = plant.make_context(e.x0, 0.0, e.input, e.input ? e.input_time_scale : 0.0);
   EventDrivenOptions options;
   options.t_end = e.t_end;
   options.rtol = e.rtol;

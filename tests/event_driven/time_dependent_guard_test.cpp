@@ -78,6 +78,15 @@ TEST_CASE("a guard reading the input: the input's time scale from Context::set_i
   const auto expected = peak_times();
   REQUIRE(arc.events().size() == expected.size());
   for (std::size_t k = 0; k < expected.size(); ++k) CHECK(arc.events()[k].time == Approx(expected[k]).epsilon(1e-9));
+
+  // The same declared in one call, make_context(mode, x0, t0, input, time_scale): the same run.
+  auto made = ha.make_context("below", Vector::Zero(1), 0.0, [](double t, VectorRef u) { u[0] = std::sin(2.0 * t); }, 0.05);
+  CHECK(made.input_time_scale() == 0.05);
+  HybridArc arc_made;
+  REQUIRE(run(ha, made, arc_made).ok());
+  REQUIRE(arc_made.events().size() == arc.events().size());
+  for (std::size_t k = 0; k < arc.events().size(); ++k) CHECK(arc_made.events()[k].time == arc.events()[k].time);
+  CHECK_THROWS_WITH(ha.make_context("below", Vector::Zero(1), 0.0, {}, -1.0), Catch::Contains("time_scale"));
 }
 
 TEST_CASE("the guarantee at its edge: a window just longer than the time scale is found with no interior checks") {

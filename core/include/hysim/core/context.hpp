@@ -5,6 +5,7 @@
 //
 //   Context ctx = ball.make_context("flight", Vector::Constant(2, 0.0) /* x0 */);
 //   ctx.set_input([](double t, VectorRef u) { u[0] = std::sin(t); }, /*time_scale=*/0.05);  // input_dim() == 1
+//   // or in one call: ball.make_context("flight", x0, 0.0, input, /*input_time_scale=*/0.05)
 #include <cstdint>
 #include <functional>
 

@@ -129,12 +129,14 @@ class HybridAutomaton {
   /// Evaluates the output y = h_q(t, x, u) of `mode`; throws ModelError if the automaton has none.
   void output(ModeId mode, double t, ConstVectorRef x, ConstVectorRef u, VectorRef y) const;
 
-  /// A context for a run starting in `mode` at (t0, x0) under `input` (empty: u = 0). Throws
-  /// ArgumentError on a dimension mismatch, a non-finite x0, or an x0 outside the mode's invariant
-  /// (a component below -kInitialInvariantTolerance), naming the mode and the component.
-  Context make_context(std::string_view mode, const Vector& x0, double t0 = 0.0, InputSignal input = {}) const;
+  /// A context for a run starting in `mode` at (t0, x0) under `input` (empty: u = 0) with its
+  /// time scale (Context::set_input; 0: not declared). Throws ArgumentError on a dimension
+  /// mismatch, a non-finite x0, or an x0 outside the mode's invariant (a component below
+  /// -kInitialInvariantTolerance), naming the mode and the component.
+  Context make_context(std::string_view mode, const Vector& x0, double t0 = 0.0, InputSignal input = {},
+                       double input_time_scale = 0.0) const;
   /// A context whose mode follows from the state: initial_mode(t0, x0, input).
-  Context make_context(const Vector& x0, double t0 = 0.0, InputSignal input = {}) const;
+  Context make_context(const Vector& x0, double t0 = 0.0, InputSignal input = {}, double input_time_scale = 0.0) const;
 
   /// The mode a run at (t0, x0) under `input` starts in (see "Initial mode" above). Throws
   /// ArgumentError if no mode admits x0 (listing each mode's violated component), ModelError if
