@@ -231,7 +231,7 @@ System beam_observer_system() {
     const EventDrivenSummary r = simulate_event_driven(*coupled, ctx, o, arc);
     return outcome_of(std::move(arc), r.ok(), r.brief_report());
   };
-  const SignSwitchedLinearSystem stacked = SignSwitchedLinearSystem::plant_and_observer(beam.system(), beam.paper_L1, beam.paper_L2);
+  const SignSwitchedLinearSystem stacked = sign_switched_plant_and_observer(plant, {beam.paper_L1, beam.paper_L2});
   const SinusoidalInput input{.amplitude = beam.excitation_amplitude_N, .angular_frequency = 2.0 * M_PI * beam.excitation_frequency_hz};
   s.exact = [=]() {
     ExactPwlOptions o;

@@ -8,6 +8,7 @@ hysim_add_library(core
   src/hybrid_arc.cpp
   src/lure_system.cpp
   src/piecewise_linear_system.cpp
+  src/sign_switched_linear_system.cpp
   src/termination.cpp
   src/coupling.cpp
   src/arc_analysis.cpp

@@ -25,7 +25,7 @@
 #include "hysim/observers/lure_observer.hpp"
 #include "hysim/observers/lure_observer_design.hpp"
 #include "hysim/observers/pwl_observer_design.hpp"
-#include "hysim/observers/pwl_system.hpp"
+#include "hysim/core/piecewise_linear_system.hpp"
 #include "hysim/observers/sampled_lure_observer.hpp"
 #include "hysim/observers/sampled_pwl_observer.hpp"
 #include "hysim/solvers/event_driven.hpp"

@@ -13,6 +13,7 @@
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/stick_slip_automaton.hpp"
 #include "hysim/observers/lure_observer.hpp"
+#include "hysim/observers/pwl_observer.hpp"
 #include "hysim/observers/pwl_observer_automaton.hpp"
 #include "hysim/observers/sampled_lure_observer.hpp"
 #include "hysim/observers/sampled_pwl_observer.hpp"

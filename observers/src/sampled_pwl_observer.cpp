@@ -39,18 +39,18 @@ void multiply_small(const Matrix& T, const Vector& z, Vector& out) {
 
 SampledPwlObserver::SampledPwlObserver(PwlSystem plant, std::vector<Matrix> gains, double h)
     : plant_(std::move(plant)), gains_(std::move(gains)), h_(h) {
-  plant_.validate();
-  check_pwl_gains(plant_, gains_, "SampledPwlObserver");
+  const std::vector<PwlObserverMode> modes = pwl_observer_modes(plant_, gains_, "SampledPwlObserver");
   if (!(h > 0.0) || !std::isfinite(h))
     throw ArgumentError(fmt::format("SampledPwlObserver: the sample period h must be finite and > 0, got {}", h));
   const int n = plant_.state_dim(), m = plant_.input_dim(), p = plant_.output_dim();
   for (int j = 0; j < plant_.mode_count(); ++j) {
-    const Matrix& L = gains_[static_cast<std::size_t>(j)];
-    // exp([A_cl E; 0 0] h) = [Phi Gamma; 0 I]: the zero-order-hold discretisation in one exponential.
+    const PwlObserverMode& mode = modes[static_cast<std::size_t>(j)];
+    // exp([A_cl E; 0 0] h) = [Phi Gamma; 0 I] with E = [B L_j]: the zero-order-hold discretisation
+    // in one exponential.
     Matrix augmented = Matrix::Zero(n + m + p, n + m + p);
-    augmented.topLeftCorner(n, n) = plant_.A[static_cast<std::size_t>(j)] - L * plant_.C;
-    if (m > 0) augmented.block(0, n, n, m) = plant_.B;
-    augmented.block(0, n + m, n, p) = L;
+    augmented.topLeftCorner(n, n) = mode.A_cl;
+    if (m > 0) augmented.block(0, n, n, m) = mode.B;
+    augmented.block(0, n + m, n, p) = mode.L;
     const Matrix exponential = (augmented * h).exp();
     if (!exponential.allFinite())
       throw ModelError(fmt::format("SampledPwlObserver: exp((A_{0} - L_{0} C) h) overflows for h = {1}", j + 1, h));

@@ -3,6 +3,5 @@
 # root-finder on the exact solution. Eigen only (its unsupported MatrixFunctions module).
 hysim_add_library(pwl_exact
   src/pwl_exact.cpp
-  src/sign_switched_system.cpp
 )
 target_link_libraries(hysim_pwl_exact PUBLIC hysim::core)

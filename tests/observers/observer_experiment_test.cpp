@@ -165,7 +165,7 @@ TEST_CASE("experiment: the beam at rest starts in mode2 and its plant switches w
   ExactPwlOptions exact_options;
   exact_options.t_end = 2.0;
   HybridArc exact;
-  REQUIRE(simulate_pwl_exact(beam.system(),
+  REQUIRE(simulate_pwl_exact(PwlSystem::from(beam.system()),
                              {.amplitude = beam.excitation_amplitude_N,
                               .angular_frequency = 2.0 * std::numbers::pi * beam.excitation_frequency_hz},
                              0.0, beam.x0, exact_options, exact)

@@ -83,7 +83,7 @@ int main() {
   oscillator.H = (Vector(2) << 1.0, 0.0).finished();
   const Matrix gain = (Matrix(2, 1) << 3.0, 2.0).finished();
   HybridArc exact_arc;
-  const auto exact = simulate_pwl_exact(oscillator, SinusoidalInput{1.0, 1.5}, 0.0, (Vector(2) << 0.5, 0.0).finished(),
+  const auto exact = simulate_pwl_exact(PwlSystem::from(oscillator), SinusoidalInput{1.0, 1.5}, 0.0, (Vector(2) << 0.5, 0.0).finished(),
                                         ExactPwlOptions{.t_end = 20.0, .output_interval = 0.01}, exact_arc);
   SampledPwlObserver observer(PwlSystem::from(oscillator), {gain, gain}, 0.01);
   SampledObserverState estimate = observer.make_state(Vector::Zero(2));

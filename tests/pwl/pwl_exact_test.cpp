@@ -10,7 +10,7 @@
 #include "hysim/core/run_comparison.hpp"
 #include "hysim/models/paper_beam.hpp"
 #include "hysim/observers/pwl_observer_automaton.hpp"
-#include "hysim/observers/pwl_system.hpp"
+#include "hysim/core/piecewise_linear_system.hpp"
 #include "hysim/solvers/event_driven.hpp"
 #include "hysim/solvers/pwl_exact.hpp"
 #include "../support/one_sided_oscillator.hpp"
@@ -54,7 +54,7 @@ TEST_CASE("pwl_exact: the bilinear oscillator switches at the closed-form times 
   ExactPwlOptions opt;
   opt.t_end = 40.0;
   HybridArc arc;
-  const auto s = simulate_pwl_exact(bilinear_oscillator(w1, w2), {}, 0.0, (Vector(2) << 0.0, v0).finished(), opt, arc);
+  const auto s = simulate_pwl_exact(PwlSystem::from(bilinear_oscillator(w1, w2)), {}, 0.0, (Vector(2) << 0.0, v0).finished(), opt, arc);
   INFO(s.brief_report());
   REQUIRE(s.ok());
   // x(0) is on the plane moving up: it starts in mode2 (no switch at t = 0), comes back down
@@ -84,7 +84,7 @@ TEST_CASE("pwl_exact: a forced scalar PWL system switches where its closed-form 
   ExactPwlOptions opt;
   opt.t_end = 10.0;
   HybridArc arc;
-  const auto run = simulate_pwl_exact(s, {.amplitude = u0, .angular_frequency = w}, 0.0, Vector::Constant(1, -0.3), opt, arc);
+  const auto run = simulate_pwl_exact(PwlSystem::from(s), {.amplitude = u0, .angular_frequency = w}, 0.0, Vector::Constant(1, -0.3), opt, arc);
   INFO(run.brief_report());
   REQUIRE(run.ok());
   REQUIRE(arc.events().size() >= 10);
@@ -117,7 +117,7 @@ TEST_CASE("pwl_exact: the paper's beam switches when the event-driven solver (rt
   ExactPwlOptions opt;
   opt.t_end = 2.0;
   HybridArc exact;
-  const auto s = simulate_pwl_exact(system, {.amplitude = beam.excitation_amplitude_N, .angular_frequency = omega}, 0.0, beam.x0,
+  const auto s = simulate_pwl_exact(PwlSystem::from(system), {.amplitude = beam.excitation_amplitude_N, .angular_frequency = omega}, 0.0, beam.x0,
                                     opt, exact);
   INFO(s.brief_report());
   REQUIRE(s.ok());
@@ -153,7 +153,7 @@ TEST_CASE("pwl_exact: beam plant and observer stacked switch with the coupled au
   const auto system = beam.system();
   ExactPwlOptions opt;
   opt.t_end = 0.5;
-  ExactPwlSimulator sim(SignSwitchedLinearSystem::plant_and_observer(system, beam.paper_L1, beam.paper_L2),
+  ExactPwlSimulator sim(sign_switched_plant_and_observer(PwlSystem::from(system), {beam.paper_L1, beam.paper_L2}),
                         {.amplitude = beam.excitation_amplitude_N, .angular_frequency = 2.0 * pi * beam.excitation_frequency_hz}, opt);
   Vector z0(12);
   z0 << beam.x0, beam.xhat0;
@@ -198,7 +198,7 @@ TEST_CASE("pwl_exact: beam plant and observer over 2 s, x(2) 5e-11 from the even
   z0 << beam.x0, beam.xhat0;
   ExactPwlOptions opt;
   opt.t_end = 2.0;
-  ExactPwlSimulator sim(SignSwitchedLinearSystem::plant_and_observer(beam.system(), beam.paper_L1, beam.paper_L2),
+  ExactPwlSimulator sim(sign_switched_plant_and_observer(plant, {beam.paper_L1, beam.paper_L2}),
                         {.amplitude = beam.excitation_amplitude_N, .angular_frequency = 2.0 * pi * beam.excitation_frequency_hz}, opt);
   HybridArc exact;
   REQUIRE(sim.run(0.0, z0, exact).ok());
@@ -241,7 +241,7 @@ TEST_CASE("pwl_exact: a state at rest on the plane starts on the side the input 
     ExactPwlOptions opt;
     opt.t_end = 5.0;
     HybridArc exact;
-    REQUIRE(simulate_pwl_exact(s, {.amplitude = amplitude, .angular_frequency = w}, 0.0, Vector::Zero(2), opt, exact).ok());
+    REQUIRE(simulate_pwl_exact(PwlSystem::from(s), {.amplitude = amplitude, .angular_frequency = w}, 0.0, Vector::Zero(2), opt, exact).ok());
     const std::string expected = amplitude > 0.0 ? "mode2" : "mode1";
     CHECK(exact.mode_names()[exact.mode(0)] == expected);
     Context ctx = ha.make_context(Vector::Zero(2), 0.0, [=](double t, VectorRef u) { u[0] = amplitude * std::sin(w * t); });
@@ -263,16 +263,16 @@ TEST_CASE("pwl_exact: bad input is refused with a message naming it", "[pwl][exa
   const BimodalPwlSystem s = bilinear_oscillator(1.0, 2.0);
   ExactPwlOptions bad;
   bad.step_fraction = 0.5;
-  CHECK_THROWS_AS(ExactPwlSimulator(SignSwitchedLinearSystem::from(s), {}, bad), ArgumentError);
-  CHECK_THROWS_AS(ExactPwlSimulator(SignSwitchedLinearSystem::from(s), {.amplitude = 1.0, .angular_frequency = -1.0}, {}),
+  CHECK_THROWS_AS(ExactPwlSimulator(SignSwitchedLinearSystem::from(PwlSystem::from(s)), {}, bad), ArgumentError);
+  CHECK_THROWS_AS(ExactPwlSimulator(SignSwitchedLinearSystem::from(PwlSystem::from(s)), {.amplitude = 1.0, .angular_frequency = -1.0}, {}),
                   ArgumentError);
-  ExactPwlSimulator sim(SignSwitchedLinearSystem::from(s), {}, {});
+  ExactPwlSimulator sim(SignSwitchedLinearSystem::from(PwlSystem::from(s)), {}, {});
   HybridArc arc;
   CHECK_THROWS_AS(sim.run(0.0, Vector::Zero(3), arc), ArgumentError);
   BimodalPwlSystem two_inputs = s;
   two_inputs.B = Matrix::Zero(2, 2);
-  CHECK_THROWS_WITH(SignSwitchedLinearSystem::from(two_inputs), Catch::Contains("2 inputs"));
-  SignSwitchedLinearSystem broken = SignSwitchedLinearSystem::from(s);
+  CHECK_THROWS_WITH(SignSwitchedLinearSystem::from(PwlSystem::from(two_inputs)), Catch::Contains("2 inputs"));
+  SignSwitchedLinearSystem broken = SignSwitchedLinearSystem::from(PwlSystem::from(s));
   broken.A.pop_back();
   CHECK_THROWS_WITH(broken.validate(), Catch::Contains("need 2 matrices"));
 }

@@ -12,39 +12,16 @@
 
 namespace hysim {
 
-PwlObserverProblem PwlObserverProblem::from(const BimodalPwlSystem& system) {
+PwlObserverProblem PwlObserverProblem::from(const PwlSystem& system) {
   system.validate();
-  return PwlObserverProblem{{system.A1, system.A2}, system.C, {PwlBoundary{0, 1, system.H}}};
+  return PwlObserverProblem{system.A, system.C, system.boundaries};
 }
 
+PwlObserverProblem PwlObserverProblem::from(const BimodalPwlSystem& system) { return from(PwlSystem::from(system)); }
+
 void PwlObserverProblem::validate() const {
-  if (A.size() < 2) throw ModelError(fmt::format("PwlObserverProblem: needs at least 2 modes, has {}", A.size()));
-  const auto n = A.front().rows();
-  if (n < 1) throw ModelError("PwlObserverProblem: A[0] is empty");
-  for (std::size_t j = 0; j < A.size(); ++j) {
-    if (A[j].rows() != n || A[j].cols() != n)
-      throw ModelError(fmt::format("PwlObserverProblem: A[{}] is {}x{}, expected {}x{}", j, A[j].rows(), A[j].cols(), n, n));
-    if (!A[j].allFinite()) throw ModelError(fmt::format("PwlObserverProblem: A[{}] has a NaN or infinite entry", j));
-  }
-  if (C.cols() != n || C.rows() < 1) throw ModelError(fmt::format("PwlObserverProblem: C is {}x{}, expected p x {}", C.rows(), C.cols(), n));
-  if (!C.allFinite()) throw ModelError("PwlObserverProblem: C has a NaN or infinite entry");
-  if (boundaries.empty()) throw ModelError("PwlObserverProblem: no boundary between modes");
-  const int modes = static_cast<int>(A.size());
-  for (std::size_t k = 0; k < boundaries.size(); ++k) {
-    const PwlBoundary& b = boundaries[k];
-    if (b.mode_a < 0 || b.mode_a >= modes || b.mode_b < 0 || b.mode_b >= modes || b.mode_a == b.mode_b)
-      throw ModelError(fmt::format("PwlObserverProblem: boundary {} joins modes {} and {}, need two distinct modes in 0..{}", k,
-                                   b.mode_a, b.mode_b, modes - 1));
-    if (b.H.size() != n || !b.H.allFinite() || b.H.norm() == 0.0)
-      throw ModelError(fmt::format("PwlObserverProblem: boundary {} needs a finite nonzero H with {} entries", k, n));
-    const Matrix dA = A[b.mode_a] - A[b.mode_b];
-    const Matrix residual = dA - (dA * b.H / b.H.squaredNorm()) * b.H.transpose();
-    const double scale = std::max(1.0, dA.norm());
-    if (residual.norm() > 1e-9 * scale)
-      throw ModelError(fmt::format("PwlObserverProblem: the vector field is discontinuous across boundary {} (A[{}] - A[{}] is not "
-                                   "a multiple of H^T, relative residual {:.3g})",
-                                   k, b.mode_a, b.mode_b, residual.norm() / scale));
-  }
+  const int n = state_dim();
+  PwlSystem{.A = A, .B = Matrix::Zero(n, 0), .C = C, .boundaries = boundaries}.validate();
 }
 
 PwlCertificate check_pwl_certificate(const PwlObserverProblem& problem, const std::vector<Matrix>& gains, const Matrix& P,

@@ -351,7 +351,7 @@ ExactPwlSummary ExactPwlSimulator::run(double t0, const Vector& x0, HybridArc& a
   return summary;
 }
 
-ExactPwlSummary simulate_pwl_exact(const BimodalPwlSystem& system, const SinusoidalInput& input, double t0, const Vector& x0,
+ExactPwlSummary simulate_pwl_exact(const PwlSystem& system, const SinusoidalInput& input, double t0, const Vector& x0,
                                    const ExactPwlOptions& options, HybridArc& arc) {
   ExactPwlSimulator simulator(SignSwitchedLinearSystem::from(system), input, options);
   return simulator.run(t0, x0, arc);

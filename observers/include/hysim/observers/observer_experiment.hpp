@@ -46,7 +46,7 @@
 #include "hysim/core/set_valued/diagonal_map.hpp"
 #include "hysim/core/types.hpp"
 #include "hysim/observers/observer_design.hpp"
-#include "hysim/observers/pwl_system.hpp"
+#include "hysim/core/piecewise_linear_system.hpp"
 
 namespace hysim {
 

@@ -48,25 +48,22 @@
 
 namespace hysim {
 
-/// A boundary {x : H^T x = 0} between two modes; continuity: A_a - A_b = d H^T for some d.
-struct PwlBoundary {
-  int mode_a = 0;
-  int mode_b = 1;
-  Vector H;
-};
-
-/// The data the PWL LMIs need: one A per mode, the output matrix, the boundaries.
+/// The data the PWL LMIs need: one A per mode, the output matrix, the boundaries (those of a
+/// PwlSystem; B does not enter the LMIs).
 struct PwlObserverProblem {
   std::vector<Matrix> A;
   Matrix C;
   std::vector<PwlBoundary> boundaries;
 
-  /// Modes 0 (A1, H^T x <= 0) and 1 (A2) of a bimodal system, one boundary H.
+  /// The system's A_j, C and boundaries. Validates the system first.
+  static PwlObserverProblem from(const PwlSystem& system);
+  /// from(PwlSystem::from(system)): modes 0 (A1, H^T x <= 0) and 1 (A2), one boundary H.
   static PwlObserverProblem from(const BimodalPwlSystem& system);
   int state_dim() const { return A.empty() ? 0 : static_cast<int>(A.front().rows()); }
   int output_dim() const { return static_cast<int>(C.rows()); }
-  /// Throws ModelError for mismatched dimensions, non-finite data, a boundary naming an unknown
-  /// mode or the same mode twice, a zero H, or a vector field discontinuous across a boundary.
+  /// PwlSystem::validate of these A, C and boundaries: throws ModelError for mismatched
+  /// dimensions, non-finite data, a boundary naming an unknown mode or the same mode twice, a zero
+  /// H, or a vector field discontinuous across a boundary.
   void validate() const;
 };
 

@@ -1,8 +1,9 @@
 #pragma once
-// The switched PWL observer (2) as it runs on a computer next to an experiment: one call per
-// sample of period h, fed the measured y_k and the applied u_k, both held constant over
-// [t_k, t_k + h) (zero-order hold). Over the sample the observer is linear in the mode j of its
-// own estimate at t_k (the region of xhat_k), so the step is its exact discretisation:
+// The switched PWL observer (2) (pwl_observer.hpp) as it runs on a computer next to an
+// experiment: one call per sample of period h, fed the measured y_k and the applied u_k, both
+// held constant over [t_k, t_k + h) (zero-order hold). Over the sample the observer is linear in
+// the mode j of its own estimate at t_k (the region of xhat_k), so the step is its exact
+// discretisation:
 //
 //   xhat_{k+1} = Phi_j xhat_k + Gamma_j [u_k; y_k],
 //   Phi_j = exp((A_j - L_j C) h),   Gamma_j = int_0^h exp((A_j - L_j C) s) ds [B  L_j],
@@ -16,7 +17,8 @@
 //   for (...) { observer.step(s, y_measured, u_applied); use(s.xhat); }   // allocates nothing
 #include <vector>
 
-#include "hysim/observers/pwl_system.hpp"
+#include "hysim/core/piecewise_linear_system.hpp"
+#include "hysim/observers/pwl_observer.hpp"
 #include "hysim/observers/sampled_observer_state.hpp"
 
 namespace hysim {

@@ -10,10 +10,12 @@
 //   const auto beam = models::paper_beam();
 //   ExactPwlOptions opt;  opt.t_end = 2.0;
 //   HybridArc arc;
-//   ExactPwlSummary s = simulate_pwl_exact(beam.system(), {.amplitude = 50.0, .angular_frequency = 2 * pi * 35},
-//                                          0.0, beam.x0, opt, arc);
+//   ExactPwlSummary s = simulate_pwl_exact(PwlSystem::from(beam.system()),
+//                                          {.amplitude = 50.0, .angular_frequency = 2 * pi * 35}, 0.0, beam.x0, opt, arc);
 //   // arc has the modes "mode1"/"mode2" and events "enter_mode1"/"enter_mode2" of
 //   // to_hybrid_automaton(beam.system()), so its log compares directly with the event-driven one.
+//   // Any other sign-switched system (SignSwitchedLinearSystem, e.g. a plant and its observer
+//   // stacked by sign_switched_plant_and_observer in hysim/observers) runs through ExactPwlSimulator.
 //
 // One run, as pseudocode:
 //
@@ -62,6 +64,7 @@
 
 #include "hysim/core/hybrid_arc.hpp"
 #include "hysim/core/piecewise_linear_system.hpp"
+#include "hysim/core/sign_switched_linear_system.hpp"
 #include "hysim/core/termination.hpp"
 #include "hysim/core/types.hpp"
 
@@ -71,34 +74,6 @@ namespace hysim {
 struct SinusoidalInput {
   double amplitude = 0.0;
   double angular_frequency = 0.0;  ///< rad/s; 0 gives u = 0
-};
-
-/// Linear dynamics switched by the signs of k linear functions H_i^T x: mode index q has bit
-/// (k - 1 - i) set iff H_i^T x > 0 (the first plane varies slowest, as in couple()), and
-///   x' = A[q] x + b u(t).
-/// Continuity across the planes is not required (the stacked observer's field is discontinuous
-/// across H^T xhat = 0 when L1 != L2); the state is continuous, switches need a transversal
-/// crossing, and sliding on a plane stops the run as zeno.
-struct SignSwitchedLinearSystem {
-  std::vector<Vector> planes;           ///< H_i, k of them
-  std::vector<Matrix> A;                ///< 2^k matrices, n x n
-  Vector b;                             ///< n, the input column
-  std::vector<std::string> mode_names;  ///< 2^k
-  std::vector<std::string> rising_labels;   ///< per plane: H_i^T x crosses 0 upwards
-  std::vector<std::string> falling_labels;  ///< per plane: downwards
-
-  int state_dim() const { return static_cast<int>(b.size()); }
-  /// Throws ModelError naming the culprit: sizes, non-finite entries, a zero plane, a mode count
-  /// other than 2^k, missing names.
-  void validate() const;
-
-  /// The bimodal system (input_dim() must be 1), with the names of to_hybrid_automaton().
-  static SignSwitchedLinearSystem from(const BimodalPwlSystem& system);
-  /// Plant (1) and switched observer (2) stacked, z = [x; xhat], driven by u and y = C x:
-  ///   x' = A_a x + B u,  xhat' = A_b xhat + B u + L_b C (x - xhat),  a: plant's mode, b: estimate's.
-  /// Modes and labels as couple() names them for components "plant" and "observer"
-  /// ("mode1|mode2", "plant.enter_mode2", "observer.enter_mode1", ...).
-  static SignSwitchedLinearSystem plant_and_observer(const BimodalPwlSystem& plant, const Matrix& L1, const Matrix& L2);
 };
 
 struct ExactPwlOptions {
@@ -164,8 +139,8 @@ class ExactPwlSimulator {
   Vector z_, z_next_, term_, term_next_, coeffs_, shifted_;
 };
 
-/// One-call form for a bimodal system.
-ExactPwlSummary simulate_pwl_exact(const BimodalPwlSystem& system, const SinusoidalInput& input, double t0,
+/// One-call form for a PWL system of two modes (SignSwitchedLinearSystem::from(system)).
+ExactPwlSummary simulate_pwl_exact(const PwlSystem& system, const SinusoidalInput& input, double t0,
                                    const Vector& x0, const ExactPwlOptions& options, HybridArc& arc);
 
 }  // namespace hysim

@@ -1,7 +1,8 @@
+#include "hysim/core/sign_switched_linear_system.hpp"
+
 #include <fmt/format.h>
 
 #include "hysim/core/errors.hpp"
-#include "hysim/solvers/pwl_exact.hpp"
 
 namespace hysim {
 
@@ -31,51 +32,24 @@ void SignSwitchedLinearSystem::validate() const {
   }
 }
 
-SignSwitchedLinearSystem SignSwitchedLinearSystem::from(const BimodalPwlSystem& s) {
+SignSwitchedLinearSystem SignSwitchedLinearSystem::from(const PwlSystem& s) {
   s.validate();
+  if (s.mode_count() != 2 || s.boundaries.size() != 1)
+    throw ModelError(fmt::format("SignSwitchedLinearSystem::from: the system has {} modes and {} boundaries; a sign-switched "
+                                 "system of one plane has 2 modes and 1 boundary",
+                                 s.mode_count(), s.boundaries.size()));
   if (s.input_dim() != 1)
     throw ModelError(fmt::format("SignSwitchedLinearSystem::from: the system has {} inputs; the sinusoidal input drives exactly one",
                                  s.input_dim()));
+  const PwlBoundary& boundary = s.boundaries.front();
+  const auto below = static_cast<std::size_t>(boundary.mode_a), above = static_cast<std::size_t>(boundary.mode_b);
   SignSwitchedLinearSystem out;
-  out.planes = {s.H};
-  out.A = {s.A1, s.A2};
+  out.planes = {boundary.H};
+  out.A = {s.A[below], s.A[above]};
   out.b = s.B.col(0);
-  out.mode_names = {"mode1", "mode2"};
-  out.rising_labels = {"enter_mode2"};
-  out.falling_labels = {"enter_mode1"};
-  return out;
-}
-
-SignSwitchedLinearSystem SignSwitchedLinearSystem::plant_and_observer(const BimodalPwlSystem& s, const Matrix& L1,
-                                                                      const Matrix& L2) {
-  SignSwitchedLinearSystem plant = from(s);
-  const int n = s.state_dim();
-  for (const auto& [L, name] : {std::pair{&L1, "L1"}, std::pair{&L2, "L2"}}) {
-    if (L->rows() != n || L->cols() != s.output_dim())
-      throw ModelError(fmt::format("SignSwitchedLinearSystem::plant_and_observer: {} is {}x{} but must be {}x{}", name, L->rows(),
-                                   L->cols(), n, s.output_dim()));
-    if (!L->allFinite()) throw ModelError(fmt::format("SignSwitchedLinearSystem::plant_and_observer: {} is not finite", name));
-  }
-  SignSwitchedLinearSystem out;
-  out.planes = {Vector::Zero(2 * n), Vector::Zero(2 * n)};
-  out.planes[0].head(n) = s.H;
-  out.planes[1].tail(n) = s.H;
-  out.b.resize(2 * n);
-  out.b << plant.b, plant.b;
-  const Matrix* Aj[2] = {&s.A1, &s.A2};
-  const Matrix* Lj[2] = {&L1, &L2};
-  const char* names[2] = {"mode1", "mode2"};
-  for (int a = 0; a < 2; ++a)
-    for (int e = 0; e < 2; ++e) {
-      Matrix A = Matrix::Zero(2 * n, 2 * n);
-      A.topLeftCorner(n, n) = *Aj[a];
-      A.bottomLeftCorner(n, n) = *Lj[e] * s.C;
-      A.bottomRightCorner(n, n) = *Aj[e] - *Lj[e] * s.C;
-      out.A.push_back(std::move(A));
-      out.mode_names.push_back(fmt::format("{}|{}", names[a], names[e]));
-    }
-  out.rising_labels = {"plant.enter_mode2", "observer.enter_mode2"};
-  out.falling_labels = {"plant.enter_mode1", "observer.enter_mode1"};
+  out.mode_names = {s.mode_name(boundary.mode_a), s.mode_name(boundary.mode_b)};
+  out.rising_labels = {s.entry_label(boundary.mode_b)};
+  out.falling_labels = {s.entry_label(boundary.mode_a)};
   return out;
 }
 
