@@ -46,10 +46,10 @@ endif()
 
 # hysim::paper_experiments - virtual experiments on the paper's beam and rotor, the observers run
 # over logs, and the paper's experimental comparisons (needs the models, observers and solvers).
-if(TARGET hysim::models AND TARGET hysim::observers AND TARGET hysim::event_driven)
+if(TARGET hysim::models AND TARGET hysim::observer_experiments)
   find_package(fmt REQUIRED)
   hysim_add_library(paper_experiments src/paper_gains.cpp src/paper_observe.cpp src/paper_experiments.cpp)
   target_link_libraries(hysim_paper_experiments
-    PUBLIC hysim::experiments hysim::observers hysim::models hysim::event_driven
+    PUBLIC hysim::experiments hysim::observers hysim::observer_experiments hysim::models hysim::event_driven
     PRIVATE fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 endif()
