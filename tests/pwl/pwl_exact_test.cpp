@@ -275,4 +275,10 @@ TEST_CASE("pwl_exact: bad input is refused with a message naming it", "[pwl][exa
   SignSwitchedLinearSystem broken = SignSwitchedLinearSystem::from(PwlSystem::from(s));
   broken.A.pop_back();
   CHECK_THROWS_WITH(broken.validate(), Catch::Contains("need 2 matrices"));
+  // Three regions are not the sign pattern of one plane.
+  PwlSystem three = PwlSystem::from(s);
+  three.A.push_back(s.A2);
+  three.boundaries.push_back({.mode_a = 1, .mode_b = 2, .H = (Vector(2) << 0.0, 1.0).finished()});
+  three.mode_names.clear();
+  CHECK_THROWS_WITH(SignSwitchedLinearSystem::from(three), Catch::Contains("3 modes and 2 boundaries"));
 }
