@@ -12,6 +12,7 @@ endif()
 
 option(HYSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(HYSIM_BUILD_BENCHMARKS "Build the benchmark executables" ON)
+option(HYSIM_BUILD_EXAMPLES "Build the examples under examples/ and run them with ctest" ON)
 option(HYSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 # Unity builds: CMake compiles a target's sources in batches of 8 as one translation unit, so the
 # Eigen and fmt templates they share are parsed and instantiated once per batch instead of once
@@ -53,9 +54,14 @@ if(HYSIM_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
 
-if(HYSIM_BUILD_TESTS)
+if(HYSIM_BUILD_TESTS OR HYSIM_BUILD_EXAMPLES)
   enable_testing()
+endif()
+if(HYSIM_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(HYSIM_BUILD_EXAMPLES)
+  add_subdirectory(examples)
 endif()
 
 include(hysimPackage)

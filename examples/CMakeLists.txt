@@ -1,0 +1,33 @@
+# The four paths a researcher takes, each written once against the public headers as a user
+# outside the project would write it. Each program prints a short report, ends with a line
+# "<name>: PASS ..." only when its own check holds and exits non-zero otherwise; ctest runs each
+# (label "example") and checks for that line.
+#
+#   hybrid_model     a hybrid automaton of your own (modes, flows, invariants, guards, resets) on
+#                    the event-driven CVODE solver, checked against its analytic switching times
+#   lure_inclusion   a Lur'e inclusion with a set-valued law of your own, Moreau time-stepping,
+#                    stick phases, checked against the analytic stopping time
+#   pwl_observer     a bimodal PWL plant of your own, observer gains from the LMI design (CSDP),
+#                    plant and observer run coupled, the error against the certified bound
+#   paradigms        one inclusion run in every paradigm that applies (Moreau, the stick/slip
+#                    automaton, the contact solver) and the runs compared
+set(_examples
+  hybrid_model    "hysim::event_driven"
+  lure_inclusion  "hysim::time_stepping"
+  pwl_observer    "hysim::observers;hysim::event_driven"
+  paradigms       "hysim::time_stepping;hysim::event_driven")
+
+list(LENGTH _examples _n)
+math(EXPR _last "${_n} - 1")
+foreach(i RANGE 0 ${_last} 2)
+  math(EXPR j "${i} + 1")
+  list(GET _examples ${i} name)
+  list(GET _examples ${j} libs)
+  add_executable(example_${name} ${name}.cpp)
+  target_link_libraries(example_${name} PRIVATE ${libs} hysim_warnings)
+  add_test(NAME example_${name} COMMAND example_${name})
+  set_tests_properties(example_${name} PROPERTIES
+    LABELS example
+    TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "(^|\n)${name}: PASS")
+endforeach()
