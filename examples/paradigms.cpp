@@ -47,7 +47,6 @@ int main() {
 
   const LureSystem oscillator{.A = (Matrix(2, 2) << 0, 1, -k / m, -c / m).finished(),
                               .B = (Matrix(2, 1) << 0, k / m).finished(),
-                              .C = Matrix(0, 2),
                               .G = (Matrix(2, 1) << 0, 1 / m).finished(),
                               .H = (Matrix(1, 2) << 0, 1).finished()};
   const auto friction = std::make_shared<const SignMap>(-fm, fp);
