@@ -11,23 +11,17 @@
 #                    plant and observer run coupled, the error against the certified bound
 #   paradigms        one inclusion run in every paradigm that applies (Moreau, the stick/slip
 #                    automaton, the contact solver) and the runs compared
-set(_examples
-  hybrid_model    "hysim::event_driven"
-  lure_inclusion  "hysim::time_stepping"
-  pwl_observer    "hysim::observers;hysim::event_driven"
-  paradigms       "hysim::time_stepping;hysim::event_driven")
-
-list(LENGTH _examples _n)
-math(EXPR _last "${_n} - 1")
-foreach(i RANGE 0 ${_last} 2)
-  math(EXPR j "${i} + 1")
-  list(GET _examples ${i} name)
-  list(GET _examples ${j} libs)
+function(hysim_add_example name)
   add_executable(example_${name} ${name}.cpp)
-  target_link_libraries(example_${name} PRIVATE ${libs} hysim_warnings)
+  target_link_libraries(example_${name} PRIVATE ${ARGN} hysim_warnings)
   add_test(NAME example_${name} COMMAND example_${name})
   set_tests_properties(example_${name} PROPERTIES
     LABELS example
     TIMEOUT 120
     PASS_REGULAR_EXPRESSION "(^|\n)${name}: PASS")
-endforeach()
+endfunction()
+
+hysim_add_example(hybrid_model hysim::event_driven)
+hysim_add_example(lure_inclusion hysim::time_stepping)
+hysim_add_example(pwl_observer hysim::observers hysim::event_driven)
+hysim_add_example(paradigms hysim::time_stepping hysim::event_driven)

@@ -64,6 +64,7 @@ int main() {
 
   const LureSystem block{.A = (Matrix(2, 2) << 0, 1, 0, 0).finished(),
                          .B = (Matrix(2, 1) << 0, 1 / m).finished(),
+                         .C = {},  // no output
                          .G = (Matrix(2, 1) << 0, 1 / m).finished(),
                          .H = (Matrix(1, 2) << 0, 1).finished()};
   const SaturatedViscousCoulomb friction(fc, c, fv);

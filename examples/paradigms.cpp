@@ -41,12 +41,13 @@ void print_events(const char* name, const HybridArc& arc) {
 }  // namespace
 
 int main() {
-  const double m = 1.0, k = 4.0, c = 0.1, fp = 1.0, fm = 0.6;  // kg, N/m, N s/m, N, N
-  const double a = 1.0, omega = 1.5;                           // m, rad/s
+  const double m = 1.0, k = 4.0, c = 0.1, fp = 2.0, fm = 1.2;  // kg, N/m, N s/m, N, N
+  const double a = 1.0, omega = 1.0;                           // m, rad/s
   const double t_end = 10.0;
 
   const LureSystem oscillator{.A = (Matrix(2, 2) << 0, 1, -k / m, -c / m).finished(),
                               .B = (Matrix(2, 1) << 0, k / m).finished(),
+                              .C = {},  // no output
                               .G = (Matrix(2, 1) << 0, 1 / m).finished(),
                               .H = (Matrix(1, 2) << 0, 1).finished()};
   const auto friction = std::make_shared<const SignMap>(-fm, fp);
