@@ -1,7 +1,7 @@
 # The four paths a researcher takes, each written once against the public headers as a user
 # outside the project would write it. Each program prints a short report, ends with a line
 # "<name>: PASS ..." only when its own check holds and exits non-zero otherwise; ctest runs each
-# (label "example") and checks for that line.
+# (label "example") through run_example.cmake and passes it only with that line and exit code 0.
 #
 #   hybrid_model     a hybrid automaton of your own (modes, flows, invariants, guards, resets) on
 #                    the event-driven CVODE solver, checked against its analytic switching times
@@ -14,11 +14,13 @@
 function(hysim_add_example name)
   add_executable(example_${name} ${name}.cpp)
   target_link_libraries(example_${name} PRIVATE ${ARGN} hysim_warnings)
-  add_test(NAME example_${name} COMMAND example_${name})
+  add_test(NAME example_${name}
+    COMMAND ${CMAKE_COMMAND} -DEXAMPLE=$<TARGET_FILE:example_${name}> -P ${CMAKE_CURRENT_SOURCE_DIR}/run_example.cmake)
   set_tests_properties(example_${name} PROPERTIES
     LABELS example
     TIMEOUT 120
-    PASS_REGULAR_EXPRESSION "(^|\n)${name}: PASS")
+    PASS_REGULAR_EXPRESSION "(^|\n)${name}: PASS"
+    FAIL_REGULAR_EXPRESSION "example exited with code|(^|\n)${name}: FAIL")
 endfunction()
 
 hysim_add_example(hybrid_model hysim::event_driven)
