@@ -91,10 +91,10 @@ int main() {
     fmt::print("  [{:.4f}, {:.4f}] s{}\n", s.entry, s.exit, s.closed ? "" : " (still stuck at the end)");
 
   // The closed form.
-  const double t_stop = m * (v0 - fv / c) / (fc + fv) + (m / c) * std::log((fc + fv) / fc);
-  const double t1 = m * (v0 - fv / c) / (fc + fv), a1 = (fc + fv) / m;
-  const double t2 = t_stop - t1;
-  const double p_stop = v0 * t1 - 0.5 * a1 * t1 * t1 +
+  const double t1 = m * (v0 - fv / c) / (fc + fv);     // saturated drag: v falls linearly to Fv / c
+  const double t2 = (m / c) * std::log((fc + fv) / fc);  // linear drag: Fc + c v decays exponentially
+  const double t_stop = t1 + t2;
+  const double p_stop = v0 * t1 - 0.5 * (fc + fv) / m * t1 * t1 +
                         ((fc + fv) * (1.0 - std::exp(-c * t2 / m)) * m / c - fc * t2) / c;
   const double t_break = t_ramp + fc / ramp;
 
