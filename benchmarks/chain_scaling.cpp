@@ -208,7 +208,7 @@ int main(int argc, char** argv) {
         mo.cpu.push_back(bench::cpu_seconds() - c0);
         mo.ok = sum.ok();
         mo.message = sum.brief_report();
-        mo.events = sum.phase_changes;
+        mo.events = sum.jumps;
         mo.x_final = s.x;
       }
       // The event log, from one untimed run with an events-only recorder.

@@ -71,7 +71,7 @@ void run(benchmark::State& state, const Case& c, double t_end) {
     MoreauState s = make_moreau_state(c.system, c.map, c.x0, 0.0, c.input);
     const MoreauSummary summary = simulate_moreau(c.system, c.map, s, options, arc);
     steps = summary.steps;
-    changes = summary.phase_changes;
+    changes = summary.jumps;
     benchmark::DoNotOptimize(s.x.data());
   }
   state.counters["steps"] = static_cast<double>(steps);

@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "N = %d: %s\n", N, summary.brief_report().c_str());
           return 1;
         }
-        timing[p].phase_changes = summary.phase_changes;
+        timing[p].phase_changes = summary.jumps;
         timing[p].newton_iterations = summary.newton_iterations;
         x_final[p] = state.x;
       }

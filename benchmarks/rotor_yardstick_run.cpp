@@ -60,7 +60,7 @@ Timed run(MoreauStepper& stepper, const Vector& x0, const Vector& u, double T) {
   }
   Timed out;
   out.steps = summary.steps;
-  out.phase_changes = summary.phase_changes;
+  out.phase_changes = summary.jumps;
   out.ns_per_step = std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(summary.steps);
   out.x = state.x;
   return out;

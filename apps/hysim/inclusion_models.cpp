@@ -111,7 +111,7 @@ RunReport run_moreau(const models::InclusionModel& model, const SimulateRequest&
   run.t_final = summary.t_final;
   run.final_mode = lt.map.phase_name(state.regions);
   run.final_state = state.x;
-  run.jumps = summary.phase_changes;
+  run.jumps = summary.jumps;
   run.steps = summary.steps;
   run.wall_time_s = summary.wall_time_s;
   run.solver_figures = {{"stick steps", std::to_string(summary.stick_steps)},

@@ -58,7 +58,7 @@ void add_observe_command(CLI::App& root) {
   cmd->callback([args] {
     if (args->mode != "monolithic" && args->mode != "sampled")
       throw ArgumentError(fmt::format("--mode: '{}' is neither monolithic nor sampled", args->mode));
-    args->request.coupling = args->mode == "sampled" ? Coupling::sampled : Coupling::monolithic;
+    args->request.integration = args->mode == "sampled" ? ObserverIntegration::sampled : ObserverIntegration::monolithic;
     args->request.system = experiments::paper_system_from_string(args->system);
     args->request.validate();
     if (!args->out.empty()) experiments::prepare_output_directory("--out", args->out);

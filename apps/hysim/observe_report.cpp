@@ -33,7 +33,7 @@ json error_norms_at(const std::vector<double>& t, const std::vector<double>& ee)
   return out;
 }
 
-std::string mode_word(Coupling c) { return std::string(to_string(c)); }
+std::string mode_word(ObserverIntegration c) { return std::string(to_string(c)); }
 
 }  // namespace
 
@@ -44,7 +44,7 @@ json beam_json(const BeamOutcome& o) {
   std::vector<double> ee;
   for (std::size_t i = 0; i < r.t.size(); ++i) ee.push_back((r.x[i] - r.xhat[i]).squaredNorm());
   return {{"system", "beam"},
-          {"mode", mode_word(o.request.coupling)},
+          {"mode", mode_word(o.request.integration)},
           {"h", o.h},
           {"t_end", o.t_end},
           {"gains", o.request.gains},
@@ -74,7 +74,7 @@ json rotor_json(const RotorOutcome& o) {
                 {"stick_exits_s", c.stick_exits}};
   json gains = {{"L", vector_json(o.gains.L.at(0).col(0))}, {"K", vector_json(o.gains.K.col(0))}};
   return {{"system", "rotor"},
-          {"mode", mode_word(o.request.coupling)},
+          {"mode", mode_word(o.request.integration)},
           {"h", o.h},
           {"t_end", o.t_end},
           {"gains", o.request.gains},

@@ -2,7 +2,7 @@
 // What `hysim observe` and `hysim reproduce` print and write of the paper's observer experiments
 // (experiments/paper_observe.hpp runs them): the JSON summary and the CSV of a run.
 //
-//   const BeamOutcome beam = run_beam({.system = PaperSystem::beam, .coupling = Coupling::sampled});
+//   const BeamOutcome beam = run_beam({.system = PaperSystem::beam, .integration = ObserverIntegration::sampled});
 //   fmt::print("{}\n", beam_json(beam).dump(2));
 //   write_beam_csv("out/beam_sampled.csv", beam);
 #include <nlohmann/json.hpp>

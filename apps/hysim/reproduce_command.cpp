@@ -139,32 +139,32 @@ void add_reproduce_command(CLI::App& root) {
                            horizons.scale, horizons.scale, horizons.beam, horizons.rotor));
 
     progress("beam, paper gains, monolithic (event-driven product automaton)");
-    const BeamOutcome beam_m = run_beam({.system = PaperSystem::beam, .coupling = Coupling::monolithic, .t_end = horizons.beam});
+    const BeamOutcome beam_m = run_beam({.system = PaperSystem::beam, .integration = ObserverIntegration::monolithic, .t_end = horizons.beam});
     write_beam_csv((dir / "beam_monolithic.csv").string(), beam_m);
     progress("beam, paper gains, sampled (h = 1e-4)");
-    const BeamOutcome beam_s = run_beam({.system = PaperSystem::beam, .coupling = Coupling::sampled, .t_end = horizons.beam});
+    const BeamOutcome beam_s = run_beam({.system = PaperSystem::beam, .integration = ObserverIntegration::sampled, .t_end = horizons.beam});
     write_beam_csv((dir / "beam_sampled.csv").string(), beam_s);
     progress("beam, designed gains, monolithic");
-    const BeamOutcome beam_d = run_beam({.system = PaperSystem::beam, .coupling = Coupling::monolithic, .t_end = horizons.beam, .gains = "designed"});
+    const BeamOutcome beam_d = run_beam({.system = PaperSystem::beam, .integration = ObserverIntegration::monolithic, .t_end = horizons.beam, .gains = "designed"});
     write_beam_csv((dir / "beam_designed_monolithic.csv").string(), beam_d);
 
     progress("rotor, paper gains, monolithic (Moreau, h = 1e-3)");
-    const RotorOutcome rotor_m = run_rotor({.system = PaperSystem::rotor, .coupling = Coupling::monolithic, .t_end = horizons.rotor});
+    const RotorOutcome rotor_m = run_rotor({.system = PaperSystem::rotor, .integration = ObserverIntegration::monolithic, .t_end = horizons.rotor});
     write_rotor_csv((dir / "rotor_monolithic.csv").string(), rotor_m);
     progress("rotor, paper gains, sampled (h = 1e-3)");
-    const RotorOutcome rotor_s = run_rotor({.system = PaperSystem::rotor, .coupling = Coupling::sampled, .t_end = horizons.rotor});
+    const RotorOutcome rotor_s = run_rotor({.system = PaperSystem::rotor, .integration = ObserverIntegration::sampled, .t_end = horizons.rotor});
     write_rotor_csv((dir / "rotor_sampled.csv").string(), rotor_s);
     progress("rotor, designed gains, both ways");
-    const RotorOutcome rotor_dm = run_rotor({.system = PaperSystem::rotor, .coupling = Coupling::monolithic, .t_end = horizons.rotor, .gains = "designed"});
-    const RotorOutcome rotor_ds = run_rotor({.system = PaperSystem::rotor, .coupling = Coupling::sampled, .t_end = horizons.rotor, .gains = "designed"});
+    const RotorOutcome rotor_dm = run_rotor({.system = PaperSystem::rotor, .integration = ObserverIntegration::monolithic, .t_end = horizons.rotor, .gains = "designed"});
+    const RotorOutcome rotor_ds = run_rotor({.system = PaperSystem::rotor, .integration = ObserverIntegration::sampled, .t_end = horizons.rotor, .gains = "designed"});
     write_rotor_csv((dir / "rotor_designed_monolithic.csv").string(), rotor_dm);
     write_rotor_csv((dir / "rotor_designed_sampled.csv").string(), rotor_ds);
 
     std::vector<Residual> residuals;
     for (double h : {1e-2, 3e-3, 1e-3, 3e-4, 1e-4}) {
       progress(fmt::format("rotor residual, h = {:g} (both ways)", h));
-      const RotorOutcome m = run_rotor({.system = PaperSystem::rotor, .coupling = Coupling::monolithic, .h = h, .t_end = horizons.rotor});
-      const RotorOutcome s = run_rotor({.system = PaperSystem::rotor, .coupling = Coupling::sampled, .h = h, .t_end = horizons.rotor});
+      const RotorOutcome m = run_rotor({.system = PaperSystem::rotor, .integration = ObserverIntegration::monolithic, .h = h, .t_end = horizons.rotor});
+      const RotorOutcome s = run_rotor({.system = PaperSystem::rotor, .integration = ObserverIntegration::sampled, .h = h, .t_end = horizons.rotor});
       residuals.push_back({h, m.result.error_norm_sq_at(horizons.rotor), s.result.error_norm_sq_at(horizons.rotor),
                            m.result.error_norm_sq_at(horizons.residual_early), s.result.error_norm_sq_at(horizons.residual_early)});
     }
@@ -220,7 +220,7 @@ void add_reproduce_command(CLI::App& root) {
         const double e1 = seen.outputs(0, k) - tr.estimates(0, k);
         const double ete = e1 * e1 + tr.validation_error.col(k).squaredNorm();
         if (k == 0) ete0 = ete;
-        o << fmt::format("{:.9g},{:.9g},{:.9g}\n", tr.time[k], ete, rotor_gains.bound.squared_error(ete0, tr.time[k] - tr.time[0]));
+        o << fmt::format("{:.9g},{:.9g},{:.9g}\n", tr.time[k], ete, rotor_gains.bound.squared_error_bound(ete0, tr.time[k] - tr.time[0]));
       }
     });
 
@@ -323,7 +323,7 @@ void add_reproduce_command(CLI::App& root) {
         // Findings about the model or the gains repeat in every run; say them once.
         const bool about_run = f.rfind("e'e", 0) == 0;
         const std::string tagged = fmt::format("rotor ({} gains{}{}): {}", o->request.gains, about_run ? ", " : "",
-                                               about_run ? std::string(to_string(o->request.coupling)) : "", f);
+                                               about_run ? std::string(to_string(o->request.integration)) : "", f);
         if (std::find(findings.begin(), findings.end(), tagged) == findings.end()) findings.push_back(tagged);
       }
     for (const std::string& f : findings) md << "- " << f << "\n";

@@ -289,7 +289,7 @@ RotorComparison compare_rotor(const ExperimentLog& log, const LogEstimate& estim
   };
   const double e0 = ee(0);
   for (Eigen::Index k = 0; k < l.time.size(); ++k) {
-    const double bound = gains.bound.squared_error(e0, l.time[k] - l.time[0]);
+    const double bound = gains.bound.squared_error_bound(e0, l.time[k] - l.time[0]);
     const double ratio = bound > 0.0 ? ee(k) / bound : INFINITY;
     if (ratio > c.max_ratio_to_bound) c.max_ratio_to_bound = ratio, c.at = l.time[k];
     if (ratio > 1.0 && c.first_above_bound < 0.0) c.first_above_bound = l.time[k];

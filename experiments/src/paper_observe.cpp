@@ -42,7 +42,7 @@ BeamOutcome run_beam(const ObserveRequest& request) {
                   .x0 = beam.x0,
                   .xhat0 = beam.xhat0,
                   .t_end = o.t_end,
-                  .coupling = request.coupling,
+                  .integration = request.integration,
                   .h = o.h};
   o.result = run_pwl_experiment(e);
   return o;
@@ -66,7 +66,7 @@ RotorOutcome run_rotor(const ObserveRequest& request) {
                    .x0 = rotor.x0,
                    .xhat0 = rotor.xhat0,
                    .t_end = o.t_end,
-                   .coupling = request.coupling,
+                   .integration = request.integration,
                    .h = o.h,
                    .record_every = std::max(1, static_cast<int>(std::lround(1e-3 / o.h)))};
   if (o.gains.certified) {
@@ -100,7 +100,7 @@ RotorOutcome run_rotor(const ObserveRequest& request) {
       if (o.result.error_norm_sq[k] > o.result.bound[k]) first_above = o.result.t[k];
     o.findings.push_back(fmt::format(
         "e'e exceeds the certified bound (from t = {:.4g} s, largest ratio {:.3g}){}", first_above, o.result.max_bound_ratio,
-        request.coupling == Coupling::sampled ? ": the certificate covers the continuous observer (10), not one that holds "
+        request.integration == ObserverIntegration::sampled ? ": the certificate covers the continuous observer (10), not one that holds "
                                                 "(u, y) between samples"
                                               : ""));
   }

@@ -22,7 +22,7 @@
 
 namespace hysim {
 
-std::string_view to_string(Coupling coupling) { return coupling == Coupling::monolithic ? "monolithic" : "sampled"; }
+std::string_view to_string(ObserverIntegration integration) { return integration == ObserverIntegration::monolithic ? "monolithic" : "sampled"; }
 
 namespace {
 
@@ -169,13 +169,13 @@ void finish_lure(const LureExperiment& e, LureExperimentResult& r) {
   for (std::size_t i = 0; i < r.t.size(); ++i) {
     const double ee = (r.x[i] - r.xhat[i]).squaredNorm();
     r.error_norm_sq.push_back(ee);
-    const double b = have_bound ? e.bound.squared_error(e0, r.t[i]) : std::numeric_limits<double>::quiet_NaN();
+    const double b = have_bound ? e.bound.squared_error_bound(e0, r.t[i]) : std::numeric_limits<double>::quiet_NaN();
     r.bound.push_back(b);
     if (have_bound) {
       r.max_bound_ratio = std::max(r.max_bound_ratio, ee / (b + 1e-24 * e0));
       if (ee > b + 1e-24 * e0) r.bound_holds = false;
     }
-    if (e.printed_bound.prefactor > 0.0 && ee > e.printed_bound.squared_error(e0, r.t[i]) + 1e-24 * e0 &&
+    if (e.printed_bound.prefactor > 0.0 && ee > e.printed_bound.squared_error_bound(e0, r.t[i]) + 1e-24 * e0 &&
         !r.printed_bound_exceeded) {
       r.printed_bound_exceeded = true;
       r.printed_bound_first_exceeded_at = r.t[i];
@@ -258,7 +258,7 @@ PwlExperimentResult run_pwl_experiment(const PwlExperiment& experiment) {
   check_pwl_wiring(experiment);
   const auto start = Clock::now();
   PwlExperimentResult r =
-      experiment.coupling == Coupling::monolithic ? run_pwl_monolithic(experiment) : run_pwl_sampled(experiment);
+      experiment.integration == ObserverIntegration::monolithic ? run_pwl_monolithic(experiment) : run_pwl_sampled(experiment);
   fill_validation(experiment.validation_output, r);
   r.wall_time_s = seconds_since(start);
   return r;
@@ -269,7 +269,7 @@ LureExperimentResult run_lure_experiment(const LureExperiment& experiment) {
   const auto start = Clock::now();
   const LoopTransformation loop = loop_transform(experiment.plant, experiment.map);
   if (!loop.monotone()) throw ModelError("run_lure_experiment: the loop transformation left the map non-monotone:\n" + loop.report());
-  LureExperimentResult r = experiment.coupling == Coupling::monolithic ? run_lure_monolithic(experiment, loop)
+  LureExperimentResult r = experiment.integration == ObserverIntegration::monolithic ? run_lure_monolithic(experiment, loop)
                                                                        : run_lure_sampled(experiment, loop);
   r.loop_slope = loop.m.size() > 0 ? loop.m[0] : 0.0;
   finish_lure(experiment, r);

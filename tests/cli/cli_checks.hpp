@@ -6,7 +6,7 @@
 //
 //   const CsvColumns csv = read_columns(dir / "beam_sampled.csv");
 //   const std::vector<double>& t = csv.column("t");
-//   const PwlExperimentResult lib = library_beam(Coupling::sampled, 1e-4, 0.5, paper_beam_gains());
+//   const PwlExperimentResult lib = library_beam(ObserverIntegration::sampled, 1e-4, 0.5, paper_beam_gains());
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -89,7 +89,7 @@ inline std::vector<Matrix> designed_beam_gains() {
   return d.L;
 }
 
-inline PwlExperimentResult library_beam(Coupling coupling, double h, double t_end, const std::vector<Matrix>& gains) {
+inline PwlExperimentResult library_beam(ObserverIntegration integration, double h, double t_end, const std::vector<Matrix>& gains) {
   const models::PaperBeam beam = models::paper_beam();
   const double omega = 2.0 * std::numbers::pi * beam.excitation_frequency_hz;
   PwlExperiment e{.plant = PwlSystem::from(beam.system()),
@@ -100,7 +100,7 @@ inline PwlExperimentResult library_beam(Coupling coupling, double h, double t_en
                   .x0 = beam.x0,
                   .xhat0 = beam.xhat0,
                   .t_end = t_end,
-                  .coupling = coupling,
+                  .integration = integration,
                   .h = h};
   return run_pwl_experiment(e);
 }
@@ -139,7 +139,7 @@ struct LibraryRotor {
   LureObserverDesign check;  ///< the certificate of the gains run (see RotorGains::from_design)
 };
 
-inline LibraryRotor library_rotor(Coupling coupling, double h, double t_end, const RotorGains& gains) {
+inline LibraryRotor library_rotor(ObserverIntegration integration, double h, double t_end, const RotorGains& gains) {
   const models::PaperRotor rotor = models::paper_rotor();
   const StribeckFriction friction(rotor.friction());
   LibraryRotor out;
@@ -154,7 +154,7 @@ inline LibraryRotor library_rotor(Coupling coupling, double h, double t_end, con
                    .x0 = rotor.x0,
                    .xhat0 = rotor.xhat0,
                    .t_end = t_end,
-                   .coupling = coupling,
+                   .integration = integration,
                    .h = h,
                    .record_every = std::max(1, static_cast<int>(std::lround(1e-3 / h)))};
   if (out.check.ok()) {

@@ -377,8 +377,8 @@ TEST_CASE("cli: observe beam at its defaults, both ways: the library's run, its 
     CHECK_FALSE(j.at("gains_certified").get<bool>());  // README: the paper's beam gains fail (4a)-(4b)
     REQUIRE(j.at("findings").size() == 1);
     CHECK_THAT(j.at("findings")[0].get<std::string>(), Catch::Contains("fail the LMIs (4a)-(4b)"));
-    const Coupling coupling = mode == "sampled" ? Coupling::sampled : Coupling::monolithic;
-    const PwlExperimentResult lib = library_beam(coupling, 1e-4, 2.0, paper_beam_gains());
+    const ObserverIntegration integration = mode == "sampled" ? ObserverIntegration::sampled : ObserverIntegration::monolithic;
+    const PwlExperimentResult lib = library_beam(integration, 1e-4, 2.0, paper_beam_gains());
     check_beam_against_library(j, lib, 2.0);
     CHECK(j.at("csv") == (dir / ("beam_" + mode + ".csv")).string());
     check_beam_csv(read_columns(dir / ("beam_" + mode + ".csv")), j, lib);
@@ -399,8 +399,8 @@ TEST_CASE("cli: observe beam --h --t-end, both ways: the grid, the library's run
     const json j = run_json({"observe", "beam", "--mode", c.mode, "--h", c.h_text, "--t-end", "0.55", "--out", dir.string()});
     CHECK(j.at("h").get<double>() == c.h);
     CHECK(j.at("t_end").get<double>() == 0.55);
-    const Coupling coupling = c.mode == "sampled" ? Coupling::sampled : Coupling::monolithic;
-    const PwlExperimentResult lib = library_beam(coupling, c.h, 0.55, paper_beam_gains());
+    const ObserverIntegration integration = c.mode == "sampled" ? ObserverIntegration::sampled : ObserverIntegration::monolithic;
+    const PwlExperimentResult lib = library_beam(integration, c.h, 0.55, paper_beam_gains());
     check_beam_against_library(j, lib, 0.55);
     check_beam_csv(read_columns(dir / ("beam_" + c.mode + ".csv")), j, lib);
   }
@@ -424,8 +424,8 @@ TEST_CASE("cli: observe rotor at its defaults, both ways: the library's run, its
     CHECK(j.at("bound").at("prefactor").get<double>() == design.at("bound").at("prefactor").get<double>());
     CHECK(j.at("loop_slope").get<double>() == design.at("problem").at("m").get<double>());
     CHECK(std::abs(j.at("bound").at("rate").get<double>() - 0.373) <= 0.0005);  // README, three digits
-    const Coupling coupling = mode == "sampled" ? Coupling::sampled : Coupling::monolithic;
-    check_rotor_against_library(j, library_rotor(coupling, 1e-3, 10.0, paper_rotor_gains()), paper_rotor_gains(), 10.0);
+    const ObserverIntegration integration = mode == "sampled" ? ObserverIntegration::sampled : ObserverIntegration::monolithic;
+    check_rotor_against_library(j, library_rotor(integration, 1e-3, 10.0, paper_rotor_gains()), paper_rotor_gains(), 10.0);
     CHECK(j.at("csv") == (dir / ("rotor_" + mode + ".csv")).string());
     check_rotor_csv(read_columns(dir / ("rotor_" + mode + ".csv")), j);
     // README: e'e under the certified bound, paper gains, both ways.
@@ -453,8 +453,8 @@ TEST_CASE("cli: observe rotor --h --t-end, both ways: the grid, the library's ru
     const json j = run_json({"observe", "rotor", "--mode", c.mode, "--h", c.h_text, "--t-end", "5.5", "--out", dir.string()});
     CHECK(j.at("h").get<double>() == c.h);
     CHECK(j.at("t_end").get<double>() == 5.5);
-    const Coupling coupling = c.mode == "sampled" ? Coupling::sampled : Coupling::monolithic;
-    check_rotor_against_library(j, library_rotor(coupling, c.h, 5.5, paper_rotor_gains()), paper_rotor_gains(), 5.5);
+    const ObserverIntegration integration = c.mode == "sampled" ? ObserverIntegration::sampled : ObserverIntegration::monolithic;
+    check_rotor_against_library(j, library_rotor(integration, c.h, 5.5, paper_rotor_gains()), paper_rotor_gains(), 5.5);
     check_rotor_csv(read_columns(dir / ("rotor_" + c.mode + ".csv")), j);
   }
 }
@@ -477,12 +477,12 @@ TEST_CASE("cli: observe --gains designed and --gains FILE from hysim design --js
       CHECK(designed.at("gains_certified").get<bool>());
       CHECK(figures(from_file) == figures(designed));
       // ... and both are the library's run with the library's design.
-      const Coupling coupling = mode == "sampled" ? Coupling::sampled : Coupling::monolithic;
+      const ObserverIntegration integration = mode == "sampled" ? ObserverIntegration::sampled : ObserverIntegration::monolithic;
       if (system == "beam") {
-        check_beam_against_library(designed, library_beam(coupling, 1e-4, 0.4, designed_beam_gains()), 0.4);
+        check_beam_against_library(designed, library_beam(integration, 1e-4, 0.4, designed_beam_gains()), 0.4);
       } else {
         const RotorGains gains = designed_rotor_gains();
-        check_rotor_against_library(designed, library_rotor(coupling, 1e-3, 5.5, gains), gains, 5.5);
+        check_rotor_against_library(designed, library_rotor(integration, 1e-3, 5.5, gains), gains, 5.5);
         // A certified bound that the run breaks is a finding, not only a false in the JSON.
         bool said = false;
         for (const json& f : designed.at("findings")) said = said || f.get<std::string>().starts_with("e'e exceeds the certified bound");

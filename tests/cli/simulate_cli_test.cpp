@@ -216,7 +216,7 @@ TEST_CASE("cli: simulate belt-friction --solver moreau --h --theta --t-end: the 
     REQUIRE(s.ok());
     CHECK(j.at("final_state").at("x").get<double>() == state.x[0]);
     CHECK(j.at("final_state").at("xdot").get<double>() == state.x[1]);
-    CHECK(j.at("jumps").get<long>() == s.phase_changes);
+    CHECK(j.at("jumps").get<long>() == s.jumps);
     REQUIRE(j.at("events").size() == arc.events().size());
     for (std::size_t k = 0; k < arc.events().size(); ++k) CHECK(j.at("events")[k].at("t").get<double>() == arc.events()[k].time);
     // Each stick phase lasts (F_s / k - x_entry) / v_dr: in stick the scheme moves x by exactly

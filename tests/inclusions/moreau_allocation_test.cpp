@@ -43,7 +43,7 @@ TEST_CASE("Moreau runs allocate the same whatever their length", "[moreau][alloc
     const MoreauSummary summary = simulate_moreau(lt.system, lt.map, state, options, arc);
     const long used = test::heap_allocations() - before;
     REQUIRE(summary.ok());
-    phase_changes = summary.phase_changes;
+    phase_changes = summary.jumps;
     return used;
   };
   long short_changes = 0, long_changes = 0;
@@ -88,7 +88,7 @@ TEST_CASE("Moreau runs with coupled multipliers (l = 2) allocate the same whatev
     const MoreauSummary summary = simulate_moreau(system, map, state, options, arc);
     const long used = test::heap_allocations() - before;
     REQUIRE(summary.ok());
-    phase_changes = summary.phase_changes;
+    phase_changes = summary.jumps;
     newton = summary.newton_iterations;
     return used;
   };
@@ -205,7 +205,7 @@ TEST_CASE("advance_to allocates nothing with a NullSink, and with an events-only
     const MoreauSummary quiet = stepper.advance_to(20.0, state, nothing);
     long during = test::heap_allocations() - before;
     REQUIRE(quiet.ok());
-    REQUIRE(quiet.phase_changes >= 2);
+    REQUIRE(quiet.jumps >= 2);
     CHECK(during == 0);
 
     // Events only: memory grows with the events, reserved up front; the first visit of a phase
@@ -247,7 +247,7 @@ TEST_CASE("The sparse step path (a chain, l = 40) allocates nothing after the fi
   for (int k = 0; k < 6000; ++k) {
     const MoreauStepReport report = stepper.step(state);
     REQUIRE(report.ok);
-    changes += report.phase_changes;
+    changes += report.jumps;
     iterations += report.iterations;
   }
   const long used = test::heap_allocations() - before;
@@ -273,7 +273,7 @@ TEST_CASE("Sparse-path runs allocate the same whatever their length", "[moreau][
     const MoreauSummary summary = stepper.advance_to(t_end, state, sink);
     const long used = test::heap_allocations() - before;
     REQUIRE(summary.ok());
-    phase_changes = summary.phase_changes;
+    phase_changes = summary.jumps;
     return used;
   };
   long short_changes = 0, long_changes = 0;

@@ -72,7 +72,7 @@ TEST_CASE("Friction chains with l = 8 and l = 64: per-contact phases, exact stic
     const MoreauSummary summary = simulate_moreau(chain.system, chain.map, state, options, arc);
     REQUIRE(summary.ok());
     REQUIRE(summary.max_step_residual < 1e-9);
-    REQUIRE(summary.phase_changes >= 4);
+    REQUIRE(summary.jumps >= 4);
 
     // Modes are the visited combinations only, each naming all N contacts; labels name one contact.
     REQUIRE(arc.mode_names().size() <= arc.events().size() + 1);
@@ -169,8 +169,8 @@ TEST_CASE("Dense and sparse linear algebra give the same chain runs (N = 8, 40)"
     REQUIRE(dense.summary.ok());
     REQUIRE(sparse.summary.ok());
     REQUIRE(sparse.summary.max_step_residual < 1e-9);
-    REQUIRE(dense.summary.phase_changes >= 4);
-    REQUIRE(sparse.summary.phase_changes == dense.summary.phase_changes);
+    REQUIRE(dense.summary.jumps >= 4);
+    REQUIRE(sparse.summary.jumps == dense.summary.jumps);
     REQUIRE(sparse.summary.stick_steps == dense.summary.stick_steps);
     // Identical phase-change logs: same labels at the same times (the same steps).
     const EventMatch same_steps = match_events(sparse.arc, dense.arc, 0.0);
@@ -262,7 +262,7 @@ TEST_CASE("The sparse path on a system that is not a chain: coupled multipliers,
   const ChainRun dense = run(MoreauLinearAlgebra::dense), sparse = run(MoreauLinearAlgebra::sparse);
   REQUIRE(dense.summary.ok());
   REQUIRE(sparse.summary.ok());
-  REQUIRE(dense.summary.phase_changes >= 4);
+  REQUIRE(dense.summary.jumps >= 4);
   REQUIRE(match_events(sparse.arc, dense.arc).same_sequence);
   REQUIRE(sparse.arc.size() == dense.arc.size());
   double worst = 0.0;
@@ -298,7 +298,7 @@ TEST_CASE("The sparse path with one contact (l = 1), a shortened last step and s
     const ChainRun dense = run_chain(chain, MoreauLinearAlgebra::dense, t_end);
     const ChainRun sparse = run_chain(chain, MoreauLinearAlgebra::sparse, t_end);
     REQUIRE(sparse.summary.ok());
-    REQUIRE(dense.summary.phase_changes >= 2);
+    REQUIRE(dense.summary.jumps >= 2);
     REQUIRE(match_events(sparse.arc, dense.arc).same_sequence);
     REQUIRE(sparse.arc.size() == dense.arc.size());
     for (std::size_t k = 0; k < dense.arc.size(); ++k)

@@ -205,7 +205,7 @@ TEST_CASE("Coupled multipliers: the semismooth Newton step solves the inclusion"
   const MoreauSummary summary = simulate_moreau(system, map, state, options, arc);
   REQUIRE(summary.ok());
   REQUIRE(summary.max_step_residual < 1e-9);
-  REQUIRE(summary.phase_changes >= 2);
+  REQUIRE(summary.jumps >= 2);
   REQUIRE(summary.stick_steps > 0);
   REQUIRE(summary.stick_steps < summary.steps);
 }
@@ -246,7 +246,7 @@ TEST_CASE("A stepper advanced in pieces gives the run in one piece", "[moreau][s
   for (int k = 1; k <= 12; ++k) {
     const MoreauSummary s = stepper.advance_to(static_cast<double>(k), pieces, pieces_arc);
     REQUIRE(s.ok());
-    phase_changes += s.phase_changes;
+    phase_changes += s.jumps;
   }
   REQUIRE(pieces.t == 12.0);
   REQUIRE((pieces.x - whole.x).norm() < 1e-9);

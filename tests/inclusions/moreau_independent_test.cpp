@@ -165,7 +165,7 @@ TEST_CASE("l = 3: every step equals the step problem solved by enumerating its 2
   CHECK(checked == 60);
   CHECK(with_zero > 10);                         // sticking is exercised...
   CHECK(with_zero < checked);                    // ...and so is sliding
-  CHECK(summary.phase_changes >= 2);
+  CHECK(summary.jumps >= 2);
 }
 
 TEST_CASE("l = 2: a Newton that may not converge stops the run as a solver failure, saying so", "[moreau][coupled][errors]") {

@@ -142,7 +142,7 @@ TEST_CASE("A stick reached on the last step of advance_to is reported, step() ke
   REQUIRE(online.any_pending());  // reached the point; the next step says stick or reversal
   REQUIRE(sign.phase_name(online.regions) == "slip+");
   REQUIRE(online.jump_index == 0);
-  REQUIRE(stepper.step(online).phase_changes == 1);
+  REQUIRE(stepper.step(online).jumps == 1);
   REQUIRE(sign.phase_name(online.regions) == "stick");
   REQUIRE(online.jump_index == 1);
 }
@@ -159,8 +159,8 @@ TEST_CASE("Events only and a streaming sink keep memory bounded, the CSV stream 
   ArcRecorder events_only(arc, sign, 2, 0);
   const MoreauSummary summary = stepper.advance_to(200.0, state, events_only);  // 2e6 steps
   REQUIRE(summary.ok());
-  REQUIRE(summary.phase_changes >= 100);
-  REQUIRE(arc.events().size() == static_cast<std::size_t>(summary.phase_changes));
+  REQUIRE(summary.jumps >= 100);
+  REQUIRE(arc.events().size() == static_cast<std::size_t>(summary.jumps));
   // Two samples per event and the two ends: nothing per step.
   REQUIRE(arc.size() <= 2 * arc.events().size() + 2);
 

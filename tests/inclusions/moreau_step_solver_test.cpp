@@ -155,7 +155,7 @@ TEST_CASE("A coupled M (l = 3) keeps the semismooth Newton, which converges", "[
   // Newton iteration at all, so only some are counted.
   REQUIRE(summary.newton_iterations > 0);
   REQUIRE(summary.max_step_residual < 1e-9);
-  REQUIRE(summary.phase_changes > 0);
+  REQUIRE(summary.jumps > 0);
 }
 
 TEST_CASE("Plant + observer runs by substitution agree with the same runs by Newton", "[moreau][step_solver]") {

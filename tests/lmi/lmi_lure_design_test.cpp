@@ -208,10 +208,10 @@ TEST_CASE("lmi: with synthesised rotor gains the error obeys the certificate's b
     if (V_prev >= 0.0) worst_increase = std::max(worst_increase, V - V_prev);  // V(0) is O(1)
     V_prev = V;
     // Below ~1e-20 e'e(0) the error is rounding of x - xhat, not dynamics: the bound is checked above that floor.
-    worst_ratio = std::max(worst_ratio, e.squaredNorm() / (d.bound.squared_error(e0, t) + 1e-20 * e0));
+    worst_ratio = std::max(worst_ratio, e.squaredNorm() / (d.bound.squared_error_bound(e0, t) + 1e-20 * e0));
     final_error = e.squaredNorm();
   });
-  INFO("final e'e = " << final_error << ", bound " << d.bound.squared_error(e0, 10.0));
+  INFO("final e'e = " << final_error << ", bound " << d.bound.squared_error_bound(e0, 10.0));
   CHECK(worst_increase <= 1e-10);
   CHECK(worst_ratio <= 1.0 + 1e-9);
   CHECK(final_error < 1e-3 * e0);

@@ -229,7 +229,7 @@ TEST_CASE("lmi: with the synthesised beam gains, V = e'Pe never increases along 
     V_prev = V;
     const std::string& mode = arc.mode_names()[arc.mode(i)];
     if (mode == "mode1|mode2" || mode == "mode2|mode1") ++switches_apart;
-    worst_bound_ratio = std::max(worst_bound_ratio, e.squaredNorm() / d.bound.squared_error((z0.head(6) - z0.tail(6)).squaredNorm(), t));
+    worst_bound_ratio = std::max(worst_bound_ratio, e.squaredNorm() / d.bound.squared_error_bound((z0.head(6) - z0.tail(6)).squaredNorm(), t));
   }
   INFO("V(0) = " << V0 << ", V(T) = " << V_prev << ", samples with plant and observer in different modes: " << switches_apart);
   CHECK(switches_apart > 0);             // the run does exercise the cross terms of (4a)/(4b)

@@ -76,7 +76,7 @@ TEST_CASE("observers: rotor plant and Lur'e observer event-driven agree with the
     double worst = 0.0;
     for (std::size_t i = 0; i < arc.size(); ++i) {
       const Vector e = arc.state(i).head(3) - arc.state(i).tail(3);
-      worst = std::max(worst, e.squaredNorm() / (d.bound.squared_error(e0, arc.time(i)) + 1e-20 * e0));
+      worst = std::max(worst, e.squaredNorm() / (d.bound.squared_error_bound(e0, arc.time(i)) + 1e-20 * e0));
     }
     const long plant_switches = component_switches(arc, 0, '|'), observer_switches = component_switches(arc, 1, '|');
     INFO("max e'e / bound (rate alpha = " << d.bound.rate << ") = " << worst << "; e'e(10) = "

@@ -42,7 +42,7 @@ struct RotorSetup {
   }
   /// The design's own bound: the same prefactor, the sharper rate alpha (Q >= alpha P).
   double alpha_bound(double t) const {
-    return design.bound.squared_error((rotor.x0 - rotor.xhat0).squaredNorm(), t);
+    return design.bound.squared_error_bound((rotor.x0 - rotor.xhat0).squaredNorm(), t);
   }
 };
 

@@ -28,7 +28,7 @@ using Catch::Contains;
 
 namespace {
 
-PwlExperiment beam_experiment(Coupling coupling, double t_end, double h) {
+PwlExperiment beam_experiment(ObserverIntegration integration, double t_end, double h) {
   const models::PaperBeam beam = models::paper_beam();
   return PwlExperiment{.plant = PwlSystem::from(beam.system()),
                        .gains = {beam.paper_L1, beam.paper_L2},
@@ -38,7 +38,7 @@ PwlExperiment beam_experiment(Coupling coupling, double t_end, double h) {
                        .x0 = beam.x0,
                        .xhat0 = beam.xhat0,
                        .t_end = t_end,
-                       .coupling = coupling,
+                       .integration = integration,
                        .h = h};
 }
 
@@ -50,10 +50,10 @@ struct RotorExperiment {
   RotorExperiment() {
     design = design_lure_observer(plant, LureDesignOptions::for_map(plant, map));
   }
-  LureExperiment experiment(Coupling coupling, double h, double t_end = 10.0) const {
+  LureExperiment experiment(ObserverIntegration integration, double h, double t_end = 10.0) const {
     return LureExperiment{.plant = plant, .map = map, .L = design.L, .K = design.K,
                           .input = Vector::Constant(1, rotor.input_voltage), .x0 = rotor.x0, .xhat0 = rotor.xhat0,
-                          .t_end = t_end, .coupling = coupling, .h = h, .bound = design.bound};
+                          .t_end = t_end, .integration = integration, .h = h, .bound = design.bound};
   }
 };
 
@@ -90,7 +90,7 @@ std::pair<double, double> threshold_margins(const PwlExperimentResult& r) {
 
 TEST_CASE("experiment: the beam with the paper's gains settles at 0.64 s monolithic, 0.72 s sampled, and visits the 4 error modes of (3)",
           "[observers][experiment][beam]") {
-  const PwlExperimentResult r = run_pwl_experiment(beam_experiment(Coupling::monolithic, 2.0, 1e-4));
+  const PwlExperimentResult r = run_pwl_experiment(beam_experiment(ObserverIntegration::monolithic, 2.0, 1e-4));
   INFO(r.solver_report);
   // Settling time: the last time |e_o| = |yhat2 - y2| exceeds 1 % of its peak over the run, the
   // definition README.md and the report state, recomputed here from the samples.
@@ -143,7 +143,7 @@ TEST_CASE("experiment: the beam with the paper's gains settles at 0.64 s monolit
 
   // README: "0.72 s sampled at h = 1e-4": the observer stepped every h (its estimate exists only
   // on the grid, so the settling time is a grid point, exactly): must round to 0.72, [0.715, 0.725).
-  const PwlExperimentResult sampled = run_pwl_experiment(beam_experiment(Coupling::sampled, 2.0, 1e-4));
+  const PwlExperimentResult sampled = run_pwl_experiment(beam_experiment(ObserverIntegration::sampled, 2.0, 1e-4));
   INFO("sampled: settling time " << sampled.settling_time_s << " s");
   CHECK(sampled.settling_time_s == settling_time_by_definition(sampled));
   CHECK(sampled.settling_time_s >= 0.715);
@@ -171,9 +171,9 @@ TEST_CASE("experiment: the beam at rest starts in mode2 and its plant switches w
                              0.0, beam.x0, exact_options, exact)
               .ok());
   REQUIRE(exact.mode_names()[exact.mode(0)] == "mode2");
-  for (const Coupling coupling : {Coupling::monolithic, Coupling::sampled}) {
-    INFO(to_string(coupling));
-    const PwlExperimentResult r = run_pwl_experiment(beam_experiment(coupling, 2.0, 1e-4));
+  for (const ObserverIntegration integration : {ObserverIntegration::monolithic, ObserverIntegration::sampled}) {
+    INFO(to_string(integration));
+    const PwlExperimentResult r = run_pwl_experiment(beam_experiment(integration, 2.0, 1e-4));
     REQUIRE(r.plant_switch_times.size() == exact.events().size());
     CHECK(r.error_mode.front().starts_with("mode2|"));
     // The first switch is the beam coming back down, not a jump at the start.
@@ -195,8 +195,8 @@ TEST_CASE("experiment: the sampled beam observer converges to the monolithic run
   double gap[2];
   const double hs[2] = {2e-4, 1e-4};
   for (int i = 0; i < 2; ++i) {
-    const PwlExperimentResult mono = run_pwl_experiment(beam_experiment(Coupling::monolithic, 0.3, hs[i]));
-    const PwlExperimentResult samp = run_pwl_experiment(beam_experiment(Coupling::sampled, 0.3, hs[i]));
+    const PwlExperimentResult mono = run_pwl_experiment(beam_experiment(ObserverIntegration::monolithic, 0.3, hs[i]));
+    const PwlExperimentResult samp = run_pwl_experiment(beam_experiment(ObserverIntegration::sampled, 0.3, hs[i]));
     REQUIRE(samp.t.size() == static_cast<std::size_t>(std::lround(0.3 / hs[i])) + 1);
     // The monolithic arc also holds the event samples: match by time.
     std::size_t j = 0;
@@ -222,9 +222,9 @@ TEST_CASE("experiment: the rotor plant's stick-slip cycle agrees between the eve
   REQUIRE(r.design.ok());
   // The sampled run's plant is the exact stick/slip automaton (event-driven); the monolithic run's
   // plant is the Moreau scheme at step h, whose event times are known to O(h).
-  const LureExperimentResult exact = run_lure_experiment(r.experiment(Coupling::sampled, 1e-3));
+  const LureExperimentResult exact = run_lure_experiment(r.experiment(ObserverIntegration::sampled, 1e-3));
   const double h = 1e-4;
-  const LureExperimentResult moreau = run_lure_experiment(r.experiment(Coupling::monolithic, h));
+  const LureExperimentResult moreau = run_lure_experiment(r.experiment(ObserverIntegration::monolithic, h));
   REQUIRE(exact.stick_slip.complete);
   REQUIRE(moreau.stick_slip.complete);
   INFO("event-driven: period " << exact.stick_slip.period_s << " s, stick " << exact.stick_slip.stick_duration_s
@@ -244,13 +244,13 @@ TEST_CASE("experiment: the paper's rotor gains both ways at h = 1e-3, the README
   const LureObserverDesign paper = verify_lure_gains(r.plant, r.rotor.paper_L, r.rotor.paper_K, options);
   INFO(paper.brief_report());
   REQUIRE(paper.ok());
-  const auto experiment = [&](Coupling coupling) {
+  const auto experiment = [&](ObserverIntegration integration) {
     return LureExperiment{.plant = r.plant, .map = r.map, .L = r.rotor.paper_L, .K = r.rotor.paper_K,
                           .input = Vector::Constant(1, r.rotor.input_voltage), .x0 = r.rotor.x0, .xhat0 = r.rotor.xhat0,
-                          .t_end = 10.0, .coupling = coupling, .h = 1e-3, .bound = paper.bound};
+                          .t_end = 10.0, .integration = integration, .h = 1e-3, .bound = paper.bound};
   };
-  const LureExperimentResult sampled = run_lure_experiment(experiment(Coupling::sampled));
-  const LureExperimentResult monolithic = run_lure_experiment(experiment(Coupling::monolithic));
+  const LureExperimentResult sampled = run_lure_experiment(experiment(ObserverIntegration::sampled));
+  const LureExperimentResult monolithic = run_lure_experiment(experiment(ObserverIntegration::monolithic));
   REQUIRE(sampled.stick_slip.complete);
   REQUIRE(monolithic.stick_slip.complete);
   INFO("exact plant: period " << sampled.stick_slip.period_s << " s, stick " << sampled.stick_slip.stick_duration_s
@@ -292,7 +292,7 @@ TEST_CASE("experiment: e'e stays under the certified bound for the designed roto
   const RotorExperiment& r = rotor_experiment_setup();
   REQUIRE(r.design.ok());
   for (double h : {1e-3, 1e-4}) {
-    const LureExperimentResult run = run_lure_experiment(r.experiment(Coupling::monolithic, h));
+    const LureExperimentResult run = run_lure_experiment(r.experiment(ObserverIntegration::monolithic, h));
     INFO("h = " << h << ": max e'e / bound " << run.max_bound_ratio);
     CHECK(run.bound_holds);
     CHECK(run.max_bound_ratio <= 1.0);
@@ -306,13 +306,13 @@ TEST_CASE("experiment: the sampled rotor observer keeps the bound until its O(h^
   // sample, which leaves a floor in e'e: the designed gains' fast bound (rate ~6 1/s) falls under
   // it, so the bound does NOT hold over 10 s; the floor shrinks as h^2.
   const RotorExperiment& r = rotor_experiment_setup();
-  const LureExperimentResult coarse = run_lure_experiment(r.experiment(Coupling::sampled, 1e-3));
-  const LureExperimentResult fine = run_lure_experiment(r.experiment(Coupling::sampled, 1e-4));
+  const LureExperimentResult coarse = run_lure_experiment(r.experiment(ObserverIntegration::sampled, 1e-3));
+  const LureExperimentResult fine = run_lure_experiment(r.experiment(ObserverIntegration::sampled, 1e-4));
   INFO("e'e(10): " << coarse.error_norm_sq_at(10.0) << " (h = 1e-3), " << fine.error_norm_sq_at(10.0) << " (h = 1e-4)");
   CHECK_FALSE(coarse.bound_holds);
   CHECK(coarse.error_norm_sq_at(10.0) / fine.error_norm_sq_at(10.0) == Approx(100.0).epsilon(0.5));
   // Before the floor, the bound holds: over the first second e'e is far above the floor.
-  const LureExperimentResult early = run_lure_experiment(r.experiment(Coupling::sampled, 1e-4, 0.5));
+  const LureExperimentResult early = run_lure_experiment(r.experiment(ObserverIntegration::sampled, 1e-4, 0.5));
   CHECK(early.bound_holds);
 }
 
@@ -337,13 +337,13 @@ TEST_CASE("experiment: the sampled Lur'e experiment runs the belt (feedthrough D
   double plant_gap[2];
   for (int i = 0; i < 2; ++i) {
     const double h = hs[i];
-    const auto experiment = [&](Coupling coupling) {
+    const auto experiment = [&](ObserverIntegration integration) {
       return LureExperiment{.plant = belt.system, .map = belt.map, .L = L, .K = Matrix::Zero(1, 2), .input = belt.input_at(0.0),
-                            .x0 = belt.x0, .xhat0 = (Vector(2) << 0.5, -0.3).finished(), .t_end = belt.t_end, .coupling = coupling,
+                            .x0 = belt.x0, .xhat0 = (Vector(2) << 0.5, -0.3).finished(), .t_end = belt.t_end, .integration = integration,
                             .h = h, .bound = design.bound};
     };
-    const LureExperimentResult sampled = run_lure_experiment(experiment(Coupling::sampled));
-    const LureExperimentResult monolithic = run_lure_experiment(experiment(Coupling::monolithic));
+    const LureExperimentResult sampled = run_lure_experiment(experiment(ObserverIntegration::sampled));
+    const LureExperimentResult monolithic = run_lure_experiment(experiment(ObserverIntegration::monolithic));
     INFO("h = " << h << "\nsampled: " << sampled.solver_report << "\nmonolithic: " << monolithic.solver_report);
     // The same stick-slip history: two stick phases in 20 s, four plant switches.
     REQUIRE(sampled.stick_slip.complete);
@@ -405,7 +405,7 @@ TEST_CASE("experiment: a plant with two contacts counts its own and its observer
   const double t_end = 6.0, h = 1e-3;
   LureExperiment e{.plant = chain.system, .map = chain.map, .L = Matrix::Zero(4, chain.system.output_dim()),
                    .K = Matrix::Zero(2, chain.system.output_dim()), .input = u, .x0 = chain.x0, .xhat0 = xhat0,
-                   .t_end = t_end, .coupling = Coupling::monolithic, .h = h};
+                   .t_end = t_end, .integration = ObserverIntegration::monolithic, .h = h};
   const LureExperimentResult r = run_lure_experiment(e);
   const auto events_alone = [&](const Vector& x0) {
     MoreauOptions options;
@@ -425,7 +425,7 @@ TEST_CASE("experiment: a plant with two contacts counts its own and its observer
 }
 
 TEST_CASE("experiment: bad wiring is refused before anything runs", "[observers][experiment][errors]") {
-  PwlExperiment beam = beam_experiment(Coupling::monolithic, 0.1, 1e-4);
+  PwlExperiment beam = beam_experiment(ObserverIntegration::monolithic, 0.1, 1e-4);
   SECTION("gain of the wrong shape") {
     beam.gains[1] = Matrix::Zero(5, 1);
     CHECK_THROWS_AS(run_pwl_experiment(beam), ModelError);
@@ -453,7 +453,7 @@ TEST_CASE("experiment: bad wiring is refused before anything runs", "[observers]
     CHECK_THROWS_AS(run_pwl_experiment(beam), ArgumentError);
   }
   const RotorExperiment& r = rotor_experiment_setup();
-  LureExperiment rotor = r.experiment(Coupling::sampled, 1e-3, 0.1);
+  LureExperiment rotor = r.experiment(ObserverIntegration::sampled, 1e-3, 0.1);
   SECTION("rotor: K of the wrong shape") {
     rotor.K = Matrix::Zero(2, 1);
     CHECK_THROWS_AS(run_lure_experiment(rotor), ModelError);

@@ -36,7 +36,7 @@ std::string_view to_string(DesignStatus status) {
   return "unknown";
 }
 
-double ExponentialBound::squared_error(double initial_squared_error, double t) const {
+double ExponentialBound::squared_error_bound(double initial_squared_error, double t) const {
   return prefactor * initial_squared_error * std::exp(-rate * t);
 }
 

@@ -98,7 +98,7 @@ std::string MoreauSummary::brief_report() const {
   return fmt::format(
       "Moreau (theta = {}, h = {}): {} at t = {} - {}; {} steps, {} phase changes, {} stick steps, max step residual {:.3g}, "
       "{} Newton iterations, {:.3g} s",
-      theta_used, h_used, to_string(termination), t_final, message, steps, phase_changes, stick_steps, max_step_residual,
+      theta_used, h_used, to_string(termination), t_final, message, steps, jumps, stick_steps, max_step_residual,
       newton_iterations, wall_time_s);
 }
 
@@ -115,7 +115,7 @@ std::string MoreauSummary::full_report() const {
       "  max step residual  {:.3g}\n"
       "  Newton iterations  {}\n"
       "  wall time          {:.3g} s\n",
-      to_string(termination), message, t_final, h_used, theta_used, steps, stick_steps, phase_changes, max_step_residual,
+      to_string(termination), message, t_final, h_used, theta_used, steps, stick_steps, jumps, max_step_residual,
       newton_iterations, wall_time_s);
 }
 
@@ -431,7 +431,7 @@ MoreauStepReport MoreauStepper::Impl::take_step(const detail::StepOperator& op, 
   state.x.swap(x_new);
   state.lambda.swap(lambda_new);
   state.t = t_next;
-  out.phase_changes = track_phases(state, sink);
+  out.jumps = track_phases(state, sink);
   return out;
 }
 
@@ -544,22 +544,22 @@ MoreauSummary MoreauStepper::Impl::advance(double t_end, MoreauState& state, Mor
     if (!step.ok) {
       summary.termination = failure.kind;
       summary.message = failure.message;
-      summary.phase_changes += settle_pending(state, sink);
+      summary.jumps += settle_pending(state, sink);
       sink.on_step(state, true);
       break;
     }
     u_previous.swap(u_next);
     ++summary.steps;
-    summary.phase_changes += step.phase_changes;
+    summary.jumps += step.jumps;
     for (int i = 0; i < rho.dimension(); ++i)
       if (ScalarSetValuedMap::is_stick_region(regions_new[static_cast<std::size_t>(i)])) {
         ++summary.stick_steps;
         break;
       }
-    if (final_step) summary.phase_changes += settle_pending(state, sink);
+    if (final_step) summary.jumps += settle_pending(state, sink);
     sink.on_step(state, final_step);
     if (options.progress && (k & 1023) == 0 && Clock::now() >= next_progress) {
-      options.progress(state.t, summary.phase_changes, summary.steps);
+      options.progress(state.t, summary.jumps, summary.steps);
       next_progress = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.progress_interval_s));
     }
   }

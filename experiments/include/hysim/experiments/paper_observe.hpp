@@ -4,7 +4,7 @@
 // `hysim observe` and `hysim reproduce` run. Findings (where the framework disagrees with the
 // paper) are computed from the design functions and the run, never hard-coded.
 //
-//   ObserveRequest request{.system = PaperSystem::beam, .coupling = Coupling::sampled, .h = 1e-4};
+//   ObserveRequest request{.system = PaperSystem::beam, .integration = ObserverIntegration::sampled, .h = 1e-4};
 //   BeamOutcome beam = run_beam(request);
 //   beam.result.settling_time_s;  beam.findings;
 #include <optional>
@@ -18,7 +18,7 @@ namespace hysim::experiments {
 
 struct ObserveRequest {
   PaperSystem system = PaperSystem::beam;
-  Coupling coupling = Coupling::monolithic;
+  ObserverIntegration integration = ObserverIntegration::monolithic;
   std::optional<double> h = std::nullopt;      ///< default: 1e-4 (beam), 1e-3 (rotor)
   std::optional<double> t_end = std::nullopt;  ///< default: 2 s (beam), 10 s (rotor), as in the paper
   std::string gains = "paper";                 ///< "paper", "designed" or a gains file (load_gains)

@@ -6,7 +6,7 @@
 //   PwlObserverDesign d = design_pwl_observer(beam, options);
 //   if (d.status == DesignStatus::certified) use(d.L);
 //   fmt::print("{}\n", d.brief_report());
-//   double bound = d.bound.squared_error(e0.squaredNorm(), t);   // e'e(t) <= this
+//   double bound = d.bound.squared_error_bound(e0.squaredNorm(), t);   // e'e(t) <= this
 #include <optional>
 #include <string>
 #include <string_view>
@@ -46,7 +46,7 @@ struct ExponentialBound {
   double rate = 0.0;       ///< 1/s
   std::string formula;     ///< how prefactor and rate follow from the certificate
 
-  double squared_error(double initial_squared_error, double t) const;
+  double squared_error_bound(double initial_squared_error, double t) const;
 
   /// e'e(t) <= (lambda_max(P) / lambda_min(P)) e'e(0) exp(-alpha t), the bound both designs derive
   /// from V = e'Pe with Vdot <= -alpha V; `derivation` says where alpha comes from. No bound

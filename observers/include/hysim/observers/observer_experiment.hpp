@@ -19,7 +19,7 @@
 //
 //   LureExperiment rotor{.plant = paper_rotor().system(), .map = DiagonalMap(StribeckFriction(...)),
 //                        .L = L, .K = K, .input = Vector::Constant(1, 2.0), .x0 = x0, .xhat0 = xhat0,
-//                        .t_end = 10.0, .coupling = Coupling::sampled, .h = 1e-3, .bound = design.bound};
+//                        .t_end = 10.0, .integration = ObserverIntegration::sampled, .h = 1e-3, .bound = design.bound};
 //   LureExperimentResult r = run_lure_experiment(rotor);
 //   r.bound_holds;  r.stick_slip.period_s;  r.error_norm_sq.back();
 //
@@ -31,7 +31,7 @@
 //   mode time shares (PWL): seconds in each "plant_mode|observer_mode". Monolithic: from the arc,
 //     exact to the event times. Sampled: each sample interval [t_k, t_k+1) counts for the pair of
 //     modes at t_k (the plant's as the simulation has it at t_k), so shares are within h per switch.
-//   bound: e'e(t) <= bound.squared_error(e'e(0), t); bound_holds checks every recorded sample with
+//   bound: e'e(t) <= bound.squared_error_bound(e'e(0), t); bound_holds checks every recorded sample with
 //     an absolute floor of 1e-24 e'e(0) (below it e'e is rounding in x - xhat, not dynamics).
 //
 // Bad wiring never runs: dimensions of gains, x0, xhat0, the input and the validation output are
@@ -50,8 +50,10 @@
 
 namespace hysim {
 
-enum class Coupling { monolithic, sampled };
-std::string_view to_string(Coupling coupling);
+/// How plant and observer are integrated: monolithic, as one coupled system by one solver; sampled,
+/// the observer updated every h from samples of the plant's output (what a digital implementation runs).
+enum class ObserverIntegration { monolithic, sampled };
+std::string_view to_string(ObserverIntegration integration);
 
 struct PwlExperiment {
   PwlSystem plant;
@@ -61,7 +63,7 @@ struct PwlExperiment {
   double input_time_scale = 0.0;   ///< declared to the event-driven solver (1/omega for a sine)
   Vector x0, xhat0;
   double t_end = 1.0;
-  Coupling coupling = Coupling::monolithic;
+  ObserverIntegration integration = ObserverIntegration::monolithic;
   double h = 1e-4;                 ///< sampled: the observer's sample period; monolithic: the output interval
   double rtol = 1e-9, atol = 1e-13;
 };
@@ -90,7 +92,7 @@ struct LureExperiment {
   Vector input;                  ///< constant u (m entries)
   Vector x0, xhat0;
   double t_end = 10.0;
-  Coupling coupling = Coupling::monolithic;
+  ObserverIntegration integration = ObserverIntegration::monolithic;
   double h = 1e-3;               ///< Moreau step (monolithic) or the observer's sample period (sampled)
   ExponentialBound bound = {};   ///< certified bound on e'e (prefactor 0: none, bound_holds false)
   ExponentialBound printed_bound = {};  ///< the paper's (12) as printed, for comparison (optional)

@@ -130,8 +130,8 @@ struct MoreauOptions {
   MoreauLinearAlgebra linear_algebra = MoreauLinearAlgebra::automatic;  ///< dense W, or band solves for large sparse systems
   MonotonicityScan monotonicity = {};  ///< how rho is checked before the run
   /// Called about every progress_interval_s seconds of wall time during a long advance_to (never
-  /// for a run shorter than that): simulated time reached, phase changes so far, steps so far.
-  std::function<void(double t, long phase_changes, long steps)> progress = {};
+  /// for a run shorter than that): simulated time reached, jumps (phase changes) so far, steps so far.
+  std::function<void(double t, long jumps, long steps)> progress = {};
   double progress_interval_s = 2.0;
 
   /// Empty when valid, otherwise every problem, one per line.
@@ -261,7 +261,7 @@ struct MoreauSummary {
   std::string message = "simulate_moreau was never called";
   double t_final = 0.0;
   long steps = 0;
-  long phase_changes = 0;
+  long jumps = 0;                ///< phase changes, one per component change: the arc's jump count j
   long stick_steps = 0;          ///< steps that ended with at least one component stuck
   double max_step_residual = 0.0;  ///< max over steps of |v - v_free + M lambda| + dist(lambda, rho(v))
   long newton_iterations = 0;    ///< total semismooth Newton iterations (0 when M is triangular: substitution)
@@ -280,7 +280,7 @@ struct MoreauStepReport {
   bool ok = true;            ///< false: the Newton solve failed or the state became non-finite (state unchanged then)
   int iterations = 0;        ///< semismooth Newton iterations (coupled M), 1 for a substitution (l = 1, triangular M)
   double residual = 0.0;     ///< as MoreauSummary::max_step_residual, for this step
-  int phase_changes = 0;     ///< reported by this step
+  int jumps = 0;             ///< phase changes reported by this step
 };
 
 /// Which linear algebra a MoreauStepper chose (MoreauStepper::linear_algebra()), for diagnostics.
