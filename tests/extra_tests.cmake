@@ -66,7 +66,8 @@ endif()
 # the signature it must have (core/include/hysim/core/model_function.hpp).
 set(_signature_includes "${PROJECT_SOURCE_DIR}/core/include|$<JOIN:$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>,|>")
 foreach(_case IN ITEMS "right_signatures|" "wrong_flow|a mode's flow is called as flow\\(double t, ConstVectorRef x, ConstVectorRef u, VectorRef xdot\\)"
-                       "wrong_guard|a transition's guard is called as guard\\(double t" "wrong_input|an input signal is called as input\\(double t, VectorRef u\\)")
+                       "wrong_guard|a transition's guard is called as guard\\(double t" "wrong_input|an input signal is called as input\\(double t, VectorRef u\\)"
+                       "copied_vector|copies it on every call .* take ConstVectorRef")
   string(REPLACE "|" ";" _parts "${_case}")
   list(GET _parts 0 _name)
   list(LENGTH _parts _n)
