@@ -340,7 +340,7 @@ void beam_observer_raw_cvode(benchmark::State& state) {
 void beam_observer_hysim_event_driven(benchmark::State& state) {
   const models::PaperBeam beam = models::paper_beam();
   const BimodalPwlSystem plant = beam.system();
-  const HybridAutomaton pair = couple_pwl_plant_and_observer(PwlSystem::from(plant), {beam.paper_L1, beam.paper_L2});
+  const HybridAutomaton pair = couple_pwl_plant_and_observer(PwlSystem::from(plant), {beam.paper_L1, beam.paper_L2}).automaton;
   Vector z0(12);
   z0 << beam.x0, beam.xhat0;
   EventDrivenOptions o;

@@ -345,7 +345,7 @@ int main(int argc, char** argv) {
   // 4. Event-driven plant + observer at full order (the coupled product, 2n states), short horizon.
   {
     const double t_end = quick ? 2e-4 : 2e-3;
-    const HybridAutomaton coupled = couple_pwl_plant_and_observer(plant, lifted);
+    const HybridAutomaton coupled = couple_pwl_plant_and_observer(plant, lifted).automaton;
     Vector z0(2 * n);
     z0 << x0, xhat0;
     Context ctx = coupled.make_context(z0);

@@ -167,7 +167,7 @@ System rotor_observer_system() {
   const Vector u = Vector::Constant(1, rotor.input_voltage);
   const LureObserver observer(loop.system, loop.map, rotor.paper_L, rotor.paper_K);
   const HybridAutomaton plant_automaton = make_stick_slip_automaton(plant, friction);
-  const auto both = std::make_shared<const HybridAutomaton>(couple_lure_plant_and_observer(plant_automaton, observer));
+  const auto both = std::make_shared<const HybridAutomaton>(couple_lure_plant_and_observer(plant_automaton, observer).automaton);
   const Vector y0 = plant.C * rotor.x0, ydot0 = plant.C * (plant.A * rotor.x0 + plant.B * u);
   const std::string start = plant_automaton.mode(plant_automaton.initial_mode(0.0, rotor.x0, constant_input(u))).name + "|" +
                             lure_observer_initial_mode(observer, rotor.xhat0, u, y0, ydot0);
@@ -209,7 +209,7 @@ System rotor_observer_system() {
 System beam_observer_system() {
   const models::PaperBeam beam = models::paper_beam();
   const PwlSystem plant = PwlSystem::from(beam.system());
-  const auto coupled = std::make_shared<const HybridAutomaton>(couple_pwl_plant_and_observer(plant, {beam.paper_L1, beam.paper_L2}));
+  const auto coupled = std::make_shared<const HybridAutomaton>(couple_pwl_plant_and_observer(plant, {beam.paper_L1, beam.paper_L2}).automaton);
   Vector z0(12);
   z0 << beam.x0, beam.xhat0;
   System s;

@@ -130,10 +130,9 @@ struct CouplingData {
 };
 
 std::string join_modes(const CouplingData& data, const std::vector<ModeId>& modes) {
-  std::string name;
-  for (std::size_t k = 0; k < modes.size(); ++k)
-    name += (k ? "|" : "") + data.components[k].automaton.mode(modes[k]).name;
-  return name;
+  std::vector<std::string_view> names;
+  for (std::size_t k = 0; k < modes.size(); ++k) names.push_back(data.components[k].automaton.mode(modes[k]).name);
+  return product_mode_name(names);
 }
 
 }  // namespace
@@ -164,6 +163,15 @@ struct CouplingLayoutAccess {
   }
 };
 
+std::string product_mode_name(std::span<const std::string_view> component_modes) {
+  std::string name;
+  for (std::size_t k = 0; k < component_modes.size(); ++k) {
+    if (k) name += '|';
+    name += component_modes[k];
+  }
+  return name;
+}
+
 std::vector<std::string> split_product_mode(const std::string& product_mode) {
   std::vector<std::string> parts;
   std::size_t start = 0;
@@ -182,6 +190,10 @@ CoupledAutomaton couple(std::vector<Component> components, int external_input_di
   for (std::size_t k = 0; k < components.size(); ++k) {
     const Component& c = components[k];
     if (c.name.empty()) throw ModelError(fmt::format("couple: component #{} has an empty name", k));
+    if (c.name.find('.') != std::string::npos)
+      throw ModelError(fmt::format("couple: component name '{}' contains '.', which separates a component from its "
+                                   "transition in event labels (\"plant.enter_contact\")",
+                                   c.name));
     for (std::size_t j = 0; j < k; ++j)
       if (components[j].name == c.name) throw ModelError(fmt::format("couple: duplicate component name '{}'", c.name));
     const HybridAutomaton& ha = c.automaton;
@@ -278,7 +290,7 @@ CoupledAutomaton couple(std::vector<Component> components, int external_input_di
         target[k] = ha.transition_target(id);
         const int offset = data->state_offset[k];
         const int dim = ha.state_dim();
-        b.add_transition({.name = data->names[k] + "." + tr.name,
+        b.add_transition({.name = data->names[k] + '.' + tr.name,  // CouplingLayout::event_label
                           .from = join_modes(*data, modes),
                           .to = join_modes(*data, target),
                           .guard = tr.time_triggered() ? GuardFunction{} : GuardFunction([data, modes, k, id, offset, dim, scratch](double t, ConstVectorRef x,
@@ -355,6 +367,19 @@ ModeId CouplingLayout::component_mode(ModeId product, std::size_t k) const {
 const std::string& CouplingLayout::component_mode_name(ModeId product, std::string_view component) const {
   const std::size_t k = index(component);
   return mode_names_[k][component_mode(product, k)];
+}
+
+std::string CouplingLayout::event_label(std::size_t k, std::string_view transition) const {
+  check(k);
+  return fmt::format("{}.{}", names_[k], transition);
+}
+
+std::optional<std::size_t> CouplingLayout::component_of_event_label(std::string_view label) const {
+  const std::size_t dot = label.find('.');
+  if (dot == std::string_view::npos) return std::nullopt;
+  for (std::size_t k = 0; k < names_.size(); ++k)
+    if (label.substr(0, dot) == names_[k]) return k;
+  return std::nullopt;
 }
 
 ModeId CouplingLayout::product_mode(const std::vector<ModeId>& component_modes) const {

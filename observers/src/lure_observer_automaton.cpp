@@ -171,7 +171,7 @@ std::string lure_observer_initial_mode(const LureObserver& observer, const Vecto
   return "stick";
 }
 
-HybridAutomaton couple_lure_plant_and_observer(const HybridAutomaton& plant, const LureObserver& observer) {
+CoupledAutomaton couple_lure_plant_and_observer(const HybridAutomaton& plant, const LureObserver& observer) {
   const int n = observer.state_dim(), m = observer.plant().input_dim(), p = observer.plant().output_dim();
   if (plant.state_dim() != n || plant.output_dim() != p)
     throw ModelError(fmt::format("couple_lure_plant_and_observer: the plant automaton has state {} and output {}, the "
@@ -201,7 +201,7 @@ HybridAutomaton couple_lure_plant_and_observer(const HybridAutomaton& plant, con
                      if (m > 0) input.head(m) = u;
                      input.tail(input.size() - m) = outputs[0];
                    }});
-  return couple(std::move(parts), m).automaton;
+  return couple(std::move(parts), m);
 }
 
 }  // namespace hysim

@@ -6,9 +6,11 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "hysim/core/constant_input.hpp"
+#include "hysim/core/coupling.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/stick_slip_automaton.hpp"
@@ -71,39 +73,45 @@ void fill_validation(const Matrix& C2, PwlExperimentResult& r) {
 }
 
 PwlExperimentResult run_pwl_monolithic(const PwlExperiment& e) {
-  const int n = e.plant.state_dim();
-  const HybridAutomaton coupled = couple_pwl_plant_and_observer(e.plant, e.gains);
-  Vector z0(2 * n);
-  z0 << e.x0, e.xhat0;
+  const CoupledAutomaton coupled = couple_pwl_plant_and_observer(e.plant, e.gains);
+  const CouplingLayout& layout = coupled.layout;
+  const std::size_t plant = layout.index("plant"), observer = layout.index("observer");
+  Vector z0(layout.state_dim(plant) + layout.state_dim(observer));
+  layout.state(z0, plant) = e.x0;
+  layout.state(z0, observer) = e.xhat0;
   // The start mode follows from the stacked state under the input (HybridAutomaton's initial-mode
   // rule), not from the regions alone: a state on a switching plane starts in the mode its flow
   // moves into, which for the beam at rest is decided by u'(0) (mode2), not by H^T x0 = 0 (mode1).
-  Context ctx = coupled.make_context(z0, 0.0, e.input, e.input ? e.input_time_scale : 0.0);
+  Context ctx = coupled.automaton.make_context(z0, 0.0, e.input, e.input ? e.input_time_scale : 0.0);
   EventDrivenOptions options;
   options.t_end = e.t_end;
   options.rtol = e.rtol;
   options.atol = e.atol;
   options.output_interval = e.h;
   HybridArc arc;
-  const EventDrivenSummary run = simulate_event_driven(coupled, ctx, options, arc);
+  const EventDrivenSummary run = simulate_event_driven(coupled.automaton, ctx, options, arc);
   if (!run.ok()) throw std::runtime_error("run_pwl_experiment (monolithic): " + run.brief_report());
   PwlExperimentResult r;
   r.solver_report = run.brief_report();
+  Vector z;
   for (std::size_t i = 0; i < arc.size(); ++i) {
-    const auto z = arc.state(i);
+    z = arc.state(i);
     r.t.push_back(arc.time(i));
-    r.x.emplace_back(z.head(n));
-    r.xhat.emplace_back(z.tail(n));
+    r.x.emplace_back(layout.state(z, plant));
+    r.xhat.emplace_back(layout.state(z, observer));
     r.error_mode.push_back(arc.mode_names().at(arc.mode(i)));
   }
   r.mode_time_s = mode_durations(arc);
   for (std::size_t k = 0; k < arc.events().size(); ++k) {
-    const std::string& label = arc.event_label(k);
-    if (label.rfind("plant.", 0) == 0) r.plant_switch_times.push_back(arc.events()[k].time);
-    if (label.rfind("observer.", 0) == 0) r.observer_switch_times.push_back(arc.events()[k].time);
+    const std::optional<std::size_t> who = layout.component_of_event_label(arc.event_label(k));
+    if (who == plant) {
+      r.plant_switch_times.push_back(arc.events()[k].time);
+    } else if (who == observer) {
+      r.observer_switch_times.push_back(arc.events()[k].time);
+    }
   }
-  r.plant_switches = count_events(arc, "plant.");
-  r.observer_switches = count_events(arc, "observer.");
+  r.plant_switches = static_cast<long>(r.plant_switch_times.size());
+  r.observer_switches = static_cast<long>(r.observer_switch_times.size());
   return r;
 }
 
@@ -128,7 +136,9 @@ PwlExperimentResult run_pwl_sampled(const PwlExperiment& e) {
     r.x.push_back(x);
     r.xhat.push_back(state.xhat);
     // The plant's mode is the simulation's (a state on a plane is in the mode it moves into).
-    const std::string pair = plant.mode(sim.context().mode()).name + "|" + e.plant.mode_name(static_cast<int>(state.mode));
+    const std::string observer_mode = e.plant.mode_name(static_cast<int>(state.mode));
+    const std::string_view modes[] = {plant.mode(sim.context().mode()).name, observer_mode};
+    const std::string pair = product_mode_name(modes);
     r.error_mode.push_back(pair);
     if (k == samples) break;
     r.mode_time_s[pair] += e.h;

@@ -6,9 +6,8 @@
 #include "hysim/core/errors.hpp"
 
 namespace hysim {
-namespace {
 
-CoupledAutomaton couple_plant_and_observer(const PwlSystem& plant, const std::vector<Matrix>& gains) {
+CoupledAutomaton couple_pwl_plant_and_observer(const PwlSystem& plant, const std::vector<Matrix>& gains) {
   std::vector<Component> parts;
   parts.push_back({.name = "plant", .automaton = to_hybrid_automaton(plant)});
   const int m = plant.input_dim();
@@ -20,6 +19,8 @@ CoupledAutomaton couple_plant_and_observer(const PwlSystem& plant, const std::ve
                    }});
   return couple(std::move(parts), m);
 }
+
+namespace {
 
 // The name of the product's transition from `from` to `to` (the one event that crosses one plane).
 const std::string& transition_name(const HybridAutomaton& automaton, ModeId from, ModeId to) {
@@ -53,14 +54,10 @@ HybridAutomaton pwl_observer_automaton(const BimodalPwlSystem& plant, const Matr
   return pwl_observer_automaton(PwlSystem::from(plant), std::vector<Matrix>{L1, L2});
 }
 
-HybridAutomaton couple_pwl_plant_and_observer(const PwlSystem& plant, const std::vector<Matrix>& gains) {
-  return couple_plant_and_observer(plant, gains).automaton;
-}
-
 SignSwitchedLinearSystem sign_switched_plant_and_observer(const PwlSystem& plant, const std::vector<Matrix>& gains) {
   const SignSwitchedLinearSystem alone = SignSwitchedLinearSystem::from(plant);
   const std::vector<PwlObserverMode> modes = pwl_observer_modes(plant, gains, "sign_switched_plant_and_observer");
-  const CoupledAutomaton coupled = couple_plant_and_observer(plant, gains);
+  const CoupledAutomaton coupled = couple_pwl_plant_and_observer(plant, gains);
   const HybridAutomaton& product = coupled.automaton;
   const int n = plant.state_dim();
   // Sign s of H^T (.) <= 0 / > 0 is the boundary's mode_a / mode_b, the plant's and the

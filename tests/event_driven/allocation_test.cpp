@@ -197,7 +197,7 @@ TEST_CASE("an EventDrivenSimulator of the stick/slip rotor allocates nothing per
 TEST_CASE("the PWL plant + observer product allocates nothing in advance_to once warm", "[allocation]") {
   HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   const models::PaperBeam beam = models::paper_beam();
-  const HybridAutomaton pair = couple_pwl_plant_and_observer(PwlSystem::from(beam.system()), {beam.paper_L1, beam.paper_L2});
+  const HybridAutomaton pair = couple_pwl_plant_and_observer(PwlSystem::from(beam.system()), {beam.paper_L1, beam.paper_L2}).automaton;
   Vector z0(12);
   z0 << beam.x0, beam.xhat0;
   EventDrivenOptions options;

@@ -29,7 +29,7 @@ TEST_CASE("paper experiments: the beam estimate from a noise-free nominal virtua
     const LogEstimate est = estimate_on_log(PaperSystem::beam, run.log, gains);
     REQUIRE_FALSE(est.held);
     // Independently: plant + observer as one continuous hybrid automaton (no sampling at all).
-    const HybridAutomaton coupled = couple_pwl_plant_and_observer(PwlSystem::from(beam.system()), gains.L);
+    const HybridAutomaton coupled = couple_pwl_plant_and_observer(PwlSystem::from(beam.system()), gains.L).automaton;
     Vector z0(12);
     z0 << beam.x0, beam.xhat0;
     Context ctx = coupled.make_context("mode1|mode2", z0);

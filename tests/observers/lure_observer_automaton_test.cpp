@@ -35,7 +35,7 @@ TEST_CASE("observers: rotor plant and Lur'e observer event-driven agree with the
     REQUIRE(d.ok());
     const LureObserver observer(loop.system, loop.map, d.L, d.K);
     const HybridAutomaton plant_automaton = make_stick_slip_automaton(plant, friction);
-    const HybridAutomaton both = couple_lure_plant_and_observer(plant_automaton, observer);
+    const HybridAutomaton both = couple_lure_plant_and_observer(plant_automaton, observer).automaton;
     CHECK(both.mode_count() == 9);
     const Vector y0 = plant.C * rotor.x0, ydot0 = plant.C * (plant.A * rotor.x0 + plant.B * u);
     const std::string start = plant_automaton.mode(plant_automaton.initial_mode(0.0, rotor.x0, constant_input(u))).name + "|" +

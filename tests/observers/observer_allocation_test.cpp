@@ -70,7 +70,7 @@ TEST_CASE("observers: the PWL observer automaton's flows, guards and Jacobians a
   const models::PaperBeam beam = models::paper_beam();
   const PwlSystem plant = PwlSystem::from(beam.system());
   const HybridAutomaton observer = pwl_observer_automaton(plant, {beam.paper_L1, beam.paper_L2});
-  const HybridAutomaton pair = couple_pwl_plant_and_observer(plant, {beam.paper_L1, beam.paper_L2});
+  const HybridAutomaton pair = couple_pwl_plant_and_observer(plant, {beam.paper_L1, beam.paper_L2}).automaton;
   for (const HybridAutomaton* ha : {&observer, &pair}) {
     const int n = ha->state_dim();
     Vector x = Vector::LinSpaced(n, -1e-3, 2e-3), dx(n), g(4), c(8), y(ha->output_dim());

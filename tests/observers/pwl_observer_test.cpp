@@ -74,7 +74,7 @@ TEST_CASE("observers: the paper's beam, plant and observer as one product automa
           "[observers][pwl][beam][event-driven]") {
   const models::PaperBeam beam = models::paper_beam();
   const PwlSystem plant = PwlSystem::from(beam.system());
-  const HybridAutomaton coupled = couple_pwl_plant_and_observer(plant, {beam.paper_L1, beam.paper_L2});
+  const HybridAutomaton coupled = couple_pwl_plant_and_observer(plant, {beam.paper_L1, beam.paper_L2}).automaton;
   REQUIRE(coupled.mode_count() == 4);
   REQUIRE(plant.mode_of(beam.x0) == 0);
   REQUIRE(plant.mode_of(beam.xhat0) == 1);
@@ -159,7 +159,7 @@ TEST_CASE("observers: a 3-mode PWL system, its observer automaton and product ha
   const Matrix L = (Matrix(2, 1) << 2.0, 1.0).finished();
   const HybridAutomaton observer = pwl_observer_automaton(s, {L, L, L});
   CHECK(observer.mode_names() == std::vector<std::string>{"left", "lower_right", "upper_right"});
-  const HybridAutomaton coupled = couple_pwl_plant_and_observer(s, {L, L, L});
+  const HybridAutomaton coupled = couple_pwl_plant_and_observer(s, {L, L, L}).automaton;
   CHECK(coupled.mode_count() == 9);
   Vector z0(4);
   z0 << -0.5, 0.0, 1.0, 1.0;
@@ -188,7 +188,7 @@ TEST_CASE("observers: the online PWL observer fed the plant's samples tracks the
           "[observers][pwl][sampled][agreement]") {
   const PwlSystem s = one_sided_oscillator();
   const Matrix L = (Matrix(2, 1) << 2.0, 1.0).finished();
-  const HybridAutomaton coupled = couple_pwl_plant_and_observer(s, {L, L});
+  const HybridAutomaton coupled = couple_pwl_plant_and_observer(s, {L, L}).automaton;
   Vector z0(4);
   z0 << -0.5, 0.0, 1.0, 0.0;
   const double t_end = 10.0;
@@ -232,7 +232,7 @@ TEST_CASE("observers: the online beam observer (paper's gains) against the coupl
   const models::PaperBeam beam = models::paper_beam();
   const PwlSystem plant = PwlSystem::from(beam.system());
   const std::vector<Matrix> gains{beam.paper_L1, beam.paper_L2};
-  const HybridAutomaton coupled = couple_pwl_plant_and_observer(plant, gains);
+  const HybridAutomaton coupled = couple_pwl_plant_and_observer(plant, gains).automaton;
   Vector z0(12);
   z0 << beam.x0, beam.xhat0;
   const double t_end = 0.3;

@@ -202,7 +202,7 @@ TEST_CASE("pwl_exact: beam plant and observer over 2 s, x(2) 5e-11 from the even
                         {.amplitude = beam.excitation_amplitude_N, .angular_frequency = 2.0 * pi * beam.excitation_frequency_hz}, opt);
   HybridArc exact;
   REQUIRE(sim.run(0.0, z0, exact).ok());
-  const HybridAutomaton coupled = couple_pwl_plant_and_observer(plant, {beam.paper_L1, beam.paper_L2});
+  const HybridAutomaton coupled = couple_pwl_plant_and_observer(plant, {beam.paper_L1, beam.paper_L2}).automaton;
   const auto input = [&](double t, VectorRef u) { u[0] = beam.input(t); };
   Context ctx = coupled.make_context(z0, 0.0, input);
   ctx.set_input(input);

@@ -33,6 +33,9 @@
 // hybrid_automaton.hpp (components whose modes declare their regions, like PWL systems and
 // their observers, are decided from their states).
 #include <functional>
+#include <optional>
+#include <span>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -91,6 +94,12 @@ class CouplingLayout {
   /// The mode of component k in product mode `product` (a ModeId of that component's automaton).
   ModeId component_mode(ModeId product, std::size_t k) const;
   const std::string& component_mode_name(ModeId product, std::string_view component) const;
+  /// The label of component k's transition in the product's event log: "name.transition".
+  std::string event_label(std::size_t k, std::string_view transition) const;
+  /// The component whose transition an event label names; nullopt for a label couple() did not
+  /// make (component names contain no '.', so the first '.' ends the name).
+  std::optional<std::size_t> component_of_event_label(std::string_view label) const;
+
   /// The product mode made of these component modes (one per component).
   ModeId product_mode(const std::vector<ModeId>& component_modes) const;
 
@@ -110,11 +119,15 @@ struct CoupledAutomaton {
   CouplingLayout layout;
 };
 
-/// Builds the product automaton. Throws ModelError for empty or duplicate component names, a
+/// Builds the product automaton. Throws ModelError for empty or duplicate component names, a name
+/// containing '.' (it ends the component's part of an event label), a
 /// component needing an input it is not wired to, a component mode name containing '|' (the
 /// product separator), or more than 100000 product modes.
 CoupledAutomaton couple(std::vector<Component> components, int external_input_dim = 0);
 
+/// The product mode name "a|b|c" of these component modes: how couple() names its modes, for a
+/// run that pairs the modes of separately simulated components (a plant and a sampled observer).
+std::string product_mode_name(std::span<const std::string_view> component_modes);
 /// The component modes of a product mode name "a|b|c".
 std::vector<std::string> split_product_mode(const std::string& product_mode);
 

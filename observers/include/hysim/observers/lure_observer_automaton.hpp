@@ -20,11 +20,12 @@
 //
 //   LureObserver observer(loop.system, loop.map, L, K);
 //   HybridAutomaton plant = make_stick_slip_automaton(rotor.system(), friction);   // u from the context
-//   HybridAutomaton both = couple_lure_plant_and_observer(plant, observer);   // modes "stick|slip+", ...
+//   CoupledAutomaton both = couple_lure_plant_and_observer(plant, observer);   // modes "stick|slip+", ...
 //   Context ctx = both.make_context("stick|" + lure_observer_initial_mode(observer, xhat0, u0, y0, ydot0), z0);
 //   ctx.set_input(constant_input(u));                  // the observer's u (the plant captured its own)
 #include <string>
 
+#include "hysim/core/coupling.hpp"
 #include "hysim/core/hybrid_automaton.hpp"
 #include "hysim/observers/lure_observer.hpp"
 
@@ -41,7 +42,7 @@ std::string lure_observer_initial_mode(const LureObserver& observer, const Vecto
 /// The plant automaton (state x, output y = C x with p = observer's p; any input) followed by the
 /// observer automaton, wired (u, y, ydot) with u the external input (m entries) and ydot = C f_q(x)
 /// from the plant's active mode's flow. Throws ModelError if the plant's state or output dimension
-/// differs from the observer's n or p.
-HybridAutomaton couple_lure_plant_and_observer(const HybridAutomaton& plant, const LureObserver& observer);
+/// differs from the observer's n or p. The layout names the parts "plant" and "observer".
+CoupledAutomaton couple_lure_plant_and_observer(const HybridAutomaton& plant, const LureObserver& observer);
 
 }  // namespace hysim

@@ -18,12 +18,13 @@
 // quotients of the whole product.
 //
 //   const PwlSystem beam = PwlSystem::from(models::paper_beam().system());
-//   HybridAutomaton both = couple_pwl_plant_and_observer(beam, {L1, L2});   // event-driven
+//   CoupledAutomaton both = couple_pwl_plant_and_observer(beam, {L1, L2});  // event-driven: both.automaton
 //   ExactPwlSimulator exact(sign_switched_plant_and_observer(beam, {L1, L2}), sine, options);
 //   // both runs log the same modes ("mode2|mode1", ...) and events ("plant.enter_mode2", ...)
 //   HybridAutomaton observer = pwl_observer_automaton(beam, {L1, L2});      // the observer alone
 #include <vector>
 
+#include "hysim/core/coupling.hpp"
 #include "hysim/core/hybrid_automaton.hpp"
 #include "hysim/core/piecewise_linear_system.hpp"
 #include "hysim/core/sign_switched_linear_system.hpp"
@@ -40,9 +41,11 @@ HybridAutomaton pwl_observer_automaton(const BimodalPwlSystem& plant, const Matr
 
 /// Plant ("plant", input u) and observer ("observer", input (u, y_plant)) as one product
 /// automaton with external input u. Its state is [x; xhat], its modes "plant_mode|observer_mode",
-/// its output [y; xhat]. The error-dynamics mode of (3) a product mode stands for is the pair of
-/// names; see hysim/core/arc_analysis.hpp for time shares and switch counts.
-HybridAutomaton couple_pwl_plant_and_observer(const PwlSystem& plant, const std::vector<Matrix>& gains);
+/// its output [y; xhat], and its layout says where each lives (layout.state(z, "observer"),
+/// layout.component_mode_name(q, "plant"), layout.component_of_event_label(label)). The
+/// error-dynamics mode of (3) a product mode stands for is the pair of names; see
+/// hysim/core/arc_analysis.hpp for time shares and switch counts.
+CoupledAutomaton couple_pwl_plant_and_observer(const PwlSystem& plant, const std::vector<Matrix>& gains);
 
 /// The same plant and observer, z = [x; xhat] driven by u and y = C x, as a sign-switched linear
 /// system (planes [H; 0] and [0; H]) for the exact solver:
