@@ -2,7 +2,9 @@
 // modes are the 4 modes of the error dynamics (eq. 3 of Doris et al. 2008).
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <optional>
 #include <set>
+#include <string_view>
 
 #include "hysim/core/coupling.hpp"
 #include "hysim/core/errors.hpp"
@@ -110,6 +112,11 @@ TEST_CASE("coupling errors say which component is at fault") {
     CHECK_THROWS_WITH(coupled.make_context(coupled.mode_names()[0], Vector::Zero(4)),
                       Contains("component 'observer' reads the output of component #1 'plant'"));
   }
+  SECTION("a component name containing the event-label separator") {
+    std::vector<Component> parts;
+    parts.push_back({.name = "plant.v2", .automaton = to_hybrid_automaton(s)});
+    CHECK_THROWS_WITH(couple(std::move(parts), 1), Contains("component name 'plant.v2' contains '.'"));
+  }
   SECTION("a mode name containing the product separator") {
     HybridAutomaton::Builder b(1);
     b.add_mode({.name = "a|b", .flow = [](double, ConstVectorRef, ConstVectorRef, VectorRef dx) { dx[0] = 0.0; }});
@@ -168,6 +175,22 @@ TEST_CASE("the coupling layout names the components' blocks and modes") {
     CHECK(layout.component_mode_name(q, "plant") == parts[0]);
     CHECK(layout.component_mode_name(q, "observer") == parts[1]);
   }
+  for (ModeId q = 0; q < pair.automaton.mode_count(); ++q) {
+    const std::string plant_mode = layout.component_mode_name(q, "plant");
+    const std::string observer_mode = layout.component_mode_name(q, "observer");
+    const std::string_view names[] = {plant_mode, observer_mode};
+    CHECK(product_mode_name(names) == pair.automaton.mode(q).name);
+  }
+  // Every transition of the product is labelled by the layout, and the label names its component.
+  for (TransitionId t = 0; t < pair.automaton.transition_count(); ++t) {
+    const std::string& label = pair.automaton.transition(t).name;
+    const std::optional<std::size_t> who = layout.component_of_event_label(label);
+    REQUIRE(who.has_value());
+    CHECK(label == layout.event_label(*who, label.substr(label.find('.') + 1)));
+  }
+  CHECK(layout.component_of_event_label("observer.enter_mode2") == std::optional<std::size_t>(1));
+  CHECK_FALSE(layout.component_of_event_label("estimator.enter_mode2").has_value());
+  CHECK_FALSE(layout.component_of_event_label("enter_mode2").has_value());
   CHECK_THROWS_WITH(layout.index("estimator"), Contains("no component 'estimator'") && Contains("'plant', 'observer'"));
   CHECK_THROWS_WITH(layout.state(Vector(3), "plant"), Contains("3 entries"));
   CHECK_THROWS_AS(layout.component_mode(4, 0), ArgumentError);
