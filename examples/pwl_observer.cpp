@@ -60,14 +60,17 @@ int main() {
   fmt::print("certificate re-check: {}; bound e'e(t) <= {:.4g} e'e(0) exp(-{:.4g} t)\n",
              recheck.passed ? "passed" : "FAILED " + recheck.failure, design.bound.prefactor, design.bound.rate);
 
-  // Plant and observer as one automaton: state [x; xhat], modes "plant_mode|observer_mode".
-  const HybridAutomaton coupled = couple_pwl_plant_and_observer(plant, design.L);
+  // Plant and observer as one automaton: state [x; xhat], modes "plant_mode|observer_mode"; the
+  // layout says where each component lives in the stacked state and which one an event moved.
+  const CoupledAutomaton coupled = couple_pwl_plant_and_observer(plant, design.L);
+  const CouplingLayout& layout = coupled.layout;
   const Vector x0 = (Vector(2) << 1.0, 0.0).finished();     // plant starts conducting
   const Vector xhat0 = (Vector(2) << -1.0, 0.5).finished();  // estimate starts blocking
   Vector z0(4);
-  z0 << x0, xhat0;
+  layout.state(z0, "plant") = x0;
+  layout.state(z0, "observer") = xhat0;
   const InputSignal source = [=](double t, VectorRef u) { u[0] = amplitude * std::sin(omega * t); };
-  Context ctx = coupled.make_context(z0, 0.0, source, /*input_time_scale=*/1.0 / omega);
+  Context ctx = coupled.automaton.make_context(z0, 0.0, source, /*input_time_scale=*/1.0 / omega);
 
   EventDrivenOptions options;
   options.t_end = 10.0;
@@ -75,7 +78,7 @@ int main() {
   options.atol = 1e-12;
   options.output_interval = 0.01;
   HybridArc arc;
-  const EventDrivenSummary summary = simulate_event_driven(coupled, ctx, options, arc);
+  const EventDrivenSummary summary = simulate_event_driven(coupled.automaton, ctx, options, arc);
   fmt::print("\n{}\n", summary.brief_report());
   fmt::print("started in {}; switches: plant {}, observer {}\n", arc.mode_names()[arc.mode(0)],
              count_events(arc, "plant."), count_events(arc, "observer."));
@@ -84,19 +87,20 @@ int main() {
   // e'e against the certified bound at every sample (a floor for rounding once e is ~1e-12).
   const double e0 = (xhat0 - x0).squaredNorm();
   double worst_ratio = 0.0, worst_t = 0.0;
+  const auto squared_error = [&](std::size_t i) {
+    const Vector z = arc.state(i);
+    return (layout.state(z, "observer") - layout.state(z, "plant")).squaredNorm();
+  };
   for (std::size_t i = 0; i < arc.size(); ++i) {
-    const auto z = arc.state(i);
-    const double ee = (z.tail(2) - z.head(2)).squaredNorm();
-    const double ratio = ee / (design.bound.squared_error(e0, arc.time(i)) + 1e-24 * e0);
+    const double ee = squared_error(i);
+    const double ratio = ee / (design.bound.squared_error_bound(e0, arc.time(i)) + 1e-24 * e0);
     if (ratio > worst_ratio) worst_ratio = ratio, worst_t = arc.time(i);
   }
   fmt::print("\n{:>6} {:>12} {:>12}\n", "t [s]", "e'e", "bound");
   for (double t : {0.0, 1.0, 2.0, 5.0, 10.0}) {
     std::size_t i = 0;
     while (i + 1 < arc.size() && arc.time(i) < t - 1e-9) ++i;
-    const auto z = arc.state(i);
-    fmt::print("{:6.2f} {:12.4e} {:12.4e}\n", arc.time(i), (z.tail(2) - z.head(2)).squaredNorm(),
-               design.bound.squared_error(e0, arc.time(i)));
+    fmt::print("{:6.2f} {:12.4e} {:12.4e}\n", arc.time(i), squared_error(i), design.bound.squared_error_bound(e0, arc.time(i)));
   }
   fmt::print("largest e'e / bound: {:.3f} (at t = {:.2f} s)\n", worst_ratio, worst_t);
 
