@@ -3,8 +3,8 @@
 
 #include "command_registry.hpp"
 #include "hysim/core/errors.hpp"
-#include "inclusion_models.hpp"
-#include "model_registry.hpp"
+#include "inclusion_runs.hpp"
+#include "model_arguments.hpp"
 
 namespace hysim::cli {
 namespace {
@@ -14,16 +14,16 @@ void add_graph_command(CLI::App& root) {
   static std::string model;
   cmd->add_option("model", model, "Model name (see `hysim list`)")->required();
   cmd->callback([] {
-    if (const InclusionModelEntry* inclusion = find_inclusion_model(model)) {
+    if (const InclusionModelEntry* inclusion = models::find_inclusion_model(model)) {
       // The stick/slip automaton that `hysim simulate <model> --solver event` runs.
-      const models::InclusionModel m = inclusion->build(ParameterValues(inclusion->parameters));
+      const models::InclusionModel m = inclusion->model(inclusion->defaults());
       fmt::print("{}", stick_slip_automaton_of(m).to_dot(m.name));
       return;
     }
-    const HybridModelEntry* entry = find_hybrid_model(model);
+    const HybridModelEntry* entry = models::find_hybrid_model(model);
     if (!entry)
-      throw ArgumentError(fmt::format("unknown model '{}' (models: {}, {})", model, hybrid_model_names(), inclusion_model_names()));
-    fmt::print("{}", entry->build(ParameterValues(entry->parameters)).to_dot(entry->name));
+      throw ArgumentError(fmt::format("unknown model '{}' (models: {})", model, models::model_names()));
+    fmt::print("{}", entry->automaton(entry->defaults()).to_dot(entry->name));
   });
 }
 

@@ -4,8 +4,7 @@
 
 #include "command_registry.hpp"
 #include "hysim/core/errors.hpp"
-#include "inclusion_models.hpp"
-#include "model_registry.hpp"
+#include "model_arguments.hpp"
 
 namespace hysim::cli {
 namespace {
@@ -25,22 +24,21 @@ void print_model_details(const std::string& name, const std::string& kind, const
 }
 
 void print_parameters(const std::string& name) {
-  if (const HybridModelEntry* entry = find_hybrid_model(name)) {
-    const ParameterValues defaults(entry->parameters);
-    const auto automaton = entry->build(defaults);
+  if (const HybridModelEntry* entry = models::find_hybrid_model(name)) {
+    const auto automaton = entry->automaton(entry->defaults());
     std::string modes;
     for (const auto& m : automaton.mode_names()) modes += fmt::format("{}{}", modes.empty() ? "" : ", ", m);
     print_model_details(entry->name, "hybrid automaton; --solver event", entry->parameters, entry->states, entry->initial_state,
                         entry->default_t_end, modes);
     return;
   }
-  if (const InclusionModelEntry* entry = find_inclusion_model(name)) {
-    const models::InclusionModel model = entry->build(ParameterValues(entry->parameters));
+  if (const InclusionModelEntry* entry = models::find_inclusion_model(name)) {
+    const models::InclusionModel model = entry->model(entry->defaults());
     print_model_details(entry->name, "differential inclusion; --solver event or moreau", entry->parameters, entry->states, model.x0,
                         model.t_end, "stick, slip+, slip- (the phases of the set-valued law)");
     return;
   }
-  throw ArgumentError(fmt::format("--params: unknown model '{}' (models: {}, {})", name, hybrid_model_names(), inclusion_model_names()));
+  throw ArgumentError(fmt::format("--params: unknown model '{}' (models: {})", name, models::model_names()));
 }
 
 void add_list_command(CLI::App& root) {
@@ -50,14 +48,14 @@ void add_list_command(CLI::App& root) {
   cmd->callback([params] {
     if (params->count()) return print_parameters(params_of);
     fmt::print("Hybrid automata (hysim simulate <model>):\n");
-    for (const auto& m : hybrid_models()) {
-      const auto ha = m.build(ParameterValues(m.parameters));
+    for (const auto& m : models::hybrid_models()) {
+      const auto ha = m.automaton(m.defaults());
       fmt::print("  {:<16} {} [{} modes, {} transitions, state {}]\n", m.name, m.description, ha.mode_count(), ha.transition_count(),
                  describe_states(m.states));
     }
     fmt::print("Differential inclusions (hysim simulate <model> --solver moreau|event):\n");
-    for (const auto& m : inclusion_models()) {
-      const auto model = m.build(ParameterValues(m.parameters));
+    for (const auto& m : models::inclusion_models()) {
+      const auto model = m.model(m.defaults());
       fmt::print("  {:<16} {} [state {}, l = {}]\n", m.name, m.description, describe_states(m.states), model.map.dimension());
     }
     fmt::print("hysim list --params MODEL shows a model's parameters, defaults and units.\n");

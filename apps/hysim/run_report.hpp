@@ -16,7 +16,7 @@
 
 #include "hysim/core/hybrid_arc.hpp"
 #include "hysim/solvers/event_driven.hpp"
-#include "model_parameters.hpp"
+#include "model_arguments.hpp"
 
 namespace hysim::cli {
 

@@ -11,8 +11,8 @@
 #include "command_registry.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/solvers/event_driven.hpp"
-#include "inclusion_models.hpp"
-#include "model_registry.hpp"
+#include "inclusion_runs.hpp"
+#include "model_arguments.hpp"
 #include "output_file.hpp"
 #include "run_report.hpp"
 #include "strict_numbers.hpp"
@@ -35,10 +35,21 @@ struct SimulateOptions {
   CLI::Option *solver, *t_end, *x0, *rtol, *atol, *method, *h, *theta, *max_jumps, *max_steps, *output_interval, *out, *events_out;
 };
 
+// The context of the run from x0; a refused x0 given by the user is reported as --x0's problem.
+Context start_context(const HybridModelEntry& entry, const HybridAutomaton& automaton, const ParameterValues& parameters,
+                      const Vector& x0, bool x0_given) {
+  try {
+    return entry.make_context(automaton, parameters, x0);
+  } catch (const ArgumentError& e) {
+    if (!x0_given) throw;
+    throw ArgumentError(fmt::format("--x0: {}", e.what()));
+  }
+}
+
 RunReport run_hybrid_model(const HybridModelEntry& entry, const ParameterValues& parameters, const SimulateRequest& request) {
-  const HybridAutomaton automaton = entry.build(parameters);
+  const HybridAutomaton automaton = entry.automaton(parameters);
   const Vector x0 = request.x0.value_or(entry.initial_state);
-  Context ctx = automaton.make_context(entry.initial_mode(parameters, x0), x0);
+  Context ctx = start_context(entry, automaton, parameters, x0, request.x0.has_value());
   const EventDrivenOptions options = event_driven_options(request, entry.default_t_end);
   RunReport run;
   const EventDrivenSummary summary = simulate_event_driven(automaton, ctx, options, run.arc);
@@ -68,7 +79,7 @@ SimulateRequest make_request(const SimulateArguments& args, const SimulateOption
   request.solver = args.solver;
   if (!inclusion && args.solver == "moreau")
     throw ArgumentError(fmt::format("--solver moreau needs a differential inclusion ({}); '{}' is a hybrid automaton",
-                                    inclusion_model_names(), args.model));
+                                    models::inclusion_model_names(), args.model));
   if (request.solver == "moreau") {
     const std::string why = "it sets CVODE, and --solver moreau runs Moreau time-stepping";
     for (const CLI::Option* o : {opt.rtol, opt.atol, opt.method, opt.max_jumps, opt.max_steps}) refuse_if_given(o, why);
@@ -110,10 +121,9 @@ SimulateRequest make_request(const SimulateArguments& args, const SimulateOption
 }
 
 void run_simulation(const SimulateArguments& args, const SimulateOptions& opt) {
-  const InclusionModelEntry* inclusion = find_inclusion_model(args.model);
-  const HybridModelEntry* hybrid = find_hybrid_model(args.model);
-  if (!inclusion && !hybrid)
-    throw ArgumentError(fmt::format("unknown model '{}' (models: {}, {})", args.model, hybrid_model_names(), inclusion_model_names()));
+  const InclusionModelEntry* inclusion = models::find_inclusion_model(args.model);
+  const HybridModelEntry* hybrid = models::find_hybrid_model(args.model);
+  if (!inclusion && !hybrid) throw ArgumentError(fmt::format("unknown model '{}' (models: {})", args.model, models::model_names()));
   const std::vector<ModelParameter>& table = inclusion ? inclusion->parameters : hybrid->parameters;
   const ParameterValues parameters = parse_parameter_assignments(args.model, table, args.parameters);
   const SimulateRequest request = make_request(args, opt, inclusion != nullptr, inclusion ? inclusion->states : hybrid->states);

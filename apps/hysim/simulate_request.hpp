@@ -6,7 +6,6 @@
 #include <string>
 
 #include "hysim/core/types.hpp"
-#include "model_parameters.hpp"
 
 namespace hysim::cli {
 

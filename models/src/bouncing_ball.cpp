@@ -24,7 +24,10 @@ HybridAutomaton bouncing_ball(const BouncingBallParameters& p) {
               },
               .jacobian = [](double, ConstVectorRef, ConstVectorRef, MatrixRef J) {
                 J << 0.0, 1.0, 0.0, 0.0;
-              }});
+              },
+              // Above the floor: what lets make_context(x0) refuse a ball below it.
+              .invariant = [](double, ConstVectorRef x, ConstVectorRef, VectorRef c) { c[0] = x[0]; },
+              .invariant_dim = 1});
   b.add_transition({.name = "impact",
                     .from = "flight",
                     .to = "flight",

@@ -10,12 +10,21 @@ HybridAutomaton box_billiard(const BoxBilliardParameters& p) {
   if (!(p.width > 0.0 && p.height > 0.0))
     throw ModelError(fmt::format("box_billiard: width and height must be > 0, got {} x {}", p.width, p.height));
   HybridAutomaton::Builder b(/*state_dim=*/4);
-  b.add_mode({.name = "free", .flow = [](double, ConstVectorRef x, ConstVectorRef, VectorRef dx) {
+  b.add_mode({.name = "free",
+              .flow = [](double, ConstVectorRef x, ConstVectorRef, VectorRef dx) {
                 dx[0] = x[2];
                 dx[1] = x[3];
                 dx[2] = 0.0;
                 dx[3] = 0.0;
-              }});
+              },
+              // Inside the box: what lets make_context(x0) refuse a point outside it.
+              .invariant = [p](double, ConstVectorRef x, ConstVectorRef, VectorRef c) {
+                c[0] = x[0];
+                c[1] = p.width - x[0];
+                c[2] = x[1];
+                c[3] = p.height - x[1];
+              },
+              .invariant_dim = 4});
   auto reflect = [](int velocity) {
     return [velocity](double, ConstVectorRef xm, ConstVectorRef, VectorRef xp) {
       xp = xm;

@@ -2,9 +2,11 @@
 // A ball bouncing on the floor: state x = (height h, velocity v), one mode "flight" with
 // hdot = v, vdot = -g, and one transition "impact" (guard h, falling) whose reset reverses and
 // damps the velocity, v+ = -e v-. With e < 1 the impacts accumulate at a finite time (Zeno).
+// The invariant of "flight" is h >= 0, so make_context(x0) refuses a ball below the floor (or on
+// it and not rising).
 //
 //   auto ball = hysim::models::bouncing_ball({.gravity = 9.81, .restitution = 0.8});
-//   auto ctx = ball.make_context("flight", (hysim::Vector(2) << 1.0, 0.0).finished());
+//   auto ctx = ball.make_context((hysim::Vector(2) << 1.0, 0.0).finished());   // mode "flight"
 #include "hysim/core/hybrid_automaton.hpp"
 
 namespace hysim::models {

@@ -3,10 +3,11 @@
 // state x = (px, py, vx, vy), one mode "free", four transitions "right", "top", "left", "bottom".
 // Sent along the diagonal of a square it hits the corners, where two guards cross at the same
 // instant: the higher-priority wall ("right"/"left" over "top"/"bottom") fires first, then the
-// other fires at the same time from the target mode, so a corner gives two jumps at one t.
+// other fires at the same time from the target mode, so a corner gives two jumps at one t. The
+// invariant of "free" is the box itself, so make_context(x0) refuses a point outside it.
 //
 //   auto box = hysim::models::box_billiard({});
-//   auto ctx = box.make_context("free", (hysim::Vector(4) << 0.5, 0.5, 1.0, 1.0).finished());
+//   auto ctx = box.make_context((hysim::Vector(4) << 0.5, 0.5, 1.0, 1.0).finished());   // "free"
 #include "hysim/core/hybrid_automaton.hpp"
 
 namespace hysim::models {

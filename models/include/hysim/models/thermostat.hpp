@@ -3,9 +3,13 @@
 // "cooling" (xdot = a (T_ambient - x)); it switches off when x rises through T_high and on when
 // x falls through T_low. The periodic orbit has the period
 //   T = (1/a) ln((T_heater - T_low)/(T_heater - T_high)) + (1/a) ln((T_high - T_ambient)/(T_low - T_ambient)).
+// The invariants are x <= T_high (heating) and x >= T_low (cooling): make_context(x0) picks the
+// mode outside the band [T_low, T_high] and at its ends; inside it both modes are possible (the
+// hysteresis is memory the state does not hold), so name the mode there.
 //
 //   auto thermostat = hysim::models::thermostat({});
-//   auto ctx = thermostat.make_context("heating", hysim::Vector::Constant(1, 18.0));
+//   auto ctx = thermostat.make_context(hysim::Vector::Constant(1, 18.0));            // "heating"
+//   auto warm = thermostat.make_context("cooling", hysim::Vector::Constant(1, 20.0));
 #include "hysim/core/hybrid_automaton.hpp"
 
 namespace hysim::models {

@@ -1,4 +1,4 @@
-#include "inclusion_models.hpp"
+#include "inclusion_runs.hpp"
 
 #include <fmt/format.h>
 
@@ -9,11 +9,8 @@
 #include "hysim/core/errors.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/stick_slip_automaton.hpp"
-#include "hysim/models/belt_friction.hpp"
-#include "hysim/models/relay.hpp"
 #include "hysim/solvers/event_driven.hpp"
 #include "hysim/solvers/moreau.hpp"
-#include "hysim/models/forced_friction.hpp"
 
 namespace hysim::cli {
 namespace {
@@ -137,71 +134,7 @@ RunReport run_event_driven(const models::InclusionModel& model, const SimulateRe
   return run;
 }
 
-InclusionModelEntry belt_friction_entry() {
-  InclusionModelEntry e;
-  e.name = "belt-friction";
-  e.description = "mass on a moving belt (Leine et al. 1998), F(v) = sign(v)/(1 + 3|v|): stick-slip; not monotone (loop-transformed)";
-  e.parameters = {{"mass", 1.0, "kg", "m, > 0"},
-                  {"stiffness", 1.0, "N/m", "spring constant k"},
-                  {"belt_velocity", 0.2, "m/s", "v_dr, the belt's speed (the input u)"},
-                  {"static_level", 1.0, "N", "F_s: friction F(v) = F_s sign(v) / (1 + delta |v|), > 0"},
-                  {"delta", 3.0, "s/m", "how fast friction falls with speed, >= 0"}};
-  e.states = {{"x", "m"}, {"xdot", "m/s"}};
-  e.build = [](const ParameterValues& p) {
-    return models::belt_friction_model({.mass = p["mass"], .stiffness = p["stiffness"], .belt_velocity = p["belt_velocity"],
-                                        .static_level = p["static_level"], .delta = p["delta"]});
-  };
-  return e;
-}
-
-InclusionModelEntry relay_entry() {
-  InclusionModelEntry e;
-  e.name = "relay";
-  e.description = "xdot in -sign(x) + 0.5 from x = 1: reaches 0 at t = 2 and sticks";
-  e.parameters = {{"a", 1.0, "", "relay gain, > 0"}, {"b", 0.5, "", "constant drift, |b| < a"}};
-  e.states = {{"x", ""}};
-  e.build = [](const ParameterValues& p) { return models::relay_model({.a = p["a"], .b = p["b"]}); };
-  return e;
-}
-
-// x'' + k x + c x' + Fc Sign(x') ∋ F0 sin(omega t), unit mass (issue 7, item 1).
-InclusionModelEntry forced_friction_entry() {
-  InclusionModelEntry e;
-  e.name = "forced-friction";
-  e.description = "unit mass, spring and Coulomb friction forced by F0 sin(omega t): sticks and slips repeatedly at Fc = 0.8";
-  e.parameters = {{"k", 1.0, "N/m", "spring constant"},
-                  {"c", 0.0, "N s/m", "viscous damping"},
-                  {"Fc", 0.8, "N", "Coulomb friction level, > 0"},
-                  {"F0", 1.0, "N", "forcing amplitude"},
-                  {"omega", 2.0, "rad/s", "forcing frequency"}};
-  e.states = {{"x", "m"}, {"xdot", "m/s"}};
-  e.build = [](const ParameterValues& p) {
-    return models::forced_friction_model({.k = p["k"], .c = p["c"], .Fc = p["Fc"], .F0 = p["F0"], .omega = p["omega"]});
-  };
-  return e;
-}
-
 }  // namespace
-
-const std::vector<InclusionModelEntry>& inclusion_models() {
-  static const std::vector<InclusionModelEntry> entries = {
-    belt_friction_entry(), relay_entry(),
-    forced_friction_entry(),
-  };
-  return entries;
-}
-
-const InclusionModelEntry* find_inclusion_model(const std::string& name) {
-  for (const auto& entry : inclusion_models())
-    if (entry.name == name) return &entry;
-  return nullptr;
-}
-
-std::string inclusion_model_names() {
-  std::string names;
-  for (const auto& entry : inclusion_models()) names += (names.empty() ? "" : ", ") + entry.name;
-  return names;
-}
 
 HybridAutomaton stick_slip_automaton_of(const models::InclusionModel& model) {
   if (model.map.dimension() != 1)
@@ -210,7 +143,7 @@ HybridAutomaton stick_slip_automaton_of(const models::InclusionModel& model) {
 }
 
 RunReport run_inclusion_model(const InclusionModelEntry& entry, const ParameterValues& parameters, const SimulateRequest& request) {
-  models::InclusionModel model = entry.build(parameters);
+  models::InclusionModel model = entry.model(parameters);
   if (request.x0) model.x0 = *request.x0;
   RunReport run = request.solver == "moreau" ? run_moreau(model, request) : run_event_driven(model, request);
   run.model = entry.name;

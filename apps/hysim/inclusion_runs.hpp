@@ -1,38 +1,23 @@
 #pragma once
-// The differential inclusions `hysim simulate` knows by name, their parameters and state names,
-// and how it runs them:
+// How `hysim simulate` runs a differential inclusion of the catalogue (hysim/models/catalogue.hpp):
 //   --solver moreau : Moreau time-stepping (after a loop transformation if the map is not monotone)
 //   --solver event  : the stick/slip hybrid automaton of the same inclusion, on CVODE
 // Both give the same RunReport (run_report.hpp); the JSON adds `phases` ({kind: "stick"|"slip",
 // mode, t_start, t_end}) for both.
-#include <functional>
+//
+//   const InclusionModelEntry* belt = find_inclusion_model("belt-friction");
+//   RunReport run = run_inclusion_model(*belt, belt->defaults(), request);
 #include <string>
-#include <vector>
 
 #include "hysim/solvers/event_driven.hpp"
 
 #include "hysim/core/hybrid_automaton.hpp"
 #include "hysim/models/inclusion_model.hpp"
-#include "model_parameters.hpp"
+#include "model_arguments.hpp"
 #include "run_report.hpp"
 #include "simulate_request.hpp"
 
 namespace hysim::cli {
-
-struct InclusionModelEntry {
-  std::string name;
-  std::string description;
-  std::vector<ModelParameter> parameters;  ///< not the initial state: that is --x0
-  std::vector<StateVariable> states;
-  /// Throws ModelError for parameter values the model refuses.
-  std::function<models::InclusionModel(const ParameterValues&)> build;
-};
-
-const std::vector<InclusionModelEntry>& inclusion_models();
-/// nullptr if no inclusion model has this name.
-const InclusionModelEntry* find_inclusion_model(const std::string& name);
-/// "a, b": for error messages and help texts.
-std::string inclusion_model_names();
 
 /// Runs the model with request.solver. Throws ArgumentError / ModelError for bad input.
 RunReport run_inclusion_model(const InclusionModelEntry& entry, const ParameterValues& parameters,

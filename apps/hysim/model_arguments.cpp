@@ -1,36 +1,11 @@
-#include "model_parameters.hpp"
+#include "model_arguments.hpp"
 
 #include <fmt/format.h>
-
-#include <stdexcept>
 
 #include "hysim/core/errors.hpp"
 #include "strict_numbers.hpp"
 
 namespace hysim::cli {
-
-ParameterValues::ParameterValues(const std::vector<ModelParameter>& table) : table_(&table) {
-  for (const ModelParameter& p : table) values_.push_back(p.default_value);
-}
-
-double ParameterValues::operator[](std::string_view name) const {
-  for (std::size_t i = 0; i < table_->size(); ++i)
-    if ((*table_)[i].name == name) return values_[i];
-  throw std::logic_error(fmt::format("model registry: no parameter '{}'", name));
-}
-
-std::string parameter_names(const std::vector<ModelParameter>& table) {
-  std::string names;
-  for (const ModelParameter& p : table) names += fmt::format("{}{}", names.empty() ? "" : ", ", p.name);
-  return names.empty() ? "none" : names;
-}
-
-std::string describe_states(const std::vector<StateVariable>& states) {
-  std::string out;
-  for (const StateVariable& s : states)
-    out += fmt::format("{}{}", out.empty() ? "" : ", ", s.unit.empty() ? s.name : fmt::format("{} [{}]", s.name, s.unit));
-  return out;
-}
 
 ParameterValues parse_parameter_assignments(std::string_view model, const std::vector<ModelParameter>& table,
                                             const std::vector<std::string>& assignments) {
@@ -42,15 +17,13 @@ ParameterValues parse_parameter_assignments(std::string_view model, const std::v
       throw ArgumentError(fmt::format("--param '{}': expected NAME=VALUE (parameters of {}: {})", assignment, model,
                                       parameter_names(table)));
     const std::string name = assignment.substr(0, eq);
-    std::size_t index = table.size();
-    for (std::size_t i = 0; i < table.size(); ++i)
-      if (table[i].name == name) index = i;
-    if (index == table.size())
+    const auto index = values.index_of(name);
+    if (!index)
       throw ArgumentError(fmt::format("--param: {} has no parameter '{}' (parameters of {}: {})", model, name, model,
                                       parameter_names(table)));
-    if (given[index]) throw ArgumentError(fmt::format("--param: parameter '{}' is given twice", name));
-    given[index] = true;
-    values.set(index, parse_real(fmt::format("--param {}", name), std::string_view(assignment).substr(eq + 1)));
+    if (given[*index]) throw ArgumentError(fmt::format("--param: parameter '{}' is given twice", name));
+    given[*index] = true;
+    values.set(*index, parse_real(fmt::format("--param {}", name), std::string_view(assignment).substr(eq + 1)));
   }
   return values;
 }

@@ -1,0 +1,180 @@
+// The model catalogue (catalogue.hpp): one registry for both kinds of model, created with the
+// built-in models on first use.
+#include "hysim/models/catalogue.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <set>
+
+#include "catalogue_built_in.hpp"
+#include "hysim/core/errors.hpp"
+
+namespace hysim::models {
+namespace {
+
+struct Catalogue {
+  std::deque<HybridModelEntry> hybrid;
+  std::deque<InclusionModelEntry> inclusion;
+};
+
+[[noreturn]] void refuse_entry(std::string_view kind, std::string_view name, const std::string& why) {
+  throw ModelError(fmt::format("register_{}_model: '{}': {}", kind, name, why));
+}
+
+template <class Entries>
+std::string names_of(const Entries& entries) {
+  std::string names;
+  for (const auto& e : entries) names += (names.empty() ? "" : ", ") + e.name;
+  return names;
+}
+
+std::string all_names(const Catalogue& c) {
+  const std::string hybrid = names_of(c.hybrid), inclusion = names_of(c.inclusion);
+  return hybrid.empty() || inclusion.empty() ? hybrid + inclusion : hybrid + ", " + inclusion;
+}
+
+bool catalogue_has(const Catalogue& c, std::string_view name) {
+  for (const auto& e : c.hybrid)
+    if (e.name == name) return true;
+  for (const auto& e : c.inclusion)
+    if (e.name == name) return true;
+  return false;
+}
+
+// What both kinds of entry must satisfy before they join the catalogue.
+void check_common_entry_fields(const Catalogue& c, std::string_view kind, const std::string& name,
+                               const std::vector<ModelParameter>& parameters, const std::vector<StateVariable>& states,
+                               bool has_build) {
+  if (name.empty()) refuse_entry(kind, name, "the name is empty");
+  // Names are command-line words and are listed comma-separated in messages.
+  if (name.find_first_of(" \t\n\r,") != std::string::npos || name.front() == '-')
+    refuse_entry(kind, name, "a name must not contain spaces or commas, nor start with '-'");
+  if (catalogue_has(c, name))
+    refuse_entry(kind, name, fmt::format("the catalogue already has a model of this name (models: {})", all_names(c)));
+  if (!has_build) refuse_entry(kind, name, "no build function");
+  if (states.empty()) refuse_entry(kind, name, "no states (name each entry of the state, with its unit)");
+  std::set<std::string> seen;
+  for (const StateVariable& s : states) {
+    if (s.name.empty()) refuse_entry(kind, name, "a state entry has no name");
+    if (!seen.insert(s.name).second) refuse_entry(kind, name, fmt::format("the state entry '{}' is named twice", s.name));
+  }
+  seen.clear();
+  for (const ModelParameter& p : parameters) {
+    if (p.name.empty()) refuse_entry(kind, name, "a parameter has no name");
+    if (!seen.insert(p.name).second) refuse_entry(kind, name, fmt::format("the parameter '{}' is named twice", p.name));
+    if (!std::isfinite(p.default_value))
+      refuse_entry(kind, name, fmt::format("the default of parameter '{}' is {}, not a finite number", p.name, p.default_value));
+  }
+}
+
+void check_values_belong_to(std::string_view model, const std::vector<ModelParameter>& table, const ParameterValues& values) {
+  if (&values.table() != &table)
+    throw ModelError(fmt::format("{}: the parameter values were made from another table (use the entry's defaults())", model));
+}
+
+// The checks of register_hybrid_model / register_inclusion_model, applied to the built-in models too.
+const HybridModelEntry& add_hybrid(Catalogue& c, HybridModelEntry entry) {
+  constexpr std::string_view kind = "hybrid";
+  check_common_entry_fields(c, kind, entry.name, entry.parameters, entry.states, static_cast<bool>(entry.build));
+  if (entry.initial_state.size() != static_cast<Eigen::Index>(entry.states.size()))
+    refuse_entry(kind, entry.name, fmt::format("the initial state has {} entries, the states {} ({})", entry.initial_state.size(),
+                                               entry.states.size(), describe_states(entry.states)));
+  if (!entry.initial_state.allFinite()) refuse_entry(kind, entry.name, "the initial state is not finite");
+  if (!(entry.default_t_end > 0.0 && std::isfinite(entry.default_t_end)))
+    refuse_entry(kind, entry.name, fmt::format("default_t_end = {} must be > 0 and finite (runs start at t = 0)", entry.default_t_end));
+  c.hybrid.push_back(std::move(entry));
+  return c.hybrid.back();
+}
+
+const InclusionModelEntry& add_inclusion(Catalogue& c, InclusionModelEntry entry) {
+  check_common_entry_fields(c, "inclusion", entry.name, entry.parameters, entry.states, static_cast<bool>(entry.build));
+  c.inclusion.push_back(std::move(entry));
+  return c.inclusion.back();
+}
+
+Catalogue& the_catalogue() {
+  // A function-local static: built on first use, so registration from anywhere at any time after
+  // main has started (or from another static initialiser) finds it constructed.
+  static Catalogue catalogue = [] {
+    Catalogue c;
+    for (HybridModelEntry& e : built_in_hybrid_models()) add_hybrid(c, std::move(e));
+    for (InclusionModelEntry& e : built_in_inclusion_models()) add_inclusion(c, std::move(e));
+    return c;
+  }();
+  return catalogue;
+}
+
+}  // namespace
+
+HybridAutomaton HybridModelEntry::automaton(const ParameterValues& values) const {
+  check_values_belong_to(name, parameters, values);
+  HybridAutomaton a = build(values);
+  if (a.state_dim() != static_cast<int>(states.size()))
+    throw ModelError(fmt::format("{}: the automaton's state has {} entries but the catalogue entry names {} ({})", name,
+                                 a.state_dim(), states.size(), describe_states(states)));
+  return a;
+}
+
+Context HybridModelEntry::make_context(const HybridAutomaton& automaton, const ParameterValues& values, const Vector& x0) const {
+  if (x0.size() != static_cast<Eigen::Index>(states.size()))
+    throw ArgumentError(fmt::format("{}: the initial state has {} entries, the model's state {} ({})", name, x0.size(), states.size(),
+                                    describe_states(states)));
+  if (!x0.allFinite())
+    throw ArgumentError(fmt::format("{}: the initial state {} is not finite", name, describe_state_values(states, x0)));
+  const auto with_parameters = [&] {
+    std::string text;
+    for (std::size_t i = 0; i < parameters.size(); ++i)
+      text += fmt::format("{}{} = {}", text.empty() ? "" : ", ", parameters[i].name, values.values()[i]);
+    return text.empty() ? std::string() : fmt::format(" (parameters: {})", text);
+  };
+  try {
+    return automaton.make_context(x0);
+  } catch (const ModelError& several) {
+    if (!overlap_mode.empty()) return automaton.make_context(overlap_mode, x0);  // a hysteresis band
+    throw ModelError(fmt::format("{}: the initial state {} is admitted by several modes and the entry names none to start in "
+                                 "there (HybridModelEntry::overlap_mode){}\n{}",
+                                 name, describe_state_values(states, x0), with_parameters(), several.what()));
+  } catch (const ArgumentError& none) {
+    throw ArgumentError(fmt::format("{}: the initial state {} is not one the model allows{}{}\n{}", name,
+                                    describe_state_values(states, x0), allowed_states.empty() ? "" : ": " + allowed_states,
+                                    with_parameters(), none.what()));
+  }
+}
+
+InclusionModel InclusionModelEntry::model(const ParameterValues& values) const {
+  check_values_belong_to(name, parameters, values);
+  InclusionModel m = build(values);
+  if (m.system.state_dim() != static_cast<int>(states.size()) || m.x0.size() != static_cast<Eigen::Index>(states.size()))
+    throw ModelError(fmt::format("{}: the inclusion's state has {} entries (x0: {}) but the catalogue entry names {} ({})", name,
+                                 m.system.state_dim(), m.x0.size(), states.size(), describe_states(states)));
+  return m;
+}
+
+const HybridModelEntry& register_hybrid_model(HybridModelEntry entry) { return add_hybrid(the_catalogue(), std::move(entry)); }
+
+const InclusionModelEntry& register_inclusion_model(InclusionModelEntry entry) {
+  return add_inclusion(the_catalogue(), std::move(entry));
+}
+
+const std::deque<HybridModelEntry>& hybrid_models() { return the_catalogue().hybrid; }
+const std::deque<InclusionModelEntry>& inclusion_models() { return the_catalogue().inclusion; }
+
+const HybridModelEntry* find_hybrid_model(std::string_view name) {
+  for (const auto& e : hybrid_models())
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+const InclusionModelEntry* find_inclusion_model(std::string_view name) {
+  for (const auto& e : inclusion_models())
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+std::string hybrid_model_names() { return names_of(hybrid_models()); }
+std::string inclusion_model_names() { return names_of(inclusion_models()); }
+
+std::string model_names() { return all_names(the_catalogue()); }
+
+}  // namespace hysim::models

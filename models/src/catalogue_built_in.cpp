@@ -1,0 +1,104 @@
+#include "catalogue_built_in.hpp"
+
+#include "hysim/models/belt_friction.hpp"
+#include "hysim/models/bouncing_ball.hpp"
+#include "hysim/models/box_billiard.hpp"
+#include "hysim/models/forced_friction.hpp"
+#include "hysim/models/relay.hpp"
+#include "hysim/models/thermostat.hpp"
+
+namespace hysim::models {
+namespace {
+
+HybridModelEntry bouncing_ball_entry() {
+  return {.name = "bouncing-ball",
+          .description = "ball dropped from 1 m, g = 9.81 m/s^2, restitution 0.8 (Zeno at t = 4.0637 s)",
+          .parameters = {{"gravity", 9.81, "m/s^2", "gravitational acceleration, > 0"},
+                         {"restitution", 0.8, "", "coefficient of restitution e in [0, 1]: v+ = -e v-"}},
+          .states = {{"h", "m"}, {"v", "m/s"}},
+          .build = [](const ParameterValues& p) {
+            return bouncing_ball({.gravity = p["gravity"], .restitution = p["restitution"]});
+          },
+          .initial_state = (Vector(2) << 1.0, 0.0).finished(),
+          .default_t_end = 5.0,
+          .allowed_states = "h >= 0, and v > 0 where h = 0 (the ball cannot start below the floor, nor on it unless rising)"};
+}
+
+HybridModelEntry thermostat_entry() {
+  return {.name = "thermostat",
+          .description = "heater with hysteresis between 18 and 22 degrees (period 4 ln 1.5 s)",
+          .parameters = {{"rate", 0.5, "1/s", "a in xdot = a (T_target - x), > 0"},
+                         {"heater", 30.0, "degC", "temperature the heater drives towards"},
+                         {"ambient", 10.0, "degC", "temperature the room cools towards"},
+                         {"switch_off", 22.0, "degC", "the heater switches off when x rises through it"},
+                         {"switch_on", 18.0, "degC", "the heater switches on when x falls through it"}},
+          .states = {{"T", "degC"}},
+          .build = [](const ParameterValues& p) {
+            return thermostat({.rate = p["rate"], .heater = p["heater"], .ambient = p["ambient"], .switch_off = p["switch_off"],
+                               .switch_on = p["switch_on"]});
+          },
+          .initial_state = Vector::Constant(1, 18.0),
+          .default_t_end = 20.0,
+          // Inside the hysteresis band both modes are possible; a run starts heating there, as the
+          // examples do. Above switch_off only cooling admits the state, below switch_on only heating.
+          .overlap_mode = "heating"};
+}
+
+HybridModelEntry box_billiard_entry() {
+  return {.name = "box-billiard",
+          .description = "point reflected in the unit square, sent into the corners (simultaneous guards)",
+          .parameters = {{"width", 1.0, "m", "the box is [0, width] x [0, height]"}, {"height", 1.0, "m", "see width"}},
+          .states = {{"px", "m"}, {"py", "m"}, {"vx", "m/s"}, {"vy", "m/s"}},
+          .build = [](const ParameterValues& p) { return box_billiard({.width = p["width"], .height = p["height"]}); },
+          .initial_state = (Vector(4) << 0.5, 0.5, 1.0, 1.0).finished(),
+          .default_t_end = 4.0,
+          .allowed_states = "0 <= px <= width and 0 <= py <= height, moving inwards on a wall (the point cannot start outside the box)"};
+}
+
+InclusionModelEntry belt_friction_entry() {
+  return {.name = "belt-friction",
+          .description = "mass on a moving belt (Leine et al. 1998), F(v) = sign(v)/(1 + 3|v|): stick-slip; not monotone (loop-transformed)",
+          .parameters = {{"mass", 1.0, "kg", "m, > 0"},
+                         {"stiffness", 1.0, "N/m", "spring constant k"},
+                         {"belt_velocity", 0.2, "m/s", "v_dr, the belt's speed (the input u)"},
+                         {"static_level", 1.0, "N", "F_s: friction F(v) = F_s sign(v) / (1 + delta |v|), > 0"},
+                         {"delta", 3.0, "s/m", "how fast friction falls with speed, >= 0"}},
+          .states = {{"x", "m"}, {"xdot", "m/s"}},
+          .build = [](const ParameterValues& p) {
+            return belt_friction_model({.mass = p["mass"], .stiffness = p["stiffness"], .belt_velocity = p["belt_velocity"],
+                                        .static_level = p["static_level"], .delta = p["delta"]});
+          }};
+}
+
+InclusionModelEntry relay_entry() {
+  return {.name = "relay",
+          .description = "xdot in -sign(x) + 0.5 from x = 1: reaches 0 at t = 2 and sticks",
+          .parameters = {{"a", 1.0, "", "relay gain, > 0"}, {"b", 0.5, "", "constant drift, |b| < a"}},
+          .states = {{"x", ""}},
+          .build = [](const ParameterValues& p) { return relay_model({.a = p["a"], .b = p["b"]}); }};
+}
+
+// x'' + k x + c x' + Fc Sign(x') ∋ F0 sin(omega t), unit mass.
+InclusionModelEntry forced_friction_entry() {
+  return {.name = "forced-friction",
+          .description = "unit mass, spring and Coulomb friction forced by F0 sin(omega t): sticks and slips repeatedly at Fc = 0.8",
+          .parameters = {{"k", 1.0, "N/m", "spring constant"},
+                         {"c", 0.0, "N s/m", "viscous damping"},
+                         {"Fc", 0.8, "N", "Coulomb friction level, > 0"},
+                         {"F0", 1.0, "N", "forcing amplitude"},
+                         {"omega", 2.0, "rad/s", "forcing frequency"}},
+          .states = {{"x", "m"}, {"xdot", "m/s"}},
+          .build = [](const ParameterValues& p) {
+            return forced_friction_model({.k = p["k"], .c = p["c"], .Fc = p["Fc"], .F0 = p["F0"], .omega = p["omega"]});
+          }};
+}
+
+}  // namespace
+
+std::vector<HybridModelEntry> built_in_hybrid_models() { return {bouncing_ball_entry(), thermostat_entry(), box_billiard_entry()}; }
+
+std::vector<InclusionModelEntry> built_in_inclusion_models() {
+  return {belt_friction_entry(), relay_entry(), forced_friction_entry()};
+}
+
+}  // namespace hysim::models
