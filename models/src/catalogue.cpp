@@ -126,7 +126,7 @@ Context HybridModelEntry::make_context(const HybridAutomaton& automaton, const P
     std::string text;
     for (std::size_t i = 0; i < parameters.size(); ++i)
       text += fmt::format("{}{} = {}", text.empty() ? "" : ", ", parameters[i].name, values.values()[i]);
-    return text.empty() ? std::string() : fmt::format(" (parameters: {})", text);
+    return text.empty() ? std::string() : fmt::format(", with {}", text);
   };
   try {
     return automaton.make_context(x0);

@@ -21,7 +21,7 @@ HybridModelEntry bouncing_ball_entry() {
           },
           .initial_state = (Vector(2) << 1.0, 0.0).finished(),
           .default_t_end = 5.0,
-          .allowed_states = "h >= 0, and v > 0 where h = 0 (the ball cannot start below the floor, nor on it unless rising)"};
+          .allowed_states = "h >= 0 (the ball cannot start below the floor, nor on it unless rising)"};
 }
 
 HybridModelEntry thermostat_entry() {
@@ -52,7 +52,7 @@ HybridModelEntry box_billiard_entry() {
           .build = [](const ParameterValues& p) { return box_billiard({.width = p["width"], .height = p["height"]}); },
           .initial_state = (Vector(4) << 0.5, 0.5, 1.0, 1.0).finished(),
           .default_t_end = 4.0,
-          .allowed_states = "0 <= px <= width and 0 <= py <= height, moving inwards on a wall (the point cannot start outside the box)"};
+          .allowed_states = "0 <= px <= width, 0 <= py <= height (the point cannot start outside the box, nor on a wall moving out)"};
 }
 
 InclusionModelEntry belt_friction_entry() {

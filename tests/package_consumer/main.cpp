@@ -1,7 +1,8 @@
 // Builds against an installed hysim and touches every library: a user's own automaton simulated
 // event-driven, a relay inclusion by Moreau time-stepping, an observer designed through CSDP, a
 // user's own time-dependent gate run in pieces with a sampler, the online PWL observer, the exact
-// PWL paradigm and an experiment log written and read back.
+// PWL paradigm, an experiment log written and read back, and the model catalogue with a model of
+// the user's own joining it.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include "hysim/core/hybrid_automaton.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
+#include "hysim/models/catalogue.hpp"
 #include "hysim/models/paper_rotor.hpp"
 #include "hysim/models/relay.hpp"
 #include "hysim/observers/lure_observer_design.hpp"
@@ -108,7 +110,25 @@ int main() {
   std::filesystem::remove(log_path);
   const bool log_ok = back.time.size() == 3 && back.outputs(0, 2) == 3.0;
 
+  // The catalogue: the sawtooth above joins it by name, next to the built-in models.
+  models::register_hybrid_model({.name = "sawtooth",
+                                 .description = "x rises at 1/s and wraps from 1 to 0",
+                                 .states = {{"x", ""}},
+                                 .build = [&](const models::ParameterValues&) { return sawtooth; },
+                                 .initial_state = Vector::Zero(1),
+                                 .default_t_end = 3.5});
+  const models::HybridModelEntry* entry = models::find_hybrid_model("sawtooth");
+  const models::HybridModelEntry* ball = models::find_hybrid_model("bouncing-ball");
+  bool catalogue_ok = entry && ball;
+  if (catalogue_ok) {
+    const HybridAutomaton from_catalogue = entry->automaton(entry->defaults());
+    Context start = entry->make_context(from_catalogue, entry->defaults(), entry->initial_state);
+    HybridArc catalogue_arc;
+    catalogue_ok = simulate_event_driven(from_catalogue, start, opt, catalogue_arc).ok() && catalogue_arc.events().size() == 3;
+  }
+  std::printf("catalogue: %s\n", models::model_names().c_str());
+
   const bool ok = summary.ok() && arc.events().size() == 3 && stepped.ok() && state.x[0] == 0.0 && design.ok() &&
-                  gate_ok && exact.ok() && last_error < 0.05 && log_ok;  // |e(0)| = 0.5; the hold of y leaves O(h)
+                  gate_ok && exact.ok() && last_error < 0.05 && log_ok && catalogue_ok;  // |e(0)| = 0.5; the hold of y leaves O(h)
   return ok ? 0 : 1;
 }
