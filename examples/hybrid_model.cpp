@@ -87,9 +87,9 @@ int main() {
     const double phase = e == 0 ? first_fill : (stops ? fill : drain);
     t_expected += phase;
     const double tau_minus = arc.state_before(e)[1];
-    const double error = std::max(std::abs(arc.events()[e].time - t_expected), std::abs(tau_minus - phase));
+    const double error = std::max(std::abs(arc.event_time(e) - t_expected), std::abs(tau_minus - phase));
     max_error = std::max(max_error, error);
-    fmt::print("{:10.6f}  {:<11} {:9.6f} {:12.8f} {:12.8f} {:10.2e}\n", arc.events()[e].time, arc.event_label(e),
+    fmt::print("{:10.6f}  {:<11} {:9.6f} {:12.8f} {:12.8f} {:10.2e}\n", arc.event_time(e), arc.event_label(e),
                arc.state_before(e)[0], tau_minus, phase, error);
   }
   const std::size_t expected_events = 7;  // 3.244 s, then phases of 2.773 s (drain) and 2.425 s (fill) to t = 20 s

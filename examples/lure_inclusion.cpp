@@ -83,7 +83,7 @@ int main() {
   const MoreauSummary summary = simulate_moreau(block, friction, state, options, arc);
   fmt::print("{}\n\nphase changes:\n", summary.brief_report());
   for (std::size_t e = 0; e < arc.events().size(); ++e)
-    fmt::print("  t = {:.4f} s  {:<13} p = {:.5f} m  v = {:.5f} m/s\n", arc.events()[e].time, arc.event_label(e),
+    fmt::print("  t = {:.4f} s  {:<13} p = {:.5f} m  v = {:.5f} m/s\n", arc.event_time(e), arc.event_label(e),
                arc.state_before(e)[0], arc.state_before(e)[1]);
   fmt::print("stick phases:\n");
   const auto sticks = stick_intervals(arc, "stick");
@@ -102,9 +102,7 @@ int main() {
   const double h = options.h;
   if (pass) {
     // The stuck position, read at the middle of the stick phase.
-    double p_stuck = 0.0;
-    const double t_mid = 0.5 * (sticks[0].entry + sticks[0].exit);
-    for (std::size_t i = 0; i < arc.size() && arc.time(i) <= t_mid; ++i) p_stuck = arc.state(i)[0];
+    const double p_stuck = arc.state(arc.sample_at(0.5 * (sticks[0].entry + sticks[0].exit)))[0];
     const double stop_error = std::abs(sticks[0].entry - t_stop), break_error = std::abs(sticks[0].exit - t_break);
     const double p_error = std::abs(p_stuck - p_stop);
     fmt::print("\n{:<16} {:>10} {:>10} {:>9}\n", "", "Moreau", "analytic", "|error|");

@@ -34,7 +34,7 @@ namespace {
 void print_events(const char* name, const HybridArc& arc) {
   fmt::print("{} ({} events):", name, arc.events().size());
   for (std::size_t e = 0; e < arc.events().size(); ++e)
-    fmt::print("{}{:.3f} {}", e % 4 ? ", " : "\n  ", arc.events()[e].time, arc.event_label(e));
+    fmt::print("{}{:.3f} {}", e % 4 ? ", " : "\n  ", arc.event_time(e), arc.event_label(e));
   fmt::print("\n");
 }
 
@@ -71,10 +71,8 @@ int main() {
   for (const StickInterval& s : stick_intervals(reference, "stick"))
     fmt::print("  stuck [{:.3f}, {:.3f}] s\n", s.entry, s.exit);
 
-  // 2. The contact solver: same options, except the in-step guard sampling it cannot do.
-  EventDrivenOptions contact_options = reference_options;
-  contact_options.interior_guard_checks = 0;
-  ContactEventDriven contact_solver(oscillator, DiagonalMap(friction), contact_options);
+  // 2. The contact solver, with the same options.
+  ContactEventDriven contact_solver(oscillator, DiagonalMap(friction), reference_options);
   ContactState contact_state = contact_solver.make_state(x0, 0.0, base);
   contact_state.input_time_scale = 1.0 / omega;
   HybridArc contact;

@@ -80,7 +80,7 @@ int main() {
   HybridArc arc;
   const EventDrivenSummary summary = simulate_event_driven(coupled.automaton, ctx, options, arc);
   fmt::print("\n{}\n", summary.brief_report());
-  fmt::print("started in {}; switches: plant {}, observer {}\n", arc.mode_names()[arc.mode(0)],
+  fmt::print("started in {}; switches: plant {}, observer {}\n", arc.mode_name(0),
              count_events(arc, "plant."), count_events(arc, "observer."));
   for (const auto& [mode, seconds] : mode_durations(arc)) fmt::print("  {:<12} {:6.3f} s\n", mode, seconds);
 
@@ -98,8 +98,7 @@ int main() {
   }
   fmt::print("\n{:>6} {:>12} {:>12}\n", "t [s]", "e'e", "bound");
   for (double t : {0.0, 1.0, 2.0, 5.0, 10.0}) {
-    std::size_t i = 0;
-    while (i + 1 < arc.size() && arc.time(i) < t - 1e-9) ++i;
+    const std::size_t i = arc.sample_at(t);
     fmt::print("{:6.2f} {:12.4e} {:12.4e}\n", arc.time(i), squared_error(i), design.bound.squared_error_bound(e0, arc.time(i)));
   }
   fmt::print("largest e'e / bound: {:.3f} (at t = {:.2f} s)\n", worst_ratio, worst_t);

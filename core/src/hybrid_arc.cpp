@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <ostream>
 
 #include "hysim/core/errors.hpp"
@@ -78,6 +79,15 @@ ModeId HybridArc::add_mode(std::string_view name) {
   if (it != mode_names_.end()) return static_cast<ModeId>(it - mode_names_.begin());
   mode_names_.emplace_back(name);
   return mode_names_.size() - 1;
+}
+
+std::size_t HybridArc::sample_at(double t) const {
+  if (times_.empty()) throw ArgumentError("HybridArc::sample_at: the arc has no samples");
+  if (!std::isfinite(t)) throw ArgumentError(fmt::format("HybridArc::sample_at: t = {} is not finite", t));
+  if (t < times_.front())
+    throw ArgumentError(fmt::format("HybridArc::sample_at: t = {} is before the first sample (t = {})", t, times_.front()));
+  // Times are non-decreasing: the first sample after t, minus one.
+  return static_cast<std::size_t>(std::upper_bound(times_.begin(), times_.end(), t) - times_.begin()) - 1;
 }
 
 Eigen::Map<const Vector> HybridArc::state(std::size_t i) const {

@@ -30,6 +30,21 @@ HybridArc product_arc() {
 
 }  // namespace
 
+TEST_CASE("an arc's samples are found by time, and its events and modes read by name and time") {
+  const HybridArc arc = product_arc();
+  CHECK(arc.sample_at(0.0) == 0);
+  CHECK(arc.sample_at(0.7) == 1);
+  CHECK(arc.sample_at(1.0) == 3);  // at a jump time: the sample after the jump
+  CHECK(arc.mode_name(arc.sample_at(1.0)) == "b|x");
+  CHECK(arc.mode_name(arc.sample_at(0.99)) == "a|x");
+  CHECK(arc.sample_at(10.0) == arc.size() - 1);
+  CHECK(arc.event_time(1) == 3.0);
+  CHECK(arc.event_label(1) == "observer.go");
+  CHECK_THROWS_WITH(arc.sample_at(-0.1), Contains("before the first sample"));
+  CHECK_THROWS_WITH(arc.sample_at(std::nan("")), Contains("not finite"));
+  CHECK_THROWS_WITH(HybridArc({"a"}, 1).sample_at(0.0), Contains("no samples"));
+}
+
 TEST_CASE("mode durations add the flows of each mode and nothing for jumps") {
   const HybridArc arc = product_arc();
   const auto d = mode_durations(arc);

@@ -37,7 +37,7 @@ void check_warm_run_allocates_nothing(const LureSystem& system, const DiagonalMa
   EventDrivenOptions options;
   options.t_end = t_end;
   options.max_step = 0.01;
-  options.interior_guard_checks = 0;  // acknowledged, so the summary carries no warning string
+  options.interior_guard_checks = 0;  // explicit: none (as unset)
   ContactEventDriven solver(system, map, options);
   const ContactState start = solver.make_state(x0, 0.0, std::move(input));
   HybridArc arc(std::vector<std::string>{}, system.state_dim());

@@ -624,8 +624,9 @@ TEST_CASE("Options the per-contact solver cannot carry out are refused when it i
   SECTION("in-step guard checks") {
     EventDrivenOptions o = good;
     o.interior_guard_checks = 4;
-    refused(o, {"ContactEventDriven does not carry out", "interior_guard_checks = 4", "set interior_guard_checks = 0"});
-    refused(tight(1.0), {"interior_guard_checks = 4"});  // the default asks for them too
+    refused(o, {"ContactEventDriven does not carry out", "interior_guard_checks = 4", "leave interior_guard_checks unset"});
+    // Unset (the default) asks for none: the options of a simulate_event_driven run serve as they are.
+    CHECK_NOTHROW(ContactEventDriven(chain.system, chain.map, tight(1.0)));
   }
   SECTION("an event time tolerance") {
     EventDrivenOptions o = good;
@@ -644,6 +645,7 @@ TEST_CASE("Options the per-contact solver cannot carry out are refused when it i
   }
   SECTION("all of them at once, one line each") {
     EventDrivenOptions o = tight(1.0);
+    o.interior_guard_checks = 2;
     o.event_time_tolerance = 1e-9;
     o.guard_zero_band = 1e-8;
     o.invariant_tolerance = 1e-6;

@@ -36,11 +36,11 @@ void refuse_contact_options(const EventDrivenOptions& options) {
     if (!problems.empty()) problems += '\n';
     problems += text;
   };
-  if (options.interior_guard_checks > 0)
+  if (options.interior_guard_checks.value_or(0) > 0)
     refuse(fmt::format("interior_guard_checks = {}: roots are compared at CVODE step ends only, so two crossings of one "
-                       "root inside one step are not seen; set interior_guard_checks = 0 and bound options.max_step or "
+                       "root inside one step are not seen; leave interior_guard_checks unset (or 0) and bound options.max_step or "
                        "declare ContactState::input_time_scale",
-                       options.interior_guard_checks));
+                       *options.interior_guard_checks));
   if (options.event_time_tolerance > 0.0)
     refuse(fmt::format("event_time_tolerance = {}: CVODE locates the roots to its own tolerance (about 100 ulp of t); "
                        "leave event_time_tolerance at 0",

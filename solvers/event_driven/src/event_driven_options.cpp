@@ -29,8 +29,8 @@ std::string EventDrivenOptions::validate() const {
     complain(fmt::format("output_interval = {} must be >= 0 and finite", output_interval));
   for (double t : output_times)
     if (!std::isfinite(t)) complain(fmt::format("output_times contains {} which is not finite", t));
-  if (interior_guard_checks < 0 || interior_guard_checks > 1000)
-    complain(fmt::format("interior_guard_checks = {} must be in [0, 1000]", interior_guard_checks));
+  if (interior_guard_checks && (*interior_guard_checks < 0 || *interior_guard_checks > 1000))
+    complain(fmt::format("interior_guard_checks = {} must be in [0, 1000]", *interior_guard_checks));
   if (!(guard_zero_band >= 0.0)) complain(fmt::format("guard_zero_band = {} must be >= 0", guard_zero_band));
   if (!(event_time_tolerance >= 0.0))
     complain(fmt::format("event_time_tolerance = {} must be >= 0 (0: CVODE's default)", event_time_tolerance));

@@ -55,7 +55,7 @@ void StepScan::scan(const FlowView& flow, double ta, double tb, bool cvode_root,
   const int forced = flow.sampling_interval > 0.0  // CVODE's max step keeps this small; the count makes the spacing certain
                          ? static_cast<int>(std::min(1e6, std::ceil((tb - ta) / flow.sampling_interval)))
                          : 1;
-  const int samples = std::max(options_.interior_guard_checks + 1, forced);
+  const int samples = std::max(options_.interior_guard_checks.value_or(kDefaultInteriorGuardChecks) + 1, forced);
   const bool end_known = cached_root_time_ == tb && cached_root_state_ == integrator_->state();
   if (end_known && !cvode_root && forced <= 1 && samples > 1 && options_.adaptive_guard_checks &&
       guards_clear(flow, ta, tb)) {

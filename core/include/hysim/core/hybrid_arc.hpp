@@ -59,12 +59,18 @@ class HybridArc {
   double time(std::size_t i) const { return times_[i]; }
   int jump_index(std::size_t i) const { return jumps_[i]; }
   ModeId mode(std::size_t i) const { return modes_[i]; }
+  /// The name of sample i's mode (mode_names()[mode(i)]).
+  const std::string& mode_name(std::size_t i) const { return mode_names_.at(modes_.at(i)); }
   Eigen::Map<const Vector> state(std::size_t i) const;
+  /// The index of the last sample at or before t (at a jump time: the sample after the jump).
+  /// Throws ArgumentError for an empty arc, a non-finite t or t before the first sample.
+  std::size_t sample_at(double t) const;
 
   const std::vector<EventRecord>& events() const { return events_; }
   Eigen::Map<const Vector> state_before(std::size_t event) const;
   Eigen::Map<const Vector> state_after(std::size_t event) const;
   const std::string& event_label(std::size_t event) const { return labels_.at(events_.at(event).label); }
+  double event_time(std::size_t event) const { return events_.at(event).time; }
 
   /// Samples as CSV: t,j,mode,x0,...,x{n-1}.
   void write_csv(std::ostream& out) const;

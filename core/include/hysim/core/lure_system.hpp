@@ -14,12 +14,14 @@
 namespace hysim {
 
 struct LureSystem {
-  Matrix A;  ///< n x n
-  Matrix B;  ///< n x m (may have 0 columns)
-  Matrix C;  ///< p x n (may have 0 rows)
-  Matrix G;  ///< n x l, full column rank
-  Matrix H;  ///< l x n
-  Matrix D = Matrix();  ///< l x m; empty means zero
+  // Every member has a default, so a designated initializer may leave out what a system does
+  // not have (no input, no output, no feedthrough) without -Wmissing-field-initializers.
+  Matrix A = {};  ///< n x n
+  Matrix B = {};  ///< n x m (may have 0 columns: no input)
+  Matrix C = {};  ///< p x n (may have 0 rows: no output)
+  Matrix G = {};  ///< n x l, full column rank
+  Matrix H = {};  ///< l x n
+  Matrix D = {};  ///< l x m; empty means zero
 
   int state_dim() const { return static_cast<int>(A.rows()); }
   int input_dim() const { return static_cast<int>(B.cols()); }

@@ -10,7 +10,6 @@
 // have 3^64 phase combinations); only the region vectors a run visits are named.
 //
 //   EventDrivenOptions options;  options.t_end = 10.0;  options.max_step = 0.05;
-//   options.interior_guard_checks = 0;                              // see Options below
 //   ContactEventDriven solver(chain.system, chain.map, options);   // checks model and options once
 //   ContactState s = solver.make_state(x0, 0.0, forcing);          // regions from the state
 //   s.input_time_scale = 0.5;                                       // u = sin(2 t)
@@ -78,7 +77,7 @@
 // / progress_interval_s, zeno_events / zeno_window (counted in event instants: the events of one
 // instant count once). adaptive_guard_checks has nothing to skip, as in simulate_event_driven
 // with interior_guard_checks = 0. Refused with an ArgumentError at construction, since this
-// solver cannot carry them out: interior_guard_checks > 0 (the default 4 included: set 0),
+// solver cannot carry them out: interior_guard_checks > 0 (unset, the default, asks for none),
 // event_time_tolerance > 0 (CVODE locates the roots to its own tolerance), and guard_zero_band or
 // invariant_tolerance other than their defaults (there is no zero band and no mode invariant
 // here: a root on zero at a restart is the safety net's, and leaving a region is a root).

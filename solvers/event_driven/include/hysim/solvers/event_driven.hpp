@@ -121,6 +121,7 @@
 // Failures of the run (not of the call) come back in the summary with the SUNDIALS flag name
 // and the time. Misuse (bad options, a context from another automaton) throws ArgumentError.
 #include <functional>
+#include <optional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -135,6 +136,10 @@ namespace hysim {
 enum class MultistepMethod { bdf, adams };
 std::string_view to_string(MultistepMethod method);
 
+/// The in-step guard samples simulate_event_driven takes when EventDrivenOptions leaves
+/// interior_guard_checks unset.
+inline constexpr int kDefaultInteriorGuardChecks = 4;
+
 struct EventDrivenOptions {
   double t_end = 1.0;
   MultistepMethod method = MultistepMethod::bdf;
@@ -148,8 +153,10 @@ struct EventDrivenOptions {
   std::vector<double> output_times = {};
   bool record_every_step = false;  ///< also store every internal CVODE step end
   /// Dense-output points per step at which every guard is sampled, to catch pairs of crossings
-  /// that CVODE cannot see (its check is between step ends only). 0 disables it.
-  int interior_guard_checks = 4;
+  /// that CVODE cannot see (its check is between step ends only). 0 disables it. Unset: the
+  /// solver's own default, kDefaultInteriorGuardChecks for simulate_event_driven and none for
+  /// ContactEventDriven (which has no in-step scan and refuses a value > 0).
+  std::optional<int> interior_guard_checks = std::nullopt;
   /// Skip the interior points of a step whose ends show every guard clear of zero by more than
   /// its curvature allows (the sufficiency test in the pseudocode below); false: sample every step.
   bool adaptive_guard_checks = true;
