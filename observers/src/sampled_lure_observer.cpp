@@ -2,40 +2,49 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/LU>
-#include <algorithm>
 #include <cmath>
 
 #include "hysim/core/errors.hpp"
 
 namespace hysim {
+namespace {
 
-SampledLureObserver::SampledLureObserver(LureObserver observer, double h, SampledLureOptions options)
-    : observer_(std::move(observer)), system_(observer_.observer_system()), h_(h), options_(options) {
+void check_sampled_lure_arguments(double h, const SampledLureOptions& options) {
   if (!(h > 0.0) || !std::isfinite(h))
     throw ArgumentError(fmt::format("SampledLureObserver: the sample period h must be finite and > 0, got {}", h));
-  if (options.max_sweeps < 1 || !(options.tolerance > 0.0))
-    throw ArgumentError(fmt::format("SampledLureObserver: max_sweeps must be >= 1 and tolerance > 0, got {} and {}",
-                                    options.max_sweeps, options.tolerance));
+  if (options.max_iterations < 1 || !(options.tolerance > 0.0))
+    throw ArgumentError(fmt::format("SampledLureObserver: max_iterations must be >= 1 and tolerance > 0, got {} and {}",
+                                    options.max_iterations, options.tolerance));
+}
+
+// The step operator of the observer's inclusion, with the observer's reading of a refusal: its
+// A is A - L C and its H is H - K C, so the gains are what to check.
+MoreauStepOperator observer_step_operator(const LureSystem& system, double h, const SampledLureOptions& options) {
+  check_sampled_lure_arguments(h, options);
+  try {
+    return make_moreau_step_operator(system, h, 1.0, "SampledLureObserver");
+  } catch (const ModelError& e) {
+    throw ModelError(fmt::format(
+        "{} (for the observer A is A - L C and H is H - K C: check L, K and the passivity condition G^T P = H - K C)",
+        e.what()));
+  }
+}
+
+}  // namespace
+
+SampledLureObserver::SampledLureObserver(LureObserver observer, double h, SampledLureOptions options)
+    : observer_(std::move(observer)), system_(observer_.observer_system()), h_(h), options_(options),
+      op_(observer_step_operator(system_, h, options)),
+      solver_(observer_.map(), options.max_iterations, options.tolerance) {
   const int n = system_.state_dim(), l = system_.multiplier_dim();
-  const Eigen::FullPivLU<Matrix> lu(Matrix::Identity(n, n) - h * system_.A);
-  if (!lu.isInvertible())
-    throw ModelError(fmt::format("SampledLureObserver: I - h (A - L C) is singular for h = {}", h));
-  propagate_ = lu.inverse();
-  input_gain_ = h * propagate_ * system_.B;
-  WG_ = h * propagate_ * system_.G;
-  M_ = system_.H * WG_;
-  for (int i = 0; i < l; ++i)
-    if (!(M_(i, i) > 0.0))
-      throw ModelError(fmt::format(
-          "SampledLureObserver: entry ({0},{0}) of M = h (H - K C) W G is {1:.6g}, not > 0: the multiplier does not oppose "
-          "v_hat, so the step problem has no unique solution (check K and the passivity condition G^T P = H - K C)",
-          i, M_(i, i)));
   phase_names_ = observer_.map().phase_names();
   held_.setZero(system_.input_dim());
   x_free_.setZero(n);
+  x_next_.setZero(n);
   v_free_.setZero(l);
   v_.setZero(l);
+  lambda_.setZero(l);
+  regions_.assign(static_cast<std::size_t>(l), 0);
 }
 
 SampledObserverState SampledLureObserver::make_state(const Vector& xhat0, const Vector& y0, const Vector& u0,
@@ -71,49 +80,19 @@ SampledLureStepReport SampledLureObserver::step(SampledObserverState& state, Con
     throw ArgumentError("SampledLureObserver::step: the state was not made by this observer's make_state");
   if (m > 0) held_.head(m) = u;
   held_.tail(p) = y;
-  // Coefficient-wise products for the small systems observers run on (no GEMV kernel dispatch).
-  if (propagate_.size() <= 256) {
-    x_free_.noalias() = propagate_.lazyProduct(state.xhat) + input_gain_.lazyProduct(held_);
-    v_free_.noalias() = system_.H.lazyProduct(x_free_) + system_.D.lazyProduct(held_);
-  } else {
-    x_free_.noalias() = propagate_ * state.xhat;
-    x_free_.noalias() += input_gain_ * held_;
-    v_free_.noalias() = system_.H * x_free_;
-    v_free_.noalias() += system_.D * held_;
-  }
 
+  // The Moreau step with theta = 1: u_theta = u_next = the held (u, y).
+  op_.predict(system_, state.xhat, held_, held_, x_free_, v_free_);
+  lambda_ = state.multiplier;  // the Newton start; the state changes only once the solve converged
+  const MoreauStepSolverReport solved = solver_.solve(op_, v_free_, v_, lambda_);
+  const SampledLureStepReport report{solved.converged, solved.iterations, solved.residual};
+  if (!solved.converged) return report;
   const DiagonalMap& rho = observer_.map();
-  Vector& w = state.multiplier;
-  SampledLureStepReport report;
-  if (l == 1) {
-    v_[0] = rho.component(0).resolvent(M_(0, 0), v_free_[0]);
-    w[0] = (v_free_[0] - v_[0]) / M_(0, 0);
-  } else {
-    // Gauss-Seidel: v_i + M_ii w_i = v_free_i - sum_{j != i} M_ij w_j, w_i in rho_i(v_i).
-    const double scale = 1.0 + v_free_.cwiseAbs().maxCoeff();
-    report.converged = false;
-    for (int sweep = 1; sweep <= options_.max_sweeps; ++sweep) {
-      for (int i = 0; i < l; ++i) {
-        const double target = v_free_[i] - M_.row(i).dot(w) + M_(i, i) * w[i];
-        v_[i] = rho.component(i).resolvent(M_(i, i), target);
-        w[i] = (target - v_[i]) / M_(i, i);
-      }
-      report.sweeps = sweep;
-      double residual = 0.0;  // only the rows already swept past can be off: recompute all
-      for (int i = 0; i < l; ++i) residual = std::max(residual, std::abs(v_[i] - v_free_[i] + M_.row(i).dot(w)));
-      report.residual = residual;
-      if (residual <= options_.tolerance * scale) {
-        report.converged = true;
-        break;
-      }
-    }
-  }
-  if (WG_.size() <= 256) {
-    state.xhat.noalias() = x_free_ - WG_.lazyProduct(w);
-  } else {
-    state.xhat = x_free_;
-    state.xhat.noalias() -= WG_ * w;
-  }
+  op_.correct(x_free_, lambda_, x_next_);
+  rho.regions(v_, regions_);
+  op_.impose_stuck(system_, regions_, v_, held_, x_next_);
+  state.xhat = x_next_;
+  state.multiplier = lambda_;
   state.t += h_;
   ++state.steps;
   const std::size_t phase = rho.phase(v_);

@@ -1,4 +1,4 @@
-// The one-step solver of the Moreau scheme (internal: solvers/time_stepping/src/moreau_step.hpp).
+// The one-step solver of the Moreau scheme (core/set_valued/moreau_step_problem.hpp).
 // A triangular M is solved by substitution, one scalar resolvent per component; the step problem
 // v = v_free - M lambda, lambda in rho(v) has a unique solution for a triangular M with a positive
 // diagonal and monotone rho, so the semismooth Newton (forced here) must find the same one. A
@@ -7,8 +7,8 @@
 
 #include <random>
 
-#include "../../solvers/time_stepping/src/moreau_step.hpp"
 #include "hysim/core/constant_input.hpp"
+#include "hysim/core/set_valued/moreau_step_problem.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
@@ -17,7 +17,6 @@
 #include "hysim/solvers/moreau.hpp"
 
 using namespace hysim;
-using detail::StepStructure;
 
 namespace {
 
@@ -28,12 +27,12 @@ LurePlantAndObserver rotor_plant_and_observer() {
 }
 
 // Solves the same problem by substitution and by the forced Newton and checks they agree.
-void require_same_solution(detail::StepSolver& solver, const detail::StepOperator& op, const Vector& v_free,
+void require_same_solution(MoreauStepSolver& solver, const MoreauStepOperator& op, const Vector& v_free,
                            const Vector& lambda_start) {
   const Eigen::Index l = v_free.size();
   Vector v_sub(l), lambda_sub = lambda_start, v_newton(l), lambda_newton = lambda_start;
-  const detail::StepResult sub = solver.solve(op, v_free, v_sub, lambda_sub);
-  const detail::StepResult newton = solver.solve(op, v_free, v_newton, lambda_newton, /*force_newton=*/true);
+  const MoreauStepSolverReport sub = solver.solve(op, v_free, v_sub, lambda_sub);
+  const MoreauStepSolverReport newton = solver.solve(op, v_free, v_newton, lambda_newton, /*force_newton=*/true);
   INFO("v_free = " << v_free.transpose() << "\nsubstitution v = " << v_sub.transpose() << ", lambda = "
                    << lambda_sub.transpose() << "\nNewton v = " << v_newton.transpose() << ", lambda = "
                    << lambda_newton.transpose() << " (" << newton.iterations << " iterations)");
@@ -53,14 +52,14 @@ TEST_CASE("detect_structure: triangular up to 1e-14 of the largest entry, else c
   M << 2.0, 0.0, 0.0,  //
       0.5, 1.0, 0.0,   //
       -0.3, 0.2, 4.0;
-  CHECK(detail::detect_structure(M) == StepStructure::lower_triangular);
-  CHECK(detail::detect_structure(Matrix(M.transpose())) == StepStructure::upper_triangular);
-  CHECK(detail::detect_structure(Matrix(M.diagonal().asDiagonal())) == StepStructure::lower_triangular);
+  CHECK(detect_step_structure(M) == MoreauStepStructure::lower_triangular);
+  CHECK(detect_step_structure(Matrix(M.transpose())) == MoreauStepStructure::upper_triangular);
+  CHECK(detect_step_structure(Matrix(M.diagonal().asDiagonal())) == MoreauStepStructure::lower_triangular);
   M(0, 2) = 1e-15 * 4.0;  // rounding of a structural zero
-  CHECK(detail::detect_structure(M) == StepStructure::lower_triangular);
+  CHECK(detect_step_structure(M) == MoreauStepStructure::lower_triangular);
   M(0, 2) = 1e-12 * 4.0;  // a real, if weak, coupling
-  CHECK(detail::detect_structure(M) == StepStructure::coupled);
-  CHECK(detail::detect_structure(Matrix::Constant(1, 1, 0.3)) == StepStructure::lower_triangular);
+  CHECK(detect_step_structure(M) == MoreauStepStructure::coupled);
+  CHECK(detect_step_structure(Matrix::Constant(1, 1, 0.3)) == MoreauStepStructure::lower_triangular);
 }
 
 TEST_CASE("Plant + observer: M is lower triangular and substitution gives Newton's solution", "[moreau][step_solver]") {
@@ -68,11 +67,11 @@ TEST_CASE("Plant + observer: M is lower triangular and substitution gives Newton
   REQUIRE(joint.map.dimension() == 2);
   for (double h : {1e-4, 1e-3, 1e-2}) {
     for (double theta : {1.0, 0.5}) {
-      const detail::StepOperator op = detail::make_step_operator(joint.system, h, theta);
+      const MoreauStepOperator op = make_moreau_step_operator(joint.system, h, theta);
       INFO("h = " << h << ", theta = " << theta << ", M =\n" << op.M);
-      REQUIRE(op.structure == StepStructure::lower_triangular);
+      REQUIRE(op.structure == MoreauStepStructure::lower_triangular);
       REQUIRE(op.M(1, 0) != 0.0);  // the observer does see the plant's multiplier: a genuine substitution
-      detail::StepSolver solver(joint.map, 50, 1e-13);
+      MoreauStepSolver solver(joint.map, 50, 1e-13);
       std::mt19937 random(7);
       std::uniform_real_distribution<double> velocity(-0.2, 0.2), multiplier(-0.3, 0.3);
       for (int trial = 0; trial < 200; ++trial) {
@@ -98,7 +97,7 @@ TEST_CASE("A random triangular M: substitution gives Newton's solution", "[morea
   std::uniform_real_distribution<double> entry(-1.0, 1.0), diagonal(0.2, 2.0), spread(-3.0, 3.0);
   for (const bool lower : {true, false}) {
     for (int matrix = 0; matrix < 20; ++matrix) {
-      detail::StepOperator op;
+      MoreauStepOperator op;
       op.M = Matrix::Zero(l, l);
       for (int i = 0; i < l; ++i)
         for (int j = 0; j < l; ++j) {
@@ -106,10 +105,10 @@ TEST_CASE("A random triangular M: substitution gives Newton's solution", "[morea
           // Strictly diagonally dominant by rows, so the forced Newton's Jacobians stay regular.
           if ((lower && j < i) || (!lower && j > i)) op.M(i, j) = 0.15 * entry(random);
         }
-      op.structure = detail::detect_structure(op.M);
+      op.structure = detect_step_structure(op.M);
       INFO("M =\n" << op.M);
-      REQUIRE(op.structure == (lower ? StepStructure::lower_triangular : StepStructure::upper_triangular));
-      detail::StepSolver solver(rho, 100, 1e-13);
+      REQUIRE(op.structure == (lower ? MoreauStepStructure::lower_triangular : MoreauStepStructure::upper_triangular));
+      MoreauStepSolver solver(rho, 100, 1e-13);
       for (int trial = 0; trial < 20; ++trial) {
         Vector v_free(l);
         for (int i = 0; i < l; ++i) v_free[i] = spread(random) * (trial % 2 == 0 ? 0.1 : 1.0);
@@ -130,14 +129,14 @@ TEST_CASE("A coupled M (l = 3) keeps the semismooth Newton, which converges", "[
   H.rightCols(3).setIdentity();
   const LureSystem system{.A = A, .B = B, .C = Matrix::Zero(0, 6), .G = G, .H = H};
   const DiagonalMap rho = DiagonalMap::product(SignMap(-0.4, 0.4), SignMap(-0.3, 0.3), SignMap(-0.2, 0.2));
-  const detail::StepOperator op = detail::make_step_operator(system, 1e-3, 1.0);
+  const MoreauStepOperator op = make_moreau_step_operator(system, 1e-3, 1.0);
   INFO("M =\n" << op.M);
-  REQUIRE(op.structure == StepStructure::coupled);
+  REQUIRE(op.structure == MoreauStepStructure::coupled);
 
-  detail::StepSolver solver(rho, 50, 1e-12);
+  MoreauStepSolver solver(rho, 50, 1e-12);
   Vector v_free(3), v(3), lambda = Vector::Zero(3);
   v_free << 0.5, -1e-5, 2e-4;  // one slipping, two held by their multipliers
-  const detail::StepResult result = solver.solve(op, v_free, v, lambda);
+  const MoreauStepSolverReport result = solver.solve(op, v_free, v, lambda);
   REQUIRE(result.converged);
   REQUIRE(result.iterations >= 1);  // Newton ran (a substitution reports exactly 1 and did not)
   REQUIRE(result.residual < 1e-11);
@@ -162,9 +161,9 @@ TEST_CASE("Plant + observer runs by substitution agree with the same runs by New
   // The whole run: every step's substitution solution, fed to the next step, against Newton's.
   const LurePlantAndObserver joint = rotor_plant_and_observer();
   const models::PaperRotor rotor = models::paper_rotor();
-  const detail::StepOperator op = detail::make_step_operator(joint.system, 1e-3, 1.0);
-  REQUIRE(op.structure == StepStructure::lower_triangular);
-  detail::StepSolver solver(joint.map, 50, 1e-13);
+  const MoreauStepOperator op = make_moreau_step_operator(joint.system, 1e-3, 1.0);
+  REQUIRE(op.structure == MoreauStepStructure::lower_triangular);
+  MoreauStepSolver solver(joint.map, 50, 1e-13);
   const Vector u = Vector::Constant(1, rotor.input_voltage);
   Vector z_sub = joint.stack(rotor.x0, rotor.xhat0), z_newton = z_sub;
   Vector lambda_sub = Vector::Zero(2), lambda_newton = Vector::Zero(2), v(2), v_free(2);

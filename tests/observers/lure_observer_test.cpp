@@ -89,8 +89,10 @@ TEST_CASE("observers: the rotor's plant + observer inclusion (l = 2) by Moreau k
 
 TEST_CASE("observers: one online step of the Lur'e observer is the Moreau step of its inclusion with (u, y) held",
           "[observers][lure][sampled]") {
-  // l = 1: the rotor; l = 2: two coupled relays, where the online step sweeps (Gauss-Seidel) and
-  // simulate_moreau solves by semismooth Newton.
+  // l = 1: the rotor (substitution); l = 2: two coupled relays (semismooth Newton). Both run the
+  // one step of core/set_valued/moreau_step_problem.hpp, so for l = 1 the numbers are the same to
+  // the bit; for l = 2 the Newton starts from each one's own initial multiplier (the observer's
+  // least-norm selection, make_moreau_state's rule), so the iterates agree to the Newton tolerance.
   struct Case {
     LureObserver observer;
     Vector xhat0, y, u;
@@ -125,6 +127,10 @@ TEST_CASE("observers: one online step of the Lur'e observer is the Moreau step o
       const SampledLureStepReport report = online.step(state, c.y, c.u);
       REQUIRE(report.converged);
       REQUIRE(stepper.advance_to(k * h, reference, arc).ok());
+      if (c.observer.map().dimension() == 1) {
+        REQUIRE(state.xhat == reference.x);
+        REQUIRE(state.multiplier == reference.lambda);
+      }
       REQUIRE((state.xhat - reference.x).cwiseAbs().maxCoeff() <= 1e-9 * (1.0 + reference.x.cwiseAbs().maxCoeff()));
       REQUIRE(online.phase_names()[state.mode] == c.observer.map().phase_name(reference.regions));
       if (c.observer.map().is_stick_phase(state.mode)) ++stuck;

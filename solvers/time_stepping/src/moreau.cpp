@@ -10,9 +10,9 @@
 #include <algorithm>
 
 #include "hysim/core/errors.hpp"
+#include "hysim/core/set_valued/moreau_step_problem.hpp"
 #include "hysim/core/set_valued/theta_split_map.hpp"
 #include "moreau_sparse_step.hpp"
-#include "moreau_step.hpp"
 
 namespace hysim {
 namespace {
@@ -59,11 +59,13 @@ bool all_finite(ConstVectorRef x) {
   return zero == 0.0;
 }
 
-// The sparse path's stand-in for a StepOperator: the step size only (its factorizations live in
-// the SparseStepper).
-detail::StepOperator step_size_only(double h) {
-  detail::StepOperator op;
+// The sparse path's stand-in for a MoreauStepOperator: the step size and the rows of H whose
+// stuck value is imposed (its factorizations live in the SparseStepper).
+MoreauStepOperator step_size_only(const LureSystem& system, double h, double theta) {
+  MoreauStepOperator op;
   op.h = h;
+  op.theta = theta;
+  op.exact_entry = single_entry_rows(system.H);
   return op;
 }
 
@@ -200,27 +202,24 @@ struct MoreauStepper::Impl {
   DiagonalMap step_map;                   // what the step problem resolves (see step_problem_map)
   std::vector<const ThetaSplitMap*> split;  // per component: its split, or null (fully implicit)
   bool splitting = false;                 // some component's smooth part goes by the theta-rule
-  bool sparse_path;  // see "Linear algebra" in moreau.hpp; then the StepOperators carry only h
-  detail::StepOperator regular;
-  detail::StepOperator other;  // valid when other.h > 0
-  detail::StepSolver step_solver;
+  bool sparse_path;  // see "Linear algebra" in moreau.hpp; then the step operators carry only h and exact_entry
+  MoreauStepOperator regular;
+  MoreauStepOperator other;  // valid when other.h > 0
+  MoreauStepSolver step_solver;
   std::unique_ptr<detail::SparseStepper> sparse;  // set iff sparse_path
-  std::vector<Eigen::Index> exact_entry;  // per row of H: the single state entry it reads, or -1
   Vector u_previous, u_next, u_theta, x_free, v_free, v, x_new, lambda_new;
   Vector v_now, smooth_now;  // splitting: v_k and phi(v_k), the explicit part of the step
   std::vector<int> regions_new;
   NullSink null_sink;
   MoreauSummary summary_, blank_summary_;  // advance()'s result, and what it starts from
-  // Dense path with matrices small enough for detail::predict_small() (the same sums as the
-  // general code's products, in one pass).
-  bool fused_prediction = false;
 
   Impl(LureSystem system_, DiagonalMap rho_, const MoreauOptions& options_)
       : system(std::move(system_)), rho(std::move(rho_)), options(options_),
         step_map(step_problem_map(rho, options.theta)),
         sparse_path(options.linear_algebra == MoreauLinearAlgebra::sparse ||
                     (options.linear_algebra == MoreauLinearAlgebra::automatic && detail::sparse_step_pays(system))),
-        regular(sparse_path ? step_size_only(options.h) : detail::make_step_operator(system, options.h, options.theta)),
+        regular(sparse_path ? step_size_only(system, options.h, options.theta)
+                            : make_moreau_step_operator(system, options.h, options.theta, "simulate_moreau")),
         step_solver(step_map, options.newton_max_iterations, options.newton_tolerance) {
     if (sparse_path)
       sparse = std::make_unique<detail::SparseStepper>(system, step_map, options.h, options.theta,
@@ -233,23 +232,16 @@ struct MoreauStepper::Impl {
         splitting = true;
       }
     v_now.setZero(l), smooth_now.setZero(l);
-    // Rows of H that read one state entry: their stuck value is imposed on that entry exactly.
-    exact_entry.assign(static_cast<std::size_t>(l), -1);
-    for (int i = 0; i < l; ++i) {
-      Eigen::Index nonzeros = 0, where = -1;
-      for (Eigen::Index j = 0; j < n; ++j)
-        if (system.H(i, j) != 0.0) ++nonzeros, where = j;
-      if (nonzeros == 1) exact_entry[static_cast<std::size_t>(i)] = where;
-    }
-    fused_prediction = !sparse_path && detail::small_prediction(regular, system);
     u_previous.setZero(m), u_next.setZero(m), u_theta.setZero(m);
     x_free.setZero(n), x_new.setZero(n), v_free.setZero(l), v.setZero(l), lambda_new.setZero(l);
     regions_new.assign(static_cast<std::size_t>(l), 0);
   }
 
-  const detail::StepOperator& operator_for(double h) {
+  const MoreauStepOperator& operator_for(double h) {
     if (std::abs(h - options.h) <= 1e-12 * options.h) return regular;
-    if (other.h != h) other = sparse_path ? step_size_only(h) : detail::make_step_operator(system, h, options.theta);
+    if (other.h != h)
+      other = sparse_path ? step_size_only(system, h, options.theta)
+                          : make_moreau_step_operator(system, h, options.theta, "simulate_moreau");
     if (sparse) sparse->prepare(h);
     return other;
   }
@@ -257,7 +249,7 @@ struct MoreauStepper::Impl {
   void check_state(const MoreauState& state, const char* caller) const;
   // One step from state.t to t_next with inputs u(state.t) = u_now, u(t_next) = u_step_end. On
   // failure the state is unchanged and report.ok is false; message says why.
-  MoreauStepReport take_step(const detail::StepOperator& op, double t_next, MoreauState& state, ConstVectorRef u_now,
+  MoreauStepReport take_step(const MoreauStepOperator& op, double t_next, MoreauState& state, ConstVectorRef u_now,
                              ConstVectorRef u_step_end, MoreauSink& sink, detail::StepFailure* failure);
   void report(MoreauSink& sink, MoreauState& state, int component, int from, int to, double t, ConstVectorRef x);
   int track_phases(MoreauState& state, MoreauSink& sink);
@@ -342,7 +334,7 @@ int MoreauStepper::Impl::settle_pending(MoreauState& state, MoreauSink& sink) {
   return changes;
 }
 
-MoreauStepReport MoreauStepper::Impl::take_step(const detail::StepOperator& op, double t_next, MoreauState& state,
+MoreauStepReport MoreauStepper::Impl::take_step(const MoreauStepOperator& op, double t_next, MoreauState& state,
                                                ConstVectorRef u_now, ConstVectorRef u_step_end, MoreauSink& sink,
                                                detail::StepFailure* failure) {
   const int l = rho.dimension(), m = system.input_dim();
@@ -362,10 +354,10 @@ MoreauStepReport MoreauStepper::Impl::take_step(const detail::StepOperator& op, 
     } else {
       sparse->predict(op.h, state.x, lambda_new, u_theta, u_step_end, Vector::ConstMapType(nullptr, 0), x_free, v_free);
     }
-  } else if (fused_prediction && !splitting) {
+  } else if (!splitting) {
     const double theta = options.theta;
     for (int j = 0; j < m; ++j) u_theta[j] = theta * u_step_end[j] + (1.0 - theta) * u_now[j];
-    detail::predict_small(op, system, state.x.data(), u_theta.data(), u_step_end, x_free.data(), v_free);
+    op.predict(system, state.x, u_theta, u_step_end, x_free, v_free);
   } else {
     detail::multiply(op.propagate, state.x, x_free);
     if (m > 0) {
@@ -391,7 +383,7 @@ MoreauStepReport MoreauStepper::Impl::take_step(const detail::StepOperator& op, 
   }
   std::copy_n(state.lambda.data(), l, lambda_new.data());  // the Newton start (l > 1), in the step map's terms when splitting
   if (splitting) lambda_new -= (1.0 - options.theta) * smooth_now;
-  const detail::StepResult result = sparse ? sparse->solve(op.h, x_free, v_free, u_step_end, lambda_new, v, x_new)
+  const MoreauStepSolverReport result = sparse ? sparse->solve(op.h, x_free, v_free, u_step_end, lambda_new, v, x_new)
                                            : step_solver.solve(op, v_free, v, lambda_new);
   out.iterations = result.iterations;
   out.residual = result.residual;
@@ -403,22 +395,9 @@ MoreauStepReport MoreauStepper::Impl::take_step(const detail::StepOperator& op, 
                               t_next, result.residual)};
     return out;
   }
-  if (!sparse) {
-    if (fused_prediction) {
-      detail::subtract_product(op.WG, lambda_new.data(), x_free.data(), x_new.data());
-    } else {
-      detail::multiply(op.WG, lambda_new, x_new);
-      x_new = x_free - x_new;
-    }
-  }
+  if (!sparse) op.correct(x_free, lambda_new, x_new);
   rho.regions(v, regions_new);
-  for (int i = 0; i < l; ++i) {
-    const Eigen::Index j = exact_entry[static_cast<std::size_t>(i)];
-    if (j < 0 || !ScalarSetValuedMap::is_stick_region(regions_new[static_cast<std::size_t>(i)])) continue;  // v_i not on a set-valued point
-    double offset = 0.0;  // D_i u: the part of v_i not carried by x_j
-    if (system.D.size() != 0) offset = system.D.row(i).dot(u_step_end);
-    x_new[j] = (v[i] - offset) / system.H(i, j);
-  }
+  op.impose_stuck(system, regions_new, v, u_step_end, x_new);
   // Report the multiplier of rho itself: lambda + (1 - theta) phi(v_{k+1}) lies in
   // sigma(v) + phi(v) = rho(v_{k+1}), as for theta = 1.
   for (int i = 0; i < l && splitting; ++i)
@@ -515,7 +494,7 @@ MoreauSummary MoreauStepper::Impl::advance(double t_end, MoreauState& state, Mor
   const long step_count = static_cast<long>(full_steps);
   const double t_start = state.t;
   const double last_h = step_count > 0 ? t_end - (t_start + static_cast<double>(step_count - 1) * options.h) : options.h;
-  const detail::StepOperator& last = operator_for(last_h);
+  const MoreauStepOperator& last = operator_for(last_h);
 
   sink.on_start(state);
   evaluate_input(state.input, state.t, u_previous);
@@ -535,11 +514,11 @@ MoreauSummary MoreauStepper::Impl::advance(double t_end, MoreauState& state, Mor
   detail::StepFailure failure;
   for (long k = 1; k <= step_count; ++k) {
     const bool final_step = (k == step_count);
-    const detail::StepOperator& op = final_step ? last : regular;
+    const MoreauStepOperator& op = final_step ? last : regular;
     const double t_next = final_step ? t_end : t_start + static_cast<double>(k) * options.h;
     if (!constant_input) evaluate_input(state.input, t_next, u_next);
     const MoreauStepReport step = take_step(op, t_next, state, u_previous, u_next, sink, &failure);
-    summary.newton_iterations += (op.structure == detail::StepStructure::coupled) ? step.iterations : 0;
+    summary.newton_iterations += (op.structure == MoreauStepStructure::coupled) ? step.iterations : 0;
     summary.max_step_residual = std::max(summary.max_step_residual, step.residual);
     if (!step.ok) {
       summary.termination = failure.kind;

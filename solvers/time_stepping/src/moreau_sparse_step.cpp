@@ -170,7 +170,7 @@ bool SparseStepper::factorize_newton(const StepSize& op) {
   return augmented_valid_;
 }
 
-StepResult SparseStepper::solve(double h, ConstVectorRef x_free, ConstVectorRef v_free, ConstVectorRef u_next,
+MoreauStepSolverReport SparseStepper::solve(double h, ConstVectorRef x_free, ConstVectorRef v_free, ConstVectorRef u_next,
                                 VectorRef lambda, VectorRef v, VectorRef x_new) {
   StepSize& op = step_size(h);
   if (l_ == 1) {  // the resolvent, as the dense path's solve_scalar
@@ -182,7 +182,7 @@ StepResult SparseStepper::solve(double h, ConstVectorRef x_free, ConstVectorRef 
     return {true, 1, map.value(v[0]).distance(lambda[0])};
   }
   const double scale = 1.0 + v_free.lpNorm<Eigen::Infinity>();
-  StepResult result;
+  MoreauStepSolverReport result;
   result.converged = false;
   double norm = evaluate(op, x_, u_next, lambda);
   for (result.iterations = 0; result.iterations < max_iterations_; ++result.iterations) {

@@ -5,7 +5,7 @@
 //   predict:  (I - h theta A) x_free = (I + h (1 - theta) A) x_k + h B u_theta - h G lambda_explicit
 //             v_free = H x_free + D u_{k+1}          (lambda_explicit: the theta-splitting's
 //             (1 - theta) phi(v_k), empty without splitting; the map is the step map then)
-//   solve:    the semismooth Newton of the dense path (moreau_step.cpp), the same iterates and line
+//   solve:    the semismooth Newton of the dense path (MoreauStepSolver, core/set_valued/moreau_step_problem.hpp), the same iterates and line
 //             search, carried in (x, lambda) with x = x_free - (I - h theta A)^{-1} h G lambda kept
 //             exact. Its Newton system  J dlambda = -Phi,  J = -(I - S) M - S diag(g),  is
 //             solved through the augmented sparse system
@@ -29,7 +29,7 @@
 #include "band_lu.hpp"
 #include "hysim/core/lure_system.hpp"
 #include "hysim/core/set_valued/diagonal_map.hpp"
-#include "moreau_step.hpp"
+#include "hysim/core/set_valued/moreau_step_problem.hpp"
 
 namespace hysim::detail {
 
@@ -39,7 +39,7 @@ bool sparse_step_pays(const LureSystem& system);
 
 class SparseStepper {
  public:
-  /// Factorizes for step size h; throws ModelError as make_step_operator() does (I - h theta A
+  /// Factorizes for step size h; throws ModelError as make_moreau_step_operator() does (I - h theta A
   /// singular, or a non-positive diagonal entry of M).
   SparseStepper(const LureSystem& system, const DiagonalMap& rho, double h, double theta, int max_iterations,
                 double tolerance);
@@ -57,7 +57,7 @@ class SparseStepper {
   /// v = v_free - M lambda, lambda in rho(v); `lambda` holds on entry the lambda_start of the
   /// predict() just before. x_new is x_free - W h G lambda; v the resolvent point (stuck
   /// components exactly on their point).
-  StepResult solve(double h, ConstVectorRef x_free, ConstVectorRef v_free, ConstVectorRef u_next, VectorRef lambda,
+  MoreauStepSolverReport solve(double h, ConstVectorRef x_free, ConstVectorRef v_free, ConstVectorRef u_next, VectorRef lambda,
                    VectorRef v, VectorRef x_new);
 
   /// Factorizations of the augmented Newton system so far (the only work that depends on the phases).

@@ -7,12 +7,13 @@
 //   xhat_{k+1} = W xhat_k + h W ([B L] [u_k; y_k]) - h W G w_{k+1},    W = (I - h (A - L C))^{-1}
 //   w_{k+1} in rho(v_{k+1}),   v_{k+1} = (H - K C) xhat_{k+1} + [D K] [u_k; y_k].
 //
-// The step problem v_free in v + M rho(v), M = h (H - K C) W G, is solved for l = 1 by the map's
-// resolvent (exact); for l > 1 by Gauss-Seidel sweeps of the componentwise resolvents, which
-// converge when M is close to symmetric positive definite (a certified observer has
-// M = h G^T P G + O(h^2)); a sweep that does not converge is reported, not hidden.
-// (Merge note: this is a small internal Moreau step; it will be MoreauStepper's single step once
-// that is public. advance_to() cannot serve: it allocates per call.)
+// That is the Moreau step with theta = 1 (core/set_valued/moreau_step_problem.hpp) of the
+// observer's inclusion with its input (u_k, y_k) held over the sample, and this class runs exactly
+// that step, so it gives the numbers of MoreauStepper (theta = 1, default Newton options) on
+// observer_system() with that input held; observers/ does not link the solvers, so the step lives
+// in core. The step problem v_free in v + M rho(v), M = h (H - K C) W G, is solved by substitution
+// with the scalar resolvents when M is triangular (l = 1 always), else by semismooth Newton from
+// the previous multiplier; a solve that does not converge is reported, not hidden.
 //
 // Against the observer fed the continuous y, the error is O(h) (hold of y, Euler step).
 //
@@ -20,7 +21,9 @@
 //   SampledObserverState s = observer.make_state(xhat0);
 //   for (...) { if (!observer.step(s, y_k, u_k).converged) stop(); use(s.xhat); }  // allocates nothing
 #include <string>
+#include <vector>
 
+#include "hysim/core/set_valued/moreau_step_problem.hpp"
 #include "hysim/observers/lure_observer.hpp"
 #include "hysim/observers/sampled_observer_state.hpp"
 
@@ -28,13 +31,14 @@ namespace hysim {
 
 struct SampledLureStepReport {
   bool converged = true;
-  int sweeps = 0;         ///< Gauss-Seidel sweeps (l > 1), 0 for l = 1
-  double residual = 0.0;  ///< |v - v_free + M w|_inf of the step problem
+  int iterations = 0;     ///< Newton iterations of a coupled M; 1 for a substitution (triangular M, l = 1)
+  double residual = 0.0;  ///< |v - v_free + M w|_inf + dist(w, rho(v)) of the step problem
 };
 
+/// The defaults are MoreauOptions' (newton_max_iterations, newton_tolerance).
 struct SampledLureOptions {
-  int max_sweeps = 200;       ///< l > 1 only
-  double tolerance = 1e-12;   ///< l > 1: |v - v_free + M w|_inf <= tolerance (1 + |v_free|_inf)
+  int max_iterations = 50;   ///< coupled M only
+  double tolerance = 1e-12;  ///< coupled M: |Phi|_inf <= tolerance (1 + |v_free|_inf)
 };
 
 class SampledLureObserver {
@@ -48,14 +52,17 @@ class SampledLureObserver {
   /// or non-finite entries.
   SampledObserverState make_state(const Vector& xhat0, const Vector& y0, const Vector& u0, double t0 = 0.0) const;
 
-  /// Advances `state` by one sample: t += h. Throws ArgumentError for y or u of the wrong size or
-  /// not finite, or a state of the wrong size. Allocation-free.
+  /// Advances `state` by one sample: t += h. A step problem that does not converge leaves the
+  /// state as it was (report.converged is false). Throws ArgumentError for y or u of the wrong
+  /// size or not finite, or a state of the wrong size. Allocation-free.
   SampledLureStepReport step(SampledObserverState& state, ConstVectorRef y, ConstVectorRef u);
 
   double sample_period() const { return h_; }
   const LureObserver& observer() const { return observer_; }
   /// Names of the phases state.mode indexes (DiagonalMap::phase_names()).
   const std::vector<std::string>& phase_names() const { return phase_names_; }
+  /// The step's linear part (W, M and the structure that decides how the step problem is solved).
+  const MoreauStepOperator& step_operator() const { return op_; }
 
  private:
   LureObserver observer_;
@@ -63,8 +70,10 @@ class SampledLureObserver {
   double h_;
   SampledLureOptions options_;
   std::vector<std::string> phase_names_;
-  Matrix propagate_, input_gain_, WG_, M_;
-  Vector held_, x_free_, v_free_, v_;
+  MoreauStepOperator op_;
+  MoreauStepSolver solver_;
+  Vector held_, x_free_, v_free_, v_, x_next_, lambda_;
+  std::vector<int> regions_;
 };
 
 }  // namespace hysim

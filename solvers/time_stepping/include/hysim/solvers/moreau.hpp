@@ -35,6 +35,8 @@
 //   l > 1, otherwise: semismooth Newton on  Phi(lambda)_i = v_i - (I + g_i rho_i)^{-1}(v_i + g_i lambda_i),
 //           v = v_free - M lambda, g_i = M_ii, with a backtracking line search from the previous
 //           multiplier; its residual is reported.
+// The dense step (operator, prediction, step problem, stuck rows) is core's MoreauStepOperator and
+// MoreauStepSolver (core/set_valued/moreau_step_problem.hpp), which SampledLureObserver runs too.
 //
 // Phases are per component: component i is in region_i = rho_i.region(v_i) (ScalarSetValuedMap::
 // region), "stick" on a set-valued point (its multiplier inside a set value) or on a branch

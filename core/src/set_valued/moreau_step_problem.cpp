@@ -1,0 +1,290 @@
+#include "hysim/core/set_valued/moreau_step_problem.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "hysim/core/errors.hpp"
+
+namespace hysim {
+
+std::string_view to_string(MoreauStepStructure structure) {
+  switch (structure) {
+    case MoreauStepStructure::lower_triangular: return "lower_triangular";
+    case MoreauStepStructure::upper_triangular: return "upper_triangular";
+    case MoreauStepStructure::coupled: return "coupled";
+  }
+  return "unknown";
+}
+
+MoreauStepStructure detect_step_structure(const Matrix& M) {
+  const Eigen::Index l = M.rows();
+  const double zero = kMoreauStructureTolerance * M.cwiseAbs().maxCoeff();
+  bool lower = true, upper = true;
+  for (Eigen::Index i = 0; i < l; ++i)
+    for (Eigen::Index j = 0; j < l; ++j) {
+      if (j > i && std::abs(M(i, j)) > zero) lower = false;
+      if (j < i && std::abs(M(i, j)) > zero) upper = false;
+    }
+  if (lower) return MoreauStepStructure::lower_triangular;
+  if (upper) return MoreauStepStructure::upper_triangular;
+  return MoreauStepStructure::coupled;
+}
+
+std::vector<Eigen::Index> single_entry_rows(const Matrix& H) {
+  std::vector<Eigen::Index> entry(static_cast<std::size_t>(H.rows()), -1);
+  for (Eigen::Index i = 0; i < H.rows(); ++i) {
+    Eigen::Index nonzeros = 0, where = -1;
+    for (Eigen::Index j = 0; j < H.cols(); ++j)
+      if (H(i, j) != 0.0) ++nonzeros, where = j;
+    if (nonzeros == 1) entry[static_cast<std::size_t>(i)] = where;
+  }
+  return entry;
+}
+
+MoreauStepOperator make_moreau_step_operator(const LureSystem& system, double h, double theta, std::string_view caller) {
+  const int n = system.state_dim();
+  const Matrix I = Matrix::Identity(n, n);
+  Eigen::PartialPivLU<Matrix> implicit_part(I - h * theta * system.A);
+  // PartialPivLU does not report singularity; an estimate of the reciprocal condition number does.
+  if (!(implicit_part.rcond() > 1e-14))
+    throw ModelError(fmt::format("{}: I - h theta A is singular for h = {}, theta = {} (rcond {}); use a smaller h", caller,
+                                 h, theta, implicit_part.rcond()));
+  MoreauStepOperator op;
+  op.h = h;
+  op.theta = theta;
+  op.propagate = implicit_part.solve(I + h * (1.0 - theta) * system.A);
+  op.input_gain = system.input_dim() > 0 ? Matrix(implicit_part.solve(h * system.B)) : Matrix::Zero(n, 0);
+  op.WG = implicit_part.solve(h * system.G);
+  op.M = system.H * op.WG;
+  for (Eigen::Index i = 0; i < op.M.rows(); ++i)
+    if (!(op.M(i, i) > 0.0))
+      throw ModelError(fmt::format(
+          "{0}: the step problem's M = h H (I - h theta A)^-1 G has M({1},{1}) = {2:.6g}, not > 0, for h = {3}: "
+          "component {1} of the multiplier does not oppose v = H x + D u (check the signs of G and H)",
+          caller, i, op.M(i, i), h));
+  op.structure = detect_step_structure(op.M);
+  op.exact_entry = single_entry_rows(system.H);
+  return op;
+}
+
+namespace detail {
+
+void multiply(const Matrix& M, ConstVectorRef x, VectorRef dst) {
+  if (M.size() > 64) {
+    dst.noalias() = M * x;
+    return;
+  }
+  const Eigen::Index rows = M.rows(), cols = M.cols();
+  const double* a = M.data();
+  const double* in = x.data();
+  double* out = dst.data();
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    double sum = 0.0;
+    for (Eigen::Index k = 0; k < cols; ++k) sum += a[i + k * rows] * in[k];
+    out[i] = sum;
+  }
+}
+
+void subtract_product(const Matrix& M, const double* lambda, const double* x, double* out) {
+  const Eigen::Index rows = M.rows(), cols = M.cols();
+  const double* a = M.data();
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    double sum = 0.0;
+    for (Eigen::Index k = 0; k < cols; ++k) sum += a[i + k * rows] * lambda[k];
+    out[i] = x[i] - sum;
+  }
+}
+
+}  // namespace detail
+
+void MoreauStepOperator::predict(const LureSystem& system, ConstVectorRef x, ConstVectorRef u_theta,
+                                 ConstVectorRef u_next, VectorRef x_free, VectorRef v_free) const {
+  const Eigen::Index n = propagate.rows(), m = input_gain.cols(), l = system.H.rows();
+  const double* Bu = input_gain.data();
+  const double* u = u_theta.data();
+  double* xf = x_free.data();
+  if (propagate.size() <= 64 && input_gain.size() <= 64 && system.H.size() <= 64) {
+    // One pass, each product summed as detail::multiply() sums it.
+    const double* P = propagate.data();
+    const double* in = x.data();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double sum = 0.0;
+      for (Eigen::Index k = 0; k < n; ++k) sum += P[i + k * n] * in[k];
+      if (m > 0) {  // input_gain u_theta summed on its own and added, as the branch below does
+        double input = 0.0;
+        for (Eigen::Index j = 0; j < m; ++j) input += Bu[i + j * n] * u[j];
+        sum += input;
+      }
+      xf[i] = sum;
+    }
+    const double* H = system.H.data();
+    double* v = v_free.data();
+    for (Eigen::Index i = 0; i < l; ++i) {
+      double sum = 0.0;
+      for (Eigen::Index k = 0; k < n; ++k) sum += H[i + k * l] * xf[k];
+      v[i] = sum;
+    }
+  } else {
+    detail::multiply(propagate, x, x_free);
+    if (m > 0 && input_gain.size() <= 64) {
+      for (Eigen::Index i = 0; i < n; ++i) {
+        double input = 0.0;
+        for (Eigen::Index j = 0; j < m; ++j) input += Bu[i + j * n] * u[j];
+        xf[i] += input;
+      }
+    } else if (m > 0) {
+      x_free.noalias() += input_gain * u_theta;
+    }
+    detail::multiply(system.H, x_free, v_free);
+  }
+  if (system.D.size() != 0) v_free.noalias() += system.D * u_next;
+}
+
+void MoreauStepOperator::correct(ConstVectorRef x_free, ConstVectorRef lambda, VectorRef x_next) const {
+  if (WG.size() <= 64) {
+    detail::subtract_product(WG, lambda.data(), x_free.data(), x_next.data());
+  } else {
+    detail::multiply(WG, lambda, x_next);
+    x_next = x_free - x_next;
+  }
+}
+
+void MoreauStepOperator::impose_stuck(const LureSystem& system, std::span<const int> regions, ConstVectorRef v,
+                                      ConstVectorRef u_next, VectorRef x_next) const {
+  for (std::size_t i = 0; i < exact_entry.size(); ++i) {
+    const Eigen::Index j = exact_entry[i];
+    if (j < 0 || !ScalarSetValuedMap::is_stick_region(regions[i])) continue;  // v_i not on a set-valued point
+    const auto row = static_cast<Eigen::Index>(i);
+    double offset = 0.0;  // D_i u: the part of v_i not carried by x_j
+    if (system.D.size() != 0) offset = system.D.row(row).dot(u_next);
+    x_next[j] = (v[row] - offset) / system.H(row, j);
+  }
+}
+
+MoreauStepSolver::MoreauStepSolver(DiagonalMap rho, int max_iterations, double tolerance)
+    : rho_(std::move(rho)), max_iterations_(max_iterations), tolerance_(tolerance) {
+  if (rho_.dimension() == 0) throw ArgumentError("MoreauStepSolver: the set-valued map is empty");
+  if (max_iterations < 1 || !(tolerance > 0.0))
+    throw ArgumentError(fmt::format("MoreauStepSolver: max_iterations must be >= 1 and tolerance > 0, got {} and {}",
+                                    max_iterations, tolerance));
+  const int l = rho_.dimension();
+  for (int i = 0; i < l; ++i) maps_.push_back(&rho_.component(i));
+  for (Vector* work : {&gamma_, &v_, &w_, &resolved_, &phi_, &step_, &trial_, &slopes_}) work->setZero(l);
+  jacobian_.setZero(l, l);
+  lu_ = Eigen::PartialPivLU<Matrix>(l);
+}
+
+MoreauStepSolverReport MoreauStepSolver::solve(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v,
+                                               VectorRef lambda, bool force_newton) {
+  if (!force_newton || maps_.size() == 1) {
+    if (op.structure == MoreauStepStructure::lower_triangular) return solve_lower(op, v_free, v, lambda);
+    if (op.structure == MoreauStepStructure::upper_triangular) return solve_upper(op, v_free, v, lambda);
+  }
+  return solve_coupled(op, v_free, v, lambda);
+}
+
+// Row i of v_free in v + M rho(v) with the multipliers of the rows already solved moved to the
+// left: target_i in v_i + M_ii rho_i(v_i), so v_i = (I + M_ii rho_i)^{-1}(target_i) and lambda_i
+// follows from v_i = target_i - M_ii lambda_i.
+MoreauStepSolverReport MoreauStepSolver::solve_lower(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v,
+                                                     VectorRef lambda) const {
+  const Eigen::Index l = v.size();
+  const double* M = op.M.data();  // column-major, l x l
+  for (Eigen::Index i = 0; i < l; ++i) {
+    double target = v_free[i];
+    for (Eigen::Index j = 0; j < i; ++j) target -= M[i + j * l] * lambda[j];
+    const double Mii = M[i + i * l];
+    v[i] = maps_[static_cast<std::size_t>(i)]->resolvent(Mii, target);
+    lambda[i] = (target - v[i]) / Mii;
+  }
+  return {true, 1, substitution_residual(op, v_free, v, lambda)};
+}
+
+MoreauStepSolverReport MoreauStepSolver::solve_upper(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v,
+                                                     VectorRef lambda) const {
+  const Eigen::Index l = v.size();
+  const double* M = op.M.data();
+  for (Eigen::Index i = l - 1; i >= 0; --i) {
+    double target = v_free[i];
+    for (Eigen::Index j = i + 1; j < l; ++j) target -= M[i + j * l] * lambda[j];
+    const double Mii = M[i + i * l];
+    v[i] = maps_[static_cast<std::size_t>(i)]->resolvent(Mii, target);
+    lambda[i] = (target - v[i]) / Mii;
+  }
+  return {true, 1, substitution_residual(op, v_free, v, lambda)};
+}
+
+double MoreauStepSolver::substitution_residual(const MoreauStepOperator& op, ConstVectorRef v_free, ConstVectorRef v,
+                                               ConstVectorRef lambda) const {
+  const Eigen::Index l = v.size();
+  if (l == 1) return maps_[0]->value(v[0]).distance(lambda[0]);  // the linear part holds by construction
+  // The linear part with the whole M: what the substitution dropped (off-triangle entries below
+  // kMoreauStructureTolerance) shows here.
+  const double* M = op.M.data();
+  double linear = 0.0, distance2 = 0.0;
+  for (Eigen::Index i = 0; i < l; ++i) {
+    double row = v[i] - v_free[i];
+    for (Eigen::Index j = 0; j < l; ++j) row += M[i + j * l] * lambda[j];
+    linear = std::max(linear, std::abs(row));
+    const double d = maps_[static_cast<std::size_t>(i)]->value(v[i]).distance(lambda[i]);
+    distance2 += d * d;
+  }
+  return linear + std::sqrt(distance2);
+}
+
+double MoreauStepSolver::evaluate(const MoreauStepOperator& op, ConstVectorRef v_free, ConstVectorRef lambda) {
+  v_.noalias() = v_free - op.M * lambda;
+  w_ = v_ + gamma_.cwiseProduct(lambda);
+  rho_.resolvent(gamma_, w_, resolved_);
+  phi_ = v_ - resolved_;
+  return phi_.norm();
+}
+
+MoreauStepSolverReport MoreauStepSolver::solve_coupled(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v,
+                                                       VectorRef lambda) {
+  // lambda_i in rho_i(v_i)  <=>  v_i = (I + g_i rho_i)^{-1}(v_i + g_i lambda_i) for any g_i > 0; with
+  // g_i = M_ii the two terms are on the same scale. Phi is semismooth; its generalized Jacobian is
+  // -M - diag(J')(-M + diag(g)) with J' the resolvent derivatives (0 on stuck components).
+  const int l = rho_.dimension();
+  gamma_ = op.M.diagonal();
+  const double scale = 1.0 + v_free.lpNorm<Eigen::Infinity>();
+  MoreauStepSolverReport result;
+  result.converged = false;
+  double norm = evaluate(op, v_free, lambda);
+  for (result.iterations = 0; result.iterations < max_iterations_; ++result.iterations) {
+    if (phi_.lpNorm<Eigen::Infinity>() <= tolerance_ * scale) {
+      result.converged = true;
+      break;
+    }
+    for (int i = 0; i < l; ++i)  // resolved_: of this lambda
+      slopes_[i] = maps_[static_cast<std::size_t>(i)]->resolvent_derivative(gamma_[i], w_[i], resolved_[i]);
+    jacobian_ = -op.M;
+    for (int i = 0; i < l; ++i) {
+      jacobian_.row(i) += slopes_[i] * op.M.row(i);
+      jacobian_(i, i) -= slopes_[i] * gamma_[i];
+    }
+    lu_.compute(jacobian_);
+    step_ = lu_.solve(phi_);
+    step_ = -step_;
+    // Backtracking on |Phi|: full steps once the active set is right, shorter ones while it changes.
+    double t = 1.0;
+    trial_ = lambda + step_;
+    double trial_norm = evaluate(op, v_free, trial_);
+    while (trial_norm > (1.0 - 1e-4 * t) * norm && t > 1e-10) {
+      t *= 0.5;
+      trial_ = lambda + t * step_;
+      trial_norm = evaluate(op, v_free, trial_);
+    }
+    if (!std::isfinite(trial_norm)) break;
+    lambda = trial_;
+    norm = trial_norm;
+  }
+  evaluate(op, v_free, lambda);
+  v = resolved_;  // stuck components sit exactly on their set-valued point
+  result.residual = (v_ - v).lpNorm<Eigen::Infinity>() + rho_.distance(v, lambda);  // v_ = v_free - M lambda
+  return result;
+}
+
+}  // namespace hysim
