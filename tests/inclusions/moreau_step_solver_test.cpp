@@ -8,8 +8,9 @@
 #include <random>
 
 #include "hysim/core/constant_input.hpp"
-#include "hysim/core/set_valued/moreau_step_problem.hpp"
+#include "hysim/core/errors.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
+#include "hysim/core/set_valued/moreau_step_problem.hpp"
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
 #include "hysim/models/paper_rotor.hpp"
@@ -182,4 +183,48 @@ TEST_CASE("Plant + observer runs by substitution agree with the same runs by New
   }
   REQUIRE(stuck_steps > 0);
   REQUIRE(stuck_steps < 5000);
+}
+
+TEST_CASE("The step operator's prediction, correction and stuck rows are the step's formulas", "[moreau][step_solver]") {
+  // n = 3 takes the one-pass loops, n = 12 Eigen's products; both must be the formulas of
+  // moreau_step_problem.hpp (to rounding) with the stuck velocity imposed exactly.
+  for (const int n : {3, 12}) {
+    INFO("n = " << n);
+    std::mt19937 random(5 + n);
+    std::uniform_real_distribution<double> entry(-1.0, 1.0);
+    LureSystem system;
+    system.A = Matrix::NullaryExpr(n, n, [&] { return entry(random); }) - 2.0 * Matrix::Identity(n, n);
+    system.B = Matrix::NullaryExpr(n, 2, [&] { return entry(random); });
+    system.C = Matrix::Zero(0, n);
+    system.G = Matrix::Zero(n, 1);
+    system.G(n - 1, 0) = 1.0;
+    system.H = Matrix::Zero(1, n);
+    system.H(0, n - 1) = 2.0;  // one state entry: its stuck value is imposed
+    system.D = Matrix::Constant(1, 2, 0.25);
+    const double h = 1e-2, theta = 0.75;
+    const MoreauStepOperator op = make_moreau_step_operator(system, h, theta);
+    REQUIRE(op.exact_entry == std::vector<Eigen::Index>{n - 1});
+    const Matrix W = (Matrix::Identity(n, n) - h * theta * system.A).inverse();
+    const Vector x = Vector::NullaryExpr(n, [&] { return entry(random); });
+    const Vector u_theta = (Vector(2) << 0.3, -0.7).finished(), u_next = (Vector(2) << 0.5, 0.1).finished();
+    Vector x_free(n), v_free(1), x_next(n);
+    op.predict(system, x, u_theta, u_next, x_free, v_free);
+    const Vector x_free_formula = W * ((Matrix::Identity(n, n) + h * (1.0 - theta) * system.A) * x + h * system.B * u_theta);
+    CHECK((x_free - x_free_formula).lpNorm<Eigen::Infinity>() <= 1e-13);
+    CHECK(std::abs(v_free[0] - (system.H * x_free_formula + system.D * u_next)[0]) <= 1e-13);
+
+    MoreauStepSolver solver(SignMap(-1.0, 1.0));
+    Vector v(1), lambda = Vector::Zero(1);
+    const Vector v_stuck = Vector::Constant(1, 0.5 * op.M(0, 0));  // |v_free| < M: held at v = 0
+    REQUIRE(solver.solve(op, v_stuck, v, lambda).converged);
+    REQUIRE(v[0] == 0.0);
+    op.correct(x_free, lambda, x_next);
+    CHECK((x_next - (x_free - h * W * system.G * lambda)).lpNorm<Eigen::Infinity>() <= 1e-13);
+    std::vector<int> regions(1);
+    solver.map().regions(v, regions);
+    op.impose_stuck(system, regions, v, u_next, x_next);
+    CHECK(x_next[n - 1] == (0.0 - 0.25 * (u_next[0] + u_next[1])) / 2.0);  // v = H x + D u exactly on the point
+  }
+  CHECK_THROWS_AS(MoreauStepSolver(SignMap(-1.0, 1.0), 0), ArgumentError);
+  CHECK(to_string(MoreauStepStructure::coupled) == "coupled");
 }
