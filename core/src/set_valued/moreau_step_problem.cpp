@@ -97,71 +97,74 @@ void subtract_product(const Matrix& M, const double* lambda, const double* x, do
   }
 }
 
-}  // namespace detail
-
-void MoreauStepOperator::predict(const LureSystem& system, ConstVectorRef x, ConstVectorRef u_theta,
-                                 ConstVectorRef u_next, VectorRef x_free, VectorRef v_free) const {
-  const Eigen::Index n = propagate.rows(), m = input_gain.cols(), l = system.H.rows();
-  const double* Bu = input_gain.data();
-  const double* u = u_theta.data();
-  double* xf = x_free.data();
-  if (propagate.size() <= 64 && input_gain.size() <= 64 && system.H.size() <= 64) {
-    // One pass, each product summed as detail::multiply() sums it.
-    const double* P = propagate.data();
-    const double* in = x.data();
+void predict(const MoreauStepOperator& op, const LureSystem& system, const double* x, const double* u_theta,
+             const double* u_next, double* x_free, double* v_free) {
+  const Matrix& P = op.propagate;
+  const Matrix& Bu = op.input_gain;
+  const Eigen::Index n = P.rows(), m = Bu.cols(), l = system.H.rows();
+  const double* b = Bu.data();
+  if (P.size() <= 64 && Bu.size() <= 64 && system.H.size() <= 64) {
+    // One pass, each product summed as multiply() sums it.
+    const double* p = P.data();
     for (Eigen::Index i = 0; i < n; ++i) {
       double sum = 0.0;
-      for (Eigen::Index k = 0; k < n; ++k) sum += P[i + k * n] * in[k];
+      for (Eigen::Index k = 0; k < n; ++k) sum += p[i + k * n] * x[k];
       if (m > 0) {  // input_gain u_theta summed on its own and added, as the branch below does
         double input = 0.0;
-        for (Eigen::Index j = 0; j < m; ++j) input += Bu[i + j * n] * u[j];
+        for (Eigen::Index j = 0; j < m; ++j) input += b[i + j * n] * u_theta[j];
         sum += input;
       }
-      xf[i] = sum;
+      x_free[i] = sum;
     }
     const double* H = system.H.data();
-    double* v = v_free.data();
     for (Eigen::Index i = 0; i < l; ++i) {
       double sum = 0.0;
-      for (Eigen::Index k = 0; k < n; ++k) sum += H[i + k * l] * xf[k];
-      v[i] = sum;
+      for (Eigen::Index k = 0; k < n; ++k) sum += H[i + k * l] * x_free[k];
+      v_free[i] = sum;
     }
   } else {
-    detail::multiply(propagate, x, x_free);
-    if (m > 0 && input_gain.size() <= 64) {
+    Eigen::Map<Vector> xf(x_free, n);
+    multiply(P, Eigen::Map<const Vector>(x, n), xf);
+    if (m > 0 && Bu.size() <= 64) {
       for (Eigen::Index i = 0; i < n; ++i) {
         double input = 0.0;
-        for (Eigen::Index j = 0; j < m; ++j) input += Bu[i + j * n] * u[j];
-        xf[i] += input;
+        for (Eigen::Index j = 0; j < m; ++j) input += b[i + j * n] * u_theta[j];
+        x_free[i] += input;
       }
     } else if (m > 0) {
-      x_free.noalias() += input_gain * u_theta;
+      xf.noalias() += Bu * Eigen::Map<const Vector>(u_theta, m);
     }
-    detail::multiply(system.H, x_free, v_free);
+    multiply(system.H, xf, Eigen::Map<Vector>(v_free, l));
   }
-  if (system.D.size() != 0) v_free.noalias() += system.D * u_next;
+  if (system.D.size() != 0)
+    Eigen::Map<Vector>(v_free, l).noalias() += system.D * Eigen::Map<const Vector>(u_next, system.D.cols());
 }
 
-void MoreauStepOperator::correct(ConstVectorRef x_free, ConstVectorRef lambda, VectorRef x_next) const {
+void correct(const MoreauStepOperator& op, const double* x_free, const double* lambda, double* x_next) {
+  const Matrix& WG = op.WG;
   if (WG.size() <= 64) {
-    detail::subtract_product(WG, lambda.data(), x_free.data(), x_next.data());
+    subtract_product(WG, lambda, x_free, x_next);
   } else {
-    detail::multiply(WG, lambda, x_next);
-    x_next = x_free - x_next;
+    Eigen::Map<Vector> next(x_next, WG.rows());
+    multiply(WG, Eigen::Map<const Vector>(lambda, WG.cols()), next);
+    next = Eigen::Map<const Vector>(x_free, WG.rows()) - next;
   }
 }
 
-void MoreauStepOperator::impose_stuck(const LureSystem& system, std::span<const int> regions, ConstVectorRef v,
-                                      ConstVectorRef u_next, VectorRef x_next) const {
-  for (std::size_t i = 0; i < exact_entry.size(); ++i) {
-    const Eigen::Index j = exact_entry[i];
+void impose_stuck(const MoreauStepOperator& op, const LureSystem& system, const int* regions, const double* v,
+                  const double* u_next, double* x_next) {
+  for (std::size_t i = 0; i < op.exact_entry.size(); ++i) {
+    const Eigen::Index j = op.exact_entry[i];
     if (j < 0 || !ScalarSetValuedMap::is_stick_region(regions[i])) continue;  // v_i not on a set-valued point
     const auto row = static_cast<Eigen::Index>(i);
     double offset = 0.0;  // D_i u: the part of v_i not carried by x_j
-    if (system.D.size() != 0) offset = system.D.row(row).dot(u_next);
+    if (system.D.size() != 0)
+      for (Eigen::Index k = 0; k < system.D.cols(); ++k) offset += system.D(row, k) * u_next[k];
     x_next[j] = (v[row] - offset) / system.H(row, j);
   }
 }
+
+}  // namespace detail
 
 MoreauStepSolver::MoreauStepSolver(DiagonalMap rho, int max_iterations, double tolerance)
     : rho_(std::move(rho)), max_iterations_(max_iterations), tolerance_(tolerance) {

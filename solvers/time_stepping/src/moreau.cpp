@@ -357,7 +357,7 @@ MoreauStepReport MoreauStepper::Impl::take_step(const MoreauStepOperator& op, do
   } else if (!splitting) {
     const double theta = options.theta;
     for (int j = 0; j < m; ++j) u_theta[j] = theta * u_step_end[j] + (1.0 - theta) * u_now[j];
-    op.predict(system, state.x, u_theta, u_step_end, x_free, v_free);
+    detail::predict(op, system, state.x.data(), u_theta.data(), u_step_end.data(), x_free.data(), v_free.data());
   } else {
     detail::multiply(op.propagate, state.x, x_free);
     if (m > 0) {
@@ -395,9 +395,9 @@ MoreauStepReport MoreauStepper::Impl::take_step(const MoreauStepOperator& op, do
                               t_next, result.residual)};
     return out;
   }
-  if (!sparse) op.correct(x_free, lambda_new, x_new);
+  if (!sparse) detail::correct(op, x_free.data(), lambda_new.data(), x_new.data());
   rho.regions(v, regions_new);
-  op.impose_stuck(system, regions_new, v, u_step_end, x_new);
+  detail::impose_stuck(op, system, regions_new.data(), v.data(), u_step_end.data(), x_new.data());
   // Report the multiplier of rho itself: lambda + (1 - theta) phi(v_{k+1}) lies in
   // sigma(v) + phi(v) = rho(v_{k+1}), as for theta = 1.
   for (int i = 0; i < l && splitting; ++i)

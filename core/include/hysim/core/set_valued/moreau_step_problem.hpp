@@ -156,6 +156,27 @@ namespace detail {
 void multiply(const Matrix& M, ConstVectorRef x, VectorRef dst);
 /// out = x - M lambda, with M lambda summed as multiply() sums it (M of at most 64 entries).
 void subtract_product(const Matrix& M, const double* lambda, const double* x, double* out);
+// MoreauStepOperator's predict, correct and impose_stuck on the vectors' storage (sizes as there).
+// The methods only forward to these; MoreauStepper's loop calls them directly, since a
+// Ref<const Vector> made per call (and its empty copy buffer released) is a few per cent of a
+// small system's step.
+void predict(const MoreauStepOperator& op, const LureSystem& system, const double* x, const double* u_theta,
+             const double* u_next, double* x_free, double* v_free);
+void correct(const MoreauStepOperator& op, const double* x_free, const double* lambda, double* x_next);
+void impose_stuck(const MoreauStepOperator& op, const LureSystem& system, const int* regions, const double* v,
+                  const double* u_next, double* x_next);
 }  // namespace detail
+
+inline void MoreauStepOperator::predict(const LureSystem& system, ConstVectorRef x, ConstVectorRef u_theta,
+                                        ConstVectorRef u_next, VectorRef x_free, VectorRef v_free) const {
+  detail::predict(*this, system, x.data(), u_theta.data(), u_next.data(), x_free.data(), v_free.data());
+}
+inline void MoreauStepOperator::correct(ConstVectorRef x_free, ConstVectorRef lambda, VectorRef x_next) const {
+  detail::correct(*this, x_free.data(), lambda.data(), x_next.data());
+}
+inline void MoreauStepOperator::impose_stuck(const LureSystem& system, std::span<const int> regions, ConstVectorRef v,
+                                             ConstVectorRef u_next, VectorRef x_next) const {
+  detail::impose_stuck(*this, system, regions.data(), v.data(), u_next.data(), x_next.data());
+}
 
 }  // namespace hysim
