@@ -1,14 +1,12 @@
 // Builds against an installed hysim and touches every library: a user's own automaton simulated
-// event-driven, a relay inclusion by Moreau time-stepping and its step problem, an observer
-// designed through CSDP, a user's own time-dependent gate run in pieces with a sampler, the online
-// PWL observer, the exact PWL paradigm and an experiment log written and read back.
+// event-driven, a relay inclusion by Moreau time-stepping, an observer designed through CSDP, a
+// user's own time-dependent gate run in pieces with a sampler, the online PWL observer, the exact
+// PWL paradigm and an experiment log written and read back.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <string>
 
 #include "hysim/core/hybrid_automaton.hpp"
-#include "hysim/core/set_valued/moreau_step_problem.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
 #include "hysim/models/paper_rotor.hpp"
@@ -44,8 +42,6 @@ int main() {
   HybridArc relay_arc;
   const auto stepped = simulate_moreau(relay.system, relay.map, state, moreau, relay_arc);
   std::printf("moreau: %s\n", stepped.brief_report().c_str());
-  const MoreauStepOperator step = make_moreau_step_operator(relay.system, moreau.h);  // the core step problem
-  std::printf("moreau step problem: %s M, M(0,0) = %g\n", std::string(to_string(step.structure)).c_str(), step.M(0, 0));
 
   const models::PaperRotor rotor = models::paper_rotor();
   // The loop transformation with the friction law's own steepest slope (the paper's -0.02 is not enough).
