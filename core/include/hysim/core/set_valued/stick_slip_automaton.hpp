@@ -22,8 +22,13 @@
 //
 // The modes declare their regions as invariants: slip+ v - s >= 0, slip- s - v >= 0, stick
 // v = s and lo <= lambda_req <= hi. So make_context(x0, t0, input) picks the mode from the state
-// (on v = s: stick if lambda_req is inside rho(s), else the slip side the flow moves into), and a
-// context started in stick with v != s, or with a multiplier outside rho(s), is refused.
+// by the initial-phase rule every paradigm shares (ScalarSetValuedMap::initial_region: on v = s,
+// stick if lambda_req is inside rho(s), else the slip side the flow moves into), and a context
+// started in stick with v != s, or with a multiplier outside rho(s), is refused.
+//
+// The modes, guards, reset and invariants are add_stick_slip_modes() (stick_slip_modes.hpp), the
+// one builder the Lur'e observer's automaton uses too; this file supplies the plant's v, free
+// flow, lambda_req, stick projector and Jacobians.
 //
 // The input is the context's: input_dim() == m, and flows and guards read u(t) from their
 // arguments, so lambda_req follows a time-varying input. lambda_req ignores d(D u)/dt, so a
