@@ -35,6 +35,17 @@ int ScalarSetValuedMap::region(double v) const {
   return 2 * below;
 }
 
+int ScalarSetValuedMap::phase_region(int region, double required) const {
+  if (region < 0 || region >= region_count())
+    throw ArgumentError(fmt::format("phase_region of {}: region {} is outside [0, {}); pass region(v) of a v of this map",
+                                    describe(), region, region_count()));
+  if (!is_stick_region(region)) return region;
+  const Interval set = value(set_valued_points()[static_cast<std::size_t>(region / 2)]);
+  if (required > set.upper) return region + 1;
+  if (required < set.lower) return region - 1;
+  return region;
+}
+
 std::string ScalarSetValuedMap::region_name(int region) const {
   const int k = static_cast<int>(set_valued_points().size());
   if (region < 0 || region > 2 * k) return fmt::format("region{}", region);

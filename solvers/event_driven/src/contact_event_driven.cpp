@@ -149,18 +149,16 @@ struct ContactEventDriven::Impl {
   }
 
   // Releases stuck contacts whose multiplier lies outside their set value, one at a time, until
-  // none does. False if that does not settle (then the run stops as zeno).
+  // none does: the initial-phase rule (ScalarSetValuedMap::phase_region) for the multipliers
+  // that hold the stuck set together. False if that does not settle (then the run stops as zeno).
   bool settle(Run* run, double t) {
     for (int round = 0; round < 2 * model.l + 2; ++round) {
       model.evaluate(t, x);
       int culprit = -1, to = 0;
       for (int i : model.stuck) {
-        const detail::Contact& c = model.contacts[static_cast<std::size_t>(i)];
         const int r = model.regions[static_cast<std::size_t>(i)];
-        const auto p = static_cast<std::size_t>((r - 1) / 2);
-        if (model.lambda[i] > c.hi[p]) to = r + 1;
-        else if (model.lambda[i] < c.lo[p]) to = r - 1;
-        else continue;
+        to = model.contacts[static_cast<std::size_t>(i)].map->phase_region(r, model.lambda[i]);
+        if (to == r) continue;
         culprit = i;
         break;
       }

@@ -147,9 +147,9 @@ MoreauState make_moreau_state(const LureSystem& system, const DiagonalMap& rho, 
   state.pending_point.assign(static_cast<std::size_t>(l), -1);
   state.pending_x = x0;
 
-  // l = 1 starting on a set-valued point: the phase is the one the state is about to be in. It
-  // sticks only if the multiplier that holds v still, H (A x + B u) / (H G), lies in the set;
-  // otherwise it starts slipping towards that side (as make_stick_slip_automaton's initial mode).
+  // l = 1 starting on a set-valued point: the phase is the one the state is about to be in, by the
+  // rule every paradigm shares (ScalarSetValuedMap::initial_region) with the multiplier that holds
+  // v still, H (A x + B u) / (H G).
   const ScalarSetValuedMap& map = rho.component(0);
   const double HG = (system.H * system.G)(0, 0);
   if (l == 1 && map.is_set_valued_at(v[0]) && HG > 0.0) {
@@ -157,9 +157,7 @@ MoreauState make_moreau_state(const LureSystem& system, const DiagonalMap& rho, 
     if (system.input_dim() > 0) xdot += system.B * u;
     const double required = (system.H * xdot)(0) / HG;
     const Interval set = map.value(v[0]);
-    const int region = map.region(v[0]);
-    if (required > set.upper) state.regions[0] = region + 1;
-    if (required < set.lower) state.regions[0] = region - 1;
+    state.regions[0] = map.initial_region(v[0], required);
     state.lambda[0] = std::clamp(required, set.lower, set.upper);
   }
   return state;

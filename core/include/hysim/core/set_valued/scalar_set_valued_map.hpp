@@ -90,6 +90,17 @@ class ScalarSetValuedMap {
   int region(double v) const;
   int region_count() const { return 2 * static_cast<int>(set_valued_points().size()) + 1; }
   static bool is_stick_region(int region) { return region % 2 == 1; }
+  /// The initial-phase rule every paradigm shares (make_moreau_state, the contact solver, the
+  /// stick/slip automata through their invariants): a state in `region` whose multiplier would
+  /// have to be `required` to hold v where it is. On a branch, that region. On a set-valued point
+  /// s_i, the point itself (stick) if required lies in rho(s_i) = [lo, hi], ends included;
+  /// otherwise the branch v moves into once the multiplier stops at the nearer end: above
+  /// (region + 1) if required > hi, below (region - 1) if required < lo (for H G > 0, which every
+  /// paradigm requires of a sticking contact). Throws ArgumentError for a region outside
+  /// [0, region_count()).
+  int phase_region(int region, double required) const;
+  /// phase_region(region(v), required): the region a run started at v enters.
+  int initial_region(double v, double required) const { return phase_region(region(v), required); }
 
   /// A Clarke generalized derivative of w -> resolvent(gamma, w): 0 where the resolvent sits on a
   /// set-valued point with w strictly inside its segment, 1 / (1 + gamma rho'(v)) on a branch.

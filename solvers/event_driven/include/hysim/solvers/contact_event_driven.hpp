@@ -143,7 +143,9 @@ class ContactEventDriven {
 
   /// A state at (t0, x0): contacts with v_i on a set-valued point start stuck unless the
   /// multiplier that would hold them lies outside the set value, then they start on the branch it
-  /// pushes to (as make_moreau_state for l = 1 and the automaton's initial mode).
+  /// pushes to — ScalarSetValuedMap::phase_region, the rule make_moreau_state and the stick/slip
+  /// automaton's initial mode follow too — released one contact at a time until the stuck set's
+  /// multipliers all lie in their sets.
   ContactState make_state(const Vector& x0, double t0 = 0.0, InputSignal input = {}) const;
 
   /// Runs `state` to options().t_end, appending to `arc` (reset to this system if it is empty or
