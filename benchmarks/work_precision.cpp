@@ -168,11 +168,9 @@ System rotor_observer_system() {
   const LureObserver observer(loop.system, loop.map, rotor.paper_L, rotor.paper_K);
   const HybridAutomaton plant_automaton = make_stick_slip_automaton(plant, friction);
   const auto both = std::make_shared<const HybridAutomaton>(couple_lure_plant_and_observer(plant_automaton, observer));
-  const Vector y0 = plant.C * rotor.x0, ydot0 = plant.C * (plant.A * rotor.x0 + plant.B * u);
-  const std::string start = plant_automaton.mode(plant_automaton.initial_mode(0.0, rotor.x0, constant_input(u))).name + "|" +
-                            lure_observer_initial_mode(observer, rotor.xhat0, u, y0, ydot0);
   Vector z0(6);
   z0 << rotor.x0, rotor.xhat0;
+  const std::string start = both->mode(both->initial_mode(0.0, z0, constant_input(u))).name;  // from the invariants
   const auto joint = std::make_shared<const LurePlantAndObserver>(plant_and_observer(observer));
   System s;
   s.name = "rotor_observer";
