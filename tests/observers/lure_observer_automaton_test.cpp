@@ -4,6 +4,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <set>
+#include <string>
 
 #include "hysim/core/arc_analysis.hpp"
 #include "hysim/core/constant_input.hpp"
@@ -37,14 +39,10 @@ TEST_CASE("observers: rotor plant and Lur'e observer event-driven agree with the
     const HybridAutomaton plant_automaton = make_stick_slip_automaton(plant, friction);
     const HybridAutomaton both = couple_lure_plant_and_observer(plant_automaton, observer);
     CHECK(both.mode_count() == 9);
-    const Vector y0 = plant.C * rotor.x0, ydot0 = plant.C * (plant.A * rotor.x0 + plant.B * u);
-    const std::string start = plant_automaton.mode(plant_automaton.initial_mode(0.0, rotor.x0, constant_input(u))).name + "|" +
-                              lure_observer_initial_mode(observer, rotor.xhat0, u, y0, ydot0);
-    CHECK(start == "stick|slip+");
     Vector z0(6);
     z0 << rotor.x0, rotor.xhat0;
-    Context ctx = both.make_context(start, z0);
-    ctx.set_input(constant_input(u));
+    Context ctx = both.make_context(z0, 0.0, constant_input(u));  // each component's mode from its invariants
+    CHECK(both.mode(ctx.mode()).name == "stick|slip+");
     EventDrivenOptions ed;
     ed.rtol = 1e-10;
     ed.atol = 1e-12;
@@ -86,6 +84,52 @@ TEST_CASE("observers: rotor plant and Lur'e observer event-driven agree with the
     CHECK(plant_switches > 4);    // stick-slip cycles
     CHECK(observer_switches > 4);  // the observer's own stick/slip is exercised
   }
+}
+
+TEST_CASE("observers: the observer automaton's initial mode follows from its invariants by the plant's rule",
+          "[observers][lure][initial_mode]") {
+  // The rule (stick_slip_automaton.hpp): v_hat above s -> slip+, below -> slip-; on s, stick if
+  // w_req = ((H - K C) xhat'_free + K ydot) / ((H - K C) G) lies in rho(s), else the side it pushes to.
+  LureSystem s;
+  s.A = (Matrix(2, 2) << 0.0, 1.0, -1.0, -0.1).finished();
+  s.B = (Matrix(2, 1) << 0.0, 1.0).finished();
+  s.C = (Matrix(1, 2) << 1.0, 0.0).finished();
+  s.G = (Matrix(2, 1) << 0.0, 1.0).finished();
+  s.H = (Matrix(1, 2) << 0.0, 1.0).finished();
+  const Matrix L = (Matrix(2, 1) << 1.0, 1.0).finished(), K = Matrix::Constant(1, 1, 0.5);
+  const auto relay = std::make_shared<const SignMap>(-0.5, 1.5);
+  const LureObserver observer(s, DiagonalMap(relay), L, K);
+  const HybridAutomaton automaton = lure_observer_automaton(observer);
+  const LureSystem o = observer.observer_system();
+  const double u = 0.3, ydot = -0.4;
+  auto rule = [&](const Vector& xhat, double y) -> std::string {
+    const Vector uy = (Vector(2) << u, y).finished();
+    const double v = (o.H * xhat + o.D * uy)(0);
+    if (v > 0.0) return "slip+";
+    if (v < 0.0) return "slip-";
+    const double w = ((o.H * (o.A * xhat + o.B * uy))(0) + K(0, 0) * ydot) / (o.H * o.G)(0, 0);
+    return w > relay->upper() ? "slip+" : w < relay->lower() ? "slip-" : "stick";
+  };
+  std::set<std::string> seen;  // xhat1 = 0.5: w_req = -0.6 < -0.5 only with the K ydot term
+  // v_hat = -0.5 xhat1 + xhat2 + 0.5 y: xhat2 = 0.5 (xhat1 - y) puts it on s, and xhat1 moves w_req.
+  for (const double xhat1 : {-3.0, -1.0, 0.0, 0.25, 0.5, 0.75, 1.25, 3.0})  // w_req = 0.3 - 1.8 xhat1
+    for (const double offset : {-0.2, 0.0, 0.2}) {
+      const double y = 0.25;
+      const Vector xhat = (Vector(2) << xhat1, 0.5 * (xhat1 - y) + offset).finished();
+      // y(t) moves at the ydot the input carries, as the plant's output does in a coupled run
+      // (a constant y with ydot != 0 would drive v_hat off s in stick).
+      const InputSignal input = [u, y, ydot](double t, VectorRef in) { in << u, y + ydot * t, ydot; };
+      const std::string expected = rule(xhat, y);
+      INFO("xhat = (" << xhat[0] << ", " << xhat[1] << ")");
+      const Context ctx = automaton.make_context(xhat, 0.0, input);
+      CHECK(automaton.mode(ctx.mode()).name == expected);
+      if (offset == 0.0) seen.insert(expected);
+    }
+  CHECK(seen == std::set<std::string>{"slip+", "stick", "slip-"});  // every start on s is exercised
+  // A start named stick off v_hat = s is refused by the invariant.
+  CHECK_THROWS_WITH(automaton.make_context("stick", (Vector(2) << 0.0, 1.0).finished(), 0.0,
+                                           constant_input((Vector(3) << u, 0.25, ydot).finished())),
+                    Contains("stick"));
 }
 
 TEST_CASE("observers: the event-driven Lur'e observer refuses maps it cannot represent, and accepts single-valued ones",
