@@ -26,9 +26,7 @@ TEST_CASE("initial phase: the shared rule, make_moreau_state, the contact solver
   const auto sign = std::make_shared<const SignMap>(-0.5, 1.5);
   const DiagonalMap rho(sign);
   const HybridAutomaton automaton = make_stick_slip_automaton(system, sign);
-  EventDrivenOptions options;
-  options.interior_guard_checks = 0;  // the contact solver compares roots at step ends only
-  const ContactEventDriven contacts(system, rho, options);
+  const ContactEventDriven contacts(system, rho, EventDrivenOptions{});
   struct Case {
     double x;         // position; the required multiplier is -x
     int region;       // the region the rule must give

@@ -37,7 +37,7 @@ TEST_CASE("observers: rotor plant and Lur'e observer event-driven agree with the
     REQUIRE(d.ok());
     const LureObserver observer(loop.system, loop.map, d.L, d.K);
     const HybridAutomaton plant_automaton = make_stick_slip_automaton(plant, friction);
-    const HybridAutomaton both = couple_lure_plant_and_observer(plant_automaton, observer);
+    const HybridAutomaton both = couple_lure_plant_and_observer(plant_automaton, observer).automaton;
     CHECK(both.mode_count() == 9);
     Vector z0(6);
     z0 << rotor.x0, rotor.xhat0;
@@ -74,7 +74,7 @@ TEST_CASE("observers: rotor plant and Lur'e observer event-driven agree with the
     double worst = 0.0;
     for (std::size_t i = 0; i < arc.size(); ++i) {
       const Vector e = arc.state(i).head(3) - arc.state(i).tail(3);
-      worst = std::max(worst, e.squaredNorm() / (d.bound.squared_error(e0, arc.time(i)) + 1e-20 * e0));
+      worst = std::max(worst, e.squaredNorm() / (d.bound.squared_error_bound(e0, arc.time(i)) + 1e-20 * e0));
     }
     const long plant_switches = component_switches(arc, 0, '|'), observer_switches = component_switches(arc, 1, '|');
     INFO("max e'e / bound (rate alpha = " << d.bound.rate << ") = " << worst << "; e'e(10) = "

@@ -23,9 +23,10 @@
 //
 //   LureObserver observer(loop.system, loop.map, L, K);
 //   HybridAutomaton plant = make_stick_slip_automaton(rotor.system(), friction);   // u from the context
-//   HybridAutomaton both = couple_lure_plant_and_observer(plant, observer);   // modes "stick|slip+", ...
-//   Context ctx = both.make_context(z0, 0.0, constant_input(u));   // modes of plant and observer from z0
+//   CoupledAutomaton both = couple_lure_plant_and_observer(plant, observer);   // modes "stick|slip+", ...
+//   Context ctx = both.automaton.make_context(z0, 0.0, constant_input(u));   // modes of plant and observer from z0
 
+#include "hysim/core/coupling.hpp"
 #include "hysim/core/hybrid_automaton.hpp"
 #include "hysim/observers/lure_observer.hpp"
 
@@ -37,7 +38,7 @@ HybridAutomaton lure_observer_automaton(const LureObserver& observer);
 /// The plant automaton (state x, output y = C x with p = observer's p; any input) followed by the
 /// observer automaton, wired (u, y, ydot) with u the external input (m entries) and ydot = C f_q(x)
 /// from the plant's active mode's flow. Throws ModelError if the plant's state or output dimension
-/// differs from the observer's n or p.
-HybridAutomaton couple_lure_plant_and_observer(const HybridAutomaton& plant, const LureObserver& observer);
+/// differs from the observer's n or p. The layout names the parts "plant" and "observer".
+CoupledAutomaton couple_lure_plant_and_observer(const HybridAutomaton& plant, const LureObserver& observer);
 
 }  // namespace hysim
