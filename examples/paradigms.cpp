@@ -15,7 +15,6 @@
 // matched by label and time, and the observed order of the time-stepper.
 #include <cmath>
 #include <fmt/format.h>
-#include <memory>
 #include <vector>
 
 #include "hysim/core/arc_analysis.hpp"
@@ -50,7 +49,7 @@ int main() {
                               .C = {},  // no output
                               .G = (Matrix(2, 1) << 0, 1 / m).finished(),
                               .H = (Matrix(1, 2) << 0, 1).finished()};
-  const auto friction = std::make_shared<const SignMap>(-fm, fp);
+  const DiagonalMap friction(SignMap(-fm, fp));  // one (system, map) pair for every paradigm
   const InputSignal base = [=](double t, VectorRef u) { u[0] = a * std::sin(omega * t); };
   const Vector x0 = Vector::Zero(2);
   std::vector<double> grid;
@@ -72,7 +71,7 @@ int main() {
     fmt::print("  stuck [{:.3f}, {:.3f}] s\n", s.entry, s.exit);
 
   // 2. The contact solver, with the same options.
-  ContactEventDriven contact_solver(oscillator, DiagonalMap(friction), reference_options);
+  ContactEventDriven contact_solver(oscillator, friction, reference_options);
   ContactState contact_state = contact_solver.make_state(x0, 0.0, base);
   contact_state.input_time_scale = 1.0 / omega;
   HybridArc contact;
@@ -94,9 +93,9 @@ int main() {
     MoreauOptions options;
     options.h = h;
     options.t_end = t_end;
-    MoreauState state = make_moreau_state(oscillator, DiagonalMap(friction), x0, 0.0, base);
+    MoreauState state = make_moreau_state(oscillator, friction, x0, 0.0, base);
     HybridArc arc;
-    const MoreauSummary s = simulate_moreau(oscillator, DiagonalMap(friction), state, options, arc);
+    const MoreauSummary s = simulate_moreau(oscillator, friction, state, options, arc);
     moreau_ok = moreau_ok && s.ok();
     const StateError error = max_state_error(arc, reference, grid, {.time_tolerance = 1e-6 * h});
     const EventMatch events = match_events(arc, reference, 20 * h);

@@ -23,7 +23,7 @@ HybridAutomaton stick_slip_automaton(const InclusionModel& model) {
   if (model.map.dimension() != 1)
     throw ModelError(fmt::format("stick_slip_automaton: '{}' has a map with l = {}; the automaton needs l = 1",
                                  model.name, model.map.dimension()));
-  return make_stick_slip_automaton(model.system, model.map.component_ptr(0),
+  return make_stick_slip_automaton(model.system, model.map,
                                    model.input_is_constant() ? StickSlipInput::constant : StickSlipInput::time_varying);
 }
 

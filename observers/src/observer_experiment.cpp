@@ -228,7 +228,7 @@ LureExperimentResult run_lure_sampled(const LureExperiment& e, const LoopTransfo
     throw ModelError("run_lure_experiment (sampled): the plant's exact stick/slip automaton needs l = 1; use monolithic");
   // LureExperiment::input is a constant u by type, so the plant's v = H x + D u moves only with x
   // and the automaton's lambda_req is exact also with a feedthrough D != 0 (the belt's v = xdot - v_dr).
-  const HybridAutomaton plant = make_stick_slip_automaton(e.plant, e.map.component_ptr(0), StickSlipInput::constant);
+  const HybridAutomaton plant = make_stick_slip_automaton(e.plant, e.map, StickSlipInput::constant);
   Context ctx = plant.make_context(e.x0, 0.0, constant_input(e.input));
   EventDrivenOptions options;
   options.t_end = e.t_end;

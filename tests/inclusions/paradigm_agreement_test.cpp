@@ -226,6 +226,11 @@ TEST_CASE("The stick/slip automaton builder refuses systems it cannot represent"
   two.D = Matrix::Zero(2, 1);
   REQUIRE_THROWS_WITH(make_stick_slip_automaton(two, belt.map.component_ptr(0), StickSlipInput::constant), Catch::Contains("l = 2"));
   REQUIRE_THROWS_AS(make_stick_slip_automaton(belt.system, nullptr), ModelError);
+  // The (system, DiagonalMap) pair of the other paradigms: one component only.
+  CHECK_NOTHROW(make_stick_slip_automaton(belt.system, belt.map, StickSlipInput::constant));
+  REQUIRE_THROWS_WITH(make_stick_slip_automaton(two, DiagonalMap(std::vector<std::shared_ptr<const ScalarSetValuedMap>>{belt.map.component_ptr(0), belt.map.component_ptr(0)}),
+                                                StickSlipInput::constant),
+                      Catch::Contains("2 components") && Catch::Contains("ContactEventDriven"));
 }
 
 TEST_CASE("Coulomb oscillator: closed-form reversal and stick times in both paradigms", "[paradigms][closed_form]") {

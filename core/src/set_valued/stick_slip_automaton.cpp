@@ -109,4 +109,12 @@ HybridAutomaton make_stick_slip_automaton(const LureSystem& system, std::shared_
   return builder.build();
 }
 
+HybridAutomaton make_stick_slip_automaton(const LureSystem& system, const DiagonalMap& rho, StickSlipInput input) {
+  if (rho.dimension() != 1)
+    throw ModelError(fmt::format("make_stick_slip_automaton: the map has {} components; the stick/slip automaton is for "
+                                 "one (l = 1): run l > 1 with ContactEventDriven or the Moreau stepper",
+                                 rho.dimension()));
+  return make_stick_slip_automaton(system, rho.component_ptr(0), input);
+}
+
 }  // namespace hysim
