@@ -72,8 +72,7 @@ int main() {
 
   // 2. The contact solver, with the same options.
   ContactEventDriven contact_solver(oscillator, friction, reference_options);
-  ContactState contact_state = contact_solver.make_state(x0, 0.0, base);
-  contact_state.input_time_scale = 1.0 / omega;
+  ContactState contact_state = contact_solver.make_state(x0, 0.0, base, /*input_time_scale=*/1.0 / omega);
   HybridArc contact;
   const EventDrivenSummary s2 = contact_solver.run(contact_state, contact);
   const StateError contact_error = max_state_error(contact, reference, grid);

@@ -421,8 +421,8 @@ TEST_CASE("A declared input time scale bounds the step, as max_step does", "[con
   EventDrivenOptions free_options = tight(model.t_end);
   free_options.max_step = 0.0;
   ContactEventDriven solver(model.system, model.map, per_contact(free_options));
-  ContactState bounded = solver.make_state(model.x0, 0.0, model.input);
-  bounded.input_time_scale = 0.01;
+  ContactState bounded = solver.make_state(model.x0, 0.0, model.input, /*input_time_scale=*/0.01);
+  CHECK(bounded.input_time_scale == 0.01);
   HybridArc a1, a2;
   ContactState unbounded = bounded;
   unbounded.input_time_scale = 0.0;
@@ -436,6 +436,8 @@ TEST_CASE("A declared input time scale bounds the step, as max_step does", "[con
   bad.input_time_scale = -1.0;
   HybridArc a3;
   require_throws<ArgumentError>([&] { (void)solver.run(bad, a3); }, {"input_time_scale"});
+  require_throws<ArgumentError>([&] { (void)solver.make_state(model.x0, 0.0, model.input, -1.0); },
+                                {"make_state: input_time_scale = -1"});
 }
 
 // The paper's rotor (Stribeck law (18): non-monotone branches with non-zero slopes, so the

@@ -371,11 +371,14 @@ ContactEventDriven::~ContactEventDriven() = default;
 ContactEventDriven::ContactEventDriven(ContactEventDriven&&) noexcept = default;
 ContactEventDriven& ContactEventDriven::operator=(ContactEventDriven&&) noexcept = default;
 
-ContactState ContactEventDriven::make_state(const Vector& x0, double t0, InputSignal input) const {
+ContactState ContactEventDriven::make_state(const Vector& x0, double t0, InputSignal input, double input_time_scale) const {
   Impl& d = *impl_;
   detail::ContactModel& model = d.model;
+  if (!(input_time_scale >= 0.0))
+    throw ArgumentError(fmt::format("ContactEventDriven::make_state: input_time_scale = {} must be >= 0 (0: not declared)",
+                                    input_time_scale));
   ContactState s{.t = t0, .x = x0, .regions = std::vector<int>(static_cast<std::size_t>(model.l), 0), .jump_index = 0,
-                 .input = std::move(input)};
+                 .input = std::move(input), .input_time_scale = input_time_scale};
   if (x0.size() != model.n)
     throw ArgumentError(fmt::format("ContactEventDriven::make_state: x0 has {} entries, the system has n = {}", x0.size(), model.n));
   if (!x0.allFinite() || !std::isfinite(t0)) throw ArgumentError("ContactEventDriven::make_state: x0 or t0 is not finite");

@@ -11,8 +11,7 @@
 //
 //   EventDrivenOptions options;  options.t_end = 10.0;  options.max_step = 0.05;
 //   ContactEventDriven solver(chain.system, chain.map, options);   // checks model and options once
-//   ContactState s = solver.make_state(x0, 0.0, forcing);          // regions from the state
-//   s.input_time_scale = 0.5;                                       // u = sin(2 t)
+//   ContactState s = solver.make_state(x0, 0.0, forcing, 0.5);     // regions from the state; u = sin(2 t)
 //   HybridArc arc;
 //   EventDrivenSummary summary = solver.run(s, arc);               // to options.t_end
 //   arc.event_label(0);                                             // "c0:stick->slip+"
@@ -145,7 +144,7 @@ class ContactEventDriven {
   /// pushes to — ScalarSetValuedMap::phase_region, the rule make_moreau_state and the stick/slip
   /// automaton's initial mode follow too — released one contact at a time until the stuck set's
   /// multipliers all lie in their sets.
-  ContactState make_state(const Vector& x0, double t0 = 0.0, InputSignal input = {}) const;
+  ContactState make_state(const Vector& x0, double t0 = 0.0, InputSignal input = {}, double input_time_scale = 0.0) const;
 
   /// Runs `state` to options().t_end, appending to `arc` (reset to this system if it is empty or
   /// of another state dimension; an arc of an earlier run, cleared or not, is appended to).
