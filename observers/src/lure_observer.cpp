@@ -23,14 +23,7 @@ LureObserver::LureObserver(LureSystem plant, DiagonalMap rho, Matrix L, Matrix K
     throw ModelError(fmt::format("LureObserver: K is {}x{} but must be {}x{} (l x p)", K_.rows(), K_.cols(), l, p));
   if (!L_.allFinite()) throw ModelError("LureObserver: L has a NaN or infinite entry");
   if (!K_.allFinite()) throw ModelError("LureObserver: K has a NaN or infinite entry");
-  for (int i = 0; i < l; ++i) {
-    const MonotonicityReport report = check_monotonicity(rho_.component(i), scan);
-    if (!report.monotone)
-      throw ModelError(fmt::format(
-          "LureObserver: component {} of rho is not monotone ({}); Theorem II.2 needs a monotone map: apply a loop "
-          "transformation first (loop_transform(plant, rho), slope m <= {:.9g})",
-          i, report.message, report.most_negative_slope));
-  }
+  require_monotone(rho_, scan, "LureObserver", "Theorem II.2");
 }
 
 LureSystem LureObserver::observer_system() const {

@@ -257,5 +257,7 @@ TEST_CASE("A stepper advanced in pieces gives the run in one piece", "[moreau][s
     REQUIRE(pieces_arc.events()[e].time == Approx(whole_arc.events()[e].time).margin(1e-9));
   }
   REQUIRE_THROWS_WITH(stepper.advance_to(11.0, pieces, pieces_arc), Catch::Contains("before the state's time"));
-  REQUIRE_THROWS_AS(MoreauStepper(belt.system, belt.map, options), ModelError);  // not monotone
+  REQUIRE_THROWS_WITH(MoreauStepper(belt.system, belt.map, options),
+                      Catch::Contains("simulate_moreau: component 0 of rho is not monotone") &&
+                          Catch::Contains("the Moreau scheme needs a monotone map") && Catch::Contains("loop_transform(system, rho)"));
 }

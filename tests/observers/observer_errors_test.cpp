@@ -68,7 +68,8 @@ TEST_CASE("observers: the Lur'e observer refuses gains of the wrong shape, a map
   CHECK_THROWS_WITH(LureObserver(plant, DiagonalMap::product(SignMap(), SignMap()), rotor.paper_L, rotor.paper_K),
                     Contains("the map has 2 components but the plant's G has 1 columns"));
   CHECK_THROWS_WITH(LureObserver(plant, friction, rotor.paper_L, rotor.paper_K),
-                    Contains("not monotone") && Contains("loop_transform"));
+                    Contains("LureObserver: component 0 of rho is not monotone") && Contains("Theorem II.2 needs a monotone map") &&
+                        Contains("loop_transform"));
   Matrix inf_K = rotor.paper_K;
   inf_K(0, 0) = std::numeric_limits<double>::infinity();
   CHECK_THROWS_WITH(LureObserver(plant, relay, rotor.paper_L, inf_K), Contains("K has a NaN or infinite entry"));

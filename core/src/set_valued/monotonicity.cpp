@@ -105,4 +105,16 @@ MonotonicityReport check_monotonicity(const ScalarSetValuedMap& map, const Monot
   return report;
 }
 
+void require_monotone(const DiagonalMap& rho, const MonotonicityScan& scan, std::string_view caller,
+                      std::string_view needed_by) {
+  for (int i = 0; i < rho.dimension(); ++i) {
+    const MonotonicityReport report = check_monotonicity(rho.component(i), scan);
+    if (!report.monotone)
+      throw ModelError(fmt::format(
+          "{}: component {} of rho is not monotone ({}); {} needs a monotone map: apply a loop transformation first "
+          "(loop_transform(system, rho) replaces rho by rho(v) - m v with m <= {:.9g} and A by A - m G H)",
+          caller, i, report.message, needed_by, report.most_negative_slope));
+  }
+}
+
 }  // namespace hysim

@@ -25,17 +25,6 @@ void check_system_and_map(const LureSystem& system, const DiagonalMap& rho, cons
                                  rho.dimension(), system.multiplier_dim(), system.multiplier_dim()));
 }
 
-void refuse_non_monotone(const DiagonalMap& rho, const MonotonicityScan& scan) {
-  for (int i = 0; i < rho.dimension(); ++i) {
-    const MonotonicityReport report = check_monotonicity(rho.component(i), scan);
-    if (!report.monotone)
-      throw ModelError(fmt::format(
-          "simulate_moreau: component {} of rho: {}. The Moreau scheme needs a monotone map: apply a loop transformation "
-          "first (loop_transform(system, rho) replaces rho by rho(v) - m v with m <= {:.9g} and A by A - m G H)",
-          i, report.message, report.most_negative_slope));
-  }
-}
-
 void evaluate_input(const InputSignal& input, double t, VectorRef u) {
   if (u.size() == 0) return;
   if (input) {
@@ -415,7 +404,7 @@ MoreauStepReport MoreauStepper::Impl::take_step(const MoreauStepOperator& op, do
 MoreauStepper::MoreauStepper(LureSystem system, DiagonalMap rho, const MoreauOptions& options) {
   if (const std::string problems = options.validate(); !problems.empty()) throw ArgumentError(problems);
   check_system_and_map(system, rho, "simulate_moreau");
-  refuse_non_monotone(rho, options.monotonicity);
+  require_monotone(rho, options.monotonicity, "simulate_moreau", "the Moreau scheme");
   impl_ = std::make_unique<Impl>(std::move(system), std::move(rho), options);
 }
 

@@ -12,7 +12,9 @@
 // and checks that each vertical segment joins its neighbouring branches (rho(s-) <= lower end,
 // upper end <= rho(s+)).
 #include <string>
+#include <string_view>
 
+#include "hysim/core/set_valued/diagonal_map.hpp"
 #include "hysim/core/set_valued/scalar_set_valued_map.hpp"
 
 namespace hysim {
@@ -36,5 +38,12 @@ struct MonotonicityReport {
 
 /// Throws ArgumentError if the scan range is empty or has fewer than 3 samples per branch.
 MonotonicityReport check_monotonicity(const ScalarSetValuedMap& map, const MonotonicityScan& scan = {});
+
+/// Checks every component of rho and throws ModelError for the first that is not monotone:
+/// "<caller>: component i of rho is not monotone (<why>); <needed_by> needs a monotone map: apply a
+/// loop transformation first (loop_transform(system, rho) ... with m <= <slope>)". The one refusal
+/// of a non-monotone map, for every solver and observer that needs one.
+void require_monotone(const DiagonalMap& rho, const MonotonicityScan& scan, std::string_view caller,
+                      std::string_view needed_by);
 
 }  // namespace hysim
