@@ -33,15 +33,16 @@ int main() {
   const double cap = 1.0, lind = 1.0, res = 0.5, g_block = 0.2, g_conduct = 2.0;  // F, H, Ohm, S, S
   const double amplitude = 2.0, omega = 2.0;                                      // A, rad/s
 
-  const BimodalPwlSystem circuit{.A1 = (Matrix(2, 2) << -g_block / cap, -1 / cap, 1 / lind, -res / lind).finished(),
-                                 .A2 = (Matrix(2, 2) << -g_conduct / cap, -1 / cap, 1 / lind, -res / lind).finished(),
-                                 .B = (Matrix(2, 1) << 1 / cap, 0).finished(),
-                                 .C = (Matrix(1, 2) << 0, 1).finished(),
-                                 .H = (Vector(2) << 1, 0).finished()};
-  const PwlSystem plant = PwlSystem::from(circuit);  // modes "mode1" (v <= 0), "mode2" (v > 0)
+  // One description, taken by the design, the observer and the coupling alike.
+  const PwlSystem plant = PwlSystem::from(BimodalPwlSystem{
+      .A1 = (Matrix(2, 2) << -g_block / cap, -1 / cap, 1 / lind, -res / lind).finished(),
+      .A2 = (Matrix(2, 2) << -g_conduct / cap, -1 / cap, 1 / lind, -res / lind).finished(),
+      .B = (Matrix(2, 1) << 1 / cap, 0).finished(),
+      .C = (Matrix(1, 2) << 0, 1).finished(),
+      .H = (Vector(2) << 1, 0).finished()});  // modes "mode1" (v <= 0), "mode2" (v > 0)
 
   // Gains by LMI design (default objective: the largest certified decay rate alpha).
-  const PwlObserverDesign design = design_pwl_observer(circuit);
+  const PwlObserverDesign design = design_pwl_observer(plant);
   fmt::print("{}\n", design.brief_report());
   if (!design.ok()) {
     fmt::print("pwl_observer: FAIL (design not certified)\n");
@@ -51,10 +52,7 @@ int main() {
     fmt::print("L{} = [{:.4f}, {:.4f}]'\n", j + 1, design.L[j](0, 0), design.L[j](1, 0));
 
   // The certificate, re-checked here from the plant's matrices alone.
-  std::vector<double> lambdas;
-  for (const PwlLmiCheck& lmi : design.certificate.lmis) lambdas.push_back(lmi.lambda);
-  const PwlCertificate recheck = check_pwl_certificate(PwlObserverProblem::from(circuit), design.L,
-                                                       design.certificate.P, lambdas, design.certificate.mu);
+  const PwlCertificate recheck = check_pwl_certificate(PwlObserverProblem::from(plant), design);
   for (const PwlLmiCheck& lmi : recheck.lmis)
     fmt::print("  LMI {}: largest eigenvalue {:.3e} (scale {:.3e})\n", lmi.name, lmi.max_eigenvalue, lmi.scale);
   fmt::print("certificate re-check: {}; bound e'e(t) <= {:.4g} e'e(0) exp(-{:.4g} t)\n",

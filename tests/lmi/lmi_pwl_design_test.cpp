@@ -268,6 +268,7 @@ TEST_CASE("lmi: PWL LMIs that cannot hold are reported infeasible with the margi
   CHECK(d.status == DesignStatus::infeasible);
   CHECK(d.L.empty());
   CHECK(d.certificate.mu <= 0.0);
+  CHECK_THROWS_WITH(check_pwl_certificate(PwlObserverProblem::from(s), d), Catch::Contains("the design has no gains to check"));
   // Zero gains, verified: the same verdict from the other side.
   const PwlObserverDesign v = verify_pwl_gains(s, {Matrix::Zero(2, 1), Matrix::Zero(2, 1)});
   CHECK(v.status == DesignStatus::infeasible);
@@ -381,6 +382,11 @@ TEST_CASE("lmi: the independent re-check rejects a PWL certificate whose gains o
   for (const auto& block : d.certificate.lmis) lambdas.push_back(block.lambda);
   const PwlCertificate same = check_pwl_certificate(problem, d.L, d.certificate.P, lambdas, d.certificate.mu);
   CHECK(same.passed);
+  // The design overload re-checks the same gains, P, multipliers and mu.
+  const PwlCertificate of_design = check_pwl_certificate(problem, d);
+  CHECK(of_design.passed);
+  REQUIRE(of_design.lmis.size() == same.lmis.size());
+  for (std::size_t i = 0; i < same.lmis.size(); ++i) CHECK(of_design.lmis[i].max_eigenvalue == same.lmis[i].max_eigenvalue);
   // Flipping the sign of one gain destroys the decrease of V in that mode.
   const PwlCertificate flipped = check_pwl_certificate(problem, {-d.L[0], d.L[1]}, d.certificate.P, lambdas, d.certificate.mu);
   CHECK_FALSE(flipped.passed);

@@ -339,4 +339,21 @@ PwlObserverDesign verify_pwl_gains(const BimodalPwlSystem& system, const std::ve
   return verify_pwl_gains(PwlObserverProblem::from(system), gains, options);
 }
 
+PwlObserverDesign design_pwl_observer(const PwlSystem& system, const PwlDesignOptions& options) {
+  return design_pwl_observer(PwlObserverProblem::from(system), options);
+}
+
+PwlObserverDesign verify_pwl_gains(const PwlSystem& system, const std::vector<Matrix>& gains, const PwlDesignOptions& options) {
+  return verify_pwl_gains(PwlObserverProblem::from(system), gains, options);
+}
+
+PwlCertificate check_pwl_certificate(const PwlObserverProblem& problem, const PwlObserverDesign& design, double tolerance) {
+  if (design.L.empty())
+    throw ArgumentError(fmt::format("check_pwl_certificate: the design has no gains to check (status {}: {})",
+                                    to_string(design.status), design.message));
+  std::vector<double> lambdas;
+  for (const PwlLmiCheck& lmi : design.certificate.lmis) lambdas.push_back(lmi.lambda);
+  return check_pwl_certificate(problem, design.L, design.certificate.P, lambdas, design.certificate.mu, tolerance);
+}
+
 }  // namespace hysim

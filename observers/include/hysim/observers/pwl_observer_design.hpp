@@ -134,6 +134,9 @@ struct PwlObserverDesign {
 /// ArgumentError for invalid options; every other outcome is a status.
 PwlObserverDesign design_pwl_observer(const PwlObserverProblem& problem, const PwlDesignOptions& options = {});
 PwlObserverDesign design_pwl_observer(const BimodalPwlSystem& system, const PwlDesignOptions& options = {});
+/// design_pwl_observer(PwlObserverProblem::from(system)): the same description the observer
+/// automaton and couple_pwl_plant_and_observer take.
+PwlObserverDesign design_pwl_observer(const PwlSystem& system, const PwlDesignOptions& options = {});
 
 /// With the gains fixed, finds the P, lambda that give the largest mu (options.objective is
 /// ignored); status certified if mu > 0 passes the re-check, infeasible with the best (<= 0) mu
@@ -142,11 +145,17 @@ PwlObserverDesign verify_pwl_gains(const PwlObserverProblem& problem, const std:
                                    const PwlDesignOptions& options = {});
 PwlObserverDesign verify_pwl_gains(const BimodalPwlSystem& system, const std::vector<Matrix>& gains,
                                    const PwlDesignOptions& options = {});
+PwlObserverDesign verify_pwl_gains(const PwlSystem& system, const std::vector<Matrix>& gains,
+                                   const PwlDesignOptions& options = {});
 
 /// The independent re-check: builds every LMI from the problem's own matrices and the given
 /// P, L_j, lambda (one per ordered pair, in the order of the boundaries: (a,b) then (b,a)), mu.
 PwlCertificate check_pwl_certificate(const PwlObserverProblem& problem, const std::vector<Matrix>& gains, const Matrix& P,
                                      const std::vector<double>& lambdas, double mu, double tolerance = 1e-9);
+/// The re-check of a design's own gains and certificate (P, its multipliers, mu), as
+/// design_pwl_observer runs it: what a user does to see a design's claim hold outside the solver.
+PwlCertificate check_pwl_certificate(const PwlObserverProblem& problem, const PwlObserverDesign& design,
+                                     double tolerance = 1e-9);
 
 /// The error bound (5) gives with this certificate.
 ExponentialBound pwl_error_bound(const PwlCertificate& certificate);
