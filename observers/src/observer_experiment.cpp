@@ -172,19 +172,30 @@ void check_lure_wiring(const LureExperiment& e) {
   require_times(e.t_end, e.h);
 }
 
-void finish_lure(const LureExperiment& e, LureExperimentResult& r) {
-  const double e0 = (e.x0 - e.xhat0).squaredNorm();
-  const bool have_bound = e.bound.prefactor > 0.0 && e.bound.rate > 0.0;
+// e'e against the certified bound at every sample, the same for both kinds of experiment. The
+// floor 1e-24 e'e(0) keeps rounding of an error already ~1e-12 of its start from counting.
+template <class Result>
+void check_bound(const ExponentialBound& bound, const Vector& x0, const Vector& xhat0, Result& r) {
+  const double e0 = (x0 - xhat0).squaredNorm();
+  const bool have_bound = bound.prefactor > 0.0 && bound.rate > 0.0;
   r.bound_holds = have_bound;
   for (std::size_t i = 0; i < r.t.size(); ++i) {
     const double ee = (r.x[i] - r.xhat[i]).squaredNorm();
     r.error_norm_sq.push_back(ee);
-    const double b = have_bound ? e.bound.squared_error_bound(e0, r.t[i]) : std::numeric_limits<double>::quiet_NaN();
+    const double b = have_bound ? bound.squared_error_bound(e0, r.t[i]) : std::numeric_limits<double>::quiet_NaN();
     r.bound.push_back(b);
     if (have_bound) {
       r.max_bound_ratio = std::max(r.max_bound_ratio, ee / (b + 1e-24 * e0));
       if (ee > b + 1e-24 * e0) r.bound_holds = false;
     }
+  }
+}
+
+void finish_lure(const LureExperiment& e, LureExperimentResult& r) {
+  const double e0 = (e.x0 - e.xhat0).squaredNorm();
+  check_bound(e.bound, e.x0, e.xhat0, r);
+  for (std::size_t i = 0; i < r.t.size(); ++i) {
+    const double ee = r.error_norm_sq[i];
     if (e.printed_bound.prefactor > 0.0 && ee > e.printed_bound.squared_error_bound(e0, r.t[i]) + 1e-24 * e0 &&
         !r.printed_bound_exceeded) {
       r.printed_bound_exceeded = true;
@@ -270,6 +281,7 @@ PwlExperimentResult run_pwl_experiment(const PwlExperiment& experiment) {
   PwlExperimentResult r =
       experiment.integration == ObserverIntegration::monolithic ? run_pwl_monolithic(experiment) : run_pwl_sampled(experiment);
   fill_validation(experiment.validation_output, r);
+  check_bound(experiment.bound, experiment.x0, experiment.xhat0, r);
   r.wall_time_s = seconds_since(start);
   return r;
 }

@@ -20,6 +20,7 @@
 #include "hysim/models/paper_rotor.hpp"
 #include "hysim/observers/lure_observer_design.hpp"
 #include "hysim/observers/observer_experiment.hpp"
+#include "hysim/observers/pwl_observer_design.hpp"
 #include "hysim/solvers/moreau.hpp"
 #include "hysim/solvers/pwl_exact.hpp"
 
@@ -153,6 +154,36 @@ TEST_CASE("experiment: the beam with the paper's gains settles at 0.64 s monolit
   INFO("deciding samples: " << sampled_above << " above, " << sampled_below << " below the threshold (relative)");
   CHECK(sampled_above > 1e-6);
   CHECK(sampled_below > 1e-6);
+}
+
+TEST_CASE("experiment: the PWL run is held to a certified bound as the Lur'e run is, and the check can fail",
+          "[observers][experiment][beam][bound]") {
+  const models::PaperBeam beam = models::paper_beam();
+  const PwlObserverDesign design = design_pwl_observer(PwlSystem::from(beam.system()));
+  REQUIRE(design.ok());
+  PwlExperiment e = beam_experiment(ObserverIntegration::monolithic, 0.5, 1e-4);
+  e.gains = design.L;
+  e.bound = design.bound;
+  const PwlExperimentResult r = run_pwl_experiment(e);
+  REQUIRE(r.error_norm_sq.size() == r.t.size());
+  REQUIRE(r.bound.size() == r.t.size());
+  INFO("max e'e / bound = " << r.max_bound_ratio);
+  CHECK(r.bound_holds);
+  CHECK(r.max_bound_ratio > 0.0);
+  CHECK(r.max_bound_ratio <= 1.0);
+  CHECK(r.error_norm_sq.front() == Approx((beam.x0 - beam.xhat0).squaredNorm()));
+  // A bound claiming a hundred times the certified rate is violated, and the run says so.
+  PwlExperiment tampered = e;
+  tampered.bound.rate *= 100.0;
+  const PwlExperimentResult t = run_pwl_experiment(tampered);
+  CHECK_FALSE(t.bound_holds);
+  CHECK(t.max_bound_ratio > 1.0);
+  // No bound given: nothing is claimed.
+  PwlExperiment none = e;
+  none.bound = {};
+  const PwlExperimentResult n = run_pwl_experiment(none);
+  CHECK_FALSE(n.bound_holds);
+  CHECK(std::isnan(n.bound.front()));
 }
 
 TEST_CASE("experiment: the beam at rest starts in mode2 and its plant switches when the exact PWL solver says, none near t = 0",

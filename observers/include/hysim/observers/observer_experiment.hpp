@@ -66,6 +66,7 @@ struct PwlExperiment {
   ObserverIntegration integration = ObserverIntegration::monolithic;
   double h = 1e-4;                 ///< sampled: the observer's sample period; monolithic: the output interval
   double rtol = 1e-9, atol = 1e-13;
+  ExponentialBound bound = {};     ///< certified bound on e'e (design.bound; prefactor 0: none, bound_holds false)
 };
 
 struct PwlExperimentResult {
@@ -73,6 +74,9 @@ struct PwlExperimentResult {
   std::vector<Vector> x, xhat;
   std::vector<std::string> error_mode;   ///< "plant_mode|observer_mode" at each sample
   std::vector<double> y_validation, yhat_validation, e_o;  ///< y2, yhat2, yhat2 - y2
+  std::vector<double> error_norm_sq, bound;  ///< e'e = |xhat - x|^2 and the certified bound at each sample
+  bool bound_holds = false;                  ///< every sample within the bound (false without one)
+  double max_bound_ratio = 0.0;              ///< max e'e / (bound + 1e-24 e'e(0))
   double settling_time_s = 0.0;
   std::map<std::string, double> mode_time_s;
   long plant_switches = 0, observer_switches = 0;
