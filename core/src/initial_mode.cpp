@@ -99,24 +99,35 @@ Admission admit(const Mode& mode, int input_dim, const InputSignal& input, doubl
   return {};  // the flow moves into the invariant, or stays on its boundary (an equality)
 }
 
-}  // namespace
-
-ModeId HybridAutomaton::initial_mode(double t0, const Vector& x0, const InputSignal& input) const {
-  if (x0.size() != state_dim_)
+// Each mode's verdict at (t0, x0): the admissible ModeIds, and why the others refuse.
+void admissions_at(const std::vector<Mode>& modes, int input_dim, const InputSignal& input, double t0, const Vector& x0,
+                int state_dim, std::vector<ModeId>& admissible, std::string* refusals) {
+  if (x0.size() != state_dim)
     throw ArgumentError(
-        fmt::format("initial_mode: x0 has {} entries but the automaton's state_dim is {}", x0.size(), state_dim_));
+        fmt::format("initial_mode: x0 has {} entries but the automaton's state_dim is {}", x0.size(), state_dim));
   if (!x0.allFinite()) throw ArgumentError("initial_mode: x0 has a non-finite entry");
   if (!std::isfinite(t0)) throw ArgumentError(fmt::format("initial_mode: t0 = {} is not finite", t0));
-  std::vector<ModeId> admissible;
-  std::string refusals;
-  for (ModeId q = 0; q < modes_.size(); ++q) {
-    const Admission a = admit(modes_[q], input_dim_, input, t0, x0);
+  for (ModeId q = 0; q < modes.size(); ++q) {
+    const Admission a = admit(modes[q], input_dim, input, t0, x0);
     if (a.admissible) {
       admissible.push_back(q);
-    } else {
-      refusals += fmt::format("\n  '{}': {}", modes_[q].name, a.why);
+    } else if (refusals) {
+      *refusals += fmt::format("\n  '{}': {}", modes[q].name, a.why);
     }
   }
+}
+}  // namespace
+
+std::vector<ModeId> HybridAutomaton::admissible_modes(double t0, const Vector& x0, const InputSignal& input) const {
+  std::vector<ModeId> admissible;
+  admissions_at(modes_, input_dim_, input, t0, x0, state_dim_, admissible, nullptr);
+  return admissible;
+}
+
+ModeId HybridAutomaton::initial_mode(double t0, const Vector& x0, const InputSignal& input) const {
+  std::vector<ModeId> admissible;
+  std::string refusals;
+  admissions_at(modes_, input_dim_, input, t0, x0, state_dim_, admissible, &refusals);
   if (admissible.size() == 1) return admissible.front();
   if (admissible.empty())
     throw ArgumentError(fmt::format("initial_mode: no mode admits x0 at t0 = {}:{}", t0, refusals));

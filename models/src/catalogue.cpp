@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -128,12 +129,19 @@ Context HybridModelEntry::make_context(const HybridAutomaton& automaton, const P
       text += fmt::format("{}{} = {}", text.empty() ? "" : ", ", parameters[i].name, values.values()[i]);
     return text.empty() ? std::string() : fmt::format(", with {}", text);
   };
+  // Only an overlap (several modes admit x0) starts in overlap_mode, and only if that mode is one
+  // of them; every other case is make_context's own verdict.
+  const std::vector<ModeId> admissible = automaton.admissible_modes(0.0, x0);
+  if (admissible.size() > 1 && !overlap_mode.empty()) {
+    const ModeId overlap = automaton.mode_id(overlap_mode);
+    if (std::find(admissible.begin(), admissible.end(), overlap) != admissible.end())
+      return automaton.make_context(overlap_mode, x0);  // a hysteresis band
+  }
   try {
     return automaton.make_context(x0);
   } catch (const ModelError& several) {
-    if (!overlap_mode.empty()) return automaton.make_context(overlap_mode, x0);  // a hysteresis band
-    throw ModelError(fmt::format("{}: the initial state {} is admitted by several modes and the entry names none to start in "
-                                 "there (HybridModelEntry::overlap_mode){}\n{}",
+    throw ModelError(fmt::format("{}: the initial state {} is admitted by several modes and the entry names none of them "
+                                 "to start in there (HybridModelEntry::overlap_mode){}\n{}",
                                  name, describe_state_values(states, x0), with_parameters(), several.what()));
   } catch (const ArgumentError& none) {
     throw ArgumentError(fmt::format("{}: the initial state {} is not one the model allows{}{}\n{}", name,

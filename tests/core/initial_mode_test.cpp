@@ -1,6 +1,7 @@
 // The initial mode follows from the state: make_context(x0) picks the mode whose invariant holds
 // x0, on a boundary the one the flow moves into; a context in a mode x0 violates is refused.
 #include <catch2/catch.hpp>
+#include <vector>
 
 #include <cmath>
 
@@ -82,6 +83,8 @@ TEST_CASE("modes without invariants: one is chosen, several are ambiguous", "[co
   two.add_mode({.name = "a", .flow = [](double, ConstVectorRef, ConstVectorRef, VectorRef dx) { dx[0] = 1.0; }});
   two.add_mode({.name = "b", .flow = [](double, ConstVectorRef, ConstVectorRef, VectorRef dx) { dx[0] = -1.0; }});
   CHECK_THROWS_WITH(two.build().make_context(Vector::Zero(1)), Contains("2 modes ('a', 'b')"));
+  CHECK(two.build().admissible_modes(0.0, Vector::Zero(1)) == std::vector<ModeId>{0, 1});
+  CHECK(single.admissible_modes(0.0, Vector::Zero(1)) == std::vector<ModeId>{0});
 
   HybridAutomaton::Builder none(1);
   none.add_mode({.name = "positive",
@@ -90,7 +93,9 @@ TEST_CASE("modes without invariants: one is chosen, several are ambiguous", "[co
                  .invariant_dim = 1});
   CHECK_THROWS_WITH(none.build().make_context(Vector::Constant(1, -2.0)),
                     Contains("no mode admits x0") && Contains("'positive'") && Contains("-2"));
+  CHECK(none.build().admissible_modes(0.0, Vector::Constant(1, -2.0)).empty());
   CHECK_THROWS_WITH(single.make_context(Vector::Zero(2)), Contains("x0 has 2 entries"));
+  CHECK_THROWS_WITH(single.admissible_modes(0.0, Vector::Zero(2)), Contains("x0 has 2 entries"));
 }
 
 TEST_CASE("the paper's beam at rest starts in the mode the forcing moves it into, without a switch", "[core][initial_mode][paper]") {

@@ -142,6 +142,11 @@ class HybridAutomaton {
   /// ArgumentError if no mode admits x0 (listing each mode's violated component), ModelError if
   /// several do (listing them: declare invariants that separate them, or name the mode).
   ModeId initial_mode(double t0, const Vector& x0, const InputSignal& input = {}) const;
+  /// Every mode that admits (t0, x0) under `input` by that rule, in ModeId order (initial_mode's
+  /// candidates: one for a state the invariants decide, several in an overlap such as a
+  /// hysteresis band, none for a state no mode allows). Throws ArgumentError for a wrong-sized or
+  /// non-finite x0 or t0.
+  std::vector<ModeId> admissible_modes(double t0, const Vector& x0, const InputSignal& input = {}) const;
 
   /// |c_i| at or below this is "on the boundary" of an invariant when a run starts.
   static constexpr double kInitialInvariantTolerance = 1e-9;
