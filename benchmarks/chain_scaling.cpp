@@ -73,7 +73,7 @@ constexpr double kSpring = 1.0, kDamping = 0.05;
 void feed_forward_forcing(double t, VectorRef u) { u[0] = 1.5 * std::sin(2.0 * t); }
 
 // The feed-forward chain as one Lur'e inclusion, state [q0 v0 q1 v1 ...].
-std::pair<LureSystem, DiagonalMap> feed_forward_chain(int N) {
+LureInclusion feed_forward_chain(int N) {
   Matrix A = Matrix::Zero(2 * N, 2 * N), B = Matrix::Zero(2 * N, 1), G = Matrix::Zero(2 * N, N), H = Matrix::Zero(N, 2 * N);
   std::vector<std::shared_ptr<const ScalarSetValuedMap>> contacts;
   for (int i = 0; i < N; ++i) {
@@ -86,7 +86,7 @@ std::pair<LureSystem, DiagonalMap> feed_forward_chain(int N) {
     contacts.push_back(std::make_shared<const SignMap>(-models::friction_chain_bound(i), models::friction_chain_bound(i)));
   }
   B(1, 0) = 1.0;
-  return {LureSystem{.A = A, .B = B, .C = Matrix::Zero(0, 2 * N), .G = G, .H = H}, DiagonalMap(contacts)};
+  return {.system = {.A = A, .B = B, .C = Matrix::Zero(0, 2 * N), .G = G, .H = H}, .map = DiagonalMap(contacts)};
 }
 
 // The same chain as couple()d stick/slip automata (input: F for mass 0, q_{i-1} otherwise).
@@ -102,7 +102,7 @@ HybridAutomaton feed_forward_product(int N) {
     const LureSystem mass{.A = A, .B = B, .C = C, .G = G, .H = H};
     Component c{.name = "m" + std::to_string(i),
                 .automaton = make_stick_slip_automaton(
-                    mass, std::make_shared<const SignMap>(-models::friction_chain_bound(i), models::friction_chain_bound(i)))};
+                    LureInclusion{mass, std::make_shared<const SignMap>(-models::friction_chain_bound(i), models::friction_chain_bound(i))})};
     if (i > 0)
       c.input = [i](double, ConstVectorRef, const ComponentOutputs& y, VectorRef u) { u[0] = y[static_cast<std::size_t>(i - 1)][0]; };
     parts.push_back(std::move(c));
@@ -128,10 +128,10 @@ json product_comparison(int max_n, double t_end, const EventDrivenOptions& o, in
       jumps_product = s.ok() ? s.jumps : -1;
       x_product = ctx.state();
     }
-    const auto [system, map] = feed_forward_chain(N);
+    const LureInclusion chain = feed_forward_chain(N);
     EventDrivenOptions per_contact = o;
     per_contact.interior_guard_checks = 0;  // the per-contact solver compares roots at step ends only
-    ContactEventDriven solver(system, map, per_contact);
+    ContactEventDriven solver(chain, per_contact);
     const ContactState start = solver.make_state(Vector::Zero(2 * N), 0.0, feed_forward_forcing);
     HybridArc arc;
     {
@@ -192,17 +192,15 @@ int main(int argc, char** argv) {
 
   for (int N : ns) {
     const models::InclusionModel chain = models::friction_chain_model({.N = N});
-    const LureSystem& system = chain.system;
-    const DiagonalMap& map = chain.map;
 
     Measured mo;
     {
       MoreauOptions o;
       o.h = h;
-      MoreauStepper stepper(system, map, o);
+      MoreauStepper stepper(chain.inclusion, o);
       NullSink nothing;
       for (int r = 0; r < reps && mo.ok; ++r) {
-        MoreauState s = make_moreau_state(system, map, chain.x0, 0.0, chain.input);
+        MoreauState s = make_moreau_state(chain.inclusion, chain.x0, 0.0, chain.input);
         const double c0 = bench::cpu_seconds();
         const MoreauSummary sum = stepper.advance_to(t_end, s, nothing);
         mo.cpu.push_back(bench::cpu_seconds() - c0);
@@ -212,9 +210,9 @@ int main(int argc, char** argv) {
         mo.x_final = s.x;
       }
       // The event log, from one untimed run with an events-only recorder.
-      MoreauState s = make_moreau_state(system, map, chain.x0, 0.0, chain.input);
+      MoreauState s = make_moreau_state(chain.inclusion, chain.x0, 0.0, chain.input);
       HybridArc arc;
-      ArcRecorder events_only(arc, map, system.state_dim(), 0);
+      ArcRecorder events_only(arc, chain.inclusion.map, chain.inclusion.state_dim(), 0);
       stepper.advance_to(t_end, s, events_only);
       mo.log = std::move(arc);
     }
@@ -228,7 +226,7 @@ int main(int argc, char** argv) {
       o.atol = atol;
       o.max_step = max_step;
       o.interior_guard_checks = 0;  // the per-contact solver compares roots at step ends only
-      ContactEventDriven solver(system, map, o);
+      ContactEventDriven solver(chain.inclusion, o);
       const ContactState start = solver.make_state(chain.x0, 0.0, chain.input);
       HybridArc arc;
       {

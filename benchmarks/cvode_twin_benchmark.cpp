@@ -177,8 +177,7 @@ void rotor_raw_cvode(benchmark::State& state) {
 
 void rotor_hysim_event_driven(benchmark::State& state) {
   const models::PaperRotor rotor = models::paper_rotor();
-  const auto friction = std::make_shared<const StribeckFriction>(rotor.friction());
-  const HybridAutomaton automaton = make_stick_slip_automaton(rotor.system(), friction);
+  const HybridAutomaton automaton = make_stick_slip_automaton(rotor.inclusion());
   const Vector u = Vector::Constant(1, rotor.input_voltage);
   EventDrivenOptions o;
   o.t_end = kEnd;

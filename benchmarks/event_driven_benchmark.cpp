@@ -99,9 +99,9 @@ void contact_chain16_10s(benchmark::State& state) {
   opt.t_end = 10.0;
   opt.max_step = 0.01;
   opt.interior_guard_checks = 0;  // the per-contact solver compares roots at step ends only
-  ContactEventDriven solver(chain.system, chain.map, opt);
+  ContactEventDriven solver(chain.inclusion, opt);
   const ContactState start = solver.make_state(chain.x0, 0.0, chain.input);
-  HybridArc arc(std::vector<std::string>{}, chain.system.state_dim());
+  HybridArc arc(std::vector<std::string>{}, chain.inclusion.system.state_dim());
   arc.reserve(100000, 10000);
   {
     ContactState s = start;

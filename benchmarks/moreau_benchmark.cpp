@@ -23,28 +23,27 @@ using namespace hysim;
 namespace {
 
 struct Case {
-  LureSystem system;
-  DiagonalMap map;
+  LureInclusion inclusion;
   Vector x0;
   InputSignal input;
 };
 
 Case relay_case() {
   const models::InclusionModel relay = models::relay_model();
-  return {relay.system, relay.map, relay.x0, relay.input};
+  return {relay.inclusion, relay.x0, relay.input};
 }
 
 Case belt_case() {
   const models::InclusionModel belt = models::belt_friction_model();
-  const LoopTransformation lt = loop_transform(belt.system, belt.map);
-  return {lt.system, lt.map, belt.x0, belt.input};
+  const LoopTransformation lt = loop_transform(belt.inclusion);
+  return {lt.inclusion, belt.x0, belt.input};
 }
 
 // The rotor of Doris et al. 2008 (eq. 17, Table I) with its Stribeck friction, u = 2 V.
 Case rotor_case() {
   const models::PaperRotor paper = models::paper_rotor();
-  const LoopTransformation lt = loop_transform(paper.system(), StribeckFriction(paper.friction()));
-  return {lt.system, lt.map, paper.x0, constant_input(Vector::Constant(1, paper.input_voltage))};
+  const LoopTransformation lt = loop_transform(paper.inclusion());
+  return {lt.inclusion, paper.x0, constant_input(Vector::Constant(1, paper.input_voltage))};
 }
 
 // Two masses with Coulomb friction coupled by a spring and by the multipliers (l = 2, semismooth Newton).
@@ -54,8 +53,9 @@ Case coupled_case() {
   B << 0, 0, 1, 0;
   G(2, 0) = 1.0, G(3, 1) = 1.0, G(2, 1) = 0.3;
   H(0, 2) = 1.0, H(1, 3) = 1.0;
-  return {LureSystem{.A = A, .B = B, .C = Matrix::Zero(0, 4), .G = G, .H = H},
-          DiagonalMap::product(SignMap(-0.4, 0.4), SignMap(-0.3, 0.3)), Vector::Zero(4),
+  return {LureInclusion{.system = {.A = A, .B = B, .C = Matrix::Zero(0, 4), .G = G, .H = H},
+                        .map = DiagonalMap::product(SignMap(-0.4, 0.4), SignMap(-0.3, 0.3))},
+          Vector::Zero(4),
           [](double t, VectorRef u) { u[0] = std::sin(t); }};
 }
 
@@ -63,13 +63,13 @@ void run(benchmark::State& state, const Case& c, double t_end) {
   MoreauOptions options;
   options.h = 1e-3;
   options.t_end = t_end;
-  HybridArc arc(c.map.phase_names(), static_cast<int>(c.x0.size()));
+  HybridArc arc(c.inclusion.map.phase_names(), static_cast<int>(c.x0.size()));
   arc.reserve(static_cast<std::size_t>(t_end / options.h) + 1024, 4096);
   long steps = 0, changes = 0;
   for (auto _ : state) {
     arc.clear();
-    MoreauState s = make_moreau_state(c.system, c.map, c.x0, 0.0, c.input);
-    const MoreauSummary summary = simulate_moreau(c.system, c.map, s, options, arc);
+    MoreauState s = make_moreau_state(c.inclusion, c.x0, 0.0, c.input);
+    const MoreauSummary summary = simulate_moreau(c.inclusion, s, options, arc);
     steps = summary.steps;
     changes = summary.jumps;
     benchmark::DoNotOptimize(s.x.data());
@@ -109,8 +109,8 @@ struct RotorTwin {
 
 void rotor_step_hand_written(benchmark::State& state) {
   const models::PaperRotor paper = models::paper_rotor();
-  const LoopTransformation lt = loop_transform(paper.system(), StribeckFriction(paper.friction()));
-  const RotorTwin twin(lt.system, paper.friction(), lt.m[0], 1e-4, paper.input_voltage);
+  const LoopTransformation lt = loop_transform(paper.inclusion());
+  const RotorTwin twin(lt.inclusion.system, paper.friction(), lt.m[0], 1e-4, paper.input_voltage);
   const long steps = 200000;  // 20 s at h = 1e-4
   for (auto _ : state) {
     Eigen::Vector3d x = paper.x0;
@@ -126,11 +126,11 @@ void rotor_step_hysim(benchmark::State& state) {
   const Case c = rotor_case();
   MoreauOptions options;
   options.h = 1e-4;
-  MoreauStepper stepper(c.system, c.map, options);
+  MoreauStepper stepper(c.inclusion, options);
   const long steps = 200000;
   const Vector u = Vector::Constant(1, models::paper_rotor().input_voltage);
   for (auto _ : state) {
-    MoreauState s = make_moreau_state(c.system, c.map, c.x0, 0.0, c.input);
+    MoreauState s = make_moreau_state(c.inclusion, c.x0, 0.0, c.input);
     for (long k = 0; k < steps; ++k) stepper.step(s, u, u);
     benchmark::DoNotOptimize(s.x.data());
   }
@@ -145,11 +145,11 @@ void rotor_step_theta_half(benchmark::State& state) {
   MoreauOptions options;
   options.h = 1e-3;
   options.theta = 0.5;
-  MoreauStepper stepper(c.system, c.map, options);
+  MoreauStepper stepper(c.inclusion, options);
   const long steps = 20000;
   const Vector u = Vector::Constant(1, models::paper_rotor().input_voltage);
   for (auto _ : state) {
-    MoreauState s = make_moreau_state(c.system, c.map, c.x0, 0.0, c.input);
+    MoreauState s = make_moreau_state(c.inclusion, c.x0, 0.0, c.input);
     for (long k = 0; k < steps; ++k) stepper.step(s, u, u);
     benchmark::DoNotOptimize(s.x.data());
   }
@@ -174,7 +174,8 @@ Case chain_case(int N) {
   H.rightCols(N).setIdentity();
   std::vector<std::shared_ptr<const ScalarSetValuedMap>> contacts;
   for (int i = 0; i < N; ++i) contacts.push_back(std::make_shared<const SignMap>(-0.1 - 0.05 * (i % 3), 0.1 + 0.05 * (i % 3)));
-  return {LureSystem{.A = A, .B = B, .C = Matrix::Zero(0, 2 * N), .G = G, .H = H}, DiagonalMap(contacts), Vector::Zero(2 * N),
+  return {LureInclusion{.system = {.A = A, .B = B, .C = Matrix::Zero(0, 2 * N), .G = G, .H = H}, .map = DiagonalMap(contacts)},
+          Vector::Zero(2 * N),
           [](double t, VectorRef u) { u[0] = 1.5 * std::sin(2.0 * t); }};
 }
 
@@ -182,11 +183,11 @@ void chain_steps(benchmark::State& state) {
   const Case c = chain_case(static_cast<int>(state.range(0)));
   MoreauOptions options;
   options.h = 1e-3;
-  MoreauStepper stepper(c.system, c.map, options);
+  MoreauStepper stepper(c.inclusion, options);
   NullSink nothing;
   long steps = 0;
   for (auto _ : state) {
-    MoreauState s = make_moreau_state(c.system, c.map, c.x0, 0.0, c.input);
+    MoreauState s = make_moreau_state(c.inclusion, c.x0, 0.0, c.input);
     steps = stepper.advance_to(2.0, s, nothing).steps;
     benchmark::DoNotOptimize(s.x.data());
   }

@@ -24,10 +24,7 @@ using namespace hysim;
 namespace {
 
 // The symmetric chain of models/friction_chain.hpp (springs between neighbours and to the walls).
-std::pair<LureSystem, DiagonalMap> symmetric_chain(int N) {
-  const models::InclusionModel chain = models::friction_chain_model({.N = N});
-  return {chain.system, chain.map};
-}
+LureInclusion symmetric_chain(int N) { return models::friction_chain_model({.N = N}).inclusion; }
 
 const InputSignal forcing = models::friction_chain_model({.N = 1}).input;
 
@@ -69,7 +66,7 @@ int main(int argc, char** argv) {
   std::printf("%4s %12s %12s %8s %9s %14s %14s %10s\n", "N", "dense", "sparse", "ratio", "changes", "newton(dense)",
               "newton(sparse)", "max|dx|");
   for (int N : ns) {
-    const auto [system, map] = symmetric_chain(N);
+    const LureInclusion chain = symmetric_chain(N);
     std::vector<double> samples[2];
     Timing timing[2];
     Vector x_final[2];
@@ -78,11 +75,11 @@ int main(int argc, char** argv) {
       MoreauOptions options;
       options.h = 1e-3;
       options.linear_algebra = paths[p];
-      steppers[p] = std::make_unique<MoreauStepper>(system, map, options);
+      steppers[p] = std::make_unique<MoreauStepper>(chain, options);
     }
     for (int r = 0; r < reps; ++r)
       for (int p = 0; p < 2; ++p) {
-        MoreauState state = make_moreau_state(system, map, Vector::Zero(2 * N), 0.0, forcing);
+        MoreauState state = make_moreau_state(chain, Vector::Zero(2 * N), 0.0, forcing);
         NullSink sink;
         const double start = bench::cpu_seconds();
         const MoreauSummary summary = steppers[p]->advance_to(t_end, state, sink);

@@ -110,18 +110,18 @@ void beam_pwl_observer_twin(benchmark::State& state) {
 // ---- rotor: Lur'e observer (10), paper gains, on the loop-transformed plant ----
 struct RotorSetup {
   models::PaperRotor rotor = models::paper_rotor();
-  LoopTransformation loop = loop_transform(rotor.system(), DiagonalMap(StribeckFriction(rotor.friction())));
+  LoopTransformation loop = loop_transform(rotor.inclusion());
   Vector u = Vector::Constant(1, rotor.input_voltage);
 };
 
 std::vector<double> rotor_measurements(const RotorSetup& r, double h) {
   // The plant's own backward-Euler Moreau step (L = K = 0 turns the observer into the plant).
-  SampledLureObserver plant(LureObserver(r.loop.system, r.loop.map, Matrix::Zero(3, 1), Matrix::Zero(1, 1)), h);
-  Vector y = r.loop.system.C * r.rotor.x0;
+  SampledLureObserver plant(LureObserver(r.loop.inclusion, Matrix::Zero(3, 1), Matrix::Zero(1, 1)), h);
+  Vector y = r.loop.inclusion.system.C * r.rotor.x0;
   SampledObserverState s = plant.make_state(r.rotor.x0, y, r.u);
   std::vector<double> out;
   for (long k = 0; k < kSamples; ++k) {
-    y = r.loop.system.C * s.xhat;
+    y = r.loop.inclusion.system.C * s.xhat;
     out.push_back(y[0]);
     plant.step(s, y, r.u);
   }
@@ -129,7 +129,7 @@ std::vector<double> rotor_measurements(const RotorSetup& r, double h) {
 }
 
 RotorObserverTwin rotor_observer_twin(const RotorSetup& r, double h) {
-  const LureSystem& s = r.loop.system;
+  const LureSystem& s = r.loop.inclusion.system;
   return RotorObserverTwin(s.A - r.rotor.paper_L * s.C, s.B, r.rotor.paper_L, s.G, s.H - r.rotor.paper_K * s.C, r.rotor.paper_K(0, 0),
                            r.rotor.friction(), r.loop.m[0], h);
 }
@@ -137,7 +137,7 @@ RotorObserverTwin rotor_observer_twin(const RotorSetup& r, double h) {
 void rotor_lure_observer_hysim(benchmark::State& state) {
   const double h = 1.0 / static_cast<double>(state.range(0));
   const RotorSetup r;
-  SampledLureObserver observer(LureObserver(r.loop.system, r.loop.map, r.rotor.paper_L, r.rotor.paper_K), h);
+  SampledLureObserver observer(LureObserver(r.loop.inclusion, r.rotor.paper_L, r.rotor.paper_K), h);
   const std::vector<double> y = rotor_measurements(r, h);
   Vector yk(1), xhat;
   for (auto _ : state) {
@@ -170,20 +170,20 @@ void rotor_lure_observer_twin(benchmark::State& state) {
 constexpr long kJointSteps = 200000;
 
 RotorJointTwin rotor_joint_twin(const RotorSetup& r, double h) {
-  const LureSystem& s = r.loop.system;
+  const LureSystem& s = r.loop.inclusion.system;
   return RotorJointTwin(s.A, s.B, s.C, s.G, s.H, r.rotor.paper_L, r.rotor.paper_K(0, 0), r.rotor.friction(), r.loop.m[0], h, r.u[0]);
 }
 
 void rotor_joint_moreau_hysim(benchmark::State& state) {
   const RotorSetup r;
-  const LurePlantAndObserver joint = plant_and_observer(LureObserver(r.loop.system, r.loop.map, r.rotor.paper_L, r.rotor.paper_K));
+  const LurePlantAndObserver joint = plant_and_observer(LureObserver(r.loop.inclusion, r.rotor.paper_L, r.rotor.paper_K));
   MoreauOptions options;
   options.h = 1e-4;
-  MoreauStepper stepper(joint.system, joint.map, options);
+  MoreauStepper stepper(joint.inclusion, options);
   const Vector z0 = joint.stack(r.rotor.x0, r.rotor.xhat0);
   Vector z;
   for (auto _ : state) {
-    MoreauState s = make_moreau_state(joint.system, joint.map, z0, 0.0, constant_input(r.u));
+    MoreauState s = make_moreau_state(joint.inclusion, z0, 0.0, constant_input(r.u));
     for (long k = 0; k < kJointSteps; ++k) stepper.step(s, r.u, r.u);
     z = s.x;
     benchmark::DoNotOptimize(z.data());

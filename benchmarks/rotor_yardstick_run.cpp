@@ -49,7 +49,7 @@ struct Timed {
 };
 
 Timed run(MoreauStepper& stepper, const Vector& x0, const Vector& u, double T) {
-  MoreauState state = make_moreau_state(stepper.system(), stepper.map(), x0, 0.0, constant_input(u));
+  MoreauState state = make_moreau_state(stepper.inclusion(), x0, 0.0, constant_input(u));
   HybridArc arc;
   const auto t0 = std::chrono::steady_clock::now();
   const MoreauSummary summary = stepper.advance_to(T, state, arc);
@@ -84,19 +84,19 @@ int main(int argc, char** argv) {
   }
   const double h = numbers[0], T = numbers[1];
   const models::PaperRotor rotor = models::paper_rotor();
-  const LureSystem physical = yardstick_coefficients ? yardstick_system(rotor.system()) : rotor.system();
-  const DiagonalMap law = StribeckFriction(rotor.friction());
+  const LureInclusion physical{.system = yardstick_coefficients ? yardstick_system(rotor.system()) : rotor.system(),
+                               .map = StribeckFriction(rotor.friction())};
   LoopTransformOptions loop_options;
   if (given == 3) loop_options.m = Vector::Constant(1, numbers[2]);
-  const LoopTransformation loop = loop_transform(physical, law, loop_options);
+  const LoopTransformation loop = loop_transform(physical, loop_options);
   const Vector u = Vector::Constant(1, rotor.input_voltage);
 
   MoreauOptions options;
   options.h = h;
   options.record_every = 0;  // phase changes only
-  MoreauStepper plant(loop.system, loop.map, options);
-  const LurePlantAndObserver joint = plant_and_observer(LureObserver(loop.system, loop.map, rotor.paper_L, rotor.paper_K));
-  MoreauStepper pair(joint.system, joint.map, options);
+  MoreauStepper plant(loop.inclusion, options);
+  const LurePlantAndObserver joint = plant_and_observer(LureObserver(loop.inclusion, rotor.paper_L, rotor.paper_K));
+  MoreauStepper pair(joint.inclusion, options);
 
   const Timed p = run(plant, rotor.x0, u, T);
   const Timed z = run(pair, joint.stack(rotor.x0, rotor.xhat0), u, T);

@@ -127,14 +127,13 @@ struct System {
 
 System rotor_system() {
   const models::PaperRotor rotor = models::paper_rotor();
-  const LureSystem plant = rotor.system();
-  const auto friction = std::make_shared<const StribeckFriction>(rotor.friction());
-  const LoopTransformation loop = loop_transform(plant, DiagonalMap(friction));
+  const LureInclusion plant = rotor.inclusion();
+  const LoopTransformation loop = loop_transform(plant);
   const Vector u = Vector::Constant(1, rotor.input_voltage);
   System s;
   s.name = "rotor";
   s.t_end = 20.0;
-  const auto automaton = std::make_shared<const HybridAutomaton>(make_stick_slip_automaton(plant, friction));
+  const auto automaton = std::make_shared<const HybridAutomaton>(make_stick_slip_automaton(plant));
   s.event_driven = [=](double rtol, double atol) {
     Context ctx = automaton->make_context(rotor.x0, 0.0, constant_input(u));
     EventDrivenOptions o;
@@ -151,9 +150,9 @@ System rotor_system() {
     o.theta = theta;
     o.t_end = 20.0;
     o.record_every = 0;  // events only
-    MoreauState st = make_moreau_state(loop.system, loop.map, rotor.x0, 0.0, constant_input(u));
+    MoreauState st = make_moreau_state(loop.inclusion, rotor.x0, 0.0, constant_input(u));
     HybridArc arc;
-    const MoreauSummary r = simulate_moreau(loop.system, loop.map, st, o, arc);
+    const MoreauSummary r = simulate_moreau(loop.inclusion, st, o, arc);
     return outcome_of(std::move(arc), r.ok(), r.brief_report());
   };
   return s;
@@ -161,12 +160,11 @@ System rotor_system() {
 
 System rotor_observer_system() {
   const models::PaperRotor rotor = models::paper_rotor();
-  const LureSystem plant = rotor.system();
-  const auto friction = std::make_shared<const StribeckFriction>(rotor.friction());
-  const LoopTransformation loop = loop_transform(plant, DiagonalMap(friction));
+  const LureInclusion plant = rotor.inclusion();
+  const LoopTransformation loop = loop_transform(plant);
   const Vector u = Vector::Constant(1, rotor.input_voltage);
-  const LureObserver observer(loop.system, loop.map, rotor.paper_L, rotor.paper_K);
-  const HybridAutomaton plant_automaton = make_stick_slip_automaton(plant, friction);
+  const LureObserver observer(loop.inclusion, rotor.paper_L, rotor.paper_K);
+  const HybridAutomaton plant_automaton = make_stick_slip_automaton(plant);
   const auto both = std::make_shared<const HybridAutomaton>(couple_lure_plant_and_observer(plant_automaton, observer).automaton);
   Vector z0(6);
   z0 << rotor.x0, rotor.xhat0;
@@ -192,9 +190,9 @@ System rotor_observer_system() {
     o.theta = theta;
     o.t_end = 20.0;
     o.record_every = 0;
-    MoreauState st = make_moreau_state(joint->system, joint->map, z0, 0.0, constant_input(u));
+    MoreauState st = make_moreau_state(joint->inclusion, z0, 0.0, constant_input(u));
     HybridArc arc;
-    const MoreauSummary r = simulate_moreau(joint->system, joint->map, st, o, arc);
+    const MoreauSummary r = simulate_moreau(joint->inclusion, st, o, arc);
     Outcome out = outcome_of(std::move(arc), r.ok(), r.brief_report());
     // Moreau labels a phase change of the l = 2 map per component; they are not the automaton's
     // product labels, so only the final state is compared for this system.

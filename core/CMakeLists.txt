@@ -7,6 +7,7 @@ hysim_add_library(core
   src/context.cpp
   src/hybrid_arc.cpp
   src/lure_system.cpp
+  src/lure_inclusion.cpp
   src/piecewise_linear_system.cpp
   src/sign_switched_linear_system.cpp
   src/termination.cpp

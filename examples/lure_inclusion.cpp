@@ -27,7 +27,7 @@
 #include <string>
 
 #include "hysim/core/arc_analysis.hpp"
-#include "hysim/core/lure_system.hpp"
+#include "hysim/core/lure_inclusion.hpp"
 #include "hysim/core/set_valued/diagonal_map.hpp"
 #include "hysim/core/set_valued/monotonicity.hpp"
 #include "hysim/core/set_valued/scalar_set_valued_map.hpp"
@@ -62,12 +62,13 @@ int main() {
   const double v0 = 1.5;                             // m/s
   const double t_ramp = 1.0, ramp = 1.0;             // push: 0 until t_r, then r (t - t_r) N
 
-  const LureSystem block{.A = (Matrix(2, 2) << 0, 1, 0, 0).finished(),
-                         .B = (Matrix(2, 1) << 0, 1 / m).finished(),
-                         .C = {},  // no output
-                         .G = (Matrix(2, 1) << 0, 1 / m).finished(),
-                         .H = (Matrix(1, 2) << 0, 1).finished()};
   const SaturatedViscousCoulomb friction(fc, c, fv);
+  const LureInclusion block{.system = {.A = (Matrix(2, 2) << 0, 1, 0, 0).finished(),
+                                       .B = (Matrix(2, 1) << 0, 1 / m).finished(),
+                                       .C = {},  // no output
+                                       .G = (Matrix(2, 1) << 0, 1 / m).finished(),
+                                       .H = (Matrix(1, 2) << 0, 1).finished()},
+                            .map = friction};
 
   // The Moreau scheme needs a maximal monotone law; MoreauStepper checks it too, this says why.
   const MonotonicityReport monotone = check_monotonicity(friction);
@@ -78,9 +79,9 @@ int main() {
   MoreauOptions options;
   options.h = 1e-3;
   options.t_end = 4.0;
-  MoreauState state = make_moreau_state(block, friction, (Vector(2) << 0.0, v0).finished(), 0.0, push);
+  MoreauState state = make_moreau_state(block, (Vector(2) << 0.0, v0).finished(), 0.0, push);
   HybridArc arc;
-  const MoreauSummary summary = simulate_moreau(block, friction, state, options, arc);
+  const MoreauSummary summary = simulate_moreau(block, state, options, arc);
   fmt::print("{}\n\nphase changes:\n", summary.brief_report());
   for (std::size_t e = 0; e < arc.events().size(); ++e)
     fmt::print("  t = {:.4f} s  {:<13} p = {:.5f} m  v = {:.5f} m/s\n", arc.event_time(e), arc.event_label(e),

@@ -44,19 +44,20 @@ int main() {
   const double a = 1.0, omega = 1.0;                           // m, rad/s
   const double t_end = 10.0;
 
-  const LureSystem oscillator{.A = (Matrix(2, 2) << 0, 1, -k / m, -c / m).finished(),
-                              .B = (Matrix(2, 1) << 0, k / m).finished(),
-                              .C = {},  // no output
-                              .G = (Matrix(2, 1) << 0, 1 / m).finished(),
-                              .H = (Matrix(1, 2) << 0, 1).finished()};
-  const DiagonalMap friction(SignMap(-fm, fp));  // one (system, map) pair for every paradigm
+  // One description for every paradigm.
+  const LureInclusion oscillator{.system = {.A = (Matrix(2, 2) << 0, 1, -k / m, -c / m).finished(),
+                                            .B = (Matrix(2, 1) << 0, k / m).finished(),
+                                            .C = {},  // no output
+                                            .G = (Matrix(2, 1) << 0, 1 / m).finished(),
+                                            .H = (Matrix(1, 2) << 0, 1).finished()},
+                                 .map = SignMap(-fm, fp)};
   const InputSignal base = [=](double t, VectorRef u) { u[0] = a * std::sin(omega * t); };
   const Vector x0 = Vector::Zero(2);
   std::vector<double> grid;
   for (int i = 1; i <= 20; ++i) grid.push_back(0.5 * i);
 
   // 1. The stick/slip automaton (modes slip+, stick, slip-), the reference.
-  const HybridAutomaton automaton = make_stick_slip_automaton(oscillator, friction);
+  const HybridAutomaton automaton = make_stick_slip_automaton(oscillator);
   Context ctx = automaton.make_context(x0, 0.0, base, /*input_time_scale=*/1.0 / omega);
   EventDrivenOptions reference_options;
   reference_options.t_end = t_end;
@@ -71,7 +72,7 @@ int main() {
     fmt::print("  stuck [{:.3f}, {:.3f}] s\n", s.entry, s.exit);
 
   // 2. The contact solver, with the same options.
-  ContactEventDriven contact_solver(oscillator, friction, reference_options);
+  ContactEventDriven contact_solver(oscillator, reference_options);
   ContactState contact_state = contact_solver.make_state(x0, 0.0, base, /*input_time_scale=*/1.0 / omega);
   HybridArc contact;
   const EventDrivenSummary s2 = contact_solver.run(contact_state, contact);
@@ -92,9 +93,9 @@ int main() {
     MoreauOptions options;
     options.h = h;
     options.t_end = t_end;
-    MoreauState state = make_moreau_state(oscillator, friction, x0, 0.0, base);
+    MoreauState state = make_moreau_state(oscillator, x0, 0.0, base);
     HybridArc arc;
-    const MoreauSummary s = simulate_moreau(oscillator, friction, state, options, arc);
+    const MoreauSummary s = simulate_moreau(oscillator, state, options, arc);
     moreau_ok = moreau_ok && s.ok();
     const StateError error = max_state_error(arc, reference, grid, {.time_tolerance = 1e-6 * h});
     const EventMatch events = match_events(arc, reference, 20 * h);

@@ -77,7 +77,7 @@ void refuse_too_many_samples(double samples) {
 namespace {
 
 RunReport run_moreau(const models::InclusionModel& model, const SimulateRequest& request) {
-  const LoopTransformation lt = loop_transform(model.system, model.map);
+  const LoopTransformation lt = loop_transform(model.inclusion);
   MoreauOptions options;
   options.t_end = request.t_end.value_or(model.t_end);
   options.h = request.h;
@@ -94,11 +94,11 @@ RunReport run_moreau(const models::InclusionModel& model, const SimulateRequest&
                 ? static_cast<int>(std::clamp(std::round(request.output_interval / options.h), 1.0, double(INT_MAX)))
                 : 1;
   if (request.samples_wanted) refuse_too_many_samples(steps_needed / every);
-  MoreauState state = make_moreau_state(lt.system, lt.map, model.x0, 0.0, model.input);
+  MoreauState state = make_moreau_state(lt.inclusion, model.x0, 0.0, model.input);
   RunReport run;
-  ArcRecorder recorder(run.arc, lt.map, lt.system.state_dim(), every);
+  ArcRecorder recorder(run.arc, lt.inclusion.map, lt.inclusion.state_dim(), every);
   if (every > 0) recorder.reserve(static_cast<std::size_t>(steps_needed / every) + 2, 256);
-  MoreauStepper stepper(lt.system, lt.map, options);
+  MoreauStepper stepper(lt.inclusion, options);
   const MoreauSummary summary = stepper.advance_to(options.t_end, state, recorder);
   run.solver = "moreau";
   run.solver_text = fmt::format("Moreau time-stepping (h = {}, theta = {})", summary.h_used, summary.theta_used);
@@ -106,7 +106,7 @@ RunReport run_moreau(const models::InclusionModel& model, const SimulateRequest&
   run.message = summary.message;
   run.usable = summary.ok();
   run.t_final = summary.t_final;
-  run.final_mode = lt.map.phase_name(state.regions);
+  run.final_mode = lt.inclusion.map.phase_name(state.regions);
   run.final_state = state.x;
   run.jumps = summary.jumps;
   run.steps = summary.steps;
@@ -137,8 +137,9 @@ RunReport run_event_driven(const models::InclusionModel& model, const SimulateRe
 }  // namespace
 
 HybridAutomaton stick_slip_automaton_of(const models::InclusionModel& model) {
-  if (model.map.dimension() != 1)
-    throw ArgumentError(fmt::format("--solver event needs a scalar map; '{}' has l = {}", model.name, model.map.dimension()));
+  if (model.inclusion.map.dimension() != 1)
+    throw ArgumentError(fmt::format("--solver event needs a scalar map; '{}' has l = {}", model.name,
+                                    model.inclusion.map.dimension()));
   return models::stick_slip_automaton(model);
 }
 

@@ -56,7 +56,7 @@ void add_list_command(CLI::App& root) {
     fmt::print("Differential inclusions (hysim simulate <model> --solver moreau|event):\n");
     for (const auto& m : models::inclusion_models()) {
       const auto model = m.model(m.defaults());
-      fmt::print("  {:<16} {} [state {}, l = {}]\n", m.name, m.description, describe_states(m.states), model.map.dimension());
+      fmt::print("  {:<16} {} [state {}, l = {}]\n", m.name, m.description, describe_states(m.states), model.inclusion.map.dimension());
     }
     fmt::print("hysim list --params MODEL shows a model's parameters, defaults and units.\n");
   });

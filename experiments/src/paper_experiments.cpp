@@ -125,8 +125,7 @@ VirtualExperiment rotor_experiment(const VirtualExperimentOptions& o) {
   models::PaperRotor rotor = models::paper_rotor();
   rotor.parameters = perturb(rotor.parameters, bounds_for(rotor_parameters(), o.perturb), stream_seed(o.seed, "plant"),
                              Deviation::uniform, &out.perturbation);
-  const auto friction = std::make_shared<const StribeckFriction>(rotor.friction());
-  const HybridAutomaton automaton = make_stick_slip_automaton(rotor.system(), friction);
+  const HybridAutomaton automaton = make_stick_slip_automaton(rotor.inclusion());
   const Vector u0 = Vector::Constant(1, rotor.input_voltage);
   Context ctx = automaton.make_context(rotor.x0, 0.0, constant_input(u0));
   HybridArc arc(automaton.mode_names(), 3);
@@ -245,7 +244,7 @@ LogEstimate estimate_on_log(PaperSystem system, const ExperimentLog& log, const 
   }
   if (gains.L.size() != 1 || gains.K.size() != 1) throw ArgumentError("the rotor observer needs gains L (3) and K (1)");
   const PaperRotorObserver& r = paper_rotor_observer();
-  SampledLureObserver observer(LureObserver(r.loop.system, r.loop.map, gains.L[0], gains.K), out.sample_period);
+  SampledLureObserver observer(LureObserver(r.loop.inclusion, gains.L[0], gains.K), out.sample_period);
   SampledObserverState s = observer.make_state(r.rotor.xhat0, l.outputs.col(0), l.inputs.col(0), l.time[0]);
   out.state_names = {"x1", "x2", "x3"};
   out.trace = run_observer_on_log(
@@ -330,7 +329,7 @@ TradeOffPoint trade_off_point(PaperSystem system, SweepParameter parameter, doub
     if (system != PaperSystem::beam) {
       LureDesignOptions o = paper_rotor_observer().design_options();
       o.gain_bound = value;
-      gains = observer_gains(design_lure_observer(paper_rotor_observer().plant, o), "designed");
+      gains = observer_gains(design_lure_observer(paper_rotor_observer().plant.system, o), "designed");
     } else {
       PwlDesignOptions o;
       o.gain_bound = value;

@@ -89,11 +89,11 @@ ObserverGains rotor_gains_from_json(const json& j, const json& gains, const std:
   const Matrix L = gain_column(gains, "L", r.plant.state_dim(), source);
   const Matrix K = gain_column(gains, "K", r.plant.multiplier_dim(), source);
   if (!j.contains("certificate"))
-    return observer_gains(verify_lure_gains(r.plant, L, K, r.design_options()), source);
+    return observer_gains(verify_lure_gains(r.plant.system, L, K, r.design_options()), source);
   const json& cert = j.at("certificate");
   const Matrix P = square_matrix(key(cert, "P", source), "certificate.P", r.plant.state_dim(), source);
   const double m = j.contains("problem") ? number(j.at("problem"), "m", source) : r.loop.m[0];
-  const LureCertificate c = check_lure_certificate(r.plant, m, L, K, P, number(cert, "nu", source));
+  const LureCertificate c = check_lure_certificate(r.plant.system, m, L, K, P, number(cert, "nu", source));
   ObserverGains g;
   g.source = source;
   g.certificate_given = true;
@@ -154,14 +154,14 @@ PaperSystem paper_system_from_string(std::string_view text) {
 std::string_view to_string(PaperSystem system) { return system == PaperSystem::beam ? "beam" : "rotor"; }
 
 LureDesignOptions PaperRotorObserver::design_options() const {
-  return LureDesignOptions::for_map(plant, DiagonalMap(StribeckFriction(rotor.friction())));
+  return LureDesignOptions::for_inclusion(plant);
 }
 
 const PaperRotorObserver& paper_rotor_observer() {
   static const PaperRotorObserver observer = [] {
     const models::PaperRotor rotor = models::paper_rotor();
-    const LureSystem plant = rotor.system();
-    return PaperRotorObserver{rotor, plant, loop_transform(plant, DiagonalMap(StribeckFriction(rotor.friction())))};
+    const LureInclusion plant = rotor.inclusion();
+    return PaperRotorObserver{rotor, plant, loop_transform(plant)};
   }();
   return observer;
 }
@@ -172,7 +172,7 @@ ObserverGains paper_gains(PaperSystem system) {
     return observer_gains(verify_pwl_gains(beam.system(), {beam.paper_L1, beam.paper_L2}), "paper");
   }
   const PaperRotorObserver& r = paper_rotor_observer();
-  return observer_gains(verify_lure_gains(r.plant, r.rotor.paper_L, r.rotor.paper_K, r.design_options()), "paper");
+  return observer_gains(verify_lure_gains(r.plant.system, r.rotor.paper_L, r.rotor.paper_K, r.design_options()), "paper");
 }
 
 ObserverGains designed_gains(PaperSystem system, double parameter) {
@@ -183,7 +183,7 @@ ObserverGains designed_gains(PaperSystem system, double parameter) {
   }
   LureDesignOptions o = paper_rotor_observer().design_options();
   if (parameter > 0.0) o.objective = DesignObjective::min_gain, o.nu = parameter;
-  return observer_gains(design_lure_observer(paper_rotor_observer().plant, o), "designed");
+  return observer_gains(design_lure_observer(paper_rotor_observer().plant.system, o), "designed");
 }
 
 ObserverGains gains_from_json(PaperSystem system, const std::string& json_text, const std::string& source) {

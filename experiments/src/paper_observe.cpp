@@ -59,7 +59,6 @@ RotorOutcome run_rotor(const ObserveRequest& request) {
   o.gains = load_gains(PaperSystem::rotor, request.gains);
   const double loop_slope = model.loop.m[0];
   LureExperiment e{.plant = model.plant,
-                   .map = DiagonalMap(StribeckFriction(rotor.friction())),
                    .L = o.gains.L.at(0),
                    .K = o.gains.K,
                    .input = Vector::Constant(1, rotor.input_voltage),
@@ -84,7 +83,7 @@ RotorOutcome run_rotor(const ObserveRequest& request) {
     o.findings.push_back("the gains fail LMI (14) with the loop slope m = " + fmt::format("{:.6g}", loop_slope) + ": " +
                          o.gains.failure + " (no certified bound, bound_holds false)");
   }
-  const MonotonicityReport paper_m = check_monotonicity(LoopTransformedMap(e.map.component_ptr(0), rotor.loop_slope));
+  const MonotonicityReport paper_m = check_monotonicity(LoopTransformedMap(e.plant.map.component_ptr(0), rotor.loop_slope));
   if (!paper_m.monotone)
     o.findings.push_back(fmt::format(
         "the paper's m = {:g} leaves T_fl(v) - m v non-monotone (the law's steepest slope is {:.6g} at v = {:.4g}); "

@@ -46,9 +46,9 @@ InclusionModel belt_friction_model(const BeltFrictionParameters& p) {
   G << 0.0, 1.0 / p.mass;
   Matrix H(1, 2);
   H << 0.0, 1.0;
-  model.system = LureSystem{.A = A, .B = Matrix::Zero(2, 1), .C = Matrix::Identity(2, 2), .G = G, .H = H,
+  model.inclusion.system = LureSystem{.A = A, .B = Matrix::Zero(2, 1), .C = Matrix::Identity(2, 2), .G = G, .H = H,
                             .D = Matrix::Constant(1, 1, -1.0)};
-  model.map = DecreasingCoulombFriction(p.static_level, p.delta);
+  model.inclusion.map = DecreasingCoulombFriction(p.static_level, p.delta);
   model.set_constant_input(Vector::Constant(1, p.belt_velocity));
   model.x0 = Vector(2);
   model.x0 << p.x0, p.xdot0;

@@ -153,9 +153,9 @@ Context HybridModelEntry::make_context(const HybridAutomaton& automaton, const P
 InclusionModel InclusionModelEntry::model(const ParameterValues& values) const {
   check_values_belong_to(name, parameters, values);
   InclusionModel m = build(values);
-  if (m.system.state_dim() != static_cast<int>(states.size()) || m.x0.size() != static_cast<Eigen::Index>(states.size()))
+  if (m.inclusion.state_dim() != static_cast<int>(states.size()) || m.x0.size() != static_cast<Eigen::Index>(states.size()))
     throw ModelError(fmt::format("{}: the inclusion's state has {} entries (x0: {}) but the catalogue entry names {} ({})", name,
-                                 m.system.state_dim(), m.x0.size(), states.size(), describe_states(states)));
+                                 m.inclusion.state_dim(), m.x0.size(), states.size(), describe_states(states)));
   return m;
 }
 

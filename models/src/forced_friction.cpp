@@ -32,8 +32,8 @@ InclusionModel forced_friction_model(const ForcedFrictionParameters& p) {
   G << 0.0, p.Fc;
   Matrix H(1, 2);
   H << 0.0, 1.0;
-  model.system = LureSystem{.A = A, .B = B, .C = Matrix::Identity(2, 2), .G = G, .H = H};
-  model.map = SignMap(-1.0, 1.0);
+  model.inclusion.system = LureSystem{.A = A, .B = B, .C = Matrix::Identity(2, 2), .G = G, .H = H};
+  model.inclusion.map = SignMap(-1.0, 1.0);
   model.input = [F0 = p.F0, omega = p.omega](double t, VectorRef u) { u[0] = F0 * std::sin(omega * t); };
   model.input_time_scale = 1.0 / p.omega;
   model.x0 = Vector(2);

@@ -43,8 +43,8 @@ InclusionModel friction_chain_model(const FrictionChainParameters& p) {
   model.description = fmt::format("{} masses, springs k = {} between neighbours and to both walls, damping {}, Coulomb contacts "
                                   "Fc_i = 0.1 + 0.05 (i mod 3), mass 0 forced by {} sin({} t)",
                                   N, p.k, p.c, p.F0, p.omega);
-  model.system = LureSystem{.A = A, .B = B, .C = Matrix::Zero(0, 2 * N), .G = G, .H = H};
-  model.map = DiagonalMap(contacts);
+  model.inclusion.system = LureSystem{.A = A, .B = B, .C = Matrix::Zero(0, 2 * N), .G = G, .H = H};
+  model.inclusion.map = DiagonalMap(contacts);
   model.input = [F0 = p.F0, omega = p.omega](double t, VectorRef u) { u[0] = F0 * std::sin(omega * t); };
   model.input_time_scale = 1.0 / p.omega;
   model.x0 = Vector::Zero(2 * N);

@@ -14,17 +14,16 @@ void InclusionModel::set_constant_input(Vector u) {
 }
 
 Vector InclusionModel::input_at(double t) const {
-  Vector u = Vector::Zero(system.input_dim());
+  Vector u = Vector::Zero(inclusion.input_dim());
   if (input) input(t, u);
   return u;
 }
 
 HybridAutomaton stick_slip_automaton(const InclusionModel& model) {
-  if (model.map.dimension() != 1)
+  if (model.inclusion.map.dimension() != 1)
     throw ModelError(fmt::format("stick_slip_automaton: '{}' has a map with l = {}; the automaton needs l = 1",
-                                 model.name, model.map.dimension()));
-  return make_stick_slip_automaton(model.system, model.map,
-                                   model.input_is_constant() ? StickSlipInput::constant : StickSlipInput::time_varying);
+                                 model.name, model.inclusion.map.dimension()));
+  return make_stick_slip_automaton(model.inclusion, model.input_is_constant() ? StickSlipInput::constant : StickSlipInput::time_varying);
 }
 
 }  // namespace hysim::models

@@ -31,6 +31,12 @@ LureSystem PaperRotor::system() const {
   return s;
 }
 
+LureInclusion PaperRotor::inclusion() const {
+  LureInclusion rotor{.system = system(), .map = StribeckFriction(friction())};
+  rotor.validate();
+  return rotor;
+}
+
 Matrix PaperRotor::A_tilde() const {
   const LureSystem s = system();
   return s.A - loop_slope * s.G * s.H;

@@ -16,9 +16,9 @@ InclusionModel relay_model(const RelayParameters& p) {
   InclusionModel model;
   model.name = "relay";
   model.description = fmt::format("xdot in -{} sign(x) + {}: finite-time convergence to 0", p.a, p.b);
-  model.system = LureSystem{.A = Matrix::Zero(1, 1), .B = Matrix::Ones(1, 1), .C = Matrix::Ones(1, 1),
+  model.inclusion.system = LureSystem{.A = Matrix::Zero(1, 1), .B = Matrix::Ones(1, 1), .C = Matrix::Ones(1, 1),
                             .G = Matrix::Constant(1, 1, p.a), .H = Matrix::Ones(1, 1)};
-  model.map = SignMap(-1.0, 1.0);
+  model.inclusion.map = SignMap(-1.0, 1.0);
   model.set_constant_input(Vector::Constant(1, p.b));
   model.x0 = Vector::Constant(1, p.x0);
   model.t_end = 2.0 * relay_arrival_time(p) + 1.0;

@@ -9,38 +9,37 @@
 
 namespace hysim {
 
-LureObserver::LureObserver(LureSystem plant, DiagonalMap rho, Matrix L, Matrix K, const MonotonicityScan& scan)
-    : plant_(std::move(plant)), rho_(std::move(rho)), L_(std::move(L)), K_(std::move(K)) {
+LureObserver::LureObserver(LureInclusion plant, Matrix L, Matrix K, const MonotonicityScan& scan)
+    : plant_(std::move(plant)), L_(std::move(L)), K_(std::move(K)) {
   plant_.validate();
   const int n = plant_.state_dim(), p = plant_.output_dim(), l = plant_.multiplier_dim();
   if (p == 0) throw ModelError("LureObserver: the plant has no output (C has 0 rows): there is nothing to inject");
-  if (rho_.dimension() != l)
-    throw ModelError(fmt::format("LureObserver: the map has {} components but the plant's G has {} columns (l = {})",
-                                 rho_.dimension(), l, l));
   if (L_.rows() != n || L_.cols() != p)
     throw ModelError(fmt::format("LureObserver: L is {}x{} but must be {}x{} (n x p)", L_.rows(), L_.cols(), n, p));
   if (K_.rows() != l || K_.cols() != p)
     throw ModelError(fmt::format("LureObserver: K is {}x{} but must be {}x{} (l x p)", K_.rows(), K_.cols(), l, p));
   if (!L_.allFinite()) throw ModelError("LureObserver: L has a NaN or infinite entry");
   if (!K_.allFinite()) throw ModelError("LureObserver: K has a NaN or infinite entry");
-  require_monotone(rho_, scan, "LureObserver", "Theorem II.2");
+  require_monotone(plant_.map, scan, "LureObserver", "Theorem II.2");
 }
 
-LureSystem LureObserver::observer_system() const {
-  const int n = state_dim(), m = plant_.input_dim(), p = plant_.output_dim(), l = plant_.multiplier_dim();
+LureInclusion LureObserver::observer_inclusion() const {
+  const LureSystem& plant = plant_.system;
+  const int n = state_dim(), m = plant.input_dim(), p = plant.output_dim(), l = plant.multiplier_dim();
   LureSystem o;
-  o.A = plant_.A - L_ * plant_.C;
+  o.A = plant.A - L_ * plant.C;
   o.B.resize(n, m + p);
-  if (m > 0) o.B.leftCols(m) = plant_.B;
+  if (m > 0) o.B.leftCols(m) = plant.B;
   o.B.rightCols(p) = L_;
   o.C = Matrix::Identity(n, n);
-  o.G = plant_.G;
-  o.H = plant_.H - K_ * plant_.C;
+  o.G = plant.G;
+  o.H = plant.H - K_ * plant.C;
   o.D = Matrix::Zero(l, m + p);
-  if (m > 0 && plant_.D.size() != 0) o.D.leftCols(m) = plant_.D;
+  if (m > 0 && plant.D.size() != 0) o.D.leftCols(m) = plant.D;
   o.D.rightCols(p) = K_;
-  o.validate();
-  return o;
+  LureInclusion observer{.system = std::move(o), .map = plant_.map};
+  observer.validate();
+  return observer;
 }
 
 Vector LurePlantAndObserver::stack(const Vector& x, const Vector& xhat) const {
@@ -53,13 +52,13 @@ Vector LurePlantAndObserver::stack(const Vector& x, const Vector& xhat) const {
 }
 
 LurePlantAndObserver plant_and_observer(const LureObserver& observer) {
-  const LureSystem& s = observer.plant();
+  const LureSystem& s = observer.plant().system;
   const Matrix& L = observer.L();
   const Matrix& K = observer.K();
   const int n = s.state_dim(), m = s.input_dim(), p = s.output_dim(), l = s.multiplier_dim();
   LurePlantAndObserver joint;
   joint.plant_state_dim = n;
-  LureSystem& z = joint.system;
+  LureSystem& z = joint.inclusion.system;
   z.A = Matrix::Zero(2 * n, 2 * n);
   z.A.topLeftCorner(n, n) = s.A;
   z.A.bottomLeftCorner(n, n) = L * s.C;
@@ -79,11 +78,11 @@ LurePlantAndObserver plant_and_observer(const LureObserver& observer) {
     z.D = Matrix::Zero(2 * l, m);
     z.D << s.D, s.D;
   }
-  z.validate();
   std::vector<std::shared_ptr<const ScalarSetValuedMap>> components;
   for (int copy = 0; copy < 2; ++copy)
-    for (int i = 0; i < l; ++i) components.push_back(observer.map().component_ptr(i));
-  joint.map = DiagonalMap(std::move(components));
+    for (int i = 0; i < l; ++i) components.push_back(observer.plant().map.component_ptr(i));
+  joint.inclusion.map = DiagonalMap(std::move(components));
+  joint.inclusion.validate();
   return joint;
 }
 

@@ -44,14 +44,14 @@ bool single_valued(const DiagonalMap& rho) {
 }
 
 std::shared_ptr<const ObserverData> observer_data(const LureObserver& observer) {
-  const LureSystem o = observer.observer_system();
+  const LureSystem o = observer.observer_inclusion().system;
   auto d = std::make_shared<ObserverData>();
   d->A = o.A;
   d->B = o.B;
   d->G = o.G;
   d->H = o.H;
   d->D = o.D;
-  d->rho = observer.map();
+  d->rho = observer.plant().map;
   d->m = observer.plant().input_dim();
   d->p = observer.plant().output_dim();
   if (single_valued(d->rho)) return d;
@@ -103,7 +103,7 @@ CoupledAutomaton couple_lure_plant_and_observer(const HybridAutomaton& plant, co
   // The plant with output (y, ydot): ydot = C f_q(t, x, u) from each mode's own flow.
   HybridAutomaton::Builder builder(n, plant.input_dim());
   builder.set_output(2 * p);
-  const Matrix C = observer.plant().C;
+  const Matrix C = observer.plant().system.C;
   for (ModeId q = 0; q < plant.mode_count(); ++q) {
     Mode mode = plant.mode(q);
     mode.output = [C, flow = mode.flow](double t, ConstVectorRef x, ConstVectorRef u, VectorRef y) {

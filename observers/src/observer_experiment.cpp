@@ -160,9 +160,6 @@ PwlExperimentResult run_pwl_sampled(const PwlExperiment& e) {
 void check_lure_wiring(const LureExperiment& e) {
   e.plant.validate();
   const int n = e.plant.state_dim();
-  if (e.map.dimension() != e.plant.multiplier_dim())
-    throw ModelError(fmt::format("run_lure_experiment: the map has {} components, the plant's l is {}", e.map.dimension(),
-                                 e.plant.multiplier_dim()));
   require_vector(e.x0, n, "x0");
   require_vector(e.xhat0, n, "xhat0");
   if (e.input.size() != e.plant.input_dim() || !e.input.allFinite())
@@ -205,14 +202,14 @@ void finish_lure(const LureExperiment& e, LureExperimentResult& r) {
 }
 
 LureExperimentResult run_lure_monolithic(const LureExperiment& e, const LoopTransformation& loop) {
-  const LurePlantAndObserver joint = plant_and_observer(LureObserver(loop.system, loop.map, e.L, e.K));
-  MoreauState state = make_moreau_state(joint.system, joint.map, joint.stack(e.x0, e.xhat0), 0.0, constant_input(e.input));
+  const LurePlantAndObserver joint = plant_and_observer(LureObserver(loop.inclusion, e.L, e.K));
+  MoreauState state = make_moreau_state(joint.inclusion, joint.stack(e.x0, e.xhat0), 0.0, constant_input(e.input));
   MoreauOptions options;
   options.h = e.h;
   options.t_end = e.t_end;
   options.record_every = e.record_every;
   HybridArc arc;
-  const MoreauSummary run = simulate_moreau(joint.system, joint.map, state, options, arc);
+  const MoreauSummary run = simulate_moreau(joint.inclusion, state, options, arc);
   if (!run.ok()) throw std::runtime_error("run_lure_experiment (monolithic): " + run.brief_report());
   LureExperimentResult r;
   r.solver_report = run.brief_report();
@@ -228,7 +225,7 @@ LureExperimentResult run_lure_monolithic(const LureExperiment& e, const LoopTran
   // The joint map's first l components are the plant's contacts, the next l the observer's.
   const int l = e.plant.multiplier_dim();
   for (std::size_t k = 0; k < arc.events().size(); ++k) {
-    const int contact = joint.map.component_of_event_label(arc.event_label(k));
+    const int contact = joint.inclusion.map.component_of_event_label(arc.event_label(k));
     if (contact >= 0) ++(contact < l ? r.plant_switches : r.observer_switches);
   }
   return r;
@@ -239,15 +236,15 @@ LureExperimentResult run_lure_sampled(const LureExperiment& e, const LoopTransfo
     throw ModelError("run_lure_experiment (sampled): the plant's exact stick/slip automaton needs l = 1; use monolithic");
   // LureExperiment::input is a constant u by type, so the plant's v = H x + D u moves only with x
   // and the automaton's lambda_req is exact also with a feedthrough D != 0 (the belt's v = xdot - v_dr).
-  const HybridAutomaton plant = make_stick_slip_automaton(e.plant, e.map, StickSlipInput::constant);
+  const HybridAutomaton plant = make_stick_slip_automaton(e.plant, StickSlipInput::constant);
   Context ctx = plant.make_context(e.x0, 0.0, constant_input(e.input));
   EventDrivenOptions options;
   options.t_end = e.t_end;
   options.rtol = e.rtol;
   options.atol = e.atol;
   EventDrivenSimulator sim(plant, std::move(ctx), options);
-  SampledLureObserver observer(LureObserver(loop.system, loop.map, e.L, e.K), e.h);
-  SampledObserverState state = observer.make_state(e.xhat0, e.plant.C * e.x0, e.input);
+  SampledLureObserver observer(LureObserver(loop.inclusion, e.L, e.K), e.h);
+  SampledObserverState state = observer.make_state(e.xhat0, e.plant.system.C * e.x0, e.input);
   const long samples = std::lround(std::floor(e.t_end / e.h + 1e-9));
   LureExperimentResult r;
   for (long k = 0;; ++k) {
@@ -258,7 +255,7 @@ LureExperimentResult run_lure_sampled(const LureExperiment& e, const LoopTransfo
       r.xhat.push_back(state.xhat);
     }
     if (k == samples) break;
-    const SampledLureStepReport step = observer.step(state, e.plant.C * x, e.input);
+    const SampledLureStepReport step = observer.step(state, e.plant.system.C * x, e.input);
     if (!step.converged)
       throw std::runtime_error(fmt::format("run_lure_experiment (sampled): the observer's step at t = {} did not converge",
                                            state.t));
@@ -289,7 +286,7 @@ PwlExperimentResult run_pwl_experiment(const PwlExperiment& experiment) {
 LureExperimentResult run_lure_experiment(const LureExperiment& experiment) {
   check_lure_wiring(experiment);
   const auto start = Clock::now();
-  const LoopTransformation loop = loop_transform(experiment.plant, experiment.map);
+  const LoopTransformation loop = loop_transform(experiment.plant);
   if (!loop.monotone()) throw ModelError("run_lure_experiment: the loop transformation left the map non-monotone:\n" + loop.report());
   LureExperimentResult r = experiment.integration == ObserverIntegration::monolithic ? run_lure_monolithic(experiment, loop)
                                                                        : run_lure_sampled(experiment, loop);

@@ -33,11 +33,11 @@ MoreauStepOperator observer_step_operator(const LureSystem& system, double h, co
 }  // namespace
 
 SampledLureObserver::SampledLureObserver(LureObserver observer, double h, SampledLureOptions options)
-    : observer_(std::move(observer)), system_(observer_.observer_system()), h_(h), options_(options),
+    : observer_(std::move(observer)), system_(observer_.observer_inclusion().system), h_(h), options_(options),
       op_(observer_step_operator(system_, h, options)),
-      solver_(observer_.map(), options.max_iterations, options.tolerance) {
+      solver_(observer_.plant().map, options.max_iterations, options.tolerance) {
   const int n = system_.state_dim(), l = system_.multiplier_dim();
-  phase_names_ = observer_.map().phase_names();
+  phase_names_ = observer_.plant().map.phase_names();
   held_.setZero(system_.input_dim());
   x_free_.setZero(n);
   x_next_.setZero(n);
@@ -63,8 +63,8 @@ SampledObserverState SampledLureObserver::make_state(const Vector& xhat0, const 
   state.t = t0;
   state.xhat = xhat0;
   state.multiplier.resize(v.size());
-  observer_.map().selection(v, state.multiplier);
-  state.mode = observer_.map().phase(v);
+  observer_.plant().map.selection(v, state.multiplier);
+  state.mode = observer_.plant().map.phase(v);
   return state;
 }
 
@@ -87,7 +87,7 @@ SampledLureStepReport SampledLureObserver::step(SampledObserverState& state, Con
   const MoreauStepSolverReport solved = solver_.solve(op_, v_free_, v_, lambda_);
   const SampledLureStepReport report{solved.converged, solved.iterations, solved.residual};
   if (!solved.converged) return report;
-  const DiagonalMap& rho = observer_.map();
+  const DiagonalMap& rho = observer_.plant().map;
   op_.correct(x_free_, lambda_, x_next_);
   rho.regions(v_, regions_);
   op_.impose_stuck(system_, regions_, v_, held_, x_next_);

@@ -124,8 +124,7 @@ inline RotorGains paper_rotor_gains() {
 // slope (README: the paper's m = -0.02 does not make law (18) monotone).
 inline LureDesignOptions rotor_design_options() {
   const models::PaperRotor rotor = models::paper_rotor();
-  const StribeckFriction friction(rotor.friction());
-  return LureDesignOptions::for_map(rotor.system(), DiagonalMap(friction));
+  return LureDesignOptions::for_inclusion(rotor.inclusion());
 }
 
 inline RotorGains designed_rotor_gains() {
@@ -141,13 +140,11 @@ struct LibraryRotor {
 
 inline LibraryRotor library_rotor(ObserverIntegration integration, double h, double t_end, const RotorGains& gains) {
   const models::PaperRotor rotor = models::paper_rotor();
-  const StribeckFriction friction(rotor.friction());
   LibraryRotor out;
   out.check = gains.from_design ? design_lure_observer(rotor.system(), rotor_design_options())
                                 : verify_lure_gains(rotor.system(), gains.L, gains.K, rotor_design_options());
   REQUIRE(out.check.L == gains.L);
-  LureExperiment e{.plant = rotor.system(),
-                   .map = DiagonalMap(friction),
+  LureExperiment e{.plant = rotor.inclusion(),
                    .L = gains.L,
                    .K = gains.K,
                    .input = Vector::Constant(1, rotor.input_voltage),

@@ -60,7 +60,7 @@ std::vector<LibraryModel> library_models() {
   const auto inclusion = [&](const std::string& name, const models::InclusionModel& m, std::map<std::string, double> defaults,
                              std::vector<std::string> state) {
     out.push_back({name, false, models::stick_slip_automaton(m), std::move(defaults), std::move(state),
-                   static_cast<int>(m.map.dimension()), m.t_end, m.x0});
+                   static_cast<int>(m.inclusion.map.dimension()), m.t_end, m.x0});
   };
   const models::BeltFrictionParameters belt;
   inclusion("belt-friction", models::belt_friction_model(),

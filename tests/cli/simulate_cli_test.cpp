@@ -195,7 +195,7 @@ TEST_CASE("cli: simulate belt-friction --solver moreau --h --theta --t-end: the 
           "[cli][simulate][inclusions]") {
   const models::BeltFrictionParameters p;
   const models::InclusionModel model = models::belt_friction_model();
-  const LoopTransformation lt = loop_transform(model.system, model.map);
+  const LoopTransformation lt = loop_transform(model.inclusion);
   for (const std::string theta : {"1", "0.5"}) {
     INFO("--theta " << theta);
     // docs/inclusions.md: hysim simulate belt-friction --solver moreau --h 1e-3 --t-end 20 --json
@@ -210,9 +210,9 @@ TEST_CASE("cli: simulate belt-friction --solver moreau --h --theta --t-end: the 
     options.h = 1e-3;
     options.theta = std::stod(theta);
     options.record_every = 1000000;
-    MoreauState state = make_moreau_state(lt.system, lt.map, model.x0, 0.0, model.input);
+    MoreauState state = make_moreau_state(lt.inclusion, model.x0, 0.0, model.input);
     HybridArc arc;
-    const MoreauSummary s = simulate_moreau(lt.system, lt.map, state, options, arc);
+    const MoreauSummary s = simulate_moreau(lt.inclusion, state, options, arc);
     REQUIRE(s.ok());
     CHECK(j.at("final_state").at("x").get<double>() == state.x[0]);
     CHECK(j.at("final_state").at("xdot").get<double>() == state.x[1]);

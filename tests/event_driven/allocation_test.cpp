@@ -122,7 +122,7 @@ TEST_CASE("event-driven runs of coupled plant and PWL observer allocate the same
 namespace {
 
 HybridAutomaton rotor_automaton(const models::PaperRotor& rotor) {
-  return make_stick_slip_automaton(rotor.system(), std::make_shared<const StribeckFriction>(rotor.friction()));
+  return make_stick_slip_automaton(LureInclusion{rotor.system(), std::make_shared<const StribeckFriction>(rotor.friction())});
 }
 
 // Every mode's flow, Jacobian and invariant and every transition's guard and reset, at a state

@@ -38,7 +38,7 @@ void check_warm_run_allocates_nothing(const LureSystem& system, const DiagonalMa
   options.t_end = t_end;
   options.max_step = 0.01;
   options.interior_guard_checks = 0;  // explicit: none (as unset)
-  ContactEventDriven solver(system, map, options);
+  ContactEventDriven solver(LureInclusion{system, map}, options);
   const ContactState start = solver.make_state(x0, 0.0, std::move(input));
   HybridArc arc(std::vector<std::string>{}, system.state_dim());
   arc.reserve(100000, 10000);
@@ -66,7 +66,7 @@ void check_warm_run_allocates_nothing(const LureSystem& system, const DiagonalMa
 TEST_CASE("a warm contact event-driven run of a 16-mass friction chain allocates nothing", "[allocation][contacts]") {
   HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   const models::InclusionModel chain = models::friction_chain_model({.N = 16});
-  check_warm_run_allocates_nothing(chain.system, chain.map, chain.x0, chain.input, 10.0, 10);
+  check_warm_run_allocates_nothing(chain.inclusion.system, chain.inclusion.map, chain.x0, chain.input, 10.0, 10);
 }
 
 TEST_CASE("a warm contact event-driven run with coupled multipliers (LU per stuck set) allocates nothing",

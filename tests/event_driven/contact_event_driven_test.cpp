@@ -81,7 +81,7 @@ TEST_CASE("l = 1 forced friction: the same events as the stick/slip automaton", 
     HybridArc reference;
     REQUIRE(simulate_event_driven(automaton, ctx, options, reference).ok());
 
-    ContactEventDriven solver(model.system, model.map, per_contact(options));
+    ContactEventDriven solver(model.inclusion, per_contact(options));
     ContactState state = solver.make_state(model.x0, 0.0, model.input);
     REQUIRE(state.regions == std::vector<int>{1});  // at rest, |F(0)| < Fc: stuck
     HybridArc arc;
@@ -114,7 +114,7 @@ struct ChainRun {
 };
 
 ChainRun contacts_run(const models::InclusionModel& chain, double t_end) {
-  ContactEventDriven solver(chain.system, chain.map, per_contact(tight(t_end)));
+  ContactEventDriven solver(chain.inclusion, per_contact(tight(t_end)));
   ContactState state = solver.make_state(chain.x0, 0.0, chain.input);
   HybridArc arc;
   ChainRun r;
@@ -130,9 +130,9 @@ ChainRun moreau_run(const models::InclusionModel& chain, double t_end, double h)
   o.h = h;
   o.t_end = t_end;
   o.record_every = 0;
-  MoreauState state = make_moreau_state(chain.system, chain.map, chain.x0, 0.0, chain.input);
+  MoreauState state = make_moreau_state(chain.inclusion, chain.x0, 0.0, chain.input);
   HybridArc arc;
-  const MoreauSummary s = simulate_moreau(chain.system, chain.map, state, o, arc);
+  const MoreauSummary s = simulate_moreau(chain.inclusion, state, o, arc);
   REQUIRE(s.ok());
   ChainRun r;
   r.events = events_of(arc);
@@ -189,7 +189,7 @@ TEST_CASE("Symmetric friction chains N = 3..8: the same events as Moreau, times 
 
 TEST_CASE("A chain of 64 contacts runs without enumerating its 3^64 phases", "[contacts][event_driven][chain64]") {
   const models::InclusionModel chain = models::friction_chain_model({.N = 64});
-  ContactEventDriven solver(chain.system, chain.map, per_contact(tight(10.0)));
+  ContactEventDriven solver(chain.inclusion, per_contact(tight(10.0)));
   ContactState state = solver.make_state(chain.x0, 0.0, chain.input);
   HybridArc arc;
   const EventDrivenSummary summary = solver.run(state, arc);
@@ -246,7 +246,7 @@ TEST_CASE("Contacts with coupled multipliers (H G not diagonal) agree with Morea
   const LureSystem system{.A = A, .B = B, .C = Matrix::Zero(0, 4), .G = H.transpose(), .H = H};
   const DiagonalMap map = DiagonalMap::product(SignMap(-0.3, 0.3), SignMap(-0.15, 0.15));
   const InputSignal input = [](double t, VectorRef u) { u[0] = 1.2 * std::sin(1.5 * t); };
-  ContactEventDriven solver(system, map, per_contact(tight(12.0)));
+  ContactEventDriven solver(LureInclusion{system, map}, per_contact(tight(12.0)));
   ContactState state = solver.make_state(Vector::Zero(4), 0.0, input);
   HybridArc arc;
   REQUIRE(solver.run(state, arc).ok());
@@ -259,9 +259,9 @@ TEST_CASE("Contacts with coupled multipliers (H G not diagonal) agree with Morea
     o.h = h;
     o.t_end = 12.0;
     o.record_every = 0;
-    MoreauState ms = make_moreau_state(system, map, Vector::Zero(4), 0.0, input);
+    MoreauState ms = make_moreau_state(LureInclusion{system, map}, Vector::Zero(4), 0.0, input);
     HybridArc marc;
-    REQUIRE(simulate_moreau(system, map, ms, o, marc).ok());
+    REQUIRE(simulate_moreau(LureInclusion{system, map}, ms, o, marc).ok());
     const auto want = events_of(marc);
     INFO("h = " << h << " Moreau: " << labels_text(want));
     REQUIRE(want.size() == got.size());
@@ -279,37 +279,37 @@ TEST_CASE("ContactEventDriven refuses what it cannot simulate, with messages tha
 
   SECTION("an unbounded set value") {
     const DiagonalMap map = DiagonalMap::product(SignMap(-1, 1), IntervalNormalCone(0.0, std::numeric_limits<double>::infinity()));
-    require_throws<ModelError>([&] { (void)ContactEventDriven(chain.system, map, options); }, {"unbounded"});
+    require_throws<ModelError>([&] { (void)ContactEventDriven(LureInclusion{chain.inclusion.system, map}, options); }, {"unbounded"});
   }
   SECTION("a map of the wrong dimension") {
-    require_throws<ModelError>([&] { (void)ContactEventDriven(chain.system, DiagonalMap(SignMap(-1, 1)), options); }, {"1 components, the system has l = 2"});
+    require_throws<ModelError>([&] { (void)ContactEventDriven(LureInclusion{chain.inclusion.system, DiagonalMap(SignMap(-1, 1))}, options); }, {"the map has 1 components but the system's G has 2 columns"});
   }
   SECTION("a multiplier that does not act against its velocity") {
-    LureSystem reversed = chain.system;
+    LureSystem reversed = chain.inclusion.system;
     reversed.G.col(1) *= -1.0;
-    require_throws<ModelError>([&] { (void)ContactEventDriven(reversed, chain.map, options); }, {"(H G)_11 = -1"});
+    require_throws<ModelError>([&] { (void)ContactEventDriven(LureInclusion{reversed, chain.inclusion.map}, options); }, {"(H G)_11 = -1"});
   }
   SECTION("a feedthrough with a time-varying input") {
-    LureSystem fed = chain.system;
+    LureSystem fed = chain.inclusion.system;
     fed.D = Matrix::Ones(2, 1);
-    require_throws<ModelError>([&] { (void)ContactEventDriven(fed, chain.map, options); }, {"feedthrough"});
-    CHECK_NOTHROW(ContactEventDriven(fed, chain.map, options, ContactInput::constant));
+    require_throws<ModelError>([&] { (void)ContactEventDriven(LureInclusion{fed, chain.inclusion.map}, options); }, {"feedthrough"});
+    CHECK_NOTHROW(ContactEventDriven(LureInclusion{fed, chain.inclusion.map}, options, ContactInput::constant));
   }
   SECTION("stuck contacts whose multipliers are not determined (H_S G_S singular)") {
     Matrix A = -Matrix::Identity(2, 2), H = Matrix::Ones(2, 2);
     const LureSystem twin{.A = A, .B = Matrix::Zero(2, 0), .C = Matrix::Zero(0, 2), .G = Matrix::Identity(2, 2), .H = H};
-    ContactEventDriven solver(twin, DiagonalMap::product(SignMap(-1, 1), SignMap(-1, 1)), per_contact(options));
+    ContactEventDriven solver(LureInclusion{twin, DiagonalMap::product(SignMap(-1, 1), SignMap(-1, 1))}, per_contact(options));
     require_throws<ModelError>([&] { (void)solver.make_state(Vector::Zero(2)); }, {"singular", "{0, 1}"});
   }
   SECTION("a non-finite input, when it is met") {
-    ContactEventDriven solver(chain.system, chain.map, per_contact(options));
+    ContactEventDriven solver(chain.inclusion, per_contact(options));
     ContactState state = solver.make_state(chain.x0, 0.0, chain.input);
     state.input = [](double t, VectorRef u) { u[0] = t < 0.5 ? std::sin(t) : std::numeric_limits<double>::quiet_NaN(); };
     HybridArc arc;
     require_throws<ArgumentError>([&] { (void)solver.run(state, arc); }, {"not finite"});
   }
   SECTION("bad states and options") {
-    ContactEventDriven solver(chain.system, chain.map, per_contact(options));
+    ContactEventDriven solver(chain.inclusion, per_contact(options));
     REQUIRE_THROWS_AS(solver.make_state(Vector::Zero(3)), ArgumentError);
     REQUIRE_THROWS_AS(solver.make_state(Vector::Constant(4, std::nan(""))), ArgumentError);
     ContactState state = solver.make_state(chain.x0, 0.0, chain.input);
@@ -321,7 +321,7 @@ TEST_CASE("ContactEventDriven refuses what it cannot simulate, with messages tha
     require_throws<ArgumentError>([&] { (void)solver.run(state, arc); }, {"contact 1 is in region stick"});
     EventDrivenOptions bad = options;
     bad.rtol = -1.0;
-    REQUIRE_THROWS_AS(ContactEventDriven(chain.system, chain.map, bad), ArgumentError);
+    REQUIRE_THROWS_AS(ContactEventDriven(chain.inclusion, bad), ArgumentError);
   }
 }
 
@@ -335,7 +335,7 @@ TEST_CASE("Stribeck contacts: the continued branches and the stick multiplier st
   for (int i = 0; i < 3; ++i)
     parts.push_back(std::make_shared<const StribeckFriction>(
         StribeckParameters{.static_level = 0.6 + 0.1 * i, .T1 = 0.05, .T2 = -0.1, .w1 = 5.0, .w2 = 2.0, .viscous = 0.02}));
-  ContactEventDriven solver(chain.system, DiagonalMap(parts), per_contact(tight(10.0)));
+  ContactEventDriven solver(LureInclusion{chain.inclusion.system, DiagonalMap(parts)}, per_contact(tight(10.0)));
   ContactState state = solver.make_state(chain.x0, 0.0, chain.input);
   HybridArc arc;
   REQUIRE(solver.run(state, arc).ok());
@@ -387,7 +387,7 @@ TEST_CASE("Simultaneous events: twin contacts change at the same instant, one ev
   const LureSystem system{.A = A, .B = B, .C = Matrix::Zero(0, 4), .G = H.transpose(), .H = H};
   const DiagonalMap map = DiagonalMap::product(SignMap(-0.4, 0.4), SignMap(-0.4, 0.4));
   const InputSignal input = [](double t, VectorRef u) { u[0] = std::sin(2.0 * t); };
-  ContactEventDriven solver(system, map, per_contact(tight(10.0)));
+  ContactEventDriven solver(LureInclusion{system, map}, per_contact(tight(10.0)));
   ContactState state = solver.make_state(Vector::Zero(4), 0.0, input);
   HybridArc arc;
   REQUIRE(solver.run(state, arc).ok());
@@ -408,9 +408,9 @@ TEST_CASE("Simultaneous events: twin contacts change at the same instant, one ev
   o.h = 1e-4;
   o.t_end = 10.0;
   o.record_every = 0;
-  MoreauState ms = make_moreau_state(system, map, Vector::Zero(4), 0.0, input);
+  MoreauState ms = make_moreau_state(LureInclusion{system, map}, Vector::Zero(4), 0.0, input);
   HybridArc marc;
-  REQUIRE(simulate_moreau(system, map, ms, o, marc).ok());
+  REQUIRE(simulate_moreau(LureInclusion{system, map}, ms, o, marc).ok());
   const auto want = events_of(marc);
   REQUIRE(want.size() == got.size());
   for (std::size_t e = 0; e < got.size(); ++e) CHECK(got[e].label == want[e].label);
@@ -420,7 +420,7 @@ TEST_CASE("A declared input time scale bounds the step, as max_step does", "[con
   const models::InclusionModel model = models::forced_friction_model({.Fc = 0.8});
   EventDrivenOptions free_options = tight(model.t_end);
   free_options.max_step = 0.0;
-  ContactEventDriven solver(model.system, model.map, per_contact(free_options));
+  ContactEventDriven solver(model.inclusion, per_contact(free_options));
   ContactState bounded = solver.make_state(model.x0, 0.0, model.input, /*input_time_scale=*/0.01);
   CHECK(bounded.input_time_scale == 0.01);
   HybridArc a1, a2;
@@ -458,18 +458,18 @@ TEST_CASE("l = 1 rotor and belt: the same events as the stick/slip automaton", "
   std::vector<Case> cases;
   cases.push_back({"rotor", paper.system(), DiagonalMap(StribeckFriction(paper.friction())), paper.x0,
                    [voltage](double, VectorRef u) { u[0] = voltage; }, 20.0});
-  cases.push_back({"belt", belt.system, belt.map, belt.x0, belt.input, 30.0});
+  cases.push_back({"belt", belt.inclusion.system, belt.inclusion.map, belt.x0, belt.input, 30.0});
   for (const Case& c : cases) {
     INFO(c.name);
     EventDrivenOptions options = tight(c.t_end);
-    const HybridAutomaton automaton = make_stick_slip_automaton(c.system, c.map.component_ptr(0), StickSlipInput::constant);
+    const HybridAutomaton automaton = make_stick_slip_automaton(LureInclusion{c.system, c.map.component_ptr(0)}, StickSlipInput::constant);
     Context ctx = automaton.make_context(c.x0, 0.0, c.input);
     const std::string initial_mode = automaton.mode(ctx.mode()).name;
     HybridArc reference;
     REQUIRE(simulate_event_driven(automaton, ctx, options, reference).ok());
-    ContactEventDriven solver(c.system, c.map, per_contact(options), ContactInput::constant);
+    ContactEventDriven solver(LureInclusion{c.system, c.map}, per_contact(options), ContactInput::constant);
     ContactState state = solver.make_state(c.x0, 0.0, c.input);
-    CHECK(solver.map().component(0).region_name(state.regions[0]) == initial_mode);
+    CHECK(solver.inclusion().map.component(0).region_name(state.regions[0]) == initial_mode);
     HybridArc arc;
     REQUIRE(solver.run(state, arc).ok());
     const auto want = events_of(reference), got = events_of(arc);
@@ -491,7 +491,7 @@ TEST_CASE("A release whose root is exactly zero at the start is caught at the fi
   // value a moment later as the start value: no crossing. The step-end check releases it.
   const models::InclusionModel model = models::forced_friction_model({.Fc = 0.8});
   const DiagonalMap one_sided = SignMap(-1.0, 0.0);
-  ContactEventDriven solver(model.system, one_sided, per_contact(tight(2.0)));
+  ContactEventDriven solver(LureInclusion{model.inclusion.system, one_sided}, per_contact(tight(2.0)));
   ContactState state = solver.make_state(model.x0, 0.0, model.input);
   REQUIRE(state.regions == std::vector<int>{1});  // lambda = hi exactly: still stuck
   HybridArc arc;
@@ -541,7 +541,7 @@ TEST_CASE("Feed-forward chains: the same events as the couple()d product of stic
       std::string name = std::to_string(i);
       name.insert(name.begin(), 'm');
       Component part{.name = name,
-                     .automaton = make_stick_slip_automaton(LureSystem{.A = a, .B = b, .C = c, .G = g, .H = hh}, contact)};
+                     .automaton = make_stick_slip_automaton(LureInclusion{LureSystem{.A = a, .B = b, .C = c, .G = g, .H = hh}, contact})};
       if (i > 0)
         part.input = [i](double, ConstVectorRef, const ComponentOutputs& y, VectorRef u) { u[0] = y[static_cast<std::size_t>(i - 1)][0]; };
       parts.push_back(std::move(part));
@@ -554,7 +554,7 @@ TEST_CASE("Feed-forward chains: the same events as the couple()d product of stic
     REQUIRE(simulate_event_driven(product, ctx, tight(10.0), reference).ok());
 
     const LureSystem system{.A = A, .B = B, .C = Matrix::Zero(0, 2 * N), .G = G, .H = H};
-    ContactEventDriven solver(system, DiagonalMap(contacts), per_contact(tight(10.0)));
+    ContactEventDriven solver(LureInclusion{system, DiagonalMap(contacts)}, per_contact(tight(10.0)));
     ContactState state = solver.make_state(Vector::Zero(2 * N), 0.0, forcing);
     HybridArc arc;
     REQUIRE(solver.run(state, arc).ok());
@@ -580,7 +580,7 @@ TEST_CASE("Output grid and per-step samples come from the dense output, between 
   const models::InclusionModel model = models::forced_friction_model({.Fc = 0.8});
   EventDrivenOptions options = tight(5.0);
   options.output_interval = 0.25;
-  ContactEventDriven solver(model.system, model.map, per_contact(options));
+  ContactEventDriven solver(model.inclusion, per_contact(options));
   ContactState state = solver.make_state(model.x0, 0.0, model.input);
   HybridArc arc;
   REQUIRE(solver.run(state, arc).ok());
@@ -607,7 +607,7 @@ TEST_CASE("Output grid and per-step samples come from the dense output, between 
 
   EventDrivenOptions every = tight(5.0);
   every.record_every_step = true;
-  ContactEventDriven stepwise(model.system, model.map, per_contact(every));
+  ContactEventDriven stepwise(model.inclusion, per_contact(every));
   ContactState s2 = stepwise.make_state(model.x0, 0.0, model.input);
   HybridArc arc2;
   const EventDrivenSummary summary = stepwise.run(s2, arc2);
@@ -619,16 +619,16 @@ TEST_CASE("Options the per-contact solver cannot carry out are refused when it i
           "[contacts][event_driven][options]") {
   const models::InclusionModel chain = models::friction_chain_model({.N = 3});
   const EventDrivenOptions good = per_contact(tight(1.0));
-  CHECK_NOTHROW(ContactEventDriven(chain.system, chain.map, good));
+  CHECK_NOTHROW(ContactEventDriven(chain.inclusion, good));
   auto refused = [&](EventDrivenOptions o, std::initializer_list<const char*> parts) {
-    require_throws<ArgumentError>([&] { (void)ContactEventDriven(chain.system, chain.map, o); }, parts);
+    require_throws<ArgumentError>([&] { (void)ContactEventDriven(chain.inclusion, o); }, parts);
   };
   SECTION("in-step guard checks") {
     EventDrivenOptions o = good;
     o.interior_guard_checks = 4;
     refused(o, {"ContactEventDriven does not carry out", "interior_guard_checks = 4", "leave interior_guard_checks unset"});
     // Unset (the default) asks for none: the options of a simulate_event_driven run serve as they are.
-    CHECK_NOTHROW(ContactEventDriven(chain.system, chain.map, tight(1.0)));
+    CHECK_NOTHROW(ContactEventDriven(chain.inclusion, tight(1.0)));
   }
   SECTION("an event time tolerance") {
     EventDrivenOptions o = good;
@@ -675,7 +675,7 @@ TEST_CASE("output_times and the progress callback are carried out by the per-con
     last_progress_t = t;
   };
   contact_options.progress_interval_s = 1e-9;  // every 256th step
-  ContactEventDriven solver(model.system, model.map, contact_options);
+  ContactEventDriven solver(model.inclusion, contact_options);
   ContactState state = solver.make_state(model.x0, 0.0, model.input);
   HybridArc arc;
   const EventDrivenSummary summary = solver.run(state, arc);
@@ -705,7 +705,7 @@ TEST_CASE("The per-contact solver stops on the shared Zeno ring, counted and nam
   EventDrivenOptions options = per_contact(tight(model.t_end));
   options.zeno_events = 3;
   options.zeno_window = 2.0 * model.t_end;  // any three event instants of the run are "too close"
-  ContactEventDriven solver(model.system, model.map, options);
+  ContactEventDriven solver(model.inclusion, options);
   ContactState state = solver.make_state(model.x0, 0.0, model.input);
   HybridArc arc;
   const EventDrivenSummary summary = solver.run(state, arc);

@@ -112,14 +112,14 @@ std::vector<Event> event_driven_events(const InclusionModel& model) {
 // Moreau on the same model; a reversal that shows as a one-step stick (the step ends on v = 0)
 // is read as the reversal.
 std::vector<Event> moreau_events(const InclusionModel& model, double h) {
-  const LoopTransformation lt = loop_transform(model.system, model.map);
+  const LoopTransformation lt = loop_transform(model.inclusion);
   REQUIRE(lt.monotone());
   MoreauOptions options;
   options.h = h;
   options.t_end = model.t_end;
-  MoreauState state = make_moreau_state(lt.system, lt.map, model.x0, 0.0, model.input);
+  MoreauState state = make_moreau_state(lt.inclusion, model.x0, 0.0, model.input);
   HybridArc arc;
-  REQUIRE(simulate_moreau(lt.system, lt.map, state, options, arc).ok());
+  REQUIRE(simulate_moreau(lt.inclusion, state, options, arc).ok());
   std::vector<Event> events;
   for (std::size_t e = 0; e < arc.events().size(); ++e) {
     const std::string& label = arc.event_label(e);

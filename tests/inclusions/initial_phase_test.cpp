@@ -25,8 +25,8 @@ TEST_CASE("initial phase: the shared rule, make_moreau_state, the contact solver
                     .H = (Matrix(1, 2) << 0.0, 1.0).finished()};
   const auto sign = std::make_shared<const SignMap>(-0.5, 1.5);
   const DiagonalMap rho(sign);
-  const HybridAutomaton automaton = make_stick_slip_automaton(system, sign);
-  const ContactEventDriven contacts(system, rho, EventDrivenOptions{});
+  const HybridAutomaton automaton = make_stick_slip_automaton(LureInclusion{system, sign});
+  const ContactEventDriven contacts(LureInclusion{system, rho}, EventDrivenOptions{});
   struct Case {
     double x;         // position; the required multiplier is -x
     int region;       // the region the rule must give
@@ -40,7 +40,7 @@ TEST_CASE("initial phase: the shared rule, make_moreau_state, the contact solver
     const Vector x0 = (Vector(2) << c.x, 0.0).finished();
     CHECK(sign->initial_region(0.0, -c.x) == c.region);
     CHECK(sign->region_name(c.region) == c.mode);
-    const MoreauState moreau = make_moreau_state(system, rho, x0);
+    const MoreauState moreau = make_moreau_state(LureInclusion{system, rho}, x0);
     CHECK(moreau.regions[0] == c.region);
     const ContactState contact = contacts.make_state(x0);
     CHECK(contact.regions[0] == c.region);

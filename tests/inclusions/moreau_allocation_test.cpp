@@ -29,18 +29,18 @@ constexpr double kStep = 1.0 / 1024.0;
 TEST_CASE("Moreau runs allocate the same whatever their length", "[moreau][allocation]") {
   HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   const models::InclusionModel belt = models::belt_friction_model();
-  const LoopTransformation lt = loop_transform(belt.system, belt.map);
+  const LoopTransformation lt = loop_transform(belt.inclusion);
   auto count_for = [&](double t_end, long& phase_changes) {
-    HybridArc arc(lt.map.phase_names(), 2);
+    HybridArc arc(lt.inclusion.map.phase_names(), 2);
     arc.reserve(200000, 1000);
     arc.add_label("slip-->stick");  // labels are registered once per kind of change, at its first occurrence
     arc.add_label("stick->slip-");
-    MoreauState state = make_moreau_state(lt.system, lt.map, belt.x0, 0.0, belt.input);
+    MoreauState state = make_moreau_state(lt.inclusion, belt.x0, 0.0, belt.input);
     MoreauOptions options;
     options.h = kStep;
     options.t_end = t_end;
     const long before = test::heap_allocations();
-    const MoreauSummary summary = simulate_moreau(lt.system, lt.map, state, options, arc);
+    const MoreauSummary summary = simulate_moreau(lt.inclusion, state, options, arc);
     const long used = test::heap_allocations() - before;
     REQUIRE(summary.ok());
     phase_changes = summary.jumps;
@@ -71,21 +71,21 @@ TEST_CASE("Moreau runs with coupled multipliers (l = 2) allocate the same whatev
   G(2, 1) = 0.3;
   H(0, 2) = 1.0;
   H(1, 3) = 1.0;
-  const LureSystem system{.A = A, .B = B, .C = Matrix::Identity(4, 4), .G = G, .H = H};
-  const DiagonalMap map = DiagonalMap::product(SignMap(-0.4, 0.4), SignMap(-0.3, 0.3));
-  const std::vector<std::string> phases = map.phase_names();
+  const LureInclusion masses{.system = {.A = A, .B = B, .C = Matrix::Identity(4, 4), .G = G, .H = H},
+                             .map = DiagonalMap::product(SignMap(-0.4, 0.4), SignMap(-0.3, 0.3))};
+  const std::vector<std::string> phases = masses.map.phase_names();
   auto count_for = [&](double t_end, long& phase_changes, long& newton) {
     HybridArc arc(phases, 4);
     arc.reserve(200000, 20000);
     for (const std::string& from : phases)  // every label a phase change can carry, registered up front
       for (const std::string& to : phases)
         if (from != to) arc.add_label(from + "->" + to);
-    MoreauState state = make_moreau_state(system, map, Vector::Zero(4), 0.0, [](double t, VectorRef u) { u[0] = std::sin(t); });
+    MoreauState state = make_moreau_state(masses, Vector::Zero(4), 0.0, [](double t, VectorRef u) { u[0] = std::sin(t); });
     MoreauOptions options;
     options.h = kStep;
     options.t_end = t_end;
     const long before = test::heap_allocations();
-    const MoreauSummary summary = simulate_moreau(system, map, state, options, arc);
+    const MoreauSummary summary = simulate_moreau(masses, state, options, arc);
     const long used = test::heap_allocations() - before;
     REQUIRE(summary.ok());
     phase_changes = summary.jumps;
@@ -108,16 +108,12 @@ namespace {
 
 hysim::LurePlantAndObserver rotor_plant_and_observer() {
   const models::PaperRotor rotor = models::paper_rotor();
-  const LoopTransformation loop = loop_transform(rotor.system(), DiagonalMap(StribeckFriction(rotor.friction())));
-  return plant_and_observer(LureObserver(loop.system, loop.map, rotor.paper_L, rotor.paper_K));
+  const LoopTransformation loop = loop_transform(rotor.inclusion());
+  return plant_and_observer(LureObserver(loop.inclusion, rotor.paper_L, rotor.paper_K));
 }
 
 // Three masses, friction on each, G coupling the multipliers both ways: M is not triangular.
-struct CoupledChain {
-  LureSystem system;
-  DiagonalMap map;
-};
-CoupledChain coupled_l3() {
+LureInclusion coupled_l3() {
   Matrix A = Matrix::Zero(6, 6), B = Matrix::Zero(6, 1), G = Matrix::Zero(6, 3), H = Matrix::Zero(3, 6);
   A.topRightCorner(3, 3).setIdentity();
   A.bottomLeftCorner(3, 3) << -2, 1, 0, 1, -2, 1, 0, 1, -2;
@@ -125,15 +121,12 @@ CoupledChain coupled_l3() {
   B(3, 0) = 1.0;
   G.bottomRows(3) << 1.0, 0.3, 0.0, 0.2, 1.0, 0.3, 0.0, 0.2, 1.0;
   H.rightCols(3).setIdentity();
-  return {LureSystem{.A = A, .B = B, .C = Matrix::Zero(0, 6), .G = G, .H = H},
-          DiagonalMap::product(SignMap(-0.4, 0.4), SignMap(-0.3, 0.3), SignMap(-0.2, 0.2))};
+  return {.system = {.A = A, .B = B, .C = Matrix::Zero(0, 6), .G = G, .H = H},
+          .map = DiagonalMap::product(SignMap(-0.4, 0.4), SignMap(-0.3, 0.3), SignMap(-0.2, 0.2))};
 }
 
 // The friction chain of models/friction_chain.hpp (l = N): the sparse path's case.
-std::pair<LureSystem, DiagonalMap> friction_chain(int N) {
-  const models::InclusionModel chain = models::friction_chain_model({.N = N});
-  return {chain.system, chain.map};
-}
+LureInclusion friction_chain(int N) { return models::friction_chain_model({.N = N}).inclusion; }
 
 const InputSignal chain_forcing = models::friction_chain_model({.N = 1}).input;
 
@@ -146,9 +139,9 @@ TEST_CASE("MoreauStepper::step allocates nothing: plant + observer (l = 2, trian
   const models::PaperRotor rotor = models::paper_rotor();
   MoreauOptions options;
   options.h = 1e-3;
-  MoreauStepper stepper(joint.system, joint.map, options);
+  MoreauStepper stepper(joint.inclusion, options);
   const Vector u = Vector::Constant(1, rotor.input_voltage);
-  MoreauState state = make_moreau_state(joint.system, joint.map, joint.stack(rotor.x0, rotor.xhat0), 0.0, constant_input(u));
+  MoreauState state = make_moreau_state(joint.inclusion, joint.stack(rotor.x0, rotor.xhat0), 0.0, constant_input(u));
   const long before = test::heap_allocations();
   for (int k = 0; k < 20000; ++k) REQUIRE(stepper.step(state, u, u).ok);
   const long during = test::heap_allocations() - before;
@@ -159,9 +152,9 @@ TEST_CASE("MoreauStepper::step allocates nothing: plant + observer (l = 2, trian
 
 TEST_CASE("MoreauStepper::step allocates nothing: coupled l = 3 (semismooth Newton)", "[moreau][allocation]") {
   HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
-  const CoupledChain chain = coupled_l3();
-  MoreauStepper stepper(chain.system, chain.map, MoreauOptions{});
-  MoreauState state = make_moreau_state(chain.system, chain.map, Vector::Zero(6), 0.0,
+  const LureInclusion chain = coupled_l3();
+  MoreauStepper stepper(chain, MoreauOptions{});
+  MoreauState state = make_moreau_state(chain, Vector::Zero(6), 0.0,
                                         [](double t, VectorRef u) { u[0] = 1.5 * std::sin(t); });
   long iterations = 0;
   const long before = test::heap_allocations();
@@ -182,23 +175,22 @@ TEST_CASE("advance_to allocates nothing with a NullSink, and with an events-only
   HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   const LurePlantAndObserver joint = rotor_plant_and_observer();
   const models::PaperRotor rotor = models::paper_rotor();
-  const CoupledChain chain = coupled_l3();
+  const LureInclusion chain = coupled_l3();
   struct Setup {
-    const LureSystem& system;
-    const DiagonalMap& map;
+    const LureInclusion& inclusion;
     Vector x0;
     InputSignal input;
   };
   const Setup setups[] = {
-      {joint.system, joint.map, joint.stack(rotor.x0, rotor.xhat0), constant_input(Vector::Constant(1, rotor.input_voltage))},
-      {chain.system, chain.map, Vector::Zero(6), [](double t, VectorRef u) { u[0] = 1.5 * std::sin(t); }}};
+      {joint.inclusion, joint.stack(rotor.x0, rotor.xhat0), constant_input(Vector::Constant(1, rotor.input_voltage))},
+      {chain, Vector::Zero(6), [](double t, VectorRef u) { u[0] = 1.5 * std::sin(t); }}};
   for (const Setup& setup : setups) {
-    INFO("l = " << setup.map.dimension());
+    INFO("l = " << setup.inclusion.map.dimension());
     MoreauOptions options;
     options.h = kStep;
-    MoreauStepper stepper(setup.system, setup.map, options);
+    MoreauStepper stepper(setup.inclusion, options);
 
-    MoreauState state = make_moreau_state(setup.system, setup.map, setup.x0, 0.0, setup.input);
+    MoreauState state = make_moreau_state(setup.inclusion, setup.x0, 0.0, setup.input);
     NullSink nothing;
     (void)stepper.advance_to(1.0, state, nothing);
     long before = test::heap_allocations();
@@ -210,9 +202,9 @@ TEST_CASE("advance_to allocates nothing with a NullSink, and with an events-only
 
     // Events only: memory grows with the events, reserved up front; the first visit of a phase
     // and the first change of each kind name themselves (a warm-up run visits them).
-    state = make_moreau_state(setup.system, setup.map, setup.x0, 0.0, setup.input);
+    state = make_moreau_state(setup.inclusion, setup.x0, 0.0, setup.input);
     HybridArc arc;
-    ArcRecorder events(arc, setup.map, static_cast<int>(setup.x0.size()), /*every=*/0);
+    ArcRecorder events(arc, setup.inclusion.map, static_cast<int>(setup.x0.size()), /*every=*/0);
     events.reserve(0, 20000);
     (void)stepper.advance_to(20.0, state, events);
     const std::size_t modes_seen = arc.mode_names().size(), events_seen = arc.events().size();
@@ -231,12 +223,12 @@ TEST_CASE("advance_to allocates nothing with a NullSink, and with an events-only
 TEST_CASE("The sparse step path (a chain, l = 40) allocates nothing after the first step, phase changes included",
           "[moreau][allocation][sparse]") {
   HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
-  const auto [system, map] = friction_chain(40);
+  const LureInclusion chain40 = friction_chain(40);
   MoreauOptions options;
   options.h = 1e-3;
   options.linear_algebra = MoreauLinearAlgebra::sparse;
-  MoreauStepper stepper(system, map, options);
-  MoreauState state = make_moreau_state(system, map, Vector::Zero(80), 0.0, chain_forcing);
+  MoreauStepper stepper(chain40, options);
+  MoreauState state = make_moreau_state(chain40, Vector::Zero(80), 0.0, chain_forcing);
   REQUIRE(stepper.step(state).ok);
   // The phases change during the counted steps, so the Newton system is refactorized there (a new
   // set of resolvent derivatives), not only solved.
@@ -261,13 +253,13 @@ TEST_CASE("The sparse step path (a chain, l = 40) allocates nothing after the fi
 
 TEST_CASE("Sparse-path runs allocate the same whatever their length", "[moreau][allocation][sparse]") {
   HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
-  const auto [system, map] = friction_chain(40);
+  const LureInclusion chain40 = friction_chain(40);
   auto count_for = [&](double t_end, long& phase_changes) {
     MoreauOptions options;
     options.h = kStep;
     options.linear_algebra = MoreauLinearAlgebra::sparse;
-    MoreauStepper stepper(system, map, options);
-    MoreauState state = make_moreau_state(system, map, Vector::Zero(80), 0.0, chain_forcing);
+    MoreauStepper stepper(chain40, options);
+    MoreauState state = make_moreau_state(chain40, Vector::Zero(80), 0.0, chain_forcing);
     NullSink sink;
     const long before = test::heap_allocations();
     const MoreauSummary summary = stepper.advance_to(t_end, state, sink);

@@ -67,9 +67,9 @@ TEST_CASE("Friction chains with l = 8 and l = 64: per-contact phases, exact stic
     options.h = 1e-3;
     options.t_end = 6.0;
     options.linear_algebra = algebra;
-    MoreauState state = make_moreau_state(chain.system, chain.map, Vector::Zero(2 * N), 0.0, chain_drive);
+    MoreauState state = make_moreau_state(LureInclusion{chain.system, chain.map}, Vector::Zero(2 * N), 0.0, chain_drive);
     HybridArc arc;
-    const MoreauSummary summary = simulate_moreau(chain.system, chain.map, state, options, arc);
+    const MoreauSummary summary = simulate_moreau(LureInclusion{chain.system, chain.map}, state, options, arc);
     REQUIRE(summary.ok());
     REQUIRE(summary.max_step_residual < 1e-9);
     REQUIRE(summary.jumps >= 4);
@@ -153,8 +153,8 @@ ChainRun run_chain(const Chain& chain, MoreauLinearAlgebra algebra, double t_end
   options.linear_algebra = algebra;
   const int n = chain.system.state_dim();
   ChainRun run;
-  MoreauState state = make_moreau_state(chain.system, chain.map, Vector::Zero(n), 0.0, chain_drive);
-  run.summary = simulate_moreau(chain.system, chain.map, state, options, run.arc);
+  MoreauState state = make_moreau_state(LureInclusion{chain.system, chain.map}, Vector::Zero(n), 0.0, chain_drive);
+  run.summary = simulate_moreau(LureInclusion{chain.system, chain.map}, state, options, run.arc);
   return run;
 }
 
@@ -197,7 +197,7 @@ TEST_CASE("The automatic choice takes the sparse path for a long chain and the d
   for (const auto& [N, expected] : {std::pair{8, MoreauLinearAlgebra::dense}, std::pair{40, MoreauLinearAlgebra::sparse}}) {
     INFO("N = " << N);
     const Chain chain = make_chain(N);
-    const MoreauStepper stepper(chain.system, chain.map, MoreauOptions{});
+    const MoreauStepper stepper(LureInclusion{chain.system, chain.map}, MoreauOptions{});
     const MoreauLinearAlgebraInfo info = stepper.linear_algebra();
     REQUIRE(info.sparse == (expected == MoreauLinearAlgebra::sparse));
     if (info.sparse) {  // a chain reordered is a band of constant width, whatever N
@@ -255,8 +255,8 @@ TEST_CASE("The sparse path on a system that is not a chain: coupled multipliers,
     options.theta = 0.5;
     options.linear_algebra = algebra;
     ChainRun r;
-    MoreauState state = make_moreau_state(system, map, Vector::Zero(n), 0.0, chain_drive);
-    r.summary = simulate_moreau(system, map, state, options, r.arc);
+    MoreauState state = make_moreau_state(LureInclusion{system, map}, Vector::Zero(n), 0.0, chain_drive);
+    r.summary = simulate_moreau(LureInclusion{system, map}, state, options, r.arc);
     return r;
   };
   const ChainRun dense = run(MoreauLinearAlgebra::dense), sparse = run(MoreauLinearAlgebra::sparse);
@@ -280,14 +280,14 @@ TEST_CASE("The sparse path reports a singular implicit part and a multiplier tha
   options.linear_algebra = MoreauLinearAlgebra::sparse;
   LureSystem wrong_sign = chain.system;
   wrong_sign.G(20 + 3, 3) = -1.0;
-  REQUIRE_THROWS_AS(MoreauStepper(wrong_sign, chain.map, options), ModelError);
-  REQUIRE_THROWS_WITH(MoreauStepper(wrong_sign, chain.map, options), Catch::Contains("M(3,3)"));
+  REQUIRE_THROWS_AS(MoreauStepper(LureInclusion{wrong_sign, chain.map}, options), ModelError);
+  REQUIRE_THROWS_WITH(MoreauStepper(LureInclusion{wrong_sign, chain.map}, options), Catch::Contains("M(3,3)"));
   LureSystem singular = chain.system;
   singular.A = Matrix::Identity(40, 40) / (options.h * options.theta);  // I - h theta A = 0
-  REQUIRE_THROWS_WITH(MoreauStepper(singular, chain.map, options), Catch::Contains("singular"));
+  REQUIRE_THROWS_WITH(MoreauStepper(LureInclusion{singular, chain.map}, options), Catch::Contains("singular"));
   options.linear_algebra = static_cast<MoreauLinearAlgebra>(7);
   REQUIRE(options.validate().find("linear_algebra") != std::string::npos);
-  REQUIRE_THROWS_AS(MoreauStepper(chain.system, chain.map, options), ArgumentError);
+  REQUIRE_THROWS_AS(MoreauStepper(LureInclusion{chain.system, chain.map}, options), ArgumentError);
 }
 
 TEST_CASE("The sparse path with one contact (l = 1), a shortened last step and step_to agrees with the dense path",
@@ -306,11 +306,11 @@ TEST_CASE("The sparse path with one contact (l = 1), a shortened last step and s
   }
   const Chain chain8 = make_chain(8);
   MoreauOptions options;
-  MoreauState states[2] = {make_moreau_state(chain8.system, chain8.map, Vector::Zero(16), 0.0, chain_drive),
-                           make_moreau_state(chain8.system, chain8.map, Vector::Zero(16), 0.0, chain_drive)};
+  MoreauState states[2] = {make_moreau_state(LureInclusion{chain8.system, chain8.map}, Vector::Zero(16), 0.0, chain_drive),
+                           make_moreau_state(LureInclusion{chain8.system, chain8.map}, Vector::Zero(16), 0.0, chain_drive)};
   for (int p = 0; p < 2; ++p) {
     options.linear_algebra = p == 0 ? MoreauLinearAlgebra::dense : MoreauLinearAlgebra::sparse;
-    MoreauStepper stepper(chain8.system, chain8.map, options);
+    MoreauStepper stepper(LureInclusion{chain8.system, chain8.map}, options);
     for (int k = 1; k <= 400; ++k) REQUIRE(stepper.step_to(k * 0.0037, states[p]).ok);  // h = 3.7e-3, not options.h
   }
   REQUIRE((states[0].x - states[1].x).lpNorm<Eigen::Infinity>() < 1e-10 * (1.0 + states[0].x.lpNorm<Eigen::Infinity>()));

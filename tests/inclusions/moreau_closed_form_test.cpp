@@ -25,8 +25,8 @@ struct Run {
 
 Run run_model(const InclusionModel& model, const LureSystem& system, const DiagonalMap& map, MoreauOptions options) {
   Run run;
-  run.state = make_moreau_state(system, map, model.x0, 0.0, model.input);
-  run.summary = simulate_moreau(system, map, run.state, options, run.arc);
+  run.state = make_moreau_state(LureInclusion{system, map}, model.x0, 0.0, model.input);
+  run.summary = simulate_moreau(LureInclusion{system, map}, run.state, options, run.arc);
   return run;
 }
 
@@ -39,7 +39,7 @@ TEST_CASE("xdot in -a sign(x) reaches 0 at x0/a and stays exactly there", "[more
     MoreauOptions options;
     options.h = 0.01;
     options.t_end = 2.0;
-    const Run run = run_model(relay, relay.system, relay.map, options);
+    const Run run = run_model(relay, relay.inclusion.system, relay.inclusion.map, options);
     REQUIRE(run.summary.ok());
     const double arrival = std::abs(x0) / p.a;
     REQUIRE(arrival == relay_arrival_time(p));
@@ -69,7 +69,7 @@ TEST_CASE("xdot in -a sign(x) + b sticks at 0 with multiplier b/a", "[moreau][re
   MoreauOptions options;
   options.h = 1e-3;
   options.t_end = relay.t_end;
-  const Run run = run_model(relay, relay.system, relay.map, options);
+  const Run run = run_model(relay, relay.inclusion.system, relay.inclusion.map, options);
   REQUIRE(run.summary.ok());
   REQUIRE(run.state.x[0] == 0.0);
   REQUIRE(run.state.lambda[0] == Approx(p.b / p.a).epsilon(1e-12));
@@ -95,9 +95,9 @@ TEST_CASE("The relay-fed double integrator keeps its closed-form periodic orbit"
     options.t_end = 3.0 * period;
     Vector x0(2);
     x0 << X, 0.0;
-    MoreauState state = make_moreau_state(system, SignMap(), x0);
+    MoreauState state = make_moreau_state(LureInclusion{system, SignMap()}, x0);
     HybridArc arc;
-    const MoreauSummary summary = simulate_moreau(system, SignMap(), state, options, arc);
+    const MoreauSummary summary = simulate_moreau(LureInclusion{system, SignMap()}, state, options, arc);
     REQUIRE(summary.ok());
     // Downward zero crossings of x, by linear interpolation between samples.
     std::vector<double> crossings;
@@ -117,11 +117,11 @@ TEST_CASE("The relay-fed double integrator keeps its closed-form periodic orbit"
 
 TEST_CASE("A stuck belt velocity is exactly the belt's, with one event per stick/slip change", "[moreau][stick]") {
   const InclusionModel belt = belt_friction_model();
-  const LoopTransformation lt = loop_transform(belt.system, belt.map);
+  const LoopTransformation lt = loop_transform(belt.inclusion);
   MoreauOptions options;
   options.h = 1e-3;
   options.t_end = belt.t_end;
-  const Run run = run_model(belt, lt.system, lt.map, options);
+  const Run run = run_model(belt, lt.inclusion.system, lt.inclusion.map, options);
   REQUIRE(run.summary.ok());
   long stuck_samples = 0;
   for (std::size_t i = 0; i < run.arc.size(); ++i) {
@@ -150,17 +150,17 @@ TEST_CASE("A diagonal l = 2 map of uncoupled relays gives the two scalar runs", 
   Vector x0(2), u(2);
   x0 << 1.0, -2.0;
   u << 0.5, 1.0;
-  MoreauState state = make_moreau_state(pair, map, x0, 0.0, constant_input(u));
+  MoreauState state = make_moreau_state(LureInclusion{pair, map}, x0, 0.0, constant_input(u));
   HybridArc arc;
-  const MoreauSummary summary = simulate_moreau(pair, map, state, options, arc);
+  const MoreauSummary summary = simulate_moreau(LureInclusion{pair, map}, state, options, arc);
   REQUIRE(summary.ok());
   REQUIRE(summary.newton_iterations == 0);  // a diagonal M is solved by substitution, one resolvent per relay
   REQUIRE(summary.max_step_residual < 1e-10);
   for (int i = 0; i < 2; ++i) {
     const InclusionModel scalar = relay_model({.a = G(i, i), .b = u[i], .x0 = x0[i]});
-    MoreauState s = make_moreau_state(scalar.system, scalar.map, scalar.x0, 0.0, scalar.input);
+    MoreauState s = make_moreau_state(scalar.inclusion, scalar.x0, 0.0, scalar.input);
     HybridArc a;
-    REQUIRE(simulate_moreau(scalar.system, scalar.map, s, options, a).ok());
+    REQUIRE(simulate_moreau(scalar.inclusion, s, options, a).ok());
     // Both end stuck at exactly 0 (by t = 2/3 and t = 1/2), so compare the whole arcs: every
     // sample of the scalar run against the pair's sample at the same time.
     long compared = 0, moving = 0;
@@ -200,9 +200,9 @@ TEST_CASE("Coupled multipliers: the semismooth Newton step solves the inclusion"
   options.h = 1e-3;
   options.t_end = 10.0;
   MoreauState state =
-      make_moreau_state(system, map, Vector::Zero(4), 0.0, [](double t, VectorRef u) { u[0] = std::sin(t); });
+      make_moreau_state(LureInclusion{system, map}, Vector::Zero(4), 0.0, [](double t, VectorRef u) { u[0] = std::sin(t); });
   HybridArc arc;
-  const MoreauSummary summary = simulate_moreau(system, map, state, options, arc);
+  const MoreauSummary summary = simulate_moreau(LureInclusion{system, map}, state, options, arc);
   REQUIRE(summary.ok());
   REQUIRE(summary.max_step_residual < 1e-9);
   REQUIRE(summary.jumps >= 2);
@@ -218,9 +218,9 @@ TEST_CASE("A sweeping process xdot in -1 - N_{x >= 0}(x) stops exactly on the co
   MoreauOptions options;
   options.h = 0.01;
   options.t_end = 2.0;
-  MoreauState state = make_moreau_state(system, cone, Vector::Constant(1, 0.75), 0.0, constant_input(Vector::Constant(1, -1.0)));
+  MoreauState state = make_moreau_state(LureInclusion{system, cone}, Vector::Constant(1, 0.75), 0.0, constant_input(Vector::Constant(1, -1.0)));
   HybridArc arc;
-  const MoreauSummary summary = simulate_moreau(system, cone, state, options, arc);
+  const MoreauSummary summary = simulate_moreau(LureInclusion{system, cone}, state, options, arc);
   REQUIRE(summary.ok());
   for (std::size_t i = 0; i < arc.size(); ++i) REQUIRE(arc.state(i)[0] == Approx(std::max(0.75 - arc.time(i), 0.0)).margin(1e-12));
   REQUIRE(state.x[0] == 0.0);
@@ -231,16 +231,16 @@ TEST_CASE("A sweeping process xdot in -1 - N_{x >= 0}(x) stops exactly on the co
 
 TEST_CASE("A stepper advanced in pieces gives the run in one piece", "[moreau][stepper]") {
   const InclusionModel belt = belt_friction_model();
-  const LoopTransformation lt = loop_transform(belt.system, belt.map);
+  const LoopTransformation lt = loop_transform(belt.inclusion);
   MoreauOptions options;
   options.h = 1e-3;
   options.t_end = 12.0;
-  MoreauState whole = make_moreau_state(lt.system, lt.map, belt.x0, 0.0, belt.input);
+  MoreauState whole = make_moreau_state(lt.inclusion, belt.x0, 0.0, belt.input);
   HybridArc whole_arc;
-  REQUIRE(simulate_moreau(lt.system, lt.map, whole, options, whole_arc).ok());
+  REQUIRE(simulate_moreau(lt.inclusion, whole, options, whole_arc).ok());
 
-  MoreauStepper stepper(lt.system, lt.map, options);
-  MoreauState pieces = make_moreau_state(lt.system, lt.map, belt.x0, 0.0, belt.input);
+  MoreauStepper stepper(lt.inclusion, options);
+  MoreauState pieces = make_moreau_state(lt.inclusion, belt.x0, 0.0, belt.input);
   HybridArc pieces_arc;
   long phase_changes = 0;
   for (int k = 1; k <= 12; ++k) {
@@ -257,7 +257,7 @@ TEST_CASE("A stepper advanced in pieces gives the run in one piece", "[moreau][s
     REQUIRE(pieces_arc.events()[e].time == Approx(whole_arc.events()[e].time).margin(1e-9));
   }
   REQUIRE_THROWS_WITH(stepper.advance_to(11.0, pieces, pieces_arc), Catch::Contains("before the state's time"));
-  REQUIRE_THROWS_WITH(MoreauStepper(belt.system, belt.map, options),
+  REQUIRE_THROWS_WITH(MoreauStepper(belt.inclusion, options),
                       Catch::Contains("simulate_moreau: component 0 of rho is not monotone") &&
-                          Catch::Contains("the Moreau scheme needs a monotone map") && Catch::Contains("loop_transform(system, rho)"));
+                          Catch::Contains("the Moreau scheme needs a monotone map") && Catch::Contains("loop_transform(inclusion)"));
 }

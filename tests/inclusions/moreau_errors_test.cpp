@@ -28,10 +28,10 @@ TEST_CASE("Default Moreau options are valid, a summary says when it was never ru
 
 TEST_CASE("A non-monotone map is refused with its slope and a hint to loop-transform", "[moreau][errors]") {
   const InclusionModel belt = belt_friction_model();
-  MoreauState state = make_moreau_state(belt.system, belt.map, belt.x0, 0.0, belt.input);
+  MoreauState state = make_moreau_state(belt.inclusion, belt.x0, 0.0, belt.input);
   HybridArc arc;
-  REQUIRE_THROWS_AS(simulate_moreau(belt.system, belt.map, state, MoreauOptions{}, arc), ModelError);
-  REQUIRE_THROWS_WITH(simulate_moreau(belt.system, belt.map, state, MoreauOptions{}, arc),
+  REQUIRE_THROWS_AS(simulate_moreau(belt.inclusion, state, MoreauOptions{}, arc), ModelError);
+  REQUIRE_THROWS_WITH(simulate_moreau(belt.inclusion, state, MoreauOptions{}, arc),
                       Contains("most negative slope -3 at v = ") && Contains("loop transformation"));
 
   // The paper's rotor friction with the paper's m = -0.02 is still refused.
@@ -43,81 +43,81 @@ TEST_CASE("A non-monotone map is refused with its slope and a hint to loop-trans
   const LureSystem rotor{.A = A, .B = Matrix::Zero(3, 0), .C = Matrix::Zero(0, 3), .G = G, .H = H};
   LoopTransformOptions paper;
   paper.m = Vector::Constant(1, -0.02);
-  const LoopTransformation lt = loop_transform(rotor, DiagonalMap(stribeck), paper);
-  MoreauState rotor_state = make_moreau_state(lt.system, lt.map, Vector::Zero(3));
-  REQUIRE_THROWS_WITH(simulate_moreau(lt.system, lt.map, rotor_state, MoreauOptions{}, arc),
+  const LoopTransformation lt = loop_transform(LureInclusion{rotor, DiagonalMap(stribeck)}, paper);
+  MoreauState rotor_state = make_moreau_state(lt.inclusion, Vector::Zero(3));
+  REQUIRE_THROWS_WITH(simulate_moreau(lt.inclusion, rotor_state, MoreauOptions{}, arc),
                       Contains("not monotone") && Contains("loop transformation"));
   // Its own loop transformation is accepted.
-  const LoopTransformation exact = loop_transform(rotor, DiagonalMap(stribeck));
-  MoreauState ok_state = make_moreau_state(exact.system, exact.map, Vector::Zero(3));
+  const LoopTransformation exact = loop_transform(LureInclusion{rotor, DiagonalMap(stribeck)});
+  MoreauState ok_state = make_moreau_state(exact.inclusion, Vector::Zero(3));
   MoreauOptions short_run;
   short_run.t_end = 0.01;
-  REQUIRE(simulate_moreau(exact.system, exact.map, ok_state, short_run, arc).ok());
+  REQUIRE(simulate_moreau(exact.inclusion, ok_state, short_run, arc).ok());
 }
 
 TEST_CASE("Wrong dimensions are refused", "[moreau][errors]") {
   const InclusionModel relay = relay_model();
   HybridArc arc;
   // A map with two components for a system with l = 1.
-  REQUIRE_THROWS_WITH(make_moreau_state(relay.system, DiagonalMap::product(SignMap(), SignMap()), relay.x0),
+  REQUIRE_THROWS_WITH(make_moreau_state(LureInclusion{relay.inclusion.system, DiagonalMap::product(SignMap(), SignMap())}, relay.x0),
                       Contains("2 components") && Contains("l = 1"));
-  REQUIRE_THROWS_WITH(make_moreau_state(relay.system, relay.map, Vector::Zero(2)), Contains("x0 has 2 entries"));
-  LureSystem bad = relay.system;
+  REQUIRE_THROWS_WITH(make_moreau_state(relay.inclusion, Vector::Zero(2)), Contains("x0 has 2 entries"));
+  LureSystem bad = relay.inclusion.system;
   bad.H = Matrix::Ones(1, 2);
-  REQUIRE_THROWS_WITH(make_moreau_state(bad, relay.map, relay.x0), Contains("H is 1x2"));
-  MoreauState state = make_moreau_state(relay.system, relay.map, relay.x0);
+  REQUIRE_THROWS_WITH(make_moreau_state(LureInclusion{bad, relay.inclusion.map}, relay.x0), Contains("H is 1x2"));
+  MoreauState state = make_moreau_state(relay.inclusion, relay.x0);
   state.x = Vector::Zero(3);
-  REQUIRE_THROWS_WITH(simulate_moreau(relay.system, relay.map, state, MoreauOptions{}, arc), Contains("state.x has 3 entries"));
+  REQUIRE_THROWS_WITH(simulate_moreau(relay.inclusion, state, MoreauOptions{}, arc), Contains("state.x has 3 entries"));
 }
 
 TEST_CASE("Step sizes <= 0, bad theta and NaN input are refused", "[moreau][errors]") {
   const InclusionModel relay = relay_model();
   HybridArc arc;
-  MoreauState state = make_moreau_state(relay.system, relay.map, relay.x0);
+  MoreauState state = make_moreau_state(relay.inclusion, relay.x0);
   for (double h : {0.0, -1e-3, std::nan(""), std::numeric_limits<double>::infinity()}) {
     MoreauOptions options;
     options.h = h;
-    REQUIRE_THROWS_AS(simulate_moreau(relay.system, relay.map, state, options, arc), ArgumentError);
+    REQUIRE_THROWS_AS(simulate_moreau(relay.inclusion, state, options, arc), ArgumentError);
     REQUIRE(options.validate().find("h must be finite and > 0") != std::string::npos);
   }
   MoreauOptions options;
   options.theta = 0.3;
   options.record_every = -1;
-  REQUIRE_THROWS_WITH(simulate_moreau(relay.system, relay.map, state, options, arc),
+  REQUIRE_THROWS_WITH(simulate_moreau(relay.inclusion, state, options, arc),
                       Contains("theta must be in [0.5, 1]") && Contains("record_every"));
   options = MoreauOptions{};
   options.t_end = std::nan("");
-  REQUIRE_THROWS_WITH(simulate_moreau(relay.system, relay.map, state, options, arc), Contains("t_end"));
+  REQUIRE_THROWS_WITH(simulate_moreau(relay.inclusion, state, options, arc), Contains("t_end"));
   options.t_end = -1.0;
-  REQUIRE_THROWS_WITH(simulate_moreau(relay.system, relay.map, state, options, arc), Contains("before the state's time"));
+  REQUIRE_THROWS_WITH(simulate_moreau(relay.inclusion, state, options, arc), Contains("before the state's time"));
 
   Vector nan_state = relay.x0;
   nan_state[0] = std::nan("");
-  REQUIRE_THROWS_WITH(make_moreau_state(relay.system, relay.map, nan_state), Contains("x0[0] = nan is not finite"));
+  REQUIRE_THROWS_WITH(make_moreau_state(relay.inclusion, nan_state), Contains("x0[0] = nan is not finite"));
   state.x[0] = std::nan("");
-  REQUIRE_THROWS_WITH(simulate_moreau(relay.system, relay.map, state, MoreauOptions{}, arc), Contains("not finite"));
+  REQUIRE_THROWS_WITH(simulate_moreau(relay.inclusion, state, MoreauOptions{}, arc), Contains("not finite"));
 
-  LureSystem nan_system = relay.system;
+  LureSystem nan_system = relay.inclusion.system;
   nan_system.A(0, 0) = std::nan("");
-  REQUIRE_THROWS_WITH(make_moreau_state(nan_system, relay.map, relay.x0), Contains("A(0,0) = nan is not finite"));
+  REQUIRE_THROWS_WITH(make_moreau_state(LureInclusion{nan_system, relay.inclusion.map}, relay.x0), Contains("A(0,0) = nan is not finite"));
 }
 
 TEST_CASE("A NaN input signal stops the run with non_finite_state, not a crash", "[moreau][errors]") {
   const InclusionModel relay = relay_model();
   HybridArc arc;
-  MoreauState state = make_moreau_state(relay.system, relay.map, relay.x0, 0.0,
+  MoreauState state = make_moreau_state(relay.inclusion, relay.x0, 0.0,
                                         [](double t, VectorRef u) { u[0] = t < 0.5 ? 0.1 : std::nan(""); });
   MoreauOptions options;
   options.t_end = 1.0;
-  const MoreauSummary summary = simulate_moreau(relay.system, relay.map, state, options, arc);
+  const MoreauSummary summary = simulate_moreau(relay.inclusion, state, options, arc);
   REQUIRE(summary.termination == Termination::non_finite_state);
   REQUIRE(summary.t_final < 0.51);
 }
 
 TEST_CASE("A multiplier that does not oppose v is refused", "[moreau][errors]") {
   InclusionModel relay = relay_model();
-  relay.system.G(0, 0) = -1.0;  // xdot in +sign(x): the step problem has no unique solution
-  MoreauState state = make_moreau_state(relay.system, relay.map, relay.x0);
+  relay.inclusion.system.G(0, 0) = -1.0;  // xdot in +sign(x): the step problem has no unique solution
+  MoreauState state = make_moreau_state(relay.inclusion, relay.x0);
   HybridArc arc;
-  REQUIRE_THROWS_WITH(simulate_moreau(relay.system, relay.map, state, MoreauOptions{}, arc), Contains("does not oppose"));
+  REQUIRE_THROWS_WITH(simulate_moreau(relay.inclusion, state, MoreauOptions{}, arc), Contains("does not oppose"));
 }

@@ -45,9 +45,9 @@ TEST_CASE("l = 2: the multiplier recomputed from consecutive arc samples lies in
   MoreauOptions options;
   options.h = 1e-3;
   options.t_end = 10.0;
-  MoreauState state = make_moreau_state(p.system, p.map, Vector::Zero(4), 0.0, [](double t, VectorRef u) { u[0] = force(t); });
+  MoreauState state = make_moreau_state(LureInclusion{p.system, p.map}, Vector::Zero(4), 0.0, [](double t, VectorRef u) { u[0] = force(t); });
   HybridArc arc;
-  const MoreauSummary summary = simulate_moreau(p.system, p.map, state, options, arc);
+  const MoreauSummary summary = simulate_moreau(LureInclusion{p.system, p.map}, state, options, arc);
   REQUIRE(summary.ok());
   // Backward Euler (theta = 1): x+ = x + h (A x+ + B u(t+) - G lambda), so G lambda is known from
   // the two samples and lambda from G's full column rank.
@@ -147,9 +147,9 @@ TEST_CASE("l = 3: every step equals the step problem solved by enumerating its 2
   MoreauOptions options;
   options.h = 0.05;
   options.t_end = 3.0;
-  MoreauState state = make_moreau_state(system, map, x0, 0.0, constant_input(b));
+  MoreauState state = make_moreau_state(LureInclusion{system, map}, x0, 0.0, constant_input(b));
   HybridArc arc;
-  const MoreauSummary summary = simulate_moreau(system, map, state, options, arc);
+  const MoreauSummary summary = simulate_moreau(LureInclusion{system, map}, state, options, arc);
   REQUIRE(summary.ok());
   long checked = 0, with_zero = 0;
   for (std::size_t i = 1; i < arc.size(); ++i) {
@@ -175,9 +175,9 @@ TEST_CASE("l = 2: a Newton that may not converge stops the run as a solver failu
   options.t_end = 1.0;
   options.newton_max_iterations = 1;
   options.newton_tolerance = 1e-300;  // unreachable: only an exact first iterate would pass
-  MoreauState state = make_moreau_state(p.system, p.map, Vector::Zero(4), 0.0, [](double t, VectorRef u) { u[0] = force(t); });
+  MoreauState state = make_moreau_state(LureInclusion{p.system, p.map}, Vector::Zero(4), 0.0, [](double t, VectorRef u) { u[0] = force(t); });
   HybridArc arc;
-  const MoreauSummary summary = simulate_moreau(p.system, p.map, state, options, arc);
+  const MoreauSummary summary = simulate_moreau(LureInclusion{p.system, p.map}, state, options, arc);
   CHECK_FALSE(summary.ok());
   CHECK(summary.termination == Termination::solver_failure);
   CHECK_THAT(summary.message, Catch::Contains("did not converge"));

@@ -46,7 +46,7 @@ TEST_CASE("Forced friction oscillator: the Moreau event log matches the event-dr
     const DiagonalMap sign = SignMap(-1.0, 1.0);
     const double t_end = 20.0;
 
-    const HybridAutomaton automaton = make_stick_slip_automaton(system, sign.component_ptr(0));
+    const HybridAutomaton automaton = make_stick_slip_automaton(LureInclusion{system, sign.component_ptr(0)});
     Context ctx = automaton.make_context(Vector::Zero(2), 0.0, forcing);  // the mode follows from x0
     ctx.set_input(forcing, 0.5);  // sin(2 t): declared time scale 1/omega
     EventDrivenOptions event_options;
@@ -60,9 +60,9 @@ TEST_CASE("Forced friction oscillator: the Moreau event log matches the event-dr
     MoreauOptions options;
     options.h = 1e-4;
     options.t_end = t_end;
-    MoreauState state = make_moreau_state(system, sign, Vector::Zero(2), 0.0, forcing);
+    MoreauState state = make_moreau_state(LureInclusion{system, sign}, Vector::Zero(2), 0.0, forcing);
     HybridArc arc;
-    REQUIRE(simulate_moreau(system, sign, state, options, arc).ok());
+    REQUIRE(simulate_moreau(LureInclusion{system, sign}, state, options, arc).ok());
 
     INFO("Fc = " << Fc);
     const std::vector<std::string> expected = labels(reference);
@@ -95,8 +95,8 @@ TEST_CASE("Reversal rule: a one-step stop between opposite slips is one reversal
   for (double h : {pi / 1000, 1e-3, 7e-4}) {
     MoreauOptions options;
     options.h = h;
-    MoreauStepper stepper(oscillator, sign, options);
-    MoreauState state = make_moreau_state(oscillator, sign, (Vector(2) << 4.5, 0.0).finished());
+    MoreauStepper stepper(LureInclusion{oscillator, sign}, options);
+    MoreauState state = make_moreau_state(LureInclusion{oscillator, sign}, (Vector(2) << 4.5, 0.0).finished());
     HybridArc arc;
     ArcRecorder events_only(arc, sign, 2, 0);
     REQUIRE(stepper.advance_to(8.0, state, events_only).ok());
@@ -110,7 +110,7 @@ TEST_CASE("Reversal rule: a one-step stop between opposite slips is one reversal
 
     // The same by single steps: count the steps that ended exactly on v = 0 coming from slip-
     // and were then reported as the reversal (the case the rule exists for).
-    MoreauState s = make_moreau_state(oscillator, sign, (Vector(2) << 4.5, 0.0).finished());
+    MoreauState s = make_moreau_state(LureInclusion{oscillator, sign}, (Vector(2) << 4.5, 0.0).finished());
     while (s.t < 4.0) {
       const bool was_pending = s.any_pending();
       REQUIRE(stepper.step(s).ok);
@@ -128,8 +128,8 @@ TEST_CASE("A stick reached on the last step of advance_to is reported, step() ke
   const DiagonalMap sign = SignMap(-1.0, 1.0);
   MoreauOptions options;
   options.h = 0.1;
-  MoreauStepper stepper(relay, sign, options);
-  MoreauState state = make_moreau_state(relay, sign, Vector::Ones(1), 0.0, constant_input(Vector::Constant(1, 0.5)));
+  MoreauStepper stepper(LureInclusion{relay, sign}, options);
+  MoreauState state = make_moreau_state(LureInclusion{relay, sign}, Vector::Ones(1), 0.0, constant_input(Vector::Constant(1, 0.5)));
   HybridArc arc;
   REQUIRE(stepper.advance_to(2.05, state, arc).ok());  // the step ending at 2.05 is the first on x = 0
   REQUIRE(state.x[0] == 0.0);
@@ -137,7 +137,7 @@ TEST_CASE("A stick reached on the last step of advance_to is reported, step() ke
   REQUIRE(sign.phase_name(state.regions) == "stick");
   REQUIRE_FALSE(state.any_pending());
 
-  MoreauState online = make_moreau_state(relay, sign, Vector::Ones(1), 0.0, constant_input(Vector::Constant(1, 0.5)));
+  MoreauState online = make_moreau_state(LureInclusion{relay, sign}, Vector::Ones(1), 0.0, constant_input(Vector::Constant(1, 0.5)));
   while (online.x[0] != 0.0) REQUIRE(stepper.step(online).ok);
   REQUIRE(online.any_pending());  // reached the point; the next step says stick or reversal
   REQUIRE(sign.phase_name(online.regions) == "slip+");
@@ -152,9 +152,9 @@ TEST_CASE("Events only and a streaming sink keep memory bounded, the CSV stream 
   const DiagonalMap sign = SignMap(-1.0, 1.0);
   MoreauOptions options;
   options.h = 1e-4;
-  MoreauStepper stepper(system, sign, options);
+  MoreauStepper stepper(LureInclusion{system, sign}, options);
 
-  MoreauState state = make_moreau_state(system, sign, Vector::Zero(2), 0.0, forcing);
+  MoreauState state = make_moreau_state(LureInclusion{system, sign}, Vector::Zero(2), 0.0, forcing);
   HybridArc arc;
   ArcRecorder events_only(arc, sign, 2, 0);
   const MoreauSummary summary = stepper.advance_to(200.0, state, events_only);  // 2e6 steps
@@ -164,7 +164,7 @@ TEST_CASE("Events only and a streaming sink keep memory bounded, the CSV stream 
   // Two samples per event and the two ends: nothing per step.
   REQUIRE(arc.size() <= 2 * arc.events().size() + 2);
 
-  MoreauState every_100 = make_moreau_state(system, sign, Vector::Zero(2), 0.0, forcing);
+  MoreauState every_100 = make_moreau_state(LureInclusion{system, sign}, Vector::Zero(2), 0.0, forcing);
   HybridArc thinned;
   ArcRecorder recorder(thinned, sign, 2, 100);
   REQUIRE(stepper.advance_to(20.0, every_100, recorder).ok());
@@ -178,7 +178,7 @@ TEST_CASE("Events only and a streaming sink keep memory bounded, the CSV stream 
 
   std::ostringstream samples, events;
   CsvStreamRecorder csv(&samples, &events, sign, 2, 1000);
-  MoreauState streamed = make_moreau_state(system, sign, Vector::Zero(2), 0.0, forcing);
+  MoreauState streamed = make_moreau_state(LureInclusion{system, sign}, Vector::Zero(2), 0.0, forcing);
   REQUIRE(stepper.advance_to(20.0, streamed, csv).ok());
   REQUIRE(streamed.x == every_100.x);
   std::istringstream event_lines(events.str());
@@ -210,9 +210,9 @@ TEST_CASE("Progress is reported during a long run", "[moreau][progress]") {
     reported.push_back(t);
     REQUIRE(steps == std::lround(t / options.h));
   };
-  MoreauState state = make_moreau_state(system, sign, Vector::Zero(2), 0.0, forcing);
+  MoreauState state = make_moreau_state(LureInclusion{system, sign}, Vector::Zero(2), 0.0, forcing);
   NullSink nothing;
-  REQUIRE(simulate_moreau(system, sign, state, options, nothing).ok());
+  REQUIRE(simulate_moreau(LureInclusion{system, sign}, state, options, nothing).ok());
   INFO(reported.size() << " reports");
   REQUIRE(reported.size() >= 1e5 / 1024 - 1);
   REQUIRE(reported.size() <= 1e5 / 1024 + 1);
@@ -221,7 +221,7 @@ TEST_CASE("Progress is reported during a long run", "[moreau][progress]") {
   // An interval longer than any run reports nothing.
   options.progress_interval_s = 3600.0;
   reported.clear();
-  MoreauState again = make_moreau_state(system, sign, Vector::Zero(2), 0.0, forcing);
-  REQUIRE(simulate_moreau(system, sign, again, options, nothing).ok());
+  MoreauState again = make_moreau_state(LureInclusion{system, sign}, Vector::Zero(2), 0.0, forcing);
+  REQUIRE(simulate_moreau(LureInclusion{system, sign}, again, options, nothing).ok());
   REQUIRE(reported.empty());
 }

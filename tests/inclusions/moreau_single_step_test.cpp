@@ -34,15 +34,15 @@ TEST_CASE("step() repeated gives the states of a recorded run, step for step", "
   const DiagonalMap rho = SignMap(-0.4, 0.4);
   MoreauOptions options;
   options.h = 1e-3;
-  MoreauStepper stepper(system, rho, options);
+  MoreauStepper stepper(LureInclusion{system, rho}, options);
 
-  MoreauState recorded = make_moreau_state(system, rho, Vector::Zero(2), 0.0, step_forcing);
+  MoreauState recorded = make_moreau_state(LureInclusion{system, rho}, Vector::Zero(2), 0.0, step_forcing);
   HybridArc arc;
   ArcRecorder every_step(arc, rho, 2, 1);
   const long steps = 5000;
   REQUIRE(stepper.advance_to(static_cast<double>(steps) * options.h, recorded, every_step).ok());
 
-  MoreauState online = make_moreau_state(system, rho, Vector::Zero(2), 0.0, step_forcing);
+  MoreauState online = make_moreau_state(LureInclusion{system, rho}, Vector::Zero(2), 0.0, step_forcing);
   std::size_t sample = 1;  // arc sample 0 is the start
   for (long k = 1; k <= steps; ++k) {
     // The recorded run computes t_k = k h; step() adds h each time: the inputs differ by rounding only.
@@ -62,9 +62,9 @@ TEST_CASE("step(state, u_now, u_next) is step(state) with the input passed in", 
   MoreauOptions options;
   options.h = 1e-2;
   options.theta = 0.5;  // the input at both ends of the step matters
-  MoreauStepper stepper(system, rho, options);
-  MoreauState from_signal = make_moreau_state(system, rho, Vector::Zero(2), 0.0, step_forcing);
-  MoreauState given = make_moreau_state(system, rho, Vector::Zero(2));
+  MoreauStepper stepper(LureInclusion{system, rho}, options);
+  MoreauState from_signal = make_moreau_state(LureInclusion{system, rho}, Vector::Zero(2), 0.0, step_forcing);
+  MoreauState given = make_moreau_state(LureInclusion{system, rho}, Vector::Zero(2));
   Vector u_now(1), u_next(1);
   for (int k = 0; k < 1000; ++k) {
     step_forcing(given.t, u_now);
@@ -80,8 +80,8 @@ TEST_CASE("step() allocates nothing", "[moreau][single_step][allocation]") {
   HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   const LureSystem system = forced_friction_oscillator();
   const DiagonalMap rho = SignMap(-0.4, 0.4);
-  MoreauStepper stepper(system, rho, MoreauOptions{});
-  MoreauState state = make_moreau_state(system, rho, Vector::Zero(2));
+  MoreauStepper stepper(LureInclusion{system, rho}, MoreauOptions{});
+  MoreauState state = make_moreau_state(LureInclusion{system, rho}, Vector::Zero(2));
   Vector u_now(1), u_next(1);
   const long before = test::heap_allocations();
   for (int k = 0; k < 20000; ++k) {
@@ -98,8 +98,8 @@ TEST_CASE("step() allocates nothing", "[moreau][single_step][allocation]") {
 TEST_CASE("A failed step reports it and leaves the state as it was", "[moreau][single_step][errors]") {
   const LureSystem system = forced_friction_oscillator();
   const DiagonalMap rho = SignMap(-0.4, 0.4);
-  MoreauStepper stepper(system, rho, MoreauOptions{});
-  MoreauState state = make_moreau_state(system, rho, (Vector(2) << 1.0, 0.5).finished());
+  MoreauStepper stepper(LureInclusion{system, rho}, MoreauOptions{});
+  MoreauState state = make_moreau_state(LureInclusion{system, rho}, (Vector(2) << 1.0, 0.5).finished());
   const Vector x_before = state.x;
   const Vector u_now = Vector::Zero(1), u_bad = Vector::Constant(1, std::numeric_limits<double>::quiet_NaN());
   const MoreauStepReport report = stepper.step(state, u_now, u_bad);

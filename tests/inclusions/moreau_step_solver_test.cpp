@@ -23,8 +23,8 @@ namespace {
 
 LurePlantAndObserver rotor_plant_and_observer() {
   const models::PaperRotor rotor = models::paper_rotor();
-  const LoopTransformation loop = loop_transform(rotor.system(), DiagonalMap(StribeckFriction(rotor.friction())));
-  return plant_and_observer(LureObserver(loop.system, loop.map, rotor.paper_L, rotor.paper_K));
+  const LoopTransformation loop = loop_transform(rotor.inclusion());
+  return plant_and_observer(LureObserver(loop.inclusion, rotor.paper_L, rotor.paper_K));
 }
 
 // Solves the same problem by substitution and by the forced Newton and checks they agree.
@@ -65,14 +65,14 @@ TEST_CASE("detect_structure: triangular up to 1e-14 of the largest entry, else c
 
 TEST_CASE("Plant + observer: M is lower triangular and substitution gives Newton's solution", "[moreau][step_solver]") {
   const LurePlantAndObserver joint = rotor_plant_and_observer();
-  REQUIRE(joint.map.dimension() == 2);
+  REQUIRE(joint.inclusion.map.dimension() == 2);
   for (double h : {1e-4, 1e-3, 1e-2}) {
     for (double theta : {1.0, 0.5}) {
-      const MoreauStepOperator op = make_moreau_step_operator(joint.system, h, theta);
+      const MoreauStepOperator op = make_moreau_step_operator(joint.inclusion.system, h, theta);
       INFO("h = " << h << ", theta = " << theta << ", M =\n" << op.M);
       REQUIRE(op.structure == MoreauStepStructure::lower_triangular);
       REQUIRE(op.M(1, 0) != 0.0);  // the observer does see the plant's multiplier: a genuine substitution
-      MoreauStepSolver solver(joint.map, 50, 1e-13);
+      MoreauStepSolver solver(joint.inclusion.map, 50, 1e-13);
       std::mt19937 random(7);
       std::uniform_real_distribution<double> velocity(-0.2, 0.2), multiplier(-0.3, 0.3);
       for (int trial = 0; trial < 200; ++trial) {
@@ -89,9 +89,9 @@ TEST_CASE("Plant + observer: M is lower triangular and substitution gives Newton
 
 TEST_CASE("A random triangular M: substitution gives Newton's solution", "[moreau][step_solver]") {
   const models::PaperRotor rotor = models::paper_rotor();
-  const LoopTransformation stribeck = loop_transform(rotor.system(), DiagonalMap(StribeckFriction(rotor.friction())));
+  const LoopTransformation stribeck = loop_transform(rotor.inclusion());
   const DiagonalMap rho = DiagonalMap(std::vector<std::shared_ptr<const ScalarSetValuedMap>>{
-      std::make_shared<const SignMap>(-0.4, 0.7), stribeck.map.component_ptr(0), std::make_shared<const Saturation>(2.0, 1.0),
+      std::make_shared<const SignMap>(-0.4, 0.7), stribeck.inclusion.map.component_ptr(0), std::make_shared<const Saturation>(2.0, 1.0),
       std::make_shared<const DeadZone>(0.3, 2.0), std::make_shared<const SignMap>(-1.0, 1.0)});
   const int l = rho.dimension();
   std::mt19937 random(11);
@@ -147,9 +147,9 @@ TEST_CASE("A coupled M (l = 3) keeps the semismooth Newton, which converges", "[
   MoreauOptions options;
   options.h = 1e-3;
   options.t_end = 10.0;
-  MoreauState state = make_moreau_state(system, rho, Vector::Zero(6), 0.0, [](double t, VectorRef u) { u[0] = 1.5 * std::sin(t); });
+  MoreauState state = make_moreau_state(LureInclusion{system, rho}, Vector::Zero(6), 0.0, [](double t, VectorRef u) { u[0] = 1.5 * std::sin(t); });
   HybridArc arc;
-  const MoreauSummary summary = simulate_moreau(system, rho, state, options, arc);
+  const MoreauSummary summary = simulate_moreau(LureInclusion{system, rho}, state, options, arc);
   REQUIRE(summary.ok());
   // Warm-started from the previous multiplier, a step whose phase did not change often needs no
   // Newton iteration at all, so only some are counted.
@@ -162,9 +162,9 @@ TEST_CASE("Plant + observer runs by substitution agree with the same runs by New
   // The whole run: every step's substitution solution, fed to the next step, against Newton's.
   const LurePlantAndObserver joint = rotor_plant_and_observer();
   const models::PaperRotor rotor = models::paper_rotor();
-  const MoreauStepOperator op = make_moreau_step_operator(joint.system, 1e-3, 1.0);
+  const MoreauStepOperator op = make_moreau_step_operator(joint.inclusion.system, 1e-3, 1.0);
   REQUIRE(op.structure == MoreauStepStructure::lower_triangular);
-  MoreauStepSolver solver(joint.map, 50, 1e-13);
+  MoreauStepSolver solver(joint.inclusion.map, 50, 1e-13);
   const Vector u = Vector::Constant(1, rotor.input_voltage);
   Vector z_sub = joint.stack(rotor.x0, rotor.xhat0), z_newton = z_sub;
   Vector lambda_sub = Vector::Zero(2), lambda_newton = Vector::Zero(2), v(2), v_free(2);
@@ -174,7 +174,7 @@ TEST_CASE("Plant + observer runs by substitution agree with the same runs by New
       Vector& z = newton ? z_newton : z_sub;
       Vector& lambda = newton ? lambda_newton : lambda_sub;
       const Vector x_free = op.propagate * z + op.input_gain * u;
-      v_free = joint.system.H * x_free;
+      v_free = joint.inclusion.system.H * x_free;
       REQUIRE(solver.solve(op, v_free, v, lambda, newton).converged);
       z = x_free - op.WG * lambda;
       if (!newton && (v[0] == 0.0 || v[1] == 0.0)) ++stuck_steps;

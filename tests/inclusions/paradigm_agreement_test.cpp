@@ -27,8 +27,8 @@ InclusionModel doris2008_rotor() {
   const models::PaperRotor paper = models::paper_rotor();
   InclusionModel rotor;
   rotor.name = "doris2008-rotor";
-  rotor.system = paper.system();
-  rotor.map = StribeckFriction(paper.friction());
+  rotor.inclusion.system = paper.system();
+  rotor.inclusion.map = StribeckFriction(paper.friction());
   rotor.set_constant_input(Vector::Constant(1, paper.input_voltage));  // u = 2 V, as in Sec. IV-B
   rotor.x0 = paper.x0;
   rotor.t_end = 10.0;
@@ -63,23 +63,23 @@ Reference event_driven_reference(const InclusionModel& model, const std::vector<
 }
 
 HybridArc moreau_run(const InclusionModel& model, double h, double theta = 1.0) {
-  const LoopTransformation lt = loop_transform(model.system, model.map);
+  const LoopTransformation lt = loop_transform(model.inclusion);
   REQUIRE(lt.monotone());
   MoreauOptions options;
   options.h = h;
   options.theta = theta;
   options.t_end = model.t_end;
-  MoreauState state = make_moreau_state(lt.system, lt.map, model.x0, 0.0, model.input);
+  MoreauState state = make_moreau_state(lt.inclusion, model.x0, 0.0, model.input);
   HybridArc arc;
-  const MoreauSummary summary = simulate_moreau(lt.system, lt.map, state, options, arc);
+  const MoreauSummary summary = simulate_moreau(lt.inclusion, state, options, arc);
   REQUIRE(summary.ok());
   REQUIRE(summary.max_step_residual < 1e-10);
   // No chattering: wherever the run sticks, v = H x + D u is exactly 0 (the sample just before a
   // phase change carries the new step's state under the old label, so it is skipped).
   for (std::size_t i = 0; i + 1 < arc.size(); ++i) {
     if (arc.mode_names()[arc.mode(i)] != "stick" || arc.jump_index(i + 1) != arc.jump_index(i)) continue;
-    double v = (model.system.H * arc.state(i))(0);
-    if (model.system.D.size() != 0) v += (model.system.D * model.input_at(arc.time(i)))(0);
+    double v = (model.inclusion.system.H * arc.state(i))(0);
+    if (model.inclusion.system.D.size() != 0) v += (model.inclusion.system.D * model.input_at(arc.time(i)))(0);
     REQUIRE(v == 0.0);
   }
   return arc;
@@ -202,7 +202,7 @@ TEST_CASE("The stick/slip automaton has the three modes and six transitions", "[
   const Vector u = belt.input_at(0.0);
   x << 0.3, u[0];
   automaton.mode(automaton.mode_id("stick")).flow(0.0, x, u, xdot);
-  REQUIRE((belt.system.H * xdot)(0) == Approx(0.0).margin(1e-15));  // dv/dt = H xdot (u is constant)
+  REQUIRE((belt.inclusion.system.H * xdot)(0) == Approx(0.0).margin(1e-15));  // dv/dt = H xdot (u is constant)
   REQUIRE(automaton.initial_mode(0.0, x, belt.input) == automaton.mode_id("stick"));
   x[0] = 1.5;  // the spring pulls harder than F_s: the mass leaves the belt backwards
   REQUIRE(automaton.initial_mode(0.0, x, belt.input) == automaton.mode_id("slip-"));
@@ -211,24 +211,24 @@ TEST_CASE("The stick/slip automaton has the three modes and six transitions", "[
 TEST_CASE("The stick/slip automaton builder refuses systems it cannot represent", "[paradigms][errors]") {
   const InclusionModel belt = belt_friction_model();
   // The belt's relative velocity has a feedthrough (D = -1): only a constant input is supported.
-  REQUIRE_THROWS_WITH(make_stick_slip_automaton(belt.system, belt.map.component_ptr(0)),
+  REQUIRE_THROWS_WITH(make_stick_slip_automaton(LureInclusion{belt.inclusion.system, belt.inclusion.map.component_ptr(0)}),
                       Catch::Contains("D = [-1]") && Catch::Contains("time-varying input"));
-  REQUIRE_THROWS_WITH(make_stick_slip_automaton(belt.system, std::make_shared<const Saturation>(1.0, 1.0)),
+  REQUIRE_THROWS_WITH(make_stick_slip_automaton(LureInclusion{belt.inclusion.system, std::make_shared<const Saturation>(1.0, 1.0)}),
                       Catch::Contains("0 set-valued points"));
-  REQUIRE_THROWS_WITH(make_stick_slip_automaton(belt.system, std::make_shared<const IntervalNormalCone>(0.0, kInfinity), StickSlipInput::constant),
+  REQUIRE_THROWS_WITH(make_stick_slip_automaton(LureInclusion{belt.inclusion.system, std::make_shared<const IntervalNormalCone>(0.0, kInfinity)}, StickSlipInput::constant),
                       Catch::Contains("unbounded"));
-  LureSystem reversed = belt.system;
+  LureSystem reversed = belt.inclusion.system;
   reversed.G = -reversed.G;
-  REQUIRE_THROWS_WITH(make_stick_slip_automaton(reversed, belt.map.component_ptr(0), StickSlipInput::constant), Catch::Contains("H G = -1"));
-  LureSystem two = belt.system;
+  REQUIRE_THROWS_WITH(make_stick_slip_automaton(LureInclusion{reversed, belt.inclusion.map.component_ptr(0)}, StickSlipInput::constant), Catch::Contains("H G = -1"));
+  LureSystem two = belt.inclusion.system;
   two.G = Matrix::Identity(2, 2);
   two.H = Matrix::Identity(2, 2);
   two.D = Matrix::Zero(2, 1);
-  REQUIRE_THROWS_WITH(make_stick_slip_automaton(two, belt.map.component_ptr(0), StickSlipInput::constant), Catch::Contains("l = 2"));
-  REQUIRE_THROWS_AS(make_stick_slip_automaton(belt.system, nullptr), ModelError);
-  // The (system, DiagonalMap) pair of the other paradigms: one component only.
-  CHECK_NOTHROW(make_stick_slip_automaton(belt.system, belt.map, StickSlipInput::constant));
-  REQUIRE_THROWS_WITH(make_stick_slip_automaton(two, DiagonalMap(std::vector<std::shared_ptr<const ScalarSetValuedMap>>{belt.map.component_ptr(0), belt.map.component_ptr(0)}),
+  REQUIRE_THROWS_WITH(make_stick_slip_automaton(LureInclusion{two, belt.inclusion.map.component_ptr(0)}, StickSlipInput::constant), Catch::Contains("l = 2"));
+  REQUIRE_THROWS_AS(make_stick_slip_automaton(LureInclusion{belt.inclusion.system, std::shared_ptr<const ScalarSetValuedMap>()}), ModelError);
+  // An inclusion the other paradigms run: the automaton takes one component only.
+  CHECK_NOTHROW(make_stick_slip_automaton(belt.inclusion, StickSlipInput::constant));
+  REQUIRE_THROWS_WITH(make_stick_slip_automaton(LureInclusion{two, DiagonalMap(std::vector<std::shared_ptr<const ScalarSetValuedMap>>{belt.inclusion.map.component_ptr(0), belt.inclusion.map.component_ptr(0)})},
                                                 StickSlipInput::constant),
                       Catch::Contains("2 components") && Catch::Contains("ContactEventDriven"));
 }
@@ -243,8 +243,8 @@ TEST_CASE("Coulomb oscillator: closed-form reversal and stick times in both para
   H << 0, 1;
   InclusionModel oscillator;
   oscillator.name = "coulomb-oscillator";
-  oscillator.system = LureSystem{.A = A, .B = Matrix::Zero(2, 0), .C = Matrix::Identity(2, 2), .G = G, .H = H};
-  oscillator.map = SignMap(-1.0, 1.0);
+  oscillator.inclusion.system = LureSystem{.A = A, .B = Matrix::Zero(2, 0), .C = Matrix::Identity(2, 2), .G = G, .H = H};
+  oscillator.inclusion.map = SignMap(-1.0, 1.0);
   oscillator.x0 = (Vector(2) << 4.5, 0.0).finished();
   oscillator.t_end = 8.0;
   const double pi = std::acos(-1.0);

@@ -262,7 +262,7 @@ TEST_CASE("The loop transformation keeps the vector field and reports its m", "[
   D << -0.7;
   const LureSystem system{.A = A, .B = B, .C = Matrix::Identity(2, 2), .G = G, .H = H, .D = D};
   const DiagonalMap map = DecreasingCoulombFriction(1.0, 3.0);
-  const LoopTransformation lt = loop_transform(system, map);
+  const LoopTransformation lt = loop_transform(LureInclusion{system, map});
   REQUIRE(lt.monotone());
   REQUIRE(lt.m[0] <= lt.original[0].most_negative_slope);
   REQUIRE(lt.m[0] == Approx(-3.0).epsilon(1e-5));
@@ -274,7 +274,7 @@ TEST_CASE("The loop transformation keeps the vector field and reports its m", "[
       const Vector uu = Vector::Constant(1, u);
       const double v = (H * x + D * uu)(0);
       const Vector original = A * x + B * uu - G * map.component(0).selection(v);
-      const Vector transformed = lt.system.A * x + lt.system.B * uu - G * lt.map.component(0).selection(v);
+      const Vector transformed = lt.inclusion.system.A * x + lt.inclusion.system.B * uu - G * lt.inclusion.map.component(0).selection(v);
       REQUIRE((original - transformed).norm() < 1e-12);
     }
 
@@ -285,14 +285,14 @@ TEST_CASE("The loop transformation keeps the vector field and reports its m", "[
   G3(2, 0) = 30.6748;
   H3(0, 2) = 1.0;
   const LureSystem rotorish{.A = A3, .B = Matrix::Zero(3, 0), .C = Matrix::Zero(0, 3), .G = G3, .H = H3};
-  const LoopTransformation with_paper_m = loop_transform(rotorish, stribeck, paper);
+  const LoopTransformation with_paper_m = loop_transform(LureInclusion{rotorish, stribeck}, paper);
   REQUIRE_FALSE(with_paper_m.monotone());
-  REQUIRE(with_paper_m.system.A(2, 2) == Approx(0.02 * 30.6748));
+  REQUIRE(with_paper_m.inclusion.system.A(2, 2) == Approx(0.02 * 30.6748));
   REQUIRE(with_paper_m.report().find("NOT monotone") != std::string::npos);
 
-  REQUIRE_THROWS_AS(loop_transform(rotorish, DiagonalMap::product(SignMap(), SignMap())), ModelError);
+  REQUIRE_THROWS_AS(loop_transform(LureInclusion{rotorish, DiagonalMap::product(SignMap(), SignMap())}), ModelError);
   paper.m = Vector::Constant(2, -0.02);
-  REQUIRE_THROWS_AS(loop_transform(rotorish, stribeck, paper), ArgumentError);
+  REQUIRE_THROWS_AS(loop_transform(LureInclusion{rotorish, stribeck}, paper), ArgumentError);
 }
 
 TEST_CASE("A diagonal map names its phases and finds the phase of a point", "[set_valued][diagonal]") {

@@ -23,7 +23,7 @@ namespace {
 // The loop transformation from the friction law (18) itself: m is its steepest descent (-0.020862),
 // not the paper's -0.02, which leaves the transformed law non-monotone (refused below).
 const LoopTransformation& rotor_loop(const models::PaperRotor& rotor) {
-  static const LoopTransformation loop = loop_transform(rotor.system(), DiagonalMap(StribeckFriction(rotor.friction())));
+  static const LoopTransformation loop = loop_transform(rotor.inclusion());
   return loop;
 }
 double law_m(const models::PaperRotor& rotor) { return rotor_loop(rotor).m[0]; }
@@ -346,30 +346,30 @@ TEST_CASE("lmi: with the set-valued friction law (18), plant and observer by Mor
           "[lmi][lure][simulation][moreau]") {
   const auto rotor = models::paper_rotor();
   const LureSystem plant = rotor.system();
-  const LoopTransformation loop = loop_transform(plant, DiagonalMap(StribeckFriction(rotor.friction())));
+  const LoopTransformation loop = loop_transform(LureInclusion{plant, DiagonalMap(StribeckFriction(rotor.friction()))});
   REQUIRE(loop.monotone());
   LureDesignOptions options;
   options.loop_slope = loop.m[0];
   options.map_min_slope = loop.original[0].most_negative_slope;
   // The options every caller takes from the map are these, to the bit.
-  const LureDesignOptions from_map = LureDesignOptions::for_map(plant, DiagonalMap(StribeckFriction(rotor.friction())));
+  const LureDesignOptions from_map = LureDesignOptions::for_inclusion(LureInclusion{plant, DiagonalMap(StribeckFriction(rotor.friction()))});
   CHECK(from_map.loop_slope == options.loop_slope);
   CHECK(from_map.map_min_slope == options.map_min_slope);
   const LureObserverDesign designs[] = {design_lure_observer(plant, options),
                                         verify_lure_gains(plant, rotor.paper_L, rotor.paper_K, options)};
   for (const LureObserverDesign& d : designs) {
     REQUIRE(d.ok());
-    const LureSystem joint = plant_and_observer(loop.system, d.L, d.K);
-    const DiagonalMap both(std::vector<std::shared_ptr<const ScalarSetValuedMap>>{loop.map.component_ptr(0),
-                                                                                  loop.map.component_ptr(0)});
+    const LureSystem joint = plant_and_observer(loop.inclusion.system, d.L, d.K);
+    const DiagonalMap both(std::vector<std::shared_ptr<const ScalarSetValuedMap>>{loop.inclusion.map.component_ptr(0),
+                                                                                  loop.inclusion.map.component_ptr(0)});
     Vector z0(6);
     z0 << rotor.x0, rotor.xhat0;
-    MoreauState state = make_moreau_state(joint, both, z0, 0.0, constant_input(Vector::Constant(1, rotor.input_voltage)));
+    MoreauState state = make_moreau_state(LureInclusion{joint, both}, z0, 0.0, constant_input(Vector::Constant(1, rotor.input_voltage)));
     MoreauOptions opt;
     opt.h = 1e-3;
     opt.t_end = 10.0;
     HybridArc arc;
-    const MoreauSummary run = simulate_moreau(joint, both, state, opt, arc);
+    const MoreauSummary run = simulate_moreau(LureInclusion{joint, both}, state, opt, arc);
     REQUIRE(run.ok());
     CHECK(run.stick_steps > 0);  // the plant does stick: the set-valued part is exercised
 

@@ -28,15 +28,15 @@ TEST_CASE("observers: rotor plant and Lur'e observer event-driven agree with the
   const models::PaperRotor rotor = models::paper_rotor();
   const LureSystem plant = rotor.system();
   const auto friction = std::make_shared<const StribeckFriction>(rotor.friction());
-  const LoopTransformation loop = loop_transform(plant, DiagonalMap(friction));
-  const LureDesignOptions options = LureDesignOptions::for_map(plant, DiagonalMap(friction));
+  const LoopTransformation loop = loop_transform(LureInclusion{plant, DiagonalMap(friction)});
+  const LureDesignOptions options = LureDesignOptions::for_inclusion(LureInclusion{plant, DiagonalMap(friction)});
   const LureObserverDesign designs[] = {design_lure_observer(plant, options),
                                         verify_lure_gains(plant, rotor.paper_L, rotor.paper_K, options)};
   const Vector u = Vector::Constant(1, rotor.input_voltage);
   for (const LureObserverDesign& d : designs) {
     REQUIRE(d.ok());
-    const LureObserver observer(loop.system, loop.map, d.L, d.K);
-    const HybridAutomaton plant_automaton = make_stick_slip_automaton(plant, friction);
+    const LureObserver observer(loop.inclusion, d.L, d.K);
+    const HybridAutomaton plant_automaton = make_stick_slip_automaton(LureInclusion{plant, friction});
     const HybridAutomaton both = couple_lure_plant_and_observer(plant_automaton, observer).automaton;
     CHECK(both.mode_count() == 9);
     Vector z0(6);
@@ -53,8 +53,8 @@ TEST_CASE("observers: rotor plant and Lur'e observer event-driven agree with the
     const LurePlantAndObserver joint = plant_and_observer(observer);
     MoreauOptions mo;
     mo.h = 1e-5;
-    MoreauStepper stepper(joint.system, joint.map, mo);
-    MoreauState z = make_moreau_state(joint.system, joint.map, z0, 0.0, constant_input(u));
+    MoreauStepper stepper(joint.inclusion, mo);
+    MoreauState z = make_moreau_state(joint.inclusion, z0, 0.0, constant_input(u));
     HybridArc moreau_arc;
     for (const double t : checkpoints) {
       ed.t_end = t;
@@ -98,9 +98,9 @@ TEST_CASE("observers: the observer automaton's initial mode follows from its inv
   s.H = (Matrix(1, 2) << 0.0, 1.0).finished();
   const Matrix L = (Matrix(2, 1) << 1.0, 1.0).finished(), K = Matrix::Constant(1, 1, 0.5);
   const auto relay = std::make_shared<const SignMap>(-0.5, 1.5);
-  const LureObserver observer(s, DiagonalMap(relay), L, K);
+  const LureObserver observer(LureInclusion{s, DiagonalMap(relay)}, L, K);
   const HybridAutomaton automaton = lure_observer_automaton(observer);
-  const LureSystem o = observer.observer_system();
+  const LureSystem o = observer.observer_inclusion().system;
   const double u = 0.3, ydot = -0.4;
   auto rule = [&](const Vector& xhat, double y) -> std::string {
     const Vector uy = (Vector(2) << u, y).finished();
@@ -141,21 +141,21 @@ TEST_CASE("observers: the event-driven Lur'e observer refuses maps it cannot rep
   s.G = (Matrix(2, 1) << 0.0, 1.0).finished();
   s.H = (Matrix(1, 2) << 0.0, 1.0).finished();
   const Matrix L = (Matrix(2, 1) << 1.0, 1.0).finished();
-  const HybridAutomaton smooth = lure_observer_automaton(LureObserver(s, DiagonalMap(Saturation(2.0, 1.0)), L, Matrix::Zero(1, 1)));
+  const HybridAutomaton smooth = lure_observer_automaton(LureObserver(LureInclusion{s, DiagonalMap(Saturation(2.0, 1.0))}, L, Matrix::Zero(1, 1)));
   CHECK(smooth.mode_names() == std::vector<std::string>{"observer"});
   CHECK(smooth.input_dim() == 3);  // (u, y, ydot)
-  CHECK_THROWS_WITH(lure_observer_automaton(LureObserver(s, DiagonalMap(IntervalNormalCone(0.0, kInfinity)), L, Matrix::Zero(1, 1))),
+  CHECK_THROWS_WITH(lure_observer_automaton(LureObserver(LureInclusion{s, DiagonalMap(IntervalNormalCone(0.0, kInfinity))}, L, Matrix::Zero(1, 1))),
                     Contains("unbounded"));
   LureSystem two = s;
   two.G = Matrix::Identity(2, 2);
   two.H = Matrix::Identity(2, 2);
-  CHECK_THROWS_WITH(lure_observer_automaton(LureObserver(two, DiagonalMap::product(SignMap(), SignMap()), L, Matrix::Zero(2, 1))),
+  CHECK_THROWS_WITH(lure_observer_automaton(LureObserver(LureInclusion{two, DiagonalMap::product(SignMap(), SignMap())}, L, Matrix::Zero(2, 1))),
                     Contains("l = 2") && Contains("Moreau"));
   // K = 1 makes (H - K C) G = 1 still; K chosen so that (H - K C) G <= 0 needs a G with a C part.
   LureSystem tilted = s;
   tilted.G = (Matrix(2, 1) << 1.0, -0.5).finished();
-  CHECK_THROWS_WITH(lure_observer_automaton(LureObserver(tilted, DiagonalMap(SignMap()), L, Matrix::Constant(1, 1, 1.0))),
+  CHECK_THROWS_WITH(lure_observer_automaton(LureObserver(LureInclusion{tilted, DiagonalMap(SignMap())}, L, Matrix::Constant(1, 1, 1.0))),
                     Contains("(H - K C) G = -1.5"));
-  CHECK_THROWS_WITH(couple_lure_plant_and_observer(smooth, LureObserver(s, DiagonalMap(SignMap()), L, Matrix::Zero(1, 1))),
+  CHECK_THROWS_WITH(couple_lure_plant_and_observer(smooth, LureObserver(LureInclusion{s, DiagonalMap(SignMap())}, L, Matrix::Zero(1, 1))),
                     Contains("the observer needs n = 2 and p = 1"));
 }

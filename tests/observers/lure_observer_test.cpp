@@ -26,16 +26,16 @@ namespace {
 // the observer (10) from the transformed pair.
 struct RotorSetup {
   models::PaperRotor rotor = models::paper_rotor();
-  LureSystem plant = rotor.system();
-  LoopTransformation loop = loop_transform(plant, DiagonalMap(StribeckFriction(rotor.friction())));
+  LureInclusion plant = rotor.inclusion();
+  LoopTransformation loop = loop_transform(plant);
   LureObserverDesign design;
   double rate = 0.0;  // lambda_min(Q) / lambda_max(P)
 
   RotorSetup() {
-    design = design_lure_observer(plant, LureDesignOptions::for_map(plant, DiagonalMap(StribeckFriction(rotor.friction()))));
+    design = design_lure_observer(plant.system, LureDesignOptions::for_inclusion(plant));
     rate = design.certificate.lambda_min_Q / design.certificate.lambda_max_P;
   }
-  LureObserver observer() const { return LureObserver(loop.system, loop.map, design.L, design.K); }
+  LureObserver observer() const { return LureObserver(loop.inclusion, design.L, design.K); }
   double bound(double t) const {
     const double e0 = (rotor.x0 - rotor.xhat0).squaredNorm();
     return design.certificate.lambda_max_P / design.certificate.lambda_min_P * e0 * std::exp(-rate * t);
@@ -60,15 +60,15 @@ TEST_CASE("observers: the rotor's plant + observer inclusion (l = 2) by Moreau k
   REQUIRE(r.design.ok());
   REQUIRE(r.rate > 0.0);
   const LurePlantAndObserver joint = plant_and_observer(r.observer());
-  CHECK(joint.system.state_dim() == 6);
-  CHECK(joint.map.dimension() == 2);
-  MoreauState state = make_moreau_state(joint.system, joint.map, joint.stack(r.rotor.x0, r.rotor.xhat0), 0.0,
+  CHECK(joint.inclusion.system.state_dim() == 6);
+  CHECK(joint.inclusion.map.dimension() == 2);
+  MoreauState state = make_moreau_state(joint.inclusion, joint.stack(r.rotor.x0, r.rotor.xhat0), 0.0,
                                         constant_input(Vector::Constant(1, r.rotor.input_voltage)));
   MoreauOptions options;
   options.h = 1e-3;
   options.t_end = 10.0;
   HybridArc arc;
-  const MoreauSummary run = simulate_moreau(joint.system, joint.map, state, options, arc);
+  const MoreauSummary run = simulate_moreau(joint.inclusion, state, options, arc);
   INFO(run.brief_report());
   REQUIRE(run.ok());
   CHECK(run.stick_steps > 0);  // the plant sticks: the set-valued part is exercised
@@ -108,34 +108,34 @@ TEST_CASE("observers: one online step of the Lur'e observer is the Moreau step o
   std::vector<Case> cases;
   // The lower disc's estimate spins down under friction and sticks (y = 0, u = 0).
   cases.push_back({r.observer(), (Vector(3) << 0.0, 0.0, 0.05).finished(), Vector::Zero(1), Vector::Zero(1)});
-  cases.push_back({LureObserver(pair, relays, (Matrix(3, 1) << 1.0, 0.5, 0.2).finished(), Matrix::Zero(2, 1)),
+  cases.push_back({LureObserver(LureInclusion{pair, relays}, (Matrix(3, 1) << 1.0, 0.5, 0.2).finished(), Matrix::Zero(2, 1)),
                    (Vector(3) << 0.3, 0.01, -0.02).finished(), Vector::Constant(1, -0.2), Vector::Constant(1, 0.7)});
   for (Case& c : cases) {
     const double h = 1e-2;
     SampledLureObserver online(c.observer, h);
     SampledObserverState state = online.make_state(c.xhat0, c.y, c.u);
-    const LureSystem inclusion = c.observer.observer_system();
+    const LureInclusion inclusion = c.observer.observer_inclusion();
     Vector uy(c.u.size() + c.y.size());
     uy << c.u, c.y;
-    MoreauState reference = make_moreau_state(inclusion, c.observer.map(), c.xhat0, 0.0, constant_input(uy));
+    MoreauState reference = make_moreau_state(inclusion, c.xhat0, 0.0, constant_input(uy));
     MoreauOptions options;
     options.h = h;
-    MoreauStepper stepper(inclusion, c.observer.map(), options);
+    MoreauStepper stepper(inclusion, options);
     HybridArc arc;
     long stuck = 0;
     for (int k = 1; k <= 300; ++k) {
       const SampledLureStepReport report = online.step(state, c.y, c.u);
       REQUIRE(report.converged);
       REQUIRE(stepper.advance_to(k * h, reference, arc).ok());
-      if (c.observer.map().dimension() == 1) {
+      if (c.observer.plant().map.dimension() == 1) {
         REQUIRE(state.xhat == reference.x);
         REQUIRE(state.multiplier == reference.lambda);
       }
       REQUIRE((state.xhat - reference.x).cwiseAbs().maxCoeff() <= 1e-9 * (1.0 + reference.x.cwiseAbs().maxCoeff()));
-      REQUIRE(online.phase_names()[state.mode] == c.observer.map().phase_name(reference.regions));
-      if (c.observer.map().is_stick_phase(state.mode)) ++stuck;
+      REQUIRE(online.phase_names()[state.mode] == c.observer.plant().map.phase_name(reference.regions));
+      if (c.observer.plant().map.is_stick_phase(state.mode)) ++stuck;
     }
-    INFO("case with l = " << c.observer.map().dimension());
+    INFO("case with l = " << c.observer.plant().map.dimension());
     CHECK(stuck > 0);  // the set-valued part was active
     CHECK(state.t == Approx(300 * h));
   }
@@ -145,9 +145,8 @@ namespace {
 
 // The plant alone, exactly (event-driven, exact stick mode), sampled at t = k h.
 std::vector<Vector> rotor_plant_samples(const RotorSetup& r, double h, int K) {
-  const auto friction = std::make_shared<const StribeckFriction>(r.rotor.friction());
   const Vector u = Vector::Constant(1, r.rotor.input_voltage);
-  const HybridAutomaton plant = make_stick_slip_automaton(r.plant, friction);
+  const HybridAutomaton plant = make_stick_slip_automaton(r.plant);
   Context ctx = plant.make_context(r.rotor.x0, 0.0, constant_input(u));  // the mode follows from x0
   std::vector<Vector> samples{r.rotor.x0};
   EventDrivenOptions options;
@@ -174,10 +173,10 @@ TEST_CASE("observers: the online rotor observer, fed the exact plant's samples, 
   const std::vector<Vector> x = rotor_plant_samples(r, h, K);
   SampledLureObserver online(r.observer(), h);
   const Vector u = Vector::Constant(1, r.rotor.input_voltage);
-  SampledObserverState state = online.make_state(r.rotor.xhat0, r.plant.C * x[0], u);
+  SampledObserverState state = online.make_state(r.rotor.xhat0, r.plant.system.C * x[0], u);
   double worst = 0.0, at = 0.0, residual = 0.0, worst_alpha = 0.0, first_above_alpha = -1.0;
   for (int k = 0; k < K; ++k) {
-    REQUIRE(online.step(state, r.plant.C * x[static_cast<std::size_t>(k)], u).converged);
+    REQUIRE(online.step(state, r.plant.system.C * x[static_cast<std::size_t>(k)], u).converged);
     const double ee = (x[static_cast<std::size_t>(k + 1)] - state.xhat).squaredNorm();
     const double ratio = ee / r.bound(state.t);
     if (ratio > worst) worst = ratio, at = state.t;
@@ -197,7 +196,7 @@ TEST_CASE("observers: the online rotor observer tracks the coupled continuous ru
   const RotorSetup& r = rotor_setup();
   REQUIRE(r.design.ok());
   INFO("designed L = " << r.design.L.transpose() << ", K = " << r.design.K << ", fastest observer pole "
-                       << (r.loop.system.A - r.design.L * r.plant.C).eigenvalues().cwiseAbs().maxCoeff() << " 1/s");
+                       << (r.loop.inclusion.system.A - r.design.L * r.plant.system.C).eigenvalues().cwiseAbs().maxCoeff() << " 1/s");
   const double t_end = 2.0, h_ref = 1e-5;
   const LurePlantAndObserver joint = plant_and_observer(r.observer());
   const Vector u = Vector::Constant(1, r.rotor.input_voltage);
@@ -206,8 +205,8 @@ TEST_CASE("observers: the online rotor observer tracks the coupled continuous ru
   const int K = static_cast<int>(std::lround(t_end / h_grid));
   MoreauOptions options;
   options.h = h_ref;
-  MoreauStepper stepper(joint.system, joint.map, options);
-  MoreauState z = make_moreau_state(joint.system, joint.map, joint.stack(r.rotor.x0, r.rotor.xhat0), 0.0, constant_input(u));
+  MoreauStepper stepper(joint.inclusion, options);
+  MoreauState z = make_moreau_state(joint.inclusion, joint.stack(r.rotor.x0, r.rotor.xhat0), 0.0, constant_input(u));
   std::vector<Vector> reference{z.x};
   HybridArc arc;
   for (int k = 1; k <= K; ++k) {
@@ -220,13 +219,13 @@ TEST_CASE("observers: the online rotor observer tracks the coupled continuous ru
   std::vector<double> gaps;
   for (const int refine : {1, 2, 4}) {
     const double h = h_grid / refine;
-    MoreauStepper plant_stepper(r.loop.system, r.loop.map, options);
-    MoreauState x = make_moreau_state(r.loop.system, r.loop.map, r.rotor.x0, 0.0, constant_input(u));
+    MoreauStepper plant_stepper(r.loop.inclusion, options);
+    MoreauState x = make_moreau_state(r.loop.inclusion, r.rotor.x0, 0.0, constant_input(u));
     SampledLureObserver online(r.observer(), h);
-    SampledObserverState state = online.make_state(r.rotor.xhat0, r.plant.C * x.x, u);
+    SampledObserverState state = online.make_state(r.rotor.xhat0, r.plant.system.C * x.x, u);
     double gap = 0.0;
     for (int k = 0; k < K * refine; ++k) {
-      const Vector y = r.plant.C * x.x;
+      const Vector y = r.plant.system.C * x.x;
       REQUIRE(online.step(state, y, u).converged);
       REQUIRE(plant_stepper.advance_to((k + 1) * h, x, arc).ok());
       arc.clear();

@@ -36,15 +36,15 @@ TEST_CASE("observers: the sampled PWL observer's step allocates nothing", "[obse
 TEST_CASE("observers: the sampled Lur'e observer's step allocates nothing (l = 1 and l = 2)", "[observers][allocation]") {
   HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
   const models::PaperRotor rotor = models::paper_rotor();
-  const LoopTransformation loop = loop_transform(rotor.system(), DiagonalMap(StribeckFriction(rotor.friction())));
-  SampledLureObserver scalar(LureObserver(loop.system, loop.map, rotor.paper_L, rotor.paper_K), 1e-3);
+  const LoopTransformation loop = loop_transform(rotor.inclusion());
+  SampledLureObserver scalar(LureObserver(loop.inclusion, rotor.paper_L, rotor.paper_K), 1e-3);
   LureSystem pair;
   pair.A = (Matrix(3, 3) << -0.2, 1.0, 0.0, -1.0, -0.1, 0.5, 0.0, -0.5, -0.3).finished();
   pair.B = (Matrix(3, 1) << 0.0, 1.0, 0.0).finished();
   pair.C = (Matrix(1, 3) << 1.0, 0.0, 0.0).finished();
   pair.G = (Matrix(3, 2) << 0.0, 0.0, 1.0, 0.2, 0.2, 1.0).finished();
   pair.H = (Matrix(2, 3) << 0.0, 1.0, 0.0, 0.0, 0.0, 1.0).finished();
-  SampledLureObserver coupled(LureObserver(pair, DiagonalMap::product(SignMap(-0.3, 0.3), SignMap(-0.5, 0.5)),
+  SampledLureObserver coupled(LureObserver(LureInclusion{pair, DiagonalMap::product(SignMap(-0.3, 0.3), SignMap(-0.5, 0.5))},
                                            (Matrix(3, 1) << 1.0, 0.5, 0.2).finished(), Matrix::Zero(2, 1)),
                               1e-2);
   for (SampledLureObserver* observer : {&scalar, &coupled}) {
@@ -59,7 +59,7 @@ TEST_CASE("observers: the sampled Lur'e observer's step allocates nothing (l = 1
       (void)observer->step(state, y, u);
     }
     const long during = test::heap_allocations() - before;
-    INFO("l = " << observer->observer().map().dimension() << ", phase switches " << state.mode_switches);
+    INFO("l = " << observer->observer().plant().map.dimension() << ", phase switches " << state.mode_switches);
     CHECK(state.mode_switches > 0);  // the set-valued part changed phase while counting
     CHECK(during == 0);
   }

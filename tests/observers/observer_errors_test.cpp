@@ -63,21 +63,21 @@ TEST_CASE("observers: the Lur'e observer refuses gains of the wrong shape, a map
   const LureSystem plant = rotor.system();
   const DiagonalMap friction(StribeckFriction(rotor.friction()));
   const DiagonalMap relay(SignMap(-0.16, 0.16));
-  CHECK_THROWS_WITH(LureObserver(plant, relay, Matrix::Ones(1, 3), rotor.paper_K), Contains("L is 1x3 but must be 3x1"));
-  CHECK_THROWS_WITH(LureObserver(plant, relay, rotor.paper_L, Matrix::Ones(1, 2)), Contains("K is 1x2 but must be 1x1"));
-  CHECK_THROWS_WITH(LureObserver(plant, DiagonalMap::product(SignMap(), SignMap()), rotor.paper_L, rotor.paper_K),
-                    Contains("the map has 2 components but the plant's G has 1 columns"));
-  CHECK_THROWS_WITH(LureObserver(plant, friction, rotor.paper_L, rotor.paper_K),
+  CHECK_THROWS_WITH(LureObserver(LureInclusion{plant, relay}, Matrix::Ones(1, 3), rotor.paper_K), Contains("L is 1x3 but must be 3x1"));
+  CHECK_THROWS_WITH(LureObserver(LureInclusion{plant, relay}, rotor.paper_L, Matrix::Ones(1, 2)), Contains("K is 1x2 but must be 1x1"));
+  CHECK_THROWS_WITH(LureObserver(LureInclusion{plant, DiagonalMap::product(SignMap(), SignMap())}, rotor.paper_L, rotor.paper_K),
+                    Contains("the map has 2 components but the system's G has 1 columns"));
+  CHECK_THROWS_WITH(LureObserver(LureInclusion{plant, friction}, rotor.paper_L, rotor.paper_K),
                     Contains("LureObserver: component 0 of rho is not monotone") && Contains("Theorem II.2 needs a monotone map") &&
                         Contains("loop_transform"));
   Matrix inf_K = rotor.paper_K;
   inf_K(0, 0) = std::numeric_limits<double>::infinity();
-  CHECK_THROWS_WITH(LureObserver(plant, relay, rotor.paper_L, inf_K), Contains("K has a NaN or infinite entry"));
+  CHECK_THROWS_WITH(LureObserver(LureInclusion{plant, relay}, rotor.paper_L, inf_K), Contains("K has a NaN or infinite entry"));
   LureSystem blind = plant;
   blind.C = Matrix::Zero(0, 3);
-  CHECK_THROWS_WITH(LureObserver(blind, relay, Matrix::Zero(3, 0), Matrix::Zero(1, 0)), Contains("no output"));
+  CHECK_THROWS_WITH(LureObserver(LureInclusion{blind, relay}, Matrix::Zero(3, 0), Matrix::Zero(1, 0)), Contains("no output"));
 
-  const LureObserver observer(plant, relay, rotor.paper_L, rotor.paper_K);
+  const LureObserver observer(LureInclusion{plant, relay}, rotor.paper_L, rotor.paper_K);
   CHECK_THROWS_WITH(SampledLureObserver(observer, -1.0), Contains("sample period h"));
   SampledLureObserver online(observer, 1e-3);
   CHECK_THROWS_WITH(online.make_state(rotor.xhat0, Vector::Zero(2), Vector::Zero(1)), Contains("y0 2 (need p = 1)"));
@@ -87,7 +87,7 @@ TEST_CASE("observers: the Lur'e observer refuses gains of the wrong shape, a map
   // flips the sign of M's diagonal is refused by name.
   LureSystem flipped = plant;
   flipped.H = -plant.H;  // the multiplier would push v away: M < 0
-  CHECK_THROWS_WITH(SampledLureObserver(LureObserver(flipped, relay, rotor.paper_L, Matrix::Zero(1, 1)), 1e-3),
+  CHECK_THROWS_WITH(SampledLureObserver(LureObserver(LureInclusion{flipped, relay}, rotor.paper_L, Matrix::Zero(1, 1)), 1e-3),
                     Contains("not > 0"));
   CHECK_THROWS_WITH(plant_and_observer(observer).stack(rotor.x0, Vector::Zero(2)), Contains("xhat 2, both need 3"));
 }

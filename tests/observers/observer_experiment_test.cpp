@@ -45,14 +45,11 @@ PwlExperiment beam_experiment(ObserverIntegration integration, double t_end, dou
 
 struct RotorExperiment {
   models::PaperRotor rotor = models::paper_rotor();
-  LureSystem plant = rotor.system();
-  DiagonalMap map{StribeckFriction(rotor.friction())};
+  LureInclusion plant = rotor.inclusion();
   LureObserverDesign design;
-  RotorExperiment() {
-    design = design_lure_observer(plant, LureDesignOptions::for_map(plant, map));
-  }
+  RotorExperiment() { design = design_lure_observer(plant.system, LureDesignOptions::for_inclusion(plant)); }
   LureExperiment experiment(ObserverIntegration integration, double h, double t_end = 10.0) const {
-    return LureExperiment{.plant = plant, .map = map, .L = design.L, .K = design.K,
+    return LureExperiment{.plant = plant, .L = design.L, .K = design.K,
                           .input = Vector::Constant(1, rotor.input_voltage), .x0 = rotor.x0, .xhat0 = rotor.xhat0,
                           .t_end = t_end, .integration = integration, .h = h, .bound = design.bound};
   }
@@ -271,12 +268,12 @@ TEST_CASE("experiment: the rotor plant's stick-slip cycle agrees between the eve
 TEST_CASE("experiment: the paper's rotor gains both ways at h = 1e-3, the README's runs: stick-slip 4.463 s with 0.779 s of stick, e'e under the bound",
           "[observers][experiment][rotor][bound]") {
   const RotorExperiment& r = rotor_experiment_setup();
-  const LureDesignOptions options = LureDesignOptions::for_map(r.plant, r.map);
-  const LureObserverDesign paper = verify_lure_gains(r.plant, r.rotor.paper_L, r.rotor.paper_K, options);
+  const LureDesignOptions options = LureDesignOptions::for_inclusion(r.plant);
+  const LureObserverDesign paper = verify_lure_gains(r.plant.system, r.rotor.paper_L, r.rotor.paper_K, options);
   INFO(paper.brief_report());
   REQUIRE(paper.ok());
   const auto experiment = [&](ObserverIntegration integration) {
-    return LureExperiment{.plant = r.plant, .map = r.map, .L = r.rotor.paper_L, .K = r.rotor.paper_K,
+    return LureExperiment{.plant = r.plant, .L = r.rotor.paper_L, .K = r.rotor.paper_K,
                           .input = Vector::Constant(1, r.rotor.input_voltage), .x0 = r.rotor.x0, .xhat0 = r.rotor.xhat0,
                           .t_end = 10.0, .integration = integration, .h = 1e-3, .bound = paper.bound};
   };
@@ -350,16 +347,16 @@ TEST_CASE("experiment: the sampled rotor observer keeps the bound until its O(h^
 TEST_CASE("experiment: the sampled Lur'e experiment runs the belt (feedthrough D not 0) and agrees with the monolithic run",
           "[observers][experiment][belt][sampled]") {
   const models::InclusionModel belt = models::belt_friction_model();
-  REQUIRE(belt.system.D.lpNorm<Eigen::Infinity>() != 0.0);  // v = xdot - v_dr: u enters the map's argument
-  const LoopTransformation loop = loop_transform(belt.system, belt.map);
-  const LureDesignOptions options = LureDesignOptions::for_map(belt.system, belt.map);
+  REQUIRE(belt.inclusion.system.D.lpNorm<Eigen::Infinity>() != 0.0);  // v = xdot - v_dr: u enters the map's argument
+  const LoopTransformation loop = loop_transform(belt.inclusion);
+  const LureDesignOptions options = LureDesignOptions::for_inclusion(belt.inclusion);
   // Modest gains, checked by (14) rather than synthesised: the belt has m = 1, so G = H^T and with
   // K = 0 the equality G^T P = H - K C holds for P = I; the loop slope m ~ -3 (the law's steepest
   // descent) gives A~ - L = [[-5, 1], [-1, -m - 8]] for L = diag(5, 8), whose symmetric part is
   // about -5 I: certified with alpha ~ 10 1/s (V = e'e, so |e| decays at alpha / 2 ~ 5 1/s).
   const Matrix L = (Matrix(2, 2) << 5.0, 0.0, 0.0, 8.0).finished();
   const double L_norm = 8.0;  // L is diagonal: its norm is its largest entry
-  const LureObserverDesign design = verify_lure_gains(belt.system, L, Matrix::Zero(1, 2), options);
+  const LureObserverDesign design = verify_lure_gains(belt.inclusion.system, L, Matrix::Zero(1, 2), options);
   INFO(design.brief_report());
   REQUIRE(design.ok());
   const double alpha = design.certificate.alpha;
@@ -369,7 +366,7 @@ TEST_CASE("experiment: the sampled Lur'e experiment runs the belt (feedthrough D
   for (int i = 0; i < 2; ++i) {
     const double h = hs[i];
     const auto experiment = [&](ObserverIntegration integration) {
-      return LureExperiment{.plant = belt.system, .map = belt.map, .L = L, .K = Matrix::Zero(1, 2), .input = belt.input_at(0.0),
+      return LureExperiment{.plant = belt.inclusion, .L = L, .K = Matrix::Zero(1, 2), .input = belt.input_at(0.0),
                             .x0 = belt.x0, .xhat0 = (Vector(2) << 0.5, -0.3).finished(), .t_end = belt.t_end, .integration = integration,
                             .h = h, .bound = design.bound};
     };
@@ -428,23 +425,23 @@ TEST_CASE("experiment: a plant with two contacts counts its own and its observer
   // of the plant alone run from x0 and from xhat0: the joint run's contacts 0, 1 are the plant's,
   // 2, 3 the observer's (labels "c0:" .. "c3:").
   models::InclusionModel chain = models::friction_chain_model({.N = 2});
-  chain.system.C = Matrix::Zero(1, 4);
-  chain.system.C(0, 0) = 1.0;  // y = q_0 (the model has no output of its own)
+  chain.inclusion.system.C = Matrix::Zero(1, 4);
+  chain.inclusion.system.C(0, 0) = 1.0;  // y = q_0 (the model has no output of its own)
   const Vector u = Vector::Constant(1, 1.5);
   Vector xhat0 = chain.x0;
   xhat0[0] = 0.4;
   const double t_end = 6.0, h = 1e-3;
-  LureExperiment e{.plant = chain.system, .map = chain.map, .L = Matrix::Zero(4, chain.system.output_dim()),
-                   .K = Matrix::Zero(2, chain.system.output_dim()), .input = u, .x0 = chain.x0, .xhat0 = xhat0,
+  LureExperiment e{.plant = chain.inclusion, .L = Matrix::Zero(4, chain.inclusion.system.output_dim()),
+                   .K = Matrix::Zero(2, chain.inclusion.system.output_dim()), .input = u, .x0 = chain.x0, .xhat0 = xhat0,
                    .t_end = t_end, .integration = ObserverIntegration::monolithic, .h = h};
   const LureExperimentResult r = run_lure_experiment(e);
   const auto events_alone = [&](const Vector& x0) {
     MoreauOptions options;
     options.t_end = t_end;
     options.h = h;
-    MoreauState state = make_moreau_state(chain.system, chain.map, x0, 0.0, constant_input(u));
+    MoreauState state = make_moreau_state(chain.inclusion, x0, 0.0, constant_input(u));
     HybridArc arc;
-    REQUIRE(simulate_moreau(chain.system, chain.map, state, options, arc).ok());
+    REQUIRE(simulate_moreau(chain.inclusion, state, options, arc).ok());
     // Both contacts change phase, so a count by the first contact's label alone would be short.
     for (const char* contact : {"c0:", "c1:"}) REQUIRE(count_events(arc, contact) > 0);
     return static_cast<long>(arc.events().size());
@@ -490,7 +487,7 @@ TEST_CASE("experiment: bad wiring is refused before anything runs", "[observers]
     CHECK_THROWS_AS(run_lure_experiment(rotor), ModelError);
   }
   SECTION("rotor: map of the wrong dimension") {
-    rotor.map = DiagonalMap::product(StribeckFriction(r.rotor.friction()), StribeckFriction(r.rotor.friction()));
+    rotor.plant.map = DiagonalMap::product(StribeckFriction(r.rotor.friction()), StribeckFriction(r.rotor.friction()));
     CHECK_THROWS_WITH(run_lure_experiment(rotor), Contains("the map has 2 components"));
   }
   SECTION("rotor: input of the wrong size") {

@@ -37,18 +37,18 @@ int main() {
   std::printf("event-driven: %s\n", summary.brief_report().c_str());
 
   const models::InclusionModel relay = models::relay_model({.a = 2.0, .b = 0.5, .x0 = 1.0});
-  MoreauState state = make_moreau_state(relay.system, relay.map, relay.x0, 0.0, relay.input);
+  MoreauState state = make_moreau_state(relay.inclusion, relay.x0, 0.0, relay.input);
   MoreauOptions moreau;
   moreau.h = 1e-3;
   moreau.t_end = 2.0;
   HybridArc relay_arc;
-  const auto stepped = simulate_moreau(relay.system, relay.map, state, moreau, relay_arc);
+  const auto stepped = simulate_moreau(relay.inclusion, state, moreau, relay_arc);
   std::printf("moreau: %s\n", stepped.brief_report().c_str());
 
   const models::PaperRotor rotor = models::paper_rotor();
   // The loop transformation with the friction law's own steepest slope (the paper's -0.02 is not enough).
-  const LoopTransformation loop = loop_transform(rotor.system(), DiagonalMap(StribeckFriction(rotor.friction())));
-  const auto design = design_lure_observer(loop.system);
+  const LoopTransformation loop = loop_transform(rotor.inclusion());
+  const auto design = design_lure_observer(loop.inclusion.system);
   std::printf("design: %s\n", design.brief_report().c_str());
 
   // A gate of the user's own, open while sin(3 t) > 0.95 (windows 0.07 s wide): a state that never

@@ -48,12 +48,11 @@ std::string LoopTransformation::report() const {
   return out;
 }
 
-LoopTransformation loop_transform(const LureSystem& system, const DiagonalMap& map, const LoopTransformOptions& options) {
-  system.validate();
+LoopTransformation loop_transform(const LureInclusion& inclusion, const LoopTransformOptions& options) {
+  inclusion.validate();
+  const LureSystem& system = inclusion.system;
+  const DiagonalMap& map = inclusion.map;
   const int l = system.multiplier_dim();
-  if (map.dimension() != l)
-    throw ModelError(fmt::format("loop_transform: the map has {} components but the system's G has {} columns (l = {})",
-                                 map.dimension(), l, l));
   if (options.m) {
     if (options.m->size() != l)
       throw ArgumentError(fmt::format("loop_transform: m has {} entries, need one per component (l = {})", options.m->size(), l));
@@ -79,12 +78,13 @@ LoopTransformation loop_transform(const LureSystem& system, const DiagonalMap& m
     components.push_back(m == 0.0 ? map.component_ptr(i) : std::make_shared<const LoopTransformedMap>(map.component_ptr(i), m));
     out.transformed.push_back(check_monotonicity(*components.back(), options.scan));
   }
-  out.map = DiagonalMap(std::move(components));
+  out.inclusion.map = DiagonalMap(std::move(components));
 
   const Matrix GM = system.G * out.m.asDiagonal();
-  out.system = system;
-  out.system.A = system.A - GM * system.H;
-  if (system.D.size() != 0) out.system.B = system.B - GM * system.D;
+  LureSystem& transformed = out.inclusion.system;
+  transformed = system;
+  transformed.A = system.A - GM * system.H;
+  if (system.D.size() != 0) transformed.B = system.B - GM * system.D;
   return out;
 }
 

@@ -112,7 +112,7 @@ void require_monotone(const DiagonalMap& rho, const MonotonicityScan& scan, std:
     if (!report.monotone)
       throw ModelError(fmt::format(
           "{}: component {} of rho is not monotone ({}); {} needs a monotone map: apply a loop transformation first "
-          "(loop_transform(system, rho) replaces rho by rho(v) - m v with m <= {:.9g} and A by A - m G H)",
+          "(loop_transform(inclusion) replaces rho by rho(v) - m v with m <= {:.9g} and A by A - m G H)",
           caller, i, report.message, needed_by, report.most_negative_slope));
   }
 }

@@ -69,15 +69,15 @@ StickSlipPoint stick_slip_point(std::shared_ptr<const ScalarSetValuedMap> map, s
   return StickSlipPoint{.map = std::move(map), .s = s, .lo = set.lower, .hi = set.upper};
 }
 
-HybridAutomaton make_stick_slip_automaton(const LureSystem& system, std::shared_ptr<const ScalarSetValuedMap> rho,
-                                          StickSlipInput input) {
-  system.validate();
-  if (!rho) throw ModelError("make_stick_slip_automaton: rho is a null pointer");
-  if (system.multiplier_dim() != 1)
-    throw ModelError(fmt::format("make_stick_slip_automaton: needs a scalar map (l = 1), the system has l = {}",
-                                 system.multiplier_dim()));
+HybridAutomaton make_stick_slip_automaton(const LureInclusion& inclusion, StickSlipInput input) {
+  inclusion.validate();
+  const LureSystem& system = inclusion.system;
+  if (inclusion.map.dimension() != 1)
+    throw ModelError(fmt::format("make_stick_slip_automaton: the map has {} components; the stick/slip automaton is for "
+                                 "one (l = 1): run l > 1 with ContactEventDriven or the Moreau stepper",
+                                 inclusion.map.dimension()));
   auto data = std::make_shared<PlantStickSlipParts>();
-  data->point = stick_slip_point(std::move(rho), "make_stick_slip_automaton");
+  data->point = stick_slip_point(inclusion.map.component_ptr(0), "make_stick_slip_automaton");
   data->A = system.A;
   data->B = system.B;
   data->G = system.G;
@@ -107,14 +107,6 @@ HybridAutomaton make_stick_slip_automaton(const LureSystem& system, std::shared_
     });
   }
   return builder.build();
-}
-
-HybridAutomaton make_stick_slip_automaton(const LureSystem& system, const DiagonalMap& rho, StickSlipInput input) {
-  if (rho.dimension() != 1)
-    throw ModelError(fmt::format("make_stick_slip_automaton: the map has {} components; the stick/slip automaton is for "
-                                 "one (l = 1): run l > 1 with ContactEventDriven or the Moreau stepper",
-                                 rho.dimension()));
-  return make_stick_slip_automaton(system, rho.component_ptr(0), input);
 }
 
 }  // namespace hysim

@@ -211,8 +211,8 @@ LureObserverDesign precheck(const LureSystem& system, const BalancedLure& b, con
 
 }  // namespace
 
-LureDesignOptions LureDesignOptions::for_map(const LureSystem& system, const DiagonalMap& map) {
-  const LoopTransformation loop = loop_transform(system, map);
+LureDesignOptions LureDesignOptions::for_inclusion(const LureInclusion& plant) {
+  const LoopTransformation loop = loop_transform(plant);
   LureDesignOptions options;
   options.loop_slope = loop.m.minCoeff();
   double steepest = std::numeric_limits<double>::infinity();

@@ -59,10 +59,9 @@ void refuse_contact_options(const EventDrivenOptions& options) {
 }  // namespace detail
 
 struct ContactEventDriven::Impl {
-  Impl(LureSystem s, DiagonalMap r, EventDrivenOptions o, ContactInput input_kind)
-      : model(s, r, input_kind),
-        system(std::move(s)),
-        rho(std::move(r)),
+  Impl(const LureInclusion& inclusion_, EventDrivenOptions o, ContactInput input_kind)
+      : model(inclusion_, input_kind),
+        inclusion(inclusion_),
         options(std::move(o)),
         zeno(options.zeno_events, options.zeno_window) {
     const int l = model.l;
@@ -72,8 +71,7 @@ struct ContactEventDriven::Impl {
   }
 
   detail::ContactModel model;
-  LureSystem system;
-  DiagonalMap rho;
+  LureInclusion inclusion;
   EventDrivenOptions options;
   detail::ZenoRing zeno;
   detail::OutputGrid outputs;
@@ -96,7 +94,7 @@ struct ContactEventDriven::Impl {
       mode_key[static_cast<std::size_t>(i)] = static_cast<char>(model.regions[static_cast<std::size_t>(i)] + 1);
     auto it = mode_index.find(mode_key);
     if (it != mode_index.end()) return it->second;
-    mode_names.push_back(rho.phase_name(model.regions));
+    mode_names.push_back(inclusion.map.phase_name(model.regions));
     arc_modes.push_back(-1);
     ++stats.region_vectors_visited;
     return mode_index.emplace(mode_key, mode_names.size() - 1).first->second;
@@ -359,12 +357,12 @@ struct ContactEventDriven::Impl {
   }
 };
 
-ContactEventDriven::ContactEventDriven(LureSystem system, DiagonalMap rho, EventDrivenOptions options, ContactInput input) {
-  detail::check_contact_model_shape(system, rho);
+ContactEventDriven::ContactEventDriven(const LureInclusion& inclusion, EventDrivenOptions options, ContactInput input) {
+  inclusion.validate();
   if (const std::string problems = options.validate(); !problems.empty())
     throw ArgumentError("ContactEventDriven: invalid options:\n" + problems);
   detail::refuse_contact_options(options);
-  impl_ = std::make_unique<Impl>(std::move(system), std::move(rho), std::move(options), input);
+  impl_ = std::make_unique<Impl>(inclusion, std::move(options), input);
 }
 
 ContactEventDriven::~ContactEventDriven() = default;
@@ -405,12 +403,11 @@ const ContactRunStats& ContactEventDriven::stats() const {
   return impl_->stats;
 }
 const EventDrivenOptions& ContactEventDriven::options() const { return impl_->options; }
-const LureSystem& ContactEventDriven::system() const { return impl_->system; }
-const DiagonalMap& ContactEventDriven::map() const { return impl_->rho; }
+const LureInclusion& ContactEventDriven::inclusion() const { return impl_->inclusion; }
 
-EventDrivenSummary simulate_contacts_event_driven(const LureSystem& system, const DiagonalMap& rho, ContactState& state,
+EventDrivenSummary simulate_contacts_event_driven(const LureInclusion& inclusion, ContactState& state,
                                                   const EventDrivenOptions& options, HybridArc& arc) {
-  ContactEventDriven solver(system, rho, options);
+  ContactEventDriven solver(inclusion, options);
   return solver.run(state, arc);
 }
 

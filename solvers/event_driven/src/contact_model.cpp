@@ -11,16 +11,10 @@
 
 namespace hysim::detail {
 
-void check_contact_model_shape(const LureSystem& system, const DiagonalMap& rho) {
-  system.validate();
-  if (rho.dimension() == 0) throw ModelError("ContactEventDriven: the map has no components");
-  if (rho.dimension() != system.multiplier_dim())
-    throw ModelError(fmt::format("ContactEventDriven: the map has {} components, the system has l = {}", rho.dimension(),
-                                 system.multiplier_dim()));
-}
-
-ContactModel::ContactModel(const LureSystem& system, const DiagonalMap& rho, ContactInput input_kind) {
-  check_contact_model_shape(system, rho);
+ContactModel::ContactModel(const LureInclusion& inclusion, ContactInput input_kind) {
+  inclusion.validate();
+  const LureSystem& system = inclusion.system;
+  const DiagonalMap& rho = inclusion.map;
   n = system.state_dim();
   m = system.input_dim();
   l = system.multiplier_dim();

@@ -15,8 +15,7 @@
 
 #include "cvode_integrator.hpp"
 #include "hysim/core/context.hpp"
-#include "hysim/core/lure_system.hpp"
-#include "hysim/core/set_valued/diagonal_map.hpp"
+#include "hysim/core/lure_inclusion.hpp"
 #include "hysim/solvers/contact_event_driven.hpp"
 
 namespace hysim::detail {
@@ -33,12 +32,9 @@ struct Contact {
 // Regions are numbered as ScalarSetValuedMap::region: even = a branch, odd = a set-valued point.
 inline bool region_is_stuck(int region) { return region % 2 == 1; }
 
-/// ModelError for a system that is invalid or does not match the map (l components).
-void check_contact_model_shape(const LureSystem& system, const DiagonalMap& rho);
-
 struct ContactModel final : CvodeProblem {
   /// Checks the model (ModelError, see contact_event_driven.hpp) and sizes every work vector.
-  ContactModel(const LureSystem& system, const DiagonalMap& rho, ContactInput input_kind);
+  ContactModel(const LureInclusion& inclusion, ContactInput input_kind);
 
   int n = 0, m = 0, l = 0;
   Matrix A, B, G, D;  // D: l x m (zero if the system has none)

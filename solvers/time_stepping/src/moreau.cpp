@@ -17,14 +17,6 @@
 namespace hysim {
 namespace {
 
-void check_system_and_map(const LureSystem& system, const DiagonalMap& rho, const char* caller) {
-  system.validate();
-  if (rho.dimension() == 0) throw ModelError(fmt::format("{}: the set-valued map is empty", caller));
-  if (rho.dimension() != system.multiplier_dim())
-    throw ModelError(fmt::format("{}: the map has {} components but the system's G has {} columns (l = {})", caller,
-                                 rho.dimension(), system.multiplier_dim(), system.multiplier_dim()));
-}
-
 void evaluate_input(const InputSignal& input, double t, VectorRef u) {
   if (u.size() == 0) return;
   if (input) {
@@ -114,9 +106,10 @@ bool MoreauState::any_pending() const {
   return std::any_of(pending_point.begin(), pending_point.end(), [](int p) { return p >= 0; });
 }
 
-MoreauState make_moreau_state(const LureSystem& system, const DiagonalMap& rho, const Vector& x0, double t0,
-                              InputSignal input) {
-  check_system_and_map(system, rho, "make_moreau_state");
+MoreauState make_moreau_state(const LureInclusion& inclusion, const Vector& x0, double t0, InputSignal input) {
+  inclusion.validate();
+  const LureSystem& system = inclusion.system;
+  const DiagonalMap& rho = inclusion.map;
   if (x0.size() != system.state_dim())
     throw ArgumentError(fmt::format("make_moreau_state: x0 has {} entries but the system's state_dim is {}", x0.size(),
                                     system.state_dim()));
@@ -401,19 +394,19 @@ MoreauStepReport MoreauStepper::Impl::take_step(const MoreauStepOperator& op, do
   return out;
 }
 
-MoreauStepper::MoreauStepper(LureSystem system, DiagonalMap rho, const MoreauOptions& options) {
+MoreauStepper::MoreauStepper(const LureInclusion& inclusion, const MoreauOptions& options) {
   if (const std::string problems = options.validate(); !problems.empty()) throw ArgumentError(problems);
-  check_system_and_map(system, rho, "simulate_moreau");
-  require_monotone(rho, options.monotonicity, "simulate_moreau", "the Moreau scheme");
-  impl_ = std::make_unique<Impl>(std::move(system), std::move(rho), options);
+  inclusion.validate();
+  require_monotone(inclusion.map, options.monotonicity, "simulate_moreau", "the Moreau scheme");
+  impl_ = std::make_unique<Impl>(inclusion.system, inclusion.map, options);
+  inclusion_ = inclusion;
 }
 
 MoreauStepper::~MoreauStepper() = default;
 MoreauStepper::MoreauStepper(MoreauStepper&&) noexcept = default;
 MoreauStepper& MoreauStepper::operator=(MoreauStepper&&) noexcept = default;
 
-const LureSystem& MoreauStepper::system() const { return impl_->system; }
-const DiagonalMap& MoreauStepper::map() const { return impl_->rho; }
+
 const MoreauOptions& MoreauStepper::options() const { return impl_->options; }
 
 MoreauLinearAlgebraInfo MoreauStepper::linear_algebra() const {
@@ -535,19 +528,19 @@ MoreauSummary MoreauStepper::Impl::advance(double t_end, MoreauState& state, Mor
   return summary;
 }
 
-MoreauSummary simulate_moreau(const LureSystem& system, const DiagonalMap& rho, MoreauState& state,
-                              const MoreauOptions& options, HybridArc& arc) {
+MoreauSummary simulate_moreau(const LureInclusion& inclusion, MoreauState& state, const MoreauOptions& options,
+                              HybridArc& arc) {
   const auto wall_start = std::chrono::steady_clock::now();
-  MoreauStepper stepper(system, rho, options);
+  MoreauStepper stepper(inclusion, options);
   MoreauSummary summary = stepper.advance_to(options.t_end, state, arc);
   summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return summary;
 }
 
-MoreauSummary simulate_moreau(const LureSystem& system, const DiagonalMap& rho, MoreauState& state,
-                              const MoreauOptions& options, MoreauSink& sink) {
+MoreauSummary simulate_moreau(const LureInclusion& inclusion, MoreauState& state, const MoreauOptions& options,
+                              MoreauSink& sink) {
   const auto wall_start = std::chrono::steady_clock::now();
-  MoreauStepper stepper(system, rho, options);
+  MoreauStepper stepper(inclusion, options);
   MoreauSummary summary = stepper.advance_to(options.t_end, state, sink);
   summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return summary;

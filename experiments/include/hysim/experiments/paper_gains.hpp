@@ -22,7 +22,7 @@
 #include <string_view>
 #include <vector>
 
-#include "hysim/core/lure_system.hpp"
+#include "hysim/core/lure_inclusion.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/types.hpp"
 #include "hysim/models/paper_rotor.hpp"
@@ -56,7 +56,7 @@ struct ObserverGains {
 /// with the law's own steepest slope (the paper's m = -0.02 does not make (18) monotone).
 struct PaperRotorObserver {
   models::PaperRotor rotor;
-  LureSystem plant;
+  LureInclusion plant;  ///< rotor.inclusion(): the physical system and the friction law
   LoopTransformation loop;
   /// The design options every rotor design and verification uses: m and the law's steepest slope.
   LureDesignOptions design_options() const;

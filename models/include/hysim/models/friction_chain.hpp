@@ -10,7 +10,7 @@
 // diagonal map of the N Sign maps, starting at rest (every contact stuck). 3^N phase combinations.
 //
 //   InclusionModel chain = friction_chain_model({.N = 64});
-//   ContactEventDriven solver(chain.system, chain.map, options);
+//   ContactEventDriven solver(chain.inclusion, options);
 //   ContactState s = solver.make_state(chain.x0, 0.0, chain.input);
 #include "hysim/models/inclusion_model.hpp"
 

@@ -3,9 +3,9 @@
 // its input signal u(t), an initial state and a default horizon. Both paradigms run it:
 //
 //   InclusionModel belt = belt_friction_model();
-//   LoopTransformation lt = loop_transform(belt.system, belt.map);      // rho is not monotone
-//   MoreauState st = make_moreau_state(lt.system, lt.map, belt.x0, 0.0, belt.input);
-//   simulate_moreau(lt.system, lt.map, st, options, arc);
+//   LoopTransformation lt = loop_transform(belt.inclusion);            // rho is not monotone
+//   MoreauState st = make_moreau_state(lt.inclusion, belt.x0, 0.0, belt.input);
+//   simulate_moreau(lt.inclusion, st, options, arc);
 //   HybridAutomaton ha = stick_slip_automaton(belt);                    // l = 1 maps only
 //   Context ctx = ha.make_context(belt.x0, 0.0, belt.input);            // mode from the state
 //
@@ -16,17 +16,15 @@
 
 #include "hysim/core/context.hpp"
 #include "hysim/core/hybrid_automaton.hpp"
-#include "hysim/core/lure_system.hpp"
-#include "hysim/core/set_valued/diagonal_map.hpp"
+#include "hysim/core/lure_inclusion.hpp"
 
 namespace hysim::models {
 
 struct InclusionModel {
   std::string name;
   std::string description;
-  LureSystem system;
-  DiagonalMap map;
-  InputSignal input = {};  ///< u(t), writes system.input_dim() entries; empty: u = 0
+  LureInclusion inclusion;
+  InputSignal input = {};  ///< u(t), writes inclusion.input_dim() entries; empty: u = 0
   /// The time over which u(t) changes appreciably (1/omega for sin(omega t)), for solvers that
   /// must not step over its features; infinity: u is constant.
   double input_time_scale = std::numeric_limits<double>::infinity();
@@ -36,7 +34,7 @@ struct InclusionModel {
   /// u(t) = u for all t (input_time_scale infinity).
   void set_constant_input(Vector u);
   bool input_is_constant() const { return std::isinf(input_time_scale); }
-  /// u(t) as a vector of system.input_dim() entries.
+  /// u(t) as a vector of inclusion.input_dim() entries.
   Vector input_at(double t) const;
 };
 

@@ -18,9 +18,10 @@
 //
 //   const PaperRotor rotor = paper_rotor();
 //   LureSystem plant = rotor.system();                 // physical A (A33 = 0)
+//   LureInclusion rotor_inclusion = rotor.inclusion();  // with the friction law (18) as its map
 //   Matrix At = rotor.A_tilde();                       // A - m G H
 //   double T_sl = rotor.parameters.T_sl;               // friction law (18) parameters
-#include "hysim/core/lure_system.hpp"
+#include "hysim/core/lure_inclusion.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
 #include "hysim/core/types.hpp"
 
@@ -53,6 +54,8 @@ struct PaperRotor {
 
   /// The Lur'e system (9) with the physical A (no loop transformation); validate()d.
   LureSystem system() const;
+  /// system() with the friction law (18) as its map (StribeckFriction(friction())), validate()d.
+  LureInclusion inclusion() const;
   /// A - m G H with m = loop_slope: the system matrix of (19).
   Matrix A_tilde() const;
   /// The friction law (18) at the lower disc with Table I's values, for StribeckFriction.

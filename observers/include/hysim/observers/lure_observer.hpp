@@ -3,25 +3,24 @@
 //
 //   xhat' in A xhat + B u + L (y - C xhat) - G w,   w in rho(H xhat + D u + K (y - C xhat)),
 //
-// a description (immutable) built from the plant's LureSystem, its map and the gains (L, K). A
-// map that is not monotone (the rotor's friction law (18)) is refused: loop-transform the plant
-// first (loop_transform(), Sec. IV-A), and build the observer from the transformed pair.
+// a description (immutable) built from the plant's LureInclusion and the gains (L, K). A map that
+// is not monotone (the rotor's friction law (18)) is refused: loop-transform the plant first
+// (loop_transform(), Sec. IV-A), and build the observer from the transformed inclusion.
 //
-// The observer is itself a Lur'e inclusion in xhat with input (u, y) (observer_system()), so
+// The observer is itself a Lur'e inclusion in xhat with input (u, y) (observer_inclusion()), so
 // every Lur'e tool runs it; plant and observer together form one Lur'e inclusion with l = 2 l_plant
 // (plant_and_observer(), for the Moreau stepper), and the observer can be stepped one sample at a
 // time (SampledLureObserver) or run as an automaton next to the plant's stick/slip automaton
 // (lure_observer_automaton.hpp).
 //
 //   const auto rotor = models::paper_rotor();
-//   LoopTransformation loop = loop_transform(rotor.system(), DiagonalMap(StribeckFriction(rotor.friction())));
-//   LureObserver observer(loop.system, loop.map, rotor.paper_L, rotor.paper_K);
+//   LoopTransformation loop = loop_transform(rotor.inclusion());
+//   LureObserver observer(loop.inclusion, rotor.paper_L, rotor.paper_K);
 //   LurePlantAndObserver joint = plant_and_observer(observer);       // z = [x; xhat], l = 2
-//   MoreauState s = make_moreau_state(joint.system, joint.map, joint.stack(x0, xhat0), 0.0, constant_input(u));
-//   simulate_moreau(joint.system, joint.map, s, options, arc);
+//   MoreauState s = make_moreau_state(joint.inclusion, joint.stack(x0, xhat0), 0.0, constant_input(u));
+//   simulate_moreau(joint.inclusion, s, options, arc);
 //   Vector e = joint.error(s.x);                                      // x - xhat
-#include "hysim/core/lure_system.hpp"
-#include "hysim/core/set_valued/diagonal_map.hpp"
+#include "hysim/core/lure_inclusion.hpp"
 #include "hysim/core/set_valued/monotonicity.hpp"
 #include "hysim/core/types.hpp"
 
@@ -29,26 +28,24 @@ namespace hysim {
 
 class LureObserver {
  public:
-  /// Throws ModelError naming the culprit: an invalid plant, a plant without outputs (p = 0), a
-  /// map whose dimension is not the plant's l, a map component that is not monotone (with the
-  /// slope found and the advice to loop-transform), L not n x p, K not l x p, or non-finite gains.
-  LureObserver(LureSystem plant, DiagonalMap rho, Matrix L, Matrix K, const MonotonicityScan& scan = {});
+  /// Throws ModelError naming the culprit: an invalid plant (LureInclusion::validate), a plant
+  /// without outputs (p = 0), a map component that is not monotone (with the slope found and the
+  /// advice to loop-transform), L not n x p, K not l x p, or non-finite gains.
+  LureObserver(LureInclusion plant, Matrix L, Matrix K, const MonotonicityScan& scan = {});
 
-  const LureSystem& plant() const { return plant_; }
-  const DiagonalMap& map() const { return rho_; }
+  const LureInclusion& plant() const { return plant_; }
   const Matrix& L() const { return L_; }
   const Matrix& K() const { return K_; }
   int state_dim() const { return plant_.state_dim(); }
   /// m + p: the observer reads (u, y) stacked.
   int input_dim() const { return plant_.input_dim() + plant_.output_dim(); }
 
-  /// The observer as a Lur'e inclusion in xhat with input (u, y):
+  /// The observer as a Lur'e inclusion in xhat with input (u, y), with the plant's map:
   ///   A - L C,  [B  L],  C_o = I (its output is xhat),  G,  H - K C,  D_o = [D  K].
-  LureSystem observer_system() const;
+  LureInclusion observer_inclusion() const;
 
  private:
-  LureSystem plant_;
-  DiagonalMap rho_;
+  LureInclusion plant_;
   Matrix L_, K_;
 };
 
@@ -57,8 +54,7 @@ class LureObserver {
 ///   H_z = [H 0; K C  H - K C],  D_z = [D; D],  rho_z = rho x rho.
 /// The observer reads the plant's y at the same instant, as in continuous time.
 struct LurePlantAndObserver {
-  LureSystem system;
-  DiagonalMap map;
+  LureInclusion inclusion;
   int plant_state_dim = 0;
 
   Vector stack(const Vector& x, const Vector& xhat) const;

@@ -21,8 +21,8 @@
 // set, (H - K C) G <= 0) is refused with a ModelError that says so: use plant_and_observer()
 // with the Moreau stepper, or SampledLureObserver, which handle any maximal monotone map.
 //
-//   LureObserver observer(loop.system, loop.map, L, K);
-//   HybridAutomaton plant = make_stick_slip_automaton(rotor.system(), friction);   // u from the context
+//   LureObserver observer(loop.inclusion, L, K);
+//   HybridAutomaton plant = make_stick_slip_automaton(rotor.inclusion());   // u from the context
 //   CoupledAutomaton both = couple_lure_plant_and_observer(plant, observer);   // modes "stick|slip+", ...
 //   Context ctx = both.automaton.make_context(z0, 0.0, constant_input(u));   // modes of plant and observer from z0
 

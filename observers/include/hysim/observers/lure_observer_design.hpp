@@ -12,8 +12,7 @@
 //   const auto rotor = models::paper_rotor();
 //   // m from the friction law (18) itself: its steepest descent is -0.0208614, so the paper's
 //   // m = -0.02 leaves rho(v) - m v non-monotone and the design would end not_monotone.
-//   const LureDesignOptions options =
-//       LureDesignOptions::for_map(rotor.system(), DiagonalMap(StribeckFriction(rotor.friction())));
+//   const LureDesignOptions options = LureDesignOptions::for_inclusion(rotor.inclusion());
 //   options.loop_slope;     // m = -0.020862 (a hair steeper than the law's steepest descent)
 //   options.map_min_slope;  // -0.0208614, the law's steepest descent
 //   LureObserverDesign d = design_lure_observer(rotor.system(), options);
@@ -26,8 +25,7 @@
 #include <optional>
 #include <string>
 
-#include "hysim/core/lure_system.hpp"
-#include "hysim/core/set_valued/diagonal_map.hpp"
+#include "hysim/core/lure_inclusion.hpp"
 #include "hysim/core/types.hpp"
 #include "hysim/observers/observer_design.hpp"
 #include "hysim/solvers/sdp.hpp"
@@ -54,11 +52,11 @@ struct LureDesignOptions {
   double check_tolerance = 1e-9;  ///< relative, for the LMI block and the equality residual
   SdpOptions sdp = {};
 
-  /// Options for an observer of (system, map): the loop transformation that makes the map
-  /// monotone (loop_transform; for several components the most negative of their m, which makes
-  /// each rho_i(v) - m v monotone) and the map's steepest slope. The one place where a design's
-  /// loop slope comes from the map, so a design and its verification never disagree about m.
-  static LureDesignOptions for_map(const LureSystem& system, const DiagonalMap& map);
+  /// Options for an observer of `plant`: the loop transformation that makes its map monotone
+  /// (loop_transform; for several components the most negative of their m, which makes each
+  /// rho_i(v) - m v monotone) and the map's steepest slope. The one place where a design's loop
+  /// slope comes from the map, so a design and its verification never disagree about m.
+  static LureDesignOptions for_inclusion(const LureInclusion& plant);
 
   std::string validate() const;
 };

@@ -17,9 +17,8 @@
 //   PwlExperimentResult r = run_pwl_experiment(beam);
 //   r.settling_time_s;  r.mode_time_s["mode1|mode2"];  r.plant_switches;  r.observer_switches;
 //
-//   LureExperiment rotor{.plant = paper_rotor().system(), .map = DiagonalMap(StribeckFriction(...)),
-//                        .L = L, .K = K, .input = Vector::Constant(1, 2.0), .x0 = x0, .xhat0 = xhat0,
-//                        .t_end = 10.0, .integration = ObserverIntegration::sampled, .h = 1e-3, .bound = design.bound};
+//   LureExperiment rotor{.plant = paper_rotor().inclusion(), .L = L, .K = K, .input = Vector::Constant(1, 2.0),
+//                        .x0 = x0, .xhat0 = xhat0, .t_end = 10.0, .integration = ObserverIntegration::sampled, .h = 1e-3, .bound = design.bound};
 //   LureExperimentResult r = run_lure_experiment(rotor);
 //   r.bound_holds;  r.stick_slip.period_s;  r.error_norm_sq.back();
 //
@@ -42,8 +41,7 @@
 
 #include "hysim/core/context.hpp"
 #include "hysim/core/arc_analysis.hpp"
-#include "hysim/core/lure_system.hpp"
-#include "hysim/core/set_valued/diagonal_map.hpp"
+#include "hysim/core/lure_inclusion.hpp"
 #include "hysim/core/types.hpp"
 #include "hysim/observers/observer_design.hpp"
 #include "hysim/core/piecewise_linear_system.hpp"
@@ -90,8 +88,7 @@ struct PwlExperimentResult {
 PwlExperimentResult run_pwl_experiment(const PwlExperiment& experiment);
 
 struct LureExperiment {
-  LureSystem plant;              ///< the physical system (9)
-  DiagonalMap map;               ///< its map, monotone or not (loop-transformed here if not)
+  LureInclusion plant;           ///< the physical system (9) and its map, monotone or not (loop-transformed here if not)
   Matrix L, K;                   ///< the observer's gains for the loop-transformed pair
   Vector input;                  ///< constant u (m entries)
   Vector x0, xhat0;

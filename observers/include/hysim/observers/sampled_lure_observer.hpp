@@ -1,7 +1,7 @@
 #pragma once
 // The Lur'e observer (10) as it runs next to an experiment: one call per sample of period h, fed
 // the measured y_k and the applied u_k, held over [t_k, t_k + h) (zero-order hold). One step is a
-// Moreau step of the observer's inclusion (LureObserver::observer_system()), backward Euler in the
+// Moreau step of the observer's inclusion (LureObserver::observer_inclusion()), backward Euler in the
 // linear part and implicit in the set-valued part:
 //
 //   xhat_{k+1} = W xhat_k + h W ([B L] [u_k; y_k]) - h W G w_{k+1},    W = (I - h (A - L C))^{-1}
@@ -10,14 +10,14 @@
 // That is the Moreau step with theta = 1 (core/set_valued/moreau_step_problem.hpp) of the
 // observer's inclusion with its input (u_k, y_k) held over the sample, and this class runs exactly
 // that step, so it gives the numbers of MoreauStepper (theta = 1, default Newton options) on
-// observer_system() with that input held; observers/ does not link the solvers, so the step lives
+// observer_inclusion() with that input held; observers/ does not link the solvers, so the step lives
 // in core. The step problem v_free in v + M rho(v), M = h (H - K C) W G, is solved by substitution
 // with the scalar resolvents when M is triangular (l = 1 always), else by semismooth Newton from
 // the previous multiplier; a solve that does not converge is reported, not hidden.
 //
 // Against the observer fed the continuous y, the error is O(h) (hold of y, Euler step).
 //
-//   SampledLureObserver observer(LureObserver(loop.system, loop.map, L, K), /*h=*/1e-3);
+//   SampledLureObserver observer(LureObserver(loop.inclusion, L, K), /*h=*/1e-3);
 //   SampledObserverState s = observer.make_state(xhat0);
 //   for (...) { if (!observer.step(s, y_k, u_k).converged) stop(); use(s.xhat); }  // allocates nothing
 #include <string>

@@ -34,6 +34,9 @@ class DiagonalMap {
   /// A map with one component (l = 1).
   DiagonalMap(std::shared_ptr<const ScalarSetValuedMap> component);
   template <std::derived_from<ScalarSetValuedMap> Map>
+  DiagonalMap(std::shared_ptr<const Map> component)
+      : DiagonalMap(std::shared_ptr<const ScalarSetValuedMap>(std::move(component))) {}
+  template <std::derived_from<ScalarSetValuedMap> Map>
   DiagonalMap(Map component) : DiagonalMap(std::make_shared<const Map>(std::move(component))) {}
 
   template <std::derived_from<ScalarSetValuedMap>... Maps>

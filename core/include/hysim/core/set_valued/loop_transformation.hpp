@@ -6,9 +6,9 @@
 //
 // M = diag(m_1, ..., m_l). The solution x(t) is the same.
 //
-//   LoopTransformation lt = loop_transform(belt.system, belt.map);
+//   LoopTransformation lt = loop_transform(belt.inclusion);
 //   lt.m[0];                // about -3 for F(v) = sign(v)/(1 + 3|v|): the slope found at v -> 0
-//   simulate_moreau(lt.system, lt.map, state, options, arc);
+//   simulate_moreau(lt.inclusion, state, options, arc);
 //   fmt::print("{}\n", lt.report());
 //
 // The m used is the most negative slope found minus a small margin (so rounding in the numerical
@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "hysim/core/lure_system.hpp"
+#include "hysim/core/lure_inclusion.hpp"
 #include "hysim/core/set_valued/diagonal_map.hpp"
 #include "hysim/core/set_valued/monotonicity.hpp"
 
@@ -56,8 +56,8 @@ struct LoopTransformOptions {
 };
 
 struct LoopTransformation {
-  LureSystem system;  ///< A~, B~; C, G, H, D unchanged
-  DiagonalMap map;    ///< rho~ (components with m_i = 0 are the original maps)
+  /// A~, B~ (C, G, H, D unchanged) and rho~ (components with m_i = 0 are the original maps).
+  LureInclusion inclusion;
   Vector m;           ///< per component; 0 where the component was already monotone
   std::vector<MonotonicityReport> original;     ///< per component, of rho
   std::vector<MonotonicityReport> transformed;  ///< per component, of rho~
@@ -66,9 +66,8 @@ struct LoopTransformation {
   std::string report() const;
 };
 
-/// Throws ModelError if the system is invalid or its l differs from map.dimension(), ArgumentError
-/// if an imposed m has the wrong size or is not finite.
-LoopTransformation loop_transform(const LureSystem& system, const DiagonalMap& map,
-                                  const LoopTransformOptions& options = {});
+/// Throws ModelError as inclusion.validate() does, ArgumentError if an imposed m has the wrong
+/// size or is not finite.
+LoopTransformation loop_transform(const LureInclusion& inclusion, const LoopTransformOptions& options = {});
 
 }  // namespace hysim

@@ -41,7 +41,7 @@ MonotonicityReport check_monotonicity(const ScalarSetValuedMap& map, const Monot
 
 /// Checks every component of rho and throws ModelError for the first that is not monotone:
 /// "<caller>: component i of rho is not monotone (<why>); <needed_by> needs a monotone map: apply a
-/// loop transformation first (loop_transform(system, rho) ... with m <= <slope>)". The one refusal
+/// loop transformation first (loop_transform(inclusion) ... with m <= <slope>)". The one refusal
 /// of a non-monotone map, for every solver and observer that needs one.
 void require_monotone(const DiagonalMap& rho, const MonotonicityScan& scan, std::string_view caller,
                       std::string_view needed_by);

@@ -35,32 +35,23 @@
 // feedthrough D != 0 needs a constant input: the build refuses D != 0 unless the caller declares
 // StickSlipInput::constant, and the stick invariant (v = s) stops a run whose D u(t) moves anyway.
 //
-//   HybridAutomaton ha = make_stick_slip_automaton(belt.system, belt.map,
-//                                                  StickSlipInput::constant);   // belt: D = -1
+//   HybridAutomaton ha = make_stick_slip_automaton(belt.inclusion, StickSlipInput::constant);   // belt: D = -1
 //   Context ctx = ha.make_context(belt.x0, 0.0, belt.input);   // mode from the state
 //   simulate_event_driven(ha, ctx, options, arc);
-#include <memory>
-
 #include "hysim/core/context.hpp"
 #include "hysim/core/hybrid_automaton.hpp"
-#include "hysim/core/lure_system.hpp"
-#include "hysim/core/set_valued/diagonal_map.hpp"
-#include "hysim/core/set_valued/scalar_set_valued_map.hpp"
+#include "hysim/core/lure_inclusion.hpp"
 
 namespace hysim {
 
 /// What the caller promises about u(t). Only matters when the system has a feedthrough D != 0.
 enum class StickSlipInput { time_varying, constant };
 
-/// Throws ModelError if the system is invalid, l != 1, rho does not have exactly one set-valued
-/// point with a bounded set, H G <= 0 (the multiplier must act against v for stick to exist), or
+/// Throws ModelError as inclusion.validate() does, and if the map has more than one component
+/// (use ContactEventDriven for l > 1), its component does not have exactly one set-valued point
+/// with a bounded set, H G <= 0 (the multiplier must act against v for stick to exist), or
 /// D != 0 without StickSlipInput::constant (a time-varying D u(t) is not supported).
-HybridAutomaton make_stick_slip_automaton(const LureSystem& system, std::shared_ptr<const ScalarSetValuedMap> rho,
-                                          StickSlipInput input = StickSlipInput::time_varying);
-
-/// The same for the (system, map) pair the Moreau stepper and ContactEventDriven take; throws
-/// ModelError as above, and if rho has more than one component (use ContactEventDriven for l > 1).
-HybridAutomaton make_stick_slip_automaton(const LureSystem& system, const DiagonalMap& rho,
+HybridAutomaton make_stick_slip_automaton(const LureInclusion& inclusion,
                                           StickSlipInput input = StickSlipInput::time_varying);
 
 }  // namespace hysim

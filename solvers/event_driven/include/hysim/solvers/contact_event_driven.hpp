@@ -10,7 +10,7 @@
 // have 3^64 phase combinations); only the region vectors a run visits are named.
 //
 //   EventDrivenOptions options;  options.t_end = 10.0;  options.max_step = 0.05;
-//   ContactEventDriven solver(chain.system, chain.map, options);   // checks model and options once
+//   ContactEventDriven solver(chain.inclusion, options);           // checks model and options once
 //   ContactState s = solver.make_state(x0, 0.0, forcing, 0.5);     // regions from the state; u = sin(2 t)
 //   HybridArc arc;
 //   EventDrivenSummary summary = solver.run(s, arc);               // to options.t_end
@@ -90,7 +90,7 @@
 // stop other than at t_end, and per run the returned summary's message string.
 // tests/event_driven/contact_allocation_test.cpp checks that a warm run allocates only that.
 //
-// Errors: ModelError at construction for an invalid system, l != rho.dimension(), a set value
+// Errors: ModelError at construction for an invalid inclusion (LureInclusion::validate), a set value
 // that is unbounded, (H G)_ii <= 0 for a contact with a set-valued point, a singular H_S G_S
 // (when first met; the message names the contacts), D != 0 without ContactInput::constant.
 // ArgumentError for invalid or refused options, a state of the wrong size, non-finite x0 / t0,
@@ -102,8 +102,7 @@
 
 #include "hysim/core/context.hpp"
 #include "hysim/core/hybrid_arc.hpp"
-#include "hysim/core/lure_system.hpp"
-#include "hysim/core/set_valued/diagonal_map.hpp"
+#include "hysim/core/lure_inclusion.hpp"
 #include "hysim/solvers/event_driven.hpp"
 
 namespace hysim {
@@ -133,7 +132,7 @@ struct ContactRunStats {
 class ContactEventDriven {
  public:
   /// Checks the model and the options (see Options and Errors above).
-  ContactEventDriven(LureSystem system, DiagonalMap rho, EventDrivenOptions options,
+  ContactEventDriven(const LureInclusion& inclusion, EventDrivenOptions options,
                      ContactInput input = ContactInput::time_varying);
   ~ContactEventDriven();
   ContactEventDriven(ContactEventDriven&&) noexcept;
@@ -152,17 +151,15 @@ class ContactEventDriven {
 
   const ContactRunStats& stats() const;
   const EventDrivenOptions& options() const;
-  const LureSystem& system() const;
-  const DiagonalMap& map() const;
+  const LureInclusion& inclusion() const;
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 
-/// One run: ContactEventDriven(system, rho, options).run(state, arc).
-EventDrivenSummary simulate_contacts_event_driven(const LureSystem& system, const DiagonalMap& rho,
-                                                  ContactState& state, const EventDrivenOptions& options,
-                                                  HybridArc& arc);
+/// One run: ContactEventDriven(inclusion, options).run(state, arc).
+EventDrivenSummary simulate_contacts_event_driven(const LureInclusion& inclusion, ContactState& state,
+                                                  const EventDrivenOptions& options, HybridArc& arc);
 
 }  // namespace hysim

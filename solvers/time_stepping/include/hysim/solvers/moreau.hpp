@@ -70,14 +70,15 @@
 // The HybridArc& overloads are shorthands for an ArcRecorder with options.record_every.
 //
 //   MoreauOptions opt;  opt.h = 1e-3;  opt.t_end = 10.0;
-//   MoreauState state = make_moreau_state(relay_system, SignMap(-1, 1), x0);
+//   const LureInclusion relay{.system = relay_system, .map = SignMap(-1, 1)};
+//   MoreauState state = make_moreau_state(relay, x0);
 //   HybridArc arc;
-//   MoreauSummary s = simulate_moreau(relay_system, SignMap(-1, 1), state, opt, arc);
+//   MoreauSummary s = simulate_moreau(relay, state, opt, arc);
 //   fmt::print("{}\n", s.brief_report());
 //
 // Online use (an observer stepped at its sample rate; nothing is recorded, nothing allocated):
-//   MoreauStepper stepper(system, rho, opt);             // validates and factorizes once
-//   MoreauState s = make_moreau_state(system, rho, x0);
+//   MoreauStepper stepper(inclusion, opt);               // validates and factorizes once
+//   MoreauState s = make_moreau_state(inclusion, x0);
 //   for (;;) { stepper.step(s, u_now, u_next); use(s.x); }  // or stepper.step(s) with s.input
 //
 // Linear algebra (MoreauOptions::linear_algebra). The dense path forms W, the propagator
@@ -109,8 +110,7 @@
 #include "hysim/core/constant_input.hpp"
 #include "hysim/core/context.hpp"
 #include "hysim/core/hybrid_arc.hpp"
-#include "hysim/core/lure_system.hpp"
-#include "hysim/core/set_valued/diagonal_map.hpp"
+#include "hysim/core/lure_inclusion.hpp"
 #include "hysim/core/set_valued/monotonicity.hpp"
 #include "hysim/core/termination.hpp"
 
@@ -161,8 +161,8 @@ struct MoreauState {
 /// regions of v0. For l = 1 with v0 on a set-valued point, the phase and lambda come from the
 /// multiplier that would hold v still, H (A x0 + B u) / (H G): stick if it lies in rho(v0), else the
 /// slip phase on the side it pushes to (as stick_slip_initial_mode() does for the automaton). Throws
-/// ArgumentError on a dimension mismatch or non-finite x0 / t0, ModelError for an invalid system.
-MoreauState make_moreau_state(const LureSystem& system, const DiagonalMap& rho, const Vector& x0, double t0 = 0.0,
+/// ArgumentError on a dimension mismatch or non-finite x0 / t0, ModelError as inclusion.validate().
+MoreauState make_moreau_state(const LureInclusion& inclusion, const Vector& x0, double t0 = 0.0,
                               InputSignal input = {});
 
 /// One reported phase change of one component (see the reversal rule for its time).
@@ -293,22 +293,22 @@ struct MoreauLinearAlgebraInfo {
   long newton_factorizations = 0;  ///< sparse, l > 1: factorizations of the Newton system so far (one per new active set)
 };
 
-/// Runs state to options.t_end: MoreauStepper(system, rho, options).advance_to(options.t_end, ...).
-MoreauSummary simulate_moreau(const LureSystem& system, const DiagonalMap& rho, MoreauState& state,
-                              const MoreauOptions& options, HybridArc& arc);
-MoreauSummary simulate_moreau(const LureSystem& system, const DiagonalMap& rho, MoreauState& state,
-                              const MoreauOptions& options, MoreauSink& sink);
+/// Runs state to options.t_end: MoreauStepper(inclusion, options).advance_to(options.t_end, ...).
+MoreauSummary simulate_moreau(const LureInclusion& inclusion, MoreauState& state, const MoreauOptions& options,
+                              HybridArc& arc);
+MoreauSummary simulate_moreau(const LureInclusion& inclusion, MoreauState& state, const MoreauOptions& options,
+                              MoreauSink& sink);
 
 /// The same scheme, set up once for many runs, for a run in pieces (co-simulation, restarts) or
-/// for online stepping: the constructor validates the options, the system and the map, refuses a
+/// for online stepping: the constructor validates the options and the inclusion, refuses a
 /// non-monotone map and factorizes the step; advance_to() and step() then only step
 /// (options.t_end is not used by them).
 ///
-///   MoreauStepper stepper(system, rho, options);
+///   MoreauStepper stepper(inclusion, options);
 ///   for (double t = 0.1; t <= 10.0; t += 0.1) stepper.advance_to(t, state, arc);  // one arc, appended
 class MoreauStepper {
  public:
-  MoreauStepper(LureSystem system, DiagonalMap rho, const MoreauOptions& options);
+  MoreauStepper(const LureInclusion& inclusion, const MoreauOptions& options);
   ~MoreauStepper();
   MoreauStepper(MoreauStepper&&) noexcept;
   MoreauStepper& operator=(MoreauStepper&&) noexcept;
@@ -331,13 +331,13 @@ class MoreauStepper {
   /// One step landing on t_next > state.t (a step size other than h factorizes once per new size).
   MoreauStepReport step_to(double t_next, MoreauState& state);
 
-  const LureSystem& system() const;
-  const DiagonalMap& map() const;
+  const LureInclusion& inclusion() const { return inclusion_; }
   const MoreauOptions& options() const;
   MoreauLinearAlgebraInfo linear_algebra() const;
 
  private:
   struct Impl;
+  LureInclusion inclusion_;
   std::unique_ptr<Impl> impl_;
 };
 
