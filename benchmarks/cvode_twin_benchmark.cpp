@@ -17,7 +17,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "hysim/core/constant_input.hpp"
+#include "hysim/core/input.hpp"
 #include "hysim/core/set_valued/stick_slip_automaton.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
 #include "hysim/models/paper_beam.hpp"

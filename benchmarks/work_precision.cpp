@@ -27,7 +27,7 @@
 #include <string>
 #include <vector>
 
-#include "hysim/core/constant_input.hpp"
+#include "hysim/core/input.hpp"
 #include "hysim/core/run_comparison.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/stick_slip_automaton.hpp"

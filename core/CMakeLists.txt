@@ -8,6 +8,7 @@ hysim_add_library(core
   src/hybrid_arc.cpp
   src/lure_system.cpp
   src/lure_inclusion.cpp
+  src/input.cpp
   src/piecewise_linear_system.cpp
   src/sign_switched_linear_system.cpp
   src/termination.cpp

@@ -19,7 +19,7 @@
 #include <cmath>
 #include <fmt/format.h>
 
-#include "hysim/core/constant_input.hpp"
+#include "hysim/core/input.hpp"
 #include "hysim/core/hybrid_automaton.hpp"
 #include "hysim/solvers/event_driven.hpp"
 

@@ -15,11 +15,6 @@
 namespace hysim::cli {
 namespace {
 
-// The time scale the event-driven solver must honour for the model's input (0: constant, none).
-double input_time_scale_of(const models::InclusionModel& model) {
-  return model.input_is_constant() ? 0.0 : model.input_time_scale;
-}
-
 // Consecutive stretches of one mode between events, each tagged stick or slip.
 nlohmann::json phases_json(const HybridArc& arc, const std::function<bool(ModeId)>& is_stick) {
   nlohmann::json phases = nlohmann::json::array();
@@ -94,7 +89,7 @@ RunReport run_moreau(const models::InclusionModel& model, const SimulateRequest&
                 ? static_cast<int>(std::clamp(std::round(request.output_interval / options.h), 1.0, double(INT_MAX)))
                 : 1;
   if (request.samples_wanted) refuse_too_many_samples(steps_needed / every);
-  MoreauState state = make_moreau_state(lt.inclusion, model.x0, 0.0, model.input);
+  MoreauState state = make_moreau_state(lt.inclusion, model.x0, 0.0, model.input, model.input_time_scale);
   RunReport run;
   ArcRecorder recorder(run.arc, lt.inclusion.map, lt.inclusion.state_dim(), every);
   if (every > 0) recorder.reserve(static_cast<std::size_t>(steps_needed / every) + 2, 256);
@@ -125,7 +120,7 @@ RunReport run_moreau(const models::InclusionModel& model, const SimulateRequest&
 
 RunReport run_event_driven(const models::InclusionModel& model, const SimulateRequest& request) {
   const HybridAutomaton automaton = stick_slip_automaton_of(model);
-  Context ctx = automaton.make_context(model.x0, 0.0, model.input, input_time_scale_of(model));  // the mode follows from x0
+  Context ctx = automaton.make_context(model.x0, 0.0, model.input, model.input_time_scale);  // the mode follows from x0
   const EventDrivenOptions options = event_driven_options(request, model.t_end);
   RunReport run;
   const EventDrivenSummary summary = simulate_event_driven(automaton, ctx, options, run.arc);

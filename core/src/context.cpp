@@ -33,9 +33,7 @@ void Context::set_mode(ModeId mode) {
 }
 
 void Context::set_input(InputSignal u, double time_scale) {
-  if (!(time_scale >= 0.0) || !std::isfinite(time_scale))
-    throw ArgumentError(fmt::format("Context::set_input: time_scale = {} must be 0 (none declared) or positive and finite",
-                                    time_scale));
+  check_input_time_scale(time_scale, "Context::set_input");
   input_ = std::move(u);
   input_time_scale_ = time_scale;
 }

@@ -201,6 +201,11 @@ CoupledAutomaton couple(std::vector<Component> components, int external_input_di
       throw ModelError(fmt::format(
           "couple: component '{}' has {} inputs but no input wiring, and the external input has {} entries", c.name,
           ha.input_dim(), external_input_dim));
+    if (!ha.constant_input_reason().empty() && c.input)
+      throw ModelError(fmt::format("couple: component '{}' needs a constant input ({}), but its input is wired by a "
+                                   "function, whose constancy couple() cannot know; give it the external input "
+                                   "(no wiring) and run the product under a constant input",
+                                   c.name, ha.constant_input_reason()));
     for (ModeId q = 0; q < ha.mode_count(); ++q)
       if (ha.mode(q).name.find('|') != std::string::npos)
         throw ModelError(fmt::format("couple: mode '{}' of component '{}' contains '|', which separates product modes",
@@ -241,6 +246,9 @@ CoupledAutomaton couple(std::vector<Component> components, int external_input_di
 
   HybridAutomaton::Builder b(data->state_dim, external_input_dim);
   if (data->output_dim > 0) b.set_output(data->output_dim);  // each product mode defines it
+  for (const Component& c : data->components)  // unwired: the component reads the external input
+    if (!c.automaton.constant_input_reason().empty())
+      b.require_constant_input(fmt::format("component '{}': {}", c.name, c.automaton.constant_input_reason()));
 
   for (const auto& modes : tuples) {
     int invariant_dim = 0;

@@ -60,6 +60,12 @@ HybridAutomaton::Builder& HybridAutomaton::Builder::set_output(int output_dim, O
   return *this;
 }
 
+HybridAutomaton::Builder& HybridAutomaton::Builder::require_constant_input(std::string reason) {
+  if (reason.empty()) throw ModelError("HybridAutomaton: require_constant_input needs a reason (the refusal's message)");
+  constant_input_reason_ = std::move(reason);
+  return *this;
+}
+
 HybridAutomaton HybridAutomaton::Builder::build() const {
   if (modes_.empty()) throw ModelError("HybridAutomaton: no modes; add at least one with add_mode()");
 
@@ -68,6 +74,7 @@ HybridAutomaton HybridAutomaton::Builder::build() const {
   ha.input_dim_ = input_dim_;
   ha.output_dim_ = output_dim_;
   ha.common_output_ = common_output_;
+  ha.constant_input_reason_ = constant_input_reason_;
   ha.modes_ = modes_;
   ha.transitions_ = transitions_;
   ha.id_ = next_automaton_id();
@@ -172,8 +179,14 @@ void HybridAutomaton::output(ModeId mode, double t, ConstVectorRef x, ConstVecto
   throw ModelError(fmt::format("HybridAutomaton: mode '{}' has no output (call Builder::set_output())", m.name));
 }
 
+void HybridAutomaton::check_input(const InputSignal& input, std::string_view caller) const {
+  if (!constant_input_reason_.empty() && !is_constant_input(input))
+    throw ArgumentError(fmt::format("{}: this automaton needs a constant input: {}", caller, constant_input_reason_));
+}
+
 Context HybridAutomaton::make_context(std::string_view mode, const Vector& x0, double t0, InputSignal input,
                                       double input_time_scale) const {
+  check_input(input, "make_context");
   const ModeId q = mode_id(mode);
   Context ctx(id_, modes_.size(), input_dim_, q, Vector::Zero(state_dim_), t0);
   ctx.set_state(x0);
@@ -197,6 +210,7 @@ Context HybridAutomaton::make_context(std::string_view mode, const Vector& x0, d
 Context HybridAutomaton::make_context(const Vector& x0, double t0, InputSignal input, double input_time_scale) const {
   if (x0.size() != state_dim_)
     throw ArgumentError(fmt::format("make_context: x0 has {} entries but the automaton's state_dim is {}", x0.size(), state_dim_));
+  check_input(input, "make_context");
   const ModeId q = initial_mode(t0, x0, input);
   return make_context(modes_[q].name, x0, t0, std::move(input), input_time_scale);
 }

@@ -11,7 +11,7 @@
 #include <stdexcept>
 
 #include "hysim/core/arc_analysis.hpp"
-#include "hysim/core/constant_input.hpp"
+#include "hysim/core/input.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/core/piecewise_linear_system.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"

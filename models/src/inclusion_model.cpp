@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "hysim/core/constant_input.hpp"
+#include "hysim/core/input.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/core/set_valued/stick_slip_automaton.hpp"
 
@@ -10,7 +10,7 @@ namespace hysim::models {
 
 void InclusionModel::set_constant_input(Vector u) {
   input = constant_input(std::move(u));
-  input_time_scale = std::numeric_limits<double>::infinity();
+  input_time_scale = 0.0;
 }
 
 Vector InclusionModel::input_at(double t) const {
@@ -23,7 +23,7 @@ HybridAutomaton stick_slip_automaton(const InclusionModel& model) {
   if (model.inclusion.map.dimension() != 1)
     throw ModelError(fmt::format("stick_slip_automaton: '{}' has a map with l = {}; the automaton needs l = 1",
                                  model.name, model.inclusion.map.dimension()));
-  return make_stick_slip_automaton(model.inclusion, model.input_is_constant() ? StickSlipInput::constant : StickSlipInput::time_varying);
+  return make_stick_slip_automaton(model.inclusion);
 }
 
 }  // namespace hysim::models

@@ -103,6 +103,7 @@ CoupledAutomaton couple_lure_plant_and_observer(const HybridAutomaton& plant, co
   // The plant with output (y, ydot): ydot = C f_q(t, x, u) from each mode's own flow.
   HybridAutomaton::Builder builder(n, plant.input_dim());
   builder.set_output(2 * p);
+  if (!plant.constant_input_reason().empty()) builder.require_constant_input(plant.constant_input_reason());
   const Matrix C = observer.plant().system.C;
   for (ModeId q = 0; q < plant.mode_count(); ++q) {
     Mode mode = plant.mode(q);

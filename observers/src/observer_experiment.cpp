@@ -9,7 +9,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "hysim/core/constant_input.hpp"
+#include "hysim/core/input.hpp"
 #include "hysim/core/coupling.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
@@ -57,8 +57,7 @@ void check_pwl_wiring(const PwlExperiment& e) {
   if (e.plant.input_dim() > 0 && !e.input)
     throw ArgumentError(fmt::format("run_pwl_experiment: the plant has {} inputs but no input signal was given",
                                     e.plant.input_dim()));
-  if (!std::isfinite(e.input_time_scale) || e.input_time_scale < 0.0)
-    throw ArgumentError(fmt::format("input_time_scale must be finite and >= 0, got {}", e.input_time_scale));
+  check_input_time_scale(e.input_time_scale, "run_pwl_experiment");
   require_times(e.t_end, e.h);
 }
 
@@ -236,7 +235,7 @@ LureExperimentResult run_lure_sampled(const LureExperiment& e, const LoopTransfo
     throw ModelError("run_lure_experiment (sampled): the plant's exact stick/slip automaton needs l = 1; use monolithic");
   // LureExperiment::input is a constant u by type, so the plant's v = H x + D u moves only with x
   // and the automaton's lambda_req is exact also with a feedthrough D != 0 (the belt's v = xdot - v_dr).
-  const HybridAutomaton plant = make_stick_slip_automaton(e.plant, StickSlipInput::constant);
+  const HybridAutomaton plant = make_stick_slip_automaton(e.plant);
   Context ctx = plant.make_context(e.x0, 0.0, constant_input(e.input));
   EventDrivenOptions options;
   options.t_end = e.t_end;

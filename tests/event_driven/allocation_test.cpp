@@ -7,7 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include "../support/allocation_counter.hpp"
-#include "hysim/core/constant_input.hpp"
+#include "hysim/core/input.hpp"
 #include "hysim/core/coupling.hpp"
 #include "hysim/core/set_valued/stick_slip_automaton.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"

@@ -292,8 +292,15 @@ TEST_CASE("ContactEventDriven refuses what it cannot simulate, with messages tha
   SECTION("a feedthrough with a time-varying input") {
     LureSystem fed = chain.inclusion.system;
     fed.D = Matrix::Ones(2, 1);
-    require_throws<ModelError>([&] { (void)ContactEventDriven(LureInclusion{fed, chain.inclusion.map}, options); }, {"feedthrough"});
-    CHECK_NOTHROW(ContactEventDriven(LureInclusion{fed, chain.inclusion.map}, options, ContactInput::constant));
+    const ContactEventDriven solver(LureInclusion{fed, chain.inclusion.map}, options);
+    const InputSignal sine = [](double t, VectorRef u) { u[0] = std::sin(t); };
+    require_throws<ArgumentError>([&] { (void)solver.make_state(Vector::Zero(4), 0.0, sine); }, {"feedthrough"});
+    CHECK_NOTHROW(solver.make_state(Vector::Zero(4), 0.0, constant_input(Vector::Ones(1))));
+    ContactState state = solver.make_state(Vector::Zero(4), 0.0, constant_input(Vector::Ones(1)));
+    state.input = sine;  // swapped after make_state: run() refuses it too
+    HybridArc arc;
+    ContactEventDriven runner(LureInclusion{fed, chain.inclusion.map}, options);
+    require_throws<ArgumentError>([&] { (void)runner.run(state, arc); }, {"feedthrough"});
   }
   SECTION("stuck contacts whose multipliers are not determined (H_S G_S singular)") {
     Matrix A = -Matrix::Identity(2, 2), H = Matrix::Ones(2, 2);
@@ -462,12 +469,12 @@ TEST_CASE("l = 1 rotor and belt: the same events as the stick/slip automaton", "
   for (const Case& c : cases) {
     INFO(c.name);
     EventDrivenOptions options = tight(c.t_end);
-    const HybridAutomaton automaton = make_stick_slip_automaton(LureInclusion{c.system, c.map.component_ptr(0)}, StickSlipInput::constant);
+    const HybridAutomaton automaton = make_stick_slip_automaton(LureInclusion{c.system, c.map.component_ptr(0)});
     Context ctx = automaton.make_context(c.x0, 0.0, c.input);
     const std::string initial_mode = automaton.mode(ctx.mode()).name;
     HybridArc reference;
     REQUIRE(simulate_event_driven(automaton, ctx, options, reference).ok());
-    ContactEventDriven solver(LureInclusion{c.system, c.map}, per_contact(options), ContactInput::constant);
+    ContactEventDriven solver(LureInclusion{c.system, c.map}, per_contact(options));
     ContactState state = solver.make_state(c.x0, 0.0, c.input);
     CHECK(solver.inclusion().map.component(0).region_name(state.regions[0]) == initial_mode);
     HybridArc arc;

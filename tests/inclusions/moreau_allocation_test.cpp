@@ -7,7 +7,7 @@
 
 #include "../support/allocation_counter.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
-#include "hysim/core/constant_input.hpp"
+#include "hysim/core/input.hpp"
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
 #include "hysim/models/belt_friction.hpp"

@@ -7,7 +7,7 @@
 
 #include <random>
 
-#include "hysim/core/constant_input.hpp"
+#include "hysim/core/input.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/moreau_step_problem.hpp"

@@ -210,26 +210,28 @@ TEST_CASE("The stick/slip automaton has the three modes and six transitions", "[
 
 TEST_CASE("The stick/slip automaton builder refuses systems it cannot represent", "[paradigms][errors]") {
   const InclusionModel belt = belt_friction_model();
-  // The belt's relative velocity has a feedthrough (D = -1): only a constant input is supported.
-  REQUIRE_THROWS_WITH(make_stick_slip_automaton(LureInclusion{belt.inclusion.system, belt.inclusion.map.component_ptr(0)}),
+  // The belt's relative velocity has a feedthrough (D = -1): only a constant input is supported,
+  // recognised from the signal when a run is set up.
+  const HybridAutomaton belt_automaton = make_stick_slip_automaton(belt.inclusion);
+  REQUIRE_THROWS_WITH(belt_automaton.make_context(belt.x0, 0.0, [](double t, VectorRef u) { u[0] = 0.2 + 0.01 * t; }),
                       Catch::Contains("D = [-1]") && Catch::Contains("time-varying input"));
+  CHECK_NOTHROW(belt_automaton.make_context(belt.x0, 0.0, belt.input));
   REQUIRE_THROWS_WITH(make_stick_slip_automaton(LureInclusion{belt.inclusion.system, std::make_shared<const Saturation>(1.0, 1.0)}),
                       Catch::Contains("0 set-valued points"));
-  REQUIRE_THROWS_WITH(make_stick_slip_automaton(LureInclusion{belt.inclusion.system, std::make_shared<const IntervalNormalCone>(0.0, kInfinity)}, StickSlipInput::constant),
+  REQUIRE_THROWS_WITH(make_stick_slip_automaton(LureInclusion{belt.inclusion.system, std::make_shared<const IntervalNormalCone>(0.0, kInfinity)}),
                       Catch::Contains("unbounded"));
   LureSystem reversed = belt.inclusion.system;
   reversed.G = -reversed.G;
-  REQUIRE_THROWS_WITH(make_stick_slip_automaton(LureInclusion{reversed, belt.inclusion.map.component_ptr(0)}, StickSlipInput::constant), Catch::Contains("H G = -1"));
+  REQUIRE_THROWS_WITH(make_stick_slip_automaton(LureInclusion{reversed, belt.inclusion.map.component_ptr(0)}), Catch::Contains("H G = -1"));
   LureSystem two = belt.inclusion.system;
   two.G = Matrix::Identity(2, 2);
   two.H = Matrix::Identity(2, 2);
   two.D = Matrix::Zero(2, 1);
-  REQUIRE_THROWS_WITH(make_stick_slip_automaton(LureInclusion{two, belt.inclusion.map.component_ptr(0)}, StickSlipInput::constant), Catch::Contains("l = 2"));
+  REQUIRE_THROWS_WITH(make_stick_slip_automaton(LureInclusion{two, belt.inclusion.map.component_ptr(0)}), Catch::Contains("l = 2"));
   REQUIRE_THROWS_AS(make_stick_slip_automaton(LureInclusion{belt.inclusion.system, std::shared_ptr<const ScalarSetValuedMap>()}), ModelError);
   // An inclusion the other paradigms run: the automaton takes one component only.
-  CHECK_NOTHROW(make_stick_slip_automaton(belt.inclusion, StickSlipInput::constant));
-  REQUIRE_THROWS_WITH(make_stick_slip_automaton(LureInclusion{two, DiagonalMap(std::vector<std::shared_ptr<const ScalarSetValuedMap>>{belt.inclusion.map.component_ptr(0), belt.inclusion.map.component_ptr(0)})},
-                                                StickSlipInput::constant),
+  CHECK_NOTHROW(make_stick_slip_automaton(belt.inclusion));
+  REQUIRE_THROWS_WITH(make_stick_slip_automaton(LureInclusion{two, DiagonalMap(std::vector<std::shared_ptr<const ScalarSetValuedMap>>{belt.inclusion.map.component_ptr(0), belt.inclusion.map.component_ptr(0)})}),
                       Catch::Contains("2 components") && Catch::Contains("ContactEventDriven"));
 }
 

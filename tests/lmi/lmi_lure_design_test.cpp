@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "hysim/core/errors.hpp"
-#include "hysim/core/constant_input.hpp"
+#include "hysim/core/input.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
 #include "hysim/models/paper_rotor.hpp"

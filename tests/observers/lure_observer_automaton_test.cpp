@@ -8,7 +8,7 @@
 #include <string>
 
 #include "hysim/core/arc_analysis.hpp"
-#include "hysim/core/constant_input.hpp"
+#include "hysim/core/input.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"

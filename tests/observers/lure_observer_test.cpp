@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "hysim/core/constant_input.hpp"
+#include "hysim/core/input.hpp"
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"
 #include "hysim/core/set_valued/stick_slip_automaton.hpp"

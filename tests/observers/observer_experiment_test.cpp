@@ -13,7 +13,7 @@
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
 #include "hysim/core/arc_analysis.hpp"
-#include "hysim/core/constant_input.hpp"
+#include "hysim/core/input.hpp"
 #include "hysim/models/belt_friction.hpp"
 #include "hysim/models/friction_chain.hpp"
 #include "hysim/models/paper_beam.hpp"

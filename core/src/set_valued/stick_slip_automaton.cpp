@@ -69,7 +69,7 @@ StickSlipPoint stick_slip_point(std::shared_ptr<const ScalarSetValuedMap> map, s
   return StickSlipPoint{.map = std::move(map), .s = s, .lo = set.lower, .hi = set.upper};
 }
 
-HybridAutomaton make_stick_slip_automaton(const LureInclusion& inclusion, StickSlipInput input) {
+HybridAutomaton make_stick_slip_automaton(const LureInclusion& inclusion) {
   inclusion.validate();
   const LureSystem& system = inclusion.system;
   if (inclusion.map.dimension() != 1)
@@ -92,14 +92,16 @@ HybridAutomaton make_stick_slip_automaton(const LureInclusion& inclusion, StickS
         "make_stick_slip_automaton: H G = {} must be > 0 (the multiplier must slow v down for stick to exist)", data->HG));
   const int n = system.state_dim();
   data->stick_projector = Matrix::Identity(n, n) - system.G * system.H / data->HG;
-  if (data->D.size() != 0 && data->D.lpNorm<Eigen::Infinity>() != 0.0 && input != StickSlipInput::constant)
-    throw ModelError(fmt::format(
-        "make_stick_slip_automaton: the system has a feedthrough D = [{}] in v = H x + D u; with a time-varying "
-        "input lambda_req would miss d(D u)/dt, which is not supported. Pass StickSlipInput::constant if u is "
-        "constant, or move u into the state",
-        fmt::join(data->D.data(), data->D.data() + data->D.size(), ", ")));
+  const bool feedthrough = data->D.size() != 0 && data->D.lpNorm<Eigen::Infinity>() != 0.0;
+  const std::string constant_input_reason =
+      feedthrough ? fmt::format("the system has a feedthrough D = [{}] in v = H x + D u (make_stick_slip_automaton); "
+                                "with a time-varying input lambda_req would miss d(D u)/dt, which is not supported: "
+                                "give a constant input (constant_input(u)) or move u into the state",
+                                fmt::join(data->D.data(), data->D.data() + data->D.size(), ", "))
+                  : std::string();
 
   HybridAutomaton::Builder builder(n, data->m);
+  if (feedthrough) builder.require_constant_input(constant_input_reason);
   add_stick_slip_modes(builder, std::shared_ptr<const PlantStickSlipParts>(std::move(data)));
   if (system.output_dim() > 0) {
     builder.set_output(system.output_dim(), [C = system.C](double, ConstVectorRef x, ConstVectorRef, VectorRef y) {

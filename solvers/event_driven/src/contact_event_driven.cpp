@@ -59,8 +59,8 @@ void refuse_contact_options(const EventDrivenOptions& options) {
 }  // namespace detail
 
 struct ContactEventDriven::Impl {
-  Impl(const LureInclusion& inclusion_, EventDrivenOptions o, ContactInput input_kind)
-      : model(inclusion_, input_kind),
+  Impl(const LureInclusion& inclusion_, EventDrivenOptions o)
+      : model(inclusion_),
         inclusion(inclusion_),
         options(std::move(o)),
         zeno(options.zeno_events, options.zeno_window) {
@@ -212,14 +212,22 @@ struct ContactEventDriven::Impl {
 
   void restart_cvode(double t) { cvode->restart(t, x, model.directions.data(), true, options.t_end, max_step); }
 
+  // d(D u)/dt is not in the stuck multipliers (see Limits in the header).
+  void check_input(const InputSignal& input, const char* who) const {
+    if (model.has_D && !is_constant_input(input))
+      throw ArgumentError(fmt::format(
+          "{}: the system has a feedthrough D != 0 in v = H x + D u; a stuck contact would miss d(D u)/dt under a "
+          "time-varying input: give a constant input (constant_input(u)) or move u into the state",
+          who));
+  }
+
   void check_state(const ContactState& s) const {
     const int n = model.n, l = model.l;
     if (s.x.size() != n)
       throw ArgumentError(fmt::format("contact event-driven run: the state has {} entries, the system has n = {}", s.x.size(), n));
     if (!s.x.allFinite() || !std::isfinite(s.t)) throw ArgumentError("contact event-driven run: x0 or t0 is not finite");
-    if (!(s.input_time_scale >= 0.0))
-      throw ArgumentError(fmt::format("contact event-driven run: input_time_scale = {} must be >= 0 (0: not declared)",
-                                      s.input_time_scale));
+    check_input_time_scale(s.input_time_scale, "contact event-driven run");
+    check_input(s.input, "contact event-driven run");
     if (static_cast<int>(s.regions.size()) != l)
       throw ArgumentError(fmt::format("contact event-driven run: the state has {} regions, the map has l = {} components",
                                       s.regions.size(), l));
@@ -317,7 +325,7 @@ struct ContactEventDriven::Impl {
     zeno.clear();
     model.callback_error = nullptr;
     max_step = options.max_step;
-    if (model.m > 0 && state.input_time_scale > 0.0 && std::isfinite(state.input_time_scale))
+    if (model.m > 0 && state.input_time_scale > 0.0)
       max_step = max_step > 0.0 ? std::min(max_step, state.input_time_scale) : state.input_time_scale;
     model.regions = state.regions;
     x = state.x;
@@ -357,12 +365,12 @@ struct ContactEventDriven::Impl {
   }
 };
 
-ContactEventDriven::ContactEventDriven(const LureInclusion& inclusion, EventDrivenOptions options, ContactInput input) {
+ContactEventDriven::ContactEventDriven(const LureInclusion& inclusion, EventDrivenOptions options) {
   inclusion.validate();
   if (const std::string problems = options.validate(); !problems.empty())
     throw ArgumentError("ContactEventDriven: invalid options:\n" + problems);
   detail::refuse_contact_options(options);
-  impl_ = std::make_unique<Impl>(inclusion, std::move(options), input);
+  impl_ = std::make_unique<Impl>(inclusion, std::move(options));
 }
 
 ContactEventDriven::~ContactEventDriven() = default;
@@ -372,9 +380,8 @@ ContactEventDriven& ContactEventDriven::operator=(ContactEventDriven&&) noexcept
 ContactState ContactEventDriven::make_state(const Vector& x0, double t0, InputSignal input, double input_time_scale) const {
   Impl& d = *impl_;
   detail::ContactModel& model = d.model;
-  if (!(input_time_scale >= 0.0))
-    throw ArgumentError(fmt::format("ContactEventDriven::make_state: input_time_scale = {} must be >= 0 (0: not declared)",
-                                    input_time_scale));
+  check_input_time_scale(input_time_scale, "ContactEventDriven::make_state");
+  d.check_input(input, "ContactEventDriven::make_state");
   ContactState s{.t = t0, .x = x0, .regions = std::vector<int>(static_cast<std::size_t>(model.l), 0), .jump_index = 0,
                  .input = std::move(input), .input_time_scale = input_time_scale};
   if (x0.size() != model.n)

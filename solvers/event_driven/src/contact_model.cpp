@@ -11,7 +11,7 @@
 
 namespace hysim::detail {
 
-ContactModel::ContactModel(const LureInclusion& inclusion, ContactInput input_kind) {
+ContactModel::ContactModel(const LureInclusion& inclusion) {
   inclusion.validate();
   const LureSystem& system = inclusion.system;
   const DiagonalMap& rho = inclusion.map;
@@ -23,9 +23,6 @@ ContactModel::ContactModel(const LureInclusion& inclusion, ContactInput input_ki
   G = system.G;
   D = system.D.size() != 0 ? system.D : Matrix::Zero(l, m);
   has_D = D.size() != 0 && D.lpNorm<Eigen::Infinity>() != 0.0;
-  if (has_D && input_kind != ContactInput::constant)
-    throw ModelError("ContactEventDriven: the system has a feedthrough D != 0 in v = H x + D u; a stuck contact would miss "
-                     "d(D u)/dt with a time-varying input. Pass ContactInput::constant if u is constant, or move u into the state");
   const double nnz = static_cast<double>((A.array() != 0.0).count());
   use_sparse_A = nnz <= 0.3 * static_cast<double>(n) * static_cast<double>(n);
   if (use_sparse_A) A_sparse = A.sparseView();

@@ -34,7 +34,7 @@ inline bool region_is_stuck(int region) { return region % 2 == 1; }
 
 struct ContactModel final : CvodeProblem {
   /// Checks the model (ModelError, see contact_event_driven.hpp) and sizes every work vector.
-  ContactModel(const LureInclusion& inclusion, ContactInput input_kind);
+  ContactModel(const LureInclusion& inclusion);
 
   int n = 0, m = 0, l = 0;
   Matrix A, B, G, D;  // D: l x m (zero if the system has none)

@@ -58,6 +58,7 @@ void check_run_arguments(const char* who, const HybridAutomaton& automaton, cons
     throw ArgumentError(fmt::format("{}: invalid options:\n{}", who, problems));
   if (ctx.automaton_id() != automaton.id())
     throw ArgumentError(fmt::format("{}: the context was made by another automaton; use automaton.make_context()", who));
+  automaton.check_input(ctx.input(), who);
   if (options.t_end < ctx.time())
     throw ArgumentError(fmt::format("{}: t_end = {} is before the context's time {}", who, options.t_end, ctx.time()));
   if (arc.state_dim() != automaton.state_dim() || arc.mode_names() != automaton.mode_names()) {
@@ -117,6 +118,7 @@ const EventDrivenSummary& EventDrivenSimulator::advance_to(double t) {
         "EventDrivenSimulator::advance_to: t = {} is past options.t_end = {}, the horizon CVODE never steps past; "
         "make the simulator with a later t_end",
         t, impl_->options.t_end));
+  impl_->automaton.check_input(ctx.input(), "EventDrivenSimulator::advance_to");  // mutable_context() may replace it
   const RunCounts before = counts_of(impl_->summary);
   if (!impl_->run.stopped()) impl_->run.advance_to(t);
   describe_call(impl_->summary, before, impl_->last_call);

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <utility>
 
-#include "hysim/core/constant_input.hpp"
+#include "hysim/core/input.hpp"
 
 namespace hysim::detail {
 

@@ -106,8 +106,10 @@ bool MoreauState::any_pending() const {
   return std::any_of(pending_point.begin(), pending_point.end(), [](int p) { return p >= 0; });
 }
 
-MoreauState make_moreau_state(const LureInclusion& inclusion, const Vector& x0, double t0, InputSignal input) {
+MoreauState make_moreau_state(const LureInclusion& inclusion, const Vector& x0, double t0, InputSignal input,
+                              double input_time_scale) {
   inclusion.validate();
+  check_input_time_scale(input_time_scale, "make_moreau_state");
   const LureSystem& system = inclusion.system;
   const DiagonalMap& rho = inclusion.map;
   if (x0.size() != system.state_dim())
@@ -121,6 +123,7 @@ MoreauState make_moreau_state(const LureInclusion& inclusion, const Vector& x0, 
   state.t = t0;
   state.x = x0;
   state.input = std::move(input);
+  state.input_time_scale = input_time_scale;
   Vector u(system.input_dim()), v(l);
   evaluate_input(state.input, t0, u);
   feedback_argument(system, x0, u, v);
@@ -420,12 +423,26 @@ MoreauLinearAlgebraInfo MoreauStepper::linear_algebra() const {
   return info;
 }
 
+namespace {
+// The input contract (input.hpp): a fixed step cannot carry out a declared time scale shorter than it.
+void refuse_step_over_input(const MoreauState& state, double h) {
+  check_input_time_scale(state.input_time_scale, "simulate_moreau");
+  if (state.input_time_scale > 0.0 && h > state.input_time_scale)
+    throw ArgumentError(fmt::format(
+        "simulate_moreau: the step h = {} is longer than the input's declared time scale {}: a fixed step would pass "
+        "over the input's features; take h <= {}",
+        h, state.input_time_scale, state.input_time_scale));
+}
+}  // namespace
+
 MoreauSummary MoreauStepper::advance_to(double t_end, MoreauState& state, MoreauSink& sink) {
+  refuse_step_over_input(state, impl_->options.h);
   return impl_->advance(t_end, state, sink);
 }
 
 MoreauSummary MoreauStepper::advance_to(double t_end, MoreauState& state, HybridArc& arc) {
   const MoreauOptions& options = impl_->options;
+  refuse_step_over_input(state, options.h);
   ArcRecorder recorder(arc, impl_->rho, impl_->system.state_dim(), options.record_every);
   if (std::isfinite(t_end) && t_end > state.t) {
     const double steps = std::min((t_end - state.t) / options.h, static_cast<double>(options.max_steps));

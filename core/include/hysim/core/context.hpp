@@ -6,18 +6,18 @@
 //   Context ctx = ball.make_context("flight", Vector::Constant(2, 0.0) /* x0 */);
 //   ctx.set_input([](double t, VectorRef u) { u[0] = std::sin(t); }, /*time_scale=*/0.05);  // input_dim() == 1
 //   // or in one call: ball.make_context("flight", x0, 0.0, input, /*input_time_scale=*/0.05)
+//
+// The input and its time scale follow the one input contract of every paradigm (input.hpp).
 #include <cstdint>
 #include <functional>
 
+#include "hysim/core/input.hpp"
 #include "hysim/core/model_function.hpp"
 #include "hysim/core/types.hpp"
 
 namespace hysim {
 
 class HybridAutomaton;
-
-/// u(t): writes the input at time t into `u` (sized input_dim()).
-using InputSignal = ModelFunction<model_function_roles::Input, double, VectorRef>;
 
 class Context {
  public:
@@ -34,11 +34,11 @@ class Context {
   /// Throws ArgumentError if `mode` is out of range for the automaton that made this context.
   void set_mode(ModeId mode);
   void set_jump_index(int j) { jump_index_ = j; }
-  /// An empty signal means u(t) = 0. `time_scale` declares how fast the signal can change: the
+  /// An empty signal means u(t) = 0. `time_scale` is the input contract's (input.hpp): the
   /// event-driven solver samples every guard of a system with inputs at least every time_scale
   /// (and limits its step to it), so a guard window on its firing side longer than time_scale is
   /// never missed. 0 declares nothing (the solver warns if a guard is seen to vary with time).
-  /// Throws ArgumentError unless time_scale is 0 or positive and finite.
+  /// Throws ArgumentError (check_input_time_scale) unless time_scale is 0 or positive and finite.
   void set_input(InputSignal u, double time_scale = 0.0);
   /// The time_scale given to set_input (0: none declared).
   double input_time_scale() const { return input_time_scale_; }

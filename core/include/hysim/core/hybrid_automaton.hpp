@@ -126,12 +126,20 @@ class HybridAutomaton {
   /// Graphviz DOT text of the mode graph, edges labelled with guard names and directions.
   std::string to_dot(std::string_view graph_name = "hybrid_automaton") const;
 
+  /// Why this automaton needs a constant input (Builder::require_constant_input), empty if it
+  /// takes any. make_context and the event-driven solvers refuse another signal with it.
+  const std::string& constant_input_reason() const { return constant_input_reason_; }
+  /// Throws ArgumentError, starting with `caller`, if the automaton needs a constant input and
+  /// `input` is not one (is_constant_input).
+  void check_input(const InputSignal& input, std::string_view caller) const;
+
   /// Evaluates the output y = h_q(t, x, u) of `mode`; throws ModelError if the automaton has none.
   void output(ModeId mode, double t, ConstVectorRef x, ConstVectorRef u, VectorRef y) const;
 
   /// A context for a run starting in `mode` at (t0, x0) under `input` (empty: u = 0) with its
   /// time scale (Context::set_input; 0: not declared). Throws ArgumentError on a dimension
-  /// mismatch, a non-finite x0, or an x0 outside the mode's invariant (a component below
+  /// mismatch, a non-finite x0, a time-varying input to an automaton that needs a constant one
+  /// (check_input), or an x0 outside the mode's invariant (a component below
   /// -kInitialInvariantTolerance), naming the mode and the component.
   Context make_context(std::string_view mode, const Vector& x0, double t0 = 0.0, InputSignal input = {},
                        double input_time_scale = 0.0) const;
@@ -167,6 +175,7 @@ class HybridAutomaton {
   std::vector<int> guard_dims_;
   int max_guard_dim_ = 0;
   OutputFunction common_output_;
+  std::string constant_input_reason_;
   ModeGraph graph_;
   std::uint64_t id_ = 0;
 };
@@ -181,6 +190,10 @@ class HybridAutomaton::Builder {
   /// An output y = h(t, x, u) in R^output_dim shared by all modes (a mode's own output overrides it).
   /// Without a function every mode must define its own output.
   Builder& set_output(int output_dim, OutputFunction output = {});
+  /// Declares that the automaton's flows are exact only under a constant input (an empty signal
+  /// or constant_input(u)); `reason` says why and what to do instead, and is the message with
+  /// which make_context and the solvers refuse any other signal.
+  Builder& require_constant_input(std::string reason);
 
   /// Checks the model and returns the automaton. Throws ModelError naming the culprit for: no
   /// modes, duplicate names, a mode without a flow, a transition with an unknown source or target
@@ -194,6 +207,7 @@ class HybridAutomaton::Builder {
   int input_dim_;
   int output_dim_ = 0;
   OutputFunction common_output_;
+  std::string constant_input_reason_;
   std::vector<Mode> modes_;
   std::vector<Transition> transitions_;
 };

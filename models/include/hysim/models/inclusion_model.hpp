@@ -9,9 +9,8 @@
 //   HybridAutomaton ha = stick_slip_automaton(belt);                    // l = 1 maps only
 //   Context ctx = ha.make_context(belt.x0, 0.0, belt.input);            // mode from the state
 //
-// A constant input is one call: model.set_constant_input(Vector::Constant(1, 0.2)).
-#include <cmath>
-#include <limits>
+// A constant input is one call: model.set_constant_input(Vector::Constant(1, 0.2)). The input
+// and its time scale follow the input contract (input.hpp).
 #include <string>
 
 #include "hysim/core/context.hpp"
@@ -26,20 +25,21 @@ struct InclusionModel {
   LureInclusion inclusion;
   InputSignal input = {};  ///< u(t), writes inclusion.input_dim() entries; empty: u = 0
   /// The time over which u(t) changes appreciably (1/omega for sin(omega t)), for solvers that
-  /// must not step over its features; infinity: u is constant.
-  double input_time_scale = std::numeric_limits<double>::infinity();
+  /// must not step over its features; 0: not declared (a constant input needs none).
+  double input_time_scale = 0.0;
   Vector x0;
   double t_end = 10.0;  ///< a horizon that shows the model's behaviour
 
-  /// u(t) = u for all t (input_time_scale infinity).
+  /// u(t) = u for all t: input = constant_input(u), no time scale.
   void set_constant_input(Vector u);
-  bool input_is_constant() const { return std::isinf(input_time_scale); }
+  /// is_constant_input(input): no signal or a ConstantInput.
+  bool input_is_constant() const { return is_constant_input(input); }
   /// u(t) as a vector of inclusion.input_dim() entries.
   Vector input_at(double t) const;
 };
 
-/// make_stick_slip_automaton() of a scalar-map model, declaring its input constant when it is.
-/// Throws ModelError as make_stick_slip_automaton() does, and if the map is not scalar.
+/// make_stick_slip_automaton() of a scalar-map model. Throws ModelError as
+/// make_stick_slip_automaton() does, and if the map is not scalar.
 HybridAutomaton stick_slip_automaton(const InclusionModel& model);
 
 }  // namespace hysim::models

@@ -119,8 +119,7 @@ struct LureExperimentResult {
 };
 
 /// Throws ModelError / ArgumentError for bad wiring; sampled needs l = 1 (the plant's exact
-/// stick/slip automaton, built with StickSlipInput::constant since `input` is constant, so a
-/// feedthrough D != 0 is fine). A failed run throws std::runtime_error with the solver's report.
+/// stick/slip automaton, run under constant_input(input), so a feedthrough D != 0 is fine). A failed run throws std::runtime_error with the solver's report.
 LureExperimentResult run_lure_experiment(const LureExperiment& experiment);
 
 }  // namespace hysim

@@ -32,10 +32,11 @@
 //
 // The input is the context's: input_dim() == m, and flows and guards read u(t) from their
 // arguments, so lambda_req follows a time-varying input. lambda_req ignores d(D u)/dt, so a
-// feedthrough D != 0 needs a constant input: the build refuses D != 0 unless the caller declares
-// StickSlipInput::constant, and the stick invariant (v = s) stops a run whose D u(t) moves anyway.
+// feedthrough D != 0 needs a constant input (the input contract, input.hpp): the automaton is
+// built with Builder::require_constant_input, and make_context and the event-driven solvers
+// refuse any signal other than constant_input(u) or none with an ArgumentError.
 //
-//   HybridAutomaton ha = make_stick_slip_automaton(belt.inclusion, StickSlipInput::constant);   // belt: D = -1
+//   HybridAutomaton ha = make_stick_slip_automaton(belt.inclusion);   // belt: D = -1
 //   Context ctx = ha.make_context(belt.x0, 0.0, belt.input);   // mode from the state
 //   simulate_event_driven(ha, ctx, options, arc);
 #include "hysim/core/context.hpp"
@@ -44,14 +45,10 @@
 
 namespace hysim {
 
-/// What the caller promises about u(t). Only matters when the system has a feedthrough D != 0.
-enum class StickSlipInput { time_varying, constant };
-
 /// Throws ModelError as inclusion.validate() does, and if the map has more than one component
 /// (use ContactEventDriven for l > 1), its component does not have exactly one set-valued point
-/// with a bounded set, H G <= 0 (the multiplier must act against v for stick to exist), or
-/// D != 0 without StickSlipInput::constant (a time-varying D u(t) is not supported).
-HybridAutomaton make_stick_slip_automaton(const LureInclusion& inclusion,
-                                          StickSlipInput input = StickSlipInput::time_varying);
+/// with a bounded set, or H G <= 0 (the multiplier must act against v for stick to exist). With
+/// D != 0 the automaton needs a constant input (HybridAutomaton::constant_input_reason).
+HybridAutomaton make_stick_slip_automaton(const LureInclusion& inclusion);
 
 }  // namespace hysim

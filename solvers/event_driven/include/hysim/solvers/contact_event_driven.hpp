@@ -59,8 +59,9 @@
 //
 // Limits, as the l = 1 automaton's: two crossings of one root inside one CVODE step are not seen
 // (CVODE compares step ends; declare ContactState::input_time_scale or bound options.max_step
-// when a multiplier depends on a fast input); d(D u)/dt is ignored, so D != 0 needs
-// ContactInput::constant.
+// when a multiplier depends on a fast input); d(D u)/dt is ignored, so D != 0 needs a constant
+// input (the input contract, input.hpp: constant_input(u) or no signal), which make_state and
+// run() check.
 //
 // Why a solver of its own and not a HybridAutomaton for simulate_event_driven: the automaton and
 // its engine index everything by an enumerated ModeId (transitions_from, guard_dim per mode,
@@ -92,8 +93,9 @@
 //
 // Errors: ModelError at construction for an invalid inclusion (LureInclusion::validate), a set value
 // that is unbounded, (H G)_ii <= 0 for a contact with a set-valued point, a singular H_S G_S
-// (when first met; the message names the contacts), D != 0 without ContactInput::constant.
-// ArgumentError for invalid or refused options, a state of the wrong size, non-finite x0 / t0,
+// (when first met; the message names the contacts). ArgumentError for invalid or refused
+// options, a time-varying input with D != 0, a state of the wrong size, non-finite x0 / t0, an
+// input time scale the contract refuses (check_input_time_scale),
 // regions out of range or inconsistent with v, and a non-finite input u(t) (thrown from run() at
 // the time it is met). Run failures (CVODE) come back in the summary, as with
 // simulate_event_driven.
@@ -107,9 +109,6 @@
 
 namespace hysim {
 
-/// What the caller promises about u(t); matters only with a feedthrough D != 0.
-enum class ContactInput { time_varying, constant };
-
 /// The run-time state of a contact simulation.
 struct ContactState {
   double t = 0.0;
@@ -117,9 +116,10 @@ struct ContactState {
   std::vector<int> regions;  ///< regions[i]: region of contact i (ScalarSetValuedMap::region numbering)
   int jump_index = 0;
   InputSignal input = {};  ///< u(t); empty: u = 0
-  /// The time over which u(t) changes appreciably (1/omega for sin(omega t)); 0 or infinity: not
-  /// declared. When declared, CVODE's step is at most this (and options.max_step), so a stuck
-  /// contact's multiplier, which follows u(t) while x may stand still, is not stepped over.
+  /// The input contract's time scale (input.hpp): 0 not declared, else the time over which u(t)
+  /// changes appreciably (1/omega for sin(omega t)). When declared, CVODE's step is at most this
+  /// (and options.max_step), so a stuck contact's multiplier, which follows u(t) while x may
+  /// stand still, is not stepped over.
   double input_time_scale = 0.0;
 };
 
@@ -132,8 +132,7 @@ struct ContactRunStats {
 class ContactEventDriven {
  public:
   /// Checks the model and the options (see Options and Errors above).
-  ContactEventDriven(const LureInclusion& inclusion, EventDrivenOptions options,
-                     ContactInput input = ContactInput::time_varying);
+  ContactEventDriven(const LureInclusion& inclusion, EventDrivenOptions options);
   ~ContactEventDriven();
   ContactEventDriven(ContactEventDriven&&) noexcept;
   ContactEventDriven& operator=(ContactEventDriven&&) noexcept;

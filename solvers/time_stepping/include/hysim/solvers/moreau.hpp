@@ -107,7 +107,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "hysim/core/constant_input.hpp"
+#include "hysim/core/input.hpp"
 #include "hysim/core/context.hpp"
 #include "hysim/core/hybrid_arc.hpp"
 #include "hysim/core/lure_inclusion.hpp"
@@ -148,6 +148,9 @@ struct MoreauState {
   std::vector<int> regions;  ///< the reported phase: regions[i] = region of component i (see the reversal rule)
   int jump_index = 0;        ///< phase changes reported so far (one per component change)
   InputSignal input = {};    ///< u(t); empty means u = 0
+  /// The input contract's time scale (input.hpp): 0 not declared; else advance_to refuses a step
+  /// h longer than it (a fixed step cannot resolve an input that changes within it).
+  double input_time_scale = 0.0;
   /// Held-back arrivals at a set-valued point (the reversal rule): pending_point[i] is the region
   /// of the point component i reached on the step ending at pending_t (state pending_x), -1 if none.
   std::vector<int> pending_point;
@@ -161,9 +164,10 @@ struct MoreauState {
 /// regions of v0. For l = 1 with v0 on a set-valued point, the phase and lambda come from the
 /// multiplier that would hold v still, H (A x0 + B u) / (H G): stick if it lies in rho(v0), else the
 /// slip phase on the side it pushes to (as stick_slip_initial_mode() does for the automaton). Throws
-/// ArgumentError on a dimension mismatch or non-finite x0 / t0, ModelError as inclusion.validate().
+/// ArgumentError on a dimension mismatch, non-finite x0 / t0 or an input time scale the contract
+/// refuses (check_input_time_scale), ModelError as inclusion.validate().
 MoreauState make_moreau_state(const LureInclusion& inclusion, const Vector& x0, double t0 = 0.0,
-                              InputSignal input = {});
+                              InputSignal input = {}, double input_time_scale = 0.0);
 
 /// One reported phase change of one component (see the reversal rule for its time).
 struct MoreauPhaseChange {
@@ -317,7 +321,8 @@ class MoreauStepper {
   /// steps, phase changes, Newton iterations, largest residual, wall time; t_final and the
   /// termination at its end), as EventDrivenSimulator::advance_to does; the stepper keeps no
   /// record of earlier calls (the run's state is the caller's MoreauState). Throws ArgumentError
-  /// for a state of the wrong size, non-finite, or past t_end.
+  /// for a state of the wrong size, non-finite, or past t_end, and for options().h longer than
+  /// the state's declared input_time_scale.
   MoreauSummary advance_to(double t_end, MoreauState& state, MoreauSink& sink);
   /// The same into `arc` (an ArcRecorder with options().record_every, reserved for the run).
   MoreauSummary advance_to(double t_end, MoreauState& state, HybridArc& arc);
