@@ -243,10 +243,10 @@ TEST_CASE("Contacts with coupled multipliers (H G not diagonal) agree with Morea
   B(2, 0) = 1.0;
   H(0, 2) = 1.0;
   H(1, 2) = -1.0, H(1, 3) = 1.0;
-  const LureSystem system{.A = A, .B = B, .C = Matrix::Zero(0, 4), .G = H.transpose(), .H = H};
-  const DiagonalMap map = DiagonalMap::product(SignMap(-0.3, 0.3), SignMap(-0.15, 0.15));
+  const LureInclusion inclusion{.system = {.A = A, .B = B, .C = Matrix::Zero(0, 4), .G = H.transpose(), .H = H},
+                                .map = DiagonalMap::product(SignMap(-0.3, 0.3), SignMap(-0.15, 0.15))};
   const InputSignal input = [](double t, VectorRef u) { u[0] = 1.2 * std::sin(1.5 * t); };
-  ContactEventDriven solver(LureInclusion{system, map}, per_contact(tight(12.0)));
+  ContactEventDriven solver(inclusion, per_contact(tight(12.0)));
   ContactState state = solver.make_state(Vector::Zero(4), 0.0, input);
   HybridArc arc;
   REQUIRE(solver.run(state, arc).ok());
@@ -259,9 +259,9 @@ TEST_CASE("Contacts with coupled multipliers (H G not diagonal) agree with Morea
     o.h = h;
     o.t_end = 12.0;
     o.record_every = 0;
-    MoreauState ms = make_moreau_state(LureInclusion{system, map}, Vector::Zero(4), 0.0, input);
+    MoreauState ms = make_moreau_state(inclusion, Vector::Zero(4), 0.0, input);
     HybridArc marc;
-    REQUIRE(simulate_moreau(LureInclusion{system, map}, ms, o, marc).ok());
+    REQUIRE(simulate_moreau(inclusion, ms, o, marc).ok());
     const auto want = events_of(marc);
     INFO("h = " << h << " Moreau: " << labels_text(want));
     REQUIRE(want.size() == got.size());
@@ -391,10 +391,10 @@ TEST_CASE("Simultaneous events: twin contacts change at the same instant, one ev
   A(2, 2) = A(3, 3) = -0.05;
   B(2, 0) = B(3, 0) = 1.0;
   H(0, 2) = H(1, 3) = 1.0;
-  const LureSystem system{.A = A, .B = B, .C = Matrix::Zero(0, 4), .G = H.transpose(), .H = H};
-  const DiagonalMap map = DiagonalMap::product(SignMap(-0.4, 0.4), SignMap(-0.4, 0.4));
+  const LureInclusion inclusion{.system = {.A = A, .B = B, .C = Matrix::Zero(0, 4), .G = H.transpose(), .H = H},
+                                .map = DiagonalMap::product(SignMap(-0.4, 0.4), SignMap(-0.4, 0.4))};
   const InputSignal input = [](double t, VectorRef u) { u[0] = std::sin(2.0 * t); };
-  ContactEventDriven solver(LureInclusion{system, map}, per_contact(tight(10.0)));
+  ContactEventDriven solver(inclusion, per_contact(tight(10.0)));
   ContactState state = solver.make_state(Vector::Zero(4), 0.0, input);
   HybridArc arc;
   REQUIRE(solver.run(state, arc).ok());
@@ -415,9 +415,9 @@ TEST_CASE("Simultaneous events: twin contacts change at the same instant, one ev
   o.h = 1e-4;
   o.t_end = 10.0;
   o.record_every = 0;
-  MoreauState ms = make_moreau_state(LureInclusion{system, map}, Vector::Zero(4), 0.0, input);
+  MoreauState ms = make_moreau_state(inclusion, Vector::Zero(4), 0.0, input);
   HybridArc marc;
-  REQUIRE(simulate_moreau(LureInclusion{system, map}, ms, o, marc).ok());
+  REQUIRE(simulate_moreau(inclusion, ms, o, marc).ok());
   const auto want = events_of(marc);
   REQUIRE(want.size() == got.size());
   for (std::size_t e = 0; e < got.size(); ++e) CHECK(got[e].label == want[e].label);

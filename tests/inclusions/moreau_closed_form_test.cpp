@@ -194,15 +194,15 @@ TEST_CASE("Coupled multipliers: the semismooth Newton step solves the inclusion"
   G(2, 1) = 0.3;  // a coupling through the multipliers, so M is not diagonal
   H(0, 2) = 1.0;
   H(1, 3) = 1.0;
-  const LureSystem system{.A = A, .B = B, .C = Matrix::Identity(4, 4), .G = G, .H = H};
-  const DiagonalMap map = DiagonalMap::product(SignMap(-0.4, 0.4), SignMap(-0.3, 0.3));
+  const LureInclusion inclusion{.system = {.A = A, .B = B, .C = Matrix::Identity(4, 4), .G = G, .H = H},
+                                .map = DiagonalMap::product(SignMap(-0.4, 0.4), SignMap(-0.3, 0.3))};
   MoreauOptions options;
   options.h = 1e-3;
   options.t_end = 10.0;
   MoreauState state =
-      make_moreau_state(LureInclusion{system, map}, Vector::Zero(4), 0.0, [](double t, VectorRef u) { u[0] = std::sin(t); });
+      make_moreau_state(inclusion, Vector::Zero(4), 0.0, [](double t, VectorRef u) { u[0] = std::sin(t); });
   HybridArc arc;
-  const MoreauSummary summary = simulate_moreau(LureInclusion{system, map}, state, options, arc);
+  const MoreauSummary summary = simulate_moreau(inclusion, state, options, arc);
   REQUIRE(summary.ok());
   REQUIRE(summary.max_step_residual < 1e-9);
   REQUIRE(summary.jumps >= 2);
@@ -212,15 +212,15 @@ TEST_CASE("Coupled multipliers: the semismooth Newton step solves the inclusion"
 
 TEST_CASE("A sweeping process xdot in -1 - N_{x >= 0}(x) stops exactly on the constraint", "[moreau][normal_cone]") {
   // Complementarity: the state slides down at unit speed and stays at x = 0 from t = x0 on.
-  const LureSystem system{.A = Matrix::Zero(1, 1), .B = Matrix::Ones(1, 1), .C = Matrix::Ones(1, 1),
-                          .G = Matrix::Ones(1, 1), .H = Matrix::Ones(1, 1)};
-  const DiagonalMap cone = IntervalNormalCone(0.0, kInfinity);
+  const LureInclusion inclusion{.system = {.A = Matrix::Zero(1, 1), .B = Matrix::Ones(1, 1), .C = Matrix::Ones(1, 1),
+                                           .G = Matrix::Ones(1, 1), .H = Matrix::Ones(1, 1)},
+                                .map = IntervalNormalCone(0.0, kInfinity)};
   MoreauOptions options;
   options.h = 0.01;
   options.t_end = 2.0;
-  MoreauState state = make_moreau_state(LureInclusion{system, cone}, Vector::Constant(1, 0.75), 0.0, constant_input(Vector::Constant(1, -1.0)));
+  MoreauState state = make_moreau_state(inclusion, Vector::Constant(1, 0.75), 0.0, constant_input(Vector::Constant(1, -1.0)));
   HybridArc arc;
-  const MoreauSummary summary = simulate_moreau(LureInclusion{system, cone}, state, options, arc);
+  const MoreauSummary summary = simulate_moreau(inclusion, state, options, arc);
   REQUIRE(summary.ok());
   for (std::size_t i = 0; i < arc.size(); ++i) REQUIRE(arc.state(i)[0] == Approx(std::max(0.75 - arc.time(i), 0.0)).margin(1e-12));
   REQUIRE(state.x[0] == 0.0);

@@ -139,17 +139,17 @@ TEST_CASE("l = 3: every step equals the step problem solved by enumerating its 2
       0.2, 0.3, 1.0;   // symmetric positive definite: M = h G couples all three multipliers
   Vector b(3);
   b << 0.3, -2.5, 1.2;  // below, above and near the friction levels the coupling leaves
-  const LureSystem system{.A = Matrix::Zero(3, 3), .B = Matrix::Identity(3, 3), .C = Matrix::Identity(3, 3), .G = G,
-                          .H = Matrix::Identity(3, 3)};
-  const DiagonalMap map = DiagonalMap::product(SignMap(), SignMap(), SignMap());
+  const LureInclusion inclusion{.system = {.A = Matrix::Zero(3, 3), .B = Matrix::Identity(3, 3), .C = Matrix::Identity(3, 3),
+                                           .G = G, .H = Matrix::Identity(3, 3)},
+                                .map = DiagonalMap::product(SignMap(), SignMap(), SignMap())};
   Vector x0(3);
   x0 << 1.0, -0.4, -0.8;
   MoreauOptions options;
   options.h = 0.05;
   options.t_end = 3.0;
-  MoreauState state = make_moreau_state(LureInclusion{system, map}, x0, 0.0, constant_input(b));
+  MoreauState state = make_moreau_state(inclusion, x0, 0.0, constant_input(b));
   HybridArc arc;
-  const MoreauSummary summary = simulate_moreau(LureInclusion{system, map}, state, options, arc);
+  const MoreauSummary summary = simulate_moreau(inclusion, state, options, arc);
   REQUIRE(summary.ok());
   long checked = 0, with_zero = 0;
   for (std::size_t i = 1; i < arc.size(); ++i) {

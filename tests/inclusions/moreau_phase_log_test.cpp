@@ -197,8 +197,7 @@ TEST_CASE("Events only and a streaming sink keep memory bounded, the CSV stream 
 }
 
 TEST_CASE("Progress is reported during a long run", "[moreau][progress]") {
-  const LureSystem system = forced_friction_oscillator(0.8);
-  const DiagonalMap sign = SignMap(-1.0, 1.0);
+  const LureInclusion inclusion{.system = forced_friction_oscillator(0.8), .map = SignMap(-1.0, 1.0)};
   MoreauOptions options;
   options.h = 1e-5;
   options.t_end = 1.0;  // 1e5 steps
@@ -210,9 +209,9 @@ TEST_CASE("Progress is reported during a long run", "[moreau][progress]") {
     reported.push_back(t);
     REQUIRE(steps == std::lround(t / options.h));
   };
-  MoreauState state = make_moreau_state(LureInclusion{system, sign}, Vector::Zero(2), 0.0, forcing);
+  MoreauState state = make_moreau_state(inclusion, Vector::Zero(2), 0.0, forcing);
   NullSink nothing;
-  REQUIRE(simulate_moreau(LureInclusion{system, sign}, state, options, nothing).ok());
+  REQUIRE(simulate_moreau(inclusion, state, options, nothing).ok());
   INFO(reported.size() << " reports");
   REQUIRE(reported.size() >= 1e5 / 1024 - 1);
   REQUIRE(reported.size() <= 1e5 / 1024 + 1);
@@ -221,7 +220,7 @@ TEST_CASE("Progress is reported during a long run", "[moreau][progress]") {
   // An interval longer than any run reports nothing.
   options.progress_interval_s = 3600.0;
   reported.clear();
-  MoreauState again = make_moreau_state(LureInclusion{system, sign}, Vector::Zero(2), 0.0, forcing);
-  REQUIRE(simulate_moreau(LureInclusion{system, sign}, again, options, nothing).ok());
+  MoreauState again = make_moreau_state(inclusion, Vector::Zero(2), 0.0, forcing);
+  REQUIRE(simulate_moreau(inclusion, again, options, nothing).ok());
   REQUIRE(reported.empty());
 }

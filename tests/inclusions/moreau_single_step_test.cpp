@@ -57,14 +57,13 @@ TEST_CASE("step() repeated gives the states of a recorded run, step for step", "
 }
 
 TEST_CASE("step(state, u_now, u_next) is step(state) with the input passed in", "[moreau][single_step]") {
-  const LureSystem system = forced_friction_oscillator();
-  const DiagonalMap rho = SignMap(-0.4, 0.4);
+  const LureInclusion inclusion{.system = forced_friction_oscillator(), .map = SignMap(-0.4, 0.4)};
   MoreauOptions options;
   options.h = 1e-2;
   options.theta = 0.5;  // the input at both ends of the step matters
-  MoreauStepper stepper(LureInclusion{system, rho}, options);
-  MoreauState from_signal = make_moreau_state(LureInclusion{system, rho}, Vector::Zero(2), 0.0, step_forcing);
-  MoreauState given = make_moreau_state(LureInclusion{system, rho}, Vector::Zero(2));
+  MoreauStepper stepper(inclusion, options);
+  MoreauState from_signal = make_moreau_state(inclusion, Vector::Zero(2), 0.0, step_forcing);
+  MoreauState given = make_moreau_state(inclusion, Vector::Zero(2));
   Vector u_now(1), u_next(1);
   for (int k = 0; k < 1000; ++k) {
     step_forcing(given.t, u_now);
@@ -78,10 +77,9 @@ TEST_CASE("step(state, u_now, u_next) is step(state) with the input passed in", 
 
 TEST_CASE("step() allocates nothing", "[moreau][single_step][allocation]") {
   HYSIM_SKIP_UNLESS_COUNTING_ALLOCATIONS();
-  const LureSystem system = forced_friction_oscillator();
-  const DiagonalMap rho = SignMap(-0.4, 0.4);
-  MoreauStepper stepper(LureInclusion{system, rho}, MoreauOptions{});
-  MoreauState state = make_moreau_state(LureInclusion{system, rho}, Vector::Zero(2));
+  const LureInclusion inclusion{.system = forced_friction_oscillator(), .map = SignMap(-0.4, 0.4)};
+  MoreauStepper stepper(inclusion, MoreauOptions{});
+  MoreauState state = make_moreau_state(inclusion, Vector::Zero(2));
   Vector u_now(1), u_next(1);
   const long before = test::heap_allocations();
   for (int k = 0; k < 20000; ++k) {
@@ -96,10 +94,9 @@ TEST_CASE("step() allocates nothing", "[moreau][single_step][allocation]") {
 }
 
 TEST_CASE("A failed step reports it and leaves the state as it was", "[moreau][single_step][errors]") {
-  const LureSystem system = forced_friction_oscillator();
-  const DiagonalMap rho = SignMap(-0.4, 0.4);
-  MoreauStepper stepper(LureInclusion{system, rho}, MoreauOptions{});
-  MoreauState state = make_moreau_state(LureInclusion{system, rho}, (Vector(2) << 1.0, 0.5).finished());
+  const LureInclusion inclusion{.system = forced_friction_oscillator(), .map = SignMap(-0.4, 0.4)};
+  MoreauStepper stepper(inclusion, MoreauOptions{});
+  MoreauState state = make_moreau_state(inclusion, (Vector(2) << 1.0, 0.5).finished());
   const Vector x_before = state.x;
   const Vector u_now = Vector::Zero(1), u_bad = Vector::Constant(1, std::numeric_limits<double>::quiet_NaN());
   const MoreauStepReport report = stepper.step(state, u_now, u_bad);
