@@ -86,7 +86,7 @@ int main() {
     fmt::print("  t = {:.4f} s  {:<13} p = {:.5f} m  v = {:.5f} m/s\n", arc.event_time(e), arc.event_label(e),
                arc.state_before(e)[0], arc.state_before(e)[1]);
   fmt::print("stick phases:\n");
-  const auto sticks = stick_intervals(arc, "stick");
+  const auto sticks = stick_intervals(arc, friction);
   for (const StickInterval& s : sticks)
     fmt::print("  [{:.4f}, {:.4f}] s{}\n", s.entry, s.exit, s.closed ? "" : " (still stuck at the end)");
 

@@ -67,7 +67,7 @@ int main() {
   const EventDrivenSummary s1 = simulate_event_driven(automaton, ctx, reference_options, reference);
   fmt::print("stick/slip automaton: {}\n", s1.brief_report());
   print_events("reference", reference);
-  for (const StickInterval& s : stick_intervals(reference, "stick"))
+  for (const StickInterval& s : stick_intervals(reference, friction.component(0)))
     fmt::print("  stuck [{:.3f}, {:.3f}] s\n", s.entry, s.exit);
 
   // 2. The contact solver, with the same options.

@@ -1,6 +1,7 @@
 #include "hysim/core/arc_analysis.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -109,12 +110,40 @@ double settling_time(std::span<const double> times, std::span<const double> valu
   return last_time_outside(times, values, fraction * peak);
 }
 
-std::vector<StickInterval> stick_intervals(const HybridArc& arc, std::string_view stick_mode, std::size_t component,
+namespace {
+
+// Per mode of the arc: is it a stick phase of `contact`? Only visited modes are read, and each
+// must be a region of the map.
+std::vector<char> stick_modes(const HybridArc& arc, const ScalarSetValuedMap& contact, std::size_t component,
+                              char separator) {
+  std::vector<std::string> names;
+  for (int r = 0; r < contact.region_count(); ++r) names.push_back(contact.region_name(r));
+  std::vector<char> visited(arc.mode_names().size(), 0), stuck(arc.mode_names().size(), 0);
+  for (std::size_t i = 0; i < arc.size(); ++i) {
+    const ModeId q = arc.mode(i);
+    if (visited.at(q)) continue;
+    visited[q] = 1;
+    const std::string name = name_of(arc, i, component, separator);
+    const auto at = std::find(names.begin(), names.end(), name);
+    if (at == names.end())
+      throw ArgumentError(fmt::format("stick phases of {}: the arc's mode '{}' (component {} of '{}') is no region of this "
+                                      "map, whose regions are {}; pass the map the arc was made with, and the component "
+                                      "and separator of its contact",
+                                      contact.describe(), name, component, arc.mode_names()[q], fmt::join(names, ", ")));
+    stuck[q] = ScalarSetValuedMap::is_stick_region(static_cast<int>(at - names.begin()));
+  }
+  return stuck;
+}
+
+}  // namespace
+
+std::vector<StickInterval> stick_intervals(const HybridArc& arc, const ScalarSetValuedMap& contact, std::size_t component,
                                            char separator) {
+  const std::vector<char> stick = stick_modes(arc, contact, component, separator);
   std::vector<StickInterval> out;
   bool stuck = false;
   for (std::size_t i = 0; i < arc.size(); ++i) {
-    const bool now = name_of(arc, i, component, separator) == stick_mode;
+    const bool now = stick[arc.mode(i)] != 0;
     if (now && !stuck) out.push_back({arc.time(i), arc.time(i), false});
     if (!now && stuck) {
       out.back().exit = arc.time(i);
@@ -126,10 +155,10 @@ std::vector<StickInterval> stick_intervals(const HybridArc& arc, std::string_vie
   return out;
 }
 
-StickSlipCycle last_stick_slip_cycle(const HybridArc& arc, std::string_view stick_mode, std::size_t component,
+StickSlipCycle last_stick_slip_cycle(const HybridArc& arc, const ScalarSetValuedMap& contact, std::size_t component,
                                      char separator) {
   StickSlipCycle cycle;
-  const auto phases = stick_intervals(arc, stick_mode, component, separator);
+  const auto phases = stick_intervals(arc, contact, component, separator);
   for (const auto& p : phases) {
     cycle.stick_entries.push_back(p.entry);
     if (p.closed) cycle.stick_exits.push_back(p.exit);

@@ -224,7 +224,7 @@ LureExperimentResult run_lure_monolithic(const LureExperiment& e, const LoopTran
     r.x.emplace_back(arc.state(i).head(n));
     r.xhat.emplace_back(arc.state(i).tail(n));
   }
-  r.stick_slip = last_stick_slip_cycle(arc, "stick", 0, ',');  // the plant's contact in the Moreau phase names
+  r.stick_slip = last_stick_slip_cycle(arc, joint.map.component(0), 0, ',');  // the plant's first contact
   // The joint map's first l components are the plant's contacts, the next l the observer's.
   const int l = e.plant.multiplier_dim();
   for (std::size_t k = 0; k < arc.events().size(); ++k) {
@@ -266,7 +266,7 @@ LureExperimentResult run_lure_sampled(const LureExperiment& e, const LoopTransfo
     if ((run.termination != Termination::not_run && run.termination != Termination::reached_end_time) || !sim.context().state().allFinite())
       throw std::runtime_error("run_lure_experiment (sampled): " + run.brief_report());
   }
-  r.stick_slip = last_stick_slip_cycle(sim.arc(), "stick");
+  r.stick_slip = last_stick_slip_cycle(sim.arc(), e.map.component(0));
   r.plant_switches = static_cast<long>(sim.arc().events().size());
   r.observer_switches = state.mode_switches;
   r.solver_report = sim.summary().brief_report();

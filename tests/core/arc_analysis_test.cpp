@@ -5,6 +5,7 @@
 
 #include "hysim/core/arc_analysis.hpp"
 #include "hysim/core/errors.hpp"
+#include "hysim/core/set_valued/piecewise_linear_maps.hpp"
 
 using namespace hysim;
 using Catch::Contains;
@@ -149,6 +150,7 @@ TEST_CASE("settling time to a band: for a noisy signal whose error never falls b
 TEST_CASE("the last complete stick-slip cycle: period between stick entries, duration of the stick") {
   // stick on [0, 1) (the initial phase, not entered), slip, stick [2, 2.5], slip, stick [4, 4.7],
   // slip, stick [6, end=6.2] still stuck at the end.
+  const SignMap coulomb(-1.0, 1.0);  // names its regions slip-, stick, slip+
   HybridArc arc({"slip+", "stick", "slip-"}, 1);
   const Vector x = Vector::Zero(1);
   int j = 0;
@@ -173,14 +175,14 @@ TEST_CASE("the last complete stick-slip cycle: period between stick entries, dur
   flow(4.7, 6.0, 2);
   jump(6.0, 2, 1);
   flow(6.0, 6.2, 1);
-  const StickSlipCycle c = last_stick_slip_cycle(arc, "stick");
+  const StickSlipCycle c = last_stick_slip_cycle(arc, coulomb);
   REQUIRE(c.complete);
   CHECK(c.cycle_start_s == 4.0);
   CHECK(c.period_s == Approx(2.0).margin(1e-15));
   CHECK(c.stick_duration_s == Approx(0.7).margin(1e-15));
   CHECK(c.stick_entries == std::vector<double>{0.0, 2.0, 4.0, 6.0});
   CHECK(c.stick_exits == std::vector<double>{1.0, 2.5, 4.7});
-  const auto phases = stick_intervals(arc, "stick");
+  const auto phases = stick_intervals(arc, coulomb);
   REQUIRE(phases.size() == 4);
   CHECK_FALSE(phases.back().closed);
   CHECK(phases.back().exit == 6.2);
@@ -192,6 +194,43 @@ TEST_CASE("the last complete stick-slip cycle: period between stick entries, dur
     short_arc.add_event(1.0, 0, 0, 1, short_arc.add_label("x"), x, x);
     short_arc.add_sample(1.0, 1, 1, x);
     short_arc.add_sample(2.0, 1, 1, x);
-    CHECK_FALSE(last_stick_slip_cycle(short_arc, "stick").complete);
+    CHECK_FALSE(last_stick_slip_cycle(short_arc, coulomb).complete);
   }
+}
+
+TEST_CASE("stick phases are the map's set-valued points, named by the map, and an arc of another map is refused") {
+  // The normal cone of [-0.5, 0.5] has two set-valued points, which it names lower_contact and
+  // upper_contact: both are stick phases. Keyed on the word "stick" they would vanish.
+  const IntervalNormalCone zone(-0.5, 0.5);
+  REQUIRE(zone.region_count() == 5);
+  std::vector<std::string> names;
+  for (int r = 0; r < zone.region_count(); ++r) names.push_back(zone.region_name(r));
+  HybridArc arc(names, 1);
+  const Vector x = Vector::Zero(1);
+  // free [0, 1), lower_contact [1, 2], free (2, 3), upper_contact [3, 4].
+  const std::vector<std::pair<ModeId, double>> visits = {{2, 1.0}, {1, 2.0}, {2, 3.0}, {3, 4.0}};
+  double t = 0.0;
+  int j = 0;
+  for (std::size_t k = 0; k < visits.size(); ++k) {
+    arc.add_sample(t, j, visits[k].first, x);
+    arc.add_sample(visits[k].second, j, visits[k].first, x);
+    t = visits[k].second;
+    if (k + 1 < visits.size()) arc.add_event(t, j++, visits[k].first, visits[k + 1].first, arc.add_label("x"), x, x);
+  }
+  const auto phases = stick_intervals(arc, zone);
+  REQUIRE(phases.size() == 2);
+  CHECK(phases[0].entry == 1.0);
+  CHECK(phases[0].exit == 2.0);
+  CHECK(phases[0].closed);
+  CHECK(phases[1].entry == 3.0);
+  CHECK_FALSE(phases[1].closed);
+  // The same arc read with a Coulomb law: its modes are no regions of it.
+  CHECK_THROWS_WITH(stick_intervals(arc, SignMap(-1.0, 1.0)),
+                    Contains("mode 'free'") && Contains("no region of this map") && Contains("slip-, stick, slip+"));
+  // A product arc read at a component it does not have.
+  HybridArc product({"stick|slip+"}, 1);
+  product.add_sample(0.0, 0, 0, x);
+  CHECK(stick_intervals(product, SignMap(-1.0, 1.0), 0, '|').size() == 1);
+  CHECK(stick_intervals(product, SignMap(-1.0, 1.0), 1, '|').empty());
+  CHECK_THROWS_WITH(stick_intervals(product, SignMap(-1.0, 1.0), 2, '|'), Contains("no component 2"));
 }

@@ -8,7 +8,7 @@
 //   long moved = component_switches(arc, 0);           // events that change the plant's mode
 //   double ts = settling_time(t, e, 0.01);             // last time |e| > 1 % of its peak
 //   double tn = settling_time_to_band(t, e, 2e-3);     // last time |e| > 2e-3 (a noise floor)
-//   StickSlipCycle c = last_stick_slip_cycle(arc, "stick");
+//   StickSlipCycle c = last_stick_slip_cycle(arc, friction);   // friction: the contact's map
 //   if (c.complete) fmt::print("period {} s, stuck {} s\n", c.period_s, c.stick_duration_s);
 //
 // A mode name of a coupled run joins the component modes with '|' (couple()); a phase of a
@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "hysim/core/hybrid_arc.hpp"
+#include "hysim/core/set_valued/scalar_set_valued_map.hpp"
 
 namespace hysim {
 
@@ -56,15 +57,21 @@ double settling_time_to_band(std::span<const double> times, std::span<const doub
 double settling_time(std::span<const double> times, std::span<const double> values, double fraction = 0.01);
 
 /// Stick phases of a friction contact, from the arc's modes: an interval [entry, exit] during
-/// which the mode's name equals `stick_mode`. With a `separator` the name is split there and its
-/// `component`-th part is compared: '|' for couple()'s product modes ("stick|slip+"), ',' for the
+/// which the mode is a stick phase of `contact`, the contact's map, i.e. its name is the
+/// ScalarSetValuedMap::region_name() of a set-valued point of that map ("stick" for a map with one
+/// such point, "point0", "point1", ... or a map's own names for more). The map owns the names, so
+/// a caller never spells one. With a `separator` the mode name is split there and its
+/// `component`-th part is read: '|' for couple()'s product modes ("stick|slip+"), ',' for the
 /// per-contact phases of a Moreau or per-contact event-driven arc ("stick,slip+", DiagonalMap).
+/// Throws ArgumentError if the arc visits a mode whose name (part) is no region of `contact`: the
+/// arc was not made with this map (or the component or separator is wrong), and reading it anyway
+/// would report no stick phase at all.
 struct StickInterval {
   double entry = 0.0;
   double exit = 0.0;  ///< the arc's end when still stuck there (then `closed` is false)
   bool closed = true;
 };
-std::vector<StickInterval> stick_intervals(const HybridArc& arc, std::string_view stick_mode,
+std::vector<StickInterval> stick_intervals(const HybridArc& arc, const ScalarSetValuedMap& contact,
                                            std::size_t component = 0, char separator = '\0');
 
 /// The last complete stick-slip cycle: between the entries of the last two closed stick phases
@@ -78,7 +85,7 @@ struct StickSlipCycle {
   double cycle_start_s = 0.0;  ///< entry time of the cycle's stick phase
   std::vector<double> stick_entries, stick_exits;  ///< every stick entry / exit time of the run
 };
-StickSlipCycle last_stick_slip_cycle(const HybridArc& arc, std::string_view stick_mode, std::size_t component = 0,
-                                     char separator = '\0');
+StickSlipCycle last_stick_slip_cycle(const HybridArc& arc, const ScalarSetValuedMap& contact,
+                                     std::size_t component = 0, char separator = '\0');
 
 }  // namespace hysim
