@@ -89,7 +89,7 @@ DesignRun design_in_child(const models::FeBeam& beam, int modes, double budget_s
     close(fds[0]);
     json out;
     try {
-      const PwlObserverDesign d = design_pwl_observer(beam.modal_reduction(modes));
+      const PwlObserverDesign d = design_pwl_observer(PwlSystem::from(beam.modal_reduction(modes)));
       out = {{"status", d.ok() ? "certified" : "not certified"}, {"message", d.message}, {"alpha", d.certificate.alpha},
              {"solve_time_s", d.solve_time_s}};
       if (d.ok()) {

@@ -52,7 +52,7 @@ int main() {
     fmt::print("L{} = [{:.4f}, {:.4f}]'\n", j + 1, design.L[j](0, 0), design.L[j](1, 0));
 
   // The certificate, re-checked here from the plant's matrices alone.
-  const PwlCertificate recheck = check_pwl_certificate(PwlObserverProblem::from(plant), design);
+  const PwlCertificate recheck = check_pwl_certificate(plant, design);
   for (const PwlLmiCheck& lmi : recheck.lmis)
     fmt::print("  LMI {}: largest eigenvalue {:.3e} (scale {:.3e})\n", lmi.name, lmi.max_eigenvalue, lmi.scale);
   fmt::print("certificate re-check: {}; bound e'e(t) <= {:.4g} e'e(0) exp(-{:.4g} t)\n",

@@ -88,8 +88,8 @@ int run_beam(const DesignArguments& args) {
   if (args.gain_bound) options.gain_bound = *args.gain_bound;
   options.sdp.print_solver_output = args.solver_output;
   if (const std::string bad = options.validate(); !bad.empty()) throw ArgumentError(bad);
-  const PwlObserverDesign d = args.verify_paper ? verify_pwl_gains(system, {beam.paper_L1, beam.paper_L2}, options)
-                                                : design_pwl_observer(system, options);
+  const PwlObserverDesign d = args.verify_paper ? verify_pwl_gains(PwlSystem::from(system), {beam.paper_L1, beam.paper_L2}, options)
+                                                : design_pwl_observer(PwlSystem::from(system), options);
   if (args.as_json) {
     json out;
     out["system"] = "beam";

@@ -172,6 +172,5 @@ HybridAutomaton to_hybrid_automaton(const PwlSystem& system) {
   return builder.build();
 }
 
-HybridAutomaton to_hybrid_automaton(const BimodalPwlSystem& system) { return to_hybrid_automaton(PwlSystem::from(system)); }
 
 }  // namespace hysim

@@ -99,7 +99,7 @@ VirtualExperiment beam_experiment(const VirtualExperimentOptions& o) {
   const PaperBeam nominal = models::paper_beam();
   const PaperBeam plant = perturb(nominal, bounds_for(beam_parameters(), o.perturb), stream_seed(o.seed, "plant"),
                                   Deviation::uniform, &out.perturbation);
-  const HybridAutomaton automaton = to_hybrid_automaton(plant.system());
+  const HybridAutomaton automaton = to_hybrid_automaton(PwlSystem::from(plant.system()));
   // The beam at rest is on the plane H^T x = 0; the forcing moves it into mode2, and the
   // automaton's initial-mode rule sees that (choosing mode1 by the region made a switch at 2 us).
   const InputSignal forcing = [&plant](double t, VectorRef u) { u[0] = plant.input(t); };
@@ -334,7 +334,7 @@ TradeOffPoint trade_off_point(PaperSystem system, SweepParameter parameter, doub
     } else {
       PwlDesignOptions o;
       o.gain_bound = value;
-      gains = observer_gains(design_pwl_observer(models::paper_beam().system(), o), "designed");
+      gains = observer_gains(design_pwl_observer(PwlSystem::from(models::paper_beam().system()), o), "designed");
     }
   } else {
     if ((parameter == SweepParameter::mu) != (system == PaperSystem::beam))

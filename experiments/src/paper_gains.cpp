@@ -66,11 +66,11 @@ ObserverGains beam_gains_from_json(const json& j, const json& gains, const std::
   const models::PaperBeam beam = models::paper_beam();
   const Eigen::Index n = beam.system().A1.rows();
   std::vector<Matrix> L{gain_column(gains, "L1", n, source), gain_column(gains, "L2", n, source)};
-  if (!j.contains("certificate")) return observer_gains(verify_pwl_gains(beam.system(), L), source);
+  if (!j.contains("certificate")) return observer_gains(verify_pwl_gains(PwlSystem::from(beam.system()), L), source);
   const json& cert = j.at("certificate");
   const Matrix P = square_matrix(key(cert, "P", source), "certificate.P", n, source);
   const std::vector<double> lambdas{number(cert, "lambda1", source), number(cert, "lambda2", source)};
-  const PwlCertificate c = check_pwl_certificate(PwlObserverProblem::from(beam.system()), L, P, lambdas, number(cert, "mu", source));
+  const PwlCertificate c = check_pwl_certificate(PwlSystem::from(beam.system()), L, P, lambdas, number(cert, "mu", source));
   ObserverGains g;
   g.source = source;
   g.certificate_given = true;
@@ -169,7 +169,7 @@ const PaperRotorObserver& paper_rotor_observer() {
 ObserverGains paper_gains(PaperSystem system) {
   if (system == PaperSystem::beam) {
     const models::PaperBeam beam = models::paper_beam();
-    return observer_gains(verify_pwl_gains(beam.system(), {beam.paper_L1, beam.paper_L2}), "paper");
+    return observer_gains(verify_pwl_gains(PwlSystem::from(beam.system()), {beam.paper_L1, beam.paper_L2}), "paper");
   }
   const PaperRotorObserver& r = paper_rotor_observer();
   return observer_gains(verify_lure_gains(r.plant, r.rotor.paper_L, r.rotor.paper_K, r.design_options()), "paper");
@@ -179,7 +179,7 @@ ObserverGains designed_gains(PaperSystem system, double parameter) {
   if (system == PaperSystem::beam) {
     PwlDesignOptions o;
     if (parameter > 0.0) o.objective = DesignObjective::min_gain, o.mu = parameter;
-    return observer_gains(design_pwl_observer(models::paper_beam().system(), o), "designed");
+    return observer_gains(design_pwl_observer(PwlSystem::from(models::paper_beam().system()), o), "designed");
   }
   LureDesignOptions o = paper_rotor_observer().design_options();
   if (parameter > 0.0) o.objective = DesignObjective::min_gain, o.nu = parameter;

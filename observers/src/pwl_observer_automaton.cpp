@@ -50,10 +50,6 @@ HybridAutomaton pwl_observer_automaton(const PwlSystem& plant, const std::vector
   return builder.build();
 }
 
-HybridAutomaton pwl_observer_automaton(const BimodalPwlSystem& plant, const Matrix& L1, const Matrix& L2) {
-  return pwl_observer_automaton(PwlSystem::from(plant), std::vector<Matrix>{L1, L2});
-}
-
 SignSwitchedLinearSystem sign_switched_plant_and_observer(const PwlSystem& plant, const std::vector<Matrix>& gains) {
   const SignSwitchedLinearSystem alone = SignSwitchedLinearSystem::from(plant);
   const std::vector<PwlObserverMode> modes = pwl_observer_modes(plant, gains, "sign_switched_plant_and_observer");

@@ -84,7 +84,7 @@ inline std::vector<Matrix> paper_beam_gains() {
 }
 
 inline std::vector<Matrix> designed_beam_gains() {
-  const PwlObserverDesign d = design_pwl_observer(models::paper_beam().system());
+  const PwlObserverDesign d = design_pwl_observer(PwlSystem::from(models::paper_beam().system()));
   REQUIRE(d.ok());
   return d.L;
 }

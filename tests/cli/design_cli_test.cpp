@@ -106,7 +106,7 @@ TEST_CASE("cli: design beam, each objective and --mu: certificates rebuilt from 
     PwlDesignOptions options;
     options.objective = c.objective;
     options.mu = c.mu;
-    const PwlObserverDesign lib = design_pwl_observer(beam.system(), options);
+    const PwlObserverDesign lib = design_pwl_observer(PwlSystem::from(beam.system()), options);
     REQUIRE(lib.ok());
     CHECK(d.at("gains").at("L1") == column_json(lib.L[0]));
     CHECK(d.at("gains").at("L2") == column_json(lib.L[1]));

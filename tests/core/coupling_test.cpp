@@ -21,9 +21,9 @@ using test::one_sided_oscillator;
 
 CoupledAutomaton plant_and_observer(const BimodalPwlSystem& s, const Matrix& L) {
   std::vector<Component> parts;
-  parts.push_back({.name = "plant", .automaton = to_hybrid_automaton(s)});
+  parts.push_back({.name = "plant", .automaton = to_hybrid_automaton(PwlSystem::from(s))});
   parts.push_back({.name = "observer",
-                   .automaton = pwl_observer_automaton(s, L, L),
+                   .automaton = pwl_observer_automaton(PwlSystem::from(s), {L, L}),
                    .input = [](double, ConstVectorRef u, const ComponentOutputs& y, VectorRef uo) {
                      uo[0] = u[0];
                      uo[1] = y[0][0];
@@ -89,24 +89,24 @@ TEST_CASE("coupling errors say which component is at fault") {
   const Matrix L = (Matrix(2, 1) << 2.0, 1.0).finished();
   SECTION("an unwired input of the wrong size") {
     std::vector<Component> parts;
-    parts.push_back({.name = "observer", .automaton = pwl_observer_automaton(s, L, L)});
+    parts.push_back({.name = "observer", .automaton = pwl_observer_automaton(PwlSystem::from(s), {L, L})});
     CHECK_THROWS_WITH(couple(std::move(parts), 1), Contains("component 'observer' has 2 inputs but no input wiring"));
   }
   SECTION("duplicate names") {
     std::vector<Component> parts;
-    parts.push_back({.name = "plant", .automaton = to_hybrid_automaton(s)});
-    parts.push_back({.name = "plant", .automaton = to_hybrid_automaton(s)});
+    parts.push_back({.name = "plant", .automaton = to_hybrid_automaton(PwlSystem::from(s))});
+    parts.push_back({.name = "plant", .automaton = to_hybrid_automaton(PwlSystem::from(s))});
     CHECK_THROWS_WITH(couple(std::move(parts), 1), Contains("duplicate component name 'plant'"));
   }
   SECTION("reading a later component's output is an algebraic loop") {
     std::vector<Component> parts;
     parts.push_back({.name = "observer",
-                     .automaton = pwl_observer_automaton(s, L, L),
+                     .automaton = pwl_observer_automaton(PwlSystem::from(s), {L, L}),
                      .input = [](double, ConstVectorRef u, const ComponentOutputs& y, VectorRef uo) {
                        uo[0] = u[0];
                        uo[1] = y[1][0];
                      }});
-    parts.push_back({.name = "plant", .automaton = to_hybrid_automaton(s)});
+    parts.push_back({.name = "plant", .automaton = to_hybrid_automaton(PwlSystem::from(s))});
     const HybridAutomaton coupled = couple(std::move(parts), 1).automaton;
     // The first evaluation of the wiring (the invariant check of make_context) finds the loop.
     CHECK_THROWS_WITH(coupled.make_context(coupled.mode_names()[0], Vector::Zero(4)),
@@ -114,19 +114,19 @@ TEST_CASE("coupling errors say which component is at fault") {
   }
   SECTION("a component name containing the event-label separator") {
     std::vector<Component> parts;
-    parts.push_back({.name = "plant.v2", .automaton = to_hybrid_automaton(s)});
+    parts.push_back({.name = "plant.v2", .automaton = to_hybrid_automaton(PwlSystem::from(s))});
     CHECK_THROWS_WITH(couple(std::move(parts), 1), Contains("component name 'plant.v2' contains '.'"));
   }
   SECTION("a mode name containing the product separator") {
     HybridAutomaton::Builder b(1);
     b.add_mode({.name = "a|b", .flow = [](double, ConstVectorRef, ConstVectorRef, VectorRef dx) { dx[0] = 0.0; }});
     std::vector<Component> parts;
-    parts.push_back({.name = "plant", .automaton = to_hybrid_automaton(s)});
+    parts.push_back({.name = "plant", .automaton = to_hybrid_automaton(PwlSystem::from(s))});
     parts.push_back({.name = "odd", .automaton = b.build()});
     CHECK_THROWS_WITH(couple(std::move(parts), 1), Contains("mode 'a|b' of component 'odd' contains '|'"));
   }
   SECTION("gains of the wrong size") {
-    CHECK_THROWS_WITH(pwl_observer_automaton(s, Matrix::Zero(3, 1), L), Contains("L1 is 3x1 but must be 2x1"));
+    CHECK_THROWS_WITH(pwl_observer_automaton(PwlSystem::from(s), {Matrix::Zero(3, 1), L}), Contains("L1 is 3x1 but must be 2x1"));
   }
 }
 

@@ -23,7 +23,7 @@ Vector state(double a, double b) { return (Vector(2) << a, b).finished(); }
 }  // namespace
 
 TEST_CASE("PWL: the mode follows from H^T x0, on the plane from the side the flow moves into", "[core][initial_mode]") {
-  const HybridAutomaton pwl = to_hybrid_automaton(one_sided_oscillator());
+  const HybridAutomaton pwl = to_hybrid_automaton(PwlSystem::from(one_sided_oscillator()));
   CHECK(pwl.mode(pwl.initial_mode(0.0, state(-0.3, 0.0))).name == "mode1");
   CHECK(pwl.mode(pwl.initial_mode(0.0, state(0.3, 0.0))).name == "mode2");
   // On the plane the first derivative of H^T x decides: x1' = x2.
@@ -51,7 +51,7 @@ TEST_CASE("PWL: the mode follows from H^T x0, on the plane from the side the flo
 
 TEST_CASE("PWL: a context in a mode whose region x0 is not in is refused, by make_context and by the solver",
           "[core][initial_mode]") {
-  const HybridAutomaton pwl = to_hybrid_automaton(one_sided_oscillator());
+  const HybridAutomaton pwl = to_hybrid_automaton(PwlSystem::from(one_sided_oscillator()));
   // H^T x0 = -1: mode1's region. Started in mode2 it used to run on A2 with 0 events.
   CHECK_THROWS_WITH(pwl.make_context("mode2", state(-1.0, 0.0)),
                     Contains("outside the invariant of mode 'mode2'") && Contains("component 0 = -1"));
@@ -100,7 +100,7 @@ TEST_CASE("modes without invariants: one is chosen, several are ambiguous", "[co
 
 TEST_CASE("the paper's beam at rest starts in the mode the forcing moves it into, without a switch", "[core][initial_mode][paper]") {
   const models::PaperBeam beam = models::paper_beam();
-  const HybridAutomaton plant = to_hybrid_automaton(beam.system());
+  const HybridAutomaton plant = to_hybrid_automaton(PwlSystem::from(beam.system()));
   const InputSignal forcing = [&](double t, VectorRef u) { u[0] = beam.input(t); };
   // u = u0 sin(omega t) >= 0 just after 0 pushes q_mid = H^T x up (mode2, free beam): q_mid''' = u'(0) h^T M^-1 h > 0.
   REQUIRE((beam.h.transpose() * beam.M_r.inverse() * beam.h)(0, 0) > 0.0);

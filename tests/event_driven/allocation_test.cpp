@@ -96,9 +96,9 @@ TEST_CASE("event-driven runs of coupled plant and PWL observer allocate the same
   const models::PaperBeam beam = models::paper_beam();
   const BimodalPwlSystem plant = beam.system();
   std::vector<Component> parts;
-  parts.push_back({.name = "plant", .automaton = to_hybrid_automaton(plant)});
+  parts.push_back({.name = "plant", .automaton = to_hybrid_automaton(PwlSystem::from(plant))});
   parts.push_back({.name = "observer",
-                   .automaton = pwl_observer_automaton(plant, beam.paper_L1, beam.paper_L2),
+                   .automaton = pwl_observer_automaton(PwlSystem::from(plant), {beam.paper_L1, beam.paper_L2}),
                    .input = [](double, ConstVectorRef u, const ComponentOutputs& y, VectorRef uo) {
                      uo[0] = u[0];
                      uo[1] = y[0][0];

@@ -125,7 +125,7 @@ nlohmann::json column_array(const Matrix& m) {
 
 // A gains file as `hysim design beam --json` writes it: the gains and the design's certificate.
 nlohmann::json beam_design_file(const ObserverGains& designed) {
-  const PwlObserverDesign d = design_pwl_observer(models::paper_beam().system());
+  const PwlObserverDesign d = design_pwl_observer(PwlSystem::from(models::paper_beam().system()));
   REQUIRE(d.ok());
   REQUIRE(d.L[0] == designed.L[0]);
   nlohmann::json P = nlohmann::json::array();

@@ -59,9 +59,9 @@ double continuity_rounding(const models::PaperBeam& beam) {
 // product's 4 modes are the 4 modes of the error dynamics (3).
 HybridAutomaton beam_pair(const BimodalPwlSystem& s, const std::vector<Matrix>& L) {
   std::vector<Component> parts;
-  parts.push_back({.name = "plant", .automaton = to_hybrid_automaton(s)});
+  parts.push_back({.name = "plant", .automaton = to_hybrid_automaton(PwlSystem::from(s))});
   parts.push_back({.name = "observer",
-                   .automaton = pwl_observer_automaton(s, L[0], L[1]),
+                   .automaton = pwl_observer_automaton(PwlSystem::from(s), {L[0], L[1]}),
                    .input = [](double, ConstVectorRef u, const ComponentOutputs& y, VectorRef uo) {
                      uo[0] = u[0];
                      uo[1] = y[0][0];
@@ -74,7 +74,7 @@ HybridAutomaton beam_pair(const BimodalPwlSystem& s, const std::vector<Matrix>& 
 TEST_CASE("lmi: the paper's beam gains are checked against (4a)-(4b) and the verdict carries its margin", "[lmi][pwl][paper]") {
   const auto beam = models::paper_beam();
   const auto system = beam.system();
-  const PwlObserverDesign v = verify_pwl_gains(system, {beam.paper_L1, beam.paper_L2});
+  const PwlObserverDesign v = verify_pwl_gains(PwlSystem::from(system), {beam.paper_L1, beam.paper_L2});
   INFO(v.brief_report());
   REQUIRE(v.verification);
   // The verdict: the paper's gains do not satisfy (4a)-(4b), negative in both blocks.
@@ -148,7 +148,7 @@ TEST_CASE("lmi: the paper's beam gains are checked against (4a)-(4b) and the ver
 TEST_CASE("lmi: synthesised beam gains are certified, Hurwitz in each mode, and pass (4a)-(4b) rebuilt from M_r, K_r, B_r",
           "[lmi][pwl][paper]") {
   const auto beam = models::paper_beam();
-  const PwlObserverDesign d = design_pwl_observer(beam.system());
+  const PwlObserverDesign d = design_pwl_observer(PwlSystem::from(beam.system()));
   INFO(d.brief_report());
   REQUIRE(d.status == DesignStatus::certified);
   REQUIRE(d.L.size() == 2);
@@ -200,7 +200,7 @@ TEST_CASE("lmi: with the synthesised beam gains, V = e'Pe never increases along 
           "[lmi][pwl][simulation]") {
   const auto beam = models::paper_beam();
   const auto system = beam.system();
-  const PwlObserverDesign d = design_pwl_observer(system);
+  const PwlObserverDesign d = design_pwl_observer(PwlSystem::from(system));
   REQUIRE(d.ok());
   const Matrix& P = d.certificate.P;
   Vector z0(12);
@@ -246,7 +246,7 @@ TEST_CASE("lmi: an unstable mode that C cannot see is reported as not detectable
   s.B = Matrix::Zero(2, 1);
   s.C = (Matrix(1, 2) << 0.0, 1.0).finished();
   s.H = Vector::Unit(2, 1);
-  const PwlObserverDesign d = design_pwl_observer(s);
+  const PwlObserverDesign d = design_pwl_observer(PwlSystem::from(s));
   CHECK(d.status == DesignStatus::not_detectable);
   CHECK_THAT(d.message, Catch::Contains("mode 1") && Catch::Contains("unobservable") && Catch::Contains("eigenvalue 1"));
   CHECK(d.L.empty());
@@ -263,18 +263,18 @@ TEST_CASE("lmi: PWL LMIs that cannot hold are reported infeasible with the margi
   s.H = Vector::Unit(2, 0);
   PwlDesignOptions tiny;
   tiny.gain_bound = 1e-6;
-  const PwlObserverDesign d = design_pwl_observer(s, tiny);
+  const PwlObserverDesign d = design_pwl_observer(PwlSystem::from(s), tiny);
   INFO(d.brief_report());
   CHECK(d.status == DesignStatus::infeasible);
   CHECK(d.L.empty());
   CHECK(d.certificate.mu <= 0.0);
-  CHECK_THROWS_WITH(check_pwl_certificate(PwlObserverProblem::from(s), d), Catch::Contains("the design has no gains to check"));
+  CHECK_THROWS_WITH(check_pwl_certificate(PwlSystem::from(s), d), Catch::Contains("the design has no gains to check"));
   // Zero gains, verified: the same verdict from the other side.
-  const PwlObserverDesign v = verify_pwl_gains(s, {Matrix::Zero(2, 1), Matrix::Zero(2, 1)});
+  const PwlObserverDesign v = verify_pwl_gains(PwlSystem::from(s), {Matrix::Zero(2, 1), Matrix::Zero(2, 1)});
   CHECK(v.status == DesignStatus::infeasible);
   CHECK(v.certificate.mu <= 0.0);
   // With the default bound the same system is fine.
-  const PwlObserverDesign ok = design_pwl_observer(s);
+  const PwlObserverDesign ok = design_pwl_observer(PwlSystem::from(s));
   INFO(ok.brief_report());
   CHECK(ok.status == DesignStatus::certified);
 }
@@ -289,7 +289,7 @@ TEST_CASE("lmi: the N-mode form has one LMI per ordered pair of neighbouring mod
   A3.bottomLeftCorner(3, 3) -= Minv * (0.5 * beam.k_nl) * h2 * h2.transpose();
   Vector H2 = Vector::Zero(6);
   H2.head(3) = h2;
-  PwlObserverProblem problem{{s.A1, s.A2, A3}, s.C, {PwlBoundary{0, 1, s.H}, PwlBoundary{1, 2, H2}}};
+  const PwlSystem problem{.A = {s.A1, s.A2, A3}, .B = s.B, .C = s.C, .boundaries = {PwlBoundary{0, 1, s.H}, PwlBoundary{1, 2, H2}}};
   const PwlObserverDesign d = design_pwl_observer(problem);
   INFO(d.brief_report());
   REQUIRE(d.status == DesignStatus::certified);
@@ -327,16 +327,16 @@ TEST_CASE("lmi: malformed PWL input is refused with the culprit named", "[lmi][p
   const auto s = beam.system();
   BimodalPwlSystem wrong = s;
   wrong.C = Matrix::Ones(1, 5);
-  CHECK_THROWS_AS(design_pwl_observer(wrong), ModelError);
-  PwlObserverProblem discontinuous{{s.A1, s.A2 + Matrix::Identity(6, 6)}, s.C, {PwlBoundary{0, 1, s.H}}};
+  CHECK_THROWS_AS(design_pwl_observer(PwlSystem::from(wrong)), ModelError);
+  const PwlSystem discontinuous{.A = {s.A1, s.A2 + Matrix::Identity(6, 6)}, .B = s.B, .C = s.C, .boundaries = {PwlBoundary{0, 1, s.H}}};
   CHECK_THROWS_WITH(design_pwl_observer(discontinuous), Catch::Contains("discontinuous"));
-  CHECK_THROWS_WITH(verify_pwl_gains(s, {beam.paper_L1}), Catch::Contains("1 gains for 2 modes"));
-  CHECK_THROWS_AS(verify_pwl_gains(s, {beam.paper_L1, Matrix::Ones(5, 1)}), ArgumentError);
+  CHECK_THROWS_WITH(verify_pwl_gains(PwlSystem::from(s), {beam.paper_L1}), Catch::Contains("1 gains for 2 modes"));
+  CHECK_THROWS_AS(verify_pwl_gains(PwlSystem::from(s), {beam.paper_L1, Matrix::Ones(5, 1)}), ArgumentError);
   PwlDesignOptions bad;
   bad.conditioning_bound = 0.5;
   bad.mu = -1.0;
   CHECK_THAT(bad.validate(), Catch::Contains("conditioning_bound") && Catch::Contains("mu"));
-  CHECK_THROWS_AS(design_pwl_observer(s, bad), ArgumentError);
+  CHECK_THROWS_AS(design_pwl_observer(PwlSystem::from(s), bad), ArgumentError);
   CHECK(PwlDesignOptions{}.validate().empty());
 }
 
@@ -345,8 +345,8 @@ TEST_CASE("lmi: the decay objective's rate alpha is at least that of the mu-maxi
   const auto s = beam.system();
   PwlDesignOptions by_mu;
   by_mu.objective = DesignObjective::max_mu;
-  const PwlObserverDesign mu_design = design_pwl_observer(s, by_mu);
-  const PwlObserverDesign rate_design = design_pwl_observer(s);
+  const PwlObserverDesign mu_design = design_pwl_observer(PwlSystem::from(s), by_mu);
+  const PwlObserverDesign rate_design = design_pwl_observer(PwlSystem::from(s));
   INFO(mu_design.brief_report() << "\n" << rate_design.brief_report());
   REQUIRE(mu_design.ok());
   REQUIRE(rate_design.ok());
@@ -360,12 +360,12 @@ TEST_CASE("lmi: min_gain trades decay for gain size", "[lmi][pwl]") {
   const auto s = beam.system();
   PwlDesignOptions by_mu;
   by_mu.objective = DesignObjective::max_mu;
-  const PwlObserverDesign fast = design_pwl_observer(s, by_mu);
+  const PwlObserverDesign fast = design_pwl_observer(PwlSystem::from(s), by_mu);
   REQUIRE(fast.ok());
   PwlDesignOptions small;
   small.objective = DesignObjective::min_gain;
   small.mu = 0.25 * fast.certificate.mu;
-  const PwlObserverDesign slow = design_pwl_observer(s, small);
+  const PwlObserverDesign slow = design_pwl_observer(PwlSystem::from(s), small);
   INFO(fast.brief_report() << "\n" << slow.brief_report());
   REQUIRE(slow.ok());
   CHECK(slow.certificate.mu >= small.mu * (1.0 - 1e-6));
@@ -375,7 +375,7 @@ TEST_CASE("lmi: min_gain trades decay for gain size", "[lmi][pwl]") {
 
 TEST_CASE("lmi: the independent re-check rejects a PWL certificate whose gains or P were altered", "[lmi][pwl]") {
   const auto beam = models::paper_beam();
-  const auto problem = PwlObserverProblem::from(beam.system());
+  const PwlSystem problem = PwlSystem::from(beam.system());
   const PwlObserverDesign d = design_pwl_observer(problem);
   REQUIRE(d.ok());
   std::vector<double> lambdas;

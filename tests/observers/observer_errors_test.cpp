@@ -20,7 +20,7 @@ TEST_CASE("observers: PWL gains of the wrong number, shape or value are refused,
   const PwlSystem s = PwlSystem::from(beam.system());
   CHECK_THROWS_WITH(pwl_observer_automaton(s, {beam.paper_L1}), Contains("1 gains for 2 modes"));
   CHECK_THROWS_WITH(pwl_observer_automaton(s, {beam.paper_L1, Matrix::Ones(6, 2)}), Contains("L2 is 6x2 but must be 6x1"));
-  CHECK_THROWS_WITH(pwl_observer_automaton(beam.system(), Matrix::Ones(1, 6), beam.paper_L2), Contains("L1 is 1x6"));
+  CHECK_THROWS_WITH(pwl_observer_automaton(PwlSystem::from(beam.system()), {Matrix::Ones(1, 6), beam.paper_L2}), Contains("L1 is 1x6"));
   Matrix nan = beam.paper_L1;
   nan(2, 0) = std::nan("");
   CHECK_THROWS_WITH(SampledPwlObserver(s, {nan, beam.paper_L2}, 1e-4), Contains("L1 has a NaN"));
@@ -95,10 +95,10 @@ TEST_CASE("observers: the Lur'e observer refuses gains of the wrong shape, a map
 TEST_CASE("observers: bad wiring of plant and observer is refused when coupled", "[observers][errors][wiring]") {
   const models::PaperBeam beam = models::paper_beam();
   const BimodalPwlSystem s = beam.system();
-  const HybridAutomaton observer = pwl_observer_automaton(s, beam.paper_L1, beam.paper_L2);
+  const HybridAutomaton observer = pwl_observer_automaton(PwlSystem::from(s), {beam.paper_L1, beam.paper_L2});
   // The observer needs (u, y): left unwired, its input of 2 entries cannot be the external u.
   {
-    std::vector<Component> parts{{.name = "plant", .automaton = to_hybrid_automaton(s)}, {.name = "observer", .automaton = observer}};
+    std::vector<Component> parts{{.name = "plant", .automaton = to_hybrid_automaton(PwlSystem::from(s))}, {.name = "observer", .automaton = observer}};
     CHECK_THROWS_AS(couple(std::move(parts), 1), ModelError);
   }
   // Observer first, reading the plant's output that is not computed yet: an algebraic loop.
@@ -110,7 +110,7 @@ TEST_CASE("observers: bad wiring of plant and observer is refused when coupled",
                                     const Vector y_plant = y[1];
                                     uo << u, y_plant;
                                   }},
-                                 {.name = "plant", .automaton = to_hybrid_automaton(s)}};
+                                 {.name = "plant", .automaton = to_hybrid_automaton(PwlSystem::from(s))}};
     const HybridAutomaton coupled = couple(std::move(parts), 1).automaton;
     Vector dx(12), u(1);
     u << 0.0;

@@ -125,7 +125,7 @@ TEST_CASE("pwl_exact: the paper's beam switches when the event-driven solver (rt
   // The beam at rest is on the plane; u'(0) > 0 moves it into mode2 (the third derivative of
   // H^T x is u'(0) h^T M^-1 h > 0), and both solvers start there by their own rules: no switch
   // near t = 0.
-  const HybridAutomaton ha = to_hybrid_automaton(system);
+  const HybridAutomaton ha = to_hybrid_automaton(PwlSystem::from(system));
   Context ctx = ha.make_context(beam.x0, 0.0, [&](double t, VectorRef u) { u[0] = beam.input(t); });
   CHECK(ha.mode(ctx.mode()).name == "mode2");
   CHECK(exact.mode_names()[exact.mode(0)] == "mode2");
@@ -161,9 +161,9 @@ TEST_CASE("pwl_exact: beam plant and observer stacked switch with the coupled au
   REQUIRE(sim.run(0.0, z0, exact).ok());
 
   std::vector<Component> parts;
-  parts.push_back({.name = "plant", .automaton = to_hybrid_automaton(system)});
+  parts.push_back({.name = "plant", .automaton = to_hybrid_automaton(PwlSystem::from(system))});
   parts.push_back({.name = "observer",
-                   .automaton = pwl_observer_automaton(system, beam.paper_L1, beam.paper_L2),
+                   .automaton = pwl_observer_automaton(PwlSystem::from(system), {beam.paper_L1, beam.paper_L2}),
                    .input = [](double, ConstVectorRef u, const ComponentOutputs& y, VectorRef uo) {
                      uo[0] = u[0];
                      uo[1] = y[0][0];
@@ -234,7 +234,7 @@ TEST_CASE("pwl_exact: a state at rest on the plane starts on the side the input 
   // decides, from the third Taylor coefficient. No switch at t = 0, and the same first switch as
   // the event-driven solver started by HybridAutomaton's rule.
   const BimodalPwlSystem s = test::one_sided_oscillator();
-  const HybridAutomaton ha = to_hybrid_automaton(s);
+  const HybridAutomaton ha = to_hybrid_automaton(PwlSystem::from(s));
   for (const double amplitude : {1.0, -1.0}) {
     INFO("amplitude " << amplitude);
     const double w = 3.0;

@@ -9,7 +9,7 @@
 
 #include "balancing.hpp"
 #include "lmi_blocks.hpp"
-#include "decay_bisection.hpp"
+#include "design_objectives.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/core/lmi/eigen_checks.hpp"
 #include "hysim/core/lmi/lmi_problem.hpp"
@@ -255,34 +255,16 @@ LureObserverDesign design_lure_observer(const LureSystem& system, const LureDesi
     if (!note.empty()) design.message += " (note: " + note + ")";
     return design;
   }
-  LureFormulation f;
-  f.objective = options.objective;
-  double extra_time = 0.0;
-  if (options.objective != DesignObjective::max_mu) {
-    f.nu_is_variable = false;
-    f.nu = options.nu;
-    if (options.objective == DesignObjective::min_gain && options.nu == 0.0) {
-      LureObserverDesign first = solve_once(system, b, LureFormulation{}, options, nullptr, nullptr);
-      if (!first.ok()) return first;
-      f.nu = 0.5 * first.certificate.nu;
-      extra_time = first.solve_time_s;
-    }
-  }
-  // A fixed nu gets 2% to spare, for the same reason as in the PWL design: the solver's point
-  // is feasible only to its tolerance.
-  const double requested_nu = f.nu;
-  LureObserverDesign design;
-  double spare = 1.02;
-  for (int attempt = 0; attempt < 4; ++attempt) {
-    if (!f.nu_is_variable) f.nu = requested_nu * spare;
-    design = solve_once(system, b, f, options, nullptr, nullptr);
-    extra_time += design.solve_time_s;
-    if (f.nu_is_variable || !design.ok() || design.certificate.nu >= requested_nu || requested_nu == 0.0) break;
-    spare *= 1.5 * requested_nu / design.certificate.nu;
-  }
-  design.solve_time_s = extra_time;
-  if (!f.nu_is_variable && design.ok() && design.certificate.nu < requested_nu)
-    design.message += fmt::format(" (requested nu = {:.6g}; the certificate supports only {:.6g})", requested_nu, design.certificate.nu);
+  LureObserverDesign design = detail::solve_for_rate_objective<LureObserverDesign>(
+      options.objective, options.nu, "nu", [&] { return solve_once(system, b, LureFormulation{}, options, nullptr, nullptr); },
+      [&](double nu) {
+        LureFormulation f;
+        f.objective = options.objective;
+        f.nu_is_variable = false;
+        f.nu = nu;
+        return solve_once(system, b, f, options, nullptr, nullptr);
+      },
+      [](const LureObserverDesign& d) { return d.certificate.nu; });
   if (!note.empty()) design.message += " (note: " + note + ")";
   return design;
 }

@@ -12,19 +12,7 @@
 
 namespace hysim {
 
-PwlObserverProblem PwlObserverProblem::from(const PwlSystem& system) {
-  system.validate();
-  return PwlObserverProblem{system.A, system.C, system.boundaries};
-}
-
-PwlObserverProblem PwlObserverProblem::from(const BimodalPwlSystem& system) { return from(PwlSystem::from(system)); }
-
-void PwlObserverProblem::validate() const {
-  const int n = state_dim();
-  PwlSystem{.A = A, .B = Matrix::Zero(n, 0), .C = C, .boundaries = boundaries}.validate();
-}
-
-PwlCertificate check_pwl_certificate(const PwlObserverProblem& problem, const std::vector<Matrix>& gains, const Matrix& P,
+PwlCertificate check_pwl_certificate(const PwlSystem& problem, const std::vector<Matrix>& gains, const Matrix& P,
                                      const std::vector<double>& lambdas, double mu, double tolerance) {
   problem.validate();
   const auto pairs = design_detail::ordered_pairs(problem);

@@ -9,7 +9,7 @@
 
 #include "balancing.hpp"
 #include "lmi_blocks.hpp"
-#include "decay_bisection.hpp"
+#include "design_objectives.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/core/lmi/eigen_checks.hpp"
 #include "hysim/core/lmi/lmi_problem.hpp"
@@ -57,7 +57,7 @@ struct BalancedPwl {
   std::vector<std::string> names;  // "(4a)", ... per pair
 };
 
-BalancedPwl balance_problem(const PwlObserverProblem& problem, bool enabled) {
+BalancedPwl balance_problem(const PwlSystem& problem, bool enabled) {
   BalancedPwl b;
   b.balancing = design_detail::balance(problem.A, problem.C, enabled);
   for (const Matrix& A : problem.A) b.A.push_back(b.balancing.system(A));
@@ -139,7 +139,7 @@ std::vector<double> norms(const std::vector<Matrix>& gains) {
 }
 
 // One SDP solve and everything after it: mapping back, re-check, status.
-PwlObserverDesign solve_once(const PwlObserverProblem& problem, const BalancedPwl& b, const PwlFormulation& f,
+PwlObserverDesign solve_once(const PwlSystem& problem, const BalancedPwl& b, const PwlFormulation& f,
                              const PwlDesignOptions& options, const std::vector<Matrix>* given_gains) {
   PwlObserverDesign design;
   design.objective = f.objective;
@@ -228,7 +228,7 @@ PwlObserverDesign detectability_failure(const BalancedPwl& b, const PwlDesignOpt
 // Largest alpha by bisection: each step is a feasibility problem with margin; alpha is feasible
 // when the margin is positive and the point passes the re-check. Solver failures count as "not
 // feasible" (conservative); the result is the last certified design.
-PwlObserverDesign maximize_rate(const PwlObserverProblem& problem, const BalancedPwl& b, const PwlDesignOptions& options) {
+PwlObserverDesign maximize_rate(const PwlSystem& problem, const BalancedPwl& b, const PwlDesignOptions& options) {
   PwlFormulation f;
   f.objective = DesignObjective::max_decay;
   f.mu_is_variable = false;
@@ -264,7 +264,7 @@ std::string PwlObserverDesign::brief_report() const {
                      gains.empty() ? "no gains" : gains, to_string(solver.status), solve_time_s);
 }
 
-PwlObserverDesign design_pwl_observer(const PwlObserverProblem& problem, const PwlDesignOptions& options) {
+PwlObserverDesign design_pwl_observer(const PwlSystem& problem, const PwlDesignOptions& options) {
   problem.validate();
   if (const std::string bad = options.validate(); !bad.empty()) throw ArgumentError(bad);
   const BalancedPwl b = balance_problem(problem, options.balance);
@@ -276,48 +276,21 @@ PwlObserverDesign design_pwl_observer(const PwlObserverProblem& problem, const P
     if (!note.empty()) design.message += " (note: " + note + ")";
     return design;
   }
-  PwlFormulation f;
-  f.objective = options.objective;
-  double extra_time = 0.0;
-  if (options.objective != DesignObjective::max_mu) {
-    f.mu_is_variable = false;
-    f.mu = options.mu;
-    if (options.objective == DesignObjective::min_gain && options.mu == 0.0) {
-      // Half of the fastest decay the bounds allow: feasible by construction, and leaves room to shrink the gains.
-      PwlFormulation fastest;
-      PwlObserverDesign first = solve_once(problem, b, fastest, options, nullptr);
-      if (!first.ok()) return first;
-      f.mu = 0.5 * first.certificate.mu;
-      extra_time = first.solve_time_s;
-    }
-  }
-  // A fixed mu is asked of the solver with 2% to spare: its point is feasible only to its
-  // tolerance (1e-8 of the block sizes), which the re-check in original coordinates sees as a
-  // smaller mu where mu I is small against the blocks (the beam's position directions); the spare
-  // keeps the certified mu at or above the requested one.
-  // If the re-checked mu still falls short, ask again with more to spare (a few times at most).
-  const double requested_mu = f.mu;
-  PwlObserverDesign design;
-  double spare = 1.02;
-  for (int attempt = 0; attempt < 4; ++attempt) {
-    if (!f.mu_is_variable) f.mu = requested_mu * spare;
-    design = solve_once(problem, b, f, options, nullptr);
-    extra_time += design.solve_time_s;
-    if (f.mu_is_variable || !design.ok() || design.certificate.mu >= requested_mu || requested_mu == 0.0) break;
-    spare *= 1.5 * requested_mu / design.certificate.mu;
-  }
-  design.solve_time_s = extra_time;
-  if (!f.mu_is_variable && design.ok() && design.certificate.mu < requested_mu)
-    design.message += fmt::format(" (requested mu = {:.6g}; the certificate supports only {:.6g})", requested_mu, design.certificate.mu);
+  PwlObserverDesign design = detail::solve_for_rate_objective<PwlObserverDesign>(
+      options.objective, options.mu, "mu", [&] { return solve_once(problem, b, PwlFormulation{}, options, nullptr); },
+      [&](double mu) {
+        PwlFormulation f;
+        f.objective = options.objective;
+        f.mu_is_variable = false;
+        f.mu = mu;
+        return solve_once(problem, b, f, options, nullptr);
+      },
+      [](const PwlObserverDesign& d) { return d.certificate.mu; });
   if (!note.empty()) design.message += " (note: " + note + ")";
   return design;
 }
 
-PwlObserverDesign design_pwl_observer(const BimodalPwlSystem& system, const PwlDesignOptions& options) {
-  return design_pwl_observer(PwlObserverProblem::from(system), options);
-}
-
-PwlObserverDesign verify_pwl_gains(const PwlObserverProblem& problem, const std::vector<Matrix>& gains, const PwlDesignOptions& options) {
+PwlObserverDesign verify_pwl_gains(const PwlSystem& problem, const std::vector<Matrix>& gains, const PwlDesignOptions& options) {
   problem.validate();
   if (const std::string bad = options.validate(); !bad.empty()) throw ArgumentError(bad);
   if (gains.size() != problem.A.size())
@@ -335,19 +308,7 @@ PwlObserverDesign verify_pwl_gains(const PwlObserverProblem& problem, const std:
   return solve_once(problem, b, f, options, &gains);
 }
 
-PwlObserverDesign verify_pwl_gains(const BimodalPwlSystem& system, const std::vector<Matrix>& gains, const PwlDesignOptions& options) {
-  return verify_pwl_gains(PwlObserverProblem::from(system), gains, options);
-}
-
-PwlObserverDesign design_pwl_observer(const PwlSystem& system, const PwlDesignOptions& options) {
-  return design_pwl_observer(PwlObserverProblem::from(system), options);
-}
-
-PwlObserverDesign verify_pwl_gains(const PwlSystem& system, const std::vector<Matrix>& gains, const PwlDesignOptions& options) {
-  return verify_pwl_gains(PwlObserverProblem::from(system), gains, options);
-}
-
-PwlCertificate check_pwl_certificate(const PwlObserverProblem& problem, const PwlObserverDesign& design, double tolerance) {
+PwlCertificate check_pwl_certificate(const PwlSystem& problem, const PwlObserverDesign& design, double tolerance) {
   if (design.L.empty())
     throw ArgumentError(fmt::format("check_pwl_certificate: the design has no gains to check (status {}: {})",
                                     to_string(design.status), design.message));

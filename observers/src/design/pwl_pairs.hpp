@@ -15,7 +15,7 @@ struct OrderedPair {
   Vector H;
 };
 
-inline std::vector<OrderedPair> ordered_pairs(const PwlObserverProblem& problem) {
+inline std::vector<OrderedPair> ordered_pairs(const PwlSystem& problem) {
   std::vector<OrderedPair> pairs;
   for (std::size_t k = 0; k < problem.boundaries.size(); ++k) {
     const PwlBoundary& b = problem.boundaries[k];
@@ -26,7 +26,7 @@ inline std::vector<OrderedPair> ordered_pairs(const PwlObserverProblem& problem)
 }
 
 /// "(4a)"/"(4b)" for the paper's bimodal case, a description otherwise.
-inline std::string pair_name(const PwlObserverProblem& problem, const OrderedPair& pair) {
+inline std::string pair_name(const PwlSystem& problem, const OrderedPair& pair) {
   if (problem.A.size() == 2 && problem.boundaries.size() == 1) return pair.estimate_mode == 1 ? "(4a)" : "(4b)";
   return "plant in mode " + std::to_string(pair.plant_mode + 1) + ", estimate in mode " + std::to_string(pair.estimate_mode + 1);
 }

@@ -101,8 +101,6 @@ struct PwlSystem {
 /// target's region. For PwlSystem::from(bimodal): "mode1", "mode2", "enter_mode2" (H^T x rising
 /// through 0) and "enter_mode1" (falling). Validates the system first.
 HybridAutomaton to_hybrid_automaton(const PwlSystem& system);
-/// to_hybrid_automaton(PwlSystem::from(system)).
-HybridAutomaton to_hybrid_automaton(const BimodalPwlSystem& system);
 
 /// The modes and transitions of to_hybrid_automaton(system), with other linear flows: mode j gets
 /// flow_of(j) and the constant Jacobian jacobian_of(j). For automata that share the system's

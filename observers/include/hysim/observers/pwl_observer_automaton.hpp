@@ -36,9 +36,6 @@ namespace hysim {
 /// wrong number, shape or with non-finite entries (naming the gain).
 HybridAutomaton pwl_observer_automaton(const PwlSystem& plant, const std::vector<Matrix>& gains);
 
-/// pwl_observer_automaton(PwlSystem::from(plant), {L1, L2}).
-HybridAutomaton pwl_observer_automaton(const BimodalPwlSystem& plant, const Matrix& L1, const Matrix& L2);
-
 /// Plant ("plant", input u) and observer ("observer", input (u, y_plant)) as one product
 /// automaton with external input u. Its state is [x; xhat], its modes "plant_mode|observer_mode",
 /// its output [y; xhat], and its layout says where each lives (layout.state(z, "observer"),

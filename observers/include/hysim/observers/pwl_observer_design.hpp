@@ -15,8 +15,9 @@
 //
 //   const auto beam = models::paper_beam();
 //   PwlDesignOptions options;                       // maximise alpha, I <= P_s <= 1e4 I, ...
-//   PwlObserverDesign d = design_pwl_observer(beam.system(), options);
-//   PwlObserverDesign v = verify_pwl_gains(beam.system(), {beam.paper_L1, beam.paper_L2});
+//   const PwlSystem plant = PwlSystem::from(beam.system());   // the bimodal system (1)
+//   PwlObserverDesign d = design_pwl_observer(plant, options);
+//   PwlObserverDesign v = verify_pwl_gains(plant, {beam.paper_L1, beam.paper_L2});
 //   fmt::print("{}\n{}\n", d.brief_report(), v.brief_report());
 //
 // Numerics. The LMIs are solved in balanced coordinates x = T x_s, t = tau / omega (T diagonal,
@@ -35,7 +36,7 @@
 // (n+1) x (n+1) compression onto [e; H^T x] does: the compression is what the solver sees (it can
 // be strictly feasible; the full form never is), the full form is what the re-check evaluates.
 //
-// N modes: PwlObserverProblem lists the modes and the boundaries between them. Only pairs of
+// N modes: the PwlSystem lists the modes and the boundaries between them. Only pairs of
 // modes that share a boundary get an LMI (as in the issue); if plant and estimate can sit in modes
 // that do not touch, those pairs are not covered by this theorem.
 #include <string>
@@ -47,25 +48,6 @@
 #include "hysim/solvers/sdp.hpp"
 
 namespace hysim {
-
-/// The data the PWL LMIs need: one A per mode, the output matrix, the boundaries (those of a
-/// PwlSystem; B does not enter the LMIs).
-struct PwlObserverProblem {
-  std::vector<Matrix> A;
-  Matrix C;
-  std::vector<PwlBoundary> boundaries;
-
-  /// The system's A_j, C and boundaries. Validates the system first.
-  static PwlObserverProblem from(const PwlSystem& system);
-  /// from(PwlSystem::from(system)): modes 0 (A1, H^T x <= 0) and 1 (A2), one boundary H.
-  static PwlObserverProblem from(const BimodalPwlSystem& system);
-  int state_dim() const { return A.empty() ? 0 : static_cast<int>(A.front().rows()); }
-  int output_dim() const { return static_cast<int>(C.rows()); }
-  /// PwlSystem::validate of these A, C and boundaries: throws ModelError for mismatched
-  /// dimensions, non-finite data, a boundary naming an unknown mode or the same mode twice, a zero
-  /// H, or a vector field discontinuous across a boundary.
-  void validate() const;
-};
 
 struct PwlDesignOptions {
   DesignObjective objective = DesignObjective::max_decay;
@@ -130,31 +112,25 @@ struct PwlObserverDesign {
   std::string brief_report() const;
 };
 
-/// Synthesises L_j (and P, lambda, mu). Throws ModelError for a malformed problem and
-/// ArgumentError for invalid options; every other outcome is a status.
-PwlObserverDesign design_pwl_observer(const PwlObserverProblem& problem, const PwlDesignOptions& options = {});
-PwlObserverDesign design_pwl_observer(const BimodalPwlSystem& system, const PwlDesignOptions& options = {});
-/// design_pwl_observer(PwlObserverProblem::from(system)): the same description the observer
-/// automaton and couple_pwl_plant_and_observer take.
-PwlObserverDesign design_pwl_observer(const PwlSystem& system, const PwlDesignOptions& options = {});
+/// Synthesises L_j (and P, lambda, mu) for the plant the observer automaton and
+/// couple_pwl_plant_and_observer take (its B does not enter the LMIs). Throws ModelError for a
+/// plant PwlSystem::validate() refuses and ArgumentError for invalid options; every other outcome
+/// is a status.
+PwlObserverDesign design_pwl_observer(const PwlSystem& plant, const PwlDesignOptions& options = {});
 
 /// With the gains fixed, finds the P, lambda that give the largest mu (options.objective is
 /// ignored); status certified if mu > 0 passes the re-check, infeasible with the best (<= 0) mu
 /// in the message otherwise.
-PwlObserverDesign verify_pwl_gains(const PwlObserverProblem& problem, const std::vector<Matrix>& gains,
-                                   const PwlDesignOptions& options = {});
-PwlObserverDesign verify_pwl_gains(const BimodalPwlSystem& system, const std::vector<Matrix>& gains,
-                                   const PwlDesignOptions& options = {});
-PwlObserverDesign verify_pwl_gains(const PwlSystem& system, const std::vector<Matrix>& gains,
+PwlObserverDesign verify_pwl_gains(const PwlSystem& plant, const std::vector<Matrix>& gains,
                                    const PwlDesignOptions& options = {});
 
-/// The independent re-check: builds every LMI from the problem's own matrices and the given
+/// The independent re-check: builds every LMI from the plant's own matrices and the given
 /// P, L_j, lambda (one per ordered pair, in the order of the boundaries: (a,b) then (b,a)), mu.
-PwlCertificate check_pwl_certificate(const PwlObserverProblem& problem, const std::vector<Matrix>& gains, const Matrix& P,
+PwlCertificate check_pwl_certificate(const PwlSystem& plant, const std::vector<Matrix>& gains, const Matrix& P,
                                      const std::vector<double>& lambdas, double mu, double tolerance = 1e-9);
 /// The re-check of a design's own gains and certificate (P, its multipliers, mu), as
 /// design_pwl_observer runs it: what a user does to see a design's claim hold outside the solver.
-PwlCertificate check_pwl_certificate(const PwlObserverProblem& problem, const PwlObserverDesign& design,
+PwlCertificate check_pwl_certificate(const PwlSystem& plant, const PwlObserverDesign& design,
                                      double tolerance = 1e-9);
 
 /// The error bound (5) gives with this certificate.

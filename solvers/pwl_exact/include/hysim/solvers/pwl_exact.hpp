@@ -13,7 +13,7 @@
 //   ExactPwlSummary s = simulate_pwl_exact(PwlSystem::from(beam.system()),
 //                                          {.amplitude = 50.0, .angular_frequency = 2 * pi * 35}, 0.0, beam.x0, opt, arc);
 //   // arc has the modes "mode1"/"mode2" and events "enter_mode1"/"enter_mode2" of
-//   // to_hybrid_automaton(beam.system()), so its log compares directly with the event-driven one.
+//   // to_hybrid_automaton(PwlSystem::from(beam.system())), so its log compares directly with the event-driven one.
 //   // Any other sign-switched system (SignSwitchedLinearSystem, e.g. a plant and its observer
 //   // stacked by sign_switched_plant_and_observer in hysim/observers) runs through ExactPwlSimulator.
 //
