@@ -6,6 +6,7 @@ target_sources(hysim_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/set_valued/stribeck_friction.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/set_valued/diagonal_map.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/set_valued/monotonicity.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/set_valued/sticking_contacts.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/set_valued/loop_transformation.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/set_valued/theta_split_map.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/set_valued/stick_slip_automaton.cpp

@@ -219,7 +219,7 @@ TEST_CASE("The stick/slip automaton builder refuses systems it cannot represent"
                       Catch::Contains("unbounded"));
   LureSystem reversed = belt.system;
   reversed.G = -reversed.G;
-  REQUIRE_THROWS_WITH(make_stick_slip_automaton(reversed, belt.map.component_ptr(0), StickSlipInput::constant), Catch::Contains("H G = -1"));
+  REQUIRE_THROWS_WITH(make_stick_slip_automaton(reversed, belt.map.component_ptr(0), StickSlipInput::constant), Catch::Contains("(H G)_00 = -1") && Catch::Contains("check the signs of G and H"));
   LureSystem two = belt.system;
   two.G = Matrix::Identity(2, 2);
   two.H = Matrix::Identity(2, 2);

@@ -7,6 +7,7 @@
 
 #include "hysim/core/errors.hpp"
 #include "hysim/core/set_valued/stick_slip_modes.hpp"
+#include "hysim/core/set_valued/sticking_contacts.hpp"
 
 namespace hysim {
 namespace {
@@ -86,10 +87,8 @@ HybridAutomaton make_stick_slip_automaton(const LureSystem& system, std::shared_
   data->HB = data->H * system.B;
   if (system.D.size() != 0) data->D = system.D.row(0);
   data->m = system.input_dim();
+  require_sticking_contacts(system, DiagonalMap(data->point.map), "make_stick_slip_automaton");
   data->HG = (system.H * system.G)(0, 0);
-  if (!(data->HG > 0.0))
-    throw ModelError(fmt::format(
-        "make_stick_slip_automaton: H G = {} must be > 0 (the multiplier must slow v down for stick to exist)", data->HG));
   const int n = system.state_dim();
   data->stick_projector = Matrix::Identity(n, n) - system.G * system.H / data->HG;
   if (data->D.size() != 0 && data->D.lpNorm<Eigen::Infinity>() != 0.0 && input != StickSlipInput::constant)

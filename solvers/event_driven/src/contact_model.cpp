@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "hysim/core/errors.hpp"
+#include "hysim/core/set_valued/sticking_contacts.hpp"
 
 namespace hysim::detail {
 
@@ -51,10 +52,6 @@ ContactModel::ContactModel(const LureSystem& system, const DiagonalMap& rho, Con
       c.lo.push_back(set.lower);
       c.hi.push_back(set.upper);
     }
-    if (!c.points.empty() && !(HG(i, i) > 0.0))
-      throw ModelError(fmt::format("ContactEventDriven: (H G)_{0}{0} = {1} must be > 0 for contact {0}: its multiplier must "
-                                   "slow v_{0} down for it to stick",
-                                   i, HG(i, i)));
     for (int j = 0; j < n; ++j)
       if (system.H(i, j) != 0.0) c.h_row.emplace_back(j, system.H(i, j));
     for (int r = 0; r < n; ++r)
@@ -63,6 +60,7 @@ ContactModel::ContactModel(const LureSystem& system, const DiagonalMap& rho, Con
     max_regions = std::max(max_regions, c.region_count);
     contacts.push_back(std::move(c));
   }
+  require_sticking_contacts(system, rho, "ContactEventDriven");
   regions.assign(static_cast<std::size_t>(l), 0);
   stuck.reserve(static_cast<std::size_t>(l));
   u = Vector::Zero(m);
