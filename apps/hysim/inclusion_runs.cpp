@@ -82,6 +82,7 @@ RunReport run_moreau(const models::InclusionModel& model, const SimulateRequest&
   options.t_end = request.t_end.value_or(model.t_end);
   options.h = request.h;
   options.theta = request.theta;
+  options.law = request.law;
   const double steps_needed = std::ceil(options.t_end / options.h);
   if (!(steps_needed <= static_cast<double>(options.max_steps)))
     throw ArgumentError(fmt::format("--t-end {} with --h {} needs {:.3g} Moreau steps; the limit is {}", options.t_end, options.h,
@@ -101,7 +102,8 @@ RunReport run_moreau(const models::InclusionModel& model, const SimulateRequest&
   MoreauStepper stepper(lt.system, lt.map, options);
   const MoreauSummary summary = stepper.advance_to(options.t_end, state, recorder);
   run.solver = "moreau";
-  run.solver_text = fmt::format("Moreau time-stepping (h = {}, theta = {})", summary.h_used, summary.theta_used);
+  run.solver_text = fmt::format("Moreau time-stepping (h = {}, theta = {}{})", summary.h_used, summary.theta_used,
+                                summary.theta_used < 1.0 && summary.law_used == MoreauLaw::implicit ? ", whole law implicit" : "");
   run.status = std::string(to_string(summary.termination));
   run.message = summary.message;
   run.usable = summary.ok();
@@ -116,6 +118,7 @@ RunReport run_moreau(const models::InclusionModel& model, const SimulateRequest&
   if (!lt.m.isZero()) run.solver_figures.emplace_back("loop slope", fmt::format("m = {:.9g} (loop transformation)", lt.m[0]));
   run.extra = {{"h", summary.h_used},
                {"theta", summary.theta_used},
+               {"law", std::string(to_string(summary.law_used))},
                {"stick_steps", summary.stick_steps},
                {"max_step_residual", summary.max_step_residual},
                {"loop_transformation", loop_transformation_json(lt)},

@@ -25,14 +25,14 @@ namespace {
 struct SimulateArguments {
   std::string model;
   std::string solver = "event";
-  std::string t_end, rtol, atol, method, h, theta, output_interval, max_jumps, max_steps, x0;
+  std::string t_end, rtol, atol, method, h, theta, law, output_interval, max_jumps, max_steps, x0;
   std::vector<std::string> parameters;
   std::string samples_csv, events_csv;
   bool json = false;
 };
 
 struct SimulateOptions {
-  CLI::Option *solver, *t_end, *x0, *rtol, *atol, *method, *h, *theta, *max_jumps, *max_steps, *output_interval, *out, *events_out;
+  CLI::Option *solver, *t_end, *x0, *rtol, *atol, *method, *h, *theta, *law, *max_jumps, *max_steps, *output_interval, *out, *events_out;
 };
 
 // The context of the run from x0; a refused x0 given by the user is reported as --x0's problem.
@@ -88,10 +88,11 @@ SimulateRequest make_request(const SimulateArguments& args, const SimulateOption
       request.theta = parse_real("--theta", args.theta);
       if (!(request.theta >= 0.5 && request.theta <= 1.0)) throw ArgumentError(fmt::format("--theta: must be in [0.5, 1], got {}", args.theta));
     }
+    if (opt.law->count()) request.law = args.law == "implicit" ? MoreauLaw::implicit : MoreauLaw::split;
   } else {
     const std::string why = inclusion ? "it sets the Moreau scheme, and this run is event-driven (--solver event; add --solver moreau)"
                                       : "it sets the Moreau scheme, and a hybrid automaton runs event-driven";
-    for (const CLI::Option* o : {opt.h, opt.theta}) refuse_if_given(o, why);
+    for (const CLI::Option* o : {opt.h, opt.theta, opt.law}) refuse_if_given(o, why);
     if (opt.rtol->count()) {
       request.rtol = positive(opt.rtol, args.rtol);
       if (!(request.rtol < 1.0)) throw ArgumentError(fmt::format("--rtol: must be in (0, 1), got {}", args.rtol));
@@ -177,6 +178,10 @@ void add_simulate_command(CLI::App& root) {
                       ->type_name("N");
   opt.h = cmd->add_option("--h", args.h, "moreau: step size, > 0 (default 1e-3)")->type_name("H");
   opt.theta = cmd->add_option("--theta", args.theta, "moreau: theta in [0.5, 1] (default 1)")->type_name("THETA");
+  opt.law = cmd->add_option("--law", args.law,
+                            "moreau, theta < 1: split (default: the theta-rule on the law's continuous part) or implicit "
+                            "(the whole law at the step end, as Siconos)")
+                ->check(CLI::IsMember({"split", "implicit"}));
   opt.output_interval = cmd->add_option("--output-interval", args.output_interval, "Sample spacing of the --out CSV, >= 0 (0: events and end points only)")
       ->type_name("DT");
   opt.out = cmd->add_option("--out", args.samples_csv, "Write the hybrid arc's samples (t, j, mode, state by name) as CSV")->type_name("FILE");

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "hysim/core/types.hpp"
+#include "hysim/solvers/moreau.hpp"
 
 namespace hysim::cli {
 
@@ -19,6 +20,7 @@ struct SimulateRequest {
   std::optional<long> max_steps;  ///< event-driven
   double h = 1e-3;                ///< Moreau step
   double theta = 1.0;             ///< Moreau theta
+  MoreauLaw law = MoreauLaw::split;  ///< Moreau: where theta < 1 puts the set-valued law
   double output_interval = 0.0;   ///< sample spacing (Moreau: record every round(interval / h) steps); 0: events only
   bool samples_wanted = false;    ///< --out was given: the arc's samples are needed
   std::optional<Vector> x0;       ///< empty: the model's default

@@ -66,6 +66,8 @@ std::string MoreauOptions::validate() const {
   if (!std::isfinite(t_end)) complain(fmt::format("MoreauOptions: t_end = {} is not finite", t_end));
   if (!(h > 0.0) || !std::isfinite(h)) complain(fmt::format("MoreauOptions: h must be finite and > 0, got {}", h));
   if (!(theta >= 0.5 && theta <= 1.0)) complain(fmt::format("MoreauOptions: theta must be in [0.5, 1], got {}", theta));
+  if (law != MoreauLaw::split && law != MoreauLaw::implicit)
+    complain(fmt::format("MoreauOptions: law = {} is not split or implicit", static_cast<int>(law)));
   if (record_every < 0)
     complain(fmt::format("MoreauOptions: record_every must be >= 1, or 0 for events only, got {}", record_every));
   if (!(progress_interval_s > 0.0))
@@ -85,11 +87,21 @@ std::string MoreauOptions::validate() const {
   return problems;
 }
 
+std::string_view to_string(MoreauLaw law) {
+  switch (law) {
+    case MoreauLaw::split: return "split";
+    case MoreauLaw::implicit: return "implicit";
+  }
+  return "unknown";
+}
+
 std::string MoreauSummary::brief_report() const {
+  // The law is named only where it makes a difference, so reports of the default read as before.
+  const std::string law = theta_used < 1.0 && law_used == MoreauLaw::implicit ? ", whole law implicit" : "";
   return fmt::format(
-      "Moreau (theta = {}, h = {}): {} at t = {} - {}; {} steps, {} phase changes, {} stick steps, max step residual {:.3g}, "
+      "Moreau (theta = {}{}, h = {}): {} at t = {} - {}; {} steps, {} phase changes, {} stick steps, max step residual {:.3g}, "
       "{} Newton iterations, {:.3g} s",
-      theta_used, h_used, to_string(termination), t_final, message, steps, jumps, stick_steps, max_step_residual,
+      theta_used, law, h_used, to_string(termination), t_final, message, steps, jumps, stick_steps, max_step_residual,
       newton_iterations, wall_time_s);
 }
 
@@ -99,14 +111,14 @@ std::string MoreauSummary::full_report() const {
       "  termination        {}\n"
       "  message            {}\n"
       "  t_final            {}\n"
-      "  h, theta           {}, {}\n"
+      "  h, theta, law      {}, {}, {}\n"
       "  steps              {}\n"
       "  stick steps        {}\n"
       "  phase changes      {}\n"
       "  max step residual  {:.3g}\n"
       "  Newton iterations  {}\n"
       "  wall time          {:.3g} s\n",
-      to_string(termination), message, t_final, h_used, theta_used, steps, stick_steps, jumps, max_step_residual,
+      to_string(termination), message, t_final, h_used, theta_used, to_string(law_used), steps, stick_steps, jumps, max_step_residual,
       newton_iterations, wall_time_s);
 }
 
@@ -162,11 +174,11 @@ struct StepFailure {
 }  // namespace detail
 
 namespace {
-// For theta < 1: each splittable component rho_i becomes its ThetaSplitMap (sigma_i + theta phi_i,
-// what the step resolves implicitly); the others stay fully implicit. For theta = 1 the split
-// changes nothing, so the map is rho itself.
-DiagonalMap step_problem_map(const DiagonalMap& rho, double theta) {
-  if (theta == 1.0) return rho;
+// For theta < 1 and the split law: each splittable component rho_i becomes its ThetaSplitMap
+// (sigma_i + theta phi_i, what the step resolves implicitly); the others stay fully implicit. For
+// theta = 1 the split changes nothing, and the implicit law has none: the map is rho itself.
+DiagonalMap step_problem_map(const DiagonalMap& rho, double theta, MoreauLaw law) {
+  if (theta == 1.0 || law == MoreauLaw::implicit) return rho;
   std::vector<std::shared_ptr<const ScalarSetValuedMap>> components;
   for (int i = 0; i < rho.dimension(); ++i) {
     const auto& original = rho.component_ptr(i);
@@ -202,7 +214,7 @@ struct MoreauStepper::Impl {
 
   Impl(LureSystem system_, DiagonalMap rho_, const MoreauOptions& options_)
       : system(std::move(system_)), rho(std::move(rho_)), options(options_),
-        step_map(step_problem_map(rho, options.theta)),
+        step_map(step_problem_map(rho, options.theta, options.law)),
         sparse_path(options.linear_algebra == MoreauLinearAlgebra::sparse ||
                     (options.linear_algebra == MoreauLinearAlgebra::automatic && detail::sparse_step_pays(system))),
         regular(sparse_path ? step_size_only(system, options.h, options.theta)
@@ -495,6 +507,7 @@ MoreauSummary MoreauStepper::Impl::advance(double t_end, MoreauState& state, Mor
   MoreauSummary& summary = summary_;
   summary.h_used = options.h;
   summary.theta_used = options.theta;
+  summary.law_used = options.law;
   summary.termination = Termination::reached_end_time;
   summary.message = "reached t_end";
   auto next_progress = wall_start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.progress_interval_s));

@@ -24,6 +24,9 @@
 // MoreauState::lambda is reported as the multiplier of rho itself (lambda_{k+1} +
 // (1 - theta) phi(v_{k+1}), an element of rho(v_{k+1})). For theta = 1 the split changes nothing.
 // Normal cones (unbounded set values) are not split and stay fully implicit.
+// MoreauOptions::law = MoreauLaw::implicit turns the split off: the whole law stays at the step
+// end, lambda_{k+1} in rho(v_{k+1}), for every theta (the scheme Siconos runs by default, first
+// order whatever theta), so a run reproduces such a reference step for step.
 //
 // With W = (I - h theta A)^{-1} (factorized once per step size) this is x_{k+1} = x_free - h W G lambda,
 // v = v_free - M lambda, M = h H W G: the one-step generalized equation  v_free in v + M rho(v).
@@ -103,6 +106,7 @@
 #include <iosfwd>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -119,10 +123,17 @@ namespace hysim {
 /// Which linear algebra the step uses (see "Linear algebra" above).
 enum class MoreauLinearAlgebra { automatic, dense, sparse };
 
+/// Where theta < 1 puts the set-valued law (see the split above): `split` applies the theta-rule
+/// to each bounded component's continuous part and keeps its jumps implicit; `implicit` keeps the
+/// whole law at the step end. For theta = 1 the two are the same scheme.
+enum class MoreauLaw { split, implicit };
+std::string_view to_string(MoreauLaw law);
+
 struct MoreauOptions {
   double t_end = 1.0;
   double h = 1e-3;             ///< step size; the last step is shortened to land on t_end
   double theta = 1.0;          ///< in [1/2, 1]: 1 is backward Euler, 1/2 the trapezoidal rule (linear and smooth parts)
+  MoreauLaw law = MoreauLaw::split;  ///< theta < 1: split the law (default) or keep it all implicit
   /// For the HybridArc& overloads: store every record_every-th step (phase changes and the ends of
   /// each advance_to always); 0 stores events only (memory bounded by the number of events).
   int record_every = 1;
@@ -269,6 +280,7 @@ struct MoreauSummary {
   long newton_iterations = 0;    ///< total semismooth Newton iterations (0 when M is triangular: substitution)
   double h_used = 0.0;
   double theta_used = 1.0;
+  MoreauLaw law_used = MoreauLaw::split;
   double wall_time_s = 0.0;
 
   bool ok() const { return termination == Termination::reached_end_time; }
