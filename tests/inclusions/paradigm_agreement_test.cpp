@@ -222,7 +222,8 @@ TEST_CASE("The stick/slip automaton builder refuses systems it cannot represent"
                       Catch::Contains("unbounded"));
   LureSystem reversed = belt.inclusion.system;
   reversed.G = -reversed.G;
-  REQUIRE_THROWS_WITH(make_stick_slip_automaton(LureInclusion{reversed, belt.inclusion.map.component_ptr(0)}), Catch::Contains("H G = -1"));
+  REQUIRE_THROWS_WITH(make_stick_slip_automaton(LureInclusion{reversed, belt.inclusion.map.component_ptr(0)}),
+                      Catch::Contains("(H G)_00 = -1") && Catch::Contains("check the signs of G and H"));
   LureSystem two = belt.inclusion.system;
   two.G = Matrix::Identity(2, 2);
   two.H = Matrix::Identity(2, 2);
