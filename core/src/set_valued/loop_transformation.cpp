@@ -22,13 +22,16 @@ Interval LoopTransformedMap::value(double v) const {
   return {y.lower - m_ * v, y.upper - m_ * v};
 }
 
-double LoopTransformedMap::resolvent(double gamma, double w) const {
+ResolventPoint LoopTransformedMap::resolvent_point(double gamma, double w) const {
   // v + gamma (rho(v) - m v) = w  <=>  v + g rho(v) = w / c  with c = 1 - gamma m, g = gamma / c:
   // the original's resolvent (its closed form, or the generic one without this wrapper's
   // indirection) whenever c > 0, which m <= 0 (every loop transformation of a friction law) gives.
   const double c = 1.0 - gamma * m_;
-  if (c > 0.0 && std::isfinite(gamma) && gamma > 0.0) return original_->resolvent(gamma / c, w / c);
-  return ScalarSetValuedMap::resolvent(gamma, w);
+  if (c > 0.0 && std::isfinite(gamma) && gamma > 0.0) {
+    const ResolventPoint o = original_->resolvent_point(gamma / c, w / c);
+    return {o.v, {o.value.lower - m_ * o.v, o.value.upper - m_ * o.v}};  // value(v), as value() computes it
+  }
+  return ScalarSetValuedMap::resolvent_point(gamma, w);
 }
 
 bool LoopTransformation::monotone() const {

@@ -97,13 +97,62 @@ void subtract_product(const Matrix& M, const double* lambda, const double* x, do
   }
 }
 
+namespace {
+
+// predict()'s small case with the state dimension N known at compile time: the loops unroll and
+// vectorize across rows, each entry summed in multiply()'s order (column k added to every row in
+// turn, from 0), so the rounding is that of the generic loop.
+template <int N>
+void predict_fixed_size(const double* p, const double* b, const double* H, Eigen::Index m, Eigen::Index l,
+                        const double* x, const double* u_theta, double* x_free, double* v_free) {
+  double sum[N] = {};
+  for (int k = 0; k < N; ++k)
+    for (int i = 0; i < N; ++i) sum[i] += p[i + k * N] * x[k];
+  if (m > 0) {
+    double input[N] = {};
+    for (Eigen::Index j = 0; j < m; ++j)
+      for (int i = 0; i < N; ++i) input[i] += b[i + j * N] * u_theta[j];
+    for (int i = 0; i < N; ++i) sum[i] += input[i];
+  }
+  for (int i = 0; i < N; ++i) x_free[i] = sum[i];
+  for (Eigen::Index i = 0; i < l; ++i) {
+    double v = 0.0;
+    for (int k = 0; k < N; ++k) v += H[i + k * l] * sum[k];
+    v_free[i] = v;
+  }
+}
+
+using PredictKernel = void (*)(const double*, const double*, const double*, Eigen::Index, Eigen::Index, const double*,
+                               const double*, double*, double*);
+constexpr PredictKernel kPredictFixedSize[] = {nullptr, predict_fixed_size<1>, predict_fixed_size<2>, predict_fixed_size<3>,
+                                               predict_fixed_size<4>, predict_fixed_size<5>, predict_fixed_size<6>,
+                                               predict_fixed_size<7>, predict_fixed_size<8>};
+
+// correct()'s small case: x_next = x_free - WG lambda, WG with N rows, summed as subtract_product() sums.
+template <int N>
+void correct_fixed_size(const double* wg, Eigen::Index l, const double* lambda, const double* x_free, double* x_next) {
+  double sum[N] = {};
+  for (Eigen::Index k = 0; k < l; ++k)
+    for (int i = 0; i < N; ++i) sum[i] += wg[i + k * N] * lambda[k];
+  for (int i = 0; i < N; ++i) x_next[i] = x_free[i] - sum[i];
+}
+
+using CorrectKernel = void (*)(const double*, Eigen::Index, const double*, const double*, double*);
+constexpr CorrectKernel kCorrectFixedSize[] = {nullptr, correct_fixed_size<1>, correct_fixed_size<2>, correct_fixed_size<3>,
+                                               correct_fixed_size<4>, correct_fixed_size<5>, correct_fixed_size<6>,
+                                               correct_fixed_size<7>, correct_fixed_size<8>};
+
+}  // namespace
+
 void predict(const MoreauStepOperator& op, const LureSystem& system, const double* x, const double* u_theta,
              const double* u_next, double* x_free, double* v_free) {
   const Matrix& P = op.propagate;
   const Matrix& Bu = op.input_gain;
   const Eigen::Index n = P.rows(), m = Bu.cols(), l = system.H.rows();
   const double* b = Bu.data();
-  if (P.size() <= 64 && Bu.size() <= 64 && system.H.size() <= 64) {
+  if (n <= 8 && Bu.size() <= 64 && system.H.size() <= 64) {
+    kPredictFixedSize[n](P.data(), b, system.H.data(), m, l, x, u_theta, x_free, v_free);
+  } else if (P.size() <= 64 && Bu.size() <= 64 && system.H.size() <= 64) {
     // One pass, each product summed as multiply() sums it.
     const double* p = P.data();
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -142,7 +191,9 @@ void predict(const MoreauStepOperator& op, const LureSystem& system, const doubl
 
 void correct(const MoreauStepOperator& op, const double* x_free, const double* lambda, double* x_next) {
   const Matrix& WG = op.WG;
-  if (WG.size() <= 64) {
+  if (WG.rows() <= 8 && WG.size() <= 64) {
+    kCorrectFixedSize[WG.rows()](WG.data(), WG.cols(), lambda, x_free, x_next);
+  } else if (WG.size() <= 64) {
     subtract_product(WG, lambda, x_free, x_next);
   } else {
     Eigen::Map<Vector> next(x_next, WG.rows());
@@ -174,6 +225,7 @@ MoreauStepSolver::MoreauStepSolver(DiagonalMap rho, int max_iterations, double t
                                     max_iterations, tolerance));
   const int l = rho_.dimension();
   for (int i = 0; i < l; ++i) maps_.push_back(&rho_.component(i));
+  resolved_values_.assign(static_cast<std::size_t>(l), Interval{});
   for (Vector* work : {&gamma_, &v_, &w_, &resolved_, &phi_, &step_, &trial_, &slopes_}) work->setZero(l);
   jacobian_.setZero(l, l);
   lu_ = Eigen::PartialPivLU<Matrix>(l);
@@ -192,28 +244,32 @@ MoreauStepSolverReport MoreauStepSolver::solve(const MoreauStepOperator& op, Con
 // left: target_i in v_i + M_ii rho_i(v_i), so v_i = (I + M_ii rho_i)^{-1}(target_i) and lambda_i
 // follows from v_i = target_i - M_ii lambda_i.
 MoreauStepSolverReport MoreauStepSolver::solve_lower(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v,
-                                                     VectorRef lambda) const {
+                                                     VectorRef lambda) {
   const Eigen::Index l = v.size();
   const double* M = op.M.data();  // column-major, l x l
   for (Eigen::Index i = 0; i < l; ++i) {
     double target = v_free[i];
     for (Eigen::Index j = 0; j < i; ++j) target -= M[i + j * l] * lambda[j];
     const double Mii = M[i + i * l];
-    v[i] = maps_[static_cast<std::size_t>(i)]->resolvent(Mii, target);
+    const ResolventPoint resolved = maps_[static_cast<std::size_t>(i)]->resolvent_point(Mii, target);
+    v[i] = resolved.v;
+    resolved_values_[static_cast<std::size_t>(i)] = resolved.value;
     lambda[i] = (target - v[i]) / Mii;
   }
   return {true, 1, substitution_residual(op, v_free, v, lambda)};
 }
 
 MoreauStepSolverReport MoreauStepSolver::solve_upper(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v,
-                                                     VectorRef lambda) const {
+                                                     VectorRef lambda) {
   const Eigen::Index l = v.size();
   const double* M = op.M.data();
   for (Eigen::Index i = l - 1; i >= 0; --i) {
     double target = v_free[i];
     for (Eigen::Index j = i + 1; j < l; ++j) target -= M[i + j * l] * lambda[j];
     const double Mii = M[i + i * l];
-    v[i] = maps_[static_cast<std::size_t>(i)]->resolvent(Mii, target);
+    const ResolventPoint resolved = maps_[static_cast<std::size_t>(i)]->resolvent_point(Mii, target);
+    v[i] = resolved.v;
+    resolved_values_[static_cast<std::size_t>(i)] = resolved.value;
     lambda[i] = (target - v[i]) / Mii;
   }
   return {true, 1, substitution_residual(op, v_free, v, lambda)};
@@ -222,7 +278,7 @@ MoreauStepSolverReport MoreauStepSolver::solve_upper(const MoreauStepOperator& o
 double MoreauStepSolver::substitution_residual(const MoreauStepOperator& op, ConstVectorRef v_free, ConstVectorRef v,
                                                ConstVectorRef lambda) const {
   const Eigen::Index l = v.size();
-  if (l == 1) return maps_[0]->value(v[0]).distance(lambda[0]);  // the linear part holds by construction
+  if (l == 1) return resolved_values_[0].distance(lambda[0]);  // the linear part holds by construction
   // The linear part with the whole M: what the substitution dropped (off-triangle entries below
   // kMoreauStructureTolerance) shows here.
   const double* M = op.M.data();
@@ -231,7 +287,7 @@ double MoreauStepSolver::substitution_residual(const MoreauStepOperator& op, Con
     double row = v[i] - v_free[i];
     for (Eigen::Index j = 0; j < l; ++j) row += M[i + j * l] * lambda[j];
     linear = std::max(linear, std::abs(row));
-    const double d = maps_[static_cast<std::size_t>(i)]->value(v[i]).distance(lambda[i]);
+    const double d = resolved_values_[static_cast<std::size_t>(i)].distance(lambda[i]);
     distance2 += d * d;
   }
   return linear + std::sqrt(distance2);

@@ -20,6 +20,12 @@ void require_finite(double value, const char* map, const char* name) {
   if (!std::isfinite(value)) throw ModelError(fmt::format("{}: {} = {} is not finite", map, name, value));
 }
 
+// A closed-form resolvent's point with the map's value there (the maps are final: no virtual call).
+template <class Map>
+ResolventPoint closed_form_point(const Map& map, double v) {
+  return {v, map.value(v)};
+}
+
 }  // namespace
 
 // ---- SignMap -------------------------------------------------------------------------------
@@ -39,11 +45,11 @@ Interval SignMap::value(double v) const {
   return {lower_, upper_};
 }
 
-double SignMap::resolvent(double gamma, double w) const {
+ResolventPoint SignMap::resolvent_point(double gamma, double w) const {
   require_resolvent_arguments(*this, gamma, w);
-  if (w > gamma * upper_) return w - gamma * upper_;
-  if (w < gamma * lower_) return w - gamma * lower_;
-  return 0.0;  // inside the vertical segment: stuck exactly at 0
+  if (w > gamma * upper_) return closed_form_point(*this, w - gamma * upper_);
+  if (w < gamma * lower_) return closed_form_point(*this, w - gamma * lower_);
+  return closed_form_point(*this, 0.0);  // inside the vertical segment: stuck exactly at 0
 }
 
 // ---- Saturation ----------------------------------------------------------------------------
@@ -61,11 +67,11 @@ Interval Saturation::value(double v) const { return Interval::point(std::clamp(g
 
 double Saturation::branch_slope(double v) const { return std::abs(gain_ * v) < limit_ ? gain_ : 0.0; }
 
-double Saturation::resolvent(double gamma, double w) const {
+ResolventPoint Saturation::resolvent_point(double gamma, double w) const {
   require_resolvent_arguments(*this, gamma, w);
   const double knee = limit_ / gain_;  // |v| where the map saturates; v + gamma rho(v) is (1 + gamma gain) knee there
-  if (std::abs(w) <= (1.0 + gamma * gain_) * knee) return w / (1.0 + gamma * gain_);
-  return w > 0.0 ? w - gamma * limit_ : w + gamma * limit_;
+  if (std::abs(w) <= (1.0 + gamma * gain_) * knee) return closed_form_point(*this, w / (1.0 + gamma * gain_));
+  return closed_form_point(*this, w > 0.0 ? w - gamma * limit_ : w + gamma * limit_);
 }
 
 // ---- DeadZone ------------------------------------------------------------------------------
@@ -87,11 +93,11 @@ Interval DeadZone::value(double v) const {
 
 double DeadZone::branch_slope(double v) const { return std::abs(v) > half_width_ ? slope_ : 0.0; }
 
-double DeadZone::resolvent(double gamma, double w) const {
+ResolventPoint DeadZone::resolvent_point(double gamma, double w) const {
   require_resolvent_arguments(*this, gamma, w);
-  if (w > half_width_) return (w + gamma * slope_ * half_width_) / (1.0 + gamma * slope_);
-  if (w < -half_width_) return (w - gamma * slope_ * half_width_) / (1.0 + gamma * slope_);
-  return w;
+  if (w > half_width_) return closed_form_point(*this, (w + gamma * slope_ * half_width_) / (1.0 + gamma * slope_));
+  if (w < -half_width_) return closed_form_point(*this, (w - gamma * slope_ * half_width_) / (1.0 + gamma * slope_));
+  return closed_form_point(*this, w);
 }
 
 // ---- IntervalNormalCone --------------------------------------------------------------------
@@ -115,9 +121,9 @@ Interval IntervalNormalCone::value(double v) const {
   return Interval::point(0.0);
 }
 
-double IntervalNormalCone::resolvent(double gamma, double w) const {
+ResolventPoint IntervalNormalCone::resolvent_point(double gamma, double w) const {
   require_resolvent_arguments(*this, gamma, w);
-  return std::clamp(w, lower_, upper_);  // the projection onto [lower, upper], for every gamma
+  return closed_form_point(*this, std::clamp(w, lower_, upper_));  // the projection onto [lower, upper], for every gamma
 }
 
 std::string IntervalNormalCone::region_name(int region) const {

@@ -54,7 +54,7 @@ std::string ScalarSetValuedMap::region_name(int region) const {
   return region % 2 == 0 ? fmt::format("branch{}", region / 2) : fmt::format("point{}", region / 2);
 }
 
-double ScalarSetValuedMap::resolvent(double gamma, double w) const {
+ResolventPoint ScalarSetValuedMap::resolvent_point(double gamma, double w) const {
   if (!(gamma > 0.0) || !std::isfinite(gamma))
     throw ArgumentError(fmt::format("resolvent of {}: gamma must be finite and > 0, got {}", describe(), gamma));
   if (!std::isfinite(w)) throw ArgumentError(fmt::format("resolvent of {}: argument w = {} is not finite", describe(), w));
@@ -69,7 +69,7 @@ double ScalarSetValuedMap::resolvent(double gamma, double w) const {
       right = s;
       break;
     }
-    if (w <= s + gamma * set.upper) return s;
+    if (w <= s + gamma * set.upper) return {s, set};
     left = s;
   }
 
@@ -82,14 +82,14 @@ double ScalarSetValuedMap::resolvent(double gamma, double w) const {
   if (std::isinf(a) && std::isinf(b)) {
     const BranchValue at = branch_value_and_slope(w);
     const double g = w + gamma * at.value - w;
-    if (g == 0.0) return w;
+    if (g == 0.0) return {w, Interval::point(at.value)};
     (g > 0.0 ? b : a) = w;
     const double derivative = 1.0 + gamma * at.slope;
     guess = derivative > 0.0 ? w - g / derivative : w - g;
   } else if (w > a && w < b) {
     const BranchValue at = branch_value_and_slope(w);
     const double g = w + gamma * at.value - w;
-    if (g == 0.0) return w;
+    if (g == 0.0) return {w, Interval::point(at.value)};
     (g < 0.0 ? a : b) = w;
     const double derivative = 1.0 + gamma * at.slope;
     if (derivative > 0.0) guess = w - g / derivative;
@@ -136,7 +136,7 @@ double ScalarSetValuedMap::resolvent(double gamma, double w) const {
   for (int iteration = 0; iteration < 200; ++iteration) {
     const BranchValue at = branch_value_and_slope(v);
     const double g = v + gamma * at.value - w;
-    if (g == 0.0) return v;
+    if (g == 0.0) return {v, Interval::point(at.value)};
     (g < 0.0 ? a : b) = v;
     const double derivative = 1.0 + gamma * at.slope;
     double next = v - g / derivative;
@@ -144,11 +144,12 @@ double ScalarSetValuedMap::resolvent(double gamma, double w) const {
       close_bracket();
       next = 0.5 * (a + b);
     }
-    if (std::abs(next - v) <= 4.0 * eps * std::max(std::abs(v), 1e-300)) return next;
-    if (std::isfinite(b - a) && b - a <= 4.0 * eps * std::max(std::abs(a), std::abs(b))) return 0.5 * (a + b);
+    // Converged: v, whose law value is at hand, is within a few ulps of the root as next is.
+    if (std::abs(next - v) <= 4.0 * eps * std::max(std::abs(v), 1e-300)) return {v, Interval::point(at.value)};
+    if (std::isfinite(b - a) && b - a <= 4.0 * eps * std::max(std::abs(a), std::abs(b))) return {v, Interval::point(at.value)};
     v = next;
   }
-  return v;  // 200 steps with bisection fallback halve any double bracket to its last bits
+  return {v, value(v)};  // 200 steps with bisection fallback halve any double bracket to its last bits
 }
 
 double ScalarSetValuedMap::resolvent_derivative(double gamma, double w, double v) const {

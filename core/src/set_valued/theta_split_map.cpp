@@ -52,8 +52,9 @@ Interval ThetaSplitMap::jump_part(double v) const {
   return is_stick_region(r) ? Interval{levels_[i], levels_[i + 1]} : Interval::point(levels_[i]);
 }
 
-double ThetaSplitMap::resolvent(double gamma, double w) const {
-  if (!(gamma > 0.0) || !std::isfinite(gamma) || !std::isfinite(w) || theta_ == 0.0) return ScalarSetValuedMap::resolvent(gamma, w);
+ResolventPoint ThetaSplitMap::resolvent_point(double gamma, double w) const {
+  if (!(gamma > 0.0) || !std::isfinite(gamma) || !std::isfinite(w) || theta_ == 0.0)
+    return ScalarSetValuedMap::resolvent_point(gamma, w);
   // v + gamma (sigma + theta phi)(v) = w. Locate w against the vertical segments first; on branch b
   // sigma is the constant levels_[b], so v + gamma theta rho(v) = w - gamma (1 - theta) levels_[b]:
   // the original's resolvent at gamma theta, whose unique solution is the branch point sought.
@@ -63,9 +64,10 @@ double ThetaSplitMap::resolvent(double gamma, double w) const {
     const double s = points[branch];
     const Interval set = value(s);
     if (w < s + gamma * set.lower) break;
-    if (w <= s + gamma * set.upper) return s;
+    if (w <= s + gamma * set.upper) return {s, set};
   }
-  return original_->resolvent(gamma * theta_, w - gamma * (1.0 - theta_) * levels_[branch]);
+  const ResolventPoint o = original_->resolvent_point(gamma * theta_, w - gamma * (1.0 - theta_) * levels_[branch]);
+  return {o.v, combined_value(o.value, o.v)};
 }
 
 BranchValue ThetaSplitMap::branch_value_and_slope(double v) const {
@@ -75,8 +77,9 @@ BranchValue ThetaSplitMap::branch_value_and_slope(double v) const {
   return {theta_ * o.value + (1.0 - theta_) * sigma, theta_ * o.slope};
 }
 
-Interval ThetaSplitMap::value(double v) const {
-  const Interval rho = original_->value(v);
+Interval ThetaSplitMap::value(double v) const { return combined_value(original_->value(v), v); }
+
+Interval ThetaSplitMap::combined_value(const Interval& rho, double v) const {
   if (rho.is_empty()) return rho;
   const Interval sigma = jump_part(v);
   return {theta_ * rho.lower + (1.0 - theta_) * sigma.lower, theta_ * rho.upper + (1.0 - theta_) * sigma.upper};

@@ -176,10 +176,11 @@ MoreauStepSolverReport SparseStepper::solve(double h, ConstVectorRef x_free, Con
   if (l_ == 1) {  // the resolvent, as the dense path's solve_scalar
     const double M = op.gamma[0];
     const ScalarSetValuedMap& map = rho_.component(0);
-    v[0] = map.resolvent(M, v_free[0]);
+    const ResolventPoint resolved = map.resolvent_point(M, v_free[0]);
+    v[0] = resolved.v;
     lambda[0] = (v_free[0] - v[0]) / M;
     x_new = x_free - lambda[0] * op.wg;
-    return {true, 1, map.value(v[0]).distance(lambda[0])};
+    return {true, 1, resolved.value.distance(lambda[0])};
   }
   const double scale = 1.0 + v_free.lpNorm<Eigen::Infinity>();
   MoreauStepSolverReport result;

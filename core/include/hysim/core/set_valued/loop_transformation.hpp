@@ -39,7 +39,7 @@ class LoopTransformedMap final : public ScalarSetValuedMap {
     const BranchValue o = original_->branch_value_and_slope(v);
     return {o.value - m_ * v, o.slope - m_};
   }
-  double resolvent(double gamma, double w) const override;
+  ResolventPoint resolvent_point(double gamma, double w) const override;
   std::string region_name(int region) const override { return original_->region_name(region); }
 
  private:

@@ -129,17 +129,19 @@ class MoreauStepSolver {
   double tolerance() const { return tolerance_; }
 
  private:
-  MoreauStepSolverReport solve_lower(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v, VectorRef lambda) const;
-  MoreauStepSolverReport solve_upper(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v, VectorRef lambda) const;
+  MoreauStepSolverReport solve_lower(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v, VectorRef lambda);
+  MoreauStepSolverReport solve_upper(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v, VectorRef lambda);
   MoreauStepSolverReport solve_coupled(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v, VectorRef lambda);
   // Phi(lambda) into phi_, the resolvent point into resolved_; returns |Phi|_2.
   double evaluate(const MoreauStepOperator& op, ConstVectorRef v_free, ConstVectorRef lambda);
-  // |v - v_free + M lambda|_inf + dist(lambda, rho(v)) for a substitution solve.
+  // |v - v_free + M lambda|_inf + dist(lambda, rho(v)) for a substitution solve, rho(v) as the
+  // resolvents left it in resolved_values_.
   double substitution_residual(const MoreauStepOperator& op, ConstVectorRef v_free, ConstVectorRef v,
                                ConstVectorRef lambda) const;
 
   DiagonalMap rho_;
   std::vector<const ScalarSetValuedMap*> maps_;  // rho_'s components, without the shared_ptr and bounds check per call
+  std::vector<Interval> resolved_values_;  // per component: rho_i(v_i) at the last substitution's resolvent point
   int max_iterations_;
   double tolerance_;
   Vector gamma_, v_, w_, resolved_, phi_, step_, trial_, slopes_;

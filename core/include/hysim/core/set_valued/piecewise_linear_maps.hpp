@@ -30,7 +30,7 @@ class SignMap final : public ScalarSetValuedMap {
   std::span<const double> set_valued_points() const override { return points_; }
   double branch_slope(double) const override { return 0.0; }
   BranchValue branch_value_and_slope(double v) const override { return {v > 0.0 ? upper_ : lower_, 0.0}; }
-  double resolvent(double gamma, double w) const override;
+  ResolventPoint resolvent_point(double gamma, double w) const override;
 
  private:
   double lower_, upper_;
@@ -46,7 +46,7 @@ class Saturation final : public ScalarSetValuedMap {
   std::span<const double> set_valued_points() const override { return {}; }
   double branch_slope(double v) const override;
   BranchValue branch_value_and_slope(double v) const override { return {value(v).lower, branch_slope(v)}; }
-  double resolvent(double gamma, double w) const override;
+  ResolventPoint resolvent_point(double gamma, double w) const override;
 
  private:
   double gain_, limit_;
@@ -61,7 +61,7 @@ class DeadZone final : public ScalarSetValuedMap {
   std::span<const double> set_valued_points() const override { return {}; }
   double branch_slope(double v) const override;
   BranchValue branch_value_and_slope(double v) const override { return {value(v).lower, branch_slope(v)}; }
-  double resolvent(double gamma, double w) const override;
+  ResolventPoint resolvent_point(double gamma, double w) const override;
 
  private:
   double half_width_, slope_;
@@ -78,7 +78,7 @@ class IntervalNormalCone final : public ScalarSetValuedMap {
   Interval value(double v) const override;
   std::span<const double> set_valued_points() const override { return {points_.data(), point_count_}; }
   double branch_slope(double) const override { return 0.0; }
-  double resolvent(double gamma, double w) const override;
+  ResolventPoint resolvent_point(double gamma, double w) const override;
   std::string region_name(int region) const override;
 
  private:

@@ -46,6 +46,12 @@ struct BranchValue {
   double slope = 0.0;
 };
 
+/// A resolvent point v = (I + gamma rho)^{-1}(w) with rho there (resolvent_point()).
+struct ResolventPoint {
+  double v = 0.0;
+  Interval value;  ///< value(v): the segment when v is a set-valued point, else the branch value as a point
+};
+
 /// One vertex of a sampled graph: the point (v, rho) of the graph.
 struct GraphPoint {
   double v = 0.0;
@@ -72,11 +78,16 @@ class ScalarSetValuedMap {
   virtual BranchValue branch_value_and_slope(double v) const { return {value(v).lower, branch_slope(v)}; }
 
   /// The resolvent (I + gamma rho)^{-1}(w) for gamma > 0: the unique v with w in v + gamma rho(v).
-  /// Requires rho monotone. The default locates w against the vertical segments of the graph
-  /// (returning s_i exactly when w hits one, which is what keeps a stuck velocity at exactly zero)
-  /// and otherwise solves v + gamma rho(v) = w on the branch by Newton's method safeguarded with a
-  /// bisection bracket. Piecewise-linear maps override it with the closed form.
-  virtual double resolvent(double gamma, double w) const;
+  /// Requires rho monotone. resolvent_point(gamma, w).v.
+  double resolvent(double gamma, double w) const { return resolvent_point(gamma, w).v; }
+  /// The resolvent point together with value(v) there, so that a step solver can check its
+  /// multiplier against rho(v) without evaluating the law again. The default locates w against the
+  /// vertical segments of the graph (returning s_i and rho(s_i) exactly when w hits one, which is
+  /// what keeps a stuck velocity at exactly zero) and otherwise solves v + gamma rho(v) = w on the
+  /// branch by Newton's method safeguarded with a bisection bracket, returning the last iterate it
+  /// evaluated the law at (within a few ulps of the root). Piecewise-linear maps override it with
+  /// the closed form. `value` must be value(v) exactly.
+  virtual ResolventPoint resolvent_point(double gamma, double w) const;
 
   /// Name of a region (see region()): for one set-valued point "slip-", "stick", "slip+"; for none
   /// "smooth"; otherwise "branch0", "point0", "branch1", ... Maps may give better names.

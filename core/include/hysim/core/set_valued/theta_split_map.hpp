@@ -56,10 +56,13 @@ class ThetaSplitMap final : public ScalarSetValuedMap {
   double branch_slope(double v) const override { return theta_ * original_->branch_slope(v); }
   BranchValue branch_value_and_slope(double v) const override;
   /// Through the original's resolvent: on a branch sigma is constant (see the .cpp).
-  double resolvent(double gamma, double w) const override;
+  ResolventPoint resolvent_point(double gamma, double w) const override;
   std::string region_name(int region) const override { return original_->region_name(region); }
 
  private:
+  // theta rho + (1 - theta) sigma(v) for rho = original().value(v).
+  Interval combined_value(const Interval& rho, double v) const;
+
   std::shared_ptr<const ScalarSetValuedMap> original_;
   double theta_;
   // sigma just below each set-valued point and just above the last one: levels_[j] for
