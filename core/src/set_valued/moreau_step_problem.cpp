@@ -234,18 +234,25 @@ MoreauStepSolver::MoreauStepSolver(DiagonalMap rho, int max_iterations, double t
 MoreauStepSolverReport MoreauStepSolver::solve(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v,
                                                VectorRef lambda, bool force_newton) {
   if (!force_newton || maps_.size() == 1) {
-    if (op.structure == MoreauStepStructure::lower_triangular) return solve_lower(op, v_free, v, lambda);
-    if (op.structure == MoreauStepStructure::upper_triangular) return solve_upper(op, v_free, v, lambda);
+    if (op.structure == MoreauStepStructure::lower_triangular) return solve_lower(op, v_free.data(), v.data(), lambda.data());
+    if (op.structure == MoreauStepStructure::upper_triangular) return solve_upper(op, v_free.data(), v.data(), lambda.data());
   }
   return solve_coupled(op, v_free, v, lambda);
+}
+
+MoreauStepSolverReport MoreauStepSolver::solve(const MoreauStepOperator& op, const double* v_free, double* v, double* lambda) {
+  if (op.structure == MoreauStepStructure::lower_triangular) return solve_lower(op, v_free, v, lambda);
+  if (op.structure == MoreauStepStructure::upper_triangular) return solve_upper(op, v_free, v, lambda);
+  const auto l = static_cast<Eigen::Index>(maps_.size());
+  return solve_coupled(op, Eigen::Map<const Vector>(v_free, l), Eigen::Map<Vector>(v, l), Eigen::Map<Vector>(lambda, l));
 }
 
 // Row i of v_free in v + M rho(v) with the multipliers of the rows already solved moved to the
 // left: target_i in v_i + M_ii rho_i(v_i), so v_i = (I + M_ii rho_i)^{-1}(target_i) and lambda_i
 // follows from v_i = target_i - M_ii lambda_i.
-MoreauStepSolverReport MoreauStepSolver::solve_lower(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v,
-                                                     VectorRef lambda) {
-  const Eigen::Index l = v.size();
+MoreauStepSolverReport MoreauStepSolver::solve_lower(const MoreauStepOperator& op, const double* v_free, double* v,
+                                                     double* lambda) {
+  const auto l = static_cast<Eigen::Index>(maps_.size());
   const double* M = op.M.data();  // column-major, l x l
   for (Eigen::Index i = 0; i < l; ++i) {
     double target = v_free[i];
@@ -254,14 +261,14 @@ MoreauStepSolverReport MoreauStepSolver::solve_lower(const MoreauStepOperator& o
     const ResolventPoint resolved = maps_[static_cast<std::size_t>(i)]->resolvent_point(Mii, target);
     v[i] = resolved.v;
     resolved_values_[static_cast<std::size_t>(i)] = resolved.value;
-    lambda[i] = (target - v[i]) / Mii;
+    lambda[i] = (target - resolved.v) / Mii;
   }
   return {true, 1, substitution_residual(op, v_free, v, lambda)};
 }
 
-MoreauStepSolverReport MoreauStepSolver::solve_upper(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v,
-                                                     VectorRef lambda) {
-  const Eigen::Index l = v.size();
+MoreauStepSolverReport MoreauStepSolver::solve_upper(const MoreauStepOperator& op, const double* v_free, double* v,
+                                                     double* lambda) {
+  const auto l = static_cast<Eigen::Index>(maps_.size());
   const double* M = op.M.data();
   for (Eigen::Index i = l - 1; i >= 0; --i) {
     double target = v_free[i];
@@ -270,14 +277,14 @@ MoreauStepSolverReport MoreauStepSolver::solve_upper(const MoreauStepOperator& o
     const ResolventPoint resolved = maps_[static_cast<std::size_t>(i)]->resolvent_point(Mii, target);
     v[i] = resolved.v;
     resolved_values_[static_cast<std::size_t>(i)] = resolved.value;
-    lambda[i] = (target - v[i]) / Mii;
+    lambda[i] = (target - resolved.v) / Mii;
   }
   return {true, 1, substitution_residual(op, v_free, v, lambda)};
 }
 
-double MoreauStepSolver::substitution_residual(const MoreauStepOperator& op, ConstVectorRef v_free, ConstVectorRef v,
-                                               ConstVectorRef lambda) const {
-  const Eigen::Index l = v.size();
+double MoreauStepSolver::substitution_residual(const MoreauStepOperator& op, const double* v_free, const double* v,
+                                               const double* lambda) const {
+  const auto l = static_cast<Eigen::Index>(maps_.size());
   if (l == 1) return resolved_values_[0].distance(lambda[0]);  // the linear part holds by construction
   // The linear part with the whole M: what the substitution dropped (off-triangle entries below
   // kMoreauStructureTolerance) shows here.

@@ -9,13 +9,6 @@
 
 namespace hysim {
 
-double Interval::distance(double x) const {
-  if (is_empty()) return std::numeric_limits<double>::infinity();
-  if (x < lower) return lower - x;
-  if (x > upper) return x - upper;
-  return 0.0;
-}
-
 double Interval::least_norm() const {
   if (lower > 0.0) return lower;
   if (upper < 0.0) return upper;

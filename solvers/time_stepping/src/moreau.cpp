@@ -197,6 +197,7 @@ struct MoreauStepper::Impl {
   Vector u_previous, u_next, u_theta, x_free, v_free, v, x_new, lambda_new;
   Vector v_now, smooth_now;  // splitting: v_k and phi(v_k), the explicit part of the step
   std::vector<int> regions_new;
+  std::vector<const ScalarSetValuedMap*> components;  // rho's, without DiagonalMap's bounds check and shared_ptr per step
   NullSink null_sink;
   MoreauSummary summary_, blank_summary_;  // advance()'s result, and what it starts from
 
@@ -222,6 +223,7 @@ struct MoreauStepper::Impl {
     u_previous.setZero(m), u_next.setZero(m), u_theta.setZero(m);
     x_free.setZero(n), x_new.setZero(n), v_free.setZero(l), v.setZero(l), lambda_new.setZero(l);
     regions_new.assign(static_cast<std::size_t>(l), 0);
+    for (int i = 0; i < l; ++i) components.push_back(&rho.component(i));
   }
 
   const MoreauStepOperator& operator_for(double h) {
@@ -371,7 +373,7 @@ MoreauStepReport MoreauStepper::Impl::take_step(const MoreauStepOperator& op, do
   std::copy_n(state.lambda.data(), l, lambda_new.data());  // the Newton start (l > 1), in the step map's terms when splitting
   if (splitting) lambda_new -= (1.0 - options.theta) * smooth_now;
   const MoreauStepSolverReport result = sparse ? sparse->solve(op.h, x_free, v_free, u_step_end, lambda_new, v, x_new)
-                                           : step_solver.solve(op, v_free, v, lambda_new);
+                                           : step_solver.solve(op, v_free.data(), v.data(), lambda_new.data());
   out.iterations = result.iterations;
   out.residual = result.residual;
   if (!result.converged) {
@@ -383,7 +385,7 @@ MoreauStepReport MoreauStepper::Impl::take_step(const MoreauStepOperator& op, do
     return out;
   }
   if (!sparse) detail::correct(op, x_free.data(), lambda_new.data(), x_new.data());
-  rho.regions(v, regions_new);
+  for (int i = 0; i < l; ++i) regions_new[static_cast<std::size_t>(i)] = components[static_cast<std::size_t>(i)]->region(v[i]);
   detail::impose_stuck(op, system, regions_new.data(), v.data(), u_step_end.data(), x_new.data());
   // Report the multiplier of rho itself: lambda + (1 - theta) phi(v_{k+1}) lies in
   // sigma(v) + phi(v) = rho(v_{k+1}), as for theta = 1.

@@ -123,21 +123,23 @@ class MoreauStepSolver {
   /// `force_newton` takes the Newton path whatever the structure (for tests of the two paths).
   MoreauStepSolverReport solve(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v, VectorRef lambda,
                                bool force_newton = false);
+  /// The same on the vectors' storage (each of size l), for a step loop: no Ref made per call.
+  MoreauStepSolverReport solve(const MoreauStepOperator& op, const double* v_free, double* v, double* lambda);
 
   const DiagonalMap& map() const { return rho_; }
   int max_iterations() const { return max_iterations_; }
   double tolerance() const { return tolerance_; }
 
  private:
-  MoreauStepSolverReport solve_lower(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v, VectorRef lambda);
-  MoreauStepSolverReport solve_upper(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v, VectorRef lambda);
+  MoreauStepSolverReport solve_lower(const MoreauStepOperator& op, const double* v_free, double* v, double* lambda);
+  MoreauStepSolverReport solve_upper(const MoreauStepOperator& op, const double* v_free, double* v, double* lambda);
   MoreauStepSolverReport solve_coupled(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v, VectorRef lambda);
   // Phi(lambda) into phi_, the resolvent point into resolved_; returns |Phi|_2.
   double evaluate(const MoreauStepOperator& op, ConstVectorRef v_free, ConstVectorRef lambda);
   // |v - v_free + M lambda|_inf + dist(lambda, rho(v)) for a substitution solve, rho(v) as the
   // resolvents left it in resolved_values_.
-  double substitution_residual(const MoreauStepOperator& op, ConstVectorRef v_free, ConstVectorRef v,
-                               ConstVectorRef lambda) const;
+  double substitution_residual(const MoreauStepOperator& op, const double* v_free, const double* v,
+                               const double* lambda) const;
 
   DiagonalMap rho_;
   std::vector<const ScalarSetValuedMap*> maps_;  // rho_'s components, without the shared_ptr and bounds check per call

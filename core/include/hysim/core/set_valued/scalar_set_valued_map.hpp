@@ -35,7 +35,12 @@ struct Interval {
   bool is_point() const { return lower == upper; }
   bool contains(double x, double tolerance = 0.0) const { return x >= lower - tolerance && x <= upper + tolerance; }
   /// Distance from x to the interval (0 inside; +inf for an empty interval).
-  double distance(double x) const;
+  double distance(double x) const {
+    if (is_empty()) return std::numeric_limits<double>::infinity();
+    if (x < lower) return lower - x;
+    if (x > upper) return x - upper;
+    return 0.0;
+  }
   /// The element of least absolute value (the "minimal section" of the map).
   double least_norm() const;
 };
