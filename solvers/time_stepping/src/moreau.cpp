@@ -41,7 +41,9 @@ void feedback_argument(const LureSystem& system, ConstVectorRef x, ConstVectorRe
 }
 
 // NaN and +-inf times 0 are NaN; finite entries give exactly 0. One pass, no branches.
-bool all_finite(ConstVectorRef x) {
+// On a Vector itself: a Ref made per call (its copy buffer released on return) costs more than the
+// loop for the few entries of a small system.
+bool all_finite(const Vector& x) {
   const double* p = x.data();
   double zero = 0.0;
   for (Eigen::Index i = 0; i < x.size(); ++i) zero += p[i] * 0.0;
@@ -370,7 +372,7 @@ MoreauStepReport MoreauStepper::Impl::take_step(const MoreauStepOperator& op, do
     if (failure) *failure = {Termination::non_finite_state, fmt::format("the predicted state or the input u({}) is not finite", t_next)};
     return out;
   }
-  std::copy_n(state.lambda.data(), l, lambda_new.data());  // the Newton start (l > 1), in the step map's terms when splitting
+  lambda_new = state.lambda;  // the Newton start (l > 1), in the step map's terms when splitting
   if (splitting) lambda_new -= (1.0 - options.theta) * smooth_now;
   const MoreauStepSolverReport result = sparse ? sparse->solve(op.h, x_free, v_free, u_step_end, lambda_new, v, x_new)
                                            : step_solver.solve(op, v_free.data(), v.data(), lambda_new.data());
