@@ -142,10 +142,10 @@ constexpr CorrectKernel kCorrectFixedSize[] = {nullptr, correct_fixed_size<1>, c
                                                correct_fixed_size<4>, correct_fixed_size<5>, correct_fixed_size<6>,
                                                correct_fixed_size<7>, correct_fixed_size<8>};
 
-}  // namespace
-
-void predict(const MoreauStepOperator& op, const LureSystem& system, const double* x, const double* u_theta,
-             const double* u_next, double* x_free, double* v_free) {
+// predict() in every case, feedthrough D u included; kept out of predict() so that the common
+// small case without feedthrough calls its kernel without this one's frame.
+[[gnu::noinline]] void predict_any_size(const MoreauStepOperator& op, const LureSystem& system, const double* x,
+                                        const double* u_theta, const double* u_next, double* x_free, double* v_free) {
   const Matrix& P = op.propagate;
   const Matrix& Bu = op.input_gain;
   const Eigen::Index n = P.rows(), m = Bu.cols(), l = system.H.rows();
@@ -187,6 +187,19 @@ void predict(const MoreauStepOperator& op, const LureSystem& system, const doubl
   }
   if (system.D.size() != 0)
     Eigen::Map<Vector>(v_free, l).noalias() += system.D * Eigen::Map<const Vector>(u_next, system.D.cols());
+}
+
+}  // namespace
+
+void predict(const MoreauStepOperator& op, const LureSystem& system, const double* x, const double* u_theta,
+             const double* u_next, double* x_free, double* v_free) {
+  const Eigen::Index n = op.propagate.rows();
+  if (n <= 8 && op.input_gain.size() <= 64 && system.H.size() <= 64 && system.D.size() == 0) {
+    kPredictFixedSize[n](op.propagate.data(), op.input_gain.data(), system.H.data(), op.input_gain.cols(), system.H.rows(), x,
+                         u_theta, x_free, v_free);
+    return;
+  }
+  predict_any_size(op, system, x, u_theta, u_next, x_free, v_free);
 }
 
 void correct(const MoreauStepOperator& op, const double* x_free, const double* lambda, double* x_next) {

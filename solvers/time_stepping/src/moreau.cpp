@@ -240,8 +240,10 @@ struct MoreauStepper::Impl {
   void check_state(const MoreauState& state, const char* caller) const;
   // One step from state.t to t_next with inputs u(state.t) = u_now, u(t_next) = u_step_end. On
   // failure the state is unchanged and report.ok is false; message says why.
-  MoreauStepReport take_step(const MoreauStepOperator& op, double t_next, MoreauState& state, ConstVectorRef u_now,
-                             ConstVectorRef u_step_end, MoreauSink& sink, detail::StepFailure* failure);
+  // The inputs by their storage (size input_dim): a Ref per argument and step would be made and
+  // released in the loop of advance().
+  MoreauStepReport take_step(const MoreauStepOperator& op, double t_next, MoreauState& state, const double* u_now_data,
+                             const double* u_step_end_data, MoreauSink& sink, detail::StepFailure* failure);
   void report(MoreauSink& sink, MoreauState& state, int component, int from, int to, double t, ConstVectorRef x);
   int track_phases(MoreauState& state, MoreauSink& sink);
   int settle_pending(MoreauState& state, MoreauSink& sink);
@@ -326,9 +328,10 @@ int MoreauStepper::Impl::settle_pending(MoreauState& state, MoreauSink& sink) {
 }
 
 MoreauStepReport MoreauStepper::Impl::take_step(const MoreauStepOperator& op, double t_next, MoreauState& state,
-                                               ConstVectorRef u_now, ConstVectorRef u_step_end, MoreauSink& sink,
+                                               const double* u_now_data, const double* u_step_end_data, MoreauSink& sink,
                                                detail::StepFailure* failure) {
   const int l = rho.dimension(), m = system.input_dim();
+  const Eigen::Map<const Vector> u_now(u_now_data, m), u_step_end(u_step_end_data, m);
   MoreauStepReport out;
   if (sparse) {  // the same, by band solves (moreau_sparse_step.hpp), the Newton start included
     if (m > 0) u_theta = options.theta * u_step_end + (1.0 - options.theta) * u_now;
@@ -372,8 +375,12 @@ MoreauStepReport MoreauStepper::Impl::take_step(const MoreauStepOperator& op, do
     if (failure) *failure = {Termination::non_finite_state, fmt::format("the predicted state or the input u({}) is not finite", t_next)};
     return out;
   }
-  lambda_new = state.lambda;  // the Newton start (l > 1), in the step map's terms when splitting
-  if (splitting) lambda_new -= (1.0 - options.theta) * smooth_now;
+  // The Newton start, in the step map's terms when splitting; a substitution (triangular M) only
+  // reads the multipliers it has already written.
+  if (sparse || op.structure == MoreauStepStructure::coupled) {
+    lambda_new = state.lambda;
+    if (splitting) lambda_new -= (1.0 - options.theta) * smooth_now;
+  }
   const MoreauStepSolverReport result = sparse ? sparse->solve(op.h, x_free, v_free, u_step_end, lambda_new, v, x_new)
                                            : step_solver.solve(op, v_free.data(), v.data(), lambda_new.data());
   out.iterations = result.iterations;
@@ -450,12 +457,12 @@ MoreauStepReport MoreauStepper::step(MoreauState& state) {
   const double t_next = state.t + impl.options.h;
   evaluate_input(state.input, state.t, impl.u_previous);
   evaluate_input(state.input, t_next, impl.u_next);
-  return impl.take_step(impl.regular, t_next, state, impl.u_previous, impl.u_next, impl.null_sink, nullptr);
+  return impl.take_step(impl.regular, t_next, state, impl.u_previous.data(), impl.u_next.data(), impl.null_sink, nullptr);
 }
 
 MoreauStepReport MoreauStepper::step(MoreauState& state, ConstVectorRef u_now, ConstVectorRef u_next) {
   Impl& impl = *impl_;
-  return impl.take_step(impl.regular, state.t + impl.options.h, state, u_now, u_next, impl.null_sink, nullptr);
+  return impl.take_step(impl.regular, state.t + impl.options.h, state, u_now.data(), u_next.data(), impl.null_sink, nullptr);
 }
 
 MoreauStepReport MoreauStepper::step_to(double t_next, MoreauState& state) {
@@ -464,7 +471,7 @@ MoreauStepReport MoreauStepper::step_to(double t_next, MoreauState& state) {
     throw ArgumentError(fmt::format("MoreauStepper::step_to: t_next = {} must be finite and after state.t = {}", t_next, state.t));
   evaluate_input(state.input, state.t, impl.u_previous);
   evaluate_input(state.input, t_next, impl.u_next);
-  return impl.take_step(impl.operator_for(t_next - state.t), t_next, state, impl.u_previous, impl.u_next, impl.null_sink,
+  return impl.take_step(impl.operator_for(t_next - state.t), t_next, state, impl.u_previous.data(), impl.u_next.data(), impl.null_sink,
                         nullptr);
 }
 
@@ -508,7 +515,7 @@ MoreauSummary MoreauStepper::Impl::advance(double t_end, MoreauState& state, Mor
     const MoreauStepOperator& op = final_step ? last : regular;
     const double t_next = final_step ? t_end : t_start + static_cast<double>(k) * options.h;
     if (!constant_input) evaluate_input(state.input, t_next, u_next);
-    const MoreauStepReport step = take_step(op, t_next, state, u_previous, u_next, sink, &failure);
+    const MoreauStepReport step = take_step(op, t_next, state, u_previous.data(), u_next.data(), sink, &failure);
     summary.newton_iterations += (op.structure == MoreauStepStructure::coupled) ? step.iterations : 0;
     summary.max_step_residual = std::max(summary.max_step_residual, step.residual);
     if (!step.ok) {
