@@ -47,6 +47,45 @@ std::string ScalarSetValuedMap::region_name(int region) const {
   return region % 2 == 0 ? fmt::format("branch{}", region / 2) : fmt::format("point{}", region / 2);
 }
 
+namespace {
+
+// Opens an unbounded side of the resolvent's bracket [a, b] by doubling steps away from its
+// finite end. Only a bisection needs it: Newton from below the root on an increasing function
+// moves right and tightens a (from above, left and tightens b), so a finite bracket is usually
+// built on the way. Out of line and by value: the Newton loop keeps a and b in registers.
+struct ResolventBracket {
+  double a, b;
+};
+
+[[gnu::noinline]] ResolventBracket close_resolvent_bracket(const ScalarSetValuedMap& map, double gamma, double w, double a,
+                                                           double b) {
+  auto excess = [&](double v) { return v + gamma * map.value(v).lower - w; };  // increasing in v
+  double step = 1.0 + std::abs(w);
+  if (std::isinf(b)) {
+    double probe = a + step;
+    for (double g = excess(probe); g < 0.0; g = excess(probe)) {
+      a = probe;
+      step *= 2.0;
+      probe = a + step;
+      if (!std::isfinite(probe)) throw ModelError(fmt::format("resolvent of {}: no solution for w = {}", map.describe(), w));
+    }
+    b = probe;
+  }
+  if (std::isinf(a)) {
+    double probe = b - step;
+    for (double g = excess(probe); g > 0.0; g = excess(probe)) {
+      b = probe;
+      step *= 2.0;
+      probe = b - step;
+      if (!std::isfinite(probe)) throw ModelError(fmt::format("resolvent of {}: no solution for w = {}", map.describe(), w));
+    }
+    a = probe;
+  }
+  return {a, b};
+}
+
+}  // namespace
+
 ResolventPoint ScalarSetValuedMap::resolvent_point(double gamma, double w) const {
   if (!(gamma > 0.0) || !std::isfinite(gamma))
     throw ArgumentError(fmt::format("resolvent of {}: gamma must be finite and > 0, got {}", describe(), gamma));
@@ -66,7 +105,6 @@ ResolventPoint ScalarSetValuedMap::resolvent_point(double gamma, double w) const
     left = s;
   }
 
-  auto excess = [&](double v) { return v + gamma * branch_value(v) - w; };  // increasing in v
   double a = left, b = right;
   // The Newton start: one Newton step from w itself (for the small gamma of a time step w is
   // within gamma |rho(w)| of the root, so the step lands within O(gamma^2) of it), taken when w is
@@ -87,33 +125,6 @@ ResolventPoint ScalarSetValuedMap::resolvent_point(double gamma, double w) const
     const double derivative = 1.0 + gamma * at.slope;
     if (derivative > 0.0) guess = w - g / derivative;
   }
-  // Open an unbounded side of the bracket by doubling steps away from its finite end. Only a
-  // bisection needs it: Newton from below the root on an increasing function moves right and
-  // tightens a (from above, left and tightens b), so a finite bracket is usually built on the way.
-  auto close_bracket = [&] {
-    double step = 1.0 + std::abs(w);
-    if (std::isinf(b)) {
-      double probe = a + step;
-      for (double g = excess(probe); g < 0.0; g = excess(probe)) {
-        a = probe;
-        step *= 2.0;
-        probe = a + step;
-        if (!std::isfinite(probe)) throw ModelError(fmt::format("resolvent of {}: no solution for w = {}", describe(), w));
-      }
-      b = probe;
-    }
-    if (std::isinf(a)) {
-      double probe = b - step;
-      for (double g = excess(probe); g > 0.0; g = excess(probe)) {
-        b = probe;
-        step *= 2.0;
-        probe = b - step;
-        if (!std::isfinite(probe)) throw ModelError(fmt::format("resolvent of {}: no solution for w = {}", describe(), w));
-      }
-      a = probe;
-    }
-  };
-
   // Newton from that start or, if it leaves the bracket, the bracket's middle. A Newton step
   // leaving the bracket (or a non-positive derivative, which a monotone map cannot have but a
   // slightly non-monotone one can) bisects. One evaluation of the law per iterate
@@ -122,7 +133,8 @@ ResolventPoint ScalarSetValuedMap::resolvent_point(double gamma, double w) const
   if (guess > a && guess < b) {
     v = guess;
   } else {
-    close_bracket();
+    const ResolventBracket closed = close_resolvent_bracket(*this, gamma, w, a, b);
+    a = closed.a, b = closed.b;
     v = 0.5 * (a + b);
   }
   constexpr double eps = std::numeric_limits<double>::epsilon();
@@ -134,7 +146,8 @@ ResolventPoint ScalarSetValuedMap::resolvent_point(double gamma, double w) const
     const double derivative = 1.0 + gamma * at.slope;
     double next = v - g / derivative;
     if (!(derivative > 0.0) || !(next > a && next < b)) {
-      close_bracket();
+      const ResolventBracket closed = close_resolvent_bracket(*this, gamma, w, a, b);
+      a = closed.a, b = closed.b;
       next = 0.5 * (a + b);
     }
     // Converged: v, whose law value is at hand, is within a few ulps of the root as next is.

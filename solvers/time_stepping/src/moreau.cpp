@@ -408,7 +408,13 @@ MoreauStepReport MoreauStepper::Impl::take_step(const MoreauStepOperator& op, do
   state.x.swap(x_new);
   state.lambda.swap(lambda_new);
   state.t = t_next;
-  out.jumps = track_phases(state, sink);
+  // Most steps neither change a phase nor have an arrival held back to decide.
+  bool quiet = true;
+  for (int i = 0; i < l && quiet; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    quiet = state.pending_point[k] < 0 && state.regions[k] == regions_new[k];
+  }
+  out.jumps = quiet ? 0 : track_phases(state, sink);
   return out;
 }
 
