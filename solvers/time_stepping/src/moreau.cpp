@@ -394,8 +394,13 @@ MoreauStepReport MoreauStepper::Impl::take_step(const MoreauStepOperator& op, do
     return out;
   }
   if (!sparse) detail::correct(op, x_free.data(), lambda_new.data(), x_new.data());
-  for (int i = 0; i < l; ++i) regions_new[static_cast<std::size_t>(i)] = components[static_cast<std::size_t>(i)]->region(v[i]);
-  detail::impose_stuck(op, system, regions_new.data(), v.data(), u_step_end.data(), x_new.data());
+  bool any_stuck = false;
+  for (int i = 0; i < l; ++i) {
+    const int region = components[static_cast<std::size_t>(i)]->region(v[i]);
+    regions_new[static_cast<std::size_t>(i)] = region;
+    any_stuck = any_stuck || ScalarSetValuedMap::is_stick_region(region);
+  }
+  if (any_stuck) detail::impose_stuck(op, system, regions_new.data(), v.data(), u_step_end.data(), x_new.data());
   // Report the multiplier of rho itself: lambda + (1 - theta) phi(v_{k+1}) lies in
   // sigma(v) + phi(v) = rho(v_{k+1}), as for theta = 1.
   for (int i = 0; i < l && splitting; ++i)
