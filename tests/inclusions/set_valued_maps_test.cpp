@@ -453,3 +453,30 @@ TEST_CASE("The generic resolvent evaluates the law once per Newton iterate, thre
     }
   }
 }
+
+TEST_CASE("resolvent_point is the resolvent with rho there: value() on a point, to rounding on a branch", "[set_valued][resolvent]") {
+  // The Moreau substitution checks its multiplier against this value instead of evaluating the law again.
+  auto stribeck = std::make_shared<const StribeckFriction>(models::paper_rotor().friction());
+  std::vector<std::shared_ptr<const ScalarSetValuedMap>> maps = monotone_maps();
+  maps.push_back(std::make_shared<const GenericResolventOf>(std::make_shared<const LoopTransformedMap>(stribeck, -0.0209)));
+  maps.push_back(std::make_shared<const ThetaSplitMap>(std::make_shared<const LoopTransformedMap>(stribeck, -0.0209), 0.5));
+  maps.push_back(std::make_shared<const ThetaSplitMap>(std::make_shared<const SignMap>(-1.0, 2.0), 0.5));
+  for (const auto& map : maps) {
+    for (double gamma : {3.07e-3, 0.5}) {
+      for (double w = -6.1; w <= 6.1; w += 0.0173) {
+        INFO(map->describe() << ", gamma = " << gamma << ", w = " << w);
+        const ResolventPoint point = map->resolvent_point(gamma, w);
+        REQUIRE(point.v == map->resolvent(gamma, w));
+        const Interval expected = map->value(point.v);
+        if (map->is_set_valued_at(point.v)) {
+          REQUIRE(point.value.lower == expected.lower);
+          REQUIRE(point.value.upper == expected.upper);
+        } else {  // a Newton root: the law carried over the last step, value() to rounding
+          REQUIRE(point.value.lower == Approx(expected.lower).epsilon(1e-15).margin(1e-16));
+          REQUIRE(point.value.upper == Approx(expected.upper).epsilon(1e-15).margin(1e-16));
+        }
+        REQUIRE(point.value.contains((w - point.v) / gamma, 1e-12 * (1.0 + std::abs(w) / gamma)));
+      }
+    }
+  }
+}

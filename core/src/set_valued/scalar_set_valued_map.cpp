@@ -150,9 +150,14 @@ ResolventPoint ScalarSetValuedMap::resolvent_point(double gamma, double w) const
       a = closed.a, b = closed.b;
       next = 0.5 * (a + b);
     }
-    // Converged: v, whose law value is at hand, is within a few ulps of the root as next is.
-    if (std::abs(next - v) <= 4.0 * eps * std::max(std::abs(v), 1e-300)) return {v, Interval::point(at.value)};
-    if (std::isfinite(b - a) && b - a <= 4.0 * eps * std::max(std::abs(a), std::abs(b))) return {v, Interval::point(at.value)};
+    // Converged. The law at next is at's value moved along the slope: the second-order term is of
+    // the order of (4 eps v)^2, far below the rounding of an evaluation, so no evaluation is spent on it.
+    if (std::abs(next - v) <= 4.0 * eps * std::max(std::abs(v), 1e-300))
+      return {next, Interval::point(at.value + at.slope * (next - v))};
+    if (std::isfinite(b - a) && b - a <= 4.0 * eps * std::max(std::abs(a), std::abs(b))) {
+      const double middle = 0.5 * (a + b);
+      return {middle, value(middle)};
+    }
     v = next;
   }
   return {v, value(v)};  // 200 steps with bisection fallback halve any double bracket to its last bits

@@ -54,7 +54,9 @@ struct BranchValue {
 /// A resolvent point v = (I + gamma rho)^{-1}(w) with rho there (resolvent_point()).
 struct ResolventPoint {
   double v = 0.0;
-  Interval value;  ///< value(v): the segment when v is a set-valued point, else the branch value as a point
+  /// rho(v): the segment when v is a set-valued point, else the branch value as a point (value(v)
+  /// to rounding; see resolvent_point()).
+  Interval value;
 };
 
 /// One vertex of a sampled graph: the point (v, rho) of the graph.
@@ -85,13 +87,14 @@ class ScalarSetValuedMap {
   /// The resolvent (I + gamma rho)^{-1}(w) for gamma > 0: the unique v with w in v + gamma rho(v).
   /// Requires rho monotone. resolvent_point(gamma, w).v.
   double resolvent(double gamma, double w) const { return resolvent_point(gamma, w).v; }
-  /// The resolvent point together with value(v) there, so that a step solver can check its
-  /// multiplier against rho(v) without evaluating the law again. The default locates w against the
-  /// vertical segments of the graph (returning s_i and rho(s_i) exactly when w hits one, which is
-  /// what keeps a stuck velocity at exactly zero) and otherwise solves v + gamma rho(v) = w on the
-  /// branch by Newton's method safeguarded with a bisection bracket, returning the last iterate it
-  /// evaluated the law at (within a few ulps of the root). Piecewise-linear maps override it with
-  /// the closed form. `value` must be value(v) exactly.
+  /// The resolvent point together with rho there, so that a step solver can check its multiplier
+  /// against rho(v) without evaluating the law again. The default locates w against the vertical
+  /// segments of the graph (returning s_i and rho(s_i) exactly when w hits one, which is what keeps
+  /// a stuck velocity at exactly zero) and otherwise solves v + gamma rho(v) = w on the branch by
+  /// Newton's method safeguarded with a bisection bracket; the branch value it returns is the last
+  /// evaluated one carried along the slope over the final Newton step (a few ulps of v), which
+  /// matches value(v) to rounding. Piecewise-linear maps override it with the closed form and
+  /// value(v) itself.
   virtual ResolventPoint resolvent_point(double gamma, double w) const;
 
   /// Name of a region (see region()): for one set-valued point "slip-", "stick", "slip+"; for none
