@@ -29,7 +29,7 @@ ResolventPoint LoopTransformedMap::resolvent_point(double gamma, double w) const
   const double c = 1.0 - gamma * m_;
   if (c > 0.0 && std::isfinite(gamma) && gamma > 0.0) {
     const ResolventPoint o = original_->resolvent_point(gamma / c, w / c);
-    return {o.v, {o.value.lower - m_ * o.v, o.value.upper - m_ * o.v}};  // value(v), as value() computes it
+    return {o.v, {o.value.lower - m_ * o.v, o.value.upper - m_ * o.v}};  // from the original's rho(v), as value() forms it
   }
   return ScalarSetValuedMap::resolvent_point(gamma, w);
 }
