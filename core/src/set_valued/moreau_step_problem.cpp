@@ -122,12 +122,6 @@ void predict_fixed_size(const double* p, const double* b, const double* H, Eigen
   }
 }
 
-using PredictKernel = void (*)(const double*, const double*, const double*, Eigen::Index, Eigen::Index, const double*,
-                               const double*, double*, double*);
-constexpr PredictKernel kPredictFixedSize[] = {nullptr, predict_fixed_size<1>, predict_fixed_size<2>, predict_fixed_size<3>,
-                                               predict_fixed_size<4>, predict_fixed_size<5>, predict_fixed_size<6>,
-                                               predict_fixed_size<7>, predict_fixed_size<8>};
-
 // correct()'s small case: x_next = x_free - WG lambda, WG with N rows, summed as subtract_product() sums.
 template <int N>
 void correct_fixed_size(const double* wg, Eigen::Index l, const double* lambda, const double* x_free, double* x_next) {
@@ -137,21 +131,35 @@ void correct_fixed_size(const double* wg, Eigen::Index l, const double* lambda, 
   for (int i = 0; i < N; ++i) x_next[i] = x_free[i] - sum[i];
 }
 
-using CorrectKernel = void (*)(const double*, Eigen::Index, const double*, const double*, double*);
-constexpr CorrectKernel kCorrectFixedSize[] = {nullptr, correct_fixed_size<1>, correct_fixed_size<2>, correct_fixed_size<3>,
-                                               correct_fixed_size<4>, correct_fixed_size<5>, correct_fixed_size<6>,
-                                               correct_fixed_size<7>, correct_fixed_size<8>};
+}  // namespace
 
-// predict() in every case, feedthrough D u included; kept out of predict() so that the common
-// small case without feedthrough calls its kernel without this one's frame.
-[[gnu::noinline]] void predict_any_size(const MoreauStepOperator& op, const LureSystem& system, const double* x,
-                                        const double* u_theta, const double* u_next, double* x_free, double* v_free) {
+const PredictKernel predict_fixed_size_kernels[9] = {nullptr,
+                                                     predict_fixed_size<1>,
+                                                     predict_fixed_size<2>,
+                                                     predict_fixed_size<3>,
+                                                     predict_fixed_size<4>,
+                                                     predict_fixed_size<5>,
+                                                     predict_fixed_size<6>,
+                                                     predict_fixed_size<7>,
+                                                     predict_fixed_size<8>};
+const CorrectKernel correct_fixed_size_kernels[9] = {nullptr,
+                                                     correct_fixed_size<1>,
+                                                     correct_fixed_size<2>,
+                                                     correct_fixed_size<3>,
+                                                     correct_fixed_size<4>,
+                                                     correct_fixed_size<5>,
+                                                     correct_fixed_size<6>,
+                                                     correct_fixed_size<7>,
+                                                     correct_fixed_size<8>};
+
+void predict_any_size(const MoreauStepOperator& op, const LureSystem& system, const double* x, const double* u_theta,
+                      const double* u_next, double* x_free, double* v_free) {
   const Matrix& P = op.propagate;
   const Matrix& Bu = op.input_gain;
   const Eigen::Index n = P.rows(), m = Bu.cols(), l = system.H.rows();
   const double* b = Bu.data();
   if (n <= 8 && Bu.size() <= 64 && system.H.size() <= 64) {
-    kPredictFixedSize[n](P.data(), b, system.H.data(), m, l, x, u_theta, x_free, v_free);
+    predict_fixed_size_kernels[n](P.data(), b, system.H.data(), m, l, x, u_theta, x_free, v_free);
   } else if (P.size() <= 64 && Bu.size() <= 64 && system.H.size() <= 64) {
     // One pass, each product summed as multiply() sums it.
     const double* p = P.data();
@@ -189,23 +197,10 @@ constexpr CorrectKernel kCorrectFixedSize[] = {nullptr, correct_fixed_size<1>, c
     Eigen::Map<Vector>(v_free, l).noalias() += system.D * Eigen::Map<const Vector>(u_next, system.D.cols());
 }
 
-}  // namespace
-
-void predict(const MoreauStepOperator& op, const LureSystem& system, const double* x, const double* u_theta,
-             const double* u_next, double* x_free, double* v_free) {
-  const Eigen::Index n = op.propagate.rows();
-  if (n <= 8 && op.input_gain.size() <= 64 && system.H.size() <= 64 && system.D.size() == 0) {
-    kPredictFixedSize[n](op.propagate.data(), op.input_gain.data(), system.H.data(), op.input_gain.cols(), system.H.rows(), x,
-                         u_theta, x_free, v_free);
-    return;
-  }
-  predict_any_size(op, system, x, u_theta, u_next, x_free, v_free);
-}
-
-void correct(const MoreauStepOperator& op, const double* x_free, const double* lambda, double* x_next) {
+void correct_any_size(const MoreauStepOperator& op, const double* x_free, const double* lambda, double* x_next) {
   const Matrix& WG = op.WG;
   if (WG.rows() <= 8 && WG.size() <= 64) {
-    kCorrectFixedSize[WG.rows()](WG.data(), WG.cols(), lambda, x_free, x_next);
+    correct_fixed_size_kernels[WG.rows()](WG.data(), WG.cols(), lambda, x_free, x_next);
   } else if (WG.size() <= 64) {
     subtract_product(WG, lambda, x_free, x_next);
   } else {
@@ -276,7 +271,7 @@ MoreauStepSolverReport MoreauStepSolver::solve_lower(const MoreauStepOperator& o
     resolved_values_[static_cast<std::size_t>(i)] = resolved.value;
     lambda[i] = (target - resolved.v) / Mii;
   }
-  return {true, 1, substitution_residual(op, v_free, v, lambda)};
+  return {true, 1, l == 1 ? resolved_values_[0].distance(lambda[0]) : substitution_residual(op, v_free, v, lambda)};
 }
 
 MoreauStepSolverReport MoreauStepSolver::solve_upper(const MoreauStepOperator& op, const double* v_free, double* v,
@@ -292,7 +287,7 @@ MoreauStepSolverReport MoreauStepSolver::solve_upper(const MoreauStepOperator& o
     resolved_values_[static_cast<std::size_t>(i)] = resolved.value;
     lambda[i] = (target - resolved.v) / Mii;
   }
-  return {true, 1, substitution_residual(op, v_free, v, lambda)};
+  return {true, 1, l == 1 ? resolved_values_[0].distance(lambda[0]) : substitution_residual(op, v_free, v, lambda)};
 }
 
 double MoreauStepSolver::substitution_residual(const MoreauStepOperator& op, const double* v_free, const double* v,

@@ -167,9 +167,39 @@ void subtract_product(const Matrix& M, const double* lambda, const double* x, do
 void predict(const MoreauStepOperator& op, const LureSystem& system, const double* x, const double* u_theta,
              const double* u_next, double* x_free, double* v_free);
 void correct(const MoreauStepOperator& op, const double* x_free, const double* lambda, double* x_next);
+/// predict() and correct() in every case (feedthrough D u, any size).
+void predict_any_size(const MoreauStepOperator& op, const LureSystem& system, const double* x, const double* u_theta,
+                      const double* u_next, double* x_free, double* v_free);
+void correct_any_size(const MoreauStepOperator& op, const double* x_free, const double* lambda, double* x_next);
+/// Their kernels for a state of n <= 8 entries, indexed by n (0 unused; sums in multiply()'s
+/// order), so that the dispatch below inlines into a step loop.
+using PredictKernel = void (*)(const double* propagate, const double* input_gain, const double* H, Eigen::Index m,
+                               Eigen::Index l, const double* x, const double* u_theta, double* x_free, double* v_free);
+using CorrectKernel = void (*)(const double* WG, Eigen::Index l, const double* lambda, const double* x_free, double* x_next);
+extern const PredictKernel predict_fixed_size_kernels[9];
+extern const CorrectKernel correct_fixed_size_kernels[9];
 void impose_stuck(const MoreauStepOperator& op, const LureSystem& system, const int* regions, const double* v,
                   const double* u_next, double* x_next);
 }  // namespace detail
+
+inline void detail::predict(const MoreauStepOperator& op, const LureSystem& system, const double* x, const double* u_theta,
+                            const double* u_next, double* x_free, double* v_free) {
+  const Eigen::Index n = op.propagate.rows();
+  if (n <= 8 && op.input_gain.size() <= 64 && system.H.size() <= 64 && system.D.size() == 0) {
+    predict_fixed_size_kernels[n](op.propagate.data(), op.input_gain.data(), system.H.data(), op.input_gain.cols(),
+                                  system.H.rows(), x, u_theta, x_free, v_free);
+    return;
+  }
+  predict_any_size(op, system, x, u_theta, u_next, x_free, v_free);
+}
+
+inline void detail::correct(const MoreauStepOperator& op, const double* x_free, const double* lambda, double* x_next) {
+  if (op.WG.rows() <= 8 && op.WG.size() <= 64) {
+    correct_fixed_size_kernels[op.WG.rows()](op.WG.data(), op.WG.cols(), lambda, x_free, x_next);
+    return;
+  }
+  correct_any_size(op, x_free, lambda, x_next);
+}
 
 inline void MoreauStepOperator::predict(const LureSystem& system, ConstVectorRef x, ConstVectorRef u_theta,
                                         ConstVectorRef u_next, VectorRef x_free, VectorRef v_free) const {
