@@ -9,13 +9,6 @@
 
 namespace hysim {
 
-double Interval::distance(double x) const {
-  if (is_empty()) return std::numeric_limits<double>::infinity();
-  if (x < lower) return lower - x;
-  if (x > upper) return x - upper;
-  return 0.0;
-}
-
 double Interval::least_norm() const {
   if (lower > 0.0) return lower;
   if (upper < 0.0) return upper;
@@ -54,7 +47,46 @@ std::string ScalarSetValuedMap::region_name(int region) const {
   return region % 2 == 0 ? fmt::format("branch{}", region / 2) : fmt::format("point{}", region / 2);
 }
 
-double ScalarSetValuedMap::resolvent(double gamma, double w) const {
+namespace {
+
+// Opens an unbounded side of the resolvent's bracket [a, b] by doubling steps away from its
+// finite end. Only a bisection needs it: Newton from below the root on an increasing function
+// moves right and tightens a (from above, left and tightens b), so a finite bracket is usually
+// built on the way. Out of line and by value: the Newton loop keeps a and b in registers.
+struct ResolventBracket {
+  double a, b;
+};
+
+[[gnu::noinline]] ResolventBracket close_resolvent_bracket(const ScalarSetValuedMap& map, double gamma, double w, double a,
+                                                           double b) {
+  auto excess = [&](double v) { return v + gamma * map.value(v).lower - w; };  // increasing in v
+  double step = 1.0 + std::abs(w);
+  if (std::isinf(b)) {
+    double probe = a + step;
+    for (double g = excess(probe); g < 0.0; g = excess(probe)) {
+      a = probe;
+      step *= 2.0;
+      probe = a + step;
+      if (!std::isfinite(probe)) throw ModelError(fmt::format("resolvent of {}: no solution for w = {}", map.describe(), w));
+    }
+    b = probe;
+  }
+  if (std::isinf(a)) {
+    double probe = b - step;
+    for (double g = excess(probe); g > 0.0; g = excess(probe)) {
+      b = probe;
+      step *= 2.0;
+      probe = b - step;
+      if (!std::isfinite(probe)) throw ModelError(fmt::format("resolvent of {}: no solution for w = {}", map.describe(), w));
+    }
+    a = probe;
+  }
+  return {a, b};
+}
+
+}  // namespace
+
+ResolventPoint ScalarSetValuedMap::resolvent_point(double gamma, double w) const {
   if (!(gamma > 0.0) || !std::isfinite(gamma))
     throw ArgumentError(fmt::format("resolvent of {}: gamma must be finite and > 0, got {}", describe(), gamma));
   if (!std::isfinite(w)) throw ArgumentError(fmt::format("resolvent of {}: argument w = {} is not finite", describe(), w));
@@ -69,11 +101,10 @@ double ScalarSetValuedMap::resolvent(double gamma, double w) const {
       right = s;
       break;
     }
-    if (w <= s + gamma * set.upper) return s;
+    if (w <= s + gamma * set.upper) return {s, set};
     left = s;
   }
 
-  auto excess = [&](double v) { return v + gamma * branch_value(v) - w; };  // increasing in v
   double a = left, b = right;
   // The Newton start: one Newton step from w itself (for the small gamma of a time step w is
   // within gamma |rho(w)| of the root, so the step lands within O(gamma^2) of it), taken when w is
@@ -82,45 +113,18 @@ double ScalarSetValuedMap::resolvent(double gamma, double w) const {
   if (std::isinf(a) && std::isinf(b)) {
     const BranchValue at = branch_value_and_slope(w);
     const double g = w + gamma * at.value - w;
-    if (g == 0.0) return w;
+    if (g == 0.0) return {w, Interval::point(at.value)};
     (g > 0.0 ? b : a) = w;
     const double derivative = 1.0 + gamma * at.slope;
     guess = derivative > 0.0 ? w - g / derivative : w - g;
   } else if (w > a && w < b) {
     const BranchValue at = branch_value_and_slope(w);
     const double g = w + gamma * at.value - w;
-    if (g == 0.0) return w;
+    if (g == 0.0) return {w, Interval::point(at.value)};
     (g < 0.0 ? a : b) = w;
     const double derivative = 1.0 + gamma * at.slope;
     if (derivative > 0.0) guess = w - g / derivative;
   }
-  // Open an unbounded side of the bracket by doubling steps away from its finite end. Only a
-  // bisection needs it: Newton from below the root on an increasing function moves right and
-  // tightens a (from above, left and tightens b), so a finite bracket is usually built on the way.
-  auto close_bracket = [&] {
-    double step = 1.0 + std::abs(w);
-    if (std::isinf(b)) {
-      double probe = a + step;
-      for (double g = excess(probe); g < 0.0; g = excess(probe)) {
-        a = probe;
-        step *= 2.0;
-        probe = a + step;
-        if (!std::isfinite(probe)) throw ModelError(fmt::format("resolvent of {}: no solution for w = {}", describe(), w));
-      }
-      b = probe;
-    }
-    if (std::isinf(a)) {
-      double probe = b - step;
-      for (double g = excess(probe); g > 0.0; g = excess(probe)) {
-        b = probe;
-        step *= 2.0;
-        probe = b - step;
-        if (!std::isfinite(probe)) throw ModelError(fmt::format("resolvent of {}: no solution for w = {}", describe(), w));
-      }
-      a = probe;
-    }
-  };
-
   // Newton from that start or, if it leaves the bracket, the bracket's middle. A Newton step
   // leaving the bracket (or a non-positive derivative, which a monotone map cannot have but a
   // slightly non-monotone one can) bisects. One evaluation of the law per iterate
@@ -129,26 +133,34 @@ double ScalarSetValuedMap::resolvent(double gamma, double w) const {
   if (guess > a && guess < b) {
     v = guess;
   } else {
-    close_bracket();
+    const ResolventBracket closed = close_resolvent_bracket(*this, gamma, w, a, b);
+    a = closed.a, b = closed.b;
     v = 0.5 * (a + b);
   }
   constexpr double eps = std::numeric_limits<double>::epsilon();
   for (int iteration = 0; iteration < 200; ++iteration) {
     const BranchValue at = branch_value_and_slope(v);
     const double g = v + gamma * at.value - w;
-    if (g == 0.0) return v;
+    if (g == 0.0) return {v, Interval::point(at.value)};
     (g < 0.0 ? a : b) = v;
     const double derivative = 1.0 + gamma * at.slope;
     double next = v - g / derivative;
     if (!(derivative > 0.0) || !(next > a && next < b)) {
-      close_bracket();
+      const ResolventBracket closed = close_resolvent_bracket(*this, gamma, w, a, b);
+      a = closed.a, b = closed.b;
       next = 0.5 * (a + b);
     }
-    if (std::abs(next - v) <= 4.0 * eps * std::max(std::abs(v), 1e-300)) return next;
-    if (std::isfinite(b - a) && b - a <= 4.0 * eps * std::max(std::abs(a), std::abs(b))) return 0.5 * (a + b);
+    // Converged. The law at next is at's value moved along the slope: the second-order term is of
+    // the order of (4 eps v)^2, far below the rounding of an evaluation, so no evaluation is spent on it.
+    if (std::abs(next - v) <= 4.0 * eps * std::max(std::abs(v), 1e-300))
+      return {next, Interval::point(at.value + at.slope * (next - v))};
+    if (std::isfinite(b - a) && b - a <= 4.0 * eps * std::max(std::abs(a), std::abs(b))) {
+      const double middle = 0.5 * (a + b);
+      return {middle, value(middle)};
+    }
     v = next;
   }
-  return v;  // 200 steps with bisection fallback halve any double bracket to its last bits
+  return {v, value(v)};  // 200 steps with bisection fallback halve any double bracket to its last bits
 }
 
 double ScalarSetValuedMap::resolvent_derivative(double gamma, double w, double v) const {

@@ -41,7 +41,9 @@ void feedback_argument(const LureSystem& system, ConstVectorRef x, ConstVectorRe
 }
 
 // NaN and +-inf times 0 are NaN; finite entries give exactly 0. One pass, no branches.
-bool all_finite(ConstVectorRef x) {
+// On a Vector itself: a Ref made per call (its copy buffer released on return) costs more than the
+// loop for the few entries of a small system.
+bool all_finite(const Vector& x) {
   const double* p = x.data();
   double zero = 0.0;
   for (Eigen::Index i = 0; i < x.size(); ++i) zero += p[i] * 0.0;
@@ -209,6 +211,7 @@ struct MoreauStepper::Impl {
   Vector u_previous, u_next, u_theta, x_free, v_free, v, x_new, lambda_new;
   Vector v_now, smooth_now;  // splitting: v_k and phi(v_k), the explicit part of the step
   std::vector<int> regions_new;
+  std::vector<const ScalarSetValuedMap*> components;  // rho's, without DiagonalMap's bounds check and shared_ptr per step
   NullSink null_sink;
   MoreauSummary summary_, blank_summary_;  // advance()'s result, and what it starts from
 
@@ -234,6 +237,7 @@ struct MoreauStepper::Impl {
     u_previous.setZero(m), u_next.setZero(m), u_theta.setZero(m);
     x_free.setZero(n), x_new.setZero(n), v_free.setZero(l), v.setZero(l), lambda_new.setZero(l);
     regions_new.assign(static_cast<std::size_t>(l), 0);
+    for (int i = 0; i < l; ++i) components.push_back(&rho.component(i));
   }
 
   const MoreauStepOperator& operator_for(double h) {
@@ -248,8 +252,10 @@ struct MoreauStepper::Impl {
   void check_state(const MoreauState& state, const char* caller) const;
   // One step from state.t to t_next with inputs u(state.t) = u_now, u(t_next) = u_step_end. On
   // failure the state is unchanged and report.ok is false; message says why.
-  MoreauStepReport take_step(const MoreauStepOperator& op, double t_next, MoreauState& state, ConstVectorRef u_now,
-                             ConstVectorRef u_step_end, MoreauSink& sink, detail::StepFailure* failure);
+  // The inputs by their storage (size input_dim): a Ref per argument and step would be made and
+  // released in the loop of advance().
+  MoreauStepReport take_step(const MoreauStepOperator& op, double t_next, MoreauState& state, const double* u_now_data,
+                             const double* u_step_end_data, MoreauSink& sink, detail::StepFailure* failure);
   void report(MoreauSink& sink, MoreauState& state, int component, int from, int to, double t, ConstVectorRef x);
   int track_phases(MoreauState& state, MoreauSink& sink);
   int settle_pending(MoreauState& state, MoreauSink& sink);
@@ -334,9 +340,10 @@ int MoreauStepper::Impl::settle_pending(MoreauState& state, MoreauSink& sink) {
 }
 
 MoreauStepReport MoreauStepper::Impl::take_step(const MoreauStepOperator& op, double t_next, MoreauState& state,
-                                               ConstVectorRef u_now, ConstVectorRef u_step_end, MoreauSink& sink,
+                                               const double* u_now_data, const double* u_step_end_data, MoreauSink& sink,
                                                detail::StepFailure* failure) {
   const int l = rho.dimension(), m = system.input_dim();
+  const Eigen::Map<const Vector> u_now(u_now_data, m), u_step_end(u_step_end_data, m);
   MoreauStepReport out;
   if (sparse) {  // the same, by band solves (moreau_sparse_step.hpp), the Newton start included
     if (m > 0) u_theta = options.theta * u_step_end + (1.0 - options.theta) * u_now;
@@ -380,10 +387,14 @@ MoreauStepReport MoreauStepper::Impl::take_step(const MoreauStepOperator& op, do
     if (failure) *failure = {Termination::non_finite_state, fmt::format("the predicted state or the input u({}) is not finite", t_next)};
     return out;
   }
-  std::copy_n(state.lambda.data(), l, lambda_new.data());  // the Newton start (l > 1), in the step map's terms when splitting
-  if (splitting) lambda_new -= (1.0 - options.theta) * smooth_now;
+  // The Newton start, in the step map's terms when splitting; a substitution (triangular M) only
+  // reads the multipliers it has already written.
+  if (sparse || op.structure == MoreauStepStructure::coupled) {
+    lambda_new = state.lambda;
+    if (splitting) lambda_new -= (1.0 - options.theta) * smooth_now;
+  }
   const MoreauStepSolverReport result = sparse ? sparse->solve(op.h, x_free, v_free, u_step_end, lambda_new, v, x_new)
-                                           : step_solver.solve(op, v_free, v, lambda_new);
+                                           : step_solver.solve(op, v_free.data(), v.data(), lambda_new.data());
   out.iterations = result.iterations;
   out.residual = result.residual;
   if (!result.converged) {
@@ -395,8 +406,13 @@ MoreauStepReport MoreauStepper::Impl::take_step(const MoreauStepOperator& op, do
     return out;
   }
   if (!sparse) detail::correct(op, x_free.data(), lambda_new.data(), x_new.data());
-  rho.regions(v, regions_new);
-  detail::impose_stuck(op, system, regions_new.data(), v.data(), u_step_end.data(), x_new.data());
+  bool any_stuck = false;
+  for (int i = 0; i < l; ++i) {
+    const int region = components[static_cast<std::size_t>(i)]->region(v[i]);
+    regions_new[static_cast<std::size_t>(i)] = region;
+    any_stuck = any_stuck || ScalarSetValuedMap::is_stick_region(region);
+  }
+  if (any_stuck) detail::impose_stuck(op, system, regions_new.data(), v.data(), u_step_end.data(), x_new.data());
   // Report the multiplier of rho itself: lambda + (1 - theta) phi(v_{k+1}) lies in
   // sigma(v) + phi(v) = rho(v_{k+1}), as for theta = 1.
   for (int i = 0; i < l && splitting; ++i)
@@ -409,7 +425,13 @@ MoreauStepReport MoreauStepper::Impl::take_step(const MoreauStepOperator& op, do
   state.x.swap(x_new);
   state.lambda.swap(lambda_new);
   state.t = t_next;
-  out.jumps = track_phases(state, sink);
+  // Most steps neither change a phase nor have an arrival held back to decide.
+  bool quiet = true;
+  for (int i = 0; i < l && quiet; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    quiet = state.pending_point[k] < 0 && state.regions[k] == regions_new[k];
+  }
+  out.jumps = quiet ? 0 : track_phases(state, sink);
   return out;
 }
 
@@ -458,12 +480,12 @@ MoreauStepReport MoreauStepper::step(MoreauState& state) {
   const double t_next = state.t + impl.options.h;
   evaluate_input(state.input, state.t, impl.u_previous);
   evaluate_input(state.input, t_next, impl.u_next);
-  return impl.take_step(impl.regular, t_next, state, impl.u_previous, impl.u_next, impl.null_sink, nullptr);
+  return impl.take_step(impl.regular, t_next, state, impl.u_previous.data(), impl.u_next.data(), impl.null_sink, nullptr);
 }
 
 MoreauStepReport MoreauStepper::step(MoreauState& state, ConstVectorRef u_now, ConstVectorRef u_next) {
   Impl& impl = *impl_;
-  return impl.take_step(impl.regular, state.t + impl.options.h, state, u_now, u_next, impl.null_sink, nullptr);
+  return impl.take_step(impl.regular, state.t + impl.options.h, state, u_now.data(), u_next.data(), impl.null_sink, nullptr);
 }
 
 MoreauStepReport MoreauStepper::step_to(double t_next, MoreauState& state) {
@@ -472,7 +494,7 @@ MoreauStepReport MoreauStepper::step_to(double t_next, MoreauState& state) {
     throw ArgumentError(fmt::format("MoreauStepper::step_to: t_next = {} must be finite and after state.t = {}", t_next, state.t));
   evaluate_input(state.input, state.t, impl.u_previous);
   evaluate_input(state.input, t_next, impl.u_next);
-  return impl.take_step(impl.operator_for(t_next - state.t), t_next, state, impl.u_previous, impl.u_next, impl.null_sink,
+  return impl.take_step(impl.operator_for(t_next - state.t), t_next, state, impl.u_previous.data(), impl.u_next.data(), impl.null_sink,
                         nullptr);
 }
 
@@ -517,7 +539,7 @@ MoreauSummary MoreauStepper::Impl::advance(double t_end, MoreauState& state, Mor
     const MoreauStepOperator& op = final_step ? last : regular;
     const double t_next = final_step ? t_end : t_start + static_cast<double>(k) * options.h;
     if (!constant_input) evaluate_input(state.input, t_next, u_next);
-    const MoreauStepReport step = take_step(op, t_next, state, u_previous, u_next, sink, &failure);
+    const MoreauStepReport step = take_step(op, t_next, state, u_previous.data(), u_next.data(), sink, &failure);
     summary.newton_iterations += (op.structure == MoreauStepStructure::coupled) ? step.iterations : 0;
     summary.max_step_residual = std::max(summary.max_step_residual, step.residual);
     if (!step.ok) {

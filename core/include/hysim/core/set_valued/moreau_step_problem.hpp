@@ -123,23 +123,27 @@ class MoreauStepSolver {
   /// `force_newton` takes the Newton path whatever the structure (for tests of the two paths).
   MoreauStepSolverReport solve(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v, VectorRef lambda,
                                bool force_newton = false);
+  /// The same on the vectors' storage (each of size l), for a step loop: no Ref made per call.
+  MoreauStepSolverReport solve(const MoreauStepOperator& op, const double* v_free, double* v, double* lambda);
 
   const DiagonalMap& map() const { return rho_; }
   int max_iterations() const { return max_iterations_; }
   double tolerance() const { return tolerance_; }
 
  private:
-  MoreauStepSolverReport solve_lower(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v, VectorRef lambda) const;
-  MoreauStepSolverReport solve_upper(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v, VectorRef lambda) const;
+  MoreauStepSolverReport solve_lower(const MoreauStepOperator& op, const double* v_free, double* v, double* lambda);
+  MoreauStepSolverReport solve_upper(const MoreauStepOperator& op, const double* v_free, double* v, double* lambda);
   MoreauStepSolverReport solve_coupled(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v, VectorRef lambda);
   // Phi(lambda) into phi_, the resolvent point into resolved_; returns |Phi|_2.
   double evaluate(const MoreauStepOperator& op, ConstVectorRef v_free, ConstVectorRef lambda);
-  // |v - v_free + M lambda|_inf + dist(lambda, rho(v)) for a substitution solve.
-  double substitution_residual(const MoreauStepOperator& op, ConstVectorRef v_free, ConstVectorRef v,
-                               ConstVectorRef lambda) const;
+  // |v - v_free + M lambda|_inf + dist(lambda, rho(v)) for a substitution solve, rho(v) as the
+  // resolvents left it in resolved_values_.
+  double substitution_residual(const MoreauStepOperator& op, const double* v_free, const double* v,
+                               const double* lambda) const;
 
   DiagonalMap rho_;
   std::vector<const ScalarSetValuedMap*> maps_;  // rho_'s components, without the shared_ptr and bounds check per call
+  std::vector<Interval> resolved_values_;  // per component: rho_i(v_i) at the last substitution's resolvent point
   int max_iterations_;
   double tolerance_;
   Vector gamma_, v_, w_, resolved_, phi_, step_, trial_, slopes_;
@@ -163,9 +167,39 @@ void subtract_product(const Matrix& M, const double* lambda, const double* x, do
 void predict(const MoreauStepOperator& op, const LureSystem& system, const double* x, const double* u_theta,
              const double* u_next, double* x_free, double* v_free);
 void correct(const MoreauStepOperator& op, const double* x_free, const double* lambda, double* x_next);
+/// predict() and correct() in every case (feedthrough D u, any size).
+void predict_any_size(const MoreauStepOperator& op, const LureSystem& system, const double* x, const double* u_theta,
+                      const double* u_next, double* x_free, double* v_free);
+void correct_any_size(const MoreauStepOperator& op, const double* x_free, const double* lambda, double* x_next);
+/// Their kernels for a state of n <= 8 entries, indexed by n (0 unused; sums in multiply()'s
+/// order), so that the dispatch below inlines into a step loop.
+using PredictKernel = void (*)(const double* propagate, const double* input_gain, const double* H, Eigen::Index m,
+                               Eigen::Index l, const double* x, const double* u_theta, double* x_free, double* v_free);
+using CorrectKernel = void (*)(const double* WG, Eigen::Index l, const double* lambda, const double* x_free, double* x_next);
+extern const PredictKernel predict_fixed_size_kernels[9];
+extern const CorrectKernel correct_fixed_size_kernels[9];
 void impose_stuck(const MoreauStepOperator& op, const LureSystem& system, const int* regions, const double* v,
                   const double* u_next, double* x_next);
 }  // namespace detail
+
+inline void detail::predict(const MoreauStepOperator& op, const LureSystem& system, const double* x, const double* u_theta,
+                            const double* u_next, double* x_free, double* v_free) {
+  const Eigen::Index n = op.propagate.rows();
+  if (n <= 8 && op.input_gain.size() <= 64 && system.H.size() <= 64 && system.D.size() == 0) {
+    predict_fixed_size_kernels[n](op.propagate.data(), op.input_gain.data(), system.H.data(), op.input_gain.cols(),
+                                  system.H.rows(), x, u_theta, x_free, v_free);
+    return;
+  }
+  predict_any_size(op, system, x, u_theta, u_next, x_free, v_free);
+}
+
+inline void detail::correct(const MoreauStepOperator& op, const double* x_free, const double* lambda, double* x_next) {
+  if (op.WG.rows() <= 8 && op.WG.size() <= 64) {
+    correct_fixed_size_kernels[op.WG.rows()](op.WG.data(), op.WG.cols(), lambda, x_free, x_next);
+    return;
+  }
+  correct_any_size(op, x_free, lambda, x_next);
+}
 
 inline void MoreauStepOperator::predict(const LureSystem& system, ConstVectorRef x, ConstVectorRef u_theta,
                                         ConstVectorRef u_next, VectorRef x_free, VectorRef v_free) const {

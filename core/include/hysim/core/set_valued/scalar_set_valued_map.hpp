@@ -35,7 +35,12 @@ struct Interval {
   bool is_point() const { return lower == upper; }
   bool contains(double x, double tolerance = 0.0) const { return x >= lower - tolerance && x <= upper + tolerance; }
   /// Distance from x to the interval (0 inside; +inf for an empty interval).
-  double distance(double x) const;
+  double distance(double x) const {
+    if (is_empty()) return std::numeric_limits<double>::infinity();
+    if (x < lower) return lower - x;
+    if (x > upper) return x - upper;
+    return 0.0;
+  }
   /// The element of least absolute value (the "minimal section" of the map).
   double least_norm() const;
 };
@@ -44,6 +49,14 @@ struct Interval {
 struct BranchValue {
   double value = 0.0;
   double slope = 0.0;
+};
+
+/// A resolvent point v = (I + gamma rho)^{-1}(w) with rho there (resolvent_point()).
+struct ResolventPoint {
+  double v = 0.0;
+  /// rho(v): the segment when v is a set-valued point, else the branch value as a point (value(v)
+  /// to rounding; see resolvent_point()).
+  Interval value;
 };
 
 /// One vertex of a sampled graph: the point (v, rho) of the graph.
@@ -72,11 +85,17 @@ class ScalarSetValuedMap {
   virtual BranchValue branch_value_and_slope(double v) const { return {value(v).lower, branch_slope(v)}; }
 
   /// The resolvent (I + gamma rho)^{-1}(w) for gamma > 0: the unique v with w in v + gamma rho(v).
-  /// Requires rho monotone. The default locates w against the vertical segments of the graph
-  /// (returning s_i exactly when w hits one, which is what keeps a stuck velocity at exactly zero)
-  /// and otherwise solves v + gamma rho(v) = w on the branch by Newton's method safeguarded with a
-  /// bisection bracket. Piecewise-linear maps override it with the closed form.
-  virtual double resolvent(double gamma, double w) const;
+  /// Requires rho monotone. resolvent_point(gamma, w).v.
+  double resolvent(double gamma, double w) const { return resolvent_point(gamma, w).v; }
+  /// The resolvent point together with rho there, so that a step solver can check its multiplier
+  /// against rho(v) without evaluating the law again. The default locates w against the vertical
+  /// segments of the graph (returning s_i and rho(s_i) exactly when w hits one, which is what keeps
+  /// a stuck velocity at exactly zero) and otherwise solves v + gamma rho(v) = w on the branch by
+  /// Newton's method safeguarded with a bisection bracket; the branch value it returns is the last
+  /// evaluated one carried along the slope over the final Newton step (a few ulps of v), which
+  /// matches value(v) to rounding. Piecewise-linear maps override it with the closed form and
+  /// value(v) itself.
+  virtual ResolventPoint resolvent_point(double gamma, double w) const;
 
   /// Name of a region (see region()): for one set-valued point "slip-", "stick", "slip+"; for none
   /// "smooth"; otherwise "branch0", "point0", "branch1", ... Maps may give better names.
