@@ -4,10 +4,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <memory>
 #include <cmath>
+#include <memory>
 #include <vector>
-#include <algorithm>
 
 #include "hysim/core/errors.hpp"
 #include "hysim/core/set_valued/moreau_step_problem.hpp"
