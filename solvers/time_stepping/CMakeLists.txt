@@ -1,6 +1,7 @@
 # hysim::time_stepping - Moreau-type time-stepping for Lur'e differential inclusions.
 hysim_add_library(time_stepping
   src/moreau.cpp
+  src/moreau_options.cpp
   src/moreau_sparse_step.cpp
   src/band_lu.cpp
   src/moreau_recorders.cpp
