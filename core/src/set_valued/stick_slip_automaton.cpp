@@ -84,7 +84,8 @@ HybridAutomaton make_stick_slip_automaton(const LureInclusion& inclusion) {
   data->G = system.G;
   data->H = system.H.row(0);
   data->HA = data->H * system.A;
-  data->HB = data->H * system.B;
+  // B may be left empty (0 x 0) for a system without input, which H (1 x n) cannot multiply.
+  if (system.input_dim() > 0) data->HB = data->H * system.B;
   if (system.D.size() != 0) data->D = system.D.row(0);
   data->m = system.input_dim();
   require_sticking_contacts(inclusion, "make_stick_slip_automaton");
