@@ -69,8 +69,15 @@ TEST_CASE("A declared input time scale is carried out by the event-driven paradi
   REQUIRE_THROWS_AS(simulate_moreau(forced.inclusion, state, coarse, moreau_arc), ArgumentError);
   REQUIRE_THROWS_WITH(simulate_moreau(forced.inclusion, state, coarse, moreau_arc),
                       Contains("longer than the input's declared time scale 0.01") && Contains("take h <= 0.01"));
+  // The single steps of an online loop are held to it as advance_to is.
+  MoreauStepper coarse_stepper(forced.inclusion, coarse);
+  REQUIRE_THROWS_WITH(coarse_stepper.step(state), Contains("MoreauStepper::step: the step h = 0.05 is longer"));
+  REQUIRE_THROWS_WITH(coarse_stepper.step(state, Vector::Zero(1), Vector::Zero(1)), Contains("MoreauStepper::step: the step"));
+  REQUIRE_THROWS_WITH(coarse_stepper.step_to(state.t + 2 * time_scale, state), Contains("MoreauStepper::step_to: the step h = 0.02"));
   MoreauOptions fine = coarse;
   fine.h = time_scale;
+  MoreauStepper fine_stepper(forced.inclusion, fine);
+  CHECK(fine_stepper.step_to(state.t + time_scale, state).ok);
   CHECK(simulate_moreau(forced.inclusion, state, fine, moreau_arc).ok());
 }
 

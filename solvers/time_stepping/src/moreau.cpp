@@ -396,24 +396,26 @@ MoreauLinearAlgebraInfo MoreauStepper::linear_algebra() const {
 
 namespace {
 // The input contract (input.hpp): a fixed step cannot carry out a declared time scale shorter than it.
-void refuse_step_over_input(const MoreauState& state, double h) {
-  check_input_time_scale(state.input_time_scale, "simulate_moreau");
+// Every entry point checks it, the single steps too: an online loop must not be let through what
+// advance_to refuses. Two comparisons when it holds, so the step stays allocation-free.
+void refuse_step_over_input(const MoreauState& state, double h, const char* caller) {
+  check_input_time_scale(state.input_time_scale, caller);
   if (state.input_time_scale > 0.0 && h > state.input_time_scale)
     throw ArgumentError(fmt::format(
-        "simulate_moreau: the step h = {} is longer than the input's declared time scale {}: a fixed step would pass "
-        "over the input's features; take h <= {}",
-        h, state.input_time_scale, state.input_time_scale));
+        "{}: the step h = {} is longer than the input's declared time scale {}: a fixed step would pass over the "
+        "input's features; take h <= {}",
+        caller, h, state.input_time_scale, state.input_time_scale));
 }
 }  // namespace
 
 MoreauSummary MoreauStepper::advance_to(double t_end, MoreauState& state, MoreauSink& sink) {
-  refuse_step_over_input(state, impl_->options.h);
+  refuse_step_over_input(state, impl_->options.h, "simulate_moreau");
   return impl_->advance(t_end, state, sink);
 }
 
 MoreauSummary MoreauStepper::advance_to(double t_end, MoreauState& state, HybridArc& arc) {
   const MoreauOptions& options = impl_->options;
-  refuse_step_over_input(state, options.h);
+  refuse_step_over_input(state, options.h, "simulate_moreau");
   ArcRecorder recorder(arc, impl_->rho, impl_->system.state_dim(), options.record_every);
   if (std::isfinite(t_end) && t_end > state.t) {
     const double steps = std::min((t_end - state.t) / options.h, static_cast<double>(options.max_steps));
@@ -424,6 +426,7 @@ MoreauSummary MoreauStepper::advance_to(double t_end, MoreauState& state, Hybrid
 
 MoreauStepReport MoreauStepper::step(MoreauState& state) {
   Impl& impl = *impl_;
+  refuse_step_over_input(state, impl.options.h, "MoreauStepper::step");
   const double t_next = state.t + impl.options.h;
   evaluate_input(state.input, state.t, impl.u_previous);
   evaluate_input(state.input, t_next, impl.u_next);
@@ -432,6 +435,7 @@ MoreauStepReport MoreauStepper::step(MoreauState& state) {
 
 MoreauStepReport MoreauStepper::step(MoreauState& state, ConstVectorRef u_now, ConstVectorRef u_next) {
   Impl& impl = *impl_;
+  refuse_step_over_input(state, impl.options.h, "MoreauStepper::step");
   return impl.take_step(impl.regular, state.t + impl.options.h, state, u_now.data(), u_next.data(), impl.null_sink, nullptr);
 }
 
@@ -439,6 +443,7 @@ MoreauStepReport MoreauStepper::step_to(double t_next, MoreauState& state) {
   Impl& impl = *impl_;
   if (!(t_next > state.t) || !std::isfinite(t_next))
     throw ArgumentError(fmt::format("MoreauStepper::step_to: t_next = {} must be finite and after state.t = {}", t_next, state.t));
+  refuse_step_over_input(state, t_next - state.t, "MoreauStepper::step_to");
   evaluate_input(state.input, state.t, impl.u_previous);
   evaluate_input(state.input, t_next, impl.u_next);
   return impl.take_step(impl.operator_for(t_next - state.t), t_next, state, impl.u_previous.data(), impl.u_next.data(), impl.null_sink,

@@ -342,6 +342,8 @@ class MoreauStepper {
   /// One step of size options().h from state.t, with u from state.input. Allocation-free; records
   /// nothing (phase tracking and the reversal rule still apply to state.regions / jump_index).
   /// The state must be sized for this system (as make_moreau_state() makes it); not checked here.
+  /// Like advance_to, every single step refuses (ArgumentError) a step longer than the state's
+  /// declared input time scale (input.hpp).
   MoreauStepReport step(MoreauState& state);
   /// The same with the input given: u_now = u(state.t), u_next = u(state.t + h) (size input_dim).
   MoreauStepReport step(MoreauState& state, ConstVectorRef u_now, ConstVectorRef u_next);
