@@ -1,0 +1,72 @@
+#pragma once
+// The linear complementarity problem of a contact step:
+//
+//   w = D z + b,   0 <= w  ⊥  z >= 0,
+//
+// D (k x k) symmetric positive definite — the Delassus matrix W_a^T Mhat^{-1} W_a of the active
+// contacts a, positive definite when their gradients are independent — so the solution exists and
+// is unique (D is a P-matrix).
+//
+// Algorithm: principal pivoting with Murty's least-index rule. A basis is the set of indices with
+// z_i free (the others have z_i = 0); each iteration solves D_BB z_B = -b_B by Cholesky, and flips
+// the least index that violates z_i >= 0 (in the basis) or w_i >= 0 (out of it). For a P-matrix
+// this terminates from any starting basis, so the solver starts from the caller's (warm start:
+// the previous step's contacts in compression, which is usually right, so a step costs one
+// factorization). Sizes are bounded by the capacity given once: solve() allocates nothing.
+//
+// Every solve returns a typed status and its residual is measured afterwards, independently of
+// the pivoting: max_i max(-z_i, -w_i, |min(z_i, w_i)|) relative to |b|_inf, with w recomputed
+// from z (b = 0 has the solution z = w = 0). A caller must not use z unless status == LcpStatus::solved.
+//
+//   LcpSolver lcp(64);                                   // capacity: at most 64 unknowns
+//   LcpReport r = lcp.solve(D.data(), D.outerStride(), k, b.data(), z.data(), w.data(), basis.data());
+//   if (r.status != LcpStatus::solved) ...               // to_string(r.status), r.residual
+#include <string_view>
+#include <vector>
+
+#include "hysim/core/types.hpp"
+
+namespace hysim {
+
+enum class LcpStatus {
+  solved,           ///< z, w satisfy the complementarity conditions to the tolerance
+  pivot_limit,      ///< no solution after the maximum number of pivots
+  singular,         ///< a principal block of D is not positive definite (dependent contacts)
+  not_finite,       ///< D or b holds a NaN or Inf
+  residual_too_large,  ///< the pivoting ended but the recomputed residual exceeds the tolerance
+};
+std::string_view to_string(LcpStatus status);
+
+struct LcpReport {
+  LcpStatus status = LcpStatus::solved;
+  int pivots = 0;         ///< basis changes (0: the starting basis was the solution)
+  double residual = 0.0;  ///< complementarity residual of the returned (z, w), relative to |b|_inf
+  int failed_index = -1;  ///< singular: the index whose pivot failed, else -1
+};
+
+class LcpSolver {
+ public:
+  /// Room for problems of up to `capacity` unknowns; `tolerance` bounds the relative residual;
+  /// max_pivots 0 means 50 + 20 k for a k x k problem. Throws ArgumentError for capacity < 1, a
+  /// tolerance not in (0, 1) or max_pivots < 0.
+  explicit LcpSolver(int capacity, double tolerance = 1e-10, int max_pivots = 0);
+
+  int capacity() const { return capacity_; }
+
+  /// Solves the k x k problem; D column-major with leading dimension ld (only its lower triangle
+  /// is read), b, z and w of length k. basis[i] != 0 on entry marks z_i free in the starting basis
+  /// (all zero: start from z = 0); on exit it marks the final basis (z_i > 0 or w_i = 0 basic).
+  LcpReport solve(const double* D, Eigen::Index ld, int k, const double* b, double* z, double* w, char* basis);
+
+ private:
+  bool factorize_basis(const double* D, Eigen::Index ld, int k, const char* basis, int& failed);
+
+  int capacity_;
+  double tolerance_;
+  int max_pivots_;
+  std::vector<int> index_;  // the basis, as indices
+  Matrix chol_;             // Cholesky factor of D_BB (lower)
+  Vector rhs_;
+};
+
+}  // namespace hysim

@@ -1,0 +1,56 @@
+#pragma once
+// A mechanical system with impacts ready to simulate: the LinearMechanicalSystem, its input
+// u(t) (with the input contract's time scale), an initial state and a default horizon; and the
+// catalogue's mechanical models, written against core as a user writes their own.
+//
+//   MechanicalModel osc = impact_oscillator({.omega = 2.5, .r = 0.8, .sigma = 0.0});
+//   MoreauJeanState s = make_moreau_jean_state(osc.system, osc.q0, osc.v0, 0.0, osc.input, osc.input_time_scale);
+//   simulate_moreau_jean(osc.system, s, options, arc);
+#include <string>
+
+#include "hysim/core/input.hpp"
+#include "hysim/core/mechanics/linear_mechanical_system.hpp"
+
+namespace hysim::models {
+
+struct MechanicalModel {
+  std::string name;
+  LinearMechanicalSystem system;
+  InputSignal input = {};         ///< u(t), writes system.input_dim() entries; empty: u = 0
+  double input_time_scale = 0.0;  ///< input.hpp; 0: not declared
+  Vector q0, v0;
+  double t_end = 10.0;
+};
+
+struct BallOnFloorParameters {
+  double gravity = 9.81;     ///< m/s^2, > 0
+  double restitution = 0.9;  ///< in [0, 1]
+  double h0 = 1.0;           ///< m, drop height (from rest), >= 0
+};
+/// A unit mass at height q = h above a floor, M = 1, f0 = -g, gap g = h: the bouncing ball
+/// (models/bouncing_ball.hpp: its automaton) as a mechanical description.
+MechanicalModel ball_on_floor(const BallOnFloorParameters& parameters = {});
+
+struct ImpactOscillatorParameters {
+  double omega = 2.5;  ///< forcing frequency (the natural frequency is 1), > 0, != 1
+  double r = 0.8;      ///< restitution at the stop, in [0, 1]
+  double sigma = 0.0;  ///< position of the stop
+};
+/// x'' + x = cos(omega t) while x < sigma; impact at x = sigma with v+ = -r v-. Unit mass and
+/// stiffness, input u = cos(omega t) (time scale 1/omega), gap g = sigma - x. Starts from rest at
+/// x = min(0, sigma): for sigma = 0 on the stop, held there while cos(omega t) > 0.
+MechanicalModel impact_oscillator(const ImpactOscillatorParameters& parameters = {});
+
+struct NewtonCradleParameters {
+  int balls = 5;             ///< N >= 2
+  double mass = 1.0;         ///< kg, each ball, > 0
+  double gap = 1e-3;         ///< m, the initial clearance between neighbours, >= 0
+  double restitution = 1.0;  ///< in [0, 1], every contact
+  double v0 = 1.0;           ///< m/s, the velocity of the first ball (the others rest)
+};
+/// N equal balls on a line, q_i their positions (centre minus radius offsets, so contact i closes
+/// at q_{i+1} - q_i = 0), gaps g_i = q_{i+1} - q_i, contacts "b<i>|b<i+1>"; no gravity along the
+/// line. Initially q_i = i * gap, ball 0 moving at v0 towards the others.
+MechanicalModel newton_cradle(const NewtonCradleParameters& parameters = {});
+
+}  // namespace hysim::models

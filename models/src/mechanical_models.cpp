@@ -1,0 +1,79 @@
+// The catalogue's mechanical models (mechanical_model.hpp), each a LinearMechanicalSystem built
+// the way a user builds their own.
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "hysim/core/errors.hpp"
+#include "hysim/models/mechanical_model.hpp"
+
+namespace hysim::models {
+
+MechanicalModel ball_on_floor(const BallOnFloorParameters& p) {
+  if (!(p.gravity > 0.0) || !std::isfinite(p.gravity)) throw ModelError(fmt::format("ball_on_floor: gravity must be > 0, got {}", p.gravity));
+  if (!(p.h0 >= 0.0) || !std::isfinite(p.h0)) throw ModelError(fmt::format("ball_on_floor: h0 must be >= 0, got {}", p.h0));
+  MechanicalModel m;
+  m.name = "ball-on-floor";
+  m.system.M = Matrix::Identity(1, 1);
+  m.system.f0 = Vector::Constant(1, -p.gravity);
+  m.system.W = Matrix::Identity(1, 1);
+  m.system.g0 = Vector::Zero(1);
+  m.system.restitution = Vector::Constant(1, p.restitution);
+  m.system.contact_names = {"floor"};
+  m.system.validate();
+  m.q0 = Vector::Constant(1, p.h0);
+  m.v0 = Vector::Zero(1);
+  m.t_end = 10.0;
+  return m;
+}
+
+MechanicalModel impact_oscillator(const ImpactOscillatorParameters& p) {
+  if (!(p.omega > 0.0) || !std::isfinite(p.omega) || p.omega == 1.0)
+    throw ModelError(fmt::format("impact_oscillator: omega must be > 0 and not 1 (resonance), got {}", p.omega));
+  if (!std::isfinite(p.sigma)) throw ModelError(fmt::format("impact_oscillator: sigma must be finite, got {}", p.sigma));
+  MechanicalModel m;
+  m.name = "impact-oscillator";
+  m.system.M = Matrix::Identity(1, 1);
+  m.system.K = Matrix::Identity(1, 1);
+  m.system.F = Matrix::Identity(1, 1);
+  m.system.W = Matrix::Constant(1, 1, -1.0);  // g = sigma - x
+  m.system.g0 = Vector::Constant(1, p.sigma);
+  m.system.restitution = Vector::Constant(1, p.r);
+  m.system.contact_names = {"stop"};
+  m.system.validate();
+  const double omega = p.omega;
+  m.input = [omega](double t, VectorRef u) { u[0] = std::cos(omega * t); };
+  m.input_time_scale = 1.0 / omega;
+  m.q0 = Vector::Constant(1, std::min(0.0, p.sigma));
+  m.v0 = Vector::Zero(1);
+  m.t_end = 100.0 * 2.0 * M_PI / omega;
+  return m;
+}
+
+MechanicalModel newton_cradle(const NewtonCradleParameters& p) {
+  if (p.balls < 2) throw ModelError(fmt::format("newton_cradle: needs at least 2 balls, got {}", p.balls));
+  if (!(p.mass > 0.0) || !std::isfinite(p.mass)) throw ModelError(fmt::format("newton_cradle: mass must be > 0, got {}", p.mass));
+  if (!(p.gap >= 0.0) || !std::isfinite(p.gap)) throw ModelError(fmt::format("newton_cradle: gap must be >= 0, got {}", p.gap));
+  if (!std::isfinite(p.v0)) throw ModelError(fmt::format("newton_cradle: v0 must be finite, got {}", p.v0));
+  const int n = p.balls;
+  MechanicalModel m;
+  m.name = "newton-cradle";
+  m.system.M = p.mass * Matrix::Identity(n, n);
+  m.system.W = Matrix::Zero(n, n - 1);
+  for (int i = 0; i + 1 < n; ++i) {
+    m.system.W(i, i) = -1.0;  // g_i = q_{i+1} - q_i
+    m.system.W(i + 1, i) = 1.0;
+    m.system.contact_names.push_back(fmt::format("b{}|b{}", i, i + 1));
+  }
+  m.system.g0 = Vector::Zero(n - 1);
+  m.system.restitution = Vector::Constant(n - 1, p.restitution);
+  m.system.validate();
+  m.q0.resize(n);
+  for (int i = 0; i < n; ++i) m.q0[i] = i * p.gap;
+  m.v0 = Vector::Zero(n);
+  m.v0[0] = p.v0;
+  m.t_end = 1.0;
+  return m;
+}
+
+}  // namespace hysim::models

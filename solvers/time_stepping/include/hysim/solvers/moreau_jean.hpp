@@ -1,0 +1,153 @@
+#pragma once
+// Moreau–Jean time-stepping for a LinearMechanicalSystem (core/mechanics): the velocity-level
+// scheme, theta-method on the smooth forces and the positions, Newton's impact law on the
+// velocities of the active contacts at the step end. One step of size h from (q_k, v_k):
+//
+//   Mhat (v_{k+1} - v_k) = h (f0 + F ubar - C v_k - K q_k - h theta K v_k) + W_a P,
+//   Mhat = M + h theta C + h^2 theta^2 K,    ubar = theta u(t_{k+1}) + (1 - theta) u(t_k),
+//   q_{k+1} = q_k + h ((1 - theta) v_k + theta v_{k+1}),
+//   0 <= U_{k+1} + e U_k  ⊥  P >= 0   on the active contacts a,   U = W_a^T v,
+//
+// a contact i being active when its predicted gap g_i(q_k) + gamma h U_k^i <= 0 (gamma = 1/2 by
+// default, as Siconos' MoreauJeanOSI). P is the impulse of the step (a force times h during a
+// persistent contact, an impact impulse otherwise). With v_free = v_{k+1} at P = 0 the step is the
+// LCP  w = D P + b,  D = W_a^T Mhat^{-1} W_a,  b = W_a^T v_free + e U_k  (LcpSolver, lcp.hpp):
+// one contact or uncoupled contacts are solved in closed form, coupled ones by principal
+// pivoting. Every contact solve is checked (status and residual); one that fails ends the run
+// with Termination::solver_failure and a message naming the step, the time and the contacts.
+//
+// Properties the tests check: impacts accumulate at a finite time (Zeno) without the scheme
+// noticing: it passes t_inf and the ball rests; penetration is O(h); with theta = 1/2 and no
+// damping the energy never increases (e <= 1); momentum of free bodies is exact.
+//
+// Phases per contact, for the hybrid arc and the event log:
+//   "free"     the contact is inactive, or active with P = 0;
+//   "contact"  active with P > 0 and U_{k+1} = 0 (a persistent contact: resting, a stop held);
+//   an impact  active with P > 0 and U_{k+1} > 0 (a rebound): a jump that leaves the phase
+//              "free", labelled "impact" (one contact) or "<contact>:impact".
+// Phase changes are events "free->contact" / "contact->free" ("<contact>:free->contact" for more
+// than one contact). An event's x- is (q_{k+1}, v_k), the state after the step with the velocity
+// before it, and x+ is (q_{k+1}, v_{k+1}); its time is t_{k+1}. Further events of the same step
+// have x- = x+ = (q_{k+1}, v_{k+1}). Arc modes are the phase combinations, named on first visit
+// (contact_phase_name: "free", "contact" for one contact; "free", "contact:c0+c4" for more).
+//
+//   MoreauJeanOptions opt;  opt.h = 1e-3;  opt.t_end = 10.0;
+//   MoreauJeanState s = make_moreau_jean_state(ball, q0, v0);
+//   HybridArc arc;
+//   MoreauJeanSummary summary = simulate_moreau_jean(ball, s, opt, arc);
+//   fmt::print("{}\n", summary.brief_report());
+//
+// The step loop allocates nothing beyond what the arc stores (samples reserved up front; the
+// first use of each event label and phase combination).
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hysim/core/hybrid_arc.hpp"
+#include "hysim/core/input.hpp"
+#include "hysim/core/mechanics/linear_mechanical_system.hpp"
+#include "hysim/core/termination.hpp"
+
+namespace hysim {
+
+struct MoreauJeanOptions {
+  double t_end = 1.0;
+  double h = 1e-3;       ///< step size; the last step is shortened to land on t_end
+  double theta = 0.5;    ///< in [1/2, 1], on the smooth forces and the position update
+  double gamma = 0.5;    ///< in [0, 1]: contact i is active when g_i + gamma h U_i <= 0
+  int record_every = 1;  ///< store every k-th step (events and the ends always); 0: events only
+  long max_steps = 100000000;
+  double lcp_tolerance = 1e-10;  ///< relative residual a contact solve must reach
+  /// Called about every progress_interval_s of wall time during a long run: time, jumps, steps.
+  std::function<void(double t, long jumps, long steps)> progress = {};
+  double progress_interval_s = 2.0;
+
+  /// Empty when valid, otherwise every problem, one per line.
+  std::string validate() const;
+};
+
+/// Per-contact phase (see the header comment).
+enum class ContactPhase : char { free = 0, contact = 1 };
+
+/// The run-time state; the system stays const.
+struct MoreauJeanState {
+  double t = 0.0;
+  Vector q, v;
+  Vector impulse;                    ///< P of the last step, per contact (0 when inactive)
+  std::vector<ContactPhase> phases;  ///< the phase of each contact after the last step
+  int jump_index = 0;                ///< impacts and phase changes so far
+  InputSignal input = {};            ///< u(t); empty means u = 0
+  double input_time_scale = 0.0;     ///< input.hpp's contract: a step h longer than it is refused
+
+  Vector x() const;  ///< [q; v]
+};
+
+/// The state at (t0, q0, v0): every contact free. Throws ArgumentError for a dimension mismatch,
+/// non-finite entries, a state that penetrates a contact by more than 1e-9 (relative to the
+/// largest |g0|, at least 1e-9 absolutely) or an input time scale the contract refuses;
+/// ModelError as system.validate().
+MoreauJeanState make_moreau_jean_state(const LinearMechanicalSystem& system, const Vector& q0, const Vector& v0, double t0 = 0.0,
+                                       InputSignal input = {}, double input_time_scale = 0.0);
+
+struct MoreauJeanSummary {
+  Termination termination = Termination::not_run;
+  std::string message = "simulate_moreau_jean was never called";
+  double t_final = 0.0;
+  long steps = 0;
+  long impacts = 0;            ///< impact events (rebounds)
+  long phase_changes = 0;      ///< free <-> contact events
+  long contact_steps = 0;      ///< steps with at least one contact active
+  long lcp_pivots = 0;         ///< total basis changes of the coupled contact solves
+  double max_lcp_residual = 0.0;
+  double min_gap = 0.0;        ///< the least gap over the recorded steps: -(deepest penetration), or the least clearance
+  double h_used = 0.0, theta_used = 0.5, gamma_used = 0.5;
+  double wall_time_s = 0.0;
+
+  bool ok() const { return termination == Termination::reached_end_time; }
+  std::string brief_report() const;
+};
+
+/// What one step did.
+struct MoreauJeanStepReport {
+  bool ok = true;           ///< false: the contact solve failed (state unchanged); message says why
+  int active = 0;           ///< contacts active in this step
+  int pivots = 0;
+  double residual = 0.0;
+  int jumps = 0;            ///< impacts and phase changes of this step
+};
+
+/// The scheme set up once: validates and factorizes Mhat for the step size. advance_to() runs a
+/// state on (appending to an arc, which may be from an earlier advance_to of the same system);
+/// step() takes one step and records nothing (online use).
+class MoreauJeanStepper {
+ public:
+  /// Throws ArgumentError for invalid options, ModelError as system.validate().
+  MoreauJeanStepper(const LinearMechanicalSystem& system, const MoreauJeanOptions& options);
+  ~MoreauJeanStepper();
+  MoreauJeanStepper(MoreauJeanStepper&&) noexcept;
+  MoreauJeanStepper& operator=(MoreauJeanStepper&&) noexcept;
+
+  MoreauJeanSummary advance_to(double t_end, MoreauJeanState& state, HybridArc& arc);
+  MoreauJeanStepReport step(MoreauJeanState& state);
+  /// Why the last failed step failed ("" after a good one).
+  const std::string& last_failure() const;
+
+  const LinearMechanicalSystem& system() const;
+  const MoreauJeanOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// MoreauJeanStepper(system, options).advance_to(options.t_end, state, arc).
+MoreauJeanSummary simulate_moreau_jean(const LinearMechanicalSystem& system, MoreauJeanState& state, const MoreauJeanOptions& options,
+                                       HybridArc& arc);
+
+/// The arc's mode name of a phase combination: "free" when no contact is in contact; "contact"
+/// for a system of one contact; else "contact:" and the names of the contacts in contact, joined
+/// by '+' ("contact:c0+c4").
+std::string contact_phase_name(const LinearMechanicalSystem& system, const std::vector<ContactPhase>& phases);
+
+}  // namespace hysim

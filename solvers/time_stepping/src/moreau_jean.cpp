@@ -1,0 +1,454 @@
+// Moreau–Jean time-stepping (moreau_jean.hpp): the step, the contact solve and its checks, and
+// the recording of impacts and contact phases.
+#include "hysim/solvers/moreau_jean.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iterator>
+#include <unordered_map>
+
+#include "hysim/core/errors.hpp"
+#include "hysim/core/mechanics/lcp.hpp"
+
+namespace hysim {
+
+Vector MoreauJeanState::x() const {
+  Vector x(q.size() + v.size());
+  x << q, v;
+  return x;
+}
+
+MoreauJeanState make_moreau_jean_state(const LinearMechanicalSystem& system, const Vector& q0, const Vector& v0, double t0,
+                                       InputSignal input, double input_time_scale) {
+  system.validate();
+  const int n = system.dofs();
+  if (q0.size() != n || v0.size() != n)
+    throw ArgumentError(fmt::format("make_moreau_jean_state: q0 has {} and v0 {} entries, the system has {} dofs", q0.size(), v0.size(), n));
+  if (!q0.allFinite() || !v0.allFinite() || !std::isfinite(t0))
+    throw ArgumentError("make_moreau_jean_state: t0, q0 and v0 must be finite");
+  check_input_time_scale(input_time_scale, "make_moreau_jean_state");
+  const Vector g = system.gaps(q0);
+  const double allowed = 1e-9 * std::max(1.0, system.g0.cwiseAbs().maxCoeff());
+  for (int i = 0; i < system.contacts(); ++i)
+    if (g[i] < -allowed)
+      throw ArgumentError(fmt::format("make_moreau_jean_state: the initial state penetrates contact {} (gap {:.6g} < 0)",
+                                      system.contact_name(i), g[i]));
+  MoreauJeanState s;
+  s.t = t0;
+  s.q = q0;
+  s.v = v0;
+  s.impulse = Vector::Zero(system.contacts());
+  s.phases.assign(static_cast<std::size_t>(system.contacts()), ContactPhase::free);
+  s.input = std::move(input);
+  s.input_time_scale = input_time_scale;
+  return s;
+}
+
+std::string MoreauJeanOptions::validate() const {
+  std::string problems;
+  auto complain = [&](std::string what) { problems += (problems.empty() ? "" : "\n") + what; };
+  if (!std::isfinite(t_end)) complain(fmt::format("MoreauJeanOptions: t_end = {} is not finite", t_end));
+  if (!(h > 0.0) || !std::isfinite(h)) complain(fmt::format("MoreauJeanOptions: h must be finite and > 0, got {}", h));
+  if (!(theta >= 0.5 && theta <= 1.0)) complain(fmt::format("MoreauJeanOptions: theta must be in [0.5, 1], got {}", theta));
+  if (!(gamma >= 0.0 && gamma <= 1.0)) complain(fmt::format("MoreauJeanOptions: gamma must be in [0, 1], got {}", gamma));
+  if (record_every < 0) complain(fmt::format("MoreauJeanOptions: record_every must be >= 1, or 0 for events only, got {}", record_every));
+  if (max_steps < 1) complain(fmt::format("MoreauJeanOptions: max_steps must be >= 1, got {}", max_steps));
+  if (!(lcp_tolerance > 0.0 && lcp_tolerance < 1e-2))
+    complain(fmt::format("MoreauJeanOptions: lcp_tolerance must be in (0, 1e-2), got {}", lcp_tolerance));
+  if (!(progress_interval_s > 0.0)) complain(fmt::format("MoreauJeanOptions: progress_interval_s must be > 0, got {}", progress_interval_s));
+  return problems;
+}
+
+std::string MoreauJeanSummary::brief_report() const {
+  return fmt::format(
+      "Moreau-Jean (theta = {}, gamma = {}, h = {}): {} at t = {} - {}; {} steps, {} impacts, {} contact phase changes, {} steps with "
+      "contacts active, min gap {:.3g}, max contact residual {:.3g}, {} pivots, {:.3g} s",
+      theta_used, gamma_used, h_used, to_string(termination), t_final, message, steps, impacts, phase_changes, contact_steps, min_gap,
+      max_lcp_residual, lcp_pivots, wall_time_s);
+}
+
+namespace {
+
+// contact_phase_name into `name`, whose capacity is reused (no allocation once it is large enough).
+void append_contact_phase_name(const LinearMechanicalSystem& system, const std::vector<ContactPhase>& phases, std::string& name) {
+  name.clear();
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    if (phases[i] != ContactPhase::contact) continue;
+    name += name.empty() ? "contact:" : "+";
+    if (i < system.contact_names.size()) name += system.contact_names[i];
+    else fmt::format_to(std::back_inserter(name), "c{}", i);
+  }
+  if (name.empty()) name = "free";
+  else if (phases.size() == 1) name = "contact";
+}
+
+}  // namespace
+
+std::string contact_phase_name(const LinearMechanicalSystem& system, const std::vector<ContactPhase>& phases) {
+  std::string name;
+  append_contact_phase_name(system, phases, name);
+  return name;
+}
+
+struct MoreauJeanStepper::Impl {
+  LinearMechanicalSystem sys;
+  MoreauJeanOptions opt;
+  int n = 0, c = 0, m = 0;
+  Vector restitution;
+
+  // The step operator, for the step size h_factored.
+  double h_factored = -1.0;
+  Eigen::LLT<Matrix> mhat;
+  Matrix minv_w;      // Mhat^{-1} W (n x c)
+  Matrix delassus;    // W^T Mhat^{-1} W (c x c)
+  bool has_C = false, has_K = false, has_f0 = false, has_F = false;
+
+  // Work storage, sized once.
+  Vector rhs, v_free, v_next, q_next, gaps, U_k, U_next, u_k, u_next, u_bar, P, b_act, z_act, w_act, x_minus, x_plus;
+  Matrix D_act;
+  std::vector<int> active;
+  std::vector<char> basis;
+  std::vector<ContactPhase> new_phases;
+  std::vector<char> rebound;
+  LcpSolver lcp;
+  std::string failure;
+
+  // Recording.
+  HybridArc* arc = nullptr;
+  std::vector<std::size_t> label_impact, label_close, label_open;
+  ModeId mode = 0;
+  std::string mode_name;  // reused buffer
+  std::unordered_map<std::string, ModeId> modes;
+  long since_sample = 0;
+  MoreauJeanSummary* summary = nullptr;
+
+  Impl(const LinearMechanicalSystem& s, const MoreauJeanOptions& o) : sys(s), opt(o), lcp(std::max(1, static_cast<int>(s.W.cols())), o.lcp_tolerance) {
+    n = sys.dofs();
+    c = sys.contacts();
+    m = sys.input_dim();
+    restitution = sys.restitution;
+    has_C = sys.C.size() != 0;
+    has_K = sys.K.size() != 0;
+    has_f0 = sys.f0.size() != 0;
+    has_F = sys.F.size() != 0;
+    for (Vector* w : {&rhs, &v_free, &v_next, &q_next, &x_minus, &x_plus}) w->setZero(n);
+    x_minus.setZero(2 * n);
+    x_plus.setZero(2 * n);
+    for (Vector* w : {&gaps, &U_k, &U_next, &P, &b_act, &z_act, &w_act}) w->setZero(c);
+    for (Vector* w : {&u_k, &u_next, &u_bar}) w->setZero(m);
+    D_act.setZero(c, c);
+    minv_w.setZero(n, c);
+    delassus.setZero(c, c);
+    active.assign(static_cast<std::size_t>(c), 0);
+    basis.assign(static_cast<std::size_t>(c), 0);
+    new_phases.assign(static_cast<std::size_t>(c), ContactPhase::free);
+    rebound.assign(static_cast<std::size_t>(c), 0);
+    factorize(opt.h);
+  }
+
+  void factorize(double h) {
+    if (h == h_factored) return;
+    Matrix mh = sys.M;
+    if (has_C) mh += h * opt.theta * sys.C;
+    if (has_K) mh += h * h * opt.theta * opt.theta * sys.K;
+    mhat.compute(mh);
+    if (mhat.info() != Eigen::Success)
+      throw ModelError(fmt::format("MoreauJeanStepper: M + h theta C + h^2 theta^2 K is not positive definite at h = {}", h));
+    minv_w = mhat.solve(sys.W);
+    delassus.noalias() = sys.W.transpose() * minv_w;
+    h_factored = h;
+  }
+
+  void read_input(const InputSignal& input, double t, Vector& u) {
+    if (m == 0) return;
+    if (input) input(t, u);
+    else u.setZero();
+  }
+
+  // One step of size h from state; on success the state is advanced and the events recorded.
+  bool step(MoreauJeanState& s, double h, MoreauJeanStepReport& report) {
+    failure.clear();
+    factorize(h);
+    const double theta = opt.theta;
+    // The free velocity: v_free = v_k + Mhat^{-1} h (f0 + F ubar - C v_k - K (q_k + h theta v_k)).
+    rhs.setZero();
+    if (has_f0) rhs += sys.f0;
+    if (has_F) {
+      read_input(s.input, s.t, u_k);
+      read_input(s.input, s.t + h, u_next);
+      u_bar = theta * u_next + (1.0 - theta) * u_k;
+      rhs.noalias() += sys.F * u_bar;
+    }
+    if (has_C) rhs.noalias() -= sys.C * s.v;
+    if (has_K) {
+      q_next = s.q + (h * theta) * s.v;  // scratch
+      rhs.noalias() -= sys.K * q_next;
+    }
+    rhs *= h;
+    mhat.solveInPlace(rhs);
+    v_free = s.v + rhs;
+
+    // The active contacts: predicted gap g + gamma h U <= 0.
+    gaps.noalias() = sys.W.transpose() * s.q;
+    gaps += sys.g0;
+    U_k.noalias() = sys.W.transpose() * s.v;
+    int k = 0;
+    for (int i = 0; i < c; ++i)
+      if (gaps[i] + opt.gamma * h * U_k[i] <= 0.0) active[static_cast<std::size_t>(k++)] = i;
+    report.active = k;
+    P.setZero();
+    v_next = v_free;
+    if (k > 0) {
+      bool coupled = false;
+      for (int a = 0; a < k; ++a) {
+        const int i = active[static_cast<std::size_t>(a)];
+        b_act[a] = sys.W.col(i).dot(v_free) + restitution[i] * U_k[i];
+        for (int bb = 0; bb < k; ++bb) {
+          const int j = active[static_cast<std::size_t>(bb)];
+          D_act(a, bb) = delassus(i, j);
+          if (a != bb && std::abs(delassus(i, j)) > 1e-14 * std::max(delassus(i, i), delassus(j, j))) coupled = true;
+        }
+      }
+      if (!coupled) {
+        // Uncoupled contacts: each its own scalar LCP, P_i = max(0, -b_i / D_ii).
+        for (int a = 0; a < k; ++a) z_act[a] = std::max(0.0, -b_act[a] / D_act(a, a));
+        if (!z_act.head(k).allFinite()) return fail(s, k, "the contact impulses are not finite", report);
+      } else {
+        for (int a = 0; a < k; ++a) basis[static_cast<std::size_t>(a)] = s.impulse[active[static_cast<std::size_t>(a)]] > 0.0;
+        const LcpReport r = lcp.solve(D_act.data(), D_act.outerStride(), k, b_act.data(), z_act.data(), w_act.data(), basis.data());
+        report.pivots = r.pivots;
+        report.residual = r.residual;
+        if (r.status != LcpStatus::solved)
+          return fail(s, k,
+                      fmt::format("the contact problem (LCP of {} contacts) was not solved: {}, residual {:.3g}, {} pivots{}", k,
+                                  to_string(r.status), r.residual, r.pivots,
+                                  r.status == LcpStatus::singular
+                                      ? fmt::format(" (contact {} depends on the others: their gradients, the columns of W, are dependent)",
+                                                    sys.contact_name(active[static_cast<std::size_t>(std::max(0, r.failed_index))]))
+                                      : ""),
+                      report);
+      }
+      for (int a = 0; a < k; ++a) {
+        const int i = active[static_cast<std::size_t>(a)];
+        P[i] = z_act[a];
+        if (z_act[a] != 0.0) v_next.noalias() += minv_w.col(i) * z_act[a];
+      }
+    }
+    q_next = s.q + h * ((1.0 - theta) * s.v + theta * v_next);
+    if (!q_next.allFinite() || !v_next.allFinite()) return fail(s, k, "the state is not finite", report, Termination::non_finite_state);
+
+    // Phases: in contact when P > 0 and the contact velocity stays at 0; a rebound otherwise.
+    for (int i = 0; i < c; ++i) {
+      new_phases[static_cast<std::size_t>(i)] = ContactPhase::free;
+      rebound[static_cast<std::size_t>(i)] = 0;
+    }
+    for (int a = 0; a < k; ++a) {
+      const int i = active[static_cast<std::size_t>(a)];
+      if (!(P[i] > 0.0)) continue;
+      const double U = sys.W.col(i).dot(v_next);
+      const double scale = std::max(std::abs(U_k[i]), std::abs(b_act[a]));
+      if (U > 1e-9 * scale) rebound[static_cast<std::size_t>(i)] = 1;
+      else new_phases[static_cast<std::size_t>(i)] = ContactPhase::contact;
+    }
+    for (int i = 0; i < c; ++i) {
+      const double g = sys.W.col(i).dot(q_next) + sys.g0[i];
+      if (summary && g < summary->min_gap) summary->min_gap = g;
+    }
+
+    // Advance and record.
+    const double t_next = s.t + h;
+    bool first_event = true;
+    for (int i = 0; i < c; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      const bool changed = new_phases[ui] != s.phases[ui];
+      if (!rebound[ui] && !changed) continue;
+      s.phases[ui] = new_phases[ui];
+      if (arc) record_event(s, i, t_next, first_event, rebound[ui] != 0, changed);
+      ++s.jump_index;
+      ++report.jumps;
+      if (summary) (rebound[ui] ? summary->impacts : summary->phase_changes) += 1;
+      first_event = false;
+    }
+    s.t = t_next;
+    s.q = q_next;
+    s.v = v_next;
+    s.impulse = P;
+    return true;
+  }
+
+  bool fail(const MoreauJeanState& s, int k, const std::string& why, MoreauJeanStepReport& report,
+            Termination termination = Termination::solver_failure) {
+    std::string contacts;
+    for (int a = 0; a < k; ++a) contacts += (a ? ", " : "") + sys.contact_name(active[static_cast<std::size_t>(a)]);
+    failure = fmt::format("step from t = {} (step {}): {}; active contacts: {}", s.t, summary ? summary->steps + 1 : 0, why,
+                          contacts.empty() ? "none" : contacts);
+    report.ok = false;
+    if (summary) summary->termination = termination;
+    return false;
+  }
+
+  // The event of contact i in the step ending at t_next; s.phases already holds its new phase,
+  // s.jump_index the count before it.
+  void record_event(const MoreauJeanState& s, int i, double t_next, bool first, bool is_impact, bool changed) {
+    const auto ui = static_cast<std::size_t>(i);
+    x_plus << q_next, v_next;
+    if (first) x_minus << q_next, s.v;
+    else x_minus = x_plus;
+    const ModeId from = mode;
+    const ModeId to = changed ? mode_of(s.phases) : mode;
+    const std::size_t label =
+        is_impact ? label_impact[ui] : (s.phases[ui] == ContactPhase::contact ? label_close[ui] : label_open[ui]);
+    const std::size_t last = arc->size();
+    if (last == 0 || arc->time(last - 1) != t_next || arc->jump_index(last - 1) != s.jump_index)
+      arc->add_sample(t_next, s.jump_index, from, x_minus);
+    arc->add_event(t_next, s.jump_index, from, to, label, x_minus, x_plus);
+    arc->add_sample(t_next, s.jump_index + 1, to, x_plus);
+    mode = to;
+  }
+
+  ModeId mode_of(const std::vector<ContactPhase>& phases) {
+    append_contact_phase_name(sys, phases, mode_name);
+    if (const auto it = modes.find(mode_name); it != modes.end()) return it->second;
+    const ModeId id = arc->add_mode(mode_name);
+    modes.emplace(mode_name, id);
+    return id;
+  }
+
+  void start_recording(HybridArc& a, const MoreauJeanState& s) {
+    if (a.empty() && a.events().empty() && a.state_dim() != 2 * n) a = HybridArc({}, 2 * n);
+    if (a.state_dim() != 2 * n)
+      throw ArgumentError(fmt::format("MoreauJeanStepper::advance_to: the arc holds states of dimension {}, the system has {}",
+                                      a.state_dim(), 2 * n));
+    arc = &a;
+    label_impact.resize(static_cast<std::size_t>(c));
+    label_close.resize(static_cast<std::size_t>(c));
+    label_open.resize(static_cast<std::size_t>(c));
+    for (int i = 0; i < c; ++i) {
+      const std::string prefix = c == 1 ? "" : sys.contact_name(i) + ":";
+      label_impact[static_cast<std::size_t>(i)] = a.add_label(prefix + "impact");
+      label_close[static_cast<std::size_t>(i)] = a.add_label(prefix + "free->contact");
+      label_open[static_cast<std::size_t>(i)] = a.add_label(prefix + "contact->free");
+    }
+    modes.clear();
+    mode = mode_of(s.phases);
+    since_sample = 0;
+    if (a.empty() || a.time(a.size() - 1) != s.t) a.add_sample(s.t, s.jump_index, mode, s.x());
+  }
+
+  void sample(const MoreauJeanState& s, bool last) {
+    ++since_sample;
+    if (!last && !(opt.record_every > 0 && since_sample >= opt.record_every)) return;
+    since_sample = 0;
+    const std::size_t size = arc->size();
+    if (size > 0 && arc->time(size - 1) == s.t && arc->jump_index(size - 1) == s.jump_index) return;
+    x_plus << s.q, s.v;
+    arc->add_sample(s.t, s.jump_index, mode, x_plus);
+  }
+};
+
+MoreauJeanStepper::MoreauJeanStepper(const LinearMechanicalSystem& system, const MoreauJeanOptions& options) {
+  system.validate();
+  if (const std::string problems = options.validate(); !problems.empty()) throw ArgumentError(problems);
+  impl_ = std::make_unique<Impl>(system, options);
+}
+MoreauJeanStepper::~MoreauJeanStepper() = default;
+MoreauJeanStepper::MoreauJeanStepper(MoreauJeanStepper&&) noexcept = default;
+MoreauJeanStepper& MoreauJeanStepper::operator=(MoreauJeanStepper&&) noexcept = default;
+
+const std::string& MoreauJeanStepper::last_failure() const { return impl_->failure; }
+const LinearMechanicalSystem& MoreauJeanStepper::system() const { return impl_->sys; }
+const MoreauJeanOptions& MoreauJeanStepper::options() const { return impl_->opt; }
+
+namespace {
+
+void check_state(const MoreauJeanStepper& stepper, const MoreauJeanState& s, const char* caller) {
+  const LinearMechanicalSystem& sys = stepper.system();
+  if (s.q.size() != sys.dofs() || s.v.size() != sys.dofs() || s.impulse.size() != sys.contacts() ||
+      static_cast<int>(s.phases.size()) != sys.contacts())
+    throw ArgumentError(fmt::format("{}: the state is not of this system ({} dofs, {} contacts): make it with make_moreau_jean_state",
+                                    caller, sys.dofs(), sys.contacts()));
+  check_input_time_scale(s.input_time_scale, caller);
+  if (s.input_time_scale > 0.0 && stepper.options().h > s.input_time_scale)
+    throw ArgumentError(fmt::format("{}: the step h = {} is longer than the input's time scale {} (a fixed step cannot resolve an input "
+                                    "that changes within it): take h <= {}",
+                                    caller, stepper.options().h, s.input_time_scale, s.input_time_scale));
+}
+
+}  // namespace
+
+MoreauJeanStepReport MoreauJeanStepper::step(MoreauJeanState& state) {
+  check_state(*this, state, "MoreauJeanStepper::step");
+  MoreauJeanStepReport report;
+  impl_->arc = nullptr;
+  impl_->summary = nullptr;
+  impl_->step(state, impl_->opt.h, report);
+  return report;
+}
+
+MoreauJeanSummary MoreauJeanStepper::advance_to(double t_end, MoreauJeanState& state, HybridArc& arc) {
+  check_state(*this, state, "MoreauJeanStepper::advance_to");
+  if (!std::isfinite(t_end) || t_end < state.t)
+    throw ArgumentError(fmt::format("MoreauJeanStepper::advance_to: t_end = {} must be finite and >= the state's t = {}", t_end, state.t));
+  Impl& im = *impl_;
+  const double h = im.opt.h;
+  const double span = t_end - state.t;
+  const double planned = std::ceil(span / h - 1e-9);
+  if (planned > static_cast<double>(im.opt.max_steps))
+    throw ArgumentError(fmt::format("MoreauJeanStepper::advance_to: {} steps of h = {} would be needed, more than max_steps = {}",
+                                    planned, h, im.opt.max_steps));
+  MoreauJeanSummary summary;
+  summary.h_used = h;
+  summary.theta_used = im.opt.theta;
+  summary.gamma_used = im.opt.gamma;
+  summary.termination = Termination::reached_end_time;
+  summary.message = "reached t_end";
+  summary.min_gap = state.q.size() ? (im.sys.W.transpose() * state.q + im.sys.g0).minCoeff() : 0.0;
+  im.summary = &summary;
+  im.start_recording(arc, state);
+  if (im.opt.record_every > 0) {
+    const auto kept = static_cast<std::size_t>(planned / im.opt.record_every) + 4;
+    arc.reserve(arc.size() + kept, arc.events().size() + 16);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  auto last_progress = start;
+  // Steps of h up to the last, which is shortened to land on t_end (a remainder below 1e-9 h is
+  // absorbed into the step before it).
+  while (state.t < t_end) {
+    double step = h;
+    if (t_end - state.t <= h * (1.0 + 1e-9)) step = t_end - state.t;
+    MoreauJeanStepReport report;
+    if (!im.step(state, step, report)) {
+      summary.message = im.failure;
+      break;
+    }
+    if (step != h) state.t = t_end;  // the last step lands on t_end exactly
+    ++summary.steps;
+    if (report.active > 0) ++summary.contact_steps;
+    summary.lcp_pivots += report.pivots;
+    summary.max_lcp_residual = std::max(summary.max_lcp_residual, report.residual);
+    im.sample(state, state.t >= t_end);
+    if (im.opt.progress && (summary.steps & 1023) == 0) {
+      const auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last_progress).count() >= im.opt.progress_interval_s) {
+        im.opt.progress(state.t, state.jump_index, summary.steps);
+        last_progress = now;
+      }
+    }
+  }
+  summary.t_final = state.t;
+  summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  im.summary = nullptr;
+  im.arc = nullptr;
+  return summary;
+}
+
+MoreauJeanSummary simulate_moreau_jean(const LinearMechanicalSystem& system, MoreauJeanState& state, const MoreauJeanOptions& options,
+                                       HybridArc& arc) {
+  MoreauJeanStepper stepper(system, options);
+  return stepper.advance_to(options.t_end, state, arc);
+}
+
+}  // namespace hysim
