@@ -107,17 +107,26 @@ TEST_CASE("LCP: b >= 0 gives z = 0, and a solve allocates nothing", "[lcp]") {
   CHECK(r.status == LcpStatus::solved);
 }
 
-TEST_CASE("LCP: dependent rows are refused as singular, NaN as not finite, and never reported solved", "[lcp]") {
+TEST_CASE("LCP: dependent rows are solved where a solution exists, refused where none does", "[lcp]") {
   LcpSolver lcp(2);
-  // Two copies of one contact: D = [[1, 1], [1, 1]], both pushed: the block is singular.
+  // Two copies of one contact: D = [[1, 1], [1, 1]] is only semidefinite; z0 + z1 = 1 solves it.
   Matrix D(2, 2);
   D << 1, 1, 1, 1;
-  const Solved s = solve(lcp, D, Vector::Constant(2, -1.0));
-  CHECK(s.report.status == LcpStatus::singular);
-  CHECK(s.report.failed_index == 1);
-  // D = 0 with b < 0 has no solution.
+  const Vector b = Vector::Constant(2, -1.0);
+  for (const std::vector<char>& start : {std::vector<char>{0, 0}, std::vector<char>{1, 1}}) {
+    const Solved s = solve(lcp, D, b, start);
+    INFO("starting basis " << int(start[0]) << int(start[1]));
+    REQUIRE(s.report.status == LcpStatus::solved);
+    CHECK(complementarity_error(D, b, s.z) < 1e-15);
+    CHECK(s.z.sum() == Approx(1.0).epsilon(1e-15));
+  }
+  // D = 0 with b < 0, and [[1, -1], [-1, 1]] with b = (-1, -1), have no solution.
   const Solved zero = solve(lcp, Matrix::Zero(1, 1), Vector::Constant(1, -1.0));
   CHECK(zero.report.status == LcpStatus::singular);
+  CHECK(zero.report.failed_index == 0);
+  Matrix opposed(2, 2);
+  opposed << 1, -1, -1, 1;
+  CHECK(solve(lcp, opposed, b).report.status != LcpStatus::solved);
   Matrix bad = Matrix::Identity(2, 2);
   bad(1, 0) = std::nan("");
   CHECK(solve(lcp, bad, Vector::Constant(2, -1.0)).report.status == LcpStatus::not_finite);

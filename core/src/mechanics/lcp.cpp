@@ -76,12 +76,23 @@ LcpReport LcpSolver::solve(const double* D, Eigen::Index ld, int k, const double
   const double pivot_tolerance = 1e-13 * scale;
   const int max_pivots = max_pivots_ > 0 ? max_pivots_ : 50 + 20 * k;
   const auto D_at = [&](int i, int j) { return D[std::max(i, j) + std::min(i, j) * ld]; };
+  int dropped = -1;  // the index last taken out of the basis because it made D_BB singular
   for (;;) {
     int failed = -1;
     if (!factorize_basis(D, ld, k, basis, failed)) {
-      report.status = LcpStatus::singular;
-      report.failed_index = failed;
-      return report;
+      // D_BB is singular: z_failed's column depends on the basic ones before it (two contacts
+      // with the same gradient, say). A positive semidefinite D can still have solutions with
+      // z_failed = 0, so take it out and go on; the pivot limit and the residual check below
+      // bound where this heuristic may lead.
+      if (report.pivots == max_pivots) {
+        report.status = LcpStatus::singular;
+        report.failed_index = failed;
+        return report;
+      }
+      basis[failed] = 0;
+      dropped = failed;
+      ++report.pivots;
+      continue;
     }
     // z_B = -D_BB^{-1} b_B by the two triangular solves; z_N = 0.
     int m = 0;
@@ -109,6 +120,13 @@ LcpReport LcpSolver::solve(const double* D, Eigen::Index ld, int k, const double
     for (int i = 0; i < k && violator < 0; ++i)
       if (basis[i] ? z[i] < -pivot_tolerance : w[i] < -pivot_tolerance) violator = i;
     if (violator < 0) break;
+    if (violator == dropped) {
+      // It needs z > 0 but depends on the basis: no solution from here (D = 0 with b < 0 has none).
+      report.status = LcpStatus::singular;
+      report.failed_index = violator;
+      return report;
+    }
+    dropped = -1;
     if (report.pivots == max_pivots) {
       report.status = LcpStatus::pivot_limit;
       return report;

@@ -47,6 +47,14 @@ MoreauJeanState make_moreau_jean_state(const LinearMechanicalSystem& system, con
   return s;
 }
 
+std::string_view to_string(MoreauJeanLaw law) {
+  switch (law) {
+    case MoreauJeanLaw::dissipative: return "dissipative";
+    case MoreauJeanLaw::newton: return "newton";
+  }
+  return "unknown";
+}
+
 std::string MoreauJeanOptions::validate() const {
   std::string problems;
   auto complain = [&](std::string what) { problems += (problems.empty() ? "" : "\n") + what; };
@@ -54,6 +62,8 @@ std::string MoreauJeanOptions::validate() const {
   if (!(h > 0.0) || !std::isfinite(h)) complain(fmt::format("MoreauJeanOptions: h must be finite and > 0, got {}", h));
   if (!(theta >= 0.5 && theta <= 1.0)) complain(fmt::format("MoreauJeanOptions: theta must be in [0.5, 1], got {}", theta));
   if (!(gamma >= 0.0 && gamma <= 1.0)) complain(fmt::format("MoreauJeanOptions: gamma must be in [0, 1], got {}", gamma));
+  if (law != MoreauJeanLaw::dissipative && law != MoreauJeanLaw::newton)
+    complain(fmt::format("MoreauJeanOptions: law = {} is not dissipative or newton", static_cast<int>(law)));
   if (record_every < 0) complain(fmt::format("MoreauJeanOptions: record_every must be >= 1, or 0 for events only, got {}", record_every));
   if (max_steps < 1) complain(fmt::format("MoreauJeanOptions: max_steps must be >= 1, got {}", max_steps));
   if (!(lcp_tolerance > 0.0 && lcp_tolerance < 1e-2))
@@ -64,9 +74,9 @@ std::string MoreauJeanOptions::validate() const {
 
 std::string MoreauJeanSummary::brief_report() const {
   return fmt::format(
-      "Moreau-Jean (theta = {}, gamma = {}, h = {}): {} at t = {} - {}; {} steps, {} impacts, {} contact phase changes, {} steps with "
+      "Moreau-Jean (theta = {}, gamma = {}, h = {}{}): {} at t = {} - {}; {} steps, {} impacts, {} contact phase changes, {} steps with "
       "contacts active, min gap {:.3g}, max contact residual {:.3g}, {} pivots, {:.3g} s",
-      theta_used, gamma_used, h_used, to_string(termination), t_final, message, steps, impacts, phase_changes, contact_steps, min_gap,
+      theta_used, gamma_used, h_used, law_used == MoreauJeanLaw::newton ? ", Newton's law on separating contacts" : "", to_string(termination), t_final, message, steps, impacts, phase_changes, contact_steps, min_gap,
       max_lcp_residual, lcp_pivots, wall_time_s);
 }
 
@@ -113,6 +123,7 @@ struct MoreauJeanStepper::Impl {
   std::vector<char> basis;
   std::vector<ContactPhase> new_phases;
   std::vector<char> rebound;
+  std::vector<int> single_coordinate;  // per contact: the one q_j its gap depends on, or -1
   LcpSolver lcp;
   std::string failure;
 
@@ -146,6 +157,14 @@ struct MoreauJeanStepper::Impl {
     basis.assign(static_cast<std::size_t>(c), 0);
     new_phases.assign(static_cast<std::size_t>(c), ContactPhase::free);
     rebound.assign(static_cast<std::size_t>(c), 0);
+    single_coordinate.assign(static_cast<std::size_t>(c), -1);
+    for (int i = 0; i < c; ++i) {
+      Eigen::Index j = 0;
+      if ((sys.W.col(i).array() != 0.0).count() == 1) {
+        sys.W.col(i).cwiseAbs().maxCoeff(&j);
+        single_coordinate[static_cast<std::size_t>(i)] = static_cast<int>(j);
+      }
+    }
     factorize(opt.h);
   }
 
@@ -205,7 +224,10 @@ struct MoreauJeanStepper::Impl {
       bool coupled = false;
       for (int a = 0; a < k; ++a) {
         const int i = active[static_cast<std::size_t>(a)];
-        b_act[a] = sys.W.col(i).dot(v_free) + restitution[i] * U_k[i];
+        // The law's coefficient: e_i for an approaching contact; for one that is active but
+        // already separating (penetrated, moving out), 1 under the dissipative law (see header).
+        const double e = U_k[i] > 0.0 && opt.law == MoreauJeanLaw::dissipative ? 1.0 : restitution[i];
+        b_act[a] = sys.W.col(i).dot(v_free) + e * U_k[i];
         for (int bb = 0; bb < k; ++bb) {
           const int j = active[static_cast<std::size_t>(bb)];
           D_act(a, bb) = delassus(i, j);
@@ -250,8 +272,15 @@ struct MoreauJeanStepper::Impl {
       if (!(P[i] > 0.0)) continue;
       const double U = sys.W.col(i).dot(v_next);
       const double scale = std::max(std::abs(U_k[i]), std::abs(b_act[a]));
-      if (U > 1e-9 * scale) rebound[static_cast<std::size_t>(i)] = 1;
-      else new_phases[static_cast<std::size_t>(i)] = ContactPhase::contact;
+      const double tolerance = 1e-9 * scale;
+      if (U > tolerance) {
+        rebound[static_cast<std::size_t>(i)] = 1;
+      } else {
+        new_phases[static_cast<std::size_t>(i)] = ContactPhase::contact;
+        // A contact along one coordinate at rest is at rest exactly: U = w_ij v_j = 0 means
+        // v_j = 0 (the complementarity holds to rounding, which leaves |v_j| ~ 1e-17 oscillating).
+        if (const int j = single_coordinate[static_cast<std::size_t>(i)]; j >= 0 && U >= -tolerance) v_next[j] = 0.0;
+      }
     }
     for (int i = 0; i < c; ++i) {
       const double g = sys.W.col(i).dot(q_next) + sys.g0[i];
@@ -395,7 +424,7 @@ MoreauJeanSummary MoreauJeanStepper::advance_to(double t_end, MoreauJeanState& s
   Impl& im = *impl_;
   const double h = im.opt.h;
   const double span = t_end - state.t;
-  const double planned = std::ceil(span / h - 1e-9);
+  const double planned = std::ceil(span / h * (1.0 - 1e-12));
   if (planned > static_cast<double>(im.opt.max_steps))
     throw ArgumentError(fmt::format("MoreauJeanStepper::advance_to: {} steps of h = {} would be needed, more than max_steps = {}",
                                     planned, h, im.opt.max_steps));
@@ -403,6 +432,7 @@ MoreauJeanSummary MoreauJeanStepper::advance_to(double t_end, MoreauJeanState& s
   summary.h_used = h;
   summary.theta_used = im.opt.theta;
   summary.gamma_used = im.opt.gamma;
+  summary.law_used = im.opt.law;
   summary.termination = Termination::reached_end_time;
   summary.message = "reached t_end";
   summary.min_gap = state.q.size() ? (im.sys.W.transpose() * state.q + im.sys.g0).minCoeff() : 0.0;
@@ -414,22 +444,26 @@ MoreauJeanSummary MoreauJeanStepper::advance_to(double t_end, MoreauJeanState& s
   }
   const auto start = std::chrono::steady_clock::now();
   auto last_progress = start;
-  // Steps of h up to the last, which is shortened to land on t_end (a remainder below 1e-9 h is
-  // absorbed into the step before it).
-  while (state.t < t_end) {
-    double step = h;
-    if (t_end - state.t <= h * (1.0 + 1e-9)) step = t_end - state.t;
+  // Whole steps of h, their times t_start + k h (no drift from adding h), then one shortened step
+  // to land on t_end unless the remainder is below 1e-9 h.
+  const double t_start = state.t;
+  const auto whole = static_cast<long>(std::floor(span / h * (1.0 + 1e-12)));
+  const bool remainder = span - static_cast<double>(whole) * h > 1e-9 * h;
+  const long total = whole + (remainder ? 1 : 0);
+  for (long k = 0; k < total; ++k) {
+    const bool last = k + 1 == total;
+    const double step = k < whole ? h : t_end - state.t;
     MoreauJeanStepReport report;
     if (!im.step(state, step, report)) {
       summary.message = im.failure;
       break;
     }
-    if (step != h) state.t = t_end;  // the last step lands on t_end exactly
+    state.t = last ? t_end : t_start + static_cast<double>(k + 1) * h;
     ++summary.steps;
     if (report.active > 0) ++summary.contact_steps;
     summary.lcp_pivots += report.pivots;
     summary.max_lcp_residual = std::max(summary.max_lcp_residual, report.residual);
-    im.sample(state, state.t >= t_end);
+    im.sample(state, last);
     if (im.opt.progress && (summary.steps & 1023) == 0) {
       const auto now = std::chrono::steady_clock::now();
       if (std::chrono::duration<double>(now - last_progress).count() >= im.opt.progress_interval_s) {

@@ -13,6 +13,10 @@
 // this terminates from any starting basis, so the solver starts from the caller's (warm start:
 // the previous step's contacts in compression, which is usually right, so a step costs one
 // factorization). Sizes are bounded by the capacity given once: solve() allocates nothing.
+// A positive semidefinite D (dependent contacts: two with the same gradient) may still have
+// solutions: an index whose pivot fails is taken out of the basis (z_i = 0) and the pivoting goes
+// on; if it is then the one to bring back, the problem is reported singular. Whatever the path,
+// the residual check decides.
 //
 // Every solve returns a typed status and its residual is measured afterwards, independently of
 // the pivoting: max_i max(-z_i, -w_i, |min(z_i, w_i)|) relative to |b|_inf, with w recomputed
@@ -31,7 +35,7 @@ namespace hysim {
 enum class LcpStatus {
   solved,           ///< z, w satisfy the complementarity conditions to the tolerance
   pivot_limit,      ///< no solution after the maximum number of pivots
-  singular,         ///< a principal block of D is not positive definite (dependent contacts)
+  singular,         ///< a dependent index (its pivot fails) would need z_i > 0: no solution found
   not_finite,       ///< D or b holds a NaN or Inf
   residual_too_large,  ///< the pivoting ended but the recomputed residual exceeds the tolerance
 };

@@ -16,6 +16,16 @@
 // pivoting. Every contact solve is checked (status and residual); one that fails ends the run
 // with Termination::solver_failure and a message naming the step, the time and the contacts.
 //
+// The law on a separating contact (MoreauJeanOptions::law). A contact can be active while it
+// separates (penetrated by O(h), U_k > 0). With theta = 1/2 the work of the contact impulse over a
+// step is P (U_k + U_{k+1}) / 2, which Newton's law U_{k+1} = -e U_k makes P (1 - e) U_k / 2:
+// dissipative for an approaching contact, an energy gain for a separating one (measured on the
+// ball at e = 0.5, h = 1e-3: 2.6e-6 J in one step, in the micro-bounces at rest).
+//   MoreauJeanLaw::dissipative (default): e_i for U_k^i <= 0 and 1 for U_k^i > 0, so that the
+//     impulse never does positive work: with theta = 1/2 and no damping the energy never increases;
+//   MoreauJeanLaw::newton: e_i U_k^i for every active contact, as Siconos' MoreauJeanOSI with
+//     NewtonImpactNSL, to reproduce its steps.
+//
 // Properties the tests check: impacts accumulate at a finite time (Zeno) without the scheme
 // noticing: it passes t_inf and the ball rests; penetration is O(h); with theta = 1/2 and no
 // damping the energy never increases (e <= 1); momentum of free bodies is exact.
@@ -23,6 +33,8 @@
 // Phases per contact, for the hybrid arc and the event log:
 //   "free"     the contact is inactive, or active with P = 0;
 //   "contact"  active with P > 0 and U_{k+1} = 0 (a persistent contact: resting, a stop held);
+//              a gap along one coordinate (a column of W with one non-zero entry) then has that
+//              velocity set to 0 exactly, so a resting body is at rest, not at |v| ~ 1e-17;
 //   an impact  active with P > 0 and U_{k+1} > 0 (a rebound): a jump that leaves the phase
 //              "free", labelled "impact" (one contact) or "<contact>:impact".
 // Phase changes are events "free->contact" / "contact->free" ("<contact>:free->contact" for more
@@ -42,6 +54,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hysim/core/hybrid_arc.hpp"
@@ -51,11 +64,16 @@
 
 namespace hysim {
 
+/// The impact law's coefficient on an active separating contact (see above).
+enum class MoreauJeanLaw { dissipative, newton };
+std::string_view to_string(MoreauJeanLaw law);
+
 struct MoreauJeanOptions {
   double t_end = 1.0;
   double h = 1e-3;       ///< step size; the last step is shortened to land on t_end
   double theta = 0.5;    ///< in [1/2, 1], on the smooth forces and the position update
   double gamma = 0.5;    ///< in [0, 1]: contact i is active when g_i + gamma h U_i <= 0
+  MoreauJeanLaw law = MoreauJeanLaw::dissipative;
   int record_every = 1;  ///< store every k-th step (events and the ends always); 0: events only
   long max_steps = 100000000;
   double lcp_tolerance = 1e-10;  ///< relative residual a contact solve must reach
@@ -102,6 +120,7 @@ struct MoreauJeanSummary {
   double max_lcp_residual = 0.0;
   double min_gap = 0.0;        ///< the least gap over the recorded steps: -(deepest penetration), or the least clearance
   double h_used = 0.0, theta_used = 0.5, gamma_used = 0.5;
+  MoreauJeanLaw law_used = MoreauJeanLaw::dissipative;
   double wall_time_s = 0.0;
 
   bool ok() const { return termination == Termination::reached_end_time; }
