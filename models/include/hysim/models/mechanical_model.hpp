@@ -6,7 +6,9 @@
 //   MechanicalModel osc = impact_oscillator({.omega = 2.5, .r = 0.8, .sigma = 0.0});
 //   MoreauJeanState s = make_moreau_jean_state(osc.system, osc.q0, osc.v0, 0.0, osc.input, osc.input_time_scale);
 //   simulate_moreau_jean(osc.system, s, options, arc);
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "hysim/core/input.hpp"
 #include "hysim/core/mechanics/linear_mechanical_system.hpp"
@@ -40,6 +42,26 @@ struct ImpactOscillatorParameters {
 /// stiffness, input u = cos(omega t) (time scale 1/omega), gap g = sigma - x. Starts from rest at
 /// x = min(0, sigma): for sigma = 0 on the stop, held there while cos(omega t) > 0.
 MechanicalModel impact_oscillator(const ImpactOscillatorParameters& parameters = {});
+
+/// A period-one orbit of the impact oscillator: one impact per forcing period T = 2 pi / omega.
+struct ImpactOscillatorOrbit {
+  double phase = 0.0;  ///< t*: the impact time modulo T, in [0, T)
+  double V = 0.0;      ///< the velocity just before impact (a root of the quadratic; > 0 if physical)
+  bool admissible = false;  ///< V > 0, no contact with the stop inside the period, no sticking (r = 0)
+  bool stable = false;      ///< admissible and both Floquet multipliers inside the unit circle
+  double mult_re[2] = {0.0, 0.0};  ///< the multipliers of the impact map's Jacobian
+  double mult_im[2] = {0.0, 0.0};
+  double trace = 0.0, det = 0.0;   ///< of that Jacobian (det = r^2)
+  double accel = 0.0;              ///< x'' at the impact: cos(omega t*) - sigma
+  std::optional<double> first_return;  ///< time from t* to the next contact (T if admissible)
+  std::optional<double> interior_max;  ///< largest local maximum of x - sigma inside the period
+};
+
+/// Every branch of the closed form (docs/impact_oscillator_orbit.md): (p^2 + q^2) V^2 + 2 sigma p V
+/// + sigma^2 - a^2 = 0 with a = 1 / (1 - omega^2), p = (1 + r) cot(pi / omega) / 2,
+/// q = (1 - r) / (2 omega); then sin(omega t*) = -q V / a, cos(omega t*) = (sigma + p V) / a.
+/// Empty for omega = 1 or 1/n or when the quadratic has no real root.
+std::vector<ImpactOscillatorOrbit> impact_oscillator_period_one_orbits(const ImpactOscillatorParameters& parameters);
 
 struct NewtonCradleParameters {
   int balls = 5;             ///< N >= 2
