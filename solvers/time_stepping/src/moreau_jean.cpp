@@ -80,29 +80,6 @@ std::string MoreauJeanSummary::brief_report() const {
       max_lcp_residual, lcp_pivots, wall_time_s);
 }
 
-namespace {
-
-// contact_phase_name into `name`, whose capacity is reused (no allocation once it is large enough).
-void append_contact_phase_name(const LinearMechanicalSystem& system, const std::vector<ContactPhase>& phases, std::string& name) {
-  name.clear();
-  for (std::size_t i = 0; i < phases.size(); ++i) {
-    if (phases[i] != ContactPhase::contact) continue;
-    name += name.empty() ? "contact:" : "+";
-    if (i < system.contact_names.size()) name += system.contact_names[i];
-    else fmt::format_to(std::back_inserter(name), "c{}", i);
-  }
-  if (name.empty()) name = "free";
-  else if (phases.size() == 1) name = "contact";
-}
-
-}  // namespace
-
-std::string contact_phase_name(const LinearMechanicalSystem& system, const std::vector<ContactPhase>& phases) {
-  std::string name;
-  append_contact_phase_name(system, phases, name);
-  return name;
-}
-
 struct MoreauJeanStepper::Impl {
   LinearMechanicalSystem sys;
   MoreauJeanOptions opt;
@@ -356,10 +333,9 @@ struct MoreauJeanStepper::Impl {
     label_close.resize(static_cast<std::size_t>(c));
     label_open.resize(static_cast<std::size_t>(c));
     for (int i = 0; i < c; ++i) {
-      const std::string prefix = c == 1 ? "" : sys.contact_name(i) + ":";
-      label_impact[static_cast<std::size_t>(i)] = a.add_label(prefix + "impact");
-      label_close[static_cast<std::size_t>(i)] = a.add_label(prefix + "free->contact");
-      label_open[static_cast<std::size_t>(i)] = a.add_label(prefix + "contact->free");
+      label_impact[static_cast<std::size_t>(i)] = a.add_label(contact_event_label(sys, i, ContactEvent::impact));
+      label_close[static_cast<std::size_t>(i)] = a.add_label(contact_event_label(sys, i, ContactEvent::closes));
+      label_open[static_cast<std::size_t>(i)] = a.add_label(contact_event_label(sys, i, ContactEvent::opens));
     }
     modes.clear();
     mode = mode_of(s.phases);

@@ -41,7 +41,7 @@
 // than one contact). An event's x- is (q_{k+1}, v_k), the state after the step with the velocity
 // before it, and x+ is (q_{k+1}, v_{k+1}); its time is t_{k+1}. Further events of the same step
 // have x- = x+ = (q_{k+1}, v_{k+1}). Arc modes are the phase combinations, named on first visit
-// (contact_phase_name: "free", "contact" for one contact; "free", "contact:c0+c4" for more).
+// (contact_phase.hpp: "free", "contact" for one contact; "free", "contact:c0+c4" for more).
 //
 //   MoreauJeanOptions opt;  opt.h = 1e-3;  opt.t_end = 10.0;
 //   MoreauJeanState s = make_moreau_jean_state(ball, q0, v0);
@@ -59,6 +59,7 @@
 
 #include "hysim/core/hybrid_arc.hpp"
 #include "hysim/core/input.hpp"
+#include "hysim/core/mechanics/contact_phase.hpp"
 #include "hysim/core/mechanics/linear_mechanical_system.hpp"
 #include "hysim/core/termination.hpp"
 
@@ -84,9 +85,6 @@ struct MoreauJeanOptions {
   /// Empty when valid, otherwise every problem, one per line.
   std::string validate() const;
 };
-
-/// Per-contact phase (see the header comment).
-enum class ContactPhase : char { free = 0, contact = 1 };
 
 /// The run-time state; the system stays const.
 struct MoreauJeanState {
@@ -163,10 +161,5 @@ class MoreauJeanStepper {
 /// MoreauJeanStepper(system, options).advance_to(options.t_end, state, arc).
 MoreauJeanSummary simulate_moreau_jean(const LinearMechanicalSystem& system, MoreauJeanState& state, const MoreauJeanOptions& options,
                                        HybridArc& arc);
-
-/// The arc's mode name of a phase combination: "free" when no contact is in contact; "contact"
-/// for a system of one contact; else "contact:" and the names of the contacts in contact, joined
-/// by '+' ("contact:c0+c4").
-std::string contact_phase_name(const LinearMechanicalSystem& system, const std::vector<ContactPhase>& phases);
 
 }  // namespace hysim

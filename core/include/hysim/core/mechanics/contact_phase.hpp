@@ -1,0 +1,28 @@
+#pragma once
+// The phases of a mechanical system's contacts and the names both paradigms give them, so the
+// event logs of Moreau–Jean (moreau_jean.hpp) and of the event-driven impact solver
+// (impact_event_driven.hpp) compare label for label:
+//   modes   "free" (no contact held), "contact" (the one contact of a system held),
+//           "contact:c0+c4" (the held contacts of a system with several);
+//   events  "impact", "free->contact", "contact->free", prefixed "<contact>:" when the system
+//           has more than one contact ("b3|b4:impact").
+#include <string>
+#include <vector>
+
+#include "hysim/core/mechanics/linear_mechanical_system.hpp"
+
+namespace hysim {
+
+/// free: open, or touching without force; contact: held (g = 0, U = 0, a compressive force).
+enum class ContactPhase : char { free = 0, contact = 1 };
+
+enum class ContactEvent { impact, closes, opens };
+
+/// The mode name of a phase combination (see above), written into `name` (its capacity reused).
+void append_contact_phase_name(const LinearMechanicalSystem& system, const std::vector<ContactPhase>& phases, std::string& name);
+std::string contact_phase_name(const LinearMechanicalSystem& system, const std::vector<ContactPhase>& phases);
+
+/// The event label of contact i (see above).
+std::string contact_event_label(const LinearMechanicalSystem& system, int contact, ContactEvent event);
+
+}  // namespace hysim

@@ -1,0 +1,700 @@
+// Event-driven impacts (impact_event_driven.hpp): the flow with the held contacts, the impact
+// and acceleration-level contact problems, Zeno completion, and the step loop on CVODE.
+#include "hysim/solvers/impact_event_driven.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <string>
+#include <unordered_map>
+
+#include "crossing.hpp"
+#include "cvode_integrator.hpp"
+#include "hysim/core/errors.hpp"
+#include "hysim/core/mechanics/lcp.hpp"
+#include "output_grid.hpp"
+#include "run_summary.hpp"
+#include "zeno_ring.hpp"
+
+namespace hysim {
+
+Vector ImpactState::x() const {
+  Vector x(q.size() + v.size());
+  x << q, v;
+  return x;
+}
+
+std::string ImpactOptions::validate() const {
+  std::string problems;
+  if (zeno_impacts < 4) problems += fmt::format("ImpactOptions: zeno_impacts must be >= 4, got {}\n", zeno_impacts);
+  if (!(zeno_time_tolerance > 0.0 && zeno_time_tolerance < 1e-2))
+    problems += fmt::format("ImpactOptions: zeno_time_tolerance must be in (0, 1e-2), got {}\n", zeno_time_tolerance);
+  if (!(zeno_skip_height >= 0.0) || !std::isfinite(zeno_skip_height))
+    problems += fmt::format("ImpactOptions: zeno_skip_height must be finite and >= 0, got {}\n", zeno_skip_height);
+  if (!problems.empty()) problems.pop_back();
+  return problems;
+}
+
+namespace {
+
+void refuse_impact_options(const EventDrivenOptions& options) {
+  const EventDrivenOptions defaults;
+  std::string problems;
+  if (options.interior_guard_checks.value_or(0) > 0)
+    problems += "interior_guard_checks > 0: the impact solver has no in-step guard scan (its roots are CVODE's)\n";
+  if (options.event_time_tolerance > 0.0) problems += "event_time_tolerance > 0: CVODE locates the roots to its own tolerance\n";
+  if (options.guard_zero_band != defaults.guard_zero_band) problems += "guard_zero_band: the impact solver has no zero band\n";
+  if (options.invariant_tolerance != defaults.invariant_tolerance) problems += "invariant_tolerance: the impact solver has no mode invariants\n";
+  if (!problems.empty()) throw ArgumentError("ImpactEventDriven: options it cannot carry out:\n" + problems.substr(0, problems.size() - 1));
+}
+
+}  // namespace
+
+namespace detail {
+
+// The last impacts of one contact: times and approach speeds, oldest first.
+struct ImpactHistory {
+  std::vector<double> t, speed;
+  void push(double time, double s, std::size_t capacity) {
+    if (t.size() == capacity) {
+      t.erase(t.begin());
+      speed.erase(speed.begin());
+    }
+    t.push_back(time);
+    speed.push_back(s);
+  }
+};
+
+}  // namespace detail
+
+struct ImpactEventDriven::Impl final : detail::CvodeProblem {
+  LinearMechanicalSystem sys;
+  EventDrivenOptions options;
+  ImpactOptions impact;
+  int n = 0, c = 0, m = 0;
+  Matrix Minv, MinvW, Delassus, MinvK, MinvC, MinvF;
+  Vector Minv_f0;
+  std::vector<int> single_coordinate;  // per contact: the one q_j its gap depends on, or -1
+
+  // The held set and its operators (recomputed when the set changes).
+  std::vector<ContactPhase> phases;
+  std::vector<int> held;
+  Eigen::LLT<Matrix> held_llt;
+  Matrix projector;  // I - MinvW_C D_CC^{-1} W_C^T: the accelerations the held contacts allow
+
+  // Work space.
+  Vector u, a_free, lambda_held, rhs_k, x, x_minus;
+  LcpSolver lcp;
+  Matrix D_sub;
+  Vector b_sub, z_sub, w_sub;
+  std::vector<char> basis;
+  std::vector<int> subset;
+  std::exception_ptr callback_error;
+  const InputSignal* input = nullptr;
+
+  // The run.
+  std::unique_ptr<detail::CvodeIntegrator> cvode;
+  detail::ZenoRing zeno;
+  detail::OutputGrid outputs;
+  std::vector<detail::ImpactHistory> history;
+  std::vector<ZenoAccumulation> accumulations;
+  long impacts = 0;
+  std::string mode_name;
+  std::unordered_map<std::string, ModeId> modes;
+  std::vector<std::size_t> label_impact, label_close, label_open;
+  int pending_contact = -1;  // a Zeno completion under way: held until its t_inf
+  double pending_t_inf = 0.0;
+  long pending_impacts = 0;
+  std::vector<long> impact_count;  // per contact, this run
+  double pending_ratio = 0.0, pending_last = 0.0, pending_height = 0.0, pending_spread = 0.0;
+
+  Impl(const LinearMechanicalSystem& s, EventDrivenOptions o, ImpactOptions io)
+      : sys(s), options(std::move(o)), impact(io), lcp(std::max(1, static_cast<int>(s.W.cols()))),
+        zeno(options.zeno_events, options.zeno_window) {
+    n = sys.dofs();
+    c = sys.contacts();
+    m = sys.input_dim();
+    const Eigen::LLT<Matrix> M_llt(sys.M);
+    Minv = M_llt.solve(Matrix::Identity(n, n));
+    MinvW = Minv * sys.W;
+    Delassus = sys.W.transpose() * MinvW;
+    MinvK = sys.K.size() ? Matrix(Minv * sys.K) : Matrix::Zero(n, n);
+    MinvC = sys.C.size() ? Matrix(Minv * sys.C) : Matrix::Zero(n, n);
+    MinvF = sys.F.size() ? Matrix(Minv * sys.F) : Matrix::Zero(n, 0);
+    Minv_f0 = sys.f0.size() ? Vector(Minv * sys.f0) : Vector::Zero(n);
+    single_coordinate.assign(static_cast<std::size_t>(c), -1);
+    for (int i = 0; i < c; ++i) {
+      if ((sys.W.col(i).array() != 0.0).count() != 1) continue;
+      Eigen::Index j = 0;
+      sys.W.col(i).cwiseAbs().maxCoeff(&j);
+      single_coordinate[static_cast<std::size_t>(i)] = static_cast<int>(j);
+    }
+    u.setZero(m);
+    a_free.setZero(n);
+    rhs_k.setZero(c);
+    lambda_held.setZero(c);
+    x.setZero(2 * n);
+    x_minus.setZero(2 * n);
+    D_sub.setZero(c, c);
+    b_sub.setZero(c);
+    z_sub.setZero(c);
+    w_sub.setZero(c);
+    basis.assign(static_cast<std::size_t>(c), 0);
+    subset.reserve(static_cast<std::size_t>(c));
+    phases.assign(static_cast<std::size_t>(c), ContactPhase::free);
+    projector = Matrix::Identity(n, n);
+  }
+
+  // ---- the flow --------------------------------------------------------------------------------
+
+  void free_acceleration(double t, ConstVectorRef q, ConstVectorRef v) {
+    a_free = Minv_f0;
+    if (m > 0) {
+      if (input && *input) (*input)(t, u);
+      else u.setZero();
+      a_free.noalias() += MinvF * u;
+    }
+    if (sys.K.size()) a_free.noalias() -= MinvK * q;
+    if (sys.C.size()) a_free.noalias() -= MinvC * v;
+  }
+
+  // lambda_C = -D_CC^{-1} W_C^T a_free, into lambda_held (by position in `held`).
+  void held_forces() {
+    const auto k = static_cast<Eigen::Index>(held.size());
+    for (Eigen::Index a = 0; a < k; ++a) rhs_k[a] = -sys.W.col(held[static_cast<std::size_t>(a)]).dot(a_free);
+    lambda_held.head(k) = held_llt.solve(rhs_k.head(k));
+  }
+
+  void set_held_operators() {
+    held.clear();
+    for (int i = 0; i < c; ++i)
+      if (phases[static_cast<std::size_t>(i)] == ContactPhase::contact) held.push_back(i);
+    projector.setIdentity();
+    if (held.empty()) return;
+    const auto k = static_cast<Eigen::Index>(held.size());
+    Matrix D_cc(k, k), MinvW_c(n, k), W_c(n, k);
+    for (Eigen::Index a = 0; a < k; ++a) {
+      MinvW_c.col(a) = MinvW.col(held[static_cast<std::size_t>(a)]);
+      W_c.col(a) = sys.W.col(held[static_cast<std::size_t>(a)]);
+      for (Eigen::Index b = 0; b < k; ++b) D_cc(a, b) = Delassus(held[static_cast<std::size_t>(a)], held[static_cast<std::size_t>(b)]);
+    }
+    held_llt.compute(D_cc);
+    if (held_llt.info() != Eigen::Success) throw ModelError("ImpactEventDriven: the held contacts are dependent (their Delassus matrix is singular)");
+    projector -= MinvW_c * held_llt.solve(W_c.transpose());
+  }
+
+  int rhs(double t, ConstVectorRef xs, VectorRef xdot) override {
+    try {
+      free_acceleration(t, xs.head(n), xs.tail(n));
+      xdot.head(n) = xs.tail(n);
+      if (held.empty()) xdot.tail(n) = a_free;
+      else xdot.tail(n).noalias() = projector * a_free;
+      return 0;
+    } catch (...) {
+      callback_error = std::current_exception();
+      return -1;
+    }
+  }
+
+  int roots(double t, ConstVectorRef xs, VectorRef g) override {
+    try {
+      if (!held.empty()) {
+        free_acceleration(t, xs.head(n), xs.tail(n));
+        held_forces();
+      }
+      std::size_t a = 0;
+      for (int i = 0; i < c; ++i) {
+        if (phases[static_cast<std::size_t>(i)] == ContactPhase::contact) g[i] = lambda_held[static_cast<Eigen::Index>(a++)];
+        else g[i] = sys.W.col(i).dot(xs.head(n)) + sys.g0[i];
+      }
+      return 0;
+    } catch (...) {
+      callback_error = std::current_exception();
+      return -1;
+    }
+  }
+
+  int jacobian(double, ConstVectorRef, MatrixRef jac) override {
+    jac.setZero();
+    jac.topRightCorner(n, n).setIdentity();
+    jac.bottomLeftCorner(n, n).noalias() = -(projector * MinvK);
+    jac.bottomRightCorner(n, n).noalias() = -(projector * MinvC);
+    return 0;
+  }
+
+  // ---- contact problems ------------------------------------------------------------------------
+
+  // Solves w = D_SS z + b on `subset`; false with `why` on failure.
+  bool solve_subset(std::string& why) {
+    const auto k = static_cast<int>(subset.size());
+    for (int a = 0; a < k; ++a)
+      for (int b = 0; b < k; ++b) D_sub(a, b) = Delassus(subset[static_cast<std::size_t>(a)], subset[static_cast<std::size_t>(b)]);
+    std::fill(basis.begin(), basis.end(), 0);
+    const LcpReport r = lcp.solve(D_sub.data(), D_sub.outerStride(), k, b_sub.data(), z_sub.data(), w_sub.data(), basis.data());
+    if (r.status == LcpStatus::solved) return true;
+    std::string names;
+    for (int i : subset) names += (names.empty() ? "" : ", ") + sys.contact_name(i);
+    why = fmt::format("the contact problem of {} was not solved: {}, residual {:.3g}", names, to_string(r.status), r.residual);
+    return false;
+  }
+
+  double velocity_tolerance(double scale) const { return 1e-9 * std::max(scale, 1e-300); }
+  double gap_tolerance() const { return 1e-9 * std::max(1.0, x.head(n).cwiseAbs().maxCoeff()); }
+
+  // Puts held contact i on its gap and at rest along its coordinate, when it has one.
+  void pin(int i) {
+    if (const int j = single_coordinate[static_cast<std::size_t>(i)]; j >= 0) {
+      x[j] = -sys.g0[i] / sys.W(j, i);
+      x[n + j] = 0.0;
+    } else {
+      // Remove the residual contact velocity along M^{-1} w_i.
+      const double U = sys.W.col(i).dot(x.tail(n));
+      x.tail(n) -= MinvW.col(i) * (U / Delassus(i, i));
+    }
+  }
+
+  // The acceleration-level problem on `candidates` (at g = 0, U = 0) together with the held
+  // contacts: which of them carry a force. Sets phases; false with `why` on failure.
+  bool sort_contacts(double t, const std::vector<int>& candidates, std::string& why) {
+    subset.clear();
+    for (int i = 0; i < c; ++i)
+      if (phases[static_cast<std::size_t>(i)] == ContactPhase::contact || std::find(candidates.begin(), candidates.end(), i) != candidates.end())
+        subset.push_back(i);
+    if (subset.empty()) return true;
+    free_acceleration(t, x.head(n), x.tail(n));
+    for (std::size_t a = 0; a < subset.size(); ++a) b_sub[static_cast<Eigen::Index>(a)] = sys.W.col(subset[a]).dot(a_free);
+    if (!solve_subset(why)) return false;
+    for (std::size_t a = 0; a < subset.size(); ++a) {
+      const double force = z_sub[static_cast<Eigen::Index>(a)];
+      phases[static_cast<std::size_t>(subset[a])] = force > 1e-12 * std::max(1.0, b_sub.head(static_cast<Eigen::Index>(subset.size())).cwiseAbs().maxCoeff())
+                                                        ? ContactPhase::contact
+                                                        : ContactPhase::free;
+    }
+    return true;
+  }
+
+  // ---- recording -------------------------------------------------------------------------------
+
+  ModeId mode_of(HybridArc& arc) {
+    append_contact_phase_name(sys, phases, mode_name);
+    if (const auto it = modes.find(mode_name); it != modes.end()) return it->second;
+    const ModeId id = arc.add_mode(mode_name);
+    modes.emplace(mode_name, id);
+    return id;
+  }
+
+  struct Run {
+    HybridArc& arc;
+    double t;
+    int j;
+    ModeId mode;
+  };
+
+  void record(Run& r, std::size_t label, ConstVectorRef before) {
+    const ModeId to = mode_of(r.arc);
+    const std::size_t size = r.arc.size();
+    if (size == 0 || r.arc.time(size - 1) != r.t || r.arc.jump_index(size - 1) != r.j) r.arc.add_sample(r.t, r.j, r.mode, before);
+    r.arc.add_event(r.t, r.j, r.mode, to, label, before, x);
+    ++r.j;
+    r.arc.add_sample(r.t, r.j, to, x);
+    r.mode = to;
+  }
+
+  // Records the phase changes between `old` and the current phases, in contact order.
+  void record_phase_changes(Run& r, const std::vector<ContactPhase>& old, ConstVectorRef before) {
+    std::vector<ContactPhase> now = phases;
+    std::vector<ContactPhase> step = old;
+    bool first = true;
+    for (int i = 0; i < c; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      if (now[ui] == old[ui]) continue;
+      step[ui] = now[ui];
+      phases = step;
+      record(r, now[ui] == ContactPhase::contact ? label_close[ui] : label_open[ui], first ? before : ConstVectorRef(x));
+      first = false;
+    }
+    phases = now;
+  }
+
+  // ---- events ----------------------------------------------------------------------------------
+
+  // Zeno completion check after an impact of contact i at time t (approach speed `speed`), at the
+  // post-impact state x: the last intervals and speeds geometric with one ratio, the contact
+  // pushed into by the free motion (a_n > 0), and the first bounce the completion would skip no
+  // higher than zeno_skip_height.
+  bool accumulating(int i, double t, double speed, double& t_inf, double& ratio, double& skipped_height, double& spread) {
+    detail::ImpactHistory& h = history[static_cast<std::size_t>(i)];
+    h.push(t, speed, static_cast<std::size_t>(impact.zeno_impacts));
+    if (!impact.complete_zeno || static_cast<int>(h.t.size()) < impact.zeno_impacts) return false;
+    // The accumulation time each triple of successive impacts predicts; they must agree.
+    const std::size_t k = h.t.size();
+    double lowest = INFINITY, highest = -INFINITY;
+    for (std::size_t a = 2; a < k; ++a) {
+      const double interval = h.t[a] - h.t[a - 1];
+      const double rho = interval / (h.t[a - 1] - h.t[a - 2]);
+      const double speed_ratio = h.speed[a] / h.speed[a - 1];
+      if (!(rho > 0.0 && rho < 1.0) || !(speed_ratio > 0.0 && speed_ratio < 1.0)) return false;
+      if (std::abs(speed_ratio - rho) > 1e-3 * rho) return false;  // the speeds decay as the intervals do
+      const double estimate = h.t[a] + interval * rho / (1.0 - rho);
+      lowest = std::min(lowest, estimate);
+      highest = std::max(highest, estimate);
+      ratio = rho;
+      t_inf = estimate;
+    }
+    spread = highest - lowest;
+    if (!(spread <= impact.zeno_time_tolerance * std::max(1.0, std::abs(t_inf)))) return false;
+    free_acceleration(t, x.head(n), x.tail(n));
+    const double pushed = -sys.W.col(i).dot(a_free);  // the free motion's acceleration into the contact
+    if (!(pushed > 0.0)) return false;
+    const double rebound = ratio * speed;
+    skipped_height = rebound * rebound / (2.0 * pushed);
+    if (skipped_height > impact.zeno_skip_height) return false;
+    return std::isfinite(t_inf) && t_inf > t;
+  }
+
+  // A free contact's gap reached zero: the impact problem on every contact at g = 0 that is held
+  // or approaching, then the phases of those that end at U = 0. False with `why` on failure.
+  bool handle_impact(Run& r, std::string& why) {
+    const Vector before = x;
+    const std::vector<ContactPhase> old = phases;
+    const double gap_tol = gap_tolerance();
+    subset.clear();
+    double speed_scale = 0.0;
+    for (int i = 0; i < c; ++i) {
+      const double g = sys.W.col(i).dot(x.head(n)) + sys.g0[i];
+      const double U = sys.W.col(i).dot(x.tail(n));
+      const bool is_held = phases[static_cast<std::size_t>(i)] == ContactPhase::contact;
+      if (is_held || (std::abs(g) <= gap_tol && U <= 0.0)) {
+        subset.push_back(i);
+        speed_scale = std::max(speed_scale, std::abs(U));
+      }
+    }
+    if (subset.empty()) return true;  // a root that is no longer an approach (grazing from above)
+    for (std::size_t a = 0; a < subset.size(); ++a) {
+      const int i = subset[a];
+      const double U = sys.W.col(i).dot(x.tail(n));
+      b_sub[static_cast<Eigen::Index>(a)] = (1.0 + sys.restitution[i]) * U;
+    }
+    const std::vector<int> touched = subset;
+    if (!solve_subset(why)) return false;
+    Vector U_minus(static_cast<Eigen::Index>(touched.size()));
+    for (std::size_t a = 0; a < touched.size(); ++a) U_minus[static_cast<Eigen::Index>(a)] = sys.W.col(touched[a]).dot(x.tail(n));
+    for (std::size_t a = 0; a < touched.size(); ++a) x.tail(n) += MinvW.col(touched[a]) * z_sub[static_cast<Eigen::Index>(a)];
+    // Rebounds are impacts; contacts that end at U = 0 are sorted at the acceleration level.
+    std::vector<int> resting, rebounding;
+    const double tolerance = velocity_tolerance(speed_scale);
+    for (std::size_t a = 0; a < touched.size(); ++a) {
+      const int i = touched[a];
+      if (const int j = single_coordinate[static_cast<std::size_t>(i)]; j >= 0) x[j] = -sys.g0[i] / sys.W(j, i);  // on the gap exactly
+      if (sys.W.col(i).dot(x.tail(n)) > tolerance) {
+        rebounding.push_back(i);
+      } else {
+        resting.push_back(i);
+        pin(i);
+      }
+    }
+    // One event per rebound of a free contact (x- the state before the impact for the first).
+    bool first = true;
+    int completing = -1;
+    double t_inf = 0.0, ratio = 0.0, skipped = 0.0, spread = 0.0;
+    for (std::size_t a = 0; a < touched.size(); ++a) {
+      const int i = touched[a];
+      const auto ui = static_cast<std::size_t>(i);
+      if (old[ui] == ContactPhase::contact || std::find(rebounding.begin(), rebounding.end(), i) == rebounding.end()) continue;
+      ++impacts;
+      ++impact_count[ui];
+      record(r, label_impact[ui], first ? ConstVectorRef(before) : ConstVectorRef(x));
+      first = false;
+      if (completing < 0 && accumulating(i, r.t, -U_minus[static_cast<Eigen::Index>(a)], t_inf, ratio, skipped, spread)) completing = i;
+    }
+    // Then the phase changes: held contacts pushed off, resting ones sorted by their forces.
+    for (int i : rebounding) phases[static_cast<std::size_t>(i)] = ContactPhase::free;
+    if (!sort_contacts(r.t, resting, why)) return false;
+    record_phase_changes(r, old, first ? ConstVectorRef(before) : ConstVectorRef(x));
+    if (completing >= 0 && pending_contact < 0 && t_inf < options.t_end) try_completion(r, completing, t_inf, ratio, skipped, spread);
+    return true;
+  }
+
+  // Zeno completion: project contact i onto U_i = 0 and hold it, if the contact problem then
+  // gives it a force; the run integrates to t_inf with it held and records the change there.
+  void try_completion(Run& r, int i, double t_inf, double ratio, double skipped_height, double spread) {
+    const Vector saved = x;
+    const std::vector<ContactPhase> saved_phases = phases;
+    pin(i);
+    std::string why;
+    if (!sort_contacts(r.t, std::vector<int>{i}, why) || phases[static_cast<std::size_t>(i)] != ContactPhase::contact ||
+        phases != with_held(saved_phases, i)) {
+      x = saved;  // not held there (the force pulls it away), or it would change others: no completion
+      phases = saved_phases;
+      return;
+    }
+    pending_contact = i;
+    pending_t_inf = t_inf;
+    pending_last = r.t;
+    pending_ratio = ratio;
+    pending_height = skipped_height;
+    pending_spread = spread;
+    pending_impacts = impact_count[static_cast<std::size_t>(i)];
+  }
+
+  static std::vector<ContactPhase> with_held(std::vector<ContactPhase> phases, int i) {
+    phases[static_cast<std::size_t>(i)] = ContactPhase::contact;
+    return phases;
+  }
+
+  // A held contact's force reached zero: re-sort the held contacts.
+  bool handle_release(Run& r, std::string& why) {
+    const Vector before = x;
+    const std::vector<ContactPhase> old = phases;
+    if (!sort_contacts(r.t, {}, why)) return false;
+    record_phase_changes(r, old, before);
+    return true;
+  }
+
+  // A free contact at g = 0 (to the gap tolerance) moving in, or -1.
+  int approaching_contact() const {
+    const double gap_tol = gap_tolerance();
+    for (int i = 0; i < c; ++i) {
+      if (phases[static_cast<std::size_t>(i)] == ContactPhase::contact) continue;
+      const double g = sys.W.col(i).dot(x.head(n)) + sys.g0[i];
+      const double U = sys.W.col(i).dot(x.tail(n));
+      if (std::abs(g) <= gap_tol && U < -velocity_tolerance(x.tail(n).cwiseAbs().maxCoeff())) return i;
+    }
+    return -1;
+  }
+
+  // A free contact inside its obstacle by more than the gap tolerance, or -1.
+  int penetrating_contact() const {
+    const double gap_tol = gap_tolerance();
+    for (int i = 0; i < c; ++i)
+      if (phases[static_cast<std::size_t>(i)] == ContactPhase::free && sys.W.col(i).dot(x.head(n)) + sys.g0[i] < -gap_tol) return i;
+    return -1;
+  }
+
+  // ---- the run ---------------------------------------------------------------------------------
+
+  void restart(double t, double t_stop, double max_step) {
+    set_held_operators();
+    std::vector<int> directions(static_cast<std::size_t>(c), -1);
+    cvode->restart(t, x, directions.data(), true, t_stop, max_step);
+  }
+
+  EventDrivenSummary run(ImpactState& state, HybridArc& arc);
+};
+
+EventDrivenSummary ImpactEventDriven::Impl::run(ImpactState& state, HybridArc& arc) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  if (state.q.size() != n || state.v.size() != n || static_cast<int>(state.phases.size()) != c)
+    throw ArgumentError(fmt::format("ImpactEventDriven::run: the state is not of this system ({} dofs, {} contacts): make it with make_state", n, c));
+  if (options.t_end < state.t) throw ArgumentError(fmt::format("ImpactEventDriven::run: t_end = {} is before the state's time {}", options.t_end, state.t));
+  check_input_time_scale(state.input_time_scale, "ImpactEventDriven::run");
+  if (arc.state_dim() != 2 * n) {
+    if (!arc.empty()) throw ArgumentError("ImpactEventDriven::run: the arc holds samples of another system");
+    arc = HybridArc({}, 2 * n);
+  }
+  input = &state.input;
+  callback_error = nullptr;
+  outputs.prepare("ImpactEventDriven", state.t, options);
+  zeno.clear();
+  modes.clear();
+  history.assign(static_cast<std::size_t>(c), {});
+  impact_count.assign(static_cast<std::size_t>(c), 0);
+  accumulations.clear();
+  impacts = 0;
+  pending_contact = -1;
+  label_impact.resize(static_cast<std::size_t>(c));
+  label_close.resize(static_cast<std::size_t>(c));
+  label_open.resize(static_cast<std::size_t>(c));
+  for (int i = 0; i < c; ++i) {
+    label_impact[static_cast<std::size_t>(i)] = arc.add_label(contact_event_label(sys, i, ContactEvent::impact));
+    label_close[static_cast<std::size_t>(i)] = arc.add_label(contact_event_label(sys, i, ContactEvent::closes));
+    label_open[static_cast<std::size_t>(i)] = arc.add_label(contact_event_label(sys, i, ContactEvent::opens));
+  }
+  x << state.q, state.v;
+  phases = state.phases;
+  double max_step = options.max_step;
+  if (m > 0 && state.input_time_scale > 0.0) max_step = max_step > 0.0 ? std::min(max_step, state.input_time_scale) : state.input_time_scale;
+
+  EventDrivenSummary summary = detail::fresh_summary();
+  summary.method_used = options.method;
+  summary.jacobian_used = true;
+  detail::RunStop stop(summary);
+  Run r{arc, state.t, state.jump_index, mode_of(arc)};
+  if (arc.empty() || arc.time(arc.size() - 1) != r.t) arc.add_sample(r.t, r.j, r.mode, x);
+  set_held_operators();
+  if (!cvode) cvode = std::make_unique<detail::CvodeIntegrator>(2 * n, c, options, *this, r.t, x);
+  const detail::CvodeStats before = cvode->stats();
+  const double t_end = options.t_end;
+  std::string why;
+  // A contact that starts at g = 0 moving in is an impact now: CVODE does not report a root that
+  // is zero at its initial point.
+  if (approaching_contact() >= 0 && !handle_impact(r, why)) stop.stop(Termination::solver_failure, fmt::format("at t = {}: {}", r.t, why));
+  auto stop_time = [&] { return pending_contact >= 0 ? std::min(pending_t_inf, t_end) : t_end; };
+  restart(r.t, stop_time(), max_step);
+  detail::ProgressReporter progress(options);
+  long steps_taken = 0;
+  Vector sample(2 * n);
+  while (r.t < t_end - detail::end_tolerance(t_end) && !stop.stopped()) {
+    if (steps_taken >= options.max_steps) {
+      stop.stop(Termination::solver_failure, fmt::format("max_steps = {} CVODE steps reached", options.max_steps));
+      break;
+    }
+    double t_new = r.t;
+    const auto outcome = cvode->step(stop_time(), t_new);
+    ++steps_taken;
+    if (callback_error) {
+      stop.stop(Termination::solver_failure, "a model function threw");
+      break;
+    }
+    if (outcome == detail::CvodeIntegrator::StepOutcome::failed) {
+      stop.stop(Termination::solver_failure, cvode->failure());
+      break;
+    }
+    x = cvode->state();
+    if (!x.allFinite()) {
+      r.t = t_new;
+      stop.stop(Termination::non_finite_state, fmt::format("the state is not finite at t = {}", r.t));
+      break;
+    }
+    const bool root = outcome == detail::CvodeIntegrator::StepOutcome::root_found;
+    // The safety net: a free contact may not end a step inside its obstacle unless CVODE found
+    // its root there (two crossings in one step, or a start on the gap CVODE did not see).
+    if (const int missed = root ? -1 : penetrating_contact(); missed >= 0) {
+      r.t = t_new;
+      stop.stop(Termination::solver_failure,
+                fmt::format("at t = {}: contact {} is penetrated by {:.3g} without an impact being found (an impact missed inside a CVODE "
+                            "step): bound the step with max_step",
+                            r.t, sys.contact_name(missed), -(sys.W.col(missed).dot(x.head(n)) + sys.g0[missed])));
+      break;
+    }
+    const bool completion = pending_contact >= 0 && t_new >= pending_t_inf - detail::end_tolerance(pending_t_inf);
+    const ModeId q = r.mode;
+    const bool skipping = pending_contact >= 0;  // inside an accumulation: no samples (see header)
+    const bool written = outputs.write(r.t, t_new, root || completion, [&](double t, bool at_end) {
+      if (skipping) return true;
+      if (at_end) {
+        arc.add_sample(t, r.j, q, x);
+        return true;
+      }
+      if (!detail::interpolate_or_stop(*cvode, t, sample, stop)) return false;
+      arc.add_sample(t, r.j, q, sample);
+      return true;
+    });
+    if (!written) break;
+    r.t = t_new;
+    progress.step(r.t, r.j, steps_taken);
+    if (!root && !completion) {
+      if (options.record_every_step && !skipping) arc.add_sample(r.t, r.j, q, x);
+      continue;
+    }
+    if (completion) {
+      // The accumulation is complete: the contact is held from t_inf.
+      const int i = pending_contact;
+      pending_contact = -1;
+      r.t = pending_t_inf;
+      record(r, label_close[static_cast<std::size_t>(i)], x);
+      accumulations.push_back({.contact = i, .t_inf = pending_t_inf, .t_last_impact = pending_last, .impacts = pending_impacts,
+                               .ratio = pending_ratio, .skipped_height = pending_height, .spread = pending_spread});
+      history[static_cast<std::size_t>(i)] = {};
+    } else {
+      const std::vector<int>& flags = cvode->roots_found();
+      bool any_gap = false, any_force = false;
+      for (int i = 0; i < c; ++i) {
+        if (!flags[static_cast<std::size_t>(i)]) continue;
+        (phases[static_cast<std::size_t>(i)] == ContactPhase::contact ? any_force : any_gap) = true;
+      }
+      if ((any_force && !handle_release(r, why)) || (any_gap && !handle_impact(r, why))) {
+        stop.stop(Termination::solver_failure, fmt::format("at t = {}: {}", r.t, why));
+        break;
+      }
+    }
+    // Impacts that the event itself set off (a contact now at g = 0 moving in), at the same t.
+    for (int round = 0; round < c + 1 && approaching_contact() >= 0; ++round)
+      if (!handle_impact(r, why)) {
+        stop.stop(Termination::solver_failure, fmt::format("at t = {}: {}", r.t, why));
+        break;
+      }
+    if (stop.stopped()) break;
+    if (zeno.record(r.t)) {
+      ++summary.zeno_stops;
+      stop.stop(Termination::zeno,
+                zeno.message("event instants", r.t, arc) +
+                    "; the impacts did not accumulate geometrically enough to be completed (ImpactOptions::zeno_time_tolerance): "
+                    "tighten rtol and atol (the ball needs atol 1e-14) or run Moreau-Jean");
+      break;
+    }
+    if (r.j - state.jump_index >= options.max_jumps) {
+      stop.stop(Termination::jump_limit, fmt::format("max_jumps = {} reached at t = {}", options.max_jumps, r.t));
+      break;
+    }
+    restart(r.t, stop_time(), max_step);
+  }
+  if (!stop.stopped()) stop.reach_end(t_end);
+  detail::copy_cvode_stats(cvode->stats(), before, summary);
+  summary.t_final = r.t;
+  summary.jumps = r.j - state.jump_index;
+  detail::add_closing_sample(arc, r.t, r.j, r.mode, x);
+  state.t = r.t;
+  state.q = x.head(n);
+  state.v = x.tail(n);
+  state.phases = phases;
+  state.jump_index = r.j;
+  summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  input = nullptr;
+  if (callback_error) std::rethrow_exception(std::exchange(callback_error, nullptr));
+  return summary;
+}
+
+ImpactEventDriven::ImpactEventDriven(const LinearMechanicalSystem& system, EventDrivenOptions options, ImpactOptions impact_options) {
+  system.validate();
+  if (const std::string problems = options.validate(); !problems.empty()) throw ArgumentError("ImpactEventDriven: invalid options:\n" + problems);
+  if (const std::string problems = impact_options.validate(); !problems.empty()) throw ArgumentError(problems);
+  refuse_impact_options(options);
+  impl_ = std::make_unique<Impl>(system, std::move(options), impact_options);
+}
+ImpactEventDriven::~ImpactEventDriven() = default;
+ImpactEventDriven::ImpactEventDriven(ImpactEventDriven&&) noexcept = default;
+ImpactEventDriven& ImpactEventDriven::operator=(ImpactEventDriven&&) noexcept = default;
+
+ImpactState ImpactEventDriven::make_state(const Vector& q0, const Vector& v0, double t0, InputSignal input, double input_time_scale) const {
+  Impl& d = *impl_;
+  const LinearMechanicalSystem& sys = d.sys;
+  if (q0.size() != d.n || v0.size() != d.n)
+    throw ArgumentError(fmt::format("ImpactEventDriven::make_state: q0 has {} and v0 {} entries, the system has {} dofs", q0.size(), v0.size(), d.n));
+  if (!q0.allFinite() || !v0.allFinite() || !std::isfinite(t0)) throw ArgumentError("ImpactEventDriven::make_state: t0, q0 and v0 must be finite");
+  check_input_time_scale(input_time_scale, "ImpactEventDriven::make_state");
+  const double allowed = 1e-9 * std::max(1.0, sys.g0.cwiseAbs().maxCoeff());
+  ImpactState s{.t = t0, .q = q0, .v = v0, .phases = std::vector<ContactPhase>(static_cast<std::size_t>(d.c), ContactPhase::free),
+                .jump_index = 0, .input = std::move(input), .input_time_scale = input_time_scale};
+  std::vector<int> touching;
+  for (int i = 0; i < d.c; ++i) {
+    const double g = sys.W.col(i).dot(q0) + sys.g0[i];
+    if (g < -allowed)
+      throw ArgumentError(fmt::format("ImpactEventDriven::make_state: the initial state penetrates contact {} (gap {:.6g} < 0)", sys.contact_name(i), g));
+    if (std::abs(g) <= allowed && std::abs(sys.W.col(i).dot(v0)) <= 1e-12 * std::max(1.0, v0.cwiseAbs().maxCoeff())) touching.push_back(i);
+  }
+  d.x << q0, v0;
+  d.phases = s.phases;
+  d.input = &s.input;
+  std::string why;
+  const bool sorted = d.sort_contacts(t0, touching, why);
+  d.input = nullptr;
+  if (!sorted) throw ArgumentError("ImpactEventDriven::make_state: " + why);
+  for (int i = 0; i < d.c; ++i)
+    if (d.phases[static_cast<std::size_t>(i)] == ContactPhase::contact) d.pin(i);
+  s.phases = d.phases;
+  s.q = d.x.head(d.n);
+  s.v = d.x.tail(d.n);
+  return s;
+}
+
+EventDrivenSummary ImpactEventDriven::run(ImpactState& state, HybridArc& arc) { return impl_->run(state, arc); }
+const std::vector<ZenoAccumulation>& ImpactEventDriven::accumulations() const { return impl_->accumulations; }
+long ImpactEventDriven::impacts() const { return impl_->impacts; }
+const LinearMechanicalSystem& ImpactEventDriven::system() const { return impl_->sys; }
+const EventDrivenOptions& ImpactEventDriven::options() const { return impl_->options; }
+
+}  // namespace hysim
