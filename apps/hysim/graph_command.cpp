@@ -3,6 +3,7 @@
 
 #include "command_registry.hpp"
 #include "hysim/core/errors.hpp"
+#include "hysim/core/mechanics/contact_phase.hpp"
 #include "inclusion_runs.hpp"
 #include "model_arguments.hpp"
 
@@ -18,6 +19,24 @@ void add_graph_command(CLI::App& root) {
       // The stick/slip automaton that `hysim simulate <model> --solver event` runs.
       const models::InclusionModel m = inclusion->model(inclusion->defaults());
       fmt::print("{}", stick_slip_automaton_of(m).to_dot(m.name));
+      return;
+    }
+    if (const models::MechanicalModelEntry* mechanical = models::find_mechanical_model(model)) {
+      // Phases are per contact (the solvers never enumerate their combinations): one small graph
+      // per contact, with the event labels both paradigms use.
+      const models::MechanicalModel m = mechanical->model(mechanical->defaults());
+      std::string dot = fmt::format("digraph \"{}\" {{\n  // per-contact phases; a run's mode is their combination\n", mechanical->name);
+      for (int i = 0; i < m.system.contacts(); ++i) {
+        const std::string c = m.system.contact_name(i);
+        dot += fmt::format("  subgraph \"cluster_{0}\" {{\n    label = \"{0}\";\n    \"{0}/free\" [label = \"free\"];\n"
+                           "    \"{0}/contact\" [label = \"contact\"];\n"
+                           "    \"{0}/free\" -> \"{0}/free\" [label = \"{1}\"];\n"
+                           "    \"{0}/free\" -> \"{0}/contact\" [label = \"{2}\"];\n"
+                           "    \"{0}/contact\" -> \"{0}/free\" [label = \"{3}\"];\n  }}\n",
+                           c, contact_event_label(m.system, i, ContactEvent::impact), contact_event_label(m.system, i, ContactEvent::closes),
+                           contact_event_label(m.system, i, ContactEvent::opens));
+      }
+      fmt::print("{}}}\n", dot);
       return;
     }
     const HybridModelEntry* entry = models::find_hybrid_model(model);

@@ -76,7 +76,7 @@ RunReport run_moreau(const models::InclusionModel& model, const SimulateRequest&
   MoreauOptions options;
   options.t_end = request.t_end.value_or(model.t_end);
   options.h = request.h;
-  options.theta = request.theta;
+  options.theta = request.theta.value_or(1.0);
   options.law = request.law;
   const double steps_needed = std::ceil(options.t_end / options.h);
   if (!(steps_needed <= static_cast<double>(options.max_steps)))

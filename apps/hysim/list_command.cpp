@@ -38,6 +38,13 @@ void print_parameters(const std::string& name) {
                         model.t_end, "stick, slip+, slip- (the phases of the set-valued law)");
     return;
   }
+  if (const models::MechanicalModelEntry* entry = models::find_mechanical_model(name)) {
+    const models::MechanicalModel model = entry->model(entry->defaults());
+    print_model_details(entry->name, "mechanical model; --solver event or moreau-jean", entry->parameters, model.states, model.x0(),
+                        model.t_end, fmt::format("free, contact per contact ({} contacts; events: impact, free->contact, contact->free)",
+                                                 model.system.contacts()));
+    return;
+  }
   throw ArgumentError(fmt::format("--params: unknown model '{}' (models: {})", name, models::model_names()));
 }
 
@@ -57,6 +64,11 @@ void add_list_command(CLI::App& root) {
     for (const auto& m : models::inclusion_models()) {
       const auto model = m.model(m.defaults());
       fmt::print("  {:<16} {} [state {}, l = {}]\n", m.name, m.description, describe_states(m.states), model.inclusion.map.dimension());
+    }
+    fmt::print("Mechanical models with impacts (hysim simulate <model> --solver event|moreau-jean):\n");
+    for (const auto& m : models::mechanical_models()) {
+      const auto model = m.model(m.defaults());
+      fmt::print("  {:<16} {} [{} dofs, {} contacts]\n", m.name, m.description, model.system.dofs(), model.system.contacts());
     }
     fmt::print("hysim list --params MODEL shows a model's parameters, defaults and units.\n");
   });

@@ -12,6 +12,7 @@
 #include "hysim/core/errors.hpp"
 #include "hysim/solvers/event_driven.hpp"
 #include "inclusion_runs.hpp"
+#include "mechanical_runs.hpp"
 #include "model_arguments.hpp"
 #include "output_file.hpp"
 #include "run_report.hpp"
@@ -25,14 +26,15 @@ namespace {
 struct SimulateArguments {
   std::string model;
   std::string solver = "event";
-  std::string t_end, rtol, atol, method, h, theta, law, output_interval, max_jumps, max_steps, x0;
+  std::string t_end, rtol, atol, method, h, theta, gamma, law, output_interval, max_jumps, max_steps, x0;
   std::vector<std::string> parameters;
   std::string samples_csv, events_csv;
   bool json = false;
 };
 
 struct SimulateOptions {
-  CLI::Option *solver, *t_end, *x0, *rtol, *atol, *method, *h, *theta, *law, *max_jumps, *max_steps, *output_interval, *out, *events_out;
+  CLI::Option *solver, *t_end, *x0, *rtol, *atol, *method, *h, *theta, *gamma, *law, *max_jumps, *max_steps, *output_interval, *out,
+      *events_out;
 };
 
 // The context of the run from x0; a refused x0 given by the user is reported as --x0's problem.
@@ -72,27 +74,48 @@ double positive(const CLI::Option* option, const std::string& text) {
   return value;
 }
 
+// What kind of catalogue model a run is of: which solvers and options apply.
+enum class ModelKind { hybrid, inclusion, mechanical };
+
+double theta_in_range(const std::string& text) {
+  const double theta = parse_real("--theta", text);
+  if (!(theta >= 0.5 && theta <= 1.0)) throw ArgumentError(fmt::format("--theta: must be in [0.5, 1], got {}", text));
+  return theta;
+}
+
 // Converts and checks the arguments for this model; throws ArgumentError naming the first problem.
-SimulateRequest make_request(const SimulateArguments& args, const SimulateOptions& opt, bool inclusion,
+SimulateRequest make_request(const SimulateArguments& args, const SimulateOptions& opt, ModelKind kind,
                              const std::vector<StateVariable>& states) {
   SimulateRequest request;
   request.solver = args.solver;
-  if (!inclusion && args.solver == "moreau")
-    throw ArgumentError(fmt::format("--solver moreau needs a differential inclusion ({}); '{}' is a hybrid automaton",
-                                    models::inclusion_model_names(), args.model));
-  if (request.solver == "moreau") {
-    const std::string why = "it sets CVODE, and --solver moreau runs Moreau time-stepping";
+  if (kind != ModelKind::inclusion && args.solver == "moreau")
+    throw ArgumentError(fmt::format("--solver moreau needs a differential inclusion ({}); '{}' is a {}{}", models::inclusion_model_names(),
+                                    args.model, kind == ModelKind::hybrid ? "hybrid automaton" : "mechanical model",
+                                    kind == ModelKind::mechanical ? ": use --solver moreau-jean" : ""));
+  if (kind != ModelKind::mechanical && args.solver == "moreau-jean")
+    throw ArgumentError(fmt::format("--solver moreau-jean needs a mechanical model ({}); '{}' is a {}", models::mechanical_model_names(),
+                                    args.model, kind == ModelKind::hybrid ? "hybrid automaton" : "differential inclusion"));
+  const bool stepping = request.solver == "moreau" || request.solver == "moreau-jean";
+  if (stepping) {
+    const std::string why = fmt::format("it sets CVODE, and --solver {} runs time-stepping", request.solver);
     for (const CLI::Option* o : {opt.rtol, opt.atol, opt.method, opt.max_jumps, opt.max_steps}) refuse_if_given(o, why);
     if (opt.h->count()) request.h = positive(opt.h, args.h);
-    if (opt.theta->count()) {
-      request.theta = parse_real("--theta", args.theta);
-      if (!(request.theta >= 0.5 && request.theta <= 1.0)) throw ArgumentError(fmt::format("--theta: must be in [0.5, 1], got {}", args.theta));
+    if (opt.theta->count()) request.theta = theta_in_range(args.theta);
+    if (request.solver == "moreau") {
+      refuse_if_given(opt.gamma, "it sets Moreau-Jean's contact activation, and --solver moreau runs an inclusion");
+      if (opt.law->count()) request.law = args.law == "implicit" ? MoreauLaw::implicit : MoreauLaw::split;
+    } else {
+      refuse_if_given(opt.law, "it sets the Moreau scheme of an inclusion, and --solver moreau-jean runs a mechanical model");
+      if (opt.gamma->count()) {
+        request.gamma = parse_real("--gamma", args.gamma);
+        if (!(request.gamma >= 0.0 && request.gamma <= 1.0)) throw ArgumentError(fmt::format("--gamma: must be in [0, 1], got {}", args.gamma));
+      }
     }
-    if (opt.law->count()) request.law = args.law == "implicit" ? MoreauLaw::implicit : MoreauLaw::split;
   } else {
-    const std::string why = inclusion ? "it sets the Moreau scheme, and this run is event-driven (--solver event; add --solver moreau)"
-                                      : "it sets the Moreau scheme, and a hybrid automaton runs event-driven";
-    for (const CLI::Option* o : {opt.h, opt.theta, opt.law}) refuse_if_given(o, why);
+    const std::string why = kind == ModelKind::inclusion    ? "it sets the Moreau scheme, and this run is event-driven (--solver event; add --solver moreau)"
+                            : kind == ModelKind::mechanical ? "it sets the Moreau-Jean scheme, and this run is event-driven (--solver event; add --solver moreau-jean)"
+                                                            : "it sets the Moreau scheme, and a hybrid automaton runs event-driven";
+    for (const CLI::Option* o : {opt.h, opt.theta, opt.gamma, opt.law}) refuse_if_given(o, why);
     if (opt.rtol->count()) {
       request.rtol = positive(opt.rtol, args.rtol);
       if (!(request.rtol < 1.0)) throw ArgumentError(fmt::format("--rtol: must be in (0, 1), got {}", args.rtol));
@@ -124,10 +147,16 @@ SimulateRequest make_request(const SimulateArguments& args, const SimulateOption
 void run_simulation(const SimulateArguments& args, const SimulateOptions& opt) {
   const InclusionModelEntry* inclusion = models::find_inclusion_model(args.model);
   const HybridModelEntry* hybrid = models::find_hybrid_model(args.model);
-  if (!inclusion && !hybrid) throw ArgumentError(fmt::format("unknown model '{}' (models: {})", args.model, models::model_names()));
-  const std::vector<ModelParameter>& table = inclusion ? inclusion->parameters : hybrid->parameters;
+  const models::MechanicalModelEntry* mechanical = models::find_mechanical_model(args.model);
+  if (!inclusion && !hybrid && !mechanical)
+    throw ArgumentError(fmt::format("unknown model '{}' (models: {})", args.model, models::model_names()));
+  const std::vector<ModelParameter>& table = inclusion ? inclusion->parameters : hybrid ? hybrid->parameters : mechanical->parameters;
   const ParameterValues parameters = parse_parameter_assignments(args.model, table, args.parameters);
-  const SimulateRequest request = make_request(args, opt, inclusion != nullptr, inclusion ? inclusion->states : hybrid->states);
+  const ModelKind kind = inclusion ? ModelKind::inclusion : hybrid ? ModelKind::hybrid : ModelKind::mechanical;
+  // A mechanical model's state names follow from its parameters (the cradle's number of balls).
+  const std::vector<StateVariable> states =
+      inclusion ? inclusion->states : hybrid ? hybrid->states : mechanical->model(parameters).states;
+  const SimulateRequest request = make_request(args, opt, kind, states);
 
   // The output paths are checked, and the files reserved, before the run.
   std::vector<std::pair<std::string, std::string>> paths;
@@ -138,7 +167,9 @@ void run_simulation(const SimulateArguments& args, const SimulateOptions& opt) {
   if (opt.out->count()) samples_file.emplace("--out", args.samples_csv);
   if (opt.events_out->count()) events_file.emplace("--events-out", args.events_csv);
 
-  const RunReport run = inclusion ? run_inclusion_model(*inclusion, parameters, request) : run_hybrid_model(*hybrid, parameters, request);
+  const RunReport run = inclusion ? run_inclusion_model(*inclusion, parameters, request)
+                        : hybrid  ? run_hybrid_model(*hybrid, parameters, request)
+                                  : run_mechanical_model(*mechanical, parameters, request);
 
   if (run.usable) {
     if (samples_file) samples_file->commit([&](std::ostream& o) { write_samples_csv(o, run.arc, run.states); });
@@ -160,8 +191,9 @@ void add_simulate_command(CLI::App& root) {
   static SimulateOptions opt;
   auto* cmd = root.add_subcommand("simulate", "Simulate a model and report its events");
   cmd->add_option("model", args.model, "Model name (see `hysim list`)")->required();
-  opt.solver = cmd->add_option("--solver", args.solver, "event (default; every model) or moreau (inclusion models)")
-                   ->check(CLI::IsMember({"event", "moreau"}));
+  opt.solver = cmd->add_option("--solver", args.solver,
+                               "event (default; every model), moreau (inclusion models) or moreau-jean (mechanical models)")
+                   ->check(CLI::IsMember({"event", "moreau", "moreau-jean"}));
   opt.t_end = cmd->add_option("--t-end", args.t_end, "End time, > 0 (default: the model's; see hysim list --params MODEL)")->type_name("T");
   opt.x0 = cmd->add_option("--x0", args.x0, "Initial state, comma-separated, in the model's state order (see hysim list --params MODEL)")
       ->type_name("A,B,...")
@@ -176,8 +208,11 @@ void add_simulate_command(CLI::App& root) {
   opt.max_jumps = cmd->add_option("--max-jumps", args.max_jumps, "event: stop (status jump_limit, exit 0) after N jumps")->type_name("N");
   opt.max_steps = cmd->add_option("--max-steps", args.max_steps, "event: give up (status solver_failure, exit 1) after N CVODE steps")
                       ->type_name("N");
-  opt.h = cmd->add_option("--h", args.h, "moreau: step size, > 0 (default 1e-3)")->type_name("H");
-  opt.theta = cmd->add_option("--theta", args.theta, "moreau: theta in [0.5, 1] (default 1)")->type_name("THETA");
+  opt.h = cmd->add_option("--h", args.h, "moreau, moreau-jean: step size, > 0 (default 1e-3)")->type_name("H");
+  opt.theta = cmd->add_option("--theta", args.theta, "moreau: theta in [0.5, 1] (default 1); moreau-jean: on forces and positions (default 0.5)")
+                  ->type_name("THETA");
+  opt.gamma = cmd->add_option("--gamma", args.gamma, "moreau-jean: a contact is active when g + gamma h U <= 0, gamma in [0, 1] (default 0.5)")
+                  ->type_name("GAMMA");
   opt.law = cmd->add_option("--law", args.law,
                             "moreau, theta < 1: split (default: the theta-rule on the law's continuous part) or implicit "
                             "(the whole law at the step end, as Siconos)")

@@ -11,15 +11,16 @@
 namespace hysim::cli {
 
 struct SimulateRequest {
-  std::string solver = "event";   ///< "event" or "moreau"
+  std::string solver = "event";   ///< "event", "moreau" (inclusions) or "moreau-jean" (mechanical models)
   std::optional<double> t_end;    ///< empty: the model's default
   double rtol = 1e-8;             ///< event-driven
   double atol = 1e-10;            ///< event-driven
   std::string method = "bdf";     ///< event-driven: "bdf" or "adams"
   std::optional<long> max_jumps;  ///< event-driven
   std::optional<long> max_steps;  ///< event-driven
-  double h = 1e-3;                ///< Moreau step
-  double theta = 1.0;             ///< Moreau theta
+  double h = 1e-3;                ///< Moreau / Moreau–Jean step
+  std::optional<double> theta;    ///< Moreau theta (default 1), Moreau–Jean theta (default 1/2)
+  double gamma = 0.5;             ///< Moreau–Jean: contacts active when g + gamma h U <= 0
   MoreauLaw law = MoreauLaw::split;  ///< Moreau: where theta < 1 puts the set-valued law
   double output_interval = 0.0;   ///< sample spacing (Moreau: record every round(interval / h) steps); 0: events only
   bool samples_wanted = false;    ///< --out was given: the arc's samples are needed

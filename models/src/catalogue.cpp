@@ -17,6 +17,7 @@ namespace {
 struct Catalogue {
   std::deque<HybridModelEntry> hybrid;
   std::deque<InclusionModelEntry> inclusion;
+  std::deque<MechanicalModelEntry> mechanical;
 };
 
 [[noreturn]] void refuse_entry(std::string_view kind, std::string_view name, const std::string& why) {
@@ -31,14 +32,18 @@ std::string names_of(const Entries& entries) {
 }
 
 std::string all_names(const Catalogue& c) {
-  const std::string hybrid = names_of(c.hybrid), inclusion = names_of(c.inclusion);
-  return hybrid.empty() || inclusion.empty() ? hybrid + inclusion : hybrid + ", " + inclusion;
+  std::string names;
+  for (const std::string& part : {names_of(c.hybrid), names_of(c.inclusion), names_of(c.mechanical)})
+    if (!part.empty()) names += (names.empty() ? "" : ", ") + part;
+  return names;
 }
 
 bool catalogue_has(const Catalogue& c, std::string_view name) {
   for (const auto& e : c.hybrid)
     if (e.name == name) return true;
   for (const auto& e : c.inclusion)
+    if (e.name == name) return true;
+  for (const auto& e : c.mechanical)
     if (e.name == name) return true;
   return false;
 }
@@ -94,6 +99,29 @@ const InclusionModelEntry& add_inclusion(Catalogue& c, InclusionModelEntry entry
   return c.inclusion.back();
 }
 
+// The state names come with the built model: its size can depend on the parameters (the
+// cradle's number of balls), so the defaults are built once to check them.
+const MechanicalModelEntry& add_mechanical(Catalogue& c, MechanicalModelEntry entry) {
+  constexpr std::string_view kind = "mechanical";
+  if (!entry.build) refuse_entry(kind, entry.name, "no build function");
+  MechanicalModel defaults;
+  try {
+    defaults = entry.build(ParameterValues(entry.parameters));
+  } catch (const std::exception& e) {
+    refuse_entry(kind, entry.name, fmt::format("the defaults do not build: {}", e.what()));
+  }
+  check_common_entry_fields(c, kind, entry.name, entry.parameters, defaults.states, true);
+  c.mechanical.push_back(std::move(entry));
+  const MechanicalModelEntry& added = c.mechanical.back();
+  try {
+    (void)added.model(added.defaults());
+  } catch (const ModelError& e) {
+    c.mechanical.pop_back();
+    throw ModelError(fmt::format("register_mechanical_model: {}", e.what()));
+  }
+  return added;
+}
+
 Catalogue& the_catalogue() {
   // A function-local static: built on first use, so registration from anywhere at any time after
   // main has started (or from another static initialiser) finds it constructed.
@@ -101,6 +129,7 @@ Catalogue& the_catalogue() {
     Catalogue c;
     for (HybridModelEntry& e : built_in_hybrid_models()) add_hybrid(c, std::move(e));
     for (InclusionModelEntry& e : built_in_inclusion_models()) add_inclusion(c, std::move(e));
+    for (MechanicalModelEntry& e : built_in_mechanical_models()) add_mechanical(c, std::move(e));
     return c;
   }();
   return catalogue;
@@ -159,6 +188,22 @@ InclusionModel InclusionModelEntry::model(const ParameterValues& values) const {
   return m;
 }
 
+MechanicalModel MechanicalModelEntry::model(const ParameterValues& values) const {
+  check_values_belong_to(name, parameters, values);
+  MechanicalModel m = build(values);
+  m.system.validate();
+  const Eigen::Index n = m.system.dofs();
+  if (static_cast<Eigen::Index>(m.states.size()) != 2 * n || m.q0.size() != n || m.v0.size() != n)
+    throw ModelError(fmt::format("{}: the system has {} dofs but the model names {} state entries (needs {}), q0 has {} and v0 {} entries",
+                                 name, n, m.states.size(), 2 * n, m.q0.size(), m.v0.size()));
+  if (!(m.t_end > 0.0 && std::isfinite(m.t_end))) throw ModelError(fmt::format("{}: t_end = {} must be > 0 and finite", name, m.t_end));
+  return m;
+}
+
+const MechanicalModelEntry& register_mechanical_model(MechanicalModelEntry entry) {
+  return add_mechanical(the_catalogue(), std::move(entry));
+}
+
 const HybridModelEntry& register_hybrid_model(HybridModelEntry entry) { return add_hybrid(the_catalogue(), std::move(entry)); }
 
 const InclusionModelEntry& register_inclusion_model(InclusionModelEntry entry) {
@@ -167,6 +212,13 @@ const InclusionModelEntry& register_inclusion_model(InclusionModelEntry entry) {
 
 const std::deque<HybridModelEntry>& hybrid_models() { return the_catalogue().hybrid; }
 const std::deque<InclusionModelEntry>& inclusion_models() { return the_catalogue().inclusion; }
+const std::deque<MechanicalModelEntry>& mechanical_models() { return the_catalogue().mechanical; }
+
+const MechanicalModelEntry* find_mechanical_model(std::string_view name) {
+  for (const auto& e : mechanical_models())
+    if (e.name == name) return &e;
+  return nullptr;
+}
 
 const HybridModelEntry* find_hybrid_model(std::string_view name) {
   for (const auto& e : hybrid_models())
@@ -182,6 +234,7 @@ const InclusionModelEntry* find_inclusion_model(std::string_view name) {
 
 std::string hybrid_model_names() { return names_of(hybrid_models()); }
 std::string inclusion_model_names() { return names_of(inclusion_models()); }
+std::string mechanical_model_names() { return names_of(mechanical_models()); }
 
 std::string model_names() { return all_names(the_catalogue()); }
 

@@ -1,9 +1,16 @@
 #include "catalogue_built_in.hpp"
 
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "hysim/core/errors.hpp"
+
 #include "hysim/models/belt_friction.hpp"
 #include "hysim/models/bouncing_ball.hpp"
 #include "hysim/models/box_billiard.hpp"
 #include "hysim/models/forced_friction.hpp"
+#include "hysim/models/mechanical_model.hpp"
 #include "hysim/models/relay.hpp"
 #include "hysim/models/thermostat.hpp"
 
@@ -93,7 +100,38 @@ InclusionModelEntry forced_friction_entry() {
           }};
 }
 
+MechanicalModelEntry impact_oscillator_entry() {
+  return {.name = "impact-oscillator",
+          .description = "x'' + x = cos(omega t) against a stop at x = sigma, v+ = -r v-: one impact per period at omega = 2.5",
+          .parameters = {{"omega", 2.5, "", "forcing frequency (natural frequency 1), > 0, != 1"},
+                         {"r", 0.8, "", "restitution at the stop, in [0, 1]"},
+                         {"sigma", 0.0, "", "position of the stop"}},
+          .build = [](const ParameterValues& p) {
+            return impact_oscillator({.omega = p["omega"], .r = p["r"], .sigma = p["sigma"]});
+          },
+          .allowed_states = "x <= sigma (the mass cannot start beyond the stop)"};
+}
+
+MechanicalModelEntry newton_cradle_entry() {
+  return {.name = "newton-cradle",
+          .description = "N equal balls in a row with small gaps, the first one moving: the impulse passes down the chain",
+          .parameters = {{"balls", 5, "", "N, an integer in [2, 64]"},
+                         {"mass", 1.0, "kg", "each ball, > 0"},
+                         {"gap", 1e-3, "m", "initial clearance between neighbours, >= 0 (0: touching, the simultaneous impact law)"},
+                         {"restitution", 1.0, "", "every contact, in [0, 1]"},
+                         {"v_first", 1.0, "m/s", "the first ball's velocity"}},
+          .build = [](const ParameterValues& p) {
+            const double balls = p["balls"];
+            if (!(balls >= 2 && balls <= 64 && balls == std::floor(balls)))
+              throw ModelError(fmt::format("newton-cradle: balls must be an integer in [2, 64], got {}", balls));
+            return newton_cradle({.balls = static_cast<int>(balls), .mass = p["mass"], .gap = p["gap"], .restitution = p["restitution"], .v0 = p["v_first"]});
+          },
+          .allowed_states = "q_{i+1} >= q_i (the balls cannot start overlapping)"};
+}
+
 }  // namespace
+
+std::vector<MechanicalModelEntry> built_in_mechanical_models() { return {impact_oscillator_entry(), newton_cradle_entry()}; }
 
 std::vector<HybridModelEntry> built_in_hybrid_models() { return {bouncing_ball_entry(), thermostat_entry(), box_billiard_entry()}; }
 

@@ -9,6 +9,12 @@
 
 namespace hysim::models {
 
+Vector MechanicalModel::x0() const {
+  Vector x(q0.size() + v0.size());
+  x << q0, v0;
+  return x;
+}
+
 MechanicalModel ball_on_floor(const BallOnFloorParameters& p) {
   if (!(p.gravity > 0.0) || !std::isfinite(p.gravity)) throw ModelError(fmt::format("ball_on_floor: gravity must be > 0, got {}", p.gravity));
   if (!(p.h0 >= 0.0) || !std::isfinite(p.h0)) throw ModelError(fmt::format("ball_on_floor: h0 must be >= 0, got {}", p.h0));
@@ -24,6 +30,7 @@ MechanicalModel ball_on_floor(const BallOnFloorParameters& p) {
   m.q0 = Vector::Constant(1, p.h0);
   m.v0 = Vector::Zero(1);
   m.t_end = 10.0;
+  m.states = {{"h", "m"}, {"v", "m/s"}};
   return m;
 }
 
@@ -47,6 +54,7 @@ MechanicalModel impact_oscillator(const ImpactOscillatorParameters& p) {
   m.q0 = Vector::Constant(1, std::min(0.0, p.sigma));
   m.v0 = Vector::Zero(1);
   m.t_end = 100.0 * 2.0 * M_PI / omega;
+  m.states = {{"x", ""}, {"v", ""}};
   return m;
 }
 
@@ -73,6 +81,8 @@ MechanicalModel newton_cradle(const NewtonCradleParameters& p) {
   m.v0 = Vector::Zero(n);
   m.v0[0] = p.v0;
   m.t_end = 1.0;
+  for (int i = 0; i < n; ++i) m.states.push_back({fmt::format("q{}", i), "m"});
+  for (int i = 0; i < n; ++i) m.states.push_back({fmt::format("v{}", i), "m/s"});
   return m;
 }
 

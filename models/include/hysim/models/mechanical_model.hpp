@@ -12,6 +12,7 @@
 
 #include "hysim/core/input.hpp"
 #include "hysim/core/mechanics/linear_mechanical_system.hpp"
+#include "hysim/models/catalogue_parameters.hpp"
 
 namespace hysim::models {
 
@@ -22,6 +23,10 @@ struct MechanicalModel {
   double input_time_scale = 0.0;  ///< input.hpp; 0: not declared
   Vector q0, v0;
   double t_end = 10.0;
+  /// The state [q; v] entry by entry, with units (2 n entries): the names --x0 and the CSV use.
+  std::vector<StateVariable> states = {};
+
+  Vector x0() const;  ///< [q0; v0]
 };
 
 struct BallOnFloorParameters {

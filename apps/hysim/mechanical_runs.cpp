@@ -1,0 +1,134 @@
+#include "mechanical_runs.hpp"
+
+#include <fmt/format.h>
+
+#include <climits>
+#include <cmath>
+
+#include "hysim/core/errors.hpp"
+#include "hysim/solvers/impact_event_driven.hpp"
+#include "hysim/solvers/moreau_jean.hpp"
+#include "inclusion_runs.hpp"
+
+namespace hysim::cli {
+namespace {
+
+// The start state, with the run's own words for a state the model refuses.
+void require_allowed(const models::MechanicalModelEntry& entry, const std::function<void()>& make) {
+  try {
+    make();
+  } catch (const ArgumentError& e) {
+    throw ArgumentError(fmt::format("{}: the initial state is not one the model allows{}: {}", entry.name,
+                                    entry.allowed_states.empty() ? "" : " (" + entry.allowed_states + ")", e.what()));
+  }
+}
+
+RunReport run_event(const models::MechanicalModel& model, const models::MechanicalModelEntry& entry, const SimulateRequest& request) {
+  const EventDrivenOptions options = event_driven_options(request, model.t_end);
+  ImpactEventDriven solver(model.system, options);
+  ImpactState state;
+  require_allowed(entry, [&] { state = solver.make_state(model.q0, model.v0, 0.0, model.input, model.input_time_scale); });
+  RunReport run;
+  const EventDrivenSummary summary = solver.run(state, run.arc);
+  run.solver = "event";
+  run.solver_text = fmt::format("event-driven impacts (CVODE {}, rtol = {}, atol = {})", to_string(summary.method_used), request.rtol,
+                                request.atol);
+  run.status = std::string(to_string(summary.termination));
+  run.message = summary.message;
+  run.usable = summary.termination == Termination::reached_end_time || summary.termination == Termination::zeno ||
+               summary.termination == Termination::jump_limit;
+  run.t_final = summary.t_final;
+  run.final_mode = contact_phase_name(model.system, state.phases);
+  run.final_state = state.x();
+  run.jumps = summary.jumps;
+  run.steps = summary.steps;
+  run.wall_time_s = summary.wall_time_s;
+  run.solver_figures = {{"impacts", std::to_string(solver.impacts())}};
+  nlohmann::json accumulations = nlohmann::json::array();
+  for (const ZenoAccumulation& z : solver.accumulations()) {
+    run.solver_figures.emplace_back("accumulation", fmt::format("{}: t_inf = {:.12g} after {} impacts (ratio {:.9g}; skipped bounces "
+                                                                "below {:.3g}; predictions agree to {:.3g})",
+                                                                model.system.contact_name(z.contact), z.t_inf, z.impacts, z.ratio,
+                                                                z.skipped_height, z.spread));
+    accumulations.push_back({{"contact", model.system.contact_name(z.contact)},
+                             {"t_inf", z.t_inf},
+                             {"t_last_impact", z.t_last_impact},
+                             {"impacts", z.impacts},
+                             {"ratio", z.ratio},
+                             {"spread", z.spread},
+                             {"skipped_height", z.skipped_height}});
+  }
+  run.extra = {{"rtol", request.rtol}, {"atol", request.atol}, {"method", std::string(to_string(summary.method_used))},
+               {"impacts", solver.impacts()}, {"accumulations", accumulations}};
+  return run;
+}
+
+RunReport run_moreau_jean(const models::MechanicalModel& model, const models::MechanicalModelEntry& entry, const SimulateRequest& request) {
+  MoreauJeanOptions options;
+  options.t_end = request.t_end.value_or(model.t_end);
+  options.h = request.h;
+  options.theta = request.theta.value_or(0.5);
+  options.gamma = request.gamma;
+  const double steps_needed = std::ceil(options.t_end / options.h);
+  if (!(steps_needed <= static_cast<double>(options.max_steps)))
+    throw ArgumentError(fmt::format("--t-end {} with --h {} needs {:.3g} Moreau-Jean steps; the limit is {}", options.t_end, options.h,
+                                    steps_needed, options.max_steps));
+  options.record_every = 0;
+  if (request.samples_wanted)
+    options.record_every = request.output_interval > 0.0
+                               ? static_cast<int>(std::clamp(std::round(request.output_interval / options.h), 1.0, double(INT_MAX)))
+                               : 1;
+  if (request.samples_wanted) refuse_too_many_samples(steps_needed / options.record_every);
+  options.progress = [t_end = options.t_end](double t, long jumps, long steps) {
+    fmt::print(stderr, "hysim simulate: t = {:.6g} of {:.6g} ({:.0f}%), {} events, {} steps\n", t, t_end, 100.0 * t / t_end, jumps, steps);
+  };
+  MoreauJeanState state;
+  require_allowed(entry, [&] { state = make_moreau_jean_state(model.system, model.q0, model.v0, 0.0, model.input, model.input_time_scale); });
+  RunReport run;
+  MoreauJeanStepper stepper(model.system, options);
+  const MoreauJeanSummary summary = stepper.advance_to(options.t_end, state, run.arc);
+  run.solver = "moreau-jean";
+  run.solver_text = fmt::format("Moreau-Jean time-stepping (h = {}, theta = {}, gamma = {})", summary.h_used, summary.theta_used,
+                                summary.gamma_used);
+  run.status = std::string(to_string(summary.termination));
+  run.message = summary.message;
+  run.usable = summary.ok();
+  run.t_final = summary.t_final;
+  run.final_mode = contact_phase_name(model.system, state.phases);
+  run.final_state = state.x();
+  run.jumps = summary.impacts + summary.phase_changes;
+  run.steps = summary.steps;
+  run.wall_time_s = summary.wall_time_s;
+  run.solver_figures = {{"impacts", std::to_string(summary.impacts)},
+                        {"contact steps", std::to_string(summary.contact_steps)},
+                        {"min gap", fmt::format("{:.3g} (negative: the deepest penetration)", summary.min_gap)},
+                        {"residual", fmt::format("{:.3g} (largest contact-problem residual)", summary.max_lcp_residual)}};
+  run.extra = {{"h", summary.h_used},
+               {"theta", summary.theta_used},
+               {"gamma", summary.gamma_used},
+               {"impacts", summary.impacts},
+               {"contact_steps", summary.contact_steps},
+               {"min_gap", summary.min_gap},
+               {"max_lcp_residual", summary.max_lcp_residual}};
+  return run;
+}
+
+}  // namespace
+
+RunReport run_mechanical_model(const models::MechanicalModelEntry& entry, const ParameterValues& parameters, const SimulateRequest& request) {
+  models::MechanicalModel model = entry.model(parameters);
+  if (request.x0) {
+    const Eigen::Index n = model.system.dofs();
+    model.q0 = request.x0->head(n);
+    model.v0 = request.x0->tail(n);
+  }
+  RunReport run = request.solver == "moreau-jean" ? run_moreau_jean(model, entry, request) : run_event(model, entry, request);
+  run.model = entry.name;
+  run.states = model.states;
+  run.parameter_table = entry.parameters;
+  run.parameters = parameters.values();
+  run.initial_state = model.x0();
+  return run;
+}
+
+}  // namespace hysim::cli

@@ -1,0 +1,22 @@
+#pragma once
+// How `hysim simulate` runs a mechanical model of the catalogue (hysim/models/catalogue.hpp):
+//   --solver event        : ImpactEventDriven (impacts as jumps, Zeno completed), on CVODE
+//   --solver moreau-jean  : Moreau–Jean time-stepping (--h, --theta, --gamma)
+// Both give the same RunReport (run_report.hpp) with events labelled alike ("impact",
+// "free->contact", ...); the event-driven JSON adds `accumulations` ({contact, t_inf, impacts,
+// ratio, spread, skipped_height}), Moreau–Jean its step figures.
+//
+//   const MechanicalModelEntry* osc = find_mechanical_model("impact-oscillator");
+//   RunReport run = run_mechanical_model(*osc, osc->defaults(), request);
+#include "model_arguments.hpp"
+#include "run_report.hpp"
+#include "simulate_request.hpp"
+
+namespace hysim::cli {
+
+/// Runs the model with request.solver ("event" or "moreau-jean"). Throws ArgumentError /
+/// ModelError for bad input.
+RunReport run_mechanical_model(const models::MechanicalModelEntry& entry, const ParameterValues& parameters,
+                               const SimulateRequest& request);
+
+}  // namespace hysim::cli
