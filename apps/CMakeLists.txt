@@ -5,7 +5,7 @@ file(GLOB HYSIM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hysim/
 if(HYSIM_APP_SOURCES)
   add_executable(hysim ${HYSIM_APP_SOURCES})
   target_link_libraries(hysim PRIVATE hysim::core CLI11::CLI11 nlohmann_json::nlohmann_json hysim_warnings)
-  foreach(lib models event_driven time_stepping sdp observers observer_experiments experiments paper_experiments experiments_mpi)
+  foreach(lib models event_driven time_stepping impact_hybrid sdp observers observer_experiments experiments paper_experiments experiments_mpi)
     if(TARGET hysim::${lib})
       target_link_libraries(hysim PRIVATE hysim::${lib})
     endif()

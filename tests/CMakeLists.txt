@@ -29,7 +29,7 @@ target_link_libraries(hysim_test_support PUBLIC Catch2::Catch2)
 target_include_directories(hysim_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 set(HYSIM_TEST_LIBS hysim::core)
-foreach(lib models event_driven time_stepping sdp pwl_exact observers observer_experiments experiments paper_experiments)
+foreach(lib models event_driven time_stepping impact_hybrid sdp pwl_exact observers observer_experiments experiments paper_experiments)
   if(TARGET hysim::${lib})
     list(APPEND HYSIM_TEST_LIBS hysim::${lib})
   endif()

@@ -139,8 +139,8 @@ TEST_CASE("impact event-driven cradle: the sequential result with gaps, the simu
 TEST_CASE("impact event-driven: refusals and the safety net", "[impact_event_driven][errors]") {
   const models::MechanicalModel ball = models::ball_on_floor();
   EventDrivenOptions refused;
-  refused.interior_guard_checks = 4;
-  CHECK_THROWS_WITH(ImpactEventDriven(ball.system, refused), Catch::Contains("interior_guard_checks"));
+  refused.event_time_tolerance = 1e-6;
+  CHECK_THROWS_WITH(ImpactEventDriven(ball.system, refused), Catch::Contains("event_time_tolerance"));
   CHECK_THROWS_WITH(ImpactEventDriven(ball.system, EventDrivenOptions{}, ImpactOptions{.zeno_impacts = 2}), Catch::Contains("zeno_impacts must be >= 4"));
   ImpactEventDriven solver(ball.system, EventDrivenOptions{});
   CHECK_THROWS_WITH(solver.make_state(Vector::Constant(1, -0.5), Vector::Zero(1)), Catch::Contains("penetrates contact floor"));
@@ -153,4 +153,35 @@ TEST_CASE("impact event-driven: refusals and the safety net", "[impact_event_dri
   CHECK(resting.q[0] == 0.0);
   CHECK(resting.v[0] == 0.0);
   CHECK(arc.events().empty());
+}
+
+TEST_CASE("impact event-driven: a held contact's force that dips below zero inside one step is found by the in-step scan",
+          "[impact_event_driven][scan]") {
+  // A ball resting on the floor pushed up by 12 sin(t)^4 > g for 0.63 s from t = 1.256: with
+  // steps up to the declared time scale of 1 s, CVODE's step ends can both show a positive force.
+  LinearMechanicalSystem ball = models::ball_on_floor().system;
+  ball.F = Matrix::Identity(1, 1);
+  const auto push = [](double t, VectorRef u) {
+    const double s = std::max(0.0, std::sin(t));
+    u[0] = 12.0 * s * s * s * s;
+  };
+  const double lift_off = std::asin(std::pow(9.81 / 12.0, 0.25));
+  for (int checks : {4, 0}) {
+    EventDrivenOptions options = precise(3.0);
+    options.interior_guard_checks = checks;
+    ImpactEventDriven solver(ball, options);
+    ImpactState state = solver.make_state(Vector::Zero(1), Vector::Zero(1), 0.0, push, 1.0);
+    HybridArc arc;
+    const EventDrivenSummary summary = solver.run(state, arc);
+    REQUIRE(summary.ok());
+    INFO(checks << " interior checks: " << arc.events().size() << " events");
+    if (checks > 0) {
+      REQUIRE(!arc.events().empty());
+      CHECK(arc.event_label(0) == "contact->free");
+      CHECK(arc.event_time(0) == Approx(lift_off).epsilon(1e-9));
+    } else {
+      // Without the scan the push is stepped over (what the scan is for): the ball never leaves.
+      CHECK(arc.events().empty());
+    }
+  }
 }

@@ -88,7 +88,8 @@ TEST_CASE("Moreau-Jean ball: impact times converge at first order to the closed 
     CHECK(run.state.phases[0] == ContactPhase::contact);
     CHECK(run.state.v[0] == 0.0);  // exactly: the floor's gap is along one coordinate
     CHECK(run.state.q[0] <= 0.0);
-    CHECK(run.state.impulse[0] == Approx(9.81 * h).epsilon(1e-12));
+    // (the last step lands on t_end: h to within the rounding of t_start + k h)
+    CHECK(run.state.impulse[0] == Approx(9.81 * h).epsilon(1e-9));
     CHECK(run.summary.impacts == static_cast<long>(impacts.size()));
   }
 }

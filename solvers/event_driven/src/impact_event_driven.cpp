@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <string>
 #include <unordered_map>
 
@@ -43,8 +44,6 @@ namespace {
 void refuse_impact_options(const EventDrivenOptions& options) {
   const EventDrivenOptions defaults;
   std::string problems;
-  if (options.interior_guard_checks.value_or(0) > 0)
-    problems += "interior_guard_checks > 0: the impact solver has no in-step guard scan (its roots are CVODE's)\n";
   if (options.event_time_tolerance > 0.0) problems += "event_time_tolerance > 0: CVODE locates the roots to its own tolerance\n";
   if (options.guard_zero_band != defaults.guard_zero_band) problems += "guard_zero_band: the impact solver has no zero band\n";
   if (options.invariant_tolerance != defaults.invariant_tolerance) problems += "invariant_tolerance: the impact solver has no mode invariants\n";
@@ -109,6 +108,9 @@ struct ImpactEventDriven::Impl final : detail::CvodeProblem {
   double pending_t_inf = 0.0;
   long pending_impacts = 0;
   std::vector<long> impact_count;  // per contact, this run
+  int interior_checks = kDefaultInteriorGuardChecks;
+  Vector scan_state, g_before, g_after;
+  double scan_time = 0.0;
   double pending_ratio = 0.0, pending_last = 0.0, pending_height = 0.0, pending_spread = 0.0;
 
   Impl(const LinearMechanicalSystem& s, EventDrivenOptions o, ImpactOptions io)
@@ -146,6 +148,10 @@ struct ImpactEventDriven::Impl final : detail::CvodeProblem {
     subset.reserve(static_cast<std::size_t>(c));
     phases.assign(static_cast<std::size_t>(c), ContactPhase::free);
     projector = Matrix::Identity(n, n);
+    interior_checks = options.interior_guard_checks.value_or(kDefaultInteriorGuardChecks);
+    scan_state.setZero(2 * n);
+    g_before.setZero(c);
+    g_after.setZero(c);
   }
 
   // ---- the flow --------------------------------------------------------------------------------
@@ -454,6 +460,42 @@ struct ImpactEventDriven::Impl final : detail::CvodeProblem {
     return true;
   }
 
+  // Samples the root functions inside the last CVODE step (ta, tb]; on a falling crossing sets
+  // `contact`, scan_time and scan_state to the earliest one. False if the dense output failed.
+  bool scan_step(double ta, double tb, int& contact, detail::RunStop& stop) {
+    contact = -1;
+    if (!(tb > ta)) return true;
+    if (!detail::interpolate_or_stop(*cvode, ta, scan_state, stop)) return false;
+    roots(ta, scan_state, g_before);
+    double t_prev = ta;
+    for (int k = 1; k <= interior_checks + 1; ++k) {
+      const double tk = k == interior_checks + 1 ? tb : ta + (tb - ta) * k / (interior_checks + 1);
+      if (!detail::interpolate_or_stop(*cvode, tk, scan_state, stop)) return false;
+      roots(tk, scan_state, g_after);
+      for (int i = 0; i < c; ++i)
+        if (g_before[i] > 0.0 && g_after[i] < 0.0) {
+          contact = i;
+          break;
+        }
+      if (contact >= 0) {
+        // Bisection on the dense output between t_prev and tk for contact's root.
+        double lo = t_prev, hi = tk;
+        for (int it = 0; it < 200 && hi - lo > 4.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(hi)); ++it) {
+          const double mid = 0.5 * (lo + hi);
+          if (!detail::interpolate_or_stop(*cvode, mid, scan_state, stop)) return false;
+          roots(mid, scan_state, g_after);
+          (g_after[contact] > 0.0 ? lo : hi) = mid;
+        }
+        scan_time = hi;
+        if (!detail::interpolate_or_stop(*cvode, hi, scan_state, stop)) return false;
+        return true;
+      }
+      g_before = g_after;
+      t_prev = tk;
+    }
+    return true;
+  }
+
   // A free contact at g = 0 (to the gap tolerance) moving in, or -1.
   int approaching_contact() const {
     const double gap_tol = gap_tolerance();
@@ -559,7 +601,19 @@ EventDrivenSummary ImpactEventDriven::Impl::run(ImpactState& state, HybridArc& a
       stop.stop(Termination::non_finite_state, fmt::format("the state is not finite at t = {}", r.t));
       break;
     }
-    const bool root = outcome == detail::CvodeIntegrator::StepOutcome::root_found;
+    bool root = outcome == detail::CvodeIntegrator::StepOutcome::root_found;
+    // The in-step scan: a gap or a held force that dips below zero and back inside one step has
+    // no sign change at the step ends, so CVODE cannot see it; the dense output is sampled at
+    // interior_checks points and the first crossing found is located by bisection on it.
+    int scanned = -1;
+    if (!root && interior_checks > 0 && !(pending_contact >= 0)) {
+      if (!scan_step(r.t, t_new, scanned, stop)) break;
+      if (scanned >= 0) {
+        t_new = scan_time;
+        x = scan_state;
+        ++summary.interior_crossings;
+      }
+    }
     // The safety net: a free contact may not end a step inside its obstacle unless CVODE found
     // its root there (two crossings in one step, or a start on the gap CVODE did not see).
     if (const int missed = root ? -1 : penetrating_contact(); missed >= 0) {
@@ -586,6 +640,7 @@ EventDrivenSummary ImpactEventDriven::Impl::run(ImpactState& state, HybridArc& a
     if (!written) break;
     r.t = t_new;
     progress.step(r.t, r.j, steps_taken);
+    if (scanned >= 0) root = true;
     if (!root && !completion) {
       if (options.record_every_step && !skipping) arc.add_sample(r.t, r.j, q, x);
       continue;
@@ -603,7 +658,7 @@ EventDrivenSummary ImpactEventDriven::Impl::run(ImpactState& state, HybridArc& a
       const std::vector<int>& flags = cvode->roots_found();
       bool any_gap = false, any_force = false;
       for (int i = 0; i < c; ++i) {
-        if (!flags[static_cast<std::size_t>(i)]) continue;
+        if (scanned >= 0 ? i != scanned : !flags[static_cast<std::size_t>(i)]) continue;
         (phases[static_cast<std::size_t>(i)] == ContactPhase::contact ? any_force : any_gap) = true;
       }
       if ((any_force && !handle_release(r, why)) || (any_gap && !handle_impact(r, why))) {

@@ -165,7 +165,9 @@ struct MoreauJeanStepper::Impl {
   }
 
   // One step of size h from state; on success the state is advanced and the events recorded.
-  bool step(MoreauJeanState& s, double h, MoreauJeanStepReport& report) {
+  // t_next: the step's end time as the caller counts it (t_start + k h), so that events and
+  // samples carry the same time.
+  bool step(MoreauJeanState& s, double h, double t_next, MoreauJeanStepReport& report) {
     failure.clear();
     factorize(h);
     const double theta = opt.theta;
@@ -201,8 +203,8 @@ struct MoreauJeanStepper::Impl {
       bool coupled = false;
       for (int a = 0; a < k; ++a) {
         const int i = active[static_cast<std::size_t>(a)];
-        // The law's coefficient: e_i for an approaching contact; for one that is active but
-        // already separating (penetrated, moving out), 1 under the dissipative law (see header).
+        // The law's coefficient: e_i for an approaching contact; for one that is active while it
+        // separates (penetrated, moving out), 1 under the dissipative law (see the header).
         const double e = U_k[i] > 0.0 && opt.law == MoreauJeanLaw::dissipative ? 1.0 : restitution[i];
         b_act[a] = sys.W.col(i).dot(v_free) + e * U_k[i];
         for (int bb = 0; bb < k; ++bb) {
@@ -252,12 +254,12 @@ struct MoreauJeanStepper::Impl {
       const double tolerance = 1e-9 * scale;
       if (U > tolerance) {
         rebound[static_cast<std::size_t>(i)] = 1;
-      } else {
+      } else if (U >= -tolerance) {
         new_phases[static_cast<std::size_t>(i)] = ContactPhase::contact;
         // A contact along one coordinate at rest is at rest exactly: U = w_ij v_j = 0 means
         // v_j = 0 (the complementarity holds to rounding, which leaves |v_j| ~ 1e-17 oscillating).
-        if (const int j = single_coordinate[static_cast<std::size_t>(i)]; j >= 0 && U >= -tolerance) v_next[j] = 0.0;
-      }
+        if (const int j = single_coordinate[static_cast<std::size_t>(i)]; j >= 0) v_next[j] = 0.0;
+      }  // U < 0: a separating contact turned back into the obstacle (the dissipative law): free
     }
     for (int i = 0; i < c; ++i) {
       const double g = sys.W.col(i).dot(q_next) + sys.g0[i];
@@ -265,7 +267,6 @@ struct MoreauJeanStepper::Impl {
     }
 
     // Advance and record.
-    const double t_next = s.t + h;
     bool first_event = true;
     for (int i = 0; i < c; ++i) {
       const auto ui = static_cast<std::size_t>(i);
@@ -389,7 +390,7 @@ MoreauJeanStepReport MoreauJeanStepper::step(MoreauJeanState& state) {
   MoreauJeanStepReport report;
   impl_->arc = nullptr;
   impl_->summary = nullptr;
-  impl_->step(state, impl_->opt.h, report);
+  impl_->step(state, impl_->opt.h, state.t + impl_->opt.h, report);
   return report;
 }
 
@@ -428,13 +429,14 @@ MoreauJeanSummary MoreauJeanStepper::advance_to(double t_end, MoreauJeanState& s
   const long total = whole + (remainder ? 1 : 0);
   for (long k = 0; k < total; ++k) {
     const bool last = k + 1 == total;
-    const double step = k < whole ? h : t_end - state.t;
+    const double step = last ? t_end - state.t : h;  // the last step lands on t_end (h up to 1e-9 h)
     MoreauJeanStepReport report;
-    if (!im.step(state, step, report)) {
+    const double t_next = last ? t_end : t_start + static_cast<double>(k + 1) * h;
+    if (!im.step(state, step, t_next, report)) {
       summary.message = im.failure;
       break;
     }
-    state.t = last ? t_end : t_start + static_cast<double>(k + 1) * h;
+    state.t = t_next;
     ++summary.steps;
     if (report.active > 0) ++summary.contact_steps;
     summary.lcp_pivots += report.pivots;

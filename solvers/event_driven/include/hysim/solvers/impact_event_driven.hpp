@@ -49,10 +49,17 @@
 // Zeno stops still apply (EventDrivenOptions::zeno_events within zeno_window): an accumulation
 // that is not geometric, or not of one contact, ends the run with a message.
 //
+// In-step scan: a gap or a held force can dip below zero and come back within one CVODE step
+// (a short lift, a light touch), which leaves no sign change at the step ends for CVODE to see.
+// Each step's dense output is sampled at interior_guard_checks points (unset: 4; 0: none) and the
+// first falling crossing is located by bisection on it and handled as a root
+// (EventDrivenSummary::interior_crossings counts them). A dip shorter than the spacing of the
+// samples can still be missed: bound max_step, or declare the input's time scale.
+//
 // Options carried out as by ContactEventDriven: t_end, method, rtol, atol, max_step, max_steps,
 // max_jumps, output_interval / output_times, record_every_step, progress, zeno_events /
-// zeno_window. Refused at construction: interior_guard_checks > 0, event_time_tolerance > 0,
-// guard_zero_band and invariant_tolerance other than their defaults.
+// zeno_window, and interior_guard_checks (above). Refused at construction: event_time_tolerance
+// > 0, guard_zero_band and invariant_tolerance other than their defaults.
 //
 // Errors: ModelError for an invalid system (LinearMechanicalSystem::validate); ArgumentError for
 // refused options, a state of the wrong size, non-finite or penetrating (make_state). A contact

@@ -16,13 +16,18 @@
 // pivoting. Every contact solve is checked (status and residual); one that fails ends the run
 // with Termination::solver_failure and a message naming the step, the time and the contacts.
 //
-// The law on a separating contact (MoreauJeanOptions::law). A contact can be active while it
-// separates (penetrated by O(h), U_k > 0). With theta = 1/2 the work of the contact impulse over a
-// step is P (U_k + U_{k+1}) / 2, which Newton's law U_{k+1} = -e U_k makes P (1 - e) U_k / 2:
-// dissipative for an approaching contact, an energy gain for a separating one (measured on the
-// ball at e = 0.5, h = 1e-3: 2.6e-6 J in one step, in the micro-bounces at rest).
-//   MoreauJeanLaw::dissipative (default): e_i for U_k^i <= 0 and 1 for U_k^i > 0, so that the
-//     impulse never does positive work: with theta = 1/2 and no damping the energy never increases;
+// The law on a separating contact (MoreauJeanOptions::law). A contact can have its predicted
+// gap closed while it separates (penetrated by O(h), U_k > 0). With theta = 1/2 the work of the
+// contact impulse over a step is P (U_k + U_{k+1}) / 2, which Newton's law U_{k+1} = -e U_k makes
+// P (1 - e) U_k / 2: dissipative for an approaching contact, an energy gain for a separating one
+// (measured on the ball at e = 0.5, h = 1e-3: 2.6e-6 J in one step, in the micro-bounces at rest).
+//   MoreauJeanLaw::dissipative (default): coefficient e_i for U_k^i <= 0 and 1 for U_k^i > 0, so
+//     the impulse never does positive work: with theta = 1/2, no damping and a constant force the
+//     energy never increases from step to step (the tests check e = 0, 0.5, 0.9, 1). A separating
+//     contact that the impulse turns back (U_{k+1} = -U_k) stays "free" and reports no event; the
+//     next step's impact damps it by e_i, so micro-bounces die out and the contact comes to rest.
+//     (Excluding separating contacts from the active set instead would also do no positive work,
+//     but leaves a resting body chattering at |U| = h |a| / (1 + e) for ever: tried and measured.)
 //   MoreauJeanLaw::newton: e_i U_k^i for every active contact, as Siconos' MoreauJeanOSI with
 //     NewtonImpactNSL, to reproduce its steps.
 //

@@ -1,0 +1,81 @@
+// The hybrid strategy (simulate_impacts_hybrid) on a model of the test's own: a ball on a floor
+// lifted now and then by a force, so that it flies, bounces to rest (an accumulation) and is
+// lifted again. With the event-driven Zeno completion switched off, each accumulation is handed
+// to Moreau–Jean and each lift-off back to event-driven; the result is checked against the
+// event-driven run with completion (an independent path through the same physics).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "hysim/solvers/impact_hybrid.hpp"
+
+using namespace hysim;
+
+namespace {
+
+// m h'' = -m g + u(t), u = 12 max(0, sin t)^4: a short push each period that lifts the ball
+// when it exceeds g (from t = 1.256 for 0.63 s); it lands and bounces to rest before the next.
+LinearMechanicalSystem lifted_ball() {
+  LinearMechanicalSystem s;
+  s.M = Matrix::Identity(1, 1);
+  s.f0 = Vector::Constant(1, -9.81);
+  s.F = Matrix::Identity(1, 1);
+  s.W = Matrix::Identity(1, 1);
+  s.g0 = Vector::Zero(1);
+  s.restitution = Vector::Constant(1, 0.5);
+  s.contact_names = {"floor"};
+  return s;
+}
+
+void lift(double t, VectorRef u) {
+  const double s = std::max(0.0, std::sin(t));
+  u[0] = 12.0 * s * s * s * s;
+}
+
+}  // namespace
+
+TEST_CASE("hybrid impacts: accumulations go to Moreau-Jean and lift-offs back, logged, and the ball does what the completed event-driven run says",
+          "[impact_hybrid]") {
+  const LinearMechanicalSystem ball = lifted_ball();
+  const double t_end = 4.0 * M_PI;  // two lifts
+  HybridImpactOptions options;
+  options.event.t_end = t_end;
+  options.event.rtol = 1e-10;
+  options.event.atol = 1e-14;
+  options.impact.complete_zeno = false;
+  options.moreau_jean.h = 1e-5;
+  options.moreau_jean.record_every = 100;
+  HybridArc arc;
+  const HybridImpactSummary hybrid = simulate_impacts_hybrid(ball, Vector::Zero(1), Vector::Zero(1), options, arc, lift, 1.0);
+  INFO(hybrid.brief_report());
+  REQUIRE(hybrid.ok());
+  // Two accumulations (one per lift), each one switch there and one back at the next lift-off.
+  REQUIRE(hybrid.switches.size() >= 3);
+  CHECK(hybrid.switches[0].from == "event");
+  CHECK(hybrid.switches[0].to == "moreau-jean");
+  CHECK(hybrid.switches[1].from == "moreau-jean");
+  CHECK(hybrid.switches[1].to == "event");
+  CHECK(hybrid.accumulations.empty());
+  // The reference: event-driven throughout, accumulations completed.
+  EventDrivenOptions reference_options = options.event;
+  ImpactEventDriven reference(ball, reference_options);
+  ImpactState state = reference.make_state(Vector::Zero(1), Vector::Zero(1), 0.0, lift, 1.0);
+  HybridArc reference_arc;
+  REQUIRE(reference.run(state, reference_arc).ok());
+  REQUIRE(reference.accumulations().size() == 2);
+  // Lift-off times (contact->free) agree to the Moreau–Jean step; the final state too.
+  std::vector<double> lifts_hybrid, lifts_reference;
+  for (std::size_t i = 0; i < arc.events().size(); ++i)
+    if (arc.event_label(i) == "contact->free") lifts_hybrid.push_back(arc.event_time(i));
+  for (std::size_t i = 0; i < reference_arc.events().size(); ++i)
+    if (reference_arc.event_label(i) == "contact->free") lifts_reference.push_back(reference_arc.event_time(i));
+  REQUIRE(lifts_reference.size() == 2);
+  REQUIRE(lifts_hybrid.size() >= 2);
+  CHECK(lifts_hybrid.front() == Approx(lifts_reference.front()).margin(1e-9));  // the first lift is event-driven in both
+  CHECK(std::abs(lifts_hybrid.back() - lifts_reference.back()) < 3 * options.moreau_jean.h);
+  CHECK(std::abs(hybrid.q[0] - state.q[0]) < 1e-3);
+  // One arc through both paradigms: its times never go back.
+  long backwards = 0;
+  for (std::size_t i = 1; i < arc.size(); ++i) backwards += arc.time(i) < arc.time(i - 1);
+  CHECK(backwards == 0);
+}
