@@ -7,6 +7,7 @@
 
 #include "hysim/core/errors.hpp"
 #include "hysim/solvers/impact_event_driven.hpp"
+#include "hysim/solvers/impact_hybrid.hpp"
 #include "hysim/solvers/moreau_jean.hpp"
 #include "inclusion_runs.hpp"
 
@@ -113,6 +114,52 @@ RunReport run_moreau_jean(const models::MechanicalModel& model, const models::Me
   return run;
 }
 
+RunReport run_hybrid(const models::MechanicalModel& model, const models::MechanicalModelEntry& entry, const SimulateRequest& request) {
+  HybridImpactOptions options;
+  options.event = event_driven_options(request, model.t_end);
+  options.moreau_jean.h = request.h;
+  options.moreau_jean.theta = request.theta.value_or(0.5);
+  options.moreau_jean.gamma = request.gamma;
+  options.moreau_jean.record_every = 0;
+  if (request.samples_wanted)
+    options.moreau_jean.record_every =
+        request.output_interval > 0.0 ? static_cast<int>(std::clamp(std::round(request.output_interval / request.h), 1.0, double(INT_MAX))) : 1;
+  RunReport run;
+  HybridImpactSummary summary;
+  require_allowed(entry, [&] {
+    summary = simulate_impacts_hybrid(model.system, model.q0, model.v0, options, run.arc, model.input, model.input_time_scale);
+  });
+  run.solver = "hybrid";
+  run.solver_text = fmt::format("hybrid: event-driven impacts (CVODE {}, rtol = {}, atol = {}) and Moreau-Jean (h = {}, theta = {}, gamma = {})",
+                                to_string(options.event.method), request.rtol, request.atol, options.moreau_jean.h, options.moreau_jean.theta,
+                                options.moreau_jean.gamma);
+  run.status = std::string(to_string(summary.termination));
+  run.message = summary.message;
+  run.usable = summary.ok() || summary.termination == Termination::jump_limit;
+  run.t_final = summary.t_final;
+  run.final_mode = contact_phase_name(model.system, summary.phases);
+  run.final_state.resize(2 * model.system.dofs());
+  run.final_state << summary.q, summary.v;
+  run.jumps = static_cast<long>(run.arc.events().size());
+  run.steps = summary.event_steps + summary.moreau_jean_steps;
+  run.wall_time_s = summary.wall_time_s;
+  run.solver_figures = {{"impacts", std::to_string(summary.impacts)},
+                        {"steps", fmt::format("{} CVODE, {} Moreau-Jean", summary.event_steps, summary.moreau_jean_steps)}};
+  nlohmann::json switches = nlohmann::json::array();
+  for (const ParadigmSwitch& w : summary.switches) {
+    run.solver_figures.emplace_back("switch", fmt::format("t = {:.12g}: {} -> {} ({})", w.t, w.from, w.to, w.reason));
+    switches.push_back({{"t", w.t}, {"from", w.from}, {"to", w.to}, {"reason", w.reason}});
+  }
+  nlohmann::json accumulations = nlohmann::json::array();
+  for (const ZenoAccumulation& z : summary.accumulations)
+    accumulations.push_back({{"contact", model.system.contact_name(z.contact)}, {"t_inf", z.t_inf}, {"t_last_impact", z.t_last_impact},
+                             {"impacts", z.impacts}, {"ratio", z.ratio}, {"spread", z.spread}, {"skipped_height", z.skipped_height}});
+  run.extra = {{"rtol", request.rtol}, {"atol", request.atol}, {"h", options.moreau_jean.h}, {"theta", options.moreau_jean.theta},
+               {"gamma", options.moreau_jean.gamma}, {"impacts", summary.impacts}, {"switches", switches},
+               {"accumulations", accumulations}, {"event_steps", summary.event_steps}, {"moreau_jean_steps", summary.moreau_jean_steps}};
+  return run;
+}
+
 }  // namespace
 
 RunReport run_mechanical_model(const models::MechanicalModelEntry& entry, const ParameterValues& parameters, const SimulateRequest& request) {
@@ -122,7 +169,9 @@ RunReport run_mechanical_model(const models::MechanicalModelEntry& entry, const 
     model.q0 = request.x0->head(n);
     model.v0 = request.x0->tail(n);
   }
-  RunReport run = request.solver == "moreau-jean" ? run_moreau_jean(model, entry, request) : run_event(model, entry, request);
+  RunReport run = request.solver == "moreau-jean" ? run_moreau_jean(model, entry, request)
+                  : request.solver == "hybrid"    ? run_hybrid(model, entry, request)
+                                                  : run_event(model, entry, request);
   run.model = entry.name;
   run.states = model.states;
   run.parameter_table = entry.parameters;

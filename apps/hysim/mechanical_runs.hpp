@@ -2,6 +2,9 @@
 // How `hysim simulate` runs a mechanical model of the catalogue (hysim/models/catalogue.hpp):
 //   --solver event        : ImpactEventDriven (impacts as jumps, Zeno completed), on CVODE
 //   --solver moreau-jean  : Moreau–Jean time-stepping (--h, --theta, --gamma)
+//   --solver hybrid       : event-driven between accumulations, Moreau–Jean through them
+//                           (simulate_impacts_hybrid; both sets of options apply), switches in
+//                           the JSON under `switches`
 // Both give the same RunReport (run_report.hpp) with events labelled alike ("impact",
 // "free->contact", ...); the event-driven JSON adds `accumulations` ({contact, t_inf, impacts,
 // ratio, spread, skipped_height}), Moreau–Jean its step figures.
@@ -14,7 +17,7 @@
 
 namespace hysim::cli {
 
-/// Runs the model with request.solver ("event" or "moreau-jean"). Throws ArgumentError /
+/// Runs the model with request.solver ("event", "moreau-jean" or "hybrid"). Throws ArgumentError /
 /// ModelError for bad input.
 RunReport run_mechanical_model(const models::MechanicalModelEntry& entry, const ParameterValues& parameters,
                                const SimulateRequest& request);

@@ -92,10 +92,20 @@ SimulateRequest make_request(const SimulateArguments& args, const SimulateOption
     throw ArgumentError(fmt::format("--solver moreau needs a differential inclusion ({}); '{}' is a {}{}", models::inclusion_model_names(),
                                     args.model, kind == ModelKind::hybrid ? "hybrid automaton" : "mechanical model",
                                     kind == ModelKind::mechanical ? ": use --solver moreau-jean" : ""));
-  if (kind != ModelKind::mechanical && args.solver == "moreau-jean")
-    throw ArgumentError(fmt::format("--solver moreau-jean needs a mechanical model ({}); '{}' is a {}", models::mechanical_model_names(),
+  if (kind != ModelKind::mechanical && (args.solver == "moreau-jean" || args.solver == "hybrid"))
+    throw ArgumentError(fmt::format("--solver {} needs a mechanical model ({}); '{}' is a {}", args.solver, models::mechanical_model_names(),
                                     args.model, kind == ModelKind::hybrid ? "hybrid automaton" : "differential inclusion"));
   const bool stepping = request.solver == "moreau" || request.solver == "moreau-jean";
+  if (request.solver == "hybrid") {
+    // Both paradigms run: CVODE's options and the Moreau–Jean scheme's apply.
+    refuse_if_given(opt.law, "it sets the Moreau scheme of an inclusion, and --solver hybrid runs a mechanical model");
+    if (opt.h->count()) request.h = positive(opt.h, args.h);
+    if (opt.theta->count()) request.theta = theta_in_range(args.theta);
+    if (opt.gamma->count()) {
+      request.gamma = parse_real("--gamma", args.gamma);
+      if (!(request.gamma >= 0.0 && request.gamma <= 1.0)) throw ArgumentError(fmt::format("--gamma: must be in [0, 1], got {}", args.gamma));
+    }
+  }
   if (stepping) {
     const std::string why = fmt::format("it sets CVODE, and --solver {} runs time-stepping", request.solver);
     for (const CLI::Option* o : {opt.rtol, opt.atol, opt.method, opt.max_jumps, opt.max_steps}) refuse_if_given(o, why);
@@ -115,7 +125,8 @@ SimulateRequest make_request(const SimulateArguments& args, const SimulateOption
     const std::string why = kind == ModelKind::inclusion    ? "it sets the Moreau scheme, and this run is event-driven (--solver event; add --solver moreau)"
                             : kind == ModelKind::mechanical ? "it sets the Moreau-Jean scheme, and this run is event-driven (--solver event; add --solver moreau-jean)"
                                                             : "it sets the Moreau scheme, and a hybrid automaton runs event-driven";
-    for (const CLI::Option* o : {opt.h, opt.theta, opt.gamma, opt.law}) refuse_if_given(o, why);
+    if (request.solver != "hybrid")
+      for (const CLI::Option* o : {opt.h, opt.theta, opt.gamma, opt.law}) refuse_if_given(o, why);
     if (opt.rtol->count()) {
       request.rtol = positive(opt.rtol, args.rtol);
       if (!(request.rtol < 1.0)) throw ArgumentError(fmt::format("--rtol: must be in (0, 1), got {}", args.rtol));
@@ -192,8 +203,8 @@ void add_simulate_command(CLI::App& root) {
   auto* cmd = root.add_subcommand("simulate", "Simulate a model and report its events");
   cmd->add_option("model", args.model, "Model name (see `hysim list`)")->required();
   opt.solver = cmd->add_option("--solver", args.solver,
-                               "event (default; every model), moreau (inclusion models) or moreau-jean (mechanical models)")
-                   ->check(CLI::IsMember({"event", "moreau", "moreau-jean"}));
+                               "event (default; every model), moreau (inclusion models), moreau-jean or hybrid (mechanical models)")
+                   ->check(CLI::IsMember({"event", "moreau", "moreau-jean", "hybrid"}));
   opt.t_end = cmd->add_option("--t-end", args.t_end, "End time, > 0 (default: the model's; see hysim list --params MODEL)")->type_name("T");
   opt.x0 = cmd->add_option("--x0", args.x0, "Initial state, comma-separated, in the model's state order (see hysim list --params MODEL)")
       ->type_name("A,B,...")

@@ -7,7 +7,6 @@
 #include "hysim/core/errors.hpp"
 
 #include "hysim/models/belt_friction.hpp"
-#include "hysim/models/bouncing_ball.hpp"
 #include "hysim/models/box_billiard.hpp"
 #include "hysim/models/forced_friction.hpp"
 #include "hysim/models/mechanical_model.hpp"
@@ -16,20 +15,6 @@
 
 namespace hysim::models {
 namespace {
-
-HybridModelEntry bouncing_ball_entry() {
-  return {.name = "bouncing-ball",
-          .description = "ball dropped from 1 m, g = 9.81 m/s^2, restitution 0.8 (Zeno at t = 4.0637 s)",
-          .parameters = {{"gravity", 9.81, "m/s^2", "gravitational acceleration, > 0"},
-                         {"restitution", 0.8, "", "coefficient of restitution e in [0, 1]: v+ = -e v-"}},
-          .states = {{"h", "m"}, {"v", "m/s"}},
-          .build = [](const ParameterValues& p) {
-            return bouncing_ball({.gravity = p["gravity"], .restitution = p["restitution"]});
-          },
-          .initial_state = (Vector(2) << 1.0, 0.0).finished(),
-          .default_t_end = 5.0,
-          .allowed_states = "h >= 0 (the ball cannot start below the floor, nor on it unless rising)"};
-}
 
 HybridModelEntry thermostat_entry() {
   return {.name = "thermostat",
@@ -100,6 +85,22 @@ InclusionModelEntry forced_friction_entry() {
           }};
 }
 
+// The ball as a mechanical system (its automaton, models/bouncing_ball.hpp, is the hybrid engine's
+// test fixture): event-driven it completes the accumulation of impacts, Moreau–Jean passes it.
+MechanicalModelEntry bouncing_ball_entry() {
+  return {.name = "bouncing-ball",
+          .description = "ball dropped from 1 m, g = 9.81 m/s^2, restitution 0.8: impacts accumulate at t = 4.0637 s (Zeno), then it rests",
+          .parameters = {{"gravity", 9.81, "m/s^2", "gravitational acceleration, > 0"},
+                         {"restitution", 0.8, "", "coefficient of restitution e in [0, 1]: v+ = -e v-"}},
+          .build = [](const ParameterValues& p) {
+            MechanicalModel m = ball_on_floor({.gravity = p["gravity"], .restitution = p["restitution"], .h0 = 1.0});
+            m.name = "bouncing-ball";
+            m.t_end = 5.0;
+            return m;
+          },
+          .allowed_states = "h >= 0 (the ball cannot start below the floor)"};
+}
+
 MechanicalModelEntry impact_oscillator_entry() {
   return {.name = "impact-oscillator",
           .description = "x'' + x = cos(omega t) against a stop at x = sigma, v+ = -r v-: one impact per period at omega = 2.5",
@@ -131,9 +132,11 @@ MechanicalModelEntry newton_cradle_entry() {
 
 }  // namespace
 
-std::vector<MechanicalModelEntry> built_in_mechanical_models() { return {impact_oscillator_entry(), newton_cradle_entry()}; }
+std::vector<MechanicalModelEntry> built_in_mechanical_models() {
+  return {bouncing_ball_entry(), impact_oscillator_entry(), newton_cradle_entry()};
+}
 
-std::vector<HybridModelEntry> built_in_hybrid_models() { return {bouncing_ball_entry(), thermostat_entry(), box_billiard_entry()}; }
+std::vector<HybridModelEntry> built_in_hybrid_models() { return {thermostat_entry(), box_billiard_entry()}; }
 
 std::vector<InclusionModelEntry> built_in_inclusion_models() {
   return {belt_friction_entry(), relay_entry(), forced_friction_entry()};

@@ -2,7 +2,7 @@
 // The models the catalogue (hysim/models/catalogue.hpp) starts with; catalogue.cpp adds them, with
 // the same checks as a user's model, when the catalogue is first used.
 //
-//   for (HybridModelEntry& e : built_in_hybrid_models()) ...;   // bouncing-ball, thermostat, box-billiard
+//   for (HybridModelEntry& e : built_in_hybrid_models()) ...;   // thermostat, box-billiard
 #include <vector>
 
 #include "hysim/models/catalogue.hpp"

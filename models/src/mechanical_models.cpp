@@ -17,6 +17,8 @@ Vector MechanicalModel::x0() const {
 
 MechanicalModel ball_on_floor(const BallOnFloorParameters& p) {
   if (!(p.gravity > 0.0) || !std::isfinite(p.gravity)) throw ModelError(fmt::format("ball_on_floor: gravity must be > 0, got {}", p.gravity));
+  if (!(p.restitution >= 0.0 && p.restitution <= 1.0))
+    throw ModelError(fmt::format("ball_on_floor: restitution must be in [0, 1], got {}", p.restitution));
   if (!(p.h0 >= 0.0) || !std::isfinite(p.h0)) throw ModelError(fmt::format("ball_on_floor: h0 must be >= 0, got {}", p.h0));
   MechanicalModel m;
   m.name = "ball-on-floor";

@@ -3,6 +3,7 @@
 // quote, and the runs of `hysim simulate` (which must use the parameters, the initial state and the
 // horizon that `list --params` shows).
 #include <catch2/catch.hpp>
+#include <fmt/format.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -21,6 +22,7 @@
 #include "hysim/models/box_billiard.hpp"
 #include "hysim/models/forced_friction.hpp"
 #include "hysim/models/inclusion_model.hpp"
+#include "hysim/models/mechanical_model.hpp"
 #include "hysim/models/relay.hpp"
 #include "hysim/models/thermostat.hpp"
 #include "run_hysim.hpp"
@@ -47,9 +49,6 @@ struct LibraryModel {
 
 std::vector<LibraryModel> library_models() {
   std::vector<LibraryModel> out;
-  const models::BouncingBallParameters ball;
-  out.push_back({"bouncing-ball", true, models::bouncing_ball(), {{"gravity", ball.gravity}, {"restitution", ball.restitution}},
-                 {"h [m]", "v [m/s]"}, 0, 0.0, Vector()});
   const models::ThermostatParameters th;
   out.push_back({"thermostat", true, models::thermostat(),
                  {{"rate", th.rate}, {"heater", th.heater}, {"ambient", th.ambient}, {"switch_off", th.switch_off}, {"switch_on", th.switch_on}},
@@ -72,6 +71,26 @@ std::vector<LibraryModel> library_models() {
   const models::ForcedFrictionParameters ff;
   inclusion("forced-friction", models::forced_friction_model(), {{"k", ff.k}, {"c", ff.c}, {"Fc", ff.Fc}, {"F0", ff.F0}, {"omega", ff.omega}},
             {"x [m]", "xdot [m/s]"});
+  return out;
+}
+
+// The mechanical models as the library builds them with the catalogue's defaults.
+struct LibraryMechanicalModel {
+  std::string name;
+  models::MechanicalModel model;
+  std::map<std::string, double> defaults;
+};
+
+std::vector<LibraryMechanicalModel> library_mechanical_models() {
+  std::vector<LibraryMechanicalModel> out;
+  models::MechanicalModel ball = models::ball_on_floor({.gravity = 9.81, .restitution = 0.8, .h0 = 1.0});
+  ball.t_end = 5.0;
+  out.push_back({"bouncing-ball", ball, {{"gravity", 9.81}, {"restitution", 0.8}}});
+  const models::ImpactOscillatorParameters osc;
+  out.push_back({"impact-oscillator", models::impact_oscillator(osc), {{"omega", osc.omega}, {"r", osc.r}, {"sigma", osc.sigma}}});
+  const models::NewtonCradleParameters cradle;
+  out.push_back({"newton-cradle", models::newton_cradle(cradle),
+                 {{"balls", cradle.balls}, {"mass", cradle.mass}, {"gap", cradle.gap}, {"restitution", cradle.restitution}, {"v_first", cradle.v0}}});
   return out;
 }
 
@@ -103,7 +122,12 @@ TEST_CASE("cli: list names every model with the library's mode and transition co
     for (std::string line; std::getline(lines, line);) model_lines += line.starts_with("  ");
   }
   const std::vector<LibraryModel> models = library_models();
-  CHECK(model_lines == static_cast<int>(models.size()));
+  const std::vector<LibraryMechanicalModel> mechanical = library_mechanical_models();
+  CHECK(model_lines == static_cast<int>(models.size() + mechanical.size()));
+  for (const LibraryMechanicalModel& m : mechanical) {
+    INFO(m.name);
+    CHECK_THAT(list_line(listing, m.name), Catch::EndsWith(fmt::format("[{} dofs, {} contacts]", m.model.system.dofs(), m.model.system.contacts())));
+  }
   for (const LibraryModel& m : models) {
     INFO(m.name);
     const std::string line = list_line(listing, m.name);
@@ -127,7 +151,7 @@ TEST_CASE("cli: the figures the list's descriptions quote hold: closed forms and
     REQUIRE(at != std::string::npos);
     return std::stod(text.substr(at + marker.size()));
   };
-  {  // bouncing ball: "dropped from 1 m, g = 9.81 m/s^2, restitution 0.8 (Zeno at t = 4.0637 s)"
+  {  // bouncing ball: "dropped from 1 m, g = 9.81 m/s^2, restitution 0.8: impacts accumulate at t = 4.0637 s (Zeno), then it rests"
     const std::string line = list_line(listing, "bouncing-ball");
     const models::BouncingBallParameters p;
     CHECK(number_after(line, "dropped from ") == 1.0);
@@ -136,7 +160,24 @@ TEST_CASE("cli: the figures the list's descriptions quote hold: closed forms and
     // t_inf = t1 (1 + 2 e / (1 - e)), t1 = sqrt(2 h0 / g): 4.06370 s, quoted to 4 decimals.
     const double t_inf = std::sqrt(2.0 / p.gravity) * (1.0 + 2.0 * p.restitution / (1.0 - p.restitution));
     CHECK(models::bouncing_ball_zeno_time(p, 1.0) == Approx(t_inf).epsilon(1e-14));
-    CHECK(std::abs(number_after(line, "Zeno at t = ") - t_inf) <= 5e-5);
+    CHECK(std::abs(number_after(line, "accumulate at t = ") - t_inf) <= 5e-5);
+    // simulate completes the accumulation there, and the ball rests after it.
+    const json run = json::parse(run_ok({"simulate", "bouncing-ball", "--rtol", "1e-10", "--atol", "1e-14", "--json"}).out);
+    REQUIRE(run.at("accumulations").size() == 1);
+    CHECK(std::abs(run.at("accumulations")[0].at("t_inf").get<double>() - t_inf) <= 1e-9);
+    CHECK(run.at("final_state").at("h").get<double>() == 0.0);
+    CHECK(run.at("final_state").at("v").get<double>() == 0.0);
+    CHECK(run.at("final_mode") == "contact");
+  }
+  {  // impact oscillator: "one impact per period at omega = 2.5"
+    const std::string line = list_line(listing, "impact-oscillator");
+    CHECK(number_after(line, "at omega = ") == models::ImpactOscillatorParameters{}.omega);
+    const json run = json::parse(run_ok({"simulate", "impact-oscillator", "--rtol", "1e-10", "--atol", "1e-12", "--json"}).out);
+    const json& events = run.at("events");
+    REQUIRE(events.size() >= 20);
+    const double T = 2.0 * M_PI / 2.5;
+    for (std::size_t k = events.size() - 5; k < events.size(); ++k)
+      CHECK(events[k].at("t").get<double>() - events[k - 1].at("t").get<double>() == Approx(T).epsilon(1e-6));
   }
   {  // thermostat: "hysteresis between 18 and 22 degrees (period 4 ln 1.5 s)"; simulate's events
     // repeat with that period (rtol 1e-10: event times to about 1e-9 s, so 1e-7 s is safe).
@@ -216,8 +257,8 @@ TEST_CASE("cli: list --params shows the library's defaults, and simulate runs wi
     const json run = json::parse(run_ok({"simulate", m.name, "--json"}).out);
     for (const auto& [name, value] : m.defaults) CHECK(run.at("parameters").at(name).get<double>() == value);
     for (const auto& [name, value] : state) CHECK(run.at("initial_state").at(name).get<double>() == Approx(value).epsilon(5e-6));
-    if (run.at("status") == "reached_end_time") CHECK(run.at("t_final").get<double>() == Approx(t_end).epsilon(1e-12));
-    else CHECK(run.at("t_final").get<double>() < t_end);  // the ball's Zeno stop comes first
+    CHECK(run.at("status") == "reached_end_time");
+    CHECK(run.at("t_final").get<double>() == Approx(t_end).epsilon(1e-12));
     if (!m.hybrid) {
       CHECK(t_end == m.t_end);
       for (Eigen::Index k = 0; k < m.x0.size(); ++k) CHECK(run.at("initial_state").at(m.state[k].substr(0, m.state[k].find(' '))) == m.x0[k]);
@@ -267,4 +308,57 @@ TEST_CASE("cli: graph prints the library's mode graph: one node per mode, one ed
     }
   }
   if (!have_dot) WARN("Graphviz dot is not installed: the PNG step of `hysim graph ... | dot -Tpng` was not run");
+}
+
+TEST_CASE("cli: list --params and graph of a mechanical model show the library's defaults, state names and per-contact phases",
+          "[cli][list][graph]") {
+  for (const LibraryMechanicalModel& m : library_mechanical_models()) {
+    INFO(m.name);
+    const std::string text = run_ok({"list", "--params", m.name}).out;
+    INFO(text);
+    std::map<std::string, double> parameters;
+    std::vector<std::pair<std::string, double>> state;
+    double t_end = -1.0;
+    int section = 0;
+    std::istringstream lines(text);
+    const std::regex entry(R"(^  (\S+) +=\s+(\S+).*$)");
+    for (std::string line; std::getline(lines, line);) {
+      std::smatch match;
+      if (line.starts_with("parameters")) section = 1;
+      else if (line.starts_with("state")) section = 2;
+      else if (line.starts_with("end time (--t-end): ")) t_end = std::stod(line.substr(20)), section = 0;
+      else if (section && std::regex_match(line, match, entry)) {
+        if (section == 1) parameters[match[1]] = std::stod(match[2]);
+        else state.emplace_back(match[1], std::stod(match[2]));
+      }
+    }
+    CHECK(parameters.size() == m.defaults.size());
+    for (const auto& [name, value] : m.defaults) {
+      INFO("parameter " << name);
+      REQUIRE(parameters.contains(name));
+      CHECK(std::abs(parameters[name] - value) <= 5e-6 * std::abs(value));
+    }
+    // The state is [q; v] under the model's own names, at the model's initial state.
+    REQUIRE(state.size() == m.model.states.size());
+    const Vector x0 = m.model.x0();
+    for (std::size_t k = 0; k < state.size(); ++k) {
+      CHECK(state[k].first == m.model.states[k].name);
+      CHECK(state[k].second == Approx(x0[static_cast<Eigen::Index>(k)]).margin(5e-6));
+    }
+    CHECK(t_end == Approx(m.model.t_end).epsilon(5e-6));
+    // simulate with no option runs to that horizon from that state, with both paradigms.
+    for (const std::string solver : {"event", "moreau-jean"}) {
+      const json run = json::parse(run_ok({"simulate", m.name, "--solver", solver, "--json"}).out);
+      CHECK(run.at("status") == "reached_end_time");
+      CHECK(run.at("t_final").get<double>() == Approx(m.model.t_end).epsilon(1e-12));
+      for (const auto& [name, value] : m.defaults) CHECK(run.at("parameters").at(name).get<double>() == value);
+    }
+    // graph: one cluster per contact with its two phases and three labelled edges.
+    const std::string dot = run_ok({"graph", m.name}).out;
+    for (int i = 0; i < m.model.system.contacts(); ++i) {
+      const std::string c = m.model.system.contact_name(i);
+      CHECK_THAT(dot, Catch::Contains(fmt::format("subgraph \"cluster_{}\"", c)));
+      CHECK_THAT(dot, Catch::Contains(fmt::format("\"{0}/free\" -> \"{0}/contact\"", c)));
+    }
+  }
 }

@@ -34,9 +34,10 @@
 //     t_inf = t_k + (t_k - t_{k-1}) rho / (1 - rho),  rho = (t_k - t_{k-1}) / (t_{k-1} - t_{k-2}) < 1.
 //     The estimate is checked: the predictions of the last ImpactOptions::zeno_impacts impacts
 //     must agree to zeno_time_tolerance (relative to max(1, |t_inf|)), and the approach speeds
-//     must decay with the same ratio (to 1e-3). The spread of the predictions is reported: it is
-//     the estimate's uncertainty, and it follows CVODE's tolerances (the ball at rtol 1e-10, atol
-//     1e-14: t_inf within 1e-9). It is used only when
+//     must decay with the same ratio (to 1e-3). The spread of the predictions is reported; the
+//     estimate is as good as the impact times it comes from, so it follows CVODE's tolerances
+//     (measured on the ball, e = 0.8: t_inf off by 7e-7 at the default rtol 1e-8, atol 1e-10, with a
+//     spread of 4e-7; by 2e-10 at rtol 1e-10, atol 1e-14; e = 0.9: 7e-10). It is used only when
 //     the free motion pushes the contact in (a_n = -w_i^T a_free > 0) and the first bounce it
 //     would skip, (rho U_k)^2 / (2 a_n), is at most zeno_skip_height: the skipped motion is that
 //     small, and the accumulation record says how small. Then the state is projected onto U_i = 0
@@ -79,7 +80,7 @@ namespace hysim {
 struct ImpactOptions {
   bool complete_zeno = true;          ///< false: stop at an accumulation (Termination::zeno)
   int zeno_impacts = 6;               ///< impacts of one contact whose predictions of t_inf must agree, >= 4
-  double zeno_time_tolerance = 1e-8;  ///< how well (relative to max(1, |t_inf|)), in (0, 1e-2)
+  double zeno_time_tolerance = 1e-6;  ///< how well (relative to max(1, |t_inf|)), in (0, 1e-2)
   /// The highest bounce a completion may skip, in the gaps' unit (1e-5: 10 um for a model in m);
   /// 0 never completes.
   double zeno_skip_height = 1e-5;
