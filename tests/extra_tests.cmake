@@ -21,7 +21,7 @@ function(hysim_expect_exit name code regex)
 endfunction()
 hysim_expect_exit(cli_unknown_model 2 "unknown model 'no-such-model'" simulate no-such-model)
 hysim_expect_exit(cli_unknown_command 2 "unknown command 'frobnicate'" frobnicate)
-hysim_expect_exit(cli_bouncing_ball_zeno 0 "status       zeno" simulate bouncing-ball)
+hysim_expect_exit(cli_bouncing_ball_accumulation 0 "accumulation floor: t_inf = 4.0637" simulate bouncing-ball)
 hysim_expect_exit(cli_thermostat_jump_limit 0 "status       jump_limit" simulate thermostat --max-jumps 3)
 hysim_expect_exit(cli_thermostat_step_limit 1 "status       solver_failure" simulate thermostat --max-steps 5)
 

@@ -300,12 +300,21 @@ TEST_CASE("cli: design verdicts have exact exit codes: certified 0, not certifie
 }
 
 TEST_CASE("cli: Zeno and the jump limit are documented outcomes, exit 0, and their files are written", "[cli]") {
-  SECTION("bouncing ball: Zeno near the accumulation time t = t1 (1 + 2e/(1-e)) = 9 sqrt(2/9.81)") {
+  SECTION("bouncing ball: the accumulation at t = t1 (1 + 2e/(1-e)) = 9 sqrt(2/9.81) completed, then at rest to --t-end") {
     const Run run = run_hysim({"simulate", "bouncing-ball", "--json"});
     CHECK(run.exit_code == 0);
     const json out = json::parse(run.out);
-    CHECK(out.at("status") == "zeno");
-    CHECK(std::abs(out.at("t_final").get<double>() - 9.0 * std::sqrt(2.0 / 9.81)) < 1e-3);
+    CHECK(out.at("status") == "reached_end_time");
+    REQUIRE(out.at("accumulations").size() == 1);
+    CHECK(std::abs(out.at("accumulations")[0].at("t_inf").get<double>() - 9.0 * std::sqrt(2.0 / 9.81)) < 1e-5);
+  }
+  SECTION("bouncing ball with the accumulation stepped over by Moreau-Jean: at rest too") {
+    const Run run = run_hysim({"simulate", "bouncing-ball", "--solver", "moreau-jean", "--json"});
+    CHECK(run.exit_code == 0);
+    const json out = json::parse(run.out);
+    CHECK(out.at("status") == "reached_end_time");
+    CHECK(out.at("final_mode") == "contact");
+    CHECK(out.at("final_state").at("v").get<double>() == 0.0);
   }
   SECTION("thermostat --max-jumps 3: jump_limit after three switches, alternating") {
     const fs::path dir = scratch_directory("jump_limit");

@@ -66,7 +66,15 @@ void check_ball_run(const json& j, const fs::path& arc_csv, const fs::path& even
   const json& events = j.at("events");
   REQUIRE(events.size() >= static_cast<std::size_t>(std::min<long>(max_jumps, checked_impacts)));
   CHECK(j.at("jumps").get<std::size_t>() == events.size());
-  for (std::size_t k = 0; k < events.size(); ++k) {
+  // Impacts, then (once the accumulation is completed) the move to persistent contact at t_inf.
+  std::size_t impacts = events.size();
+  if (!events.empty() && events.back().at("guard") == "free->contact") {
+    impacts = events.size() - 1;
+    CHECK(events.back().at("x_plus").at("h").get<double>() == 0.0);
+    CHECK(events.back().at("x_plus").at("v").get<double>() == 0.0);
+    CHECK(events.back().at("to") == "contact");
+  }
+  for (std::size_t k = 0; k < impacts; ++k) {
     const json& e = events[k];
     INFO("impact " << k + 1 << " at " << e.at("t").get<double>());
     CHECK(e.at("guard") == "impact");
@@ -115,7 +123,16 @@ void check_ball_run(const json& j, const fs::path& arc_csv, const fs::path& even
   }
   CHECK(off == 0);
   CHECK(pairs == 2 * static_cast<long>(events.size()));
-  CHECK(grid >= static_cast<long>(std::floor(j.at("t_final").get<double>() / output_interval)));
+  // Every grid time has its row, except inside a completed accumulation, whose bounces were not
+  // simulated (no samples between the last impact and t_inf).
+  double skipped = 0.0;
+  if (j.contains("accumulations"))
+    for (const json& z : j.at("accumulations")) skipped += z.at("t_inf").get<double>() - z.at("t_last_impact").get<double>();
+  CHECK(grid >= static_cast<long>(std::floor(j.at("t_final").get<double>() / output_interval) - std::ceil(skipped / output_interval)));
+  for (std::size_t i = 0; i < arc.size(); ++i)
+    if (j.contains("accumulations"))
+      for (const json& z : j.at("accumulations"))
+        CHECK_FALSE((t[i] > z.at("t_last_impact").get<double>() && t[i] < z.at("t_inf").get<double>()));
   // Every grid row up to the 20th impact (or the end) was compared.
   CHECK(checked >= static_cast<long>(std::floor(std::min(j.at("t_final").get<double>(), last_checked) / output_interval)));
 }
@@ -135,11 +152,17 @@ TEST_CASE("cli: simulate bouncing-ball --t-end 5 --rtol 1e-10 --atol --method bd
     CHECK(j.at("method") == method);
     CHECK(j.at("rtol").get<double>() == 1e-10);
     CHECK(j.at("atol").get<double>() == 1e-14);
-    // README: the Zeno stop at t_inf = 4.0637 s (4 decimals); t_inf = t1 (1 + 2 e / (1 - e)).
-    CHECK(j.at("status") == "zeno");
+    // README: the impacts accumulate at t_inf = 4.0637 s (4 decimals), t_inf = t1 (1 + 2 e / (1 - e));
+    // the run completes the accumulation there (to 1e-9 at these tolerances) and reaches --t-end.
+    CHECK(j.at("status") == "reached_end_time");
+    CHECK(j.at("t_final").get<double>() == 5.0);
     const double t_inf = models::bouncing_ball_zeno_time(ball.p, 1.0);
     CHECK(std::abs(t_inf - 4.0637) <= 5e-5);
-    CHECK(std::abs(j.at("t_final").get<double>() - 4.0637) <= 5e-5);
+    REQUIRE(j.at("accumulations").size() == 1);
+    CHECK(std::abs(j.at("accumulations")[0].at("t_inf").get<double>() - t_inf) <= 1e-9);
+    CHECK(j.at("accumulations")[0].at("contact") == "floor");
+    CHECK(j.at("final_state").at("h").get<double>() == 0.0);
+    CHECK(j.at("final_state").at("v").get<double>() == 0.0);
     check_ball_run(j, arc, events, 0.01, 1000);
   }
 }

@@ -3,5 +3,5 @@ cmake_minimum_required(VERSION 3.25)
 project(hysim_package_consumer CXX)
 find_package(hysim REQUIRED)
 add_executable(consumer main.cpp)
-target_link_libraries(consumer PRIVATE hysim::core hysim::event_driven hysim::time_stepping hysim::sdp
+target_link_libraries(consumer PRIVATE hysim::core hysim::event_driven hysim::time_stepping hysim::impact_hybrid hysim::sdp
                                        hysim::observers hysim::models hysim::pwl_exact hysim::experiments)

@@ -1,8 +1,9 @@
 // Builds against an installed hysim and touches every library: a user's own automaton simulated
 // event-driven, a relay inclusion by Moreau time-stepping, an observer designed through CSDP, a
 // user's own time-dependent gate run in pieces with a sampler, the online PWL observer, the exact
-// PWL paradigm, an experiment log written and read back, and the model catalogue with a model of
-// the user's own joining it.
+// PWL paradigm, an experiment log written and read back, the model catalogue with a model of
+// the user's own joining it, and a mechanical system of the user's own with impacts (a mass
+// bouncing between two stops) in both paradigms and the hybrid strategy.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -19,6 +20,7 @@
 #include "hysim/experiments/experiment_log.hpp"
 #include "hysim/observers/sampled_pwl_observer.hpp"
 #include "hysim/solvers/pwl_exact.hpp"
+#include "hysim/solvers/impact_hybrid.hpp"
 
 int main() {
   using namespace hysim;
@@ -118,7 +120,7 @@ int main() {
                                  .initial_state = Vector::Zero(1),
                                  .default_t_end = 3.5});
   const models::HybridModelEntry* entry = models::find_hybrid_model("sawtooth");
-  const models::HybridModelEntry* ball = models::find_hybrid_model("bouncing-ball");
+  const models::MechanicalModelEntry* ball = models::find_mechanical_model("bouncing-ball");
   bool catalogue_ok = entry && ball;
   if (catalogue_ok) {
     const HybridAutomaton from_catalogue = entry->automaton(entry->defaults());
@@ -128,7 +130,34 @@ int main() {
   }
   std::printf("catalogue: %s\n", models::model_names().c_str());
 
+  // A unit mass between stops at x = -1 and x = 1, launched at 2 m/s without forces, e = 1:
+  // it crosses the 2 m between the stops in 1 s, so impacts at t = 0.5, 1.5, 2.5 (x = 1, -1, 1).
+  LinearMechanicalSystem shuttle{.M = Matrix::Identity(1, 1),
+                                 .W = (Matrix(1, 2) << -1.0, 1.0).finished(),
+                                 .g0 = Vector::Constant(2, 1.0),
+                                 .restitution = Vector::Constant(2, 1.0),
+                                 .contact_names = {"right", "left"}};
+  EventDrivenOptions impact_options;
+  impact_options.t_end = 3.0;
+  ImpactEventDriven shuttle_solver(shuttle, impact_options);
+  ImpactState shuttle_state = shuttle_solver.make_state(Vector::Zero(1), Vector::Constant(1, 2.0));
+  HybridArc shuttle_arc;
+  const bool shuttle_event = shuttle_solver.run(shuttle_state, shuttle_arc).ok() && shuttle_arc.events().size() == 3 &&
+                             std::abs(shuttle_arc.event_time(1) - 1.5) < 1e-8 && shuttle_arc.event_label(1) == "left:impact";
+  MoreauJeanOptions mj;
+  mj.h = 1e-4;
+  mj.t_end = 3.0;
+  MoreauJeanState mj_state = make_moreau_jean_state(shuttle, Vector::Zero(1), Vector::Constant(1, 2.0));
+  HybridArc mj_arc;
+  const bool shuttle_mj = simulate_moreau_jean(shuttle, mj_state, mj, mj_arc).ok() && std::abs(mj_state.v[0] - shuttle_state.v[0]) < 1e-9 &&
+                          std::abs(mj_state.q[0] - shuttle_state.q[0]) < 1e-3;
+  HybridImpactOptions hybrid_options;
+  hybrid_options.event = impact_options;
+  HybridArc hybrid_arc;
+  const bool shuttle_hybrid = simulate_impacts_hybrid(shuttle, Vector::Zero(1), Vector::Constant(1, 2.0), hybrid_options, hybrid_arc).ok();
+  std::printf("shuttle: event %d, moreau-jean %d, hybrid %d\n", shuttle_event, shuttle_mj, shuttle_hybrid);
+
   const bool ok = summary.ok() && arc.events().size() == 3 && stepped.ok() && state.x[0] == 0.0 && design.ok() &&
-                  gate_ok && exact.ok() && last_error < 0.05 && log_ok && catalogue_ok;  // |e(0)| = 0.5; the hold of y leaves O(h)
+                  gate_ok && exact.ok() && last_error < 0.05 && log_ok && catalogue_ok && shuttle_event && shuttle_mj && shuttle_hybrid;  // |e(0)| = 0.5; the hold of y leaves O(h)
   return ok ? 0 : 1;
 }

@@ -389,6 +389,13 @@ struct ImpactEventDriven::Impl final : detail::CvodeProblem {
     Vector U_minus(static_cast<Eigen::Index>(touched.size()));
     for (std::size_t a = 0; a < touched.size(); ++a) U_minus[static_cast<Eigen::Index>(a)] = sys.W.col(touched[a]).dot(x.tail(n));
     for (std::size_t a = 0; a < touched.size(); ++a) x.tail(n) += MinvW.col(touched[a]) * z_sub[static_cast<Eigen::Index>(a)];
+    // Newton's law holds exactly where it can be written exactly: a contact along one coordinate
+    // that took an impulse leaves with v_j+ = -e v_j- (the sum above leaves an ulp or two).
+    for (std::size_t a = 0; a < touched.size(); ++a) {
+      const int i = touched[a];
+      const int j = single_coordinate[static_cast<std::size_t>(i)];
+      if (j >= 0 && z_sub[static_cast<Eigen::Index>(a)] > 0.0) x[n + j] = -sys.restitution[i] * before[n + j];
+    }
     // Rebounds are impacts; contacts that end at U = 0 are sorted at the acceleration level.
     std::vector<int> resting, rebounding;
     const double tolerance = velocity_tolerance(speed_scale);
