@@ -8,7 +8,7 @@ out=$2
 hysim="$build/apps/hysim"
 mkdir -p "$out"
 
-echo "== Bouncing ball (event-driven, CVODE root-finding): impacts and Zeno detection"
+echo "== Bouncing ball (event-driven, CVODE root-finding): impacts and their accumulation (Zeno) completed"
 "$hysim" simulate bouncing-ball --t-end 5 --rtol 1e-10 --atol 1e-14 --output-interval 0.002 \
   --out "$out/bouncing_ball.csv" --events-out "$out/bouncing_ball_events.csv" --json > "$out/bouncing_ball.json"
 python3 - "$out/bouncing_ball.json" <<'PY'
@@ -17,9 +17,12 @@ r = json.load(open(sys.argv[1]))
 g, e, h0 = 9.81, 0.8, 1.0
 t1 = math.sqrt(2 * h0 / g)
 t_inf = t1 * (1 + 2 * e / (1 - e))
-exact = [t1 + sum(2 * e**i * t1 for i in range(1, k)) for k in range(1, len(r["events"]) + 1)]
-errs = [abs(ev["t"] - ex) for ev, ex in zip(r["events"], exact)][:20]
-print(f"status {r['status']} at t = {r['t_final']:.10f} s (analytic t_inf = {t_inf:.10f} s), {len(r['events'])} impacts")
+impacts = [ev for ev in r["events"] if ev["guard"] == "impact"]
+exact = [t1 + sum(2 * e**i * t1 for i in range(1, k)) for k in range(1, len(impacts) + 1)]
+errs = [abs(ev["t"] - ex) for ev, ex in zip(impacts, exact)][:20]
+z = r["accumulations"][0]
+print(f"status {r['status']} at t = {r['t_final']:.10f} s, {len(impacts)} impacts; accumulation completed at "
+      f"t_inf = {z['t_inf']:.10f} s (analytic {t_inf:.10f} s), then h = {r['final_state']['h']}, v = {r['final_state']['v']}")
 print(f"worst error of the first {len(errs)} impact times: {max(errs):.3e} s")
 PY
 
@@ -62,5 +65,8 @@ done
 
 echo
 bash "$here/reproduce_inclusions.sh" "$build" "$out"
+
+echo
+bash "$here/reproduce_impacts.sh" "$build" "$out"
 
 echo "results in $out"
