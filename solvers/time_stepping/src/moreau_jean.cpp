@@ -101,6 +101,7 @@ struct MoreauJeanStepper::Impl {
   std::vector<ContactPhase> new_phases;
   std::vector<char> rebound;
   std::vector<int> single_coordinate;  // per contact: the one q_j its gap depends on, or -1
+  std::vector<double> w_norm;          // per contact: |w_i|_1
   LcpSolver lcp;
   std::string failure;
 
@@ -135,6 +136,8 @@ struct MoreauJeanStepper::Impl {
     new_phases.assign(static_cast<std::size_t>(c), ContactPhase::free);
     rebound.assign(static_cast<std::size_t>(c), 0);
     single_coordinate.assign(static_cast<std::size_t>(c), -1);
+    w_norm.assign(static_cast<std::size_t>(c), 0.0);
+    for (int i = 0; i < c; ++i) w_norm[static_cast<std::size_t>(i)] = sys.W.col(i).cwiseAbs().sum();
     for (int i = 0; i < c; ++i) {
       Eigen::Index j = 0;
       if ((sys.W.col(i).array() != 0.0).count() == 1) {
@@ -246,11 +249,14 @@ struct MoreauJeanStepper::Impl {
       new_phases[static_cast<std::size_t>(i)] = ContactPhase::free;
       rebound[static_cast<std::size_t>(i)] = 0;
     }
+    const double velocity_scale = std::max(s.v.cwiseAbs().maxCoeff(), v_next.cwiseAbs().maxCoeff());
     for (int a = 0; a < k; ++a) {
       const int i = active[static_cast<std::size_t>(a)];
       if (!(P[i] > 0.0)) continue;
       const double U = sys.W.col(i).dot(v_next);
-      const double scale = std::max(std::abs(U_k[i]), std::abs(b_act[a]));
+      // Rounding in U is relative to the velocities it is made of, not to U itself (a contact of
+      // a body moving with its neighbour has U = 0 from two large velocities).
+      const double scale = std::max({std::abs(U_k[i]), std::abs(b_act[a]), w_norm[static_cast<std::size_t>(i)] * velocity_scale});
       const double tolerance = 1e-9 * scale;
       if (U > tolerance) {
         rebound[static_cast<std::size_t>(i)] = 1;
