@@ -2,6 +2,8 @@
 #   build/release/benchmarks/event_driven_benchmark --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 find_package(benchmark REQUIRED)
 file(GLOB HYSIM_BENCHMARK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cpp)
+# Not a Google Benchmark, and optional (HYSIM_BENCHMARK_SICONOS below).
+list(FILTER HYSIM_BENCHMARK_SOURCES EXCLUDE REGEX "/impact_siconos_benchmark\\.cpp$")
 set(HYSIM_BENCHMARK_LIBS hysim::core)
 foreach(lib models event_driven time_stepping sdp pwl_exact observers experiments)
   if(TARGET hysim::${lib})
@@ -38,3 +40,32 @@ endif()
 # executable, one JSON line); scripts/rotor_yardstick.sh runs the two side by side.
 add_executable(rotor_yardstick_run rotor_yardstick_run.cpp)
 target_link_libraries(rotor_yardstick_run PRIVATE ${HYSIM_BENCHMARK_LIBS} hysim_warnings)
+
+# hysim's Moreau–Jean step against Siconos' MoreauJeanOSI on the same models in the same run
+# (plain executable; scripts/impact_siconos.sh builds and runs it). Optional: Siconos comes from
+# Debian's libsiconos-kernel-dev and is linked directly, not through Siconos' CMake package (which
+# sets C++11). siconos_twin.cpp, the only file that includes Siconos' headers, is compiled as
+# C++17: Boost 1.74's uBLAS, under Siconos' matrices, calls std::allocator::construct (gone in C++20).
+option(HYSIM_BENCHMARK_SICONOS "Build impact_siconos_benchmark (hysim vs Siconos' MoreauJeanOSI; needs libsiconos-kernel-dev)" OFF)
+if(HYSIM_BENCHMARK_SICONOS)
+  find_path(SICONOS_KERNEL_INCLUDE_DIR SiconosKernel.hpp PATH_SUFFIXES siconos/kernel)
+  find_path(SICONOS_NUMERICS_INCLUDE_DIR NumericsMatrix.h PATH_SUFFIXES siconos/numerics)
+  find_path(SICONOS_CONFIG_INCLUDE_DIR SiconosConfig.h PATH_SUFFIXES siconos)
+  find_library(SICONOS_KERNEL_LIBRARY siconos_kernel)
+  find_library(SICONOS_NUMERICS_LIBRARY siconos_numerics)
+  foreach(var SICONOS_KERNEL_INCLUDE_DIR SICONOS_NUMERICS_INCLUDE_DIR SICONOS_CONFIG_INCLUDE_DIR SICONOS_KERNEL_LIBRARY
+              SICONOS_NUMERICS_LIBRARY)
+    if(NOT ${var})
+      message(FATAL_ERROR "HYSIM_BENCHMARK_SICONOS=ON but Siconos was not found (${var}): install it with "
+                          "'apt-get install libsiconos-kernel-dev' (Debian 12: Siconos 4.4), or configure with -DHYSIM_BENCHMARK_SICONOS=OFF")
+    endif()
+  endforeach()
+  message(STATUS "Siconos: ${SICONOS_KERNEL_LIBRARY}, headers in ${SICONOS_KERNEL_INCLUDE_DIR}")
+  add_library(hysim_siconos_twin STATIC siconos_twin.cpp)
+  set_target_properties(hysim_siconos_twin PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF UNITY_BUILD OFF)
+  target_include_directories(hysim_siconos_twin SYSTEM PRIVATE ${SICONOS_KERNEL_INCLUDE_DIR} ${SICONOS_NUMERICS_INCLUDE_DIR}
+                             ${SICONOS_CONFIG_INCLUDE_DIR})
+  target_link_libraries(hysim_siconos_twin PRIVATE Boost::headers ${SICONOS_KERNEL_LIBRARY} ${SICONOS_NUMERICS_LIBRARY} hysim_warnings)
+  add_executable(impact_siconos_benchmark impact_siconos_benchmark.cpp)
+  target_link_libraries(impact_siconos_benchmark PRIVATE hysim_siconos_twin hysim::models hysim::time_stepping hysim_warnings)
+endif()
