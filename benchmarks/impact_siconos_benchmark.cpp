@@ -199,7 +199,7 @@ int main(int argc, char** argv) {
   std::printf("hysim Moreau-Jean vs Siconos MoreauJeanOSI + LCP (Lemke): theta = %g, gamma = %g, Newton's law on every active contact;\n"
               "median process CPU ns/step over %d interleaved repetitions; cores allowed: %s\n",
               theta, gamma_, reps, affinity().c_str());
-  std::printf("%-9s %6s %7s %6s | %8s %8s %6s | %8s %6s | %8s %8s %9s\n", "model", "steps", "h", "active", "hysim", "siconos", "ratio",
+  std::printf("%-10s %6s %7s %6s | %8s %8s %6s | %8s %6s | %8s %8s %9s\n", "model", "steps", "h", "active", "hysim", "siconos", "ratio",
               "sic/ball", "ratio", "max|dq|", "max|dv|", "tie-free");
   bool same = true;
   std::vector<double> ns_x, hysim_ns;
@@ -257,7 +257,7 @@ int main(int argc, char** argv) {
       if (cs.is_cradle) std::snprintf(per_ball, sizeof per_ball, "%8.0f %6.1f", median(samples[2]), median(samples[2]) / hy);
       char tie_free_text[24] = "        -";
       if (cs.is_cradle) std::snprintf(tie_free_text, sizeof tie_free_text, "%9.1e", tie_free);
-      std::printf("%-9s %6ld %7.0e %6ld | %8.1f %8.0f %6.1f | %s | %8.1e %8.1e %s %s\n", cs.name.c_str(), cs.steps, cs.h,
+      std::printf("%-10s %6ld %7.0e %6ld | %8.1f %8.0f %6.1f | %s | %8.1e %8.1e %s %s\n", cs.name.c_str(), cs.steps, cs.h,
                   last[0].contact_steps, hy, si, si / hy, per_ball, dq, dv, tie_free_text, ok ? "ok" : "DIFFERENT");
       std::fflush(stdout);
       if (cs.is_cradle) {
