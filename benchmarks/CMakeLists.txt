@@ -23,6 +23,8 @@ target_link_libraries(cvode_twin_benchmark PRIVATE SUNDIALS::cvode_shared SUNDIA
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(work_precision work_precision.cpp)
 target_link_libraries(work_precision PRIVATE ${HYSIM_BENCHMARK_LIBS} nlohmann_json::nlohmann_json hysim_warnings)
+add_executable(impact_work_precision impact_work_precision.cpp)
+target_link_libraries(impact_work_precision PRIVATE ${HYSIM_BENCHMARK_LIBS} hysim::impact_hybrid nlohmann_json::nlohmann_json hysim_warnings)
 add_executable(chain_scaling chain_scaling.cpp)
 target_link_libraries(chain_scaling PRIVATE ${HYSIM_BENCHMARK_LIBS} nlohmann_json::nlohmann_json hysim_warnings)
 add_executable(fe_beam_scaling fe_beam_scaling.cpp)

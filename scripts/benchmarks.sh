@@ -26,7 +26,7 @@ fi
 if ! grep -q '^CMAKE_BUILD_TYPE:STRING=Release' "$build/CMakeCache.txt"; then
   echo "warning: $build is not a Release tree; timings will not mean much" >&2
 fi
-targets=(work_precision chain_scaling fe_beam_scaling observer_step_benchmark moreau_benchmark cvode_twin_benchmark event_driven_benchmark)
+targets=(work_precision impact_work_precision chain_scaling fe_beam_scaling observer_step_benchmark moreau_benchmark cvode_twin_benchmark event_driven_benchmark)
 cmake --build "$build" -j2 --target "${targets[@]}"
 bin="$build/benchmarks"
 start=$(date +%s)
@@ -41,6 +41,8 @@ fi
 
 echo "== work_precision"
 "$bin/work_precision" "${wp[@]}" --out "$out"
+echo "== impact_work_precision"
+"$bin/impact_work_precision" $([ $quick = 1 ] && echo --quick) --out "$out"
 echo "== chain_scaling"
 "$bin/chain_scaling" $([ $quick = 1 ] && echo --quick) --out "$out"
 echo "== fe_beam_scaling"

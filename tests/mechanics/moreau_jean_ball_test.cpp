@@ -55,8 +55,8 @@ TEST_CASE("Moreau-Jean ball: impact times converge at first order to the closed 
           "[moreau_jean][ball]") {
   const models::BouncingBallParameters closed{.gravity = 9.81, .restitution = 0.9};
   const double t_inf = models::bouncing_ball_zeno_time(closed, 1.0);
-  double previous_error = 0.0, previous_settle = 0.0;
-  for (double h : {1e-3, 1e-4}) {
+  double previous_error = 0.0, first_settle = 0.0, last_settle = 0.0;
+  for (double h : {1e-3, 1e-4, 1e-5}) {
     INFO("h = " << h);
     BallRun run = run_ball(h, 11.0, 0.9, 0);  // t_inf = 8.58; 11 s is a whole number of steps
     REQUIRE(run.summary.ok());
@@ -75,16 +75,17 @@ TEST_CASE("Moreau-Jean ball: impact times converge at first order to the closed 
     if (previous_error > 0.0) CHECK(previous_error / error > 5.0);  // first order: 10 for h / 10
     previous_error = error;
     // Zeno is passed: the last event is the move to persistent contact, after t_inf by O(h) (the
-    // last bounces inside the O(h) penetration; measured 314 h at h = 1e-3, 377 h at 1e-4), and
-    // the run reached its end with the ball resting, its impulse the weight over one step.
+    // last bounces inside the O(h) penetration; measured 53 h, 116 h and 91 h at h = 1e-3, 1e-4,
+    // 1e-5: first order, not monotonically), and the run reached its end with the ball resting,
+    // its impulse the weight over one step.
     REQUIRE(!run.arc.events().empty());
     CHECK(run.arc.event_label(run.arc.events().size() - 1) == "free->contact");
     const double settled = run.arc.event_time(run.arc.events().size() - 1);
     INFO("persistent contact from t = " << settled << ", t_inf = " << t_inf);
     CHECK(settled > t_inf);
-    CHECK(settled - t_inf < 500 * h);
-    if (previous_settle > 0.0) CHECK(previous_settle / (settled - t_inf) > 5.0);
-    previous_settle = settled - t_inf;
+    CHECK(settled - t_inf < 200 * h);
+    if (first_settle == 0.0) first_settle = settled - t_inf;
+    last_settle = settled - t_inf;
     CHECK(run.state.phases[0] == ContactPhase::contact);
     CHECK(run.state.v[0] == 0.0);  // exactly: the floor's gap is along one coordinate
     CHECK(run.state.q[0] <= 0.0);
@@ -92,6 +93,7 @@ TEST_CASE("Moreau-Jean ball: impact times converge at first order to the closed 
     CHECK(run.state.impulse[0] == Approx(9.81 * h).epsilon(1e-9));
     CHECK(run.summary.impacts == static_cast<long>(impacts.size()));
   }
+  CHECK(first_settle / last_settle > 20.0);  // two decades of h: at least 20 of the ideal 100
 }
 
 // The largest energy rise from one step to the next.

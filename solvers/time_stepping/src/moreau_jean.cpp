@@ -102,6 +102,12 @@ struct MoreauJeanStepper::Impl {
   std::vector<char> rebound;
   std::vector<int> single_coordinate;  // per contact: the one q_j its gap depends on, or -1
   std::vector<double> w_norm;          // per contact: |w_i|_1
+  // Contacts touch few coordinates (a chain: two each): their gradients, and Mhat^{-1} w_i when
+  // Mhat is diagonal, are kept as their non-zeros, so that a step costs O(non-zeros), not O(n c).
+  std::vector<std::vector<std::pair<int, double>>> w_nonzeros, minv_w_nonzeros;
+  bool mhat_diagonal = false;
+  Vector mhat_inverse;     // 1 / diag(Mhat), when diagonal
+  Vector free_increment;   // h Mhat^{-1} f0, when f0 is the only force (no C, K, input)
   LcpSolver lcp;
   std::string failure;
 
@@ -138,6 +144,11 @@ struct MoreauJeanStepper::Impl {
     single_coordinate.assign(static_cast<std::size_t>(c), -1);
     w_norm.assign(static_cast<std::size_t>(c), 0.0);
     for (int i = 0; i < c; ++i) w_norm[static_cast<std::size_t>(i)] = sys.W.col(i).cwiseAbs().sum();
+    w_nonzeros.resize(static_cast<std::size_t>(c));
+    minv_w_nonzeros.resize(static_cast<std::size_t>(c));
+    for (int i = 0; i < c; ++i)
+      for (int j = 0; j < n; ++j)
+        if (sys.W(j, i) != 0.0) w_nonzeros[static_cast<std::size_t>(i)].emplace_back(j, sys.W(j, i));
     for (int i = 0; i < c; ++i) {
       Eigen::Index j = 0;
       if ((sys.W.col(i).array() != 0.0).count() == 1) {
@@ -158,7 +169,34 @@ struct MoreauJeanStepper::Impl {
       throw ModelError(fmt::format("MoreauJeanStepper: M + h theta C + h^2 theta^2 K is not positive definite at h = {}", h));
     minv_w = mhat.solve(sys.W);
     delassus.noalias() = sys.W.transpose() * minv_w;
+    mhat_diagonal = mh.isDiagonal(0.0);
+    if (mhat_diagonal) {
+      mhat_inverse = mh.diagonal().cwiseInverse();
+      for (int i = 0; i < c; ++i) {
+        auto& nz = minv_w_nonzeros[static_cast<std::size_t>(i)];
+        nz.clear();
+        for (const auto& [j, w] : w_nonzeros[static_cast<std::size_t>(i)]) nz.emplace_back(j, w * mhat_inverse[j]);
+      }
+    }
+    free_increment.setZero(n);
+    if (has_f0) free_increment = h * mhat.solve(sys.f0);
     h_factored = h;
+  }
+
+  // w_i^T x over the non-zeros of w_i.
+  double w_dot(int i, const Vector& x) const {
+    double sum = 0.0;
+    for (const auto& [j, w] : w_nonzeros[static_cast<std::size_t>(i)]) sum += w * x[j];
+    return sum;
+  }
+
+  // x += z Mhat^{-1} w_i (over its non-zeros when Mhat is diagonal).
+  void add_minv_w(int i, double z, Vector& x) const {
+    if (mhat_diagonal) {
+      for (const auto& [j, w] : minv_w_nonzeros[static_cast<std::size_t>(i)]) x[j] += z * w;
+    } else {
+      x.noalias() += minv_w.col(i) * z;
+    }
   }
 
   void read_input(const InputSignal& input, double t, Vector& u) {
@@ -175,27 +213,33 @@ struct MoreauJeanStepper::Impl {
     factorize(h);
     const double theta = opt.theta;
     // The free velocity: v_free = v_k + Mhat^{-1} h (f0 + F ubar - C v_k - K (q_k + h theta v_k)).
-    rhs.setZero();
-    if (has_f0) rhs += sys.f0;
-    if (has_F) {
-      read_input(s.input, s.t, u_k);
-      read_input(s.input, s.t + h, u_next);
-      u_bar = theta * u_next + (1.0 - theta) * u_k;
-      rhs.noalias() += sys.F * u_bar;
+    if (!has_F && !has_C && !has_K) {
+      v_free = s.v + free_increment;  // a constant force alone: its increment is computed once per h
+    } else {
+      rhs.setZero();
+      if (has_f0) rhs += sys.f0;
+      if (has_F) {
+        read_input(s.input, s.t, u_k);
+        read_input(s.input, s.t + h, u_next);
+        u_bar = theta * u_next + (1.0 - theta) * u_k;
+        rhs.noalias() += sys.F * u_bar;
+      }
+      if (has_C) rhs.noalias() -= sys.C * s.v;
+      if (has_K) {
+        q_next = s.q + (h * theta) * s.v;  // scratch
+        rhs.noalias() -= sys.K * q_next;
+      }
+      rhs *= h;
+      if (mhat_diagonal) rhs.array() *= mhat_inverse.array();
+      else mhat.solveInPlace(rhs);
+      v_free = s.v + rhs;
     }
-    if (has_C) rhs.noalias() -= sys.C * s.v;
-    if (has_K) {
-      q_next = s.q + (h * theta) * s.v;  // scratch
-      rhs.noalias() -= sys.K * q_next;
-    }
-    rhs *= h;
-    mhat.solveInPlace(rhs);
-    v_free = s.v + rhs;
 
     // The active contacts: predicted gap g + gamma h U <= 0.
-    gaps.noalias() = sys.W.transpose() * s.q;
-    gaps += sys.g0;
-    U_k.noalias() = sys.W.transpose() * s.v;
+    for (int i = 0; i < c; ++i) {
+      gaps[i] = w_dot(i, s.q) + sys.g0[i];
+      U_k[i] = w_dot(i, s.v);
+    }
     int k = 0;
     for (int i = 0; i < c; ++i)
       if (gaps[i] + opt.gamma * h * U_k[i] <= 0.0) active[static_cast<std::size_t>(k++)] = i;
@@ -209,7 +253,7 @@ struct MoreauJeanStepper::Impl {
         // The law's coefficient: e_i for an approaching contact; for one that is active while it
         // separates (penetrated, moving out), 1 under the dissipative law (see the header).
         const double e = U_k[i] > 0.0 && opt.law == MoreauJeanLaw::dissipative ? 1.0 : restitution[i];
-        b_act[a] = sys.W.col(i).dot(v_free) + e * U_k[i];
+        b_act[a] = w_dot(i, v_free) + e * U_k[i];
         for (int bb = 0; bb < k; ++bb) {
           const int j = active[static_cast<std::size_t>(bb)];
           D_act(a, bb) = delassus(i, j);
@@ -238,7 +282,7 @@ struct MoreauJeanStepper::Impl {
       for (int a = 0; a < k; ++a) {
         const int i = active[static_cast<std::size_t>(a)];
         P[i] = z_act[a];
-        if (z_act[a] != 0.0) v_next.noalias() += minv_w.col(i) * z_act[a];
+        if (z_act[a] != 0.0) add_minv_w(i, z_act[a], v_next);
       }
     }
     q_next = s.q + h * ((1.0 - theta) * s.v + theta * v_next);
@@ -253,11 +297,16 @@ struct MoreauJeanStepper::Impl {
     for (int a = 0; a < k; ++a) {
       const int i = active[static_cast<std::size_t>(a)];
       if (!(P[i] > 0.0)) continue;
-      const double U = sys.W.col(i).dot(v_next);
+      const double U = w_dot(i, v_next);
       // Rounding in U is relative to the velocities it is made of, not to U itself (a contact of
       // a body moving with its neighbour has U = 0 from two large velocities).
       const double scale = std::max({std::abs(U_k[i]), std::abs(b_act[a]), w_norm[static_cast<std::size_t>(i)] * velocity_scale});
-      const double tolerance = 1e-9 * scale;
+      // A rebound slower than a thousandth of what one step of the forces gives the contact
+      // (h a_n = |w_i^T (v_free - v_k)|) flies for less than a step: the scheme cannot resolve it,
+      // and counting it would let a resting contact bounce geometrically for ever (measured: the
+      // ball at h = 1e-2 still "bouncing" at 1e-10 m/s after 12 s). It is rest.
+      const double per_step = std::abs(w_dot(i, v_free) - U_k[i]);
+      const double tolerance = std::max(1e-9 * scale, 1e-3 * per_step);
       if (U > tolerance) {
         rebound[static_cast<std::size_t>(i)] = 1;
       } else if (U >= -tolerance) {
@@ -268,7 +317,7 @@ struct MoreauJeanStepper::Impl {
       }  // U < 0: a separating contact turned back into the obstacle (the dissipative law): free
     }
     for (int i = 0; i < c; ++i) {
-      const double g = sys.W.col(i).dot(q_next) + sys.g0[i];
+      const double g = w_dot(i, q_next) + sys.g0[i];
       if (summary && g < summary->min_gap) summary->min_gap = g;
     }
 

@@ -37,7 +37,9 @@
 //
 // Phases per contact, for the hybrid arc and the event log:
 //   "free"     the contact is inactive, or active with P = 0;
-//   "contact"  active with P > 0 and U_{k+1} = 0 (a persistent contact: resting, a stop held);
+//   "contact"  active with P > 0 and U_{k+1} = 0 (a persistent contact: resting, a stop held) —
+//              to rounding, or below 1e-3 of what one step of the forces gives the contact
+//              (h a_n): a rebound that lands within the step is not resolved, it is rest;
 //              a gap along one coordinate (a column of W with one non-zero entry) then has that
 //              velocity set to 0 exactly, so a resting body is at rest, not at |v| ~ 1e-17;
 //   an impact  active with P > 0 and U_{k+1} > 0 (a rebound): a jump that leaves the phase
