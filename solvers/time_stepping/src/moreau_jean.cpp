@@ -313,7 +313,8 @@ struct MoreauJeanStepper::Impl {
         new_phases[static_cast<std::size_t>(i)] = ContactPhase::contact;
         // A contact along one coordinate at rest is at rest exactly: U = w_ij v_j = 0 means
         // v_j = 0 (the complementarity holds to rounding, which leaves |v_j| ~ 1e-17 oscillating).
-        if (const int j = single_coordinate[static_cast<std::size_t>(i)]; j >= 0) v_next[j] = 0.0;
+        // (Not under MoreauJeanLaw::newton, which reproduces Siconos' steps as they are.)
+        if (const int j = single_coordinate[static_cast<std::size_t>(i)]; j >= 0 && opt.law == MoreauJeanLaw::dissipative) v_next[j] = 0.0;
       }  // U < 0: a separating contact turned back into the obstacle (the dissipative law): free
     }
     for (int i = 0; i < c; ++i) {

@@ -41,7 +41,8 @@
 //              to rounding, or below 1e-3 of what one step of the forces gives the contact
 //              (h a_n): a rebound that lands within the step is not resolved, it is rest;
 //              a gap along one coordinate (a column of W with one non-zero entry) then has that
-//              velocity set to 0 exactly, so a resting body is at rest, not at |v| ~ 1e-17;
+//              velocity set to 0 exactly, so a resting body is at rest, not at |v| ~ 1e-17
+//              (under the dissipative law; MoreauJeanLaw::newton leaves the state as Siconos does);
 //   an impact  active with P > 0 and U_{k+1} > 0 (a rebound): a jump that leaves the phase
 //              "free", labelled "impact" (one contact) or "<contact>:impact".
 // Phase changes are events "free->contact" / "contact->free" ("<contact>:free->contact" for more
