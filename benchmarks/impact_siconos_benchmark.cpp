@@ -43,23 +43,13 @@
 
 #include "hysim/models/mechanical_model.hpp"
 #include "hysim/solvers/moreau_jean.hpp"
+#include "bench_support.hpp"
 #include "siconos_twin.hpp"
 
 using namespace hysim;
 
 namespace {
 
-double cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 std::string affinity() {
   cpu_set_t set;
@@ -119,13 +109,13 @@ Outcome run_hysim(const models::MechanicalModel& model, double h, long steps) {
   MoreauJeanStepper stepper(model.system, options);
   MoreauJeanState state = make_moreau_jean_state(model.system, model.q0, model.v0);
   Outcome out;
-  const double start = cpu_seconds();
+  const double start = bench::cpu_seconds();
   for (long k = 0; k < steps; ++k) {
     const MoreauJeanStepReport r = stepper.step(state);
     if (!r.ok) throw std::runtime_error("hysim: " + stepper.last_failure());
     out.contact_steps += r.active > 0;
   }
-  out.ns_per_step = 1e9 * (cpu_seconds() - start) / static_cast<double>(steps);
+  out.ns_per_step = 1e9 * (bench::cpu_seconds() - start) / static_cast<double>(steps);
   out.q = state.q;
   out.v = state.v;
   out.t = state.t;
@@ -140,10 +130,10 @@ Outcome run_siconos(const siconos_twin::Model& model, double h, long steps, sico
   options.t_end = static_cast<double>(steps + 10) * h;  // a horizon past the last step
   options.formulation = formulation;
   siconos_twin::Run run(model, options);
-  const double start = cpu_seconds();
+  const double start = bench::cpu_seconds();
   for (long k = 0; k < steps; ++k) run.step();
   Outcome out;
-  out.ns_per_step = 1e9 * (cpu_seconds() - start) / static_cast<double>(steps);
+  out.ns_per_step = 1e9 * (bench::cpu_seconds() - start) / static_cast<double>(steps);
   const std::vector<double> q = run.q(), v = run.v();
   out.q = Eigen::Map<const Vector>(q.data(), static_cast<Eigen::Index>(q.size()));
   out.v = Eigen::Map<const Vector>(v.data(), static_cast<Eigen::Index>(v.size()));
@@ -252,9 +242,9 @@ int main(int argc, char** argv) {
         ok = ok && dq <= 1e-12;
       }
       same = same && ok;
-      const double hy = median(samples[0]), si = median(samples[1]);
+      const double hy = bench::median(samples[0]), si = bench::median(samples[1]);
       char per_ball[40] = "       -      -";
-      if (cs.is_cradle) std::snprintf(per_ball, sizeof per_ball, "%8.0f %6.1f", median(samples[2]), median(samples[2]) / hy);
+      if (cs.is_cradle) std::snprintf(per_ball, sizeof per_ball, "%8.0f %6.1f", bench::median(samples[2]), bench::median(samples[2]) / hy);
       char tie_free_text[24] = "        -";
       if (cs.is_cradle) std::snprintf(tie_free_text, sizeof tie_free_text, "%9.1e", tie_free);
       std::printf("%-10s %6ld %7.0e %6ld | %8.1f %8.0f %6.1f | %s | %8.1e %8.1e %s %s\n", cs.name.c_str(), cs.steps, cs.h,
