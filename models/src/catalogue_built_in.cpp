@@ -130,10 +130,22 @@ MechanicalModelEntry newton_cradle_entry() {
           .allowed_states = "q_{i+1} >= q_i (the balls cannot start overlapping)"};
 }
 
+MechanicalModelEntry beam_stop_entry() {
+  return {.name = "beam-stop",
+          .description = "the paper's beam with its one-sided spring replaced by a rigid stop at mid-span, 50 N at 35 Hz",
+          .parameters = {{"restitution", 0.5, "", "at the stop, in [0, 1]"},
+                         {"amplitude", 50.0, "N", "excitation u0 sin(2 pi f t) at mid-span"},
+                         {"frequency", 35.0, "Hz", "excitation frequency f, > 0"}},
+          .build = [](const ParameterValues& p) {
+            return beam_with_stop({.restitution = p["restitution"], .amplitude = p["amplitude"], .frequency = p["frequency"]});
+          },
+          .allowed_states = "q_mid >= 0 (mid-span cannot start beyond the stop)"};
+}
+
 }  // namespace
 
 std::vector<MechanicalModelEntry> built_in_mechanical_models() {
-  return {bouncing_ball_entry(), impact_oscillator_entry(), newton_cradle_entry()};
+  return {bouncing_ball_entry(), impact_oscillator_entry(), newton_cradle_entry(), beam_stop_entry()};
 }
 
 std::vector<HybridModelEntry> built_in_hybrid_models() { return {thermostat_entry(), box_billiard_entry()}; }

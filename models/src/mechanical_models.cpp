@@ -6,6 +6,7 @@
 
 #include "hysim/core/errors.hpp"
 #include "hysim/models/mechanical_model.hpp"
+#include "hysim/models/paper_beam.hpp"
 
 namespace hysim::models {
 
@@ -85,6 +86,31 @@ MechanicalModel newton_cradle(const NewtonCradleParameters& p) {
   m.t_end = 1.0;
   for (int i = 0; i < n; ++i) m.states.push_back({fmt::format("q{}", i), "m"});
   for (int i = 0; i < n; ++i) m.states.push_back({fmt::format("v{}", i), "m/s"});
+  return m;
+}
+
+MechanicalModel beam_with_stop(const BeamStopParameters& p) {
+  if (!(p.frequency > 0.0) || !std::isfinite(p.frequency)) throw ModelError(fmt::format("beam_with_stop: frequency must be > 0, got {}", p.frequency));
+  if (!std::isfinite(p.amplitude)) throw ModelError(fmt::format("beam_with_stop: amplitude must be finite, got {}", p.amplitude));
+  const PaperBeam beam = paper_beam();
+  MechanicalModel m;
+  m.name = "beam-stop";
+  m.system.M = beam.M_r;
+  m.system.C = beam.B_r;
+  m.system.K = beam.K_r;
+  m.system.F = beam.h;  // the excitation acts where the spring did (3 x 1)
+  m.system.W = beam.h;  // the stop: g = h^T q = q_mid >= 0
+  m.system.g0 = Vector::Zero(1);
+  m.system.restitution = Vector::Constant(1, p.restitution);
+  m.system.contact_names = {"stop"};
+  m.system.validate();
+  const double amplitude = p.amplitude, omega = 2.0 * M_PI * p.frequency;
+  m.input = [amplitude, omega](double t, VectorRef u) { u[0] = amplitude * std::sin(omega * t); };
+  m.input_time_scale = 1.0 / omega;
+  m.q0 = Vector::Zero(3);
+  m.v0 = Vector::Zero(3);
+  m.t_end = 0.5;
+  m.states = {{"q_mid", "m"}, {"q_2", "m"}, {"q_3", "m"}, {"v_mid", "m/s"}, {"v_2", "m/s"}, {"v_3", "m/s"}};
   return m;
 }
 

@@ -91,6 +91,9 @@ std::vector<LibraryMechanicalModel> library_mechanical_models() {
   const models::NewtonCradleParameters cradle;
   out.push_back({"newton-cradle", models::newton_cradle(cradle),
                  {{"balls", cradle.balls}, {"mass", cradle.mass}, {"gap", cradle.gap}, {"restitution", cradle.restitution}, {"v_first", cradle.v0}}});
+  const models::BeamStopParameters beam;
+  out.push_back({"beam-stop", models::beam_with_stop(beam),
+                 {{"restitution", beam.restitution}, {"amplitude", beam.amplitude}, {"frequency", beam.frequency}}});
   return out;
 }
 
@@ -347,8 +350,16 @@ TEST_CASE("cli: list --params and graph of a mechanical model show the library's
     }
     CHECK(t_end == Approx(m.model.t_end).epsilon(5e-6));
     // simulate with no option runs to that horizon from that state, with both paradigms.
-    for (const std::string solver : {"event", "moreau-jean"}) {
+    for (const std::string solver : {"event", "moreau-jean", "hybrid"}) {
       const json run = json::parse(run_ok({"simulate", m.name, "--solver", solver, "--json"}).out);
+      INFO(solver << ": " << run.at("message"));
+      if (solver == "event" && run.at("status") == "zeno") {
+        // The beam's chatter at the stop is not a geometric sequence at CVODE's default
+        // tolerances: a documented stop, which names the way on.
+        CHECK(m.name == "beam-stop");
+        CHECK_THAT(run.at("message").get<std::string>(), Catch::Contains("run Moreau-Jean"));
+        continue;
+      }
       CHECK(run.at("status") == "reached_end_time");
       CHECK(run.at("t_final").get<double>() == Approx(m.model.t_end).epsilon(1e-12));
       for (const auto& [name, value] : m.defaults) CHECK(run.at("parameters").at(name).get<double>() == value);

@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "hysim/models/mechanical_model.hpp"
 #include "hysim/solvers/impact_hybrid.hpp"
 
 using namespace hysim;
@@ -78,4 +79,32 @@ TEST_CASE("hybrid impacts: accumulations go to Moreau-Jean and lift-offs back, l
   long backwards = 0;
   for (std::size_t i = 1; i < arc.size(); ++i) backwards += arc.time(i) < arc.time(i - 1);
   CHECK(backwards == 0);
+}
+
+TEST_CASE("hybrid impacts: the paper's beam against a rigid stop, where event-driven alone stops at the chatter", "[impact_hybrid][beam]") {
+  const models::MechanicalModel beam = models::beam_with_stop();
+  EventDrivenOptions event;
+  event.t_end = beam.t_end;
+  // Event-driven alone, at CVODE's default tolerances: the chatter at the stop (three coupled
+  // modes) is not a geometric sequence, so it is a Zeno stop that says what to do.
+  ImpactEventDriven alone(beam.system, event);
+  ImpactState state = alone.make_state(beam.q0, beam.v0, 0.0, beam.input, beam.input_time_scale);
+  HybridArc arc_alone;
+  const EventDrivenSummary stopped = alone.run(state, arc_alone);
+  REQUIRE(stopped.termination == Termination::zeno);
+  CHECK_THAT(stopped.message, Catch::Contains("run Moreau-Jean"));
+  // The hybrid strategy hands that chatter to Moreau–Jean and reaches the end.
+  HybridImpactOptions options;
+  options.event = event;
+  options.moreau_jean.h = 1e-5;
+  options.moreau_jean.record_every = 0;
+  HybridArc arc;
+  const HybridImpactSummary hybrid = simulate_impacts_hybrid(beam.system, beam.q0, beam.v0, options, arc, beam.input, beam.input_time_scale);
+  INFO(hybrid.brief_report());
+  REQUIRE(hybrid.ok());
+  REQUIRE(!hybrid.switches.empty());
+  CHECK(hybrid.switches.front().t == Approx(stopped.t_final).epsilon(1e-12));
+  CHECK(hybrid.moreau_jean_steps > 0);
+  // Never penetrating beyond Moreau–Jean's O(h) at the end.
+  CHECK(beam.system.gaps(hybrid.q)[0] > -1e-6);
 }

@@ -80,4 +80,15 @@ struct NewtonCradleParameters {
 /// line. Initially q_i = i * gap, ball 0 moving at v0 towards the others.
 MechanicalModel newton_cradle(const NewtonCradleParameters& parameters = {});
 
+struct BeamStopParameters {
+  double restitution = 0.5;   ///< at the stop, in [0, 1]
+  double amplitude = 50.0;    ///< N, the excitation u0 sin(2 pi f t) at mid-span
+  double frequency = 35.0;    ///< Hz, > 0
+};
+/// The paper's beam (paper_beam.hpp: the reduced M_r, B_r, K_r of Doris et al. 2008, Section III)
+/// with its one-sided spring replaced by a rigid stop at the same point: gap g = h^T q = q_mid
+/// >= 0, Newton's law there. Excited by u0 sin(2 pi f t) at mid-span (time scale 1 / (2 pi f)),
+/// from rest; states q_mid, q_2, q_3 [m] and their velocities.
+MechanicalModel beam_with_stop(const BeamStopParameters& parameters = {});
+
 }  // namespace hysim::models
