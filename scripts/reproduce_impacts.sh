@@ -105,6 +105,20 @@ for gap in ("1e-3", "0"):
         print(f"gap {gap:5} {solver:11}: v = ({', '.join(f'{x:.6f}' for x in v)}), momentum {sum(v):.15f}, energy {0.5 * sum(x * x for x in v):.15f}")
 PY
 
+echo "== The paper's beam with a rigid stop in place of its one-sided spring: event-driven alone, then hybrid"
+"$hysim" simulate beam-stop --json > "$out/beam_stop_event.json" || true
+"$hysim" simulate beam-stop --solver hybrid --h 1e-5 --json > "$out/beam_stop_hybrid.json"
+python3 - "$out" <<'PY'
+import json, sys
+out = sys.argv[1]
+e = json.load(open(f"{out}/beam_stop_event.json"))
+h = json.load(open(f"{out}/beam_stop_hybrid.json"))
+print(f"event-driven alone: {e['status']} at t = {e['t_final']:.6f} s after {e['impacts']} impacts")
+print(f"hybrid: {h['status']} at t = {h['t_final']} s, {h['impacts']} impacts, {len(h['switches'])} switches "
+      f"({', '.join(f'{s['from']}->{s['to']} at {s['t']:.6f}' for s in h['switches'])}), "
+      f"{h['event_steps']} CVODE and {h['moreau_jean_steps']} Moreau-Jean steps")
+PY
+
 if command -v gnuplot > /dev/null; then
   gnuplot <<GP
 set terminal pngcairo size 900,500
