@@ -115,7 +115,7 @@ e = json.load(open(f"{out}/beam_stop_event.json"))
 h = json.load(open(f"{out}/beam_stop_hybrid.json"))
 print(f"event-driven alone: {e['status']} at t = {e['t_final']:.6f} s after {e['impacts']} impacts")
 print(f"hybrid: {h['status']} at t = {h['t_final']} s, {h['impacts']} impacts, {len(h['switches'])} switches "
-      f"({', '.join(f'{s['from']}->{s['to']} at {s['t']:.6f}' for s in h['switches'])}), "
+      f"({', '.join(f'{s["from"]}->{s["to"]} at {s["t"]:.6f}' for s in h['switches'])}), "
       f"{h['event_steps']} CVODE and {h['moreau_jean_steps']} Moreau-Jean steps")
 PY
 
