@@ -114,9 +114,9 @@ out = sys.argv[1]
 e = json.load(open(f"{out}/beam_stop_event.json"))
 h = json.load(open(f"{out}/beam_stop_hybrid.json"))
 print(f"event-driven alone: {e['status']} at t = {e['t_final']:.6f} s after {e['impacts']} impacts")
+switches = ", ".join("%s->%s at %.6f" % (w["from"], w["to"], w["t"]) for w in h["switches"])
 print(f"hybrid: {h['status']} at t = {h['t_final']} s, {h['impacts']} impacts, {len(h['switches'])} switches "
-      f"({', '.join(f'{s["from"]}->{s["to"]} at {s["t"]:.6f}' for s in h['switches'])}), "
-      f"{h['event_steps']} CVODE and {h['moreau_jean_steps']} Moreau-Jean steps")
+      f"({switches}), {h['event_steps']} CVODE and {h['moreau_jean_steps']} Moreau-Jean steps")
 PY
 
 if command -v gnuplot > /dev/null; then
