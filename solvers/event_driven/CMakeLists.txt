@@ -19,6 +19,7 @@ hysim_add_library(event_driven
   src/zeno_ring.cpp
   src/contact_model.cpp
   src/contact_event_driven.cpp
+  src/impact_model.cpp
   src/impact_event_driven.cpp
   src/cvode_integrator.cpp
 )
