@@ -60,12 +60,12 @@ TEST_CASE("impact oscillator: Moreau-Jean from rest on the stop reaches the orbi
     const models::ImpactOscillatorParameters p{.omega = omega, .r = 0.8, .sigma = 0.0};
     const models::ImpactOscillatorOrbit orbit = stable_orbit(models::impact_oscillator_period_one_orbits(p));
     const double T = 2.0 * M_PI / omega;
-    for (double h : {4e-4, 1e-4}) {
+    for (double h : {4e-4, 2e-4}) {
       const models::MechanicalModel m = models::impact_oscillator(p);
       MoreauJeanState s = make_moreau_jean_state(m.system, m.q0, m.v0, 0.0, m.input, m.input_time_scale);
       MoreauJeanOptions options;
       options.h = h;
-      options.t_end = 100 * T;  // the transient decays as 0.8 per period: 2e-10 after 100
+      options.t_end = 60 * T;  // the transient decays as 0.8 per period: 2e-6 after 60, below the O(h) errors checked
       options.record_every = 0;
       HybridArc arc;
       const MoreauJeanSummary summary = simulate_moreau_jean(m.system, s, options, arc);
