@@ -314,7 +314,14 @@ struct MoreauJeanStepper::Impl {
         // A contact along one coordinate at rest is at rest exactly: U = w_ij v_j = 0 means
         // v_j = 0 (the complementarity holds to rounding, which leaves |v_j| ~ 1e-17 oscillating).
         // (Not under MoreauJeanLaw::newton, which reproduces Siconos' steps as they are.)
-        if (const int j = single_coordinate[static_cast<std::size_t>(i)]; j >= 0 && opt.law == MoreauJeanLaw::dissipative) v_next[j] = 0.0;
+        // The position follows the velocity it was updated with: q_j = q_k,j + h (1 - theta) v_k,j
+        // (else the rounding of the unsnapped v leaves a gap of +1e-24 that deactivates the
+        // contact at the next step and lets it fall through: measured on the oscillator held on
+        // its stop at h = 2e-4).
+        if (const int j = single_coordinate[static_cast<std::size_t>(i)]; j >= 0 && opt.law == MoreauJeanLaw::dissipative) {
+          v_next[j] = 0.0;
+          q_next[j] = s.q[j] + h * (1.0 - theta) * s.v[j];
+        }
       }  // U < 0: a separating contact turned back into the obstacle (the dissipative law): free
     }
     for (int i = 0; i < c; ++i) {
