@@ -92,10 +92,19 @@ struct ImpactEventDriven::Impl final : detail::ImpactModel {
   Vector scan_state, g_before, g_after;
   double scan_time = 0.0;
   double pending_ratio = 0.0, pending_last = 0.0, pending_height = 0.0, pending_spread = 0.0;
+  // Event work space, sized once (an event allocates nothing).
+  Vector before_state, approach_speeds;
+  std::vector<ContactPhase> old_phases, now_phases, step_phases;
+  std::vector<int> touched_contacts, resting_contacts, rebounding_contacts, no_candidates, directions;
 
   Impl(const LinearMechanicalSystem& s, EventDrivenOptions o, ImpactOptions io)
       : ImpactModel(s), options(std::move(o)), impact(io), zeno(options.zeno_events, options.zeno_window) {
     interior_checks = options.interior_guard_checks.value_or(kDefaultInteriorGuardChecks);
+    before_state.setZero(2 * n);
+    approach_speeds.setZero(c);
+    for (auto* v : {&old_phases, &now_phases, &step_phases}) v->assign(static_cast<std::size_t>(c), ContactPhase::free);
+    for (auto* v : {&touched_contacts, &resting_contacts, &rebounding_contacts, &no_candidates}) v->reserve(static_cast<std::size_t>(c));
+    directions.assign(static_cast<std::size_t>(c), -1);
     scan_state.setZero(2 * n);
     g_before.setZero(c);
     g_after.setZero(c);
@@ -130,8 +139,10 @@ struct ImpactEventDriven::Impl final : detail::ImpactModel {
 
   // Records the phase changes between `old` and the current phases, in contact order.
   void record_phase_changes(Run& r, const std::vector<ContactPhase>& old, ConstVectorRef before) {
-    std::vector<ContactPhase> now = phases;
-    std::vector<ContactPhase> step = old;
+    std::vector<ContactPhase>& now = now_phases;
+    std::vector<ContactPhase>& step = step_phases;
+    now = phases;  // capacities reused: no allocation once sized
+    step = old;
     bool first = true;
     for (int i = 0; i < c; ++i) {
       const auto ui = static_cast<std::size_t>(i);
@@ -183,8 +194,10 @@ struct ImpactEventDriven::Impl final : detail::ImpactModel {
   // A free contact's gap reached zero: the impact problem on every contact at g = 0 that is held
   // or approaching, then the phases of those that end at U = 0. False with `why` on failure.
   bool handle_impact(Run& r, std::string& why) {
-    const Vector before = x;
-    const std::vector<ContactPhase> old = phases;
+    Vector& before = before_state;
+    before = x;
+    std::vector<ContactPhase>& old = old_phases;
+    old = phases;
     const double gap_tol = gap_tolerance();
     subset.clear();
     double speed_scale = 0.0;
@@ -203,9 +216,10 @@ struct ImpactEventDriven::Impl final : detail::ImpactModel {
       const double U = sys.W.col(i).dot(x.tail(n));
       b_sub[static_cast<Eigen::Index>(a)] = (1.0 + sys.restitution[i]) * U;
     }
-    const std::vector<int> touched = subset;
+    std::vector<int>& touched = touched_contacts;
+    touched = subset;
     if (!solve_subset(why)) return false;
-    Vector U_minus(static_cast<Eigen::Index>(touched.size()));
+    Vector& U_minus = approach_speeds;  // sized c once; the first touched.size() entries used
     for (std::size_t a = 0; a < touched.size(); ++a) U_minus[static_cast<Eigen::Index>(a)] = sys.W.col(touched[a]).dot(x.tail(n));
     for (std::size_t a = 0; a < touched.size(); ++a) x.tail(n) += MinvW.col(touched[a]) * z_sub[static_cast<Eigen::Index>(a)];
     // Newton's law holds exactly where it can be written exactly: a contact along one coordinate
@@ -216,7 +230,10 @@ struct ImpactEventDriven::Impl final : detail::ImpactModel {
       if (j >= 0 && z_sub[static_cast<Eigen::Index>(a)] > 0.0) x[n + j] = -sys.restitution[i] * before[n + j];
     }
     // Rebounds are impacts; contacts that end at U = 0 are sorted at the acceleration level.
-    std::vector<int> resting, rebounding;
+    std::vector<int>& resting = resting_contacts;
+    std::vector<int>& rebounding = rebounding_contacts;
+    resting.clear();
+    rebounding.clear();
     const double tolerance = velocity_tolerance(speed_scale);
     for (std::size_t a = 0; a < touched.size(); ++a) {
       const int i = touched[a];
@@ -253,7 +270,7 @@ struct ImpactEventDriven::Impl final : detail::ImpactModel {
   // Zeno completion: project contact i onto U_i = 0 and hold it, if the contact problem then
   // gives it a force; the run integrates to t_inf with it held and records the change there.
   void try_completion(Run& r, int i, double t_inf, double ratio, double skipped_height, double spread) {
-    const Vector saved = x;
+    const Vector saved = x;  // rare (a completion), allowed to allocate
     const std::vector<ContactPhase> saved_phases = phases;
     pin(i);
     std::string why;
@@ -279,9 +296,12 @@ struct ImpactEventDriven::Impl final : detail::ImpactModel {
 
   // A held contact's force reached zero: re-sort the held contacts.
   bool handle_release(Run& r, std::string& why) {
-    const Vector before = x;
-    const std::vector<ContactPhase> old = phases;
-    if (!sort_contacts(r.t, {}, why)) return false;
+    Vector& before = before_state;
+    before = x;
+    std::vector<ContactPhase>& old = old_phases;
+    old = phases;
+    no_candidates.clear();
+    if (!sort_contacts(r.t, no_candidates, why)) return false;
     record_phase_changes(r, old, before);
     return true;
   }
@@ -346,7 +366,6 @@ struct ImpactEventDriven::Impl final : detail::ImpactModel {
 
   void restart(double t, double t_stop, double max_step) {
     set_held_operators();
-    std::vector<int> directions(static_cast<std::size_t>(c), -1);
     cvode->restart(t, x, directions.data(), true, t_stop, max_step);
   }
 

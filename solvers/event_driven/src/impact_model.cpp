@@ -33,6 +33,8 @@ ImpactModel::ImpactModel(const LinearMechanicalSystem& s) : sys(s), lcp(std::max
   rhs_k.setZero(c);
   lambda_held.setZero(c);
   x.setZero(2 * n);
+  projected_MinvK = MinvK;
+  projected_MinvC = MinvC;
   x_minus.setZero(2 * n);
   D_sub.setZero(c, c);
   b_sub.setZero(c);
@@ -68,7 +70,11 @@ void ImpactModel::set_held_operators() {
   for (int i = 0; i < c; ++i)
     if (phases[static_cast<std::size_t>(i)] == ContactPhase::contact) held.push_back(i);
   projector.setIdentity();
-  if (held.empty()) return;
+  if (held.empty()) {
+    projected_MinvK = MinvK;
+    projected_MinvC = MinvC;
+    return;
+  }
   const auto k = static_cast<Eigen::Index>(held.size());
   Matrix D_cc(k, k), MinvW_c(n, k), W_c(n, k);
   for (Eigen::Index a = 0; a < k; ++a) {
@@ -79,6 +85,9 @@ void ImpactModel::set_held_operators() {
   held_llt.compute(D_cc);
   if (held_llt.info() != Eigen::Success) throw ModelError("ImpactEventDriven: the held contacts are dependent (their Delassus matrix is singular)");
   projector -= MinvW_c * held_llt.solve(W_c.transpose());
+  // The Jacobian's blocks for this held set (CVODE asks for them at every Newton setup).
+  projected_MinvK.noalias() = projector * MinvK;
+  projected_MinvC.noalias() = projector * MinvC;
 }
 
 int ImpactModel::rhs(double t, ConstVectorRef xs, VectorRef xdot) {
@@ -115,8 +124,8 @@ int ImpactModel::roots(double t, ConstVectorRef xs, VectorRef g) {
 int ImpactModel::jacobian(double, ConstVectorRef, MatrixRef jac) {
   jac.setZero();
   jac.topRightCorner(n, n).setIdentity();
-  jac.bottomLeftCorner(n, n).noalias() = -(projector * MinvK);
-  jac.bottomRightCorner(n, n).noalias() = -(projector * MinvC);
+  jac.bottomLeftCorner(n, n) = -projected_MinvK;
+  jac.bottomRightCorner(n, n) = -projected_MinvC;
   return 0;
 }
 

@@ -31,6 +31,7 @@ struct ImpactModel : CvodeProblem {
   std::vector<int> held;
   Eigen::LLT<Matrix> held_llt;
   Matrix projector;  // I - MinvW_C D_CC^{-1} W_C^T: the accelerations the held contacts allow
+  Matrix projected_MinvK, projected_MinvC;  // projector M^{-1} K, projector M^{-1} C (the Jacobian)
 
   // The current state and work space.
   Vector u, a_free, lambda_held, rhs_k, x, x_minus;

@@ -62,6 +62,12 @@
 // zeno_window, and interior_guard_checks (above). Refused at construction: event_time_tolerance
 // > 0, guard_zero_band and invariant_tolerance other than their defaults.
 //
+// Allocation: the step loop (RHS, roots, Jacobian, impacts, releases, restarts) allocates nothing
+// once the solver has run, except the first use of a mode or label in an arc, the arc's own growth
+// (reserve it, for an arc of the system's state dimension), a new held set of more than one
+// contact (its factorization), a Zeno completion and the message of a stop other than at t_end
+// (tests/mechanics/impact_allocation_test.cpp).
+//
 // Errors: ModelError for an invalid system (LinearMechanicalSystem::validate); ArgumentError for
 // refused options, a state of the wrong size, non-finite or penetrating (make_state). A contact
 // problem that fails (LcpSolver status other than solved) ends the run with
