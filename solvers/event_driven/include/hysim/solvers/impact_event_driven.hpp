@@ -64,9 +64,10 @@
 //
 // Allocation: the step loop (RHS, roots, Jacobian, impacts, releases, restarts) allocates nothing
 // once the solver has run, except the first use of a mode or label in an arc, the arc's own growth
-// (reserve it, for an arc of the system's state dimension), a new held set of more than one
-// contact (its factorization), a Zeno completion and the message of a stop other than at t_end
-// (tests/mechanics/impact_allocation_test.cpp).
+// (reserve it, for an arc of the system's state dimension), an event after which contacts are
+// held (their operators are formed again, small matrices), a Zeno completion and the message of a
+// stop other than at t_end (tests/mechanics/impact_allocation_test.cpp: held at the start, then
+// impacts only).
 //
 // Errors: ModelError for an invalid system (LinearMechanicalSystem::validate); ArgumentError for
 // refused options, a state of the wrong size, non-finite or penetrating (make_state). A contact
