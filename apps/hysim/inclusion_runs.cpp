@@ -69,6 +69,17 @@ void refuse_too_many_samples(double samples) {
                                     samples, max_recorded_samples, max_recorded_samples * 48e-9));
 }
 
+SteppedRecording stepped_recording(const SimulateRequest& request, double t_end, double h, long max_steps, const char* scheme) {
+  SteppedRecording r;
+  r.steps = std::ceil(t_end / h);
+  if (!(r.steps <= static_cast<double>(max_steps)))
+    throw ArgumentError(fmt::format("--t-end {} with --h {} needs {:.3g} {} steps; the limit is {}", t_end, h, r.steps, scheme, max_steps));
+  if (!request.samples_wanted) return r;
+  r.record_every = request.output_interval > 0.0 ? static_cast<int>(std::clamp(std::round(request.output_interval / h), 1.0, double(INT_MAX))) : 1;
+  refuse_too_many_samples(r.steps / r.record_every);
+  return r;
+}
+
 namespace {
 
 RunReport run_moreau(const models::InclusionModel& model, const SimulateRequest& request) {
@@ -78,18 +89,9 @@ RunReport run_moreau(const models::InclusionModel& model, const SimulateRequest&
   options.h = request.h;
   options.theta = request.theta.value_or(1.0);
   options.law = request.law;
-  const double steps_needed = std::ceil(options.t_end / options.h);
-  if (!(steps_needed <= static_cast<double>(options.max_steps)))
-    throw ArgumentError(fmt::format("--t-end {} with --h {} needs {:.3g} Moreau steps; the limit is {}", options.t_end, options.h,
-                                    steps_needed, options.max_steps));
-  // Without --out only events and the final state are reported: record phase changes only, so
-  // memory stays bounded by the number of phase changes however long the run.
-  int every = 0;
-  if (request.samples_wanted)
-    every = request.output_interval > 0.0
-                ? static_cast<int>(std::clamp(std::round(request.output_interval / options.h), 1.0, double(INT_MAX)))
-                : 1;
-  if (request.samples_wanted) refuse_too_many_samples(steps_needed / every);
+  const SteppedRecording recording = stepped_recording(request, options.t_end, options.h, options.max_steps, "Moreau");
+  const double steps_needed = recording.steps;
+  const int every = recording.record_every;
   MoreauState state = make_moreau_state(lt.inclusion, model.x0, 0.0, model.input, model.input_time_scale);
   RunReport run;
   ArcRecorder recorder(run.arc, lt.inclusion.map, lt.inclusion.state_dim(), every);

@@ -28,6 +28,16 @@ RunReport run_inclusion_model(const InclusionModelEntry& entry, const ParameterV
 inline constexpr double max_recorded_samples = 1e7;
 void refuse_too_many_samples(double samples);
 
+/// A fixed-step run of `scheme` ("Moreau", "Moreau-Jean") to t_end with step h: refuses one that
+/// needs more than max_steps steps or (with --out) would record too many samples, and gives the
+/// steps it needs and which of them to record (every k-th: round(--output-interval / h), 1
+/// without an interval; 0 without --out, events only, so memory is bounded by the events).
+struct SteppedRecording {
+  double steps = 0.0;
+  int record_every = 0;
+};
+SteppedRecording stepped_recording(const SimulateRequest& request, double t_end, double h, long max_steps, const char* scheme);
+
 /// The event-driven options of a `simulate` request (tolerances, method, output grid, limits, and
 /// progress lines on stderr), with `default_t_end` when the request gives none. The one place both
 /// hybrid models and inclusions (their stick/slip automaton) take them from.

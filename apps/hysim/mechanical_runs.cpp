@@ -70,16 +70,7 @@ RunReport run_moreau_jean(const models::MechanicalModel& model, const models::Me
   options.h = request.h;
   options.theta = request.theta.value_or(0.5);
   options.gamma = request.gamma;
-  const double steps_needed = std::ceil(options.t_end / options.h);
-  if (!(steps_needed <= static_cast<double>(options.max_steps)))
-    throw ArgumentError(fmt::format("--t-end {} with --h {} needs {:.3g} Moreau-Jean steps; the limit is {}", options.t_end, options.h,
-                                    steps_needed, options.max_steps));
-  options.record_every = 0;
-  if (request.samples_wanted)
-    options.record_every = request.output_interval > 0.0
-                               ? static_cast<int>(std::clamp(std::round(request.output_interval / options.h), 1.0, double(INT_MAX)))
-                               : 1;
-  if (request.samples_wanted) refuse_too_many_samples(steps_needed / options.record_every);
+  options.record_every = stepped_recording(request, options.t_end, options.h, options.max_steps, "Moreau-Jean").record_every;
   options.progress = [t_end = options.t_end](double t, long jumps, long steps) {
     fmt::print(stderr, "hysim simulate: t = {:.6g} of {:.6g} ({:.0f}%), {} events, {} steps\n", t, t_end, 100.0 * t / t_end, jumps, steps);
   };
@@ -120,15 +111,13 @@ RunReport run_hybrid(const models::MechanicalModel& model, const models::Mechani
   options.moreau_jean.h = request.h;
   options.moreau_jean.theta = request.theta.value_or(0.5);
   options.moreau_jean.gamma = request.gamma;
-  options.moreau_jean.record_every = 0;
-  if (request.samples_wanted)
-    options.moreau_jean.record_every =
-        request.output_interval > 0.0 ? static_cast<int>(std::clamp(std::round(request.output_interval / request.h), 1.0, double(INT_MAX))) : 1;
+  // Moreau–Jean may take any part of the run: its step count and recording are checked for all of it.
+  options.moreau_jean.record_every =
+      stepped_recording(request, options.event.t_end, request.h, options.moreau_jean.max_steps, "Moreau-Jean").record_every;
+  require_allowed(entry, [&] { (void)ImpactEventDriven(model.system, options.event).make_state(model.q0, model.v0, 0.0, model.input); });
   RunReport run;
-  HybridImpactSummary summary;
-  require_allowed(entry, [&] {
-    summary = simulate_impacts_hybrid(model.system, model.q0, model.v0, options, run.arc, model.input, model.input_time_scale);
-  });
+  const HybridImpactSummary summary =
+      simulate_impacts_hybrid(model.system, model.q0, model.v0, options, run.arc, model.input, model.input_time_scale);
   run.solver = "hybrid";
   run.solver_text = fmt::format("hybrid: event-driven impacts (CVODE {}, rtol = {}, atol = {}) and Moreau-Jean (h = {}, theta = {}, gamma = {})",
                                 to_string(options.event.method), request.rtol, request.atol, options.moreau_jean.h, options.moreau_jean.theta,

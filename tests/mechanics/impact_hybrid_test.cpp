@@ -108,3 +108,16 @@ TEST_CASE("hybrid impacts: the paper's beam against a rigid stop, where event-dr
   // Never penetrating beyond Moreau–Jean's O(h) at the end.
   CHECK(beam.system.gaps(hybrid.q)[0] > -1e-6);
 }
+
+TEST_CASE("hybrid impacts: a Moreau-Jean step longer than the input's time scale is refused before anything runs", "[impact_hybrid][errors]") {
+  // The oscillator has no accumulation at omega = 2.5, so Moreau–Jean would never run: the step
+  // must still be refused, not accepted until the first accumulation hands it over.
+  const models::MechanicalModel osc = models::impact_oscillator();
+  HybridImpactOptions options;
+  options.event.t_end = 10.0;
+  options.moreau_jean.h = 1.0;  // the input's time scale is 1 / omega = 0.4
+  HybridArc arc;
+  CHECK_THROWS_WITH(simulate_impacts_hybrid(osc.system, osc.q0, osc.v0, options, arc, osc.input, osc.input_time_scale),
+                    Catch::Contains("take h <= 0.4"));
+  CHECK(arc.empty());
+}

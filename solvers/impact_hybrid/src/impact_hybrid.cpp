@@ -21,6 +21,13 @@ HybridImpactSummary simulate_impacts_hybrid(const LinearMechanicalSystem& system
                                             double t0) {
   if (options.quiet_steps < 1) throw ArgumentError(fmt::format("HybridImpactOptions: quiet_steps must be >= 1, got {}", options.quiet_steps));
   if (options.max_switches < 0) throw ArgumentError(fmt::format("HybridImpactOptions: max_switches must be >= 0, got {}", options.max_switches));
+  // Moreau–Jean may run any part of the horizon, so its step is held to the input contract now,
+  // not when the first accumulation hands it over.
+  check_input_time_scale(input_time_scale, "simulate_impacts_hybrid");
+  if (input_time_scale > 0.0 && options.moreau_jean.h > input_time_scale)
+    throw ArgumentError(fmt::format("simulate_impacts_hybrid: the Moreau-Jean step h = {} is longer than the input's time scale {} (a fixed "
+                                    "step cannot resolve an input that changes within it): take h <= {}",
+                                    options.moreau_jean.h, input_time_scale, input_time_scale));
   const auto wall0 = std::chrono::steady_clock::now();
   const double t_end = options.event.t_end;
   ImpactEventDriven event(system, options.event, options.impact);

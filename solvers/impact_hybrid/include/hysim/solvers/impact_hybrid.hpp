@@ -61,7 +61,8 @@ struct HybridImpactSummary {
 };
 
 /// Runs (q0, v0) from t0 to options.event.t_end, appending to `arc`. Throws ArgumentError /
-/// ModelError as ImpactEventDriven and MoreauJeanStepper do, and for quiet_steps < 1.
+/// ModelError as ImpactEventDriven and MoreauJeanStepper do, for quiet_steps < 1, and, before
+/// anything runs, for a Moreau–Jean step longer than a declared input time scale.
 HybridImpactSummary simulate_impacts_hybrid(const LinearMechanicalSystem& system, const Vector& q0, const Vector& v0,
                                             const HybridImpactOptions& options, HybridArc& arc, InputSignal input = {},
                                             double input_time_scale = 0.0, double t0 = 0.0);
