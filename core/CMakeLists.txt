@@ -16,8 +16,8 @@ hysim_add_library(core
   src/arc_analysis.cpp
   src/run_comparison.cpp
 )
-# Further parts of core (set-valued maps, LMI descriptions, mechanics) list their sources in their own file.
-foreach(part set_valued lmi mechanics)
+# Further parts of core (set-valued maps, LMI descriptions, complementarity, mechanics) list their sources in their own file.
+foreach(part set_valued lmi complementarity mechanics)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${part}.cmake OPTIONAL)
 endforeach()
 target_link_libraries(hysim_core PUBLIC Eigen3::Eigen Boost::headers fmt::fmt)

@@ -17,7 +17,7 @@ long allocations_for(const models::MechanicalModel& m, double t_end, double h) {
   options.record_every = 0;  // events only: the arc's growth is the events'
   MoreauJeanStepper stepper(m.system, options);
   MoreauJeanState state = make_moreau_jean_state(m.system, m.q0, m.v0);
-  HybridArc arc;
+  HybridArc arc({}, m.system.state_dim());  // of the system's dimension, so the reservation is kept
   arc.reserve(1000, 1000);
   stepper.advance_to(0.0, state, arc);  // names the modes and labels in the arc
   const long before = test::heap_allocations();

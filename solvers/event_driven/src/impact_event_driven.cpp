@@ -16,7 +16,7 @@
 #include "cvode_integrator.hpp"
 #include "impact_model.hpp"
 #include "hysim/core/errors.hpp"
-#include "hysim/core/mechanics/lcp.hpp"
+#include "hysim/core/complementarity/lcp.hpp"
 #include "output_grid.hpp"
 #include "run_summary.hpp"
 #include "zeno_ring.hpp"

@@ -11,7 +11,7 @@
 #include "cvode_integrator.hpp"
 #include "hysim/core/input.hpp"
 #include "hysim/core/mechanics/contact_phase.hpp"
-#include "hysim/core/mechanics/lcp.hpp"
+#include "hysim/core/complementarity/lcp.hpp"
 #include "hysim/core/mechanics/linear_mechanical_system.hpp"
 
 namespace hysim::detail {

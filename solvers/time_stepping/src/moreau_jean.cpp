@@ -11,7 +11,7 @@
 #include <unordered_map>
 
 #include "hysim/core/errors.hpp"
-#include "hysim/core/mechanics/lcp.hpp"
+#include "hysim/core/complementarity/lcp.hpp"
 
 namespace hysim {
 

@@ -1,4 +1,4 @@
-// The contact step's LCP solver (core/mechanics/lcp.hpp) against solutions computed here
+// The contact step's LCP solver (core/complementarity/lcp.hpp) against solutions computed here
 // independently: a 3 x 3 problem with a known answer, the tridiagonal chain of 64 checked by its
 // complementarity conditions, warm starts, and the refusals (a singular block, NaN).
 #include <catch2/catch.hpp>
@@ -7,7 +7,7 @@
 
 #include "../support/allocation_counter.hpp"
 #include "hysim/core/errors.hpp"
-#include "hysim/core/mechanics/lcp.hpp"
+#include "hysim/core/complementarity/lcp.hpp"
 
 using namespace hysim;
 

@@ -38,8 +38,13 @@ enum class LcpStatus {
   singular,         ///< a dependent index (its pivot fails) would need z_i > 0: no solution found
   not_finite,       ///< D or b holds a NaN or Inf
   residual_too_large,  ///< the pivoting ended but the recomputed residual exceeds the tolerance
+  ray,              ///< Lemke's method ended on a ray (lemke.hpp): for a copositive-plus D, no solution exists
 };
 std::string_view to_string(LcpStatus status);
+
+/// The complementarity residual of (z, w): max_i max(-z_i, -w_i, |min(z_i, w_i)|). Both solvers
+/// measure their answer by it, with w recomputed from the matrix and z.
+double complementarity_residual(int k, const double* z, const double* w);
 
 struct LcpReport {
   LcpStatus status = LcpStatus::solved;

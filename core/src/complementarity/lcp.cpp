@@ -1,4 +1,4 @@
-#include "hysim/core/mechanics/lcp.hpp"
+#include "hysim/core/complementarity/lcp.hpp"
 
 #include <fmt/format.h>
 
@@ -16,8 +16,15 @@ std::string_view to_string(LcpStatus status) {
     case LcpStatus::singular: return "singular";
     case LcpStatus::not_finite: return "not_finite";
     case LcpStatus::residual_too_large: return "residual_too_large";
+    case LcpStatus::ray: return "ray";
   }
   return "unknown";
+}
+
+double complementarity_residual(int k, const double* z, const double* w) {
+  double residual = 0.0;
+  for (int i = 0; i < k; ++i) residual = std::max({residual, -z[i], -w[i], std::abs(std::min(z[i], w[i]))});
+  return residual;
 }
 
 LcpSolver::LcpSolver(int capacity, double tolerance, int max_pivots)
@@ -137,15 +144,13 @@ LcpReport LcpSolver::solve(const double* D, Eigen::Index ld, int k, const double
   // The accepted point, clamped to the cone (a basic z_i within rounding of 0 is 0), and its
   // residual recomputed from D and b alone.
   for (int i = 0; i < k; ++i) z[i] = std::max(z[i], 0.0);
-  double residual = 0.0;
   for (int i = 0; i < k; ++i) {
     double s = b[i];
     for (int j = 0; j < k; ++j)
       if (z[j] != 0.0) s += D_at(i, j) * z[j];
     w[i] = s;
-    residual = std::max({residual, -s, std::abs(std::min(z[i], s))});
   }
-  report.residual = residual / scale;
+  report.residual = complementarity_residual(k, z, w) / scale;
   if (!(report.residual <= tolerance_)) report.status = LcpStatus::residual_too_large;
   // A basic w_i is zero up to rounding: return the exact complementary value.
   for (int i = 0; i < k; ++i)
