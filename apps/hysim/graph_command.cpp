@@ -39,6 +39,19 @@ void add_graph_command(CLI::App& root) {
       fmt::print("{}}}\n", dot);
       return;
     }
+    if (const models::ComplementarityModelEntry* circuit = models::find_complementarity_model(model)) {
+      // As for contacts: each pair switches on its own, a run's mode is the set of pairs on.
+      const models::ComplementarityModel m = circuit->model(circuit->defaults());
+      std::string dot = fmt::format("digraph \"{}\" {{\n  // per-pair phases; a run's mode is the set of pairs that are on\n", circuit->name);
+      for (int i = 0; i < m.system.pair_count(); ++i)
+        dot += fmt::format("  subgraph \"cluster_{0}\" {{\n    label = \"{0}\";\n    \"{0}/off\" [label = \"off\"];\n"
+                           "    \"{0}/on\" [label = \"on\"];\n"
+                           "    \"{0}/off\" -> \"{0}/on\" [label = \"{1}\"];\n"
+                           "    \"{0}/on\" -> \"{0}/off\" [label = \"{2}\"];\n  }}\n",
+                           m.system.pair_name(i), m.system.switch_label(i, true), m.system.switch_label(i, false));
+      fmt::print("{}}}\n", dot);
+      return;
+    }
     const HybridModelEntry* entry = models::find_hybrid_model(model);
     if (!entry)
       throw ArgumentError(fmt::format("unknown model '{}' (models: {})", model, models::model_names()));

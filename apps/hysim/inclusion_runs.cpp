@@ -86,7 +86,7 @@ RunReport run_moreau(const models::InclusionModel& model, const SimulateRequest&
   const LoopTransformation lt = loop_transform(model.inclusion);
   MoreauOptions options;
   options.t_end = request.t_end.value_or(model.t_end);
-  options.h = request.h;
+  options.h = request.h.value_or(1e-3);
   options.theta = request.theta.value_or(1.0);
   options.law = request.law;
   const SteppedRecording recording = stepped_recording(request, options.t_end, options.h, options.max_steps, "Moreau");

@@ -45,6 +45,15 @@ void print_parameters(const std::string& name) {
                                                  model.system.contacts()));
     return;
   }
+  if (const models::ComplementarityModelEntry* entry = models::find_complementarity_model(name)) {
+    const models::ComplementarityModel model = entry->model(entry->defaults());
+    std::string pairs;
+    for (int i = 0; i < model.system.pair_count(); ++i) pairs += (i ? ", " : "") + model.system.pair_name(i);
+    print_model_details(entry->name, fmt::format("complementarity system; --solver moreau, default step --h {:g}", model.h), entry->parameters,
+                        model.states, model.x0, model.t_end,
+                        fmt::format("the sets of pairs that are on, \"off\" for none (pairs: {}; events: <pair>:off->on, <pair>:on->off)", pairs));
+    return;
+  }
   throw ArgumentError(fmt::format("--params: unknown model '{}' (models: {})", name, models::model_names()));
 }
 
@@ -69,6 +78,11 @@ void add_list_command(CLI::App& root) {
     for (const auto& m : models::mechanical_models()) {
       const auto model = m.model(m.defaults());
       fmt::print("  {:<16} {} [{} dofs, {} contacts]\n", m.name, m.description, model.system.dofs(), model.system.contacts());
+    }
+    fmt::print("Complementarity systems, circuits with ideal diodes (hysim simulate <model>, time-stepping):\n");
+    for (const auto& m : models::complementarity_models()) {
+      const auto model = m.model(m.defaults());
+      fmt::print("  {:<16} {} [state {}, {} pairs]\n", m.name, m.description, describe_states(model.states), model.system.pair_count());
     }
     fmt::print("hysim list --params MODEL shows a model's parameters, defaults and units.\n");
   });

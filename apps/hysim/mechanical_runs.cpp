@@ -67,7 +67,7 @@ RunReport run_event(const models::MechanicalModel& model, const models::Mechanic
 RunReport run_moreau_jean(const models::MechanicalModel& model, const models::MechanicalModelEntry& entry, const SimulateRequest& request) {
   MoreauJeanOptions options;
   options.t_end = request.t_end.value_or(model.t_end);
-  options.h = request.h;
+  options.h = request.h.value_or(1e-3);
   options.theta = request.theta.value_or(0.5);
   options.gamma = request.gamma;
   options.record_every = stepped_recording(request, options.t_end, options.h, options.max_steps, "Moreau-Jean").record_every;
@@ -108,12 +108,12 @@ RunReport run_moreau_jean(const models::MechanicalModel& model, const models::Me
 RunReport run_hybrid(const models::MechanicalModel& model, const models::MechanicalModelEntry& entry, const SimulateRequest& request) {
   HybridImpactOptions options;
   options.event = event_driven_options(request, model.t_end);
-  options.moreau_jean.h = request.h;
+  options.moreau_jean.h = request.h.value_or(1e-3);
   options.moreau_jean.theta = request.theta.value_or(0.5);
   options.moreau_jean.gamma = request.gamma;
   // Moreau–Jean may take any part of the run: its step count and recording are checked for all of it.
   options.moreau_jean.record_every =
-      stepped_recording(request, options.event.t_end, request.h, options.moreau_jean.max_steps, "Moreau-Jean").record_every;
+      stepped_recording(request, options.event.t_end, options.moreau_jean.h, options.moreau_jean.max_steps, "Moreau-Jean").record_every;
   require_allowed(entry, [&] { (void)ImpactEventDriven(model.system, options.event).make_state(model.q0, model.v0, 0.0, model.input); });
   RunReport run;
   const HybridImpactSummary summary =

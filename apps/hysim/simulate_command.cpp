@@ -11,6 +11,7 @@
 #include "command_registry.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/solvers/event_driven.hpp"
+#include "complementarity_runs.hpp"
 #include "inclusion_runs.hpp"
 #include "mechanical_runs.hpp"
 #include "model_arguments.hpp"
@@ -75,7 +76,17 @@ double positive(const CLI::Option* option, const std::string& text) {
 }
 
 // What kind of catalogue model a run is of: which solvers and options apply.
-enum class ModelKind { hybrid, inclusion, mechanical };
+enum class ModelKind { hybrid, inclusion, mechanical, complementarity };
+
+const char* kind_name(ModelKind kind) {
+  switch (kind) {
+    case ModelKind::hybrid: return "hybrid automaton";
+    case ModelKind::inclusion: return "differential inclusion";
+    case ModelKind::mechanical: return "mechanical model";
+    case ModelKind::complementarity: return "complementarity system";
+  }
+  return "model";
+}
 
 double theta_in_range(const std::string& text) {
   const double theta = parse_real("--theta", text);
@@ -88,13 +99,21 @@ SimulateRequest make_request(const SimulateArguments& args, const SimulateOption
                              const std::vector<StateVariable>& states) {
   SimulateRequest request;
   request.solver = args.solver;
-  if (kind != ModelKind::inclusion && args.solver == "moreau")
-    throw ArgumentError(fmt::format("--solver moreau needs a differential inclusion ({}); '{}' is a {}{}", models::inclusion_model_names(),
-                                    args.model, kind == ModelKind::hybrid ? "hybrid automaton" : "mechanical model",
+  if (kind == ModelKind::complementarity) {
+    // A circuit has one paradigm, time-stepping: it is the default, and --solver event is refused.
+    if (opt.solver->count() && args.solver != "moreau")
+      throw ArgumentError(fmt::format("--solver {}: '{}' is a complementarity system (a circuit with ideal diodes), which runs by "
+                                      "time-stepping only: use --solver moreau (the default for it)",
+                                      args.solver, args.model));
+    request.solver = "moreau";
+  }
+  if (kind != ModelKind::inclusion && kind != ModelKind::complementarity && request.solver == "moreau")
+    throw ArgumentError(fmt::format("--solver moreau needs a differential inclusion ({}) or a complementarity system ({}); '{}' is a {}{}",
+                                    models::inclusion_model_names(), models::complementarity_model_names(), args.model, kind_name(kind),
                                     kind == ModelKind::mechanical ? ": use --solver moreau-jean" : ""));
-  if (kind != ModelKind::mechanical && (args.solver == "moreau-jean" || args.solver == "hybrid"))
-    throw ArgumentError(fmt::format("--solver {} needs a mechanical model ({}); '{}' is a {}", args.solver, models::mechanical_model_names(),
-                                    args.model, kind == ModelKind::hybrid ? "hybrid automaton" : "differential inclusion"));
+  if (kind != ModelKind::mechanical && (request.solver == "moreau-jean" || request.solver == "hybrid"))
+    throw ArgumentError(fmt::format("--solver {} needs a mechanical model ({}); '{}' is a {}", request.solver, models::mechanical_model_names(),
+                                    args.model, kind_name(kind)));
   const bool stepping = request.solver == "moreau" || request.solver == "moreau-jean";
   if (request.solver == "hybrid") {
     // Both paradigms run: CVODE's options and the Moreau–Jean scheme's apply.
@@ -111,7 +130,11 @@ SimulateRequest make_request(const SimulateArguments& args, const SimulateOption
     for (const CLI::Option* o : {opt.rtol, opt.atol, opt.method, opt.max_jumps, opt.max_steps}) refuse_if_given(o, why);
     if (opt.h->count()) request.h = positive(opt.h, args.h);
     if (opt.theta->count()) request.theta = theta_in_range(args.theta);
-    if (request.solver == "moreau") {
+    if (kind == ModelKind::complementarity) {
+      refuse_if_given(opt.gamma, "it sets Moreau-Jean's contact activation, and this is a complementarity system");
+      refuse_if_given(opt.law, "it sets where the Moreau scheme of an inclusion puts its set-valued law; a complementarity step is "
+                               "implicit in the multipliers");
+    } else if (request.solver == "moreau") {
       refuse_if_given(opt.gamma, "it sets Moreau-Jean's contact activation, and --solver moreau runs an inclusion");
       if (opt.law->count()) request.law = args.law == "implicit" ? MoreauLaw::implicit : MoreauLaw::split;
     } else {
@@ -159,14 +182,24 @@ void run_simulation(const SimulateArguments& args, const SimulateOptions& opt) {
   const InclusionModelEntry* inclusion = models::find_inclusion_model(args.model);
   const HybridModelEntry* hybrid = models::find_hybrid_model(args.model);
   const models::MechanicalModelEntry* mechanical = models::find_mechanical_model(args.model);
-  if (!inclusion && !hybrid && !mechanical)
+  const models::ComplementarityModelEntry* circuit = models::find_complementarity_model(args.model);
+  if (!inclusion && !hybrid && !mechanical && !circuit)
     throw ArgumentError(fmt::format("unknown model '{}' (models: {})", args.model, models::model_names()));
-  const std::vector<ModelParameter>& table = inclusion ? inclusion->parameters : hybrid ? hybrid->parameters : mechanical->parameters;
+  const std::vector<ModelParameter>& table = inclusion    ? inclusion->parameters
+                                             : hybrid     ? hybrid->parameters
+                                             : mechanical ? mechanical->parameters
+                                                          : circuit->parameters;
   const ParameterValues parameters = parse_parameter_assignments(args.model, table, args.parameters);
-  const ModelKind kind = inclusion ? ModelKind::inclusion : hybrid ? ModelKind::hybrid : ModelKind::mechanical;
-  // A mechanical model's state names follow from its parameters (the cradle's number of balls).
-  const std::vector<StateVariable> states =
-      inclusion ? inclusion->states : hybrid ? hybrid->states : mechanical->model(parameters).states;
+  const ModelKind kind = inclusion    ? ModelKind::inclusion
+                         : hybrid     ? ModelKind::hybrid
+                         : mechanical ? ModelKind::mechanical
+                                      : ModelKind::complementarity;
+  // A mechanical model's or circuit's state names come with the built model (the cradle's number
+  // of balls depends on a parameter).
+  const std::vector<StateVariable> states = inclusion    ? inclusion->states
+                                            : hybrid     ? hybrid->states
+                                            : mechanical ? mechanical->model(parameters).states
+                                                         : circuit->model(parameters).states;
   const SimulateRequest request = make_request(args, opt, kind, states);
 
   // The output paths are checked, and the files reserved, before the run.
@@ -178,9 +211,10 @@ void run_simulation(const SimulateArguments& args, const SimulateOptions& opt) {
   if (opt.out->count()) samples_file.emplace("--out", args.samples_csv);
   if (opt.events_out->count()) events_file.emplace("--events-out", args.events_csv);
 
-  const RunReport run = inclusion ? run_inclusion_model(*inclusion, parameters, request)
-                        : hybrid  ? run_hybrid_model(*hybrid, parameters, request)
-                                  : run_mechanical_model(*mechanical, parameters, request);
+  const RunReport run = inclusion    ? run_inclusion_model(*inclusion, parameters, request)
+                        : hybrid     ? run_hybrid_model(*hybrid, parameters, request)
+                        : mechanical ? run_mechanical_model(*mechanical, parameters, request)
+                                     : run_complementarity_model(*circuit, parameters, request);
 
   if (run.usable) {
     if (samples_file) samples_file->commit([&](std::ostream& o) { write_samples_csv(o, run.arc, run.states); });
@@ -203,7 +237,8 @@ void add_simulate_command(CLI::App& root) {
   auto* cmd = root.add_subcommand("simulate", "Simulate a model and report its events");
   cmd->add_option("model", args.model, "Model name (see `hysim list`)")->required();
   opt.solver = cmd->add_option("--solver", args.solver,
-                               "event (default; every model), moreau (inclusion models), moreau-jean or hybrid (mechanical models)")
+                               "event (default; every model but circuits), moreau (inclusion models; circuits, their default), moreau-jean or hybrid "
+                               "(mechanical models)")
                    ->check(CLI::IsMember({"event", "moreau", "moreau-jean", "hybrid"}));
   opt.t_end = cmd->add_option("--t-end", args.t_end, "End time, > 0 (default: the model's; see hysim list --params MODEL)")->type_name("T");
   opt.x0 = cmd->add_option("--x0", args.x0, "Initial state, comma-separated, in the model's state order (see hysim list --params MODEL)")
@@ -219,8 +254,8 @@ void add_simulate_command(CLI::App& root) {
   opt.max_jumps = cmd->add_option("--max-jumps", args.max_jumps, "event: stop (status jump_limit, exit 0) after N jumps")->type_name("N");
   opt.max_steps = cmd->add_option("--max-steps", args.max_steps, "event: give up (status solver_failure, exit 1) after N CVODE steps")
                       ->type_name("N");
-  opt.h = cmd->add_option("--h", args.h, "moreau, moreau-jean: step size, > 0 (default 1e-3)")->type_name("H");
-  opt.theta = cmd->add_option("--theta", args.theta, "moreau: theta in [0.5, 1] (default 1); moreau-jean: on forces and positions (default 0.5)")
+  opt.h = cmd->add_option("--h", args.h, "moreau, moreau-jean: step size, > 0 (default 1e-3; a circuit's own, see hysim list)")->type_name("H");
+  opt.theta = cmd->add_option("--theta", args.theta, "moreau: theta in [0.5, 1] (default 1; circuits 0.5); moreau-jean: on forces and positions (default 0.5)")
                   ->type_name("THETA");
   opt.gamma = cmd->add_option("--gamma", args.gamma, "moreau-jean: a contact is active when g + gamma h U <= 0, gamma in [0, 1] (default 0.5)")
                   ->type_name("GAMMA");

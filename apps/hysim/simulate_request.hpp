@@ -11,14 +11,14 @@
 namespace hysim::cli {
 
 struct SimulateRequest {
-  std::string solver = "event";   ///< "event", "moreau" (inclusions) or "moreau-jean" (mechanical models)
+  std::string solver = "event";   ///< "event", "moreau" (inclusions, circuits), "moreau-jean" or "hybrid" (mechanical models)
   std::optional<double> t_end;    ///< empty: the model's default
   double rtol = 1e-8;             ///< event-driven
   double atol = 1e-10;            ///< event-driven
   std::string method = "bdf";     ///< event-driven: "bdf" or "adams"
   std::optional<long> max_jumps;  ///< event-driven
   std::optional<long> max_steps;  ///< event-driven
-  double h = 1e-3;                ///< Moreau / Moreau–Jean step
+  std::optional<double> h;        ///< Moreau / Moreau–Jean step; empty: 1e-3, or a circuit's own default
   std::optional<double> theta;    ///< Moreau theta (default 1), Moreau–Jean theta (default 1/2)
   double gamma = 0.5;             ///< Moreau–Jean: contacts active when g + gamma h U <= 0
   MoreauLaw law = MoreauLaw::split;  ///< Moreau: where theta < 1 puts the set-valued law

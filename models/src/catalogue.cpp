@@ -1,4 +1,4 @@
-// The model catalogue (catalogue.hpp): one registry for both kinds of model, created with the
+// The model catalogue (catalogue.hpp): one registry for every kind of model, created with the
 // built-in models on first use.
 #include "hysim/models/catalogue.hpp"
 
@@ -18,6 +18,7 @@ struct Catalogue {
   std::deque<HybridModelEntry> hybrid;
   std::deque<InclusionModelEntry> inclusion;
   std::deque<MechanicalModelEntry> mechanical;
+  std::deque<ComplementarityModelEntry> complementarity;
 };
 
 [[noreturn]] void refuse_entry(std::string_view kind, std::string_view name, const std::string& why) {
@@ -33,7 +34,7 @@ std::string names_of(const Entries& entries) {
 
 std::string all_names(const Catalogue& c) {
   std::string names;
-  for (const std::string& part : {names_of(c.hybrid), names_of(c.inclusion), names_of(c.mechanical)})
+  for (const std::string& part : {names_of(c.hybrid), names_of(c.inclusion), names_of(c.mechanical), names_of(c.complementarity)})
     if (!part.empty()) names += (names.empty() ? "" : ", ") + part;
   return names;
 }
@@ -44,6 +45,8 @@ bool catalogue_has(const Catalogue& c, std::string_view name) {
   for (const auto& e : c.inclusion)
     if (e.name == name) return true;
   for (const auto& e : c.mechanical)
+    if (e.name == name) return true;
+  for (const auto& e : c.complementarity)
     if (e.name == name) return true;
   return false;
 }
@@ -122,6 +125,28 @@ const MechanicalModelEntry& add_mechanical(Catalogue& c, MechanicalModelEntry en
   return added;
 }
 
+// As add_mechanical: the state names come with the built model.
+const ComplementarityModelEntry& add_complementarity(Catalogue& c, ComplementarityModelEntry entry) {
+  constexpr std::string_view kind = "complementarity";
+  if (!entry.build) refuse_entry(kind, entry.name, "no build function");
+  ComplementarityModel defaults;
+  try {
+    defaults = entry.build(ParameterValues(entry.parameters));
+  } catch (const std::exception& e) {
+    refuse_entry(kind, entry.name, fmt::format("the defaults do not build: {}", e.what()));
+  }
+  check_common_entry_fields(c, kind, entry.name, entry.parameters, defaults.states, true);
+  c.complementarity.push_back(std::move(entry));
+  const ComplementarityModelEntry& added = c.complementarity.back();
+  try {
+    (void)added.model(added.defaults());
+  } catch (const ModelError& e) {
+    c.complementarity.pop_back();
+    throw ModelError(fmt::format("register_complementarity_model: {}", e.what()));
+  }
+  return added;
+}
+
 Catalogue& the_catalogue() {
   // A function-local static: built on first use, so registration from anywhere at any time after
   // main has started (or from another static initialiser) finds it constructed.
@@ -130,6 +155,7 @@ Catalogue& the_catalogue() {
     for (HybridModelEntry& e : built_in_hybrid_models()) add_hybrid(c, std::move(e));
     for (InclusionModelEntry& e : built_in_inclusion_models()) add_inclusion(c, std::move(e));
     for (MechanicalModelEntry& e : built_in_mechanical_models()) add_mechanical(c, std::move(e));
+    for (ComplementarityModelEntry& e : built_in_complementarity_models()) add_complementarity(c, std::move(e));
     return c;
   }();
   return catalogue;
@@ -200,6 +226,23 @@ MechanicalModel MechanicalModelEntry::model(const ParameterValues& values) const
   return m;
 }
 
+ComplementarityModel ComplementarityModelEntry::model(const ParameterValues& values) const {
+  check_values_belong_to(name, parameters, values);
+  ComplementarityModel m = build(values);
+  m.system.validate();
+  const Eigen::Index n = m.system.state_dim();
+  if (static_cast<Eigen::Index>(m.states.size()) != n || m.x0.size() != n)
+    throw ModelError(fmt::format("{}: the system has {} states but the model names {} state entries and x0 has {}", name, n,
+                                 m.states.size(), m.x0.size()));
+  if (!(m.t_end > 0.0 && std::isfinite(m.t_end))) throw ModelError(fmt::format("{}: t_end = {} must be > 0 and finite", name, m.t_end));
+  if (!(m.h > 0.0 && std::isfinite(m.h))) throw ModelError(fmt::format("{}: the default step h = {} must be > 0 and finite", name, m.h));
+  return m;
+}
+
+const ComplementarityModelEntry& register_complementarity_model(ComplementarityModelEntry entry) {
+  return add_complementarity(the_catalogue(), std::move(entry));
+}
+
 const MechanicalModelEntry& register_mechanical_model(MechanicalModelEntry entry) {
   return add_mechanical(the_catalogue(), std::move(entry));
 }
@@ -213,6 +256,14 @@ const InclusionModelEntry& register_inclusion_model(InclusionModelEntry entry) {
 const std::deque<HybridModelEntry>& hybrid_models() { return the_catalogue().hybrid; }
 const std::deque<InclusionModelEntry>& inclusion_models() { return the_catalogue().inclusion; }
 const std::deque<MechanicalModelEntry>& mechanical_models() { return the_catalogue().mechanical; }
+
+const std::deque<ComplementarityModelEntry>& complementarity_models() { return the_catalogue().complementarity; }
+
+const ComplementarityModelEntry* find_complementarity_model(std::string_view name) {
+  for (const auto& e : complementarity_models())
+    if (e.name == name) return &e;
+  return nullptr;
+}
 
 const MechanicalModelEntry* find_mechanical_model(std::string_view name) {
   for (const auto& e : mechanical_models())
@@ -235,6 +286,7 @@ const InclusionModelEntry* find_inclusion_model(std::string_view name) {
 std::string hybrid_model_names() { return names_of(hybrid_models()); }
 std::string inclusion_model_names() { return names_of(inclusion_models()); }
 std::string mechanical_model_names() { return names_of(mechanical_models()); }
+std::string complementarity_model_names() { return names_of(complementarity_models()); }
 
 std::string model_names() { return all_names(the_catalogue()); }
 

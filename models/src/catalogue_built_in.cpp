@@ -142,7 +142,31 @@ MechanicalModelEntry beam_stop_entry() {
           .allowed_states = "q_mid >= 0 (mid-span cannot start beyond the stop)"};
 }
 
+ComplementarityModelEntry diode_bridge_entry() {
+  return {.name = "diode-bridge",
+          .description = "an LC tank (10 mH, 1 uF) discharging from 10 V through a bridge of four ideal diodes into 1 kOhm",
+          .parameters = {{"L", 1e-2, "H", "tank inductance, > 0"},
+                         {"C", 1e-6, "F", "tank capacitance, > 0"},
+                         {"R", 1e3, "ohm", "load behind the bridge, > 0"}},
+          .build = [](const ParameterValues& p) { return diode_bridge({.L = p["L"], .C = p["C"], .R = p["R"]}); }};
+}
+
+ComplementarityModelEntry half_wave_rectifier_entry() {
+  return {.name = "half-wave-rectifier",
+          .description = "a 10 V, 50 Hz source with 10 Ohm charging 100 uF through one ideal diode, 1 kOhm load",
+          .parameters = {{"amplitude", 10.0, "V", "source amplitude"},
+                         {"frequency", 50.0, "Hz", "source frequency, > 0"},
+                         {"Rs", 10.0, "ohm", "source resistance, > 0"},
+                         {"R", 1e3, "ohm", "load, > 0"},
+                         {"C", 1e-4, "F", "smoothing capacitor, > 0"}},
+          .build = [](const ParameterValues& p) {
+            return half_wave_rectifier({.amplitude = p["amplitude"], .frequency = p["frequency"], .Rs = p["Rs"], .R = p["R"], .C = p["C"]});
+          }};
+}
+
 }  // namespace
+
+std::vector<ComplementarityModelEntry> built_in_complementarity_models() { return {diode_bridge_entry(), half_wave_rectifier_entry()}; }
 
 std::vector<MechanicalModelEntry> built_in_mechanical_models() {
   return {bouncing_ball_entry(), impact_oscillator_entry(), newton_cradle_entry(), beam_stop_entry()};

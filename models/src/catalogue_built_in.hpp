@@ -12,5 +12,6 @@ namespace hysim::models {
 std::vector<HybridModelEntry> built_in_hybrid_models();
 std::vector<InclusionModelEntry> built_in_inclusion_models();
 std::vector<MechanicalModelEntry> built_in_mechanical_models();
+std::vector<ComplementarityModelEntry> built_in_complementarity_models();
 
 }  // namespace hysim::models

@@ -19,12 +19,14 @@
 
 #include "hysim/models/belt_friction.hpp"
 #include "hysim/models/bouncing_ball.hpp"
+#include "hysim/models/complementarity_model.hpp"
 #include "hysim/models/box_billiard.hpp"
 #include "hysim/models/forced_friction.hpp"
 #include "hysim/models/inclusion_model.hpp"
 #include "hysim/models/mechanical_model.hpp"
 #include "hysim/models/relay.hpp"
 #include "hysim/models/thermostat.hpp"
+#include "hysim/solvers/complementarity_stepping.hpp"
 #include "run_hysim.hpp"
 
 namespace fs = std::filesystem;
@@ -97,6 +99,21 @@ std::vector<LibraryMechanicalModel> library_mechanical_models() {
   return out;
 }
 
+// The circuits as the library builds them with the catalogue's defaults.
+struct LibraryCircuit {
+  std::string name;
+  models::ComplementarityModel model;
+  std::map<std::string, double> defaults;
+};
+
+std::vector<LibraryCircuit> library_circuits() {
+  const models::DiodeBridgeParameters bridge;
+  const models::HalfWaveRectifierParameters rectifier;
+  return {{"diode-bridge", models::diode_bridge(bridge), {{"L", bridge.L}, {"C", bridge.C}, {"R", bridge.R}}},
+          {"half-wave-rectifier", models::half_wave_rectifier(rectifier),
+           {{"amplitude", rectifier.amplitude}, {"frequency", rectifier.frequency}, {"Rs", rectifier.Rs}, {"R", rectifier.R}, {"C", rectifier.C}}}};
+}
+
 // The line of `hysim list` that describes `name`.
 std::string list_line(const std::string& listing, const std::string& name) {
   std::istringstream lines(listing);
@@ -126,7 +143,12 @@ TEST_CASE("cli: list names every model with the library's mode and transition co
   }
   const std::vector<LibraryModel> models = library_models();
   const std::vector<LibraryMechanicalModel> mechanical = library_mechanical_models();
-  CHECK(model_lines == static_cast<int>(models.size() + mechanical.size()));
+  const std::vector<LibraryCircuit> circuits = library_circuits();
+  CHECK(model_lines == static_cast<int>(models.size() + mechanical.size() + circuits.size()));
+  for (const LibraryCircuit& m : circuits) {
+    INFO(m.name);
+    CHECK_THAT(list_line(listing, m.name), Catch::EndsWith(fmt::format("{} pairs]", m.model.system.pair_count())));
+  }
   for (const LibraryMechanicalModel& m : mechanical) {
     INFO(m.name);
     CHECK_THAT(list_line(listing, m.name), Catch::EndsWith(fmt::format("[{} dofs, {} contacts]", m.model.system.dofs(), m.model.system.contacts())));
@@ -372,4 +394,42 @@ TEST_CASE("cli: list --params and graph of a mechanical model show the library's
       CHECK_THAT(dot, Catch::Contains(fmt::format("\"{0}/free\" -> \"{0}/contact\"", c)));
     }
   }
+}
+
+TEST_CASE("cli: a circuit's list --params, graph and simulate agree with the library's model and its run", "[cli][list][graph]") {
+  for (const LibraryCircuit& m : library_circuits()) {
+    INFO(m.name);
+    const std::string text = run_ok({"list", "--params", m.name}).out;
+    INFO(text);
+    for (const auto& [name, value] : m.defaults) CHECK_THAT(text, Catch::Contains(fmt::format("  {:<14} = {:<8g}", name, value)));
+    CHECK_THAT(text, Catch::Contains(fmt::format("default step --h {:g}", m.model.h)));
+    // simulate with no option: time-stepping at the model's own step, the same numbers as the
+    // library's run here.
+    const json run = json::parse(run_ok({"simulate", m.name, "--json"}).out);
+    ComplementarityStepOptions options;
+    options.h = m.model.h;
+    options.t_end = m.model.t_end;
+    ComplementarityState state = make_complementarity_state(m.model.system, m.model.x0, 0.0, m.model.input, m.model.input_time_scale);
+    HybridArc arc;
+    const ComplementaritySummary summary = simulate_complementarity(m.model.system, state, options, arc);
+    REQUIRE(summary.ok());
+    CHECK(run.at("status") == "reached_end_time");
+    CHECK(run.at("solver") == "moreau");
+    CHECK(run.at("h").get<double>() == m.model.h);
+    CHECK(run.at("t_final").get<double>() == summary.t_final);
+    CHECK(run.at("events").size() == arc.events().size());
+    for (std::size_t k = 0; k < m.model.states.size(); ++k)
+      CHECK(run.at("final_state").at(m.model.states[k].name).get<double>() == state.x[static_cast<Eigen::Index>(k)]);
+    // graph: one cluster per pair with its two labelled edges.
+    const std::string dot = run_ok({"graph", m.name}).out;
+    for (int i = 0; i < m.model.system.pair_count(); ++i)
+      CHECK_THAT(dot, Catch::Contains(fmt::format("\"{0}/off\" -> \"{0}/on\" [label = \"{0}:off->on\"]", m.model.system.pair_name(i))));
+  }
+  // Options of other paradigms are refused with the reason.
+  CHECK_THAT(run_hysim({"simulate", "diode-bridge", "--solver", "event"}).err, Catch::Contains("runs by time-stepping only"));
+  CHECK_THAT(run_hysim({"simulate", "diode-bridge", "--gamma", "0.5"}).err, Catch::Contains("--gamma does not apply"));
+  // A step that cannot resolve the tank is run, and said so.
+  const Run coarse = run_hysim({"simulate", "diode-bridge", "--h", "1e-3", "--json"});
+  CHECK(coarse.exit_code == 0);
+  CHECK_THAT(json::parse(coarse.out).at("warning").get<std::string>(), Catch::Contains("do not resolve"));
 }

@@ -72,9 +72,11 @@ TEST_CASE("Diode bridge: D1 and D4 conduct while v > 0, D2 and D3 while v < 0, s
   for (double t = 0.0; t + h <= 4.0 * period; t += h)
     if ((exact.v(t) > 0.0) != (exact.v(t + h) > 0.0)) ++zeros;
   REQUIRE(zeros == 8);
-  // Each zero is a switch of all four diodes (four events at one step).
+  // Each zero is a switch of all four diodes, in one step: one event.
   CHECK(r.summary.switches == 4 * zeros);
-  CHECK(r.arc.events().size() == static_cast<std::size_t>(4 * zeros));
+  REQUIRE(r.arc.events().size() == static_cast<std::size_t>(zeros));
+  CHECK(r.arc.event_label(0) == "D1:on->off,D2:off->on,D3:off->on,D4:on->off");
+  CHECK(r.arc.event_label(1) == "D1:off->on,D2:on->off,D3:on->off,D4:off->on");
   for (std::size_t i = 0; i < r.arc.size(); ++i) {
     const double v = r.arc.state(i)[0];
     if (std::abs(v) < 1e-2 * p.v0) continue;  // within a step of a switch
@@ -86,4 +88,15 @@ TEST_CASE("Diode bridge: D1 and D4 conduct while v > 0, D2 and D3 while v < 0, s
     const double t = r.arc.event_time(e);
     CHECK((exact.v(t - 2.0 * h) > 0.0) != (exact.v(t + h) > 0.0));
   }
+}
+
+TEST_CASE("Diode bridge: a step longer than the tank's period is run but said not to resolve it", "[complementarity][diode_bridge]") {
+  const models::DiodeBridgeParameters p;
+  const double period = 2.0 * M_PI * std::sqrt(p.L * p.C);
+  const Run resolved = run(p, period / 100.0, period);
+  CHECK(resolved.summary.warning.empty());
+  const Run coarse = run(p, 1.6 * period, 10.0 * period);
+  REQUIRE(coarse.summary.ok());
+  CHECK_THAT(coarse.summary.warning, Catch::Contains("does not resolve") || Catch::Contains("do not resolve"));
+  CHECK(coarse.summary.fastest_rate == Approx(1.0 / std::sqrt(p.L * p.C)).epsilon(1e-12));
 }

@@ -56,7 +56,7 @@ std::string ComplementaritySummary::brief_report() const {
       "complementarity time-stepping (theta = {}, h = {}): {} at t = {} - {}; {} steps, {} pair switches, {} steps solved by the previous "
       "step's pairs, {} Lemke pivots, max LCP residual {:.3g}, step matrix {}, {:.3g} s",
       theta_used, h_used, to_string(termination), t_final, message, steps, switches, warm_starts, lcp_pivots, max_lcp_residual,
-      step_matrix_monotone ? "monotone" : "not monotone", wall_time_s);
+      step_matrix_monotone ? "monotone" : "not monotone", wall_time_s) + (warning.empty() ? "" : "; warning: " + warning);
 }
 
 ComplementarityState make_complementarity_state(const LinearComplementaritySystem& system, const Vector& x0, double t0, InputSignal input,
@@ -118,6 +118,7 @@ struct ComplementarityStepper::Impl {
   int n = 0, k = 0, m = 0;
   StepOperator regular, shortened;
   bool monotone = false;
+  double fastest_rate = 0.0;  // the spectral radius of A
   LemkeSolver lemke;
 
   // Work space of a step, sized once.
@@ -129,7 +130,7 @@ struct ComplementarityStepper::Impl {
   HybridArc* arc = nullptr;
   ComplementaritySummary* summary = nullptr;
   std::unordered_map<std::string, ModeId> modes;
-  std::string mode_name;
+  std::string mode_name, combined_label;
   ModeId mode = 0;
   std::vector<std::size_t> label_on, label_off;
   int since_sample = 0;
@@ -139,6 +140,7 @@ struct ComplementarityStepper::Impl {
     regular.form(sys, opt.h, opt.theta);
     const Eigen::SelfAdjointEigenSolver<Matrix> symmetric_part(regular.M + regular.M.transpose(), Eigen::EigenvaluesOnly);
     monotone = symmetric_part.eigenvalues().minCoeff() >= -1e-12 * std::max(1.0, regular.M.cwiseAbs().maxCoeff());
+    fastest_rate = Eigen::EigenSolver<Matrix>(sys.A, false).eigenvalues().cwiseAbs().maxCoeff();
     u_now = u_next = u_bar = Vector::Zero(m);
     drift = x_free = x_next = Vector::Zero(n);
     q = lambda = w = Vector::Zero(k);
@@ -179,15 +181,16 @@ struct ComplementarityStepper::Impl {
     if (!x_next.allFinite()) return fail(s, t_next, "the state is not finite", report);
     if (summary && r.pivots == 0) ++summary->warm_starts;
     for (int i = 0; i < k; ++i) on_next[static_cast<std::size_t>(i)] = static_cast<char>(sys.pair_on(i, lambda[i]));
-    bool first = true;
-    for (int i = 0; i < k; ++i) {
-      const auto ui = static_cast<std::size_t>(i);
-      if (on_next[ui] == s.on[ui]) continue;
-      s.on[ui] = on_next[ui];
-      if (arc) record_switch(s, i, t_next, first);
-      first = false;
+    // Pairs that switch in the same step switch together (the four diodes of a bridge at a zero
+    // of v): one event, labelled by every switch, so the arc never shows a mode it did not visit.
+    int changed = 0, only = -1;
+    for (int i = 0; i < k; ++i)
+      if (on_next[static_cast<std::size_t>(i)] != s.on[static_cast<std::size_t>(i)]) ++changed, only = i;
+    if (changed > 0) {
+      if (arc) record_switch(s, changed == 1 ? only : -1, t_next);
+      s.on = on_next;
       ++s.jump_index;
-      ++report.switches;
+      report.switches = changed;
     }
     s.t = t_next;
     s.x = x_next;
@@ -206,11 +209,25 @@ struct ComplementarityStepper::Impl {
     return false;
   }
 
-  void record_switch(const ComplementarityState& s, int i, double t_next, bool first) {
+  // The event of the step ending at t_next: `pair` the one pair that switched, or -1 for several
+  // (on_next holds the new phases, s.on the old ones).
+  void record_switch(const ComplementarityState& s, int pair, double t_next) {
     const ModeId from = mode;
-    const ModeId to = mode_of(s.on);
-    const std::size_t label = s.on[static_cast<std::size_t>(i)] ? label_on[static_cast<std::size_t>(i)] : label_off[static_cast<std::size_t>(i)];
-    if (first) arc->add_sample(t_next, s.jump_index, from, x_next);
+    const ModeId to = mode_of(on_next);
+    std::size_t label = 0;
+    if (pair >= 0) {
+      label = on_next[static_cast<std::size_t>(pair)] ? label_on[static_cast<std::size_t>(pair)] : label_off[static_cast<std::size_t>(pair)];
+    } else {
+      combined_label.clear();
+      for (int i = 0; i < k; ++i) {
+        const auto ui = static_cast<std::size_t>(i);
+        if (on_next[ui] == s.on[ui]) continue;
+        if (!combined_label.empty()) combined_label += ',';
+        combined_label += arc->labels()[on_next[ui] ? label_on[ui] : label_off[ui]];
+      }
+      label = arc->add_label(combined_label);
+    }
+    arc->add_sample(t_next, s.jump_index, from, x_next);
     arc->add_event(t_next, s.jump_index, from, to, label, x_next, x_next);
     arc->add_sample(t_next, s.jump_index + 1, to, x_next);
     mode = to;
@@ -302,6 +319,11 @@ ComplementaritySummary ComplementarityStepper::advance_to(double t_end, Compleme
   summary.h_used = im.opt.h;
   summary.theta_used = im.opt.theta;
   summary.step_matrix_monotone = im.monotone;
+  summary.fastest_rate = im.fastest_rate;
+  if (im.fastest_rate * im.opt.h > 1.0)
+    summary.warning = fmt::format("h = {:.3g} is longer than the fastest time scale of A, 1 / rho(A) = {:.3g} (h rho(A) = {:.3g}): the "
+                                  "steps do not resolve that motion; the result is the scheme's, not the circuit's (take h <= {:.3g})",
+                                  im.opt.h, 1.0 / im.fastest_rate, im.fastest_rate * im.opt.h, 0.1 / im.fastest_rate);
   summary.termination = Termination::reached_end_time;
   summary.message = "reached t_end";
   im.summary = &summary;

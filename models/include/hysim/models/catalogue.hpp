@@ -1,7 +1,7 @@
 #pragma once
-// The catalogue of models known by name: hybrid automata, Lur'e differential inclusions and
-// mechanical systems with impacts, each
-// with its parameters, the names and units of its state, a default initial state and horizon.
+// The catalogue of models known by name: hybrid automata, Lur'e differential inclusions,
+// mechanical systems with impacts and linear complementarity systems (circuits), each with its
+// parameters, the names and units of its state, a default initial state and horizon.
 // `hysim list` / `hysim simulate` (and any other front end) read it; a user's model joins it by
 // one call, without editing the front end:
 //
@@ -35,6 +35,7 @@
 #include "hysim/core/hybrid_automaton.hpp"
 #include "hysim/models/catalogue_parameters.hpp"
 #include "hysim/models/inclusion_model.hpp"
+#include "hysim/models/complementarity_model.hpp"
 #include "hysim/models/mechanical_model.hpp"
 
 namespace hysim::models {
@@ -97,6 +98,20 @@ struct MechanicalModelEntry {
   MechanicalModel model(const ParameterValues& values) const;
 };
 
+struct ComplementarityModelEntry {
+  std::string name;  ///< unique across the catalogue; no spaces or commas, not starting with '-'
+  std::string description = {};
+  std::vector<ModelParameter> parameters = {};
+  /// The complementarity system (with its input, initial state, horizon, default step and state
+  /// names) for these values; throws ModelError for values the model refuses.
+  std::function<ComplementarityModel(const ParameterValues&)> build = {};
+
+  ParameterValues defaults() const { return ParameterValues(parameters); }
+  /// build(values), checked: the values must be of this entry's table, and the model's states and
+  /// x0 must have the system's size (ModelError otherwise).
+  ComplementarityModel model(const ParameterValues& values) const;
+};
+
 /// Adds a model to the catalogue and returns its entry there. Throws ModelError, naming the
 /// entry and the problem, for a name already in the catalogue (of either kind), an empty or
 /// malformed name, no build function, no states, unnamed or repeated parameters or states, a
@@ -105,21 +120,26 @@ struct MechanicalModelEntry {
 const HybridModelEntry& register_hybrid_model(HybridModelEntry entry);
 const InclusionModelEntry& register_inclusion_model(InclusionModelEntry entry);
 const MechanicalModelEntry& register_mechanical_model(MechanicalModelEntry entry);
+const ComplementarityModelEntry& register_complementarity_model(ComplementarityModelEntry entry);
 
 /// Every hybrid automaton of the catalogue: the built-in ones first, then in registration order.
 const std::deque<HybridModelEntry>& hybrid_models();
 const std::deque<InclusionModelEntry>& inclusion_models();
 const std::deque<MechanicalModelEntry>& mechanical_models();
+const std::deque<ComplementarityModelEntry>& complementarity_models();
 /// nullptr if the catalogue has no model of this kind with this name.
 const HybridModelEntry* find_hybrid_model(std::string_view name);
 const InclusionModelEntry* find_inclusion_model(std::string_view name);
 const MechanicalModelEntry* find_mechanical_model(std::string_view name);
+const ComplementarityModelEntry* find_complementarity_model(std::string_view name);
 
 /// "a, b, c": for error messages and help texts.
 std::string hybrid_model_names();
 std::string inclusion_model_names();
 std::string mechanical_model_names();
-/// Hybrid automata, inclusions, then mechanical models: "thermostat, ..., relay, bouncing-ball, ...".
+std::string complementarity_model_names();
+/// Hybrid automata, inclusions, mechanical models, then complementarity systems:
+/// "thermostat, ..., relay, bouncing-ball, ..., diode-bridge, ...".
 std::string model_names();
 
 }  // namespace hysim::models

@@ -16,9 +16,10 @@
 // monotone (M + M^T >= 0, checked by its eigenvalues when the stepper is set up), and so whether
 // the ray is a proof. M is fixed by h: the matrices of the step are formed once per step size.
 //
-// The arc's modes are the sets of pairs that are on ("off", "D1+D4"); a pair switching is an
-// event "D1:off->on" at the step end, with x- = x+ = x_{k+1} (the state is continuous; what
-// switches is which relation holds).
+// The arc's modes are the sets of pairs that are on ("off", "D1+D4"); a step in which pairs
+// switch is one event at the step end, labelled "D1:off->on" (one pair) or by every switch,
+// comma-separated ("D1:on->off,D2:off->on,D3:off->on,D4:on->off": the bridge at a zero of v),
+// with x- = x+ = x_{k+1} (the state is continuous; what switches is which relation holds).
 //
 //   ComplementarityStepOptions opt;  opt.h = 1e-6;  opt.t_end = 1e-3;
 //   ComplementarityState s = make_complementarity_state(bridge, x0);
@@ -63,7 +64,7 @@ struct ComplementarityState {
   Vector x;
   Vector lambda;           ///< the multipliers of the last step (0 at the start)
   std::vector<char> on;    ///< each pair's phase after the last step
-  int jump_index = 0;      ///< pair switches so far
+  int jump_index = 0;      ///< events (steps with pair switches) so far
   InputSignal input = {};  ///< u(t); empty means u = 0
   double input_time_scale = 0.0;  ///< input.hpp's contract: a step h longer than it is refused
 };
@@ -79,12 +80,16 @@ struct ComplementaritySummary {
   std::string message = "simulate_complementarity was never called";
   double t_final = 0.0;
   long steps = 0;
-  long switches = 0;          ///< pair phase changes (events)
+  long switches = 0;          ///< pair phase changes (a step's simultaneous switches are one event)
   long warm_starts = 0;       ///< steps whose LCP the previous step's pairs solved (no pivoting)
   long lcp_pivots = 0;        ///< Lemke pivots in all
   double max_lcp_residual = 0.0;
   bool step_matrix_monotone = false;  ///< M + M^T >= 0 for the step size h: a ray then proves no solution
   double h_used = 0.0, theta_used = 0.5;
+  double fastest_rate = 0.0;  ///< rho(A), the spectral radius of A [1/time]
+  /// Set when h rho(A) > 1: the step is longer than the fastest motion of the smooth part, which
+  /// the theta-method then damps or distorts (stable for theta >= 1/2, but not that motion).
+  std::string warning = {};
   double wall_time_s = 0.0;
 
   bool ok() const { return termination == Termination::reached_end_time; }
