@@ -69,4 +69,7 @@ bash "$here/reproduce_inclusions.sh" "$build" "$out"
 echo
 bash "$here/reproduce_impacts.sh" "$build" "$out"
 
+echo
+bash "$here/reproduce_circuits.sh" "$build" "$out"
+
 echo "results in $out"

@@ -3,7 +3,8 @@
 // user's own time-dependent gate run in pieces with a sampler, the online PWL observer, the exact
 // PWL paradigm, an experiment log written and read back, the model catalogue with a model of
 // the user's own joining it, and a mechanical system of the user's own with impacts (a mass
-// bouncing between two stops) in both paradigms and the hybrid strategy.
+// bouncing between two stops) in both paradigms and the hybrid strategy, and a circuit of the
+// user's own (a capacitor charged through a diode) as a linear complementarity system.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -21,6 +22,7 @@
 #include "hysim/observers/sampled_pwl_observer.hpp"
 #include "hysim/solvers/pwl_exact.hpp"
 #include "hysim/solvers/impact_hybrid.hpp"
+#include "hysim/solvers/complementarity_stepping.hpp"
 
 int main() {
   using namespace hysim;
@@ -157,7 +159,29 @@ int main() {
   const bool shuttle_hybrid = simulate_impacts_hybrid(shuttle, Vector::Zero(1), Vector::Constant(1, 2.0), hybrid_options, hybrid_arc).ok();
   std::printf("shuttle: event %d, moreau-jean %d, hybrid %d\n", shuttle_event, shuttle_mj, shuttle_hybrid);
 
+  // docs/complementarity.md's charger: C v' = i - v / R, 0 <= v - V + Rs i ⊥ i >= 0. From v = 0 the
+  // diode conducts for ever: v = V R / (R + Rs) (1 - exp(-t / tau)), tau = C Rs R / (R + Rs).
+  const double V = 5.0, Rs = 100.0, R = 900.0, Cap = 1e-5;
+  LinearComplementaritySystem charger;
+  charger.A = Matrix::Constant(1, 1, -1.0 / (R * Cap));
+  charger.B = Matrix::Constant(1, 1, 1.0 / Cap);
+  charger.C = Matrix::Constant(1, 1, 1.0);
+  charger.D = Matrix::Constant(1, 1, Rs);
+  charger.f0 = Vector::Constant(1, -V);
+  charger.pairs = {{"D", true}};
+  ComplementarityStepOptions lcs_options;
+  lcs_options.h = 1e-7;  // the multiplier is implicit at the step end: first order, error about h / tau
+  lcs_options.t_end = 2e-3;
+  ComplementarityState lcs_state = make_complementarity_state(charger, Vector::Zero(1));
+  HybridArc lcs_arc;
+  const double tau = Cap * Rs * R / (R + Rs), v_end = V * R / (R + Rs) * (1.0 - std::exp(-2e-3 / tau));
+  // The diode conducts from the start (the relation at v = 0 gives i = V / Rs): no switch.
+  const bool charger_ok = simulate_complementarity(charger, lcs_state, lcs_options, lcs_arc).ok() && lcs_arc.events().empty() &&
+                          lcs_arc.mode_name(0) == "D" && std::abs(lcs_state.x[0] - v_end) < 1e-4;
+  std::printf("charger: v(2 ms) = %.9f V against %.9f V: %d\n", lcs_state.x[0], v_end, charger_ok);
+
   const bool ok = summary.ok() && arc.events().size() == 3 && stepped.ok() && state.x[0] == 0.0 && design.ok() &&
-                  gate_ok && exact.ok() && last_error < 0.05 && log_ok && catalogue_ok && shuttle_event && shuttle_mj && shuttle_hybrid;  // |e(0)| = 0.5; the hold of y leaves O(h)
+                  gate_ok && exact.ok() && last_error < 0.05 && log_ok && catalogue_ok && shuttle_event && shuttle_mj && shuttle_hybrid &&
+                  charger_ok;  // |e(0)| = 0.5; the hold of y leaves O(h)
   return ok ? 0 : 1;
 }
