@@ -35,6 +35,16 @@ void add_graph_command(CLI::App& root) {
                            "    \"{0}/contact\" -> \"{0}/free\" [label = \"{3}\"];\n  }}\n",
                            c, contact_event_label(m.system, i, ContactEvent::impact), contact_event_label(m.system, i, ContactEvent::closes),
                            contact_event_label(m.system, i, ContactEvent::opens));
+        if (m.system.friction_of(i) > 0.0) {
+          // With friction a held contact sticks ("contact") or slides ("slip").
+          dot.resize(dot.size() - 4);  // reopen the cluster ("  }\n")
+          dot += fmt::format("    \"{0}/slip\" [label = \"slip (mu = {1:g})\"];\n", c, m.system.friction_of(i));
+          for (const auto& [from, to] : {std::pair{ContactPhase::contact, ContactPhase::slip}, {ContactPhase::slip, ContactPhase::contact},
+                                         {ContactPhase::free, ContactPhase::slip}, {ContactPhase::slip, ContactPhase::free}})
+            dot += fmt::format("    \"{0}/{1}\" -> \"{0}/{2}\" [label = \"{3}\"];\n", c, to_string(from), to_string(to),
+                               contact_transition_label(m.system, i, from, to));
+          dot += "  }\n";
+        }
       }
       fmt::print("{}}}\n", dot);
       return;

@@ -40,9 +40,15 @@ void print_parameters(const std::string& name) {
   }
   if (const models::MechanicalModelEntry* entry = models::find_mechanical_model(name)) {
     const models::MechanicalModel model = entry->model(entry->defaults());
-    print_model_details(entry->name, "mechanical model; --solver event or moreau-jean", entry->parameters, model.states, model.x0(),
-                        model.t_end, fmt::format("free, contact per contact ({} contacts; events: impact, free->contact, contact->free)",
-                                                 model.system.contacts()));
+    const bool friction = model.system.has_friction();
+    print_model_details(entry->name,
+                        friction ? "mechanical model with friction; --solver moreau-jean" : "mechanical model; --solver event, moreau-jean or hybrid",
+                        entry->parameters, model.states, model.x0(), model.t_end,
+                        friction ? fmt::format("free, contact (sticking), slip per contact ({} contacts; events: impact, free->contact, "
+                                               "contact->free, contact->slip, slip->contact, free->slip, slip->free)",
+                                               model.system.contacts())
+                                 : fmt::format("free, contact per contact ({} contacts; events: impact, free->contact, contact->free)",
+                                               model.system.contacts()));
     return;
   }
   if (const models::ComplementarityModelEntry* entry = models::find_complementarity_model(name)) {
@@ -77,7 +83,8 @@ void add_list_command(CLI::App& root) {
     fmt::print("Mechanical models with impacts (hysim simulate <model> --solver event|moreau-jean):\n");
     for (const auto& m : models::mechanical_models()) {
       const auto model = m.model(m.defaults());
-      fmt::print("  {:<16} {} [{} dofs, {} contacts]\n", m.name, m.description, model.system.dofs(), model.system.contacts());
+      fmt::print("  {:<16} {} [{} dofs, {} contacts{}]\n", m.name, m.description, model.system.dofs(), model.system.contacts(),
+                 model.system.has_friction() ? ", friction: moreau-jean only" : "");
     }
     fmt::print("Complementarity systems, circuits with ideal diodes (hysim simulate <model>, time-stepping):\n");
     for (const auto& m : models::complementarity_models()) {

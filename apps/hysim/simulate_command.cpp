@@ -96,9 +96,18 @@ double theta_in_range(const std::string& text) {
 
 // Converts and checks the arguments for this model; throws ArgumentError naming the first problem.
 SimulateRequest make_request(const SimulateArguments& args, const SimulateOptions& opt, ModelKind kind,
-                             const std::vector<StateVariable>& states) {
+                             const std::vector<StateVariable>& states, const std::string& friction_contact) {
   SimulateRequest request;
   request.solver = args.solver;
+  if (!friction_contact.empty()) {
+    // Friction at a contact: Moreau–Jean is the one strategy that simulates it, and the default.
+    if (opt.solver->count() && args.solver != "moreau-jean")
+      throw ArgumentError(fmt::format("--solver {}: '{}' has Coulomb friction at contact {}, which only Moreau-Jean simulates (the "
+                                      "event-driven impact solver does not handle stick-slip at held contacts): use --solver moreau-jean "
+                                      "(the default for it)",
+                                      args.solver, args.model, friction_contact));
+    request.solver = "moreau-jean";
+  }
   if (kind == ModelKind::complementarity) {
     // A circuit has one paradigm, time-stepping: it is the default, and --solver event is refused.
     if (opt.solver->count() && args.solver != "moreau")
@@ -200,7 +209,13 @@ void run_simulation(const SimulateArguments& args, const SimulateOptions& opt) {
                                             : hybrid     ? hybrid->states
                                             : mechanical ? mechanical->model(parameters).states
                                                          : circuit->model(parameters).states;
-  const SimulateRequest request = make_request(args, opt, kind, states);
+  std::string friction_contact;
+  if (mechanical) {
+    const LinearMechanicalSystem system = mechanical->model(parameters).system;
+    for (int i = 0; i < system.contacts() && friction_contact.empty(); ++i)
+      if (system.friction_of(i) > 0.0) friction_contact = system.contact_name(i);
+  }
+  const SimulateRequest request = make_request(args, opt, kind, states, friction_contact);
 
   // The output paths are checked, and the files reserved, before the run.
   std::vector<std::pair<std::string, std::string>> paths;

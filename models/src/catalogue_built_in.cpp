@@ -164,12 +164,22 @@ ComplementarityModelEntry half_wave_rectifier_entry() {
           }};
 }
 
+MechanicalModelEntry rolling_disk_entry() {
+  return {.name = "rolling-disk",
+          .description = "a solid disk (r = 0.1 m) launched sliding at 2 m/s on a floor with mu = 0.3: it rolls from t = 0.2265 s at 4/3 m/s",
+          .parameters = {{"radius", 0.1, "m", "> 0"},
+                         {"mu", 0.3, "", "Coulomb friction coefficient at the floor, > 0"},
+                         {"v_launch", 2.0, "m/s", "the initial forward speed, without spin"}},
+          .build = [](const ParameterValues& p) { return rolling_disk({.radius = p["radius"], .mu = p["mu"], .v0 = p["v_launch"]}); },
+          .allowed_states = "y >= 0 (the disk cannot start below the floor)"};
+}
+
 }  // namespace
 
 std::vector<ComplementarityModelEntry> built_in_complementarity_models() { return {diode_bridge_entry(), half_wave_rectifier_entry()}; }
 
 std::vector<MechanicalModelEntry> built_in_mechanical_models() {
-  return {bouncing_ball_entry(), impact_oscillator_entry(), newton_cradle_entry(), beam_stop_entry()};
+  return {bouncing_ball_entry(), impact_oscillator_entry(), newton_cradle_entry(), beam_stop_entry(), rolling_disk_entry()};
 }
 
 std::vector<HybridModelEntry> built_in_hybrid_models() { return {thermostat_entry(), box_billiard_entry()}; }

@@ -114,4 +114,28 @@ MechanicalModel beam_with_stop(const BeamStopParameters& p) {
   return m;
 }
 
+MechanicalModel rolling_disk(const RollingDiskParameters& p) {
+  for (const auto& [name, value] : {std::pair{"radius", p.radius}, {"mass", p.mass}, {"mu", p.mu}, {"gravity", p.gravity}})
+    if (!(value > 0.0) || !std::isfinite(value)) throw ModelError(fmt::format("rolling_disk: {} must be finite and > 0, got {}", name, value));
+  if (!std::isfinite(p.v0) || !std::isfinite(p.omega0)) throw ModelError("rolling_disk: v0 and omega0 must be finite");
+  MechanicalModel m;
+  m.name = "rolling-disk";
+  const double inertia = 0.5 * p.mass * p.radius * p.radius;
+  m.system.M = Matrix((Vector(3) << p.mass, p.mass, inertia).finished().asDiagonal());
+  m.system.f0 = (Vector(3) << 0.0, -p.mass * p.gravity, 0.0).finished();
+  m.system.W = (Vector(3) << 0.0, 1.0, 0.0).finished();
+  m.system.g0 = Vector::Zero(1);
+  m.system.restitution = Vector::Zero(1);
+  m.system.friction = Vector::Constant(1, p.mu);
+  m.system.Wt = (Vector(3) << 1.0, 0.0, -p.radius).finished();
+  m.system.contact_names = {"floor"};
+  m.system.validate();
+  m.q0 = Vector::Zero(3);
+  m.v0 = (Vector(3) << p.v0, 0.0, p.omega0).finished();
+  const double slip = p.v0 - p.radius * p.omega0;
+  m.t_end = std::max(1.0, 2.0 * std::abs(slip) / (3.0 * p.mu * p.gravity));
+  m.states = {{"x", "m"}, {"y", "m"}, {"phi", "rad"}, {"vx", "m/s"}, {"vy", "m/s"}, {"omega", "rad/s"}};
+  return m;
+}
+
 }  // namespace hysim::models

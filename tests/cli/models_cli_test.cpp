@@ -96,6 +96,8 @@ std::vector<LibraryMechanicalModel> library_mechanical_models() {
   const models::BeamStopParameters beam;
   out.push_back({"beam-stop", models::beam_with_stop(beam),
                  {{"restitution", beam.restitution}, {"amplitude", beam.amplitude}, {"frequency", beam.frequency}}});
+  const models::RollingDiskParameters disk;
+  out.push_back({"rolling-disk", models::rolling_disk(disk), {{"radius", disk.radius}, {"mu", disk.mu}, {"v_launch", disk.v0}}});
   return out;
 }
 
@@ -151,7 +153,8 @@ TEST_CASE("cli: list names every model with the library's mode and transition co
   }
   for (const LibraryMechanicalModel& m : mechanical) {
     INFO(m.name);
-    CHECK_THAT(list_line(listing, m.name), Catch::EndsWith(fmt::format("[{} dofs, {} contacts]", m.model.system.dofs(), m.model.system.contacts())));
+    CHECK_THAT(list_line(listing, m.name), Catch::EndsWith(fmt::format("[{} dofs, {} contacts{}]", m.model.system.dofs(), m.model.system.contacts(),
+                                                                       m.model.system.has_friction() ? ", friction: moreau-jean only" : "")));
   }
   for (const LibraryModel& m : models) {
     INFO(m.name);
@@ -247,6 +250,19 @@ TEST_CASE("cli: the figures the list's descriptions quote hold: closed forms and
     for (const json& phase : run.at("phases")) (phase.at("kind") == "stick" ? sticks : slips) += 1;
     CHECK(sticks >= 2);
     CHECK(slips >= 2);
+  }
+  {  // rolling disk: "launched sliding at 2 m/s on a floor with mu = 0.3: it rolls from t = 0.2265 s at 4/3 m/s"
+    const std::string line = list_line(listing, "rolling-disk");
+    const models::RollingDiskParameters p;
+    CHECK(number_after(line, "launched sliding at ") == p.v0);
+    CHECK(number_after(line, "with mu = ") == p.mu);
+    // Slip decreases at 3 mu g (mu g from the floor's force, 2 mu g from the spin it gives).
+    CHECK(std::abs(number_after(line, "rolls from t = ") - p.v0 / (3.0 * p.mu * p.gravity)) < 5e-5);
+    const json run = json::parse(run_ok({"simulate", "rolling-disk", "--h", "1e-4", "--json"}).out);
+    REQUIRE(run.at("events").size() == 2);
+    CHECK(run.at("events")[1].at("guard") == "slip->contact");
+    CHECK(std::abs(run.at("events")[1].at("t").get<double>() - p.v0 / (3.0 * p.mu * p.gravity)) <= 1.01e-4);
+    CHECK(run.at("final_state").at("vx").get<double>() == Approx(4.0 / 3.0).epsilon(1e-12));
   }
 }
 
@@ -373,6 +389,12 @@ TEST_CASE("cli: list --params and graph of a mechanical model show the library's
     CHECK(t_end == Approx(m.model.t_end).epsilon(5e-6));
     // simulate with no option runs to that horizon from that state, with both paradigms.
     for (const std::string solver : {"event", "moreau-jean", "hybrid"}) {
+      if (m.model.system.has_friction() && solver != "moreau-jean") {
+        // Friction: Moreau-Jean only, and the default; the others are refused with the reason.
+        CHECK_THAT(run_hysim({"simulate", m.name, "--solver", solver}).err, Catch::Contains("only Moreau-Jean simulates"));
+        CHECK(json::parse(run_ok({"simulate", m.name, "--json"}).out).at("solver") == "moreau-jean");
+        continue;
+      }
       const json run = json::parse(run_ok({"simulate", m.name, "--solver", solver, "--json"}).out);
       INFO(solver << ": " << run.at("message"));
       if (solver == "event" && run.at("status") == "zeno") {

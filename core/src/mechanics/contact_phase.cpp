@@ -6,16 +6,38 @@
 
 namespace hysim {
 
+std::string_view to_string(ContactPhase phase) {
+  switch (phase) {
+    case ContactPhase::free: return "free";
+    case ContactPhase::contact: return "contact";
+    case ContactPhase::slip: return "slip";
+  }
+  return "unknown";
+}
+
 void append_contact_phase_name(const LinearMechanicalSystem& system, const std::vector<ContactPhase>& phases, std::string& name) {
   name.clear();
-  for (std::size_t i = 0; i < phases.size(); ++i) {
-    if (phases[i] != ContactPhase::contact) continue;
-    name += name.empty() ? "contact:" : "+";
-    if (i < system.contact_names.size()) name += system.contact_names[i];
-    else fmt::format_to(std::back_inserter(name), "c{}", i);
+  if (phases.size() == 1) {
+    name = to_string(phases[0]);
+    return;
+  }
+  for (const ContactPhase phase : {ContactPhase::contact, ContactPhase::slip}) {
+    bool first = true;
+    for (std::size_t i = 0; i < phases.size(); ++i) {
+      if (phases[i] != phase) continue;
+      if (first) {
+        if (!name.empty()) name += ',';
+        name += to_string(phase);
+        name += ':';
+        first = false;
+      } else {
+        name += '+';
+      }
+      if (i < system.contact_names.size()) name += system.contact_names[i];
+      else fmt::format_to(std::back_inserter(name), "c{}", i);
+    }
   }
   if (name.empty()) name = "free";
-  else if (phases.size() == 1) name = "contact";
 }
 
 std::string contact_phase_name(const LinearMechanicalSystem& system, const std::vector<ContactPhase>& phases) {
@@ -25,8 +47,14 @@ std::string contact_phase_name(const LinearMechanicalSystem& system, const std::
 }
 
 std::string contact_event_label(const LinearMechanicalSystem& system, int contact, ContactEvent event) {
-  const char* what = event == ContactEvent::impact ? "impact" : event == ContactEvent::closes ? "free->contact" : "contact->free";
-  return system.contacts() == 1 ? std::string(what) : fmt::format("{}:{}", system.contact_name(contact), what);
+  if (event == ContactEvent::closes) return contact_transition_label(system, contact, ContactPhase::free, ContactPhase::contact);
+  if (event == ContactEvent::opens) return contact_transition_label(system, contact, ContactPhase::contact, ContactPhase::free);
+  return system.contacts() == 1 ? std::string("impact") : fmt::format("{}:impact", system.contact_name(contact));
+}
+
+std::string contact_transition_label(const LinearMechanicalSystem& system, int contact, ContactPhase from, ContactPhase to) {
+  return system.contacts() == 1 ? fmt::format("{}->{}", to_string(from), to_string(to))
+                                : fmt::format("{}:{}->{}", system.contact_name(contact), to_string(from), to_string(to));
 }
 
 }  // namespace hysim

@@ -73,6 +73,28 @@ void LinearMechanicalSystem::validate() const {
     if (!(restitution[i] >= 0.0 && restitution[i] <= 1.0))
       throw ModelError(fmt::format("{}: restitution of contact {} must be in [0, 1], got {}", who, contact_name(int(i)), restitution[i]));
   }
+  if (friction.size() != 0) {
+    if (friction.size() != c)
+      throw ModelError(fmt::format("{}: friction has {} entries but W has {} columns (one coefficient per contact, or none)", who,
+                                   friction.size(), c));
+    for (Eigen::Index i = 0; i < c; ++i)
+      if (!(friction[i] >= 0.0) || !std::isfinite(friction[i]))
+        throw ModelError(fmt::format("{}: the friction coefficient of contact {} must be finite and >= 0, got {}", who, contact_name(int(i)),
+                                     friction[i]));
+  }
+  if (has_friction()) {
+    if (Wt.rows() != n || Wt.cols() != c)
+      throw ModelError(fmt::format("{}: Wt is {}x{} but must be {}x{} (column i: the tangential direction of contact i) when a contact "
+                                   "has friction",
+                                   who, Wt.rows(), Wt.cols(), n, c));
+    require_finite(Wt, "Wt");
+    for (Eigen::Index i = 0; i < c; ++i)
+      if (friction[i] > 0.0 && Wt.col(i).cwiseAbs().maxCoeff() == 0.0)
+        throw ModelError(fmt::format("{}: contact {} has friction mu = {} but column {} of Wt (its tangential direction) is zero", who,
+                                     contact_name(int(i)), friction[i], i));
+  } else if (Wt.size() != 0 && (Wt.rows() != n || Wt.cols() != c)) {
+    throw ModelError(fmt::format("{}: Wt is {}x{} but must be {}x{} (or empty)", who, Wt.rows(), Wt.cols(), n, c));
+  }
   if (!contact_names.empty()) {
     if (static_cast<Eigen::Index>(contact_names.size()) != c)
       throw ModelError(fmt::format("{}: {} contact names for {} contacts (give one per column of W, or none)", who, contact_names.size(), c));
@@ -88,6 +110,8 @@ std::string LinearMechanicalSystem::contact_name(int i) const {
   if (i >= 0 && static_cast<std::size_t>(i) < contact_names.size()) return contact_names[static_cast<std::size_t>(i)];
   return fmt::format("c{}", i);
 }
+
+bool LinearMechanicalSystem::has_friction() const { return friction.size() != 0 && (friction.array() > 0.0).any(); }
 
 Vector LinearMechanicalSystem::gaps(const Vector& q) const { return W.transpose() * q + g0; }
 

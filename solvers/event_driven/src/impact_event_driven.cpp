@@ -550,6 +550,14 @@ EventDrivenSummary ImpactEventDriven::Impl::run(ImpactState& state, HybridArc& a
 
 ImpactEventDriven::ImpactEventDriven(const LinearMechanicalSystem& system, EventDrivenOptions options, ImpactOptions impact_options) {
   system.validate();
+  if (system.has_friction()) {
+    int i = 0;
+    while (!(system.friction_of(i) > 0.0)) ++i;
+    throw ArgumentError(fmt::format("ImpactEventDriven: contact {} has Coulomb friction (mu = {}), which the event-driven impact solver "
+                                    "does not simulate (stick-slip at a held contact is not one of its events): use Moreau-Jean "
+                                    "(simulate_moreau_jean; hysim simulate --solver moreau-jean)",
+                                    system.contact_name(i), system.friction_of(i)));
+  }
   if (const std::string problems = options.validate(); !problems.empty()) throw ArgumentError("ImpactEventDriven: invalid options:\n" + problems);
   if (const std::string problems = impact_options.validate(); !problems.empty()) throw ArgumentError(problems);
   refuse_impact_options(options);

@@ -12,6 +12,7 @@
 
 #include "hysim/core/errors.hpp"
 #include "hysim/core/complementarity/lcp.hpp"
+#include "hysim/core/complementarity/lemke.hpp"
 
 namespace hysim {
 
@@ -41,6 +42,7 @@ MoreauJeanState make_moreau_jean_state(const LinearMechanicalSystem& system, con
   s.q = q0;
   s.v = v0;
   s.impulse = Vector::Zero(system.contacts());
+  s.tangential_impulse = Vector::Zero(system.contacts());
   s.phases.assign(static_cast<std::size_t>(system.contacts()), ContactPhase::free);
   s.input = std::move(input);
   s.input_time_scale = input_time_scale;
@@ -111,6 +113,22 @@ struct MoreauJeanStepper::Impl {
   LcpSolver lcp;
   std::string failure;
 
+  // Coulomb friction (contacts with mu > 0): the frictional step LCP over the active contacts,
+  // unknowns (P_N, beta+, beta-, lambda) with P_T = beta+ - beta- and lambda the sliding speed,
+  // solved by Lemke's method (its matrix is copositive-plus, not symmetric).
+  bool frictional = false;
+  Vector mu;
+  Matrix minv_wt;        // Mhat^{-1} Wt (n x c)
+  Matrix d_nt, d_tt;     // W^T Mhat^{-1} Wt, Wt^T Mhat^{-1} Wt
+  LemkeSolver lemke{1};
+  Matrix M_f;
+  Vector q_f, z_f, w_f, P_t, U_t_free;
+  std::vector<char> basis_f;
+  std::vector<int> active_f;           // the active contacts with friction
+  std::vector<int> single_tangent;     // per contact: the one q_j its tangent moves, or -1
+  std::vector<double> wt_norm;
+  std::vector<std::size_t> label_transition;  // per contact, 3 x 3: the label of from -> to
+
   // Recording.
   HybridArc* arc = nullptr;
   std::vector<std::size_t> label_impact, label_close, label_open;
@@ -156,6 +174,27 @@ struct MoreauJeanStepper::Impl {
         single_coordinate[static_cast<std::size_t>(i)] = static_cast<int>(j);
       }
     }
+    frictional = sys.has_friction();
+    if (frictional) {
+      mu = sys.friction;
+      lemke = LemkeSolver(4 * c, o.lcp_tolerance);
+      M_f.setZero(4 * c, 4 * c);
+      for (Vector* w : {&q_f, &z_f, &w_f}) w->setZero(4 * c);
+      basis_f.assign(static_cast<std::size_t>(4 * c), 0);
+      active_f.assign(static_cast<std::size_t>(c), 0);
+      U_t_free.setZero(c);
+      single_tangent.assign(static_cast<std::size_t>(c), -1);
+      wt_norm.assign(static_cast<std::size_t>(c), 0.0);
+      for (int i = 0; i < c; ++i) {
+        wt_norm[static_cast<std::size_t>(i)] = sys.Wt.col(i).cwiseAbs().sum();
+        Eigen::Index j = 0;
+        if ((sys.Wt.col(i).array() != 0.0).count() == 1) {
+          sys.Wt.col(i).cwiseAbs().maxCoeff(&j);
+          single_tangent[static_cast<std::size_t>(i)] = static_cast<int>(j);
+        }
+      }
+    }
+    P_t.setZero(c);
     factorize(opt.h);
   }
 
@@ -180,6 +219,11 @@ struct MoreauJeanStepper::Impl {
     }
     free_increment.setZero(n);
     if (has_f0) free_increment = h * mhat.solve(sys.f0);
+    if (frictional) {
+      minv_wt = mhat.solve(sys.Wt);
+      d_nt.noalias() = sys.W.transpose() * minv_wt;
+      d_tt.noalias() = sys.Wt.transpose() * minv_wt;
+    }
     h_factored = h;
   }
 
@@ -245,8 +289,15 @@ struct MoreauJeanStepper::Impl {
       if (gaps[i] + opt.gamma * h * U_k[i] <= 0.0) active[static_cast<std::size_t>(k++)] = i;
     report.active = k;
     P.setZero();
+    P_t.setZero();
     v_next = v_free;
-    if (k > 0) {
+    int kf = 0;
+    if (frictional)
+      for (int a = 0; a < k; ++a)
+        if (mu[active[static_cast<std::size_t>(a)]] > 0.0) active_f[static_cast<std::size_t>(kf++)] = active[static_cast<std::size_t>(a)];
+    if (kf > 0) {
+      if (!solve_with_friction(s, k, kf, report)) return false;
+    } else if (k > 0) {
       bool coupled = false;
       for (int a = 0; a < k; ++a) {
         const int i = active[static_cast<std::size_t>(a)];
@@ -322,6 +373,18 @@ struct MoreauJeanStepper::Impl {
           v_next[j] = 0.0;
           q_next[j] = s.q[j] + h * (1.0 - theta) * s.v[j];
         }
+        // With friction, held is sticking (U_T = 0 to rounding) or sliding; a sticking contact
+        // along one coordinate is at rest there exactly, as above.
+        if (frictional && mu[i] > 0.0) {
+          const double U_t = sys.Wt.col(i).dot(v_next);
+          const double tangential_scale = std::max(std::abs(U_t_free[i]), wt_norm[static_cast<std::size_t>(i)] * velocity_scale);
+          if (std::abs(U_t) > 1e-9 * tangential_scale) {
+            new_phases[static_cast<std::size_t>(i)] = ContactPhase::slip;
+          } else if (const int j = single_tangent[static_cast<std::size_t>(i)]; j >= 0 && opt.law == MoreauJeanLaw::dissipative) {
+            v_next[j] = 0.0;
+            q_next[j] = s.q[j] + h * (1.0 - theta) * s.v[j];
+          }
+        }
       }  // U < 0: a separating contact turned back into the obstacle (the dissipative law): free
     }
     for (int i = 0; i < c; ++i) {
@@ -335,8 +398,9 @@ struct MoreauJeanStepper::Impl {
       const auto ui = static_cast<std::size_t>(i);
       const bool changed = new_phases[ui] != s.phases[ui];
       if (!rebound[ui] && !changed) continue;
+      const ContactPhase previous = s.phases[ui];
       s.phases[ui] = new_phases[ui];
-      if (arc) record_event(s, i, t_next, first_event, rebound[ui] != 0, changed);
+      if (arc) record_event(s, i, t_next, first_event, rebound[ui] != 0, changed, previous);
       ++s.jump_index;
       ++report.jumps;
       if (summary) (rebound[ui] ? summary->impacts : summary->phase_changes) += 1;
@@ -346,6 +410,82 @@ struct MoreauJeanStepper::Impl {
     s.q = q_next;
     s.v = v_next;
     s.impulse = P;
+    s.tangential_impulse = P_t;
+    return true;
+  }
+
+  // The step's contact problem with friction on kf of its k active contacts (active_f): the LCP
+  //   w_N  = D_NN P_N + D_NT (b+ - b-) + b_N          >= 0  ⊥  P_N >= 0
+  //   w_+  = D_TN P_N + D_TT (b+ - b-) + U_T + l      >= 0  ⊥  b+  >= 0
+  //   w_-  = -D_TN P_N - D_TT (b+ - b-) - U_T + l     >= 0  ⊥  b-  >= 0
+  //   w_l  = mu P_N - b+ - b-                          >= 0  ⊥  l   >= 0
+  // (U_T the free sliding velocity; l is the sliding speed |U_T,k+1| and P_T = b+ - b-), so
+  // |P_T| <= mu P_N, and P_T = -mu P_N sign(U_T,k+1) when sliding: Coulomb's law at the velocity
+  // level (exact for planar contacts). Then v_next = v_free + Mhat^{-1} (W P_N + Wt P_T).
+  bool solve_with_friction(const MoreauJeanState& s, int k, int kf, MoreauJeanStepReport& report) {
+    const int N = k + 3 * kf;
+    const int bp = k, bm = k + kf, sl = k + 2 * kf;  // first rows of b+, b-, l
+    M_f.topLeftCorner(N, N).setZero();
+    for (int a = 0; a < k; ++a) {
+      const int i = active[static_cast<std::size_t>(a)];
+      const double e = U_k[i] > 0.0 && opt.law == MoreauJeanLaw::dissipative ? 1.0 : restitution[i];
+      b_act[a] = w_dot(i, v_free) + e * U_k[i];
+      q_f[a] = b_act[a];
+      for (int bb = 0; bb < k; ++bb) M_f(a, bb) = delassus(i, active[static_cast<std::size_t>(bb)]);
+      for (int f = 0; f < kf; ++f) {
+        const double d = d_nt(i, active_f[static_cast<std::size_t>(f)]);
+        M_f(a, bp + f) = d;
+        M_f(a, bm + f) = -d;
+      }
+      basis_f[static_cast<std::size_t>(a)] = s.impulse[i] > 0.0;
+    }
+    for (int f = 0; f < kf; ++f) {
+      const int i = active_f[static_cast<std::size_t>(f)];
+      U_t_free[i] = sys.Wt.col(i).dot(v_free);
+      for (int a = 0; a < k; ++a) {
+        const double d = d_nt(active[static_cast<std::size_t>(a)], i);  // t_i^T Mhat^{-1} w_a
+        M_f(bp + f, a) = d;
+        M_f(bm + f, a) = -d;
+      }
+      for (int g = 0; g < kf; ++g) {
+        const double d = d_tt(i, active_f[static_cast<std::size_t>(g)]);
+        M_f(bp + f, bp + g) = d;
+        M_f(bp + f, bm + g) = -d;
+        M_f(bm + f, bp + g) = -d;
+        M_f(bm + f, bm + g) = d;
+      }
+      M_f(bp + f, sl + f) = 1.0;
+      M_f(bm + f, sl + f) = 1.0;
+      for (int a = 0; a < k; ++a)
+        if (active[static_cast<std::size_t>(a)] == i) M_f(sl + f, a) = mu[i];
+      M_f(sl + f, bp + f) = -1.0;
+      M_f(sl + f, bm + f) = -1.0;
+      q_f[bp + f] = U_t_free[i];
+      q_f[bm + f] = -U_t_free[i];
+      q_f[sl + f] = 0.0;
+      const double previous = s.tangential_impulse[i];
+      basis_f[static_cast<std::size_t>(bp + f)] = previous > 0.0;
+      basis_f[static_cast<std::size_t>(bm + f)] = previous < 0.0;
+      basis_f[static_cast<std::size_t>(sl + f)] = s.phases[static_cast<std::size_t>(i)] == ContactPhase::slip;
+    }
+    const LcpReport r = lemke.solve(M_f.data(), M_f.outerStride(), N, q_f.data(), z_f.data(), w_f.data(), basis_f.data());
+    report.pivots = r.pivots;
+    report.residual = r.residual;
+    if (r.status != LcpStatus::solved)
+      return fail(s, k, fmt::format("the contact problem with friction (LCP of {} unknowns for {} contacts, {} with friction) was not solved: "
+                                    "{}, residual {:.3g}, {} pivots",
+                                    N, k, kf, to_string(r.status), r.residual, r.pivots),
+                  report);
+    for (int a = 0; a < k; ++a) {
+      const int i = active[static_cast<std::size_t>(a)];
+      P[i] = z_f[a];
+      if (z_f[a] != 0.0) add_minv_w(i, z_f[a], v_next);
+    }
+    for (int f = 0; f < kf; ++f) {
+      const int i = active_f[static_cast<std::size_t>(f)];
+      P_t[i] = z_f[bp + f] - z_f[bm + f];
+      if (P_t[i] != 0.0) v_next.noalias() += minv_wt.col(i) * P_t[i];
+    }
     return true;
   }
 
@@ -362,15 +502,16 @@ struct MoreauJeanStepper::Impl {
 
   // The event of contact i in the step ending at t_next; s.phases already holds its new phase,
   // s.jump_index the count before it.
-  void record_event(const MoreauJeanState& s, int i, double t_next, bool first, bool is_impact, bool changed) {
+  void record_event(const MoreauJeanState& s, int i, double t_next, bool first, bool is_impact, bool changed, ContactPhase previous_phase) {
     const auto ui = static_cast<std::size_t>(i);
     x_plus << q_next, v_next;
     if (first) x_minus << q_next, s.v;
     else x_minus = x_plus;
     const ModeId from = mode;
     const ModeId to = changed ? mode_of(s.phases) : mode;
-    const std::size_t label =
-        is_impact ? label_impact[ui] : (s.phases[ui] == ContactPhase::contact ? label_close[ui] : label_open[ui]);
+    const std::size_t label = is_impact ? label_impact[ui]
+                                        : label_transition[9 * ui + 3 * static_cast<std::size_t>(previous_phase) +
+                                                           static_cast<std::size_t>(s.phases[ui])];
     const std::size_t last = arc->size();
     if (last == 0 || arc->time(last - 1) != t_next || arc->jump_index(last - 1) != s.jump_index)
       arc->add_sample(t_next, s.jump_index, from, x_minus);
@@ -396,10 +537,18 @@ struct MoreauJeanStepper::Impl {
     label_impact.resize(static_cast<std::size_t>(c));
     label_close.resize(static_cast<std::size_t>(c));
     label_open.resize(static_cast<std::size_t>(c));
+    label_transition.assign(static_cast<std::size_t>(9 * c), 0);
     for (int i = 0; i < c; ++i) {
       label_impact[static_cast<std::size_t>(i)] = a.add_label(contact_event_label(sys, i, ContactEvent::impact));
       label_close[static_cast<std::size_t>(i)] = a.add_label(contact_event_label(sys, i, ContactEvent::closes));
       label_open[static_cast<std::size_t>(i)] = a.add_label(contact_event_label(sys, i, ContactEvent::opens));
+      // Every phase change's label; those with "slip" only for contacts with friction.
+      const int phases = frictional && mu[i] > 0.0 ? 3 : 2;
+      for (int from = 0; from < phases; ++from)
+        for (int to = 0; to < phases; ++to)
+          if (from != to)
+            label_transition[static_cast<std::size_t>(9 * i + 3 * from + to)] =
+                a.add_label(contact_transition_label(sys, i, static_cast<ContactPhase>(from), static_cast<ContactPhase>(to)));
     }
     modes.clear();
     mode = mode_of(s.phases);
@@ -436,6 +585,7 @@ namespace {
 void check_state(const MoreauJeanStepper& stepper, const MoreauJeanState& s, const char* caller) {
   const LinearMechanicalSystem& sys = stepper.system();
   if (s.q.size() != sys.dofs() || s.v.size() != sys.dofs() || s.impulse.size() != sys.contacts() ||
+      s.tangential_impulse.size() != sys.contacts() ||
       static_cast<int>(s.phases.size()) != sys.contacts())
     throw ArgumentError(fmt::format("{}: the state is not of this system ({} dofs, {} contacts): make it with make_moreau_jean_state",
                                     caller, sys.dofs(), sys.contacts()));

@@ -91,4 +91,19 @@ struct BeamStopParameters {
 /// from rest; states q_mid, q_2, q_3 [m] and their velocities.
 MechanicalModel beam_with_stop(const BeamStopParameters& parameters = {});
 
+struct RollingDiskParameters {
+  double radius = 0.1;     ///< m, > 0
+  double mass = 1.0;       ///< kg, > 0
+  double mu = 0.3;         ///< Coulomb friction coefficient at the floor, > 0
+  double gravity = 9.81;   ///< m/s^2, > 0
+  double v0 = 2.0;         ///< m/s, the initial forward speed (the disk starts without spin)
+  double omega0 = 0.0;     ///< rad/s, the initial spin, clockwise positive (rolling forward: v = r omega)
+};
+/// A solid disk (I = m r^2 / 2) on a floor with Coulomb friction: q = (x, y, phi), y the height of
+/// its centre above r (gap g = y), phi its clockwise angle; the contact's sliding velocity is
+/// U_T = x' - r phi' (tangent (1, 0, -r)). Launched sliding on the floor: friction slows it and
+/// spins it up until it rolls, at t* = (v0 - r omega0) / (3 mu g), with x' = (2 v0 + r omega0) / 3
+/// from then on (angular momentum about the contact point is kept); contact "floor".
+MechanicalModel rolling_disk(const RollingDiskParameters& parameters = {});
+
 }  // namespace hysim::models

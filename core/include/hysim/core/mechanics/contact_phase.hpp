@@ -2,19 +2,25 @@
 // The phases of a mechanical system's contacts and the names both paradigms give them, so the
 // event logs of Moreau–Jean (moreau_jean.hpp) and of the event-driven impact solver
 // (impact_event_driven.hpp) compare label for label:
-//   modes   "free" (no contact held), "contact" (the one contact of a system held),
-//           "contact:c0+c4" (the held contacts of a system with several);
-//   events  "impact", "free->contact", "contact->free", prefixed "<contact>:" when the system
+//   modes   "free" (no contact held), "contact" (the one contact of a system held), "slip" (held
+//           and sliding, with friction), "contact:c0+c4" (the held contacts of a system with
+//           several), "contact:c0,slip:c1+c2" (held, sticking or frictionless; held, sliding);
+//   events  "impact", "free->contact", "contact->free", and with friction "contact->slip",
+//           "slip->contact", "free->slip", "slip->free", prefixed "<contact>:" when the system
 //           has more than one contact ("b3|b4:impact").
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hysim/core/mechanics/linear_mechanical_system.hpp"
 
 namespace hysim {
 
-/// free: open, or touching without force; contact: held (g = 0, U = 0, a compressive force).
-enum class ContactPhase : char { free = 0, contact = 1 };
+/// free: open, or touching without force; contact: held (g = 0, U = 0, a compressive force),
+/// and for a contact with friction, sticking (U_T = 0); slip: held and sliding (U_T != 0, the
+/// friction impulse on the boundary of its cone).
+enum class ContactPhase : char { free = 0, contact = 1, slip = 2 };
+std::string_view to_string(ContactPhase phase);
 
 enum class ContactEvent { impact, closes, opens };
 
@@ -24,5 +30,7 @@ std::string contact_phase_name(const LinearMechanicalSystem& system, const std::
 
 /// The event label of contact i (see above).
 std::string contact_event_label(const LinearMechanicalSystem& system, int contact, ContactEvent event);
+/// The label of contact i's phase change from -> to ("contact->slip", "b0:free->slip").
+std::string contact_transition_label(const LinearMechanicalSystem& system, int contact, ContactPhase from, ContactPhase to);
 
 }  // namespace hysim

@@ -8,7 +8,12 @@
 //
 //   g_i = 0 and g_i'- < 0   =>   g_i'+ = -e_i g_i'-     (e_i the restitution, in [0, 1]).
 //
-// Frictionless contacts. M symmetric positive definite, C and K symmetric positive semidefinite
+// Coulomb friction, planar, where given: contact i with friction coefficient mu_i > 0 has a
+// tangential direction t_i (column i of Wt) along which its sliding velocity is U_T,i = t_i^T v
+// and its tangential impulse P_T,i acts, with |P_T,i| <= mu_i P_N,i, and P_T,i = -mu_i P_N,i
+// sign(U_T,i) while it slides (the rolling disk: t = (1, 0, -r) for (x, y, phi)). Moreau–Jean
+// takes friction; the event-driven impact solver refuses it (stick-slip transitions at held
+// contacts are not events it knows). M symmetric positive definite, C and K symmetric positive semidefinite
 // (the energy below is then a Lyapunov function of the free motion with f0 constant and u = 0).
 // The Moreau–Jean stepper (solvers/time_stepping, moreau_jean.hpp) takes it as it is.
 //
@@ -38,16 +43,23 @@ struct LinearMechanicalSystem {
   Vector g0;             ///< c: the gaps at q = 0
   Vector restitution;    ///< c: Newton's coefficient of each contact, in [0, 1]
   std::vector<std::string> contact_names = {};  ///< c names, or empty for "c0", "c1", ...
+  Vector friction = {};  ///< c Coulomb coefficients mu_i >= 0 (empty: every contact frictionless)
+  Matrix Wt = {};        ///< n x c: column i the tangential direction of contact i (needed where mu_i > 0)
 
   int dofs() const { return static_cast<int>(M.rows()); }
   int contacts() const { return static_cast<int>(W.cols()); }
   int input_dim() const { return static_cast<int>(F.cols()); }
   int state_dim() const { return 2 * dofs(); }
+  /// mu_i of contact i (0 when friction is empty).
+  double friction_of(int i) const { return friction.size() ? friction[i] : 0.0; }
+  /// Whether some contact has mu_i > 0.
+  bool has_friction() const;
 
   /// Throws ModelError, the message starting "LinearMechanicalSystem:", for a wrong dimension, a
   /// non-finite entry, M not symmetric positive definite, C or K not symmetric positive
   /// semidefinite, a zero column of W (a contact whose gap does not depend on q), a restitution
-  /// outside [0, 1], or contact names that are not c distinct non-empty names.
+  /// outside [0, 1], contact names that are not c distinct non-empty names, a friction coefficient
+  /// that is negative or not finite, or a frictional contact without a tangential direction.
   void validate() const;
 
   /// The name of contact i: contact_names[i], or "c<i>".

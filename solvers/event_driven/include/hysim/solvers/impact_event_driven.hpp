@@ -120,6 +120,8 @@ struct ZenoAccumulation {
 
 class ImpactEventDriven {
  public:
+  /// Throws ModelError as system.validate(), ArgumentError for invalid options or a system with
+  /// Coulomb friction (Moreau–Jean simulates friction; this solver does not).
   ImpactEventDriven(const LinearMechanicalSystem& system, EventDrivenOptions options, ImpactOptions impact_options = {});
   ~ImpactEventDriven();
   ImpactEventDriven(ImpactEventDriven&&) noexcept;

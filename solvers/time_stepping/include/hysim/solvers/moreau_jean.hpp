@@ -31,6 +31,16 @@
 //   MoreauJeanLaw::newton: e_i U_k^i for every active contact, as Siconos' MoreauJeanOSI with
 //     NewtonImpactNSL, to reproduce its steps.
 //
+// Coulomb friction (LinearMechanicalSystem::friction, Wt): when an active contact has mu > 0 the
+// step's problem adds, per such contact, the tangential impulse P_T = b+ - b- and the sliding
+// speed l (0 <= U_T + l ⊥ b+ >= 0, 0 <= l - U_T ⊥ b- >= 0, 0 <= mu P_N - b+ - b- ⊥ l >= 0,
+// U_T = Wt_i^T v_{k+1}): Coulomb's law at the velocity level, exact for planar contacts, solved
+// by Lemke's method (lemke.hpp; the matrix is copositive-plus, not symmetric). A held contact
+// with friction is "contact" while it sticks (U_T = 0 to rounding) and "slip" while it slides;
+// the phase changes are events "contact->slip", "slip->contact", "free->slip", "slip->free".
+// The rolling disk's slip-to-roll transition and a block's stopping distance are tested against
+// their closed forms.
+//
 // Properties the tests check: impacts accumulate at a finite time (Zeno) without the scheme
 // noticing: it passes t_inf and the ball rests; penetration is O(h); with theta = 1/2 and no
 // damping the energy never increases (e <= 1); momentum of free bodies is exact.
@@ -99,6 +109,7 @@ struct MoreauJeanState {
   double t = 0.0;
   Vector q, v;
   Vector impulse;                    ///< P of the last step, per contact (0 when inactive)
+  Vector tangential_impulse;         ///< P_T of the last step, per contact (0 without friction)
   std::vector<ContactPhase> phases;  ///< the phase of each contact after the last step
   int jump_index = 0;                ///< impacts and phase changes so far
   InputSignal input = {};            ///< u(t); empty means u = 0
