@@ -2,7 +2,8 @@
 # The impact results of the main job: reproduce_impacts.sh <build-dir> <output-dir>
 # Each section runs `hysim simulate` on a mechanical model and checks the run against a closed
 # form computed here (python), independently of the library: the bouncing ball's impact times and
-# accumulation time, the impact oscillator's period-one orbit, Newton's cradle's invariants.
+# accumulation time, the impact oscillator's period-one orbit, Newton's cradle's invariants, the
+# rolling disk's slip-to-roll transition (friction).
 # Then the oscillator's bifurcation diagram over omega (the hybrid strategy), and plots.
 set -euo pipefail
 build=$1
@@ -117,6 +118,24 @@ print(f"event-driven alone: {e['status']} at t = {e['t_final']:.6f} s after {e['
 switches = ", ".join("%s->%s at %.6f" % (w["from"], w["to"], w["t"]) for w in h["switches"])
 print(f"hybrid: {h['status']} at t = {h['t_final']} s, {h['impacts']} impacts, {len(h['switches'])} switches "
       f"({switches}), {h['event_steps']} CVODE and {h['moreau_jean_steps']} Moreau-Jean steps")
+PY
+
+echo "== Rolling disk (Coulomb friction, mu = 0.3): launched sliding at 2 m/s, it rolls from t = v0 / (3 mu g) at 2 v0 / 3"
+for h in 1e-3 1e-4; do
+  "$hysim" simulate rolling-disk --h "$h" --output-interval 0.002 --out "$out/disk_$h.csv" --json > "$out/disk_$h.json"
+done
+python3 - "$out" <<'PY'
+import json, sys
+out = sys.argv[1]
+mu, g, v0, r, m = 0.3, 9.81, 2.0, 0.1, 1.0
+t_roll = v0 / (3 * mu * g)
+for h in ("1e-3", "1e-4"):
+    d = json.load(open(f"{out}/disk_{h}.json"))
+    roll = [e["t"] for e in d["events"] if e["guard"] == "slip->contact"][0]
+    s = d["final_state"]
+    lost = 0.5 * m * v0**2 - 0.5 * m * s["vx"]**2 - 0.25 * m * r * r * s["omega"]**2
+    print(f"Moreau-Jean h = {h}: rolls at t = {roll:.4f} s (closed form {t_roll:.6f}), vx = {s['vx']:.12f} (2 v0 / 3 = {2 * v0 / 3:.12f}), "
+          f"slip at the end {s['vx'] - r * s['omega']:.1e}, energy lost {lost:.12f} J (m v0^2 / 6 = {m * v0**2 / 6:.12f})")
 PY
 
 if command -v gnuplot > /dev/null; then
