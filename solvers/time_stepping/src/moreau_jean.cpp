@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <iterator>
+#include <optional>
 #include <unordered_map>
 
 #include "hysim/core/errors.hpp"
@@ -129,6 +130,13 @@ struct MoreauJeanStepper::Impl {
   std::vector<double> wt_norm;
   std::vector<std::size_t> label_transition;  // per contact, 3 x 3: the label of from -> to
 
+  // A Lagrangian system (lagrangian_system.hpp): sys is its linearisation for each step, M and
+  // f0 at the theta-point, W = W(q_k), g0 = g(q_k) - W^T q_k, re-formed by relinearize() before
+  // the step, which then runs as for the linear description.
+  std::optional<LagrangianSystem> lagrangian;
+  Vector f_work, q_theta, v_theta, gap_work;
+  Matrix mh;  // Mhat, formed in place
+
   // Recording.
   HybridArc* arc = nullptr;
   std::vector<std::size_t> label_impact, label_close, label_open;
@@ -198,9 +206,44 @@ struct MoreauJeanStepper::Impl {
     factorize(opt.h);
   }
 
+  // The linearisation of the Lagrangian system for the step from s (see above). The smooth part
+  // is the explicit midpoint rule: M and f at the theta-point (q_k + theta h v_k, with the
+  // velocity predicted by theta h M^{-1} f(t_k, q_k, v_k)), so that it is second order between
+  // contacts (theta = 1/2) where f depends on v or M on q; W and g at q_k.
+  void relinearize(const MoreauJeanState& s, double h) {
+    const LagrangianSystem& l = *lagrangian;
+    l.gradients(s.q, sys.W);
+    l.gaps(s.q, gap_work);
+    sys.g0 = gap_work;
+    sys.g0.noalias() -= sys.W.transpose() * s.q;
+    for (int i = 0; i < c; ++i) {
+      auto& nz = w_nonzeros[static_cast<std::size_t>(i)];
+      nz.clear();
+      int count = 0, last = -1;
+      for (int j = 0; j < n; ++j)
+        if (sys.W(j, i) != 0.0) nz.emplace_back(j, sys.W(j, i)), ++count, last = j;
+      single_coordinate[static_cast<std::size_t>(i)] = count == 1 ? last : -1;
+      w_norm[static_cast<std::size_t>(i)] = sys.W.col(i).cwiseAbs().sum();
+    }
+    const double th = opt.theta * h;
+    q_theta = s.q + th * s.v;
+    l.mass(q_theta, sys.M);
+    h_factored = -1.0;  // M and W changed
+    factorize(h);
+    if (l.force) {
+      l.force(s.t, s.q, s.v, f_work);
+      mhat.solveInPlace(f_work);
+      v_theta = s.v + th * f_work;
+      l.force(s.t + th, q_theta, v_theta, f_work);
+    } else {
+      f_work.setZero();
+    }
+    sys.f0 = f_work;
+  }
+
   void factorize(double h) {
     if (h == h_factored) return;
-    Matrix mh = sys.M;
+    mh = sys.M;
     if (has_C) mh += h * opt.theta * sys.C;
     if (has_K) mh += h * h * opt.theta * opt.theta * sys.K;
     mhat.compute(mh);
@@ -218,7 +261,7 @@ struct MoreauJeanStepper::Impl {
       }
     }
     free_increment.setZero(n);
-    if (has_f0) free_increment = h * mhat.solve(sys.f0);
+    if (has_f0 && !lagrangian) free_increment = h * mhat.solve(sys.f0);
     if (frictional) {
       minv_wt = mhat.solve(sys.Wt);
       d_nt.noalias() = sys.W.transpose() * minv_wt;
@@ -254,10 +297,11 @@ struct MoreauJeanStepper::Impl {
   // samples carry the same time.
   bool step(MoreauJeanState& s, double h, double t_next, MoreauJeanStepReport& report) {
     failure.clear();
+    if (lagrangian) relinearize(s, h);
     factorize(h);
     const double theta = opt.theta;
     // The free velocity: v_free = v_k + Mhat^{-1} h (f0 + F ubar - C v_k - K (q_k + h theta v_k)).
-    if (!has_F && !has_C && !has_K) {
+    if (!has_F && !has_C && !has_K && !lagrangian) {
       v_free = s.v + free_increment;  // a constant force alone: its increment is computed once per h
     } else {
       rhs.setZero();
@@ -387,9 +431,14 @@ struct MoreauJeanStepper::Impl {
         }
       }  // U < 0: a separating contact turned back into the obstacle (the dissipative law): free
     }
-    for (int i = 0; i < c; ++i) {
-      const double g = w_dot(i, q_next) + sys.g0[i];
-      if (summary && g < summary->min_gap) summary->min_gap = g;
+    if (lagrangian) {
+      lagrangian->gaps(q_next, gap_work);  // the gaps themselves, not their linearisation
+      if (summary) summary->min_gap = std::min(summary->min_gap, gap_work.minCoeff());
+    } else {
+      for (int i = 0; i < c; ++i) {
+        const double g = w_dot(i, q_next) + sys.g0[i];
+        if (summary && g < summary->min_gap) summary->min_gap = g;
+      }
     }
 
     // Advance and record.
@@ -573,6 +622,40 @@ MoreauJeanStepper::MoreauJeanStepper(const LinearMechanicalSystem& system, const
   impl_ = std::make_unique<Impl>(system, options);
 }
 MoreauJeanStepper::~MoreauJeanStepper() = default;
+namespace {
+
+// The linear skeleton a Lagrangian system's steps re-form: its sizes, restitution and names; M = I
+// and W = 0 until the first step evaluates them.
+LinearMechanicalSystem skeleton_of(const LagrangianSystem& l) {
+  LinearMechanicalSystem s;
+  s.M = Matrix::Identity(l.dofs, l.dofs);
+  s.f0 = Vector::Zero(l.dofs);
+  s.W = Matrix::Zero(l.dofs, l.contacts);
+  s.g0 = Vector::Zero(l.contacts);
+  s.restitution = l.restitution;
+  s.contact_names = l.contact_names;
+  return s;
+}
+
+}  // namespace
+
+MoreauJeanStepper::MoreauJeanStepper(const LagrangianSystem& system, const MoreauJeanOptions& options) {
+  system.validate();
+  if (const std::string problems = options.validate(); !problems.empty()) throw ArgumentError(problems);
+  impl_ = std::make_unique<Impl>(skeleton_of(system), options);
+  Impl& im = *impl_;
+  im.lagrangian = system;
+  im.has_f0 = true;
+  im.f_work.setZero(system.dofs);
+  im.q_theta.setZero(system.dofs);
+  im.v_theta.setZero(system.dofs);
+  im.gap_work.setZero(system.contacts);
+  for (auto& nz : im.w_nonzeros) nz.reserve(static_cast<std::size_t>(system.dofs));
+  for (auto& nz : im.minv_w_nonzeros) nz.reserve(static_cast<std::size_t>(system.dofs));
+}
+
+bool MoreauJeanStepper::is_lagrangian() const { return impl_->lagrangian.has_value(); }
+
 MoreauJeanStepper::MoreauJeanStepper(MoreauJeanStepper&&) noexcept = default;
 MoreauJeanStepper& MoreauJeanStepper::operator=(MoreauJeanStepper&&) noexcept = default;
 
@@ -668,6 +751,31 @@ MoreauJeanSummary MoreauJeanStepper::advance_to(double t_end, MoreauJeanState& s
   im.summary = nullptr;
   im.arc = nullptr;
   return summary;
+}
+
+MoreauJeanSummary simulate_moreau_jean(const LagrangianSystem& system, MoreauJeanState& state, const MoreauJeanOptions& options,
+                                       HybridArc& arc) {
+  MoreauJeanStepper stepper(system, options);
+  return stepper.advance_to(options.t_end, state, arc);
+}
+
+MoreauJeanState make_moreau_jean_state(const LagrangianSystem& system, const Vector& q0, const Vector& v0, double t0) {
+  system.check_at(t0, q0, v0);
+  if (!q0.allFinite() || !v0.allFinite() || !std::isfinite(t0)) throw ArgumentError("make_moreau_jean_state: t0, q0 and v0 must be finite");
+  Vector g(system.contacts);
+  system.gaps(q0, g);
+  for (int i = 0; i < system.contacts; ++i)
+    if (g[i] < -1e-9)
+      throw ArgumentError(fmt::format("make_moreau_jean_state: the initial state penetrates contact {} (gap {:.6g} < 0)",
+                                      system.contact_name(i), g[i]));
+  MoreauJeanState s;
+  s.t = t0;
+  s.q = q0;
+  s.v = v0;
+  s.impulse = Vector::Zero(system.contacts);
+  s.tangential_impulse = Vector::Zero(system.contacts);
+  s.phases.assign(static_cast<std::size_t>(system.contacts), ContactPhase::free);
+  return s;
 }
 
 MoreauJeanSummary simulate_moreau_jean(const LinearMechanicalSystem& system, MoreauJeanState& state, const MoreauJeanOptions& options,

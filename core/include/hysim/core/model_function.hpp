@@ -144,5 +144,32 @@ struct Input {
   }
 };
 
+struct MassMatrix {
+  template <class F>
+  static constexpr void check() {
+    static_assert(std::is_invocable_v<F&, ConstVectorRef, MatrixRef>, "hysim: a mass matrix is called as mass(ConstVectorRef q, MatrixRef M)");
+  }
+};
+struct GeneralizedForce {
+  template <class F>
+  static constexpr void check() {
+    static_assert(std::is_invocable_v<F&, double, ConstVectorRef, ConstVectorRef, VectorRef>,
+                  "hysim: a generalised force is called as force(double t, ConstVectorRef q, ConstVectorRef v, VectorRef f)");
+  }
+};
+struct ContactGaps {
+  template <class F>
+  static constexpr void check() {
+    static_assert(std::is_invocable_v<F&, ConstVectorRef, VectorRef>, "hysim: contact gaps are called as gaps(ConstVectorRef q, VectorRef g)");
+  }
+};
+struct ContactGradients {
+  template <class F>
+  static constexpr void check() {
+    static_assert(std::is_invocable_v<F&, ConstVectorRef, MatrixRef>,
+                  "hysim: contact gradients are called as gradients(ConstVectorRef q, MatrixRef W) (column i: the gradient of gap i)");
+  }
+};
+
 }  // namespace model_function_roles
 }  // namespace hysim

@@ -78,6 +78,7 @@
 #include "hysim/core/hybrid_arc.hpp"
 #include "hysim/core/input.hpp"
 #include "hysim/core/mechanics/contact_phase.hpp"
+#include "hysim/core/mechanics/lagrangian_system.hpp"
 #include "hysim/core/mechanics/linear_mechanical_system.hpp"
 #include "hysim/core/termination.hpp"
 
@@ -160,6 +161,11 @@ class MoreauJeanStepper {
  public:
   /// Throws ArgumentError for invalid options, ModelError as system.validate().
   MoreauJeanStepper(const LinearMechanicalSystem& system, const MoreauJeanOptions& options);
+  /// A nonlinear Lagrangian system (lagrangian_system.hpp): each step first writes its
+  /// linearisation into system() (M and f at the theta-point by the explicit midpoint rule, W and
+  /// the gaps' linearisation at q_k), then runs as for the linear description. Throws as above and
+  /// ModelError as system.validate().
+  MoreauJeanStepper(const LagrangianSystem& system, const MoreauJeanOptions& options);
   ~MoreauJeanStepper();
   MoreauJeanStepper(MoreauJeanStepper&&) noexcept;
   MoreauJeanStepper& operator=(MoreauJeanStepper&&) noexcept;
@@ -169,7 +175,10 @@ class MoreauJeanStepper {
   /// Why the last failed step failed ("" after a good one).
   const std::string& last_failure() const;
 
+  /// The linear system the steps run: the one given, or a Lagrangian system's linearisation at the
+  /// last step's start.
   const LinearMechanicalSystem& system() const;
+  bool is_lagrangian() const;
   const MoreauJeanOptions& options() const;
 
  private:
@@ -180,5 +189,12 @@ class MoreauJeanStepper {
 /// MoreauJeanStepper(system, options).advance_to(options.t_end, state, arc).
 MoreauJeanSummary simulate_moreau_jean(const LinearMechanicalSystem& system, MoreauJeanState& state, const MoreauJeanOptions& options,
                                        HybridArc& arc);
+MoreauJeanSummary simulate_moreau_jean(const LagrangianSystem& system, MoreauJeanState& state, const MoreauJeanOptions& options,
+                                       HybridArc& arc);
+
+/// The state of a Lagrangian system at (t0, q0, v0), every contact free: checks every function
+/// there (LagrangianSystem::check_at) and refuses a start that penetrates a contact by more than
+/// 1e-9 (ArgumentError).
+MoreauJeanState make_moreau_jean_state(const LagrangianSystem& system, const Vector& q0, const Vector& v0, double t0 = 0.0);
 
 }  // namespace hysim
