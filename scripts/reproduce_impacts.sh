@@ -138,6 +138,23 @@ for h in ("1e-3", "1e-4"):
           f"slip at the end {s['vx'] - r * s['omega']:.1e}, energy lost {lost:.12f} J (m v0^2 / 6 = {m * v0**2 / 6:.12f})")
 PY
 
+echo "== Pendulum against a wall (a nonlinear Lagrangian system): impact speed against the energy's closed form"
+for h in 1e-3 1e-4; do
+  "$hysim" simulate pendulum-wall --h "$h" --json > "$out/pendulum_$h.json"
+done
+python3 - "$out" <<'PY'
+import json, math, sys
+out = sys.argv[1]
+g, L, wall, theta0, e = 9.81, 1.0, 0.3, -0.8, 0.7
+speed = math.sqrt(2 * g / L * (math.cos(wall) - math.cos(theta0)))
+for h in ("1e-3", "1e-4"):
+    r = json.load(open(f"{out}/pendulum_{h}.json"))
+    ev = r["events"][0]
+    print(f"Moreau-Jean h = {h}: first impact at t = {ev['t']:.4f} s, omega- = {ev['x_minus']['omega']:.6f} rad/s "
+          f"(energy: {speed:.6f}, error {abs(ev['x_minus']['omega'] - speed):.1e}), omega+ / omega- = {ev['x_plus']['omega'] / ev['x_minus']['omega']:.12f}, "
+          f"{r['impacts']} impacts, deepest penetration {-r['min_gap']:.1e}")
+PY
+
 if command -v gnuplot > /dev/null; then
   gnuplot <<GP
 set terminal pngcairo size 900,500

@@ -26,23 +26,23 @@ void add_graph_command(CLI::App& root) {
       // per contact, with the event labels both paradigms use.
       const models::MechanicalModel m = mechanical->model(mechanical->defaults());
       std::string dot = fmt::format("digraph \"{}\" {{\n  // per-contact phases; a run's mode is their combination\n", mechanical->name);
-      for (int i = 0; i < m.system.contacts(); ++i) {
-        const std::string c = m.system.contact_name(i);
+      for (int i = 0; i < m.contacts(); ++i) {
+        const std::string c = m.contact_name(i);
         dot += fmt::format("  subgraph \"cluster_{0}\" {{\n    label = \"{0}\";\n    \"{0}/free\" [label = \"free\"];\n"
                            "    \"{0}/contact\" [label = \"contact\"];\n"
                            "    \"{0}/free\" -> \"{0}/free\" [label = \"{1}\"];\n"
                            "    \"{0}/free\" -> \"{0}/contact\" [label = \"{2}\"];\n"
                            "    \"{0}/contact\" -> \"{0}/free\" [label = \"{3}\"];\n  }}\n",
-                           c, contact_event_label(m.system, i, ContactEvent::impact), contact_event_label(m.system, i, ContactEvent::closes),
-                           contact_event_label(m.system, i, ContactEvent::opens));
-        if (m.system.friction_of(i) > 0.0) {
+                           c, contact_event_label(m.contacts(), c, ContactEvent::impact), contact_event_label(m.contacts(), c, ContactEvent::closes),
+                           contact_event_label(m.contacts(), c, ContactEvent::opens));
+        if (m.friction_of(i) > 0.0) {
           // With friction a held contact sticks ("contact") or slides ("slip").
           dot.resize(dot.size() - 4);  // reopen the cluster ("  }\n")
-          dot += fmt::format("    \"{0}/slip\" [label = \"slip (mu = {1:g})\"];\n", c, m.system.friction_of(i));
+          dot += fmt::format("    \"{0}/slip\" [label = \"slip (mu = {1:g})\"];\n", c, m.friction_of(i));
           for (const auto& [from, to] : {std::pair{ContactPhase::contact, ContactPhase::slip}, {ContactPhase::slip, ContactPhase::contact},
                                          {ContactPhase::free, ContactPhase::slip}, {ContactPhase::slip, ContactPhase::free}})
             dot += fmt::format("    \"{0}/{1}\" -> \"{0}/{2}\" [label = \"{3}\"];\n", c, to_string(from), to_string(to),
-                               contact_transition_label(m.system, i, from, to));
+                               contact_transition_label(m.contacts(), c, from, to));
           dot += "  }\n";
         }
       }

@@ -40,15 +40,17 @@ void print_parameters(const std::string& name) {
   }
   if (const models::MechanicalModelEntry* entry = models::find_mechanical_model(name)) {
     const models::MechanicalModel model = entry->model(entry->defaults());
-    const bool friction = model.system.has_friction();
+    const bool friction = !model.lagrangian && model.system.has_friction();
     print_model_details(entry->name,
-                        friction ? "mechanical model with friction; --solver moreau-jean" : "mechanical model; --solver event, moreau-jean or hybrid",
+                        friction           ? "mechanical model with friction; --solver moreau-jean"
+                        : model.lagrangian ? "nonlinear Lagrangian model; --solver moreau-jean"
+                                           : "mechanical model; --solver event, moreau-jean or hybrid",
                         entry->parameters, model.states, model.x0(), model.t_end,
                         friction ? fmt::format("free, contact (sticking), slip per contact ({} contacts; events: impact, free->contact, "
                                                "contact->free, contact->slip, slip->contact, free->slip, slip->free)",
-                                               model.system.contacts())
+                                               model.contacts())
                                  : fmt::format("free, contact per contact ({} contacts; events: impact, free->contact, contact->free)",
-                                               model.system.contacts()));
+                                               model.contacts()));
     return;
   }
   if (const models::ComplementarityModelEntry* entry = models::find_complementarity_model(name)) {
@@ -83,8 +85,10 @@ void add_list_command(CLI::App& root) {
     fmt::print("Mechanical models with impacts (hysim simulate <model> --solver event|moreau-jean):\n");
     for (const auto& m : models::mechanical_models()) {
       const auto model = m.model(m.defaults());
-      fmt::print("  {:<16} {} [{} dofs, {} contacts{}]\n", m.name, m.description, model.system.dofs(), model.system.contacts(),
-                 model.system.has_friction() ? ", friction: moreau-jean only" : "");
+      fmt::print("  {:<16} {} [{} dofs, {} contacts{}]\n", m.name, m.description, model.dofs(), model.contacts(),
+                 model.lagrangian                 ? ", nonlinear: moreau-jean only"
+                 : model.system.has_friction()   ? ", friction: moreau-jean only"
+                                                  : "");
     }
     fmt::print("Complementarity systems, circuits with ideal diodes (hysim simulate <model>, time-stepping):\n");
     for (const auto& m : models::complementarity_models()) {

@@ -75,9 +75,12 @@ RunReport run_moreau_jean(const models::MechanicalModel& model, const models::Me
     fmt::print(stderr, "hysim simulate: t = {:.6g} of {:.6g} ({:.0f}%), {} events, {} steps\n", t, t_end, 100.0 * t / t_end, jumps, steps);
   };
   MoreauJeanState state;
-  require_allowed(entry, [&] { state = make_moreau_jean_state(model.system, model.q0, model.v0, 0.0, model.input, model.input_time_scale); });
+  require_allowed(entry, [&] {
+    state = model.lagrangian ? make_moreau_jean_state(*model.lagrangian, model.q0, model.v0)
+                             : make_moreau_jean_state(model.system, model.q0, model.v0, 0.0, model.input, model.input_time_scale);
+  });
   RunReport run;
-  MoreauJeanStepper stepper(model.system, options);
+  MoreauJeanStepper stepper = model.lagrangian ? MoreauJeanStepper(*model.lagrangian, options) : MoreauJeanStepper(model.system, options);
   const MoreauJeanSummary summary = stepper.advance_to(options.t_end, state, run.arc);
   run.solver = "moreau-jean";
   run.solver_text = fmt::format("Moreau-Jean time-stepping (h = {}, theta = {}, gamma = {})", summary.h_used, summary.theta_used,
@@ -86,7 +89,7 @@ RunReport run_moreau_jean(const models::MechanicalModel& model, const models::Me
   run.message = summary.message;
   run.usable = summary.ok();
   run.t_final = summary.t_final;
-  run.final_mode = contact_phase_name(model.system, state.phases);
+  run.final_mode = contact_phase_name(stepper.system(), state.phases);
   run.final_state = state.x();
   run.jumps = summary.impacts + summary.phase_changes;
   run.steps = summary.steps;
@@ -154,7 +157,7 @@ RunReport run_hybrid(const models::MechanicalModel& model, const models::Mechani
 RunReport run_mechanical_model(const models::MechanicalModelEntry& entry, const ParameterValues& parameters, const SimulateRequest& request) {
   models::MechanicalModel model = entry.model(parameters);
   if (request.x0) {
-    const Eigen::Index n = model.system.dofs();
+    const Eigen::Index n = model.dofs();
     model.q0 = request.x0->head(n);
     model.v0 = request.x0->tail(n);
   }

@@ -96,16 +96,14 @@ double theta_in_range(const std::string& text) {
 
 // Converts and checks the arguments for this model; throws ArgumentError naming the first problem.
 SimulateRequest make_request(const SimulateArguments& args, const SimulateOptions& opt, ModelKind kind,
-                             const std::vector<StateVariable>& states, const std::string& friction_contact) {
+                             const std::vector<StateVariable>& states, const std::string& moreau_jean_only) {
   SimulateRequest request;
   request.solver = args.solver;
-  if (!friction_contact.empty()) {
-    // Friction at a contact: Moreau–Jean is the one strategy that simulates it, and the default.
+  if (!moreau_jean_only.empty()) {
+    // Friction at a contact, or a nonlinear description: Moreau–Jean is the one strategy that
+    // simulates it, and the default.
     if (opt.solver->count() && args.solver != "moreau-jean")
-      throw ArgumentError(fmt::format("--solver {}: '{}' has Coulomb friction at contact {}, which only Moreau-Jean simulates (the "
-                                      "event-driven impact solver does not handle stick-slip at held contacts): use --solver moreau-jean "
-                                      "(the default for it)",
-                                      args.solver, args.model, friction_contact));
+      throw ArgumentError(fmt::format("--solver {}: {}: use --solver moreau-jean (the default for it)", args.solver, moreau_jean_only));
     request.solver = "moreau-jean";
   }
   if (kind == ModelKind::complementarity) {
@@ -209,13 +207,8 @@ void run_simulation(const SimulateArguments& args, const SimulateOptions& opt) {
                                             : hybrid     ? hybrid->states
                                             : mechanical ? mechanical->model(parameters).states
                                                          : circuit->model(parameters).states;
-  std::string friction_contact;
-  if (mechanical) {
-    const LinearMechanicalSystem system = mechanical->model(parameters).system;
-    for (int i = 0; i < system.contacts() && friction_contact.empty(); ++i)
-      if (system.friction_of(i) > 0.0) friction_contact = system.contact_name(i);
-  }
-  const SimulateRequest request = make_request(args, opt, kind, states, friction_contact);
+  const std::string moreau_jean_only = mechanical ? mechanical->model(parameters).moreau_jean_only() : std::string();
+  const SimulateRequest request = make_request(args, opt, kind, states, moreau_jean_only);
 
   // The output paths are checked, and the files reserved, before the run.
   std::vector<std::pair<std::string, std::string>> paths;

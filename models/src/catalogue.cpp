@@ -217,8 +217,9 @@ InclusionModel InclusionModelEntry::model(const ParameterValues& values) const {
 MechanicalModel MechanicalModelEntry::model(const ParameterValues& values) const {
   check_values_belong_to(name, parameters, values);
   MechanicalModel m = build(values);
-  m.system.validate();
-  const Eigen::Index n = m.system.dofs();
+  if (m.lagrangian) m.lagrangian->check_at(0.0, m.q0, m.v0);
+  else m.system.validate();
+  const Eigen::Index n = m.dofs();
   if (static_cast<Eigen::Index>(m.states.size()) != 2 * n || m.q0.size() != n || m.v0.size() != n)
     throw ModelError(fmt::format("{}: the system has {} dofs but the model names {} state entries (needs {}), q0 has {} and v0 {} entries",
                                  name, n, m.states.size(), 2 * n, m.q0.size(), m.v0.size()));

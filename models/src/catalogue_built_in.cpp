@@ -174,12 +174,25 @@ MechanicalModelEntry rolling_disk_entry() {
           .allowed_states = "y >= 0 (the disk cannot start below the floor)"};
 }
 
+MechanicalModelEntry pendulum_wall_entry() {
+  return {.name = "pendulum-wall",
+          .description = "a 1 m pendulum released at -0.8 rad strikes a wall at 0.3 rad (a nonlinear gap) at 2.2526 rad/s, e = 0.7",
+          .parameters = {{"length", 1.0, "m", "> 0"},
+                         {"wall_angle", 0.3, "rad", "where the wall is, in (-pi/2, pi/2)"},
+                         {"restitution", 0.7, "", "at the wall, in [0, 1]"},
+                         {"theta_release", -0.8, "rad", "release angle from rest, <= wall_angle"}},
+          .build = [](const ParameterValues& p) {
+            return pendulum_wall({.length = p["length"], .wall_angle = p["wall_angle"], .restitution = p["restitution"], .theta0 = p["theta_release"]});
+          },
+          .allowed_states = "theta <= wall_angle (the bob cannot start beyond the wall)"};
+}
+
 }  // namespace
 
 std::vector<ComplementarityModelEntry> built_in_complementarity_models() { return {diode_bridge_entry(), half_wave_rectifier_entry()}; }
 
 std::vector<MechanicalModelEntry> built_in_mechanical_models() {
-  return {bouncing_ball_entry(), impact_oscillator_entry(), newton_cradle_entry(), beam_stop_entry(), rolling_disk_entry()};
+  return {bouncing_ball_entry(), impact_oscillator_entry(), newton_cradle_entry(), beam_stop_entry(), rolling_disk_entry(), pendulum_wall_entry()};
 }
 
 std::vector<HybridModelEntry> built_in_hybrid_models() { return {thermostat_entry(), box_billiard_entry()}; }

@@ -16,6 +16,21 @@ Vector MechanicalModel::x0() const {
   return x;
 }
 
+int MechanicalModel::dofs() const { return lagrangian ? lagrangian->dofs : system.dofs(); }
+int MechanicalModel::contacts() const { return lagrangian ? lagrangian->contacts : system.contacts(); }
+std::string MechanicalModel::contact_name(int i) const { return lagrangian ? lagrangian->contact_name(i) : system.contact_name(i); }
+double MechanicalModel::friction_of(int i) const { return lagrangian ? 0.0 : system.friction_of(i); }
+
+std::string MechanicalModel::moreau_jean_only() const {
+  if (lagrangian) return fmt::format("'{}' is a nonlinear Lagrangian system (nonlinear forces or gaps, or a mass matrix M(q)), which only Moreau-Jean simulates", name);
+  for (int i = 0; i < system.contacts(); ++i)
+    if (system.friction_of(i) > 0.0)
+      return fmt::format("'{}' has Coulomb friction at contact {}, which only Moreau-Jean simulates (the event-driven impact solver does "
+                         "not handle stick-slip at held contacts)",
+                         name, system.contact_name(i));
+  return {};
+}
+
 MechanicalModel ball_on_floor(const BallOnFloorParameters& p) {
   if (!(p.gravity > 0.0) || !std::isfinite(p.gravity)) throw ModelError(fmt::format("ball_on_floor: gravity must be > 0, got {}", p.gravity));
   if (!(p.restitution >= 0.0 && p.restitution <= 1.0))
@@ -135,6 +150,37 @@ MechanicalModel rolling_disk(const RollingDiskParameters& p) {
   const double slip = p.v0 - p.radius * p.omega0;
   m.t_end = std::max(1.0, 2.0 * std::abs(slip) / (3.0 * p.mu * p.gravity));
   m.states = {{"x", "m"}, {"y", "m"}, {"phi", "rad"}, {"vx", "m/s"}, {"vy", "m/s"}, {"omega", "rad/s"}};
+  return m;
+}
+
+MechanicalModel pendulum_wall(const PendulumWallParameters& p) {
+  for (const auto& [name, value] : {std::pair{"length", p.length}, {"gravity", p.gravity}})
+    if (!(value > 0.0) || !std::isfinite(value)) throw ModelError(fmt::format("pendulum_wall: {} must be finite and > 0, got {}", name, value));
+  if (!(std::abs(p.wall_angle) < 0.5 * M_PI))
+    throw ModelError(fmt::format("pendulum_wall: wall_angle must be in (-pi/2, pi/2), got {}", p.wall_angle));
+  if (!(p.restitution >= 0.0 && p.restitution <= 1.0))
+    throw ModelError(fmt::format("pendulum_wall: restitution must be in [0, 1], got {}", p.restitution));
+  if (!(p.theta0 <= p.wall_angle) || !std::isfinite(p.theta0))
+    throw ModelError(fmt::format("pendulum_wall: theta0 = {} must be finite and at most wall_angle = {} (the bob starts on its side of the wall)",
+                                 p.theta0, p.wall_angle));
+  MechanicalModel m;
+  m.name = "pendulum-wall";
+  LagrangianSystem l;
+  l.dofs = 1;
+  l.contacts = 1;
+  const double L = p.length, g = p.gravity, d = L * std::sin(p.wall_angle);
+  l.mass = [L](ConstVectorRef, MatrixRef M) { M(0, 0) = L * L; };
+  l.force = [L, g](double, ConstVectorRef q, ConstVectorRef, VectorRef f) { f[0] = -g * L * std::sin(q[0]); };
+  l.gaps = [L, d](ConstVectorRef q, VectorRef gap) { gap[0] = d - L * std::sin(q[0]); };
+  l.gradients = [L](ConstVectorRef q, MatrixRef W) { W(0, 0) = -L * std::cos(q[0]); };
+  l.restitution = Vector::Constant(1, p.restitution);
+  l.contact_names = {"wall"};
+  l.validate();
+  m.lagrangian = std::move(l);
+  m.q0 = Vector::Constant(1, p.theta0);
+  m.v0 = Vector::Zero(1);
+  m.t_end = 5.0;
+  m.states = {{"theta", "rad"}, {"omega", "rad/s"}};
   return m;
 }
 

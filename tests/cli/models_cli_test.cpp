@@ -98,6 +98,10 @@ std::vector<LibraryMechanicalModel> library_mechanical_models() {
                  {{"restitution", beam.restitution}, {"amplitude", beam.amplitude}, {"frequency", beam.frequency}}});
   const models::RollingDiskParameters disk;
   out.push_back({"rolling-disk", models::rolling_disk(disk), {{"radius", disk.radius}, {"mu", disk.mu}, {"v_launch", disk.v0}}});
+  const models::PendulumWallParameters pendulum;
+  out.push_back({"pendulum-wall", models::pendulum_wall(pendulum),
+                 {{"length", pendulum.length}, {"wall_angle", pendulum.wall_angle}, {"restitution", pendulum.restitution},
+                  {"theta_release", pendulum.theta0}}});
   return out;
 }
 
@@ -153,8 +157,11 @@ TEST_CASE("cli: list names every model with the library's mode and transition co
   }
   for (const LibraryMechanicalModel& m : mechanical) {
     INFO(m.name);
-    CHECK_THAT(list_line(listing, m.name), Catch::EndsWith(fmt::format("[{} dofs, {} contacts{}]", m.model.system.dofs(), m.model.system.contacts(),
-                                                                       m.model.system.has_friction() ? ", friction: moreau-jean only" : "")));
+    CHECK_THAT(list_line(listing, m.name),
+               Catch::EndsWith(fmt::format("[{} dofs, {} contacts{}]", m.model.dofs(), m.model.contacts(),
+                                           m.model.lagrangian                 ? ", nonlinear: moreau-jean only"
+                                           : m.model.system.has_friction()   ? ", friction: moreau-jean only"
+                                                                              : "")));
   }
   for (const LibraryModel& m : models) {
     INFO(m.name);
@@ -263,6 +270,21 @@ TEST_CASE("cli: the figures the list's descriptions quote hold: closed forms and
     CHECK(run.at("events")[1].at("guard") == "slip->contact");
     CHECK(std::abs(run.at("events")[1].at("t").get<double>() - p.v0 / (3.0 * p.mu * p.gravity)) <= 1.01e-4);
     CHECK(run.at("final_state").at("vx").get<double>() == Approx(4.0 / 3.0).epsilon(1e-12));
+  }
+  {  // pendulum against a wall: "released at -0.8 rad strikes a wall at 0.3 rad (a nonlinear gap) at 2.2526 rad/s, e = 0.7"
+    const std::string line = list_line(listing, "pendulum-wall");
+    const models::PendulumWallParameters p;
+    CHECK(number_after(line, "released at ") == p.theta0);
+    CHECK(number_after(line, "strikes a wall at ") == p.wall_angle);
+    const double speed = std::sqrt(2.0 * p.gravity / p.length * (std::cos(p.wall_angle) - std::cos(p.theta0)));  // energy
+    CHECK(std::abs(number_after(line, "(a nonlinear gap) at ") - speed) < 5e-5);
+    CHECK(number_after(line, "e = ") == p.restitution);
+    const json run = json::parse(run_ok({"simulate", "pendulum-wall", "--h", "1e-4", "--json"}).out);
+    REQUIRE(run.at("events").size() >= 1);
+    const json& first = run.at("events")[0];
+    CHECK(first.at("guard") == "impact");
+    CHECK(std::abs(first.at("x_minus").at("omega").get<double>() - speed) < 1e-3);
+    CHECK(first.at("x_plus").at("omega").get<double>() == Approx(-p.restitution * first.at("x_minus").at("omega").get<double>()).epsilon(1e-12));
   }
 }
 
@@ -389,8 +411,9 @@ TEST_CASE("cli: list --params and graph of a mechanical model show the library's
     CHECK(t_end == Approx(m.model.t_end).epsilon(5e-6));
     // simulate with no option runs to that horizon from that state, with both paradigms.
     for (const std::string solver : {"event", "moreau-jean", "hybrid"}) {
-      if (m.model.system.has_friction() && solver != "moreau-jean") {
-        // Friction: Moreau-Jean only, and the default; the others are refused with the reason.
+      if (!m.model.moreau_jean_only().empty() && solver != "moreau-jean") {
+        // Friction, or a nonlinear model: Moreau-Jean only, and the default; the others are
+        // refused with the reason.
         CHECK_THAT(run_hysim({"simulate", m.name, "--solver", solver}).err, Catch::Contains("only Moreau-Jean simulates"));
         CHECK(json::parse(run_ok({"simulate", m.name, "--json"}).out).at("solver") == "moreau-jean");
         continue;
@@ -410,8 +433,8 @@ TEST_CASE("cli: list --params and graph of a mechanical model show the library's
     }
     // graph: one cluster per contact with its two phases and three labelled edges.
     const std::string dot = run_ok({"graph", m.name}).out;
-    for (int i = 0; i < m.model.system.contacts(); ++i) {
-      const std::string c = m.model.system.contact_name(i);
+    for (int i = 0; i < m.model.contacts(); ++i) {
+      const std::string c = m.model.contact_name(i);
       CHECK_THAT(dot, Catch::Contains(fmt::format("subgraph \"cluster_{}\"", c)));
       CHECK_THAT(dot, Catch::Contains(fmt::format("\"{0}/free\" -> \"{0}/contact\"", c)));
     }

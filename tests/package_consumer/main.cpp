@@ -4,7 +4,8 @@
 // PWL paradigm, an experiment log written and read back, the model catalogue with a model of
 // the user's own joining it, and a mechanical system of the user's own with impacts (a mass
 // bouncing between two stops) in both paradigms and the hybrid strategy, and a circuit of the
-// user's own (a capacitor charged through a diode) as a linear complementarity system.
+// user's own (a capacitor charged through a diode) as a linear complementarity system, and a
+// nonlinear Lagrangian system of the user's own (a rod striking a floor).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -180,8 +181,29 @@ int main() {
                           lcs_arc.mode_name(0) == "D" && std::abs(lcs_state.x[0] - v_end) < 1e-4;
   std::printf("charger: v(2 ms) = %.9f V against %.9f V: %d\n", lcs_state.x[0], v_end, charger_ok);
 
+  // A nonlinear Lagrangian system of the user's own: a bob on a 0.5 m rod, released horizontal,
+  // strikes a floor 0.4 m below the pivot (gap 0.4 - 0.5 cos(q): a nonlinear gap) at the speed
+  // energy gives, L q' = sqrt(2 g 0.4).
+  LagrangianSystem rod;
+  rod.dofs = 1;
+  rod.contacts = 1;
+  rod.mass = [](ConstVectorRef, MatrixRef M) { M(0, 0) = 0.25; };
+  rod.force = [](double, ConstVectorRef q, ConstVectorRef, VectorRef f) { f[0] = -9.81 * 0.5 * std::sin(q[0]); };
+  rod.gaps = [](ConstVectorRef q, VectorRef g) { g[0] = 0.4 - 0.5 * std::cos(q[0]); };
+  rod.gradients = [](ConstVectorRef q, MatrixRef W) { W(0, 0) = 0.5 * std::sin(q[0]); };
+  rod.restitution = Vector::Constant(1, 1.0);
+  MoreauJeanOptions rod_options;
+  rod_options.h = 1e-4;
+  rod_options.t_end = 1.0;
+  MoreauJeanState rod_state = make_moreau_jean_state(rod, Vector::Constant(1, -M_PI / 2.0), Vector::Zero(1));
+  HybridArc rod_arc;
+  const bool rod_run = simulate_moreau_jean(rod, rod_state, rod_options, rod_arc).ok() && !rod_arc.events().empty();
+  const double bob_speed = rod_run ? 0.5 * std::abs(rod_arc.state_before(0)[1]) : 0.0;
+  const bool rod_ok = rod_run && rod_arc.event_label(0) == "impact" && std::abs(bob_speed - std::sqrt(2.0 * 9.81 * 0.4)) < 1e-2;
+  std::printf("rod: bob speed at the floor %.6f m/s against %.6f m/s: %d\n", bob_speed, std::sqrt(2.0 * 9.81 * 0.4), rod_ok);
+
   const bool ok = summary.ok() && arc.events().size() == 3 && stepped.ok() && state.x[0] == 0.0 && design.ok() &&
                   gate_ok && exact.ok() && last_error < 0.05 && log_ok && catalogue_ok && shuttle_event && shuttle_mj && shuttle_hybrid &&
-                  charger_ok;  // |e(0)| = 0.5; the hold of y leaves O(h)
+                  charger_ok && rod_ok;  // |e(0)| = 0.5; the hold of y leaves O(h)
   return ok ? 0 : 1;
 }

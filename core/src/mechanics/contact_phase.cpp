@@ -16,6 +16,16 @@ std::string_view to_string(ContactPhase phase) {
 }
 
 void append_contact_phase_name(const LinearMechanicalSystem& system, const std::vector<ContactPhase>& phases, std::string& name) {
+  append_contact_phase_name(system.contact_names, phases, name);
+}
+
+std::string contact_phase_name(const std::vector<std::string>& contact_names, const std::vector<ContactPhase>& phases) {
+  std::string name;
+  append_contact_phase_name(contact_names, phases, name);
+  return name;
+}
+
+void append_contact_phase_name(const std::vector<std::string>& contact_names, const std::vector<ContactPhase>& phases, std::string& name) {
   name.clear();
   if (phases.size() == 1) {
     name = to_string(phases[0]);
@@ -33,7 +43,7 @@ void append_contact_phase_name(const LinearMechanicalSystem& system, const std::
       } else {
         name += '+';
       }
-      if (i < system.contact_names.size()) name += system.contact_names[i];
+      if (i < contact_names.size()) name += contact_names[i];
       else fmt::format_to(std::back_inserter(name), "c{}", i);
     }
   }
@@ -46,15 +56,23 @@ std::string contact_phase_name(const LinearMechanicalSystem& system, const std::
   return name;
 }
 
+std::string contact_event_label(int contacts, const std::string& contact_name, ContactEvent event) {
+  if (event == ContactEvent::closes) return contact_transition_label(contacts, contact_name, ContactPhase::free, ContactPhase::contact);
+  if (event == ContactEvent::opens) return contact_transition_label(contacts, contact_name, ContactPhase::contact, ContactPhase::free);
+  return contacts == 1 ? std::string("impact") : fmt::format("{}:impact", contact_name);
+}
+
 std::string contact_event_label(const LinearMechanicalSystem& system, int contact, ContactEvent event) {
-  if (event == ContactEvent::closes) return contact_transition_label(system, contact, ContactPhase::free, ContactPhase::contact);
-  if (event == ContactEvent::opens) return contact_transition_label(system, contact, ContactPhase::contact, ContactPhase::free);
-  return system.contacts() == 1 ? std::string("impact") : fmt::format("{}:impact", system.contact_name(contact));
+  return contact_event_label(system.contacts(), system.contact_name(contact), event);
+}
+
+std::string contact_transition_label(int contacts, const std::string& contact_name, ContactPhase from, ContactPhase to) {
+  return contacts == 1 ? fmt::format("{}->{}", to_string(from), to_string(to))
+                       : fmt::format("{}:{}->{}", contact_name, to_string(from), to_string(to));
 }
 
 std::string contact_transition_label(const LinearMechanicalSystem& system, int contact, ContactPhase from, ContactPhase to) {
-  return system.contacts() == 1 ? fmt::format("{}->{}", to_string(from), to_string(to))
-                                : fmt::format("{}:{}->{}", system.contact_name(contact), to_string(from), to_string(to));
+  return contact_transition_label(system.contacts(), system.contact_name(contact), from, to);
 }
 
 }  // namespace hysim

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "hysim/core/input.hpp"
+#include "hysim/core/mechanics/lagrangian_system.hpp"
 #include "hysim/core/mechanics/linear_mechanical_system.hpp"
 #include "hysim/models/catalogue_parameters.hpp"
 
@@ -18,7 +19,10 @@ namespace hysim::models {
 
 struct MechanicalModel {
   std::string name;
-  LinearMechanicalSystem system;
+  LinearMechanicalSystem system;  ///< the linear description (empty when `lagrangian` is set)
+  /// A nonlinear model's description (M(q), f, g(q)): then `system` is empty and only Moreau–Jean
+  /// runs it.
+  std::optional<LagrangianSystem> lagrangian = {};
   InputSignal input = {};         ///< u(t), writes system.input_dim() entries; empty: u = 0
   double input_time_scale = 0.0;  ///< input.hpp; 0: not declared
   Vector q0, v0;
@@ -27,6 +31,13 @@ struct MechanicalModel {
   std::vector<StateVariable> states = {};
 
   Vector x0() const;  ///< [q0; v0]
+  int dofs() const;
+  int contacts() const;
+  std::string contact_name(int i) const;
+  double friction_of(int i) const;
+  /// Why only Moreau–Jean can run this model ("" if every strategy can): friction at a contact,
+  /// or a nonlinear description.
+  std::string moreau_jean_only() const;
 };
 
 struct BallOnFloorParameters {
@@ -105,5 +116,18 @@ struct RollingDiskParameters {
 /// spins it up until it rolls, at t* = (v0 - r omega0) / (3 mu g), with x' = (2 v0 + r omega0) / 3
 /// from then on (angular momentum about the contact point is kept); contact "floor".
 MechanicalModel rolling_disk(const RollingDiskParameters& parameters = {});
+
+struct PendulumWallParameters {
+  double length = 1.0;       ///< m, > 0
+  double gravity = 9.81;     ///< m/s^2, > 0
+  double wall_angle = 0.3;   ///< rad, in (-pi/2, pi/2): the wall is at x = length sin(wall_angle)
+  double restitution = 0.7;  ///< in [0, 1]
+  double theta0 = -0.8;      ///< rad, the release angle (from rest), below wall_angle
+};
+/// A pendulum (unit mass, angle q from the downward vertical, force -m g L sin q) whose bob strikes
+/// a vertical wall: gap L sin(wall_angle) - L sin(q), a nonlinear gap with gradient -L cos(q):
+/// a LagrangianSystem. Released from theta0 at rest it reaches the wall at the speed
+/// sqrt(2 g / L (cos(wall_angle) - cos(theta0))) and leaves it at -restitution times that.
+MechanicalModel pendulum_wall(const PendulumWallParameters& parameters = {});
 
 }  // namespace hysim::models

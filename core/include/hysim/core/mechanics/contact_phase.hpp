@@ -25,12 +25,18 @@ std::string_view to_string(ContactPhase phase);
 enum class ContactEvent { impact, closes, opens };
 
 /// The mode name of a phase combination (see above), written into `name` (its capacity reused).
+/// contact_names: one per contact, or empty for "c0", "c1", ... (the Lagrangian description's
+/// names go here; the linear one's through the overloads).
+void append_contact_phase_name(const std::vector<std::string>& contact_names, const std::vector<ContactPhase>& phases, std::string& name);
 void append_contact_phase_name(const LinearMechanicalSystem& system, const std::vector<ContactPhase>& phases, std::string& name);
 std::string contact_phase_name(const LinearMechanicalSystem& system, const std::vector<ContactPhase>& phases);
+std::string contact_phase_name(const std::vector<std::string>& contact_names, const std::vector<ContactPhase>& phases);
 
-/// The event label of contact i (see above).
+/// The event label of contact i (see above), of a system with `contacts` contacts.
+std::string contact_event_label(int contacts, const std::string& contact_name, ContactEvent event);
 std::string contact_event_label(const LinearMechanicalSystem& system, int contact, ContactEvent event);
 /// The label of contact i's phase change from -> to ("contact->slip", "b0:free->slip").
+std::string contact_transition_label(int contacts, const std::string& contact_name, ContactPhase from, ContactPhase to);
 std::string contact_transition_label(const LinearMechanicalSystem& system, int contact, ContactPhase from, ContactPhase to);
 
 }  // namespace hysim
