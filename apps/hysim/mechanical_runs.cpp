@@ -26,7 +26,9 @@ void require_allowed(const models::MechanicalModelEntry& entry, const std::funct
 
 RunReport run_event(const models::MechanicalModel& model, const models::MechanicalModelEntry& entry, const SimulateRequest& request) {
   const EventDrivenOptions options = event_driven_options(request, model.t_end);
-  ImpactEventDriven solver(model.system, options);
+  ImpactOptions impact;
+  impact.max_held_contacts = request.max_held_contacts.value_or(0);
+  ImpactEventDriven solver(model.system, options, impact);
   ImpactState state;
   require_allowed(entry, [&] { state = solver.make_state(model.q0, model.v0, 0.0, model.input, model.input_time_scale); });
   RunReport run;
@@ -37,7 +39,7 @@ RunReport run_event(const models::MechanicalModel& model, const models::Mechanic
   run.status = std::string(to_string(summary.termination));
   run.message = summary.message;
   run.usable = summary.termination == Termination::reached_end_time || summary.termination == Termination::zeno ||
-               summary.termination == Termination::jump_limit;
+               summary.termination == Termination::jump_limit || summary.termination == Termination::contact_limit;
   run.t_final = summary.t_final;
   run.final_mode = contact_phase_name(model.system, state.phases);
   run.final_state = state.x();
@@ -111,13 +113,15 @@ RunReport run_moreau_jean(const models::MechanicalModel& model, const models::Me
 RunReport run_hybrid(const models::MechanicalModel& model, const models::MechanicalModelEntry& entry, const SimulateRequest& request) {
   HybridImpactOptions options;
   options.event = event_driven_options(request, model.t_end);
+  options.impact.max_held_contacts = request.max_held_contacts.value_or(0);
   options.moreau_jean.h = request.h.value_or(1e-3);
   options.moreau_jean.theta = request.theta.value_or(0.5);
   options.moreau_jean.gamma = request.gamma;
   // Moreau–Jean may take any part of the run: its step count and recording are checked for all of it.
   options.moreau_jean.record_every =
       stepped_recording(request, options.event.t_end, options.moreau_jean.h, options.moreau_jean.max_steps, "Moreau-Jean").record_every;
-  require_allowed(entry, [&] { (void)ImpactEventDriven(model.system, options.event).make_state(model.q0, model.v0, 0.0, model.input); });
+  require_allowed(entry,
+                  [&] { (void)ImpactEventDriven(model.system, options.event, options.impact).make_state(model.q0, model.v0, 0.0, model.input); });
   RunReport run;
   const HybridImpactSummary summary =
       simulate_impacts_hybrid(model.system, model.q0, model.v0, options, run.arc, model.input, model.input_time_scale);

@@ -27,14 +27,14 @@ namespace {
 struct SimulateArguments {
   std::string model;
   std::string solver = "event";
-  std::string t_end, rtol, atol, method, h, theta, gamma, law, output_interval, max_jumps, max_steps, x0;
+  std::string t_end, rtol, atol, method, h, theta, gamma, law, output_interval, max_jumps, max_steps, max_held_contacts, x0;
   std::vector<std::string> parameters;
   std::string samples_csv, events_csv;
   bool json = false;
 };
 
 struct SimulateOptions {
-  CLI::Option *solver, *t_end, *x0, *rtol, *atol, *method, *h, *theta, *gamma, *law, *max_jumps, *max_steps, *output_interval, *out,
+  CLI::Option *solver, *t_end, *x0, *rtol, *atol, *method, *h, *theta, *gamma, *law, *max_jumps, *max_steps, *max_held_contacts, *output_interval, *out,
       *events_out;
 };
 
@@ -169,6 +169,15 @@ SimulateRequest make_request(const SimulateArguments& args, const SimulateOption
       if (*request.max_steps < 1) throw ArgumentError("--max-steps: must be >= 1, got 0");
     }
   }
+  if (opt.max_held_contacts->count()) {
+    if (kind != ModelKind::mechanical || (request.solver != "event" && request.solver != "hybrid"))
+      throw ArgumentError(fmt::format("--max-held-contacts does not apply: it stops the event-driven impact solver (--solver event, or hands "
+                                      "over to Moreau-Jean with --solver hybrid) on a mechanical model; this run is {} on a {}",
+                                      request.solver, kind_name(kind)));
+    const long n = parse_count("--max-held-contacts", args.max_held_contacts);
+    if (n < 1 || n > 1000000) throw ArgumentError(fmt::format("--max-held-contacts: must be in [1, 1e6], got {}", args.max_held_contacts));
+    request.max_held_contacts = static_cast<int>(n);
+  }
   if (opt.t_end->count()) {
     // Runs start at t = 0: an end time must lie after it.
     const double t_end = parse_real("--t-end", args.t_end);
@@ -260,6 +269,10 @@ void add_simulate_command(CLI::App& root) {
   opt.method = cmd->add_option("--method", args.method, "event: CVODE multistep method, bdf (default) or adams")
                    ->check(CLI::IsMember({"bdf", "adams"}));
   opt.max_jumps = cmd->add_option("--max-jumps", args.max_jumps, "event: stop (status jump_limit, exit 0) after N jumps")->type_name("N");
+  opt.max_held_contacts = cmd->add_option("--max-held-contacts", args.max_held_contacts,
+                                          "event (mechanical models): stop (status contact_limit) once more than N contacts are held; "
+                                          "hybrid: hand over to Moreau-Jean there")
+                              ->type_name("N");
   opt.max_steps = cmd->add_option("--max-steps", args.max_steps, "event: give up (status solver_failure, exit 1) after N CVODE steps")
                       ->type_name("N");
   opt.h = cmd->add_option("--h", args.h, "moreau, moreau-jean: step size, > 0 (default 1e-3; a circuit's own, see hysim list)")->type_name("H");

@@ -18,6 +18,7 @@ struct SimulateRequest {
   std::string method = "bdf";     ///< event-driven: "bdf" or "adams"
   std::optional<long> max_jumps;  ///< event-driven
   std::optional<long> max_steps;  ///< event-driven
+  std::optional<int> max_held_contacts;  ///< event-driven impacts: stop (hybrid: hand over) above this many held contacts
   std::optional<double> h;        ///< Moreau / Moreau–Jean step; empty: 1e-3, or a circuit's own default
   std::optional<double> theta;    ///< Moreau theta (default 1), Moreau–Jean theta (default 1/2)
   double gamma = 0.5;             ///< Moreau–Jean: contacts active when g + gamma h U <= 0

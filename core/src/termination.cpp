@@ -11,6 +11,7 @@ std::string_view to_string(Termination termination) {
     case Termination::left_invariant: return "left_invariant";
     case Termination::non_finite_state: return "non_finite_state";
     case Termination::solver_failure: return "solver_failure";
+    case Termination::contact_limit: return "contact_limit";
   }
   return "unknown";
 }

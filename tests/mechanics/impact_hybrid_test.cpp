@@ -121,3 +121,56 @@ TEST_CASE("hybrid impacts: a Moreau-Jean step longer than the input's time scale
                     Catch::Contains("take h <= 0.4"));
   CHECK(arc.empty());
 }
+
+TEST_CASE("hybrid impacts: more held contacts than max_held_contacts go to Moreau-Jean, with the reason", "[impact_hybrid]") {
+  // Three unit masses dropped onto a floor and onto each other, e = 0: they land one by one and
+  // end as a resting stack with all three contacts held (floor|b0, b0|b1, b1|b2).
+  LinearMechanicalSystem stack;
+  stack.M = Matrix::Identity(3, 3);
+  stack.f0 = Vector::Constant(3, -9.81);
+  stack.W.resize(3, 3);
+  stack.W << 1, -1, 0, 0, 1, -1, 0, 0, 1;
+  stack.g0 = Vector::Zero(3);
+  stack.restitution = Vector::Zero(3);
+  stack.contact_names = {"floor|b0", "b0|b1", "b1|b2"};
+  const Vector q0 = (Vector(3) << 0.1, 0.3, 0.6).finished(), v0 = Vector::Zero(3);
+  EventDrivenOptions event;
+  event.t_end = 2.0;
+  // Event-driven without a limit: the stack at rest, every gap 0 exactly.
+  {
+    ImpactEventDriven solver(stack, event);
+    ImpactState s = solver.make_state(q0, v0);
+    HybridArc arc;
+    REQUIRE(solver.run(s, arc).ok());
+    CHECK(contact_phase_name(stack, s.phases) == "contact:floor|b0+b0|b1+b1|b2");
+    CHECK(stack.gaps(s.q).cwiseAbs().maxCoeff() < 1e-12);
+  }
+  // With max_held_contacts = 2 it stops when the third contact closes...
+  ImpactOptions limited;
+  limited.max_held_contacts = 2;
+  {
+    ImpactEventDriven solver(stack, event, limited);
+    ImpactState s = solver.make_state(q0, v0);
+    HybridArc arc;
+    const EventDrivenSummary summary = solver.run(s, arc);
+    CHECK(summary.termination == Termination::contact_limit);
+    CHECK_THAT(summary.message, Catch::Contains("3 contacts held (floor|b0, b0|b1, b1|b2), more than max_held_contacts = 2"));
+    CHECK(summary.t_final < 1.0);
+  }
+  // ... and the hybrid strategy hands the stack to Moreau-Jean there and runs to the end.
+  HybridImpactOptions options;
+  options.event = event;
+  options.impact = limited;
+  options.moreau_jean.h = 1e-4;
+  HybridArc arc;
+  const HybridImpactSummary summary = simulate_impacts_hybrid(stack, q0, v0, options, arc);
+  REQUIRE(summary.ok());
+  REQUIRE(summary.switches.size() == 1);
+  CHECK(summary.switches[0].from == "event");
+  CHECK(summary.switches[0].to == "moreau-jean");
+  CHECK_THAT(summary.switches[0].reason, Catch::Contains("more than max_held_contacts = 2"));
+  CHECK(summary.moreau_jean_steps > 0);
+  CHECK(summary.v.cwiseAbs().maxCoeff() < 1e-9);
+  CHECK(stack.gaps(summary.q).minCoeff() > -1e-6);
+  CHECK(stack.gaps(summary.q).maxCoeff() < 1e-6);
+}

@@ -36,6 +36,7 @@ std::string ImpactOptions::validate() const {
     problems += fmt::format("ImpactOptions: zeno_time_tolerance must be in (0, 1e-2), got {}\n", zeno_time_tolerance);
   if (!(zeno_skip_height >= 0.0) || !std::isfinite(zeno_skip_height))
     problems += fmt::format("ImpactOptions: zeno_skip_height must be finite and >= 0, got {}\n", zeno_skip_height);
+  if (max_held_contacts < 0) problems += fmt::format("ImpactOptions: max_held_contacts must be >= 0 (0: no limit), got {}\n", max_held_contacts);
   if (!problems.empty()) problems.pop_back();
   return problems;
 }
@@ -518,6 +519,18 @@ EventDrivenSummary ImpactEventDriven::Impl::run(ImpactState& state, HybridArc& a
         break;
       }
     if (stop.stopped()) break;
+    if (impact.max_held_contacts > 0) {
+      int held = 0;
+      for (const ContactPhase p : phases) held += p == ContactPhase::contact;
+      if (held > impact.max_held_contacts) {
+        std::string names;
+        for (int i = 0; i < c; ++i)
+          if (phases[static_cast<std::size_t>(i)] == ContactPhase::contact) names += (names.empty() ? "" : ", ") + sys.contact_name(i);
+        stop.stop(Termination::contact_limit, fmt::format("at t = {}: {} contacts held ({}), more than max_held_contacts = {}", r.t, held,
+                                                          names, impact.max_held_contacts));
+        break;
+      }
+    }
     if (zeno.record(r.t)) {
       ++summary.zeno_stops;
       stop.stop(Termination::zeno,

@@ -41,7 +41,7 @@ HybridImpactSummary simulate_impacts_hybrid(const LinearMechanicalSystem& system
     return static_cast<int>(summary.switches.size()) <= options.max_switches;
   };
   for (;;) {
-    // Event-driven until the end or an accumulation it cannot complete.
+    // Event-driven until the end, an accumulation it cannot complete or too many held contacts.
     const EventDrivenSummary ed = event.run(state, arc);
     summary.event_steps += ed.steps;
     summary.impacts += event.impacts();
@@ -51,7 +51,7 @@ HybridImpactSummary simulate_impacts_hybrid(const LinearMechanicalSystem& system
     summary.v = state.v;
     summary.phases = state.phases;
     if (ed.ok()) break;
-    if (ed.termination != Termination::zeno) {
+    if (ed.termination != Termination::zeno && ed.termination != Termination::contact_limit) {
       summary.termination = ed.termination;
       summary.message = "event-driven: " + ed.message;
       break;

@@ -12,6 +12,7 @@ enum class Termination {
   left_invariant,      ///< the state left the active mode's invariant without a transition firing
   non_finite_state,    ///< NaN or Inf in the state, a flow, a guard or a reset
   solver_failure,      ///< the numerical integrator or step solver failed
+  contact_limit,       ///< more contacts held at once than the solver was told to take (ImpactOptions::max_held_contacts)
 };
 
 std::string_view to_string(Termination termination);

@@ -91,6 +91,10 @@ struct ImpactOptions {
   /// The highest bounce a completion may skip, in the gaps' unit (1e-5: 10 um for a model in m);
   /// 0 never completes.
   double zeno_skip_height = 1e-5;
+  /// Stop (Termination::contact_limit) once more than this many contacts are held at once; 0: no
+  /// limit. A run with many persistent contacts is cheaper by Moreau–Jean: the hybrid strategy
+  /// hands it over there.
+  int max_held_contacts = 0;
 
   std::string validate() const;
 };

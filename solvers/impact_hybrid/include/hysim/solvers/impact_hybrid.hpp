@@ -14,7 +14,9 @@
 // When it switches:
 //   event -> moreau-jean: the event-driven run stopped at an accumulation (Termination::zeno: the
 //     impacts piled up without the geometric sequence a Zeno completion needs, or completion is
-//     off), at the time of the stop;
+//     off), or with more contacts held than impact.max_held_contacts (Termination::contact_limit:
+//     many persistent contacts, which Moreau–Jean steps at the cost of one LCP), at the time of
+//     the stop;
 //   moreau-jean -> event: quiet_steps consecutive Moreau–Jean steps had no active contact (every
 //     predicted gap open), checked every quiet_steps steps. The state is handed over as it is:
 //     Moreau–Jean leaves a penetration of O(h), which the event-driven solver accepts up to its
