@@ -128,7 +128,7 @@ TEST_CASE("Complementarity stepping: bad systems, states and options are refused
   options.h = 0.01;
   ComplementarityState state = make_complementarity_state(m.system, m.x0, 0.0, m.input, m.input_time_scale);
   HybridArc arc;
-  CHECK_THROWS_WITH(simulate_complementarity(m.system, state, options, arc), Catch::Contains("longer than the input's time scale"));
+  CHECK_THROWS_WITH(simulate_complementarity(m.system, state, options, arc), Catch::Contains("longer than the input's declared time scale"));
 }
 
 TEST_CASE("Complementarity stepping: a step whose LCP has no solution ends the run, naming the step", "[complementarity]") {

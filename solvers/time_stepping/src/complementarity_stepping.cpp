@@ -291,11 +291,7 @@ void check_state(const ComplementarityStepper& stepper, const ComplementaritySta
     throw ArgumentError(fmt::format("{}: the state is not of this system ({} states, {} pairs): make it with make_complementarity_state",
                                     caller, sys.state_dim(), sys.pair_count()));
   if (!s.x.allFinite() || !std::isfinite(s.t)) throw ArgumentError(fmt::format("{}: the state's t and x must be finite", caller));
-  check_input_time_scale(s.input_time_scale, caller);
-  if (s.input_time_scale > 0.0 && stepper.options().h > s.input_time_scale)
-    throw ArgumentError(fmt::format("{}: the step h = {} is longer than the input's time scale {} (a fixed step cannot resolve an input "
-                                    "that changes within it): take h <= {}",
-                                    caller, stepper.options().h, s.input_time_scale, s.input_time_scale));
+  detail::refuse_step_over_input(stepper.options().h, s.input_time_scale, caller);
 }
 
 }  // namespace
@@ -333,7 +329,7 @@ ComplementaritySummary ComplementarityStepper::advance_to(double t_end, Compleme
     arc.reserve(arc.size() + kept, arc.events().size() + 16);
   }
   const auto start = std::chrono::steady_clock::now();
-  auto last_progress = start;
+  detail::ProgressThrottle progress(im.opt.progress_interval_s);
   for (long step = 1; step <= schedule.count(); ++step) {
     const bool last = step == schedule.count();
     const StepOperator& op = last && std::abs(last_h - im.opt.h) > 1e-12 * im.opt.h ? im.shortened : im.regular;
@@ -347,13 +343,7 @@ ComplementaritySummary ComplementarityStepper::advance_to(double t_end, Compleme
     summary.lcp_pivots += report.pivots;
     summary.max_lcp_residual = std::max(summary.max_lcp_residual, report.residual);
     im.sample(state, last);
-    if (im.opt.progress && (summary.steps & 1023) == 0) {
-      const auto now = std::chrono::steady_clock::now();
-      if (std::chrono::duration<double>(now - last_progress).count() >= im.opt.progress_interval_s) {
-        im.opt.progress(state.t, summary.switches, summary.steps);
-        last_progress = now;
-      }
-    }
+    if (im.opt.progress) progress.step(summary.steps, [&] { im.opt.progress(state.t, summary.switches, summary.steps); });
   }
   summary.t_final = state.t;
   summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -12,6 +12,7 @@
 #include "hysim/core/set_valued/moreau_step_problem.hpp"
 #include "hysim/core/set_valued/theta_split_map.hpp"
 #include "moreau_sparse_step.hpp"
+#include "step_schedule.hpp"
 
 namespace hysim {
 namespace {
@@ -399,12 +400,7 @@ namespace {
 // Every entry point checks it, the single steps too: an online loop must not be let through what
 // advance_to refuses. Two comparisons when it holds, so the step stays allocation-free.
 void refuse_step_over_input(const MoreauState& state, double h, const char* caller) {
-  check_input_time_scale(state.input_time_scale, caller);
-  if (state.input_time_scale > 0.0 && h > state.input_time_scale)
-    throw ArgumentError(fmt::format(
-        "{}: the step h = {} is longer than the input's declared time scale {}: a fixed step would pass over the "
-        "input's features; take h <= {}",
-        caller, h, state.input_time_scale, state.input_time_scale));
+  detail::refuse_step_over_input(h, state.input_time_scale, caller);
 }
 }  // namespace
 

@@ -13,6 +13,7 @@
 
 #include "hysim/core/errors.hpp"
 #include "hysim/core/complementarity/lcp.hpp"
+#include "step_schedule.hpp"
 #include "hysim/core/complementarity/lemke.hpp"
 
 namespace hysim {
@@ -22,6 +23,22 @@ Vector MoreauJeanState::x() const {
   x << q, v;
   return x;
 }
+
+namespace {
+
+// (t0, q0, v0) with every contact free and no impulse: the start of a run of either description.
+MoreauJeanState free_state(double t0, const Vector& q0, const Vector& v0, int contacts) {
+  MoreauJeanState s;
+  s.t = t0;
+  s.q = q0;
+  s.v = v0;
+  s.impulse = Vector::Zero(contacts);
+  s.tangential_impulse = Vector::Zero(contacts);
+  s.phases.assign(static_cast<std::size_t>(contacts), ContactPhase::free);
+  return s;
+}
+
+}  // namespace
 
 MoreauJeanState make_moreau_jean_state(const LinearMechanicalSystem& system, const Vector& q0, const Vector& v0, double t0,
                                        InputSignal input, double input_time_scale) {
@@ -38,13 +55,7 @@ MoreauJeanState make_moreau_jean_state(const LinearMechanicalSystem& system, con
     if (g[i] < -allowed)
       throw ArgumentError(fmt::format("make_moreau_jean_state: the initial state penetrates contact {} (gap {:.6g} < 0)",
                                       system.contact_name(i), g[i]));
-  MoreauJeanState s;
-  s.t = t0;
-  s.q = q0;
-  s.v = v0;
-  s.impulse = Vector::Zero(system.contacts());
-  s.tangential_impulse = Vector::Zero(system.contacts());
-  s.phases.assign(static_cast<std::size_t>(system.contacts()), ContactPhase::free);
+  MoreauJeanState s = free_state(t0, q0, v0, system.contacts());
   s.input = std::move(input);
   s.input_time_scale = input_time_scale;
   return s;
@@ -672,11 +683,7 @@ void check_state(const MoreauJeanStepper& stepper, const MoreauJeanState& s, con
       static_cast<int>(s.phases.size()) != sys.contacts())
     throw ArgumentError(fmt::format("{}: the state is not of this system ({} dofs, {} contacts): make it with make_moreau_jean_state",
                                     caller, sys.dofs(), sys.contacts()));
-  check_input_time_scale(s.input_time_scale, caller);
-  if (s.input_time_scale > 0.0 && stepper.options().h > s.input_time_scale)
-    throw ArgumentError(fmt::format("{}: the step h = {} is longer than the input's time scale {} (a fixed step cannot resolve an input "
-                                    "that changes within it): take h <= {}",
-                                    caller, stepper.options().h, s.input_time_scale, s.input_time_scale));
+  detail::refuse_step_over_input(stepper.options().h, s.input_time_scale, caller);
 }
 
 }  // namespace
@@ -696,11 +703,7 @@ MoreauJeanSummary MoreauJeanStepper::advance_to(double t_end, MoreauJeanState& s
     throw ArgumentError(fmt::format("MoreauJeanStepper::advance_to: t_end = {} must be finite and >= the state's t = {}", t_end, state.t));
   Impl& im = *impl_;
   const double h = im.opt.h;
-  const double span = t_end - state.t;
-  const double planned = std::ceil(span / h * (1.0 - 1e-12));
-  if (planned > static_cast<double>(im.opt.max_steps))
-    throw ArgumentError(fmt::format("MoreauJeanStepper::advance_to: {} steps of h = {} would be needed, more than max_steps = {}",
-                                    planned, h, im.opt.max_steps));
+  const detail::StepSchedule schedule(state.t, t_end, h, im.opt.max_steps, "MoreauJeanStepper::advance_to");
   MoreauJeanSummary summary;
   summary.h_used = h;
   summary.theta_used = im.opt.theta;
@@ -708,26 +711,25 @@ MoreauJeanSummary MoreauJeanStepper::advance_to(double t_end, MoreauJeanState& s
   summary.law_used = im.opt.law;
   summary.termination = Termination::reached_end_time;
   summary.message = "reached t_end";
-  summary.min_gap = state.q.size() ? (im.sys.W.transpose() * state.q + im.sys.g0).minCoeff() : 0.0;
+  if (im.lagrangian) {
+    im.lagrangian->gaps(state.q, im.gap_work);
+    summary.min_gap = im.gap_work.minCoeff();
+  } else {
+    summary.min_gap = (im.sys.W.transpose() * state.q + im.sys.g0).minCoeff();
+  }
   im.summary = &summary;
   im.start_recording(arc, state);
   if (im.opt.record_every > 0) {
-    const auto kept = static_cast<std::size_t>(planned / im.opt.record_every) + 4;
+    const auto kept = static_cast<std::size_t>(schedule.count() / im.opt.record_every) + 4;
     arc.reserve(arc.size() + kept, arc.events().size() + 16);
   }
   const auto start = std::chrono::steady_clock::now();
-  auto last_progress = start;
-  // Whole steps of h, their times t_start + k h (no drift from adding h), then one shortened step
-  // to land on t_end unless the remainder is below 1e-9 h.
-  const double t_start = state.t;
-  const auto whole = static_cast<long>(std::floor(span / h * (1.0 + 1e-12)));
-  const bool remainder = span - static_cast<double>(whole) * h > 1e-9 * h;
-  const long total = whole + (remainder ? 1 : 0);
-  for (long k = 0; k < total; ++k) {
-    const bool last = k + 1 == total;
-    const double step = last ? t_end - state.t : h;  // the last step lands on t_end (h up to 1e-9 h)
+  detail::ProgressThrottle progress(im.opt.progress_interval_s);
+  for (long k = 1; k <= schedule.count(); ++k) {
+    const bool last = k == schedule.count();
+    const double t_next = schedule.time(k);
+    const double step = last ? schedule.last_step() : h;  // the last step lands on t_end
     MoreauJeanStepReport report;
-    const double t_next = last ? t_end : t_start + static_cast<double>(k + 1) * h;
     if (!im.step(state, step, t_next, report)) {
       summary.message = im.failure;
       break;
@@ -738,13 +740,7 @@ MoreauJeanSummary MoreauJeanStepper::advance_to(double t_end, MoreauJeanState& s
     summary.lcp_pivots += report.pivots;
     summary.max_lcp_residual = std::max(summary.max_lcp_residual, report.residual);
     im.sample(state, last);
-    if (im.opt.progress && (summary.steps & 1023) == 0) {
-      const auto now = std::chrono::steady_clock::now();
-      if (std::chrono::duration<double>(now - last_progress).count() >= im.opt.progress_interval_s) {
-        im.opt.progress(state.t, state.jump_index, summary.steps);
-        last_progress = now;
-      }
-    }
+    if (im.opt.progress) progress.step(summary.steps, [&] { im.opt.progress(state.t, state.jump_index, summary.steps); });
   }
   summary.t_final = state.t;
   summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -768,14 +764,7 @@ MoreauJeanState make_moreau_jean_state(const LagrangianSystem& system, const Vec
     if (g[i] < -1e-9)
       throw ArgumentError(fmt::format("make_moreau_jean_state: the initial state penetrates contact {} (gap {:.6g} < 0)",
                                       system.contact_name(i), g[i]));
-  MoreauJeanState s;
-  s.t = t0;
-  s.q = q0;
-  s.v = v0;
-  s.impulse = Vector::Zero(system.contacts);
-  s.tangential_impulse = Vector::Zero(system.contacts);
-  s.phases.assign(static_cast<std::size_t>(system.contacts), ContactPhase::free);
-  return s;
+  return free_state(t0, q0, v0, system.contacts);
 }
 
 MoreauJeanSummary simulate_moreau_jean(const LinearMechanicalSystem& system, MoreauJeanState& state, const MoreauJeanOptions& options,

@@ -2,13 +2,15 @@
 // The step times of a fixed-step run from t_start to t_end: whole steps of h at t_start + k h (no
 // drift from adding h), then one shortened step landing on t_end unless the remainder is below
 // 1e-9 h (then the last whole step lands on t_end). Shared by the time-stepping schemes so that
-// they take the same steps over the same interval.
+// they take the same steps over the same interval; and the progress callback's pacing.
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cmath>
 #include <string_view>
 
 #include "hysim/core/errors.hpp"
+#include "hysim/core/input.hpp"
 
 namespace hysim::detail {
 
@@ -38,6 +40,35 @@ class StepSchedule {
  private:
   double t_start_, t_end_, h_;
   long count_ = 0;
+};
+
+/// The input contract (input.hpp) for a fixed step: a time scale that is not 0 or positive and
+/// finite, or a step h longer than a declared one, is refused (ArgumentError starting with caller).
+inline void refuse_step_over_input(double h, double time_scale, std::string_view caller) {
+  check_input_time_scale(time_scale, caller);
+  if (time_scale > 0.0 && h > time_scale)
+    throw ArgumentError(fmt::format("{}: the step h = {} is longer than the input's declared time scale {}: a fixed step would pass over "
+                                    "the input's features; take h <= {}",
+                                    caller, h, time_scale, time_scale));
+}
+
+/// Calls a run's progress callback about every `interval_s` of wall time, looking at the clock
+/// once every 1024 steps.
+class ProgressThrottle {
+ public:
+  explicit ProgressThrottle(double interval_s) : interval_s_(interval_s), last_(std::chrono::steady_clock::now()) {}
+  template <class Callback>
+  void step(long steps, const Callback& callback) {
+    if ((steps & 1023) != 0) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_).count() < interval_s_) return;
+    callback();
+    last_ = now;
+  }
+
+ private:
+  double interval_s_;
+  std::chrono::steady_clock::time_point last_;
 };
 
 }  // namespace hysim::detail
