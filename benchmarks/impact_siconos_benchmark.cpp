@@ -1,5 +1,6 @@
 // Cost per step of hysim's Moreau–Jean stepper against Siconos' MoreauJeanOSI on the same models
-// in the same run (optional target: -DHYSIM_BENCHMARK_SICONOS=ON, needs libsiconos-kernel-dev;
+// in the same run, and of its complementarity time-stepping against Siconos' EulerMoreauOSI on the
+// diode bridge (optional target: -DHYSIM_BENCHMARK_SICONOS=ON, needs libsiconos-kernel-dev;
 // scripts/impact_siconos.sh builds and runs it pinned to one core).
 //
 //   impact_siconos_benchmark [--reps R] [--ball-steps S] [--cradle-steps S] [--balls N,N,...]
@@ -41,7 +42,9 @@
 #include <string>
 #include <vector>
 
+#include "hysim/models/complementarity_model.hpp"
 #include "hysim/models/mechanical_model.hpp"
+#include "hysim/solvers/complementarity_stepping.hpp"
 #include "hysim/solvers/moreau_jean.hpp"
 #include "bench_support.hpp"
 #include "siconos_twin.hpp"
@@ -150,6 +153,62 @@ models::MechanicalModel cradle(int balls, double gap) {
   return models::newton_cradle({.balls = balls, .mass = 1.0, .gap = gap, .restitution = 1.0, .v0 = 1.0});
 }
 
+// The diode bridge both ways: hysim's ComplementarityStepper::step() and Siconos' EulerMoreauOSI
+// step, the same scheme (theta on A, the multipliers at the step end).
+siconos_twin::CircuitModel to_siconos(const models::ComplementarityModel& model) {
+  const LinearComplementaritySystem& s = model.system;
+  auto row_major = [](const Matrix& a) {
+    std::vector<double> out;
+    for (Eigen::Index i = 0; i < a.rows(); ++i)
+      for (Eigen::Index j = 0; j < a.cols(); ++j) out.push_back(a(i, j));
+    return out;
+  };
+  siconos_twin::CircuitModel m;
+  m.n = s.state_dim();
+  m.k = s.pair_count();
+  m.A = row_major(s.A);
+  m.B = row_major(s.B);
+  m.C = row_major(s.C);
+  m.D = row_major(s.D);
+  if (s.f0.size()) m.f0.assign(s.f0.data(), s.f0.data() + s.f0.size());
+  m.x0.assign(model.x0.data(), model.x0.data() + model.x0.size());
+  return m;
+}
+
+Outcome run_hysim(const models::ComplementarityModel& model, double h, long steps) {
+  ComplementarityStepOptions options;
+  options.h = h;
+  options.theta = theta;
+  options.t_end = static_cast<double>(steps) * h;
+  ComplementarityStepper stepper(model.system, options);
+  ComplementarityState state = make_complementarity_state(model.system, model.x0);
+  Outcome out;
+  const double start = bench::cpu_seconds();
+  for (long k = 0; k < steps; ++k) {
+    const ComplementarityStepReport r = stepper.step(state);
+    if (!r.ok) throw std::runtime_error("hysim: " + stepper.last_failure());
+    out.contact_steps += r.switches > 0;
+  }
+  out.ns_per_step = 1e9 * (bench::cpu_seconds() - start) / static_cast<double>(steps);
+  out.q = state.x;
+  out.v = state.lambda;
+  out.t = state.t;
+  return out;
+}
+
+Outcome run_siconos(const siconos_twin::CircuitModel& model, double h, long steps) {
+  siconos_twin::CircuitRun run(model, h, theta, static_cast<double>(steps + 10) * h);
+  const double start = bench::cpu_seconds();
+  for (long k = 0; k < steps; ++k) run.step();
+  Outcome out;
+  out.ns_per_step = 1e9 * (bench::cpu_seconds() - start) / static_cast<double>(steps);
+  const std::vector<double> x = run.x(), l = run.lambda();
+  out.q = Eigen::Map<const Vector>(x.data(), static_cast<Eigen::Index>(x.size()));
+  out.v = Eigen::Map<const Vector>(l.data(), static_cast<Eigen::Index>(l.size()));
+  out.t = run.time();
+  return out;
+}
+
 // Least-squares slope of log(y) against log(x).
 double fitted_exponent(const std::vector<double>& x, const std::vector<double>& y) {
   double sx = 0, sy = 0, sxx = 0, sxy = 0, k = 0;
@@ -164,7 +223,7 @@ double fitted_exponent(const std::vector<double>& x, const std::vector<double>& 
 
 int main(int argc, char** argv) {
   int reps = 5;
-  long ball_steps = 10000, cradle_steps = 10000;
+  long ball_steps = 10000, cradle_steps = 10000, circuit_steps = 10000;
   std::vector<int> balls = {8, 16, 32, 64};
   try {
     for (int i = 1; i < argc; ++i) {
@@ -172,17 +231,18 @@ int main(int argc, char** argv) {
       if (a == "--reps" && i + 1 < argc) reps = std::stoi(argv[++i]);
       else if (a == "--ball-steps" && i + 1 < argc) ball_steps = std::stol(argv[++i]);
       else if (a == "--cradle-steps" && i + 1 < argc) cradle_steps = std::stol(argv[++i]);
+      else if (a == "--circuit-steps" && i + 1 < argc) circuit_steps = std::stol(argv[++i]);
       else if (a == "--balls" && i + 1 < argc) {
         balls.clear();
         std::stringstream list(argv[++i]);
         for (std::string item; std::getline(list, item, ',');) balls.push_back(std::stoi(item));
       } else throw std::invalid_argument(a);
     }
-    if (reps < 1 || ball_steps < 1 || cradle_steps < 1 || balls.empty()) throw std::invalid_argument("non-positive count");
+    if (reps < 1 || ball_steps < 1 || cradle_steps < 1 || circuit_steps < 1 || balls.empty()) throw std::invalid_argument("non-positive count");
     for (int n : balls)
       if (n < 2) throw std::invalid_argument("a cradle needs 2 balls or more");
   } catch (const std::exception&) {
-    std::fprintf(stderr, "usage: impact_siconos_benchmark [--reps R] [--ball-steps S] [--cradle-steps S] [--balls N,N,...]\n");
+    std::fprintf(stderr, "usage: impact_siconos_benchmark [--reps R] [--ball-steps S] [--cradle-steps S] [--balls N,N,...] [--circuit-steps S]\n");
     return 2;
   }
 
@@ -263,6 +323,36 @@ int main(int argc, char** argv) {
     std::printf("hysim cradle ns/step per ball:");
     for (std::size_t i = 0; i < ns_x.size(); ++i) std::printf(" N=%g %.1f", ns_x[i], hysim_ns[i] / ns_x[i]);
     std::printf("; fitted exponent of ns/step ~ N^p: p = %.2f\n", fitted_exponent(ns_x, hysim_ns));
+  }
+  // The diode bridge: hysim's complementarity time-stepping against Siconos' EulerMoreauOSI.
+  try {
+    const models::ComplementarityModel bridge = models::diode_bridge();
+    const siconos_twin::CircuitModel sb = to_siconos(bridge);
+    std::vector<double> hy_ns, si_ns;
+    Outcome hy, si;
+    for (int r = 0; r < reps; ++r) {
+      if (r % 2 == 0) {
+        hy = run_hysim(bridge, bridge.h, circuit_steps);
+        si = run_siconos(sb, bridge.h, circuit_steps);
+      } else {
+        si = run_siconos(sb, bridge.h, circuit_steps);
+        hy = run_hysim(bridge, bridge.h, circuit_steps);
+      }
+      hy_ns.push_back(hy.ns_per_step);
+      si_ns.push_back(si.ns_per_step);
+    }
+    // The states agree to rounding (relative to the initial 10 V); the multipliers are not unique
+    // where v = 0 (every diode at zero current and voltage), so only x is compared.
+    const double dx = max_difference(hy.q, si.q) / std::max(1.0, bridge.x0.cwiseAbs().maxCoeff());
+    const bool ok = dx <= 1e-9;
+    same = same && ok;
+    std::printf("diode bridge (EulerMoreauOSI, theta = %g, %ld steps of h = %.3g, %ld steps with a switch): hysim %.1f ns/step, Siconos "
+                "%.0f ns/step, ratio %.1f; max |dx| / |x0| = %.1e %s\n",
+                theta, circuit_steps, bridge.h, hy.contact_steps, bench::median(hy_ns), bench::median(si_ns),
+                bench::median(si_ns) / bench::median(hy_ns), dx, ok ? "ok" : "DIFFERENT");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "impact_siconos_benchmark: the diode bridge: %s\n", e.what());
+    return 1;
   }
   std::printf("columns: active = hysim steps with a contact active; ratio = siconos / hysim (ns/step); sic/ball = Siconos with one\n"
               "system per ball; max|dq|, max|dv| = largest final difference between hysim and every Siconos variant (cradle: ties\n"

@@ -165,4 +165,67 @@ std::vector<double> Run::v() const {
 int Run::dynamical_systems() const { return static_cast<int>(impl_->systems.size()); }
 int Run::interactions() const { return static_cast<int>(impl_->interactions.size()); }
 
+struct CircuitRun::Impl {
+  int n = 0, k = 0;
+  SP::FirstOrderLinearTIDS system;
+  SP::Interaction interaction;
+  SP::NonSmoothDynamicalSystem nsds;
+  SP::EulerMoreauOSI osi;
+  SP::TimeStepping simulation;
+};
+
+CircuitRun::CircuitRun(const CircuitModel& model, double h, double theta, double t_end) : impl_(std::make_unique<Impl>()) {
+  Impl& im = *impl_;
+  im.n = model.n;
+  im.k = model.k;
+  const auto un = static_cast<std::size_t>(model.n), uk = static_cast<std::size_t>(model.k);
+  try {
+    im.nsds.reset(new NonSmoothDynamicalSystem(0.0, t_end));
+    im.system.reset(new FirstOrderLinearTIDS(vector_of(model.x0, 0, un), dense(model.n, model.n, model.A)));
+    im.nsds->insertDynamicalSystem(im.system);
+    SP::SimpleMatrix C(new SimpleMatrix(*dense(model.k, model.n, model.C)));
+    SP::SimpleMatrix B(new SimpleMatrix(*dense(model.n, model.k, model.B)));
+    SP::FirstOrderLinearTIR relation(new FirstOrderLinearTIR(C, B));
+    relation->setDPtr(SP::SimpleMatrix(new SimpleMatrix(*dense(model.k, model.k, model.D))));
+    if (!model.f0.empty()) relation->setePtr(vector_of(model.f0, 0, uk));
+    SP::NonSmoothLaw law(new ComplementarityConditionNSL(static_cast<unsigned>(model.k)));
+    im.interaction.reset(new Interaction(law, relation));
+    im.nsds->link(im.interaction, im.system);
+    im.osi.reset(new EulerMoreauOSI(theta));
+    SP::TimeDiscretisation td(new TimeDiscretisation(0.0, h));
+    SP::OneStepNSProblem lcp(new LCP());  // default solver: Lemke
+    im.simulation.reset(new TimeStepping(im.nsds, td, im.osi, lcp));
+    im.simulation->initialize();
+  } catch (...) {
+    rethrow_as_runtime_error("building the circuit simulation");
+  }
+}
+
+CircuitRun::~CircuitRun() = default;
+
+void CircuitRun::step() {
+  try {
+    impl_->simulation->computeOneStep();
+    impl_->simulation->nextStep();
+  } catch (...) {
+    rethrow_as_runtime_error("circuit step");
+  }
+}
+
+double CircuitRun::time() const { return impl_->simulation->startingTime(); }
+
+std::vector<double> CircuitRun::x() const {
+  const SiconosVector& x = *impl_->system->x();
+  std::vector<double> out(static_cast<std::size_t>(impl_->n));
+  for (int i = 0; i < impl_->n; ++i) out[static_cast<std::size_t>(i)] = x(static_cast<unsigned>(i));
+  return out;
+}
+
+std::vector<double> CircuitRun::lambda() const {
+  const SiconosVector& l = *impl_->interaction->lambda(0);
+  std::vector<double> out(static_cast<std::size_t>(impl_->k));
+  for (int i = 0; i < impl_->k; ++i) out[static_cast<std::size_t>(i)] = l(static_cast<unsigned>(i));
+  return out;
+}
+
 }  // namespace siconos_twin

@@ -1,7 +1,8 @@
 #pragma once
 // The Siconos side of impact_siconos_benchmark: a linear mechanical system with unilateral
 // contacts (the data of hysim's LinearMechanicalSystem, as plain arrays) simulated by Siconos'
-// MoreauJeanOSI + LCP (its default solver, Lemke) + TimeStepping.
+// MoreauJeanOSI + LCP (its default solver, Lemke) + TimeStepping; and a first-order linear
+// complementarity system (a circuit) by EulerMoreauOSI + LCP.
 //
 // This header is plain C++17 and includes neither hysim nor Siconos: siconos_twin.cpp is the only
 // file that sees Siconos' headers, and it is compiled as C++17 because Boost 1.74's uBLAS (which
@@ -58,6 +59,34 @@ class Run {
   std::vector<double> v() const;
   int dynamical_systems() const;
   int interactions() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// A first-order linear complementarity system (hysim's LinearComplementaritySystem without e0
+/// and inputs): x' = A x + B lambda, w = C x + D lambda + f0, 0 <= w ⊥ lambda >= 0, as Siconos
+/// writes it: FirstOrderLinearTIDS(x0, A), FirstOrderLinearTIR(C, B) with D and e = f0,
+/// ComplementarityConditionNSL, EulerMoreauOSI(theta) and an LCP (Lemke).
+struct CircuitModel {
+  int n = 0, k = 0;
+  std::vector<double> A, B, C, D;  ///< row-major: n x n, n x k, k x n, k x k
+  std::vector<double> f0;          ///< k, or empty
+  std::vector<double> x0;          ///< n
+};
+
+class CircuitRun {
+ public:
+  CircuitRun(const CircuitModel& model, double h, double theta, double t_end);
+  ~CircuitRun();
+  CircuitRun(const CircuitRun&) = delete;
+  CircuitRun& operator=(const CircuitRun&) = delete;
+
+  void step();
+  double time() const;
+  std::vector<double> x() const;
+  std::vector<double> lambda() const;
 
  private:
   struct Impl;

@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# hysim's Moreau–Jean step against Siconos' MoreauJeanOSI on the same models in the same run:
+# hysim's Moreau–Jean step against Siconos' MoreauJeanOSI on the same models in the same run, and
+# its complementarity step against Siconos' EulerMoreauOSI on the diode bridge:
 #   scripts/impact_siconos.sh [--cpu C] [--build DIR] [-- benchmark options]
 # Needs Debian's libsiconos-kernel-dev (apt-get install libsiconos-kernel-dev). Configures DIR
 # (default build/siconos; a Release tree) with -DHYSIM_BUILD_BENCHMARKS=ON
 # -DHYSIM_BENCHMARK_SICONOS=ON, builds only impact_siconos_benchmark and runs it pinned to core C
 # (default the last one) with taskset when available, OpenBLAS (under Siconos) on one thread.
 # Benchmark options: --reps R (default 5), --ball-steps S, --cradle-steps S (default 10000 each),
-# --balls 8,16,32,64. Prints one line per model (median ns/step of hysim and Siconos, the ratios,
+# --balls 8,16,32,64, --circuit-steps S (default 10000). Prints one line per model (median ns/step of hysim and Siconos, the ratios,
 # the final-state differences) and exits 1 if the two did not compute the same thing.
 set -euo pipefail
 cpu=""
