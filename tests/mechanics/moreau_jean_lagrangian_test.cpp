@@ -216,3 +216,21 @@ TEST_CASE("Lagrangian Moreau-Jean: runs allocate the same whatever their length"
   };
   CHECK(allocations(2.0) == allocations(20.0));
 }
+
+TEST_CASE("Lagrangian Moreau-Jean: a mass matrix or force that fails mid-run ends the run with the function named", "[moreau_jean][lagrangian]") {
+  // M(q) = 1 - q: positive while q < 1; the pendulum pushed from 0 at 3 rad/s passes q = 1.
+  LagrangianSystem p = pendulum_with_wall(1.4, 0.5);
+  p.mass = [](ConstVectorRef q, MatrixRef M) { M(0, 0) = 1.0 - q[0]; };
+  p.force = nullptr;
+  Run r = run(p, make_moreau_jean_state(p, Vector::Zero(1), Vector::Constant(1, 3.0)), 1e-3, 1.0);
+  CHECK(r.summary.termination == Termination::solver_failure);
+  CHECK_THAT(r.summary.message, Catch::Contains("M(q) is not positive definite"));
+  CHECK(r.state.q[0] < 1.0);  // the state is the last good one
+  // A force that turns NaN.
+  p = pendulum_with_wall(1.4, 0.5);
+  p.force = [](double t, ConstVectorRef, ConstVectorRef, VectorRef f) { f[0] = t > 0.5 ? std::nan("") : 0.0; };
+  r = run(p, make_moreau_jean_state(p, Vector::Zero(1), Vector::Zero(1)), 1e-3, 1.0);
+  CHECK(r.summary.termination == Termination::non_finite_state);
+  CHECK_THAT(r.summary.message, Catch::Contains("the force f(t, q, v) is not finite"));
+  CHECK(r.summary.t_final == Approx(0.5).margin(2e-3));
+}

@@ -214,17 +214,23 @@ struct MoreauJeanStepper::Impl {
       }
     }
     P_t.setZero(c);
-    factorize(opt.h);
+    if (!factorize(opt.h))
+      throw ModelError(fmt::format("MoreauJeanStepper: M + h theta C + h^2 theta^2 K is not positive definite at h = {}", opt.h));
   }
 
   // The linearisation of the Lagrangian system for the step from s (see above). The smooth part
   // is the explicit midpoint rule: M and f at the theta-point (q_k + theta h v_k, with the
   // velocity predicted by theta h M^{-1} f(t_k, q_k, v_k)), so that it is second order between
   // contacts (theta = 1/2) where f depends on v or M on q; W and g at q_k.
-  void relinearize(const MoreauJeanState& s, double h) {
+  // False (and the step fails, naming the function) for a value that is not finite or an M that
+  // is not positive definite there.
+  bool relinearize(const MoreauJeanState& s, double h, MoreauJeanStepReport& report) {
     const LagrangianSystem& l = *lagrangian;
     l.gradients(s.q, sys.W);
     l.gaps(s.q, gap_work);
+    if (!sys.W.allFinite() || !gap_work.allFinite())
+      return fail(s, 0, fmt::format("the {} of the Lagrangian system are not finite at the step's start", sys.W.allFinite() ? "gaps" : "gradients"),
+                  report, Termination::non_finite_state);
     sys.g0 = gap_work;
     sys.g0.noalias() -= sys.W.transpose() * s.q;
     for (int i = 0; i < c; ++i) {
@@ -239,27 +245,31 @@ struct MoreauJeanStepper::Impl {
     const double th = opt.theta * h;
     q_theta = s.q + th * s.v;
     l.mass(q_theta, sys.M);
+    if (!sys.M.allFinite()) return fail(s, 0, "the mass matrix M(q) is not finite at the step's theta-point", report, Termination::non_finite_state);
     h_factored = -1.0;  // M and W changed
-    factorize(h);
+    if (!factorize(h)) return fail(s, 0, "the mass matrix M(q) is not positive definite at the step's theta-point", report);
     if (l.force) {
       l.force(s.t, s.q, s.v, f_work);
       mhat.solveInPlace(f_work);
       v_theta = s.v + th * f_work;
       l.force(s.t + th, q_theta, v_theta, f_work);
+      if (!f_work.allFinite()) return fail(s, 0, "the force f(t, q, v) is not finite", report, Termination::non_finite_state);
     } else {
       f_work.setZero();
     }
     sys.f0 = f_work;
+    return true;
   }
 
-  void factorize(double h) {
-    if (h == h_factored) return;
+  // False if Mhat is not positive definite (for the linear description, checked by validate(),
+  // that cannot happen; a Lagrangian system's M(q) may fail it at some q).
+  bool factorize(double h) {
+    if (h == h_factored) return true;
     mh = sys.M;
     if (has_C) mh += h * opt.theta * sys.C;
     if (has_K) mh += h * h * opt.theta * opt.theta * sys.K;
     mhat.compute(mh);
-    if (mhat.info() != Eigen::Success)
-      throw ModelError(fmt::format("MoreauJeanStepper: M + h theta C + h^2 theta^2 K is not positive definite at h = {}", h));
+    if (mhat.info() != Eigen::Success) return false;
     minv_w = mhat.solve(sys.W);
     delassus.noalias() = sys.W.transpose() * minv_w;
     mhat_diagonal = mh.isDiagonal(0.0);
@@ -279,6 +289,7 @@ struct MoreauJeanStepper::Impl {
       d_tt.noalias() = sys.Wt.transpose() * minv_wt;
     }
     h_factored = h;
+    return true;
   }
 
   // w_i^T x over the non-zeros of w_i.
@@ -308,8 +319,9 @@ struct MoreauJeanStepper::Impl {
   // samples carry the same time.
   bool step(MoreauJeanState& s, double h, double t_next, MoreauJeanStepReport& report) {
     failure.clear();
-    if (lagrangian) relinearize(s, h);
-    factorize(h);
+    if (lagrangian && !relinearize(s, h, report)) return false;
+    if (!factorize(h))
+      throw ModelError(fmt::format("MoreauJeanStepper: M + h theta C + h^2 theta^2 K is not positive definite at h = {}", h));
     const double theta = opt.theta;
     // The free velocity: v_free = v_k + Mhat^{-1} h (f0 + F ubar - C v_k - K (q_k + h theta v_k)).
     if (!has_F && !has_C && !has_K && !lagrangian) {
