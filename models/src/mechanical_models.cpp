@@ -19,7 +19,9 @@ Vector MechanicalModel::x0() const {
 int MechanicalModel::dofs() const { return lagrangian ? lagrangian->dofs : system.dofs(); }
 int MechanicalModel::contacts() const { return lagrangian ? lagrangian->contacts : system.contacts(); }
 std::string MechanicalModel::contact_name(int i) const { return lagrangian ? lagrangian->contact_name(i) : system.contact_name(i); }
-double MechanicalModel::friction_of(int i) const { return lagrangian ? 0.0 : system.friction_of(i); }
+double MechanicalModel::friction_of(int i) const {
+  return lagrangian ? (lagrangian->friction.size() ? lagrangian->friction[i] : 0.0) : system.friction_of(i);
+}
 
 std::string MechanicalModel::moreau_jean_only() const {
   if (lagrangian) return fmt::format("'{}' is a nonlinear Lagrangian system (nonlinear forces or gaps, or a mass matrix M(q)), which only Moreau-Jean simulates", name);

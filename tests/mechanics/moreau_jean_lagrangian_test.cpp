@@ -102,6 +102,21 @@ TEST_CASE("Lagrangian Moreau-Jean: the linear description as a Lagrangian system
     CHECK((nonlinear.state.q - linear.state.q).cwiseAbs().maxCoeff() <= 1e-12);
     CHECK((nonlinear.state.v - linear.state.v).cwiseAbs().maxCoeff() <= 1e-12);
   }
+  // With friction too: the rolling disk, its tangent carried by lagrangian_view.
+  {
+    const models::MechanicalModel disk = models::rolling_disk();
+    const LagrangianSystem view = lagrangian_view(disk.system);
+    REQUIRE(view.tangents);
+    const Run linear = run(disk.system, make_moreau_jean_state(disk.system, disk.q0, disk.v0), 1e-3, 0.5);
+    const Run nonlinear = run(view, make_moreau_jean_state(view, disk.q0, disk.v0), 1e-3, 0.5);
+    REQUIRE(nonlinear.summary.ok());
+    REQUIRE(nonlinear.arc.events().size() == linear.arc.events().size());
+    for (std::size_t e = 0; e < linear.arc.events().size(); ++e) {
+      CHECK(nonlinear.arc.event_time(e) == linear.arc.event_time(e));
+      CHECK(nonlinear.arc.event_label(e) == linear.arc.event_label(e));
+    }
+    CHECK((nonlinear.state.v - linear.state.v).cwiseAbs().maxCoeff() <= 1e-12);
+  }
   // With stiffness the linear scheme is implicit in K and the Lagrangian one explicit in f: both
   // first order, they agree to O(h) on the impact oscillator's first impacts.
   const models::MechanicalModel osc = models::impact_oscillator({.omega = 2.5});
@@ -196,6 +211,9 @@ TEST_CASE("Lagrangian Moreau-Jean: malformed systems and states are refused with
   CHECK_THROWS_AS(make_moreau_jean_state(p, Vector::Zero(2), Vector::Zero(2)), ArgumentError);
   p.restitution = Vector::Constant(1, 1.5);
   CHECK_THROWS_WITH(p.validate(), Catch::Contains("restitution of contact wall"));
+  p = pendulum_with_wall(0.3, 0.5);
+  p.friction = Vector::Constant(1, 0.2);
+  CHECK_THROWS_WITH(p.validate(), Catch::Contains("no tangents function"));
 }
 
 TEST_CASE("Lagrangian Moreau-Jean: runs allocate the same whatever their length", "[moreau_jean][lagrangian][allocation]") {

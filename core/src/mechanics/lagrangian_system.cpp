@@ -23,6 +23,16 @@ void LagrangianSystem::validate() const {
   for (int i = 0; i < contacts; ++i)
     if (!(restitution[i] >= 0.0 && restitution[i] <= 1.0))
       throw ModelError(fmt::format("{}: restitution of contact {} must be in [0, 1], got {}", who, contact_name(i), restitution[i]));
+  if (friction.size() != 0) {
+    if (friction.size() != contacts) throw ModelError(fmt::format("{}: friction has {} entries for {} contacts", who, friction.size(), contacts));
+    for (int i = 0; i < contacts; ++i)
+      if (!(friction[i] >= 0.0) || !std::isfinite(friction[i]))
+        throw ModelError(fmt::format("{}: the friction coefficient of contact {} must be finite and >= 0, got {}", who, contact_name(i), friction[i]));
+    if ((friction.array() > 0.0).any() && !tangents)
+      throw ModelError(fmt::format("{}: a contact has friction but there is no tangents function (tangents(q, Wt), column i the tangential "
+                                   "direction of contact i)",
+                                   who));
+  }
   if (!contact_names.empty()) {
     if (static_cast<int>(contact_names.size()) != contacts)
       throw ModelError(fmt::format("{}: {} contact names for {} contacts", who, contact_names.size(), contacts));
@@ -57,6 +67,11 @@ void LagrangianSystem::check_at(double t, const Vector& q, const Vector& v) cons
   Matrix W = Matrix::Constant(dofs, contacts, std::nan(""));
   gradients(q, W);
   if (!W.allFinite()) throw ModelError(fmt::format("{}: gradients(q) is not finite (or not every entry was written)", who));
+  if (tangents) {
+    Matrix Wt = Matrix::Constant(dofs, contacts, std::nan(""));
+    tangents(q, Wt);
+    if (!Wt.allFinite()) throw ModelError(fmt::format("{}: tangents(q) is not finite (or not every entry was written)", who));
+  }
 }
 
 std::string LagrangianSystem::contact_name(int i) const {
@@ -93,6 +108,8 @@ LagrangianSystem lagrangian_view(const LinearMechanicalSystem& s, InputSignal in
   l.gradients = [W = s.W](ConstVectorRef, MatrixRef out) { out = W; };
   l.restitution = s.restitution;
   l.contact_names = s.contact_names;
+  l.friction = s.friction;
+  if (s.has_friction()) l.tangents = [Wt = s.Wt](ConstVectorRef, MatrixRef out) { out = Wt; };
   return l;
 }
 

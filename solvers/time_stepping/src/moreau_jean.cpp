@@ -231,6 +231,18 @@ struct MoreauJeanStepper::Impl {
     if (!sys.W.allFinite() || !gap_work.allFinite())
       return fail(s, 0, fmt::format("the {} of the Lagrangian system are not finite at the step's start", sys.W.allFinite() ? "gaps" : "gradients"),
                   report, Termination::non_finite_state);
+    if (frictional) {
+      l.tangents(s.q, sys.Wt);
+      if (!sys.Wt.allFinite()) return fail(s, 0, "the tangents of the Lagrangian system are not finite at the step's start", report,
+                                           Termination::non_finite_state);
+      for (int i = 0; i < c; ++i) {
+        wt_norm[static_cast<std::size_t>(i)] = sys.Wt.col(i).cwiseAbs().sum();
+        int count = 0, last = -1;
+        for (int j = 0; j < n; ++j)
+          if (sys.Wt(j, i) != 0.0) ++count, last = j;
+        single_tangent[static_cast<std::size_t>(i)] = count == 1 ? last : -1;
+      }
+    }
     sys.g0 = gap_work;
     sys.g0.noalias() -= sys.W.transpose() * s.q;
     for (int i = 0; i < c; ++i) {
@@ -657,6 +669,10 @@ LinearMechanicalSystem skeleton_of(const LagrangianSystem& l) {
   s.g0 = Vector::Zero(l.contacts);
   s.restitution = l.restitution;
   s.contact_names = l.contact_names;
+  if (l.friction.size() && (l.friction.array() > 0.0).any()) {
+    s.friction = l.friction;
+    s.Wt = Matrix::Zero(l.dofs, l.contacts);
+  }
   return s;
 }
 

@@ -23,8 +23,8 @@
 // and f at the theta-point (the explicit midpoint rule: q_k + theta h v_k, the velocity predicted
 // from f(t_k, q_k, v_k)), then solves the contact problem as for the linear description. Between
 // contacts that is second order (measured on a double pendulum's energy); f is explicit, so a
-// step must resolve the fastest motion of the forces (h sqrt(|df/dq| / M) well below 1). No
-// friction in this description yet.
+// step must resolve the fastest motion of the forces (h sqrt(|df/dq| / M) well below 1).
+// Friction at contacts as in the linear description (friction, tangents).
 #include <string>
 #include <vector>
 
@@ -49,10 +49,16 @@ struct LagrangianSystem {
   GapGradientFunction gradients;     ///< W(q) = dg/dq^T, n x c
   Vector restitution;                ///< c: Newton's coefficient of each contact, in [0, 1]
   std::vector<std::string> contact_names = {};  ///< c names, or empty for "c0", "c1", ...
+  /// Coulomb friction, planar, as LinearMechanicalSystem::friction: c coefficients mu_i >= 0
+  /// (empty: frictionless), with `tangents(q, Wt)` giving each contact's tangential direction
+  /// (column i; U_T,i = Wt_i^T v) where some mu_i > 0.
+  Vector friction = {};
+  GapGradientFunction tangents = {};
 
   /// Throws ModelError, the message starting "LagrangianSystem:", for n or c < 1, a missing mass,
-  /// gaps or gradients function, a restitution outside [0, 1] or of the wrong size, or contact
-  /// names that are not c distinct non-empty names.
+  /// gaps or gradients function, a restitution outside [0, 1] or of the wrong size, contact names
+  /// that are not c distinct non-empty names, or friction of the wrong size, negative, or without
+  /// a tangents function.
   void validate() const;
   /// Evaluates every function at (t, q, v) and throws ModelError naming the function for a
   /// non-finite value or an M(q) that is not symmetric positive definite (ArgumentError for q or v
@@ -67,6 +73,7 @@ struct LagrangianSystem {
 /// The linear description as a Lagrangian one: M, f = f0 + F u(t) - C v - K q, g = W^T q + g0.
 /// Runs of both through Moreau–Jean agree where the linear scheme's implicit C and K terms vanish
 /// (no damping and no stiffness: the ball, the cradle), and converge to the same solution otherwise.
+/// Friction and tangents come along.
 LagrangianSystem lagrangian_view(const LinearMechanicalSystem& system, InputSignal input = {});
 
 }  // namespace hysim
