@@ -43,7 +43,18 @@ void reserve_geometric(std::vector<T>& v, std::size_t wanted) {
 
 }  // namespace
 
+void HybridArc::reset(std::vector<std::string> mode_names, int state_dim) {
+  if (state_dim < 1) throw ArgumentError(fmt::format("HybridArc::reset: state_dim must be >= 1, got {}", state_dim));
+  clear();
+  mode_names_ = std::move(mode_names);
+  labels_.clear();
+  state_dim_ = state_dim;
+  reserve(reserved_samples_, reserved_events_);
+}
+
 void HybridArc::reserve(std::size_t samples, std::size_t events) {
+  reserved_samples_ = std::max(reserved_samples_, samples);
+  reserved_events_ = std::max(reserved_events_, events);
   const auto n = static_cast<std::size_t>(state_dim_);
   reserve_geometric(times_, samples);
   reserve_geometric(jumps_, samples);

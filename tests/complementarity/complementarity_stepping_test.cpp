@@ -28,9 +28,10 @@ class RectifierByPhases {
   // v at increasing times t.
   double v(double t) {
     for (;;) {
-      // the next sign change of u - v after t_s within [t_s, t], by scanning and bisection
+      // The next sign change of u - v in the current phase, by scanning on from where the last
+      // call stopped (no change before scanned) and bisection.
       const double dt = 1e-5 / (w / (2.0 * M_PI));
-      double a = t_s;
+      double a = std::max(t_s, scanned);
       bool switched = false;
       while (a < t) {
         const double b = std::min(a + dt, t);
@@ -48,7 +49,10 @@ class RectifierByPhases {
         }
         a = b;
       }
-      if (!switched) return phase(t);
+      if (!switched) {
+        scanned = t;
+        return phase(t);
+      }
     }
   }
 
@@ -69,6 +73,7 @@ class RectifierByPhases {
   double V, w, tau, k, c;
   double t_s, v_s;
   bool on;
+  double scanned = 0.0;
 };
 
 double max_error(const models::HalfWaveRectifierParameters& p, double h, ComplementaritySummary* summary = nullptr) {

@@ -317,7 +317,7 @@ struct ContactEventDriven::Impl {
       throw ArgumentError(fmt::format("contact event-driven run: t_end = {} is before the state's time {}", options.t_end, state.t));
     if (arc.state_dim() != model.n) {
       if (!arc.empty()) throw ArgumentError("contact event-driven run: the arc holds samples of another system");
-      arc = HybridArc({}, model.n);
+      arc.reset({}, model.n);
     }
     outputs.prepare("ContactEventDriven", state.t, options);
     std::fill(arc_modes.begin(), arc_modes.end(), -1);

@@ -381,7 +381,7 @@ EventDrivenSummary ImpactEventDriven::Impl::run(ImpactState& state, HybridArc& a
   check_input_time_scale(state.input_time_scale, "ImpactEventDriven::run");
   if (arc.state_dim() != 2 * n) {
     if (!arc.empty()) throw ArgumentError("ImpactEventDriven::run: the arc holds samples of another system");
-    arc = HybridArc({}, 2 * n);
+    arc.reset({}, 2 * n);
   }
   input = &state.input;
   callback_error = nullptr;
@@ -520,13 +520,13 @@ EventDrivenSummary ImpactEventDriven::Impl::run(ImpactState& state, HybridArc& a
       }
     if (stop.stopped()) break;
     if (impact.max_held_contacts > 0) {
-      int held = 0;
-      for (const ContactPhase p : phases) held += p == ContactPhase::contact;
-      if (held > impact.max_held_contacts) {
+      int held_now = 0;
+      for (const ContactPhase p : phases) held_now += p == ContactPhase::contact;
+      if (held_now > impact.max_held_contacts) {
         std::string names;
         for (int i = 0; i < c; ++i)
           if (phases[static_cast<std::size_t>(i)] == ContactPhase::contact) names += (names.empty() ? "" : ", ") + sys.contact_name(i);
-        stop.stop(Termination::contact_limit, fmt::format("at t = {}: {} contacts held ({}), more than max_held_contacts = {}", r.t, held,
+        stop.stop(Termination::contact_limit, fmt::format("at t = {}: {} contacts held ({}), more than max_held_contacts = {}", r.t, held_now,
                                                           names, impact.max_held_contacts));
         break;
       }

@@ -242,7 +242,7 @@ struct ComplementarityStepper::Impl {
   }
 
   void start_recording(HybridArc& a, const ComplementarityState& s) {
-    if (a.empty() && a.events().empty() && a.state_dim() != n) a = HybridArc({}, n);
+    if (a.empty() && a.events().empty() && a.state_dim() != n) a.reset({}, n);
     if (a.state_dim() != n)
       throw ArgumentError(fmt::format("ComplementarityStepper::advance_to: the arc holds states of dimension {}, the system has {}",
                                       a.state_dim(), n));

@@ -613,7 +613,7 @@ struct MoreauJeanStepper::Impl {
   }
 
   void start_recording(HybridArc& a, const MoreauJeanState& s) {
-    if (a.empty() && a.events().empty() && a.state_dim() != 2 * n) a = HybridArc({}, 2 * n);
+    if (a.empty() && a.events().empty() && a.state_dim() != 2 * n) a.reset({}, 2 * n);
     if (a.state_dim() != 2 * n)
       throw ArgumentError(fmt::format("MoreauJeanStepper::advance_to: the arc holds states of dimension {}, the system has {}",
                                       a.state_dim(), 2 * n));

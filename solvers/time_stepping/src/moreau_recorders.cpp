@@ -54,7 +54,7 @@ ArcRecorder::ArcRecorder(HybridArc& arc, const DiagonalMap& rho, int state_dim, 
   };
   // An arc without samples is (re)started for this system; one with samples must be of this system.
   const bool unused = arc_.empty() && arc_.events().empty();
-  if (unused && (arc_.state_dim() != state_dim || !modes_are_phases())) arc_ = HybridArc({}, state_dim);
+  if (unused && (arc_.state_dim() != state_dim || !modes_are_phases())) arc_.reset({}, state_dim);
   if (arc_.state_dim() != state_dim)
     throw ArgumentError(fmt::format("ArcRecorder: the arc holds states of dimension {}, the system has {}", arc_.state_dim(),
                                     state_dim));

@@ -35,6 +35,10 @@ class HybridArc {
 
   /// Clears samples and events; keeps capacity, mode names and labels.
   void clear();
+  /// Makes this an empty arc for a system with these mode names and state dimension, keeping the
+  /// capacity reserved so far: what a solver does with an arc made by HybridArc() and then
+  /// reserve()d, so that the reservation is not lost when the solver gives it its dimension.
+  void reset(std::vector<std::string> mode_names, int state_dim);
   /// Room for at least this many samples and events in all. Capacity grows to at least twice
   /// what it was, so repeated small reservations (a run resumed piece by piece) copy O(size) in all.
   void reserve(std::size_t samples, std::size_t events);
@@ -87,6 +91,7 @@ class HybridArc {
   std::vector<double> states_;
   std::vector<EventRecord> events_;
   std::vector<double> event_states_;  // x-, x+ per event
+  std::size_t reserved_samples_ = 0, reserved_events_ = 0;  // the largest reserve() asked, for reset()
 };
 
 }  // namespace hysim
