@@ -26,7 +26,7 @@ fi
 if ! grep -q '^CMAKE_BUILD_TYPE:STRING=Release' "$build/CMakeCache.txt"; then
   echo "warning: $build is not a Release tree; timings will not mean much" >&2
 fi
-targets=(work_precision impact_work_precision chain_scaling fe_beam_scaling observer_step_benchmark moreau_benchmark cvode_twin_benchmark event_driven_benchmark)
+targets=(work_precision impact_work_precision chain_scaling fe_beam_scaling observer_step_benchmark moreau_benchmark cvode_twin_benchmark event_driven_benchmark contact_step_benchmark)
 cmake --build "$build" -j2 --target "${targets[@]}"
 bin="$build/benchmarks"
 start=$(date +%s)
@@ -47,7 +47,7 @@ echo "== chain_scaling"
 "$bin/chain_scaling" $([ $quick = 1 ] && echo --quick) --out "$out"
 echo "== fe_beam_scaling"
 "$bin/fe_beam_scaling" $([ $quick = 1 ] && echo --quick) --out "$out"
-for b in observer_step_benchmark moreau_benchmark cvode_twin_benchmark event_driven_benchmark; do
+for b in observer_step_benchmark moreau_benchmark cvode_twin_benchmark event_driven_benchmark contact_step_benchmark; do
   echo "== $b"
   # One summary line per configuration: the median row (or the single row of a quick run).
   "$bin/$b" "${gb[@]}" --benchmark_out="$out/$b.json" --benchmark_out_format=json 2>/dev/null |

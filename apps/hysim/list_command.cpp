@@ -74,18 +74,18 @@ void add_list_command(CLI::App& root) {
     fmt::print("Hybrid automata (hysim simulate <model>):\n");
     for (const auto& m : models::hybrid_models()) {
       const auto ha = m.automaton(m.defaults());
-      fmt::print("  {:<16} {} [{} modes, {} transitions, state {}]\n", m.name, m.description, ha.mode_count(), ha.transition_count(),
+      fmt::print("  {:<19} {} [{} modes, {} transitions, state {}]\n", m.name, m.description, ha.mode_count(), ha.transition_count(),
                  describe_states(m.states));
     }
     fmt::print("Differential inclusions (hysim simulate <model> --solver moreau|event):\n");
     for (const auto& m : models::inclusion_models()) {
       const auto model = m.model(m.defaults());
-      fmt::print("  {:<16} {} [state {}, l = {}]\n", m.name, m.description, describe_states(m.states), model.inclusion.map.dimension());
+      fmt::print("  {:<19} {} [state {}, l = {}]\n", m.name, m.description, describe_states(m.states), model.inclusion.map.dimension());
     }
     fmt::print("Mechanical models with impacts (hysim simulate <model> --solver event|moreau-jean):\n");
     for (const auto& m : models::mechanical_models()) {
       const auto model = m.model(m.defaults());
-      fmt::print("  {:<16} {} [{} dofs, {} contacts{}]\n", m.name, m.description, model.dofs(), model.contacts(),
+      fmt::print("  {:<19} {} [{} dofs, {} contacts{}]\n", m.name, m.description, model.dofs(), model.contacts(),
                  model.lagrangian                 ? ", nonlinear: moreau-jean only"
                  : model.system.has_friction()   ? ", friction: moreau-jean only"
                                                   : "");
@@ -93,7 +93,7 @@ void add_list_command(CLI::App& root) {
     fmt::print("Complementarity systems, circuits with ideal diodes (hysim simulate <model>, time-stepping):\n");
     for (const auto& m : models::complementarity_models()) {
       const auto model = m.model(m.defaults());
-      fmt::print("  {:<16} {} [state {}, {} pairs]\n", m.name, m.description, describe_states(model.states), model.system.pair_count());
+      fmt::print("  {:<19} {} [state {}, {} pairs]\n", m.name, m.description, describe_states(model.states), model.system.pair_count());
     }
     fmt::print("hysim list --params MODEL shows a model's parameters, defaults and units.\n");
   });
