@@ -27,8 +27,10 @@
 //   ComplementaritySummary summary = simulate_complementarity(bridge, s, opt, arc);
 //   fmt::print("{}\n", summary.brief_report());
 //
-// Order: first in general (the multiplier is implicit at the step end); second, with theta =
-// 1/2, on intervals where lambda = 0 (the tests measure both on a diode bridge). The step loop
+// Order: first in general (the multiplier is implicit at the step end: the half-wave rectifier,
+// whose multiplier is the charging current, measures first order); second with theta = 1/2 where
+// lambda = 0 or carries no smooth part of the motion (the diode bridge, where it carries only the
+// difference of the resistor's current: measured second order). The step loop
 // allocates nothing beyond what the arc stores (samples reserved up front; the first use of each
 // mode and event label).
 #include <functional>
