@@ -136,6 +136,30 @@ TEST_CASE("Complementarity stepping: bad systems, states and options are refused
   CHECK_THROWS_WITH(simulate_complementarity(m.system, state, options, arc), Catch::Contains("longer than the input's declared time scale"));
 }
 
+TEST_CASE("Complementarity stepping: far-apart time scales are stepped, a singular I - h theta A is refused", "[complementarity]") {
+  // L = 1e-300 H: entries of I - h theta A 1e290 apart, yet inverted to working precision; the
+  // bridge still oscillates with its period (its 16 zeros in 8 periods, each a switch of all four
+  // diodes). A rank test on the entries called this matrix singular.
+  const models::ComplementarityModel fast = models::diode_bridge({.L = 1e-300});
+  ComplementarityStepOptions options;
+  options.h = fast.h;
+  options.t_end = fast.t_end;
+  ComplementarityState state = make_complementarity_state(fast.system, fast.x0);
+  HybridArc arc;
+  const ComplementaritySummary summary = simulate_complementarity(fast.system, state, options, arc);
+  REQUIRE(summary.ok());
+  CHECK(summary.switches == 4 * 16);  // 16 zeros of v in 8 periods
+  // A = 1 / (h theta): I - h theta A = 0.
+  LinearComplementaritySystem singular;
+  singular.A = Matrix::Identity(1, 1) / (0.5 * 0.1);
+  singular.B = Matrix::Identity(1, 1);
+  singular.C = Matrix::Identity(1, 1);
+  singular.D = Matrix::Identity(1, 1);
+  options = {};
+  options.h = 0.1;
+  CHECK_THROWS_WITH(ComplementarityStepper(singular, options), Catch::Contains("cannot be inverted to working precision"));
+}
+
 TEST_CASE("Complementarity stepping: a step whose LCP has no solution ends the run, naming the step", "[complementarity]") {
   // x' = -1, w = x - lambda: once x < 0 no lambda >= 0 makes w >= 0 (D = -1 is not monotone).
   LinearComplementaritySystem s;

@@ -100,11 +100,16 @@ struct StepOperator {
     h = step;
     const Eigen::Index n = sys.A.rows();
     const Matrix Wh = Matrix::Identity(n, n) - step * theta * sys.A;
-    Eigen::FullPivLU<Matrix> lu(Wh);
-    if (!lu.isInvertible() || lu.rcond() < 1e-14)
-      throw ModelError(fmt::format("ComplementarityStepper: I - h theta A is singular for h = {}, theta = {} (reciprocal condition {:.3g})",
-                                   step, theta, lu.rcond()));
-    const Matrix inverse = lu.inverse();
+    // Judged by the inverse's own residual, not by a rank test on Wh's entries: a circuit whose
+    // time scales are far apart (L = 1e-300 beside C = 1e-6) has entries 1e290 apart and is still
+    // inverted to working precision.
+    const Matrix inverse = Eigen::PartialPivLU<Matrix>(Wh).inverse();
+    const double residual = (Wh * inverse - Matrix::Identity(n, n)).cwiseAbs().maxCoeff();
+    if (!inverse.allFinite() || !(residual <= 1e-8))
+      throw ModelError(fmt::format("ComplementarityStepper: I - h theta A cannot be inverted to working precision for h = {}, theta = {} "
+                                   "(|(I - h theta A) X - I| = {:.3g} for its computed inverse X): A has an eigenvalue near 1 / (h theta), "
+                                   "take another h",
+                                   step, theta, residual));
     propagate = inverse * (Matrix::Identity(n, n) + step * (1.0 - theta) * sys.A);
     drive = step * inverse;
     response = drive * sys.B;
