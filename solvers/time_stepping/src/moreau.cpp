@@ -454,16 +454,10 @@ MoreauSummary MoreauStepper::Impl::advance(double t_end, MoreauState& state, Mor
   if (t_end < state.t)
     throw ArgumentError(fmt::format("simulate_moreau: t_end = {} is before the state's time t = {}", t_end, state.t));
 
-  // Step count: full steps of h, the last one shortened to land on t_end.
-  const double span = t_end - state.t;
-  const double full_steps = std::ceil(span / options.h * (1.0 - 1e-12));
-  if (full_steps > static_cast<double>(options.max_steps))
-    throw ArgumentError(fmt::format("simulate_moreau: t_end - t = {} needs {} steps of h = {}, more than max_steps = {}", span,
-                                    full_steps, options.h, options.max_steps));
-  const long step_count = static_cast<long>(full_steps);
-  const double t_start = state.t;
-  const double last_h = step_count > 0 ? t_end - (t_start + static_cast<double>(step_count - 1) * options.h) : options.h;
-  const MoreauStepOperator& last = operator_for(last_h);
+  // The time-steppers' one step schedule: full steps of h, the last one landing on t_end.
+  const detail::StepSchedule schedule(state.t, t_end, options.h, options.max_steps, "simulate_moreau");
+  const long step_count = schedule.count();
+  const MoreauStepOperator& last = operator_for(schedule.last_step());
 
   sink.on_start(state);
   evaluate_input(state.input, state.t, u_previous);
@@ -485,7 +479,7 @@ MoreauSummary MoreauStepper::Impl::advance(double t_end, MoreauState& state, Mor
   for (long k = 1; k <= step_count; ++k) {
     const bool final_step = (k == step_count);
     const MoreauStepOperator& op = final_step ? last : regular;
-    const double t_next = final_step ? t_end : t_start + static_cast<double>(k) * options.h;
+    const double t_next = schedule.time(k);
     if (!constant_input) evaluate_input(state.input, t_next, u_next);
     const MoreauStepReport step = take_step(op, t_next, state, u_previous.data(), u_next.data(), sink, &failure);
     summary.newton_iterations += (op.structure == MoreauStepStructure::coupled) ? step.iterations : 0;
