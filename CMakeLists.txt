@@ -39,6 +39,10 @@ if(HYSIM_SANITIZE)
   # debug info of the Eigen templates makes the objects and links heavier for nothing.
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -Og -g1)
   add_link_options(-fsanitize=address,undefined)
+  # Executables linked as position-dependent: an instrumented PIE carries 1.7 million relative
+  # relocations (ASan's global descriptors), and applying them was half of each process's start
+  # (0.26 s against 0.14 s for `hysim list`), paid by every test process and CLI run of the suite.
+  add_link_options($<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:-no-pie>)
   add_compile_definitions(HYSIM_SANITIZED)
 endif()
 

@@ -1,10 +1,12 @@
-# The `hysim` command line tool. Each subcommand lives in its own file in apps/hysim/.
+# The `hysim` command line tool. Each subcommand lives in its own file in apps/hysim/; what it
+# shares with the Python module (python/) is the library in apps/runs/.
+add_subdirectory(runs)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 file(GLOB HYSIM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hysim/*.cpp)
 if(HYSIM_APP_SOURCES)
   add_executable(hysim ${HYSIM_APP_SOURCES})
-  target_link_libraries(hysim PRIVATE hysim::core CLI11::CLI11 nlohmann_json::nlohmann_json hysim_warnings)
+  target_link_libraries(hysim PRIVATE hysim::runs hysim::core CLI11::CLI11 nlohmann_json::nlohmann_json hysim_warnings)
   foreach(lib models event_driven time_stepping impact_hybrid sdp observers observer_experiments experiments paper_experiments experiments_mpi)
     if(TARGET hysim::${lib})
       target_link_libraries(hysim PRIVATE hysim::${lib})

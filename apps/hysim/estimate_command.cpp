@@ -25,9 +25,11 @@
 #include "hysim/core/errors.hpp"
 #include "hysim/experiments/paper_experiments.hpp"
 #include "output_file.hpp"
-#include "strict_numbers.hpp"
+#include "hysim/runs/strict_numbers.hpp"
 
 namespace hysim::cli {
+
+using namespace runs;  // the runs the CLI shares with the Python module
 namespace {
 
 using namespace hysim::experiments;

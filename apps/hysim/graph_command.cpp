@@ -4,10 +4,12 @@
 #include "command_registry.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/core/mechanics/contact_phase.hpp"
-#include "inclusion_runs.hpp"
-#include "model_arguments.hpp"
+#include "hysim/runs/inclusion_runs.hpp"
+#include "hysim/runs/model_arguments.hpp"
 
 namespace hysim::cli {
+
+using namespace runs;  // the runs the CLI shares with the Python module
 namespace {
 
 void add_graph_command(CLI::App& root) {

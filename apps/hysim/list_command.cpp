@@ -4,9 +4,11 @@
 
 #include "command_registry.hpp"
 #include "hysim/core/errors.hpp"
-#include "model_arguments.hpp"
+#include "hysim/runs/model_arguments.hpp"
 
 namespace hysim::cli {
+
+using namespace runs;  // the runs the CLI shares with the Python module
 namespace {
 
 void print_model_details(const std::string& name, const std::string& kind, const std::vector<ModelParameter>& parameters,

@@ -12,9 +12,11 @@
 #include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
 #include "hysim/models/belt_friction.hpp"
-#include "strict_numbers.hpp"
+#include "hysim/runs/strict_numbers.hpp"
 
 namespace hysim::cli {
+
+using namespace runs;  // the runs the CLI shares with the Python module
 namespace {
 
 std::shared_ptr<const ScalarSetValuedMap> friction_law(const std::string& name) {

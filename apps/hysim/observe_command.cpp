@@ -14,10 +14,12 @@
 #include "command_registry.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/experiments/output_file.hpp"
-#include "observe_report.hpp"
-#include "strict_numbers.hpp"
+#include "hysim/runs/observe_report.hpp"
+#include "hysim/runs/strict_numbers.hpp"
 
 namespace hysim::cli {
+
+using namespace runs;  // the runs the CLI shares with the Python module
 namespace {
 
 struct ObserveArguments {

@@ -21,10 +21,12 @@
 #include "hysim/experiments/paper_experiments.hpp"
 #include "hysim/core/errors.hpp"
 #include "output_file.hpp"
-#include "observe_report.hpp"
-#include "strict_numbers.hpp"
+#include "hysim/runs/observe_report.hpp"
+#include "hysim/runs/strict_numbers.hpp"
 
 namespace hysim::cli {
+
+using namespace runs;  // the runs the CLI shares with the Python module
 namespace {
 
 namespace fs = std::filesystem;

@@ -30,9 +30,11 @@
 #include "hysim/experiments/paper_experiments.hpp"
 #include "hysim/experiments/seeding.hpp"
 #include "hysim/experiments/sweep.hpp"
-#include "strict_numbers.hpp"
+#include "hysim/runs/strict_numbers.hpp"
 
 namespace hysim::cli {
+
+using namespace runs;  // the runs the CLI shares with the Python module
 namespace {
 
 using namespace hysim::experiments;

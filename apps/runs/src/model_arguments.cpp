@@ -1,11 +1,11 @@
-#include "model_arguments.hpp"
+#include "hysim/runs/model_arguments.hpp"
 
 #include <fmt/format.h>
 
 #include "hysim/core/errors.hpp"
-#include "strict_numbers.hpp"
+#include "hysim/runs/strict_numbers.hpp"
 
-namespace hysim::cli {
+namespace hysim::runs {
 
 ParameterValues parse_parameter_assignments(std::string_view model, const std::vector<ModelParameter>& table,
                                             const std::vector<std::string>& assignments) {
@@ -36,4 +36,4 @@ Vector parse_initial_state(std::string_view model, const std::vector<StateVariab
   return x0;
 }
 
-}  // namespace hysim::cli
+}  // namespace hysim::runs

@@ -10,7 +10,7 @@
 
 #include "hysim/experiments/paper_observe.hpp"
 
-namespace hysim::cli {
+namespace hysim::runs {
 
 using experiments::BeamOutcome;
 using experiments::run_beam;
@@ -27,4 +27,4 @@ void write_beam_csv(const std::string& path, const BeamOutcome& outcome);
 /// t, x1..xn, xhat1..xhatn, e'e, bound; atomically.
 void write_rotor_csv(const std::string& path, const RotorOutcome& outcome);
 
-}  // namespace hysim::cli
+}  // namespace hysim::runs

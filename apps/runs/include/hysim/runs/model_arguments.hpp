@@ -14,7 +14,7 @@
 #include "hysim/core/types.hpp"
 #include "hysim/models/catalogue.hpp"
 
-namespace hysim::cli {
+namespace hysim::runs {
 
 using models::HybridModelEntry;
 using models::InclusionModelEntry;
@@ -33,4 +33,4 @@ ParameterValues parse_parameter_assignments(std::string_view model, const std::v
 /// count or a value that is not a finite number.
 Vector parse_initial_state(std::string_view model, const std::vector<StateVariable>& states, std::string_view text);
 
-}  // namespace hysim::cli
+}  // namespace hysim::runs

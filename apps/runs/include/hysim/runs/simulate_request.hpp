@@ -8,7 +8,7 @@
 #include "hysim/core/types.hpp"
 #include "hysim/solvers/moreau.hpp"
 
-namespace hysim::cli {
+namespace hysim::runs {
 
 struct SimulateRequest {
   std::string solver = "event";   ///< "event", "moreau" (inclusions, circuits), "moreau-jean" or "hybrid" (mechanical models)
@@ -28,4 +28,4 @@ struct SimulateRequest {
   std::optional<Vector> x0;       ///< empty: the model's default
 };
 
-}  // namespace hysim::cli
+}  // namespace hysim::runs

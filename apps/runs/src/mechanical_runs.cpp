@@ -1,4 +1,4 @@
-#include "mechanical_runs.hpp"
+#include "hysim/runs/mechanical_runs.hpp"
 
 #include <fmt/format.h>
 
@@ -9,9 +9,9 @@
 #include "hysim/solvers/impact_event_driven.hpp"
 #include "hysim/solvers/impact_hybrid.hpp"
 #include "hysim/solvers/moreau_jean.hpp"
-#include "inclusion_runs.hpp"
+#include "hysim/runs/inclusion_runs.hpp"
 
-namespace hysim::cli {
+namespace hysim::runs {
 namespace {
 
 // The start state, with the run's own words for a state the model refuses.
@@ -176,4 +176,4 @@ RunReport run_mechanical_model(const models::MechanicalModelEntry& entry, const 
   return run;
 }
 
-}  // namespace hysim::cli
+}  // namespace hysim::runs

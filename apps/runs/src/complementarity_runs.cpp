@@ -1,12 +1,12 @@
-#include "complementarity_runs.hpp"
+#include "hysim/runs/complementarity_runs.hpp"
 
 #include <fmt/format.h>
 
 #include "hysim/core/errors.hpp"
 #include "hysim/solvers/complementarity_stepping.hpp"
-#include "inclusion_runs.hpp"
+#include "hysim/runs/inclusion_runs.hpp"
 
-namespace hysim::cli {
+namespace hysim::runs {
 
 RunReport run_complementarity_model(const models::ComplementarityModelEntry& entry, const ParameterValues& parameters,
                                     const SimulateRequest& request) {
@@ -67,4 +67,4 @@ RunReport run_complementarity_model(const models::ComplementarityModelEntry& ent
   return run;
 }
 
-}  // namespace hysim::cli
+}  // namespace hysim::runs

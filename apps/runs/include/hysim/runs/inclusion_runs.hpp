@@ -13,11 +13,11 @@
 
 #include "hysim/core/hybrid_automaton.hpp"
 #include "hysim/models/inclusion_model.hpp"
-#include "model_arguments.hpp"
-#include "run_report.hpp"
-#include "simulate_request.hpp"
+#include "hysim/runs/model_arguments.hpp"
+#include "hysim/runs/run_report.hpp"
+#include "hysim/runs/simulate_request.hpp"
 
-namespace hysim::cli {
+namespace hysim::runs {
 
 /// Runs the model with request.solver. Throws ArgumentError / ModelError for bad input.
 RunReport run_inclusion_model(const InclusionModelEntry& entry, const ParameterValues& parameters,
@@ -46,4 +46,4 @@ EventDrivenOptions event_driven_options(const SimulateRequest& request, double d
 /// The stick/slip automaton `--solver event` runs (also what `hysim graph` draws).
 HybridAutomaton stick_slip_automaton_of(const models::InclusionModel& model);
 
-}  // namespace hysim::cli
+}  // namespace hysim::runs

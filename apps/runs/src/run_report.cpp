@@ -1,10 +1,10 @@
-#include "run_report.hpp"
+#include "hysim/runs/run_report.hpp"
 
 #include <fmt/format.h>
 
 #include <ostream>
 
-namespace hysim::cli {
+namespace hysim::runs {
 namespace {
 
 nlohmann::json named_state(const std::vector<StateVariable>& states, ConstVectorRef x) {
@@ -135,4 +135,4 @@ void fill_event_driven_report(RunReport& run, const EventDrivenSummary& summary,
   run.extra["warnings"] = summary.warnings;
 }
 
-}  // namespace hysim::cli
+}  // namespace hysim::runs

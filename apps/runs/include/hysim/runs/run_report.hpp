@@ -16,9 +16,9 @@
 
 #include "hysim/core/hybrid_arc.hpp"
 #include "hysim/solvers/event_driven.hpp"
-#include "model_arguments.hpp"
+#include "hysim/runs/model_arguments.hpp"
 
-namespace hysim::cli {
+namespace hysim::runs {
 
 struct RunReport {
   std::string model;
@@ -58,4 +58,4 @@ void write_samples_csv(std::ostream& out, const HybridArc& arc, const std::vecto
 /// Events as CSV: t,j,from,to,guard,<name>_minus...,<name>_plus...
 void write_events_csv(std::ostream& out, const HybridArc& arc, const std::vector<StateVariable>& states);
 
-}  // namespace hysim::cli
+}  // namespace hysim::runs

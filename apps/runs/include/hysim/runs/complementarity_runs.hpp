@@ -6,14 +6,14 @@
 //
 //   const ComplementarityModelEntry* bridge = find_complementarity_model("diode-bridge");
 //   RunReport run = run_complementarity_model(*bridge, bridge->defaults(), request);
-#include "model_arguments.hpp"
-#include "run_report.hpp"
-#include "simulate_request.hpp"
+#include "hysim/runs/model_arguments.hpp"
+#include "hysim/runs/run_report.hpp"
+#include "hysim/runs/simulate_request.hpp"
 
-namespace hysim::cli {
+namespace hysim::runs {
 
 /// Throws ArgumentError / ModelError for bad input (an initial state the circuit cannot be in).
 RunReport run_complementarity_model(const models::ComplementarityModelEntry& entry, const ParameterValues& parameters,
                                     const SimulateRequest& request);
 
-}  // namespace hysim::cli
+}  // namespace hysim::runs

@@ -1,4 +1,4 @@
-#include "observe_report.hpp"
+#include "hysim/runs/observe_report.hpp"
 
 #include <fmt/format.h>
 
@@ -6,9 +6,9 @@
 #include <ostream>
 
 #include "hysim/core/errors.hpp"
-#include "output_file.hpp"
+#include "hysim/experiments/output_file.hpp"
 
-namespace hysim::cli {
+namespace hysim::runs {
 namespace {
 
 using nlohmann::json;
@@ -96,7 +96,7 @@ json rotor_json(const RotorOutcome& o) {
 }
 
 void write_beam_csv(const std::string& path, const BeamOutcome& o) {
-  OutputFile file("--out", path);
+  experiments::OutputFile file("--out", path);
   file.commit([&](std::ostream& out) {
     const PwlExperimentResult& r = o.result;
     out << "t,y2,yhat2,e_o,q_mid,qhat_mid,error_mode\n";
@@ -107,7 +107,7 @@ void write_beam_csv(const std::string& path, const BeamOutcome& o) {
 }
 
 void write_rotor_csv(const std::string& path, const RotorOutcome& o) {
-  OutputFile file("--out", path);
+  experiments::OutputFile file("--out", path);
   file.commit([&](std::ostream& out) {
     const LureExperimentResult& r = o.result;
     const Eigen::Index n = r.x.empty() ? 0 : r.x.front().size();
@@ -124,4 +124,4 @@ void write_rotor_csv(const std::string& path, const RotorOutcome& o) {
   });
 }
 
-}  // namespace hysim::cli
+}  // namespace hysim::runs

@@ -11,7 +11,7 @@
 
 #include "hysim/core/types.hpp"
 
-namespace hysim::cli {
+namespace hysim::runs {
 
 /// A finite real number; throws ArgumentError "<what>: '<text>' is not a finite number ...".
 double parse_real(std::string_view what, std::string_view text);
@@ -20,4 +20,4 @@ long parse_count(std::string_view what, std::string_view text);
 /// Comma-separated finite reals, at least one.
 Vector parse_real_list(std::string_view what, std::string_view text);
 
-}  // namespace hysim::cli
+}  // namespace hysim::runs

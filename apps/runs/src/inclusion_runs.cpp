@@ -1,4 +1,4 @@
-#include "inclusion_runs.hpp"
+#include "hysim/runs/inclusion_runs.hpp"
 
 #include <fmt/format.h>
 
@@ -12,7 +12,7 @@
 #include "hysim/solvers/event_driven.hpp"
 #include "hysim/solvers/moreau.hpp"
 
-namespace hysim::cli {
+namespace hysim::runs {
 namespace {
 
 // Consecutive stretches of one mode between events, each tagged stick or slip.
@@ -155,4 +155,4 @@ RunReport run_inclusion_model(const InclusionModelEntry& entry, const ParameterV
   return run;
 }
 
-}  // namespace hysim::cli
+}  // namespace hysim::runs

@@ -11,15 +11,15 @@
 //
 //   const MechanicalModelEntry* osc = find_mechanical_model("impact-oscillator");
 //   RunReport run = run_mechanical_model(*osc, osc->defaults(), request);
-#include "model_arguments.hpp"
-#include "run_report.hpp"
-#include "simulate_request.hpp"
+#include "hysim/runs/model_arguments.hpp"
+#include "hysim/runs/run_report.hpp"
+#include "hysim/runs/simulate_request.hpp"
 
-namespace hysim::cli {
+namespace hysim::runs {
 
 /// Runs the model with request.solver ("event", "moreau-jean" or "hybrid"). Throws ArgumentError /
 /// ModelError for bad input.
 RunReport run_mechanical_model(const models::MechanicalModelEntry& entry, const ParameterValues& parameters,
                                const SimulateRequest& request);
 
-}  // namespace hysim::cli
+}  // namespace hysim::runs

@@ -1,4 +1,4 @@
-#include "strict_numbers.hpp"
+#include "hysim/runs/strict_numbers.hpp"
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 
 #include "hysim/core/errors.hpp"
 
-namespace hysim::cli {
+namespace hysim::runs {
 
 double parse_real(std::string_view what, std::string_view text) {
   std::string_view digits = text;
@@ -45,4 +45,4 @@ Vector parse_real_list(std::string_view what, std::string_view text) {
   return v;
 }
 
-}  // namespace hysim::cli
+}  // namespace hysim::runs

@@ -1,0 +1,60 @@
+#pragma once
+// One run of a catalogue model, as `hysim simulate` and Python's hysim.simulate() ask for it: the
+// arguments as text (what the user typed, or what Python was given, numbers written with 17
+// significant digits), checked against the model in one place, so that both front ends refuse the
+// same input with the same message and run the same request.
+//
+//   SimulateInput in{.model = "bouncing-ball"};
+//   in.solver = "event";
+//   in.t_end = "3";
+//   in.parameters = {"restitution=0.8"};
+//   const SimulatePlan plan = plan_simulation(in);   // ArgumentError names the first problem
+//   const RunReport run = run_simulation(plan);      // run.status, run.arc, run_json(run)
+//
+// Options are named as on the command line ("--h", "--t-end") in messages; Python's keywords are
+// the same names without the dashes, with '_' for '-'.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hysim/runs/model_arguments.hpp"
+#include "hysim/runs/run_report.hpp"
+#include "hysim/runs/simulate_request.hpp"
+
+namespace hysim::runs {
+
+/// The arguments of one run; an empty optional is an option not given.
+struct SimulateInput {
+  std::string model;
+  std::optional<std::string> solver;  ///< event, moreau, moreau-jean, hybrid; default: the model's
+  std::optional<std::string> t_end, x0, rtol, atol, method, h, theta, gamma, law, output_interval, max_jumps, max_steps,
+      max_held_contacts;
+  std::vector<std::string> parameters;  ///< NAME=VALUE
+  bool samples_wanted = false;          ///< the arc's samples are wanted (`--out`, or Python's arrays)
+};
+
+/// What kind of catalogue model a run is of: which solvers and options apply.
+enum class ModelKind { hybrid, inclusion, mechanical, complementarity };
+const char* kind_name(ModelKind kind);
+
+/// A checked run, ready to go: the model found, its parameters and the request.
+struct SimulatePlan {
+  ModelKind kind;
+  const models::HybridModelEntry* hybrid;  ///< the one entry of its kind; the others are null
+  const models::InclusionModelEntry* inclusion;
+  const models::MechanicalModelEntry* mechanical;
+  const models::ComplementarityModelEntry* circuit;
+  ParameterValues parameters;
+  SimulateRequest request;
+  std::vector<StateVariable> states;  ///< the built model's (the cradle's depend on a parameter)
+};
+
+/// Finds the model and checks every argument against it. Throws ArgumentError naming the first
+/// problem (an unknown model, an option that does not apply to its solver, a number out of range).
+SimulatePlan plan_simulation(const SimulateInput& input);
+
+/// Runs the plan. A run that fails says so in its status (run.usable is false); a model that
+/// refuses its initial state throws ArgumentError (naming --x0 when the state was given).
+RunReport run_simulation(const SimulatePlan& plan);
+
+}  // namespace hysim::runs
