@@ -14,6 +14,9 @@ option(HYSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(HYSIM_BUILD_BENCHMARKS "Build the benchmark executables" ON)
 option(HYSIM_BUILD_EXAMPLES "Build the examples under examples/ and run them with ctest" ON)
 option(HYSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The Python package (python/): on by default, off under the sanitizers (an instrumented extension
+# would need the sanitizer runtime preloaded into the interpreter).
+option(HYSIM_BUILD_PYTHON "Build the Python package hysim (pybind11)" ON)
 # Unity builds: CMake compiles a target's sources in batches of 8 as one translation unit, so the
 # Eigen and fmt templates they share are parsed and instantiated once per batch instead of once
 # per file (a from-scratch build takes about a third less CPU time). Names at file scope, in
@@ -66,6 +69,9 @@ if(HYSIM_BUILD_TESTS)
 endif()
 if(HYSIM_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+if(HYSIM_BUILD_PYTHON AND NOT HYSIM_SANITIZE)
+  add_subdirectory(python)
 endif()
 
 include(hysimPackage)

@@ -5,12 +5,13 @@
 #
 # Result variables: CSDP_FOUND, CSDP_INCLUDE_DIR (the directory holding csdp/declarations.h),
 # CSDP_LIBRARY. CSDP is written against BLAS and LAPACK, so the imported target carries them
-# (found with CMake's FindLAPACK) and libm as link dependencies. The static archive is preferred:
-# Debian ships libsdp.a in libsdp-dev, and a static CSDP keeps the runtime free of libsdp0.
+# (found with CMake's FindLAPACK) and libm as link dependencies. The shared library is preferred:
+# Debian's libsdp.a is not position-independent code, so it cannot go into a shared object (the
+# Python module); libsdp0, which holds libsdp.so, comes with libsdp-dev.
 include(FindPackageHandleStandardArgs)
 
 find_path(CSDP_INCLUDE_DIR NAMES csdp/declarations.h)
-find_library(CSDP_LIBRARY NAMES libsdp.a sdp)
+find_library(CSDP_LIBRARY NAMES sdp)
 
 set(_csdp_lapack_found FALSE)
 if(CSDP_INCLUDE_DIR AND CSDP_LIBRARY)

@@ -14,6 +14,7 @@ add_library(hysim_runs STATIC
   src/simulate.cpp
   src/observe_report.cpp
   src/design_report.cpp
+  src/catalogue_report.cpp
 )
 add_library(hysim::runs ALIAS hysim_runs)
 target_include_directories(hysim_runs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

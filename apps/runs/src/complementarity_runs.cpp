@@ -17,10 +17,8 @@ RunReport run_complementarity_model(const models::ComplementarityModelEntry& ent
   options.h = request.h.value_or(model.h);
   options.theta = request.theta.value_or(0.5);
   options.record_every = stepped_recording(request, options.t_end, options.h, options.max_steps, "complementarity").record_every;
-  options.progress = [t_end = options.t_end](double t, long switches, long steps) {
-    fmt::print(stderr, "hysim simulate: t = {:.6g} of {:.6g} ({:.0f}%), {} switches, {} steps\n", t, t_end, 100.0 * t / t_end, switches,
-               steps);
-  };
+  options.progress = progress_of(request, options.t_end, "switches");
+  options.progress_interval_s = request.progress_interval_s;
   ComplementarityState state;
   try {
     state = make_complementarity_state(model.system, model.x0, 0.0, model.input, model.input_time_scale);

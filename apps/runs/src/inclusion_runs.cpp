@@ -55,11 +55,17 @@ EventDrivenOptions event_driven_options(const SimulateRequest& request, double d
   if (request.samples_wanted && request.output_interval > 0.0) refuse_too_many_samples(options.t_end / request.output_interval);
   if (request.max_jumps) options.max_jumps = *request.max_jumps;
   if (request.max_steps) options.max_steps = *request.max_steps;
-  options.progress = [t_end = options.t_end](double t, long jumps, long steps) {
-    fmt::print(stderr, "hysim simulate: t = {:.6g} of {:.6g} ({:.0f}%), {} jumps, {} steps\n", t, t_end, 100.0 * t / t_end, jumps,
+  options.progress = progress_of(request, options.t_end, "jumps");
+  options.progress_interval_s = request.progress_interval_s;
+  return options;
+}
+
+std::function<void(double, long, long)> progress_of(const SimulateRequest& request, double t_end, const char* events) {
+  if (request.progress) return request.progress;
+  return [t_end, events](double t, long count, long steps) {
+    fmt::print(stderr, "hysim simulate: t = {:.6g} of {:.6g} ({:.0f}%), {} {}, {} steps\n", t, t_end, 100.0 * t / t_end, count, events,
                steps);
   };
-  return options;
 }
 
 void refuse_too_many_samples(double samples) {
@@ -89,6 +95,8 @@ RunReport run_moreau(const models::InclusionModel& model, const SimulateRequest&
   options.h = request.h.value_or(1e-3);
   options.theta = request.theta.value_or(1.0);
   options.law = request.law;
+  options.progress = progress_of(request, options.t_end, "jumps");
+  options.progress_interval_s = request.progress_interval_s;
   const SteppedRecording recording = stepped_recording(request, options.t_end, options.h, options.max_steps, "Moreau");
   const double steps_needed = recording.steps;
   const int every = recording.record_every;

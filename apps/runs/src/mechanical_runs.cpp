@@ -73,9 +73,8 @@ RunReport run_moreau_jean(const models::MechanicalModel& model, const models::Me
   options.theta = request.theta.value_or(0.5);
   options.gamma = request.gamma;
   options.record_every = stepped_recording(request, options.t_end, options.h, options.max_steps, "Moreau-Jean").record_every;
-  options.progress = [t_end = options.t_end](double t, long jumps, long steps) {
-    fmt::print(stderr, "hysim simulate: t = {:.6g} of {:.6g} ({:.0f}%), {} events, {} steps\n", t, t_end, 100.0 * t / t_end, jumps, steps);
-  };
+  options.progress = progress_of(request, options.t_end, "events");
+  options.progress_interval_s = request.progress_interval_s;
   MoreauJeanState state;
   require_allowed(entry, [&] {
     state = model.lagrangian ? make_moreau_jean_state(*model.lagrangian, model.q0, model.v0)
@@ -117,6 +116,8 @@ RunReport run_hybrid(const models::MechanicalModel& model, const models::Mechani
   options.moreau_jean.h = request.h.value_or(1e-3);
   options.moreau_jean.theta = request.theta.value_or(0.5);
   options.moreau_jean.gamma = request.gamma;
+  options.moreau_jean.progress = progress_of(request, options.event.t_end, "events");
+  options.moreau_jean.progress_interval_s = request.progress_interval_s;
   // Moreau–Jean may take any part of the run: its step count and recording are checked for all of it.
   options.moreau_jean.record_every =
       stepped_recording(request, options.event.t_end, options.moreau_jean.h, options.moreau_jean.max_steps, "Moreau-Jean").record_every;

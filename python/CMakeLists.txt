@@ -1,0 +1,56 @@
+# The Python package `hysim`: a compiled module (_hysim, pybind11) that calls hysim::runs, the code
+# the `hysim` command runs, and the Python half (python/hysim/*.py: results as numpy arrays,
+# plots with matplotlib). Built into <build>/python/hysim, so PYTHONPATH=<build>/python imports it
+# from the build tree; installed into Debian's site directory of the prefix
+# (/usr/local/lib/python3.11/dist-packages), where /usr/bin/python3 finds it.
+#
+# The interpreter is Debian's /usr/bin/python3 by default: numpy, matplotlib and pytest come from
+# Debian's packages (python3-numpy, ...), which only that interpreter sees.
+set(HYSIM_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter the module is built for")
+set(Python_EXECUTABLE ${HYSIM_PYTHON_EXECUTABLE})
+find_package(Python 3.9 COMPONENTS Interpreter Development.Module)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.10 CONFIG QUIET)
+if(NOT Python_FOUND OR NOT pybind11_FOUND)
+  message(FATAL_ERROR "hysim: the Python module needs ${HYSIM_PYTHON_EXECUTABLE} with its headers and pybind11 "
+                      "(Debian: python3-dev pybind11-dev python3-numpy; scripts/bootstrap.sh installs them), "
+                      "or configure with -DHYSIM_BUILD_PYTHON=OFF")
+endif()
+
+set(HYSIM_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
+    CACHE PATH "Where the package hysim is installed, relative to the prefix")
+set(HYSIM_PYTHON_BUILD_DIR ${CMAKE_BINARY_DIR}/python)
+
+# NO_EXTRAS: no link-time optimisation (the libraries it links are not LTO objects, and it would
+# only add build time) and no stripping.
+pybind11_add_module(_hysim NO_EXTRAS src/hysim_module.cpp)
+target_link_libraries(_hysim PRIVATE hysim::runs hysim_warnings)
+set_target_properties(_hysim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${HYSIM_PYTHON_BUILD_DIR}/hysim)
+
+# The Python half, copied beside the compiled module whenever it changes.
+file(GLOB HYSIM_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hysim/*.py)
+set(copied)
+foreach(source ${HYSIM_PYTHON_SOURCES})
+  get_filename_component(name ${source} NAME)
+  add_custom_command(OUTPUT ${HYSIM_PYTHON_BUILD_DIR}/hysim/${name}
+                     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${source} ${HYSIM_PYTHON_BUILD_DIR}/hysim/${name}
+                     DEPENDS ${source})
+  list(APPEND copied ${HYSIM_PYTHON_BUILD_DIR}/hysim/${name})
+endforeach()
+add_custom_target(hysim_python ALL DEPENDS _hysim ${copied})
+
+install(TARGETS _hysim LIBRARY DESTINATION ${HYSIM_PYTHON_INSTALL_DIR}/hysim)
+install(FILES ${HYSIM_PYTHON_SOURCES} DESTINATION ${HYSIM_PYTHON_INSTALL_DIR}/hysim)
+
+if(HYSIM_BUILD_TESTS)
+  # One ctest per test file, each a pytest run of the package in the build tree.
+  file(GLOB HYSIM_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
+  foreach(test ${HYSIM_PYTHON_TESTS})
+    get_filename_component(name ${test} NAME_WE)
+    add_test(NAME python.${name}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test})
+    set_tests_properties(python.${name} PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${HYSIM_PYTHON_BUILD_DIR};HYSIM_CLI=$<TARGET_FILE:hysim>;MPLBACKEND=Agg;HYSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+      LABELS python TIMEOUT 300)
+  endforeach()
+endif()
