@@ -39,8 +39,10 @@ foreach(source ${HYSIM_PYTHON_SOURCES})
 endforeach()
 add_custom_target(hysim_python ALL DEPENDS _hysim ${copied})
 
-install(TARGETS _hysim LIBRARY DESTINATION ${HYSIM_PYTHON_INSTALL_DIR}/hysim)
-install(FILES ${HYSIM_PYTHON_SOURCES} DESTINATION ${HYSIM_PYTHON_INSTALL_DIR}/hysim)
+# Component python: `cmake --install <build> --component python` installs the package alone
+# (scripts/install_python.sh), without the C++ libraries and headers.
+install(TARGETS _hysim LIBRARY DESTINATION ${HYSIM_PYTHON_INSTALL_DIR}/hysim COMPONENT python)
+install(FILES ${HYSIM_PYTHON_SOURCES} DESTINATION ${HYSIM_PYTHON_INSTALL_DIR}/hysim COMPONENT python)
 
 if(HYSIM_BUILD_TESTS)
   # One ctest per test file, each a pytest run of the package in the build tree.
@@ -52,5 +54,22 @@ if(HYSIM_BUILD_TESTS)
     set_tests_properties(python.${name} PROPERTIES
       ENVIRONMENT "PYTHONPATH=${HYSIM_PYTHON_BUILD_DIR};HYSIM_CLI=$<TARGET_FILE:hysim>;MPLBACKEND=Agg;HYSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
       LABELS python TIMEOUT 300)
+  endforeach()
+endif()
+
+if(HYSIM_BUILD_EXAMPLES)
+  # examples/python/*.py, each run as a user runs it; it prints "<name>: PASS" only when its own
+  # check holds, and writes its plot into the test's directory.
+  file(GLOB HYSIM_PYTHON_EXAMPLES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/python/*.py)
+  foreach(example ${HYSIM_PYTHON_EXAMPLES})
+    get_filename_component(name ${example} NAME_WE)
+    set(dir ${CMAKE_CURRENT_BINARY_DIR}/examples)
+    file(MAKE_DIRECTORY ${dir})
+    add_test(NAME example_python_${name} COMMAND ${Python_EXECUTABLE} ${example} ${dir})
+    set_tests_properties(example_python_${name} PROPERTIES
+      ENVIRONMENT "PYTHONPATH=${HYSIM_PYTHON_BUILD_DIR};MPLBACKEND=Agg"
+      LABELS "example;python" TIMEOUT 300
+      PASS_REGULAR_EXPRESSION "(^|\n)${name}: PASS"
+      FAIL_REGULAR_EXPRESSION "(^|\n)${name}: FAIL|Traceback")
   endforeach()
 endif()

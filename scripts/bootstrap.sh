@@ -9,6 +9,8 @@ packages=(
   catch2 libcli11-dev nlohmann-json3-dev libbenchmark-dev
   gnuplot-nox                               # plots of the reproduction
   python3                                   # the reproduction's closed-form checks
+  python3-dev pybind11-dev                  # the Python package hysim (python/)
+  python3-numpy python3-matplotlib python3-pytest  # its arrays, plots and tests
   libcsv-dev                                # experiment logs (RFC 4180 CSV)
   libopenmpi-dev openmpi-bin                # sweeps over MPI ranks
 )
