@@ -25,7 +25,8 @@ import numpy as _np
 from . import _hysim
 from ._hysim import ArgumentError, ModelError
 
-__all__ = ["ArgumentError", "ModelError", "Run", "Observation", "models", "model", "simulate", "observe", "design", "plot"]
+__all__ = ["ArgumentError", "ModelError", "Run", "Observation", "HybridModel", "Affine", "models", "model", "simulate", "observe",
+           "design", "plot"]
 
 
 def models():
@@ -145,6 +146,40 @@ def design(system, objective=None, mu=None, nu=None, kappa=None, gain_bound=None
     out = _json.loads(raw["json"])
     out["text"] = raw["text"]
     return out
+
+
+Affine = _hysim.Affine
+Affine.__doc__ = """M x + c from numpy matrices (M: k x n, c: k entries, zeros if omitted): a flow, guard,
+invariant or reset of a :class:`HybridModel` that runs as compiled code, never entering Python."""
+
+
+class HybridModel(_hysim.HybridModel):
+    """A hybrid automaton written in Python, run by the same event-driven engine (CVODE, guards by
+    root-finding) as the catalogue's automata::
+
+        ball = hysim.HybridModel("ball", states=["h", "v"], units=["m", "m/s"])
+        ball.add_mode("flight", flow=lambda t, x, u: [x[1], -9.81])
+        ball.add_transition("impact", "flight", "flight", guard=lambda t, x, u: [x[0]], direction="falling",
+                            reset=lambda t, x, u: [0.0, -0.8 * x[1]])
+        run = ball.simulate(x0=[1.0, 0.0], t_end=3, output_interval=0.01)
+
+    Flows, invariants (every component >= 0 while the mode may be active), guards (a transition fires
+    when a component crosses zero in ``direction``: rising, falling or either) and resets are Python
+    callables ``f(t, x, u)`` returning a sequence (x and u arrive as new numpy arrays) or
+    :class:`Affine` maps, which run as compiled code. A callable costs a call into the interpreter
+    each time the solver evaluates it: the report's ``python_calls`` counts them (docs/python.md gives
+    the cost per call). A callable that raises ends the run with its exception.
+    """
+
+    def simulate(self, x0, t_end=None, mode=None, progress=None, progress_interval=0.2, **options):
+        """Runs the automaton from ``x0`` to ``t_end`` (default 1) and returns a :class:`Run`; the run
+        starts in ``mode``, or without it in the one mode whose invariant admits x0. Options as
+        :func:`simulate`'s event-driven ones (rtol, atol, method, output_interval, max_jumps, ...)."""
+        if not (isinstance(progress_interval, (int, float)) and progress_interval > 0):
+            raise ArgumentError("progress_interval: must be a number > 0, got {!r}".format(progress_interval))
+        if progress is not None and not callable(progress):
+            raise ArgumentError("progress: must be callable as progress(t, events, steps)")
+        return Run(self._simulate(x0, t_end, mode or "", options, progress, float(progress_interval)))
 
 
 from . import plot  # noqa: E402  (matplotlib is imported only when a plot is drawn)

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "convert.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/runs/catalogue_report.hpp"
 #include "hysim/runs/design_report.hpp"
@@ -26,76 +27,9 @@
 
 namespace py = pybind11;
 using namespace hysim;
+using namespace hysim::python;
 
 namespace {
-
-// A Python number or string as the text the library parses; None stays absent.
-std::optional<std::string> option_text(const char* name, const py::object& value) {
-  if (value.is_none()) return std::nullopt;
-  if (py::isinstance<py::bool_>(value)) throw ArgumentError(fmt::format("{}: a number or a word, not True/False", name));
-  if (py::isinstance<py::int_>(value)) return py::str(value).cast<std::string>();
-  if (py::isinstance<py::float_>(value)) return fmt::format("{:.17g}", value.cast<double>());
-  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
-  throw ArgumentError(fmt::format("{}: expected a number or a string, got a {}", name, py::str(value.get_type().attr("__name__")).cast<std::string>()));
-}
-
-std::string number_text(const char* name, const py::handle& value) {
-  if (py::isinstance<py::bool_>(value) || !(py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value)))
-    throw ArgumentError(fmt::format("{}: expected numbers, got a {}", name, py::str(value.get_type().attr("__name__")).cast<std::string>()));
-  return fmt::format("{:.17g}", value.cast<double>());
-}
-
-// Calls into Python from a running solver: every call takes the GIL, checks for a pending signal
-// (Ctrl-C raises KeyboardInterrupt there) and calls the user's progress(t, events, steps). An
-// exception thrown here ends the run, and the binding re-raises it.
-struct ProgressBridge {
-  py::object user;  // None or a callable
-
-  void operator()(double t, long events, long steps) const {
-    py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-    if (!user.is_none()) user(t, events, steps);
-  }
-};
-
-py::array_t<double> vector_array(const std::vector<double>& v) { return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data()); }
-
-py::array_t<double> rows_array(const std::vector<Vector>& rows) {
-  const py::ssize_t n = static_cast<py::ssize_t>(rows.size());
-  const py::ssize_t m = rows.empty() ? 0 : static_cast<py::ssize_t>(rows.front().size());
-  py::array_t<double> a({n, m});
-  auto w = a.mutable_unchecked<2>();
-  for (py::ssize_t i = 0; i < n; ++i)
-    for (py::ssize_t k = 0; k < m; ++k) w(i, k) = rows[static_cast<std::size_t>(i)][k];
-  return a;
-}
-
-// The arc's samples: t, j, mode (index into mode_names), x (one row per sample).
-py::dict arc_arrays(const HybridArc& arc) {
-  const py::ssize_t n = static_cast<py::ssize_t>(arc.size());
-  const py::ssize_t m = arc.state_dim();
-  py::array_t<double> t(n), x({n, m});
-  py::array_t<int> j(n), mode(n);
-  auto tw = t.mutable_unchecked<1>();
-  auto jw = j.mutable_unchecked<1>();
-  auto mw = mode.mutable_unchecked<1>();
-  auto xw = x.mutable_unchecked<2>();
-  for (py::ssize_t i = 0; i < n; ++i) {
-    const auto s = static_cast<std::size_t>(i);
-    tw(i) = arc.time(s);
-    jw(i) = arc.jump_index(s);
-    mw(i) = static_cast<int>(arc.mode(s));
-    const auto xi = arc.state(s);
-    for (py::ssize_t k = 0; k < m; ++k) xw(i, k) = xi[k];
-  }
-  py::dict d;
-  d["t"] = t;
-  d["j"] = j;
-  d["mode_id"] = mode;
-  d["mode_names"] = arc.mode_names();
-  d["x"] = x;
-  return d;
-}
 
 py::dict simulate(const std::string& model, const py::object& solver, const py::object& t_end, const py::dict& params,
                   const py::object& x0, const py::dict& options, const py::object& progress, double progress_interval_s) {
@@ -107,50 +41,18 @@ py::dict simulate(const std::string& model, const py::object& solver, const py::
     const std::string key = py::str(name).cast<std::string>();
     in.parameters.push_back(fmt::format("{}={}", key, number_text(key.c_str(), value)));
   }
-  if (!x0.is_none()) {
-    std::string text;
-    for (const py::handle& v : py::iter(x0)) text += (text.empty() ? "" : ",") + number_text("x0", v);
-    in.x0 = text;
-  }
-  // The remaining keywords, by their command-line names.
-  const std::vector<std::pair<const char*, std::optional<std::string> runs::SimulateInput::*>> known = {
-      {"rtol", &runs::SimulateInput::rtol},         {"atol", &runs::SimulateInput::atol},
-      {"method", &runs::SimulateInput::method},     {"h", &runs::SimulateInput::h},
-      {"theta", &runs::SimulateInput::theta},       {"gamma", &runs::SimulateInput::gamma},
-      {"law", &runs::SimulateInput::law},           {"output_interval", &runs::SimulateInput::output_interval},
-      {"max_jumps", &runs::SimulateInput::max_jumps}, {"max_steps", &runs::SimulateInput::max_steps},
-      {"max_held_contacts", &runs::SimulateInput::max_held_contacts}};
-  for (const auto& [name, value] : options) {
-    const std::string key = py::str(name).cast<std::string>();
-    bool found = false;
-    for (const auto& [known_name, field] : known)
-      if (key == known_name) {
-        in.*field = option_text(known_name, py::reinterpret_borrow<py::object>(value));
-        found = true;
-      }
-    if (!found) {
-      std::string names = "solver, t_end, params, x0, progress";
-      for (const auto& k : known) names += fmt::format(", {}", k.first);
-      throw ArgumentError(fmt::format("simulate() got an unknown option '{}' (options: {})", key, names));
-    }
-  }
+  if (!x0.is_none()) in.x0 = number_list_text("x0", x0);
+  apply_options(in, options, "solver, t_end, params, x0, progress");
   in.samples_wanted = true;
   runs::SimulatePlan plan = runs::plan_simulation(in);
-  plan.request.progress = ProgressBridge{progress};
+  plan.request.progress = ProgressBridge(progress);
   plan.request.progress_interval_s = progress_interval_s;
   std::optional<runs::RunReport> run;
   {
     py::gil_scoped_release released;
     run.emplace(runs::run_simulation(plan));
   }
-  py::dict d = arc_arrays(run->arc);
-  d["json"] = runs::run_json(*run).dump();
-  std::vector<std::string> names;
-  for (const auto& s : run->states) names.push_back(s.name);
-  d["state_names"] = names;
-  d["text"] = runs::run_text(*run);
-  d["usable"] = run->usable;
-  return d;
+  return run_dict(*run);
 }
 
 py::dict observe(const std::string& system, const std::string& mode, const py::object& h, const py::object& t_end, const std::string& gains) {
@@ -229,6 +131,10 @@ py::dict design(const std::string& system, const py::object& objective, const py
 
 }  // namespace
 
+namespace hysim::python {
+void bind_user_automaton(py::module_& m);
+}
+
 PYBIND11_MODULE(_hysim, m) {
   m.doc() = "hysim's compiled core: see the package hysim for the documented interface";
   // The library's errors as Python exceptions with its messages: bad input is a ValueError
@@ -244,6 +150,7 @@ PYBIND11_MODULE(_hysim, m) {
       model_error(e.what());
     }
   });
+  bind_user_automaton(m);
   m.def("catalogue_json", [] { return runs::catalogue_json().dump(); }, "The catalogue's models as JSON text");
   m.def("simulate", &simulate, py::arg("model"), py::arg("solver"), py::arg("t_end"), py::arg("params"), py::arg("x0"), py::arg("options"),
         py::arg("progress"), py::arg("progress_interval_s"));

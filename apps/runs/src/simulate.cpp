@@ -239,4 +239,34 @@ RunReport run_simulation(const SimulatePlan& plan) {
   throw std::logic_error("run_simulation: unknown model kind");
 }
 
+RunReport run_user_automaton(const HybridAutomaton& automaton, const std::string& name, const std::vector<StateVariable>& states,
+                             const SimulateInput& input, double default_t_end,
+                             std::function<void(double, long, long)> progress, double progress_interval_s,
+                             const std::string& initial_mode) {
+  if (!input.x0) throw ArgumentError(fmt::format("--x0: {} needs an initial state ({})", name, models::describe_states(states)));
+  if (static_cast<int>(states.size()) != automaton.state_dim())
+    throw ArgumentError(fmt::format("{}: {} state names for a state of dimension {}", name, states.size(), automaton.state_dim()));
+  if (input.solver && *input.solver != "event")
+    throw ArgumentError(fmt::format("--solver {}: a hybrid automaton runs event-driven (--solver event)", *input.solver));
+  SimulateRequest request = make_request(input, ModelKind::hybrid, states, "");
+  request.progress = std::move(progress);
+  request.progress_interval_s = progress_interval_s;
+  const Vector x0 = *request.x0;
+  Context ctx = [&] {
+    try {
+      return initial_mode.empty() ? automaton.make_context(x0) : automaton.make_context(initial_mode, x0);
+    } catch (const std::invalid_argument& e) {
+      throw ArgumentError(fmt::format("--x0: {}: {}", name, e.what()));
+    }
+  }();
+  const EventDrivenOptions options = event_driven_options(request, default_t_end);
+  RunReport run;
+  const EventDrivenSummary summary = simulate_event_driven(automaton, ctx, options, run.arc);
+  run.model = name;
+  fill_event_driven_report(run, summary, automaton, ctx, request.rtol, request.atol);
+  run.states = states;
+  run.initial_state = x0;
+  return run;
+}
+
 }  // namespace hysim::runs

@@ -57,4 +57,14 @@ SimulatePlan plan_simulation(const SimulateInput& input);
 /// refuses its initial state throws ArgumentError (naming --x0 when the state was given).
 RunReport run_simulation(const SimulatePlan& plan);
 
+/// A user's hybrid automaton (one built in Python, say) run as a catalogue automaton is run: the
+/// input's options checked as for a hybrid model of these states (--x0 by their names, required
+/// here: a user's automaton has no default state), the run event-driven from the mode x0 admits.
+/// The report's model is `name`; default_t_end applies without --t-end; a non-empty initial_mode
+/// starts the run there (where several modes admit x0).
+RunReport run_user_automaton(const HybridAutomaton& automaton, const std::string& name, const std::vector<StateVariable>& states,
+                             const SimulateInput& input, double default_t_end,
+                             std::function<void(double, long, long)> progress = {}, double progress_interval_s = 2.0,
+                             const std::string& initial_mode = "");
+
 }  // namespace hysim::runs

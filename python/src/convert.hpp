@@ -1,0 +1,54 @@
+#pragma once
+// What the module's files share: Python values as the text the library parses, the progress
+// bridge (GIL, Ctrl-C, the user's callback) and the runs' arrays as numpy arrays.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hysim/core/hybrid_arc.hpp"
+#include "hysim/runs/run_report.hpp"
+#include "hysim/runs/simulate.hpp"
+
+namespace hysim::python {
+
+namespace py = pybind11;
+
+/// A Python number or string as the text the library parses (numbers with 17 significant
+/// digits); None stays absent. ArgumentError naming `name` for anything else (True/False too).
+std::optional<std::string> option_text(const char* name, const py::object& value);
+/// A Python int or float as text; ArgumentError naming `name` otherwise.
+std::string number_text(const char* name, const py::handle& value);
+/// A sequence of numbers as "a,b,..." (the --x0 form).
+std::string number_list_text(const char* name, const py::handle& values);
+
+/// The keywords of a run (rtol, h, max_jumps, ...: the command's options without dashes) into
+/// `in`; ArgumentError for one it does not know, listing `named` (the call's own arguments) and them.
+void apply_options(runs::SimulateInput& in, const py::dict& options, const char* named);
+
+/// Calls into Python from a running solver: every call takes the GIL, checks for a pending signal
+/// (Ctrl-C raises KeyboardInterrupt there) and calls the user's progress(t, events, steps). An
+/// exception thrown here ends the run, and the binding re-raises it.
+struct ProgressBridge {
+  explicit ProgressBridge(py::object user_callback);
+  void operator()(double t, long events, long steps) const;
+
+ private:
+  std::shared_ptr<py::object> user;  ///< None or a callable; copies of the bridge never touch its reference count
+};
+
+/// A Python object that C++ copies may share without the GIL (solvers copy their callbacks while
+/// the GIL is released): the reference is counted by the shared_ptr, and released with the GIL held.
+std::shared_ptr<py::object> share(py::object o);
+
+py::array_t<double> vector_array(const std::vector<double>& v);
+py::array_t<double> rows_array(const std::vector<Vector>& rows);
+/// The arc's samples: t, j, mode_id (index into mode_names), mode_names, x (one row per sample).
+py::dict arc_arrays(const HybridArc& arc);
+/// A run as the package's Run reads it: the arc's arrays, json, text, state_names, usable.
+py::dict run_dict(const runs::RunReport& run);
+
+}  // namespace hysim::python
