@@ -25,8 +25,8 @@ import numpy as _np
 from . import _hysim
 from ._hysim import ArgumentError, ModelError
 
-__all__ = ["ArgumentError", "ModelError", "Run", "Observation", "HybridModel", "Affine", "models", "model", "simulate", "observe",
-           "design", "plot"]
+__all__ = ["ArgumentError", "ModelError", "Run", "Observation", "HybridModel", "Affine", "LureInclusion", "laws", "models", "model",
+           "simulate", "observe", "design", "plot"]
 
 
 def models():
@@ -182,4 +182,46 @@ class HybridModel(_hysim.HybridModel):
         return Run(self._simulate(x0, t_end, mode or "", options, progress, float(progress_interval)))
 
 
+def _matrix(name, value, vector=False):
+    if value is None:
+        return None
+    a = _np.array(value, dtype=float)
+    if vector:
+        a = a.reshape(-1)
+    elif a.ndim == 1:
+        a = a.reshape(1, -1) if name in ("H", "C") else a.reshape(-1, 1)
+    if a.ndim != (1 if vector else 2):
+        raise ArgumentError("{}: expected a {}, got an array of shape {}".format(name, "vector" if vector else "matrix", a.shape))
+    return a
+
+
+class LureInclusion(_hysim.LureInclusion):
+    """A Lur'e differential inclusion x' in A x + B u - G rho(H x + D u), y = C x, from numpy matrices
+    and set-valued laws (:mod:`hysim.laws`, one per column of G), run as compiled code::
+
+        block = hysim.LureInclusion("block", A=[[0, 1], [-4, 0]], G=[[0], [1]], H=[[0, 1]],
+                                    laws=[hysim.laws.sign(-0.5, 0.5)], states=["x", "v"])
+        run = block.simulate(x0=[1, 0], t_end=5, h=1e-3)          # Moreau (default) or solver="event"
+        run.phases                                                 # stick/slip phases, as the CLI reports them
+
+    ``u`` is a constant input (B's columns); a 1-D G is a column, a 1-D H or C a row. The dimensions, G's
+    rank and the number of laws are checked when it is made (hysim.ModelError names the problem).
+    """
+
+    def __init__(self, name, A, G, H, laws, B=None, C=None, D=None, u=None, states=None, units=None):
+        super().__init__(name, list(states or []), list(units or []), _matrix("A", A), _matrix("G", G), _matrix("H", H), list(laws),
+                         _matrix("B", B), _matrix("C", C), _matrix("D", D), _matrix("u", u, vector=True))
+
+    def simulate(self, x0, t_end=None, solver=None, progress=None, progress_interval=0.2, **options):
+        """Runs the inclusion from ``x0`` to ``t_end`` (default 10): ``solver="moreau"`` (default; h,
+        theta, law) or ``"event"`` (one law: its stick/slip automaton on CVODE; rtol, atol, ...).
+        Returns a :class:`Run`."""
+        if not (isinstance(progress_interval, (int, float)) and progress_interval > 0):
+            raise ArgumentError("progress_interval: must be a number > 0, got {!r}".format(progress_interval))
+        if progress is not None and not callable(progress):
+            raise ArgumentError("progress: must be callable as progress(t, events, steps)")
+        return Run(self._simulate(x0, t_end, solver, options, progress, float(progress_interval)))
+
+
+from . import laws  # noqa: E402
 from . import plot  # noqa: E402  (matplotlib is imported only when a plot is drawn)

@@ -133,6 +133,7 @@ py::dict design(const std::string& system, const py::object& objective, const py
 
 namespace hysim::python {
 void bind_user_automaton(py::module_& m);
+void bind_user_inclusion(py::module_& m);
 }
 
 PYBIND11_MODULE(_hysim, m) {
@@ -151,6 +152,7 @@ PYBIND11_MODULE(_hysim, m) {
     }
   });
   bind_user_automaton(m);
+  bind_user_inclusion(m);
   m.def("catalogue_json", [] { return runs::catalogue_json().dump(); }, "The catalogue's models as JSON text");
   m.def("simulate", &simulate, py::arg("model"), py::arg("solver"), py::arg("t_end"), py::arg("params"), py::arg("x0"), py::arg("options"),
         py::arg("progress"), py::arg("progress_interval_s"));

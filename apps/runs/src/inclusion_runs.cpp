@@ -151,10 +151,14 @@ HybridAutomaton stick_slip_automaton_of(const models::InclusionModel& model) {
   return models::stick_slip_automaton(model);
 }
 
+RunReport run_inclusion(const models::InclusionModel& model, const SimulateRequest& request) {
+  return request.solver == "moreau" ? run_moreau(model, request) : run_event_driven(model, request);
+}
+
 RunReport run_inclusion_model(const InclusionModelEntry& entry, const ParameterValues& parameters, const SimulateRequest& request) {
   models::InclusionModel model = entry.model(parameters);
   if (request.x0) model.x0 = *request.x0;
-  RunReport run = request.solver == "moreau" ? run_moreau(model, request) : run_event_driven(model, request);
+  RunReport run = run_inclusion(model, request);
   run.model = entry.name;
   run.states = entry.states;
   run.parameter_table = entry.parameters;

@@ -6,6 +6,7 @@
 
 #include "hysim/core/errors.hpp"
 #include "hysim/runs/complementarity_runs.hpp"
+#include "hysim/core/lure_inclusion.hpp"
 #include "hysim/runs/inclusion_runs.hpp"
 #include "hysim/runs/mechanical_runs.hpp"
 #include "hysim/runs/strict_numbers.hpp"
@@ -266,6 +267,25 @@ RunReport run_user_automaton(const HybridAutomaton& automaton, const std::string
   fill_event_driven_report(run, summary, automaton, ctx, request.rtol, request.atol);
   run.states = states;
   run.initial_state = x0;
+  return run;
+}
+
+RunReport run_user_inclusion(const models::InclusionModel& model, const std::vector<StateVariable>& states, const SimulateInput& input,
+                             std::function<void(double, long, long)> progress, double progress_interval_s) {
+  if (!input.x0) throw ArgumentError(fmt::format("--x0: {} needs an initial state ({})", model.name, models::describe_states(states)));
+  if (static_cast<int>(states.size()) != model.inclusion.state_dim())
+    throw ArgumentError(fmt::format("{}: {} state names for a state of dimension {}", model.name, states.size(), model.inclusion.state_dim()));
+  SimulateInput in = input;
+  if (!in.solver) in.solver = "moreau";
+  SimulateRequest request = make_request(in, ModelKind::inclusion, states, "");
+  request.progress = std::move(progress);
+  request.progress_interval_s = progress_interval_s;
+  models::InclusionModel run_model = model;
+  run_model.x0 = *request.x0;
+  RunReport run = run_inclusion(run_model, request);
+  run.model = model.name;
+  run.states = states;
+  run.initial_state = run_model.x0;
   return run;
 }
 

@@ -19,6 +19,10 @@
 
 namespace hysim::runs {
 
+/// Runs an inclusion model (the catalogue's or a user's) with request.solver ("moreau" or "event")
+/// from model.x0; the report's model, states and parameters are the caller's to fill.
+RunReport run_inclusion(const models::InclusionModel& model, const SimulateRequest& request);
+
 /// Runs the model with request.solver. Throws ArgumentError / ModelError for bad input.
 RunReport run_inclusion_model(const InclusionModelEntry& entry, const ParameterValues& parameters,
                               const SimulateRequest& request);

@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "hysim/core/hybrid_automaton.hpp"
+#include "hysim/models/inclusion_model.hpp"
 #include "hysim/runs/model_arguments.hpp"
 #include "hysim/runs/run_report.hpp"
 #include "hysim/runs/simulate_request.hpp"
@@ -66,5 +68,11 @@ RunReport run_user_automaton(const HybridAutomaton& automaton, const std::string
                              const SimulateInput& input, double default_t_end,
                              std::function<void(double, long, long)> progress = {}, double progress_interval_s = 2.0,
                              const std::string& initial_mode = "");
+
+/// A user's Lur'e inclusion (from Python's numpy matrices, say) run as a catalogue inclusion:
+/// --solver moreau (the default here) or event, the options checked as for an inclusion model of
+/// these states, --x0 required. The report's model is model.name.
+RunReport run_user_inclusion(const models::InclusionModel& model, const std::vector<StateVariable>& states, const SimulateInput& input,
+                             std::function<void(double, long, long)> progress = {}, double progress_interval_s = 2.0);
 
 }  // namespace hysim::runs
