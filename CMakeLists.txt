@@ -73,5 +73,8 @@ endif()
 if(HYSIM_BUILD_PYTHON AND NOT HYSIM_SANITIZE)
   add_subdirectory(python)
 endif()
+if(NOT HYSIM_SANITIZE)
+  add_subdirectory(docs)
+endif()
 
 include(hysimPackage)

@@ -11,6 +11,7 @@ packages=(
   python3                                   # the reproduction's closed-form checks
   python3-dev pybind11-dev                  # the Python package hysim (python/)
   python3-numpy python3-matplotlib python3-pytest  # its arrays, plots and tests
+  doxygen graphviz                          # the API reference (docs target, ctest docs_reference)
   libcsv-dev                                # experiment logs (RFC 4180 CSV)
   libopenmpi-dev openmpi-bin                # sweeps over MPI ranks
 )

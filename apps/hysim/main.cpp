@@ -70,7 +70,8 @@ int main(int argc, char** argv) {
   // Ctrl-C, SIGTERM, SIGHUP during a run: the output files reserved so far leave no temporaries.
   hysim::experiments::remove_output_temporaries_on_signals();
   const bool json = std::any_of(argv + 1, argv + argc, [](const char* a) { return std::string_view(a) == "--json"; });
-  CLI::App app{"hysim - hybrid and non-smooth dynamical systems: simulation and observer design"};
+  // Named "hysim" whatever the path it is run by, so usage lines read the same everywhere (docs/cli.md).
+  CLI::App app{"hysim - hybrid and non-smooth dynamical systems: simulation and observer design", "hysim"};
   app.require_subcommand(1);
   app.footer(
       "Exit codes:\n"

@@ -25,7 +25,7 @@ import numpy as _np
 from . import _hysim
 from ._hysim import ArgumentError, ModelError
 
-__all__ = ["ArgumentError", "ModelError", "Run", "Observation", "HybridModel", "Affine", "LureInclusion", "laws", "models", "model",
+__all__ = ["ArgumentError", "ModelError", "Run", "Observation", "HybridModel", "Simulator", "Affine", "LureInclusion", "laws", "models", "model",
            "simulate", "observe", "design", "plot"]
 
 
@@ -180,6 +180,29 @@ class HybridModel(_hysim.HybridModel):
         if progress is not None and not callable(progress):
             raise ArgumentError("progress: must be callable as progress(t, events, steps)")
         return Run(self._simulate(x0, t_end, mode or "", options, progress, float(progress_interval)))
+
+    def simulator(self, x0, t_end=None, mode=None, progress=None, progress_interval=0.2, **options):
+        """A persistent run from ``x0``, advanced in pieces up to its horizon ``t_end`` (default 1)::
+
+            sim = ball.simulator(x0=[1, 0], t_end=10)
+            sim.advance_to(2.0)            # {"status", "message", "t", "jumps", "steps", "python_calls"} of this call
+            sim.t, sim.x, sim.mode, sim.j  # where it stands
+            sim.set_state([1, 0])          # change the state (and mode) between calls; the run restarts there
+            sim.run()                      # the run so far as a Run
+
+        CVODE keeps its history between calls, so a run cut into pieces costs about what one run costs and
+        gives the same arc (plus a sample per piece). Options as :meth:`simulate`'s."""
+        if not (isinstance(progress_interval, (int, float)) and progress_interval > 0):
+            raise ArgumentError("progress_interval: must be a number > 0, got {!r}".format(progress_interval))
+        return Simulator(self, x0, t_end, mode or "", options, progress, float(progress_interval))
+
+
+class Simulator(_hysim.Simulator):
+    """A persistent run of a :class:`HybridModel` (made by :meth:`HybridModel.simulator`)."""
+
+    def run(self):
+        """The run so far (samples, events, report) as a :class:`Run`."""
+        return Run(self._run())
 
 
 def _matrix(name, value, vector=False):

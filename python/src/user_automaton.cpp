@@ -25,6 +25,7 @@
 #include "hysim/core/errors.hpp"
 #include "hysim/core/hybrid_automaton.hpp"
 #include "hysim/runs/simulate.hpp"
+#include "hysim/solvers/event_driven.hpp"
 
 namespace hysim::python {
 namespace {
@@ -171,6 +172,10 @@ class HybridModel {
 
   std::string dot() const { return automaton().to_dot(name_); }
 
+  const std::string& name() const { return name_; }
+  const std::vector<models::StateVariable>& states() const { return states_; }
+  long take_calls() { return counter_->calls.exchange(0); }
+
  private:
   std::string name_;
   std::vector<models::StateVariable> states_;
@@ -178,6 +183,73 @@ class HybridModel {
   std::vector<Mode> modes_;
   std::vector<Transition> transitions_;
   std::shared_ptr<CallCounter> counter_;
+};
+
+// A persistent run of a HybridModel (model.simulator(...)): an EventDrivenSimulator that keeps
+// CVODE's history between advance_to calls, and a state the caller may change between them.
+class Simulator {
+ public:
+  Simulator(HybridModel& model, const py::object& x0, const py::object& t_end, const std::string& mode, const py::dict& options,
+            const py::object& progress, double progress_interval_s)
+      : model_(&model), automaton_(model.automaton()), start_(start(model, automaton_, x0, t_end, mode, options, progress, progress_interval_s)),
+        simulator_(automaton_, start_.context, start_.options) {}
+
+  py::dict advance_to(double t) {
+    model_->take_calls();
+    const EventDrivenSummary* s = nullptr;
+    {
+      py::gil_scoped_release released;
+      s = &simulator_.advance_to(t);
+    }
+    py::dict d;
+    d["status"] = std::string(to_string(s->termination));
+    d["message"] = s->message;
+    d["t"] = simulator_.context().time();
+    d["jumps"] = s->jumps;
+    d["steps"] = s->steps;
+    d["python_calls"] = model_->take_calls();
+    return d;
+  }
+
+  double t() const { return simulator_.context().time(); }
+  Vector x() const { return simulator_.context().state(); }
+  std::string mode() const { return automaton_.mode(simulator_.context().mode()).name; }
+  int j() const { return simulator_.context().jump_index(); }
+  double t_end() const { return simulator_.options().t_end; }
+
+  // A new state (and mode) between calls: the next advance_to restarts CVODE there, as at a jump.
+  void set_state(const Vector& x, const std::string& mode) {
+    if (x.size() != automaton_.state_dim())
+      throw ArgumentError(fmt::format("set_state: {} entries; the state has {}", x.size(), automaton_.state_dim()));
+    if (!x.allFinite()) throw ArgumentError("set_state: the state has a non-finite entry");
+    Context& ctx = simulator_.mutable_context();
+    if (!mode.empty()) ctx.set_mode(automaton_.mode_id(mode));
+    ctx.set_state(x);
+  }
+
+  py::dict run() const {
+    return run_dict(runs::user_automaton_report(automaton_, model_->name(), model_->states(), start_, simulator_.summary(),
+                                                simulator_.context(), simulator_.arc()));
+  }
+
+ private:
+  // The context must be made by the automaton the simulator runs (automaton_, built once).
+  static runs::UserAutomatonStart start(HybridModel& model, const HybridAutomaton& ha, const py::object& x0, const py::object& t_end,
+                                        const std::string& mode, const py::dict& options, const py::object& progress,
+                                        double progress_interval_s) {
+    runs::SimulateInput in;
+    in.model = model.name();
+    in.t_end = option_text("t_end", t_end);
+    if (!x0.is_none()) in.x0 = number_list_text("x0", x0);
+    apply_options(in, options, "x0, t_end, mode, progress");
+    in.samples_wanted = true;
+    return runs::start_user_automaton(ha, model.name(), model.states(), in, 1.0, ProgressBridge(progress), progress_interval_s, mode);
+  }
+
+  HybridModel* model_;  // kept alive by the Python object (py::keep_alive)
+  HybridAutomaton automaton_;
+  runs::UserAutomatonStart start_;
+  EventDrivenSimulator simulator_;
 };
 
 }  // namespace
@@ -197,6 +269,17 @@ void bind_user_automaton(py::module_& m) {
            py::arg("guard_dim") = 1, py::arg("direction") = "either", py::arg("reset") = py::none(), py::arg("priority") = 0)
       .def("_simulate", &HybridModel::simulate)
       .def("dot", &HybridModel::dot);
+  py::class_<Simulator>(m, "Simulator")
+      .def(py::init<HybridModel&, const py::object&, const py::object&, const std::string&, const py::dict&, const py::object&, double>(),
+           py::keep_alive<1, 2>())
+      .def("advance_to", &Simulator::advance_to, py::arg("t"))
+      .def_property_readonly("t", &Simulator::t)
+      .def_property_readonly("x", &Simulator::x)
+      .def_property_readonly("mode", &Simulator::mode)
+      .def_property_readonly("j", &Simulator::j)
+      .def_property_readonly("t_end", &Simulator::t_end)
+      .def("set_state", &Simulator::set_state, py::arg("x"), py::arg("mode") = "")
+      .def("_run", &Simulator::run);
 }
 
 }  // namespace hysim::python

@@ -127,3 +127,32 @@ def test_a_transition_to_an_unknown_mode_is_refused_when_built():
     m.add_transition("out", "only", "nowhere", guard=lambda t, x, u: x[0])
     with pytest.raises(hysim.ModelError, match="unknown target mode 'nowhere'"):
         m.simulate(x0=[1.0, 0.0])
+
+
+def test_a_persistent_run_in_pieces_gives_the_run_in_one_piece():
+    whole = python_ball().simulate(x0=[1.0, 0.0], t_end=2.5)
+    sim = python_ball().simulator(x0=[1.0, 0.0], t_end=2.5)
+    assert sim.t == 0.0 and sim.mode == "flight" and sim.t_end == 2.5
+    for t in (0.5, 1.0, 1.7, 2.5):
+        step = sim.advance_to(t)
+        assert step["status"] == "reached_end_time" and sim.t == t
+        assert step["python_calls"] > 0
+    pieces = sim.run()
+    assert [e["t"] for e in pieces.events] == pytest.approx([e["t"] for e in whole.events], rel=1e-12)
+    assert pieces.final_state["h"] == pytest.approx(whole.final_state["h"], rel=1e-9, abs=1e-12)
+    assert sim.j == len(whole.events)
+    with pytest.raises(hysim.ArgumentError):
+        sim.advance_to(3.0)  # past the horizon
+
+
+def test_a_persistent_run_restarts_from_a_state_set_between_calls():
+    sim = python_ball().simulator(x0=[1.0, 0.0], t_end=5)
+    sim.advance_to(0.2)
+    sim.set_state([2.0, 0.0])  # lifted to 2 m at rest at t = 0.2
+    sim.advance_to(5)
+    first = sim.run().events[0]
+    assert first["t"] == pytest.approx(0.2 + math.sqrt(2 * 2.0 / G), rel=1e-7)
+    with pytest.raises(hysim.ArgumentError, match="1 entries; the state has 2"):
+        sim.set_state([1.0])
+    with pytest.raises(hysim.ArgumentError, match="non-finite"):
+        sim.set_state([float("nan"), 0.0])

@@ -240,10 +240,10 @@ RunReport run_simulation(const SimulatePlan& plan) {
   throw std::logic_error("run_simulation: unknown model kind");
 }
 
-RunReport run_user_automaton(const HybridAutomaton& automaton, const std::string& name, const std::vector<StateVariable>& states,
-                             const SimulateInput& input, double default_t_end,
-                             std::function<void(double, long, long)> progress, double progress_interval_s,
-                             const std::string& initial_mode) {
+UserAutomatonStart start_user_automaton(const HybridAutomaton& automaton, const std::string& name, const std::vector<StateVariable>& states,
+                                        const SimulateInput& input, double default_t_end,
+                                        std::function<void(double, long, long)> progress, double progress_interval_s,
+                                        const std::string& initial_mode) {
   if (!input.x0) throw ArgumentError(fmt::format("--x0: {} needs an initial state ({})", name, models::describe_states(states)));
   if (static_cast<int>(states.size()) != automaton.state_dim())
     throw ArgumentError(fmt::format("{}: {} state names for a state of dimension {}", name, states.size(), automaton.state_dim()));
@@ -260,14 +260,30 @@ RunReport run_user_automaton(const HybridAutomaton& automaton, const std::string
       throw ArgumentError(fmt::format("--x0: {}: {}", name, e.what()));
     }
   }();
-  const EventDrivenOptions options = event_driven_options(request, default_t_end);
+  EventDrivenOptions options = event_driven_options(request, default_t_end);
+  return UserAutomatonStart{std::move(ctx), std::move(options), std::move(request)};
+}
+
+RunReport user_automaton_report(const HybridAutomaton& automaton, const std::string& name, const std::vector<StateVariable>& states,
+                                const UserAutomatonStart& start, const EventDrivenSummary& summary, const Context& ctx, HybridArc arc) {
   RunReport run;
-  const EventDrivenSummary summary = simulate_event_driven(automaton, ctx, options, run.arc);
+  run.arc = std::move(arc);
   run.model = name;
-  fill_event_driven_report(run, summary, automaton, ctx, request.rtol, request.atol);
+  fill_event_driven_report(run, summary, automaton, ctx, start.request.rtol, start.request.atol);
   run.states = states;
-  run.initial_state = x0;
+  run.initial_state = *start.request.x0;
   return run;
+}
+
+RunReport run_user_automaton(const HybridAutomaton& automaton, const std::string& name, const std::vector<StateVariable>& states,
+                             const SimulateInput& input, double default_t_end,
+                             std::function<void(double, long, long)> progress, double progress_interval_s,
+                             const std::string& initial_mode) {
+  UserAutomatonStart start =
+      start_user_automaton(automaton, name, states, input, default_t_end, std::move(progress), progress_interval_s, initial_mode);
+  HybridArc arc;
+  const EventDrivenSummary summary = simulate_event_driven(automaton, start.context, start.options, arc);
+  return user_automaton_report(automaton, name, states, start, summary, start.context, std::move(arc));
 }
 
 RunReport run_user_inclusion(const models::InclusionModel& model, const std::vector<StateVariable>& states, const SimulateInput& input,

@@ -67,10 +67,11 @@ double settling_time(std::span<const double> times, std::span<const double> valu
 /// arc was not made with this map (or the component or separator is wrong), and reading it anyway
 /// would report no stick phase at all.
 struct StickInterval {
-  double entry = 0.0;
+  double entry = 0.0;  ///< time of the first sample in the stick mode (the arc's start for a phase that starts the run)
   double exit = 0.0;  ///< the arc's end when still stuck there (then `closed` is false)
-  bool closed = true;
+  bool closed = true;  ///< false: the arc ends in this stick phase, so `exit` is no slip entry
 };
+/// The stick phases of `contact` along `arc`, in time order (see StickInterval above).
 std::vector<StickInterval> stick_intervals(const HybridArc& arc, const ScalarSetValuedMap& contact,
                                            std::size_t component = 0, char separator = '\0');
 
@@ -80,11 +81,14 @@ std::vector<StickInterval> stick_intervals(const HybridArc& arc, const ScalarSet
 /// stick_intervals.
 struct StickSlipCycle {
   bool complete = false;       ///< false: fewer than two stick entries with the first one closed
-  double period_s = 0.0;
-  double stick_duration_s = 0.0;
+  double period_s = 0.0;          ///< time between the entries of the last two entered stick phases [s]; 0 unless complete
+  double stick_duration_s = 0.0;  ///< exit - entry of the first of those two stick phases [s]; 0 unless complete
   double cycle_start_s = 0.0;  ///< entry time of the cycle's stick phase
+  /// Every stick entry time of the run, in time order, a phase that starts the run included; stick_exits holds the
+  /// exits of the closed phases only, so it is one shorter when the run ends stuck.
   std::vector<double> stick_entries, stick_exits;  ///< every stick entry / exit time of the run
 };
+/// The last complete stick-slip cycle of `contact` along `arc` (see StickSlipCycle above).
 StickSlipCycle last_stick_slip_cycle(const HybridArc& arc, const ScalarSetValuedMap& contact,
                                      std::size_t component = 0, char separator = '\0');
 

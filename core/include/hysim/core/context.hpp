@@ -19,20 +19,30 @@ namespace hysim {
 
 class HybridAutomaton;
 
+/// The mutable state (t, j, q, x, u) of one run of a HybridAutomaton, made by HybridAutomaton::make_context and
+/// advanced in place by a solver.
 class Context {
  public:
+  /// The current time t (in the model's time unit).
   double time() const { return time_; }
+  /// The jump counter j: the number of jumps so far (the event-driven solver adds one per transition fired).
   int jump_index() const { return jump_index_; }
+  /// The active mode q, a ModeId of the automaton that made this context.
   ModeId mode() const { return mode_; }
+  /// The current state x, with the automaton's state_dim() entries.
   const Vector& state() const { return state_; }
+  /// The input signal u(t) set by set_input or make_context; empty means u = 0.
   const InputSignal& input() const { return input_; }
+  /// The number of input entries u(t) has: the automaton's input_dim().
   int input_dim() const { return input_dim_; }
 
   /// Throws ArgumentError if `x` has the wrong size or a non-finite entry.
   void set_state(const Vector& x);
+  /// Moves the run to time t; throws ArgumentError if t is not finite.
   void set_time(double t);
   /// Throws ArgumentError if `mode` is out of range for the automaton that made this context.
   void set_mode(ModeId mode);
+  /// Sets the jump counter (unchecked); the event-driven solver writes back the j it reached.
   void set_jump_index(int j) { jump_index_ = j; }
   /// An empty signal means u(t) = 0. `time_scale` is the input contract's (input.hpp): the
   /// event-driven solver samples every guard of a system with inputs at least every time_scale

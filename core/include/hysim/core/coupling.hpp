@@ -46,6 +46,9 @@ namespace hysim {
 /// The outputs of the components evaluated so far, for an input wiring to read.
 class ComponentOutputs {
  public:
+  /// A view, made by the product automaton for each input evaluation: component k's output is data[offsets[k],
+  /// offsets[k + 1]) (offsets ends with the total), the first `available` components are evaluated, and `reader` is
+  /// the component whose input reads them (named in the error). Nothing is copied: the arguments must outlive the view.
   ComponentOutputs(const double* data, const std::vector<int>& offsets, const std::vector<std::string>& names,
                    std::size_t available, std::size_t reader)
       : data_(data), offsets_(offsets), names_(names), available_(available), reader_(reader) {}
@@ -64,9 +67,10 @@ class ComponentOutputs {
 using InputWiring =
     std::function<void(double t, ConstVectorRef external_input, const ComponentOutputs& outputs, VectorRef input)>;
 
+/// One part of a coupled system for couple(): a named automaton and the wiring of its input.
 struct Component {
-  std::string name;
-  HybridAutomaton automaton;
+  std::string name;           ///< non-empty, unique, without '.': the prefix of its event labels ("plant.impact")
+  HybridAutomaton automaton;  ///< the component's own automaton; its state is one block of the product state
   /// Empty: a component without inputs gets none, one whose input_dim equals the external input
   /// dimension gets the external input.
   InputWiring input = {};
@@ -77,22 +81,31 @@ struct Component {
 /// ArgumentError listing the components.
 class CouplingLayout {
  public:
+  /// The number of components, in couple()'s order.
   std::size_t component_count() const { return names_.size(); }
+  /// The name of component k (std::out_of_range for an unknown k).
   const std::string& name(std::size_t k) const { return names_.at(k); }
+  /// The index of the named component; throws ArgumentError listing the components for an unknown name.
   std::size_t index(std::string_view component) const;
+  /// The first entry of component k's block in the stacked state (std::out_of_range for an unknown k).
   int state_offset(std::size_t k) const { return state_offset_.at(k); }
+  /// The size of component k's block: its automaton's state_dim() (std::out_of_range for an unknown k).
   int state_dim(std::size_t k) const { return state_dim_.at(k); }
 
   /// Component k's (or the named component's) block of a stacked state x.
   Eigen::VectorBlock<const Vector> state(const Vector& x, std::size_t k) const;
+  /// The named component's block of a stacked state x.
   Eigen::VectorBlock<const Vector> state(const Vector& x, std::string_view component) const {
     return state(x, index(component));
   }
+  /// Component k's block of a stacked state x, writable. Throws ArgumentError if x is not the product's size.
   Eigen::VectorBlock<Vector> state(Vector& x, std::size_t k) const;
+  /// The named component's block of a stacked state x, writable.
   Eigen::VectorBlock<Vector> state(Vector& x, std::string_view component) const { return state(x, index(component)); }
 
   /// The mode of component k in product mode `product` (a ModeId of that component's automaton).
   ModeId component_mode(ModeId product, std::size_t k) const;
+  /// The name of the named component's mode in product mode `product` (e.g. "mode2").
   const std::string& component_mode_name(ModeId product, std::string_view component) const;
   /// The label of component k's transition in the product's event log: "name.transition".
   std::string event_label(std::size_t k, std::string_view transition) const;
@@ -115,8 +128,8 @@ class CouplingLayout {
 
 /// The product automaton and where its components live in it.
 struct CoupledAutomaton {
-  HybridAutomaton automaton;
-  CouplingLayout layout;
+  HybridAutomaton automaton;  ///< the product: modes "a|b", stacked state, input of external_input_dim entries
+  CouplingLayout layout;      ///< where each component's state block and mode are in `automaton`
 };
 
 /// Builds the product automaton. Throws ModelError for empty or duplicate component names, a name

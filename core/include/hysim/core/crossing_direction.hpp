@@ -10,6 +10,7 @@ namespace hysim {
 ///   either:  both.
 enum class CrossingDirection { rising, falling, either };
 
+/// "rising", "falling" or "either" (the names crossing_direction_from_string parses); "unknown" for a value outside the enumeration.
 std::string_view to_string(CrossingDirection direction);
 /// Parses "rising", "falling" or "either"; std::nullopt for anything else.
 std::optional<CrossingDirection> crossing_direction_from_string(std::string_view text);

@@ -55,17 +55,23 @@ namespace hysim {
 class Context;
 
 // (t, x, u, out): see model_function.hpp for why these are not plain std::function.
+/// A mode's flow f_q: flow(t, x, u, xdot) writes xdot = f_q(t, x, u).
 using FlowFunction = ModelFunction<model_function_roles::Flow, double, ConstVectorRef, ConstVectorRef, VectorRef>;
+/// A mode's flow Jacobian: jacobian(t, x, u, dfdx) writes df_q/dx (state_dim x state_dim).
 using FlowJacobian = ModelFunction<model_function_roles::Jacobian, double, ConstVectorRef, ConstVectorRef, MatrixRef>;
+/// A transition's guard: guard(t, x, u, g) writes g (Transition::guard_dim components).
 using GuardFunction = ModelFunction<model_function_roles::Guard, double, ConstVectorRef, ConstVectorRef, VectorRef>;
+/// A transition's reset: reset(t, x_minus, u, x_plus) writes the state after the jump.
 using ResetMap = ModelFunction<model_function_roles::Reset, double, ConstVectorRef, ConstVectorRef, VectorRef>;
+/// A mode's invariant: invariant(t, x, u, c) writes c (Mode::invariant_dim components, all >= 0 inside).
 using InvariantFunction = ModelFunction<model_function_roles::Invariant, double, ConstVectorRef, ConstVectorRef, VectorRef>;
+/// An output h: output(t, x, u, y) writes y = h(t, x, u) (HybridAutomaton::output_dim() components).
 using OutputFunction = ModelFunction<model_function_roles::Output, double, ConstVectorRef, ConstVectorRef, VectorRef>;
 
 /// One discrete mode: its flow, and optionally the flow's Jacobian df/dx and an invariant.
 struct Mode {
-  std::string name;
-  FlowFunction flow = {};
+  std::string name;                ///< non-empty and unique in the automaton: how transitions, make_context and arcs name it
+  FlowFunction flow = {};          ///< f_q: flow(t, x, u, xdot) writes xdot; required
   FlowJacobian jacobian = {};      ///< empty: solvers use difference quotients
   InvariantFunction invariant = {};  ///< empty: the whole state space
   int invariant_dim = 0;           ///< number of components of the invariant function
@@ -75,11 +81,11 @@ struct Mode {
 /// One edge of the mode graph.
 struct Transition {
   std::string name;  ///< also the guard's name in event logs
-  std::string from;
-  std::string to;
-  GuardFunction guard = {};
-  int guard_dim = 1;
-  CrossingDirection direction = CrossingDirection::either;
+  std::string from;           ///< name of the source mode
+  std::string to;             ///< name of the target mode (may be `from`: a self-loop, as the bouncing ball's impact)
+  GuardFunction guard = {};   ///< guard(t, x, u, g) writes g in R^guard_dim; required unless time-triggered, then empty
+  int guard_dim = 1;          ///< number of guard components (>= 1); each one is a root function of the source mode
+  CrossingDirection direction = CrossingDirection::either;  ///< which zero crossings of a guard component fire it
   ResetMap reset = {};  ///< empty: identity
   /// When several guards are found crossing at the same time, the transition with the highest
   /// priority fires; equal priorities go by declaration order (earlier first).
@@ -92,33 +98,46 @@ struct Transition {
   /// while its source mode is active, without a guard or root-finding (a sampler, a zero-order
   /// hold, a digital observer's update). `guard` must then be empty.
   double period = 0.0;
-  double phase = 0.0;
+  double phase = 0.0;  ///< of a time-triggered transition: the offset of its firing times phase + k period (finite)
 
+  /// True for a time-triggered transition (period > 0), which fires on the clock instead of by a guard.
   bool time_triggered() const { return period > 0.0; }
 };
 
+/// An immutable hybrid automaton: modes, transitions and an optional output, made by a Builder (see above).
 class HybridAutomaton {
  public:
   class Builder;
 
+  /// The dimension n of the state x (>= 1).
   int state_dim() const { return state_dim_; }
+  /// The dimension of the input u(t) (0: no input).
   int input_dim() const { return input_dim_; }
+  /// The dimension of the output y (0: no output, Builder::set_output not called).
   int output_dim() const { return output_dim_; }
 
+  /// The number of modes; ModeIds run from 0 to mode_count() - 1 in the order they were added.
   std::size_t mode_count() const { return modes_.size(); }
+  /// The mode with this ModeId (std::out_of_range for an unknown one).
   const Mode& mode(ModeId id) const { return modes_.at(id); }
   /// Throws ModelError listing the valid names if `name` is not a mode.
   ModeId mode_id(std::string_view name) const;
+  /// The mode names, indexed by ModeId (a new vector on each call).
   std::vector<std::string> mode_names() const;
 
+  /// The number of transitions; TransitionIds run from 0 in the order they were added.
   std::size_t transition_count() const { return transitions_.size(); }
+  /// The transition with this TransitionId (std::out_of_range for an unknown one).
   const Transition& transition(TransitionId id) const { return transitions_.at(id); }
+  /// The ModeId of the transition's source mode (its `from`).
   ModeId transition_source(TransitionId id) const { return sources_.at(id); }
+  /// The ModeId of the transition's target mode (its `to`).
   ModeId transition_target(TransitionId id) const { return targets_.at(id); }
   /// The transitions leaving `mode`, highest priority first (the order solvers resolve ties in).
   std::span<const TransitionId> transitions_from(ModeId mode) const { return outgoing_.at(mode); }
   /// Sum of guard_dim over transitions_from(mode): the number of root functions in that mode.
   int guard_dim(ModeId mode) const { return guard_dims_.at(mode); }
+  /// The largest guard_dim(mode) over all modes (0 without transitions): the root functions a solver makes room for.
   int max_guard_dim() const { return max_guard_dim_; }
 
   /// The mode graph: modes are vertices, transitions are edges (vertex/edge index = ModeId/TransitionId).
@@ -183,9 +202,13 @@ class HybridAutomaton {
 /// Collects modes and transitions, then validates them all at once in build().
 class HybridAutomaton::Builder {
  public:
+  /// A builder for an automaton with `state_dim` states and `input_dim` inputs; throws ModelError for
+  /// state_dim < 1 or input_dim < 0.
   explicit Builder(int state_dim, int input_dim = 0);
 
+  /// Adds a mode (its ModeId is the number of modes added before it); build() checks it.
   Builder& add_mode(Mode mode);
+  /// Adds a transition; its modes are looked up by name in build(), so they may be added after it.
   Builder& add_transition(Transition transition);
   /// An output y = h(t, x, u) in R^output_dim shared by all modes (a mode's own output overrides it).
   /// Without a function every mode must define its own output.

@@ -36,10 +36,12 @@ using InputSignal = ModelFunction<model_function_roles::Input, double, VectorRef
 
 /// u(t) = value for all t: the input of most inclusion examples (a belt speed, a motor voltage).
 struct ConstantInput {
-  Vector value;
+  Vector value;  ///< the constant u, input_dim() entries
+  /// Writes `value` into `out`, whatever the time.
   void operator()(double, VectorRef out) const { out = value; }
 };
 
+/// The signal u(t) = u, wrapped as a ConstantInput so that is_constant_input recognises it.
 inline InputSignal constant_input(Vector u) { return ConstantInput{std::move(u)}; }
 
 /// True for an empty signal (u = 0) and for a ConstantInput.

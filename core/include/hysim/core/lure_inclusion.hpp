@@ -23,13 +23,18 @@
 
 namespace hysim {
 
+/// A Lur'e inclusion xdot in A x + B u - G rho(H x + D u): its linear part and its set-valued map, which every paradigm converts.
 struct LureInclusion {
-  LureSystem system = {};
+  LureSystem system = {};  ///< the linear part: A, B, C, G, H and the feedthrough D
   DiagonalMap map = {};  ///< rho = rho_1 x ... x rho_l, one component per column of G
 
+  /// n, the system's state dimension.
   int state_dim() const { return system.state_dim(); }
+  /// m, the system's input dimension.
   int input_dim() const { return system.input_dim(); }
+  /// p, the system's output dimension.
   int output_dim() const { return system.output_dim(); }
+  /// l, the number of multipliers: columns of G, and components the map must have.
   int multiplier_dim() const { return system.multiplier_dim(); }
 
   /// Throws ModelError naming the first problem: the system's own (LureSystem::validate, whose

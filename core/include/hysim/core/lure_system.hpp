@@ -13,6 +13,7 @@
 
 namespace hysim {
 
+/// The linear part (A, B, C, G, H, D) of a Lur'e system with set-valued feedback (see above).
 struct LureSystem {
   // Every member has a default, so a designated initializer may leave out what a system does
   // not have (no input, no output, no feedthrough) without -Wmissing-field-initializers.
@@ -23,9 +24,13 @@ struct LureSystem {
   Matrix H = {};  ///< l x n
   Matrix D = {};  ///< l x m; empty means zero
 
+  /// n, the rows of A.
   int state_dim() const { return static_cast<int>(A.rows()); }
+  /// m, the columns of B (0: no input).
   int input_dim() const { return static_cast<int>(B.cols()); }
+  /// p, the rows of C (0: no output).
   int output_dim() const { return static_cast<int>(C.rows()); }
+  /// l, the columns of G: the dimension of the multiplier rho(H x + D u).
   int multiplier_dim() const { return static_cast<int>(G.cols()); }
 
   /// Throws ModelError naming the first inconsistent matrix (dimensions, NaN/Inf, rank of G).

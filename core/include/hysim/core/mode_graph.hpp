@@ -8,16 +8,20 @@
 
 namespace hysim {
 
+/// The property of a mode graph vertex: the mode it stands for.
 struct ModeVertex {
-  std::string name;
+  std::string name;  ///< the mode's name (Mode::name)
 };
 
+/// The property of a mode graph edge: the transition it stands for.
 struct TransitionEdge {
-  std::string guard;
-  CrossingDirection direction = CrossingDirection::either;
+  std::string guard;  ///< the transition's name (Transition::name), which is also its guard's name in event logs
+  CrossingDirection direction = CrossingDirection::either;  ///< the transition's crossing direction
   std::size_t transition = 0;  ///< TransitionId in the automaton
 };
 
+/// Bidirectional Boost.Graph adjacency_list of an automaton: vertex descriptor = ModeId (modes in declaration order), one edge
+/// per transition with TransitionEdge as its property (its `transition` is the TransitionId); self-loops and parallel edges allowed.
 using ModeGraph = boost::adjacency_list<boost::vecS, boost::vecS, boost::bidirectionalS, ModeVertex, TransitionEdge>;
 
 }  // namespace hysim

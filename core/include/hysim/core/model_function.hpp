@@ -79,7 +79,9 @@ class ModelFunction : public std::function<void(Args...)> {
 
  public:
   ModelFunction() noexcept = default;
+  /// An empty function, as std::function's: lets a model write `.jacobian = nullptr`.
   ModelFunction(std::nullptr_t) noexcept {}
+  /// Wraps the callable f once Role::check<F>() and the no-copy check have passed at compile time.
   template <class F>
     requires(!std::is_same_v<std::remove_cvref_t<F>, ModelFunction>)
   ModelFunction(F&& f) {  // NOLINT: implicit, as std::function's
@@ -95,75 +97,97 @@ class ModelFunction : public std::function<void(Args...)> {
 
 namespace model_function_roles {
 
+/// The role of a mode's flow, called as flow(t, x, u, xdot): ModelFunction's signature check for it.
 struct Flow {
+  /// Fails to compile, with a message spelling out the signature, unless F can be called as flow(t, x, u, xdot).
   template <class F>
   static constexpr void check() {
     static_assert(std::is_invocable_v<F&, double, ConstVectorRef, ConstVectorRef, VectorRef>,
                   "hysim: a mode's flow is called as flow(double t, ConstVectorRef x, ConstVectorRef u, VectorRef xdot)");
   }
 };
+/// The role of a mode's Jacobian df/dx, called as jacobian(t, x, u, dfdx): ModelFunction's signature check for it.
 struct Jacobian {
+  /// Fails to compile, with a message spelling out the signature, unless F can be called as jacobian(t, x, u, dfdx).
   template <class F>
   static constexpr void check() {
     static_assert(std::is_invocable_v<F&, double, ConstVectorRef, ConstVectorRef, MatrixRef>,
                   "hysim: a mode's jacobian is called as jacobian(double t, ConstVectorRef x, ConstVectorRef u, MatrixRef dfdx)");
   }
 };
+/// The role of a transition's guard, called as guard(t, x, u, g): ModelFunction's signature check for it.
 struct Guard {
+  /// Fails to compile, with a message spelling out the signature, unless F can be called as guard(t, x, u, g).
   template <class F>
   static constexpr void check() {
     static_assert(std::is_invocable_v<F&, double, ConstVectorRef, ConstVectorRef, VectorRef>,
                   "hysim: a transition's guard is called as guard(double t, ConstVectorRef x, ConstVectorRef u, VectorRef g)");
   }
 };
+/// The role of a transition's reset, called as reset(t, x_minus, u, x_plus): ModelFunction's signature check for it.
 struct Reset {
+  /// Fails to compile, with a message spelling out the signature, unless F can be called as reset(t, x_minus, u, x_plus).
   template <class F>
   static constexpr void check() {
     static_assert(std::is_invocable_v<F&, double, ConstVectorRef, ConstVectorRef, VectorRef>,
                   "hysim: a transition's reset is called as reset(double t, ConstVectorRef x_minus, ConstVectorRef u, VectorRef x_plus)");
   }
 };
+/// The role of a mode's invariant, called as invariant(t, x, u, c): ModelFunction's signature check for it.
 struct Invariant {
+  /// Fails to compile, with a message spelling out the signature, unless F can be called as invariant(t, x, u, c).
   template <class F>
   static constexpr void check() {
     static_assert(std::is_invocable_v<F&, double, ConstVectorRef, ConstVectorRef, VectorRef>,
                   "hysim: a mode's invariant is called as invariant(double t, ConstVectorRef x, ConstVectorRef u, VectorRef c)");
   }
 };
+/// The role of an output, called as output(t, x, u, y): ModelFunction's signature check for it.
 struct Output {
+  /// Fails to compile, with a message spelling out the signature, unless F can be called as output(t, x, u, y).
   template <class F>
   static constexpr void check() {
     static_assert(std::is_invocable_v<F&, double, ConstVectorRef, ConstVectorRef, VectorRef>,
                   "hysim: an output is called as output(double t, ConstVectorRef x, ConstVectorRef u, VectorRef y)");
   }
 };
+/// The role of an input signal, called as input(t, u): ModelFunction's signature check for it.
 struct Input {
+  /// Fails to compile, with a message spelling out the signature, unless F can be called as input(t, u).
   template <class F>
   static constexpr void check() {
     static_assert(std::is_invocable_v<F&, double, VectorRef>, "hysim: an input signal is called as input(double t, VectorRef u)");
   }
 };
 
+/// The role of a Lagrangian system's mass matrix, called as mass(q, M): ModelFunction's signature check for it.
 struct MassMatrix {
+  /// Fails to compile, with a message spelling out the signature, unless F can be called as mass(q, M).
   template <class F>
   static constexpr void check() {
     static_assert(std::is_invocable_v<F&, ConstVectorRef, MatrixRef>, "hysim: a mass matrix is called as mass(ConstVectorRef q, MatrixRef M)");
   }
 };
+/// The role of a Lagrangian system's generalised force, called as force(t, q, v, f): ModelFunction's signature check for it.
 struct GeneralizedForce {
+  /// Fails to compile, with a message spelling out the signature, unless F can be called as force(t, q, v, f).
   template <class F>
   static constexpr void check() {
     static_assert(std::is_invocable_v<F&, double, ConstVectorRef, ConstVectorRef, VectorRef>,
                   "hysim: a generalised force is called as force(double t, ConstVectorRef q, ConstVectorRef v, VectorRef f)");
   }
 };
+/// The role of a Lagrangian system's contact gaps, called as gaps(q, g): ModelFunction's signature check for it.
 struct ContactGaps {
+  /// Fails to compile, with a message spelling out the signature, unless F can be called as gaps(q, g).
   template <class F>
   static constexpr void check() {
     static_assert(std::is_invocable_v<F&, ConstVectorRef, VectorRef>, "hysim: contact gaps are called as gaps(ConstVectorRef q, VectorRef g)");
   }
 };
+/// The role of a Lagrangian system's gap gradients (or tangents), called as gradients(q, W): ModelFunction's signature check for it.
 struct ContactGradients {
+  /// Fails to compile, with a message spelling out the signature, unless F can be called as gradients(q, W).
   template <class F>
   static constexpr void check() {
     static_assert(std::is_invocable_v<F&, ConstVectorRef, MatrixRef>,

@@ -45,8 +45,11 @@ struct BimodalPwlSystem {
   Matrix C;   ///< p x n
   Vector H;   ///< n, normal of the switching plane
 
+  /// n, the rows of A1.
   int state_dim() const { return static_cast<int>(A1.rows()); }
+  /// m, the columns of B.
   int input_dim() const { return static_cast<int>(B.cols()); }
+  /// p, the rows of C.
   int output_dim() const { return static_cast<int>(C.rows()); }
 
   /// Throws ModelError for inconsistent dimensions, non-finite entries, or a vector field that is
@@ -59,9 +62,10 @@ struct BimodalPwlSystem {
 struct PwlBoundary {
   int mode_a = 0;  ///< on the side H^T x <= 0
   int mode_b = 1;  ///< on the side H^T x > 0
-  Vector H;
+  Vector H;        ///< n, the normal of the plane (non-zero), pointing into mode_b's side
 };
 
+/// N linear modes xdot = A_j x + B u, y = C x, in regions cut out by the boundaries: the PWL description every paradigm converts.
 struct PwlSystem {
   std::vector<Matrix> A;                ///< one n x n matrix per mode
   Matrix B;                             ///< n x m (may have 0 columns)
@@ -73,9 +77,13 @@ struct PwlSystem {
   /// Validates `system` first.
   static PwlSystem from(const BimodalPwlSystem& system);
 
+  /// N, the number of matrices in A.
   int mode_count() const { return static_cast<int>(A.size()); }
+  /// n, the rows of the first A (0 without modes).
   int state_dim() const { return A.empty() ? 0 : static_cast<int>(A.front().rows()); }
+  /// m, the columns of B (0: no input).
   int input_dim() const { return static_cast<int>(B.cols()); }
+  /// p, the rows of C.
   int output_dim() const { return static_cast<int>(C.rows()); }
   /// mode_names[j], or "mode<j+1>" when no names were given.
   std::string mode_name(int j) const;

@@ -36,10 +36,11 @@ struct StateErrorOptions {
   double skip_near_events = 0.0;
 };
 
+/// The result of max_state_error: the largest state difference, where it is, and how many grid times went into it.
 struct StateError {
   double max = 0.0;  ///< largest max-norm |x_run(t) - x_reference(t)| over the compared grid times
   double at = std::numeric_limits<double>::quiet_NaN();  ///< the grid time where it is reached (NaN: none compared)
-  std::size_t compared = 0;
+  std::size_t compared = 0;  ///< grid times at which the two states were compared
   std::size_t skipped = 0;  ///< grid times left out by skip_near_events
 };
 
@@ -59,12 +60,14 @@ struct EventPair {
   std::size_t reference = 0;  ///< index into reference.events()
   double gap = 0.0;           ///< t_run - t_reference
 };
+/// The result of match_events: the event pairs and the events of either run without a partner.
 struct EventMatch {
   std::vector<EventPair> pairs;                  ///< in the reference's order
   std::vector<std::size_t> unmatched_run;        ///< run events with no partner (extra events)
   std::vector<std::size_t> unmatched_reference;  ///< reference events with no partner (missed events)
   double max_gap = 0.0;         ///< largest |gap| over the pairs (0 when there are none)
   bool same_sequence = false;   ///< both logs list the same labels in the same order (times aside)
+  /// True if every event of both runs has a partner: nothing missed, nothing extra.
   bool complete() const { return unmatched_run.empty() && unmatched_reference.empty(); }
 };
 

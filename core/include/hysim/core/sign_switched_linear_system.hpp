@@ -23,6 +23,7 @@
 
 namespace hysim {
 
+/// Linear dynamics x' = A[q] x + b u switched by the signs of H_i^T x: what the exact PWL solver propagates (see above).
 struct SignSwitchedLinearSystem {
   std::vector<Vector> planes;           ///< H_i, k of them
   std::vector<Matrix> A;                ///< 2^k matrices, n x n
@@ -31,6 +32,7 @@ struct SignSwitchedLinearSystem {
   std::vector<std::string> rising_labels;   ///< per plane: H_i^T x crosses 0 upwards
   std::vector<std::string> falling_labels;  ///< per plane: downwards
 
+  /// n, the entries of b.
   int state_dim() const { return static_cast<int>(b.size()); }
   /// Throws ModelError naming the culprit: sizes, non-finite entries, a zero plane, a mode count
   /// other than 2^k, missing names.

@@ -15,6 +15,7 @@ enum class Termination {
   contact_limit,       ///< more contacts held at once than the solver was told to take (ImpactOptions::max_held_contacts)
 };
 
+/// The enumerator's name, as "reached_end_time"; "unknown" for a value outside the enumeration.
 std::string_view to_string(Termination termination);
 
 }  // namespace hysim

@@ -19,8 +19,10 @@ namespace hysim::experiments {
 /// (and the column where one is at fault); line() and column() give them to code (0 = none).
 class LogError : public ArgumentError {
  public:
+  /// `message` is the whole text what() returns (the thrower names the source and line in it); `line`, `column` as below.
   LogError(const std::string& message, std::size_t line, std::size_t column = 0)
       : ArgumentError(message), line_(line), column_(column) {}
+  /// 1-based physical line of the source the error is about, 0 when it is not about one line.
   std::size_t line() const { return line_; }
   /// 1-based column index, 0 when the error is not about one column.
   std::size_t column() const { return column_; }
@@ -30,11 +32,13 @@ class LogError : public ArgumentError {
   std::size_t column_;
 };
 
+/// One CSV record (a row, which quoted newlines can spread over several physical lines).
 struct CsvRecord {
   std::size_t line = 0;             ///< 1-based physical line the record starts on
   std::vector<std::string> fields;  ///< unquoted field texts
 };
 
+/// A parsed CSV text: its records with the lines they start on, its blank lines and whether its last line end is missing.
 struct CsvTable {
   std::string source;                ///< file name (or "<text>") for messages
   std::vector<CsvRecord> records;    ///< every non-blank record, the header included
@@ -43,6 +47,7 @@ struct CsvTable {
   std::size_t cut_off_line = 0;      ///< with drop_cut_off_end: where the dropped record began
 };
 
+/// What parsing does with a last record that has no line end.
 enum class CutOffEnd {
   keep_or_fail,  ///< a last record without line end is kept; an unclosed quote there is an error
   drop,          ///< a last record without its line end is dropped (a write cut off by a kill)

@@ -21,6 +21,7 @@
 
 namespace hysim::experiments {
 
+/// The difference quotient differentiate() takes (closed forms above).
 enum class Difference {
   central,   ///< symmetric; one-sided at the two ends. Offline comparison signals.
   backward,  ///< causal (an online estimate); forward difference at the first sample.
@@ -38,7 +39,9 @@ class ButterworthLowPass {
   /// ArgumentError unless 0 < cutoff_hz < 1 / (2 step) (below Nyquist) and step > 0.
   ButterworthLowPass(double cutoff_hz, double step);
 
+  /// fc [Hz], where |H| = 1 / sqrt(2) (one pass).
   double cutoff_hz() const { return cutoff_hz_; }
+  /// h [s], the sampling step the coefficients are computed for.
   double step() const { return step_; }
   /// H(e^{j 2 pi f h}) from the difference equation's coefficients.
   std::complex<double> response(double frequency_hz) const;

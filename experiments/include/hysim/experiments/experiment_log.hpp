@@ -34,12 +34,13 @@ namespace hysim::experiments {
 
 /// Which column of the log is which signal.
 struct LogColumns {
-  std::string time = "t";
+  std::string time = "t";               ///< the time stamps' column (in s)
   std::vector<std::string> inputs;      ///< u, fed to the observer
   std::vector<std::string> outputs;     ///< measured y, injected into the observer
   std::vector<std::string> validation;  ///< signals the estimate is compared with, never injected
 };
 
+/// How tolerant reading a log is of long steps: where a gap is reported and where it becomes an error.
 struct LogReadOptions {
   double gap_factor = 1.5;       ///< a step > gap_factor x median step is a gap (handled, reported)
   double max_gap_factor = 10.0;  ///< a step > max_gap_factor x median step is an error
@@ -49,13 +50,14 @@ struct LogReadOptions {
 
 /// The columns and options, as given on a command line or in a small JSON file.
 struct LogSpec {
-  LogColumns columns;
-  LogReadOptions options;
+  LogColumns columns;      ///< which header names are time, inputs, outputs and validation
+  LogReadOptions options;  ///< the gap factors
 
   /// Keys: "time" (string), "inputs", "outputs", "validation" (string or array of strings),
   /// "gap_factor", "max_gap_factor" (numbers). Unknown keys and wrong types are ArgumentErrors
   /// naming the key; "outputs" is required.
   static LogSpec from_json(const std::string& json_text, const std::string& source = "<spec>");
+  /// from_json on the file's text, its path naming it in messages; ArgumentError if it cannot be opened.
   static LogSpec from_json_file(const std::filesystem::path& path);
   /// The JSON text from_json reads back into this spec.
   std::string to_json() const;
@@ -64,25 +66,26 @@ struct LogSpec {
 /// A step longer than gap_factor x the median step.
 struct LogGap {
   std::size_t line = 0;      ///< the line of the sample after the gap
-  double t_before = 0.0;
-  double t_after = 0.0;
-  double step_over_median = 0.0;
+  double t_before = 0.0;     ///< time of the sample before the gap [s]
+  double t_after = 0.0;      ///< time of the sample after it [s]
+  double step_over_median = 0.0;  ///< (t_after - t_before) / the median step, > gap_factor
 };
 
+/// What reading a log found: its extent, its steps, its gaps and what was skipped (report() prints it).
 struct LogSummary {
-  std::string source;
-  std::size_t samples = 0;
+  std::string source;                    ///< file name (or "<text>") the log was read from
+  std::size_t samples = 0;               ///< number of samples (data rows) read
   std::size_t first_line = 0;            ///< line of the first sample
   std::size_t last_line = 0;             ///< line of the last sample
-  double t_first = 0.0;
-  double t_last = 0.0;
-  double min_step = 0.0;
-  double median_step = 0.0;
-  double max_step = 0.0;
-  std::vector<LogGap> gaps;
+  double t_first = 0.0;                  ///< time of the first sample [s]
+  double t_last = 0.0;                   ///< time of the last sample [s]
+  double min_step = 0.0;                 ///< shortest step between consecutive samples [s]
+  double median_step = 0.0;              ///< median step [s], the yardstick of the gap factors
+  double max_step = 0.0;                 ///< longest step [s]
+  std::vector<LogGap> gaps;              ///< every step longer than gap_factor x median, in order
   std::vector<std::string> ignored_columns;  ///< in the header, named by no role
-  std::vector<std::size_t> blank_lines;
-  bool ends_without_newline = false;
+  std::vector<std::size_t> blank_lines;  ///< lines holding nothing, skipped
+  bool ends_without_newline = false;     ///< the last line has no line end (the log may have been cut off)
 
   /// Steps equal to within 1e-6 relative (the log is uniformly sampled).
   bool uniform() const;
@@ -92,15 +95,15 @@ struct LogSummary {
 
 /// A log's signals: column k of each matrix is the sample at time[k].
 struct ExperimentLog {
-  LogColumns columns;
-  Vector time;
+  LogColumns columns;  ///< the column names of each signal, in the order of the matrices' rows
+  Vector time;        ///< time stamps [s], strictly increasing
   Matrix inputs;      ///< columns.inputs.size() x samples
   Matrix outputs;     ///< columns.outputs.size() x samples
   Matrix validation;  ///< columns.validation.size() x samples (0 rows when there is none)
   std::vector<std::size_t> lines;  ///< source line of each sample (empty for a generated log)
-  LogSummary summary;
+  LogSummary summary;  ///< what reading found (default for log_from_signals; hold_on_uniform_grid keeps the original's)
 
-  std::size_t samples() const { return static_cast<std::size_t>(time.size()); }
+  std::size_t samples() const { return static_cast<std::size_t>(time.size()); }  ///< number of samples, time.size()
   /// Throws ArgumentError if the sizes disagree with each other or with `columns`, a value is not
   /// finite, or the time stamps do not increase strictly.
   void validate() const;

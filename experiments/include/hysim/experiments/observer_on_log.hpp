@@ -26,21 +26,25 @@ namespace hysim::experiments {
 /// samples no grid sample takes (where it is denser); `lines` gives each grid sample's source line.
 /// ArgumentError unless h is finite and > 0.
 struct HoldReport {
-  std::size_t grid_samples = 0;
+  std::size_t grid_samples = 0;  ///< samples of the grid, floor((t_last - t_first) / h) + 1
   std::size_t repeated = 0;  ///< grid samples that hold a logged sample another grid sample took
   std::size_t skipped = 0;   ///< logged samples no grid sample takes
+  /// The three counts in one line for a terminal.
   std::string text() const;
 };
+/// The held log described above; `report`, when given, receives its counts.
 ExperimentLog hold_on_uniform_grid(const ExperimentLog& log, double h, HoldReport* report = nullptr);
 
 /// Estimates over a log: column k at time[k].
 struct EstimateTrace {
-  Vector time;
+  Vector time;              ///< the log's time stamps t_k [s]
   Matrix estimates;         ///< state dimension x samples
   Matrix validation_error;  ///< predicted(xhat_k) - validation_k; 0 rows when the log has none
-  std::vector<std::size_t> lines;
+  std::vector<std::size_t> lines;  ///< the log's source line of each sample (empty when the log has none)
 };
 
+/// Runs the observer over the log as described at the top: at each t_k records estimate() and predicted(xhat_k) minus the
+/// validation signals, then calls step(y_k, u_k). Validates the log first.
 template <class Step, class Estimate, class Predicted>
 EstimateTrace run_observer_on_log(const ExperimentLog& log, Step&& step, Estimate&& estimate, Predicted&& predicted) {
   log.validate();
@@ -69,6 +73,7 @@ EstimateTrace run_observer_on_log(const ExperimentLog& log, Step&& step, Estimat
 /// a link kept a link, a FIFO or a device written in place.
 std::string format_estimates(const EstimateTrace& trace, const std::vector<std::string>& state_names,
                              const std::vector<std::string>& validation_names);
+/// Writes format_estimates(trace, state_names, validation_names) to `path` as an OutputFile.
 void write_estimates(const std::filesystem::path& path, const EstimateTrace& trace,
                      const std::vector<std::string>& state_names, const std::vector<std::string>& validation_names);
 

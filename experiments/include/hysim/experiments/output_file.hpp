@@ -26,6 +26,7 @@
 
 namespace hysim::experiments {
 
+/// One output file written atomically (temporary file, then rename) or, for a FIFO or a device, in place.
 class OutputFile {
  public:
   /// `what` names the file in every message (an option such as "--out", or "the log"). Throws
@@ -47,6 +48,7 @@ class OutputFile {
   /// Throws std::runtime_error naming `what` and the path if opening, writing or renaming fails
   /// (the temporary is removed; a file in place may hold part of the content).
   void commit(const std::function<void(std::ostream&)>& writer);
+  /// The same with content already in hand: writes `text` as it is.
   void commit(std::string_view text);
 
  private:

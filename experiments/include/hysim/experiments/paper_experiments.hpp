@@ -34,16 +34,16 @@
 
 namespace hysim::experiments {
 
-// The settings left unset take the system's defaults; no value stands for "the default", so a
-// rate of 0 or a negative noise is refused, never quietly replaced.
+/// The settings left unset take the system's defaults; no value stands for "the default", so a
+/// rate of 0 or a negative noise is refused, never quietly replaced.
 struct VirtualExperimentOptions {
-  PaperSystem system = PaperSystem::beam;
+  PaperSystem system = PaperSystem::beam;  ///< which plant is simulated: the beam (Sec. III) or the rotor (Sec. IV)
   std::optional<double> t_end = std::nullopt;       ///< > 0; unset: beam 1 s, rotor 10 s
   std::optional<double> rate_hz = std::nullopt;     ///< sensor rate, > 0; unset: beam 10 kHz, rotor 1 kHz
   std::optional<double> noise_std = std::nullopt;   ///< >= 0; unset: beam 1e-6 m, rotor 0
   std::optional<double> resolution = std::nullopt;  ///< >= 0, 0: no quantisation; unset: beam none, rotor 1e-3 rad
   std::vector<std::pair<std::string, double>> perturb = {};  ///< NAME, bound in percent
-  std::uint64_t seed = 2008;
+  std::uint64_t seed = 2008;  ///< draws the perturbation and the sensor noise (separate streams "plant" and "sensors")
   double velocity_cutoff_hz = 20.0;  ///< rotor only
   /// Every optional set (the defaults filled in). ArgumentError, naming the option (--t-end,
   /// --rate, --noise, --resolution), for a t_end or rate that is not > 0, a negative noise or
@@ -51,11 +51,12 @@ struct VirtualExperimentOptions {
   VirtualExperimentOptions resolved() const;
 };
 
+/// A virtual experiment's outcome: the log its sensors recorded and how it was made.
 struct VirtualExperiment {
   VirtualExperimentOptions options;  ///< resolved: every optional set
-  ExperimentLog log;
+  ExperimentLog log;                 ///< the measured signals on the sensor grid (input, outputs, validation)
   LogSpec spec;                      ///< the columns of `log`, for --spec-out
-  PerturbationReport perturbation;
+  PerturbationReport perturbation;   ///< the deviation drawn for each perturbed parameter of the simulated plant
   std::string description() const;  ///< a few lines: virtual, sensors, perturbation
 };
 
@@ -66,11 +67,12 @@ VirtualExperiment run_virtual_experiment(const VirtualExperimentOptions& options
 /// The columns a virtual experiment writes (what --spec defaults to).
 LogSpec default_log_spec(PaperSystem system);
 
+/// The paper's observer run over a log (estimate_on_log): the estimates and how the log was fed to it.
 struct LogEstimate {
-  EstimateTrace trace;
+  EstimateTrace trace;                        ///< xhat and its validation error at each sample of `observed`
   std::vector<std::string> state_names;       ///< q1.. / x1..
   std::vector<std::string> validation_names;  ///< the log's validation columns
-  double sample_period = 0.0;
+  double sample_period = 0.0;  ///< the observer's period [s]: the log's mean step if uniform, else its median step
   bool held = false;        ///< the log was not uniform and was held on a uniform grid
   HoldReport hold;          ///< when held
   ExperimentLog observed;   ///< the log as the observer saw it (held, if it was held)
@@ -87,11 +89,12 @@ LogEstimate estimate_on_log(PaperSystem system, const ExperimentLog& log, const 
 /// the NOMINAL model run open-loop on the log's input (held, from the paper's x0) and y_m2 the
 /// log's validation column; maxima over t >= steady_from.
 struct BeamComparison {
-  double steady_from = 0.0;
-  double max_abs_e_o = 0.0;
-  double max_abs_e_m = 0.0;
+  double steady_from = 0.0;  ///< start of the steady-state window [s]
+  double max_abs_e_o = 0.0;  ///< max |e_o| = |yhat2 - y_m2| over the window: the observer's error
+  double max_abs_e_m = 0.0;  ///< max |e_m| = |y2 - y_m2| over the window: the nominal model's error
   double ratio() const { return max_abs_e_m / max_abs_e_o; }  ///< the paper: >= 3
 };
+/// The comparison on estimate.observed, the log as the observer saw it (`log` itself is not read).
 BeamComparison compare_beam(const ExperimentLog& log, const LogEstimate& estimate, double steady_from);
 
 /// The rotor's comparison (Fig. 6(d)): e'e with e = (x1_measured, x2, x3) - xhat against the
@@ -101,18 +104,20 @@ BeamComparison compare_beam(const ExperimentLog& log, const LogEstimate& estimat
 struct RotorComparison {
   double first_above_bound = -1.0;  ///< first t with e'e > bound (-1: never)
   double floor = 0.0;               ///< max e'e over the last quarter of the log
-  double max_ratio_to_bound = 0.0;
-  double at = 0.0;
-  double final_squared_error = 0.0;
-  double final_bound = 0.0;
+  double max_ratio_to_bound = 0.0;  ///< max e'e / bound over the log (infinite where the bound is 0)
+  double at = 0.0;                  ///< the time of that maximum [s]
+  double final_squared_error = 0.0; ///< e'e at the last sample
+  double final_bound = 0.0;         ///< the bound at the last sample
 };
+/// The comparison on estimate.observed against gains.bound, from the log's first sample (`log` itself is not read).
 RotorComparison compare_rotor(const ExperimentLog& log, const LogEstimate& estimate, const ObserverGains& gains);
 
 /// Section V's trade-off: the design parameter each sweep point fixes.
 enum class SweepParameter { mu, nu, alpha };
+/// One point of the trade-off: the gains designed for a parameter value and how they perform on a virtual experiment.
 struct TradeOffPoint {
-  double value = 0.0;
-  bool certified = false;
+  double value = 0.0;            ///< the swept parameter's value (mu, nu, or the gain bound for alpha)
+  bool certified = false;        ///< the gains' certificate passed (trade_off_point: if not, no run; settling, steady NaN)
   double gain_norm = 0.0;        ///< max_j ||L_j|| (beam), ||L|| (rotor)
   double settling_time = 0.0;    ///< settling_time_to_band of |e|, band max(5 % of its peak, 1.5 x steady max), from t0
   double steady_error = 0.0;     ///< max |e| over the last quarter of the run (under noise)

@@ -32,17 +32,19 @@
 
 namespace hysim::experiments {
 
+/// The paper's two setups: the PWL beam with a one-sided spring (Sec. III) and the rotor with friction (Sec. IV).
 enum class PaperSystem { beam, rotor };
 /// "beam" / "rotor"; ArgumentError naming the text otherwise.
 PaperSystem paper_system_from_string(std::string_view text);
+/// "beam" or "rotor".
 std::string_view to_string(PaperSystem system);
 
 /// Gains with their certificate: beam L = {L1, L2}; rotor L = {L}, K.
 struct ObserverGains {
   std::string source = {};       ///< "paper", "designed", a file name
-  std::vector<Matrix> L = {};
+  std::vector<Matrix> L = {};    ///< beam: {L1, L2}, each 6 x 1 (the gains of (2)); rotor: {L}, 3 x 1 (the L of (10))
   Matrix K = {};                 ///< rotor only
-  bool certified = false;
+  bool certified = false;        ///< the certificate holds: a design or verification certified, or a file's re-check passed
   std::string certificate = {};  ///< one line: passed, or why not
   std::string failure = {};      ///< why not certified (empty when certified)
   bool certificate_given = false;  ///< a gains file carried a certificate, re-checked (not an LMI solve)
@@ -55,12 +57,13 @@ struct ObserverGains {
 /// The rotor observer's model: the plant (19), the friction law (18) and its loop transformation
 /// with the law's own steepest slope (the paper's m = -0.02 does not make (18) monotone).
 struct PaperRotorObserver {
-  models::PaperRotor rotor;
+  models::PaperRotor rotor;  ///< models::paper_rotor(): its parameters, the paper's gains and initial states
   LureInclusion plant;  ///< rotor.inclusion(): the physical system and the friction law
-  LoopTransformation loop;
+  LoopTransformation loop;  ///< loop_transform(plant): the monotone inclusion the observer runs on, and its slope m
   /// The design options every rotor design and verification uses: m and the law's steepest slope.
   LureDesignOptions design_options() const;
 };
+/// The one PaperRotorObserver, built on first use.
 const PaperRotorObserver& paper_rotor_observer();
 
 /// The paper's gains, verified by LMI (verify_pwl_gains / verify_lure_gains).
@@ -70,6 +73,7 @@ ObserverGains paper_gains(PaperSystem system);
 ObserverGains designed_gains(PaperSystem system, double parameter = 0.0);
 /// The gains of a design or verification with its certificate (the design's own bound).
 ObserverGains observer_gains(const PwlObserverDesign& design, std::string source);
+/// The same for a Lur'e design or verification: L = {design.L} (empty without gains) and K.
 ObserverGains observer_gains(const LureObserverDesign& design, std::string source);
 /// Gains from a gains file's text (format above). ArgumentError naming `source` for malformed JSON,
 /// the wrong system, missing gains or wrong shapes; a certificate that fails the re-check gives

@@ -20,6 +20,7 @@
 
 namespace hysim::experiments {
 
+/// How a parameter's deviation d is drawn within its bound.
 enum class Deviation {
   uniform,  ///< d uniform in [-percent, +percent]
   extreme,  ///< d = +percent or -percent, the sign drawn (the worst case of a bound)
@@ -29,14 +30,16 @@ enum class Deviation {
 /// 0 <= percent < 100 (a parameter never changes sign).
 double draw_deviation_percent(std::uint64_t seed, std::string_view name, double percent, Deviation how);
 
+/// One parameter as perturb() changed it.
 struct PerturbedParameter {
-  std::string name;
-  double bound_percent = 0.0;
+  std::string name;                ///< the parameter's name, as in its ParameterBound
+  double bound_percent = 0.0;      ///< the bound |d| <= bound_percent it was drawn under
   double deviation_percent = 0.0;  ///< what was applied
 };
 
+/// What perturb() applied, one entry per listed parameter in the order of the bounds.
 struct PerturbationReport {
-  std::vector<PerturbedParameter> parameters;
+  std::vector<PerturbedParameter> parameters;  ///< in the order the bounds were listed
   /// One line per parameter, "name: +1.23 % (bound 5 %)".
   std::string text() const;
 };
@@ -44,9 +47,9 @@ struct PerturbationReport {
 /// Which member of Params to perturb, by how many percent at most.
 template <class Params>
 struct ParameterBound {
-  std::string name;
-  std::variant<double Params::*, Matrix Params::*> member;
-  double percent = 0.0;
+  std::string name;    ///< names the parameter in the report and its random stream (stream_seed(seed, name))
+  std::variant<double Params::*, Matrix Params::*> member;  ///< the member scaled: a number, or a matrix as a whole
+  double percent = 0.0;  ///< the bound on |d| in percent, 0 <= percent < 100
 };
 
 /// A copy of `nominal` with every listed member scaled; a name listed twice is an ArgumentError.
@@ -55,6 +58,7 @@ Params perturb(const Params& nominal, const std::vector<ParameterBound<Params>>&
                Deviation how, PerturbationReport* report = nullptr);
 
 namespace detail {
+/// perturb()'s check: ArgumentError naming the first parameter listed twice.
 void check_unique_names(const std::vector<std::string>& names);
 }
 

@@ -16,6 +16,7 @@
 
 namespace hysim::experiments {
 
+/// A sweep's CSV results file, held open for appending rows in index order.
 class ResultsFile {
  public:
   /// Creates the file with its header, or checks an existing one (see ExistingResults); a file
@@ -36,10 +37,15 @@ class ResultsFile {
   std::size_t done_ = 0;
 };
 
+/// The progress display of a sweep: a redrawn bar with the time left, or a line per tenth of the points.
 class Progress {
  public:
+  /// Shows the start: `total` points, `already_done` of them resumed. automatic becomes a bar when `stream` is std::cerr
+  /// (or nullptr, which means std::cerr) and stderr is a terminal, lines otherwise.
   Progress(std::size_t total, std::size_t already_done, ProgressStyle style, std::ostream* stream);
+  /// `done` points are now in the file (a count, not an increment): redraws the bar, or prints a line at a new tenth.
   void advance(std::size_t done);
+  /// Ends the display; `interrupted` adds that the points done are kept and a rerun resumes.
   void finish(bool interrupted);
 
  private:
@@ -52,11 +58,14 @@ class Progress {
   double t0_;
 };
 
+/// Takes rows in any order from any thread and appends each to the file once every row before it is there.
 class OrderedWriter {
  public:
+  /// Writes into `file`, formats rows by `spec` and advances `progress`; all three must outlive the writer.
   OrderedWriter(ResultsFile& file, const SweepSpec& spec, Progress& progress);
   /// Thread-safe. ArgumentError (naming the point) if the row's width is not spec.columns'.
   void submit(std::size_t index, const ResultRow& row);
+  /// Points in the file so far (file.done()); rows waiting for an earlier one are not counted.
   std::size_t written() const;
 
  private:
@@ -74,10 +83,12 @@ std::string result_line(const SweepSpec& spec, std::size_t index, const ResultRo
 /// second SIGINT gets the default action). Inactive when `install` is false.
 class SigintGuard {
  public:
+  /// With `install`, clears the flag and installs the handler (one-shot: the next SIGINT gets the default action).
   explicit SigintGuard(bool install);
   ~SigintGuard();
   SigintGuard(const SigintGuard&) = delete;
   SigintGuard& operator=(const SigintGuard&) = delete;
+  /// True once SIGINT arrived since the last guard was installed (process-wide, safe from any thread).
   static bool interrupted();
 
  private:

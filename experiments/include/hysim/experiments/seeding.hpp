@@ -23,7 +23,9 @@ std::uint64_t stream_seed(std::uint64_t seed, std::string_view name);
 /// Standard normal variates, N(0, 1).
 class GaussianStream {
  public:
+  /// Seeds the std::mt19937_64 engine with `seed`: the same seed gives the same sequence everywhere.
   explicit GaussianStream(std::uint64_t seed) : engine_(seed) {}
+  /// The next N(0, 1) variate (Box-Muller: each pair of uniforms gives two, returned one per call).
   double next();
   /// Uniform on [0, 1), 53 random bits.
   double uniform();

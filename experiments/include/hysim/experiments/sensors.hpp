@@ -18,6 +18,7 @@ namespace hysim::experiments {
 /// entry per channel, each >= 0 and finite.
 Signal add_gaussian_noise(const Signal& signal, const Vector& std_dev, std::uint64_t seed);
 
+/// How quantise() takes a value to a multiple of the resolution.
 enum class Quantiser {
   round,  ///< nearest multiple of the resolution: |error| <= resolution / 2 (an ADC)
   floor,  ///< the multiple at or below: 0 <= x - q < resolution (a counter of encoder edges)
@@ -30,16 +31,18 @@ Signal quantise(const Signal& signal, const Vector& resolution, Quantiser mode =
 /// t_k = t_start + k / rate_hz <= the last time, each holding the latest value of `signal` at or
 /// before t_k (to within 1e-9 of a period, against rounding of t_k). Feed it a dense signal.
 Signal sample_and_hold(const Signal& signal, double rate_hz);
+/// The same from `t_start`, which must lie within the signal's times.
 Signal sample_and_hold(const Signal& signal, double rate_hz, double t_start);
 
 /// A sensor: sample-and-hold (rate_hz > 0; 0 keeps the signal's times), then additive noise
 /// (noise_std empty = none), then quantisation (resolution empty = none).
 struct SensorModel {
-  double rate_hz = 0.0;
-  Vector noise_std;
-  Vector resolution;
-  Quantiser quantiser = Quantiser::round;
+  double rate_hz = 0.0;    ///< sampling rate [Hz] of the sample-and-hold; 0: keep the signal's times
+  Vector noise_std;        ///< standard deviation of the additive Gaussian noise, one per channel (empty: no noise)
+  Vector resolution;       ///< quantisation step, one per channel (empty: no quantisation)
+  Quantiser quantiser = Quantiser::round;  ///< how values go to multiples of the resolution
 };
+/// `truth` through `sensor`, the noise drawn from `seed`; ArgumentError for a negative or non-finite rate_hz.
 Signal measure(const Signal& truth, const SensorModel& sensor, std::uint64_t seed);
 
 }  // namespace hysim::experiments

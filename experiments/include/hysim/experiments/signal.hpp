@@ -11,12 +11,13 @@
 
 namespace hysim::experiments {
 
+/// Channels sampled at common, strictly increasing times: values.col(k) holds every channel at time[k].
 struct Signal {
   Vector time;    ///< strictly increasing
   Matrix values;  ///< channels x samples
 
-  Eigen::Index samples() const { return time.size(); }
-  Eigen::Index channels() const { return values.rows(); }
+  Eigen::Index samples() const { return time.size(); }  ///< number of sample times
+  Eigen::Index channels() const { return values.rows(); }  ///< number of channels (rows of values)
   /// One channel as a one-channel signal on the same times.
   Signal channel(Eigen::Index i) const;
   /// Throws ArgumentError naming `what` unless values has time.size() columns, at least one

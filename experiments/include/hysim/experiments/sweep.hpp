@@ -47,21 +47,23 @@ namespace hysim::experiments {
 /// The fields of one result row, already formatted (exact_number() for doubles).
 using ResultRow = std::vector<std::string>;
 
+/// What compute() is given for one point.
 struct SweepPoint {
-  std::size_t index = 0;
+  std::size_t index = 0;   ///< 0 .. spec.points - 1
   std::uint64_t seed = 0;  ///< point_seed(spec.seed, index)
 };
 
 /// Something besides (index, seed) that a row depends on: a column of the results file whose value
 /// is the same in every row.
 struct SweepSetting {
-  std::string name;
+  std::string name;   ///< its column name in the header
   std::string value;  ///< as written (exact_number() for doubles, so that a resume compares exactly)
 };
 
+/// A sweep: how many points, its seed, the columns of a row, how to compute one and what else the rows depend on.
 struct SweepSpec {
-  std::size_t points = 0;
-  std::uint64_t seed = 0;
+  std::size_t points = 0;   ///< number of points, > 0; indices 0 .. points - 1
+  std::uint64_t seed = 0;   ///< the sweep's seed; point i gets point_seed(seed, i)
   std::vector<std::string> columns;  ///< the row's fields; "index" and "seed" come first in the file
   std::function<ResultRow(const SweepPoint&)> compute;  ///< must be safe to call from several threads
   /// Everything else compute() depends on; written after the columns in every row, checked on resume.
@@ -73,37 +75,44 @@ struct SweepSpec {
   std::vector<std::string> header() const;
 };
 
+/// What a sweep does with a results file that already exists.
 enum class ExistingResults {
   resume,     ///< continue a matching partial file (default)
   overwrite,  ///< start afresh
   fail,       ///< an ArgumentError if the file exists
 };
 
+/// How a sweep shows its progress (Progress).
 enum class ProgressStyle {
   automatic,  ///< a bar when the progress stream is a terminal (stderr: isatty), lines otherwise
-  bar,
-  lines,
-  none,
+  bar,        ///< one line redrawn in place: a bar, points done, elapsed time and an estimate of the time left
+  lines,      ///< a line at the start, at each new tenth of the points and at the end (for logs and pipes)
+  none,       ///< nothing at all, not even the notice of an interruption
 };
 
+/// How run_sweep runs a spec: the results file, threads, what to do with an existing file, progress, Ctrl-C.
 struct SweepOptions {
   std::filesystem::path results;           ///< the CSV results file (required)
   unsigned threads = 0;                    ///< 0: std::thread::hardware_concurrency()
-  ExistingResults existing = ExistingResults::resume;
-  ProgressStyle progress = ProgressStyle::automatic;
+  ExistingResults existing = ExistingResults::resume;  ///< what to do with a results file that already exists
+  ProgressStyle progress = ProgressStyle::automatic;   ///< how progress is shown on progress_stream
   std::ostream* progress_stream = nullptr; ///< nullptr: std::cerr
   bool stop_on_sigint = true;              ///< install a SIGINT handler for the run's duration
+  /// ArgumentError when no results file is given.
   void validate() const;
 };
 
+/// What a sweep run did: points in the sweep, resumed and computed, workers, whether it was interrupted, how long.
 struct SweepSummary {
   std::size_t points = 0;     ///< in the sweep
   std::size_t resumed = 0;    ///< already in the file at the start
   std::size_t computed = 0;   ///< written by this run
   unsigned workers = 0;       ///< threads (run_sweep) or ranks (run_sweep_mpi)
   bool interrupted = false;   ///< stopped by SIGINT before the last point
-  double wall_seconds = 0.0;
+  double wall_seconds = 0.0;  ///< wall-clock time of the run [s]
+  /// Every point is in the file.
   bool complete() const { return resumed + computed == points; }
+  /// One line (newline-terminated): points in the file, resumed, computed, workers, seconds, and whether interrupted.
   std::string brief_report() const;
 };
 

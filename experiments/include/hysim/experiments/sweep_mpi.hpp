@@ -20,6 +20,7 @@
 
 namespace hysim::experiments {
 
+/// run_sweep over the ranks of `comm`, as described above; every rank of `comm` calls it with the same spec and options.
 SweepSummary run_sweep_mpi(const SweepSpec& spec, const SweepOptions& options, MPI_Comm comm);
 
 }  // namespace hysim::experiments

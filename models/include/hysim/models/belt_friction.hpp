@@ -35,16 +35,19 @@ class DecreasingCoulombFriction final : public ScalarSetValuedMap {
   std::array<double, 1> points_{0.0};
 };
 
+/// Parameters of belt_friction_model(): the mass, spring, belt speed, friction law and initial state.
 struct BeltFrictionParameters {
-  double mass = 1.0;
-  double stiffness = 1.0;
+  double mass = 1.0;           ///< m [kg], > 0
+  double stiffness = 1.0;      ///< spring constant k [N/m]
   double belt_velocity = 0.2;  ///< v_dr
   double static_level = 1.0;   ///< F_s
-  double delta = 3.0;
-  double x0 = 0.0;
-  double xdot0 = 0.0;
+  double delta = 3.0;          ///< how fast friction falls with speed [s/m], >= 0
+  double x0 = 0.0;             ///< initial position x(0) [m]
+  double xdot0 = 0.0;          ///< initial velocity xdot(0) [m/s]
 };
 
+/// The model with the constant input u = belt_velocity and t_end = 20. Throws ModelError for a non-finite parameter,
+/// mass <= 0, static_level <= 0 or delta < 0.
 InclusionModel belt_friction_model(const BeltFrictionParameters& parameters = {});
 
 }  // namespace hysim::models

@@ -11,6 +11,7 @@
 
 namespace hysim::models {
 
+/// Parameters of bouncing_ball() and of its closed-form impact times.
 struct BouncingBallParameters {
   double gravity = 9.81;     ///< m/s^2
   double restitution = 0.8;  ///< coefficient e in [0, 1]
@@ -19,6 +20,7 @@ struct BouncingBallParameters {
   bool reset_height_to_zero = true;
 };
 
+/// The automaton (mode "flight", transition "impact"). Throws ModelError if gravity <= 0 or restitution is outside [0, 1].
 HybridAutomaton bouncing_ball(const BouncingBallParameters& parameters = {});
 
 /// Closed form for a drop from rest at height h0: time of impact k = 1, 2, ...

@@ -12,11 +12,13 @@
 
 namespace hysim::models {
 
+/// Parameters of box_billiard(): the size of the box [0, width] x [0, height].
 struct BoxBilliardParameters {
-  double width = 1.0;
-  double height = 1.0;
+  double width = 1.0;   ///< extent of the box along px [m], > 0
+  double height = 1.0;  ///< extent of the box along py [m], > 0
 };
 
+/// The automaton (mode "free", four wall transitions). Throws ModelError unless width and height are > 0.
 HybridAutomaton box_billiard(const BoxBilliardParameters& parameters = {});
 
 }  // namespace hysim::models

@@ -40,15 +40,16 @@
 
 namespace hysim::models {
 
+/// A hybrid automaton of the catalogue: its parameter table, state names, build function, default initial state and horizon.
 struct HybridModelEntry {
   std::string name;  ///< unique across the catalogue; no spaces or commas, not starting with '-'
-  std::string description = {};
-  std::vector<ModelParameter> parameters = {};
-  std::vector<StateVariable> states = {};
+  std::string description = {};  ///< one line for `hysim list` and the catalogue report: what the model is and does
+  std::vector<ModelParameter> parameters = {};  ///< the parameter table that defaults() and build() use
+  std::vector<StateVariable> states = {};       ///< name and unit of each state entry; as many as the automaton's state_dim()
   /// The automaton for these parameter values; throws ModelError for values the model refuses.
   std::function<HybridAutomaton(const ParameterValues&)> build = {};
-  Vector initial_state = {};
-  double default_t_end = 1.0;
+  Vector initial_state = {};   ///< the x0 of a run that gives none; states.size() finite entries
+  double default_t_end = 1.0;  ///< the horizon of a run that gives none (runs start at t = 0); > 0 and finite
   /// What an initial state must satisfy, in words, for the message that refuses one the modes'
   /// invariants exclude ("h >= 0: the ball cannot start below the floor"). Optional.
   std::string allowed_states = {};
@@ -68,44 +69,50 @@ struct HybridModelEntry {
   Context make_context(const HybridAutomaton& automaton, const ParameterValues& values, const Vector& x0) const;
 };
 
+/// A Lur'e differential inclusion of the catalogue: its parameter table, state names and build function.
 struct InclusionModelEntry {
   std::string name;  ///< unique across the catalogue; no spaces or commas, not starting with '-'
-  std::string description = {};
+  std::string description = {};  ///< one line for `hysim list` and the catalogue report: what the model is and does
   std::vector<ModelParameter> parameters = {};  ///< not the initial state: that is InclusionModel::x0
-  std::vector<StateVariable> states = {};
+  std::vector<StateVariable> states = {};       ///< name and unit of each state entry; as many as the inclusion's state_dim()
   /// The inclusion, with its own default initial state and horizon (InclusionModel::x0, t_end);
   /// throws ModelError for values the model refuses.
   std::function<InclusionModel(const ParameterValues&)> build = {};
 
+  /// The parameter values at their defaults.
   ParameterValues defaults() const { return ParameterValues(parameters); }
   /// build(values), checked as HybridModelEntry::automaton checks.
   InclusionModel model(const ParameterValues& values) const;
 };
 
+/// A mechanical system with impacts or friction of the catalogue: its parameter table and build function.
 struct MechanicalModelEntry {
   std::string name;  ///< unique across the catalogue; no spaces or commas, not starting with '-'
-  std::string description = {};
-  std::vector<ModelParameter> parameters = {};
+  std::string description = {};  ///< one line for `hysim list` and the catalogue report: what the model is and does
+  std::vector<ModelParameter> parameters = {};  ///< the parameter table that defaults() and build() use
   /// The mechanical model (its system, input, initial state, horizon and state names) for these
   /// values; throws ModelError for values the model refuses.
   std::function<MechanicalModel(const ParameterValues&)> build = {};
   /// What an initial state must satisfy, in words ("h >= 0: the ball cannot start below the floor").
   std::string allowed_states = {};
 
+  /// The parameter values at their defaults.
   ParameterValues defaults() const { return ParameterValues(parameters); }
   /// build(values), checked: the values must be of this entry's table, and the model's states,
   /// q0 and v0 must have the system's sizes (2 n, n, n; ModelError otherwise).
   MechanicalModel model(const ParameterValues& values) const;
 };
 
+/// A linear complementarity system (a circuit with ideal diodes) of the catalogue: its parameter table and build function.
 struct ComplementarityModelEntry {
   std::string name;  ///< unique across the catalogue; no spaces or commas, not starting with '-'
-  std::string description = {};
-  std::vector<ModelParameter> parameters = {};
+  std::string description = {};  ///< one line for `hysim list` and the catalogue report: what the model is and does
+  std::vector<ModelParameter> parameters = {};  ///< the parameter table that defaults() and build() use
   /// The complementarity system (with its input, initial state, horizon, default step and state
   /// names) for these values; throws ModelError for values the model refuses.
   std::function<ComplementarityModel(const ParameterValues&)> build = {};
 
+  /// The parameter values at their defaults.
   ParameterValues defaults() const { return ParameterValues(parameters); }
   /// build(values), checked: the values must be of this entry's table, and the model's states and
   /// x0 must have the system's size (ModelError otherwise).
@@ -118,25 +125,40 @@ struct ComplementarityModelEntry {
 /// non-finite default, an initial state of the wrong size or not finite, or a default_t_end that
 /// is not > 0.
 const HybridModelEntry& register_hybrid_model(HybridModelEntry entry);
+/// Adds a Lur'e inclusion to the catalogue, with register_hybrid_model's checks of the name, build function, states and
+/// parameters (it has no initial state or horizon of its own to check).
 const InclusionModelEntry& register_inclusion_model(InclusionModelEntry entry);
+/// Adds a mechanical model to the catalogue: builds it at the defaults and checks the entry as register_hybrid_model does,
+/// with the built model's states, and the model as MechanicalModelEntry::model does (ModelError otherwise).
 const MechanicalModelEntry& register_mechanical_model(MechanicalModelEntry entry);
+/// Adds a complementarity system to the catalogue: builds it at the defaults and checks the entry as
+/// register_mechanical_model does, and the model as ComplementarityModelEntry::model does (ModelError otherwise).
 const ComplementarityModelEntry& register_complementarity_model(ComplementarityModelEntry entry);
 
 /// Every hybrid automaton of the catalogue: the built-in ones first, then in registration order.
 const std::deque<HybridModelEntry>& hybrid_models();
+/// Every Lur'e inclusion of the catalogue: the built-in ones first, then in registration order.
 const std::deque<InclusionModelEntry>& inclusion_models();
+/// Every mechanical model of the catalogue: the built-in ones first, then in registration order.
 const std::deque<MechanicalModelEntry>& mechanical_models();
+/// Every complementarity system of the catalogue: the built-in ones first, then in registration order.
 const std::deque<ComplementarityModelEntry>& complementarity_models();
 /// nullptr if the catalogue has no model of this kind with this name.
 const HybridModelEntry* find_hybrid_model(std::string_view name);
+/// The Lur'e inclusion of this name; nullptr if the catalogue has none.
 const InclusionModelEntry* find_inclusion_model(std::string_view name);
+/// The mechanical model of this name; nullptr if the catalogue has none.
 const MechanicalModelEntry* find_mechanical_model(std::string_view name);
+/// The complementarity system of this name; nullptr if the catalogue has none.
 const ComplementarityModelEntry* find_complementarity_model(std::string_view name);
 
 /// "a, b, c": for error messages and help texts.
 std::string hybrid_model_names();
+/// The Lur'e inclusions' names, comma-separated, in catalogue order.
 std::string inclusion_model_names();
+/// The mechanical models' names, comma-separated, in catalogue order.
 std::string mechanical_model_names();
+/// The complementarity systems' names, comma-separated, in catalogue order.
 std::string complementarity_model_names();
 /// Hybrid automata, inclusions, mechanical models, then complementarity systems:
 /// "thermostat, ..., relay, bouncing-ball, ..., diode-bridge, ...".

@@ -19,15 +19,17 @@
 
 namespace hysim::models {
 
+/// One row of a catalogue model's parameter table: the name front ends set it by, its default, unit and meaning.
 struct ModelParameter {
-  std::string name;
-  double default_value = 0.0;
+  std::string name;                ///< the key for ParameterValues and --param; unique and non-empty within the table
+  double default_value = 0.0;      ///< the value a run uses unless it is set; must be finite
   std::string unit = {};  ///< "" for a dimensionless number
-  std::string description = {};
+  std::string description = {};    ///< its meaning and admissible range in words, for help texts ("gravitational acceleration, > 0")
 };
 
+/// The name and unit of one entry of a catalogue model's state, for --x0, help texts and messages.
 struct StateVariable {
-  std::string name;
+  std::string name;       ///< unique and non-empty within the model's states ("h", "vx")
   std::string unit = {};  ///< "" for a dimensionless number
 };
 
@@ -35,6 +37,7 @@ struct StateVariable {
 /// must outlive it (the catalogue's entries do: they are never removed).
 class ParameterValues {
  public:
+  /// Every value at its default_value; keeps a pointer to `table`, which must outlive this object.
   explicit ParameterValues(const std::vector<ModelParameter>& table);
   /// The value of `name`; throws std::logic_error if the table has no such entry (a bug in the
   /// model's build function, not in the user's input).
@@ -45,7 +48,9 @@ class ParameterValues {
   void set(std::string_view name, double value);
   /// Throws ArgumentError for a non-finite value, std::out_of_range for an index past the table.
   void set(std::size_t index, double value);
+  /// The table these values were made from (the catalogue checks it is the entry's own).
   const std::vector<ModelParameter>& table() const { return *table_; }
+  /// The current values, one per table entry and in table order.
   const std::vector<double>& values() const { return values_; }
 
  private:

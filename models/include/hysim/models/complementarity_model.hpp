@@ -15,17 +15,20 @@
 
 namespace hysim::models {
 
+/// A linear complementarity system with its input, initial state, horizon, default step and state names, ready to simulate.
 struct ComplementarityModel {
-  std::string name;
-  LinearComplementaritySystem system;
+  std::string name;                   ///< short identifier such as "diode-bridge"
+  LinearComplementaritySystem system;  ///< the dynamics and complementarity pairs (one per ideal diode in the circuits)
   InputSignal input = {};         ///< u(t), writes system.input_dim() entries; empty: u = 0
   double input_time_scale = 0.0;  ///< input.hpp; 0: not declared
-  Vector x0;
-  double t_end = 1.0;
+  Vector x0;                      ///< initial state, system.state_dim() entries
+  double t_end = 1.0;             ///< a horizon that shows the model's behaviour
   double h = 1e-3;                ///< a step size that resolves the model's fastest time scale
+  /// The state entry by entry, with units (system.state_dim() entries): the names --x0 and the CSV use.
   std::vector<StateVariable> states = {};
 };
 
+/// Parameters of diode_bridge().
 struct DiodeBridgeParameters {
   double L = 1e-2;  ///< H, the tank's inductance, > 0
   double C = 1e-6;  ///< F, the tank's capacitance, > 0
@@ -41,6 +44,7 @@ struct DiodeBridgeParameters {
 /// v < 0 D2 and D3: the tank always sees R, so v follows the parallel RLC (the tests' check).
 ComplementarityModel diode_bridge(const DiodeBridgeParameters& parameters = {});
 
+/// Parameters of half_wave_rectifier().
 struct HalfWaveRectifierParameters {
   double amplitude = 10.0;  ///< V, the source V sin(2 pi f t)
   double frequency = 50.0;  ///< Hz, > 0

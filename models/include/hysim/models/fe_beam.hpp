@@ -25,16 +25,18 @@
 
 namespace hysim::models {
 
+/// The boundary conditions at both ends of the beam.
 enum class BeamSupports { pinned_pinned, clamped_clamped };
 
+/// Parameters of fe_beam(): mesh, supports, geometry and material of the strip, the one-sided spring, damping and sensor.
 struct FeBeamParameters {
   int elements = 56;                 ///< even (a node at mid-span), >= 2
-  BeamSupports supports = BeamSupports::pinned_pinned;
-  double length_m = 1.6;
-  double width_m = 0.05;
-  double thickness_m = 0.01;
-  double youngs_modulus_Pa = 2.1e11;
-  double density_kg_m3 = 7850.0;
+  BeamSupports supports = BeamSupports::pinned_pinned;  ///< pinned: w removed at both ends; clamped: w and theta
+  double length_m = 1.6;             ///< span L [m], > 0
+  double width_m = 0.05;             ///< cross-section width [m], > 0
+  double thickness_m = 0.01;         ///< cross-section thickness [m], in the direction of deflection, > 0
+  double youngs_modulus_Pa = 2.1e11; ///< Young's modulus E [Pa], > 0 (default: steel)
+  double density_kg_m3 = 7850.0;     ///< density rho [kg/m^3], > 0 (default: steel)
   double spring_stiffness_N_m = 198000.0;  ///< k_nl, the paper's value
   double damping_ratio = 0.01;             ///< Rayleigh damping: this ratio in free modes 1 and 2
   double sensor_position = 0.3;            ///< fraction of the length; snapped to the nearest node
@@ -42,14 +44,20 @@ struct FeBeamParameters {
   void validate() const;
 };
 
+/// The assembled finite-element beam: its mass, stiffness and damping matrices, spring and sensor vectors.
 struct FeBeam {
-  FeBeamParameters parameters;
+  FeBeamParameters parameters;  ///< the parameters it was assembled from
+  /// The consistent mass matrix of the Hermite cubic elements, ndof x ndof, supports removed; on the same line K, the
+  /// stiffness matrix, and D = rayleigh_alpha M + rayleigh_beta K, the Rayleigh damping matrix.
   Matrix M, K, D;   ///< ndof x ndof, supports removed
+  /// \var K
+  /// The stiffness matrix of the Hermite cubic elements (declared with M and D above), ndof x ndof, supports removed.
   Vector h;         ///< ndof, picks w at mid-span
   Vector c;         ///< ndof, picks w at the sensor node
-  double rayleigh_alpha = 0.0, rayleigh_beta = 0.0;
+  /// alpha of D = alpha M + beta K [1/s], set so that free modes 1 and 2 have damping_ratio.
+  double rayleigh_alpha = 0.0, rayleigh_beta = 0.0;  ///< beta of D = alpha M + beta K [s]
 
-  int dof() const { return static_cast<int>(M.rows()); }
+  int dof() const { return static_cast<int>(M.rows()); }  ///< ndof, the free DOFs (w and theta per node, minus the supports')
   /// The PWL system (1), validate()d.
   BimodalPwlSystem system() const;
   /// The first `count` eigenfrequencies of the free (spring-less, undamped) beam, in Hz.

@@ -15,14 +15,15 @@
 
 namespace hysim::models {
 
+/// Parameters of forced_friction_model(): stiffness, damping, friction level, forcing and initial state.
 struct ForcedFrictionParameters {
   double k = 1.0;      ///< spring stiffness, >= 0
   double c = 0.0;      ///< viscous damping, >= 0
   double Fc = 0.8;     ///< Coulomb friction level, > 0
   double F0 = 1.0;     ///< forcing amplitude
   double omega = 2.0;  ///< forcing frequency [rad / time unit], > 0
-  double x0 = 0.0;
-  double xdot0 = 0.0;
+  double x0 = 0.0;     ///< initial position x(0)
+  double xdot0 = 0.0;  ///< initial velocity x'(0)
 };
 
 /// The model with t_end = 20 and input_time_scale = 1/omega. Throws ModelError naming the

@@ -16,6 +16,7 @@
 
 namespace hysim::models {
 
+/// Parameters of friction_chain_model(): chain length, springs, damping and the forcing of mass 0.
 struct FrictionChainParameters {
   int N = 8;           ///< masses = contacts, >= 1
   double k = 1.0;      ///< spring stiffness, > 0

@@ -19,15 +19,16 @@
 
 namespace hysim::models {
 
+/// A Lur'e differential inclusion with its input signal, initial state and default horizon, ready to simulate.
 struct InclusionModel {
-  std::string name;
-  std::string description;
-  LureInclusion inclusion;
+  std::string name;         ///< short identifier such as "belt-friction" (used in error messages and run records)
+  std::string description;  ///< one line: the equations and the parameter values the model was built with
+  LureInclusion inclusion;  ///< the system (A, B, C, G, H, D) and the set-valued map rho
   InputSignal input = {};  ///< u(t), writes inclusion.input_dim() entries; empty: u = 0
   /// The time over which u(t) changes appreciably (1/omega for sin(omega t)), for solvers that
   /// must not step over its features; 0: not declared (a constant input needs none).
   double input_time_scale = 0.0;
-  Vector x0;
+  Vector x0;            ///< initial state, inclusion.state_dim() entries
   double t_end = 10.0;  ///< a horizon that shows the model's behaviour
 
   /// u(t) = u for all t: input = constant_input(u), no time scale.

@@ -17,29 +17,35 @@
 
 namespace hysim::models {
 
+/// A mechanical system with contacts (linear, or Lagrangian when nonlinear) with its input, initial state, horizon and state
+/// names, ready to simulate.
 struct MechanicalModel {
-  std::string name;
+  std::string name;  ///< short identifier such as "impact-oscillator" (used in messages, moreau_jean_only()'s among them)
   LinearMechanicalSystem system;  ///< the linear description (empty when `lagrangian` is set)
   /// A nonlinear model's description (M(q), f, g(q)): then `system` is empty and only Moreau–Jean
   /// runs it.
   std::optional<LagrangianSystem> lagrangian = {};
   InputSignal input = {};         ///< u(t), writes system.input_dim() entries; empty: u = 0
   double input_time_scale = 0.0;  ///< input.hpp; 0: not declared
-  Vector q0, v0;
-  double t_end = 10.0;
+  /// q0: the initial positions, dofs() entries.
+  Vector q0, v0;  ///< v0: the initial velocities, dofs() entries
+  double t_end = 10.0;  ///< a horizon that shows the model's behaviour
   /// The state [q; v] entry by entry, with units (2 n entries): the names --x0 and the CSV use.
   std::vector<StateVariable> states = {};
 
   Vector x0() const;  ///< [q0; v0]
-  int dofs() const;
-  int contacts() const;
+  int dofs() const;      ///< n, the degrees of freedom (of `lagrangian` if set, else of `system`)
+  int contacts() const;  ///< c, the number of unilateral contacts (of `lagrangian` if set, else of `system`)
+  /// The name of contact i in 0..contacts()-1: its contact_names entry, or "c0", "c1", ... when there are none.
   std::string contact_name(int i) const;
+  /// The Coulomb friction coefficient mu_i of contact i; 0 for a frictionless contact.
   double friction_of(int i) const;
   /// Why only Moreau–Jean can run this model ("" if every strategy can): friction at a contact,
   /// or a nonlinear description.
   std::string moreau_jean_only() const;
 };
 
+/// Parameters of ball_on_floor().
 struct BallOnFloorParameters {
   double gravity = 9.81;     ///< m/s^2, > 0
   double restitution = 0.9;  ///< in [0, 1]
@@ -49,6 +55,7 @@ struct BallOnFloorParameters {
 /// (models/bouncing_ball.hpp: its automaton) as a mechanical description.
 MechanicalModel ball_on_floor(const BallOnFloorParameters& parameters = {});
 
+/// Parameters of impact_oscillator() and impact_oscillator_period_one_orbits().
 struct ImpactOscillatorParameters {
   double omega = 2.5;  ///< forcing frequency (the natural frequency is 1), > 0, != 1
   double r = 0.8;      ///< restitution at the stop, in [0, 1]
@@ -66,7 +73,8 @@ struct ImpactOscillatorOrbit {
   bool admissible = false;  ///< V > 0, no contact with the stop inside the period, no sticking (r = 0)
   bool stable = false;      ///< admissible and both Floquet multipliers inside the unit circle
   double mult_re[2] = {0.0, 0.0};  ///< the multipliers of the impact map's Jacobian
-  double mult_im[2] = {0.0, 0.0};
+  double mult_im[2] = {0.0, 0.0};  ///< the multipliers' imaginary parts (mult_re holds the real parts)
+  /// trace: the trace of the impact map's Jacobian, whose determinant det is on the same line.
   double trace = 0.0, det = 0.0;   ///< of that Jacobian (det = r^2)
   double accel = 0.0;              ///< x'' at the impact: cos(omega t*) - sigma
   std::optional<double> first_return;  ///< time from t* to the next contact (T if admissible)
@@ -79,6 +87,7 @@ struct ImpactOscillatorOrbit {
 /// Empty for omega = 1 or 1/n or when the quadratic has no real root.
 std::vector<ImpactOscillatorOrbit> impact_oscillator_period_one_orbits(const ImpactOscillatorParameters& parameters);
 
+/// Parameters of newton_cradle().
 struct NewtonCradleParameters {
   int balls = 5;             ///< N >= 2
   double mass = 1.0;         ///< kg, each ball, > 0
@@ -91,6 +100,7 @@ struct NewtonCradleParameters {
 /// line. Initially q_i = i * gap, ball 0 moving at v0 towards the others.
 MechanicalModel newton_cradle(const NewtonCradleParameters& parameters = {});
 
+/// Parameters of beam_with_stop().
 struct BeamStopParameters {
   double restitution = 0.5;   ///< at the stop, in [0, 1]
   double amplitude = 50.0;    ///< N, the excitation u0 sin(2 pi f t) at mid-span
@@ -102,6 +112,7 @@ struct BeamStopParameters {
 /// from rest; states q_mid, q_2, q_3 [m] and their velocities.
 MechanicalModel beam_with_stop(const BeamStopParameters& parameters = {});
 
+/// Parameters of rolling_disk().
 struct RollingDiskParameters {
   double radius = 0.1;     ///< m, > 0
   double mass = 1.0;       ///< kg, > 0
@@ -117,6 +128,7 @@ struct RollingDiskParameters {
 /// from then on (angular momentum about the contact point is kept); contact "floor".
 MechanicalModel rolling_disk(const RollingDiskParameters& parameters = {});
 
+/// Parameters of pendulum_wall().
 struct PendulumWallParameters {
   double length = 1.0;       ///< m, > 0
   double gravity = 9.81;     ///< m/s^2, > 0

@@ -17,6 +17,7 @@
 
 namespace hysim::models {
 
+/// The beam of Doris et al. 2008 (Section III): its reduced matrices, excitation, initial states and the paper's gains.
 struct PaperBeam {
   Matrix M_r;          ///< 3x3 reduced mass matrix [kg]
   Matrix K_r;          ///< 3x3 reduced stiffness matrix [N/m]

@@ -43,8 +43,9 @@ struct RotorParameters {
   double b_l = 0.0109;      ///< viscous friction [Nms/rad]
 };
 
+/// The rotor of Doris et al. 2008 (Section IV): Table I's parameters, the input, initial states and the paper's gains.
 struct PaperRotor {
-  RotorParameters parameters;
+  RotorParameters parameters;  ///< Table I: the parameters of (17) and of the friction law (18)
   double loop_slope = -0.02;     ///< m as printed in the paper; NOT monotone for (18): see above
   double input_voltage = 2.0;    ///< constant u [V] (Fig. 6)
   Vector x0;                     ///< plant initial state [0 0 0]

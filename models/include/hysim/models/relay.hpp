@@ -7,10 +7,11 @@
 
 namespace hysim::models {
 
+/// Parameters of relay_model(): gain, drift and initial state of xdot in -a sign(x) + b.
 struct RelayParameters {
   double a = 1.0;   ///< relay gain, > 0
   double b = 0.5;   ///< constant drift, |b| < a
-  double x0 = 1.0;
+  double x0 = 1.0;  ///< initial state x(0), finite
 };
 
 /// Lur'e form: A = 0, B = 1 (u = b), G = a, H = 1, rho = sign. Throws ModelError if a <= 0 or |b| >= a.

@@ -14,6 +14,7 @@
 
 namespace hysim::models {
 
+/// Parameters of thermostat(): the heating rate, the two target temperatures and the hysteresis band.
 struct ThermostatParameters {
   double rate = 0.5;          ///< a, 1/s
   double heater = 30.0;       ///< temperature the heater drives towards
@@ -22,6 +23,8 @@ struct ThermostatParameters {
   double switch_on = 18.0;    ///< T_low
 };
 
+/// The automaton (modes "heating" and "cooling"). Throws ModelError if rate <= 0 or unless
+/// ambient < switch_on < switch_off < heater.
 HybridAutomaton thermostat(const ThermostatParameters& parameters = {});
 /// The analytic period of the limit cycle.
 double thermostat_period(const ThermostatParameters& parameters);

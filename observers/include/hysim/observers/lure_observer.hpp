@@ -26,6 +26,7 @@
 
 namespace hysim {
 
+/// The observer (10) for a Lur'e plant with monotone map: the plant's inclusion and the gains L, K, checked once.
 class LureObserver {
  public:
   /// Throws ModelError naming the culprit: an invalid plant (LureInclusion::validate), a plant
@@ -33,9 +34,13 @@ class LureObserver {
   /// advice to loop-transform), L not n x p, K not l x p, or non-finite gains.
   LureObserver(LureInclusion plant, Matrix L, Matrix K, const MonotonicityScan& scan = {});
 
+  /// The plant inclusion (9) as given to the constructor; its map is monotone (loop-transformed where the original was not).
   const LureInclusion& plant() const { return plant_; }
+  /// The output-injection gain L of (10), n x p.
   const Matrix& L() const { return L_; }
+  /// The gain K of (10) inside the map's argument, (H - K C) xhat + K y; l x p.
   const Matrix& K() const { return K_; }
+  /// n: xhat has as many entries as the plant's state.
   int state_dim() const { return plant_.state_dim(); }
   /// m + p: the observer reads (u, y) stacked.
   int input_dim() const { return plant_.input_dim() + plant_.output_dim(); }
@@ -54,15 +59,20 @@ class LureObserver {
 ///   H_z = [H 0; K C  H - K C],  D_z = [D; D],  rho_z = rho x rho.
 /// The observer reads the plant's y at the same instant, as in continuous time.
 struct LurePlantAndObserver {
-  LureInclusion inclusion;
-  int plant_state_dim = 0;
+  LureInclusion inclusion;  ///< the joint inclusion in z (2n states, 2l multipliers, the plant's m inputs and p outputs)
+  int plant_state_dim = 0;  ///< n: z holds x in its first n entries and xhat in its last n
 
+  /// z = [x; xhat]; throws ArgumentError unless both have plant_state_dim entries.
   Vector stack(const Vector& x, const Vector& xhat) const;
+  /// x: the first plant_state_dim entries of z.
   Vector plant_state(ConstVectorRef z) const { return z.head(plant_state_dim); }
+  /// xhat: the last plant_state_dim entries of z.
   Vector estimate(ConstVectorRef z) const { return z.tail(plant_state_dim); }
+  /// The estimation error e = x - xhat of (11).
   Vector error(ConstVectorRef z) const { return z.head(plant_state_dim) - z.tail(plant_state_dim); }
 };
 
+/// The joint inclusion above for `observer` and its own plant.
 LurePlantAndObserver plant_and_observer(const LureObserver& observer);
 
 }  // namespace hysim

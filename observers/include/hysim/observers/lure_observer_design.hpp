@@ -32,7 +32,9 @@
 
 namespace hysim {
 
+/// What design_lure_observer and verify_lure_gains solve for, and how: objective, loop transformation, normalisation, solver.
 struct LureDesignOptions {
+  /// What the synthesis optimises (max_mu maximises nu of (14)); ignored by verify_lure_gains, which always maximises nu.
   DesignObjective objective = DesignObjective::max_decay;
   /// nu of (14) for min_gain and feasibility (original coordinates). 0 for min_gain: half of the
   /// largest nu a max_mu solve finds.
@@ -48,9 +50,9 @@ struct LureDesignOptions {
   /// Bound on ||P_s L_s|| (balanced, P_s normalised so that the equality is O(1)) for max_decay, max_mu
   /// and feasibility.
   double gain_bound = 100.0;
-  bool balance = true;
+  bool balance = true;  ///< false: solve in the original coordinates (for comparison only)
   double check_tolerance = 1e-9;  ///< relative, for the LMI block and the equality residual
-  SdpOptions sdp = {};
+  SdpOptions sdp = {};  ///< CSDP's options for every SDP solve of the design (tolerances, iteration limit, ...)
 
   /// Options for an observer of `plant`: the loop transformation that makes its map monotone
   /// (loop_transform; for several components the most negative of their m, which makes each
@@ -58,16 +60,18 @@ struct LureDesignOptions {
   /// slope comes from the map, so a design and its verification never disagree about m.
   static LureDesignOptions for_inclusion(const LureInclusion& plant);
 
+  /// Empty string when valid, otherwise every problem, one per line.
   std::string validate() const;
 };
 
+/// The re-checked certificate (P, Q, nu) of the passivity LMI (14), evaluated from the original matrices.
 struct LureCertificate {
   Matrix P;                       ///< original coordinates
   double nu = 0.0;                ///< min(solver's nu, lambda_min(Q))
   Matrix Q;                       ///< -((A_tilde - L C)^T P + P (A_tilde - L C))
-  double lambda_min_P = 0.0;
-  double lambda_max_P = 0.0;
-  double lambda_min_Q = 0.0;
+  double lambda_min_P = 0.0;      ///< smallest eigenvalue of P; > 0 is required (P = P^T > 0 of (14))
+  double lambda_max_P = 0.0;      ///< largest eigenvalue of P, the numerator of the bound's prefactor
+  double lambda_min_Q = 0.0;      ///< smallest eigenvalue of Q: the largest nu (14) allows with this P, L
   double max_eig_lmi = 0.0;       ///< of (A_tilde - L C)^T P + P (A_tilde - L C) + nu I
   double lmi_scale = 0.0;         ///< its largest |entry|
   double equality_residual = 0.0; ///< ||G^T P - (H - K C)||_max / max(1, ||H - K C||_max)
@@ -76,29 +80,33 @@ struct LureCertificate {
   double alpha = 0.0;
   /// The rate printed in (12), lambda_min(Q)/lambda_min(P): only valid when P is a multiple of I.
   double paper_eq12_rate = 0.0;
-  bool passed = false;
-  std::string failure;
+  bool passed = false;            ///< P > 0, nu > 0, the LMI block <= 0 and the equality residual within the tolerance
+  std::string failure;            ///< why the re-check failed (empty if passed)
 };
 
+/// The outcome of design_lure_observer or verify_lure_gains: status, gains L and K, certificate and the bound it gives.
 struct LureObserverDesign {
-  DesignStatus status = DesignStatus::not_run;
+  DesignStatus status = DesignStatus::not_run;  ///< how the design ended; the gains are usable only if certified
+  /// The outcome in words: the certified nu and alpha, or why the design failed.
   std::string message = "design_lure_observer was never called";
-  DesignObjective objective = DesignObjective::max_decay;
-  bool verification = false;
+  DesignObjective objective = DesignObjective::max_decay;  ///< the objective that was pursued (max_mu for a verification)
+  bool verification = false;    ///< true: L and K were given, only P and nu were sought
   Matrix L;                     ///< n x p (empty unless certified or given)
   Matrix K;                     ///< l x p
   Matrix A_tilde;               ///< A - m G H, the matrix the LMIs were built from
   double loop_slope = 0.0;      ///< m
-  LureCertificate certificate;
+  LureCertificate certificate;  ///< the re-check of the returned point (left default when the SDP itself failed)
   ExponentialBound bound;       ///< from (12), with the rate corrected to alpha
-  double gain_norm_L = 0.0;
-  double gain_norm_K = 0.0;
-  SdpSummary solver;
-  Vector state_scaling;
-  double time_scaling = 1.0;
-  double solve_time_s = 0.0;
+  double gain_norm_L = 0.0;     ///< ||L||_2, spectral norm (0 when the SDP failed or no gains are returned)
+  double gain_norm_K = 0.0;     ///< ||K||_2, spectral norm (0 when the SDP failed or no gains are returned)
+  SdpSummary solver;            ///< the SDP solve the returned design came from (the last certified one of a bisection)
+  Vector state_scaling;         ///< diag(T) of the balanced coordinates
+  double time_scaling = 1.0;    ///< omega
+  double solve_time_s = 0.0;    ///< all SDP solves of this design
 
+  /// True when status is certified.
   bool ok() const { return status == DesignStatus::certified; }
+  /// One line: status, synthesis or verification, message, nu, alpha, lambda_min(P), |L|, |K|, equality residual, SDP status and time.
   std::string brief_report() const;
 };
 

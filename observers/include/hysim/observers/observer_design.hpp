@@ -25,12 +25,14 @@ enum class DesignObjective {
   min_gain,     ///< minimise the gain size ||P L|| for a fixed mu (or nu)
   feasibility,  ///< any certificate for a fixed mu (or nu), as far inside the LMIs as allowed
 };
+/// The enumerator's name: "max_decay", "max_mu", "min_gain" or "feasibility".
 std::string_view to_string(DesignObjective objective);
 /// "decay", "mu" (or "nu"), "gain", "feasible" (the CLI words) or the enum names; nullopt otherwise.
 std::optional<DesignObjective> design_objective_from_string(std::string_view text);
 
+/// How a design (or a verification of given gains) ended; `message` of the design says more.
 enum class DesignStatus {
-  not_run,
+  not_run,               ///< no design was attempted (a default-constructed result)
   certified,             ///< gains found (or given) and the certificate passed the independent re-check
   infeasible,            ///< the LMIs have no solution (with the given gains, or at all)
   not_detectable,        ///< some (A_j, C) has an unobservable mode that is not stable: no gain can work
@@ -38,6 +40,7 @@ enum class DesignStatus {
   solver_failed,         ///< the SDP solver did not converge (its status says why); no gains returned
   certificate_rejected,  ///< the solver converged but the re-check in original coordinates failed
 };
+/// The enumerator's name ("certified", "infeasible", ...).
 std::string_view to_string(DesignStatus status);
 
 /// e(t)'e(t) <= prefactor * e(0)'e(0) * exp(-rate * t), derived from a certificate.
@@ -46,6 +49,7 @@ struct ExponentialBound {
   double rate = 0.0;       ///< 1/s
   std::string formula;     ///< how prefactor and rate follow from the certificate
 
+  /// prefactor * initial_squared_error * exp(-rate * t): the bound on e'e(t) given e'e(0) = initial_squared_error, t in s.
   double squared_error_bound(double initial_squared_error, double t) const;
 
   /// e'e(t) <= (lambda_max(P) / lambda_min(P)) e'e(0) exp(-alpha t), the bound both designs derive

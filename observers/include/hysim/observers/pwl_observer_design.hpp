@@ -49,7 +49,9 @@
 
 namespace hysim {
 
+/// What design_pwl_observer and verify_pwl_gains solve for, and how: objective, normalisation, re-check tolerance, SDP solver.
 struct PwlDesignOptions {
+  /// What the synthesis optimises (see DesignObjective); ignored by verify_pwl_gains, which always maximises mu.
   DesignObjective objective = DesignObjective::max_decay;
   /// mu of (4) for min_gain and feasibility (original coordinates, with P normalised as below).
   /// 0 for min_gain: half of the largest mu found by a max_mu solve first.
@@ -63,7 +65,7 @@ struct PwlDesignOptions {
   /// Relative tolerance of the re-check: an LMI block counts as <= 0 if its largest eigenvalue is
   /// at most this times its largest entry (the full (4a)/(4b) are singular by construction).
   double check_tolerance = 1e-9;
-  SdpOptions sdp = {};
+  SdpOptions sdp = {};  ///< CSDP's options for every SDP solve of the design (tolerances, iteration limit, ...)
 
   /// Empty string when valid, otherwise every problem, one per line.
   std::string validate() const;
@@ -72,43 +74,47 @@ struct PwlDesignOptions {
 /// One LMI of the certificate, evaluated from the original matrices.
 struct PwlLmiCheck {
   std::string name;            ///< "(4a)", "(4b)" or "plant in mode a, estimate in mode b"
-  int plant_mode = 0;
-  int estimate_mode = 0;
+  int plant_mode = 0;          ///< a: the plant's mode, 0-based index into PwlSystem::A
+  int estimate_mode = 0;       ///< b: the estimate's mode, 0-based; its A_b - L_b C forms the upper-left block
   double lambda = 0.0;         ///< its S-procedure multiplier
   double max_eigenvalue = 0.0; ///< of the full 2n x 2n matrix at the certificate's mu
   double scale = 0.0;          ///< its largest |entry|, the yardstick of the tolerance
   double mu_limit = 0.0;       ///< the largest mu this block allows for the given P, L, lambda
 };
 
+/// The re-checked certificate (P, the multipliers, mu) of the LMIs (4), evaluated from the original matrices.
 struct PwlCertificate {
   Matrix P;                     ///< original coordinates
   double mu = 0.0;              ///< (4)'s mu: min(solver's mu, every block's mu_limit)
-  std::vector<PwlLmiCheck> lmis;
-  double lambda_min_P = 0.0;
-  double lambda_max_P = 0.0;
+  std::vector<PwlLmiCheck> lmis;  ///< one per ordered pair of neighbouring modes, in the order of the boundaries: (a,b), (b,a)
+  double lambda_min_P = 0.0;    ///< smallest eigenvalue of P; > 0 is required, and it enters the bound's prefactor
+  double lambda_max_P = 0.0;    ///< largest eigenvalue of P, the numerator of the bound's prefactor
   std::vector<double> closed_loop_abscissa;  ///< max Re eig(A_j - L_j C), per mode
   /// The coordinate-free decay rate: the largest alpha with mu I replaced by alpha P (Vdot <=
   /// -alpha V); at least mu / lambda_max(P).
   double alpha = 0.0;
-  bool passed = false;
+  bool passed = false;          ///< P > 0, every lambda >= 0, mu > 0 and every block <= 0 within the tolerance
   std::string failure;          ///< why the re-check failed (empty if passed)
 };
 
+/// The outcome of design_pwl_observer or verify_pwl_gains: status, gains L_j, certificate and the bound it gives.
 struct PwlObserverDesign {
-  DesignStatus status = DesignStatus::not_run;
-  std::string message = "design_pwl_observer was never called";
-  DesignObjective objective = DesignObjective::max_decay;
+  DesignStatus status = DesignStatus::not_run;  ///< how the design ended; the gains are usable only if certified
+  std::string message = "design_pwl_observer was never called";  ///< the outcome in words: the certified mu and alpha, or why it failed
+  DesignObjective objective = DesignObjective::max_decay;  ///< the objective that was pursued (max_mu for a verification)
   bool verification = false;    ///< true: the gains were given, only P, lambda, mu were sought
   std::vector<Matrix> L;        ///< one n x p gain per mode (empty unless certified or given)
-  PwlCertificate certificate;
+  PwlCertificate certificate;   ///< the re-check of the returned point (left default when the SDP itself failed)
   ExponentialBound bound;       ///< from (5), via alpha
   std::vector<double> gain_norms;  ///< ||L_j||_2
-  SdpSummary solver;
+  SdpSummary solver;            ///< the SDP solve the returned design came from (the last certified one of a bisection)
   Vector state_scaling;         ///< diag(T) of the balanced coordinates
   double time_scaling = 1.0;    ///< omega
   double solve_time_s = 0.0;    ///< all SDP solves of this design
 
+  /// True when status is certified.
   bool ok() const { return status == DesignStatus::certified; }
+  /// One line: status, synthesis or verification, message, mu, alpha, lambda_min(P), |L_j|, SDP status and time.
   std::string brief_report() const;
 };
 

@@ -29,8 +29,9 @@
 
 namespace hysim {
 
+/// How one step's problem v_free in v + M rho(v) was solved.
 struct SampledLureStepReport {
-  bool converged = true;
+  bool converged = true;  ///< false: the solve failed and the state was left as it was
   int iterations = 0;     ///< Newton iterations of a coupled M; 1 for a substitution (triangular M, l = 1)
   double residual = 0.0;  ///< |v - v_free + M w|_inf + dist(w, rho(v)) of the step problem
 };
@@ -41,6 +42,7 @@ struct SampledLureOptions {
   double tolerance = 1e-12;  ///< coupled M: |Phi|_inf <= tolerance (1 + |v_free|_inf)
 };
 
+/// The Lur'e observer (10) stepped once per sample by a Moreau step (theta = 1) of its inclusion, with (u, y) held.
 class SampledLureObserver {
  public:
   /// Throws ArgumentError for h not finite and > 0 or invalid options, ModelError if I - h (A - L C)
@@ -57,7 +59,9 @@ class SampledLureObserver {
   /// size or not finite, or a state of the wrong size. Allocation-free.
   SampledLureStepReport step(SampledObserverState& state, ConstVectorRef y, ConstVectorRef u);
 
+  /// h [s], the period every step() advances by.
   double sample_period() const { return h_; }
+  /// The observer description (plant and gains L, K) it steps.
   const LureObserver& observer() const { return observer_; }
   /// Names of the phases state.mode indexes (DiagonalMap::phase_names()).
   const std::vector<std::string>& phase_names() const { return phase_names_; }

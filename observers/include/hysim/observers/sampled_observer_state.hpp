@@ -7,8 +7,9 @@
 
 namespace hysim {
 
+/// Where a sampled observer stands: time, estimate, mode and counters, advanced by its step().
 struct SampledObserverState {
-  double t = 0.0;
+  double t = 0.0;            ///< time of the estimate [s]: t0 plus one sample period per step
   Vector xhat;               ///< the estimate at t
   std::size_t mode = 0;      ///< PWL: the region of xhat; Lur'e: the phase of the map at the last step
   long steps = 0;            ///< samples processed

@@ -23,6 +23,7 @@
 
 namespace hysim {
 
+/// The switched observer (2) stepped once per sample, by its exact zero-order-hold discretisation in the estimate's mode.
 class SampledPwlObserver {
  public:
   /// Throws ModelError for an invalid system or gains (number, shape, finiteness), ArgumentError
@@ -38,11 +39,15 @@ class SampledPwlObserver {
   /// Allocation-free.
   void step(SampledObserverState& state, ConstVectorRef y, ConstVectorRef u);
 
+  /// h [s], the period every step() advances by.
   double sample_period() const { return h_; }
+  /// The plant whose matrices and regions the observer uses.
   const PwlSystem& system() const { return plant_; }
+  /// L_j, one n x p gain per mode.
   const std::vector<Matrix>& gains() const { return gains_; }
   /// Phi_j and Gamma_j of mode j (for inspection and tests).
   const Matrix& transition_matrix(int mode) const { return phi_.at(static_cast<std::size_t>(mode)); }
+  /// Gamma_j of mode j, n x (m + p): what multiplies [u_k; y_k]. Throws std::out_of_range for a mode that does not exist.
   const Matrix& input_matrix(int mode) const { return gamma_.at(static_cast<std::size_t>(mode)); }
 
  private:

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "hysim/core/hybrid_automaton.hpp"
+#include "hysim/solvers/event_driven.hpp"
 #include "hysim/models/inclusion_model.hpp"
 #include "hysim/runs/model_arguments.hpp"
 #include "hysim/runs/run_report.hpp"
@@ -68,6 +69,22 @@ RunReport run_user_automaton(const HybridAutomaton& automaton, const std::string
                              const SimulateInput& input, double default_t_end,
                              std::function<void(double, long, long)> progress = {}, double progress_interval_s = 2.0,
                              const std::string& initial_mode = "");
+
+/// The first half of run_user_automaton, for a run that goes on in pieces (a persistent
+/// EventDrivenSimulator, advanced by its caller): the checked request, the context at x0 and the
+/// solver's options.
+struct UserAutomatonStart {
+  Context context;
+  EventDrivenOptions options;
+  SimulateRequest request;
+};
+UserAutomatonStart start_user_automaton(const HybridAutomaton& automaton, const std::string& name, const std::vector<StateVariable>& states,
+                                        const SimulateInput& input, double default_t_end,
+                                        std::function<void(double, long, long)> progress = {}, double progress_interval_s = 2.0,
+                                        const std::string& initial_mode = "");
+/// The report of a run started by start_user_automaton, from its summary, context and arc so far.
+RunReport user_automaton_report(const HybridAutomaton& automaton, const std::string& name, const std::vector<StateVariable>& states,
+                                const UserAutomatonStart& start, const EventDrivenSummary& summary, const Context& ctx, HybridArc arc);
 
 /// A user's Lur'e inclusion (from Python's numpy matrices, say) run as a catalogue inclusion:
 /// --solver moreau (the default here) or event, the options checked as for an inclusion model of

@@ -32,6 +32,7 @@
 
 namespace hysim {
 
+/// How an LCP solve (LcpSolver, LemkeSolver) ended; only `solved` makes z usable.
 enum class LcpStatus {
   solved,           ///< z, w satisfy the complementarity conditions to the tolerance
   pivot_limit,      ///< no solution after the maximum number of pivots
@@ -40,19 +41,22 @@ enum class LcpStatus {
   residual_too_large,  ///< the pivoting ended but the recomputed residual exceeds the tolerance
   ray,              ///< Lemke's method ended on a ray (lemke.hpp): for a copositive-plus D, no solution exists
 };
+/// The enumerator's name, as "pivot_limit"; "unknown" for a value outside the enumeration.
 std::string_view to_string(LcpStatus status);
 
 /// The complementarity residual of (z, w): max_i max(-z_i, -w_i, |min(z_i, w_i)|). Both solvers
 /// measure their answer by it, with w recomputed from the matrix and z.
 double complementarity_residual(int k, const double* z, const double* w);
 
+/// The outcome of one LcpSolver or LemkeSolver solve: the status and how it was reached.
 struct LcpReport {
-  LcpStatus status = LcpStatus::solved;
+  LcpStatus status = LcpStatus::solved;  ///< solved, or why not; z must not be used unless solved
   int pivots = 0;         ///< basis changes (0: the starting basis was the solution)
   double residual = 0.0;  ///< complementarity residual of the returned (z, w), relative to |b|_inf
   int failed_index = -1;  ///< singular: the index whose pivot failed, else -1
 };
 
+/// Principal pivoting (Murty's least-index rule) for an LCP with symmetric positive (semi)definite D, allocation-free.
 class LcpSolver {
  public:
   /// Room for problems of up to `capacity` unknowns; `tolerance` bounds the relative residual;
@@ -60,6 +64,7 @@ class LcpSolver {
   /// tolerance not in (0, 1) or max_pivots < 0.
   explicit LcpSolver(int capacity, double tolerance = 1e-10, int max_pivots = 0);
 
+  /// The largest number of unknowns k solve() accepts, fixed at construction.
   int capacity() const { return capacity_; }
 
   /// Solves the k x k problem; D column-major with leading dimension ld (only its lower triangle

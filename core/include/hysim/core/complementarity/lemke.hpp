@@ -33,6 +33,7 @@
 
 namespace hysim {
 
+/// Lemke's complementary pivoting for an LCP with any square M, warm-started from a guessed basis, allocation-free.
 class LemkeSolver {
  public:
   /// Room for problems of up to `capacity` unknowns; `tolerance` bounds the relative residual;
@@ -40,6 +41,7 @@ class LemkeSolver {
   /// tolerance not in (0, 1) or max_pivots < 0.
   explicit LemkeSolver(int capacity, double tolerance = 1e-10, int max_pivots = 0);
 
+  /// The largest number of unknowns k solve() accepts, fixed at construction.
   int capacity() const { return capacity_; }
 
   /// Solves the k x k problem; M column-major with leading dimension ld (every entry is read), q,

@@ -34,11 +34,13 @@
 
 namespace hysim {
 
+/// One complementarity pair (w_i, lambda_i), such as a diode: its name and which sign of lambda_i means "on".
 struct ComplementarityPair {
-  std::string name;
+  std::string name;  ///< non-empty and unique: used in mode names ("D1+D4") and event labels ("D1:off->on")
   bool on_when_multiplier_positive = true;  ///< see above
 };
 
+/// A first-order linear complementarity system (see above): its matrices, offsets and pairs.
 struct LinearComplementaritySystem {
   Matrix A;          ///< n x n
   Matrix B;          ///< n x k
@@ -50,7 +52,9 @@ struct LinearComplementaritySystem {
   Matrix F = {};     ///< k x m: the input's effect on w (empty: none)
   std::vector<ComplementarityPair> pairs = {};  ///< k pairs, or empty for "p0", "p1", ... (on when lambda > 0)
 
+  /// n, the rows of A.
   int state_dim() const { return static_cast<int>(A.rows()); }
+  /// k, the number of complementarity pairs: the rows of D.
   int pair_count() const { return static_cast<int>(D.rows()); }
   /// The number of input entries: E.cols() or F.cols() (validate() requires them to agree).
   int input_dim() const;
@@ -60,6 +64,7 @@ struct LinearComplementaritySystem {
   /// pair names that are not k distinct non-empty names.
   void validate() const;
 
+  /// The name of pair i: pairs[i].name, or "p<i>" when pairs is empty.
   std::string pair_name(int i) const;
   /// Whether pair i is on at this multiplier value (see above).
   bool pair_on(int i, double lambda) const;

@@ -10,7 +10,9 @@ namespace hysim::lmi {
 
 /// Eigenvalues of (M + M^T)/2, ascending. Throws ArgumentError if M is not square or not finite.
 Vector symmetric_eigenvalues(const Matrix& M);
+/// Smallest eigenvalue of (M + M^T)/2 (>= 0: M is positive semidefinite); throws as symmetric_eigenvalues().
 double min_eigenvalue(const Matrix& M);
+/// Largest eigenvalue of (M + M^T)/2 (< 0: M is negative definite); throws as symmetric_eigenvalues().
 double max_eigenvalue(const Matrix& M);
 /// Smallest a with Q x = a P x for symmetric Q and positive definite P, i.e. the largest a with
 /// Q - a P >= 0. Throws ArgumentError if P is not positive definite.

@@ -23,16 +23,19 @@
 
 namespace hysim::lmi {
 
+/// One constraint F(y) >= 0 (positive semidefinite) of an LmiProblem.
 struct PsdConstraint {
-  std::string name;
+  std::string name;  ///< As given to require_psd(), for messages and ConstraintCheck.
   AffineMatrix F;  ///< square and symmetric (require_psd symmetrises it)
 };
 
+/// One constraint E(y) = 0 (entrywise) of an LmiProblem.
 struct EqualityConstraint {
-  std::string name;
+  std::string name;  ///< As given to require_zero(), for messages and ConstraintCheck.
   AffineMatrix E;  ///< every entry must vanish
 };
 
+/// An LMI problem: scalar decision variables y, PSD constraints, linear equalities and a linear objective (a description only).
 class LmiProblem {
  public:
   /// One scalar variable (a 1x1 expression).
@@ -51,13 +54,19 @@ class LmiProblem {
   void minimize(const AffineMatrix& objective);  ///< 1x1
   void maximize(const AffineMatrix& objective);  ///< 1x1; stored as minimising the negative
 
+  /// Number of scalar decision variables so far: the size of y (a symmetric n x n adds n(n+1)/2).
   int variable_count() const { return static_cast<int>(names_.size()); }
+  /// The name of variable id, e.g. "t" or "P(0,1)"; throws std::out_of_range for an unknown id.
   const std::string& variable_name(VariableId id) const { return names_.at(id); }
+  /// The PSD constraints in the order they were required (F symmetrised).
   const std::vector<PsdConstraint>& psd_constraints() const { return psd_; }
+  /// The equality constraints in the order they were required.
   const std::vector<EqualityConstraint>& equalities() const { return equalities_; }
   /// The objective as minimise c^T y + c0 (for maximize(f): c = -grad f, c0 = -f0).
   const Vector& objective_gradient() const { return objective_; }
+  /// c0 of the stored minimisation (for maximize(f): -f0).
   double objective_constant() const { return objective_constant_; }
+  /// True when the objective was set by maximize() (the stored c, c0 are then negated).
   bool is_maximization() const { return maximize_; }
 
   /// Empty when the problem is well formed, else every problem found, one per line: no PSD
@@ -79,7 +88,7 @@ class LmiProblem {
 
 /// How well a candidate y satisfies each constraint of an LmiProblem.
 struct ConstraintCheck {
-  std::string name;
+  std::string name;             ///< The constraint's name (check() lists the PSD constraints first, then the equalities)
   double min_eigenvalue = 0.0;  ///< of F(y); for an equality: minus its largest |entry|
   double scale = 0.0;           ///< largest |entry| of F(y), for relative judgements
 };

@@ -35,11 +35,16 @@
 
 namespace hysim {
 
+/// The mass matrix: mass(q, M) writes M(q), n x n symmetric positive definite.
 using MassFunction = ModelFunction<model_function_roles::MassMatrix, ConstVectorRef, MatrixRef>;
+/// The non-contact forces: force(t, q, v, f) writes f(t, q, v), n entries.
 using GeneralizedForceFunction = ModelFunction<model_function_roles::GeneralizedForce, double, ConstVectorRef, ConstVectorRef, VectorRef>;
+/// The contact gaps: gaps(q, g) writes g(q), c entries (the constraint is g >= 0).
 using GapFunction = ModelFunction<model_function_roles::ContactGaps, ConstVectorRef, VectorRef>;
+/// An n x c matrix of q, written as gradients(q, W): the gap gradients W(q) = dg/dq^T, or the tangents Wt(q) of friction.
 using GapGradientFunction = ModelFunction<model_function_roles::ContactGradients, ConstVectorRef, MatrixRef>;
 
+/// A nonlinear Lagrangian system with unilateral contacts: M(q), f(t, q, v), the gaps g(q) and their gradients W(q).
 struct LagrangianSystem {
   int dofs = 0;                      ///< n >= 1
   int contacts = 0;                  ///< c >= 1
@@ -53,7 +58,7 @@ struct LagrangianSystem {
   /// (empty: frictionless), with `tangents(q, Wt)` giving each contact's tangential direction
   /// (column i; U_T,i = Wt_i^T v) where some mu_i > 0.
   Vector friction = {};
-  GapGradientFunction tangents = {};
+  GapGradientFunction tangents = {};  ///< Wt(q), n x c: column i the tangential direction of contact i (needed where mu_i > 0)
 
   /// Throws ModelError, the message starting "LagrangianSystem:", for n or c < 1, a missing mass,
   /// gaps or gradients function, a restitution outside [0, 1] or of the wrong size, contact names
@@ -65,6 +70,7 @@ struct LagrangianSystem {
   /// of the wrong size).
   void check_at(double t, const Vector& q, const Vector& v) const;
 
+  /// The name of contact i: contact_names[i], or "c<i>".
   std::string contact_name(int i) const;
   /// 1/2 v^T M(q) v.
   double kinetic_energy(const Vector& q, const Vector& v) const;

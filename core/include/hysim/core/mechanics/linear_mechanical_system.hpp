@@ -33,6 +33,7 @@
 
 namespace hysim {
 
+/// A linear Lagrangian system M q'' + C q' + K q = f0 + F u + W P with unilateral contacts g = W^T q + g0 >= 0.
 struct LinearMechanicalSystem {
   Matrix M;              ///< n x n mass matrix, symmetric positive definite
   Matrix C = {};         ///< n x n damping (empty: none)
@@ -46,9 +47,13 @@ struct LinearMechanicalSystem {
   Vector friction = {};  ///< c Coulomb coefficients mu_i >= 0 (empty: every contact frictionless)
   Matrix Wt = {};        ///< n x c: column i the tangential direction of contact i (needed where mu_i > 0)
 
+  /// n, the number of positions q: the rows of M.
   int dofs() const { return static_cast<int>(M.rows()); }
+  /// c, the number of contacts: the columns of W.
   int contacts() const { return static_cast<int>(W.cols()); }
+  /// m, the columns of F (0: no input).
   int input_dim() const { return static_cast<int>(F.cols()); }
+  /// 2 n: a run's state is x = [q; v].
   int state_dim() const { return 2 * dofs(); }
   /// mu_i of contact i (0 when friction is empty).
   double friction_of(int i) const { return friction.size() ? friction[i] : 0.0; }

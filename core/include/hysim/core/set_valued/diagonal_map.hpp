@@ -26,30 +26,39 @@
 
 namespace hysim {
 
+/// The componentwise product rho_1(v_1) x ... x rho_l(v_l) of shared scalar maps: the feedback of a Lur'e inclusion.
 class DiagonalMap {
  public:
+  /// A map with no component (dimension() == 0), to be assigned before use.
   DiagonalMap() = default;
   /// Throws ModelError if `components` is empty or holds a null pointer.
   explicit DiagonalMap(std::vector<std::shared_ptr<const ScalarSetValuedMap>> components);
   /// A map with one component (l = 1).
   DiagonalMap(std::shared_ptr<const ScalarSetValuedMap> component);
+  /// A map with one component given as a pointer to a concrete map type (shared, not copied).
   template <std::derived_from<ScalarSetValuedMap> Map>
   DiagonalMap(std::shared_ptr<const Map> component)
       : DiagonalMap(std::shared_ptr<const ScalarSetValuedMap>(std::move(component))) {}
+  /// A map with one component, copied from a scalar map by value (so `DiagonalMap relay = SignMap(-1, 1);` works).
   template <std::derived_from<ScalarSetValuedMap> Map>
   DiagonalMap(Map component) : DiagonalMap(std::make_shared<const Map>(std::move(component))) {}
 
+  /// A map with one component per argument, in order (l = number of arguments), each copied into a shared map.
   template <std::derived_from<ScalarSetValuedMap>... Maps>
   static DiagonalMap product(Maps... components) {
     return DiagonalMap(std::vector<std::shared_ptr<const ScalarSetValuedMap>>{
         std::make_shared<const Maps>(std::move(components))...});
   }
 
+  /// The number l of components (the dimension of v and lambda).
   int dimension() const { return static_cast<int>(components_.size()); }
+  /// The scalar map rho_i of component i; throws std::out_of_range outside [0, dimension()).
   const ScalarSetValuedMap& component(int i) const { return *components_.at(static_cast<std::size_t>(i)); }
+  /// The shared pointer to component i (to build another map sharing it); throws std::out_of_range outside [0, dimension()).
   const std::shared_ptr<const ScalarSetValuedMap>& component_ptr(int i) const {
     return components_.at(static_cast<std::size_t>(i));
   }
+  /// The single component's describe() for l = 1, else "diagonal map (d_0; d_1; ...)" (for messages).
   std::string describe() const;
 
   /// lambda_i = least-norm element of rho_i(v_i).
@@ -61,7 +70,9 @@ class DiagonalMap {
 
   /// Number of phases: prod_i region_count_i. Throws ArgumentError beyond `limit`.
   std::size_t phase_count(std::size_t limit = 4096) const;
+  /// The phase number of v: sum_i component(i).region(v_i) * prod_{j<i} R_j (no limit check; for small maps).
   std::size_t phase(ConstVectorRef v) const;
+  /// The name of every phase, indexed by phase number (see phase_name()). Throws ArgumentError beyond `limit` phases.
   std::vector<std::string> phase_names(std::size_t limit = 4096) const;
   /// regions[i] = component(i).region(v_i), for any number of components.
   void regions(ConstVectorRef v, std::span<int> regions) const;

@@ -27,8 +27,11 @@ namespace hysim {
 /// rho~(v) = rho(v) - m v.
 class LoopTransformedMap final : public ScalarSetValuedMap {
  public:
+  /// Wraps (and shares) `original`. Throws ModelError if it is null or m is not finite.
   LoopTransformedMap(std::shared_ptr<const ScalarSetValuedMap> original, double m);
+  /// The slope m subtracted from the original map (m <= 0 for a loop transformation).
   double m() const { return m_; }
+  /// The untransformed map rho; its set-valued points and region names are this map's too.
   const ScalarSetValuedMap& original() const { return *original_; }
 
   std::string describe() const override;
@@ -47,20 +50,23 @@ class LoopTransformedMap final : public ScalarSetValuedMap {
   double m_;
 };
 
+/// How loop_transform() chooses m: imposed, or from a monotonicity scan of each component.
 struct LoopTransformOptions {
   /// Impose m (one entry per component) instead of computing it.
   std::optional<Vector> m = std::nullopt;
   /// m = most_negative_slope - relative_margin * max(1, |most_negative_slope|).
   double relative_margin = 1e-6;
-  MonotonicityScan scan = {};
+  MonotonicityScan scan = {};  ///< Sampling of each map by check_monotonicity(), for both rho and rho~.
 };
 
+/// The result of loop_transform(): the transformed inclusion, the m used and the monotonicity of rho and rho~.
 struct LoopTransformation {
   /// A~, B~ (C, G, H, D unchanged) and rho~ (components with m_i = 0 are the original maps).
   LureInclusion inclusion;
   Vector m;           ///< per component; 0 where the component was already monotone
   std::vector<MonotonicityReport> original;     ///< per component, of rho
   std::vector<MonotonicityReport> transformed;  ///< per component, of rho~
+  /// True when every transformed component rho~_i was found monotone.
   bool monotone() const;
   /// Several lines: per component the slope found, the m used and whether rho~ is monotone.
   std::string report() const;

@@ -19,15 +19,20 @@
 
 namespace hysim {
 
+/// Where and how densely check_monotonicity() samples a map.
 struct MonotonicityScan {
-  double v_min = -100.0;
-  double v_max = 100.0;
+  double v_min = -100.0;            ///< Left end of the scanned range of v (finite, < v_max).
+  double v_max = 100.0;             ///< Right end of the scanned range of v (finite).
+  /// Evenly spaced slope samples on each branch piece inside [v_min, v_max] (>= 3), before the 12 extra samples
+  /// crowding towards each set-valued end.
   int samples_per_branch = 20000;
   /// Slopes down to -tolerance count as monotone (rounding in difference-free slopes is far smaller).
   double tolerance = 1e-9;
 };
 
+/// The verdict of check_monotonicity() on one scalar map.
 struct MonotonicityReport {
+  /// True when no slope below -tolerance was found and every vertical segment joins its branches upwards.
   bool monotone = true;
   /// The smallest slope found on any branch (positive for strictly increasing maps, 0 for relays).
   double most_negative_slope = 0.0;

@@ -55,6 +55,7 @@ enum class MoreauStepStructure {
   coupled,           ///< anything else: semismooth Newton
 };
 
+/// The enumerator's name: "lower_triangular", "upper_triangular" or "coupled".
 std::string_view to_string(MoreauStepStructure structure);
 
 /// Off-triangle entries of M with |M_ij| <= kMoreauStructureTolerance max|M| count as zero. A
@@ -74,8 +75,8 @@ std::vector<Eigen::Index> single_entry_rows(const Matrix& H);
 /// The linear part of one step of size h. A description: const once made, shared by any number
 /// of runs; the per-run work memory is the caller's (and MoreauStepSolver's).
 struct MoreauStepOperator {
-  double h = 0.0;
-  double theta = 1.0;
+  double h = 0.0;      ///< The step size the operator was made for (time units of the system).
+  double theta = 1.0;  ///< Weight of x_{k+1} in the theta-method on the linear part (1: implicit Euler).
   Matrix propagate;   ///< W (I + h (1 - theta) A),  W = (I - h theta A)^{-1}
   Matrix input_gain;  ///< h W B
   Matrix WG;          ///< h W G: how the multiplier moves the state over one step
@@ -102,8 +103,9 @@ struct MoreauStepOperator {
 MoreauStepOperator make_moreau_step_operator(const LureSystem& system, double h, double theta = 1.0,
                                              std::string_view caller = "make_moreau_step_operator");
 
+/// The outcome of one MoreauStepSolver::solve().
 struct MoreauStepSolverReport {
-  bool converged = true;
+  bool converged = true;  ///< Always true for a substitution; for Newton, whether |Phi|_inf met the tolerance within max_iterations
   int iterations = 0;     ///< Newton iterations of a coupled solve; 1 for a substitution
   double residual = 0.0;  ///< |v - v_free + M lambda|_inf + dist(lambda, rho(v))
 };
@@ -126,8 +128,11 @@ class MoreauStepSolver {
   /// The same on the vectors' storage (each of size l), for a step loop: no Ref made per call.
   MoreauStepSolverReport solve(const MoreauStepOperator& op, const double* v_free, double* v, double* lambda);
 
+  /// The solver's copy of rho (sharing the components of the map it was made with).
   const DiagonalMap& map() const { return rho_; }
+  /// The Newton iteration limit given at construction (>= 1).
   int max_iterations() const { return max_iterations_; }
+  /// The relative Newton tolerance given at construction: stop when |Phi|_inf <= tolerance (1 + |v_free|_inf).
   double tolerance() const { return tolerance_; }
 
  private:

@@ -15,14 +15,18 @@
 
 namespace hysim {
 
+/// +inf, for an unbounded end of an IntervalNormalCone or an Interval.
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 /// Relay with bounds: rho(v) = upper for v > 0, lower for v < 0, rho(0) = [lower, upper].
 /// SignMap(-1, 1) is sign(v); SignMap(-Fs, Fs) is Coulomb friction.
 class SignMap final : public ScalarSetValuedMap {
  public:
+  /// The relay with values lower (v < 0) and upper (v > 0). Throws ModelError unless both are finite and lower < upper.
   SignMap(double lower = -1.0, double upper = 1.0);
+  /// rho(v) for v < 0, the lower end of rho(0).
   double lower() const { return lower_; }
+  /// rho(v) for v > 0, the upper end of rho(0).
   double upper() const { return upper_; }
 
   std::string describe() const override;
@@ -40,6 +44,7 @@ class SignMap final : public ScalarSetValuedMap {
 /// rho(v) = clamp(gain v, -limit, limit): single-valued, monotone, bounded.
 class Saturation final : public ScalarSetValuedMap {
  public:
+  /// Slope `gain` at the origin, clamped to [-limit, limit]. Throws ModelError unless both are finite and > 0.
   Saturation(double gain = 1.0, double limit = 1.0);
   std::string describe() const override;
   Interval value(double v) const override;
@@ -55,6 +60,8 @@ class Saturation final : public ScalarSetValuedMap {
 /// rho(v) = 0 for |v| <= half_width, slope (v - half_width sign v) outside.
 class DeadZone final : public ScalarSetValuedMap {
  public:
+  /// Zero on [-half_width, half_width], slope `slope` outside. Throws ModelError unless both are finite, half_width >= 0
+  /// and slope > 0.
   DeadZone(double half_width = 1.0, double slope = 1.0);
   std::string describe() const override;
   Interval value(double v) const override;
@@ -73,6 +80,7 @@ class DeadZone final : public ScalarSetValuedMap {
 /// lambda in rho(v)  <=>  0 <= v, -lambda >= 0, v lambda = 0.
 class IntervalNormalCone final : public ScalarSetValuedMap {
  public:
+  /// The normal cone of [lower, upper]. Throws ModelError for a NaN bound, lower >= upper, or both bounds infinite.
   IntervalNormalCone(double lower, double upper);
   std::string describe() const override;
   Interval value(double v) const override;

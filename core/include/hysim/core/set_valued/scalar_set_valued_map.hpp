@@ -25,14 +25,19 @@ namespace hysim {
 /// A closed interval [lower, upper] of the real line; either end may be infinite. Empty when
 /// lower > upper (a point outside the domain of a map).
 struct Interval {
-  double lower = 0.0;
-  double upper = 0.0;
+  double lower = 0.0;  ///< Left end (may be -inf).
+  double upper = 0.0;  ///< Right end (may be +inf).
 
+  /// The degenerate interval [v, v]: rho(v) on a branch.
   static Interval point(double v) { return {v, v}; }
+  /// The empty interval [+inf, -inf]: rho outside the map's domain.
   static Interval empty() { return {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}; }
 
+  /// True when lower > upper (no element).
   bool is_empty() const { return lower > upper; }
+  /// True when lower == upper (a single element, e.g. a branch value).
   bool is_point() const { return lower == upper; }
+  /// True when x lies in [lower - tolerance, upper + tolerance].
   bool contains(double x, double tolerance = 0.0) const { return x >= lower - tolerance && x <= upper + tolerance; }
   /// Distance from x to the interval (0 inside; +inf for an empty interval).
   double distance(double x) const {
@@ -47,13 +52,13 @@ struct Interval {
 
 /// rho(v) and d rho / dv at a point v on a branch (branch_value_and_slope()).
 struct BranchValue {
-  double value = 0.0;
-  double slope = 0.0;
+  double value = 0.0;  ///< rho(v), equal to value(v).lower.
+  double slope = 0.0;  ///< d rho / dv at v.
 };
 
 /// A resolvent point v = (I + gamma rho)^{-1}(w) with rho there (resolvent_point()).
 struct ResolventPoint {
-  double v = 0.0;
+  double v = 0.0;  ///< The resolvent (I + gamma rho)^{-1}(w).
   /// rho(v): the segment when v is a set-valued point, else the branch value as a point (value(v)
   /// to rounding; see resolvent_point()).
   Interval value;
@@ -61,10 +66,11 @@ struct ResolventPoint {
 
 /// One vertex of a sampled graph: the point (v, rho) of the graph.
 struct GraphPoint {
-  double v = 0.0;
-  double rho = 0.0;
+  double v = 0.0;    ///< Abscissa: the map's argument.
+  double rho = 0.0;  ///< Ordinate: an element of rho(v) (an end of the segment at a set-valued point).
 };
 
+/// A scalar set-valued map rho : R -> 2^R, single-valued branches joined at finitely many set-valued points (base of all maps).
 class ScalarSetValuedMap {
  public:
   virtual ~ScalarSetValuedMap() = default;
@@ -103,11 +109,14 @@ class ScalarSetValuedMap {
 
   /// The element of least norm of rho(v) (a single-valued selection; rho(v) itself where it is single-valued).
   double selection(double v) const { return value(v).least_norm(); }
+  /// True when v is exactly one of set_valued_points() (no tolerance).
   bool is_set_valued_at(double v) const;
   /// Where v lies: region 2i is the branch below s_{i+1} (above s_i), region 2i+1 is the point s_{i+1}.
   /// Odd regions are "stick" phases (the multiplier is inside a set value), even ones "slip" phases.
   int region(double v) const;
+  /// Number of regions, 2k + 1 for k set-valued points: region() returns values in [0, region_count()).
   int region_count() const { return 2 * static_cast<int>(set_valued_points().size()) + 1; }
+  /// True for an odd region, i.e. a set-valued point (a "stick" phase).
   static bool is_stick_region(int region) { return region % 2 == 1; }
   /// The initial-phase rule every paradigm shares (make_moreau_state, the contact solver, the
   /// stick/slip automata through their invariants): a state in `region` whose multiplier would

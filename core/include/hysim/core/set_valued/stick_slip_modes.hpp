@@ -37,15 +37,26 @@ namespace hysim {
 
 /// The one set-valued point s of a stick/slip map and its bounded set rho(s) = [lo, hi].
 struct StickSlipPoint {
+  /// The stick/slip map, shared with the closures of the modes (its branches, slopes and region names).
   std::shared_ptr<const ScalarSetValuedMap> map;
+  /// The map's only set-valued point (v = s in stick).
   double s = 0.0, lo = 0.0, hi = 0.0;
+  /// \var lo
+  /// Lower end of rho(s) (finite): the multiplier at which stick breaks into slip-.
+  /// \var hi
+  /// Upper end of rho(s) (finite): the multiplier at which stick breaks into slip+.
 
   /// Regions of the map (ScalarSetValuedMap::region): slip- below s, stick at s, slip+ above.
   static constexpr int slip_minus = 0, stick = 1, slip_plus = 2;
+  /// \var stick
+  /// Region of the point s itself (the stick mode).
+  /// \var slip_plus
+  /// Region of the branch above s (the slip+ mode).
 
   /// The branch above s, continued by its limit hi at and below s (and symmetrically below s):
   /// continuous, so a guard crossing slightly beyond s is located smoothly.
   double upper_branch(double v) const { return v > s ? map->value(v).lower : hi; }
+  /// The branch below s, continued by its limit lo at and above s (the slip- flow's multiplier).
   double lower_branch(double v) const { return v < s ? map->value(v).lower : lo; }
 };
 
@@ -54,6 +65,7 @@ struct StickSlipPoint {
 StickSlipPoint stick_slip_point(std::shared_ptr<const ScalarSetValuedMap> map, std::string_view who,
                                 std::string_view advice = {});
 
+/// What add_stick_slip_modes() needs of a description: v, the required multiplier, the free flow, G, H G and the point.
 template <class P>
 concept StickSlipParts = requires(const P& p, ConstVectorRef x, ConstVectorRef u, VectorRef xdot) {
   { p.v(x, u) } -> std::convertible_to<double>;
@@ -64,6 +76,7 @@ concept StickSlipParts = requires(const P& p, ConstVectorRef x, ConstVectorRef u
   { p.point } -> std::convertible_to<const StickSlipPoint&>;
 };
 
+/// The optional Jacobian parts of a StickSlipParts type; without them solvers use difference quotients.
 template <class P>
 concept StickSlipJacobians = requires(const P& p, double slope, MatrixRef J) {
   p.free_jacobian(J);

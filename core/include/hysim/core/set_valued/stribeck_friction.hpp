@@ -17,19 +17,22 @@
 
 namespace hysim {
 
+/// The six parameters Ts, T1, T2, w1, w2, b of the Stribeck law (18) (the paper's units: torques in Nm).
 struct StribeckParameters {
   double static_level = 0.0;  ///< Ts > 0: the static friction interval is [-Ts, Ts]
-  double T1 = 0.0;
-  double T2 = 0.0;
+  double T1 = 0.0;            ///< Level of the first tanh term, reached as w1 |v| grows [Nm]; any sign
+  double T2 = 0.0;            ///< Level of the second tanh term [Nm]; negative for a Stribeck drop (Table I: T2 < 0)
   double w1 = 0.0;            ///< [s/rad] >= 0
   double w2 = 0.0;            ///< [s/rad] >= 0
   double viscous = 0.0;       ///< b [Nms/rad]
 };
 
+/// Dry friction with Stribeck branches, law (18): rho(0) = [-Ts, Ts], tanh terms and viscous b v elsewhere (may be non-monotone).
 class StribeckFriction final : public ScalarSetValuedMap {
  public:
   /// Throws ModelError if a parameter is not finite, Ts <= 0 or w1, w2 < 0.
   explicit StribeckFriction(const StribeckParameters& parameters);
+  /// The parameters the law was made with (a copy kept by the map).
   const StribeckParameters& parameters() const { return p_; }
 
   std::string describe() const override;

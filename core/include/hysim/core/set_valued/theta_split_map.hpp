@@ -36,6 +36,7 @@
 
 namespace hysim {
 
+/// The implicit part sigma + theta phi = theta rho + (1 - theta) sigma of a theta-step on rho = sigma (jumps) + phi (smooth).
 class ThetaSplitMap final : public ScalarSetValuedMap {
  public:
   /// Throws ModelError if `original` is null or not splittable(), or theta is outside [0, 1].
@@ -43,7 +44,9 @@ class ThetaSplitMap final : public ScalarSetValuedMap {
   /// True if every set value of `map` is a bounded interval (so the jump part is finite).
   static bool splittable(const ScalarSetValuedMap& map);
 
+  /// The map rho that is split; its set-valued points and region names are this map's too.
   const ScalarSetValuedMap& original() const { return *original_; }
+  /// The weight of the smooth part phi in this map, in [0, 1] (1: the original map itself).
   double theta() const { return theta_; }
   /// phi(v) = rho(v) - sigma(v): single-valued everywhere, set-valued points included.
   double smooth_part(double v) const;

@@ -111,10 +111,10 @@ namespace hysim {
 
 /// The run-time state of a contact simulation.
 struct ContactState {
-  double t = 0.0;
-  Vector x;
+  double t = 0.0;  ///< the time of the state
+  Vector x;        ///< the state of the inclusion, n entries
   std::vector<int> regions;  ///< regions[i]: region of contact i (ScalarSetValuedMap::region numbering)
-  int jump_index = 0;
+  int jump_index = 0;  ///< j of hybrid time: the arc's jump counter, one more after each event
   InputSignal input = {};  ///< u(t); empty: u = 0
   /// The input contract's time scale (input.hpp): 0 not declared, else the time over which u(t)
   /// changes appreciably (1/omega for sin(omega t)). When declared, CVODE's step is at most this
@@ -129,12 +129,16 @@ struct ContactRunStats {
   long stuck_set_factorizations = 0;  ///< LU factorizations so far (general H G only)
 };
 
+/// The event-driven solver for a Lur'e inclusion with l scalar set-valued contacts: CVODE in each region vector, events
+/// where a contact sticks, slips or reverses.
 class ContactEventDriven {
  public:
   /// Checks the model and the options (see Options and Errors above).
   ContactEventDriven(const LureInclusion& inclusion, EventDrivenOptions options);
   ~ContactEventDriven();
+  /// Moves the solver, CVODE's memory included; the moved-from solver holds none and may only be assigned to or destroyed.
   ContactEventDriven(ContactEventDriven&&) noexcept;
+  /// Moves the solver, CVODE's memory included; the moved-from solver holds none and may only be assigned to or destroyed.
   ContactEventDriven& operator=(ContactEventDriven&&) noexcept;
 
   /// A state at (t0, x0): contacts with v_i on a set-valued point start stuck unless the
@@ -148,8 +152,11 @@ class ContactEventDriven {
   /// of another state dimension; an arc of an earlier run, cleared or not, is appended to).
   EventDrivenSummary run(ContactState& state, HybridArc& arc);
 
+  /// Region vectors named and stuck sets factorized, counted over every run of this solver so far.
   const ContactRunStats& stats() const;
+  /// The options the solver was made with.
   const EventDrivenOptions& options() const;
+  /// The solver's own copy of the inclusion it was made for.
   const LureInclusion& inclusion() const;
 
  private:

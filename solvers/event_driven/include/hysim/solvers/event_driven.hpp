@@ -133,24 +133,28 @@
 
 namespace hysim {
 
+/// CVODE's linear multistep family: bdf, backward differentiation formulas (CV_BDF, for stiff flows), or adams,
+/// Adams-Moulton (CV_ADAMS, for non-stiff flows).
 enum class MultistepMethod { bdf, adams };
+/// "bdf" or "adams".
 std::string_view to_string(MultistepMethod method);
 
 /// The in-step guard samples simulate_event_driven takes when EventDrivenOptions leaves
 /// interior_guard_checks unset.
 inline constexpr int kDefaultInteriorGuardChecks = 4;
 
+/// Settings of an event-driven run: horizon, CVODE's method and tolerances, output, guard sampling and stop criteria.
 struct EventDrivenOptions {
-  double t_end = 1.0;
-  MultistepMethod method = MultistepMethod::bdf;
-  double rtol = 1e-8;
-  double atol = 1e-10;
+  double t_end = 1.0;  ///< the horizon: the run ends there, CVODE never steps past it; finite, not before the start time
+  MultistepMethod method = MultistepMethod::bdf;  ///< CVODE's multistep family
+  double rtol = 1e-8;   ///< CVODE's relative tolerance, in (0, 1)
+  double atol = 1e-10;  ///< CVODE's absolute tolerance (the same for every state entry), > 0
   double max_step = 0.0;  ///< 0: no limit
   long max_steps = 50000000;  ///< CVODE steps in the whole run before it stops as a solver failure
   /// Output grid: samples every output_interval from t0 (0: only the initial, event and final
   /// samples). Explicit output_times are used in addition.
   double output_interval = 0.0;
-  std::vector<double> output_times = {};
+  std::vector<double> output_times = {};  ///< extra sample times, finite, any order; those outside (t0, t_end] are ignored
   bool record_every_step = false;  ///< also store every internal CVODE step end
   /// Dense-output points per step at which every guard is sampled, to catch pairs of crossings
   /// that CVODE cannot see (its check is between step ends only). 0 disables it. Unset: the
@@ -166,38 +170,44 @@ struct EventDrivenOptions {
   long max_jumps = 1000000;  ///< the run stops when this many jumps have happened (0: before the first)
   /// Zeno / chattering: stop when zeno_events jumps happen within zeno_window time units.
   int zeno_events = 30;
-  double zeno_window = 1e-6;
+  double zeno_window = 1e-6;  ///< the time span of the Zeno test (zeno_events jumps within it stop the run), >= 0
+  /// How far below 0 an invariant component may go before the run stops with left_invariant (also at x0), >= 0.
   double invariant_tolerance = 1e-9;
   /// Called about every progress_interval_s seconds of wall time during a long run (never for a
   /// run shorter than that): simulated time reached, jumps so far, CVODE steps so far.
   std::function<void(double t, long jumps, long steps)> progress = {};
-  double progress_interval_s = 2.0;
+  double progress_interval_s = 2.0;  ///< wall-clock seconds between progress calls, > 0
 
   /// Empty string when valid, otherwise what is wrong (all problems, one per line).
   std::string validate() const;
 };
 
+/// What an event-driven run (or one advance_to call) did: why it ended, where, and its CVODE and event counts.
 struct EventDrivenSummary {
-  Termination termination = Termination::not_run;
+  Termination termination = Termination::not_run;  ///< why the run (or call) ended
+  /// The termination in words: the limit reached, the failing SUNDIALS flag or the Zeno cycle, with the time.
   std::string message = "simulate_event_driven was never called";
-  double t_final = 0.0;
+  double t_final = 0.0;  ///< the time the run (or call) ended at
   long steps = 0;              ///< CVODE internal steps
-  long rhs_evaluations = 0;
-  long jacobian_evaluations = 0;
+  long rhs_evaluations = 0;       ///< flow evaluations by CVODE
+  long jacobian_evaluations = 0;  ///< Jacobian evaluations by CVODE (analytic or by difference quotients)
   long root_function_calls = 0;  ///< guard evaluations by CVODE
-  long jumps = 0;
+  long jumps = 0;  ///< jumps taken (transitions fired)
   long interior_crossings = 0;  ///< crossings found by the in-step dense-output check, not by CVODE
   long steps_without_interior_checks = 0;  ///< steps the sufficiency test let go unsampled inside
-  long zeno_stops = 0;
-  MultistepMethod method_used = MultistepMethod::bdf;
+  long zeno_stops = 0;  ///< stops for Zeno behaviour (zeno_events jumps within zeno_window; contacts that do not settle)
+  MultistepMethod method_used = MultistepMethod::bdf;  ///< options.method of the run
   bool jacobian_used = false;  ///< true if every visited mode had an analytic Jacobian
-  double wall_time_s = 0.0;
+  double wall_time_s = 0.0;  ///< wall-clock time spent in the run (or call) [s]
   /// Things the run could not vouch for (e.g. a guard that varies with time without a declared
   /// time scale). One line each; also appended to brief_report() and full_report().
   std::vector<std::string> warnings = {};
 
+  /// True if the run reached its end time (or the call its target).
   bool ok() const { return termination == Termination::reached_end_time; }
+  /// One line "termination: t = ..., N jumps, M steps (method). message", then one line per warning.
   std::string brief_report() const;
+  /// A multi-line table: termination, message, final time, the counts, wall time and warnings.
   std::string full_report() const;
 };
 
@@ -218,7 +228,9 @@ class EventDrivenSimulator {
   /// the context's time.
   EventDrivenSimulator(HybridAutomaton automaton, Context context, EventDrivenOptions options);
   ~EventDrivenSimulator();
+  /// Moves the run, CVODE's memory included; the moved-from simulator holds none and may only be assigned to or destroyed.
   EventDrivenSimulator(EventDrivenSimulator&&) noexcept;
+  /// Moves the run, CVODE's memory included; the moved-from simulator holds none and may only be assigned to or destroyed.
   EventDrivenSimulator& operator=(EventDrivenSimulator&&) noexcept;
 
   /// Advances to t (context().time() <= t <= options().t_end; otherwise ArgumentError). Returns
@@ -230,10 +242,12 @@ class EventDrivenSimulator {
   /// exception of a model function. The reference stays valid until the next call.
   const EventDrivenSummary& advance_to(double t);
 
+  /// The run's context: its time, state, mode and input where the last call left it.
   const Context& context() const;
   /// The context to change between calls (state, time, mode, input): the next advance_to
   /// restarts CVODE from it, as at a jump.
   Context& mutable_context();
+  /// The samples and events recorded since construction.
   const HybridArc& arc() const;
   /// Room in the arc for this many more samples and events, so that recording them allocates
   /// nothing (the arc grows geometrically otherwise; an event's label is stored once, at its
@@ -241,7 +255,9 @@ class EventDrivenSimulator {
   void reserve_arc(std::size_t samples, std::size_t events);
   /// The whole run so far: counts and wall time summed over every advance_to since construction.
   const EventDrivenSummary& summary() const;
+  /// The options the simulator was made with.
   const EventDrivenOptions& options() const;
+  /// The simulator's own copy of the automaton.
   const HybridAutomaton& automaton() const;
 
  private:

@@ -84,6 +84,7 @@
 
 namespace hysim {
 
+/// Settings of ImpactEventDriven beyond EventDrivenOptions: Zeno completion and the limit on held contacts.
 struct ImpactOptions {
   bool complete_zeno = true;          ///< false: stop at an accumulation (Termination::zeno)
   int zeno_impacts = 6;               ///< impacts of one contact whose predictions of t_inf must agree, >= 4
@@ -96,16 +97,18 @@ struct ImpactOptions {
   /// hands it over there.
   int max_held_contacts = 0;
 
+  /// Empty string when valid, otherwise what is wrong (one line per problem).
   std::string validate() const;
 };
 
 /// The run-time state: positions, velocities and the phase of each contact.
 struct ImpactState {
-  double t = 0.0;
-  Vector q, v;
+  double t = 0.0;  ///< the time of the state
+  /// q: the positions, n entries.
+  Vector q, v;  ///< v: the velocities, n entries
   std::vector<ContactPhase> phases;  ///< ContactPhase::contact: held
-  int jump_index = 0;
-  InputSignal input = {};
+  int jump_index = 0;  ///< j of hybrid time: the arc's jump counter, one more after each event
+  InputSignal input = {};  ///< u(t) for the term F u, writes system.input_dim() entries; empty: u = 0
   double input_time_scale = 0.0;  ///< input.hpp: when declared, CVODE's step is at most this
 
   Vector x() const;  ///< [q; v]
@@ -113,22 +116,26 @@ struct ImpactState {
 
 /// One completed accumulation of impacts.
 struct ZenoAccumulation {
-  int contact = 0;
+  int contact = 0;  ///< index of the contact whose impacts accumulated
   double t_inf = 0.0;        ///< the estimated accumulation time, where the contact is held from
-  double t_last_impact = 0.0;
+  double t_last_impact = 0.0;  ///< t_k, the last simulated impact before t_inf
   long impacts = 0;          ///< impacts of this contact before t_inf
   double ratio = 0.0;        ///< rho, the ratio of successive intervals
   double skipped_height = 0.0;  ///< the first bounce that was not simulated: (rho U_k)^2 / (2 a_n)
   double spread = 0.0;          ///< max - min of the agreeing predictions of t_inf
 };
 
+/// The event-driven solver for a LinearMechanicalSystem with frictionless impacts: CVODE between events, Newton's law at
+/// impacts, held contacts as phases and Zeno accumulations completed.
 class ImpactEventDriven {
  public:
   /// Throws ModelError as system.validate(), ArgumentError for invalid options or a system with
   /// Coulomb friction (Moreau–Jean simulates friction; this solver does not).
   ImpactEventDriven(const LinearMechanicalSystem& system, EventDrivenOptions options, ImpactOptions impact_options = {});
   ~ImpactEventDriven();
+  /// Moves the solver, CVODE's memory included; the moved-from solver holds none and may only be assigned to or destroyed.
   ImpactEventDriven(ImpactEventDriven&&) noexcept;
+  /// Moves the solver, CVODE's memory included; the moved-from solver holds none and may only be assigned to or destroyed.
   ImpactEventDriven& operator=(ImpactEventDriven&&) noexcept;
 
   /// The state at (t0, q0, v0): a contact at g = 0 with U = 0 is held if the contact problem at
@@ -142,7 +149,9 @@ class ImpactEventDriven {
   /// Impacts (rebounds) of the last run.
   long impacts() const;
 
+  /// The solver's own copy of the system it was made for.
   const LinearMechanicalSystem& system() const;
+  /// The options the solver was made with.
   const EventDrivenOptions& options() const;
 
  private:

@@ -31,34 +31,43 @@
 
 namespace hysim {
 
+/// Settings of simulate_impacts_hybrid(): those of both solvers and the rules for switching between them.
 struct HybridImpactOptions {
   EventDrivenOptions event = {};       ///< event.t_end is the run's end time
-  ImpactOptions impact = {};
+  ImpactOptions impact = {};           ///< Zeno completion and max_held_contacts of the event-driven part (what makes it hand over)
   MoreauJeanOptions moreau_jean = {};  ///< h, theta, gamma, law, record_every (its t_end is not used)
   int quiet_steps = 20;                ///< Moreau–Jean steps without an active contact before handing back, >= 1
   int max_switches = 10000;            ///< the run stops (solver_failure) after this many switches
 };
 
+/// One hand-over between the paradigms during simulate_impacts_hybrid().
 struct ParadigmSwitch {
-  double t = 0.0;
+  double t = 0.0;  ///< Time of the hand-over
+  /// The paradigm left; `to` the one entered.
   std::string from, to;  ///< "event", "moreau-jean"
+  /// Why: the event-driven stop message (to Moreau–Jean), or "no contact active for N steps" (back to event-driven).
   std::string reason;
 };
 
+/// The outcome of simulate_impacts_hybrid(): termination, final state, work of each paradigm and the switches.
 struct HybridImpactSummary {
-  Termination termination = Termination::not_run;
+  Termination termination = Termination::not_run;  ///< reached_end_time, solver_failure (max_switches), or a solver's own stop
+  /// "reached t_end", or the stopping solver's message prefixed "event-driven: " or "moreau-jean: ".
   std::string message = "simulate_impacts_hybrid was never called";
-  double t_final = 0.0;
+  double t_final = 0.0;        ///< Time of the final state
   long event_steps = 0;        ///< CVODE steps
-  long moreau_jean_steps = 0;
+  long moreau_jean_steps = 0;  ///< Moreau–Jean time steps, summed over all Moreau–Jean parts
   long impacts = 0;            ///< in both paradigms
-  std::vector<ParadigmSwitch> switches;
+  std::vector<ParadigmSwitch> switches;  ///< Every hand-over, in time order
   std::vector<ZenoAccumulation> accumulations;  ///< those the event-driven parts completed
+  /// q: the final positions.
   Vector q, v;                 ///< the final state
-  std::vector<ContactPhase> phases;
-  double wall_time_s = 0.0;
+  std::vector<ContactPhase> phases;  ///< Phase of each contact in the final state
+  double wall_time_s = 0.0;    ///< wall-clock time of the whole call, in seconds
 
+  /// True when the run reached options.event.t_end.
   bool ok() const { return termination == Termination::reached_end_time; }
+  /// One line: termination, t_final, message, switches, impacts, CVODE and Moreau–Jean steps, accumulations, time.
   std::string brief_report() const;
 };
 

@@ -72,32 +72,36 @@ namespace hysim {
 
 /// u(t) = amplitude sin(angular_frequency t), acting through the single input column.
 struct SinusoidalInput {
-  double amplitude = 0.0;
+  double amplitude = 0.0;          ///< u0, in the input's units; finite, any sign
   double angular_frequency = 0.0;  ///< rad/s; 0 gives u = 0
 };
 
+/// Settings of ExactPwlSimulator: end time, bracketing step, Taylor degree, output sampling and jump limit.
 struct ExactPwlOptions {
-  double t_end = 1.0;
+  double t_end = 1.0;  ///< End time of run() (finite; run() requires t0 <= t_end)
   /// Bracketing step as a fraction of the shortest period 2 pi / max|lambda| of each mode's
   /// augmented matrix (see the guarantee in the header comment). In (0, 1/4].
   double step_fraction = 1.0 / 16.0;
   int taylor_degree = 24;      ///< of the guard polynomial and of the series for exp(A tau) z; 8..40
   double output_interval = 0.0;  ///< 0: only initial, event and final samples
-  long max_jumps = 1000000;
+  long max_jumps = 1000000;  ///< >= 0; run() stops with Termination::jump_limit once this many switches are recorded
   /// Empty string when valid, otherwise every problem, one per line.
   std::string validate() const;
 };
 
+/// What one ExactPwlSimulator::run() did: why it stopped, where, and its work counts.
 struct ExactPwlSummary {
-  Termination termination = Termination::not_run;
-  std::string message = "ExactPwlSimulator::run was never called";
-  double t_final = 0.0;
+  Termination termination = Termination::not_run;  ///< reached_end_time, jump_limit, zeno or non_finite_state after a run
+  std::string message = "ExactPwlSimulator::run was never called";  ///< Why it stopped early; empty after a run that reached t_end
+  double t_final = 0.0;      ///< Time at which the run stopped (t_end unless it stopped early)
   long steps = 0;            ///< bracketing steps (matrix-vector products with E_q)
   long searched_steps = 0;   ///< steps where the whole-step exclusion failed and the bisection ran
-  long jumps = 0;
-  long newton_iterations = 0;
-  double wall_time_s = 0.0;
+  long jumps = 0;            ///< switches across a plane (events recorded in the arc)
+  long newton_iterations = 0;  ///< iterations of the safeguarded root refinement, summed over all brackets
+  double wall_time_s = 0.0;  ///< wall-clock time of run(), in seconds
+  /// True when the run reached t_end.
   bool ok() const { return termination == Termination::reached_end_time; }
+  /// One line: termination, t_final, steps (searched), jumps, Newton iterations, time in ms and the message if any.
   std::string brief_report() const;
 };
 
@@ -116,6 +120,7 @@ class ExactPwlSimulator {
   /// flows leave (either could be the start) or that both enter (sliding).
   ExactPwlSummary run(double t0, const Vector& x0, HybridArc& arc);
 
+  /// The system the propagators were computed for (the simulator's own copy).
   const SignSwitchedLinearSystem& system() const { return system_; }
   /// h_q of each mode.
   const std::vector<double>& bracketing_steps() const { return steps_; }

@@ -31,8 +31,9 @@
 
 namespace hysim {
 
+/// How a solve_sdp() call ended.
 enum class SdpStatus {
-  not_run,
+  not_run,            ///< solve_sdp has not filled this summary yet (the default)
   solved,             ///< CSDP converged to the requested tolerances (return code 0)
   infeasible,         ///< the LMI problem has no solution (CSDP: dual infeasible, or inconsistent equalities)
   unbounded,          ///< the objective is unbounded below on the feasible set (CSDP: primal infeasible)
@@ -42,15 +43,17 @@ enum class SdpStatus {
   invalid_problem,    ///< the problem failed validation; CSDP was not called
   environment_error,  ///< the private working directory or the output redirection could not be set up
 };
+/// The enumerator's name, e.g. "solved" or "partial_success".
 std::string_view to_string(SdpStatus status);
 
+/// CSDP's parameters (written to its param.csdp) and how solve_sdp() treats a partial success and CSDP's output.
 struct SdpOptions {
   double axtol = 1e-8;     ///< primal feasibility tolerance (CSDP default)
   double atytol = 1e-8;    ///< dual feasibility tolerance
   double objtol = 1e-8;    ///< relative duality gap tolerance
   double pinftol = 1e8;    ///< primal infeasibility detection threshold
   double dinftol = 1e8;    ///< dual infeasibility detection threshold
-  int max_iterations = 100;
+  int max_iterations = 100;  ///< CSDP maxiter: interior-point iteration limit (>= 1; reaching it gives SdpStatus::max_iterations)
   /// Accept CSDP's "partial success" (return code 3) as usable. Off: gains must come from a solve
   /// that converged; callers that re-check the certificate independently may turn it on.
   bool accept_partial_success = false;
@@ -61,8 +64,10 @@ struct SdpOptions {
   std::string validate() const;
 };
 
+/// What happened in one solve_sdp() call: status, CSDP's figures, problem sizes and timing.
 struct SdpSummary {
-  SdpStatus status = SdpStatus::not_run;
+  SdpStatus status = SdpStatus::not_run;  ///< The outcome; see usable() for whether y may be used
+  /// The reason in words: CSDP's return-code text, the validation problems, or why the equalities or the environment failed.
   std::string message = "solve_sdp was never called";
   int csdp_return_code = -1;        ///< -1: CSDP was not called
   double primal_objective = 0.0;    ///< CSDP's primal objective tr(C X) + c0 (a lower bound; = dual at the optimum)
@@ -77,12 +82,14 @@ struct SdpSummary {
 
   /// True when y may be used: a converged solve, or partial success if the options accepted it.
   bool usable() const { return status == SdpStatus::solved || (status == SdpStatus::partial_success && partial_accepted); }
-  bool partial_accepted = false;
+  bool partial_accepted = false;  ///< status is partial_success and SdpOptions::accept_partial_success was set
+  /// One line: status, message, CSDP code, variables given -> used, equalities, blocks, dual objective and time.
   std::string brief_report() const;
 };
 
+/// The result of solve_sdp(): the summary and the LMI problem's variables.
 struct SdpSolution {
-  SdpSummary summary;
+  SdpSummary summary;  ///< How the solve ended; check summary.usable() before reading y
   Vector y;  ///< the LMI problem's variables; empty unless summary.usable()
 };
 

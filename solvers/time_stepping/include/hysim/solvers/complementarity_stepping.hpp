@@ -45,16 +45,17 @@
 
 namespace hysim {
 
+/// Settings of the complementarity time-stepping: horizon, step size, theta, recording, LCP tolerance, progress.
 struct ComplementarityStepOptions {
-  double t_end = 1.0;
+  double t_end = 1.0;    ///< where simulate_complementarity ends (finite); ComplementarityStepper::advance_to takes its own
   double h = 1e-3;       ///< step size; the last step is shortened to land on t_end
   double theta = 0.5;    ///< in [1/2, 1], on the smooth part
   int record_every = 1;  ///< store every k-th step (events and the ends always); 0: events only
-  long max_steps = 100000000;
+  long max_steps = 100000000;  ///< advance_to refuses (ArgumentError) a span that needs more steps of h than this, >= 1
   double lcp_tolerance = 1e-10;  ///< relative residual a step's LCP must reach
   /// Called about every progress_interval_s of wall time during a long run: time, switches, steps.
   std::function<void(double t, long switches, long steps)> progress = {};
-  double progress_interval_s = 2.0;
+  double progress_interval_s = 2.0;  ///< wall-clock seconds between progress calls, > 0
 
   /// Empty when valid, otherwise every problem, one per line.
   std::string validate() const;
@@ -62,8 +63,8 @@ struct ComplementarityStepOptions {
 
 /// The run-time state; the system stays const.
 struct ComplementarityState {
-  double t = 0.0;
-  Vector x;
+  double t = 0.0;  ///< the time of the state
+  Vector x;        ///< the state, system.state_dim() entries
   Vector lambda;           ///< the multipliers of the last step (0 at the start)
   std::vector<char> on;    ///< each pair's phase after the last step
   int jump_index = 0;      ///< events (steps with pair switches) so far
@@ -77,32 +78,38 @@ struct ComplementarityState {
 ComplementarityState make_complementarity_state(const LinearComplementaritySystem& system, const Vector& x0, double t0 = 0.0,
                                                 InputSignal input = {}, double input_time_scale = 0.0);
 
+/// What a complementarity run (one advance_to) did: why it ended, where, its step, switch and LCP counts, and a warning.
 struct ComplementaritySummary {
-  Termination termination = Termination::not_run;
+  Termination termination = Termination::not_run;  ///< why the run ended
+  /// The termination in words: "reached t_end", or the failed step, its time and the pairs that were on.
   std::string message = "simulate_complementarity was never called";
-  double t_final = 0.0;
-  long steps = 0;
+  double t_final = 0.0;  ///< the time of the state at the end
+  long steps = 0;        ///< steps completed (a failed step is not counted)
   long switches = 0;          ///< pair phase changes (a step's simultaneous switches are one event)
   long warm_starts = 0;       ///< steps whose LCP the previous step's pairs solved (no pivoting)
   long lcp_pivots = 0;        ///< Lemke pivots in all
-  double max_lcp_residual = 0.0;
+  double max_lcp_residual = 0.0;  ///< the largest relative residual of a step's LCP
   bool step_matrix_monotone = false;  ///< M + M^T >= 0 for the step size h: a ray then proves no solution
-  double h_used = 0.0, theta_used = 0.5;
+  /// h_used: options.h (theta_used, on the same line, is options.theta).
+  double h_used = 0.0, theta_used = 0.5;  ///< options.theta
   double fastest_rate = 0.0;  ///< rho(A), the spectral radius of A [1/time]
   /// Set when h rho(A) > 1: the step is longer than the fastest motion of the smooth part, which
   /// the theta-method then damps or distorts (stable for theta >= 1/2, but not that motion).
   std::string warning = {};
-  double wall_time_s = 0.0;
+  double wall_time_s = 0.0;  ///< wall-clock time of the run [s]
 
+  /// True if the run reached its end time.
   bool ok() const { return termination == Termination::reached_end_time; }
+  /// One line: theta, h, the termination and message, the counts, whether M is monotone, and the warning if any.
   std::string brief_report() const;
 };
 
+/// What one step did (ComplementarityStepper::step()).
 struct ComplementarityStepReport {
   bool ok = true;     ///< false: the step's LCP failed or the state is not finite (state unchanged)
-  int pivots = 0;
-  double residual = 0.0;
-  int switches = 0;
+  int pivots = 0;         ///< Lemke pivots of the step's LCP (0: the previous step's pairs solved it)
+  double residual = 0.0;  ///< the relative residual of the step's LCP solution
+  int switches = 0;       ///< pairs that switched in this step (together one event)
 };
 
 /// The scheme set up once for a system and options: advance_to() runs a state on (appending to an
@@ -114,17 +121,25 @@ class ComplementarityStepper {
   /// is singular.
   ComplementarityStepper(const LinearComplementaritySystem& system, const ComplementarityStepOptions& options);
   ~ComplementarityStepper();
+  /// Moves the stepper and its step matrices; the moved-from stepper holds none and may only be assigned to or destroyed.
   ComplementarityStepper(ComplementarityStepper&&) noexcept;
+  /// Moves the stepper and its step matrices; the moved-from stepper holds none and may only be assigned to or destroyed.
   ComplementarityStepper& operator=(ComplementarityStepper&&) noexcept;
 
+  /// Advances `state` to t_end (finite, >= state.t) in steps of h, the last one landing on t_end, appending to `arc`. Throws
+  /// ArgumentError for a state of another system or not finite, more than max_steps steps or h longer than the state's
+  /// declared input time scale; a failed step ends the run (Termination::solver_failure, message as last_failure()).
   ComplementaritySummary advance_to(double t_end, ComplementarityState& state, HybridArc& arc);
+  /// One step of size h from state.t; records nothing. Throws ArgumentError as advance_to for the state and input.
   ComplementarityStepReport step(ComplementarityState& state);
   /// Why the last failed step failed ("" after a good one).
   const std::string& last_failure() const;
   /// The step's LCP matrix M = D + h C (I - h theta A)^{-1} B for the step size h.
   const Matrix& step_matrix() const;
 
+  /// The stepper's own copy of the system.
   const LinearComplementaritySystem& system() const;
+  /// The options the stepper was made with.
   const ComplementarityStepOptions& options() const;
 
  private:

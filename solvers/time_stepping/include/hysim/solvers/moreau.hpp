@@ -127,10 +127,12 @@ enum class MoreauLinearAlgebra { automatic, dense, sparse };
 /// to each bounded component's continuous part and keeps its jumps implicit; `implicit` keeps the
 /// whole law at the step end. For theta = 1 the two are the same scheme.
 enum class MoreauLaw { split, implicit };
+/// "split" or "implicit".
 std::string_view to_string(MoreauLaw law);
 
+/// Settings of the Moreau scheme: horizon, step size, theta, where the law goes, Newton limits, linear algebra, progress.
 struct MoreauOptions {
-  double t_end = 1.0;
+  double t_end = 1.0;  ///< where simulate_moreau ends (finite); MoreauStepper's calls take their own end time
   double h = 1e-3;             ///< step size; the last step is shortened to land on t_end
   double theta = 1.0;          ///< in [1/2, 1]: 1 is backward Euler, 1/2 the trapezoidal rule (linear and smooth parts)
   MoreauLaw law = MoreauLaw::split;  ///< theta < 1: split the law (default) or keep it all implicit
@@ -145,7 +147,7 @@ struct MoreauOptions {
   /// Called about every progress_interval_s seconds of wall time during a long advance_to (never
   /// for a run shorter than that): simulated time reached, jumps (phase changes) so far, steps so far.
   std::function<void(double t, long jumps, long steps)> progress = {};
-  double progress_interval_s = 2.0;
+  double progress_interval_s = 2.0;  ///< wall-clock seconds between progress calls, > 0
 
   /// Empty when valid, otherwise every problem, one per line.
   std::string validate() const;
@@ -153,8 +155,8 @@ struct MoreauOptions {
 
 /// The run-time state: everything that changes during a run. The system and the map stay const.
 struct MoreauState {
-  double t = 0.0;
-  Vector x;
+  double t = 0.0;  ///< the time of the state
+  Vector x;        ///< the state, n entries
   Vector lambda;             ///< the last multiplier (lambda_k in rho(v_k))
   std::vector<int> regions;  ///< the reported phase: regions[i] = region of component i (see the reversal rule)
   int jump_index = 0;        ///< phase changes reported so far (one per component change)
@@ -165,9 +167,10 @@ struct MoreauState {
   /// Held-back arrivals at a set-valued point (the reversal rule): pending_point[i] is the region
   /// of the point component i reached on the step ending at pending_t (state pending_x), -1 if none.
   std::vector<int> pending_point;
-  double pending_t = 0.0;
-  Vector pending_x;
+  double pending_t = 0.0;  ///< the step end at which the held-back arrivals happened (meaningful while any_pending())
+  Vector pending_x;        ///< the state at pending_t, where a held-back change is reported
 
+  /// True if some component has a held-back arrival (pending_point[i] >= 0).
   bool any_pending() const;
 };
 
@@ -182,8 +185,8 @@ MoreauState make_moreau_state(const LureInclusion& inclusion, const Vector& x0, 
 
 /// One reported phase change of one component (see the reversal rule for its time).
 struct MoreauPhaseChange {
-  double t = 0.0;
-  int component = 0;
+  double t = 0.0;      ///< the time it is reported at: the end t_{k+1} of the step where the component changed region
+  int component = 0;   ///< i, the component that changed, in 0..l-1
   int from = 0;  ///< region before (ScalarSetValuedMap::region)
   int to = 0;    ///< region after
   int jump_index = 0;  ///< j before the change; after it, j + 1
@@ -200,6 +203,8 @@ class MoreauSink {
   virtual void on_start(const MoreauState& /*state*/) {}
   /// After every step, after the phase changes it reports. `last` is true for the final step of an advance_to.
   virtual void on_step(const MoreauState& state, bool last) = 0;
+  /// Once per reported phase change, before the on_step of the step that reports it. `change.x`
+  /// points into the state and is valid only during the call.
   virtual void on_phase_change(const MoreauPhaseChange& change, const MoreauState& state) = 0;
 };
 
@@ -229,6 +234,7 @@ class ArcRecorder final : public MoreauSink {
 
   /// Reserves room for `steps` more steps (what this recorder will keep of them) and `events` events.
   void reserve(long steps, long events);
+  /// The arc being filled (the one passed to the constructor).
   HybridArc& arc() { return arc_; }
   /// The regions of mode q of the arc (q < arc().mode_names().size()).
   const std::vector<int>& mode_regions(ModeId q) const { return mode_regions_.at(q); }
@@ -255,6 +261,8 @@ class ArcRecorder final : public MoreauSink {
 /// same stream twice to interleave, or a null pointer to skip either.
 class CsvStreamRecorder final : public MoreauSink {
  public:
+  /// Either stream may be null; the streams and `rho` must outlive the recorder. Throws ArgumentError if every < 0 or
+  /// state_dim < 1.
   CsvStreamRecorder(std::ostream* samples, std::ostream* events, const DiagonalMap& rho, int state_dim, int every = 1);
   void on_start(const MoreauState& state) override;
   void on_step(const MoreauState& state, bool last) override;
@@ -273,21 +281,24 @@ class CsvStreamRecorder final : public MoreauSink {
   std::string name_, row_;
 };
 
+/// What a Moreau run (or one advance_to call) did: why it ended, where, its step, phase-change and Newton counts.
 struct MoreauSummary {
-  Termination termination = Termination::not_run;
-  std::string message = "simulate_moreau was never called";
-  double t_final = 0.0;
-  long steps = 0;
+  Termination termination = Termination::not_run;  ///< why the run ended
+  std::string message = "simulate_moreau was never called";  ///< the termination in words ("reached t_end" or what failed)
+  double t_final = 0.0;  ///< the time of the state at the end
+  long steps = 0;        ///< steps completed (a failed step is not counted)
   long jumps = 0;                ///< phase changes, one per component change: the arc's jump count j
   long stick_steps = 0;          ///< steps that ended with at least one component stuck
   double max_step_residual = 0.0;  ///< max over steps of |v - v_free + M lambda| + dist(lambda, rho(v))
   long newton_iterations = 0;    ///< total semismooth Newton iterations (0 when M is triangular: substitution)
-  double h_used = 0.0;
-  double theta_used = 1.0;
-  MoreauLaw law_used = MoreauLaw::split;
-  double wall_time_s = 0.0;
+  double h_used = 0.0;       ///< options.h
+  double theta_used = 1.0;   ///< options.theta
+  MoreauLaw law_used = MoreauLaw::split;  ///< options.law
+  double wall_time_s = 0.0;  ///< wall-clock time of the run (or call) [s]
 
+  /// True if the run reached its end time.
   bool ok() const { return termination == Termination::reached_end_time; }
+  /// One line: theta, h, the termination and message, and the counts.
   std::string brief_report() const;
   /// One line per figure.
   std::string full_report() const;
@@ -305,13 +316,14 @@ struct MoreauStepReport {
 struct MoreauLinearAlgebraInfo {
   bool sparse = false;             ///< the sparse path (band solves) rather than dense W
   int lower_bandwidth = 0;         ///< sparse: of the reordered Newton system [[I - h theta A, h G], [H, I]]
-  int upper_bandwidth = 0;
+  int upper_bandwidth = 0;         ///< sparse: the upper bandwidth of that system
   long newton_factorizations = 0;  ///< sparse, l > 1: factorizations of the Newton system so far (one per new active set)
 };
 
 /// Runs state to options.t_end: MoreauStepper(inclusion, options).advance_to(options.t_end, ...).
 MoreauSummary simulate_moreau(const LureInclusion& inclusion, MoreauState& state, const MoreauOptions& options,
                               HybridArc& arc);
+/// The same, reporting to `sink` instead of filling an arc.
 MoreauSummary simulate_moreau(const LureInclusion& inclusion, MoreauState& state, const MoreauOptions& options,
                               MoreauSink& sink);
 
@@ -324,9 +336,13 @@ MoreauSummary simulate_moreau(const LureInclusion& inclusion, MoreauState& state
 ///   for (double t = 0.1; t <= 10.0; t += 0.1) stepper.advance_to(t, state, arc);  // one arc, appended
 class MoreauStepper {
  public:
+  /// Keeps a copy of `inclusion`. Throws ArgumentError for invalid options, ModelError as inclusion.validate() and for a
+  /// map that is not monotone.
   MoreauStepper(const LureInclusion& inclusion, const MoreauOptions& options);
   ~MoreauStepper();
+  /// Moves the stepper and its factorizations; the moved-from stepper holds none and may only be assigned to or destroyed.
   MoreauStepper(MoreauStepper&&) noexcept;
+  /// Moves the stepper and its factorizations; the moved-from stepper holds none and may only be assigned to or destroyed.
   MoreauStepper& operator=(MoreauStepper&&) noexcept;
 
   /// Advances `state` to t_end (>= state.t), reporting to `sink`. Returns what this call did (its
@@ -350,8 +366,11 @@ class MoreauStepper {
   /// One step landing on t_next > state.t (a step size other than h factorizes once per new size).
   MoreauStepReport step_to(double t_next, MoreauState& state);
 
+  /// The stepper's own copy of the inclusion.
   const LureInclusion& inclusion() const { return inclusion_; }
+  /// The options the stepper was made with.
   const MoreauOptions& options() const;
+  /// Which path was chosen (dense or sparse), with the band widths and Newton factorizations of the sparse one.
   MoreauLinearAlgebraInfo linear_algebra() const;
 
  private:

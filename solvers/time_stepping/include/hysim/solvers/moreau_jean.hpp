@@ -86,20 +86,22 @@ namespace hysim {
 
 /// The impact law's coefficient on an active separating contact (see above).
 enum class MoreauJeanLaw { dissipative, newton };
+/// "dissipative" or "newton".
 std::string_view to_string(MoreauJeanLaw law);
 
+/// Settings of the Moreau–Jean scheme: horizon, step size, theta and gamma, the impact law, recording, LCP tolerance, progress.
 struct MoreauJeanOptions {
-  double t_end = 1.0;
+  double t_end = 1.0;    ///< where simulate_moreau_jean ends (finite); MoreauJeanStepper::advance_to takes its own
   double h = 1e-3;       ///< step size; the last step is shortened to land on t_end
   double theta = 0.5;    ///< in [1/2, 1], on the smooth forces and the position update
   double gamma = 0.5;    ///< in [0, 1]: contact i is active when g_i + gamma h U_i <= 0
-  MoreauJeanLaw law = MoreauJeanLaw::dissipative;
+  MoreauJeanLaw law = MoreauJeanLaw::dissipative;  ///< the coefficient on an active separating contact (see above)
   int record_every = 1;  ///< store every k-th step (events and the ends always); 0: events only
-  long max_steps = 100000000;
+  long max_steps = 100000000;  ///< advance_to refuses (ArgumentError) a span that needs more steps of h than this, >= 1
   double lcp_tolerance = 1e-10;  ///< relative residual a contact solve must reach
   /// Called about every progress_interval_s of wall time during a long run: time, jumps, steps.
   std::function<void(double t, long jumps, long steps)> progress = {};
-  double progress_interval_s = 2.0;
+  double progress_interval_s = 2.0;  ///< wall-clock seconds between progress calls, > 0
 
   /// Empty when valid, otherwise every problem, one per line.
   std::string validate() const;
@@ -107,8 +109,9 @@ struct MoreauJeanOptions {
 
 /// The run-time state; the system stays const.
 struct MoreauJeanState {
-  double t = 0.0;
-  Vector q, v;
+  double t = 0.0;  ///< the time of the state
+  /// q: the positions, dofs entries.
+  Vector q, v;  ///< v: the velocities, dofs entries
   Vector impulse;                    ///< P of the last step, per contact (0 when inactive)
   Vector tangential_impulse;         ///< P_T of the last step, per contact (0 without friction)
   std::vector<ContactPhase> phases;  ///< the phase of each contact after the last step
@@ -126,22 +129,28 @@ struct MoreauJeanState {
 MoreauJeanState make_moreau_jean_state(const LinearMechanicalSystem& system, const Vector& q0, const Vector& v0, double t0 = 0.0,
                                        InputSignal input = {}, double input_time_scale = 0.0);
 
+/// What a Moreau–Jean run (one advance_to) did: why it ended, where, its step, impact and contact counts.
 struct MoreauJeanSummary {
-  Termination termination = Termination::not_run;
-  std::string message = "simulate_moreau_jean was never called";
-  double t_final = 0.0;
-  long steps = 0;
+  Termination termination = Termination::not_run;  ///< why the run ended
+  std::string message = "simulate_moreau_jean was never called";  ///< the termination in words ("reached t_end" or the failure)
+  double t_final = 0.0;  ///< the time of the state at the end
+  long steps = 0;        ///< steps completed (a failed step is not counted)
   long impacts = 0;            ///< impact events (rebounds)
   long phase_changes = 0;      ///< free <-> contact events
   long contact_steps = 0;      ///< steps with at least one contact active
   long lcp_pivots = 0;         ///< total basis changes of the coupled contact solves
-  double max_lcp_residual = 0.0;
+  double max_lcp_residual = 0.0;  ///< the largest relative residual of a coupled (pivoting) contact solve; 0 if none ran
   double min_gap = 0.0;        ///< the least gap over the recorded steps: -(deepest penetration), or the least clearance
-  double h_used = 0.0, theta_used = 0.5, gamma_used = 0.5;
-  MoreauJeanLaw law_used = MoreauJeanLaw::dissipative;
-  double wall_time_s = 0.0;
+  /// h_used: options.h; theta_used and gamma_used on the same line are options.theta and options.gamma.
+  double h_used = 0.0, theta_used = 0.5, gamma_used = 0.5;  ///< options.gamma
+  /// \var theta_used
+  /// options.theta (declared with h_used and gamma_used above).
+  MoreauJeanLaw law_used = MoreauJeanLaw::dissipative;  ///< options.law
+  double wall_time_s = 0.0;  ///< wall-clock time of the run [s]
 
+  /// True if the run reached its end time.
   bool ok() const { return termination == Termination::reached_end_time; }
+  /// One line: theta, gamma, h, the termination and message, and the counts.
   std::string brief_report() const;
 };
 
@@ -149,8 +158,8 @@ struct MoreauJeanSummary {
 struct MoreauJeanStepReport {
   bool ok = true;           ///< false: the contact solve failed (state unchanged); message says why
   int active = 0;           ///< contacts active in this step
-  int pivots = 0;
-  double residual = 0.0;
+  int pivots = 0;           ///< basis changes of the contact solve (0 for the closed-form, uncoupled one)
+  double residual = 0.0;    ///< the contact solve's relative complementarity residual (0 for the closed-form one)
   int jumps = 0;            ///< impacts and phase changes of this step
 };
 
@@ -167,10 +176,16 @@ class MoreauJeanStepper {
   /// ModelError as system.validate().
   MoreauJeanStepper(const LagrangianSystem& system, const MoreauJeanOptions& options);
   ~MoreauJeanStepper();
+  /// Moves the stepper and its factorization; the moved-from stepper holds none and may only be assigned to or destroyed.
   MoreauJeanStepper(MoreauJeanStepper&&) noexcept;
+  /// Moves the stepper and its factorization; the moved-from stepper holds none and may only be assigned to or destroyed.
   MoreauJeanStepper& operator=(MoreauJeanStepper&&) noexcept;
 
+  /// Advances `state` to t_end (finite, >= state.t) in steps of h, the last one landing on t_end, appending to `arc`.
+  /// Throws ArgumentError for a state of another system, a bad t_end, more than max_steps steps or h longer than the
+  /// state's declared input time scale; a failed step ends the run, its termination and message in the summary.
   MoreauJeanSummary advance_to(double t_end, MoreauJeanState& state, HybridArc& arc);
+  /// One step of size h from state.t; records nothing. Throws ArgumentError as advance_to for the state and input.
   MoreauJeanStepReport step(MoreauJeanState& state);
   /// Why the last failed step failed ("" after a good one).
   const std::string& last_failure() const;
@@ -178,7 +193,9 @@ class MoreauJeanStepper {
   /// The linear system the steps run: the one given, or a Lagrangian system's linearisation at the
   /// last step's start.
   const LinearMechanicalSystem& system() const;
+  /// True if the stepper was made from a LagrangianSystem (system() is then its latest linearisation).
   bool is_lagrangian() const;
+  /// The options the stepper was made with.
   const MoreauJeanOptions& options() const;
 
  private:
@@ -189,6 +206,7 @@ class MoreauJeanStepper {
 /// MoreauJeanStepper(system, options).advance_to(options.t_end, state, arc).
 MoreauJeanSummary simulate_moreau_jean(const LinearMechanicalSystem& system, MoreauJeanState& state, const MoreauJeanOptions& options,
                                        HybridArc& arc);
+/// The same for a nonlinear Lagrangian system: MoreauJeanStepper(system, options).advance_to(options.t_end, state, arc).
 MoreauJeanSummary simulate_moreau_jean(const LagrangianSystem& system, MoreauJeanState& state, const MoreauJeanOptions& options,
                                        HybridArc& arc);
 
