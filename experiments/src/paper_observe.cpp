@@ -44,7 +44,19 @@ BeamOutcome run_beam(const ObserveRequest& request) {
                   .t_end = o.t_end,
                   .integration = request.integration,
                   .h = o.h};
+  // Certified gains come with a bound on e'e; each sample is held to it (bound_holds), as the rotor's are.
+  if (o.gains.certified) e.bound = o.gains.bound;
   o.result = run_pwl_experiment(e);
+  if (o.gains.certified && !o.result.bound_holds) {
+    double first_above = -1.0;
+    for (std::size_t k = 0; k < o.result.t.size() && first_above < 0.0; ++k)
+      if (o.result.error_norm_sq[k] > o.result.bound[k]) first_above = o.result.t[k];
+    o.findings.push_back(fmt::format(
+        "e'e exceeds the certified bound (from t = {:.4g} s, largest ratio {:.3g}){}", first_above, o.result.max_bound_ratio,
+        request.integration == ObserverIntegration::sampled
+            ? ": the certificate covers the continuous observer (2), not one that holds (u, y) between samples"
+            : ""));
+  }
   return o;
 }
 

@@ -25,8 +25,8 @@ import numpy as _np
 from . import _hysim
 from ._hysim import ArgumentError, ModelError
 
-__all__ = ["ArgumentError", "ModelError", "Run", "Observation", "HybridModel", "Simulator", "Affine", "LureInclusion", "laws", "models", "model",
-           "simulate", "observe", "design", "plot"]
+__all__ = ["ArgumentError", "ModelError", "Run", "Observation", "HybridModel", "Simulator", "Affine", "LureInclusion", "PwlSystem", "Sine", "laws", "models", "model",
+           "simulate", "observe", "design", "compare", "observed_order", "plot"]
 
 
 def models():
@@ -66,6 +66,10 @@ class Run:
         self.text = raw["text"]
         self.ok = bool(raw["usable"])  # the run gave its documented outcome (the CLI's exit code 0)
 
+    def _pieces(self):
+        return {"t": self.t, "j": self.j, "mode_id": self.mode_id, "mode_names": self.mode_names, "x": self.x,
+                "state_names": self.state_names, "events": self.report.get("events", [])}
+
     def __getitem__(self, name):
         try:
             return self.x[:, self.state_names.index(name)]
@@ -81,6 +85,33 @@ class Run:
     def __repr__(self):
         return "<hysim.Run {} ({}): {} samples, {} events, status {}>".format(
             self.report.get("model"), self.report.get("solver"), len(self.t), len(self.report.get("events", [])), self.report.get("status"))
+
+
+def compare(run, reference, times=None, time_tolerance=0.0, skip_near_events=0.0, event_tolerance=float("inf")):
+    """Two runs compared by the library's measures (core/run_comparison.hpp), whichever paradigm made
+    them: ``final_state_error`` (max-norm at the end), with ``times`` the ``state_error`` on that grid
+    ({max, at, compared, skipped}: each run's state at t, the later sample where t is a jump;
+    ``skip_near_events`` leaves out grid times that close to an event of either run), and ``events``:
+    each reference event matched to the run's nearest event of the same label within ``event_tolerance``
+    ({pairs: [(run index, reference index, gap)], unmatched_run, unmatched_reference, max_gap,
+    same_sequence, complete})::
+
+        exact = hysim.simulate("belt-friction", solver="event", rtol=1e-12, atol=1e-14, output_interval=0.01)
+        coarse = hysim.simulate("belt-friction", solver="moreau", h=1e-3)
+        hysim.compare(coarse, exact, times=np.arange(201) * 0.1, time_tolerance=1e-9)["state_error"]["max"]
+    """
+    for name, r in (("run", run), ("reference", reference)):
+        if not isinstance(r, Run):
+            raise ArgumentError("compare: {} must be a hysim.Run, got a {}".format(name, type(r).__name__))
+    grid = None if times is None else [float(t) for t in _np.asarray(times, dtype=float).reshape(-1)]
+    return _hysim._compare(run._pieces(), reference._pieces(), grid, float(time_tolerance), float(skip_near_events),
+                           float(event_tolerance))
+
+
+def observed_order(h, errors):
+    """The order of convergence of a series of runs: ``fitted`` (the least-squares slope of log(error)
+    against log(h)) and ``pairwise`` (between neighbouring step sizes)."""
+    return _hysim._observed_order([float(v) for v in h], [float(e) for e in errors])
 
 
 def simulate(model, solver=None, t_end=None, params=None, x0=None, progress=None, progress_interval=0.2, **options):
@@ -244,6 +275,93 @@ class LureInclusion(_hysim.LureInclusion):
         if progress is not None and not callable(progress):
             raise ArgumentError("progress: must be callable as progress(t, events, steps)")
         return Run(self._simulate(x0, t_end, solver, options, progress, float(progress_interval)))
+
+    def design_observer(self, objective=None, nu=None, kappa=None, gain_bound=None):
+        """The Lur'e observer (10), x̂' = A x̂ + B u + L (y - C x̂) - G ρ(H x̂ + K (y - C x̂)), with L and K
+        from the passivity LMI (14) (CSDP), loop-transformed where a law is not monotone (``loop_slope``:
+        the m used), the certificate re-checked: the dict ``hysim design rotor --json`` prints, less the
+        rotor's own keys. ``objective``: "decay" (default), "nu", "gain" or "feasible" (for a given ``nu``)."""
+        return _json.loads(self._design(objective, nu, kappa, gain_bound))
+
+    def observe(self, gains, x0, xhat0, t_end=10.0, integration="monolithic", h=1e-3):
+        """Plant and observer run together with the inclusion's constant input: "monolithic" (Moreau on
+        both, step ``h``) or "sampled" (plant event-driven, observer stepped every ``h``). ``gains``: a
+        certified design (its bound is then checked at every sample) or a dict {"L": ..., "K": ...}.
+        Returns an :class:`Observation` (t, x, xhat, error_norm_sq, bound; report: bound_holds, ...)."""
+        bound = None
+        if "feasible" in gains:
+            if not gains["feasible"]:
+                raise ArgumentError("gains: the design is not certified ({}); its gains are not used".format(gains.get("message", "")))
+            bound = (float(gains["bound"]["prefactor"]), float(gains["bound"]["rate"]))
+            gains = gains["gains"]
+        L = _np.array(gains["L"], dtype=float)
+        K = _np.array(gains["K"], dtype=float)
+        L = L.reshape(-1, 1) if L.ndim == 1 else L
+        K = K.reshape(-1, 1) if K.ndim == 1 else K
+        return Observation(self._observe(L, K, _np.array(x0, dtype=float), _np.array(xhat0, dtype=float), float(t_end), integration,
+                                         float(h), bound))
+
+
+Sine = _hysim.Sine
+Sine.__doc__ = """u(t) = amplitude sin(2 pi frequency_hz t + phase): a plant's input, compiled (no call into Python)."""
+
+
+def _gain_matrices(gains, n):
+    """Gains as n x p matrices: a list of arrays (a flat one is a column), or a design's result."""
+    if isinstance(gains, dict):
+        if not gains.get("feasible"):
+            raise ArgumentError("gains: the design is not certified ({}); its gains are not used".format(gains.get("message", "")))
+        gains = [gains["gains"]["L{}".format(k + 1)] for k in range(len(gains["gains"]))]
+    out = []
+    for g in gains:
+        a = _np.array(g, dtype=float)
+        out.append(a.reshape(n, -1) if a.ndim == 1 else a)
+    return out
+
+
+class PwlSystem(_hysim.PwlSystem):
+    """A continuous piecewise-linear plant x' = A_j x + B u in region j, y = C x (the paper's system (1)
+    with any number of modes), and its switched observer (2)::
+
+        plant = hysim.PwlSystem(A=[A1, A2], B=B, C=C, H=H)         # two modes split by H'x = 0
+        d = plant.design_observer()                                # LMIs (4a)-(4b) by CSDP, re-checked
+        obs = plant.observe(d, x0=x0, xhat0=xhat0, t_end=10, u=hysim.Sine([1.0], 0.5))
+        obs.bound_holds, obs.error_mode                            # e'e under the certified bound, the 4 error modes
+
+    Two modes take ``H`` (mode 1 where H'x <= 0); more take ``boundaries``: (mode_a, mode_b, H) with mode_a on
+    H'x <= 0. The vector field must be continuous across each boundary (A_a - A_b = d H'): checked when
+    made, as are the dimensions (hysim.ModelError names the problem)."""
+
+    def __init__(self, A, C, B=None, H=None, boundaries=None, mode_names=None):
+        As = [_matrix("A", a) for a in A]
+        bs = [(int(a), int(b), _np.array(h, dtype=float).reshape(-1)) for a, b, h in (boundaries or [])]
+        super().__init__(As, _matrix("B", B), _matrix("C", C), _matrix("H", H, vector=True), bs, list(mode_names or []))
+
+    def design_observer(self, objective=None, mu=None, kappa=None, gain_bound=None):
+        """The observer gains by the LMIs (4a)-(4b) (CSDP), as ``hysim design --json`` reports a design: a dict
+        with ``feasible``, ``gains`` (L1, L2, ...), ``certificate`` (P, mu, alpha, each LMI's largest
+        eigenvalue re-checked from the plant's matrices), ``bound``, ``solver``. ``objective``: "decay"
+        (default: maximise alpha), "mu", "gain" or "feasible" (for a given ``mu``)."""
+        return _json.loads(self._design(objective, mu, kappa, gain_bound))
+
+    def verify_gains(self, gains, kappa=None):
+        """Do these gains (one n x p matrix per mode) satisfy (4a)-(4b)? The largest mu they certify, as a
+        design's dict (``feasible`` False if none > 0)."""
+        return _json.loads(self._verify(_gain_matrices(gains, self.state_dim), kappa))
+
+    def observe(self, gains, x0, xhat0, t_end=1.0, u=None, integration="monolithic", h=1e-3, validation_output=None):
+        """Plant and observer run together from x0 and xhat0: ``integration`` "monolithic" (one coupled
+        automaton, event-driven; ``h`` the output interval) or "sampled" (the observer stepped every ``h``).
+        ``gains``: one matrix per mode, or a certified design (its bound is then checked at every sample).
+        ``u``: None, a constant, a :class:`Sine` or a Python function u(t). Returns an :class:`Observation`
+        (t, x, xhat, y, yhat, e_o, error_norm_sq, bound, error_mode; report: bound_holds, settling_time_s, ...)."""
+        bound = None
+        if isinstance(gains, dict) and gains.get("feasible"):
+            bound = (float(gains["bound"]["prefactor"]), float(gains["bound"]["rate"]))
+        L = _gain_matrices(gains, self.state_dim)
+        v = None if validation_output is None else _matrix("validation_output", validation_output)
+        return Observation(self._observe(L, _np.array(x0, dtype=float), _np.array(xhat0, dtype=float), float(t_end), u,
+                                         integration, float(h), v, bound))
 
 
 from . import laws  # noqa: E402

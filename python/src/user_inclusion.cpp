@@ -8,6 +8,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
@@ -20,6 +21,9 @@
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
 #include "hysim/models/inclusion_model.hpp"
+#include "hysim/observers/lure_observer_design.hpp"
+#include "hysim/observers/observer_experiment.hpp"
+#include "hysim/runs/design_report.hpp"
 #include "hysim/runs/simulate.hpp"
 
 namespace hysim::python {
@@ -30,6 +34,19 @@ struct Law {
   std::shared_ptr<const ScalarSetValuedMap> map;
   std::string describe() const { return map->describe(); }
 };
+
+double finite_number(const char* name, const py::object& v) {
+  const double x = v.cast<double>();
+  if (!std::isfinite(x)) throw ArgumentError(fmt::format("{}: must be finite, got {}", name, x));
+  return x;
+}
+
+DesignObjective objective_of(const py::object& objective, const char* default_word) {
+  const std::string word = objective.is_none() ? default_word : objective.cast<std::string>();
+  const auto o = design_objective_from_string(word);  // "nu": (14)'s nu, as "mu" is (4)'s
+  if (!o) throw ArgumentError(fmt::format("design_observer: objective '{}' is not one of decay, nu, gain, feasible", word));
+  return *o;
+}
 
 class LureModel {
  public:
@@ -89,6 +106,72 @@ class LureModel {
     return run_dict(*run);
   }
 
+  // The Lur'e observer (10) by the passivity LMI (14), loop-transformed where a law is not monotone
+  // (LureDesignOptions::for_inclusion: the same m as the simulation's), the certificate re-checked.
+  std::string design(const py::object& objective, const py::object& nu, const py::object& kappa, const py::object& gain_bound) const {
+    LureDesignOptions options = LureDesignOptions::for_inclusion(model_.inclusion);
+    options.objective = objective_of(objective, nu.is_none() ? "decay" : "gain");
+    if (!nu.is_none()) {
+      if (options.objective == DesignObjective::max_decay || options.objective == DesignObjective::max_mu)
+        throw ArgumentError("design_observer: this objective maximises the decay, so nu cannot fix it; use 'gain' or 'feasible'");
+      options.nu = finite_number("nu", nu);
+    }
+    if (!kappa.is_none()) options.conditioning_bound = finite_number("kappa", kappa);
+    if (!gain_bound.is_none()) options.gain_bound = finite_number("gain_bound", gain_bound);
+    if (const std::string bad = options.validate(); !bad.empty()) throw ArgumentError(bad);
+    std::optional<LureObserverDesign> d;
+    {
+      py::gil_scoped_release released;
+      d.emplace(design_lure_observer(model_.inclusion.system, options));
+    }
+    nlohmann::json out = runs::lure_design_json(*d, options);
+    out["loop_slope"] = options.loop_slope;
+    return out.dump();
+  }
+
+  // Plant and observer run together from x0, xhat0 with the constant input: Moreau on both
+  // (monolithic) or the plant event-driven and the observer stepped every h (sampled).
+  py::dict observe(const Matrix& L, const Matrix& K, const Vector& x0, const Vector& xhat0, double t_end, const std::string& integration, double h,
+                   const std::optional<std::pair<double, double>>& bound) const {
+    const int n = model_.inclusion.state_dim();
+    if (x0.size() != n || xhat0.size() != n)
+      throw ArgumentError(fmt::format("observe: x0 has {} and xhat0 {} entries; the state has {}", x0.size(), xhat0.size(), n));
+    if (!x0.allFinite() || !xhat0.allFinite()) throw ArgumentError("observe: x0 and xhat0 must be finite");
+    if (!(t_end > 0.0) || !std::isfinite(t_end)) throw ArgumentError(fmt::format("observe: t_end must be > 0, got {}", t_end));
+    if (!(h > 0.0) || !(h <= t_end)) throw ArgumentError(fmt::format("observe: h must be in (0, t_end], got {}", h));
+    if (integration != "monolithic" && integration != "sampled")
+      throw ArgumentError(fmt::format("observe: integration '{}' is neither monolithic nor sampled", integration));
+    LureExperiment e;
+    e.plant = model_.inclusion;
+    e.L = L;
+    e.K = K;
+    const int m = model_.inclusion.input_dim();
+    e.input = m > 0 ? model_.input_at(0.0) : Vector(0);  // the inclusion's input is constant
+    e.x0 = x0;
+    e.xhat0 = xhat0;
+    e.t_end = t_end;
+    e.integration = integration == "sampled" ? ObserverIntegration::sampled : ObserverIntegration::monolithic;
+    e.h = h;
+    if (bound) e.bound = ExponentialBound{.prefactor = bound->first, .rate = bound->second, .formula = "the design's certificate"};
+    std::optional<LureExperimentResult> r;
+    {
+      py::gil_scoped_release released;
+      r.emplace(run_lure_experiment(e));
+    }
+    py::dict d;
+    d["t"] = vector_array(r->t);
+    d["x"] = rows_array(r->x);
+    d["xhat"] = rows_array(r->xhat);
+    d["error_norm_sq"] = vector_array(r->error_norm_sq);
+    d["bound"] = vector_array(r->bound);
+    nlohmann::json report = {{"bound_holds", r->bound_holds},       {"max_error_to_bound_ratio", r->max_bound_ratio},
+                             {"plant_switches", r->plant_switches}, {"observer_switches", r->observer_switches},
+                             {"loop_slope", r->loop_slope},         {"wall_time_s", r->wall_time_s},
+                             {"solver", r->solver_report}};
+    d["json"] = report.dump();
+    return d;
+  }
+
   // Per law: its most negative slope and where, and whether it is monotone (Theorem II.2 needs it).
   std::vector<py::dict> monotonicity() const {
     std::vector<py::dict> out;
@@ -137,7 +220,9 @@ void bind_user_inclusion(py::module_& m) {
            py::arg("name"), py::arg("states"), py::arg("units"), py::arg("A"), py::arg("G"), py::arg("H"), py::arg("laws"), py::arg("B"),
            py::arg("C"), py::arg("D"), py::arg("u"))
       .def("_simulate", &LureModel::simulate)
-      .def("monotonicity", &LureModel::monotonicity);
+      .def("monotonicity", &LureModel::monotonicity)
+      .def("_design", &LureModel::design)
+      .def("_observe", &LureModel::observe);
 }
 
 }  // namespace hysim::python

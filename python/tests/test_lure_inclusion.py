@@ -97,3 +97,25 @@ def test_a_malformed_inclusion_is_refused_when_made(kwargs, message):
 def test_bad_laws_and_runs_are_named(make, message):
     with pytest.raises(ValueError, match=message):
         make()
+
+
+def oscillator_with_friction():
+    # m x'' = -k x - c x' - Fc Sign(x') + u, position measured: y = x.
+    return hysim.LureInclusion("oscillator", A=[[0, 1], [-4.0, -0.2]], G=[0, 1], H=[0, 1], C=[[1, 0]], B=[0, 1], u=[0.3],
+                               laws=[hysim.laws.sign(-0.5, 0.5)], states=["x", "v"])
+
+
+def test_a_lure_observer_for_ones_own_inclusion_is_designed_certified_and_run():
+    plant = oscillator_with_friction()
+    d = plant.design_observer()
+    assert d["feasible"] and d["certificate"]["passed"] and d["certificate"]["alpha"] > 0
+    assert d["certificate"]["max_eig_lmi"]["(14)"] <= 1e-9 * d["certificate"]["lmi_scale"]["(14)"]
+    assert d["loop_slope"] == 0.0  # the relay is monotone: no loop transformation
+    obs = plant.observe(d, x0=[1.0, 0.0], xhat0=[0.0, 0.5], t_end=10, h=1e-3)
+    assert obs.bound_holds and obs.max_error_to_bound_ratio <= 1.0
+    assert obs.error_norm_sq[0] == pytest.approx(1.25)
+    assert obs.error_norm_sq[-1] < 1e-3 * obs.error_norm_sq[0]
+    with pytest.raises(ValueError, match="not certified"):
+        plant.observe({"feasible": False, "message": "no"}, x0=[1.0, 0.0], xhat0=[0.0, 0.0])
+    with pytest.raises(ValueError, match="objective 'fastest'"):
+        plant.design_observer(objective="fastest")

@@ -92,3 +92,10 @@ def test_the_paper_beam_gains_fail_the_lmis():
 def test_bad_observer_input_raises(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+def test_the_beam_with_designed_gains_is_held_to_its_certified_bound():
+    obs = hysim.observe("beam", gains="designed", t_end=0.5)
+    assert obs.gains_certified and obs.report["bound"]["rate"] > 0  # obs.bound: the bound at each sample
+    assert np.all(np.isfinite(obs.bound)) and np.all(obs.error_norm_sq <= obs.bound)
+    assert obs.bound_holds and obs.max_error_to_bound_ratio <= 1.0

@@ -295,6 +295,21 @@ TEST_CASE("The loop transformation keeps the vector field and reports its m", "[
   REQUIRE_THROWS_AS(loop_transform(LureInclusion{rotorish, stribeck}, paper), ArgumentError);
 }
 
+TEST_CASE("A diagonal map numbers phases only while a 64-bit number counts them", "[set_valued][diagonal]") {
+  // 3^40 < 2^64 < 3^41: 40 relays are numbered, 41 are refused (the number would wrap and name
+  // another phase).
+  const auto relays = [](int n) {
+    std::vector<std::shared_ptr<const ScalarSetValuedMap>> c(static_cast<std::size_t>(n), std::make_shared<const SignMap>());
+    return DiagonalMap(c);
+  };
+  Vector v = Vector::Constant(40, 1.0);  // every component slip+ (region 2)
+  std::size_t expected = 0, stride = 1;
+  for (int i = 0; i < 40; ++i, stride *= 3) expected += 2 * stride;
+  CHECK(relays(40).phase(v) == expected);
+  v = Vector::Constant(41, 1.0);
+  CHECK_THROWS_WITH(relays(41).phase(v), Catch::Contains("more phases than a 64-bit number counts"));
+}
+
 TEST_CASE("A diagonal map names its phases and finds the phase of a point", "[set_valued][diagonal]") {
   const DiagonalMap map = DiagonalMap::product(SignMap(), Saturation(1.0, 1.0), IntervalNormalCone(0.0, 1.0));
   REQUIRE(map.dimension() == 3);

@@ -59,9 +59,9 @@ std::string flat(const Matrix& M) {
   return fmt::format("[{}]", fmt::join(parts, " "));
 }
 
-DesignOutcome design_beam(const DesignRequest& args) {
-  const models::PaperBeam beam = models::paper_beam();
-  const BimodalPwlSystem system = beam.system();
+}  // namespace
+
+PwlDesignOptions pwl_design_options(const DesignRequest& args) {
   PwlDesignOptions options;
   options.objective = *design_objective_from_string(args.objective);
   if (args.mu) options.mu = *args.mu;
@@ -69,46 +69,94 @@ DesignOutcome design_beam(const DesignRequest& args) {
   if (args.gain_bound) options.gain_bound = *args.gain_bound;
   options.sdp.print_solver_output = args.solver_output;
   if (const std::string bad = options.validate(); !bad.empty()) throw ArgumentError(bad);
+  return options;
+}
+
+json pwl_design_json(const PwlObserverDesign& d, const PwlDesignOptions& options) {
+  json out;
+  out["mode"] = d.verification ? "verification" : "synthesis";
+  out["objective"] = d.verification ? "verify" : std::string(to_string(d.objective));
+  out["status"] = std::string(to_string(d.status));
+  out["message"] = d.message;
+  out["feasible"] = d.ok();
+  json gains = json::object();
+  for (std::size_t j = 0; j < d.L.size(); ++j) gains[fmt::format("L{}", j + 1)] = gain_array(d.L[j]);
+  out["gains"] = gains;
+  json norms = json::object();
+  for (std::size_t j = 0; j < d.gain_norms.size(); ++j) norms[fmt::format("L{}", j + 1)] = d.gain_norms[j];
+  out["gain_norms"] = norms;
+  const PwlCertificate& c = d.certificate;
+  json cert = {{"P", matrix_rows(c.P)}, {"mu", c.mu}, {"lambda_min_P", c.lambda_min_P}, {"lambda_max_P", c.lambda_max_P},
+               {"alpha", c.alpha}, {"passed", c.passed}, {"failure", c.failure}};
+  json max_eig = json::object(), mu_limit = json::object();
+  for (std::size_t k = 0; k < c.lmis.size(); ++k) {
+    cert[fmt::format("lambda{}", k + 1)] = c.lmis[k].lambda;
+    max_eig[c.lmis[k].name] = c.lmis[k].max_eigenvalue;
+    mu_limit[c.lmis[k].name] = c.lmis[k].mu_limit;
+  }
+  cert["max_eig_lmi"] = max_eig;
+  cert["lmi_scale"] = json::object();
+  for (const auto& b : c.lmis) cert["lmi_scale"][b.name] = b.scale;
+  cert["mu_limit"] = mu_limit;
+  cert["closed_loop_abscissa"] = c.closed_loop_abscissa;
+  out["certificate"] = cert;
+  out["bound"] = bound_json(d.bound);
+  out["solve_time_s"] = d.solve_time_s;
+  out["solver"] = solver_json(d.solver);
+  out["scaling"] = {{"T", vector_array(d.state_scaling)}, {"omega", d.time_scaling},
+                    {"kappa", options.conditioning_bound}, {"gain_bound", options.gain_bound}};
+  return out;
+}
+
+json lure_design_json(const LureObserverDesign& d, const LureDesignOptions& options) {
+  json out;
+  out["mode"] = d.verification ? "verification" : "synthesis";
+  out["objective"] = d.verification ? "verify" : std::string(to_string(d.objective));
+  out["status"] = std::string(to_string(d.status));
+  out["message"] = d.message;
+  out["feasible"] = d.ok();
+  out["gains"] = json::object();
+  if (d.L.size() > 0) out["gains"] = {{"L", gain_array(d.L)}, {"K", gain_array(d.K)}};
+  out["gain_norms"] = {{"L", d.gain_norm_L}, {"K", d.gain_norm_K}};
+  const LureCertificate& c = d.certificate;
+  out["certificate"] = {{"P", matrix_rows(c.P)},
+                        {"nu", c.nu},
+                        {"Q", matrix_rows(c.Q)},
+                        {"lambda_min_P", c.lambda_min_P},
+                        {"lambda_max_P", c.lambda_max_P},
+                        {"lambda_min_Q", c.lambda_min_Q},
+                        {"max_eig_lmi", {{"(14)", c.max_eig_lmi}}},
+                        {"lmi_scale", {{"(14)", c.lmi_scale}}},
+                        {"equality_residual", c.equality_residual},
+                        {"closed_loop_abscissa", c.closed_loop_abscissa},
+                        {"alpha", c.alpha},
+                        {"paper_eq12_rate", c.paper_eq12_rate},
+                        {"passed", c.passed},
+                        {"failure", c.failure}};
+  out["bound"] = bound_json(d.bound);
+  out["solve_time_s"] = d.solve_time_s;
+  out["solver"] = solver_json(d.solver);
+  out["scaling"] = {{"T", vector_array(d.state_scaling)}, {"omega", d.time_scaling},
+                    {"kappa", options.conditioning_bound}, {"gain_bound", options.gain_bound}};
+  return out;
+}
+
+namespace {
+
+DesignOutcome design_beam(const DesignRequest& args) {
+  const models::PaperBeam beam = models::paper_beam();
+  const BimodalPwlSystem system = beam.system();
+  const PwlDesignOptions options = pwl_design_options(args);
   const PwlObserverDesign d = args.verify_paper ? verify_pwl_gains(PwlSystem::from(system), {beam.paper_L1, beam.paper_L2}, options)
                                                 : design_pwl_observer(PwlSystem::from(system), options);
   DesignOutcome outcome;
   {
     json& out = outcome.json;
+    out = pwl_design_json(d, options);
     out["system"] = "beam";
-    out["mode"] = d.verification ? "verification" : "synthesis";
-    out["objective"] = d.verification ? "verify" : std::string(to_string(d.objective));
-    out["status"] = std::string(to_string(d.status));
-    out["message"] = d.message;
-    out["feasible"] = d.ok();
-    json gains = json::object();
-    for (std::size_t j = 0; j < d.L.size(); ++j) gains[fmt::format("L{}", j + 1)] = gain_array(d.L[j]);
-    out["gains"] = gains;
-    json norms = json::object();
-    for (std::size_t j = 0; j < d.gain_norms.size(); ++j) norms[fmt::format("L{}", j + 1)] = d.gain_norms[j];
-    out["gain_norms"] = norms;
     out["paper_gains"] = {{"L1", gain_array(beam.paper_L1)}, {"L2", gain_array(beam.paper_L2)}};
-    const PwlCertificate& c = d.certificate;
-    json cert = {{"P", matrix_rows(c.P)}, {"mu", c.mu}, {"lambda_min_P", c.lambda_min_P}, {"lambda_max_P", c.lambda_max_P},
-                 {"alpha", c.alpha}, {"passed", c.passed}, {"failure", c.failure}};
-    json max_eig = json::object(), mu_limit = json::object();
-    for (std::size_t k = 0; k < c.lmis.size(); ++k) {
-      cert[fmt::format("lambda{}", k + 1)] = c.lmis[k].lambda;
-      max_eig[c.lmis[k].name] = c.lmis[k].max_eigenvalue;
-      mu_limit[c.lmis[k].name] = c.lmis[k].mu_limit;
-    }
-    cert["max_eig_lmi"] = max_eig;
-    cert["lmi_scale"] = json::object();
-    for (const auto& b : c.lmis) cert["lmi_scale"][b.name] = b.scale;
-    cert["mu_limit"] = mu_limit;
-    cert["closed_loop_abscissa"] = c.closed_loop_abscissa;
-    out["certificate"] = cert;
     out["problem"] = {{"A1", matrix_rows(system.A1)}, {"A2", matrix_rows(system.A2)}, {"C", matrix_rows(system.C)},
                       {"H", vector_array(system.H)}, {"B", matrix_rows(system.B)}};
-    out["bound"] = bound_json(d.bound);
-    out["solve_time_s"] = d.solve_time_s;
-    out["solver"] = solver_json(d.solver);
-    out["scaling"] = {{"T", vector_array(d.state_scaling)}, {"omega", d.time_scaling},
-                      {"kappa", options.conditioning_bound}, {"gain_bound", options.gain_bound}};
   }
   {
     auto text = std::back_inserter(outcome.text);
@@ -145,31 +193,9 @@ DesignOutcome design_rotor(const DesignRequest& args) {
   DesignOutcome outcome;
   {
     json& out = outcome.json;
+    out = lure_design_json(d, options);
     out["system"] = "rotor";
-    out["mode"] = d.verification ? "verification" : "synthesis";
-    out["objective"] = d.verification ? "verify" : std::string(to_string(d.objective));
-    out["status"] = std::string(to_string(d.status));
-    out["message"] = d.message;
-    out["feasible"] = d.ok();
-    out["gains"] = json::object();
-    if (d.L.size() > 0) out["gains"] = {{"L", gain_array(d.L)}, {"K", gain_array(d.K)}};
-    out["gain_norms"] = {{"L", d.gain_norm_L}, {"K", d.gain_norm_K}};
     out["paper_gains"] = {{"L", gain_array(rotor.paper_L)}, {"K", gain_array(rotor.paper_K)}};
-    const LureCertificate& c = d.certificate;
-    out["certificate"] = {{"P", matrix_rows(c.P)},
-                          {"nu", c.nu},
-                          {"Q", matrix_rows(c.Q)},
-                          {"lambda_min_P", c.lambda_min_P},
-                          {"lambda_max_P", c.lambda_max_P},
-                          {"lambda_min_Q", c.lambda_min_Q},
-                          {"max_eig_lmi", {{"(14)", c.max_eig_lmi}}},
-                          {"lmi_scale", {{"(14)", c.lmi_scale}}},
-                          {"equality_residual", c.equality_residual},
-                          {"closed_loop_abscissa", c.closed_loop_abscissa},
-                          {"alpha", c.alpha},
-                          {"paper_eq12_rate", c.paper_eq12_rate},
-                          {"passed", c.passed},
-                          {"failure", c.failure}};
     out["problem"] = {{"A", matrix_rows(system.A)}, {"A_tilde", matrix_rows(d.A_tilde)}, {"C", matrix_rows(system.C)},
                       {"G", matrix_rows(system.G)}, {"H", matrix_rows(system.H)}, {"B", matrix_rows(system.B)}, {"m", m_used}};
     out["monotonicity"] = {{"law_most_negative_slope", law_slope},
@@ -177,11 +203,6 @@ DesignOutcome design_rotor(const DesignRequest& args) {
                            {"paper_m", rotor.loop_slope},
                            {"paper_m_makes_monotone", paper_m_monotone},
                            {"m_used", m_used}};
-    out["bound"] = bound_json(d.bound);
-    out["solve_time_s"] = d.solve_time_s;
-    out["solver"] = solver_json(d.solver);
-    out["scaling"] = {{"T", vector_array(d.state_scaling)}, {"omega", d.time_scaling},
-                      {"kappa", options.conditioning_bound}, {"gain_bound", options.gain_bound}};
   }
   {
     auto text = std::back_inserter(outcome.text);

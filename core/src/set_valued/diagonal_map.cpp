@@ -55,7 +55,11 @@ std::size_t DiagonalMap::phase(ConstVectorRef v) const {
   std::size_t phase = 0, stride = 1;
   for (int i = 0; i < dimension(); ++i) {
     phase += static_cast<std::size_t>(component(i).region(v[i])) * stride;
-    stride *= static_cast<std::size_t>(component(i).region_count());
+    // A number past 2^64 would wrap and name another phase without a word (3^41 > 2^64).
+    if (__builtin_mul_overflow(stride, static_cast<std::size_t>(component(i).region_count()), &stride))
+      throw ArgumentError(fmt::format("DiagonalMap::phase: {} components have more phases than a 64-bit number counts; "
+                                      "use regions() and phase_name() per component",
+                                      dimension()));
   }
   return phase;
 }

@@ -81,7 +81,7 @@ struct LogEstimate {
 /// Runs the sampled observer (SampledPwlObserver / SampledLureObserver, period = the log's median
 /// step) over the log from the paper's xhat0; a non-uniform log is held on a uniform grid first.
 /// Beam: outputs = {y1}, validation (optional) = {y2}; rotor: outputs = {x1}, validation
-/// (optional) = {x2, x3}. ArgumentError for other channel counts or uncertified gains are allowed
+/// (optional) = {x2, x3}. ArgumentError for other channel counts. Uncertified gains are allowed
 /// (the caller flags them). std::runtime_error if the Lur'e step fails to converge.
 LogEstimate estimate_on_log(PaperSystem system, const ExperimentLog& log, const ObserverGains& gains);
 

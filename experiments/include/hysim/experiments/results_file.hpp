@@ -63,7 +63,7 @@ class OrderedWriter {
  public:
   /// Writes into `file`, formats rows by `spec` and advances `progress`; all three must outlive the writer.
   OrderedWriter(ResultsFile& file, const SweepSpec& spec, Progress& progress);
-  /// Thread-safe. ArgumentError (naming the point) if the row's width is not spec.columns'.
+  /// Thread-safe. SweepError (naming the point) if the row's width is not spec.columns'.
   void submit(std::size_t index, const ResultRow& row);
   /// Points in the file so far (file.done()); rows waiting for an earlier one are not counted.
   std::size_t written() const;

@@ -18,7 +18,7 @@
 // Against the observer fed the continuous y, the error is O(h) (hold of y, Euler step).
 //
 //   SampledLureObserver observer(LureObserver(loop.inclusion, L, K), /*h=*/1e-3);
-//   SampledObserverState s = observer.make_state(xhat0);
+//   SampledObserverState s = observer.make_state(xhat0, y0, u0);
 //   for (...) { if (!observer.step(s, y_k, u_k).converged) stop(); use(s.xhat); }  // allocates nothing
 #include <string>
 #include <vector>

@@ -11,6 +11,9 @@
 #include <optional>
 #include <string>
 
+#include "hysim/observers/lure_observer_design.hpp"
+#include "hysim/observers/pwl_observer_design.hpp"
+
 namespace hysim::runs {
 
 struct DesignRequest {
@@ -32,6 +35,18 @@ struct DesignOutcome {
   std::string text;     ///< what `hysim design` prints
   bool feasible = false;
 };
+
+/// The PWL design options of a request (objective, mu, kappa, gain_bound, solver output), checked:
+/// ArgumentError naming the problem. For a PWL plant of the user's as for the paper's beam.
+PwlDesignOptions pwl_design_options(const DesignRequest& request);
+/// A PWL observer design (synthesis or verification) as `hysim design beam --json` prints it, less
+/// the beam's own keys (system, paper_gains, problem): mode, objective, status, message, feasible,
+/// gains, gain_norms, certificate, bound, solve_time_s, solver, scaling.
+nlohmann::json pwl_design_json(const PwlObserverDesign& design, const PwlDesignOptions& options);
+
+/// A Lur'e observer design as `hysim design rotor --json` prints it, less the rotor's own keys
+/// (system, paper_gains, problem, monotonicity).
+nlohmann::json lure_design_json(const LureObserverDesign& design, const LureDesignOptions& options);
 
 /// Checks the request (which options belong to which system, objective against a fixed mu/nu)
 /// and runs it. Throws ArgumentError naming the problem; an infeasible design is not an error

@@ -10,7 +10,8 @@
 // Phases: each component is in one region of its map (see ScalarSetValuedMap::region); the phase
 // of the whole map is the tuple of regions, numbered phase = sum_i region_i * prod_{j<i} R_j.
 // Its name joins the component names with ',' ("stick", "slip+,stick", ...). Enumerating all
-// phases (phase_count, phase, phase_names) is for small maps only (it refuses beyond 4096); a map
+// phases (phase_count, phase_names) is for small maps only (they refuse beyond 4096; phase()
+// numbers any map whose phases fit 64 bits); a map
 // with many components (3^64 phases for 64 friction contacts) is handled per component: regions()
 // gives each component's region and phase_name() names one combination on demand. Time-stepping
 // arcs name their modes that way, only for the combinations a run visits.
@@ -70,7 +71,8 @@ class DiagonalMap {
 
   /// Number of phases: prod_i region_count_i. Throws ArgumentError beyond `limit`.
   std::size_t phase_count(std::size_t limit = 4096) const;
-  /// The phase number of v: sum_i component(i).region(v_i) * prod_{j<i} R_j (no limit check; for small maps).
+  /// The phase number of v: sum_i component(i).region(v_i) * prod_{j<i} R_j. Throws ArgumentError for a map
+  /// whose phases a 64-bit number cannot count (41 or more three-region components).
   std::size_t phase(ConstVectorRef v) const;
   /// The name of every phase, indexed by phase number (see phase_name()). Throws ArgumentError beyond `limit` phases.
   std::vector<std::string> phase_names(std::size_t limit = 4096) const;

@@ -122,7 +122,8 @@ class MoreauStepSolver {
 
   /// `lambda` holds the Newton start on entry (the previous multiplier; ignored by substitution)
   /// and the multiplier on exit; v the resolvent point (a stuck component exactly on its point).
-  /// `force_newton` takes the Newton path whatever the structure (for tests of the two paths).
+  /// `force_newton` takes the Newton path whatever the structure of a map of two or more components
+  /// (for tests of the two paths); a one-component map always takes its closed-form resolvent.
   MoreauStepSolverReport solve(const MoreauStepOperator& op, ConstVectorRef v_free, VectorRef v, VectorRef lambda,
                                bool force_newton = false);
   /// The same on the vectors' storage (each of size l), for a step loop: no Ref made per call.

@@ -37,7 +37,7 @@
 //       keeps its sign on it; the first sub-interval (width <= 1/64 of the step) whose end lies
 //       on the exit side is the bracket; tangencies narrower than 2^-40 of a step do not switch
 //     refine the bracket by safeguarded Newton on the polynomial (bisection when Newton leaves
-//       the bracket, Illinois false position when it stalls) to 4 ulp of sigma
+//       the bracket) to 4 ulp of sigma
 //     no exit -> z <- E_q z, t <- t + h_q (one matrix-vector product); the last step to t_end
 //       and output samples use the Taylor series of exp(A_aug,q tau) z (tau <= h_q); after every
 //       step the exosystem entries are reset to u0 sin(omega t), u0 cos(omega t) (no drift)
