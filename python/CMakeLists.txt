@@ -23,7 +23,7 @@ set(HYSIM_PYTHON_BUILD_DIR ${CMAKE_BINARY_DIR}/python)
 
 # NO_EXTRAS: no link-time optimisation (the libraries it links are not LTO objects, and it would
 # only add build time) and no stripping.
-pybind11_add_module(_hysim NO_EXTRAS src/hysim_module.cpp src/convert.cpp src/user_automaton.cpp src/user_inclusion.cpp src/compare.cpp src/user_pwl.cpp)
+pybind11_add_module(_hysim NO_EXTRAS src/hysim_module.cpp src/convert.cpp src/user_automaton.cpp src/user_inclusion.cpp src/compare.cpp src/user_pwl.cpp src/user_mechanics.cpp)
 target_link_libraries(_hysim PRIVATE hysim::runs hysim_warnings)
 set_target_properties(_hysim PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${HYSIM_PYTHON_BUILD_DIR}/hysim)
 

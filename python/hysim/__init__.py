@@ -25,7 +25,7 @@ import numpy as _np
 from . import _hysim
 from ._hysim import ArgumentError, ModelError
 
-__all__ = ["ArgumentError", "ModelError", "Run", "Observation", "HybridModel", "Simulator", "Affine", "LureInclusion", "PwlSystem", "Sine", "laws", "models", "model",
+__all__ = ["ArgumentError", "ModelError", "Run", "Observation", "HybridModel", "Simulator", "Affine", "LureInclusion", "PwlSystem", "Sine", "MechanicalSystem", "laws", "models", "model",
            "simulate", "observe", "design", "compare", "observed_order", "plot"]
 
 
@@ -362,6 +362,36 @@ class PwlSystem(_hysim.PwlSystem):
         v = None if validation_output is None else _matrix("validation_output", validation_output)
         return Observation(self._observe(L, _np.array(x0, dtype=float), _np.array(xhat0, dtype=float), float(t_end), u,
                                          integration, float(h), v, bound))
+
+
+class MechanicalSystem(_hysim.MechanicalSystem):
+    """A mechanical system with unilateral contacts, M q'' + C q' + K q = f0 + W P, gaps g = W' q + g0 >= 0,
+    Newton's restitution per contact (and Coulomb friction where ``friction`` is given, with tangential
+    directions ``Wt``), from numpy matrices, run as the catalogue's mechanical models are::
+
+        ball = hysim.MechanicalSystem("ball", M=[[1]], f0=[-9.81], W=[[1]], g0=[0], restitution=[0.8],
+                                      coordinates=["h"], contact_names=["floor"])
+        ball.simulate(x0=[1, 0], t_end=5)                      # event-driven impacts, Zeno completed
+        ball.simulate(x0=[1, 0], solver="moreau-jean", h=1e-3)  # or "hybrid"
+
+    The state is [q; q'] (names: the coordinates and "<name>_dot"). The data are checked when made (M
+    symmetric positive definite, C and K positive semidefinite, no zero gradient, e in [0, 1]: hysim.ModelError).
+    With friction only Moreau-Jean runs it (the default then)."""
+
+    def __init__(self, name, M, W, g0, restitution, C=None, K=None, f0=None, friction=None, Wt=None, contact_names=None,
+                 coordinates=None):
+        super().__init__(name, _matrix("M", M), _matrix("W", W), _matrix("g0", g0, vector=True), _matrix("restitution", restitution, vector=True),
+                         _matrix("C", C), _matrix("K", K), _matrix("f0", f0, vector=True), _matrix("friction", friction, vector=True),
+                         _matrix("Wt", Wt), list(contact_names or []), list(coordinates or []))
+
+    def simulate(self, x0, t_end=None, solver=None, progress=None, progress_interval=0.2, **options):
+        """Runs from ``x0`` = [q0; v0] to ``t_end`` (default 10): ``solver`` "event" (default without
+        friction), "moreau-jean" or "hybrid"; options as :func:`simulate`'s. Returns a :class:`Run`."""
+        if not (isinstance(progress_interval, (int, float)) and progress_interval > 0):
+            raise ArgumentError("progress_interval: must be a number > 0, got {!r}".format(progress_interval))
+        if progress is not None and not callable(progress):
+            raise ArgumentError("progress: must be callable as progress(t, events, steps)")
+        return Run(self._simulate(x0, t_end, solver, options, progress, float(progress_interval)))
 
 
 from . import laws  # noqa: E402

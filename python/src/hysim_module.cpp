@@ -136,6 +136,7 @@ void bind_user_automaton(py::module_& m);
 void bind_user_inclusion(py::module_& m);
 void bind_compare(py::module_& m);
 void bind_user_pwl(py::module_& m);
+void bind_user_mechanics(py::module_& m);
 }
 
 PYBIND11_MODULE(_hysim, m) {
@@ -157,6 +158,7 @@ PYBIND11_MODULE(_hysim, m) {
   bind_user_inclusion(m);
   bind_compare(m);
   bind_user_pwl(m);
+  bind_user_mechanics(m);
   m.def("catalogue_json", [] { return runs::catalogue_json().dump(); }, "The catalogue's models as JSON text");
   m.def("simulate", &simulate, py::arg("model"), py::arg("solver"), py::arg("t_end"), py::arg("params"), py::arg("x0"), py::arg("options"),
         py::arg("progress"), py::arg("progress_interval_s"));

@@ -305,4 +305,15 @@ RunReport run_user_inclusion(const models::InclusionModel& model, const std::vec
   return run;
 }
 
+RunReport run_user_mechanical(const models::MechanicalModel& model, const SimulateInput& input,
+                              std::function<void(double, long, long)> progress, double progress_interval_s) {
+  if (!input.x0) throw ArgumentError(fmt::format("--x0: {} needs an initial state ({})", model.name, models::describe_states(model.states)));
+  SimulateRequest request = make_request(input, ModelKind::mechanical, model.states, model.moreau_jean_only());
+  request.progress = std::move(progress);
+  request.progress_interval_s = progress_interval_s;
+  // The catalogue's runner takes an entry: one without parameters that builds this model.
+  const models::MechanicalModelEntry entry{.name = model.name, .build = [model](const ParameterValues&) { return model; }};
+  return run_mechanical_model(entry, entry.defaults(), request);
+}
+
 }  // namespace hysim::runs

@@ -20,6 +20,7 @@
 #include "hysim/core/hybrid_automaton.hpp"
 #include "hysim/solvers/event_driven.hpp"
 #include "hysim/models/inclusion_model.hpp"
+#include "hysim/models/mechanical_model.hpp"
 #include "hysim/runs/model_arguments.hpp"
 #include "hysim/runs/run_report.hpp"
 #include "hysim/runs/simulate_request.hpp"
@@ -91,5 +92,12 @@ RunReport user_automaton_report(const HybridAutomaton& automaton, const std::str
 /// these states, --x0 required. The report's model is model.name.
 RunReport run_user_inclusion(const models::InclusionModel& model, const std::vector<StateVariable>& states, const SimulateInput& input,
                              std::function<void(double, long, long)> progress = {}, double progress_interval_s = 2.0);
+
+/// A user's mechanical system (LinearMechanicalSystem from Python's matrices, say) run as a
+/// catalogue mechanical model: --solver event (the default where every strategy applies),
+/// moreau-jean or hybrid, the options checked as for a mechanical model of model.states, --x0
+/// required. The report's model is model.name.
+RunReport run_user_mechanical(const models::MechanicalModel& model, const SimulateInput& input,
+                              std::function<void(double, long, long)> progress = {}, double progress_interval_s = 2.0);
 
 }  // namespace hysim::runs
