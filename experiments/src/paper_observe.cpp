@@ -20,6 +20,24 @@ void ObserveRequest::validate() const {
   if (h && t_end && *h > *t_end) throw ArgumentError("--h is longer than --t-end");
 }
 
+namespace {
+
+// The finding for a certified run whose e'e leaves its bound: from when, by how much, and why
+// when the observer is sampled (the certificate covers the continuous observer `equation`, and a
+// sampled one holds (u, y) between samples).
+template <class Result>
+std::string bound_exceeded(const Result& r, ObserverIntegration integration, const char* equation) {
+  double first_above = -1.0;
+  for (std::size_t k = 0; k < r.t.size() && first_above < 0.0; ++k)
+    if (r.error_norm_sq[k] > r.bound[k]) first_above = r.t[k];
+  return fmt::format("e'e exceeds the certified bound (from t = {:.4g} s, largest ratio {:.3g}){}", first_above, r.max_bound_ratio,
+                     integration == ObserverIntegration::sampled
+                         ? fmt::format(": the certificate covers the continuous observer {}, not one that holds (u, y) between samples", equation)
+                         : std::string());
+}
+
+}  // namespace
+
 BeamOutcome run_beam(const ObserveRequest& request) {
   request.validate();
   const models::PaperBeam beam = models::paper_beam();
@@ -47,16 +65,7 @@ BeamOutcome run_beam(const ObserveRequest& request) {
   // Certified gains come with a bound on e'e; each sample is held to it (bound_holds), as the rotor's are.
   if (o.gains.certified) e.bound = o.gains.bound;
   o.result = run_pwl_experiment(e);
-  if (o.gains.certified && !o.result.bound_holds) {
-    double first_above = -1.0;
-    for (std::size_t k = 0; k < o.result.t.size() && first_above < 0.0; ++k)
-      if (o.result.error_norm_sq[k] > o.result.bound[k]) first_above = o.result.t[k];
-    o.findings.push_back(fmt::format(
-        "e'e exceeds the certified bound (from t = {:.4g} s, largest ratio {:.3g}){}", first_above, o.result.max_bound_ratio,
-        request.integration == ObserverIntegration::sampled
-            ? ": the certificate covers the continuous observer (2), not one that holds (u, y) between samples"
-            : ""));
-  }
+  if (o.gains.certified && !o.result.bound_holds) o.findings.push_back(bound_exceeded(o.result, request.integration, "(2)"));
   return o;
 }
 
@@ -102,19 +111,9 @@ RotorOutcome run_rotor(const ObserveRequest& request) {
         "the observer uses m = {:.6g}",
         rotor.loop_slope, model.loop.original.at(0).most_negative_slope, model.loop.original.at(0).at, loop_slope));
   o.result = run_lure_experiment(e);
-  if (o.gains.certified && !o.result.bound_holds) {
-    // Said where the findings are read, not only in the table: the certificate's bound does not
-    // hold for this run. It certifies the continuous observer (10); a sampled one holds (u, y)
-    // between samples, which (14) does not cover.
-    double first_above = -1.0;
-    for (std::size_t k = 0; k < o.result.t.size() && first_above < 0.0; ++k)
-      if (o.result.error_norm_sq[k] > o.result.bound[k]) first_above = o.result.t[k];
-    o.findings.push_back(fmt::format(
-        "e'e exceeds the certified bound (from t = {:.4g} s, largest ratio {:.3g}){}", first_above, o.result.max_bound_ratio,
-        request.integration == ObserverIntegration::sampled ? ": the certificate covers the continuous observer (10), not one that holds "
-                                                "(u, y) between samples"
-                                              : ""));
-  }
+  // Said where the findings are read, not only in the table: the certificate's bound does not
+  // hold for this run.
+  if (o.gains.certified && !o.result.bound_holds) o.findings.push_back(bound_exceeded(o.result, request.integration, "(10)"));
   if (o.result.printed_bound_exceeded)
     o.findings.push_back(fmt::format("e'e exceeds the printed (12) at t = {:.4g} s", o.result.printed_bound_first_exceeded_at));
   return o;

@@ -29,6 +29,13 @@ __all__ = ["ArgumentError", "ModelError", "Run", "Observation", "HybridModel", "
            "simulate", "observe", "design", "compare", "observed_order", "plot"]
 
 
+def _check_progress(progress, progress_interval):
+    if not (isinstance(progress_interval, (int, float)) and progress_interval > 0):
+        raise ArgumentError("progress_interval: must be a number > 0, got {!r}".format(progress_interval))
+    if progress is not None and not callable(progress):
+        raise ArgumentError("progress: must be callable as progress(t, events, steps)")
+
+
 def models():
     """The catalogue: one dict per model with ``name``, ``kind``, ``description``, ``solvers`` (the first
     is the default), ``parameters`` (``name``, ``default``, ``unit``, ``description``), ``states``
@@ -45,7 +52,17 @@ def model(name):
     raise ArgumentError("unknown model '{}' (models: {})".format(name, ", ".join(m["name"] for m in catalogue)))
 
 
-class Run:
+class _ReportKeys:
+    """The report's keys as attributes (run.status, obs.bound_holds, ...)."""
+
+    def __getattr__(self, key):
+        report = self.__dict__.get("report", {})
+        if key in report:
+            return report[key]
+        raise AttributeError(key)
+
+
+class Run(_ReportKeys):
     """One simulation: the arrays of the hybrid arc and the report ``hysim simulate --json`` prints.
 
     ``t``, ``j`` (jump counter), ``mode`` (mode names), ``mode_id`` (their indices in ``mode_names``) have
@@ -75,12 +92,6 @@ class Run:
             return self.x[:, self.state_names.index(name)]
         except ValueError:
             raise KeyError("no state '{}' (states: {})".format(name, ", ".join(self.state_names))) from None
-
-    def __getattr__(self, key):
-        report = self.__dict__.get("report", {})
-        if key in report:
-            return report[key]
-        raise AttributeError(key)
 
     def __repr__(self):
         return "<hysim.Run {} ({}): {} samples, {} events, status {}>".format(
@@ -126,15 +137,12 @@ def simulate(model, solver=None, t_end=None, params=None, x0=None, progress=None
     """
     if not isinstance(model, str):
         raise ArgumentError("model: a catalogue name (see hysim.models()), got a {}".format(type(model).__name__))
-    if not (isinstance(progress_interval, (int, float)) and progress_interval > 0):
-        raise ArgumentError("progress_interval: must be a number > 0, got {!r}".format(progress_interval))
-    if progress is not None and not callable(progress):
-        raise ArgumentError("progress: must be callable as progress(t, events, steps)")
+    _check_progress(progress, progress_interval)
     raw = _hysim.simulate(model, solver, t_end, dict(params or {}), x0, options, progress, float(progress_interval))
     return Run(raw)
 
 
-class Observation:
+class Observation(_ReportKeys):
     """One of the paper's observer experiments, as ``hysim observe`` runs it: ``report`` (the JSON it
     prints: gains, bound, settling time, findings, ...) and the arrays of the run: ``t``, ``x``, ``xhat``,
     ``error_norm_sq`` (e'e) and the certified ``bound``; for the beam also ``y``, ``yhat``, ``e_o`` and
@@ -144,12 +152,6 @@ class Observation:
         self.report = _json.loads(raw.pop("json"))
         for key, value in raw.items():
             setattr(self, key, _np.array(value, dtype=object) if key == "error_mode" else value)
-
-    def __getattr__(self, key):
-        report = self.__dict__.get("report", {})
-        if key in report:
-            return report[key]
-        raise AttributeError(key)
 
     def __repr__(self):
         return "<hysim.Observation {}: {} samples>".format(self.report.get("system"), len(self.t))
@@ -206,10 +208,7 @@ class HybridModel(_hysim.HybridModel):
         """Runs the automaton from ``x0`` to ``t_end`` (default 1) and returns a :class:`Run`; the run
         starts in ``mode``, or without it in the one mode whose invariant admits x0. Options as
         :func:`simulate`'s event-driven ones (rtol, atol, method, output_interval, max_jumps, ...)."""
-        if not (isinstance(progress_interval, (int, float)) and progress_interval > 0):
-            raise ArgumentError("progress_interval: must be a number > 0, got {!r}".format(progress_interval))
-        if progress is not None and not callable(progress):
-            raise ArgumentError("progress: must be callable as progress(t, events, steps)")
+        _check_progress(progress, progress_interval)
         return Run(self._simulate(x0, t_end, mode or "", options, progress, float(progress_interval)))
 
     def simulator(self, x0, t_end=None, mode=None, progress=None, progress_interval=0.2, **options):
@@ -223,8 +222,7 @@ class HybridModel(_hysim.HybridModel):
 
         CVODE keeps its history between calls, so a run cut into pieces costs about what one run costs and
         gives the same arc (plus a sample per piece). Options as :meth:`simulate`'s."""
-        if not (isinstance(progress_interval, (int, float)) and progress_interval > 0):
-            raise ArgumentError("progress_interval: must be a number > 0, got {!r}".format(progress_interval))
+        _check_progress(progress, progress_interval)
         return Simulator(self, x0, t_end, mode or "", options, progress, float(progress_interval))
 
 
@@ -270,10 +268,7 @@ class LureInclusion(_hysim.LureInclusion):
         """Runs the inclusion from ``x0`` to ``t_end`` (default 10): ``solver="moreau"`` (default; h,
         theta, law) or ``"event"`` (one law: its stick/slip automaton on CVODE; rtol, atol, ...).
         Returns a :class:`Run`."""
-        if not (isinstance(progress_interval, (int, float)) and progress_interval > 0):
-            raise ArgumentError("progress_interval: must be a number > 0, got {!r}".format(progress_interval))
-        if progress is not None and not callable(progress):
-            raise ArgumentError("progress: must be callable as progress(t, events, steps)")
+        _check_progress(progress, progress_interval)
         return Run(self._simulate(x0, t_end, solver, options, progress, float(progress_interval)))
 
     def design_observer(self, objective=None, nu=None, kappa=None, gain_bound=None):
@@ -387,10 +382,7 @@ class MechanicalSystem(_hysim.MechanicalSystem):
     def simulate(self, x0, t_end=None, solver=None, progress=None, progress_interval=0.2, **options):
         """Runs from ``x0`` = [q0; v0] to ``t_end`` (default 10): ``solver`` "event" (default without
         friction), "moreau-jean" or "hybrid"; options as :func:`simulate`'s. Returns a :class:`Run`."""
-        if not (isinstance(progress_interval, (int, float)) and progress_interval > 0):
-            raise ArgumentError("progress_interval: must be a number > 0, got {!r}".format(progress_interval))
-        if progress is not None and not callable(progress):
-            raise ArgumentError("progress: must be callable as progress(t, events, steps)")
+        _check_progress(progress, progress_interval)
         return Run(self._simulate(x0, t_end, solver, options, progress, float(progress_interval)))
 
 

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "hysim/core/errors.hpp"
 #include "hysim/runs/simulate.hpp"
 
@@ -113,6 +115,29 @@ void apply_options(runs::SimulateInput& in, const py::dict& options, const char*
       throw ArgumentError(fmt::format("simulate() got an unknown option '{}' (options: {})", key, names));
     }
   }
+}
+
+runs::SimulateInput user_run_input(const std::string& model, const py::object& solver, const py::object& t_end, const py::object& x0,
+                                   const py::dict& options, const char* named) {
+  runs::SimulateInput in;
+  in.model = model;
+  in.solver = option_text("solver", solver);
+  in.t_end = option_text("t_end", t_end);
+  if (!x0.is_none()) in.x0 = number_list_text("x0", x0);
+  apply_options(in, options, named);
+  in.samples_wanted = true;
+  return in;
+}
+
+ObserverIntegration checked_observer_run(int n, const Vector& x0, const Vector& xhat0, double t_end, const std::string& integration, double h) {
+  if (x0.size() != n || xhat0.size() != n)
+    throw ArgumentError(fmt::format("observe: x0 has {} and xhat0 {} entries; the state has {}", x0.size(), xhat0.size(), n));
+  if (!x0.allFinite() || !xhat0.allFinite()) throw ArgumentError("observe: x0 and xhat0 must be finite");
+  if (!(t_end > 0.0) || !std::isfinite(t_end)) throw ArgumentError(fmt::format("observe: t_end must be > 0, got {}", t_end));
+  if (!(h > 0.0) || !(h <= t_end)) throw ArgumentError(fmt::format("observe: h must be in (0, t_end], got {}", h));
+  if (integration != "monolithic" && integration != "sampled")
+    throw ArgumentError(fmt::format("observe: integration '{}' is neither monolithic nor sampled", integration));
+  return integration == "sampled" ? ObserverIntegration::sampled : ObserverIntegration::monolithic;
 }
 
 py::dict run_dict(const runs::RunReport& run) {

@@ -11,6 +11,7 @@
 
 #include "hysim/core/hybrid_arc.hpp"
 #include "hysim/runs/run_report.hpp"
+#include "hysim/observers/observer_experiment.hpp"
 #include "hysim/runs/simulate.hpp"
 
 namespace hysim::python {
@@ -28,6 +29,15 @@ std::string number_list_text(const char* name, const py::handle& values);
 /// The keywords of a run (rtol, h, max_jumps, ...: the command's options without dashes) into
 /// `in`; ArgumentError for one it does not know, listing `named` (the call's own arguments) and them.
 void apply_options(runs::SimulateInput& in, const py::dict& options, const char* named);
+
+/// The input of a run of a user's model: model name, solver, t_end and x0 as given (None: not
+/// given), the other keywords by apply_options(named), samples wanted (Python returns the arrays).
+runs::SimulateInput user_run_input(const std::string& model, const py::object& solver, const py::object& t_end, const py::object& x0,
+                                   const py::dict& options, const char* named);
+
+/// The arguments of a plant-and-observer run of a user's model, checked: sizes of x0 and xhat0
+/// against the state's n, t_end > 0, h in (0, t_end], integration "monolithic" or "sampled".
+ObserverIntegration checked_observer_run(int n, const Vector& x0, const Vector& xhat0, double t_end, const std::string& integration, double h);
 
 /// Calls into Python from a running solver: every call takes the GIL, checks for a pending signal
 /// (Ctrl-C raises KeyboardInterrupt there) and calls the user's progress(t, events, steps). An
@@ -48,6 +58,16 @@ py::array_t<double> vector_array(const std::vector<double>& v);
 py::array_t<double> rows_array(const std::vector<Vector>& rows);
 /// The arc's samples: t, j, mode_id (index into mode_names), mode_names, x (one row per sample).
 py::dict arc_arrays(const HybridArc& arc);
+/// The arrays every observer run has (t, x, xhat, error_norm_sq and the bound at each sample), into d.
+template <class Result>
+void add_observer_arrays(py::dict& d, const Result& r) {
+  d["t"] = vector_array(r.t);
+  d["x"] = rows_array(r.x);
+  d["xhat"] = rows_array(r.xhat);
+  d["error_norm_sq"] = vector_array(r.error_norm_sq);
+  d["bound"] = vector_array(r.bound);
+}
+
 /// A run as the package's Run reads it: the arc's arrays, json, text, state_names, usable.
 py::dict run_dict(const runs::RunReport& run);
 

@@ -73,14 +73,10 @@ py::dict observe(const std::string& system, const std::string& mode, const py::o
     }
     const PwlExperimentResult& r = o->result;
     d["json"] = runs::beam_json(*o).dump();
-    d["t"] = vector_array(r.t);
-    d["x"] = rows_array(r.x);
-    d["xhat"] = rows_array(r.xhat);
+    add_observer_arrays(d, r);
     d["y"] = vector_array(r.y_validation);
     d["yhat"] = vector_array(r.yhat_validation);
     d["e_o"] = vector_array(r.e_o);
-    d["error_norm_sq"] = vector_array(r.error_norm_sq);
-    d["bound"] = vector_array(r.bound);
     d["error_mode"] = r.error_mode;
   } else {
     std::optional<runs::RotorOutcome> o;
@@ -90,11 +86,7 @@ py::dict observe(const std::string& system, const std::string& mode, const py::o
     }
     const LureExperimentResult& r = o->result;
     d["json"] = runs::rotor_json(*o).dump();
-    d["t"] = vector_array(r.t);
-    d["x"] = rows_array(r.x);
-    d["xhat"] = rows_array(r.xhat);
-    d["error_norm_sq"] = vector_array(r.error_norm_sq);
-    d["bound"] = vector_array(r.bound);
+    add_observer_arrays(d, r);
   }
   return d;
 }

@@ -154,12 +154,7 @@ class HybridModel {
                     const py::object& progress, double progress_interval_s) {
     if (input_dim_ > 0) throw ArgumentError(fmt::format("{}: a model with inputs (input_dim {}) cannot be run from Python yet", name_, input_dim_));
     const HybridAutomaton ha = automaton();
-    runs::SimulateInput in;
-    in.model = name_;
-    in.t_end = option_text("t_end", t_end);
-    if (!x0.is_none()) in.x0 = number_list_text("x0", x0);
-    apply_options(in, options, "x0, t_end, mode, progress");
-    in.samples_wanted = true;
+    const runs::SimulateInput in = user_run_input(name_, py::none(), t_end, x0, options, "x0, t_end, mode, progress");
     counter_->calls = 0;
     std::optional<runs::RunReport> run;
     {
@@ -237,12 +232,7 @@ class Simulator {
   static runs::UserAutomatonStart start(HybridModel& model, const HybridAutomaton& ha, const py::object& x0, const py::object& t_end,
                                         const std::string& mode, const py::dict& options, const py::object& progress,
                                         double progress_interval_s) {
-    runs::SimulateInput in;
-    in.model = model.name();
-    in.t_end = option_text("t_end", t_end);
-    if (!x0.is_none()) in.x0 = number_list_text("x0", x0);
-    apply_options(in, options, "x0, t_end, mode, progress");
-    in.samples_wanted = true;
+    const runs::SimulateInput in = user_run_input(model.name(), py::none(), t_end, x0, options, "x0, t_end, mode, progress");
     return runs::start_user_automaton(ha, model.name(), model.states(), in, 1.0, ProgressBridge(progress), progress_interval_s, mode);
   }
 

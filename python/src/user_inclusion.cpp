@@ -91,13 +91,7 @@ class LureModel {
 
   py::dict simulate(const py::object& x0, const py::object& t_end, const py::object& solver, const py::dict& options,
                     const py::object& progress, double progress_interval_s) {
-    runs::SimulateInput in;
-    in.model = model_.name;
-    in.solver = option_text("solver", solver);
-    in.t_end = option_text("t_end", t_end);
-    if (!x0.is_none()) in.x0 = number_list_text("x0", x0);
-    apply_options(in, options, "x0, t_end, solver, progress");
-    in.samples_wanted = true;
+    const runs::SimulateInput in = user_run_input(model_.name, solver, t_end, x0, options, "x0, t_end, solver, progress");
     std::optional<runs::RunReport> run;
     {
       py::gil_scoped_release released;
@@ -134,13 +128,7 @@ class LureModel {
   py::dict observe(const Matrix& L, const Matrix& K, const Vector& x0, const Vector& xhat0, double t_end, const std::string& integration, double h,
                    const std::optional<std::pair<double, double>>& bound) const {
     const int n = model_.inclusion.state_dim();
-    if (x0.size() != n || xhat0.size() != n)
-      throw ArgumentError(fmt::format("observe: x0 has {} and xhat0 {} entries; the state has {}", x0.size(), xhat0.size(), n));
-    if (!x0.allFinite() || !xhat0.allFinite()) throw ArgumentError("observe: x0 and xhat0 must be finite");
-    if (!(t_end > 0.0) || !std::isfinite(t_end)) throw ArgumentError(fmt::format("observe: t_end must be > 0, got {}", t_end));
-    if (!(h > 0.0) || !(h <= t_end)) throw ArgumentError(fmt::format("observe: h must be in (0, t_end], got {}", h));
-    if (integration != "monolithic" && integration != "sampled")
-      throw ArgumentError(fmt::format("observe: integration '{}' is neither monolithic nor sampled", integration));
+    const ObserverIntegration how = checked_observer_run(n, x0, xhat0, t_end, integration, h);
     LureExperiment e;
     e.plant = model_.inclusion;
     e.L = L;
@@ -150,7 +138,7 @@ class LureModel {
     e.x0 = x0;
     e.xhat0 = xhat0;
     e.t_end = t_end;
-    e.integration = integration == "sampled" ? ObserverIntegration::sampled : ObserverIntegration::monolithic;
+    e.integration = how;
     e.h = h;
     if (bound) e.bound = ExponentialBound{.prefactor = bound->first, .rate = bound->second, .formula = "the design's certificate"};
     std::optional<LureExperimentResult> r;
@@ -159,11 +147,7 @@ class LureModel {
       r.emplace(run_lure_experiment(e));
     }
     py::dict d;
-    d["t"] = vector_array(r->t);
-    d["x"] = rows_array(r->x);
-    d["xhat"] = rows_array(r->xhat);
-    d["error_norm_sq"] = vector_array(r->error_norm_sq);
-    d["bound"] = vector_array(r->bound);
+    add_observer_arrays(d, *r);
     nlohmann::json report = {{"bound_holds", r->bound_holds},       {"max_error_to_bound_ratio", r->max_bound_ratio},
                              {"plant_switches", r->plant_switches}, {"observer_switches", r->observer_switches},
                              {"loop_slope", r->loop_slope},         {"wall_time_s", r->wall_time_s},

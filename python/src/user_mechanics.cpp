@@ -54,13 +54,7 @@ class MechanicalSystemModel {
 
   py::dict simulate(const py::object& x0, const py::object& t_end, const py::object& solver, const py::dict& options,
                     const py::object& progress, double progress_interval_s) const {
-    runs::SimulateInput in;
-    in.model = model_.name;
-    in.solver = option_text("solver", solver);
-    in.t_end = option_text("t_end", t_end);
-    if (!x0.is_none()) in.x0 = number_list_text("x0", x0);
-    apply_options(in, options, "x0, t_end, solver, progress");
-    in.samples_wanted = true;
+    const runs::SimulateInput in = user_run_input(model_.name, solver, t_end, x0, options, "x0, t_end, solver, progress");
     std::optional<runs::RunReport> run;
     {
       py::gil_scoped_release released;

@@ -112,13 +112,7 @@ class PwlModel {
                    const std::optional<std::pair<double, double>>& bound) const {
     check_gains(gains);
     const int n = state_dim();
-    if (x0.size() != n || xhat0.size() != n)
-      throw ArgumentError(fmt::format("observe: x0 has {} and xhat0 {} entries; the state has {}", x0.size(), xhat0.size(), n));
-    if (!x0.allFinite() || !xhat0.allFinite()) throw ArgumentError("observe: x0 and xhat0 must be finite");
-    if (!(t_end > 0.0) || !std::isfinite(t_end)) throw ArgumentError(fmt::format("observe: t_end must be > 0, got {}", t_end));
-    if (!(h > 0.0) || !(h <= t_end)) throw ArgumentError(fmt::format("observe: h must be in (0, t_end], got {}", h));
-    if (integration != "monolithic" && integration != "sampled")
-      throw ArgumentError(fmt::format("observe: integration '{}' is neither monolithic nor sampled", integration));
+    const ObserverIntegration how = checked_observer_run(n, x0, xhat0, t_end, integration, h);
     PwlExperiment e;
     e.plant = system_;
     e.gains = gains;
@@ -129,7 +123,7 @@ class PwlModel {
     e.x0 = x0;
     e.xhat0 = xhat0;
     e.t_end = t_end;
-    e.integration = integration == "sampled" ? ObserverIntegration::sampled : ObserverIntegration::monolithic;
+    e.integration = how;
     e.h = h;
     if (bound) e.bound = ExponentialBound{.prefactor = bound->first, .rate = bound->second, .formula = "the design's certificate"};
     std::optional<PwlExperimentResult> r;
@@ -138,14 +132,10 @@ class PwlModel {
       r.emplace(run_pwl_experiment(e));
     }
     py::dict d;
-    d["t"] = vector_array(r->t);
-    d["x"] = rows_array(r->x);
-    d["xhat"] = rows_array(r->xhat);
+    add_observer_arrays(d, *r);
     d["y"] = vector_array(r->y_validation);
     d["yhat"] = vector_array(r->yhat_validation);
     d["e_o"] = vector_array(r->e_o);
-    d["error_norm_sq"] = vector_array(r->error_norm_sq);
-    d["bound"] = vector_array(r->bound);
     d["error_mode"] = r->error_mode;
     nlohmann::json report = {{"bound_holds", r->bound_holds},         {"max_error_to_bound_ratio", r->max_bound_ratio},
                              {"settling_time_s", r->settling_time_s}, {"plant_switches", r->plant_switches},

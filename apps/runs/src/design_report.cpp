@@ -59,6 +59,24 @@ std::string flat(const Matrix& M) {
   return fmt::format("[{}]", fmt::join(parts, " "));
 }
 
+// What every design reports, PWL or Lur'e: how it was asked, its verdict, the bound, the solver
+// and the scaling it worked in.
+template <class Design, class Options>
+json design_frame(const Design& d, const Options& options) {
+  json out;
+  out["mode"] = d.verification ? "verification" : "synthesis";
+  out["objective"] = d.verification ? "verify" : std::string(to_string(d.objective));
+  out["status"] = std::string(to_string(d.status));
+  out["message"] = d.message;
+  out["feasible"] = d.ok();
+  out["bound"] = bound_json(d.bound);
+  out["solve_time_s"] = d.solve_time_s;
+  out["solver"] = solver_json(d.solver);
+  out["scaling"] = {{"T", vector_array(d.state_scaling)}, {"omega", d.time_scaling},
+                    {"kappa", options.conditioning_bound}, {"gain_bound", options.gain_bound}};
+  return out;
+}
+
 }  // namespace
 
 PwlDesignOptions pwl_design_options(const DesignRequest& args) {
@@ -73,12 +91,7 @@ PwlDesignOptions pwl_design_options(const DesignRequest& args) {
 }
 
 json pwl_design_json(const PwlObserverDesign& d, const PwlDesignOptions& options) {
-  json out;
-  out["mode"] = d.verification ? "verification" : "synthesis";
-  out["objective"] = d.verification ? "verify" : std::string(to_string(d.objective));
-  out["status"] = std::string(to_string(d.status));
-  out["message"] = d.message;
-  out["feasible"] = d.ok();
+  json out = design_frame(d, options);
   json gains = json::object();
   for (std::size_t j = 0; j < d.L.size(); ++j) gains[fmt::format("L{}", j + 1)] = gain_array(d.L[j]);
   out["gains"] = gains;
@@ -100,21 +113,11 @@ json pwl_design_json(const PwlObserverDesign& d, const PwlDesignOptions& options
   cert["mu_limit"] = mu_limit;
   cert["closed_loop_abscissa"] = c.closed_loop_abscissa;
   out["certificate"] = cert;
-  out["bound"] = bound_json(d.bound);
-  out["solve_time_s"] = d.solve_time_s;
-  out["solver"] = solver_json(d.solver);
-  out["scaling"] = {{"T", vector_array(d.state_scaling)}, {"omega", d.time_scaling},
-                    {"kappa", options.conditioning_bound}, {"gain_bound", options.gain_bound}};
   return out;
 }
 
 json lure_design_json(const LureObserverDesign& d, const LureDesignOptions& options) {
-  json out;
-  out["mode"] = d.verification ? "verification" : "synthesis";
-  out["objective"] = d.verification ? "verify" : std::string(to_string(d.objective));
-  out["status"] = std::string(to_string(d.status));
-  out["message"] = d.message;
-  out["feasible"] = d.ok();
+  json out = design_frame(d, options);
   out["gains"] = json::object();
   if (d.L.size() > 0) out["gains"] = {{"L", gain_array(d.L)}, {"K", gain_array(d.K)}};
   out["gain_norms"] = {{"L", d.gain_norm_L}, {"K", d.gain_norm_K}};
@@ -133,11 +136,6 @@ json lure_design_json(const LureObserverDesign& d, const LureDesignOptions& opti
                         {"paper_eq12_rate", c.paper_eq12_rate},
                         {"passed", c.passed},
                         {"failure", c.failure}};
-  out["bound"] = bound_json(d.bound);
-  out["solve_time_s"] = d.solve_time_s;
-  out["solver"] = solver_json(d.solver);
-  out["scaling"] = {{"T", vector_array(d.state_scaling)}, {"omega", d.time_scaling},
-                    {"kappa", options.conditioning_bound}, {"gain_bound", options.gain_bound}};
   return out;
 }
 
