@@ -58,6 +58,19 @@ py::array_t<double> vector_array(const std::vector<double>& v);
 py::array_t<double> rows_array(const std::vector<Vector>& rows);
 /// The arc's samples: t, j, mode_id (index into mode_names), mode_names, x (one row per sample).
 py::dict arc_arrays(const HybridArc& arc);
+/// The settings every observer experiment (PwlExperiment, LureExperiment) takes alike: initial
+/// states, end time, integration, step, and the certified bound (prefactor, rate) when there is one.
+template <class Experiment>
+void set_observer_run(Experiment& e, const Vector& x0, const Vector& xhat0, double t_end, ObserverIntegration how, double h,
+                      const std::optional<std::pair<double, double>>& bound) {
+  e.x0 = x0;
+  e.xhat0 = xhat0;
+  e.t_end = t_end;
+  e.integration = how;
+  e.h = h;
+  if (bound) e.bound = ExponentialBound{.prefactor = bound->first, .rate = bound->second, .formula = "the design's certificate"};
+}
+
 /// The arrays every observer run has (t, x, xhat, error_norm_sq and the bound at each sample), into d.
 template <class Result>
 void add_observer_arrays(py::dict& d, const Result& r) {

@@ -135,12 +135,7 @@ class LureModel {
     e.K = K;
     const int m = model_.inclusion.input_dim();
     e.input = m > 0 ? model_.input_at(0.0) : Vector(0);  // the inclusion's input is constant
-    e.x0 = x0;
-    e.xhat0 = xhat0;
-    e.t_end = t_end;
-    e.integration = how;
-    e.h = h;
-    if (bound) e.bound = ExponentialBound{.prefactor = bound->first, .rate = bound->second, .formula = "the design's certificate"};
+    set_observer_run(e, x0, xhat0, t_end, how, h, bound);
     std::optional<LureExperimentResult> r;
     {
       py::gil_scoped_release released;

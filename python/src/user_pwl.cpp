@@ -120,12 +120,7 @@ class PwlModel {
     if (e.validation_output.rows() != 1 || e.validation_output.cols() != n)
       throw ArgumentError(fmt::format("observe: validation_output must be 1 x {}", n));
     std::tie(e.input, e.input_time_scale) = input_of(u, system_.input_dim());
-    e.x0 = x0;
-    e.xhat0 = xhat0;
-    e.t_end = t_end;
-    e.integration = how;
-    e.h = h;
-    if (bound) e.bound = ExponentialBound{.prefactor = bound->first, .rate = bound->second, .formula = "the design's certificate"};
+    set_observer_run(e, x0, xhat0, t_end, how, h, bound);
     std::optional<PwlExperimentResult> r;
     {
       py::gil_scoped_release released;
