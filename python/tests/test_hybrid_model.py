@@ -114,7 +114,7 @@ def test_a_non_finite_flow_stops_the_run_and_says_where():
         (lambda: one_mode(lambda t, x, u: x).simulate(x0=[1.0]), "--x0"),
         (lambda: one_mode(lambda t, x, u: x).simulate(x0=[1.0, float("nan")]), "not a finite number"),
         (lambda: one_mode(lambda t, x, u: x).simulate(x0=[1.0, 0.0], h=0.1), "--h does not apply"),
-        (lambda: one_mode(lambda t, x, u: x).simulate(x0=[1.0, 0.0], mode="elsewhere"), "unknown mode 'elsewhere'"),
+        (lambda: one_mode(lambda t, x, u: x).simulate(x0=[1.0, 0.0], mode="elsewhere"), "^mode: m: .*unknown mode 'elsewhere'"),
     ],
 )
 def test_every_mistake_in_a_model_is_named(build, message):

@@ -253,6 +253,13 @@ UserAutomatonStart start_user_automaton(const HybridAutomaton& automaton, const 
   request.progress = std::move(progress);
   request.progress_interval_s = progress_interval_s;
   const Vector x0 = *request.x0;
+  if (!initial_mode.empty()) {
+    try {
+      (void)automaton.mode_id(initial_mode);
+    } catch (const std::invalid_argument& e) {
+      throw ArgumentError(fmt::format("mode: {}: {}", name, e.what()));
+    }
+  }
   Context ctx = [&] {
     try {
       return initial_mode.empty() ? automaton.make_context(x0) : automaton.make_context(initial_mode, x0);
