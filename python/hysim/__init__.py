@@ -25,7 +25,7 @@ import numpy as _np
 from . import _hysim
 from ._hysim import ArgumentError, ModelError
 
-__all__ = ["ArgumentError", "ModelError", "Run", "Observation", "HybridModel", "Simulator", "Affine", "LureInclusion", "PwlSystem", "Sine", "MechanicalSystem", "laws", "models", "model",
+__all__ = ["ArgumentError", "ModelError", "Run", "Observation", "HybridModel", "Simulator", "Affine", "LureInclusion", "PwlSystem", "Sine", "MechanicalSystem", "LagrangianSystem", "laws", "models", "model",
            "simulate", "observe", "design", "compare", "observed_order", "plot"]
 
 
@@ -384,6 +384,33 @@ class MechanicalSystem(_hysim.MechanicalSystem):
         friction), "moreau-jean" or "hybrid"; options as :func:`simulate`'s. Returns a :class:`Run`."""
         _check_progress(progress, progress_interval)
         return Run(self._simulate(x0, t_end, solver, options, progress, float(progress_interval)))
+
+
+class LagrangianSystem(_hysim.LagrangianSystem):
+    """A nonlinear mechanical system with contacts, M(q) q'' = f(t, q, v) + W(q) P, gaps g(q) >= 0 with W = dg/dq',
+    written as Python functions and run by Moreau-Jean time-stepping (the forces explicit at the step's
+    midpoint, the contacts implicit)::
+
+        pendulum = hysim.LagrangianSystem("pendulum", dofs=1, contacts=1,
+                                          mass=lambda q: [[1.0]], force=lambda t, q, v: [-9.81 * np.sin(q[0])],
+                                          gaps=lambda q: [np.sin(0.3) - np.sin(q[0])], gradients=lambda q: [[-np.cos(q[0])]],
+                                          restitution=[0.7], coordinates=["theta"], contact_names=["wall"])
+        pendulum.simulate(x0=[-0.8, 0.0], t_end=5, h=1e-3)
+
+    ``mass`` and ``gradients`` (and ``tangents``, the tangential directions where ``friction`` is given) return
+    matrices (n x n, n x c), ``force`` and ``gaps`` sequences. Each is called at the run's start and checked
+    (sizes, M symmetric positive definite), then once or more per step: the report's wall time shows what the
+    interpreter costs."""
+
+    def __init__(self, name, dofs, contacts, mass, gaps, gradients, restitution, force=None, friction=None, tangents=None,
+                 contact_names=None, coordinates=None):
+        super().__init__(name, int(dofs), int(contacts), mass, force, gaps, gradients, _matrix("restitution", restitution, vector=True),
+                         _matrix("friction", friction, vector=True), tangents, list(contact_names or []), list(coordinates or []))
+
+    def simulate(self, x0, t_end=None, progress=None, progress_interval=0.2, **options):
+        """Runs from ``x0`` = [q0; v0] to ``t_end`` (default 10) by Moreau-Jean (h, theta, gamma). Returns a :class:`Run`."""
+        _check_progress(progress, progress_interval)
+        return Run(self._simulate(x0, t_end, options, progress, float(progress_interval)))
 
 
 from . import laws  # noqa: E402
