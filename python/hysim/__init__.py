@@ -204,14 +204,15 @@ class HybridModel(_hysim.HybridModel):
     the cost per call). A callable that raises ends the run with its exception.
     """
 
-    def simulate(self, x0, t_end=None, mode=None, progress=None, progress_interval=0.2, **options):
+    def simulate(self, x0, t_end=None, mode=None, u=None, progress=None, progress_interval=0.2, **options):
         """Runs the automaton from ``x0`` to ``t_end`` (default 1) and returns a :class:`Run`; the run
-        starts in ``mode``, or without it in the one mode whose invariant admits x0. Options as
+        starts in ``mode``, or without it in the one mode whose invariant admits x0. ``u``: the input of a
+        model with ``input_dim`` > 0 (a constant, a :class:`Sine` or a Python function u(t)). Options as
         :func:`simulate`'s event-driven ones (rtol, atol, method, output_interval, max_jumps, ...)."""
         _check_progress(progress, progress_interval)
-        return Run(self._simulate(x0, t_end, mode or "", options, progress, float(progress_interval)))
+        return Run(self._simulate(x0, t_end, mode or "", u, options, progress, float(progress_interval)))
 
-    def simulator(self, x0, t_end=None, mode=None, progress=None, progress_interval=0.2, **options):
+    def simulator(self, x0, t_end=None, mode=None, u=None, progress=None, progress_interval=0.2, **options):
         """A persistent run from ``x0``, advanced in pieces up to its horizon ``t_end`` (default 1)::
 
             sim = ball.simulator(x0=[1, 0], t_end=10)
@@ -223,7 +224,7 @@ class HybridModel(_hysim.HybridModel):
         CVODE keeps its history between calls, so a run cut into pieces costs about what one run costs and
         gives the same arc (plus a sample per piece). Options as :meth:`simulate`'s."""
         _check_progress(progress, progress_interval)
-        return Simulator(self, x0, t_end, mode or "", options, progress, float(progress_interval))
+        return Simulator(self, x0, t_end, mode or "", u, options, progress, float(progress_interval))
 
 
 class Simulator(_hysim.Simulator):

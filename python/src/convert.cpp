@@ -3,8 +3,10 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "hysim/core/errors.hpp"
+#include "hysim/core/input.hpp"
 #include "hysim/runs/simulate.hpp"
 
 namespace hysim::python {
@@ -139,6 +141,34 @@ ObserverIntegration checked_observer_run(int n, const Vector& x0, const Vector& 
     throw ArgumentError(fmt::format("observe: integration '{}' is neither monolithic nor sampled", integration));
   return integration == "sampled" ? ObserverIntegration::sampled : ObserverIntegration::monolithic;
 }
+
+std::pair<InputSignal, double> input_of(const py::object& u, int m) {
+  if (u.is_none()) return {InputSignal{}, 0.0};
+  if (py::isinstance<Sine>(u)) {
+    const Sine s = u.cast<Sine>();
+    if (s.amplitude.size() != m) throw ArgumentError(fmt::format("u: the sine has {} amplitudes; B has {} columns", s.amplitude.size(), m));
+    if (!(s.frequency_hz > 0.0) || !std::isfinite(s.frequency_hz) || !s.amplitude.allFinite() || !std::isfinite(s.phase))
+      throw ArgumentError("u: the sine needs finite amplitudes and phase and a frequency > 0");
+    const double omega = 2.0 * std::numbers::pi * s.frequency_hz;
+    return {[s, omega](double t, VectorRef out) { out = s.amplitude * std::sin(omega * t + s.phase); }, 1.0 / omega};
+  }
+  if (PyCallable_Check(u.ptr())) {
+    std::shared_ptr<py::object> fn = share(u);
+    return {[fn, m](double t, VectorRef out) {
+              py::gil_scoped_acquire gil;
+              const py::object r = (*fn)(t);
+              const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(r);
+              if (!a || a.size() != m) throw ArgumentError(fmt::format("u(t) returned {}; expected {} numbers", py::repr(r).cast<std::string>(), m));
+              for (int k = 0; k < m; ++k) out[k] = a.data()[k];
+            },
+            0.0};
+  }
+  const Vector c = u.cast<Vector>();
+  if (c.size() != m) throw ArgumentError(fmt::format("u: {} entries; B has {} columns", c.size(), m));
+  if (!c.allFinite()) throw ArgumentError("u: a non-finite entry");
+  return {constant_input(c), 0.0};
+}
+
 
 py::dict run_dict(const runs::RunReport& run) {
   py::dict d = arc_arrays(run.arc);

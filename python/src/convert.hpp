@@ -1,15 +1,18 @@
 #pragma once
 // What the module's files share: Python values as the text the library parses, the progress
 // bridge (GIL, Ctrl-C, the user's callback) and the runs' arrays as numpy arrays.
+#include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
 #include <memory>
 #include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
 #include "hysim/core/hybrid_arc.hpp"
+#include "hysim/core/input.hpp"
 #include "hysim/runs/run_report.hpp"
 #include "hysim/observers/observer_experiment.hpp"
 #include "hysim/runs/simulate.hpp"
@@ -70,6 +73,17 @@ void set_observer_run(Experiment& e, const Vector& x0, const Vector& xhat0, doub
   e.h = h;
   if (bound) e.bound = ExponentialBound{.prefactor = bound->first, .rate = bound->second, .formula = "the design's certificate"};
 }
+
+/// u(t) = amplitude sin(2 pi frequency_hz t + phase), compiled (hysim.Sine).
+struct Sine {
+  Vector amplitude;
+  double frequency_hz = 0.0;
+  double phase = 0.0;
+};
+
+/// A model's input as an InputSignal and its time scale: None (u = 0), a constant sequence, a Sine,
+/// or a Python callable u(t) -> sequence (a call into the interpreter per evaluation). m: its size.
+std::pair<InputSignal, double> input_of(const py::object& u, int m);
 
 /// The arrays every observer run has (t, x, xhat, error_norm_sq and the bound at each sample), into d.
 template <class Result>

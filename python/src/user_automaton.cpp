@@ -2,7 +2,8 @@
 // resets, each either a Python callable f(t, x, u) returning a sequence of numbers, or an affine
 // map built from numpy matrices (hysim.Affine(M, c): M x + c), which runs as compiled code and
 // never enters the interpreter. The automaton is an ordinary HybridAutomaton, run by the same
-// event-driven engine and reported as the catalogue's automata are (runs::run_user_automaton).
+// event-driven engine and reported as the catalogue's automata are (runs::start_user_automaton,
+// runs::user_automaton_report).
 //
 // A Python callable costs a round trip into the interpreter per call: the GIL taken, x (and u)
 // copied into new numpy arrays (a callable may keep them), the result read back and checked. The
@@ -150,19 +151,33 @@ class HybridModel {
     return b.build();
   }
 
-  py::dict simulate(const py::object& x0, const py::object& t_end, const std::string& mode, const py::dict& options,
+  py::dict simulate(const py::object& x0, const py::object& t_end, const std::string& mode, const py::object& u, const py::dict& options,
                     const py::object& progress, double progress_interval_s) {
-    if (input_dim_ > 0) throw ArgumentError(fmt::format("{}: a model with inputs (input_dim {}) cannot be run from Python yet", name_, input_dim_));
     const HybridAutomaton ha = automaton();
-    const runs::SimulateInput in = user_run_input(name_, py::none(), t_end, x0, options, "x0, t_end, mode, progress");
+    runs::UserAutomatonStart start = start_run(ha, x0, t_end, mode, u, options, progress, progress_interval_s);
     counter_->calls = 0;
-    std::optional<runs::RunReport> run;
+    HybridArc arc;
+    std::optional<EventDrivenSummary> summary;
     {
       py::gil_scoped_release released;
-      run.emplace(runs::run_user_automaton(ha, name_, states_, in, 1.0, ProgressBridge(progress), progress_interval_s, mode));
+      summary.emplace(simulate_event_driven(ha, start.context, start.options, arc));
     }
-    run->extra["python_calls"] = counter_->calls.load();
-    return run_dict(*run);
+    runs::RunReport run = runs::user_automaton_report(ha, name_, states_, start, *summary, start.context, std::move(arc));
+    run.extra["python_calls"] = counter_->calls.load();
+    return run_dict(run);
+  }
+
+  // The checked start of a run of `ha` (this model's automaton): its input, the context at x0 in
+  // `mode` (or the one x0 admits) and the solver's options.
+  runs::UserAutomatonStart start_run(const HybridAutomaton& ha, const py::object& x0, const py::object& t_end, const std::string& mode,
+                                     const py::object& u, const py::dict& options, const py::object& progress,
+                                     double progress_interval_s) const {
+    if (input_dim_ == 0 && !u.is_none()) throw ArgumentError(fmt::format("u: {} has no input (input_dim 0)", name_));
+    if (input_dim_ > 0 && u.is_none()) throw ArgumentError(fmt::format("u: {} has input_dim {}: give its input u", name_, input_dim_));
+    auto [input, time_scale] = input_of(u, input_dim_);
+    const runs::SimulateInput in = user_run_input(name_, py::none(), t_end, x0, options, "x0, t_end, mode, u, progress");
+    return runs::start_user_automaton(ha, name_, states_, in, 1.0, ProgressBridge(progress), progress_interval_s, mode, std::move(input),
+                                      time_scale);
   }
 
   std::string dot() const { return automaton().to_dot(name_); }
@@ -184,9 +199,10 @@ class HybridModel {
 // CVODE's history between advance_to calls, and a state the caller may change between them.
 class Simulator {
  public:
-  Simulator(HybridModel& model, const py::object& x0, const py::object& t_end, const std::string& mode, const py::dict& options,
-            const py::object& progress, double progress_interval_s)
-      : model_(&model), automaton_(model.automaton()), start_(start(model, automaton_, x0, t_end, mode, options, progress, progress_interval_s)),
+  Simulator(HybridModel& model, const py::object& x0, const py::object& t_end, const std::string& mode, const py::object& u,
+            const py::dict& options, const py::object& progress, double progress_interval_s)
+      : model_(&model), automaton_(model.automaton()),
+        start_(model.start_run(automaton_, x0, t_end, mode, u, options, progress, progress_interval_s)),
         simulator_(automaton_, start_.context, start_.options) {}
 
   py::dict advance_to(double t) {
@@ -228,14 +244,6 @@ class Simulator {
   }
 
  private:
-  // The context must be made by the automaton the simulator runs (automaton_, built once).
-  static runs::UserAutomatonStart start(HybridModel& model, const HybridAutomaton& ha, const py::object& x0, const py::object& t_end,
-                                        const std::string& mode, const py::dict& options, const py::object& progress,
-                                        double progress_interval_s) {
-    const runs::SimulateInput in = user_run_input(model.name(), py::none(), t_end, x0, options, "x0, t_end, mode, progress");
-    return runs::start_user_automaton(ha, model.name(), model.states(), in, 1.0, ProgressBridge(progress), progress_interval_s, mode);
-  }
-
   HybridModel* model_;  // kept alive by the Python object (py::keep_alive)
   HybridAutomaton automaton_;
   runs::UserAutomatonStart start_;
@@ -260,7 +268,8 @@ void bind_user_automaton(py::module_& m) {
       .def("_simulate", &HybridModel::simulate)
       .def("dot", &HybridModel::dot);
   py::class_<Simulator>(m, "Simulator")
-      .def(py::init<HybridModel&, const py::object&, const py::object&, const std::string&, const py::dict&, const py::object&, double>(),
+      .def(py::init<HybridModel&, const py::object&, const py::object&, const std::string&, const py::object&, const py::dict&, const py::object&,
+                    double>(),
            py::keep_alive<1, 2>())
       .def("advance_to", &Simulator::advance_to, py::arg("t"))
       .def_property_readonly("t", &Simulator::t)

@@ -156,3 +156,27 @@ def test_a_persistent_run_restarts_from_a_state_set_between_calls():
         sim.set_state([1.0])
     with pytest.raises(hysim.ArgumentError, match="non-finite"):
         sim.set_state([float("nan"), 0.0])
+
+
+def test_an_input_reaches_flows_and_guards_as_u():
+    # x' = u(t): with u = 2 sin(2 pi 0.5 t) (a hysim.Sine, compiled) x = (2/pi)(1 - cos(pi t)); the
+    # guard x - 1 rises through 0 at cos(pi t) = 1 - pi/2, and the same run with u a Python function.
+    crossing = math.acos(1 - math.pi / 2) / math.pi
+    times = []
+    for u in (hysim.Sine([2.0], 0.5), lambda t: [2.0 * math.sin(math.pi * t)]):
+        m = hysim.HybridModel("driven", states=["x"], input_dim=1)
+        m.add_mode("below", flow=lambda t, x, u: [u[0]])
+        m.add_mode("above", flow=lambda t, x, u: [u[0]])
+        m.add_transition("up", "below", "above", guard=lambda t, x, u: x[0] - 1.0, direction="rising")
+        run = m.simulate(x0=[0.0], mode="below", t_end=1.0, u=u, rtol=1e-11, atol=1e-13)
+        times.append(run.events[0]["t"])
+    assert times[0] == pytest.approx(crossing, abs=1e-8)
+    assert times[1] == pytest.approx(times[0], abs=1e-9)
+    m = hysim.HybridModel("driven", states=["x"], input_dim=1)
+    m.add_mode("only", flow=lambda t, x, u: [u[0]])
+    with pytest.raises(hysim.ArgumentError, match="give its input u"):
+        m.simulate(x0=[0.0])
+    with pytest.raises(hysim.ArgumentError, match="u: the sine has 2 amplitudes"):
+        m.simulate(x0=[0.0], u=hysim.Sine([1.0, 2.0], 1.0))
+    with pytest.raises(hysim.ArgumentError, match="u: ball has no input"):
+        python_ball().simulate(x0=[1.0, 0.0], u=[1.0])

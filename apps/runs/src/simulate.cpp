@@ -243,7 +243,7 @@ RunReport run_simulation(const SimulatePlan& plan) {
 UserAutomatonStart start_user_automaton(const HybridAutomaton& automaton, const std::string& name, const std::vector<StateVariable>& states,
                                         const SimulateInput& input, double default_t_end,
                                         std::function<void(double, long, long)> progress, double progress_interval_s,
-                                        const std::string& initial_mode) {
+                                        const std::string& initial_mode, InputSignal signal, double input_time_scale) {
   if (!input.x0) throw ArgumentError(fmt::format("--x0: {} needs an initial state ({})", name, models::describe_states(states)));
   if (static_cast<int>(states.size()) != automaton.state_dim())
     throw ArgumentError(fmt::format("{}: {} state names for a state of dimension {}", name, states.size(), automaton.state_dim()));
@@ -262,7 +262,8 @@ UserAutomatonStart start_user_automaton(const HybridAutomaton& automaton, const 
   }
   Context ctx = [&] {
     try {
-      return initial_mode.empty() ? automaton.make_context(x0) : automaton.make_context(initial_mode, x0);
+      return initial_mode.empty() ? automaton.make_context(x0, 0.0, signal, input_time_scale)
+                                  : automaton.make_context(initial_mode, x0, 0.0, signal, input_time_scale);
     } catch (const std::invalid_argument& e) {
       throw ArgumentError(fmt::format("--x0: {}: {}", name, e.what()));
     }
@@ -280,17 +281,6 @@ RunReport user_automaton_report(const HybridAutomaton& automaton, const std::str
   run.states = states;
   run.initial_state = *start.request.x0;
   return run;
-}
-
-RunReport run_user_automaton(const HybridAutomaton& automaton, const std::string& name, const std::vector<StateVariable>& states,
-                             const SimulateInput& input, double default_t_end,
-                             std::function<void(double, long, long)> progress, double progress_interval_s,
-                             const std::string& initial_mode) {
-  UserAutomatonStart start =
-      start_user_automaton(automaton, name, states, input, default_t_end, std::move(progress), progress_interval_s, initial_mode);
-  HybridArc arc;
-  const EventDrivenSummary summary = simulate_event_driven(automaton, start.context, start.options, arc);
-  return user_automaton_report(automaton, name, states, start, summary, start.context, std::move(arc));
 }
 
 RunReport run_user_inclusion(const models::InclusionModel& model, const std::vector<StateVariable>& states, const SimulateInput& input,

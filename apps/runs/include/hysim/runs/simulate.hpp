@@ -61,19 +61,13 @@ SimulatePlan plan_simulation(const SimulateInput& input);
 /// refuses its initial state throws ArgumentError (naming --x0 when the state was given).
 RunReport run_simulation(const SimulatePlan& plan);
 
-/// A user's hybrid automaton (one built in Python, say) run as a catalogue automaton is run: the
-/// input's options checked as for a hybrid model of these states (--x0 by their names, required
-/// here: a user's automaton has no default state), the run event-driven from the mode x0 admits.
-/// The report's model is `name`; default_t_end applies without --t-end; a non-empty initial_mode
-/// starts the run there (where several modes admit x0).
-RunReport run_user_automaton(const HybridAutomaton& automaton, const std::string& name, const std::vector<StateVariable>& states,
-                             const SimulateInput& input, double default_t_end,
-                             std::function<void(double, long, long)> progress = {}, double progress_interval_s = 2.0,
-                             const std::string& initial_mode = "");
-
-/// The first half of run_user_automaton, for a run that goes on in pieces (a persistent
-/// EventDrivenSimulator, advanced by its caller): the checked request, the context at x0 and the
-/// solver's options.
+/// A user's hybrid automaton (one built in Python, say) started as a catalogue automaton is run:
+/// the input's options checked as for a hybrid model of these states (--x0 by their names,
+/// required here: a user's automaton has no default state), the context at x0 (in initial_mode,
+/// or the one mode x0 admits; with the input u(t) and its time scale where the automaton has
+/// inputs) and the event-driven options (default_t_end without --t-end). The caller runs it, in
+/// one piece (simulate_event_driven) or in many (EventDrivenSimulator), and reports it with
+/// user_automaton_report.
 struct UserAutomatonStart {
   Context context;
   EventDrivenOptions options;
@@ -82,7 +76,7 @@ struct UserAutomatonStart {
 UserAutomatonStart start_user_automaton(const HybridAutomaton& automaton, const std::string& name, const std::vector<StateVariable>& states,
                                         const SimulateInput& input, double default_t_end,
                                         std::function<void(double, long, long)> progress = {}, double progress_interval_s = 2.0,
-                                        const std::string& initial_mode = "");
+                                        const std::string& initial_mode = "", InputSignal signal = {}, double input_time_scale = 0.0);
 /// The report of a run started by start_user_automaton, from its summary, context and arc so far.
 RunReport user_automaton_report(const HybridAutomaton& automaton, const std::string& name, const std::vector<StateVariable>& states,
                                 const UserAutomatonStart& start, const EventDrivenSummary& summary, const Context& ctx, HybridArc arc);
