@@ -154,8 +154,8 @@ class HybridModel {
   py::dict simulate(const py::object& x0, const py::object& t_end, const std::string& mode, const py::object& u, const py::dict& options,
                     const py::object& progress, double progress_interval_s) {
     const HybridAutomaton ha = automaton();
+    counter_->calls = 0;  // the calls that pick the initial mode count too
     runs::UserAutomatonStart start = start_run(ha, x0, t_end, mode, u, options, progress, progress_interval_s);
-    counter_->calls = 0;
     HybridArc arc;
     std::optional<EventDrivenSummary> summary;
     {
