@@ -272,6 +272,17 @@ class LureInclusion(_hysim.LureInclusion):
         _check_progress(progress, progress_interval)
         return Run(self._simulate(x0, t_end, solver, options, progress, float(progress_interval)))
 
+    def stream(self, x0, t_end=10.0, h=1e-3, theta=1.0, every=1, on_step=None, on_phase_change=None, samples_csv=None,
+               events_csv=None):
+        """A Moreau run into recording sinks instead of arrays, for runs too long to keep: ``on_step(t, x)``
+        every ``every``-th step (and at the end), ``on_phase_change(t, component, from_region, to_region, x)``
+        at each phase change, and/or CSV files streamed while the run goes (``samples_csv``: t, j, mode, the
+        state every ``every``-th step; ``events_csv``: t, j, label, the state), in constant memory. Returns
+        the summary (status, message, t_final, steps, jumps, stick_steps, wall_time_s, final_state). An
+        exception raised in a callback ends the run."""
+        return self._stream(_np.array(x0, dtype=float), float(t_end), float(h), float(theta), int(every), on_step,
+                            on_phase_change, samples_csv or "", events_csv or "")
+
     def design_observer(self, objective=None, nu=None, kappa=None, gain_bound=None):
         """The Lur'e observer (10), x̂' = A x̂ + B u + L (y - C x̂) - G ρ(H x̂ + K (y - C x̂)), with L and K
         from the passivity LMI (14) (CSDP), loop-transformed where a law is not monotone (``loop_slope``:

@@ -9,7 +9,10 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <fstream>
 #include <memory>
+#include <tuple>
+#include <utility>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +20,7 @@
 #include "convert.hpp"
 #include "hysim/core/errors.hpp"
 #include "hysim/core/lure_inclusion.hpp"
+#include "hysim/core/set_valued/loop_transformation.hpp"
 #include "hysim/core/set_valued/monotonicity.hpp"
 #include "hysim/core/set_valued/piecewise_linear_maps.hpp"
 #include "hysim/core/set_valued/stribeck_friction.hpp"
@@ -25,6 +29,7 @@
 #include "hysim/observers/observer_experiment.hpp"
 #include "hysim/runs/design_report.hpp"
 #include "hysim/runs/simulate.hpp"
+#include "hysim/solvers/moreau.hpp"
 
 namespace hysim::python {
 namespace {
@@ -33,6 +38,53 @@ namespace {
 struct Law {
   std::shared_ptr<const ScalarSetValuedMap> map;
   std::string describe() const { return map->describe(); }
+};
+
+// A recording sink that calls Python: on_step(t, x) every `every`-th step and at the run's end,
+// on_phase_change(t, component, from, to, x) at each phase change (region names of the law). Each
+// call takes the GIL and copies x into a new numpy array; an exception raised there ends the run.
+class PythonSink final : public MoreauSink {
+ public:
+  PythonSink(const py::object& on_step, const py::object& on_phase_change, const DiagonalMap& rho, int every)
+      : on_step_(share(on_step)), on_phase_change_(share(on_phase_change)), rho_(rho), every_(every) {}
+  void on_step(const MoreauState& state, bool last) override {
+    if (on_step_->is_none() || every_ == 0) return;
+    if (++since_ < every_ && !last) return;
+    since_ = 0;
+    py::gil_scoped_acquire gil;
+    (*on_step_)(state.t, py::array_t<double>(state.x.size(), state.x.data()));
+  }
+  void on_phase_change(const MoreauPhaseChange& change, const MoreauState&) override {
+    if (on_phase_change_->is_none()) return;
+    py::gil_scoped_acquire gil;
+    const ScalarSetValuedMap& law = rho_.component(change.component);
+    (*on_phase_change_)(change.t, change.component, law.region_name(change.from), law.region_name(change.to),
+                        py::array_t<double>(change.x.size(), change.x.data()));
+  }
+
+ private:
+  std::shared_ptr<py::object> on_step_, on_phase_change_;
+  const DiagonalMap& rho_;
+  int every_;
+  int since_ = 0;
+};
+
+// Several sinks as one: every call goes to each in turn.
+class FanOutSink final : public MoreauSink {
+ public:
+  explicit FanOutSink(std::vector<MoreauSink*> sinks) : sinks_(std::move(sinks)) {}
+  void on_start(const MoreauState& state) override {
+    for (MoreauSink* s : sinks_) s->on_start(state);
+  }
+  void on_step(const MoreauState& state, bool last) override {
+    for (MoreauSink* s : sinks_) s->on_step(state, last);
+  }
+  void on_phase_change(const MoreauPhaseChange& change, const MoreauState& state) override {
+    for (MoreauSink* s : sinks_) s->on_phase_change(change, state);
+  }
+
+ private:
+  std::vector<MoreauSink*> sinks_;
 };
 
 double finite_number(const char* name, const py::object& v) {
@@ -151,6 +203,48 @@ class LureModel {
     return d;
   }
 
+  // A Moreau run into recording sinks instead of arrays: Python callbacks and/or CSV files streamed
+  // while the run goes (CsvStreamRecorder: constant memory however long the run). The summary only.
+  py::dict stream(const Vector& x0, double t_end, double h, double theta, int every, const py::object& on_step,
+                  const py::object& on_phase_change, const std::string& samples_csv, const std::string& events_csv) const {
+    const int n = model_.inclusion.state_dim();
+    if (x0.size() != n) throw ArgumentError(fmt::format("stream: x0 has {} entries; the state has {}", x0.size(), n));
+    if (every < 0) throw ArgumentError(fmt::format("stream: every must be >= 0, got {}", every));
+    for (const auto& [what, f] : {std::pair{"on_step", &on_step}, {"on_phase_change", &on_phase_change}})
+      if (!f->is_none() && !PyCallable_Check(f->ptr())) throw ArgumentError(fmt::format("stream: {} must be callable", what));
+    const LoopTransformation lt = loop_transform(model_.inclusion);
+    MoreauOptions options;
+    options.t_end = t_end;
+    options.h = h;
+    options.theta = theta;
+    MoreauStepper stepper(lt.inclusion, options);  // ArgumentError for h, theta, t_end out of range
+    MoreauState state = make_moreau_state(lt.inclusion, x0, 0.0, model_.input, model_.input_time_scale);
+    std::ofstream samples, events;
+    for (const auto& [what, path, file] : {std::tuple{"samples_csv", &samples_csv, &samples}, {"events_csv", &events_csv, &events}})
+      if (!path->empty()) {
+        file->open(*path);
+        if (!*file) throw ArgumentError(fmt::format("stream: {}: cannot write {}", what, *path));
+      }
+    PythonSink python(on_step, on_phase_change, lt.inclusion.map, every);
+    CsvStreamRecorder csv(samples_csv.empty() ? nullptr : &samples, events_csv.empty() ? nullptr : &events, lt.inclusion.map, n, every);
+    FanOutSink sink({&python, &csv});
+    std::optional<MoreauSummary> s;
+    {
+      py::gil_scoped_release released;
+      s.emplace(stepper.advance_to(t_end, state, sink));
+    }
+    py::dict d;
+    d["status"] = std::string(to_string(s->termination));
+    d["message"] = s->message;
+    d["t_final"] = s->t_final;
+    d["steps"] = s->steps;
+    d["jumps"] = s->jumps;
+    d["stick_steps"] = s->stick_steps;
+    d["wall_time_s"] = s->wall_time_s;
+    d["final_state"] = Vector(state.x);
+    return d;
+  }
+
   // Per law: its most negative slope and where, and whether it is monotone (Theorem II.2 needs it).
   std::vector<py::dict> monotonicity() const {
     std::vector<py::dict> out;
@@ -201,6 +295,7 @@ void bind_user_inclusion(py::module_& m) {
       .def("_simulate", &LureModel::simulate)
       .def("monotonicity", &LureModel::monotonicity)
       .def("_design", &LureModel::design)
+      .def("_stream", &LureModel::stream)
       .def("_observe", &LureModel::observe);
 }
 

@@ -119,3 +119,27 @@ def test_a_lure_observer_for_ones_own_inclusion_is_designed_certified_and_run():
         plant.observe({"feasible": False, "message": "no"}, x0=[1.0, 0.0], xhat0=[0.0, 0.0])
     with pytest.raises(ValueError, match="objective 'fastest'"):
         plant.design_observer(objective="fastest")
+
+
+def test_a_run_streams_into_recording_sinks(tmp_path):
+    steps, changes = [], []
+    summary = block().stream(x0=[0.0, 2.0], t_end=5, h=1e-3, every=100, on_step=lambda t, x: steps.append((t, x.copy())),
+                             on_phase_change=lambda t, i, a, b, x: changes.append((t, i, a, b)),
+                             samples_csv=str(tmp_path / "s.csv"), events_csv=str(tmp_path / "e.csv"))
+    assert summary["status"] == "reached_end_time" and summary["steps"] == 5000
+    assert len(steps) == 50 and steps[-1][0] == pytest.approx(5.0)
+    assert [(round(t, 3), i, a, b) for t, i, a, b in changes] == [(4.001, 0, "slip+", "stick")]
+    # The same run as simulate() gives: the same final state, the same phase change.
+    run = block().simulate(x0=[0.0, 2.0], t_end=5, h=1e-3)
+    assert np.array_equal(summary["final_state"], run.x[-1])
+    assert run.events[0]["t"] == pytest.approx(changes[0][0], abs=1e-12)
+    rows = (tmp_path / "s.csv").read_text().strip().split("\n")
+    assert len(rows) >= 50 and (tmp_path / "e.csv").read_text().count("\n") >= 1
+
+    def stop(t, x):
+        raise RuntimeError("enough")
+
+    with pytest.raises(RuntimeError, match="enough"):
+        block().stream(x0=[0.0, 2.0], t_end=5, on_step=stop)
+    with pytest.raises(ValueError, match="every must be >= 0"):
+        block().stream(x0=[0.0, 2.0], every=-1)
