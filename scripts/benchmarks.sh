@@ -20,8 +20,11 @@ out="${args[1]:-$build/bench-out}"
 mkdir -p "$out"
 out="$(cd "$out" && pwd)"
 
+# The benchmarks are an option of the build (off in the test command's tree, scripts/test.sh): on here.
 if [ ! -f "$build/CMakeCache.txt" ]; then
-  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DHYSIM_BUILD_BENCHMARKS=ON
+else
+  cmake -S "$root" -B "$build" -DHYSIM_BUILD_BENCHMARKS=ON > /dev/null
 fi
 if ! grep -q '^CMAKE_BUILD_TYPE:STRING=Release' "$build/CMakeCache.txt"; then
   echo "warning: $build is not a Release tree; timings will not mean much" >&2

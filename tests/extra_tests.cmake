@@ -63,7 +63,9 @@ if(TARGET hysim::paper_experiments)
 endif()
 
 # A model callable written with the wrong signature fails to compile with one error that names
-# the signature it must have (core/include/hysim/core/model_function.hpp).
+# the signature it must have (core/include/hysim/core/model_function.hpp). These test the
+# compiler's diagnostics, which the sanitizers do not change: the Release suite runs them.
+if(NOT HYSIM_SANITIZE)
 set(_signature_includes "${PROJECT_SOURCE_DIR}/core/include|$<JOIN:$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>,|>")
 foreach(_case IN ITEMS "right_signatures|" "wrong_flow|a mode's flow is called as flow\\(double t, ConstVectorRef x, ConstVectorRef u, VectorRef xdot\\)"
                        "wrong_guard|a transition's guard is called as guard\\(double t" "wrong_input|an input signal is called as input\\(double t, VectorRef u\\)"
@@ -80,3 +82,4 @@ foreach(_case IN ITEMS "right_signatures|" "wrong_flow|a mode's flow is called a
             -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/core/signatures/${_name}.cpp "-DEXPECT=${_expect}"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/core/signatures/expect_compile_error.cmake)
 endforeach()
+endif()
