@@ -56,4 +56,9 @@ for b in observer_step_benchmark moreau_benchmark cvode_twin_benchmark event_dri
   "$bin/$b" "${gb[@]}" --benchmark_out="$out/$b.json" --benchmark_out_format=json 2>/dev/null |
     { if [ $quick = 1 ]; then grep -E '^[a-z_]+' | grep -v '^Run on\|^Load' ; else grep -E '_median '; fi; } || true
 done
+if [ -f "$build/python/hysim/__init__.py" ] || cmake --build "$build" -j2 --target hysim_python > /dev/null 2>&1; then
+  echo "== python_callables"
+  PYTHONPATH="$build/python" /usr/bin/python3 "$root/benchmarks/python_callables.py" --reps $([ $quick = 1 ] && echo 1 || echo 7) \
+    $([ $quick = 1 ] && echo "--t-end 100") --json "$out/python_callables.json"
+fi
 echo "machine: $(uname -srm), $(nproc) cores; total $(( $(date +%s) - start )) s; results in $out"
