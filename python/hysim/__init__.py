@@ -360,7 +360,8 @@ class PwlSystem(_hysim.PwlSystem):
         """Plant and observer run together from x0 and xhat0: ``integration`` "monolithic" (one coupled
         automaton, event-driven; ``h`` the output interval) or "sampled" (the observer stepped every ``h``).
         ``gains``: one matrix per mode, or a certified design (its bound is then checked at every sample).
-        ``u``: None, a constant, a :class:`Sine` or a Python function u(t). Returns an :class:`Observation`
+        ``u``: None, a constant, a :class:`Sine` or a Python function u(t). ``validation_output`` (1 x n, default
+        C's first row) is the output y, yhat and e_o = yhat - y report (the beam's C2). Returns an :class:`Observation`
         (t, x, xhat, y, yhat, e_o, error_norm_sq, bound, error_mode; report: bound_holds, settling_time_s, ...)."""
         bound = None
         if isinstance(gains, dict) and gains.get("feasible"):

@@ -224,10 +224,10 @@ DesignOutcome design_rotor(const DesignRequest& args) {
 
 DesignOutcome design_observer(DesignRequest request) {
   if (request.system != "beam" && request.system != "rotor")
-    throw ArgumentError(fmt::format("hysim design: system '{}' is neither beam nor rotor", request.system));
-  if (request.system == "beam" && request.nu) throw ArgumentError("hysim design beam: --nu belongs to the rotor; the beam's LMIs (4) use --mu");
-  if (request.system == "rotor" && request.mu) throw ArgumentError("hysim design rotor: --mu belongs to the beam; the rotor's LMI (14) uses --nu");
-  if (request.mu && request.nu) throw ArgumentError("hysim design: --mu and --nu exclude each other");
+    throw ArgumentError(fmt::format("system '{}' is neither beam nor rotor", request.system));
+  if (request.system == "beam" && request.nu) throw ArgumentError("beam: --nu belongs to the rotor; the beam's LMIs (4) use --mu");
+  if (request.system == "rotor" && request.mu) throw ArgumentError("rotor: --mu belongs to the beam; the rotor's LMI (14) uses --nu");
+  if (request.mu && request.nu) throw ArgumentError("--mu and --nu exclude each other");
   if (request.objective != "decay" && request.objective != "mu" && request.objective != "nu" && request.objective != "gain" &&
       request.objective != "feasible")
     throw ArgumentError(fmt::format("--objective: '{}' is not one of decay, mu, nu, gain, feasible", request.objective));
@@ -236,10 +236,10 @@ DesignOutcome design_observer(DesignRequest request) {
   const bool fixed = request.mu || request.nu;
   if (fixed && !request.objective_given) request.objective = "gain";  // a given mu/nu is a constraint, so minimise the gain
   if (fixed && (request.objective == "decay" || request.objective == "mu" || request.objective == "nu"))
-    throw ArgumentError(fmt::format("hysim design: --objective {} maximises the decay, so --mu/--nu cannot fix it; use --objective gain or feasible",
+    throw ArgumentError(fmt::format("--objective {} maximises the decay, so --mu/--nu cannot fix it; use --objective gain or feasible",
                                     request.objective));
   if (request.verify_paper && request.objective_given)
-    throw ArgumentError("hysim design: --verify-paper checks the paper's gains (largest mu/nu); it takes no --objective");
+    throw ArgumentError("--verify-paper checks the paper's gains (largest mu/nu); it takes no --objective");
   return request.system == "beam" ? design_beam(request) : design_rotor(request);
 }
 
