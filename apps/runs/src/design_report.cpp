@@ -9,9 +9,11 @@
 
 #include "hysim/core/errors.hpp"
 #include "hysim/experiments/paper_gains.hpp"
+#include "hysim/models/fe_beam.hpp"
 #include "hysim/models/paper_beam.hpp"
 #include "hysim/models/paper_rotor.hpp"
 #include "hysim/observers/lure_observer_design.hpp"
+#include "hysim/observers/pwl_circle_design.hpp"
 #include "hysim/observers/pwl_observer_design.hpp"
 
 namespace hysim::runs {
@@ -222,9 +224,77 @@ DesignOutcome design_rotor(const DesignRequest& args) {
 
 }  // namespace
 
+DesignOutcome design_fe_beam(const DesignRequest& request) {
+  if (request.objective_given || request.mu || request.nu || request.kappa || request.gain_bound || request.verify_paper ||
+      request.solver_output || request.loop_slope != "exact")
+    throw ArgumentError("fe-beam: the circle-criterion design takes --modes or --full, --gain-weight and --compare-sdp "
+                        "(--objective, --mu, --nu, --kappa, --gain-bound, --verify-paper, --solver-output and --loop-slope "
+                        "belong to beam and rotor)");
+  if (request.modes && request.full) throw ArgumentError("fe-beam: --modes and --full exclude each other");
+  const models::FeBeam beam = models::fe_beam();
+  const int modes = request.full ? beam.dof() : request.modes.value_or(24);
+  if (modes < 1 || modes > beam.dof())
+    throw ArgumentError(fmt::format("fe-beam: --modes {} is outside 1..{} (the beam's degrees of freedom)", modes, beam.dof()));
+  CircleDesignOptions options;
+  if (request.gain_weight) options.gain_weight = *request.gain_weight;
+  if (const std::string bad = options.validate(); !bad.empty()) throw ArgumentError(bad);
+  const PwlSystem plant = PwlSystem::from(beam.modal_reduction(modes));
+  const CircleObserverDesign d = design_pwl_observer_circle(plant, options);
+
+  DesignOutcome out;
+  PwlDesignOptions frame_options;
+  out.json = pwl_design_json(d.design, frame_options);
+  out.json.erase("solver");
+  out.json["scaling"].erase("kappa");
+  out.json["scaling"].erase("gain_bound");
+  out.json["system"] = "fe-beam";
+  out.json["method"] = "circle criterion (Hamiltonian test, Riccati equations), common gain L1 = L2";
+  out.json["modes"] = modes;
+  out.json["states"] = plant.state_dim();
+  out.json["basis"] = modes == beam.dof() ? "the full-order model in its mass-normalised modal basis (all modes, no truncation)"
+                                          : "modal reduction to the first free modes";
+  out.json["gain_weight"] = options.gain_weight;
+  out.json["alpha_bracket"] = {{"feasible", d.search.alpha_feasible}, {"infeasible", d.search.alpha_infeasible},
+                               {"infeasible_because", d.search.upper_reason}};
+  out.json["hamiltonian_tests"] = d.search.hamiltonian_tests;
+  out.json["riccati_residual"] = d.search.riccati_residual;
+  out.json["synthesis_alpha"] = d.synthesis_alpha;
+  out.json["times_s"] = {{"total", d.design.solve_time_s}, {"synthesis", d.synthesis_time_s},
+                         {"certificate", d.certification_time_s}, {"re_check", d.check_time_s}};
+  out.feasible = d.ok();
+  std::string text = fmt::format("fe-beam, {} modes ({} states{}): {}\n", modes, plant.state_dim(),
+                                 modes == beam.dof() ? ", full order in its modal basis" : "", d.brief_report());
+  if (request.compare_sdp) {
+    PwlDesignOptions sdp_options;
+    const PwlObserverDesign v = d.design.L.empty() ? PwlObserverDesign{} : verify_pwl_gains_rate(plant, d.design.L, sdp_options);
+    const double a = d.design.certificate.alpha, b = v.certificate.alpha;
+    out.json["sdp_comparison"] = {{"status", std::string(to_string(v.status))},
+                                  {"message", v.message},
+                                  {"alpha", b},
+                                  {"solve_time_s", v.solve_time_s},
+                                  {"relative_difference", v.ok() && d.ok() ? (a - b) / b : 0.0},
+                                  {"same_verdict", v.ok() == d.ok()}};
+    text += fmt::format("CSDP, same gain: {}\n", v.brief_report());
+  }
+  out.text = text;
+  out.certificate_matrices = {{"system", "fe-beam"}, {"modes", modes}, {"A1", matrix_rows(plant.A[0])}, {"A2", matrix_rows(plant.A[1])},
+                              {"C", matrix_rows(plant.C)}, {"H", vector_array(plant.boundaries.front().H)},
+                              {"L", gain_array(d.design.L.empty() ? Matrix() : d.design.L.front())},
+                              {"P", matrix_rows(d.design.certificate.P)},
+                              {"lambda", d.design.certificate.lmis.empty() ? 0.0 : d.design.certificate.lmis.front().lambda},
+                              {"alpha", d.design.certificate.alpha},
+                              {"passed", d.design.certificate.passed},
+                              {"how_to_check", "with A_a - A_b = d H^T: [(A_b - L C)^T P + P (A_b - L C) + alpha P, P d + lambda H / 2; "
+                                               "(P d + lambda H / 2)^T, -lambda] <= 0 for (a, b) = (1, 2) and (2, 1), and P > 0"}};
+  return out;
+}
+
 DesignOutcome design_observer(DesignRequest request) {
+  if (request.system == "fe-beam") return design_fe_beam(request);
   if (request.system != "beam" && request.system != "rotor")
-    throw ArgumentError(fmt::format("system '{}' is neither beam nor rotor", request.system));
+    throw ArgumentError(fmt::format("system '{}' is neither beam, rotor nor fe-beam", request.system));
+  if (request.modes || request.full || request.gain_weight || request.compare_sdp)
+    throw ArgumentError(fmt::format("{}: --modes, --full, --gain-weight and --compare-sdp belong to fe-beam", request.system));
   if (request.system == "beam" && request.nu) throw ArgumentError("beam: --nu belongs to the rotor; the beam's LMIs (4) use --mu");
   if (request.system == "rotor" && request.mu) throw ArgumentError("rotor: --mu belongs to the beam; the rotor's LMI (14) uses --nu");
   if (request.mu && request.nu) throw ArgumentError("--mu and --nu exclude each other");

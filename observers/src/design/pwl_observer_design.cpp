@@ -32,8 +32,10 @@ struct PwlFormulation {
   bool mu_is_variable = true;
   std::optional<double> alpha_balanced;                     // max_decay: the alpha tried, in balanced time
   // feasibility and max_decay maximise a margin t (the LMIs hold with t I to spare), capped at 1.
+  bool rate_verification = false;                           // gains given, alpha bisected (verify_pwl_gains_rate)
   bool uses_margin() const {
-    return (objective == DesignObjective::feasibility || objective == DesignObjective::max_decay) && !fixed_gains_balanced;
+    return rate_verification ||
+           ((objective == DesignObjective::feasibility || objective == DesignObjective::max_decay) && !fixed_gains_balanced);
   }
 };
 
@@ -123,7 +125,9 @@ PwlSdp build_sdp(const BalancedPwl& b, const PwlFormulation& f, const PwlDesignO
       s.lmi.require_psd(fmt::format("|Y{}| <= gamma", j + 1),
                         AffineMatrix::blocks({{s.gamma * eye(p), s.Y[j].transpose()}, {s.Y[j], s.gamma * eye(n)}}));
   }
-  if (f.fixed_gains_balanced || f.objective == DesignObjective::max_mu)
+  if (f.rate_verification)
+    s.lmi.maximize(s.margin);
+  else if (f.fixed_gains_balanced || f.objective == DesignObjective::max_mu)
     s.lmi.maximize(s.mu);
   else if (f.objective == DesignObjective::min_gain)
     s.lmi.minimize(s.gamma);
@@ -306,6 +310,33 @@ PwlObserverDesign verify_pwl_gains(const PwlSystem& problem, const std::vector<M
   for (const Matrix& L : gains) balanced.push_back(b.balancing.gain_to_balanced(L));
   f.fixed_gains_balanced = balanced;
   return solve_once(problem, b, f, options, &gains);
+}
+
+PwlObserverDesign verify_pwl_gains_rate(const PwlSystem& problem, const std::vector<Matrix>& gains, const PwlDesignOptions& options) {
+  problem.validate();
+  if (const std::string bad = options.validate(); !bad.empty()) throw ArgumentError(bad);
+  if (gains.size() != problem.A.size())
+    throw ArgumentError(fmt::format("verify_pwl_gains_rate: {} gains for {} modes", gains.size(), problem.A.size()));
+  for (std::size_t j = 0; j < gains.size(); ++j)
+    if (gains[j].rows() != problem.state_dim() || gains[j].cols() != problem.output_dim() || !gains[j].allFinite())
+      throw ArgumentError(fmt::format("verify_pwl_gains_rate: L{} is {}x{}, expected finite {}x{}", j + 1, gains[j].rows(),
+                                      gains[j].cols(), problem.state_dim(), problem.output_dim()));
+  const BalancedPwl b = balance_problem(problem, options.balance);
+  PwlFormulation f;
+  f.objective = DesignObjective::max_decay;
+  f.mu_is_variable = false;
+  f.rate_verification = true;
+  std::vector<Matrix> balanced;
+  for (const Matrix& L : gains) balanced.push_back(b.balancing.gain_to_balanced(L));
+  f.fixed_gains_balanced = balanced;
+  PwlObserverDesign design = detail::maximise_decay_by_bisection<PwlObserverDesign>(
+      [&](double alpha_s) {
+        f.alpha_balanced = alpha_s;
+        return solve_once(problem, b, f, options, &gains);
+      },
+      b.balancing.omega);
+  design.verification = true;
+  return design;
 }
 
 PwlCertificate check_pwl_certificate(const PwlSystem& problem, const PwlObserverDesign& design, double tolerance) {

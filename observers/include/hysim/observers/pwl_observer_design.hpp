@@ -130,10 +130,23 @@ PwlObserverDesign design_pwl_observer(const PwlSystem& plant, const PwlDesignOpt
 PwlObserverDesign verify_pwl_gains(const PwlSystem& plant, const std::vector<Matrix>& gains,
                                    const PwlDesignOptions& options = {});
 
+/// With the gains fixed, the largest decay rate alpha (mu I replaced by alpha P) for which P,
+/// lambda exist, by bisection over SDP feasibility problems (P normalised as in the designs, by
+/// I <= T'PT <= conditioning_bound I). The SDP counterpart of certify_common_gain()
+/// (pwl_circle_design.hpp), against which it is compared. Throws as verify_pwl_gains.
+PwlObserverDesign verify_pwl_gains_rate(const PwlSystem& plant, const std::vector<Matrix>& gains,
+                                        const PwlDesignOptions& options = {});
+
 /// The independent re-check: builds every LMI from the plant's own matrices and the given
 /// P, L_j, lambda (one per ordered pair, in the order of the boundaries: (a,b) then (b,a)), mu.
+/// `congruence` (empty: none) is the diagonal of a positive D with which every definiteness test
+/// is made on D M D instead of M: the verdicts are the same (a congruence), but they become
+/// computable where the units make the entries span more decades than double precision holds
+/// (the 224-state beam). With it, mu is reported as alpha lambda_min(P), a lower bound of the
+/// largest mu (mu I is not congruence-invariant), and max_eigenvalue/scale are those of D M D.
 PwlCertificate check_pwl_certificate(const PwlSystem& plant, const std::vector<Matrix>& gains, const Matrix& P,
-                                     const std::vector<double>& lambdas, double mu, double tolerance = 1e-9);
+                                     const std::vector<double>& lambdas, double mu, double tolerance = 1e-9,
+                                     const Vector& congruence = {});
 /// The re-check of a design's own gains and certificate (P, its multipliers, mu), as
 /// design_pwl_observer runs it: what a user does to see a design's claim hold outside the solver.
 PwlCertificate check_pwl_certificate(const PwlSystem& plant, const PwlObserverDesign& design,

@@ -1,5 +1,5 @@
 #pragma once
-// `hysim design beam|rotor` and Python's hysim.design(): LMI synthesis (or, with verify_paper,
+// `hysim design beam|rotor|fe-beam` and Python's hysim.design(): LMI synthesis (or, with verify_paper,
 // verification) of the paper's observer gains, with the certificate re-checked in the model's
 // original coordinates; the result as the JSON object `hysim design --json` prints and as its text.
 //
@@ -28,12 +28,20 @@ struct DesignRequest {
   bool verify_paper = false;
   bool solver_output = false;
   std::string loop_slope = "exact";  ///< rotor: "exact" (from the friction law) or "paper" (m = -0.02)
+  /// fe-beam: the modal reduction's number of modes (2 states each), 1..112; default 24
+  std::optional<int> modes;
+  bool full = false;                  ///< fe-beam: all 112 modes, the 224-state model (in its modal basis)
+  std::optional<double> gain_weight;  ///< fe-beam: CircleDesignOptions::gain_weight
+  bool compare_sdp = false;           ///< fe-beam: also CSDP's largest alpha for the same gain (verify_pwl_gains_rate)
 };
 
 struct DesignOutcome {
   nlohmann::json json;  ///< what `hysim design --json` prints
   std::string text;     ///< what `hysim design` prints
   bool feasible = false;
+  /// fe-beam: the matrices anyone can re-check the certificate with (A1, A2, C, H, L, P, lambda);
+  /// what --certificate-out writes. Null otherwise.
+  nlohmann::json certificate_matrices;
 };
 
 /// The PWL design options of a request (objective, mu, kappa, gain_bound, solver output), checked:
@@ -47,6 +55,12 @@ nlohmann::json pwl_design_json(const PwlObserverDesign& design, const PwlDesignO
 /// A Lur'e observer design as `hysim design rotor --json` prints it, less the rotor's own keys
 /// (system, paper_gains, problem, monotonicity).
 nlohmann::json lure_design_json(const LureObserverDesign& design, const LureDesignOptions& options);
+
+/// `hysim design fe-beam`: the finite-element beam (models/fe_beam.hpp) in its modal basis, reduced
+/// to request.modes modes or full; a common gain designed and certified by the circle criterion
+/// (pwl_circle_design.hpp), no SDP unless compare_sdp. Throws ArgumentError for options that do not
+/// belong to it.
+DesignOutcome design_fe_beam(const DesignRequest& request);
 
 /// Checks the request (which options belong to which system, objective against a fixed mu/nu)
 /// and runs it. Throws ArgumentError naming the problem; an infeasible design is not an error
