@@ -5,7 +5,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include "hysim/core/errors.hpp"
 #include "hysim/core/lmi/eigen_checks.hpp"
@@ -167,4 +169,36 @@ TEST_CASE("the circle design refuses what it cannot treat", "[lmi][circle]") {
   three.A.push_back(plant.A[1]);
   three.boundaries.push_back(PwlBoundary{1, 2, plant.boundaries.front().H});
   CHECK_THROWS_AS(design_pwl_observer_circle(three), ModelError);
+}
+
+TEST_CASE("the FE beam's 24-mode reduction is certified in the eigen-basis, where its own coordinates leave P singular", "[lmi][circle]") {
+  const models::FeBeam beam = models::fe_beam();
+  const PwlSystem plant = PwlSystem::from(beam.modal_reduction(24));
+  const CircleObserverDesign d = design_pwl_observer_circle(plant);
+  INFO(d.brief_report());
+  REQUIRE(d.ok());
+  REQUIRE(d.basis.rows() == 48);
+  CHECK(d.similarity_residual < 1e-12);
+  CHECK(d.design.certificate.alpha >= 0.999 * d.search.alpha_feasible);
+  // The certificate is that of the plant in z = V^-1 x: re-checked from in_basis and V^-1 L.
+  const PwlSystem z = in_basis(plant, d.basis);
+  const Matrix Lz = d.basis.partialPivLu().solve(d.design.L.front());
+  std::vector<double> lambdas;
+  for (const PwlLmiCheck& block : d.design.certificate.lmis) lambdas.push_back(block.lambda);
+  const PwlCertificate again = check_pwl_certificate(z, {Lz, Lz}, d.design.certificate.P, lambdas, std::numeric_limits<double>::infinity(),
+                                                     1e-9, d.design.state_scaling);
+  INFO(again.failure);
+  CHECK(again.passed);
+  CHECK(again.alpha == Approx(d.design.certificate.alpha).epsilon(1e-9));
+  // e = V z: the bound on e'e carries cond(V)^2.
+  CHECK(d.design.bound.prefactor >= d.basis_condition * d.basis_condition);
+  // In the plant's own coordinates alone the rate has to be backed off to make P representable.
+  CircleDesignOptions own;
+  own.eigen_basis = false;
+  const CircleObserverDesign b = design_pwl_observer_circle(plant, own);
+  INFO(b.brief_report());
+  CHECK(b.basis.size() == 0);
+  if (b.ok()) CHECK(b.design.certificate.alpha < 0.995 * d.design.certificate.alpha);
+  CHECK_THROWS_AS(in_basis(plant, Matrix::Zero(48, 48)), ArgumentError);
+  CHECK_THROWS_AS(in_basis(plant, Matrix::Identity(3, 3)), ArgumentError);
 }

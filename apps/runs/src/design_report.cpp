@@ -277,14 +277,27 @@ DesignOutcome design_fe_beam(const DesignRequest& request) {
     text += fmt::format("CSDP, same gain: {}\n", v.brief_report());
   }
   out.text = text;
-  out.certificate_matrices = {{"system", "fe-beam"}, {"modes", modes}, {"A1", matrix_rows(plant.A[0])}, {"A2", matrix_rows(plant.A[1])},
-                              {"C", matrix_rows(plant.C)}, {"H", vector_array(plant.boundaries.front().H)},
-                              {"L", gain_array(d.design.L.empty() ? Matrix() : d.design.L.front())},
+  // The matrices P certifies: the plant's, or with a basis V those of in_basis(plant, V) and V^-1 L.
+  const bool in_eigen_basis = d.basis.size() > 0;
+  const PwlSystem certified = in_eigen_basis ? in_basis(plant, d.basis) : plant;
+  const Matrix gain = d.design.L.empty() ? Matrix() : (in_eigen_basis ? Matrix(d.basis.partialPivLu().solve(d.design.L.front())) : d.design.L.front());
+  out.json["basis"] = in_eigen_basis ? "eigen-basis of the error dynamics (the certificate is of the plant in z = V^-1 x)"
+                                     : out.json["basis"].get<std::string>();
+  out.json["basis_condition"] = d.basis_condition;
+  out.json["similarity_residual"] = d.similarity_residual;
+  out.certificate_matrices = {{"system", "fe-beam"}, {"modes", modes}, {"A1", matrix_rows(certified.A[0])}, {"A2", matrix_rows(certified.A[1])},
+                              {"C", matrix_rows(certified.C)}, {"H", vector_array(certified.boundaries.front().H)},
+                              {"L", gain_array(gain)},
+                              {"V", in_eigen_basis ? matrix_rows(d.basis) : json(nullptr)},
+                              {"plant_coordinates", {{"A1", matrix_rows(plant.A[0])}, {"A2", matrix_rows(plant.A[1])},
+                                                     {"C", matrix_rows(plant.C)}, {"H", vector_array(plant.boundaries.front().H)},
+                                                     {"L", gain_array(d.design.L.empty() ? Matrix() : d.design.L.front())}}},
                               {"P", matrix_rows(d.design.certificate.P)},
                               {"lambda", d.design.certificate.lmis.empty() ? 0.0 : d.design.certificate.lmis.front().lambda},
                               {"alpha", d.design.certificate.alpha},
                               {"passed", d.design.certificate.passed},
-                              {"how_to_check", "with A_a - A_b = d H^T: [(A_b - L C)^T P + P (A_b - L C) + alpha P, P d + lambda H / 2; "
+                              {"how_to_check", "A1, A2, C, H, L are those P certifies (with V: x = V z, A' = V^-1 A V, "
+                                               "C' = C V, H' = V^T H, L' = V^-1 L; plant_coordinates holds the originals); with A_a - A_b = d H^T: [(A_b - L C)^T P + P (A_b - L C) + alpha P, P d + lambda H / 2; "
                                                "(P d + lambda H / 2)^T, -lambda] <= 0 for (a, b) = (1, 2) and (2, 1), and P > 0"}};
   return out;
 }

@@ -129,6 +129,7 @@ struct LyapunovMatrix {
   double residual = 0.0;
   int sign_iterations = 0;
   int tests = 0;
+  bool ill_conditioned = false;  // a P was found but is not positive definite above rounding
   std::string failure;
 };
 
@@ -159,6 +160,7 @@ LyapunovMatrix lyapunov_matrix(const SectorForm& s, const Matrix& Abar, double a
     if (!(eigP.minCoeff() > 100.0 * s.n * std::numeric_limits<double>::epsilon() * eigP.cwiseAbs().maxCoeff())) {
       out.failure = fmt::format("P is too ill-conditioned for double precision (eigenvalues {:.3g} .. {:.3g}, eps = {:.0e})",
                                 eigP.minCoeff(), eigP.maxCoeff(), eps);
+      out.ill_conditioned = true;
       return out;
     }
     out.P_s = r.X;
@@ -170,9 +172,17 @@ LyapunovMatrix lyapunov_matrix(const SectorForm& s, const Matrix& Abar, double a
   return out;
 }
 
-CircleObserverDesign certify(const PwlSystem& plant, const SectorForm& s, const Matrix& L_s, const CircleDesignOptions& o,
-                             double known_feasible) {
+struct Attempt {
   CircleObserverDesign out;
+  bool ill_conditioned = false;  // every P the Riccati equations gave was numerically singular
+};
+
+// `stop_if_ill_conditioned`: give up at the first numerically singular P instead of backing off
+// alpha (the caller then tries the eigen-basis, which keeps the whole rate).
+Attempt attempt_certificate(const PwlSystem& plant, const SectorForm& s, const Matrix& L_s, const CircleDesignOptions& o,
+                            double known_feasible, bool stop_if_ill_conditioned) {
+  Attempt result;
+  CircleObserverDesign& out = result.out;
   PwlObserverDesign& d = out.design;
   d.objective = DesignObjective::max_decay;
   d.state_scaling = s.balancing.t;
@@ -189,7 +199,7 @@ CircleObserverDesign certify(const PwlSystem& plant, const SectorForm& s, const 
   if (!a.feasible) {
     d.status = DesignStatus::infeasible;
     d.message = a.reason;
-    return out;
+    return result;
   }
   // The certificate at the bracket's feasible end; should its P fail the re-check (rounding at
   // the edge of feasibility), again a little further inside.
@@ -206,8 +216,10 @@ CircleObserverDesign certify(const PwlSystem& plant, const SectorForm& s, const 
     out.search.riccati_residual = m.residual;
     out.search.sign_iterations += m.sign_iterations;
     out.search.hamiltonian_tests += m.tests;
+    result.ill_conditioned = m.ill_conditioned;
     if (m.P_s.size() == 0) {
       failures += fmt::format("{}at alpha = {:.6g} 1/s: {}", failures.empty() ? "" : "; ", alpha_p * s.balancing.omega, m.failure);
+      if (m.ill_conditioned && stop_if_ill_conditioned) break;
       continue;
     }
     const auto t2 = Clock::now();
@@ -215,17 +227,87 @@ CircleObserverDesign certify(const PwlSystem& plant, const SectorForm& s, const 
                                           std::numeric_limits<double>::infinity(), o.check_tolerance, s.balancing.t);
     out.check_time_s += seconds_since(t2);
     if (d.certificate.passed) break;
+    result.ill_conditioned = false;
     failures += fmt::format("{}at alpha = {:.6g} 1/s: {}", failures.empty() ? "" : "; ", alpha_p * s.balancing.omega, d.certificate.failure);
   }
   d.bound = pwl_error_bound(d.certificate);
   if (!d.certificate.passed) {
     d.status = d.certificate.P.size() ? DesignStatus::certificate_rejected : DesignStatus::solver_failed;
     d.message = "the Hamiltonian test passed, but no Riccati solution gave a P that passes the re-check: " + failures;
-    return out;
+    return result;
   }
   d.status = DesignStatus::certified;
-  d.message = fmt::format("certified: alpha = {:.6g} 1/s (no P exists at {:.6g} 1/s: {}), |L| = {:.4g}", d.certificate.alpha,
+  d.message = fmt::format("certified: alpha = {:.6g} 1/s (the exact test fails at {:.6g} 1/s: {}), |L| = {:.4g}", d.certificate.alpha,
                           out.search.alpha_infeasible, out.search.upper_reason, d.gain_norms.front());
+  return result;
+}
+
+// The real block-diagonal (pseudo-eigenvector) basis of the error dynamics' midpoint A_b - L C +
+// d H^T / 2, columns of unit length: in it the stiff, overdamped element modes are near-normal
+// 2 x 2 blocks instead of 1e4 : 1 shears, and the certificate's P is well conditioned.
+Matrix eigen_basis(const PwlSystem& plant, const Matrix& L) {
+  const auto pair = design_detail::ordered_pairs(plant).front();
+  const Matrix& Ab = plant.A[pair.estimate_mode];
+  const Vector d = (plant.A[pair.plant_mode] - Ab) * pair.H / pair.H.squaredNorm();
+  const Eigen::EigenSolver<Matrix> eigen(Ab - L * plant.C + 0.5 * d * pair.H.transpose(), true);
+  if (eigen.info() != Eigen::Success) return {};
+  Matrix V = eigen.pseudoEigenvectors();
+  for (Eigen::Index k = 0; k < V.cols(); ++k) {
+    const double norm = V.col(k).norm();
+    if (!(norm > 0.0)) return {};
+    V.col(k) /= norm;
+  }
+  return V;
+}
+
+// The certificate, in the plant's (balanced) coordinates first; if every P found there is
+// numerically singular, in the eigen-basis z = V^-1 x, where it is re-checked on the plant
+// transformed there (in_basis), and the bound is converted back to e'e with cond(V)^2.
+CircleObserverDesign certify(const PwlSystem& plant, const SectorForm& s, const Matrix& L_s, const CircleDesignOptions& o,
+                             double known_feasible) {
+  Attempt first = attempt_certificate(plant, s, L_s, o, known_feasible, o.eigen_basis);
+  if (first.out.ok() || !first.ill_conditioned || !o.eigen_basis) return std::move(first.out);
+  // What the plant's own coordinates give when the eigen-basis fails too: alpha backed off.
+  auto fallback = [&](const std::string& why) {
+    Attempt again = attempt_certificate(plant, s, L_s, o, known_feasible, false);
+    if (!again.out.ok()) again.out.design.message += "; " + why;
+    return std::move(again.out);
+  };
+  const auto t0 = Clock::now();
+  const Matrix L = s.balancing.gain_from_balanced(L_s);
+  const Matrix V = eigen_basis(plant, L);
+  const Eigen::PartialPivLU<Matrix> lu(V.size() ? V : Matrix::Identity(1, 1));
+  if (V.size() == 0 || !(lu.rcond() > 1e-12)) return fallback("the eigen-basis to try instead is singular or not computable");
+  const PwlSystem z = in_basis(plant, V);
+  const Matrix Lz = lu.solve(L);
+  const SectorForm sz = sector_form(z, o.balance);
+  const double known_z = first.out.search.alpha_feasible / sz.balancing.omega;
+  Attempt second = attempt_certificate(z, sz, sz.balancing.gain_to_balanced(Lz), o, known_z, false);
+  if (!second.out.ok()) return fallback("in the eigen-basis: " + second.out.design.message);
+  CircleObserverDesign& out = second.out;
+  out.basis = V;
+  out.basis_condition = lmi::spectral_norm(V) * lmi::spectral_norm(lu.inverse());
+  out.similarity_residual = 0.0;
+  for (int j = 0; j < plant.mode_count(); ++j)
+    out.similarity_residual =
+        std::max(out.similarity_residual, (plant.A[j] * V - V * z.A[j]).norm() / std::max(plant.A[j].norm() * V.norm(), 1e-300));
+  out.design.L = {L, L};
+  out.design.gain_norms = first.out.design.gain_norms;
+  const double second_check_s = out.check_time_s;
+  out.certification_time_s = first.out.certification_time_s + seconds_since(t0) - second_check_s;
+  out.check_time_s = first.out.check_time_s + second_check_s;
+  out.search.hamiltonian_tests += first.out.search.hamiltonian_tests;
+  out.search.sign_iterations += first.out.search.sign_iterations;
+  // e = V z: e'e <= |V|^2 z'z and z(0)'z(0) <= |V^-1|^2 e(0)'e(0).
+  const double c2 = out.basis_condition * out.basis_condition;
+  out.design.bound.prefactor *= c2;
+  out.design.bound.formula += fmt::format("; certified in the eigen-basis z = V^-1 e, so the prefactor includes cond(V)^2 = {:.3g}", c2);
+  out.design.message = fmt::format(
+      "certified: alpha = {:.6g} 1/s (the exact test fails at {:.6g} 1/s: {}), |L| = {:.4g}; certified in the eigen-basis z = V^-1 x "
+      "of A_b - L C + d H^T/2 (cond(V) = {:.3g}, similarity residual {:.2g}): in the plant's own coordinates every P was numerically "
+      "singular",
+      out.design.certificate.alpha, out.search.alpha_infeasible, out.search.upper_reason, out.design.gain_norms.front(),
+      out.basis_condition, out.similarity_residual);
   return out;
 }
 
@@ -243,6 +325,21 @@ Matrix filter_gain(const SectorForm& s, double alpha, double gamma) {
 }
 
 }  // namespace
+
+PwlSystem in_basis(const PwlSystem& plant, const Matrix& V) {
+  plant.validate();
+  const int n = plant.state_dim();
+  if (V.rows() != n || V.cols() != n || !V.allFinite())
+    throw ArgumentError(fmt::format("in_basis: V is {}x{}, expected a finite {}x{} matrix", V.rows(), V.cols(), n, n));
+  const Eigen::PartialPivLU<Matrix> lu(V);
+  if (!(lu.rcond() > 1e-14)) throw ArgumentError(fmt::format("in_basis: V is singular (reciprocal condition {:.2g})", lu.rcond()));
+  PwlSystem z = plant;
+  for (Matrix& A : z.A) A = lu.solve(A * V);
+  z.B = lu.solve(plant.B);
+  z.C = plant.C * V;
+  for (PwlBoundary& b : z.boundaries) b.H = V.transpose() * b.H;
+  return z;
+}
 
 std::string CircleDesignOptions::validate() const {
   std::string problems;

@@ -54,6 +54,10 @@ struct CircleDesignOptions {
   /// The re-check's tolerance, as PwlDesignOptions::check_tolerance.
   double check_tolerance = 1e-9;
   bool balance = true;  ///< false: work in the original coordinates (for comparison only)
+  /// When every P found in the plant's (balanced) coordinates is numerically singular (the
+  /// 224-state beam: eigenvalues 3e-13 .. 2e6), certify in the eigen-basis of the error
+  /// dynamics instead (see CircleObserverDesign::basis). false: report the failure.
+  bool eigen_basis = true;
   /// Empty string when valid, otherwise every problem, one per line.
   std::string validate() const;
 };
@@ -61,8 +65,9 @@ struct CircleDesignOptions {
 /// What the exact (Hamiltonian) test found for one common gain.
 struct CircleCriterionSearch {
   double alpha_feasible = 0.0;  ///< the largest alpha [1/s] the test passed (the P of the certificate solves the Riccati equation there)
-  /// The smallest alpha [1/s] at which it failed: no P > 0 of any kind exists there for this gain.
-  /// Infinite if even alpha = 0 passed and no failure was met (cannot happen: the frozen modes bound it).
+  /// The smallest alpha [1/s] at which it failed. When a frozen mode A_j - L C is too slow there,
+  /// no P exists; when it is an eigenvalue within axis_tolerance of the axis, that is the
+  /// test's verdict to its tolerance, which errs towards failing.
   double alpha_infeasible = std::numeric_limits<double>::infinity();
   /// Why alpha_infeasible is infeasible: a frozen mode A_j - L C too slow, or the Hamiltonian's
   /// eigenvalue on the axis (with the frequency where 1 - Re G vanishes).
@@ -86,12 +91,26 @@ struct CircleObserverDesign {
   double synthesis_time_s = 0.0;     ///< of which spent on the gain
   double certification_time_s = 0.0; ///< the exact test's bisection and the Riccati solution for P
   double check_time_s = 0.0;         ///< the independent re-check
+  /// Empty: the certificate (design.certificate) is in the plant's own coordinates. Otherwise V,
+  /// and design.certificate is the certificate of in_basis(plant, V) with the gain V^-1 L (both
+  /// modes), i.e. of the same system in the coordinates z = V^-1 x; design.L stays the gain of
+  /// the plant's coordinates, and design.bound is converted back to e'e (prefactor times cond(V)^2).
+  ///   check_pwl_certificate(in_basis(plant, d.basis), {Vinv L, Vinv L}, d.design.certificate.P, ...)
+  Matrix basis;
+  double basis_condition = 1.0;      ///< cond_2(V) (1 without a basis)
+  /// max_j |A_j V - V A_j'| / (|A_j| |V|) of the transformed modes: how exactly in_basis represents the plant
+  double similarity_residual = 0.0;
 
   /// True when the certificate passed.
   bool ok() const { return design.ok(); }
   /// One line: status, alpha with its bracket, the re-checked eigenvalues, |L|, the times.
   std::string brief_report() const;
 };
+
+/// The plant in the coordinates z = V^-1 x: A_j' = V^-1 A_j V, B' = V^-1 B, C' = C V, H' = V^T H
+/// (so H'^T z = H^T x, the regions are the same). Throws ArgumentError for a V of the wrong size,
+/// non-finite or numerically singular, ModelError for an invalid plant.
+PwlSystem in_basis(const PwlSystem& plant, const Matrix& V);
 
 /// Synthesises one gain L for both modes of a bimodal PWL system and certifies it: the largest
 /// alpha the filter Riccati design reaches (bisection), then the gain's exact alpha, P, and the
