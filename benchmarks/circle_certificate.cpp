@@ -3,7 +3,9 @@
 // full 112-mode, 224-state model, the circle design's alpha and solve time, and for the
 // reductions CSDP's largest alpha for the same gain (verify_pwl_gains_rate, kappa as given).
 //
-//   circle_certificate [--sdp-max-states N] [--kappa K]     (defaults 48 and 1e4)
+//   circle_certificate [--quick] [--sdp-max-states N] [--kappa K]     (defaults 48 and 1e4)
+//
+// --quick: the reductions up to 12 modes and random systems up to n = 50, no full-order run (seconds).
 //
 // Prints one line per order; wall-clock times on a shared machine. Then the full-order observer
 // with the certified gain: the plant (exact ZOH step per mode) and the observer's online step
@@ -17,6 +19,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <numbers>
+#include <random>
 #include <vector>
 
 #include "hysim/models/fe_beam.hpp"
@@ -24,6 +27,7 @@
 #include "hysim/observers/pwl_circle_design.hpp"
 #include "hysim/observers/sampled_pwl_observer.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/MatrixFunctions>
 
 using namespace hysim;
@@ -148,6 +152,73 @@ ErrorLog run_online_observer(const PwlSystem& plant, const std::vector<Matrix>& 
   return log;
 }
 
+// A random stable bimodal system with a rank-one mode difference, one output (as the tests build
+// theirs): A2 = S - (abscissa(S) + 0.5) I, A1 = A2 + d H^T with |d| = 1, |H| = 1.
+PwlSystem random_rank_one_system(int n, unsigned seed, double coupling) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Matrix S(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) S(i, j) = normal(rng) / std::sqrt(static_cast<double>(n));
+  const double abscissa = Eigen::EigenSolver<Matrix>(S, false).eigenvalues().real().maxCoeff();
+  PwlSystem s;
+  const Matrix A2 = S - (abscissa + 0.5) * Matrix::Identity(n, n);
+  Vector d(n), H(n);
+  s.C = Matrix(1, n);
+  for (int i = 0; i < n; ++i) d[i] = normal(rng), H[i] = normal(rng), s.C(0, i) = normal(rng);
+  d *= coupling / d.norm();
+  H /= H.norm();
+  s.A = {A2 + d * H.transpose(), A2};
+  s.B = Matrix::Zero(n, 0);
+  s.boundaries = {PwlBoundary{0, 1, H}};
+  return s;
+}
+
+// Where no common P exists although both frozen modes are stable: a damped oscillator (s^2 +
+// 0.1 s + 1) whose spring the second mode softens by 0.5, so that Re G reaches about 2.5 > 1,
+// beside n - 2 random stable states the two modes share, with the gain L = 0.
+PwlSystem no_common_p_system(int n, unsigned seed) {
+  PwlSystem s = random_rank_one_system(n, seed, 0.0);
+  Matrix A2 = s.A[1];
+  A2.topRows(2).setZero();
+  A2.leftCols(2).setZero();
+  A2(0, 1) = 1.0, A2(1, 0) = -1.0, A2(1, 1) = -0.1;
+  Vector d = Vector::Zero(n), H = Vector::Zero(n);
+  d[1] = 0.5, H[0] = 1.0;
+  s.A = {A2 + d * H.transpose(), A2};
+  s.boundaries = {PwlBoundary{0, 1, H}};
+  return s;
+}
+
+// Random systems: the circle design at n = 8 ... 500 and CSDP's alpha for the same gain where n
+// is small enough; and the system without a common P, where both must say so.
+void report_random(int sdp_max_states, double kappa, int max_n) {
+  fmt::print("\nrandom rank-one PWL systems (one output):\n{:>5} {:>10} {:>9} {:>10} {:>9} {:>10}  {}\n", "n", "alpha", "time_s", "sdp_alpha",
+             "sdp_s", "rel_diff", "no common P (L = 0): circle / CSDP");
+  for (int n : {8, 24, 50, 200, 500}) {
+    if (n > max_n) break;
+    const PwlSystem plant = random_rank_one_system(n, 11u + static_cast<unsigned>(n), 0.3);
+    const CircleObserverDesign d = design_pwl_observer_circle(plant);
+    std::string sdp = "-", sdp_s = "-", diff = "-", zero = "-";
+    PwlDesignOptions options;
+    options.conditioning_bound = kappa;
+    if (n <= sdp_max_states && d.ok()) {
+      const PwlObserverDesign v = verify_pwl_gains_rate(plant, d.design.L, options);
+      sdp = v.ok() ? fmt::format("{:.6g}", v.certificate.alpha) : std::string(to_string(v.status));
+      sdp_s = fmt::format("{:.2f}", v.solve_time_s);
+      if (v.ok()) diff = fmt::format("{:+.2e}", (d.design.certificate.alpha - v.certificate.alpha) / v.certificate.alpha);
+    }
+    const PwlSystem none = no_common_p_system(n, 11u + static_cast<unsigned>(n));
+    const Matrix L0 = Matrix::Zero(n, 1);
+    const CircleObserverDesign c = certify_common_gain(none, L0);
+    zero = fmt::format("{} ({:.2f} s)", to_string(c.design.status), c.design.solve_time_s);
+    if (n <= sdp_max_states) zero += std::string(" / ") + std::string(to_string(verify_pwl_gains_rate(none, {L0, L0}, options).status));
+    fmt::print("{:>5} {:>10.6g} {:>9.3f} {:>10} {:>9} {:>10}  {}\n", n, d.ok() ? d.design.certificate.alpha : 0.0, d.design.solve_time_s, sdp,
+               sdp_s, diff, zero);
+    if (!d.ok()) fmt::print("      {}\n", d.design.message);
+  }
+}
+
 void report_runs(const models::FeBeam& beam, const PwlSystem& plant, const CircleObserverDesign& d) {
   const RunSetup setup = run_setup(beam, plant.state_dim());
   const double alpha = d.design.certificate.alpha;
@@ -177,11 +248,13 @@ void report_runs(const models::FeBeam& beam, const PwlSystem& plant, const Circl
 int main(int argc, char** argv) {
   int sdp_max_states = 48;
   double kappa = 1e4;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (std::strcmp(argv[i], "--sdp-max-states") == 0) sdp_max_states = std::atoi(argv[i + 1]);
-    else if (std::strcmp(argv[i], "--kappa") == 0) kappa = std::atof(argv[i + 1]);
+  bool quick = false;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--quick") == 0) quick = true;
+    else if (i + 1 < argc && std::strcmp(argv[i], "--sdp-max-states") == 0) sdp_max_states = std::atoi(argv[++i]);
+    else if (i + 1 < argc && std::strcmp(argv[i], "--kappa") == 0) kappa = std::atof(argv[++i]);
     else {
-      fmt::print(stderr, "usage: circle_certificate [--sdp-max-states N] [--kappa K]\n");
+      fmt::print(stderr, "usage: circle_certificate [--quick] [--sdp-max-states N] [--kappa K]\n");
       return 2;
     }
   }
@@ -191,6 +264,7 @@ int main(int argc, char** argv) {
   fmt::print("{:>6} {:>6} {:>10} {:>22} {:>9} {:>10} {:>10} {:>8}  verdicts\n", "modes", "states", "alpha", "bracket", "time_s",
              "sdp_alpha", "sdp_time_s", "rel_diff");
   for (int modes : {3, 6, 12, 24, beam.dof()}) {
+    if (quick && modes > 12) break;
     const PwlSystem plant = PwlSystem::from(beam.modal_reduction(modes));
     const CircleObserverDesign d = design_pwl_observer_circle(plant);
     if (modes == beam.dof() && d.ok()) full_plant = plant, full_design = d;
@@ -215,9 +289,12 @@ int main(int argc, char** argv) {
     if (d.basis.size()) fmt::print("       eigen-basis: cond(V) = {:.3g}, similarity residual {:.2g}; bound prefactor {:.3g}\n", d.basis_condition,
                                    d.similarity_residual, d.design.bound.prefactor);
   }
-  if (!full_design.ok()) {
-    fmt::print("the full-order design is not certified: no run\n");
-    return 1;
+  if (!quick) {
+    if (!full_design.ok()) {
+      fmt::print("the full-order design is not certified: no run\n");
+      return 1;
+    }
+    report_runs(beam, full_plant, full_design);
   }
-  report_runs(beam, full_plant, full_design);
+  report_random(std::min(sdp_max_states, 24), 1e8, quick ? 50 : 500);
 }

@@ -29,7 +29,7 @@ fi
 if ! grep -q '^CMAKE_BUILD_TYPE:STRING=Release' "$build/CMakeCache.txt"; then
   echo "warning: $build is not a Release tree; timings will not mean much" >&2
 fi
-targets=(work_precision impact_work_precision chain_scaling fe_beam_scaling observer_step_benchmark moreau_benchmark cvode_twin_benchmark event_driven_benchmark contact_step_benchmark)
+targets=(work_precision impact_work_precision chain_scaling fe_beam_scaling circle_certificate observer_step_benchmark moreau_benchmark cvode_twin_benchmark event_driven_benchmark contact_step_benchmark)
 cmake --build "$build" -j2 --target "${targets[@]}"
 bin="$build/benchmarks"
 start=$(date +%s)
@@ -50,6 +50,8 @@ echo "== chain_scaling"
 "$bin/chain_scaling" $([ $quick = 1 ] && echo --quick) --out "$out"
 echo "== fe_beam_scaling"
 "$bin/fe_beam_scaling" $([ $quick = 1 ] && echo --quick) --out "$out"
+echo "== circle_certificate"
+"$bin/circle_certificate" $([ $quick = 1 ] && echo --quick) | tee "$out/circle_certificate.txt"
 for b in observer_step_benchmark moreau_benchmark cvode_twin_benchmark event_driven_benchmark contact_step_benchmark; do
   echo "== $b"
   # One summary line per configuration: the median row (or the single row of a quick run).

@@ -170,12 +170,15 @@ def observe(system, mode="monolithic", h=None, t_end=None, gains="paper"):
     return Observation(_hysim.observe(system, mode, h, t_end, str(gains)))
 
 
-def design(system, objective=None, mu=None, nu=None, kappa=None, gain_bound=None, verify_paper=False, loop_slope="exact"):
+def design(system, objective=None, mu=None, nu=None, kappa=None, gain_bound=None, verify_paper=False, loop_slope="exact",
+           modes=None, full=False, gain_weight=None):
     """LMI synthesis (or with ``verify_paper`` verification) of the observer gains of the paper's
     ``"beam"`` or ``"rotor"``, as ``hysim design --json``: a dict with ``feasible``, ``gains``,
     ``certificate`` (P, alpha, the re-checked LMIs' largest eigenvalues), ``bound``, ``solver``, ... An
-    infeasible design is returned with ``feasible`` False; bad arguments raise :class:`ArgumentError`."""
-    raw = _hysim.design(system, objective, mu, nu, kappa, gain_bound, bool(verify_paper), loop_slope)
+    infeasible design is returned with ``feasible`` False; bad arguments raise :class:`ArgumentError`.
+    ``"fe-beam"``: the finite-element beam's common gain by the circle criterion, no SDP (``modes``,
+    default 24, or ``full`` for all 112; ``gain_weight``), as ``hysim design fe-beam --json``."""
+    raw = _hysim.design(system, objective, mu, nu, kappa, gain_bound, bool(verify_paper), loop_slope, modes, bool(full), gain_weight)
     out = _json.loads(raw["json"])
     out["text"] = raw["text"]
     return out
@@ -350,6 +353,19 @@ class PwlSystem(_hysim.PwlSystem):
         eigenvalue re-checked from the plant's matrices), ``bound``, ``solver``. ``objective``: "decay"
         (default: maximise alpha), "mu", "gain" or "feasible" (for a given ``mu``)."""
         return _json.loads(self._design(objective, mu, kappa, gain_bound))
+
+    def design_observer_circle(self, gain_weight=None, gain=None):
+        """One gain for both modes of a bimodal plant, certified without an SDP (the circle criterion:
+        Hamiltonian eigenvalue tests and Riccati equations, O(n^3); hysim design fe-beam). Without
+        ``gain``, L is synthesised (``gain_weight``: gamma of P L = (gamma/2) C', default 200); with
+        ``gain`` (n x p), its exact decay rate is certified. A dict as ``hysim design fe-beam --json``:
+        ``feasible``, ``gains`` (L1 = L2), ``certificate`` (re-checked), ``alpha_bracket``, ``basis``
+        ("eigen-basis ..." when the certificate is of the plant in z = V^-1 x), ``times_s`` and
+        ``certificate_matrices`` (what --certificate-out writes)."""
+        if gain is not None:
+            gain = _np.asarray(gain, dtype=float)
+            gain = gain[:, None] if gain.ndim == 1 else gain  # a flat gain is the one output's column
+        return _json.loads(self._design_circle(gain_weight, gain))
 
     def verify_gains(self, gains, kappa=None):
         """Do these gains (one n x p matrix per mode) satisfy (4a)-(4b)? The largest mu they certify, as a

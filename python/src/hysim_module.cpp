@@ -13,6 +13,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -92,7 +93,8 @@ py::dict observe(const std::string& system, const std::string& mode, const py::o
 }
 
 py::dict design(const std::string& system, const py::object& objective, const py::object& mu, const py::object& nu, const py::object& kappa,
-                const py::object& gain_bound, bool verify_paper, const std::string& loop_slope) {
+                const py::object& gain_bound, bool verify_paper, const std::string& loop_slope, const py::object& modes, bool full,
+                const py::object& gain_weight) {
   runs::DesignRequest request;
   request.system = system;
   if (!objective.is_none()) {
@@ -109,6 +111,13 @@ py::dict design(const std::string& system, const py::object& objective, const py
   request.gain_bound = number("gain_bound", gain_bound);
   request.verify_paper = verify_paper;
   request.loop_slope = loop_slope;
+  if (!modes.is_none()) {
+    const double m = runs::parse_real("modes", number_text("modes", modes));
+    if (m != std::floor(m) || std::abs(m) > 1e6) throw ArgumentError(fmt::format("modes: {} is not a whole number of modes", m));
+    request.modes = static_cast<int>(m);
+  }
+  request.full = full;
+  request.gain_weight = number("gain_weight", gain_weight);
   std::optional<runs::DesignOutcome> d;
   {
     py::gil_scoped_release released;
@@ -156,5 +165,5 @@ PYBIND11_MODULE(_hysim, m) {
         py::arg("progress"), py::arg("progress_interval_s"));
   m.def("observe", &observe, py::arg("system"), py::arg("mode"), py::arg("h"), py::arg("t_end"), py::arg("gains"));
   m.def("design", &design, py::arg("system"), py::arg("objective"), py::arg("mu"), py::arg("nu"), py::arg("kappa"), py::arg("gain_bound"),
-        py::arg("verify_paper"), py::arg("loop_slope"));
+        py::arg("verify_paper"), py::arg("loop_slope"), py::arg("modes"), py::arg("full"), py::arg("gain_weight"));
 }

@@ -23,6 +23,7 @@
 #include "hysim/core/piecewise_linear_system.hpp"
 #include "hysim/observers/observer_experiment.hpp"
 #include "hysim/observers/pwl_observer_design.hpp"
+#include "hysim/observers/pwl_circle_design.hpp"
 #include "hysim/runs/design_report.hpp"
 
 namespace hysim::python {
@@ -57,6 +58,28 @@ class PwlModel {
       d.emplace(design_pwl_observer(system_, options));
     }
     return runs::pwl_design_json(*d, options).dump();
+  }
+
+  // The circle-criterion design (one gain for both modes, no SDP): the dict
+  // runs::circle_design_json gives, with the matrices the certificate speaks about.
+  std::string design_circle(const py::object& gain_weight, const py::object& common_gain) const {
+    CircleDesignOptions options;
+    if (!gain_weight.is_none()) options.gain_weight = gain_weight.cast<double>();
+    if (const std::string bad = options.validate(); !bad.empty()) throw ArgumentError(bad);
+    std::optional<Matrix> L;
+    if (!common_gain.is_none()) {
+      L = common_gain.cast<Matrix>();
+      if (L->rows() != state_dim() || L->cols() != system_.output_dim() || !L->allFinite())
+        throw ArgumentError(fmt::format("gain: L is {} x {}; expected a finite {} x {}", L->rows(), L->cols(), state_dim(), system_.output_dim()));
+    }
+    std::optional<CircleObserverDesign> d;
+    {
+      py::gil_scoped_release released;
+      d.emplace(L ? certify_common_gain(system_, *L, options) : design_pwl_observer_circle(system_, options));
+    }
+    nlohmann::json out = runs::circle_design_json(*d, options);
+    out["certificate_matrices"] = runs::circle_certificate_matrices(system_, *d);
+    return out.dump();
   }
 
   std::string verify(const std::vector<Matrix>& gains, const py::object& kappa) const {
@@ -160,6 +183,7 @@ void bind_user_pwl(py::module_& m) {
       .def_property_readonly("state_dim", &PwlModel::state_dim)
       .def("_design", &PwlModel::design)
       .def("_verify", &PwlModel::verify)
+      .def("_design_circle", &PwlModel::design_circle)
       .def("_observe", &PwlModel::observe);
 }
 

@@ -1,6 +1,7 @@
 // `hysim design`: the JSON it prints is complete enough to re-check the certificate from it alone.
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
+#include <fstream>
 #include <string>
 
 #include "../cli/run_hysim.hpp"
@@ -8,6 +9,7 @@
 #include "hysim/core/types.hpp"
 
 using hysim::Matrix;
+using hysim::Vector;
 using nlohmann::json;
 using hysim::test::Run;
 using hysim::test::column_from_json;
@@ -169,4 +171,42 @@ TEST_CASE("lmi: hysim design --json certificates rebuilt from the JSON alone, (4
     // The rate: alpha = lambda_min(P^-1 Q), recomputed.
     CHECK(std::abs(lmi.alpha(P) - d.at("bound").at("rate").get<double>()) <= lmi.alpha_error(P));
   }
+}
+
+TEST_CASE("lmi: hysim design fe-beam --certificate-out writes matrices that re-check (4a) and (4b) by Eigen alone", "[lmi][cli]") {
+  const std::string path = std::string(HYSIM_BINARY_DIR) + "/lmi_fe_beam_certificate.json";
+  const Run run = run_hysim({"design", "fe-beam", "--modes", "6", "--json", "--certificate-out", path});
+  REQUIRE(run.exit_code == 0);
+  const json d = json::parse(run.out);
+  CHECK(d.at("feasible").get<bool>());
+  CHECK(d.at("states").get<int>() == 12);
+  CHECK(d.at("alpha_bracket").at("feasible").get<double>() <= d.at("alpha_bracket").at("infeasible").get<double>());
+  std::ifstream file(path);
+  REQUIRE(file.good());
+  const json c = json::parse(file);
+  const Matrix A1 = matrix_from_json(c.at("A1")), A2 = matrix_from_json(c.at("A2")), C = matrix_from_json(c.at("C"));
+  const Matrix P = matrix_from_json(c.at("P"));
+  const Matrix L = column_from_json(c.at("L")), H = column_from_json(c.at("H"));
+  const double lambda = c.at("lambda").get<double>(), alpha = c.at("alpha").get<double>();
+  REQUIRE(c.at("V").is_null());  // 12 states: certified in the plant's own coordinates
+  CHECK(alpha == Approx(d.at("certificate").at("alpha").get<double>()));
+  // The inequality how_to_check states, for (a, b) = (1, 2) and (2, 1), at 0.999 alpha.
+  const int n = static_cast<int>(A1.rows());
+  for (int pair = 0; pair < 2; ++pair) {
+    const Matrix& Aa = pair == 0 ? A1 : A2;
+    const Matrix& Ab = pair == 0 ? A2 : A1;
+    const Matrix dvec = (Aa - Ab) * H / H.squaredNorm();
+    const Matrix Acl = Ab - L * C;
+    Matrix M(n + 1, n + 1);
+    M.topLeftCorner(n, n) = Acl.transpose() * P + P * Acl + 0.999 * alpha * P;
+    M.topRightCorner(n, 1) = P * dvec + 0.5 * lambda * H;
+    M.bottomLeftCorner(1, n) = M.topRightCorner(n, 1).transpose();
+    M(n, n) = -lambda;
+    // The congruence by diag(T, 1) with T the design's state scaling leaves the sign unchanged.
+    Vector t(n + 1);
+    t << column_from_json(d.at("scaling").at("T")), 1.0;
+    const Matrix Ms = t.asDiagonal() * M * t.asDiagonal();
+    CHECK(hysim::lmi::max_eigenvalue(Ms) <= 1e-9 * Ms.cwiseAbs().maxCoeff());
+  }
+  CHECK(hysim::lmi::min_eigenvalue(P) > 0.0);
 }

@@ -224,6 +224,52 @@ DesignOutcome design_rotor(const DesignRequest& args) {
 
 }  // namespace
 
+json circle_design_json(const CircleObserverDesign& d, const CircleDesignOptions& options) {
+  json out = pwl_design_json(d.design, PwlDesignOptions{});
+  out.erase("solver");
+  out["scaling"].erase("kappa");
+  out["scaling"].erase("gain_bound");
+  out["method"] = "circle criterion (Hamiltonian test, Riccati equations), common gain L1 = L2";
+  out["gain_weight"] = options.gain_weight;
+  out["alpha_bracket"] = {{"feasible", d.search.alpha_feasible}, {"infeasible", d.search.alpha_infeasible},
+                          {"infeasible_because", d.search.upper_reason}};
+  out["hamiltonian_tests"] = d.search.hamiltonian_tests;
+  out["riccati_residual"] = d.search.riccati_residual;
+  out["synthesis_alpha"] = d.synthesis_alpha;
+  out["times_s"] = {{"total", d.design.solve_time_s}, {"synthesis", d.synthesis_time_s},
+                    {"certificate", d.certification_time_s}, {"re_check", d.check_time_s}};
+  out["basis"] = d.basis.size() ? "eigen-basis of the error dynamics (the certificate is of the plant in z = V^-1 x)"
+                                : "the plant's own coordinates";
+  out["basis_condition"] = d.basis_condition;
+  out["similarity_residual"] = d.similarity_residual;
+  return out;
+}
+
+json circle_certificate_matrices(const PwlSystem& plant, const CircleObserverDesign& d) {
+  // The matrices P certifies: the plant's, or with a basis V those of in_basis(plant, V) and V^-1 L.
+  const bool in_eigen_basis = d.basis.size() > 0;
+  const PwlSystem certified = in_eigen_basis ? in_basis(plant, d.basis) : plant;
+  const Matrix L = d.design.L.empty() ? Matrix() : d.design.L.front();
+  const Matrix gain = in_eigen_basis && L.size() ? Matrix(d.basis.partialPivLu().solve(L)) : L;
+  return {{"A1", matrix_rows(certified.A[0])},
+          {"A2", matrix_rows(certified.A[1])},
+          {"C", matrix_rows(certified.C)},
+          {"H", vector_array(certified.boundaries.front().H)},
+          {"L", gain_array(gain)},
+          {"V", in_eigen_basis ? matrix_rows(d.basis) : json(nullptr)},
+          {"plant_coordinates",
+           {{"A1", matrix_rows(plant.A[0])}, {"A2", matrix_rows(plant.A[1])}, {"C", matrix_rows(plant.C)},
+            {"H", vector_array(plant.boundaries.front().H)}, {"L", gain_array(L)}}},
+          {"P", matrix_rows(d.design.certificate.P)},
+          {"lambda", d.design.certificate.lmis.empty() ? 0.0 : d.design.certificate.lmis.front().lambda},
+          {"alpha", d.design.certificate.alpha},
+          {"passed", d.design.certificate.passed},
+          {"how_to_check",
+           "A1, A2, C, H, L are those P certifies (with V: x = V z, A' = V^-1 A V, C' = C V, H' = V^T H, L' = V^-1 L; "
+           "plant_coordinates holds the originals); with A_a - A_b = d H^T: [(A_b - L C)^T P + P (A_b - L C) + alpha P, "
+           "P d + lambda H / 2; (P d + lambda H / 2)^T, -lambda] <= 0 for (a, b) = (1, 2) and (2, 1), and P > 0"}};
+}
+
 DesignOutcome design_fe_beam(const DesignRequest& request) {
   if (request.objective_given || request.mu || request.nu || request.kappa || request.gain_bound || request.verify_paper ||
       request.solver_output || request.loop_slope != "exact")
@@ -242,31 +288,17 @@ DesignOutcome design_fe_beam(const DesignRequest& request) {
   const CircleObserverDesign d = design_pwl_observer_circle(plant, options);
 
   DesignOutcome out;
-  PwlDesignOptions frame_options;
-  out.json = pwl_design_json(d.design, frame_options);
-  out.json.erase("solver");
-  out.json["scaling"].erase("kappa");
-  out.json["scaling"].erase("gain_bound");
+  out.json = circle_design_json(d, options);
   out.json["system"] = "fe-beam";
-  out.json["method"] = "circle criterion (Hamiltonian test, Riccati equations), common gain L1 = L2";
   out.json["modes"] = modes;
   out.json["states"] = plant.state_dim();
-  out.json["basis"] = modes == beam.dof() ? "the full-order model in its mass-normalised modal basis (all modes, no truncation)"
+  out.json["model"] = modes == beam.dof() ? "the full-order model in its mass-normalised modal basis (all modes, no truncation)"
                                           : "modal reduction to the first free modes";
-  out.json["gain_weight"] = options.gain_weight;
-  out.json["alpha_bracket"] = {{"feasible", d.search.alpha_feasible}, {"infeasible", d.search.alpha_infeasible},
-                               {"infeasible_because", d.search.upper_reason}};
-  out.json["hamiltonian_tests"] = d.search.hamiltonian_tests;
-  out.json["riccati_residual"] = d.search.riccati_residual;
-  out.json["synthesis_alpha"] = d.synthesis_alpha;
-  out.json["times_s"] = {{"total", d.design.solve_time_s}, {"synthesis", d.synthesis_time_s},
-                         {"certificate", d.certification_time_s}, {"re_check", d.check_time_s}};
   out.feasible = d.ok();
   std::string text = fmt::format("fe-beam, {} modes ({} states{}): {}\n", modes, plant.state_dim(),
                                  modes == beam.dof() ? ", full order in its modal basis" : "", d.brief_report());
   if (request.compare_sdp) {
-    PwlDesignOptions sdp_options;
-    const PwlObserverDesign v = d.design.L.empty() ? PwlObserverDesign{} : verify_pwl_gains_rate(plant, d.design.L, sdp_options);
+    const PwlObserverDesign v = d.design.L.empty() ? PwlObserverDesign{} : verify_pwl_gains_rate(plant, d.design.L, PwlDesignOptions{});
     const double a = d.design.certificate.alpha, b = v.certificate.alpha;
     out.json["sdp_comparison"] = {{"status", std::string(to_string(v.status))},
                                   {"message", v.message},
@@ -277,28 +309,9 @@ DesignOutcome design_fe_beam(const DesignRequest& request) {
     text += fmt::format("CSDP, same gain: {}\n", v.brief_report());
   }
   out.text = text;
-  // The matrices P certifies: the plant's, or with a basis V those of in_basis(plant, V) and V^-1 L.
-  const bool in_eigen_basis = d.basis.size() > 0;
-  const PwlSystem certified = in_eigen_basis ? in_basis(plant, d.basis) : plant;
-  const Matrix gain = d.design.L.empty() ? Matrix() : (in_eigen_basis ? Matrix(d.basis.partialPivLu().solve(d.design.L.front())) : d.design.L.front());
-  out.json["basis"] = in_eigen_basis ? "eigen-basis of the error dynamics (the certificate is of the plant in z = V^-1 x)"
-                                     : out.json["basis"].get<std::string>();
-  out.json["basis_condition"] = d.basis_condition;
-  out.json["similarity_residual"] = d.similarity_residual;
-  out.certificate_matrices = {{"system", "fe-beam"}, {"modes", modes}, {"A1", matrix_rows(certified.A[0])}, {"A2", matrix_rows(certified.A[1])},
-                              {"C", matrix_rows(certified.C)}, {"H", vector_array(certified.boundaries.front().H)},
-                              {"L", gain_array(gain)},
-                              {"V", in_eigen_basis ? matrix_rows(d.basis) : json(nullptr)},
-                              {"plant_coordinates", {{"A1", matrix_rows(plant.A[0])}, {"A2", matrix_rows(plant.A[1])},
-                                                     {"C", matrix_rows(plant.C)}, {"H", vector_array(plant.boundaries.front().H)},
-                                                     {"L", gain_array(d.design.L.empty() ? Matrix() : d.design.L.front())}}},
-                              {"P", matrix_rows(d.design.certificate.P)},
-                              {"lambda", d.design.certificate.lmis.empty() ? 0.0 : d.design.certificate.lmis.front().lambda},
-                              {"alpha", d.design.certificate.alpha},
-                              {"passed", d.design.certificate.passed},
-                              {"how_to_check", "A1, A2, C, H, L are those P certifies (with V: x = V z, A' = V^-1 A V, "
-                                               "C' = C V, H' = V^T H, L' = V^-1 L; plant_coordinates holds the originals); with A_a - A_b = d H^T: [(A_b - L C)^T P + P (A_b - L C) + alpha P, P d + lambda H / 2; "
-                                               "(P d + lambda H / 2)^T, -lambda] <= 0 for (a, b) = (1, 2) and (2, 1), and P > 0"}};
+  out.certificate_matrices = circle_certificate_matrices(plant, d);
+  out.certificate_matrices["system"] = "fe-beam";
+  out.certificate_matrices["modes"] = modes;
   return out;
 }
 

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "hysim/observers/lure_observer_design.hpp"
+#include "hysim/observers/pwl_circle_design.hpp"
 #include "hysim/observers/pwl_observer_design.hpp"
 
 namespace hysim::runs {
@@ -55,6 +56,16 @@ nlohmann::json pwl_design_json(const PwlObserverDesign& design, const PwlDesignO
 /// A Lur'e observer design as `hysim design rotor --json` prints it, less the rotor's own keys
 /// (system, paper_gains, problem, monotonicity).
 nlohmann::json lure_design_json(const LureObserverDesign& design, const LureDesignOptions& options);
+
+/// A circle-criterion design (pwl_circle_design.hpp) as `hysim design fe-beam --json` prints it,
+/// less the beam's keys (system, modes, states, model): the PWL design's keys (no solver) and
+/// method, gain_weight, alpha_bracket, hamiltonian_tests, riccati_residual, synthesis_alpha,
+/// times_s, basis, basis_condition, similarity_residual.
+nlohmann::json circle_design_json(const CircleObserverDesign& design, const CircleDesignOptions& options);
+/// The matrices the certificate of a circle design speaks about, as --certificate-out writes them:
+/// A1, A2, C, H, L (in the eigen-basis when the design used one), V (or null), plant_coordinates,
+/// P, lambda, alpha, passed, how_to_check.
+nlohmann::json circle_certificate_matrices(const PwlSystem& plant, const CircleObserverDesign& design);
 
 /// `hysim design fe-beam`: the finite-element beam (models/fe_beam.hpp) in its modal basis, reduced
 /// to request.modes modes or full; a common gain designed and certified by the circle criterion
