@@ -202,3 +202,24 @@ TEST_CASE("the FE beam's 24-mode reduction is certified in the eigen-basis, wher
   CHECK_THROWS_AS(in_basis(plant, Matrix::Zero(48, 48)), ArgumentError);
   CHECK_THROWS_AS(in_basis(plant, Matrix::Identity(3, 3)), ArgumentError);
 }
+
+TEST_CASE("a two-mass contact whose sensor sees the contact weakly: the gain weight is raised until a common gain exists", "[lmi][circle]") {
+  // Masses 1 and 2 coupled by a spring, mass 1 against a one-sided spring (mode 1: q1 <= 0), the
+  // position of mass 2 measured. With the default gain weight the filter Riccati equation has no
+  // solution; ten times more injection gives a certified gain.
+  Matrix A2(4, 4);
+  const double k = 100.0, c = 0.4, contact = 2000.0;
+  A2 << 0, 0, 1, 0, 0, 0, 0, 1, -2 * k, k, -2 * c, c, k, -k, c, -c;
+  const Vector H = (Vector(4) << 1, 0, 0, 0).finished();
+  const Vector d = (Vector(4) << 0, 0, -contact, 0).finished();
+  const PwlSystem plant = rank_one_system(A2, d, H, (Matrix(1, 4) << 0, 1, 0, 0).finished());
+  const CircleObserverDesign g = design_pwl_observer_circle(plant);
+  INFO(g.brief_report());
+  REQUIRE(g.ok());
+  CHECK(g.gain_weight_used >= 2000.0);
+  CHECK(check_pwl_certificate(plant, g.design).passed);
+  // Without injection no common P exists: the frozen modes are stable, the circle criterion is not met.
+  const CircleObserverDesign none = certify_common_gain(plant, Matrix::Zero(4, 1));
+  CHECK(none.design.status == DesignStatus::infeasible);
+  CHECK_THAT(none.design.message, Catch::Contains("circle criterion violated"));
+}

@@ -231,6 +231,7 @@ json circle_design_json(const CircleObserverDesign& d, const CircleDesignOptions
   out["scaling"].erase("gain_bound");
   out["method"] = "circle criterion (Hamiltonian test, Riccati equations), common gain L1 = L2";
   out["gain_weight"] = options.gain_weight;
+  out["gain_weight_used"] = d.gain_weight_used;
   out["alpha_bracket"] = {{"feasible", d.search.alpha_feasible}, {"infeasible", d.search.alpha_infeasible},
                           {"infeasible_because", d.search.upper_reason}};
   out["hamiltonian_tests"] = d.search.hamiltonian_tests;

@@ -359,9 +359,10 @@ std::string CircleObserverDesign::brief_report() const {
   const PwlCertificate& c = design.certificate;
   std::string lmis;
   for (const PwlLmiCheck& l : c.lmis) lmis += fmt::format("{}{} max eig {:.3g}", lmis.empty() ? "" : ", ", l.name, l.max_eigenvalue);
-  return fmt::format("PWL observer {} ({}, common gain, circle criterion): {}; alpha in [{:.6g}, {:.6g}] 1/s, {}{}|L| = {:.4g}; "
+  const std::string weight = gain_weight_used > 0.0 ? fmt::format(", gain weight {:g}", gain_weight_used) : "";
+  return fmt::format("PWL observer {} ({}{}, common gain, circle criterion): {}; alpha in [{:.6g}, {:.6g}] 1/s, {}{}|L| = {:.4g}; "
                      "{} Hamiltonian tests, Riccati residual {:.2g}; {:.3f} s (synthesis {:.3f}, certificate {:.3f}, re-check {:.3f})",
-                     to_string(design.status), design.verification ? "verification of a given gain" : "synthesis", design.message,
+                     to_string(design.status), design.verification ? "verification of a given gain" : "synthesis", weight, design.message,
                      search.alpha_feasible, search.alpha_infeasible, lmis, lmis.empty() ? "" : "; ",
                      design.gain_norms.empty() ? 0.0 : design.gain_norms.front(), search.hamiltonian_tests, search.riccati_residual,
                      design.solve_time_s, synthesis_time_s, certification_time_s, check_time_s);
@@ -387,20 +388,28 @@ CircleObserverDesign design_pwl_observer_circle(const PwlSystem& plant, const Ci
   plant.validate();
   if (const std::string bad = options.validate(); !bad.empty()) throw ArgumentError(bad);
   const SectorForm s = sector_form(plant, options.balance);
-  const double gamma = options.gain_weight;
+  // gamma: the options' gain weight, raised tenfold (four times at most) while the filter Riccati
+  // equation has no solution even at alpha = 0: a plant whose output sees the contact only weakly
+  // needs more injection before any common gain exists.
+  double gamma = options.gain_weight;
   int solves = 0;
   auto gain_at = [&](double alpha) {
     ++solves;
     return filter_gain(s, alpha, gamma);
   };
   Matrix best = gain_at(0.0);
+  for (int raise = 0; raise < 4 && best.size() == 0; ++raise) {
+    gamma *= 10.0;
+    best = gain_at(0.0);
+  }
   if (best.size() == 0) {
     CircleObserverDesign out;
     out.design.status = DesignStatus::infeasible;
     out.design.message = fmt::format(
-        "the filter Riccati equation has no stabilizing positive definite solution even at alpha = 0 (gain weight {:g}): no common-gain "
-        "design found (a larger gain_weight, or design_pwl_observer with two gains, may still find one)",
-        gamma);
+        "the filter Riccati equation has no stabilizing positive definite solution even at alpha = 0 for gain weights {:g} to {:g}: no "
+        "common-gain design found (design_pwl_observer, with a gain per mode, may still find one)",
+        options.gain_weight, gamma);
+    out.gain_weight_used = gamma;
     out.synthesis_riccati_solves = solves;
     out.design.solve_time_s = out.synthesis_time_s = seconds_since(t0);
     return out;
@@ -439,6 +448,7 @@ CircleObserverDesign design_pwl_observer_circle(const PwlSystem& plant, const Ci
   const double synthesis_s = seconds_since(t0);
   CircleObserverDesign out = certify(plant, s, best, options, lo);
   out.synthesis_alpha = lo * s.balancing.omega;
+  out.gain_weight_used = gamma;
   out.synthesis_riccati_solves = solves;
   out.synthesis_time_s = synthesis_s;
   out.design.solve_time_s = seconds_since(t0);

@@ -44,7 +44,8 @@ namespace hysim {
 struct CircleDesignOptions {
   /// gamma of P_s L_s = (gamma/2) C_s^T in balanced coordinates (the S-procedure multiplier
   /// normalised to 2 |d_s|): the size of the injection the filter Riccati design may use. Larger
-  /// gives faster decay and larger gains.
+  /// gives faster decay and larger gains. Where the filter Riccati equation has no solution with
+  /// it, the synthesis raises it tenfold, up to four times (CircleObserverDesign::gain_weight_used).
   double gain_weight = 200.0;
   /// The bisections on alpha stop when the bracket is this small relative to its upper end.
   double relative_tolerance = 1e-3;
@@ -88,6 +89,7 @@ struct CircleObserverDesign {
   /// alpha (design.certificate.alpha) is at least this, to the bisection's tolerance.
   double synthesis_alpha = 0.0;
   int synthesis_riccati_solves = 0;  ///< filter Riccati equations solved by the synthesis
+  double gain_weight_used = 0.0;     ///< the gamma the synthesis's gain was built with (0 for a verification)
   double synthesis_time_s = 0.0;     ///< of which spent on the gain
   double certification_time_s = 0.0; ///< the exact test's bisection and the Riccati solution for P
   double check_time_s = 0.0;         ///< the independent re-check
