@@ -24,6 +24,9 @@
 
 #include "hysim/models/fe_beam.hpp"
 #include "hysim/models/paper_beam.hpp"
+#include "hysim/models/paper_rotor.hpp"
+#include "hysim/observers/lure_observer_design.hpp"
+#include "hysim/observers/lure_riccati_certificate.hpp"
 #include "hysim/observers/pwl_circle_design.hpp"
 #include "hysim/observers/sampled_pwl_observer.hpp"
 
@@ -219,6 +222,53 @@ void report_random(int sdp_max_states, double kappa, int max_n) {
   }
 }
 
+// (14) for given gains by the Riccati inequality (lure_riccati_certificate.hpp): the rotor's paper
+// gains, and passive systems x' = (J - R) x - G rho(G^T x) with l = 4 multipliers (P = I
+// certifies 2 lambda_min(R) with L = 0, K = 0), against CSDP's bisection where n is small.
+void report_lure(int sdp_max_states, int max_n) {
+  fmt::print("\nLur'e observers, (14) for given gains:\n{:>12} {:>10} {:>9} {:>10} {:>9} {:>10}\n", "system", "alpha", "time_s",
+             "sdp_alpha", "sdp_s", "rel_diff");
+  auto row = [&](const std::string& name, const LureSystem& system, const Matrix& L, const Matrix& K, double loop_slope) {
+    LureRiccatiOptions o;
+    o.loop_slope = loop_slope;
+    const LureRiccatiCertificate c = certify_lure_gains(system, L, K, o);
+    std::string sdp = "-", sdp_s = "-", diff = "-";
+    if (system.state_dim() <= sdp_max_states) {
+      LureDesignOptions so;
+      so.loop_slope = loop_slope;
+      so.conditioning_bound = 1e6;
+      const LureObserverDesign v = verify_lure_gains_rate(system, L, K, so);
+      sdp = v.ok() ? fmt::format("{:.6g}", v.certificate.alpha) : std::string(to_string(v.status));
+      sdp_s = fmt::format("{:.2f}", v.solve_time_s);
+      if (v.ok() && c.ok()) diff = fmt::format("{:+.2e}", (c.design.certificate.alpha - v.certificate.alpha) / v.certificate.alpha);
+    }
+    fmt::print("{:>12} {:>10.6g} {:>9.3f} {:>10} {:>9} {:>10}{}\n", name, c.ok() ? c.design.certificate.alpha : 0.0, c.design.solve_time_s, sdp,
+               sdp_s, diff, c.ok() ? "" : "  " + c.design.message);
+  };
+  const models::PaperRotor rotor = models::paper_rotor();
+  row("rotor", rotor.system(), rotor.paper_L, rotor.paper_K, LureDesignOptions::for_inclusion(rotor.inclusion()).loop_slope);
+  for (int n : {12, 24, 50, 200, 500}) {
+    if (n > max_n) break;
+    std::mt19937 rng(7u + static_cast<unsigned>(n));
+    std::normal_distribution<double> normal(0.0, 1.0);
+    const int l = 4;
+    Matrix J(n, n), X(n, n), G(n, l), C(1, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) J(i, j) = normal(rng), X(i, j) = normal(rng) / std::sqrt(static_cast<double>(n));
+    for (int i = 0; i < n; ++i) {
+      C(0, i) = normal(rng);
+      for (int j = 0; j < l; ++j) G(i, j) = normal(rng);
+    }
+    LureSystem s;
+    s.A = 0.5 * (J - J.transpose()) - X * X.transpose() - 0.2 * Matrix::Identity(n, n);
+    s.B = Matrix::Zero(n, 0);
+    s.C = C;
+    s.G = G;
+    s.H = G.transpose();
+    row(fmt::format("passive {}", n), s, Matrix::Zero(n, 1), Matrix::Zero(l, 1), 0.0);
+  }
+}
+
 void report_runs(const models::FeBeam& beam, const PwlSystem& plant, const CircleObserverDesign& d) {
   const RunSetup setup = run_setup(beam, plant.state_dim());
   const double alpha = d.design.certificate.alpha;
@@ -297,4 +347,5 @@ int main(int argc, char** argv) {
     report_runs(beam, full_plant, full_design);
   }
   report_random(std::min(sdp_max_states, 24), 1e8, quick ? 50 : 500);
+  report_lure(std::min(sdp_max_states, 24), quick ? 50 : 500);
 }

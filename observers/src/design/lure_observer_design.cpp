@@ -56,8 +56,10 @@ struct LureFormulation {
   std::optional<Matrix> fixed_L_balanced;  // verification
   std::optional<Matrix> fixed_Kbar;
   std::optional<double> alpha_balanced;    // max_decay: the alpha tried, in balanced time
+  bool rate_verification = false;          // gains given, alpha bisected (verify_lure_gains_rate)
   bool uses_margin() const {
-    return (objective == DesignObjective::feasibility || objective == DesignObjective::max_decay) && !fixed_L_balanced;
+    return rate_verification ||
+           ((objective == DesignObjective::feasibility || objective == DesignObjective::max_decay) && !fixed_L_balanced);
   }
 };
 
@@ -90,7 +92,9 @@ LureSdp build_sdp(const BalancedLure& b, const LureFormulation& f, const LureDes
     s.gamma = f.objective == DesignObjective::min_gain ? s.lmi.scalar("gamma") : constant(options.gain_bound);
     s.lmi.require_psd("|Y| <= gamma", AffineMatrix::blocks({{s.gamma * eye(p), s.Y.transpose()}, {s.Y, s.gamma * eye(n)}}));
   }
-  if (f.fixed_L_balanced || f.objective == DesignObjective::max_mu)
+  if (f.rate_verification)
+    s.lmi.maximize(s.margin);
+  else if (f.fixed_L_balanced || f.objective == DesignObjective::max_mu)
     s.lmi.maximize(s.nu_bar);
   else if (f.objective == DesignObjective::min_gain)
     s.lmi.minimize(s.gamma);
@@ -269,7 +273,11 @@ LureObserverDesign design_lure_observer(const LureSystem& system, const LureDesi
   return design;
 }
 
-LureObserverDesign verify_lure_gains(const LureSystem& system, const Matrix& L, const Matrix& K, const LureDesignOptions& options) {
+namespace {
+
+// verify_lure_gains (largest nu) and verify_lure_gains_rate (largest alpha, by bisection).
+LureObserverDesign verify_lure_gains_impl(const LureSystem& system, const Matrix& L, const Matrix& K, const LureDesignOptions& options,
+                                          bool rate) {
   system.validate();
   if (const std::string bad = options.validate(); !bad.empty()) throw ArgumentError(bad);
   if (L.rows() != system.state_dim() || L.cols() != system.output_dim() || !L.allFinite())
@@ -289,7 +297,30 @@ LureObserverDesign verify_lure_gains(const LureSystem& system, const Matrix& L, 
   LureFormulation f;
   f.fixed_L_balanced = b.balancing.gain_to_balanced(L);
   f.fixed_Kbar = Matrix(b.c_eq * b.balancing.output_scale * K);
-  return solve_once(system, b, f, options, &L, &K);
+  if (!rate) return solve_once(system, b, f, options, &L, &K);
+  f.objective = DesignObjective::max_decay;
+  f.nu_is_variable = false;
+  f.rate_verification = true;
+  LureObserverDesign design = detail::maximise_decay_by_bisection<LureObserverDesign>(
+      [&](double alpha_s) {
+        f.alpha_balanced = alpha_s;
+        return solve_once(system, b, f, options, &L, &K);
+      },
+      b.balancing.omega);
+  design.verification = true;
+  return design;
 }
+
+}  // namespace
+
+LureObserverDesign verify_lure_gains(const LureSystem& system, const Matrix& L, const Matrix& K, const LureDesignOptions& options) {
+  return verify_lure_gains_impl(system, L, K, options, false);
+}
+
+LureObserverDesign verify_lure_gains_rate(const LureSystem& system, const Matrix& L, const Matrix& K, const LureDesignOptions& options) {
+  return verify_lure_gains_impl(system, L, K, options, true);
+}
+
+
 
 }  // namespace hysim

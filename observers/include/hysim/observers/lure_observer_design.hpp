@@ -118,6 +118,11 @@ LureObserverDesign design_lure_observer(const LureSystem& system, const LureDesi
 LureObserverDesign verify_lure_gains(const LureSystem& system, const Matrix& L, const Matrix& K,
                                      const LureDesignOptions& options = {});
 
+/// With L and K fixed: the largest alpha (nu I replaced by alpha P) for which a P exists, by
+/// bisection over SDP feasibility problems; the SDP counterpart of certify_lure_gains()
+/// (lure_riccati_certificate.hpp). Throws as verify_lure_gains.
+LureObserverDesign verify_lure_gains_rate(const LureSystem& system, const Matrix& L, const Matrix& K,
+                                          const LureDesignOptions& options = {});
 /// The independent re-check of (14) from the system's matrices (A_tilde = A - m G H).
 LureCertificate check_lure_certificate(const LureSystem& system, double loop_slope, const Matrix& L, const Matrix& K,
                                        const Matrix& P, double nu, double tolerance = 1e-9);
