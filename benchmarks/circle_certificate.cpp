@@ -25,6 +25,7 @@
 #include "hysim/models/fe_beam.hpp"
 #include "hysim/models/paper_beam.hpp"
 #include "hysim/models/paper_rotor.hpp"
+#include "hysim/models/random_systems.hpp"
 #include "hysim/observers/lure_observer_design.hpp"
 #include "hysim/observers/lure_riccati_certificate.hpp"
 #include "hysim/observers/pwl_circle_design.hpp"
@@ -155,44 +156,6 @@ ErrorLog run_online_observer(const PwlSystem& plant, const std::vector<Matrix>& 
   return log;
 }
 
-// A random stable bimodal system with a rank-one mode difference, one output (as the tests build
-// theirs): A2 = S - (abscissa(S) + 0.5) I, A1 = A2 + d H^T with |d| = 1, |H| = 1.
-PwlSystem random_rank_one_system(int n, unsigned seed, double coupling) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  Matrix S(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) S(i, j) = normal(rng) / std::sqrt(static_cast<double>(n));
-  const double abscissa = Eigen::EigenSolver<Matrix>(S, false).eigenvalues().real().maxCoeff();
-  PwlSystem s;
-  const Matrix A2 = S - (abscissa + 0.5) * Matrix::Identity(n, n);
-  Vector d(n), H(n);
-  s.C = Matrix(1, n);
-  for (int i = 0; i < n; ++i) d[i] = normal(rng), H[i] = normal(rng), s.C(0, i) = normal(rng);
-  d *= coupling / d.norm();
-  H /= H.norm();
-  s.A = {A2 + d * H.transpose(), A2};
-  s.B = Matrix::Zero(n, 0);
-  s.boundaries = {PwlBoundary{0, 1, H}};
-  return s;
-}
-
-// Where no common P exists although both frozen modes are stable: a damped oscillator (s^2 +
-// 0.1 s + 1) whose spring the second mode softens by 0.5, so that Re G reaches about 2.5 > 1,
-// beside n - 2 random stable states the two modes share, with the gain L = 0.
-PwlSystem no_common_p_system(int n, unsigned seed) {
-  PwlSystem s = random_rank_one_system(n, seed, 0.0);
-  Matrix A2 = s.A[1];
-  A2.topRows(2).setZero();
-  A2.leftCols(2).setZero();
-  A2(0, 1) = 1.0, A2(1, 0) = -1.0, A2(1, 1) = -0.1;
-  Vector d = Vector::Zero(n), H = Vector::Zero(n);
-  d[1] = 0.5, H[0] = 1.0;
-  s.A = {A2 + d * H.transpose(), A2};
-  s.boundaries = {PwlBoundary{0, 1, H}};
-  return s;
-}
-
 // Random systems: the circle design at n = 8 ... 500 and CSDP's alpha for the same gain where n
 // is small enough; and the system without a common P, where both must say so.
 void report_random(int sdp_max_states, double kappa, int max_n) {
@@ -200,7 +163,7 @@ void report_random(int sdp_max_states, double kappa, int max_n) {
              "sdp_s", "rel_diff", "no common P (L = 0): circle / CSDP");
   for (int n : {8, 24, 50, 200, 500}) {
     if (n > max_n) break;
-    const PwlSystem plant = random_rank_one_system(n, 11u + static_cast<unsigned>(n), 0.3);
+    const PwlSystem plant = models::random_rank_one_pwl(n, 11u + static_cast<unsigned>(n));
     const CircleObserverDesign d = design_pwl_observer_circle(plant);
     std::string sdp = "-", sdp_s = "-", diff = "-", zero = "-";
     PwlDesignOptions options;
@@ -211,7 +174,7 @@ void report_random(int sdp_max_states, double kappa, int max_n) {
       sdp_s = fmt::format("{:.2f}", v.solve_time_s);
       if (v.ok()) diff = fmt::format("{:+.2e}", (d.design.certificate.alpha - v.certificate.alpha) / v.certificate.alpha);
     }
-    const PwlSystem none = no_common_p_system(n, 11u + static_cast<unsigned>(n));
+    const PwlSystem none = models::pwl_without_common_lyapunov(n, 11u + static_cast<unsigned>(n));
     const Matrix L0 = Matrix::Zero(n, 1);
     const CircleObserverDesign c = certify_common_gain(none, L0);
     zero = fmt::format("{} ({:.2f} s)", to_string(c.design.status), c.design.solve_time_s);
@@ -249,22 +212,8 @@ void report_lure(int sdp_max_states, int max_n) {
   row("rotor", rotor.system(), rotor.paper_L, rotor.paper_K, LureDesignOptions::for_inclusion(rotor.inclusion()).loop_slope);
   for (int n : {12, 24, 50, 200, 500}) {
     if (n > max_n) break;
-    std::mt19937 rng(7u + static_cast<unsigned>(n));
-    std::normal_distribution<double> normal(0.0, 1.0);
     const int l = 4;
-    Matrix J(n, n), X(n, n), G(n, l), C(1, n);
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) J(i, j) = normal(rng), X(i, j) = normal(rng) / std::sqrt(static_cast<double>(n));
-    for (int i = 0; i < n; ++i) {
-      C(0, i) = normal(rng);
-      for (int j = 0; j < l; ++j) G(i, j) = normal(rng);
-    }
-    LureSystem s;
-    s.A = 0.5 * (J - J.transpose()) - X * X.transpose() - 0.2 * Matrix::Identity(n, n);
-    s.B = Matrix::Zero(n, 0);
-    s.C = C;
-    s.G = G;
-    s.H = G.transpose();
+    const LureSystem s = models::random_passive_lure(n, l, 7u + static_cast<unsigned>(n));
     row(fmt::format("passive {}", n), s, Matrix::Zero(n, 1), Matrix::Zero(l, 1), 0.0);
   }
 }

@@ -6,13 +6,13 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <limits>
-#include <random>
 #include <vector>
 
 #include "hysim/core/errors.hpp"
 #include "hysim/core/lmi/eigen_checks.hpp"
 #include "hysim/core/lmi/riccati.hpp"
 #include "hysim/models/fe_beam.hpp"
+#include "hysim/models/random_systems.hpp"
 #include "hysim/observers/pwl_circle_design.hpp"
 #include "hysim/observers/pwl_observer_design.hpp"
 
@@ -30,26 +30,6 @@ PwlSystem rank_one_system(const Matrix& A2, const Vector& d, const Vector& H, co
   s.C = C;
   s.boundaries = {PwlBoundary{0, 1, H}};
   return s;
-}
-
-// A random stable system with a rank-one mode difference: A2 = S - shift I with S random, the
-// shift making it Hurwitz with margin; d small enough that A1 is stable too.
-PwlSystem random_rank_one_system(int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  Matrix S(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) S(i, j) = normal(rng) / std::sqrt(static_cast<double>(n));
-  const double abscissa = lmi::spectral_abscissa(S);
-  const Matrix A2 = S - (abscissa + 0.5) * Matrix::Identity(n, n);
-  Vector d(n), H(n);
-  Matrix C(1, n);
-  for (int i = 0; i < n; ++i) {
-    d[i] = 0.3 * normal(rng);
-    H[i] = normal(rng);
-    C(0, i) = normal(rng);
-  }
-  return rank_one_system(A2, d / d.norm(), H / H.norm(), C);
 }
 
 }  // namespace
@@ -71,7 +51,7 @@ TEST_CASE("stabilizing_riccati_solution matches the scalar closed form and refus
 }
 
 TEST_CASE("stabilizing_riccati_solution solves a 30-state equation to rounding", "[lmi][riccati]") {
-  const PwlSystem s = random_rank_one_system(30, 7);
+  const PwlSystem s = models::random_rank_one_pwl(30, 7);
   const Matrix& F = s.A[1];
   const Vector b = s.boundaries.front().H;
   const Matrix R = 0.1 * b * b.transpose();
@@ -110,7 +90,7 @@ TEST_CASE("the circle design of the FE beam's 6-mode reduction is re-checked and
 
 TEST_CASE("random rank-one PWL systems: the circle certificate agrees with CSDP at n = 8 and certifies n = 50", "[lmi][circle]") {
   for (unsigned seed : {1u, 2u}) {
-    const PwlSystem plant = random_rank_one_system(8, seed);
+    const PwlSystem plant = models::random_rank_one_pwl(8, seed);
     const CircleObserverDesign d = design_pwl_observer_circle(plant);
     INFO("seed " << seed << ": " << d.brief_report());
     REQUIRE(d.ok());
@@ -123,7 +103,7 @@ TEST_CASE("random rank-one PWL systems: the circle certificate agrees with CSDP 
     REQUIRE(v.ok());
     CHECK(std::abs(v.certificate.alpha - d.design.certificate.alpha) <= 0.01 * v.certificate.alpha);
   }
-  const PwlSystem large = random_rank_one_system(50, 3);
+  const PwlSystem large = models::random_rank_one_pwl(50, 3);
   const CircleObserverDesign d = design_pwl_observer_circle(large);
   INFO(d.brief_report());
   REQUIRE(d.ok());
@@ -159,7 +139,7 @@ TEST_CASE("no common Lyapunov matrix: the circle test and CSDP both say infeasib
 }
 
 TEST_CASE("the circle design refuses what it cannot treat", "[lmi][circle]") {
-  const PwlSystem plant = random_rank_one_system(4, 5);
+  const PwlSystem plant = models::random_rank_one_pwl(4, 5);
   CHECK_THROWS_AS(certify_common_gain(plant, Matrix::Zero(3, 1)), ArgumentError);
   CHECK_THROWS_AS(certify_common_gain(plant, Matrix::Constant(4, 1, std::nan(""))), ArgumentError);
   CircleDesignOptions bad;
@@ -222,4 +202,18 @@ TEST_CASE("a two-mass contact whose sensor sees the contact weakly: the gain wei
   const CircleObserverDesign none = certify_common_gain(plant, Matrix::Zero(4, 1));
   CHECK(none.design.status == DesignStatus::infeasible);
   CHECK_THAT(none.design.message, Catch::Contains("circle criterion violated"));
+}
+
+TEST_CASE("the random test systems are reproducible and refuse impossible sizes", "[lmi][circle]") {
+  const PwlSystem a = models::random_rank_one_pwl(10, 42), b = models::random_rank_one_pwl(10, 42);
+  CHECK((a.A[0] - b.A[0]).norm() == 0.0);
+  CHECK(lmi::spectral_abscissa(a.A[1]) == Approx(-0.5).epsilon(1e-9));
+  CHECK(((a.A[0] - a.A[1]) - (a.A[0] - a.A[1]) * a.boundaries.front().H * a.boundaries.front().H.transpose()).norm() < 1e-12);
+  const PwlSystem none = models::pwl_without_common_lyapunov(10, 42);
+  CHECK(lmi::spectral_abscissa(none.A[0]) < 0.0);
+  CHECK(lmi::spectral_abscissa(none.A[1]) < 0.0);
+  CHECK_THROWS_AS(models::random_rank_one_pwl(0, 1), ArgumentError);
+  CHECK_THROWS_AS(models::random_rank_one_pwl(3, 1, -1.0), ArgumentError);
+  CHECK_THROWS_AS(models::pwl_without_common_lyapunov(1, 1), ArgumentError);
+  CHECK_THROWS_AS(models::random_passive_lure(3, 4, 1), ArgumentError);
 }

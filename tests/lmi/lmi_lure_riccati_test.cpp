@@ -4,40 +4,17 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <random>
 
 #include "hysim/core/errors.hpp"
 #include "hysim/core/lmi/eigen_checks.hpp"
 #include "hysim/models/paper_rotor.hpp"
+#include "hysim/models/random_systems.hpp"
 #include "hysim/observers/lure_observer_design.hpp"
 #include "hysim/observers/lure_riccati_certificate.hpp"
 
 using namespace hysim;
 
 namespace {
-
-// x' = (J - R) x - G rho(G^T x), y = C x: with P = I, A^T P + P A = -2 R and G^T P = H, so (14)
-// holds with L = 0, K = 0 and alpha >= 2 lambda_min(R).
-LureSystem passive_system(int n, int l, unsigned seed, double* rate_with_identity) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  Matrix J(n, n), X(n, n), G(n, l), C(1, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) J(i, j) = normal(rng), X(i, j) = normal(rng) / std::sqrt(static_cast<double>(n));
-  for (int i = 0; i < n; ++i) {
-    C(0, i) = normal(rng);
-    for (int j = 0; j < l; ++j) G(i, j) = normal(rng);
-  }
-  const Matrix R = X * X.transpose() + 0.2 * Matrix::Identity(n, n);
-  *rate_with_identity = 2.0 * lmi::min_eigenvalue(R);
-  LureSystem s;
-  s.A = 0.5 * (J - J.transpose()) - R;
-  s.B = Matrix::Zero(n, 0);
-  s.C = C;
-  s.G = G;
-  s.H = G.transpose();
-  return s;
-}
 
 LureRiccatiOptions rotor_riccati_options(const models::PaperRotor& rotor) {
   LureRiccatiOptions o;
@@ -66,7 +43,7 @@ TEST_CASE("(14) by a Riccati inequality: the rotor's paper gains, certified, and
 
 TEST_CASE("(14) by a Riccati inequality: a passive system with a known P, n = 12, two multipliers", "[lmi][lure_riccati]") {
   double rate_with_identity = 0.0;
-  const LureSystem s = passive_system(12, 2, 3, &rate_with_identity);
+  const LureSystem s = models::random_passive_lure(12, 2, 3, &rate_with_identity);
   const Matrix L = Matrix::Zero(12, 1), K = Matrix::Zero(2, 1);
   const LureRiccatiCertificate c = certify_lure_gains(s, L, K);
   INFO(c.brief_report());
@@ -83,7 +60,7 @@ TEST_CASE("(14) by a Riccati inequality: a passive system with a known P, n = 12
 
 TEST_CASE("(14) by a Riccati inequality: gains for which no P exists are named, bad input refused", "[lmi][lure_riccati]") {
   double rate = 0.0;
-  const LureSystem s = passive_system(6, 2, 5, &rate);
+  const LureSystem s = models::random_passive_lure(6, 2, 5, &rate);
   const Matrix L = Matrix::Zero(6, 1);
   // H - K C = -G^T: G^T P G = -G^T G is negative definite.
   LureSystem flipped = s;
