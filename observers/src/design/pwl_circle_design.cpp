@@ -101,7 +101,8 @@ Analysis analyse(const SectorForm& s, const Matrix& L_s, const CircleDesignOptio
   if (known_feasible > 0.0 && known_feasible < hi && passes(known_feasible)) {
     lo = known_feasible;
   } else if (!passes(0.0)) {
-    a.reason = "no common Lyapunov matrix exists for this gain (circle criterion violated at alpha = 0): " + a.search.upper_reason;
+    a.reason = "no common Lyapunov matrix exists for this gain (circle criterion violated at alpha = 0, to the eigenvalue test's "
+               "tolerance): " + a.search.upper_reason;
     a.search.alpha_infeasible = 0.0;
     return a;
   }
