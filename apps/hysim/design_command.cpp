@@ -68,7 +68,8 @@ void add_design_command(CLI::App& root) {
         args->request.modes = static_cast<int>(modes);
       },
       "fe-beam: modes of the modal reduction (2 states each), 1..112 (default 24)");
-  cmd->add_flag("--full", args->request.full, "fe-beam: all 112 modes, the 224-state model");
+  cmd->add_flag("--full", args->request.full, "fe-beam: all 112 modes, the 224-state model (in its modal basis)");
+  cmd->add_flag("--physical", args->request.physical, "fe-beam with --full: the model in its physical coordinates (w, theta per node)");
   cmd->add_option_function<std::string>("--gain-weight", [args](const std::string& v) { args->request.gain_weight = parse_real("--gain-weight", v); },
                                         "fe-beam: gamma of P L = (gamma/2) C^T in balanced coordinates (default 200)");
   cmd->add_flag("--compare-sdp", args->request.compare_sdp, "fe-beam: also CSDP's largest alpha for the same gain (slow beyond 24 states)");

@@ -171,14 +171,16 @@ def observe(system, mode="monolithic", h=None, t_end=None, gains="paper"):
 
 
 def design(system, objective=None, mu=None, nu=None, kappa=None, gain_bound=None, verify_paper=False, loop_slope="exact",
-           modes=None, full=False, gain_weight=None):
+           modes=None, full=False, physical=False, gain_weight=None):
     """LMI synthesis (or with ``verify_paper`` verification) of the observer gains of the paper's
     ``"beam"`` or ``"rotor"``, as ``hysim design --json``: a dict with ``feasible``, ``gains``,
     ``certificate`` (P, alpha, the re-checked LMIs' largest eigenvalues), ``bound``, ``solver``, ... An
     infeasible design is returned with ``feasible`` False; bad arguments raise :class:`ArgumentError`.
     ``"fe-beam"``: the finite-element beam's common gain by the circle criterion, no SDP (``modes``,
-    default 24, or ``full`` for all 112; ``gain_weight``), as ``hysim design fe-beam --json``."""
-    raw = _hysim.design(system, objective, mu, nu, kappa, gain_bound, bool(verify_paper), loop_slope, modes, bool(full), gain_weight)
+    default 24, or ``full`` for all 112, with ``physical`` in the physical coordinates; ``gain_weight``), as
+    ``hysim design fe-beam --json``."""
+    raw = _hysim.design(system, objective, mu, nu, kappa, gain_bound, bool(verify_paper), loop_slope, modes, bool(full),
+                        bool(physical), gain_weight)
     out = _json.loads(raw["json"])
     out["text"] = raw["text"]
     return out

@@ -94,7 +94,7 @@ py::dict observe(const std::string& system, const std::string& mode, const py::o
 
 py::dict design(const std::string& system, const py::object& objective, const py::object& mu, const py::object& nu, const py::object& kappa,
                 const py::object& gain_bound, bool verify_paper, const std::string& loop_slope, const py::object& modes, bool full,
-                const py::object& gain_weight) {
+                bool physical, const py::object& gain_weight) {
   runs::DesignRequest request;
   request.system = system;
   if (!objective.is_none()) {
@@ -117,6 +117,7 @@ py::dict design(const std::string& system, const py::object& objective, const py
     request.modes = static_cast<int>(m);
   }
   request.full = full;
+  request.physical = physical;
   request.gain_weight = number("gain_weight", gain_weight);
   std::optional<runs::DesignOutcome> d;
   {
@@ -165,5 +166,5 @@ PYBIND11_MODULE(_hysim, m) {
         py::arg("progress"), py::arg("progress_interval_s"));
   m.def("observe", &observe, py::arg("system"), py::arg("mode"), py::arg("h"), py::arg("t_end"), py::arg("gains"));
   m.def("design", &design, py::arg("system"), py::arg("objective"), py::arg("mu"), py::arg("nu"), py::arg("kappa"), py::arg("gain_bound"),
-        py::arg("verify_paper"), py::arg("loop_slope"), py::arg("modes"), py::arg("full"), py::arg("gain_weight"));
+        py::arg("verify_paper"), py::arg("loop_slope"), py::arg("modes"), py::arg("full"), py::arg("physical"), py::arg("gain_weight"));
 }

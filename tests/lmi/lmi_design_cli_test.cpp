@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "../cli/run_hysim.hpp"
 #include "hysim/core/lmi/eigen_checks.hpp"
@@ -57,6 +58,16 @@ TEST_CASE("lmi: hysim design refuses contradictory arguments with the bad-input 
   CHECK(run_hysim({"design", "beam", "--nu", "1"}).exit_code == 2);
   CHECK(run_hysim({"design", "beam", "--objective", "decay", "--mu", "1"}).exit_code == 2);
   CHECK(run_hysim({"design", "pendulum"}).exit_code == 2);  // an unknown system is bad input
+  // fe-beam's own options, and theirs refused with it.
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"design", "fe-beam", "--modes", "2.5"}, {"design", "fe-beam", "--modes", "300"},
+        {"design", "fe-beam", "--modes", "6", "--full"}, {"design", "fe-beam", "--physical"}, {"design", "fe-beam", "--mu", "1"},
+        {"design", "beam", "--full"}, {"design", "rotor", "--certificate-out", "x.json"}, {"design", "fe-beam", "--gain-weight", "nan"}}) {
+    const Run run = run_hysim(bad);
+    INFO(run.err);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err.find("hysim") != std::string::npos);
+  }
   const Run gain = run_hysim({"design", "beam", "--objective", "gain", "--json"});
   CHECK(gain.exit_code == 0);
   CHECK(json::parse(gain.out).at("objective") == "min_gain");

@@ -274,10 +274,12 @@ json circle_certificate_matrices(const PwlSystem& plant, const CircleObserverDes
 DesignOutcome design_fe_beam(const DesignRequest& request) {
   if (request.objective_given || request.mu || request.nu || request.kappa || request.gain_bound || request.verify_paper ||
       request.solver_output || request.loop_slope != "exact")
-    throw ArgumentError("fe-beam: the circle-criterion design takes --modes or --full, --gain-weight and --compare-sdp "
+    throw ArgumentError("fe-beam: the circle-criterion design takes --modes or --full [--physical], --gain-weight and --compare-sdp "
                         "(--objective, --mu, --nu, --kappa, --gain-bound, --verify-paper, --solver-output and --loop-slope "
                         "belong to beam and rotor)");
   if (request.modes && request.full) throw ArgumentError("fe-beam: --modes and --full exclude each other");
+  if (request.physical && !request.full)
+    throw ArgumentError("fe-beam: --physical is the full-order model in its physical coordinates; it needs --full (a reduction is modal)");
   const models::FeBeam beam = models::fe_beam();
   const int modes = request.full ? beam.dof() : request.modes.value_or(24);
   if (modes < 1 || modes > beam.dof())
@@ -285,7 +287,7 @@ DesignOutcome design_fe_beam(const DesignRequest& request) {
   CircleDesignOptions options;
   if (request.gain_weight) options.gain_weight = *request.gain_weight;
   if (const std::string bad = options.validate(); !bad.empty()) throw ArgumentError(bad);
-  const PwlSystem plant = PwlSystem::from(beam.modal_reduction(modes));
+  const PwlSystem plant = PwlSystem::from(request.physical ? beam.system() : beam.modal_reduction(modes));
   const CircleObserverDesign d = design_pwl_observer_circle(plant, options);
 
   DesignOutcome out;
@@ -293,11 +295,15 @@ DesignOutcome design_fe_beam(const DesignRequest& request) {
   out.json["system"] = "fe-beam";
   out.json["modes"] = modes;
   out.json["states"] = plant.state_dim();
-  out.json["model"] = modes == beam.dof() ? "the full-order model in its mass-normalised modal basis (all modes, no truncation)"
-                                          : "modal reduction to the first free modes";
+  out.json["model"] = request.physical        ? "the full-order model in its physical coordinates (w, theta per node; velocities)"
+                      : modes == beam.dof() ? "the full-order model in its mass-normalised modal basis (all modes, no truncation)"
+                                            : "modal reduction to the first free modes";
   out.feasible = d.ok();
   std::string text = fmt::format("fe-beam, {} modes ({} states{}): {}\n", modes, plant.state_dim(),
-                                 modes == beam.dof() ? ", full order in its modal basis" : "", d.brief_report());
+                                 request.physical        ? ", full order in physical coordinates"
+                                 : modes == beam.dof() ? ", full order in its modal basis"
+                                                       : "",
+                                 d.brief_report());
   if (request.compare_sdp) {
     const PwlObserverDesign v = d.design.L.empty() ? PwlObserverDesign{} : verify_pwl_gains_rate(plant, d.design.L, PwlDesignOptions{});
     const double a = d.design.certificate.alpha, b = v.certificate.alpha;
@@ -320,8 +326,8 @@ DesignOutcome design_observer(DesignRequest request) {
   if (request.system == "fe-beam") return design_fe_beam(request);
   if (request.system != "beam" && request.system != "rotor")
     throw ArgumentError(fmt::format("system '{}' is neither beam, rotor nor fe-beam", request.system));
-  if (request.modes || request.full || request.gain_weight || request.compare_sdp)
-    throw ArgumentError(fmt::format("{}: --modes, --full, --gain-weight and --compare-sdp belong to fe-beam", request.system));
+  if (request.modes || request.full || request.physical || request.gain_weight || request.compare_sdp)
+    throw ArgumentError(fmt::format("{}: --modes, --full, --physical, --gain-weight and --compare-sdp belong to fe-beam", request.system));
   if (request.system == "beam" && request.nu) throw ArgumentError("beam: --nu belongs to the rotor; the beam's LMIs (4) use --mu");
   if (request.system == "rotor" && request.mu) throw ArgumentError("rotor: --mu belongs to the beam; the rotor's LMI (14) uses --nu");
   if (request.mu && request.nu) throw ArgumentError("--mu and --nu exclude each other");

@@ -32,6 +32,7 @@ struct DesignRequest {
   /// fe-beam: the modal reduction's number of modes (2 states each), 1..112; default 24
   std::optional<int> modes;
   bool full = false;                  ///< fe-beam: all 112 modes, the 224-state model (in its modal basis)
+  bool physical = false;              ///< fe-beam with full: the model in its physical coordinates (w, theta per node) instead
   std::optional<double> gain_weight;  ///< fe-beam: CircleDesignOptions::gain_weight
   bool compare_sdp = false;           ///< fe-beam: also CSDP's largest alpha for the same gain (verify_pwl_gains_rate)
 };
