@@ -242,6 +242,27 @@ void report_runs(const models::FeBeam& beam, const PwlSystem& plant, const Circl
   }
 }
 
+// A slower certified design (CircleDesignOptions::target_alpha) for smaller gains, and the online
+// observer with it.
+void report_slower_design(const models::FeBeam& beam, const PwlSystem& plant, double target) {
+  CircleDesignOptions o;
+  o.target_alpha = target;
+  const CircleObserverDesign d = design_pwl_observer_circle(plant, o);
+  fmt::print("full order, synthesised for alpha = {:g} 1/s: {}, certified alpha {:.4g} 1/s, |L| = {:.3g}, {:.2f} s\n", target,
+             to_string(d.design.status), d.design.certificate.alpha, d.design.gain_norms.empty() ? 0.0 : d.design.gain_norms.front(),
+             d.design.solve_time_s);
+  if (!d.ok()) return;
+  const RunSetup setup = run_setup(beam, plant.state_dim());
+  for (double h : {1e-3, 1e-4}) {
+    double step_s = 0.0;
+    const ErrorLog log = run_online_observer(plant, d.design.L, setup, h, 1.0, &step_s);
+    const auto [rate, floor] = fitted_rate(log);
+    fmt::print("full order, the online observer (y held, h = {:g} s): e'e/e'e(0) = {:.3g} at 0.1 s, {:.3g} at 0.2 s, floor {:.3g}; "
+               "fitted rate {:.4g} 1/s; step median {:.3g} us, {:.0f}x real time; {} estimate switches\n",
+               h, ratio_at(log, 0.1), ratio_at(log, 0.2), floor, rate, 1e6 * step_s, h / step_s, log.switches);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -294,6 +315,7 @@ int main(int argc, char** argv) {
       return 1;
     }
     report_runs(beam, full_plant, full_design);
+    for (double target : {5.0, 20.0}) report_slower_design(beam, full_plant, target);
   }
   report_random(std::min(sdp_max_states, 24), 1e8, quick ? 50 : 500);
   report_lure(std::min(sdp_max_states, 24), quick ? 50 : 500);

@@ -356,18 +356,19 @@ class PwlSystem(_hysim.PwlSystem):
         (default: maximise alpha), "mu", "gain" or "feasible" (for a given ``mu``)."""
         return _json.loads(self._design(objective, mu, kappa, gain_bound))
 
-    def design_observer_circle(self, gain_weight=None, gain=None):
+    def design_observer_circle(self, gain_weight=None, gain=None, target_alpha=None):
         """One gain for both modes of a bimodal plant, certified without an SDP (the circle criterion:
         Hamiltonian eigenvalue tests and Riccati equations, O(n^3); hysim design fe-beam). Without
         ``gain``, L is synthesised (``gain_weight``: gamma of P L = (gamma/2) C', default 200); with
-        ``gain`` (n x p), its exact decay rate is certified. A dict as ``hysim design fe-beam --json``:
+        ``gain`` (n x p), its exact decay rate is certified; ``target_alpha`` [1/s] synthesises for that rate
+        instead of the fastest (smaller gains). A dict as ``hysim design fe-beam --json``:
         ``feasible``, ``gains`` (L1 = L2), ``certificate`` (re-checked), ``alpha_bracket``, ``basis``
         ("eigen-basis ..." when the certificate is of the plant in z = V^-1 x), ``times_s`` and
         ``certificate_matrices`` (what --certificate-out writes)."""
         if gain is not None:
             gain = _np.asarray(gain, dtype=float)
             gain = gain[:, None] if gain.ndim == 1 else gain  # a flat gain is the one output's column
-        return _json.loads(self._design_circle(gain_weight, gain))
+        return _json.loads(self._design_circle(gain_weight, gain, target_alpha))
 
     def verify_gains(self, gains, kappa=None):
         """Do these gains (one n x p matrix per mode) satisfy (4a)-(4b)? The largest mu they certify, as a

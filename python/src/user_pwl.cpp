@@ -62,9 +62,10 @@ class PwlModel {
 
   // The circle-criterion design (one gain for both modes, no SDP): the dict
   // runs::circle_design_json gives, with the matrices the certificate speaks about.
-  std::string design_circle(const py::object& gain_weight, const py::object& common_gain) const {
+  std::string design_circle(const py::object& gain_weight, const py::object& common_gain, const py::object& target_alpha) const {
     CircleDesignOptions options;
     if (!gain_weight.is_none()) options.gain_weight = gain_weight.cast<double>();
+    if (!target_alpha.is_none()) options.target_alpha = target_alpha.cast<double>();
     if (const std::string bad = options.validate(); !bad.empty()) throw ArgumentError(bad);
     std::optional<Matrix> L;
     if (!common_gain.is_none()) {

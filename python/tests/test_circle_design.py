@@ -93,3 +93,13 @@ def test_three_modes_are_refused_with_the_reason():
                             boundaries=[(0, 1, [1.0, 0.0]), (1, 2, [0.0, 1.0])])
     with pytest.raises(hysim.ModelError, match="bimodal"):
         plant.design_observer_circle()
+
+
+def test_a_target_rate_gives_a_slower_certified_design():
+    plant = rank_one_plant(12, 4)
+    fastest = plant.design_observer_circle()
+    slow = plant.design_observer_circle(target_alpha=0.5)
+    assert slow["feasible"], slow["message"]
+    assert 0.5 * (1 - 1e-3) <= slow["certificate"]["alpha"] < fastest["certificate"]["alpha"]
+    with pytest.raises(hysim.ArgumentError):
+        plant.design_observer_circle(target_alpha=-1.0)

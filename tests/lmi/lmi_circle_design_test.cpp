@@ -217,3 +217,16 @@ TEST_CASE("the random test systems are reproducible and refuse impossible sizes"
   CHECK_THROWS_AS(models::pwl_without_common_lyapunov(1, 1), ArgumentError);
   CHECK_THROWS_AS(models::random_passive_lure(3, 4, 1), ArgumentError);
 }
+
+TEST_CASE("a target alpha gives a slower design whose certified rate is at least the target", "[lmi][circle]") {
+  const PwlSystem plant = PwlSystem::from(models::fe_beam().modal_reduction(6));
+  CircleDesignOptions options;
+  options.target_alpha = 5.0;
+  const CircleObserverDesign slow = design_pwl_observer_circle(plant, options);
+  INFO(slow.brief_report());
+  REQUIRE(slow.ok());
+  CHECK(slow.design.certificate.alpha >= 5.0 * (1.0 - 1e-3));
+  CHECK(slow.design.certificate.alpha < design_pwl_observer_circle(plant).design.certificate.alpha);
+  options.target_alpha = -1.0;
+  CHECK_THROWS_AS(design_pwl_observer_circle(plant, options), ArgumentError);
+}

@@ -232,6 +232,7 @@ json circle_design_json(const CircleObserverDesign& d, const CircleDesignOptions
   out["method"] = "circle criterion (Hamiltonian test, Riccati equations), common gain L1 = L2";
   out["gain_weight"] = options.gain_weight;
   out["gain_weight_used"] = d.gain_weight_used;
+  out["target_alpha"] = options.target_alpha;
   out["alpha_bracket"] = {{"feasible", d.search.alpha_feasible}, {"infeasible", d.search.alpha_infeasible},
                           {"infeasible_because", d.search.upper_reason}};
   out["hamiltonian_tests"] = d.search.hamiltonian_tests;
@@ -274,7 +275,7 @@ json circle_certificate_matrices(const PwlSystem& plant, const CircleObserverDes
 DesignOutcome design_fe_beam(const DesignRequest& request) {
   if (request.objective_given || request.mu || request.nu || request.kappa || request.gain_bound || request.verify_paper ||
       request.solver_output || request.loop_slope != "exact")
-    throw ArgumentError("fe-beam: the circle-criterion design takes --modes or --full [--physical], --gain-weight and --compare-sdp "
+    throw ArgumentError("fe-beam: the circle-criterion design takes --modes or --full [--physical], --gain-weight, --target-alpha and --compare-sdp "
                         "(--objective, --mu, --nu, --kappa, --gain-bound, --verify-paper, --solver-output and --loop-slope "
                         "belong to beam and rotor)");
   if (request.modes && request.full) throw ArgumentError("fe-beam: --modes and --full exclude each other");
@@ -286,6 +287,7 @@ DesignOutcome design_fe_beam(const DesignRequest& request) {
     throw ArgumentError(fmt::format("fe-beam: --modes {} is outside 1..{} (the beam's degrees of freedom)", modes, beam.dof()));
   CircleDesignOptions options;
   if (request.gain_weight) options.gain_weight = *request.gain_weight;
+  if (request.target_alpha) options.target_alpha = *request.target_alpha;
   if (const std::string bad = options.validate(); !bad.empty()) throw ArgumentError(bad);
   const PwlSystem plant = PwlSystem::from(request.physical ? beam.system() : beam.modal_reduction(modes));
   const CircleObserverDesign d = design_pwl_observer_circle(plant, options);
@@ -326,8 +328,9 @@ DesignOutcome design_observer(DesignRequest request) {
   if (request.system == "fe-beam") return design_fe_beam(request);
   if (request.system != "beam" && request.system != "rotor")
     throw ArgumentError(fmt::format("system '{}' is neither beam, rotor nor fe-beam", request.system));
-  if (request.modes || request.full || request.physical || request.gain_weight || request.compare_sdp)
-    throw ArgumentError(fmt::format("{}: --modes, --full, --physical, --gain-weight and --compare-sdp belong to fe-beam", request.system));
+  if (request.modes || request.full || request.physical || request.gain_weight || request.target_alpha || request.compare_sdp)
+    throw ArgumentError(
+        fmt::format("{}: --modes, --full, --physical, --gain-weight, --target-alpha and --compare-sdp belong to fe-beam", request.system));
   if (request.system == "beam" && request.nu) throw ArgumentError("beam: --nu belongs to the rotor; the beam's LMIs (4) use --mu");
   if (request.system == "rotor" && request.mu) throw ArgumentError("rotor: --mu belongs to the beam; the rotor's LMI (14) uses --nu");
   if (request.mu && request.nu) throw ArgumentError("--mu and --nu exclude each other");

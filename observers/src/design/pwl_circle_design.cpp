@@ -353,6 +353,8 @@ std::string CircleDesignOptions::validate() const {
     note(fmt::format("CircleDesignOptions: axis_tolerance = {} must be in (0, 1e-3]", axis_tolerance));
   if (!(check_tolerance > 0.0) || check_tolerance > 1e-3)
     note(fmt::format("CircleDesignOptions: check_tolerance = {} must be in (0, 1e-3]", check_tolerance));
+  if (!(target_alpha >= 0.0) || !std::isfinite(target_alpha))
+    note(fmt::format("CircleDesignOptions: target_alpha = {} must be finite and >= 0", target_alpha));
   return problems;
 }
 
@@ -415,9 +417,24 @@ CircleObserverDesign design_pwl_observer_circle(const PwlSystem& plant, const Ci
     out.design.solve_time_s = out.synthesis_time_s = seconds_since(t0);
     return out;
   }
-  // The rate of the first gain, exactly: the synthesis then tries to beat it.
+  // The rate of the first gain, exactly: the synthesis then tries to beat it (or, with a target
+  // rate, the gain is built for that shift alone).
   double lo = 0.0;
-  {
+  if (options.target_alpha > 0.0) {
+    lo = options.target_alpha / s.balancing.omega;
+    best = gain_at(lo);
+    if (best.size() == 0) {
+      CircleObserverDesign out;
+      out.design.status = DesignStatus::infeasible;
+      out.design.message = fmt::format("the filter Riccati equation has no stabilizing positive definite solution at the target alpha = {:g} "
+                                       "1/s (gain weight {:g}): ask for a slower rate or a larger gain_weight",
+                                       options.target_alpha, gamma);
+      out.gain_weight_used = gamma;
+      out.synthesis_riccati_solves = solves;
+      out.design.solve_time_s = out.synthesis_time_s = seconds_since(t0);
+      return out;
+    }
+  } else {
     CircleDesignOptions coarse = options;
     coarse.relative_tolerance = 0.05;
     const Analysis a = analyse(s, best, coarse, 0.0);

@@ -47,6 +47,10 @@ struct CircleDesignOptions {
   /// gives faster decay and larger gains. Where the filter Riccati equation has no solution with
   /// it, the synthesis raises it tenfold, up to four times (CircleObserverDesign::gain_weight_used).
   double gain_weight = 200.0;
+  /// 0: the synthesis builds the gain for the fastest shift the filter Riccati equation allows.
+  /// > 0: for this alpha [1/s] alone, a slower design with smaller gains (the certified alpha is
+  /// then the gain's exact rate, at least this to the bisection's tolerance).
+  double target_alpha = 0.0;
   /// The bisections on alpha stop when the bracket is this small relative to its upper end.
   double relative_tolerance = 1e-3;
   /// An eigenvalue of the Hamiltonian within this relative distance counts as on the imaginary

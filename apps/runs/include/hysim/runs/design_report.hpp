@@ -34,6 +34,7 @@ struct DesignRequest {
   bool full = false;                  ///< fe-beam: all 112 modes, the 224-state model (in its modal basis)
   bool physical = false;              ///< fe-beam with full: the model in its physical coordinates (w, theta per node) instead
   std::optional<double> gain_weight;  ///< fe-beam: CircleDesignOptions::gain_weight
+  std::optional<double> target_alpha; ///< fe-beam: CircleDesignOptions::target_alpha (a slower design, smaller gains)
   bool compare_sdp = false;           ///< fe-beam: also CSDP's largest alpha for the same gain (verify_pwl_gains_rate)
 };
 
