@@ -218,6 +218,18 @@ void report_lure(int sdp_max_states, int max_n) {
   }
 }
 
+// The online observer at 1 kHz and 10 kHz: e'e and the step's cost.
+void report_online_runs(const PwlSystem& plant, const std::vector<Matrix>& gains, const RunSetup& setup) {
+  for (double h : {1e-3, 1e-4}) {
+    double step_s = 0.0;
+    const ErrorLog log = run_online_observer(plant, gains, setup, h, 1.0, &step_s);
+    const auto [rate, floor] = fitted_rate(log);
+    fmt::print("full order, the online observer (y held, h = {:g} s): e'e/e'e(0) = {:.3g} at 0.1 s, {:.3g} at 0.2 s, floor {:.3g}; "
+               "fitted rate {:.4g} 1/s; step median {:.3g} us, {:.0f}x real time; {} estimate switches\n",
+               h, ratio_at(log, 0.1), ratio_at(log, 0.2), floor, rate, 1e6 * step_s, h / step_s, log.switches);
+  }
+}
+
 void report_runs(const models::FeBeam& beam, const PwlSystem& plant, const CircleObserverDesign& d) {
   const RunSetup setup = run_setup(beam, plant.state_dim());
   const double alpha = d.design.certificate.alpha;
@@ -232,14 +244,7 @@ void report_runs(const models::FeBeam& beam, const PwlSystem& plant, const Circl
                h, ratio_at(log, 0.05), ratio_at(log, 0.1), ratio_at(log, 0.2), floor, rate, alpha, log.switches,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
-  for (double h : {1e-3, 1e-4}) {
-    double step_s = 0.0;
-    const ErrorLog log = run_online_observer(plant, d.design.L, setup, h, 1.0, &step_s);
-    const auto [rate, floor] = fitted_rate(log);
-    fmt::print("full order, the online observer (y held, h = {:g} s): e'e/e'e(0) = {:.3g} at 0.1 s, {:.3g} at 0.2 s, floor {:.3g}; "
-               "fitted rate {:.4g} 1/s; step median {:.3g} us, {:.0f}x real time; {} estimate switches\n",
-               h, ratio_at(log, 0.1), ratio_at(log, 0.2), floor, rate, 1e6 * step_s, h / step_s, log.switches);
-  }
+  report_online_runs(plant, d.design.L, setup);
 }
 
 // A slower certified design (CircleDesignOptions::target_alpha) for smaller gains, and the online
@@ -253,14 +258,7 @@ void report_slower_design(const models::FeBeam& beam, const PwlSystem& plant, do
              d.design.solve_time_s);
   if (!d.ok()) return;
   const RunSetup setup = run_setup(beam, plant.state_dim());
-  for (double h : {1e-3, 1e-4}) {
-    double step_s = 0.0;
-    const ErrorLog log = run_online_observer(plant, d.design.L, setup, h, 1.0, &step_s);
-    const auto [rate, floor] = fitted_rate(log);
-    fmt::print("full order, the online observer (y held, h = {:g} s): e'e/e'e(0) = {:.3g} at 0.1 s, {:.3g} at 0.2 s, floor {:.3g}; "
-               "fitted rate {:.4g} 1/s; step median {:.3g} us, {:.0f}x real time; {} estimate switches\n",
-               h, ratio_at(log, 0.1), ratio_at(log, 0.2), floor, rate, 1e6 * step_s, h / step_s, log.switches);
-  }
+  report_online_runs(plant, d.design.L, setup);
 }
 
 }  // namespace

@@ -74,7 +74,7 @@ void add_design_command(CLI::App& root) {
                                         "fe-beam: gamma of P L = (gamma/2) C^T in balanced coordinates (default 200)");
   cmd->add_option_function<std::string>("--target-alpha", [args](const std::string& v) { args->request.target_alpha = parse_real("--target-alpha", v); },
                                         "fe-beam: synthesise the gain for this decay rate [1/s] instead of the fastest (smaller gains)");
-  cmd->add_flag("--compare-sdp", args->request.compare_sdp, "fe-beam: also CSDP's largest alpha for the same gain (slow beyond 24 states)");
+  cmd->add_flag("--compare-sdp", args->request.compare_sdp, "fe-beam: also CSDP's largest alpha for the same gain (up to 48 states: 190 s there)");
   cmd->add_option("--certificate-out", args->certificate_out, "fe-beam: write A1, A2, C, H, L, P, lambda, alpha as JSON to this file");
   cmd->add_flag("--solver-output", args->request.solver_output, "let CSDP print its iteration log");
   cmd->add_flag("--json", args->as_json, "print the result as JSON");

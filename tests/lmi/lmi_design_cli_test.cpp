@@ -63,7 +63,8 @@ TEST_CASE("lmi: hysim design refuses contradictory arguments with the bad-input 
        {std::vector<std::string>{"design", "fe-beam", "--modes", "2.5"}, {"design", "fe-beam", "--modes", "300"},
         {"design", "fe-beam", "--modes", "6", "--full"}, {"design", "fe-beam", "--physical"}, {"design", "fe-beam", "--mu", "1"},
         {"design", "beam", "--full"}, {"design", "rotor", "--certificate-out", "x.json"}, {"design", "fe-beam", "--gain-weight", "nan"},
-        {"design", "fe-beam", "--target-alpha", "-2"}, {"design", "rotor", "--target-alpha", "2"}}) {
+        {"design", "fe-beam", "--target-alpha", "-2"}, {"design", "rotor", "--target-alpha", "2"},
+        {"design", "fe-beam", "--full", "--compare-sdp"}}) {
     const Run run = run_hysim(bad);
     INFO(run.err);
     CHECK(run.exit_code == 2);

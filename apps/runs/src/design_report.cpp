@@ -289,6 +289,11 @@ DesignOutcome design_fe_beam(const DesignRequest& request) {
   if (request.gain_weight) options.gain_weight = *request.gain_weight;
   if (request.target_alpha) options.target_alpha = *request.target_alpha;
   if (const std::string bad = options.validate(); !bad.empty()) throw ArgumentError(bad);
+  // CSDP grows as n^3.9: 190 s at 48 states, about 1e5 s and a 5 GB Schur complement at 224.
+  if (request.compare_sdp && 2 * modes > 48)
+    throw ArgumentError(fmt::format("fe-beam: --compare-sdp runs CSDP, which would take hours at {} states; it is limited to 48 states "
+                                    "(--modes 24 or fewer)",
+                                    2 * modes));
   const PwlSystem plant = PwlSystem::from(request.physical ? beam.system() : beam.modal_reduction(modes));
   const CircleObserverDesign d = design_pwl_observer_circle(plant, options);
 

@@ -405,35 +405,30 @@ CircleObserverDesign design_pwl_observer_circle(const PwlSystem& plant, const Ci
     gamma *= 10.0;
     best = gain_at(0.0);
   }
-  if (best.size() == 0) {
+  auto no_gain = [&](std::string why) {
     CircleObserverDesign out;
     out.design.status = DesignStatus::infeasible;
-    out.design.message = fmt::format(
-        "the filter Riccati equation has no stabilizing positive definite solution even at alpha = 0 for gain weights {:g} to {:g}: no "
-        "common-gain design found (design_pwl_observer, with a gain per mode, may still find one)",
-        options.gain_weight, gamma);
+    out.design.message = std::move(why);
     out.gain_weight_used = gamma;
     out.synthesis_riccati_solves = solves;
     out.design.solve_time_s = out.synthesis_time_s = seconds_since(t0);
     return out;
-  }
+  };
+  if (best.size() == 0)
+    return no_gain(fmt::format(
+        "the filter Riccati equation has no stabilizing positive definite solution even at alpha = 0 for gain weights {:g} to {:g}: no "
+        "common-gain design found (design_pwl_observer, with a gain per mode, may still find one)",
+        options.gain_weight, gamma));
   // The rate of the first gain, exactly: the synthesis then tries to beat it (or, with a target
   // rate, the gain is built for that shift alone).
   double lo = 0.0;
   if (options.target_alpha > 0.0) {
     lo = options.target_alpha / s.balancing.omega;
     best = gain_at(lo);
-    if (best.size() == 0) {
-      CircleObserverDesign out;
-      out.design.status = DesignStatus::infeasible;
-      out.design.message = fmt::format("the filter Riccati equation has no stabilizing positive definite solution at the target alpha = {:g} "
-                                       "1/s (gain weight {:g}): ask for a slower rate or a larger gain_weight",
-                                       options.target_alpha, gamma);
-      out.gain_weight_used = gamma;
-      out.synthesis_riccati_solves = solves;
-      out.design.solve_time_s = out.synthesis_time_s = seconds_since(t0);
-      return out;
-    }
+    if (best.size() == 0)
+      return no_gain(fmt::format("the filter Riccati equation has no stabilizing positive definite solution at the target alpha = {:g} "
+                                 "1/s (gain weight {:g}): ask for a slower rate or a larger gain_weight",
+                                 options.target_alpha, gamma));
   } else {
     CircleDesignOptions coarse = options;
     coarse.relative_tolerance = 0.05;
